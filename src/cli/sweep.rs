@@ -138,6 +138,10 @@ const REPORT_COLUMNS: &[(&str, fn(&EnergyReport) -> f64)] = &[
     ("copper_j", |r| r.copper_j),
     ("friction_j", |r| r.friction_j),
     ("gear_j", |r| r.gear_j),
+    ("joint_friction_j", |r| r.joint_friction_j),
+    ("inverter_j", |r| r.inverter_j),
+    ("supply_j", |r| r.supply_j),
+    ("chopper_j", |r| r.chopper_j),
     ("mechanical_j", |r| r.mechanical_j),
     ("regenerated_j", |r| r.regenerated_j),
     ("recovered_j", |r| r.recovered_j),
@@ -364,12 +368,15 @@ pub fn document(session: &Session, out: &Outcome) -> Value {
 /// (potential energy for a motion from rest to rest; negative when the arm is lowered).
 pub fn breakdown_entries(points: &[SweepPoint]) -> Vec<(String, Vec<f64>)> {
     type Field = fn(&EnergyReport) -> f64;
-    let entries: [(&str, Field); 5] = [
+    let entries: [(&str, Field); 9] = [
         ("copper", |r| r.copper_j),
         ("motor friction", |r| r.friction_j - r.gear_j),
         ("gear", |r| r.gear_j),
-        // Braking energy not credited by the policy: burnt in the brake chopper.
-        ("brake chopper", |r| r.regenerated_j - r.recovered_j),
+        ("joint friction", |r| r.joint_friction_j),
+        ("inverter", |r| r.inverter_j),
+        ("supply", |r| r.supply_j),
+        ("brake chopper", |r| r.chopper_j),
+        ("rotor kinetic", |r| r.rotor_j),
         ("potential (mechanical)", |r| r.mechanical_j),
     ];
     entries
