@@ -694,10 +694,13 @@ where
     let mut legend: Vec<(String, Key)> = Vec::new();
     let width = if bars.beside.is_some() { 0.32 } else { 0.6 };
     let offset = if bars.beside.is_some() { -0.18 } else { 0.0 };
+    // Rounding-level values (the rotors' kinetic energy of a rest-to-rest motion, 1e-16 J)
+    // count as zero: a segment far below a pixel would only add a legend entry.
+    let negligible = |x: f64| !x.is_finite() || x.abs() <= 1e-9 * (hi - lo);
     let zero: Vec<&str> = bars
         .stacked
         .iter()
-        .filter(|(_, v)| v.iter().all(|x| !x.is_finite() || *x == 0.0))
+        .filter(|(_, v)| v.iter().all(|x| negligible(*x)))
         .map(|(l, _)| l.as_str())
         .collect();
     for (k, (label, values)) in bars.stacked.iter().enumerate() {
@@ -708,7 +711,7 @@ where
         let mut rects = Vec::new();
         for c in 0..n {
             let v = values[c];
-            if !v.is_finite() || v == 0.0 {
+            if negligible(v) {
                 continue;
             }
             // Where this entry starts: the sum of the earlier entries of the same sign.

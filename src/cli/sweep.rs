@@ -228,12 +228,16 @@ fn table_text(points: &[SweepPoint]) -> String {
                     fixed(r.energy_j, 1),
                     fixed(r.copper_j, 1),
                     fixed(r.friction_j, 1),
+                    fixed(r.joint_friction_j, 1),
+                    fixed(r.inverter_j, 1),
+                    fixed(r.supply_j, 1),
+                    fixed(r.chopper_j, 1),
                     fixed(r.mechanical_j, 1),
                     fixed(r.regenerated_j, 1),
                     fixed(r.auxiliary_j, 1),
                     fixed(r.total_j, 1),
                 ]),
-                None => row.extend(std::iter::repeat_n("-".to_string(), 9)),
+                None => row.extend(std::iter::repeat_n("-".to_string(), 13)),
             }
             row.push(if p.feasible {
                 "yes".into()
@@ -254,6 +258,10 @@ fn table_text(points: &[SweepPoint]) -> String {
             "energy [J]",
             "copper [J]",
             "friction [J]",
+            "joint friction [J]",
+            "inverter [J]",
+            "supply [J]",
+            "chopper [J]",
             "mechanical [J]",
             "regenerated [J]",
             "auxiliary [J]",
@@ -363,9 +371,11 @@ pub fn document(session: &Session, out: &Outcome) -> Value {
 }
 
 /// The stacked entries of the breakdown picture: label and the value at each point (`NaN`
-/// where a point has no report). Above zero they add up to the drives' energy (the energy
-/// balance of docs/MODEL.md): every loss, and the arm's change of mechanical energy
-/// (potential energy for a motion from rest to rest; negative when the arm is lowered).
+/// where a point has no report). They add up to the drives' energy (the energy balance of
+/// docs/MODEL.md section 4): every loss of the drive chain (copper, motor friction, gear,
+/// joint friction, inverter, supply, brake chopper), the rotors' change of kinetic energy
+/// (zero from rest to rest) and the arm's change of mechanical energy (potential energy for a
+/// motion from rest to rest; negative when the arm is lowered).
 pub fn breakdown_entries(points: &[SweepPoint]) -> Vec<(String, Vec<f64>)> {
     type Field = fn(&EnergyReport) -> f64;
     let entries: [(&str, Field); 9] = [
@@ -413,11 +423,13 @@ fn breakdown_bars(points: &[SweepPoint]) -> Bars {
         total: Some(("drives' energy (Eq. 18)".into(), of(|r| r.energy_j))),
         note: points.iter().map(|p| !p.feasible).collect(),
         notes: vec![
-            "Above zero: where the drives'".into(),
-            "energy goes; the stack adds".into(),
-            "up to it (x). Grey, below zero:".into(),
-            "braking energy the drives fed".into(),
-            "back to the DC bus.".into(),
+            "Coloured: where the drives'".into(),
+            "energy goes; the stack above".into(),
+            "zero less the part below zero".into(),
+            "(potential energy given up by".into(),
+            "a lowered arm) is that energy (x).".into(),
+            "Grey, beside: braking energy the".into(),
+            "drives fed back to the DC link.".into(),
         ],
     }
 }
@@ -715,6 +727,21 @@ mod tests {
             let mut sw = Sweeper::new(s.model, motion.clone(), opts).unwrap();
             let points = sw.sweep(&[1.3, 2.0]).unwrap();
             let entries = breakdown_entries(&points);
+            // One entry per loss of the drive chain, the rotors' and the arm's energy.
+            let labels: Vec<&str> = entries.iter().map(|(l, _)| l.as_str()).collect();
+            for want in [
+                "copper",
+                "motor friction",
+                "gear",
+                "joint friction",
+                "inverter",
+                "supply",
+                "brake chopper",
+                "rotor kinetic",
+                "potential (mechanical)",
+            ] {
+                assert!(labels.contains(&want), "{want} missing from {labels:?}");
+            }
             for (k, p) in points.iter().enumerate() {
                 let r = p.report.as_ref().unwrap();
                 let sum: f64 = entries.iter().map(|(_, v)| v[k]).sum();
