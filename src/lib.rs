@@ -20,6 +20,7 @@ pub mod finite;
 pub mod optimize;
 pub mod program;
 pub mod quadrature;
+pub mod recorded;
 pub mod sweep;
 pub mod text;
 pub mod trajectory;

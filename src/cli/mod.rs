@@ -3,6 +3,7 @@
 
 pub mod dynamics;
 pub mod energy;
+pub mod energy_recorded;
 pub mod inspect;
 pub mod mass_properties;
 pub mod motion_arg;
