@@ -5,7 +5,10 @@
 //!   feasible durations, holding powers, then the cutting-plane LP);
 //! - the 20-point Pareto front, from the program.
 //!
-//! Run: `cargo bench --bench program`.
+//! Run: `cargo bench --bench program`. Instruction counts (noise-free on a shared machine):
+//! `valgrind --tool=callgrind --callgrind-out-file=/dev/null <bench binary> --instructions
+//! PART K` runs PART (`evaluate`, `optimize` or `pareto`) K times after the setup; the
+//! difference between K = 1 and K = 0 is one call.
 mod common;
 
 use std::hint::black_box;
@@ -60,7 +63,6 @@ sync:
 ";
 
 fn main() {
-    let mut c = common::criterion();
     let mut p: Program = load_str(PROGRAM, "bench.yaml", Path::new(".")).expect("program");
     let handles = p.models();
     let models: Vec<&dyn RobotDynamics> = handles.iter().map(|h| h.get()).collect();
@@ -87,6 +89,31 @@ fn main() {
             cell.evaluations() - before
         );
     }
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(i) = args.iter().position(|a| a == "--instructions") {
+        let part = args.get(i + 1).map(String::as_str).unwrap_or("evaluate");
+        let k: usize = args.get(i + 2).and_then(|s| s.parse().ok()).unwrap_or(1);
+        for _ in 0..k {
+            match part {
+                "evaluate" => {
+                    black_box(cell.evaluate(black_box(&timing)).unwrap().total_j);
+                }
+                "optimize" => {
+                    let mut cell = Cell::new(&p, &models).unwrap();
+                    let mut opt = Optimizer::new(&mut cell).unwrap();
+                    black_box(opt.optimize(cycle).unwrap().report.total_j);
+                }
+                "pareto" => {
+                    let mut cell = Cell::new(&p, &models).unwrap();
+                    let mut opt = Optimizer::new(&mut cell).unwrap();
+                    black_box(opt.pareto(20, 3.0 * fastest).unwrap().len());
+                }
+                other => panic!("unknown part {other}: evaluate, optimize or pareto"),
+            }
+        }
+        return;
+    }
+    let mut c = common::criterion();
     let mut g = c.benchmark_group("program/evaluate");
     g.sample_size(20);
     g.bench_function("kr5+panda 20 moves", |b| {

@@ -242,9 +242,14 @@ impl core::fmt::Display for TrajectoryError {
                 duration,
             } => write!(
                 f,
-                "the {cause} gives a {which} phase of {length:e} s in a {duration} s segment, \
+                "the {cause} gives {} {which} phase of {length:e} s in a {duration} s segment, \
                  shorter than {MIN_PHASE_FRACTION:e} of the segment (too short to compute: the \
-                 motion would not reach its goal); give a larger {cause}"
+                 motion would not reach its goal); give a larger {cause}",
+                if which.starts_with(['a', 'e', 'i', 'o', 'u']) {
+                    "an"
+                } else {
+                    "a"
+                }
             ),
             TrajectoryError::MissesGoal { segment, s_end } => write!(
                 f,

@@ -326,3 +326,59 @@ fn a_millimetre_mesh_without_scale_gets_a_warning() {
     );
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+const SMALL_PROGRAM: &str = "cycle_time: 4
+robots:
+  arm:
+    robot: planar2
+    start: [0, 0]
+    moves:
+      - to: [1, 0.5]
+      - dwell: 0.2
+      - to: [0, 0]
+";
+
+#[cfg(unix)]
+#[test]
+fn program_plots_are_staged_like_every_other_output() {
+    let d = scratch("program");
+    let file = d.join("cell.yaml");
+    std::fs::write(&file, SMALL_PROGRAM).unwrap();
+    let out_dir = d.join("out");
+    let (f, o) = (file.to_str().unwrap(), out_dir.to_str().unwrap());
+    let first = run(&["program", f, "--pareto-points", "3", "--out", o]);
+    assert!(first.status.success(), "{}", text(&first.stderr));
+    let files = listing(&out_dir);
+    assert_eq!(
+        files,
+        ["gantt.png", "gantt.svg", "pareto.png", "pareto.svg"],
+        "{files:?}"
+    );
+    let before = contents(&out_dir);
+    // A write failing midway leaves the first run's plots as they were, and no temporary file.
+    let failed = run_limited(&["program", f, "--pareto-points", "3", "--out", o], 40);
+    assert_eq!(failed.status.code(), Some(1), "{}", text(&failed.stderr));
+    assert_eq!(
+        contents(&out_dir),
+        before,
+        "the earlier run's plots changed"
+    );
+    // The program file itself is never an output target.
+    let onto = run(&[
+        "program",
+        f,
+        "--pareto-points",
+        "3",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(onto.status.success(), "{}", text(&onto.stderr));
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), SMALL_PROGRAM);
+    let second = run(&["program", f, "--pareto-points", "3", "--out", o]);
+    assert!(
+        text(&second.stderr).contains("replaced 4 existing file(s)"),
+        "{}",
+        text(&second.stderr)
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}

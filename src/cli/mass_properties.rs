@@ -139,7 +139,10 @@ pub fn render(args: &Args) -> Result<String, String> {
     let mut solids: Vec<(String, usize, Option<Repair>, Solid)> = Vec::new();
     let mut extents = Vec::new();
     let mut errors = Vec::new();
-    for path in &args.meshes {
+    let mut progress =
+        robot_energy::progress::Progress::new("integrating meshes", args.meshes.len() as u64);
+    for (done, path) in args.meshes.iter().enumerate() {
+        progress.update(done as u64);
         let name = path.display().to_string();
         // Checked before opening: a FIFO would block, /dev/zero never ends.
         if let Err(e) =
@@ -183,6 +186,7 @@ pub fn render(args: &Args) -> Result<String, String> {
             }
         }
     }
+    progress.finish();
     if !errors.is_empty() {
         return Err(errors.join("\n"));
     }

@@ -525,7 +525,8 @@ where
     Ok(())
 }
 
-fn write_both(
+/// Stages `DIR/stem.svg` and `DIR/stem.png`, drawn by the two closures (one per backend).
+pub fn write_both(
     dir: &mut OutputSet,
     stem: &str,
     size: (u32, u32),

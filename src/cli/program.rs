@@ -2,12 +2,13 @@
 //! energy-optimal timing for the line's cycle time, the Pareto front of cycle time against
 //! energy, and the plots (Pareto front, Gantt chart of the optimised cycle).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use plotters::prelude::*;
 use serde_json::{Value, json};
 
 use robot_energy::RobotDynamics;
+use robot_energy::output::OutputSet;
 use robot_energy::program::cell::{CellReport, MoveReport};
 use robot_energy::program::optimize::Optimizer;
 use robot_energy::program::{Cell, CellError, Certificate, Optimized, ParetoPoint, Program};
@@ -91,12 +92,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
         c_max,
     };
     if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir).map_err(|e| {
-            CliError::Failed(format!("error: cannot create {}: {e}", dir.display()))
-        })?;
-        plot_pareto(dir, &out)?;
+        // Staged, and renamed into place only when every plot is drawn: a failure leaves an
+        // earlier run's files as they were.
+        let mut files = super::output_dir(dir, &[args.file.as_path()])?;
+        plot_pareto(&mut files, &out)?;
         let r = out.optimized.as_ref().map_or(&out.fastest, |o| &o.report);
-        plot_gantt(dir, &program, r, out.optimized.is_some())?;
+        plot_gantt(&mut files, &program, r, out.optimized.is_some())?;
+        super::commit(files)?;
     }
     if args.json {
         super::print(&format!(
@@ -321,30 +323,10 @@ impl Outcome<'_> {
     }
 }
 
-static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
-
-fn register_font() -> Result<(), CliError> {
-    static DONE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    let ok = *DONE.get_or_init(|| {
-        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok()
-    });
-    if ok {
-        Ok(())
-    } else {
-        Err(CliError::Failed(
-            "error: the shipped plot font cannot be read".into(),
-        ))
-    }
-}
-
 const BLUE_: RGBColor = RGBColor(31, 119, 180);
 const RED_: RGBColor = RGBColor(214, 39, 40);
 const GREY_: RGBColor = RGBColor(190, 190, 190);
 const ORANGE_: RGBColor = RGBColor(255, 127, 14);
-
-fn fail(p: &Path, e: impl std::fmt::Display) -> CliError {
-    CliError::Failed(format!("error: cannot write {}: {e}", p.display()))
-}
 
 fn padded(lo: f64, hi: f64) -> (f64, f64) {
     if hi - lo <= 1e-12 * hi.abs().max(1.0) {
@@ -435,17 +417,14 @@ where
     root.present().map_err(|e| e.to_string())
 }
 
-fn plot_pareto(dir: &Path, out: &Outcome) -> Result<(), CliError> {
-    register_font()?;
-    let svg = dir.join("pareto.svg");
-    let png = dir.join("pareto.png");
-    draw_pareto(SVGBackend::new(&svg, (900, 540)).into_drawing_area(), out)
-        .map_err(|e| fail(&svg, e))?;
-    draw_pareto(
-        BitMapBackend::new(&png, (900, 540)).into_drawing_area(),
-        out,
+fn plot_pareto(dir: &mut OutputSet, out: &Outcome) -> Result<(), CliError> {
+    super::plot::write_both(
+        dir,
+        "pareto",
+        (900, 540),
+        |a| draw_pareto(a, out),
+        |a| draw_pareto(a, out),
     )
-    .map_err(|e| fail(&png, e))
 }
 
 fn draw_gantt<DB: DrawingBackend>(
@@ -591,27 +570,17 @@ where
 }
 
 fn plot_gantt(
-    dir: &Path,
+    dir: &mut OutputSet,
     program: &Program,
     r: &CellReport,
     optimized: bool,
 ) -> Result<(), CliError> {
-    register_font()?;
-    let svg = dir.join("gantt.svg");
-    let png = dir.join("gantt.png");
     let h = 160 + 90 * program.robots.len() as u32;
-    draw_gantt(
-        SVGBackend::new(&svg, (1000, h)).into_drawing_area(),
-        program,
-        r,
-        optimized,
+    super::plot::write_both(
+        dir,
+        "gantt",
+        (1000, h),
+        |a| draw_gantt(a, program, r, optimized),
+        |a| draw_gantt(a, program, r, optimized),
     )
-    .map_err(|e| fail(&svg, e))?;
-    draw_gantt(
-        BitMapBackend::new(&png, (1000, h)).into_drawing_area(),
-        program,
-        r,
-        optimized,
-    )
-    .map_err(|e| fail(&png, e))
 }
