@@ -42,6 +42,7 @@
 
 mod dynamics;
 mod kinematics;
+pub mod regressor;
 
 use nalgebra::Vector3;
 use robot_core::{

@@ -1,0 +1,159 @@
+//! The regressor of the numeric model: `Y pi` is the inverse dynamics on every shipped robot
+//! (and with a payload) to 1e-12, and with the rotor and friction columns the motor torque
+//! referred to the joint; the base parameters reproduce `Y pi` at states they were not
+//! computed from.
+
+use robot_energy::drive::DriveConsts;
+use robot_energy::{Inertia, Payload, RobotDynamics};
+use robot_spec::numeric::NumericModel;
+use robot_spec::numeric::regressor::{FC, FV, IA, PER_JOINT, base_parameters};
+
+fn models() -> Vec<NumericModel> {
+    robot_generated::ROBOTS
+        .iter()
+        .map(|s| NumericModel::new(robot_spec::load_str(s.yaml, s.file).unwrap()))
+        .collect()
+}
+
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+}
+
+fn product(y: &[f64], pi: &[f64], n: usize, mask: impl Fn(usize) -> bool) -> Vec<f64> {
+    let cols = pi.len();
+    (0..n)
+        .map(|r| {
+            (0..cols)
+                .filter(|&c| mask(c))
+                .map(|c| y[r * cols + c] * pi[c])
+                .sum()
+        })
+        .collect()
+}
+
+#[test]
+fn regressor_is_inverse_dynamics_on_every_shipped_robot() {
+    let payload = Payload {
+        mass: 3.0,
+        com: [0.01, -0.02, 0.05],
+        inertia: Inertia {
+            xx: 0.01,
+            yy: 0.02,
+            zz: 0.015,
+            xy: 0.001,
+            xz: -0.002,
+            yz: 0.0005,
+        },
+    };
+    let mut rng = Lcg(7);
+    for m in models() {
+        let n = m.dof();
+        let shipped = robot_generated::find(m.name()).unwrap().model;
+        for p in [Payload::NONE, payload] {
+            let pi = m.standard_parameters(&p);
+            assert_eq!(pi.len(), PER_JOINT * n);
+            let mut y = vec![0.0; n * PER_JOINT * n];
+            let mut worst = 0.0f64;
+            for _ in 0..200 {
+                let q: Vec<f64> = (0..n).map(|_| 3.0 * rng.next()).collect();
+                let qd: Vec<f64> = (0..n).map(|_| 2.0 * rng.next()).collect();
+                let qdd: Vec<f64> = (0..n).map(|_| 5.0 * rng.next()).collect();
+                m.regressor(&q, &qd, &qdd, &mut y).unwrap();
+                let rigid = product(&y, &pi, n, |c| c % PER_JOINT < IA);
+                let mut tau = vec![0.0; n];
+                m.inverse_dynamics(&q, &qd, &qdd, &p, &mut tau).unwrap();
+                let mut tau_g = vec![0.0; n];
+                shipped
+                    .inverse_dynamics(&q, &qd, &qdd, &p, &mut tau_g)
+                    .unwrap();
+                let scale = tau.iter().fold(1.0f64, |a, t| a.max(t.abs()));
+                for j in 0..n {
+                    worst = worst.max((rigid[j] - tau[j]).abs() / scale);
+                    worst = worst.max((rigid[j] - tau_g[j]).abs() / scale);
+                }
+                // With rotor inertia and friction: N tau_e of the drive model (ideal gears in
+                // the shipped files), with the drive's joint-side friction.
+                let full = product(&y, &pi, n, |_| true);
+                for j in 0..n {
+                    let c = DriveConsts::of(&m, j);
+                    let d = c.point(tau[j], qd[j], qdd[j]);
+                    let want = if c.driven { c.n * d.tau_e } else { d.tau_e };
+                    if !c.lossy_gear() {
+                        assert!(
+                            (full[j] - want).abs() < 1e-12 * want.abs().max(scale),
+                            "{} joint {j}: {} vs {want}",
+                            m.name(),
+                            full[j]
+                        );
+                    }
+                }
+            }
+            assert!(
+                worst < 1e-12,
+                "{}: worst relative difference {worst:e}",
+                m.name()
+            );
+        }
+    }
+}
+
+#[test]
+fn base_parameters_reproduce_the_torques() {
+    let mut rng = Lcg(11);
+    for m in models() {
+        let n = m.dof();
+        let cols = PER_JOINT * n;
+        let all: Vec<usize> = (0..cols).collect();
+        let base = base_parameters(&m, &all, 40, 3);
+        assert_eq!(base.regrouping().len(), base.len());
+        assert!(
+            base.len() < cols && base.len() >= 3 * n,
+            "{}: {}",
+            m.name(),
+            base.len()
+        );
+        // Every friction and rotor column is its own base parameter.
+        for j in 0..n {
+            for k in [FV, FC] {
+                assert!(
+                    base.independent.contains(&(PER_JOINT * j + k)),
+                    "{}",
+                    m.name()
+                );
+            }
+        }
+        let pi = m.standard_parameters(&Payload::NONE);
+        let pb = base.values(&pi);
+        let mut y = vec![0.0; n * cols];
+        for _ in 0..50 {
+            let q: Vec<f64> = (0..n).map(|_| 3.0 * rng.next()).collect();
+            let qd: Vec<f64> = (0..n).map(|_| 2.0 * rng.next()).collect();
+            let qdd: Vec<f64> = (0..n).map(|_| 5.0 * rng.next()).collect();
+            m.regressor(&q, &qd, &qdd, &mut y).unwrap();
+            let full = product(&y, &pi, n, |_| true);
+            let yb = base.base_regressor(&y, n);
+            for j in 0..n {
+                let v: f64 = (0..base.len())
+                    .map(|k| yb[j * base.len() + k] * pb[k])
+                    .sum();
+                assert!(
+                    (v - full[j]).abs() < 1e-9 * full[j].abs().max(1.0),
+                    "{} joint {j}: {v} vs {}",
+                    m.name(),
+                    full[j]
+                );
+            }
+        }
+        eprintln!("{}: {} base parameters of {cols}", m.name(), base.len());
+        for g in base.regrouping() {
+            eprintln!("  {g}");
+        }
+    }
+}
