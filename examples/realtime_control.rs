@@ -91,10 +91,13 @@ pub const PLANT_SUBSTEPS: u32 = 10;
 pub const SEGMENT_S: f64 = 2.0;
 
 /// Natural frequency of the closed-loop error dynamics `e'' + 2 zeta w e' + w^2 e = d`, rad/s
-/// (`e = q_ref - q`, `d = v - qdd` the acceleration the model error leaves). 40 rad/s is
-/// far below the 1 kHz rate (6283 rad/s), so the sampled loop behaves like the continuous
+/// (`e = q_ref - q`, `d = v - qdd` the acceleration the model error leaves). The error of the
+/// unknown payload scales as `1 / w^2`; 60 rad/s keeps it under a degree on every axis of the
+/// KR 5 arc, whose torque-sized wrist reflects little rotor inertia (0.19 kg m^2 on A5, so
+/// the 5 kg payload is a large part of what A5 moves; 40 rad/s left 1.9 deg there). 60 rad/s
+/// is far below the 1 kHz rate (6283 rad/s), so the sampled loop behaves like the continuous
 /// one.
-pub const OMEGA: f64 = 40.0;
+pub const OMEGA: f64 = 60.0;
 /// Damping ratio of the error dynamics (critically damped).
 pub const ZETA: f64 = 1.0;
 

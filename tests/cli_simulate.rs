@@ -5,6 +5,27 @@ mod common;
 use common::cli::{json, run, text};
 
 const MOTION: [&str; 5] = ["kr5_arc", "--from", "start", "--to", "goal"];
+/// A shipped robot whose file switches none of the drive-chain losses on: the simulation does
+/// not model joint friction, inverter, hot-winding or supply losses yet, and the KR 5 arc's
+/// file has all of them, so the energies are compared here.
+const LOSS_FREE: [&str; 5] = ["planar2", "--from", "start", "--to", "goal"];
+
+/// `energy_j` of `simulate` and of `energy` on `motion` at `duration`.
+fn simulated_and_algebraic(motion: [&str; 5], duration: &str) -> (f64, f64, serde_json::Value) {
+    let mut args = vec!["simulate"];
+    args.extend(motion);
+    args.extend(["--duration", duration, "--json"]);
+    let out = run(&args);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let sim = json(&out);
+    let mut args = vec!["energy"];
+    args.extend(motion);
+    args.extend(["--duration", duration, "--json"]);
+    let alg = json(&run(&args));
+    let ea = alg["energy_j"].as_f64().unwrap();
+    assert_eq!(sim["simulation"]["algebraic_energy_j"].as_f64(), Some(ea));
+    (sim["energy_j"].as_f64().unwrap(), ea, sim)
+}
 
 #[test]
 fn simulate_json_agrees_with_energy_and_writes_the_trace() {
@@ -18,20 +39,14 @@ fn simulate_json_agrees_with_energy_and_writes_the_trace() {
     let sim = json(&out);
     assert_eq!(sim["method"], "simulate");
     assert_eq!(sim["feasible"], true);
-    let mut args = vec!["energy"];
-    args.extend(MOTION);
-    args.extend(["--duration", "1.5", "--json"]);
-    let alg = json(&run(&args));
-    let (es, ea) = (
-        sim["energy_j"].as_f64().unwrap(),
-        alg["energy_j"].as_f64().unwrap(),
-    );
-    // The library test measures 0.02 % on this motion; the CLI must report the same physics.
+    // The library test measures 0.02 % on a loss-free arm; the CLI must report the same
+    // physics.
+    let (es, ea, sim2) = simulated_and_algebraic(LOSS_FREE, "1.5");
+    assert_eq!(sim2["feasible"], true);
     assert!(
         ((es - ea) / ea).abs() < 0.02,
         "simulate {es} J, energy {ea} J"
     );
-    assert_eq!(sim["simulation"]["algebraic_energy_j"].as_f64(), Some(ea));
     for f in [
         "trace.csv",
         "i_q.svg",
@@ -102,7 +117,7 @@ fn simulate_reports_infeasible_and_bad_input() {
 fn sweep_with_the_simulation_agrees_with_the_algebraic_sweep() {
     let sweep = |method: &str| {
         let mut args = vec!["sweep"];
-        args.extend(MOTION);
+        args.extend(LOSS_FREE);
         args.extend(["--durations", "1.3,2.0", "--json", "--method", method]);
         let out = run(&args);
         assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
