@@ -24,21 +24,15 @@
 #![deny(missing_docs)]
 
 pub mod pmsm;
+pub mod trig;
 
 /// What generated code needs from this crate; not a public API.
 #[doc(hidden)]
 pub mod __private {
-    /// `(sin x, cos x)`.
+    /// `(sin x, cos x)`, reduced once and inlined (see [`crate::trig`]).
     #[inline(always)]
     pub fn sin_cos(x: f64) -> (f64, f64) {
-        #[cfg(feature = "std")]
-        {
-            x.sin_cos()
-        }
-        #[cfg(not(feature = "std"))]
-        {
-            libm::sincos(x)
-        }
+        crate::trig::sin_cos(x)
     }
     /// Square root.
     #[inline(always)]
