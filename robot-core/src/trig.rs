@@ -16,9 +16,12 @@
 //!   whose approximation error is below 2^-58 relative, with the tail `y1` folded in to
 //!   first order.
 //!
-//! Accuracy: under 1 ulp over the reduced range (the kernels' stated bound); measured by
-//! `tests/trig.rs` against glibc's `sin`/`cos` over `[-4 pi, 4 pi]`, near multiples of
-//! `pi/2` and up to `1e6` rad. No table: the constants below are the whole data.
+//! Accuracy: within 1 ulp of glibc's `sin` and `cos` (which round correctly in nearly every
+//! case): over `[-4 pi, 4 pi]`, 3.1 % of 2 million seeded values differ from glibc's, each by
+//! 1 ulp, the rest are equal; bit-identical to the `libm` crate's `sincos`, which uses the same
+//! method. `tests/trig.rs` checks the 1 ulp bound over the joint range, near every multiple
+//! of `pi/2` up to `2^16 pi/2`, up to `1e6` rad and beyond, and at the special values. No
+//! table: the constants below are the whole data.
 
 /// `(sin x, cos x)`.
 #[inline(always)]

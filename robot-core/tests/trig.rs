@@ -46,7 +46,9 @@ fn worst(xs: impl Iterator<Item = f64>) -> (u64, f64) {
 #[test]
 fn within_one_ulp_over_the_joint_range() {
     let mut r = Rng(1);
-    let (e, x) = worst((0..400_000).map(|_| r.range(-4.0 * std::f64::consts::PI, 4.0 * std::f64::consts::PI)));
+    let (e, x) = worst(
+        (0..400_000).map(|_| r.range(-4.0 * std::f64::consts::PI, 4.0 * std::f64::consts::PI)),
+    );
     assert!(e <= 1, "{e} ulp at x = {x:e}");
 }
 
@@ -86,7 +88,11 @@ fn agrees_with_the_libm_crate_to_the_bit_where_the_method_is_the_same() {
         let x = r.range(-1e4, 1e4);
         let (s, c) = sin_cos(x);
         let (ls, lc) = libm::sincos(x);
-        assert_eq!((s.to_bits(), c.to_bits()), (ls.to_bits(), lc.to_bits()), "x = {x:e}");
+        assert_eq!(
+            (s.to_bits(), c.to_bits()),
+            (ls.to_bits(), lc.to_bits()),
+            "x = {x:e}"
+        );
     }
 }
 
