@@ -1,6 +1,6 @@
 //! Code generation itself, per shipped robot: parsing and validating the YAML, the symbolic
 //! derivation of every function (`robot_spec::derive::derive`), and emission of the Rust
-//! source (`robot_spec::emit`), i.e. what `robot!` does at compile time. The compile time the
+//! source (`robot_emit`), i.e. what `robot!` does at compile time. The compile time the
 //! generated code adds to a build is measured with cargo, not here (see BENCHMARKS.md).
 //!
 //! Run: `cargo bench --bench codegen`.
@@ -30,7 +30,7 @@ fn main() {
         g.bench_function("emit", |b| {
             b.iter(|| {
                 black_box(
-                    robot_spec::emit::robot_tokens_from(black_box(&robot), &dy, None)
+                    robot_emit::robot_tokens_from(black_box(&robot), &dy, None)
                         .to_string()
                         .len(),
                 )
@@ -39,7 +39,7 @@ fn main() {
         g.bench_function("derive_emit", |b| {
             b.iter(|| {
                 black_box(
-                    robot_spec::emit::robot_tokens(black_box(&robot), None)
+                    robot_emit::robot_tokens(black_box(&robot), None)
                         .to_string()
                         .len(),
                 )

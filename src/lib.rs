@@ -25,7 +25,7 @@ pub use robot_core::*;
 /// `robot!("robots/my_arm.yaml")`: closed-form dynamics of a robot description, generated at
 /// compile time (path relative to the calling crate's `CARGO_MANIFEST_DIR`). The generated
 /// code names `::robot_core` by absolute path, so the calling crate depends on `robot-core`
-/// as well. See `dh_macro` and `robot_spec::emit` for the generated API.
+/// as well. See `dh_macro` and `robot_emit` for the generated API.
 pub use dh_macro::robot;
 
 pub mod mass_properties;

@@ -1,7 +1,7 @@
 //! The code `robot!` generates for every shipped robot contains no operation that can panic.
 //!
 //! The test expands each robot of [`robot_generated::ROBOTS`] with the generator's own
-//! function ([`robot_spec::emit::robot_tokens`], the same tokens the macro returns) and walks
+//! function ([`robot_emit::robot_tokens`], the same tokens the macro returns) and walks
 //! the token trees. What can panic in Rust code of this shape, and how each is excluded:
 //!
 //! - explicit panics (`panic!`, `unreachable!`, `todo!`, `unimplemented!`, `assert*!`) and
@@ -249,7 +249,7 @@ fn generated_code_has_no_panicking_operations() {
     for shipped in robot_generated::ROBOTS {
         let robot = robot_spec::load_str(shipped.yaml, shipped.file)
             .unwrap_or_else(|e| panic!("{} does not load: {e}", shipped.file));
-        let tokens = robot_spec::emit::robot_tokens(&robot, None);
+        let tokens = robot_emit::robot_tokens(&robot, None);
         let max_len = robot.dof().max(4);
         let mut f = Findings::default();
         scan(tokens, max_len, &mut f, shipped.name);

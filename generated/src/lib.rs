@@ -1,19 +1,19 @@
 //! The robots shipped with robot-energy.
 //!
 //! Each robot is a YAML description under `generated/robots/`, turned into closed-form code by
-//! `dh_macro::robot!` at compile time. [`ROBOTS`] lists them so that the command line can take a
+//! `robot_dynamics::robot!` at compile time. [`ROBOTS`] lists them so that the command line can take a
 //! shipped robot by name.
 //!
 //! The generated types: [`Kr5Arc`] (KUKA KR 5 arc, standard DH), [`Panda`] (Franka Emika
 //! Panda, modified DH) and [`Planar2`] (a two-link planar arm with a textbook closed form).
 //! Each has fixed-size-array functions (`mass_matrix`, `coriolis_matrix`, `gravity`,
 //! `inverse_dynamics`, `forward_kinematics`, `tcp_velocity`, `pmsm_derivatives`, ...) and
-//! implements [`robot_core::RobotDynamics`].
+//! implements [`robot_dynamics::RobotDynamics`].
 #![deny(missing_docs)]
 
-dh_macro::robot!("robots/kr5_arc.yaml");
-dh_macro::robot!("robots/panda.yaml");
-dh_macro::robot!("robots/planar2.yaml");
+robot_dynamics::robot!("robots/kr5_arc.yaml");
+robot_dynamics::robot!("robots/panda.yaml");
+robot_dynamics::robot!("robots/planar2.yaml");
 
 /// A robot shipped with the project.
 #[derive(Clone, Copy)]
@@ -25,7 +25,7 @@ pub struct Shipped {
     /// The description's text (compiled in, so the binary needs no files at run time).
     pub yaml: &'static str,
     /// Its generated closed-form model.
-    pub model: &'static (dyn robot_core::RobotDynamics + Sync),
+    pub model: &'static (dyn robot_dynamics::RobotDynamics + Sync),
 }
 
 impl core::fmt::Debug for Shipped {

@@ -4,7 +4,7 @@
 #[test]
 fn ui() {
     // trybuild builds these in a scratch crate; the macro resolves the YAML paths against
-    // this crate's directory through the override (see `robot_spec::emit::manifest_dir`).
+    // this crate's directory through the override (see `robot_emit::manifest_dir`).
     // SAFETY: set before any thread of this test process reads the environment.
     unsafe { std::env::set_var("DH_MACRO_MANIFEST_DIR", env!("CARGO_MANIFEST_DIR")) };
     let t = trybuild::TestCases::new();

@@ -8,14 +8,17 @@
 //! - [`numeric`]: the numeric reference model of any [`Robot`], built at run time;
 //! - [`sym`]: the symbolic engine (hash-consed expression arena, simplification,
 //!   differentiation, common-subexpression elimination);
-//! - [`derive`](mod@derive): closed-form kinematics and dynamics of a [`Robot`] as symbolic expressions;
-//! - [`emit`]: those expressions as straight-line Rust, the body of the `robot!` macro.
+//! - [`derive`](mod@derive): closed-form kinematics and dynamics of a [`Robot`] as symbolic
+//!   expressions, with their operation counts.
+//!
+//! Turning those expressions into Rust is the separate `robot-emit` crate (the body of the
+//! `robot!` macro), so that this crate, and a program that loads robots at run time, does not
+//! depend on `proc-macro2`, `quote` or `syn`.
 //!
 //! Start with [`load`] (file to [`Robot`]) and [`numeric::NumericModel`].
 #![deny(missing_docs)]
 
 pub mod derive;
-pub mod emit;
 pub mod error;
 pub mod model;
 pub mod numeric;

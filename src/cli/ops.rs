@@ -1,4 +1,9 @@
 //! `robot-energy ops <robot>`: what the `robot!` macro generates for a robot, in numbers.
+//!
+//! The counts come from the derived expressions (`robot_spec::derive`), which are what the
+//! generated code computes, so the command needs no code generator. Only `--dump`, which
+//! writes the generated source, needs it: the `codegen` feature links `robot-emit` (and
+//! with it `proc-macro2`, `quote` and `syn`) into the binary.
 
 use super::CliError;
 use super::robot_arg;
@@ -11,6 +16,7 @@ pub struct Args {
     /// A shipped robot's name (e.g. `kr5_arc`) or the path to a YAML robot description.
     pub robot: String,
     /// Write the generated source (one line of tokens; run `rustfmt` on it to read) here.
+    /// Needs a binary built with the `codegen` feature.
     #[arg(long, value_name = "FILE")]
     pub dump: Option<std::path::PathBuf>,
 }
@@ -22,24 +28,47 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let t0 = std::time::Instant::now();
     let dy = robot_spec::derive::derive(robot);
     let derive_ms = t0.elapsed().as_secs_f64() * 1e3;
-    let mut out = robot_spec::emit::ops_table(&robot.name, &dy);
+    let mut out = dy.ops_table(&robot.name);
     out.push_str(&format!(
         "expression graph: {} nodes, derived in {derive_ms:.1} ms\n",
         dy.arena.len()
     ));
     if let Some(path) = &args.dump {
-        let t1 = std::time::Instant::now();
-        let tokens = robot_spec::emit::robot_tokens_from(robot, &dy, None);
-        let text = tokens.to_string();
-        let emit_ms = t1.elapsed().as_secs_f64() * 1e3;
-        std::fs::write(path, &text).map_err(|e| {
-            CliError::Failed(format!("error: cannot write `{}`: {e}", path.display()))
-        })?;
-        out.push_str(&format!(
-            "generated source: {} bytes written to {} (emitted in {emit_ms:.1} ms)\n",
-            text.len(),
-            path.display()
-        ));
+        out.push_str(&dump(robot, &dy, path)?);
     }
     super::print(&out)
+}
+
+#[cfg(feature = "codegen")]
+fn dump(
+    robot: &robot_spec::Robot,
+    dy: &robot_spec::derive::Dynamics,
+    path: &std::path::Path,
+) -> Result<String, CliError> {
+    let t1 = std::time::Instant::now();
+    let tokens = robot_emit::robot_tokens_from(robot, dy, None);
+    let text = tokens.to_string();
+    let emit_ms = t1.elapsed().as_secs_f64() * 1e3;
+    std::fs::write(path, &text).map_err(|e| {
+        CliError::Failed(format!("error: cannot write `{}`: {e}", path.display()))
+    })?;
+    Ok(format!(
+        "generated source: {} bytes written to {} (emitted in {emit_ms:.1} ms)\n",
+        text.len(),
+        path.display()
+    ))
+}
+
+#[cfg(not(feature = "codegen"))]
+fn dump(
+    _robot: &robot_spec::Robot,
+    _dy: &robot_spec::derive::Dynamics,
+    _path: &std::path::Path,
+) -> Result<String, CliError> {
+    Err(CliError::Input(
+        "error: `--dump` needs the code generator, which this binary was built without\n  \
+         = help: build with `--features codegen` to dump the source; without `--dump` the \
+         op counts need no generator"
+            .to_owned(),
+    ))
 }

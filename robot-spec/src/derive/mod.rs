@@ -22,6 +22,8 @@
 pub mod frames;
 
 use crate::model::Robot;
+use std::sync::Arc;
+
 use crate::sym::{Arena, Id, OpCount};
 use frames::{Chain, V3, add3, cmat_t_vec, cmat_vec, const3, cross, rz, rz_t, scale3};
 
@@ -197,6 +199,36 @@ impl Dynamics {
         out
     }
 
+    /// A plain-text table of [`Dynamics::op_counts`] for the robot `name`: adds (including
+    /// subtractions), muls, divs, negations and `sin_cos` calls of every generated function,
+    /// before and after common-subexpression elimination. The counts are those of the code
+    /// `robot!` emits, computed from the expressions alone (no code generator needed).
+    pub fn ops_table(&self, name: &str) -> String {
+        use std::fmt::Write as _;
+        let mut s = String::new();
+        let _ = writeln!(s, "{name}: {} joints", self.dof);
+        let _ = writeln!(
+            s,
+            "{:<20} {:>14} | {:>7} {:>7} {:>5} {:>5} {:>7} {:>8}",
+            "function", "ops before CSE", "adds", "muls", "divs", "negs", "sin_cos", "total"
+        );
+        for (f, before, after) in self.op_counts() {
+            let _ = writeln!(
+                s,
+                "{:<20} {:>14.0} | {:>7.0} {:>7.0} {:>5.0} {:>5.0} {:>7.0} {:>8.0}",
+                f,
+                before.arithmetic(),
+                after.adds,
+                after.muls,
+                after.divs,
+                after.negs,
+                after.sin_cos,
+                after.arithmetic()
+            );
+        }
+        s
+    }
+
     /// Evaluates `outputs` by interpreting the expression graph (for tests and tools; the
     /// generated code computes the same operations). `qd`, `qdd` may be empty when the
     /// outputs do not use them (they then read as zero), `pmsm` gives the [`PmsmInput`]s in
@@ -288,9 +320,35 @@ struct Model {
     bodies: Vec<Body>,
     trig: Vec<(Id, Id)>,
     gravity: V3,
+    /// Joint names, for the notes of the named nodes.
+    joint_names: Vec<String>,
+}
+
+/// Which Newton-Euler pass is built, for the names and notes of its nodes: the inverse
+/// dynamics (no prefix), a column of `B`, or the momentum `B qd`.
+struct Pass {
+    prefix: String,
+    what: String,
+}
+
+/// Names the components of `v` `{ident}_x`, `{ident}_y`, `{ident}_z` if the current pass,
+/// which began when the arena had `since` nodes, built them: a node built earlier (by
+/// another pass, or the mass properties) is not what this pass's name says.
+fn name3(a: &mut Arena, since: usize, v: V3, ident: &str, note: &Arc<str>) {
+    for (k, axis) in ["x", "y", "z"].into_iter().enumerate() {
+        if v[k].index() >= since {
+            a.set_name(v[k], &format!("{ident}_{axis}"), note);
+        }
+    }
 }
 
 impl Model {
+    /// The note of joint `i`'s named nodes: `joint i (name), what`.
+    fn note(&self, i: usize, what: &str) -> Arc<str> {
+        let name = self.joint_names.get(i).map_or("", String::as_str);
+        format!("joint {i} ({name}), {what}").into()
+    }
+
     /// Gravity torques `g(q)` from composite first moments, without the velocity and
     /// acceleration terms of a full Newton-Euler pass. With `H_i = sum_{k >= i} m_k (c_k - o_i)`
     /// the first moment of links `i..n` (payload included) about joint `i`'s origin, the
@@ -302,12 +360,15 @@ impl Model {
     /// joint frame `i` before its own rotation; gravity needs the full rotation only to
     /// reach the next frame.
     fn gravity_torques(&self, a: &mut Arena) -> Vec<Id> {
+        let since = a.len();
         let n = self.bodies.len();
         // g_pre[i]: gravity in `J_{i-1} P_i` axes (joint frame i before Rz(theta_i)).
         let mut g_pre = Vec::with_capacity(n);
         let mut g = self.gravity;
         for i in 0..n {
             let u = cmat_t_vec(a, &self.chain.pre[i].rot, g);
+            let note = self.note(i, &format!("gravity: g{i} in frame {i} before the joint turns"));
+            name3(a, since, u, &format!("g{i}"), &note);
             g_pre.push(u);
             let (s, c) = self.trig[i];
             g = rz_t(a, s, c, u);
@@ -319,6 +380,18 @@ impl Model {
         for i in (0..n).rev() {
             let (s, c) = self.trig[i];
             let hr = rz(a, s, c, h);
+            let note = self.note(
+                i,
+                &format!(
+                    "gravity: mass m{i} and first moment h{i} of links {i}.. about origin {i} \
+                     (hr{i}: turned by the joint)"
+                ),
+            );
+            name3(a, since, h, &format!("h{i}"), &note);
+            name3(a, since, hr, &format!("hr{i}"), &note);
+            if m.index() >= since {
+                a.set_name(m, &format!("m{i}"), &note);
+            }
             let gp = g_pre[i];
             let p = a.mul(hr[0], gp[1]);
             let q = a.mul(hr[1], gp[0]);
@@ -339,7 +412,8 @@ impl Model {
 
     /// Recursive Newton-Euler in joint frames: joint torques for speeds `qd`, accelerations
     /// `qdd` and gravity `grav` (base frame). Returns `tau_i = n_i . z` per joint.
-    fn rnea(&self, a: &mut Arena, qd: &[Id], qdd: &[Id], grav: V3) -> Vec<Id> {
+    fn rnea(&self, a: &mut Arena, qd: &[Id], qdd: &[Id], grav: V3, pass: &Pass) -> Vec<Id> {
+        let since = a.len();
         let n = self.bodies.len();
         let zero = a.constant(0.0);
         let mut w = [zero; 3];
@@ -388,6 +462,20 @@ impl Model {
             let hxa = cross(a, b.h, acc_i);
             let m = add3(a, iwd, wxiw);
             let m = add3(a, m, hxa);
+            let note = self.note(
+                i,
+                &format!(
+                    "outward{}: angular velocity w{i}, acceleration dw{i}, origin acceleration \
+                     acc{i}, inertial force fi{i} and moment ni{i} of link {i} (frame {i} axes)",
+                    pass.what
+                ),
+            );
+            let p = &pass.prefix;
+            name3(a, since, w_i, &format!("{p}w{i}"), &note);
+            name3(a, since, wd_i, &format!("{p}dw{i}"), &note);
+            name3(a, since, acc_i, &format!("{p}acc{i}"), &note);
+            name3(a, since, f, &format!("{p}fi{i}"), &note);
+            name3(a, since, m, &format!("{p}ni{i}"), &note);
             forces.push((f, m));
             w = w_i;
             wd = wd_i;
@@ -414,6 +502,20 @@ impl Model {
                 m = add3(a, m, mr);
                 m = add3(a, m, pxf);
             }
+            let from = match i {
+                0 => "the base".to_owned(),
+                _ => format!("link {}", i - 1),
+            };
+            let note = self.note(
+                i,
+                &format!(
+                    "inward{}: force f{i} and moment n{i} on link {i} from {from} \
+                     (frame {i} axes; tau_{i} = n{i}_z)",
+                    pass.what
+                ),
+            );
+            name3(a, since, f, &format!("{}f{i}", pass.prefix), &note);
+            name3(a, since, m, &format!("{}n{i}", pass.prefix), &note);
             tau[i] = m[2];
             child = Some((f, m));
         }
@@ -476,25 +578,38 @@ pub fn derive(robot: &Robot) -> Dynamics {
         bodies,
         trig,
         gravity,
+        joint_names: robot.joints.iter().map(|j| j.name.clone()).collect(),
     };
     let zeros = vec![zero; n];
     let zero3 = [zero; 3];
 
-    let inverse_dynamics = model.rnea(&mut a, &qd, &qdd, model.gravity);
+    let tau_pass = Pass {
+        prefix: String::new(),
+        what: String::new(),
+    };
+    let inverse_dynamics = model.rnea(&mut a, &qd, &qdd, model.gravity, &tau_pass);
     let gravity_torque = model.gravity_torques(&mut a);
 
     let mut mass_matrix = vec![zero; n * n];
     for j in 0..n {
         let mut e = zeros.clone();
         e[j] = a.constant(1.0);
-        let col = model.rnea(&mut a, &zeros, &e, zero3);
+        let pass = Pass {
+            prefix: format!("col{j}_"),
+            what: format!(", column {j} of B (qdd = e_{j}, no velocity, no gravity)"),
+        };
+        let col = model.rnea(&mut a, &zeros, &e, zero3, &pass);
         for i in j..n {
             mass_matrix[i * n + j] = col[i];
             mass_matrix[j * n + i] = col[i];
         }
     }
 
-    let momentum = model.rnea(&mut a, &zeros, &qd, zero3);
+    let pass = Pass {
+        prefix: "mom_".to_owned(),
+        what: ", momentum B qd (qdd = qd, no velocity, no gravity)".to_owned(),
+    };
+    let momentum = model.rnea(&mut a, &zeros, &qd, zero3, &pass);
     let jac: Vec<Vec<Id>> = (0..n as u32).map(|j| a.diff(&momentum, j)).collect();
     let rates: Vec<Option<Id>> = qd.iter().map(|&x| Some(x)).collect();
     let b_dot = a.diff_dir(&mass_matrix, &rates);
@@ -536,6 +651,7 @@ pub fn derive(robot: &Robot) -> Dynamics {
 
 /// `T_0n` (16 entries, row-major) and the TCP position.
 fn forward_kinematics(a: &mut Arena, model: &Model, robot: &Robot) -> (Vec<Id>, Vec<Id>) {
+    let since = a.len();
     let zero = a.constant(0.0);
     let one = a.constant(1.0);
     let mut rot = [[zero, zero, zero], [zero, zero, zero], [zero, zero, zero]];
@@ -580,6 +696,18 @@ fn forward_kinematics(a: &mut Arena, model: &Model, robot: &Robot) -> (Vec<Id>, 
             let y1 = a.mul(r[k][1], c);
             [a.sum(x0, x1), a.sub(y1, y0), r[k][2]]
         });
+        let note = model.note(
+            i,
+            &format!("pose: rotation r{i} and origin p{i} of frame {i} in the base frame"),
+        );
+        name3(a, since, pos, &format!("p{i}"), &note);
+        for (k, row) in rot.iter().enumerate() {
+            for (l, &x) in row.iter().enumerate() {
+                if x.index() >= since {
+                    a.set_name(x, &format!("r{i}_{k}{l}"), &note);
+                }
+            }
+        }
     }
     let last = *model.chain.body_frame.last().expect("a robot has joints");
     let tcp_in_joint_frame = last.apply(robot.tcp);

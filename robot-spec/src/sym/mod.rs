@@ -75,11 +75,23 @@ impl Node {
     }
 }
 
+/// The name a derivation gives a node it builds, for the code generator: an identifier
+/// (`w3_x`: the x component of joint frame 3's angular velocity) and a note for the group
+/// of names it belongs to (`joint 3 (a4): outward pass`), emitted as a comment.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Name {
+    /// A Rust identifier, unique within one pass of the derivation.
+    pub ident: Box<str>,
+    /// What the group of names this one belongs to computes.
+    pub note: std::sync::Arc<str>,
+}
+
 /// The hash-consed expression arena (see the module documentation).
 #[derive(Clone, Debug, Default)]
 pub struct Arena {
     nodes: Vec<Node>,
     memo: HashMap<Node, Id>,
+    names: HashMap<Id, Name>,
 }
 
 impl Arena {
@@ -101,6 +113,27 @@ impl Arena {
     /// The node `id`.
     pub fn node(&self, id: Id) -> Node {
         self.nodes[id.index()]
+    }
+
+    /// Names node `id` (see [`Name`]) unless it already has a name (the first derivation to
+    /// build a node names it) or is a leaf (constants, inputs and joint sines and cosines
+    /// have fixed spellings).
+    pub fn set_name(&mut self, id: Id, ident: &str, note: &std::sync::Arc<str>) {
+        if matches!(
+            self.node(id),
+            Node::Const(_) | Node::Var(_) | Node::Sin(_) | Node::Cos(_)
+        ) {
+            return;
+        }
+        self.names.entry(id).or_insert_with(|| Name {
+            ident: ident.into(),
+            note: note.clone(),
+        });
+    }
+
+    /// The name of node `id`, if the derivation gave it one.
+    pub fn name(&self, id: Id) -> Option<&Name> {
+        self.names.get(&id)
     }
 
     /// The constant value of `id`, if it is a constant.

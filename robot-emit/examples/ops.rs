@@ -2,7 +2,7 @@
 //! common-subexpression elimination, and optionally the generated source.
 //!
 //! ```text
-//! cargo run -p robot-spec --release --example ops -- generated/robots/kr5_arc.yaml [--dump out.rs]
+//! cargo run -p robot-emit --release --example ops -- generated/robots/kr5_arc.yaml [--dump out.rs]
 //! ```
 
 use std::process::ExitCode;
@@ -39,9 +39,9 @@ fn main() -> ExitCode {
     let dy = robot_spec::derive::derive(&robot);
     let t_derive = t0.elapsed();
     let t1 = Instant::now();
-    let tokens = robot_spec::emit::robot_tokens_from(&robot, &dy, None);
+    let tokens = robot_emit::robot_tokens_from(&robot, &dy, None);
     let t_emit = t1.elapsed();
-    print!("{}", robot_spec::emit::ops_table(&robot.name, &dy));
+    print!("{}", dy.ops_table(&robot.name));
     println!(
         "arena: {} nodes; derive {:.1} ms, emit {:.1} ms, {} bytes of tokens",
         dy.arena.len(),
