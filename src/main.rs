@@ -38,9 +38,16 @@ commands! {
     Energy => energy,
     Sweep => sweep,
     Simulate => simulate,
+    Program => program,
 }
 
 fn main() -> std::process::ExitCode {
     use clap::Parser as _;
-    cli::finish(Cli::parse().run())
+    match Cli::try_parse() {
+        Ok(cli) => cli::finish(cli.run()),
+        Err(e) => match cli::argument_error(e) {
+            Ok(e) => cli::finish(Err(e)),
+            Err(e) => e.exit(),
+        },
+    }
 }

@@ -21,6 +21,10 @@ pub(crate) fn tokens(ctx: &Ctx, robot: &Robot) -> TokenStream {
     let tcp = lits(robot.tcp);
     let limits = robot.joints.iter().map(|j| joint_limits(core, &j.limits));
     let drives = robot.joints.iter().map(|j| drive(core, j.drive.as_ref()));
+    let frictions = robot.joints.iter().map(|j| {
+        let (c, v) = (lit(j.friction.coulomb), lit(j.friction.viscous));
+        quote!(#core::JointFriction { coulomb: #c, viscous: #v })
+    });
     let rotor = lits(robot.joints.iter().map(|j| match j.drive {
         Some(dr) => dr.gear_ratio * dr.gear_ratio * dr.motor.j,
         None => 0.0,
@@ -50,6 +54,8 @@ pub(crate) fn tokens(ctx: &Ctx, robot: &Robot) -> TokenStream {
         pub const JOINT_LIMITS: [#core::JointLimits; #nn] = [#(#limits),*];
         /// Drive (gear and PMSM) per joint, `None` for an ideal torque source.
         pub const DRIVES: [::core::option::Option<#core::Drive>; #nn] = [#(#drives),*];
+        /// Joint-side friction per joint.
+        pub const JOINT_FRICTION: [#core::JointFriction; #nn] = [#(#frictions),*];
         /// The cabinet.
         pub const CABINET: #core::Cabinet = #cab;
         /// The payload the description declares.
@@ -77,7 +83,27 @@ fn drive(core: &TokenStream, dr: Option<&robot_core::Drive>) -> TokenStream {
         return quote!(::core::option::Option::None);
     };
     let m = dr.motor;
-    let (gr, eta) = (lit(dr.gear_ratio), lit(dr.gear_efficiency));
+    let (gr, eta, eta_b) = (
+        lit(dr.gear_ratio),
+        lit(dr.gear_efficiency),
+        lit(dr.gear_efficiency_backward),
+    );
+    let (temp, alpha_cu) = (lit(m.winding_temperature), lit(m.copper_coefficient));
+    let inverter = match dr.inverter {
+        Some(inv) => {
+            let (vt, ron, esw, fsw) = (
+                lit(inv.v_threshold),
+                lit(inv.r_on),
+                lit(inv.switching_energy),
+                lit(inv.switching_frequency),
+            );
+            quote!(::core::option::Option::Some(#core::Inverter {
+                v_threshold: #vt, r_on: #ron, switching_energy: #esw,
+                switching_frequency: #fsw,
+            }))
+        }
+        None => quote!(::core::option::Option::None),
+    };
     let p = Literal::u32_suffixed(m.pole_pairs);
     let (rs, ld, lq, psi, jm, bm, tc) = (
         lit(m.rs),
@@ -92,16 +118,26 @@ fn drive(core: &TokenStream, dr: Option<&robot_core::Drive>) -> TokenStream {
     quote!(::core::option::Option::Some(#core::Drive {
         gear_ratio: #gr,
         gear_efficiency: #eta,
+        gear_efficiency_backward: #eta_b,
         motor: #core::Motor {
             pole_pairs: #p, rs: #rs, ld: #ld, lq: #lq, psi_m: #psi, j: #jm, b: #bm,
             tau_c: #tc, i_max: #imax, speed_max: #smax,
+            winding_temperature: #temp, copper_coefficient: #alpha_cu,
         },
+        inverter: #inverter,
     }))
 }
 
 fn cabinet(core: &TokenStream, c: &robot_core::Cabinet) -> TokenStream {
     let (bus, aux) = (lit_opt(c.dc_bus), lit(c.auxiliary_power));
-    quote!(#core::Cabinet { dc_bus: #bus, auxiliary_power: #aux })
+    let dc_link = match c.dc_link {
+        robot_core::DcLink::Shared => quote!(#core::DcLink::Shared),
+        robot_core::DcLink::PerDrive => quote!(#core::DcLink::PerDrive),
+    };
+    let supply = lit(c.supply_efficiency);
+    quote!(#core::Cabinet {
+        dc_bus: #bus, auxiliary_power: #aux, dc_link: #dc_link, supply_efficiency: #supply,
+    })
 }
 
 fn payload(core: &TokenStream, p: &robot_core::Payload) -> TokenStream {

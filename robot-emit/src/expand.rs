@@ -114,7 +114,13 @@ pub fn try_expand(
             let known = match robot_spec::parse::parse_str(&text, &rel) {
                 Ok(raw) => Known {
                     name: raw.name.value.clone(),
-                    joints: Some(raw.joints.value.iter().map(|j| j.value.name.value.clone()).collect()),
+                    joints: Some(
+                        raw.joints
+                            .value
+                            .iter()
+                            .map(|j| j.value.name.value.clone())
+                            .collect(),
+                    ),
                 },
                 Err(_) => by_stem(),
             };

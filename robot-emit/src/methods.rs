@@ -6,8 +6,8 @@ use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 use robot_spec::derive::Dynamics;
 
-use crate::body::{function, matrix};
 use crate::Ctx;
+use crate::body::{function, matrix};
 
 /// The inherent functions of a generated robot type, in emission order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -70,65 +70,105 @@ pub(crate) fn signatures(ctx: &Ctx, generic: bool) -> Vec<Method> {
         zero: zero.clone(),
     };
     vec![
-        m(Function::MassMatrix, quote!(
-            /// Inertia matrix `B(q)` of the arm with `payload` on the last frame, kg m^2 (rotor
-            /// inertia not included: see [`Self::mass_matrix_with_rotors`]).
-            #[inline]
-            pub fn mass_matrix #g (&self, q: &[f64; #nn], payload: &#core::Payload) -> [[f64; #nn]; #nn]
-        ), &square),
-        m(Function::MassMatrixWithRotors, quote!(
-            /// `B(q) + diag(N^2 Jm)`: the inertia seen from the joints with the rotors (see
-            /// [`Self::ROTOR_INERTIA`]).
-            #[inline]
-            pub fn mass_matrix_with_rotors #g (&self, q: &[f64; #nn], payload: &#core::Payload) -> [[f64; #nn]; #nn]
-        ), &square),
-        m(Function::CoriolisMatrix, quote!(
-            /// Christoffel-form Coriolis/centrifugal matrix `C(q, qd)`,
-            /// `C_ij = sum_k 1/2 (dB_ij/dq_k + dB_ik/dq_j - dB_jk/dq_i) qd_k`, N m s.
-            #[inline]
-            pub fn coriolis_matrix #g (&self, q: &[f64; #nn], qd: &[f64; #nn], payload: &#core::Payload) -> [[f64; #nn]; #nn]
-        ), &square),
-        m(Function::Gravity, quote!(
-            /// Gravity torques `g(q) = dE_p/dq`, N m.
-            #[inline]
-            pub fn gravity #g (&self, q: &[f64; #nn], payload: &#core::Payload) -> [f64; #nn]
-        ), &vector),
-        m(Function::InverseDynamics, quote!(
-            /// Inverse dynamics `tau = B(q) qdd + C(q, qd) qd + g(q)` of the arm, N m
-            /// (recursive Newton-Euler, unrolled).
-            #[inline]
-            pub fn inverse_dynamics #g (&self, q: &[f64; #nn], qd: &[f64; #nn], qdd: &[f64; #nn], payload: &#core::Payload) -> [f64; #nn]
-        ), &vector),
-        m(Function::ForwardKinematics, quote!(
-            /// `T_0n(q)`: the last DH frame in the base frame, homogeneous, row-major, m.
-            #[inline]
-            pub fn forward_kinematics #g (&self, q: &[f64; #nn]) -> [[f64; 4]; 4]
-        ), &quote!([[0.0; 4]; 4])),
-        m(Function::TcpPosition, quote!(
-            /// Tool centre point position in the base frame, m.
-            #[inline]
-            pub fn tcp_position #g (&self, q: &[f64; #nn]) -> [f64; 3]
-        ), &quote!([0.0; 3])),
-        m(Function::TcpVelocity, quote!(
-            /// Tool centre point linear velocity in the base frame, m/s.
-            #[inline]
-            pub fn tcp_velocity #g (&self, q: &[f64; #nn], qd: &[f64; #nn]) -> [f64; 3]
-        ), &quote!([0.0; 3])),
-        m(Function::PmsmDerivatives, quote!(
-            /// PMSM update of drive `joint` (paper Eqs. 10-12) with its constants folded:
-            /// `di_d/dt`, `di_q/dt` (A/s) and `tau_e` (N m) for currents `state` (A), phase
-            /// voltages `u_d`, `u_q` (V) and mechanical rotor speed `w_m` (rad/s). `None` for a
-            /// joint without drive or past the last joint.
-            #[inline]
-            pub fn pmsm_derivatives(&self, joint: usize, state: #core::PmsmState, u_d: f64, u_q: f64, w_m: f64) -> ::core::option::Option<#core::PmsmDerivatives>
-        ), &none),
-        m(Function::PmsmVoltages, quote!(
-            /// Phase voltages `(u_d, u_q)` (V) of drive `joint` that give the current
-            /// derivatives `di_d`, `di_q` (A/s) at currents `state` and rotor speed `w_m`
-            /// (paper Eqs. 7-8). `None` for a joint without drive or past the last joint.
-            #[inline]
-            pub fn pmsm_voltages(&self, joint: usize, state: #core::PmsmState, di_d: f64, di_q: f64, w_m: f64) -> ::core::option::Option<(f64, f64)>
-        ), &none),
+        m(
+            Function::MassMatrix,
+            quote!(
+                /// Inertia matrix `B(q)` of the arm with `payload` on the last frame, kg m^2 (rotor
+                /// inertia not included: see [`Self::mass_matrix_with_rotors`]).
+                #[inline]
+                pub fn mass_matrix #g (&self, q: &[f64; #nn], payload: &#core::Payload) -> [[f64; #nn]; #nn]
+            ),
+            &square,
+        ),
+        m(
+            Function::MassMatrixWithRotors,
+            quote!(
+                /// `B(q) + diag(N^2 Jm)`: the inertia seen from the joints with the rotors (see
+                /// [`Self::ROTOR_INERTIA`]).
+                #[inline]
+                pub fn mass_matrix_with_rotors #g (&self, q: &[f64; #nn], payload: &#core::Payload) -> [[f64; #nn]; #nn]
+            ),
+            &square,
+        ),
+        m(
+            Function::CoriolisMatrix,
+            quote!(
+                /// Christoffel-form Coriolis/centrifugal matrix `C(q, qd)`,
+                /// `C_ij = sum_k 1/2 (dB_ij/dq_k + dB_ik/dq_j - dB_jk/dq_i) qd_k`, N m s.
+                #[inline]
+                pub fn coriolis_matrix #g (&self, q: &[f64; #nn], qd: &[f64; #nn], payload: &#core::Payload) -> [[f64; #nn]; #nn]
+            ),
+            &square,
+        ),
+        m(
+            Function::Gravity,
+            quote!(
+                /// Gravity torques `g(q) = dE_p/dq`, N m.
+                #[inline]
+                pub fn gravity #g (&self, q: &[f64; #nn], payload: &#core::Payload) -> [f64; #nn]
+            ),
+            &vector,
+        ),
+        m(
+            Function::InverseDynamics,
+            quote!(
+                /// Inverse dynamics `tau = B(q) qdd + C(q, qd) qd + g(q)` of the arm, N m
+                /// (recursive Newton-Euler, unrolled).
+                #[inline]
+                pub fn inverse_dynamics #g (&self, q: &[f64; #nn], qd: &[f64; #nn], qdd: &[f64; #nn], payload: &#core::Payload) -> [f64; #nn]
+            ),
+            &vector,
+        ),
+        m(
+            Function::ForwardKinematics,
+            quote!(
+                /// `T_0n(q)`: the last DH frame in the base frame, homogeneous, row-major, m.
+                #[inline]
+                pub fn forward_kinematics #g (&self, q: &[f64; #nn]) -> [[f64; 4]; 4]
+            ),
+            &quote!([[0.0; 4]; 4]),
+        ),
+        m(
+            Function::TcpPosition,
+            quote!(
+                /// Tool centre point position in the base frame, m.
+                #[inline]
+                pub fn tcp_position #g (&self, q: &[f64; #nn]) -> [f64; 3]
+            ),
+            &quote!([0.0; 3]),
+        ),
+        m(
+            Function::TcpVelocity,
+            quote!(
+                /// Tool centre point linear velocity in the base frame, m/s.
+                #[inline]
+                pub fn tcp_velocity #g (&self, q: &[f64; #nn], qd: &[f64; #nn]) -> [f64; 3]
+            ),
+            &quote!([0.0; 3]),
+        ),
+        m(
+            Function::PmsmDerivatives,
+            quote!(
+                /// PMSM update of drive `joint` (paper Eqs. 10-12) with its constants folded:
+                /// `di_d/dt`, `di_q/dt` (A/s) and `tau_e` (N m) for currents `state` (A), phase
+                /// voltages `u_d`, `u_q` (V) and mechanical rotor speed `w_m` (rad/s). `None` for a
+                /// joint without drive or past the last joint.
+                #[inline]
+                pub fn pmsm_derivatives(&self, joint: usize, state: #core::PmsmState, u_d: f64, u_q: f64, w_m: f64) -> ::core::option::Option<#core::PmsmDerivatives>
+            ),
+            &none,
+        ),
+        m(
+            Function::PmsmVoltages,
+            quote!(
+                /// Phase voltages `(u_d, u_q)` (V) of drive `joint` that give the current
+                /// derivatives `di_d`, `di_q` (A/s) at currents `state` and rotor speed `w_m`
+                /// (paper Eqs. 7-8). `None` for a joint without drive or past the last joint.
+                #[inline]
+                pub fn pmsm_voltages(&self, joint: usize, state: #core::PmsmState, di_d: f64, di_q: f64, w_m: f64) -> ::core::option::Option<(f64, f64)>
+            ),
+            &none,
+        ),
     ]
 }
 
@@ -170,14 +210,24 @@ fn body(ctx: &Ctx, dy: &Dynamics, which: Function) -> TokenStream {
         Function::ForwardKinematics => straight(&dy.forward_kinematics, Some((4, 4))),
         Function::TcpPosition => straight(&dy.tcp_position, None),
         Function::TcpVelocity => straight(&dy.tcp_velocity, None),
-        Function::PmsmDerivatives => pmsm_match(ctx, dy, |e| &e.derivatives[..], |out| {
-            let (a0, a1, a2) = (&out[0], &out[1], &out[2]);
-            quote!(#core::PmsmDerivatives { di_d: #a0, di_q: #a1, tau_e: #a2 })
-        }),
-        Function::PmsmVoltages => pmsm_match(ctx, dy, |e| &e.voltages[..], |out| {
-            let (a0, a1) = (&out[0], &out[1]);
-            quote!((#a0, #a1))
-        }),
+        Function::PmsmDerivatives => pmsm_match(
+            ctx,
+            dy,
+            |e| &e.derivatives[..],
+            |out| {
+                let (a0, a1, a2) = (&out[0], &out[1], &out[2]);
+                quote!(#core::PmsmDerivatives { di_d: #a0, di_q: #a1, tau_e: #a2 })
+            },
+        ),
+        Function::PmsmVoltages => pmsm_match(
+            ctx,
+            dy,
+            |e| &e.voltages[..],
+            |out| {
+                let (a0, a1) = (&out[0], &out[1]);
+                quote!((#a0, #a1))
+            },
+        ),
     }
 }
 

@@ -4,7 +4,7 @@
 //! constants or its functions adds no follow-on errors to the one that matters.
 
 use proc_macro2::TokenStream;
-use robot_core::{Cabinet, Inertia, JointLimits, Payload};
+use robot_core::{Cabinet, Inertia, JointFriction, JointLimits, Payload};
 use robot_spec::{DhConvention, Joint, Link, Robot};
 
 use crate::{Ctx, assemble, constants, methods, slice_impl};
@@ -52,6 +52,7 @@ fn placeholder(name: &str, joints: &[String]) -> Robot {
             inertia: Inertia::ZERO,
         },
         drive: None,
+        friction: JointFriction::ZERO,
     };
     Robot {
         name: name.to_owned(),

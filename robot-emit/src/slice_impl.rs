@@ -50,6 +50,12 @@ pub(crate) fn tokens(ctx: &Ctx) -> TokenStream {
             fn drive(&self, i: usize) -> ::core::option::Option<#core::Drive> {
                 Self::DRIVES.get(i).copied().flatten()
             }
+            fn joint_friction(&self, i: usize) -> #core::JointFriction {
+                match Self::JOINT_FRICTION.get(i) {
+                    ::core::option::Option::Some(f) => *f,
+                    ::core::option::Option::None => #core::JointFriction::ZERO,
+                }
+            }
             fn cabinet(&self) -> #core::Cabinet {
                 Self::CABINET
             }

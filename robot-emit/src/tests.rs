@@ -2,7 +2,10 @@ use super::*;
 
 /// A shipped robot's description, validated.
 fn shipped(name: &str) -> Robot {
-    let path = format!("{}/../generated/robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/../generated/robots/{name}.yaml",
+        env!("CARGO_MANIFEST_DIR")
+    );
     robot_spec::load(std::path::Path::new(&path)).expect("shipped description is valid")
 }
 
@@ -59,7 +62,11 @@ fn expansion_errors_are_compile_errors_with_a_skeleton() {
     );
     // A bare name is no path; the help points at the shipped types.
     let e = try_expand(quote!("kr5_arc"), Some(dir)).unwrap_err();
-    assert!(e.error.to_string().contains("robot_generated::Kr5Arc"), "{}", e.error);
+    assert!(
+        e.error.to_string().contains("robot_generated::Kr5Arc"),
+        "{}",
+        e.error
+    );
 }
 
 /// Every public item of the real type, as `pub const NAME` / `pub fn name` / `fn name`.
@@ -98,7 +105,10 @@ fn the_skeleton_has_the_full_public_surface() {
     let e = try_expand(quote!("broken.yaml"), tmp.to_str()).unwrap_err();
     let skeleton = pretty(e.fallback);
     assert!(skeleton.contains("pub struct Broken;"), "{skeleton}");
-    assert!(skeleton.contains("pub fn mass_matrix<const N: usize>"), "{skeleton}");
+    assert!(
+        skeleton.contains("pub fn mass_matrix<const N: usize>"),
+        "{skeleton}"
+    );
     assert_eq!(surface(&skeleton), surface(&real));
     let _ = std::fs::remove_dir_all(&tmp);
 }
@@ -106,19 +116,41 @@ fn the_skeleton_has_the_full_public_surface() {
 #[test]
 fn the_runtime_path_is_the_callers() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../generated");
-    let out = expand(quote!(@runtime ::my_facade; "robots/planar2.yaml"), Some(dir)).to_string();
-    assert!(out.contains("impl :: my_facade :: RobotDynamics for Planar2"), "{out}");
-    assert!(!out.contains("robot_core"), "every path goes through the facade");
+    let out = expand(
+        quote!(@runtime ::my_facade; "robots/planar2.yaml"),
+        Some(dir),
+    )
+    .to_string();
+    assert!(
+        out.contains("impl :: my_facade :: RobotDynamics for Planar2"),
+        "{out}"
+    );
+    assert!(
+        !out.contains("robot_core"),
+        "every path goes through the facade"
+    );
 }
 
 #[test]
 fn literals_are_the_shortest_that_round_trip() {
-    for v in [0.4443, 0.1481 * 3.0, 1e-20, 2.5e17, 5.942744640000001, -0.62, 0.0] {
+    for v in [
+        0.4443,
+        0.1481 * 3.0,
+        1e-20,
+        2.5e17,
+        5.942744640000001,
+        -0.62,
+        0.0,
+    ] {
         let t = literal::lit(v).to_string().replace(' ', "");
         let digits = t.trim_end_matches("f64");
         assert_eq!(digits.parse::<f64>().unwrap(), v, "{t} round-trips");
         // No shorter decimal gives the same value.
-        let sig = digits.trim_start_matches('-').replace('.', "").trim_matches('0').len();
+        let sig = digits
+            .trim_start_matches('-')
+            .replace('.', "")
+            .trim_matches('0')
+            .len();
         for p in 0..sig.saturating_sub(1) {
             let shorter: f64 = format!("{v:.p$e}").parse().unwrap();
             assert_ne!(shorter, v, "{t}: {p} significant digits would do");
@@ -132,7 +164,10 @@ fn negative_constants_are_subtracted() {
     let a = pretty(robot_tokens(&shipped("kr5_arc"), None));
     assert!(!a.contains("+ -"), "no `a + -c x` in the output");
     // Names from the derivation and dense numbering within each function.
-    assert!(a.contains("let w1_z = "), "the angular velocity of frame 1 is named");
+    assert!(
+        a.contains("let w1_z = "),
+        "the angular velocity of frame 1 is named"
+    );
     let g = &a[a.find("pub fn gravity").unwrap()..a.find("pub fn inverse_dynamics").unwrap()];
     assert!(!g.contains("let x0 ") && (g.contains("let x1 ") || !g.contains("let x")));
 }
@@ -145,4 +180,38 @@ fn expansion_of_a_valid_file_includes_it() {
     assert!(out.contains("include_bytes"));
     assert!(out.contains("pub struct Planar2"));
     assert!(out.contains("impl :: robot_core :: RobotDynamics for Planar2"));
+}
+
+#[test]
+fn drive_chain_fields_are_emitted_as_given() {
+    let mut r = shipped("kr5_arc");
+    r.joints[2].friction = robot_core::JointFriction {
+        coulomb: 1.5,
+        viscous: 0.25,
+    };
+    let d = r.joints[1].drive.as_mut().unwrap();
+    d.gear_efficiency_backward = 0.75;
+    d.inverter = Some(robot_core::Inverter {
+        v_threshold: 1.1,
+        r_on: 0.05,
+        switching_energy: 2.5e-6,
+        switching_frequency: 8000.0,
+    });
+    d.motor.winding_temperature = 100.0;
+    r.cabinet.dc_link = robot_core::DcLink::PerDrive;
+    r.cabinet.supply_efficiency = 0.96;
+    let code = pretty(robot_tokens(&r, None));
+    for want in [
+        "::robot_core::JointFriction {\n            coulomb: 1.5f64,\n            viscous: 0.25f64,",
+        "gear_efficiency_backward: 0.75f64",
+        "v_threshold: 1.1f64",
+        "switching_energy: 0.0000025f64",
+        "switching_frequency: 8000f64",
+        "winding_temperature: 100f64",
+        "dc_link: ::robot_core::DcLink::PerDrive",
+        "supply_efficiency: 0.96f64",
+        "fn joint_friction(&self, i: usize) -> ::robot_core::JointFriction",
+    ] {
+        assert!(code.contains(want), "`{want}` not in the generated code");
+    }
 }

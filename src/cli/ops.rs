@@ -49,9 +49,8 @@ fn dump(
     let tokens = robot_emit::robot_tokens_from(robot, dy, None);
     let text = tokens.to_string();
     let emit_ms = t1.elapsed().as_secs_f64() * 1e3;
-    std::fs::write(path, &text).map_err(|e| {
-        CliError::Failed(format!("error: cannot write `{}`: {e}", path.display()))
-    })?;
+    std::fs::write(path, &text)
+        .map_err(|e| CliError::Failed(format!("error: cannot write `{}`: {e}", path.display())))?;
     Ok(format!(
         "generated source: {} bytes written to {} (emitted in {emit_ms:.1} ms)\n",
         text.len(),

@@ -6,17 +6,14 @@ use std::path::PathBuf;
 
 use serde_json::json;
 
-use robot_energy::RobotDynamics;
-use robot_energy::energy::EnergyOptions;
-use robot_energy::simulate::{
-    Bandwidths, Command, DEFAULT_PWM_HZ, SimConfig, SimResult, Simulator, Trace, simulate_sweep,
-};
-use robot_energy::sweep::{Motion, SweepPoint, Sweeper};
+use robot_energy::simulate::{Command, SimResult, Simulator, Trace};
 
-use super::motion_arg::{Model, MotionArgs, duration};
-use super::plot::{Curve, chart};
+use super::motion_arg::{MotionArgs, duration};
+use super::plot::{Curve, Panel, chart, panels};
 use super::report::{energy_json, energy_text};
-use super::{CliError, num, robot_arg, table};
+use super::session::Session;
+use super::sim_args::SimArgs;
+use super::{CliError, num, table};
 
 /// Full drive simulation of one motion: currents, voltages, torques, energy (Eq. 14)
 ///
@@ -48,98 +45,18 @@ pub struct Args {
     pub json: bool,
 }
 
-/// Settings of the full simulation, shared by `simulate` and `sweep --method simulate`.
-#[derive(clap::Args, Debug, Clone)]
-pub struct SimArgs {
-    /// PWM frequency of the inverters, Hz; the current-loop bandwidth defaults to a tenth of
-    /// it (2 pi f / 10 rad/s), the speed loop a decade slower, the position loop another.
-    #[arg(long, allow_hyphen_values = true, default_value_t = DEFAULT_PWM_HZ)]
-    pub pwm_hz: f64,
-    /// Current-loop bandwidth, rad/s (overrides the PWM rule).
-    #[arg(long, allow_hyphen_values = true)]
-    pub current_bw: Option<f64>,
-    /// Speed-loop bandwidth, rad/s (default: current-loop bandwidth / 10).
-    #[arg(long, allow_hyphen_values = true)]
-    pub speed_bw: Option<f64>,
-    /// Position-loop bandwidth, rad/s (default: speed-loop bandwidth / 10).
-    #[arg(long, allow_hyphen_values = true)]
-    pub position_bw: Option<f64>,
-    /// Integration step, s (default: a fifth of the fastest closed-loop electrical time
-    /// constant, 1 / (w_c + Rs/L)).
-    #[arg(long, allow_hyphen_values = true)]
-    pub step: Option<f64>,
-    /// Keep every k-th integration step in `trace.csv` and the charts (default: about 2000
-    /// samples).
-    #[arg(long)]
-    pub decimate: Option<usize>,
-    /// Switch off the torque feed-forward from the reference's inverse dynamics (the loops
-    /// alone then carry the motion).
-    #[arg(long)]
-    pub no_feed_forward: bool,
-}
-
-impl SimArgs {
-    /// The simulation settings with the regeneration policy and payload of `opts`.
-    pub fn config(&self, opts: &EnergyOptions) -> Result<SimConfig, CliError> {
-        let bandwidths = Bandwidths {
-            pwm_hz: self.pwm_hz,
-            current: self.current_bw,
-            speed: self.speed_bw,
-            position: self.position_bw,
-        };
-        bandwidths.resolve().map_err(input)?;
-        if let Some(h) = self.step
-            && !(h.is_finite() && h > 0.0)
-        {
-            return Err(CliError::Input(format!(
-                "error: --step must be a positive number of seconds, got {h}"
-            )));
-        }
-        if self.decimate == Some(0) {
-            return Err(CliError::Input(
-                "error: --decimate must be at least 1".to_string(),
-            ));
-        }
-        Ok(SimConfig {
-            bandwidths,
-            gains: None,
-            step: self.step,
-            decimation: 0,
-            payload: opts.payload,
-            regen: opts.regen,
-            feed_forward: !self.no_feed_forward,
-        })
-    }
-}
-
 fn input(e: impl std::fmt::Display) -> CliError {
     CliError::Input(format!("error: {e}"))
 }
 
-/// The sweep points of `motion` at `durations` from the full simulation (what
-/// `sweep --method simulate` tabulates).
-pub fn sweep_points(
-    model: &dyn RobotDynamics,
-    motion: &Motion,
-    durations: &[f64],
-    sim: &SimArgs,
-    opts: &EnergyOptions,
-) -> Result<Vec<SweepPoint>, CliError> {
-    let config = sim.config(opts)?;
-    simulate_sweep(model, motion, durations, &config).map_err(input)
-}
-
 /// Runs the command.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let arg = robot_arg::resolve(&args.robot)?;
-    let model = Model::of(&arg);
-    let m = model.get();
+    let session = Session::new(&args.robot, &args.motion)?;
+    let m = session.model();
     let t = duration(&args.duration, "--duration")?;
-    let motion = args.motion.motion(&arg.robot)?;
-    let opts = args.motion.energy_options(m)?;
-    let mut config = args.sim.config(&opts)?;
+    let mut config = args.sim.config(&session.opts)?;
     // The algebraic evaluator checks the motion (poses, limits) and gives the comparison.
-    let mut sweeper = Sweeper::new(m, motion, opts).map_err(input)?;
+    let mut sweeper = session.sweeper()?;
     let point = sweeper.point(t).map_err(input)?;
     let Some(alg) = point.report else {
         return Err(CliError::Failed(format!(
@@ -174,7 +91,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
             .write_csv(std::io::BufWriter::new(file), &names)
             .map_err(failed)?;
         files.push(csv);
-        files.extend(charts(&r.trace, &names, dir)?);
+        files.extend(charts(
+            &r.trace,
+            &names,
+            &format!("{}, T = {} s", m.name(), num(t)),
+            dir,
+        )?);
     }
     let diff = r.energy.energy_j - alg.energy_j;
     let rel = if alg.energy_j != 0.0 {
@@ -184,22 +106,16 @@ pub fn run(args: Args) -> Result<(), CliError> {
     };
     if args.json {
         let mut doc = energy_json(&r.report);
-        doc["robot"] = json!(m.name());
-        doc["model"] = json!(model.kind());
-        doc["profile"] = json!(args.motion.profile()?.name());
+        session.tag_json(&mut doc);
         doc["method"] = json!("simulate");
         doc["simulation"] = simulation_json(&r, &alg.energy_j, diff, rel, &files);
-        super::print(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&doc).expect("JSON of plain numbers")
-        ))?;
+        super::print(&super::json_text(&doc))?;
     } else {
         let mut s = format!(
-            "robot {} ({} model), {} s, {} profile, full drive simulation\n",
-            m.name(),
-            model.kind(),
+            "{}, {} s, {} profile, full drive simulation\n",
+            session.heading(),
             num(t),
-            args.motion.profile()?.name(),
+            session.profile.name(),
         );
         s.push_str(&format!(
             "  {} RK4 steps of {} s in {} s wall; current/speed/position loops {} / {} / {} \
@@ -259,69 +175,106 @@ pub fn run(args: Args) -> Result<(), CliError> {
     if r.feasible {
         Ok(())
     } else {
-        Err(CliError::Failed(format!(
-            "error: the motion is infeasible in {t} s: {}",
-            r.reason()
-        )))
+        Err(super::report::infeasible(
+            t,
+            &r.report.violations,
+            args.json,
+        ))
     }
 }
 
-/// `i_q.*` and `tau_e.*` per drive (the paper's Figs. 7-8), `tracking_error.*` (`q_ref - q`,
-/// mrad) and `bus_power.*`, as SVG and PNG; returns the paths written.
+/// `i_q.*` (with its reference) and `tau_e.*` per drive (the paper's Figs. 7-8),
+/// `tracking_error.*` (`q_ref - q`, mrad or urad), one panel per joint, and `bus_power.*`, as SVG
+/// and PNG; returns the paths written. `title` names the robot and the duration.
 fn charts(
     trace: &Trace,
     names: &[String],
+    title: &str,
     dir: &std::path::Path,
 ) -> Result<Vec<PathBuf>, CliError> {
     let n = trace.n;
-    let per_joint = |f: &dyn Fn(usize) -> f64| -> Vec<Curve> {
+    let series = |v: &[f64], j: usize| -> Vec<(f64, f64)> {
+        (0..trace.len())
+            .map(|k| (trace.t[k], v[k * n + j]))
+            .collect()
+    };
+    let per_joint = |y_label: &str, curves: &dyn Fn(usize) -> Vec<Curve>| -> Vec<Panel> {
         (0..n)
-            .map(|j| Curve {
-                name: names[j].clone(),
-                points: (0..trace.len())
-                    .map(|k| (trace.t[k], f(k * n + j)))
-                    .collect(),
-                markers: false,
+            .map(|j| Panel {
+                title: names[j].clone(),
+                y_label: y_label.to_owned(),
+                curves: curves(j),
+                zero_line: true,
             })
             .collect()
     };
-    let bus = vec![Curve {
-        name: String::new(),
-        points: trace
+    // The error in mrad, or in urad when it stays below a milliradian.
+    let largest = trace
+        .q_ref
+        .iter()
+        .zip(&trace.q)
+        .map(|(r, q)| (r - q).abs())
+        .fold(0.0, f64::max);
+    let (scale, unit) = if largest < 1e-3 {
+        (1e6, "error [urad]")
+    } else {
+        (1e3, "error [mrad]")
+    };
+    let error: Vec<f64> = trace
+        .q_ref
+        .iter()
+        .zip(&trace.q)
+        .map(|(r, q)| scale * (r - q))
+        .collect();
+    let list = [
+        (
+            "i_q",
+            "q-axis current per drive",
+            per_joint("i_q [A]", &|j| {
+                vec![
+                    Curve::line("i_q", series(&trace.i_q, j)),
+                    Curve::line("reference", series(&trace.i_q_ref, j)),
+                ]
+            }),
+        ),
+        (
+            "tau_e",
+            "electromagnetic torque per drive (motor side)",
+            per_joint("tau_e [N m]", &|j| {
+                vec![Curve::line("", series(&trace.tau_e, j))]
+            }),
+        ),
+        (
+            "tracking_error",
+            "tracking error q_ref - q",
+            per_joint(unit, &|j| vec![Curve::line("", series(&error, j))]),
+        ),
+    ];
+    let mut out = Vec::new();
+    for (stem, what, p) in list {
+        panels(dir, stem, &format!("{title}: {what}"), "t [s]", &p)?;
+        out.push(dir.join(format!("{stem}.svg")));
+        out.push(dir.join(format!("{stem}.png")));
+    }
+    let bus = vec![Curve::line(
+        "",
+        trace
             .t
             .iter()
             .copied()
             .zip(trace.bus_power.iter().copied())
             .collect(),
-        markers: false,
-    }];
-    let list = [
-        (
-            "i_q",
-            "q-axis current per drive",
-            "i_q [A]",
-            per_joint(&|x| trace.i_q[x]),
-        ),
-        (
-            "tau_e",
-            "electromagnetic torque per drive (motor side)",
-            "tau_e [N m]",
-            per_joint(&|x| trace.tau_e[x]),
-        ),
-        (
-            "tracking_error",
-            "tracking error q_ref - q",
-            "error [mrad]",
-            per_joint(&|x| 1e3 * (trace.q_ref[x] - trace.q[x])),
-        ),
-        ("bus_power", "total input power of the drives", "P [W]", bus),
-    ];
-    let mut out = Vec::new();
-    for (stem, title, y_label, curves) in list {
-        chart(dir, stem, title, "t [s]", y_label, &curves)?;
-        out.push(dir.join(format!("{stem}.svg")));
-        out.push(dir.join(format!("{stem}.png")));
-    }
+    )];
+    chart(
+        dir,
+        "bus_power",
+        &format!("{title}: total input power of the drives"),
+        "t [s]",
+        "P [W]",
+        bus,
+    )?;
+    out.push(dir.join("bus_power.svg"));
+    out.push(dir.join("bus_power.png"));
     Ok(out)
 }
 

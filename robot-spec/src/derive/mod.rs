@@ -367,7 +367,10 @@ impl Model {
         let mut g = self.gravity;
         for i in 0..n {
             let u = cmat_t_vec(a, &self.chain.pre[i].rot, g);
-            let note = self.note(i, &format!("gravity: g{i} in frame {i} before the joint turns"));
+            let note = self.note(
+                i,
+                &format!("gravity: g{i} in frame {i} before the joint turns"),
+            );
             name3(a, since, u, &format!("g{i}"), &note);
             g_pre.push(u);
             let (s, c) = self.trig[i];
