@@ -165,8 +165,8 @@ fn negative_constants_are_subtracted() {
     assert!(!a.contains("+ -"), "no `a + -c x` in the output");
     // Names from the derivation and dense numbering within each function.
     assert!(
-        a.contains("let w1_z = "),
-        "the angular velocity of frame 1 is named"
+        a.contains("let w2_z = ") && a.contains("let dw1_y = "),
+        "the angular velocity of frame 2 and the acceleration of frame 1 are named"
     );
     let g = &a[a.find("pub fn gravity").unwrap()..a.find("pub fn inverse_dynamics").unwrap()];
     assert!(!g.contains("let x0 ") && (g.contains("let x1 ") || !g.contains("let x")));

@@ -66,6 +66,28 @@ pub fn parse_angle(s: &str) -> Result<f64, String> {
     }
 }
 
+/// The fields of a list option: comma separated (blanks around a comma allowed), or
+/// separated by blanks when there is no comma. An empty field (`0,,0`, `,0`, `0,`) is an
+/// error: a dropped value would shift every later one to the wrong joint.
+pub fn list_fields<'a>(spec: &'a str, what: &str) -> Result<Vec<&'a str>, CliError> {
+    if !spec.contains(',') {
+        return Ok(spec.split_whitespace().collect());
+    }
+    let fields: Vec<&str> = spec.split(',').map(str::trim).collect();
+    if let Some(k) = fields.iter().position(|f| f.is_empty()) {
+        return Err(input(format!(
+            "{what}: value {} of `{}` is empty; give one value per field, separated by commas",
+            k + 1,
+            spec.escape_debug()
+        )));
+    }
+    Ok(fields)
+}
+
+/// Heaviest payload accepted, kg: above the heaviest industrial arm's rated payload by far,
+/// and low enough that forces and torques from it stay finite.
+pub const MAX_PAYLOAD_KG: f64 = 1e6;
+
 /// Joint values from `spec`: a named pose of the robot, or `n` angles separated by commas or
 /// spaces. `what` names the option in messages (`--from`).
 pub fn joint_values(robot: &Robot, spec: &str, what: &str) -> Result<Vec<f64>, CliError> {
@@ -73,6 +95,7 @@ pub fn joint_values(robot: &Robot, spec: &str, what: &str) -> Result<Vec<f64>, C
     if let Some(p) = robot.pose(spec.trim()) {
         return Ok(p.q.clone());
     }
+    // Loosely split first: `home,` is an unknown pose, not a list with an empty field.
     let parts: Vec<&str> = spec
         .split([',', ' '])
         .filter(|s| !s.trim().is_empty())
@@ -97,7 +120,7 @@ pub fn joint_values(robot: &Robot, spec: &str, what: &str) -> Result<Vec<f64>, C
             robot.name
         )));
     }
-    let vals: Vec<f64> = parts
+    let vals: Vec<f64> = list_fields(spec, what)?
         .iter()
         .map(|p| parse_angle(p))
         .collect::<Result<_, _>>()
@@ -117,7 +140,7 @@ pub fn joint_vector(robot: &Robot, spec: Option<&str>, what: &str) -> Result<Vec
     match spec {
         None => Ok(vec![0.0; robot.dof()]),
         Some(s) => {
-            let parts: Vec<&str> = s.split([',', ' ']).filter(|p| !p.is_empty()).collect();
+            let parts: Vec<&str> = list_fields(s, what)?;
             let vals: Vec<f64> = parts
                 .iter()
                 .map(|p| parse_angle(p))
@@ -146,6 +169,11 @@ pub fn payload(model: &dyn RobotDynamics, mass: Option<f64>) -> Result<Payload, 
                 "--payload-mass must be a non-negative number of kg, got {m}"
             )));
         }
+        if m > MAX_PAYLOAD_KG {
+            return Err(input(format!(
+                "--payload-mass must be at most {MAX_PAYLOAD_KG:e} kg, got {m} kg"
+            )));
+        }
         if p.is_none() {
             p.com = model.tcp();
         }
@@ -165,6 +193,26 @@ pub enum ProfileKind {
     Scurve,
     /// Quintic polynomial (zero velocity and acceleration at both ends).
     Quintic,
+}
+
+/// `--dc-link`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DcLinkKind {
+    /// One DC link for all drives.
+    Shared,
+    /// One DC link and brake chopper per drive.
+    #[value(name = "per_drive", alias = "per-drive")]
+    PerDrive,
+}
+
+impl DcLinkKind {
+    /// The runtime's topology.
+    pub fn dc_link(self) -> robot_energy::DcLink {
+        match self {
+            DcLinkKind::Shared => robot_energy::DcLink::Shared,
+            DcLinkKind::PerDrive => robot_energy::DcLink::PerDrive,
+        }
+    }
 }
 
 /// `--regen`: `net`, `none` (or `no_regen`) or an efficiency in [0, 1].
@@ -201,6 +249,11 @@ pub struct MotionArgs {
     /// (negative bus power counts as zero) or an efficiency in [0, 1].
     #[arg(long, default_value = "net", allow_hyphen_values = true, value_parser = parse_regen)]
     pub regen: Regen,
+    /// DC-link topology, overriding the robot file's `cabinet.dc_link`: `shared` (the policy
+    /// acts on the summed power of the drives) or `per_drive` (each drive has its own link and
+    /// brake chopper; the policy acts on each drive's power).
+    #[arg(long, value_enum)]
+    pub dc_link: Option<DcLinkKind>,
     /// Payload mass, kg (at the description's payload centre of mass, or the tool centre
     /// point); default: the description's payload.
     #[arg(long, allow_hyphen_values = true)]
@@ -258,6 +311,7 @@ impl MotionArgs {
         Ok(EnergyOptions {
             regen: self.regen,
             payload: Some(payload(model, self.payload_mass)?),
+            dc_link: self.dc_link.map(DcLinkKind::dc_link),
             ..Default::default()
         })
     }

@@ -34,23 +34,29 @@ pub fn run(args: Args) -> Result<(), CliError> {
         dy.arena.len()
     ));
     if let Some(path) = &args.dump {
-        out.push_str(&dump(robot, &dy, path)?);
+        out.push_str(&dump(&resolved, &dy, path)?);
     }
     super::print(&out)
 }
 
 #[cfg(feature = "codegen")]
 fn dump(
-    robot: &robot_spec::Robot,
+    resolved: &robot_arg::RobotArg,
     dy: &robot_spec::derive::Dynamics,
     path: &std::path::Path,
 ) -> Result<String, CliError> {
     let t1 = std::time::Instant::now();
-    let tokens = robot_emit::robot_tokens_from(robot, dy, None);
+    let tokens = robot_emit::robot_tokens_from(&resolved.robot, dy, None);
     let text = tokens.to_string();
     let emit_ms = t1.elapsed().as_secs_f64() * 1e3;
-    std::fs::write(path, &text)
-        .map_err(|e| CliError::Failed(format!("error: cannot write `{}`: {e}", path.display())))?;
+    let (mut set, name) = robot_energy::output::OutputSet::for_file(path)
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    // `ops arm.yaml --dump arm.yaml` must not replace the description with Rust.
+    if resolved.shipped.is_none() {
+        set.protect(std::path::Path::new(&resolved.source));
+    }
+    super::stage(&mut set, &name, text.as_bytes())?;
+    super::commit(set)?;
     Ok(format!(
         "generated source: {} bytes written to {} (emitted in {emit_ms:.1} ms)\n",
         text.len(),
@@ -60,7 +66,7 @@ fn dump(
 
 #[cfg(not(feature = "codegen"))]
 fn dump(
-    _robot: &robot_spec::Robot,
+    _resolved: &robot_arg::RobotArg,
     _dy: &robot_spec::derive::Dynamics,
     _path: &std::path::Path,
 ) -> Result<String, CliError> {
