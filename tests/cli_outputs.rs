@@ -40,7 +40,13 @@ fn contents(d: &Path) -> Vec<(String, Vec<u8>)> {
         .collect()
 }
 
+// `ops --dump` writes the generated source, so it needs the binary built with the code
+// generator (`--features codegen`; .ci/run runs this test so).
 #[test]
+#[cfg_attr(
+    not(feature = "codegen"),
+    ignore = "needs the codegen feature: cargo test --features codegen --test cli_outputs"
+)]
 fn dump_never_overwrites_its_input_and_names_a_replaced_file() {
     let d = scratch("dump");
     let arm = d.join("arm.yaml");
@@ -72,6 +78,22 @@ fn dump_never_overwrites_its_input_and_names_a_replaced_file() {
     assert!(out.status.success());
     assert!(text(&out.stderr).contains(&format!("replaced 1 existing file(s): {}", rs.display())));
     assert_eq!(listing(&d), ["arm.rs", "arm.yaml"]);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[cfg(not(feature = "codegen"))]
+#[test]
+fn dump_without_the_code_generator_is_refused_with_the_way_to_get_it() {
+    let d = scratch("nodump");
+    let rs = d.join("arm.rs");
+    let out = run(&["ops", "planar2", "--dump", rs.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("--features codegen"),
+        "{}",
+        text(&out.stderr)
+    );
+    assert!(!rs.exists());
     std::fs::remove_dir_all(&d).unwrap();
 }
 
