@@ -64,16 +64,16 @@ fn rx(c: f64, s: f64) -> [[f64; 3]; 3] {
 
 /// The chain: `pre[i]` is `P_i`, `tail` is `X_n` (identity for modified DH), and
 /// `body_frame[i]` maps DH-frame-`i` coordinates to joint-frame-`i` coordinates.
-pub struct Chain {
+pub struct JointFrames {
     /// `P_i` per joint.
     pub pre: Vec<Pose3>,
     /// DH frame `i` in joint frame `i`, per joint.
     pub body_frame: Vec<Pose3>,
 }
 
-impl Chain {
+impl JointFrames {
     /// The chain of `robot`.
-    pub fn new(robot: &Robot) -> Chain {
+    pub fn new(robot: &Robot) -> JointFrames {
         let n = robot.joints.len();
         let mut pre = Vec::with_capacity(n);
         let mut body_frame = Vec::with_capacity(n);
@@ -102,7 +102,7 @@ impl Chain {
                 }
             }
         }
-        Chain { pre, body_frame }
+        JointFrames { pre, body_frame }
     }
 }
 

@@ -25,7 +25,7 @@ use crate::model::Robot;
 use std::sync::Arc;
 
 use crate::sym::{Arena, Id, OpCount};
-use frames::{Chain, V3, add3, cmat_t_vec, cmat_vec, const3, cross, rz, rz_t, scale3};
+use frames::{JointFrames, V3, add3, cmat_t_vec, cmat_vec, const3, cross, rz, rz_t, scale3};
 
 /// The meaning of an input variable `Node::Var(k)` of the derived expressions, for a robot
 /// with `n` joints (`k` is [`Input::var`]).
@@ -262,7 +262,7 @@ impl Dynamics {
 /// `m`, first moment `h = m c`, rotational inertia about the origin
 /// `I_o = I_c + m (|c|^2 E - c c^T)` as `[xx, yy, zz, xy, xz, yz]`.
 #[derive(Clone, Copy, Debug)]
-struct Body {
+struct OriginInertia {
     m: Id,
     h: V3,
     io: [Id; 6],
@@ -287,8 +287,9 @@ fn rotate_inertia(a: &mut Arena, r: &[[f64; 3]; 3], i: [Id; 6]) -> [Id; 6] {
     [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)].map(|(p, q)| entry(a, p, q))
 }
 
-/// Body of mass `m`, centre of mass `c` and central inertia `ic` (joint-frame axes).
-fn body(a: &mut Arena, m: Id, c: V3, ic: [Id; 6]) -> Body {
+/// The mass properties about the joint-frame origin of a body of mass `m`, centre of mass `c`
+/// and central inertia `ic` (joint-frame axes).
+fn body(a: &mut Arena, m: Id, c: V3, ic: [Id; 6]) -> OriginInertia {
     let h = scale3(a, m, c);
     let sq = c.map(|x| a.mul(x, x));
     let s12 = a.sum(sq[1], sq[2]);
@@ -304,7 +305,7 @@ fn body(a: &mut Arena, m: Id, c: V3, ic: [Id; 6]) -> Body {
         let mcc = a.mul(m, cc);
         io[slot] = a.sub(ic[slot], mcc);
     }
-    Body { m, h, io }
+    OriginInertia { m, h, io }
 }
 
 fn inertia_times(a: &mut Arena, i: &[Id; 6], w: V3) -> V3 {
@@ -316,8 +317,8 @@ fn inertia_times(a: &mut Arena, i: &[Id; 6], w: V3) -> V3 {
 }
 
 struct Model {
-    chain: Chain,
-    bodies: Vec<Body>,
+    chain: JointFrames,
+    bodies: Vec<OriginInertia>,
     trig: Vec<(Id, Id)>,
     gravity: V3,
     /// Joint names, for the notes of the named nodes.
@@ -530,7 +531,7 @@ impl Model {
 pub fn derive(robot: &Robot) -> Dynamics {
     let n = robot.joints.len();
     let mut a = Arena::new();
-    let chain = Chain::new(robot);
+    let chain = JointFrames::new(robot);
     let trig: Vec<(Id, Id)> = (0..n as u32).map(|j| (a.sin(j), a.cos(j))).collect();
     let qd: Vec<Id> = (0..n).map(|i| a.var(Input::Qd(i).var(n))).collect();
     let qdd: Vec<Id> = (0..n).map(|i| a.var(Input::Qdd(i).var(n))).collect();
@@ -567,7 +568,7 @@ pub fn derive(robot: &Robot) -> Dynamics {
             };
             let pij = rotate_inertia(&mut a, &frame.rot, pi);
             let p = body(&mut a, pm, pcj, pij);
-            b = Body {
+            b = OriginInertia {
                 m: a.sum(b.m, p.m),
                 h: add3(&mut a, b.h, p.h),
                 io: [0, 1, 2, 3, 4, 5].map(|k| a.sum(b.io[k], p.io[k])),

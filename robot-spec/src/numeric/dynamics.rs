@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::kinematics::{Chain, WorldBody};
+use super::kinematics::{ChainPose, WorldBody};
 
 fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
@@ -11,12 +11,12 @@ fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 
 /// Column `j` of the linear Jacobian of the centre of mass `p` of a link moved by joint `j`:
 /// `z_j x (p - o_j)`.
-fn jv_column(chain: &Chain, j: usize, p: &Vector3<f64>) -> Vector3<f64> {
+fn jv_column(chain: &ChainPose, j: usize, p: &Vector3<f64>) -> Vector3<f64> {
     chain.z[j].cross(&(p - chain.o[j]))
 }
 
 /// `B = sum_i m_i Jv_i^T Jv_i + Jw_i^T I_i Jw_i` (base-frame inertias), row-major into `b`.
-pub(crate) fn mass_matrix(chain: &Chain, bodies: &[WorldBody], b: &mut [f64]) {
+pub(crate) fn mass_matrix(chain: &ChainPose, bodies: &[WorldBody], b: &mut [f64]) {
     let n = bodies.len();
     b.fill(0.0);
     let mut u = vec![Vector3::zeros(); n];
@@ -37,7 +37,7 @@ pub(crate) fn mass_matrix(chain: &Chain, bodies: &[WorldBody], b: &mut [f64]) {
 /// to a body that joint `k` moves turns about `z_k`, so `dz/dq_k = z_k x z` for directions,
 /// `z_k x (p - o_k)` for points and `[z_k] I - I [z_k]` for base-frame inertia tensors.
 pub(crate) fn mass_matrix_derivative(
-    chain: &Chain,
+    chain: &ChainPose,
     bodies: &[WorldBody],
     k: usize,
     db: &mut [f64],
@@ -99,7 +99,7 @@ pub(crate) fn christoffel(n: usize, db: &[f64], qd: &[f64], c: &mut [f64]) {
 /// Angular velocity of each link and linear velocity of its centre of mass, base
 /// coordinates, by the forward velocity recursion (independent of the Jacobians above).
 pub(crate) fn link_velocities(
-    chain: &Chain,
+    chain: &ChainPose,
     bodies: &[WorldBody],
     qd: &[f64],
 ) -> Vec<(Vector3<f64>, Vector3<f64>)> {
@@ -123,7 +123,7 @@ pub(crate) fn link_velocities(
 /// Recursive Newton-Euler in base coordinates. Gravity enters as an upward acceleration
 /// `-gravity` of the base. Writes `tau` (length n).
 pub(crate) fn rnea(
-    chain: &Chain,
+    chain: &ChainPose,
     bodies: &[WorldBody],
     qd: &[f64],
     qdd: &[f64],
@@ -174,7 +174,7 @@ pub(crate) fn rnea(
 }
 
 /// `E_k = sum_i 1/2 m_i |v_ci|^2 + 1/2 w_i^T I_i w_i` from the link velocities.
-pub(crate) fn kinetic_energy(chain: &Chain, bodies: &[WorldBody], qd: &[f64]) -> f64 {
+pub(crate) fn kinetic_energy(chain: &ChainPose, bodies: &[WorldBody], qd: &[f64]) -> f64 {
     link_velocities(chain, bodies, qd)
         .iter()
         .zip(bodies)

@@ -57,7 +57,7 @@ pub(crate) fn dh_transform(convention: DhConvention, joint: &Joint, q: f64) -> P
 }
 
 /// Geometry of the whole chain at one configuration, all in base coordinates.
-pub(crate) struct Chain {
+pub(crate) struct ChainPose {
     /// `T_0i` for i = 1..n (index i-1): the frame link i is attached to.
     pub frames: Vec<Pose3>,
     /// Unit axis of joint i (index i-1).
@@ -68,7 +68,7 @@ pub(crate) struct Chain {
 }
 
 /// Frames and joint axes of `robot` at `q` (`q.len()` must be the joint count).
-pub(crate) fn chain(robot: &Robot, q: &[f64]) -> Chain {
+pub(crate) fn chain(robot: &Robot, q: &[f64]) -> ChainPose {
     let n = robot.joints.len();
     let mut frames = Vec::with_capacity(n);
     let mut z = Vec::with_capacity(n);
@@ -87,12 +87,12 @@ pub(crate) fn chain(robot: &Robot, q: &[f64]) -> Chain {
         frames.push(next);
         t = next;
     }
-    Chain { frames, z, o }
+    ChainPose { frames, z, o }
 }
 
 /// A rigid body in the coordinates of the frame it is attached to.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Body {
+pub(crate) struct LocalBody {
     pub mass: f64,
     /// Centre of mass, m.
     pub com: Vector3<f64>,
@@ -109,9 +109,9 @@ fn steiner(m: f64, d: &Vector3<f64>) -> Matrix3<f64> {
     (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * m
 }
 
-impl Body {
-    pub fn from_parts(mass: f64, com: [f64; 3], inertia: &Inertia) -> Body {
-        Body {
+impl LocalBody {
+    pub fn from_parts(mass: f64, com: [f64; 3], inertia: &Inertia) -> LocalBody {
+        LocalBody {
             mass,
             com: Vector3::from(com),
             inertia: inertia_matrix(inertia),
@@ -119,7 +119,7 @@ impl Body {
     }
 
     /// The single rigid body made of `self` and `other` (both in the same frame).
-    pub fn merge(&self, other: &Body) -> Body {
+    pub fn merge(&self, other: &LocalBody) -> LocalBody {
         let mass = self.mass + other.mass;
         let com = if mass > 0.0 {
             (self.com * self.mass + other.com * other.mass) / mass
@@ -131,21 +131,21 @@ impl Body {
             + steiner(self.mass, &(self.com - com))
             + other.inertia
             + steiner(other.mass, &(other.com - com));
-        Body { mass, com, inertia }
+        LocalBody { mass, com, inertia }
     }
 }
 
 /// The link bodies, base to tool, with the payload merged into the last one.
-pub(crate) fn bodies(robot: &Robot, payload: &Payload) -> Vec<Body> {
-    let mut out: Vec<Body> = robot
+pub(crate) fn bodies(robot: &Robot, payload: &Payload) -> Vec<LocalBody> {
+    let mut out: Vec<LocalBody> = robot
         .joints
         .iter()
-        .map(|j| Body::from_parts(j.link.mass, j.link.com, &j.link.inertia))
+        .map(|j| LocalBody::from_parts(j.link.mass, j.link.com, &j.link.inertia))
         .collect();
     if let Some(last) = out.last_mut()
         && !payload.is_none()
     {
-        *last = last.merge(&Body::from_parts(
+        *last = last.merge(&LocalBody::from_parts(
             payload.mass,
             payload.com,
             &payload.inertia,
@@ -164,7 +164,7 @@ pub(crate) struct WorldBody {
     pub inertia: Matrix3<f64>,
 }
 
-pub(crate) fn world_bodies(chain: &Chain, bodies: &[Body]) -> Vec<WorldBody> {
+pub(crate) fn world_bodies(chain: &ChainPose, bodies: &[LocalBody]) -> Vec<WorldBody> {
     chain
         .frames
         .iter()

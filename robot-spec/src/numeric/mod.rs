@@ -50,7 +50,7 @@ use robot_core::{
 };
 
 use crate::model::Robot;
-use kinematics::{Chain, WorldBody};
+use kinematics::{ChainPose, WorldBody};
 
 /// An error of [`NumericModel::mass_matrix_derivative`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -114,7 +114,7 @@ impl NumericModel {
         &self,
         q: &[f64],
         payload: &Payload,
-    ) -> Result<(Chain, Vec<WorldBody>), DimensionError> {
+    ) -> Result<(ChainPose, Vec<WorldBody>), DimensionError> {
         check_len("q", q.len(), self.robot.dof())?;
         let chain = kinematics::chain(&self.robot, q);
         let bodies = kinematics::world_bodies(&chain, &kinematics::bodies(&self.robot, payload));
@@ -168,7 +168,7 @@ impl NumericModel {
         Ok(self.tcp_point(&chain).into())
     }
 
-    fn tcp_point(&self, chain: &Chain) -> Vector3<f64> {
+    fn tcp_point(&self, chain: &ChainPose) -> Vector3<f64> {
         match chain.frames.last() {
             Some(f) => f.p + f.r * Vector3::from(self.robot.tcp),
             None => Vector3::from(self.robot.tcp),

@@ -35,7 +35,7 @@ use nalgebra::{Matrix3, Vector3};
 use robot_core::{DimensionError, Payload, RobotDynamics, check_len};
 
 use super::NumericModel;
-use super::kinematics::{self, Body};
+use super::kinematics::{self, LocalBody};
 
 /// Parameters per joint: 10 inertial, rotor inertia, viscous and Coulomb friction.
 pub const PER_JOINT: usize = 13;
@@ -54,7 +54,7 @@ pub const FC: usize = 12;
 
 /// The 10 inertial parameters of a body (mass, first moment and inertia about the frame
 /// origin, frame axes).
-fn inertial(b: &Body) -> [f64; 10] {
+fn inertial(b: &LocalBody) -> [f64; 10] {
     let c = b.com;
     let m = b.mass;
     let io = b.inertia + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m;
