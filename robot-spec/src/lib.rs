@@ -3,6 +3,8 @@
 //!
 //! The pipeline, one module per phase:
 //! - [`parse`]: YAML text to a raw, span-carrying description;
+//! - [`schema`]: the file format as data (one table per mapping: fields, kinds, units,
+//!   required, defaults, docs), which drives the field checks and the messages;
 //! - [`validate`]: raw description to a checked [`Robot`] (SI units, all physics checks),
 //!   reporting every problem with file, line, column and key path ([`error`]);
 //! - [`numeric`]: the numeric reference model of any [`Robot`], built at run time;
@@ -23,10 +25,11 @@ pub mod error;
 pub mod model;
 pub mod numeric;
 pub mod parse;
+pub mod schema;
 pub mod sym;
 pub mod validate;
 
-pub use error::{SpecError, SpecErrors};
+pub use error::{Source, Span, SpecError, SpecErrors};
 pub use model::{DhConvention, Joint, Link, Pose, Robot};
 pub use robot_core::{
     Cabinet, DcLink, Drive, Inertia, Inverter, JointFriction, JointLimits, Motor, Payload,

@@ -31,11 +31,13 @@ use robot_core::{
 };
 use serde_saphyr::Spanned;
 
-use crate::error::{SpecError, SpecErrors, clip, num};
+use crate::error::{Source, Span, SpecError, SpecErrors, clip, num};
 use crate::model::{DhConvention, Joint, Link, Pose, Robot};
 use crate::parse::{
-    MAX_JOINTS, RawConvention, RawDcLink, RawInertia, RawInverter, RawRobot, RawVec,
+    MAX_JOINTS, RawCabinet, RawConvention, RawDcLink, RawDrive, RawFriction, RawInertia,
+    RawInverter, RawJoint, RawLink, RawMap, RawMotor, RawPayload, RawRobot, RawVec,
 };
+use crate::schema::robot::ROBOT;
 
 /// Relative tolerance of the inertia checks, as a fraction of the tensor's trace. Inertia data
 /// is usually given to about six significant digits, so a tensor that is exactly on the
@@ -62,6 +64,15 @@ const KEYWORDS: &[&str] = &[
     "override", "priv", "try", "typeof", "unsized", "virtual", "yield",
 ];
 
+/// The unit of the value at `path` (`joints[1].drive.motor.rs` -> `ohm`), from the format's
+/// tables; `""` for a unitless value.
+fn unit_at(path: &str) -> &'static str {
+    let field = path
+        .strip_suffix(']')
+        .and_then(|p| p.rfind('[').map(|i| &path[..i]));
+    crate::schema::field_at(&ROBOT, field.unwrap_or(path)).map_or("", |f| f.unit)
+}
+
 /// Collects errors with positions while walking the raw description.
 struct Checker<'a> {
     file: &'a str,
@@ -70,15 +81,17 @@ struct Checker<'a> {
 }
 
 impl Checker<'_> {
+    fn source(&self) -> Source<'_> {
+        Source {
+            file: self.file,
+            text: self.text,
+        }
+    }
+
     fn error<T>(&mut self, at: &Spanned<T>, path: &str, message: String, help: Option<&str>) {
-        let loc = &at.referenced;
-        let (line, column) = (loc.line() as usize, loc.column() as usize);
         self.errors.push(SpecError::at(
-            self.file,
-            self.text,
-            line,
-            column,
-            loc.span().len() as usize,
+            &self.source(),
+            Span::of(&at.referenced),
             path,
             message,
             help.map(str::to_owned),
@@ -87,7 +100,7 @@ impl Checker<'_> {
 
     /// The value if finite and not written with an ambiguous leading zero, else an error and
     /// `None`.
-    fn finite(&mut self, v: &Spanned<f64>, path: &str, unit: &str) -> Option<f64> {
+    fn finite(&mut self, v: &Spanned<f64>, path: &str) -> Option<f64> {
         if let Some(token) = leading_zero_integer(self.text, &v.defined) {
             let digits = token
                 .trim_start_matches(['+', '-'])
@@ -111,13 +124,9 @@ impl Checker<'_> {
                 }
                 None => format!("write `{sign}{decimal}`"),
             };
-            let loc = &v.defined;
             self.errors.push(SpecError::at(
-                self.file,
-                self.text,
-                loc.line() as usize,
-                loc.column() as usize,
-                loc.span().len() as usize,
+                &self.source(),
+                Span::of(&v.defined),
                 path,
                 format!(
                     "`{}` has a leading zero: YAML 1.2 reads {sign}{decimal}, YAML 1.1 readers \
@@ -131,6 +140,7 @@ impl Checker<'_> {
         if v.value.is_finite() {
             Some(v.value)
         } else {
+            let unit = unit_at(path);
             self.error(
                 v,
                 path,
@@ -150,12 +160,11 @@ impl Checker<'_> {
         &mut self,
         v: &Spanned<f64>,
         path: &str,
-        unit: &str,
         ok: fn(f64) -> bool,
         requirement: &str,
         help: &str,
     ) -> Option<f64> {
-        let x = self.finite(v, path, unit)?;
+        let x = self.finite(v, path)?;
         if ok(x) {
             Some(x)
         } else {
@@ -169,26 +178,20 @@ impl Checker<'_> {
         }
     }
 
-    fn positive(&mut self, v: &Spanned<f64>, path: &str, unit: &str, help: &str) -> Option<f64> {
-        self.check(v, path, unit, |x| x > 0.0, "must be positive", help)
+    fn positive(&mut self, v: &Spanned<f64>, path: &str, help: &str) -> Option<f64> {
+        self.check(v, path, |x| x > 0.0, "must be positive", help)
     }
 
-    fn non_negative(
-        &mut self,
-        v: &Spanned<f64>,
-        path: &str,
-        unit: &str,
-        help: &str,
-    ) -> Option<f64> {
-        self.check(v, path, unit, |x| x >= 0.0, "must not be negative", help)
+    fn non_negative(&mut self, v: &Spanned<f64>, path: &str, help: &str) -> Option<f64> {
+        self.check(v, path, |x| x >= 0.0, "must not be negative", help)
     }
 
     /// A list of exactly `n` finite numbers.
-    fn vector(&mut self, v: &RawVec, path: &str, n: usize, unit: &str) -> Option<Vec<f64>> {
+    fn vector(&mut self, v: &RawVec, path: &str, n: usize) -> Option<Vec<f64>> {
         let mut out = Vec::with_capacity(v.value.len());
         let mut ok = true;
         for (i, x) in v.value.iter().enumerate() {
-            match self.finite(x, &format!("{path}[{i}]"), unit) {
+            match self.finite(x, &format!("{path}[{i}]")) {
                 Some(x) => out.push(x),
                 None => ok = false,
             }
@@ -199,8 +202,9 @@ impl Checker<'_> {
                 path,
                 format!("must have {n} values, found {}", v.value.len()),
                 Some(&format!(
-                    "write it as `[{}]` in {unit}",
-                    vec!["0.0"; n].join(", ")
+                    "write it as `[{}]` in {}",
+                    vec!["0.0"; n].join(", "),
+                    unit_at(path)
                 )),
             );
             ok = false;
@@ -208,8 +212,8 @@ impl Checker<'_> {
         ok.then_some(out)
     }
 
-    fn vec3(&mut self, v: &RawVec, path: &str, unit: &str) -> Option<[f64; 3]> {
-        self.vector(v, path, 3, unit).map(|v| [v[0], v[1], v[2]])
+    fn vec3(&mut self, v: &RawVec, path: &str) -> Option<[f64; 3]> {
+        self.vector(v, path, 3).map(|v| [v[0], v[1], v[2]])
     }
 
     /// An inertia tensor about the centre of mass of a body of mass `mass`.
@@ -220,7 +224,6 @@ impl Checker<'_> {
         mass: Option<f64>,
     ) -> Option<Inertia> {
         let r = &raw.value;
-        let unit = "kg m^2";
         let entries = [
             ("xx", &r.xx),
             ("yy", &r.yy),
@@ -232,7 +235,7 @@ impl Checker<'_> {
         let mut v = [0.0; 6];
         let mut ok = true;
         for (k, (name, x)) in entries.iter().enumerate() {
-            match self.finite(x, &format!("{path}.{name}"), unit) {
+            match self.finite(x, &format!("{path}.{name}")) {
                 Some(x) => v[k] = x,
                 None => ok = false,
             }
@@ -329,20 +332,17 @@ impl Checker<'_> {
         let v_threshold = self.non_negative(
             &r.v_threshold,
             &format!("{path}.v_threshold"),
-            "V",
             "the threshold voltage of a conducting device in V (about 1 V for an IGBT), 0 if unknown",
         );
         let r_on = self.non_negative(
             &r.r_on,
             &format!("{path}.r_on"),
-            "ohm",
             "the on-state resistance of a conducting device in ohm, 0 if unknown",
         );
         let switching_energy = match &r.switching_energy {
             Some(e) => self.non_negative(
                 e,
                 &format!("{path}.switching_energy"),
-                "J/A",
                 "the switching energy (turn-on plus turn-off) per ampere of switched current in J/A",
             ),
             None => Some(0.0),
@@ -351,7 +351,6 @@ impl Checker<'_> {
             Some(f) => self.positive(
                 f,
                 &format!("{path}.switching_frequency"),
-                "Hz",
                 "the PWM switching frequency in Hz, e.g. 8000",
             ),
             None => match (&r.switching_energy, switching_energy) {
@@ -486,63 +485,56 @@ fn given_and_valid(v: Option<Option<f64>>) -> Option<Option<f64>> {
     }
 }
 
-/// Checks `raw` (parsed from `text`, the contents of `file`) and builds the [`Robot`].
-///
-/// Returns every problem found, sorted in file order.
-pub fn validate(raw: &RawRobot, text: &str, file: &str) -> Result<Robot, SpecErrors> {
-    let mut c = Checker {
-        file,
-        text,
-        errors: Vec::new(),
-    };
-    c.robot_name(&raw.name);
-    let convention = match raw.dh_convention.value {
-        RawConvention::Standard => DhConvention::Standard,
-        RawConvention::Modified => DhConvention::Modified,
-    };
-    let gravity = match &raw.gravity {
-        Some(g) => c.vec3(g, "gravity", "m/s^2").unwrap_or(DEFAULT_GRAVITY),
-        None => DEFAULT_GRAVITY,
-    };
-
-    let joints_raw = &raw.joints.value;
-    if joints_raw.is_empty() {
-        c.error(
-            &raw.joints,
-            "joints",
-            "a robot needs at least one joint, found none".to_owned(),
-            Some("list the joints base to tool, each with `name`, `a`, `alpha`, `d` and `link`"),
-        );
-    } else if joints_raw.len() > MAX_JOINTS {
-        c.error(
-            &raw.joints,
-            "joints",
-            format!(
-                "too many joints: {}, at most {MAX_JOINTS} are supported",
-                joints_raw.len()
-            ),
-            Some("the generated closed-form code grows quickly with the joint count"),
-        );
+/// The sections of a description, one method each; every method reports the problems of its
+/// section and returns the checked value, or `None` when something in it is wrong.
+impl Checker<'_> {
+    /// The joint list: its length, then each joint.
+    fn joints(&mut self, raw: &Spanned<Vec<Spanned<RawJoint>>>) -> Vec<Joint> {
+        let joints_raw = &raw.value;
+        if joints_raw.is_empty() {
+            self.error(
+                raw,
+                "joints",
+                "a robot needs at least one joint, found none".to_owned(),
+                Some(
+                    "list the joints base to tool, each with `name`, `a`, `alpha`, `d` and `link`",
+                ),
+            );
+        } else if joints_raw.len() > MAX_JOINTS {
+            self.error(
+                raw,
+                "joints",
+                format!(
+                    "too many joints: {}, at most {MAX_JOINTS} are supported",
+                    joints_raw.len()
+                ),
+                Some("the generated closed-form code grows quickly with the joint count"),
+            );
+        }
+        (0..joints_raw.len().min(MAX_JOINTS))
+            .filter_map(|i| self.joint(joints_raw, i))
+            .collect()
     }
 
-    let mut joints = Vec::with_capacity(joints_raw.len().min(MAX_JOINTS));
-    for (i, sj) in joints_raw.iter().enumerate().take(MAX_JOINTS) {
+    /// Joint `i` of `joints_raw`: name (unique), DH parameters, limits, link, drive, friction.
+    fn joint(&mut self, joints_raw: &[Spanned<RawJoint>], i: usize) -> Option<Joint> {
+        let sj = &joints_raw[i];
         let j = &sj.value;
         let p = format!("joints[{i}]");
         if j.name.value.trim().is_empty() {
-            c.error(
+            self.error(
                 &j.name,
                 &format!("{p}.name"),
                 "joint name is empty".to_owned(),
                 Some("give each joint a name, e.g. `a1`"),
             );
         } else if let Some((message, help)) = name_problem(&j.name.value, "joint") {
-            c.error(&j.name, &format!("{p}.name"), message, Some(&help));
+            self.error(&j.name, &format!("{p}.name"), message, Some(&help));
         } else if let Some(k) = joints_raw[..i]
             .iter()
             .position(|o| o.value.name.value == j.name.value)
         {
-            c.error(
+            self.error(
                 &j.name,
                 &format!("{p}.name"),
                 format!(
@@ -552,22 +544,53 @@ pub fn validate(raw: &RawRobot, text: &str, file: &str) -> Result<Robot, SpecErr
                 Some("joint names must be unique"),
             );
         }
-        let a = c.finite(&j.a, &format!("{p}.a"), "m");
-        let alpha = c.finite(&j.alpha, &format!("{p}.alpha"), "rad");
-        let d = c.finite(&j.d, &format!("{p}.d"), "m");
+        let a = self.finite(&j.a, &format!("{p}.a"));
+        let alpha = self.finite(&j.alpha, &format!("{p}.alpha"));
+        let d = self.finite(&j.d, &format!("{p}.d"));
         let theta_offset = match &j.theta_offset {
-            Some(t) => c.finite(t, &format!("{p}.theta_offset"), "rad"),
+            Some(t) => self.finite(t, &format!("{p}.theta_offset")),
             None => Some(0.0),
         };
+        let limits = self.limits(j, &p);
+        let (mass, com, inertia) = self.link(&j.link, &format!("{p}.link"));
+        let drive = j
+            .drive
+            .as_ref()
+            .map(|sd| self.drive(sd, &format!("{p}.drive")));
+        let friction = self.friction(j.friction.as_ref(), &format!("{p}.friction"));
+        let (a, alpha, d, theta_offset, mass, com, inertia, friction) = (
+            a?,
+            alpha?,
+            d?,
+            theta_offset?,
+            mass?,
+            com?,
+            inertia?,
+            friction?,
+        );
+        Some(Joint {
+            name: j.name.value.clone(),
+            a,
+            alpha,
+            d,
+            theta_offset,
+            limits,
+            link: Link { mass, com, inertia },
+            drive: drive.flatten(),
+            friction,
+        })
+    }
 
+    /// `q_limits`, `qd_max`, `qdd_max` of joint `p` (a wrong limit is reported and left out).
+    fn limits(&mut self, j: &RawJoint, p: &str) -> JointLimits {
         let q = match &j.q_limits {
             None => None,
             Some(ql) => {
                 let path = format!("{p}.q_limits");
-                match c.vector(ql, &path, 2, "rad") {
+                match self.vector(ql, &path, 2) {
                     Some(v) if v[0] < v[1] => Some([v[0], v[1]]),
                     Some(v) => {
-                        c.error(
+                        self.error(
                             ql,
                             &path,
                             format!(
@@ -583,194 +606,213 @@ pub fn validate(raw: &RawRobot, text: &str, file: &str) -> Result<Robot, SpecErr
             }
         };
         let qd_max = j.qd_max.as_ref().and_then(|v| {
-            c.positive(
+            self.positive(
                 v,
                 &format!("{p}.qd_max"),
-                "rad/s",
                 "the joint speed limit is a magnitude in rad/s",
             )
         });
         let qdd_max = j.qdd_max.as_ref().and_then(|v| {
-            c.positive(
+            self.positive(
                 v,
                 &format!("{p}.qdd_max"),
-                "rad/s^2",
                 "the joint acceleration limit is a magnitude in rad/s^2",
             )
         });
+        JointLimits { q, qd_max, qdd_max }
+    }
 
-        let l = &j.link.value;
-        let lp = format!("{p}.link");
-        let mass = c.check(
+    /// A link's mass, centre of mass and inertia tensor.
+    #[allow(clippy::type_complexity)]
+    fn link(
+        &mut self,
+        raw: &Spanned<RawLink>,
+        lp: &str,
+    ) -> (Option<f64>, Option<[f64; 3]>, Option<Inertia>) {
+        let l = &raw.value;
+        let mass = self.check(
             &l.mass,
             &format!("{lp}.mass"),
-            "kg",
             |m| m >= 0.0,
             "mass must not be negative",
             "a link's mass is in kg; use 0 only for a massless link with zero inertia",
         );
-        let com = c.vec3(&l.com, &format!("{lp}.com"), "m");
-        let inertia = c.inertia(&l.inertia, &format!("{lp}.inertia"), mass);
+        let com = self.vec3(&l.com, &format!("{lp}.com"));
+        let inertia = self.inertia(&l.inertia, &format!("{lp}.inertia"), mass);
+        (mass, com, inertia)
+    }
 
-        let drive = j.drive.as_ref().map(|sd| {
-            let dr = &sd.value;
-            let dp = format!("{p}.drive");
-            let gear_ratio = c.check(
-                &dr.gear_ratio,
-                &format!("{dp}.gear_ratio"),
-                "",
-                |x| x != 0.0,
-                "gear ratio must not be zero",
-                "the gear ratio is motor revolutions per joint revolution (its sign gives the \
-                 direction), e.g. 121",
-            );
-            let gear_efficiency = match &dr.gear_efficiency {
-                Some(e) => c.check(
-                    e,
-                    &format!("{dp}.gear_efficiency"),
-                    "",
-                    |x| x > 0.0 && x <= 1.0,
-                    "gear efficiency must be in (0, 1]",
-                    "1 is an ideal gear; typical harmonic and cycloidal gears are 0.7 to 0.9",
-                ),
-                None => Some(1.0),
-            };
-            let gear_efficiency_backward = match &dr.gear_efficiency_backward {
-                Some(e) => c.check(
-                    e,
-                    &format!("{dp}.gear_efficiency_backward"),
-                    "",
-                    |x| x > 0.0 && x <= 1.0,
-                    "backward gear efficiency must be in (0, 1]",
-                    "the efficiency when the load drives the motor; 1 is an ideal gear, leave it \
-                     out to use `gear_efficiency`",
-                ),
-                None => gear_efficiency,
-            };
-            let inverter = dr
-                .inverter
-                .as_ref()
-                .map(|inv| c.inverter(inv, &format!("{dp}.inverter")));
-            let m = &dr.motor.value;
-            let mp = format!("{dp}.motor");
-            let pole_pairs = {
-                let path = format!("{mp}.pole_pairs");
-                c.finite(&m.pole_pairs, &path, "").and_then(|x| {
-                    if x >= 1.0 && x.fract() == 0.0 && x <= f64::from(MAX_POLE_PAIRS) {
-                        Some(x as u32)
-                    } else {
-                        c.error(
-                            &m.pole_pairs,
-                            &path,
-                            format!(
-                                "pole pairs must be a positive integer at most {MAX_POLE_PAIRS}, \
-                                 found {}",
-                                num(x)
-                            ),
-                            Some("the number of pole pairs p (electrical speed = p times mechanical speed), e.g. 4"),
-                        );
-                        None
-                    }
-                })
-            };
-            let rs = c.positive(&m.rs, &format!("{mp}.rs"), "ohm", "the phase resistance in ohm, e.g. 0.6");
-            let ld = c.positive(&m.ld, &format!("{mp}.ld"), "H", "the d-axis inductance in H, e.g. 0.003");
-            let lq = c.positive(&m.lq, &format!("{mp}.lq"), "H", "the q-axis inductance in H, e.g. 0.003");
-            let psi_m = c.positive(
-                &m.psi_m,
-                &format!("{mp}.psi_m"),
-                "Wb",
-                "the permanent-magnet flux linkage in Wb, e.g. 0.1",
-            );
-            let jm = c.non_negative(&m.j, &format!("{mp}.j"), "kg m^2", "the rotor inertia in kg m^2");
-            let b = c.non_negative(
-                &m.b,
-                &format!("{mp}.b"),
-                "N m s/rad",
-                "viscous friction at the motor shaft in N m s/rad",
-            );
-            let tau_c = match &m.tau_c {
-                Some(t) => c.non_negative(
-                    t,
-                    &format!("{mp}.tau_c"),
-                    "N m",
-                    "Coulomb friction at the motor shaft is a magnitude in N m",
-                ),
-                None => Some(0.0),
-            };
-            let i_max = m.i_max.as_ref().map(|v| {
-                c.positive(v, &format!("{mp}.i_max"), "A", "the peak phase current in A")
-            });
-            let speed_max = m.speed_max.as_ref().map(|v| {
-                c.positive(v, &format!("{mp}.speed_max"), "rad/s", "the rotor speed limit in rad/s")
-            });
-            let winding_temperature = match &m.winding_temperature {
-                Some(t) => c.check(
-                    t,
-                    &format!("{mp}.winding_temperature"),
-                    "C",
-                    |x| (-50.0..=250.0).contains(&x),
-                    "winding temperature must be in [-50, 250] C",
-                    "the temperature of the winding in degrees C (`rs` is given at 20 C); \
-                     class H insulation allows 180 C",
-                ),
-                None => Some(Motor::REFERENCE_TEMPERATURE),
-            };
-            let copper_coefficient = match &m.copper_coefficient {
-                Some(a) => c.check(
-                    a,
-                    &format!("{mp}.copper_coefficient"),
-                    "1/K",
-                    |x| (0.0..=0.01).contains(&x),
-                    "copper coefficient must be in [0, 0.01] 1/K",
-                    "the temperature coefficient of the winding resistance in 1/K; annealed \
-                     copper is 0.00393 (the default)",
-                ),
-                None => Some(Motor::COPPER_COEFFICIENT),
-            };
-            Some(Drive {
-                gear_ratio: gear_ratio?,
-                gear_efficiency: gear_efficiency?,
-                gear_efficiency_backward: gear_efficiency_backward?,
-                inverter: match inverter {
-                    None => None,
-                    Some(checked) => Some(checked?),
-                },
-                motor: Motor {
-                    pole_pairs: pole_pairs?,
-                    rs: rs?,
-                    ld: ld?,
-                    lq: lq?,
-                    psi_m: psi_m?,
-                    j: jm?,
-                    b: b?,
-                    tau_c: tau_c?,
-                    i_max: given_and_valid(i_max)?,
-                    speed_max: given_and_valid(speed_max)?,
-                    winding_temperature: winding_temperature?,
-                    copper_coefficient: copper_coefficient?,
-                },
+    /// A drive: gear ratio and efficiencies, inverter, motor.
+    fn drive(&mut self, sd: &Spanned<RawDrive>, dp: &str) -> Option<Drive> {
+        let dr = &sd.value;
+        let gear_ratio = self.check(
+            &dr.gear_ratio,
+            &format!("{dp}.gear_ratio"),
+            |x| x != 0.0,
+            "gear ratio must not be zero",
+            "the gear ratio is motor revolutions per joint revolution (its sign gives the \
+             direction), e.g. 121",
+        );
+        let gear_efficiency = match &dr.gear_efficiency {
+            Some(e) => self.check(
+                e,
+                &format!("{dp}.gear_efficiency"),
+                |x| x > 0.0 && x <= 1.0,
+                "gear efficiency must be in (0, 1]",
+                "1 is an ideal gear; typical harmonic and cycloidal gears are 0.7 to 0.9",
+            ),
+            None => Some(1.0),
+        };
+        let gear_efficiency_backward = match &dr.gear_efficiency_backward {
+            Some(e) => self.check(
+                e,
+                &format!("{dp}.gear_efficiency_backward"),
+                |x| x > 0.0 && x <= 1.0,
+                "backward gear efficiency must be in (0, 1]",
+                "the efficiency when the load drives the motor; 1 is an ideal gear, leave it \
+                 out to use `gear_efficiency`",
+            ),
+            None => gear_efficiency,
+        };
+        let inverter = dr
+            .inverter
+            .as_ref()
+            .map(|inv| self.inverter(inv, &format!("{dp}.inverter")));
+        let motor = self.motor(&dr.motor.value, &format!("{dp}.motor"));
+        Some(Drive {
+            gear_ratio: gear_ratio?,
+            gear_efficiency: gear_efficiency?,
+            gear_efficiency_backward: gear_efficiency_backward?,
+            inverter: match inverter {
+                None => None,
+                Some(checked) => Some(checked?),
+            },
+            motor: motor?,
+        })
+    }
+
+    /// A motor's constants.
+    fn motor(&mut self, m: &RawMotor, mp: &str) -> Option<Motor> {
+        let pole_pairs = {
+            let path = format!("{mp}.pole_pairs");
+            self.finite(&m.pole_pairs, &path).and_then(|x| {
+                if x >= 1.0 && x.fract() == 0.0 && x <= f64::from(MAX_POLE_PAIRS) {
+                    Some(x as u32)
+                } else {
+                    self.error(
+                        &m.pole_pairs,
+                        &path,
+                        format!(
+                            "pole pairs must be a positive integer at most {MAX_POLE_PAIRS}, \
+                             found {}",
+                            num(x)
+                        ),
+                        Some("the number of pole pairs p (electrical speed = p times mechanical speed), e.g. 4"),
+                    );
+                    None
+                }
             })
+        };
+        let rs = self.positive(
+            &m.rs,
+            &format!("{mp}.rs"),
+            "the phase resistance in ohm, e.g. 0.6",
+        );
+        let ld = self.positive(
+            &m.ld,
+            &format!("{mp}.ld"),
+            "the d-axis inductance in H, e.g. 0.003",
+        );
+        let lq = self.positive(
+            &m.lq,
+            &format!("{mp}.lq"),
+            "the q-axis inductance in H, e.g. 0.003",
+        );
+        let psi_m = self.positive(
+            &m.psi_m,
+            &format!("{mp}.psi_m"),
+            "the permanent-magnet flux linkage in Wb, e.g. 0.1",
+        );
+        let jm = self.non_negative(&m.j, &format!("{mp}.j"), "the rotor inertia in kg m^2");
+        let b = self.non_negative(
+            &m.b,
+            &format!("{mp}.b"),
+            "viscous friction at the motor shaft in N m s/rad",
+        );
+        let tau_c = match &m.tau_c {
+            Some(t) => self.non_negative(
+                t,
+                &format!("{mp}.tau_c"),
+                "Coulomb friction at the motor shaft is a magnitude in N m",
+            ),
+            None => Some(0.0),
+        };
+        let i_max = m
+            .i_max
+            .as_ref()
+            .map(|v| self.positive(v, &format!("{mp}.i_max"), "the peak phase current in A"));
+        let speed_max = m.speed_max.as_ref().map(|v| {
+            self.positive(
+                v,
+                &format!("{mp}.speed_max"),
+                "the rotor speed limit in rad/s",
+            )
         });
+        let winding_temperature = match &m.winding_temperature {
+            Some(t) => self.check(
+                t,
+                &format!("{mp}.winding_temperature"),
+                |x| (-50.0..=250.0).contains(&x),
+                "winding temperature must be in [-50, 250] C",
+                "the temperature of the winding in degrees C (`rs` is given at 20 C); \
+                 class H insulation allows 180 C",
+            ),
+            None => Some(Motor::REFERENCE_TEMPERATURE),
+        };
+        let copper_coefficient = match &m.copper_coefficient {
+            Some(a) => self.check(
+                a,
+                &format!("{mp}.copper_coefficient"),
+                |x| (0.0..=0.01).contains(&x),
+                "copper coefficient must be in [0, 0.01] 1/K",
+                "the temperature coefficient of the winding resistance in 1/K; annealed \
+                 copper is 0.00393 (the default)",
+            ),
+            None => Some(Motor::COPPER_COEFFICIENT),
+        };
+        Some(Motor {
+            pole_pairs: pole_pairs?,
+            rs: rs?,
+            ld: ld?,
+            lq: lq?,
+            psi_m: psi_m?,
+            j: jm?,
+            b: b?,
+            tau_c: tau_c?,
+            i_max: given_and_valid(i_max)?,
+            speed_max: given_and_valid(speed_max)?,
+            winding_temperature: winding_temperature?,
+            copper_coefficient: copper_coefficient?,
+        })
+    }
 
-        let friction = match &j.friction {
+    /// Joint-side friction (none when not given).
+    fn friction(&mut self, raw: Option<&Spanned<RawFriction>>, fp: &str) -> Option<JointFriction> {
+        match raw {
             None => Some(JointFriction::ZERO),
             Some(f) => {
-                let fp = format!("{p}.friction");
                 let coulomb = match &f.value.coulomb {
-                    Some(v) => c.non_negative(
+                    Some(v) => self.non_negative(
                         v,
                         &format!("{fp}.coulomb"),
-                        "N m",
                         "joint-side Coulomb friction is a magnitude in N m",
                     ),
                     None => Some(0.0),
                 };
                 let viscous = match &f.value.viscous {
-                    Some(v) => c.non_negative(
+                    Some(v) => self.non_negative(
                         v,
                         &format!("{fp}.viscous"),
-                        "N m s/rad",
                         "joint-side viscous friction is a coefficient in N m s/rad, >= 0",
                     ),
                     None => Some(0.0),
@@ -779,164 +821,173 @@ pub fn validate(raw: &RawRobot, text: &str, file: &str) -> Result<Robot, SpecErr
                     .zip(viscous)
                     .map(|(coulomb, viscous)| JointFriction { coulomb, viscous })
             }
-        };
-
-        if let (
-            Some(a),
-            Some(alpha),
-            Some(d),
-            Some(theta_offset),
-            Some(mass),
-            Some(com),
-            Some(inertia),
-            Some(friction),
-        ) = (a, alpha, d, theta_offset, mass, com, inertia, friction)
-        {
-            joints.push(Joint {
-                name: j.name.value.clone(),
-                a,
-                alpha,
-                d,
-                theta_offset,
-                limits: JointLimits { q, qd_max, qdd_max },
-                link: Link { mass, com, inertia },
-                drive: drive.flatten(),
-                friction,
-            });
         }
     }
 
-    let cabinet = match &raw.cabinet {
-        None => Cabinet::default(),
-        Some(cab) => Cabinet {
-            dc_bus: cab.value.dc_bus.as_ref().and_then(|v| {
-                c.positive(
-                    v,
-                    "cabinet.dc_bus",
-                    "V",
-                    "the DC bus voltage in V, e.g. 560",
-                )
-            }),
-            auxiliary_power: cab
-                .value
-                .auxiliary_power
-                .as_ref()
-                .and_then(|v| {
-                    c.non_negative(
+    /// The cabinet (the defaults when not given).
+    fn cabinet(&mut self, raw: Option<&Spanned<RawCabinet>>) -> Cabinet {
+        match raw {
+            None => Cabinet::default(),
+            Some(cab) => Cabinet {
+                dc_bus: cab.value.dc_bus.as_ref().and_then(|v| {
+                    self.positive(
                         v,
-                        "cabinet.auxiliary_power",
-                        "W",
-                        "the constant power of controller and electronics in W (0 if unknown)",
+                        "cabinet.dc_bus",
+                        "the DC bus voltage in V, e.g. 560",
                     )
-                })
-                .unwrap_or(0.0),
-            dc_link: match cab.value.dc_link.as_ref().map(|l| l.value) {
-                None | Some(RawDcLink::Shared) => DcLink::Shared,
-                Some(RawDcLink::PerDrive) => DcLink::PerDrive,
+                }),
+                auxiliary_power: cab
+                    .value
+                    .auxiliary_power
+                    .as_ref()
+                    .and_then(|v| {
+                        self.non_negative(
+                            v,
+                            "cabinet.auxiliary_power",
+                            "the constant power of controller and electronics in W (0 if unknown)",
+                        )
+                    })
+                    .unwrap_or(0.0),
+                dc_link: match cab.value.dc_link.as_ref().map(|l| l.value) {
+                    None | Some(RawDcLink::Shared) => DcLink::Shared,
+                    Some(RawDcLink::PerDrive) => DcLink::PerDrive,
+                },
+                supply_efficiency: cab
+                    .value
+                    .supply_efficiency
+                    .as_ref()
+                    .and_then(|v| {
+                        self.check(
+                            v,
+                            "cabinet.supply_efficiency",
+                            |x| x > 0.0 && x <= 1.0,
+                            "supply efficiency must be in (0, 1]",
+                            "the efficiency of the rectifier / power supply between grid and DC link; \
+                             1 is loss-free, typical supplies are 0.95 to 0.98",
+                        )
+                    })
+                    .unwrap_or(1.0),
             },
-            supply_efficiency: cab
-                .value
-                .supply_efficiency
-                .as_ref()
-                .and_then(|v| {
-                    c.check(
-                        v,
-                        "cabinet.supply_efficiency",
-                        "",
-                        |x| x > 0.0 && x <= 1.0,
-                        "supply efficiency must be in (0, 1]",
-                        "the efficiency of the rectifier / power supply between grid and DC link; \
-                         1 is loss-free, typical supplies are 0.95 to 0.98",
-                    )
-                })
-                .unwrap_or(1.0),
-        },
-    };
-
-    let payload = match &raw.payload {
-        None => Payload::NONE,
-        Some(sp) => {
-            let pl = &sp.value;
-            let mass = c.check(
-                &pl.mass,
-                "payload.mass",
-                "kg",
-                |m| m >= 0.0,
-                "payload mass must not be negative",
-                "the payload mass in kg (0 for none)",
-            );
-            let com = match &pl.com {
-                Some(v) => c.vec3(v, "payload.com", "m"),
-                None => Some([0.0; 3]),
-            };
-            let inertia = match &pl.inertia {
-                Some(i) => c.inertia(i, "payload.inertia", mass),
-                None => Some(Inertia::ZERO),
-            };
-            Payload {
-                mass: mass.unwrap_or(0.0),
-                com: com.unwrap_or([0.0; 3]),
-                inertia: inertia.unwrap_or(Inertia::ZERO),
-            }
         }
-    };
+    }
 
-    let tcp = match &raw.tcp {
-        Some(t) => c.vec3(t, "tcp", "m").unwrap_or([0.0; 3]),
-        None => [0.0; 3],
-    };
-
-    let mut poses = Vec::new();
-    if let Some(sp) = &raw.poses {
-        let n = joints_raw.len();
-        for (name, values) in &sp.value.0 {
-            let path = format!("poses.{}", clip(&name.value));
-            if name.value.trim().is_empty() {
-                c.error(
-                    name,
-                    &path,
-                    "pose name is empty".to_owned(),
-                    Some("name each pose, e.g. `home`"),
+    /// The payload (none when not given).
+    fn payload(&mut self, raw: Option<&Spanned<RawPayload>>) -> Payload {
+        match raw {
+            None => Payload::NONE,
+            Some(sp) => {
+                let pl = &sp.value;
+                let mass = self.check(
+                    &pl.mass,
+                    "payload.mass",
+                    |m| m >= 0.0,
+                    "payload mass must not be negative",
+                    "the payload mass in kg (0 for none)",
                 );
-                continue;
-            }
-            if let Some((message, help)) = name_problem(&name.value, "pose") {
-                c.error(name, &path, message, Some(&help));
-                continue;
-            }
-            let Some(q) = c.vector(values, &path, n, "rad") else {
-                continue;
-            };
-            let mut inside = true;
-            for (i, (x, sj)) in q.iter().zip(joints_raw).enumerate() {
-                if let Some(ql) = &sj.value.q_limits
-                    && let [lo, hi] = ql.value.as_slice()
-                    && lo.value < hi.value
-                    && !(lo.value..=hi.value).contains(x)
-                {
-                    c.error(
-                        &values.value[i],
-                        &format!("{path}[{i}]"),
-                        format!(
-                            "pose value {} rad is outside the limits [{}, {}] of joint `{}`",
-                            num(*x),
-                            num(lo.value),
-                            num(hi.value),
-                            clip(&sj.value.name.value)
-                        ),
-                        Some("a named pose must be reachable: keep it within `q_limits`"),
-                    );
-                    inside = false;
+                let com = match &pl.com {
+                    Some(v) => self.vec3(v, "payload.com"),
+                    None => Some([0.0; 3]),
+                };
+                let inertia = match &pl.inertia {
+                    Some(i) => self.inertia(i, "payload.inertia", mass),
+                    None => Some(Inertia::ZERO),
+                };
+                Payload {
+                    mass: mass.unwrap_or(0.0),
+                    com: com.unwrap_or([0.0; 3]),
+                    inertia: inertia.unwrap_or(Inertia::ZERO),
                 }
             }
-            if inside {
-                poses.push(Pose {
-                    name: name.value.clone(),
-                    q,
-                });
-            }
         }
     }
+
+    /// The named poses that are valid (one value per joint, within the joint's limits).
+    fn poses(
+        &mut self,
+        raw: Option<&Spanned<RawMap<RawVec>>>,
+        joints_raw: &[Spanned<RawJoint>],
+    ) -> Vec<Pose> {
+        let mut poses = Vec::new();
+        if let Some(sp) = raw {
+            let n = joints_raw.len();
+            for (name, values) in &sp.value.0 {
+                let path = format!("poses.{}", clip(&name.value));
+                if name.value.trim().is_empty() {
+                    self.error(
+                        name,
+                        &path,
+                        "pose name is empty".to_owned(),
+                        Some("name each pose, e.g. `home`"),
+                    );
+                    continue;
+                }
+                if let Some((message, help)) = name_problem(&name.value, "pose") {
+                    self.error(name, &path, message, Some(&help));
+                    continue;
+                }
+                let Some(q) = self.vector(values, &path, n) else {
+                    continue;
+                };
+                let mut inside = true;
+                for (i, (x, sj)) in q.iter().zip(joints_raw).enumerate() {
+                    if let Some(ql) = &sj.value.q_limits
+                        && let [lo, hi] = ql.value.as_slice()
+                        && lo.value < hi.value
+                        && !(lo.value..=hi.value).contains(x)
+                    {
+                        self.error(
+                            &values.value[i],
+                            &format!("{path}[{i}]"),
+                            format!(
+                                "pose value {} rad is outside the limits [{}, {}] of joint `{}`",
+                                num(*x),
+                                num(lo.value),
+                                num(hi.value),
+                                clip(&sj.value.name.value)
+                            ),
+                            Some("a named pose must be reachable: keep it within `q_limits`"),
+                        );
+                        inside = false;
+                    }
+                }
+                if inside {
+                    poses.push(Pose {
+                        name: name.value.clone(),
+                        q,
+                    });
+                }
+            }
+        }
+        poses
+    }
+}
+
+/// Checks `raw` (parsed from `text`, the contents of `file`) and builds the [`Robot`].
+///
+/// Returns every problem found, sorted in file order.
+pub fn validate(raw: &RawRobot, text: &str, file: &str) -> Result<Robot, SpecErrors> {
+    let mut c = Checker {
+        file,
+        text,
+        errors: Vec::new(),
+    };
+    c.robot_name(&raw.name);
+    let convention = match raw.dh_convention.value {
+        RawConvention::Standard => DhConvention::Standard,
+        RawConvention::Modified => DhConvention::Modified,
+    };
+    let gravity = match &raw.gravity {
+        Some(g) => c.vec3(g, "gravity").unwrap_or(DEFAULT_GRAVITY),
+        None => DEFAULT_GRAVITY,
+    };
+    let joints = c.joints(&raw.joints);
+    let cabinet = c.cabinet(raw.cabinet.as_ref());
+    let payload = c.payload(raw.payload.as_ref());
+    let tcp = match &raw.tcp {
+        Some(t) => c.vec3(t, "tcp").unwrap_or([0.0; 3]),
+        None => [0.0; 3],
+    };
+    let poses = c.poses(raw.poses.as_ref(), &raw.joints.value);
 
     if c.errors.is_empty() {
         Ok(Robot {

@@ -7,9 +7,7 @@
 //! file at once, each with file, line, column, key path and what would be valid, in the same
 //! rendering as robot-description errors ([`robot_spec::SpecError`]).
 
-use robot_spec::{SpecError, SpecErrors};
-use serde::Deserialize;
-use serde::de::{self, MapAccess, SeqAccess, Visitor};
+use robot_spec::{Source, Span, SpecError, SpecErrors};
 use serde_saphyr::Spanned;
 
 /// Largest accepted program file, bytes (a program with the most robots and moves the format
@@ -26,141 +24,9 @@ const MAX_ALIASES: usize = 1_000;
 /// Budget on events replayed from aliases (alias bombs grow exponentially).
 const MAX_REPLAYED_EVENTS: usize = 20_000;
 
-/// A YAML value with positions.
-#[derive(Debug)]
-pub enum Value {
-    /// A mapping, in file order.
-    Map(Vec<(Spanned<String>, Node)>),
-    /// A sequence.
-    Seq(Vec<Node>),
-    /// A string scalar.
-    Str(String),
-    /// A number.
-    Num(f64),
-    /// `true` or `false`.
-    Bool(bool),
-    /// `~`, `null` or an empty value.
-    Null,
-}
-
-/// A value and where it is.
-pub type Node = Spanned<Value>;
-
-impl Value {
-    /// What kind of value this is, for "found ..." messages.
-    pub fn kind(&self) -> &'static str {
-        match self {
-            Value::Map(_) => "a mapping",
-            Value::Seq(_) => "a list",
-            Value::Str(_) => "a string",
-            Value::Num(_) => "a number",
-            Value::Bool(_) => "a boolean",
-            Value::Null => "nothing",
-        }
-    }
-}
-
-impl<'de> Deserialize<'de> for Value {
-    fn deserialize<D: de::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct V;
-        impl<'de> Visitor<'de> for V {
-            type Value = Value;
-            fn expecting(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-                f.write_str("any YAML value")
-            }
-            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Value, A::Error> {
-                let mut entries = Vec::new();
-                while let Some(key) = map.next_key::<Spanned<Key>>()? {
-                    let value = map.next_value::<Node>()?;
-                    entries.push((
-                        Spanned {
-                            value: key.value.0,
-                            referenced: key.referenced,
-                            defined: key.defined,
-                        },
-                        value,
-                    ));
-                }
-                Ok(Value::Map(entries))
-            }
-            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Value, A::Error> {
-                let mut items = Vec::new();
-                while let Some(item) = seq.next_element::<Node>()? {
-                    items.push(item);
-                }
-                Ok(Value::Seq(items))
-            }
-            fn visit_bool<E>(self, v: bool) -> Result<Value, E> {
-                Ok(Value::Bool(v))
-            }
-            fn visit_i64<E>(self, v: i64) -> Result<Value, E> {
-                Ok(Value::Num(v as f64))
-            }
-            fn visit_u64<E>(self, v: u64) -> Result<Value, E> {
-                Ok(Value::Num(v as f64))
-            }
-            fn visit_i128<E>(self, v: i128) -> Result<Value, E> {
-                Ok(Value::Num(v as f64))
-            }
-            fn visit_u128<E>(self, v: u128) -> Result<Value, E> {
-                Ok(Value::Num(v as f64))
-            }
-            fn visit_f64<E>(self, v: f64) -> Result<Value, E> {
-                Ok(Value::Num(v))
-            }
-            fn visit_str<E>(self, v: &str) -> Result<Value, E> {
-                Ok(Value::Str(v.to_owned()))
-            }
-            fn visit_bytes<E>(self, _: &[u8]) -> Result<Value, E> {
-                Ok(Value::Null)
-            }
-            fn visit_unit<E>(self) -> Result<Value, E> {
-                Ok(Value::Null)
-            }
-            fn visit_none<E>(self) -> Result<Value, E> {
-                Ok(Value::Null)
-            }
-            fn visit_some<D: de::Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
-                Value::deserialize(d)
-            }
-        }
-        deserializer.deserialize_any(V)
-    }
-}
-
-/// Any scalar map key, as text.
-struct Key(String);
-
-impl<'de> Deserialize<'de> for Key {
-    fn deserialize<D: de::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct K;
-        impl Visitor<'_> for K {
-            type Value = Key;
-            fn expecting(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-                f.write_str("a scalar key")
-            }
-            fn visit_str<E>(self, v: &str) -> Result<Key, E> {
-                Ok(Key(v.to_owned()))
-            }
-            fn visit_bool<E>(self, v: bool) -> Result<Key, E> {
-                Ok(Key(v.to_string()))
-            }
-            fn visit_i64<E>(self, v: i64) -> Result<Key, E> {
-                Ok(Key(v.to_string()))
-            }
-            fn visit_u64<E>(self, v: u64) -> Result<Key, E> {
-                Ok(Key(v.to_string()))
-            }
-            fn visit_f64<E>(self, v: f64) -> Result<Key, E> {
-                Ok(Key(v.to_string()))
-            }
-            fn visit_unit<E>(self) -> Result<Key, E> {
-                Ok(Key("~".to_owned()))
-            }
-        }
-        deserializer.deserialize_any(K)
-    }
-}
+/// The program file as a YAML tree with positions: the same generic tree the robot format's
+/// field checks walk.
+pub use robot_spec::schema::tree::{Node, Value};
 
 fn options() -> serde_saphyr::Options {
     let mut budget = serde_saphyr::Budget::default();
@@ -237,7 +103,14 @@ pub fn tree(text: &str, file: &str) -> Result<Node, SpecErrors> {
         if line == 0 {
             SpecError::without_location(file, message, help).into()
         } else {
-            SpecError::at(file, text, line, column, 1, "", message, help).into()
+            SpecError::at(
+                &Source { file, text },
+                Span::new(line, column, 1),
+                "",
+                message,
+                help,
+            )
+            .into()
         }
     })
 }
@@ -281,11 +154,11 @@ impl<'a> Errors<'a> {
         help: Option<String>,
     ) {
         self.list.push(SpecError::at(
-            self.file,
-            self.text,
-            loc.line() as usize,
-            loc.column() as usize,
-            width,
+            &Source {
+                file: self.file,
+                text: self.text,
+            },
+            Span::new(loc.line() as usize, loc.column() as usize, width),
             path,
             message,
             help,
@@ -342,15 +215,5 @@ pub fn join(path: &str, key: &str) -> String {
 }
 
 /// A "valid ..." help listing `candidates`, with the nearest one first when `name` looks like
-/// a typo of it.
-pub fn suggestion(name: &str, candidates: &[&str], what: &str) -> String {
-    let list = candidates
-        .iter()
-        .map(|c| format!("`{c}`"))
-        .collect::<Vec<_>>()
-        .join(", ");
-    match robot_spec::error::nearest(name, candidates) {
-        Some(best) => format!("did you mean `{best}`? valid {what}: {list}"),
-        None => format!("valid {what}: {list}"),
-    }
-}
+/// a typo of it (the same help as the robot format's).
+pub use robot_spec::error::suggestion;
