@@ -11,6 +11,21 @@
 //!
 //! Everything is generic over [`RobotDynamics`], so the generated closed-form models and the
 //! numeric reference model are interchangeable.
+//!
+//! The energy of a 1.5 s point-to-point motion of the shipped two-link arm:
+//!
+//! ```
+//! use robot_energy::energy::{EnergyOptions, energy};
+//! use robot_energy::sweep::joint_limits;
+//! use robot_energy::trajectory::{Profile, Trajectory};
+//!
+//! let arm = robot_generated::find("planar2").unwrap().model;
+//! let limits = joint_limits(arm);
+//! let motion = Trajectory::ptp(&[0.0, 0.0], &[1.0, 1.0], 1.5, Profile::trapezoid(0.25), &limits)
+//!     .unwrap();
+//! let report = energy(arm, &motion, &EnergyOptions::default()).unwrap();
+//! assert!(report.energy_j > 0.0);
+//! ```
 #![deny(missing_docs)]
 
 pub mod caps;

@@ -9,6 +9,13 @@
 //! Each has fixed-size-array functions (`mass_matrix`, `coriolis_matrix`, `gravity`,
 //! `inverse_dynamics`, `forward_kinematics`, `tcp_velocity`, `pmsm_derivatives`, ...) and
 //! implements [`robot_dynamics::RobotDynamics`].
+//!
+//! ```
+//! let kr5 = robot_generated::find("kr5_arc").unwrap();
+//! assert_eq!(kr5.model.dof(), 6);
+//! let b = robot_generated::Kr5Arc.mass_matrix(&[0.0; 6], &robot_dynamics::Payload::NONE);
+//! assert!(b[0][0] > 0.0);
+//! ```
 #![deny(missing_docs)]
 
 robot_dynamics::robot!("robots/kr5_arc.yaml");

@@ -20,6 +20,23 @@
 //! [`DimensionError`] instead of panicking. Non-finite inputs are not rejected on this hot
 //! path: IEEE arithmetic propagates them into the outputs (NaN in, NaN out), and the callers
 //! that face users (runtime, CLI) validate their inputs before calling.
+//!
+//! The PMSM equations are plain functions: the voltages that hold 2 A of q-axis current at
+//! 100 rad/s rotor speed, in steady state (Eqs. 7-8 of the paper):
+//!
+//! ```
+//! use robot_core::Motor;
+//! use robot_core::pmsm::{PmsmState, voltages};
+//!
+//! let motor = Motor {
+//!     pole_pairs: 4, rs: 0.6, ld: 0.003, lq: 0.003, psi_m: 0.1, j: 5e-5, b: 1e-4,
+//!     tau_c: 0.0, i_max: None, speed_max: None,
+//!     winding_temperature: 20.0, copper_coefficient: 0.00393,
+//! };
+//! let (u_d, u_q) = voltages(&motor, PmsmState { i_d: 0.0, i_q: 2.0 }, 0.0, 0.0, 100.0);
+//! assert!((u_q - (0.6 * 2.0 + 0.1 * 400.0)).abs() < 1e-12); // rs i_q + psi_m p w
+//! assert!((u_d + 0.003 * 400.0 * 2.0).abs() < 1e-12);       // -lq p w i_q
+//! ```
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(missing_docs)]
 

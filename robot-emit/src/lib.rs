@@ -25,6 +25,23 @@
 //! This is a normal library (the `robot!` macro in `dh-macro` is a shim over [`expand`]), so
 //! the generator is tested as a function on token streams. It is the only crate of the
 //! workspace that depends on `proc-macro2`, `quote` and `syn`.
+//!
+//! ```
+//! let yaml = "
+//! name: pendulum
+//! dh_convention: standard
+//! joints:
+//!   - name: q1
+//!     a: 0.5
+//!     alpha: 0.0
+//!     d: 0.0
+//!     link: {mass: 1.0, com: [-0.25, 0, 0], inertia: {xx: 0, yy: 0.02, zz: 0.02, xy: 0, xz: 0, yz: 0}}
+//! ";
+//! let robot = robot_spec::load_str(yaml, "pendulum.yaml").unwrap();
+//! let code = robot_emit::robot_tokens(&robot, None).to_string();
+//! assert!(code.contains("pub struct Pendulum"));
+//! assert!(code.contains("fn mass_matrix"));
+//! ```
 #![deny(missing_docs)]
 
 mod body;
