@@ -110,7 +110,7 @@ fn finite3(v: &Option<Vec<f64>>, flag: &str) -> Result<Option<[f64; 3]>, String>
 }
 
 /// One reported body.
-struct Body {
+struct MeshReport {
     name: String,
     triangles: usize,
     repairs: Vec<Repair>,
@@ -214,7 +214,7 @@ pub fn render(args: &Args) -> Result<String, String> {
                 num(*size)
             ));
         }
-        bodies.push(Body {
+        bodies.push(MeshReport {
             name: name.clone(),
             triangles: *triangles,
             repairs: fixed.iter().copied().collect(),
@@ -225,7 +225,7 @@ pub fn render(args: &Args) -> Result<String, String> {
         let parts: Vec<MassProperties> = bodies.iter().map(|b| b.props).collect();
         // At least one mesh is required by clap and every part has a positive mass.
         let props = MassProperties::combine(&parts).ok_or("error: no mesh to combine")?;
-        bodies = vec![Body {
+        bodies = vec![MeshReport {
             name: bodies
                 .iter()
                 .map(|b| b.name.as_str())
@@ -253,7 +253,7 @@ pub fn render(args: &Args) -> Result<String, String> {
     Ok(out)
 }
 
-fn yaml_block(out: &mut String, b: &Body) {
+fn yaml_block(out: &mut String, b: &MeshReport) {
     let p = &b.props;
     let i = &p.inertia;
     let _ = writeln!(
@@ -282,7 +282,7 @@ fn yaml_block(out: &mut String, b: &Body) {
     );
 }
 
-fn text(out: &mut String, bodies: &[Body], density: f64) {
+fn text(out: &mut String, bodies: &[MeshReport], density: f64) {
     let _ = writeln!(out, "density {} kg/m^3", num(density));
     for b in bodies {
         let p = &b.props;
@@ -317,7 +317,7 @@ fn text(out: &mut String, bodies: &[Body], density: f64) {
     }
 }
 
-fn json(bodies: &[Body], density: f64) -> String {
+fn json(bodies: &[MeshReport], density: f64) -> String {
     let list: Vec<serde_json::Value> = bodies
         .iter()
         .map(|b| {
