@@ -1,0 +1,312 @@
+"""Energy consumption of industrial arms with PMSM drives (robot-energy's Python bindings).
+
+Units are SI throughout: rad, rad/s, rad/s^2, N m, kg, m, s, J, W, A, V. Joint numbers in
+results are 1-based, as in the command line's JSON (docs/cli-json.md).
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+ArrayLike = npt.ArrayLike
+FloatArray = npt.NDArray[np.float64]
+Pose = Union[str, ArrayLike]
+"""A named pose of the robot (see Robot.poses) or one angle per joint, rad."""
+
+class RobotEnergyError(ValueError):
+    """Base class of the errors robot_energy raises for bad input."""
+
+class SpecError(RobotEnergyError):
+    """A robot description with errors; str() is the command line's located message."""
+
+    file: str
+    """The file, as named (a shipped robot's is generated/robots/<name>.yaml)."""
+    line: int
+    """1-based line of the first problem; 0 when it has no position."""
+    column: int
+    """1-based column (characters); 0 when it has no position."""
+    path: str
+    """Key path of the offending value, e.g. joints[1].link.mass; empty if none."""
+    message: str
+    """What is wrong (first problem)."""
+    help: Optional[str]
+    """What would be valid (first problem)."""
+    errors: List[Dict[str, Any]]
+    """Every problem, in file order: dicts with file, line, column, path, message, help."""
+
+class InputError(RobotEnergyError):
+    """A bad argument: unknown robot or pose, wrong number of angles, option out of range."""
+
+class InfeasibleError(RobotEnergyError):
+    """No trajectory exists for the motion at that duration."""
+
+class InternalError(RuntimeError):
+    """A bug in robot_energy (a caught Rust panic)."""
+
+class JointLimits:
+    """Limits of one joint, as far as the description gives them."""
+
+    name: str
+    q: Optional[Tuple[float, float]]
+    """(min, max) position, rad."""
+    qd_max: Optional[float]
+    """Largest speed magnitude, rad/s."""
+    qdd_max: Optional[float]
+    """Largest acceleration magnitude, rad/s^2."""
+
+class Violation:
+    """A limit the motion exceeds."""
+
+    joint: int
+    """1-based joint number."""
+    kind: str
+    """voltage (V), current (A), motor_speed, joint_speed (rad/s) or joint_accel (rad/s^2)."""
+    needed: float
+    limit: float
+
+class DriveEnergy:
+    """The energy of one drive over the motion (J) and its peaks."""
+
+    joint: int
+    driven: bool
+    energy_j: float
+    copper_j: float
+    friction_j: float
+    gear_j: float
+    joint_friction_j: float
+    inverter_j: float
+    mechanical_j: float
+    peak_current_a: float
+    peak_voltage_v: float
+    peak_torque_nm: float
+    peak_motor_speed_radps: float
+    peak_joint_speed_radps: float
+
+class EnergyResult:
+    """The energy of a motion, its breakdown (J) and feasibility: the command line's report."""
+
+    robot: str
+    model: str
+    """generated or numeric."""
+    profile: str
+    duration_s: float
+    regen: str
+    dc_link: str
+    energy_j: float
+    """Energy drawn by the drives (paper Eq. 18 for regen='net'), J."""
+    copper_j: float
+    friction_j: float
+    gear_j: float
+    joint_friction_j: float
+    inverter_j: float
+    supply_j: float
+    chopper_j: float
+    mechanical_j: float
+    regenerated_j: float
+    recovered_j: float
+    auxiliary_j: float
+    """Cabinet auxiliary power times the duration, J."""
+    total_j: float
+    """energy_j + auxiliary_j, J."""
+    error_estimate_j: float
+    tcp_speed_max_mps: float
+    tcp_speed_mean_mps: float
+    feasible: bool
+    reason: str
+    violations: List[Violation]
+    drives: List[DriveEnergy]
+    evaluations: int
+    def to_dict(self) -> Dict[str, Any]:
+        """The command line's `energy --json` document."""
+
+class SweepPoint:
+    duration_s: float
+    feasible: bool
+    reason: str
+    report: Optional[EnergyResult]
+    """None when no trajectory exists at this duration."""
+    def to_dict(self) -> Dict[str, Any]: ...
+
+class Optimum:
+    duration_s: float
+    accel_fraction: Optional[float]
+    objective: str
+    """total_j or energy_j."""
+    min_feasible_duration_s: Optional[float]
+    interval: Tuple[float, float]
+    evaluations: int
+    report: EnergyResult
+    def to_dict(self) -> Dict[str, Any]: ...
+
+class SweepResult:
+    """Energy against duration; columns are arrays over the points (NaN without a trajectory)."""
+
+    robot: str
+    model: str
+    profile: str
+    regen: str
+    method: str
+    points: List[SweepPoint]
+    optimum: Optional[Optimum]
+    optimum_error: Optional[str]
+    accel_optimum: Optional[Optimum]
+    duration_s: FloatArray
+    feasible: npt.NDArray[np.bool_]
+    energy_j: FloatArray
+    copper_j: FloatArray
+    friction_j: FloatArray
+    gear_j: FloatArray
+    joint_friction_j: FloatArray
+    inverter_j: FloatArray
+    supply_j: FloatArray
+    chopper_j: FloatArray
+    mechanical_j: FloatArray
+    regenerated_j: FloatArray
+    recovered_j: FloatArray
+    auxiliary_j: FloatArray
+    total_j: FloatArray
+    error_estimate_j: FloatArray
+    tcp_speed_max_mps: FloatArray
+    tcp_speed_mean_mps: FloatArray
+    def column(self, name: str) -> FloatArray: ...
+    def to_dict(self) -> Dict[str, Any]:
+        """The command line's `sweep --json` document."""
+    def __len__(self) -> int: ...
+
+class SimulationResult:
+    """A simulated motion; per-joint traces have shape (samples, n)."""
+
+    report: EnergyResult
+    energy_j: float
+    algebraic_energy_j: float
+    feasible: bool
+    step_s: float
+    steps: int
+    max_tracking_error_rad: float
+    t: FloatArray
+    """Sample times, s."""
+    bus_power: FloatArray
+    """Total bus power, W."""
+    q_ref: FloatArray
+    q: FloatArray
+    qd: FloatArray
+    i_d: FloatArray
+    i_q: FloatArray
+    i_q_ref: FloatArray
+    u_d: FloatArray
+    u_q: FloatArray
+    tau_e: FloatArray
+    power: FloatArray
+    def to_dict(self) -> Dict[str, Any]:
+        """The command line's `simulate --json` document (files empty)."""
+
+class Robot:
+    """A robot description and its model (generated code or the numeric reference model)."""
+
+    @staticmethod
+    def load(robot: Union[str, os.PathLike[str]]) -> Robot:
+        """A shipped robot's name (generated code) or a YAML path (numeric model)."""
+    @staticmethod
+    def shipped() -> List[str]: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def model(self) -> str:
+        """generated or numeric."""
+    @property
+    def source(self) -> str: ...
+    @property
+    def joint_names(self) -> List[str]: ...
+    @property
+    def limits(self) -> List[JointLimits]: ...
+    @property
+    def poses(self) -> Dict[str, FloatArray]:
+        """Named poses, rad."""
+    @property
+    def payload_mass(self) -> float:
+        """The description's payload mass, kg."""
+    def mass_matrix(self, q: ArrayLike, payload: Optional[float] = None) -> FloatArray:
+        """B(q), kg m^2: (n, n), or (N, n, n) for q of shape (N, n). payload: mass, kg."""
+    def coriolis_matrix(
+        self, q: ArrayLike, qd: ArrayLike, payload: Optional[float] = None
+    ) -> FloatArray:
+        """C(q, qd) (Christoffel form), kg m^2/s: (n, n) or (N, n, n)."""
+    def gravity(self, q: ArrayLike, payload: Optional[float] = None) -> FloatArray:
+        """g(q), N m: (n,) or (N, n)."""
+    def inverse_dynamics(
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        qdd: ArrayLike,
+        payload: Optional[float] = None,
+    ) -> FloatArray:
+        """tau = B qdd + C qd + g, N m (rad, rad/s, rad/s^2 in): (n,) or (N, n)."""
+    def forward_kinematics(self, q: ArrayLike) -> FloatArray:
+        """T_0n(q), the last frame in the base frame (m): (4, 4) or (N, 4, 4)."""
+    def tcp_velocity(self, q: ArrayLike, qd: ArrayLike) -> FloatArray:
+        """Tool centre point velocity in the base frame, m/s: (3,) or (N, 3)."""
+    def energy(
+        self,
+        from_: Pose,
+        to: Pose,
+        duration: float,
+        *,
+        via: Optional[Sequence[Pose]] = None,
+        profile: str = "trapezoid",
+        accel_fraction: Union[float, str, None] = None,
+        jerk_fraction: float = 0.25,
+        regen: Union[str, float, None] = None,
+        dc_link: Optional[str] = None,
+        payload: Optional[float] = None,
+    ) -> EnergyResult:
+        """The command line's `energy`: duration in s; profile trapezoid, scurve or quintic;
+        accel_fraction in (0, 0.5] (default 0.25) or 'limits'; regen 'net' (default), 'none'
+        or an efficiency in [0, 1]; dc_link 'shared' or 'per_drive'; payload mass in kg."""
+    def sweep(
+        self,
+        from_: Pose = "start",
+        to: Pose = "goal",
+        durations: Optional[Sequence[float]] = None,
+        *,
+        optimize: Optional[Tuple[float, float]] = None,
+        objective: str = "total",
+        optimize_accel: bool = False,
+        via: Optional[Sequence[Pose]] = None,
+        profile: str = "trapezoid",
+        accel_fraction: Union[float, str, None] = None,
+        jerk_fraction: float = 0.25,
+        regen: Union[str, float, None] = None,
+        dc_link: Optional[str] = None,
+        payload: Optional[float] = None,
+    ) -> SweepResult:
+        """The command line's `sweep`: durations in s (default the paper's 1.3 ... 2.0),
+        optimize (lo, hi) in s, objective 'total' or 'drives'."""
+    def simulate(
+        self,
+        from_: Pose,
+        to: Pose,
+        duration: float,
+        *,
+        via: Optional[Sequence[Pose]] = None,
+        profile: str = "trapezoid",
+        accel_fraction: Union[float, str, None] = None,
+        jerk_fraction: float = 0.25,
+        regen: Union[str, float, None] = None,
+        dc_link: Optional[str] = None,
+        payload: Optional[float] = None,
+        step: Optional[float] = None,
+        pwm_hz: Optional[float] = None,
+        decimate: Optional[int] = None,
+        feed_forward: bool = True,
+        max_steps: Optional[int] = None,
+    ) -> SimulationResult:
+        """The command line's `simulate` (feed-forward structure): step in s, pwm_hz in Hz,
+        decimate keeps every k-th step in the traces."""

@@ -1,0 +1,143 @@
+//! numpy arrays in and out: any array-like of real numbers is accepted (float64 arrays without
+//! a copy), anything else is a `TypeError` naming the argument, a wrong shape a `ValueError`
+//! saying which shape was expected.
+
+use numpy::ndarray::{Array, Dimension};
+use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+
+/// `obj` as a float64 array: itself when it is one, else `numpy.asarray(obj)` converted from
+/// booleans, integers or floats of another width.
+pub fn float_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+        return Ok(a.clone());
+    }
+    let py = obj.py();
+    let np = py.import("numpy")?;
+    let a = np.call_method1("asarray", (obj,)).map_err(|e| {
+        PyTypeError::new_err(format!(
+            "{name}: expected an array of real numbers, got {}: {e}",
+            type_name(obj)
+        ))
+    })?;
+    let dtype = a.getattr("dtype")?;
+    let kind: String = dtype.getattr("kind")?.extract()?;
+    if !matches!(kind.as_str(), "b" | "i" | "u" | "f") {
+        return Err(PyTypeError::new_err(format!(
+            "{name}: expected real numbers (float64), got an array of dtype {}",
+            dtype.str()?
+        )));
+    }
+    let f = a.call_method1("astype", (np.getattr("float64")?,))?;
+    Ok(f.cast_into::<PyArrayDyn<f64>>()?)
+}
+
+fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "an object".into())
+}
+
+/// `(a, b)` as Python writes a shape.
+pub fn shape_text(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        s => format!(
+            "({})",
+            s.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(", ")
+        ),
+    }
+}
+
+/// The array's values in row-major order (no copy of the array object itself).
+pub fn values(a: &Bound<'_, PyArrayDyn<f64>>) -> PyResult<Vec<f64>> {
+    let r = a.try_readonly()?;
+    Ok(match r.as_slice() {
+        Ok(s) => s.to_vec(),
+        Err(_) => r.as_array().iter().copied().collect(),
+    })
+}
+
+/// The first non-finite value, as an error naming `name` and the index.
+pub fn check_finite(name: &str, v: &[f64], row_len: usize, batched: bool) -> PyResult<()> {
+    if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+        let at = if batched {
+            format!("[{}, {}]", k / row_len, k % row_len)
+        } else {
+            format!("[{k}]")
+        };
+        return Err(PyValueError::new_err(format!(
+            "{name}{at} is not a finite number ({})",
+            v[k]
+        )));
+    }
+    Ok(())
+}
+
+/// Joint vectors: one of shape `(n,)`, or a batch of shape `(N, n)`.
+pub struct Joints {
+    /// Row-major values, `rows * n`.
+    pub values: Vec<f64>,
+    /// Number of states (1 for a single vector).
+    pub rows: usize,
+    /// True for an `(N, n)` input.
+    pub batched: bool,
+}
+
+/// Reads `obj` as joint vectors of `n` joints (`(n,)` or `(N, n)`), finite.
+pub fn joints(obj: &Bound<'_, PyAny>, name: &str, n: usize) -> PyResult<Joints> {
+    let a = float_array(obj, name)?;
+    let shape = a.shape().to_vec();
+    let (rows, batched) = match shape.as_slice() {
+        [k] if *k == n => (1, false),
+        [rows, k] if *k == n => (*rows, true),
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "{name}: expected shape ({n},) or (N, {n}) for a robot with {n} joints, got shape {}",
+                shape_text(&shape)
+            )));
+        }
+    };
+    let values = values(&a)?;
+    check_finite(name, &values, n, batched)?;
+    Ok(Joints {
+        values,
+        rows,
+        batched,
+    })
+}
+
+/// Checks that the joint arrays of one call agree: all single, or batches of one length.
+pub fn same_rows(list: &[(&str, &Joints)]) -> PyResult<()> {
+    let (first, a) = list[0];
+    for (name, b) in &list[1..] {
+        if b.batched != a.batched || b.rows != a.rows {
+            let describe = |j: &Joints| {
+                if j.batched {
+                    format!("a batch of {} states", j.rows)
+                } else {
+                    "a single state".to_string()
+                }
+            };
+            return Err(PyValueError::new_err(format!(
+                "{first} is {} but {name} is {}: give both as (n,) or both as (N, n) with the same N",
+                describe(a),
+                describe(b)
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// A new numpy array of `shape` holding `values` (moved, not copied).
+pub fn array<'py, D: Dimension>(
+    py: Python<'py>,
+    shape: D,
+    values: Vec<f64>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let a = Array::from_shape_vec(shape, values)
+        .map_err(|e| PyValueError::new_err(format!("internal shape error: {e}")))?;
+    Ok(a.into_pyarray(py).into_any())
+}

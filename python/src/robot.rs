@@ -1,0 +1,649 @@
+//! `Robot`: a robot description and its model (a shipped robot's generated closed-form code,
+//! or the numeric reference model of a file), with the dynamics as numpy functions.
+
+use std::path::Path;
+
+use energy::{Payload, RobotDynamics};
+use numpy::ndarray::IxDyn;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use robot_generated::Shipped;
+use robot_spec::numeric::NumericModel;
+
+use crate::arrays::{self, Joints};
+use crate::errors::{self, guard};
+
+/// The model behind a robot: generated code of a shipped robot, or the numeric model.
+pub enum Model {
+    /// Generated closed-form code (a shipped robot, through `robot_generated::ROBOTS`).
+    Generated(&'static (dyn RobotDynamics + Sync)),
+    /// The numeric reference model (a file given by path).
+    Numeric(Box<NumericModel>),
+}
+
+impl Model {
+    /// The model as a trait object that may be shared with threads without the GIL.
+    pub fn get(&self) -> &(dyn RobotDynamics + Sync) {
+        match self {
+            Model::Generated(m) => *m,
+            Model::Numeric(m) => m.as_ref(),
+        }
+    }
+
+    /// `generated` or `numeric`, as the command line's JSON names it.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Model::Generated(_) => "generated",
+            Model::Numeric(_) => "numeric",
+        }
+    }
+}
+
+/// True when `arg` can only be meant as a path (the command line's rule).
+fn looks_like_path(arg: &str) -> bool {
+    arg.contains('/')
+        || arg.contains(std::path::MAIN_SEPARATOR)
+        || Path::new(arg)
+            .extension()
+            .is_some_and(|e| e == "yaml" || e == "yml")
+}
+
+/// A robot: its validated description and its model.
+///
+/// Load one with `Robot.load("kr5_arc")` (a shipped robot: generated closed-form code) or
+/// `Robot.load("path/to/arm.yaml")` (any description: the numeric reference model). Units are
+/// SI throughout: rad, rad/s, rad/s^2, N m, kg, m, s, J.
+#[pyclass(frozen, module = "robot_energy")]
+pub struct Robot {
+    pub robot: robot_spec::Robot,
+    pub model: Model,
+    pub source: String,
+}
+
+impl Robot {
+    /// Resolves a shipped robot's name or a path, as the command line's `<robot>` argument.
+    pub fn resolve(py: Python<'_>, arg: &str, is_path: bool) -> PyResult<Robot> {
+        let shipped: Option<&'static Shipped> = if is_path || looks_like_path(arg) {
+            None
+        } else {
+            robot_generated::find(arg)
+        };
+        if let Some(s) = shipped {
+            let source = format!("generated/{}", s.file);
+            let robot =
+                robot_spec::load_str(s.yaml, &source).map_err(|e| errors::spec(py, &e))?;
+            return Ok(Robot {
+                robot,
+                model: Model::Generated(s.model),
+                source,
+            });
+        }
+        let path = Path::new(arg);
+        if is_path || looks_like_path(arg) || path.exists() {
+            if path.exists() {
+                // Only regular files: a FIFO without a writer would block forever.
+                energy::caps::check_input_file(path, "robot description", u64::MAX, None)
+                    .map_err(errors::input)?;
+            }
+            let robot = robot_spec::load(path).map_err(|e| errors::spec(py, &e))?;
+            return Ok(Robot {
+                model: Model::Numeric(Box::new(NumericModel::new(robot.clone()))),
+                robot,
+                source: arg.to_owned(),
+            });
+        }
+        let names: Vec<&str> = robot_generated::ROBOTS.iter().map(|r| r.name).collect();
+        let list = names
+            .iter()
+            .map(|n| format!("`{n}`"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let suggestion = robot_spec::error::nearest(arg, &names)
+            .map(|n| format!("did you mean `{n}`? "))
+            .unwrap_or_default();
+        Err(errors::input(format!(
+            "unknown robot `{}`: not a shipped robot and no such file\n  = help: {suggestion}shipped robots: {list}; or give the path to a YAML description",
+            arg.escape_debug()
+        )))
+    }
+
+    pub fn dof_(&self) -> usize {
+        self.robot.dof()
+    }
+
+    /// The payload: the description's, or one of `mass` kg at its centre of mass (the tool
+    /// centre point when the description has none), as the command line's `--payload-mass`.
+    pub fn payload(&self, mass: Option<f64>) -> PyResult<Payload> {
+        let m = self.model.get();
+        let mut p = m.default_payload();
+        if let Some(mass) = mass {
+            if !(mass.is_finite() && mass >= 0.0) {
+                return Err(errors::input(format!(
+                    "payload must be a non-negative number of kg, got {mass}"
+                )));
+            }
+            if mass > MAX_PAYLOAD_KG {
+                return Err(errors::input(format!(
+                    "payload must be at most {MAX_PAYLOAD_KG:e} kg, got {mass} kg"
+                )));
+            }
+            if p.is_none() {
+                p.com = m.tcp();
+            }
+            p.mass = mass;
+        }
+        Ok(p)
+    }
+
+    /// Evaluates `f(state, out)` for each state (without the GIL for a batch) and returns the
+    /// results as an array of shape `shape` or `(N, *shape)`.
+    fn each<'py, F>(
+        &self,
+        py: Python<'py>,
+        first: &Joints,
+        shape: &[usize],
+        what: &'static str,
+        f: F,
+    ) -> PyResult<Bound<'py, PyAny>>
+    where
+        F: Fn(usize, &mut [f64]) -> Result<(), String> + Send + Sync,
+    {
+        let len: usize = shape.iter().product();
+        let rows = first.rows;
+        let run = || -> Result<Vec<f64>, String> {
+            let mut out = vec![0.0; rows * len];
+            for (k, chunk) in out.chunks_mut(len).enumerate() {
+                f(k, chunk)?;
+                if let Some(i) = chunk.iter().position(|x| !x.is_finite()) {
+                    let at = if first.batched {
+                        format!(" at state {k}")
+                    } else {
+                        String::new()
+                    };
+                    return Err(format!(
+                        "{what}{at} is not a finite number (entry {i}: {}): the inputs are too \
+                         large for floating point",
+                        chunk[i]
+                    ));
+                }
+            }
+            Ok(out)
+        };
+        let out = guard(|| {
+            if first.batched {
+                Ok(py.detach(run))
+            } else {
+                Ok(run())
+            }
+        })?
+        .map_err(errors::input)?;
+        let mut dims = Vec::with_capacity(shape.len() + 1);
+        if first.batched {
+            dims.push(rows);
+        }
+        dims.extend_from_slice(shape);
+        arrays::array(py, IxDyn(&dims), out)
+    }
+}
+
+/// Heaviest payload accepted, kg (the command line's bound).
+pub const MAX_PAYLOAD_KG: f64 = 1e6;
+
+fn row(v: &Joints, k: usize, n: usize) -> &[f64] {
+    if v.batched {
+        &v.values[k * n..(k + 1) * n]
+    } else {
+        &v.values
+    }
+}
+
+/// Limits of one joint, as far as the description gives them (`None` where it does not).
+#[pyclass(frozen, get_all, module = "robot_energy")]
+pub struct JointLimits {
+    /// Joint name.
+    pub name: String,
+    /// `(min, max)` position, rad.
+    pub q: Option<(f64, f64)>,
+    /// Largest speed magnitude, rad/s.
+    pub qd_max: Option<f64>,
+    /// Largest acceleration magnitude, rad/s^2.
+    pub qdd_max: Option<f64>,
+}
+
+#[pymethods]
+impl JointLimits {
+    fn __repr__(&self) -> String {
+        let o = |v: Option<f64>| v.map_or("None".into(), |x| format!("{x}"));
+        format!(
+            "JointLimits(name={:?}, q={}, qd_max={}, qdd_max={})",
+            self.name,
+            self.q.map_or("None".into(), |(a, b)| format!("({a}, {b})")),
+            o(self.qd_max),
+            o(self.qdd_max)
+        )
+    }
+}
+
+#[pymethods]
+impl Robot {
+    /// Loads a robot: a shipped robot's name (`"kr5_arc"`, `"panda"`, `"planar2"`; generated
+    /// closed-form code) or the path to a YAML description (str or os.PathLike; the numeric
+    /// reference model). A name wins over a file of the same name in the working directory
+    /// unless the argument looks like a path (contains `/` or ends in `.yaml`/`.yml`).
+    ///
+    /// Raises SpecError (a description with errors, located), InputError (unknown name).
+    #[staticmethod]
+    fn load(py: Python<'_>, robot: &Bound<'_, PyAny>) -> PyResult<Robot> {
+        let (text, is_path) = match robot.extract::<String>() {
+            Ok(s) => (s, false),
+            Err(_) => {
+                let os = py.import("os")?;
+                let p = os.call_method1("fspath", (robot,)).map_err(|_| {
+                    pyo3::exceptions::PyTypeError::new_err(
+                        "Robot.load: expected a shipped robot's name or a path (str or os.PathLike)",
+                    )
+                })?;
+                (p.extract::<String>()?, true)
+            }
+        };
+        guard(|| Robot::resolve(py, &text, is_path))
+    }
+
+    /// Names of the shipped robots (generated code).
+    #[staticmethod]
+    fn shipped() -> Vec<&'static str> {
+        robot_generated::ROBOTS.iter().map(|r| r.name).collect()
+    }
+
+    /// The robot's name (the YAML `name`).
+    #[getter]
+    fn name(&self) -> &str {
+        &self.robot.name
+    }
+
+    /// Number of joints.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.robot.dof()
+    }
+
+    /// `"generated"` (shipped robot, closed-form code) or `"numeric"` (file by path).
+    #[getter]
+    fn model(&self) -> &'static str {
+        self.model.kind()
+    }
+
+    /// Where the description came from (`generated/robots/kr5_arc.yaml`, or the path).
+    #[getter]
+    fn source(&self) -> &str {
+        &self.source
+    }
+
+    /// Joint names, base to tool.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.robot.joints.iter().map(|j| j.name.clone()).collect()
+    }
+
+    /// Per joint: position range (rad), speed and acceleration limits (rad/s, rad/s^2).
+    #[getter]
+    fn limits(&self) -> Vec<JointLimits> {
+        self.robot
+            .joints
+            .iter()
+            .map(|j| JointLimits {
+                name: j.name.clone(),
+                q: j.limits.q.map(|[a, b]| (a, b)),
+                qd_max: j.limits.qd_max,
+                qdd_max: j.limits.qdd_max,
+            })
+            .collect()
+    }
+
+    /// Named poses: name -> joint angles (rad), as a dict of float64 arrays.
+    #[getter]
+    fn poses<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for p in &self.robot.poses {
+            d.set_item(&p.name, numpy::PyArray1::from_slice(py, &p.q))?;
+        }
+        Ok(d)
+    }
+
+    /// Mass of the description's payload, kg (0 without one).
+    #[getter]
+    fn payload_mass(&self) -> f64 {
+        self.model.get().default_payload().mass
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Robot({:?}, dof={}, model={:?})",
+            self.robot.name,
+            self.robot.dof(),
+            self.model.kind()
+        )
+    }
+
+    /// Inertia matrix B(q) of the arm (no rotor inertia), kg m^2.
+    ///
+    /// q: joint angles, rad, shape (n,) or a batch (N, n). payload: payload mass in kg (at
+    /// the description's payload centre of mass, or the tool centre point), default the
+    /// description's payload. Returns shape (n, n), or (N, n, n) for a batch (computed without
+    /// the GIL).
+    #[pyo3(signature = (q, payload=None))]
+    fn mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        payload: Option<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.dof_();
+        let q = arrays::joints(q, "q", n)?;
+        let p = self.payload(payload)?;
+        let m = self.model.get();
+        self.each(py, &q, &[n, n], "the mass matrix", |k, out| {
+            m.mass_matrix(row(&q, k, n), &p, out)
+                .map_err(|e| e.to_string())
+        })
+    }
+
+    /// Coriolis/centrifugal matrix C(q, qd), Christoffel form, kg m^2/s.
+    ///
+    /// q (rad), qd (rad/s): shape (n,) or both (N, n). Returns (n, n) or (N, n, n).
+    #[pyo3(signature = (q, qd, payload=None))]
+    fn coriolis_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        payload: Option<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.dof_();
+        let q = arrays::joints(q, "q", n)?;
+        let qd = arrays::joints(qd, "qd", n)?;
+        arrays::same_rows(&[("q", &q), ("qd", &qd)])?;
+        let p = self.payload(payload)?;
+        let m = self.model.get();
+        self.each(py, &q, &[n, n], "the Coriolis matrix", |k, out| {
+            m.coriolis_matrix(row(&q, k, n), row(&qd, k, n), &p, out)
+                .map_err(|e| e.to_string())
+        })
+    }
+
+    /// Gravity torques g(q), N m. q: rad, (n,) or (N, n). Returns (n,) or (N, n).
+    #[pyo3(signature = (q, payload=None))]
+    fn gravity<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        payload: Option<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.dof_();
+        let q = arrays::joints(q, "q", n)?;
+        let p = self.payload(payload)?;
+        let m = self.model.get();
+        self.each(py, &q, &[n], "the gravity vector", |k, out| {
+            m.gravity(row(&q, k, n), &p, out).map_err(|e| e.to_string())
+        })
+    }
+
+    /// Inverse dynamics tau = B(q) qdd + C(q, qd) qd + g(q) of the arm (paper Eq. 6), N m.
+    ///
+    /// q (rad), qd (rad/s), qdd (rad/s^2): each (n,), or all (N, n) for a batch (looped in
+    /// Rust without the GIL). Returns (n,) or (N, n).
+    #[pyo3(signature = (q, qd, qdd, payload=None))]
+    fn inverse_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+        payload: Option<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.dof_();
+        let q = arrays::joints(q, "q", n)?;
+        let qd = arrays::joints(qd, "qd", n)?;
+        let qdd = arrays::joints(qdd, "qdd", n)?;
+        arrays::same_rows(&[("q", &q), ("qd", &qd), ("qdd", &qdd)])?;
+        let p = self.payload(payload)?;
+        let m = self.model.get();
+        self.each(py, &q, &[n], "the joint torque", |k, out| {
+            m.inverse_dynamics(row(&q, k, n), row(&qd, k, n), row(&qdd, k, n), &p, out)
+                .map_err(|e| e.to_string())
+        })
+    }
+
+    /// Homogeneous transform T_0n(q) of the last frame in the base frame (rotation and
+    /// translation in m). q: rad, (n,) or (N, n). Returns (4, 4) or (N, 4, 4).
+    fn forward_kinematics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.dof_();
+        let q = arrays::joints(q, "q", n)?;
+        let m = self.model.get();
+        self.each(py, &q, &[4, 4], "the transform", |k, out| {
+            let mut t = [[0.0; 4]; 4];
+            m.forward_kinematics(row(&q, k, n), &mut t)
+                .map_err(|e| e.to_string())?;
+            for (r, dst) in t.iter().zip(out.chunks_mut(4)) {
+                dst.copy_from_slice(r);
+            }
+            Ok(())
+        })
+    }
+
+    /// Linear velocity of the tool centre point in base coordinates, m/s. q (rad), qd (rad/s):
+    /// (n,) or both (N, n). Returns (3,) or (N, 3).
+    fn tcp_velocity<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.dof_();
+        let q = arrays::joints(q, "q", n)?;
+        let qd = arrays::joints(qd, "qd", n)?;
+        arrays::same_rows(&[("q", &q), ("qd", &qd)])?;
+        let m = self.model.get();
+        self.each(py, &q, &[3], "the TCP velocity", |k, out| {
+            let mut v = [0.0; 3];
+            m.tcp_velocity(row(&q, k, n), row(&qd, k, n), &mut v)
+                .map_err(|e| e.to_string())?;
+            out.copy_from_slice(&v);
+            Ok(())
+        })
+    }
+
+    /// For python/bench.py: seconds a plain Rust loop of `inverse_dynamics` over the (N, n)
+    /// states takes (preallocated output, timed inside Rust without the GIL), the reference
+    /// the batched call is compared with.
+    #[pyo3(signature = (q, qd, qdd, payload=None))]
+    fn _rust_loop_inverse_dynamics(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        qdd: &Bound<'_, PyAny>,
+        payload: Option<f64>,
+    ) -> PyResult<f64> {
+        let n = self.dof_();
+        let q = arrays::joints(q, "q", n)?;
+        let qd = arrays::joints(qd, "qd", n)?;
+        let qdd = arrays::joints(qdd, "qdd", n)?;
+        arrays::same_rows(&[("q", &q), ("qd", &qd), ("qdd", &qdd)])?;
+        let p = self.payload(payload)?;
+        let m = self.model.get();
+        let mut out = vec![0.0; q.rows * n];
+        let seconds = py.detach(|| {
+            let start = std::time::Instant::now();
+            for (k, tau) in out.chunks_mut(n).enumerate() {
+                let r = k * n..(k + 1) * n;
+                let _ = m.inverse_dynamics(
+                    &q.values[r.clone()],
+                    &qd.values[r.clone()],
+                    &qdd.values[r],
+                    &p,
+                    tau,
+                );
+            }
+            let s = start.elapsed().as_secs_f64();
+            std::hint::black_box(&out);
+            s
+        });
+        Ok(seconds)
+    }
+
+    /// Energy of one point-to-point motion (paper Eq. 18), its breakdown and feasibility:
+    /// the command line's `energy`, same numbers and key names (`to_dict()` is its `--json`).
+    ///
+    /// from_, to: a named pose (see `poses`) or joint angles in rad. duration: s.
+    /// via: intermediate poses (stopping at each). profile: "trapezoid", "scurve" or
+    /// "quintic". accel_fraction: acceleration time per segment duration in (0, 0.5], or
+    /// "limits". jerk_fraction: S-curve jerk time per acceleration time in (0, 0.5].
+    /// regen: "net", "none" or an efficiency in [0, 1]. dc_link: None (the description's),
+    /// "shared" or "per_drive". payload: payload mass, kg.
+    ///
+    /// A motion that exceeds a drive limit returns a result with feasible=False; a motion
+    /// for which no trajectory exists raises InfeasibleError.
+    #[pyo3(signature = (from_, to, duration, *, via=None, profile="trapezoid", accel_fraction=None, jerk_fraction=0.25, regen=None, dc_link=None, payload=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn energy(
+        &self,
+        py: Python<'_>,
+        from_: &Bound<'_, PyAny>,
+        to: &Bound<'_, PyAny>,
+        duration: f64,
+        via: Option<Vec<Bound<'_, PyAny>>>,
+        profile: &str,
+        accel_fraction: Option<&Bound<'_, PyAny>>,
+        jerk_fraction: f64,
+        regen: Option<&Bound<'_, PyAny>>,
+        dc_link: Option<&str>,
+        payload: Option<f64>,
+    ) -> PyResult<crate::report::EnergyResult> {
+        let s = crate::motion::Session::new(
+            self,
+            &crate::motion::MotionArgs {
+                from: from_,
+                to,
+                via: via.as_deref().unwrap_or(&[]),
+                profile,
+                accel_fraction,
+                jerk_fraction,
+                regen,
+                dc_link,
+                payload,
+            },
+        )?;
+        let t = crate::motion::duration(duration, "duration")?;
+        let report = guard(|| py.detach(|| s.point(self, t)))?;
+        Ok(crate::report::EnergyResult::new(report, self, &s))
+    }
+
+    /// Energy against duration (the paper's Table 1 and Fig. 9) and the energy-optimal
+    /// duration: the command line's `sweep` (`to_dict()` is its `--json`).
+    ///
+    /// durations: s, default the paper's 1.3, 1.4, 1.5, 1.6, 1.7, 2.0. optimize: (lo, hi) in
+    /// s for the optimal duration, default the range of durations. objective: "total"
+    /// (drives plus cabinet) or "drives". optimize_accel: also optimise the acceleration
+    /// fraction at the optimal duration. Motion options as for `energy`.
+    #[pyo3(signature = (from_="start", to="goal", durations=None, *, optimize=None, objective="total", optimize_accel=false, via=None, profile="trapezoid", accel_fraction=None, jerk_fraction=0.25, regen=None, dc_link=None, payload=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn sweep(
+        &self,
+        py: Python<'_>,
+        from_: &Bound<'_, PyAny>,
+        to: &Bound<'_, PyAny>,
+        durations: Option<Vec<f64>>,
+        optimize: Option<(f64, f64)>,
+        objective: &str,
+        optimize_accel: bool,
+        via: Option<Vec<Bound<'_, PyAny>>>,
+        profile: &str,
+        accel_fraction: Option<&Bound<'_, PyAny>>,
+        jerk_fraction: f64,
+        regen: Option<&Bound<'_, PyAny>>,
+        dc_link: Option<&str>,
+        payload: Option<f64>,
+    ) -> PyResult<crate::report::SweepResult> {
+        let s = crate::motion::Session::new(
+            self,
+            &crate::motion::MotionArgs {
+                from: from_,
+                to,
+                via: via.as_deref().unwrap_or(&[]),
+                profile,
+                accel_fraction,
+                jerk_fraction,
+                regen,
+                dc_link,
+                payload,
+            },
+        )?;
+        crate::report::sweep(py, self, &s, durations, optimize, objective, optimize_accel)
+    }
+
+    /// The full drive simulation of one motion (arm, PMSM drives, cascade control,
+    /// voltage-limited inverter): the command line's `simulate`, with numpy traces.
+    ///
+    /// Motion options as for `energy`. step: RK4 step, s (default from the current loop).
+    /// pwm_hz: inverter PWM frequency, Hz (the loops' bandwidths follow from it).
+    /// decimate: keep every k-th step in the traces (default about 2000 samples).
+    /// feed_forward: torque feed-forward from the reference's inverse dynamics (the
+    /// continuous cascade with an ideal DC bus; the paper's structure is the command line's
+    /// `--structure paper`).
+    /// max_steps: most integration steps (a guard against a mistyped duration or step).
+    #[pyo3(signature = (from_, to, duration, *, via=None, profile="trapezoid", accel_fraction=None, jerk_fraction=0.25, regen=None, dc_link=None, payload=None, step=None, pwm_hz=None, decimate=None, feed_forward=true, max_steps=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate(
+        &self,
+        py: Python<'_>,
+        from_: &Bound<'_, PyAny>,
+        to: &Bound<'_, PyAny>,
+        duration: f64,
+        via: Option<Vec<Bound<'_, PyAny>>>,
+        profile: &str,
+        accel_fraction: Option<&Bound<'_, PyAny>>,
+        jerk_fraction: f64,
+        regen: Option<&Bound<'_, PyAny>>,
+        dc_link: Option<&str>,
+        payload: Option<f64>,
+        step: Option<f64>,
+        pwm_hz: Option<f64>,
+        decimate: Option<usize>,
+        feed_forward: bool,
+        max_steps: Option<u64>,
+    ) -> PyResult<crate::simulation::SimulationResult> {
+        let s = crate::motion::Session::new(
+            self,
+            &crate::motion::MotionArgs {
+                from: from_,
+                to,
+                via: via.as_deref().unwrap_or(&[]),
+                profile,
+                accel_fraction,
+                jerk_fraction,
+                regen,
+                dc_link,
+                payload,
+            },
+        )?;
+        let t = crate::motion::duration(duration, "duration")?;
+        crate::simulation::run(
+            py,
+            self,
+            &s,
+            t,
+            &crate::simulation::Settings {
+                step,
+                pwm_hz,
+                decimate,
+                feed_forward,
+                max_steps,
+            },
+        )
+    }
+}
