@@ -272,8 +272,8 @@ class Robot:
         or an efficiency in [0, 1]; dc_link 'shared' or 'per_drive'; payload mass in kg."""
     def sweep(
         self,
-        from_: Pose = "start",
-        to: Pose = "goal",
+        from_: Optional[Pose] = None,
+        to: Optional[Pose] = None,
         durations: Optional[Sequence[float]] = None,
         *,
         optimize: Optional[Tuple[float, float]] = None,
@@ -287,7 +287,8 @@ class Robot:
         dc_link: Optional[str] = None,
         payload: Optional[float] = None,
     ) -> SweepResult:
-        """The command line's `sweep`: durations in s (default the paper's 1.3 ... 2.0),
+        """The command line's `sweep`: from_/to default the poses start and goal; durations
+        in s (default the paper's 1.3 ... 2.0),
         optimize (lo, hi) in s, objective 'total' or 'drives'."""
     def simulate(
         self,

@@ -3,7 +3,7 @@
 //! saying which shape was expected.
 
 use numpy::ndarray::{Array, Dimension};
-use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
@@ -51,13 +51,19 @@ pub fn shape_text(shape: &[usize]) -> String {
     }
 }
 
-/// The array's values in row-major order (no copy of the array object itself).
+/// The array's values in row-major order, copied.
 pub fn values(a: &Bound<'_, PyArrayDyn<f64>>) -> PyResult<Vec<f64>> {
+    if a.is_c_contiguous() {
+        // SAFETY: the GIL is held and no Python code runs until the copy is made, so
+        // nothing can write to the array meanwhile; the slice does not outlive this line.
+        // (This skips the cross-extension borrow tracker of `readonly()`, a noticeable part
+        // of a single-state call's overhead.)
+        if let Ok(s) = unsafe { a.as_slice() } {
+            return Ok(s.to_vec());
+        }
+    }
     let r = a.try_readonly()?;
-    Ok(match r.as_slice() {
-        Ok(s) => s.to_vec(),
-        Err(_) => r.as_array().iter().copied().collect(),
-    })
+    Ok(r.as_array().iter().copied().collect())
 }
 
 /// The first non-finite value, as an error naming `name` and the index.
@@ -131,13 +137,34 @@ pub fn same_rows(list: &[(&str, &Joints)]) -> PyResult<()> {
     Ok(())
 }
 
-/// A new numpy array of `shape` holding `values` (moved, not copied).
+/// A new numpy array of `shape` holding `values`: a small one copied into a plain numpy
+/// array (one allocation), a large one handed over without a copy.
 pub fn array<'py, D: Dimension>(
     py: Python<'py>,
     shape: D,
     values: Vec<f64>,
 ) -> PyResult<Bound<'py, PyAny>> {
+    if shape.size() != values.len() {
+        return Err(PyValueError::new_err(format!(
+            "internal shape error: {} values for shape {:?}",
+            values.len(),
+            shape.slice()
+        )));
+    }
+    if values.len() <= SMALL {
+        // SAFETY: a new, uninitialised C-ordered array that nothing else references yet; every
+        // element is written before it is returned.
+        let a = unsafe { PyArray::<f64, D>::new(py, shape, false) };
+        unsafe { a.as_slice_mut() }
+            .map_err(|e| PyValueError::new_err(format!("internal layout error: {e}")))?
+            .copy_from_slice(&values);
+        return Ok(a.into_any());
+    }
     let a = Array::from_shape_vec(shape, values)
         .map_err(|e| PyValueError::new_err(format!("internal shape error: {e}")))?;
     Ok(a.into_pyarray(py).into_any())
 }
+
+/// Up to this many values an output is copied into a fresh array (cheaper than handing a
+/// buffer over, which needs a Python object to own it).
+const SMALL: usize = 1024;

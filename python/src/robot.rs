@@ -546,17 +546,17 @@ impl Robot {
     /// Energy against duration (the paper's Table 1 and Fig. 9) and the energy-optimal
     /// duration: the command line's `sweep` (`to_dict()` is its `--json`).
     ///
-    /// durations: s, default the paper's 1.3, 1.4, 1.5, 1.6, 1.7, 2.0. optimize: (lo, hi) in
+    /// from_, to: default the poses named "start" and "goal". durations: s, default the paper's 1.3, 1.4, 1.5, 1.6, 1.7, 2.0. optimize: (lo, hi) in
     /// s for the optimal duration, default the range of durations. objective: "total"
     /// (drives plus cabinet) or "drives". optimize_accel: also optimise the acceleration
     /// fraction at the optimal duration. Motion options as for `energy`.
-    #[pyo3(signature = (from_="start", to="goal", durations=None, *, optimize=None, objective="total", optimize_accel=false, via=None, profile="trapezoid", accel_fraction=None, jerk_fraction=0.25, regen=None, dc_link=None, payload=None))]
+    #[pyo3(signature = (from_=None, to=None, durations=None, *, optimize=None, objective="total", optimize_accel=false, via=None, profile="trapezoid", accel_fraction=None, jerk_fraction=0.25, regen=None, dc_link=None, payload=None))]
     #[allow(clippy::too_many_arguments)]
     fn sweep(
         &self,
         py: Python<'_>,
-        from_: &Bound<'_, PyAny>,
-        to: &Bound<'_, PyAny>,
+        from_: Option<&Bound<'_, PyAny>>,
+        to: Option<&Bound<'_, PyAny>>,
         durations: Option<Vec<f64>>,
         optimize: Option<(f64, f64)>,
         objective: &str,
@@ -569,11 +569,14 @@ impl Robot {
         dc_link: Option<&str>,
         payload: Option<f64>,
     ) -> PyResult<crate::report::SweepResult> {
+        // The command line's defaults: the poses named `start` and `goal`.
+        let start = pyo3::types::PyString::new(py, "start").into_any();
+        let goal = pyo3::types::PyString::new(py, "goal").into_any();
         let s = crate::motion::Session::new(
             self,
             &crate::motion::MotionArgs {
-                from: from_,
-                to,
+                from: from_.unwrap_or(&start),
+                to: to.unwrap_or(&goal),
                 via: via.as_deref().unwrap_or(&[]),
                 profile,
                 accel_fraction,

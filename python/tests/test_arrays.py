@@ -1,6 +1,7 @@
 """numpy in and out: dtypes, shapes, batches equal to single calls, bad values."""
 
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -145,25 +146,29 @@ def test_payload_changes_the_dynamics(kr5):
 
 
 def test_batch_runs_without_the_gil(kr5):
-    """Other Python threads run while a batch is computed (the GIL is released)."""
-    q, qd, qdd = states(kr5, 200_000)
-    ticks = []
+    """Another Python thread runs in the middle of a batched call (the GIL is released);
+    with the GIL held it could only run at the call's edges."""
+    q, qd, qdd = states(kr5, 300_000)
+    stamps = []
     done = threading.Event()
 
     def tick():
         while not done.is_set():
-            ticks.append(1)
+            stamps.append(time.perf_counter())
+            time.sleep(0)
 
     t = threading.Thread(target=tick)
     t.start()
     try:
-        before = len(ticks)
+        time.sleep(0.01)
+        start = time.perf_counter()
         kr5.inverse_dynamics(q, qd, qdd)
-        during = len(ticks) - before
+        end = time.perf_counter()
     finally:
         done.set()
         t.join()
-    assert during > 0
+    lo, hi = start + 0.25 * (end - start), end - 0.25 * (end - start)
+    assert any(lo < s < hi for s in stamps), (end - start, len(stamps))
 
 
 def test_robot_properties(kr5):

@@ -1,5 +1,6 @@
 """The bindings give the command line's numbers and key names, on every shipped robot."""
 
+import json
 import pathlib
 import subprocess
 import sys
@@ -75,12 +76,17 @@ def test_energy_options_match_cli(cli, options):
                 args += ["--via", p]
         else:
             args += ["--" + k.replace("_", "-"), str(v)]
-    py = robot.energy("start", "goal", 1.7, **options).to_dict()
-    doc = cli.json(
+    p = cli.run(
         "energy", "kr5_arc", "--from", "start", "--to", "goal", "--duration", "1.7", *args,
-        ok=(0, 1),
+        "--json", ok=(0, 1),
     )
-    assert py == doc
+    if not p.stdout:
+        # No trajectory at all: the CLI's message, as an InfeasibleError.
+        with pytest.raises(re.InfeasibleError) as info:
+            robot.energy("start", "goal", 1.7, **options)
+        assert str(info.value) == p.stderr.rstrip("\n")
+        return
+    assert robot.energy("start", "goal", 1.7, **options).to_dict() == json.loads(p.stdout)
 
 
 def test_energy_by_angles_and_by_path(cli):
