@@ -152,19 +152,85 @@ pub fn array<'py, D: Dimension>(
         )));
     }
     if values.len() <= SMALL {
-        // SAFETY: a new, uninitialised C-ordered array that nothing else references yet; every
-        // element is written before it is returned.
-        let a = unsafe { PyArray::<f64, D>::new(py, shape, false) };
-        unsafe { a.as_slice_mut() }
-            .map_err(|e| PyValueError::new_err(format!("internal layout error: {e}")))?
-            .copy_from_slice(&values);
-        return Ok(a.into_any());
+        return copy_array(py, shape, &values);
     }
     let a = Array::from_shape_vec(shape, values)
         .map_err(|e| PyValueError::new_err(format!("internal shape error: {e}")))?;
     Ok(a.into_pyarray(py).into_any())
 }
 
+/// A new numpy array of `shape` with a copy of `values` (as many as the shape has).
+pub fn copy_array<'py, D: Dimension>(
+    py: Python<'py>,
+    shape: D,
+    values: &[f64],
+) -> PyResult<Bound<'py, PyAny>> {
+    // SAFETY: a new, uninitialised C-ordered array that nothing else references yet; every
+    // element is written before it is returned.
+    let a = unsafe { PyArray::<f64, D>::new(py, shape, false) };
+    unsafe { a.as_slice_mut() }
+        .map_err(|e| PyValueError::new_err(format!("internal layout error: {e}")))?
+        .copy_from_slice(values);
+    Ok(a.into_any())
+}
+
 /// Up to this many values an output is copied into a fresh array (cheaper than handing a
 /// buffer over, which needs a Python object to own it).
 const SMALL: usize = 1024;
+
+/// Largest output of the single-state fast path (a 16-joint mass matrix).
+const FAST_OUT: usize = 256;
+
+/// `obj` as a contiguous float64 vector of `n` finite values, borrowed; `None` when it is
+/// anything else (the general path then converts it or says what is wrong).
+fn fast_slice<'a>(obj: &'a Bound<'_, PyAny>, n: usize) -> Option<&'a [f64]> {
+    let a = obj.cast::<numpy::PyArray1<f64>>().ok()?;
+    if !a.is_c_contiguous() {
+        return None;
+    }
+    // SAFETY: the GIL is held and the caller runs no Python code while it uses the slice
+    // (the result is computed into a Rust buffer before any Python object is created).
+    let s = unsafe { a.as_slice() }.ok()?;
+    (s.len() == n && s.iter().all(|x| x.is_finite())).then_some(s)
+}
+
+/// The single-state fast path of the dynamics functions: when every input is a contiguous
+/// float64 vector of `n` finite values, `f(inputs, out)` runs on borrowed slices into a stack
+/// buffer and the result becomes a new array of `shape`, with no other allocation.
+/// `Ok(None)` when an input does not qualify (the general path handles it).
+pub fn fast<'py, const K: usize>(
+    py: Python<'py>,
+    inputs: [&Bound<'py, PyAny>; K],
+    n: usize,
+    shape: &[usize],
+    what: &str,
+    f: impl Fn([&[f64]; K], &mut [f64]) -> Result<(), String>,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
+    let len: usize = shape.iter().product();
+    if len > FAST_OUT {
+        return Ok(None);
+    }
+    let mut slices: [&[f64]; K] = [&[]; K];
+    for (s, obj) in slices.iter_mut().zip(inputs.iter()) {
+        match fast_slice(obj, n) {
+            Some(v) => *s = v,
+            None => return Ok(None),
+        }
+    }
+    let mut buf = [0.0; FAST_OUT];
+    let out = &mut buf[..len];
+    f(slices, out).map_err(crate::errors::input)?;
+    if let Some(i) = out.iter().position(|x| !x.is_finite()) {
+        return Err(crate::errors::input(format!(
+            "{what} is not a finite number (entry {i}: {}): the inputs are too large for \
+             floating point",
+            out[i]
+        )));
+    }
+    let a = match shape {
+        [a] => copy_array(py, numpy::ndarray::Ix1(*a), out),
+        [a, b] => copy_array(py, numpy::ndarray::Ix2(*a, *b), out),
+        s => copy_array(py, numpy::ndarray::IxDyn(s), out),
+    };
+    a.map(Some)
+}

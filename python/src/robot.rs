@@ -339,9 +339,15 @@ impl Robot {
         payload: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.dof_();
-        let q = arrays::joints(q, "q", n)?;
         let p = self.payload(payload)?;
         let m = self.model.get();
+        let f = |[q]: [&[f64]; 1], out: &mut [f64]| {
+            m.mass_matrix(q, &p, out).map_err(|e| e.to_string())
+        };
+        if let Some(a) = arrays::fast(py, [q], n, &[n, n], "the mass matrix", f)? {
+            return Ok(a);
+        }
+        let q = arrays::joints(q, "q", n)?;
         self.each(py, &q, &[n, n], "the mass matrix", |k, out| {
             m.mass_matrix(row(&q, k, n), &p, out)
                 .map_err(|e| e.to_string())
@@ -360,11 +366,18 @@ impl Robot {
         payload: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.dof_();
+        let p = self.payload(payload)?;
+        let m = self.model.get();
+        let f = |[q, qd]: [&[f64]; 2], out: &mut [f64]| {
+            m.coriolis_matrix(q, qd, &p, out)
+                .map_err(|e| e.to_string())
+        };
+        if let Some(a) = arrays::fast(py, [q, qd], n, &[n, n], "the Coriolis matrix", f)? {
+            return Ok(a);
+        }
         let q = arrays::joints(q, "q", n)?;
         let qd = arrays::joints(qd, "qd", n)?;
         arrays::same_rows(&[("q", &q), ("qd", &qd)])?;
-        let p = self.payload(payload)?;
-        let m = self.model.get();
         self.each(py, &q, &[n, n], "the Coriolis matrix", |k, out| {
             m.coriolis_matrix(row(&q, k, n), row(&qd, k, n), &p, out)
                 .map_err(|e| e.to_string())
@@ -380,9 +393,15 @@ impl Robot {
         payload: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.dof_();
-        let q = arrays::joints(q, "q", n)?;
         let p = self.payload(payload)?;
         let m = self.model.get();
+        let f = |[q]: [&[f64]; 1], out: &mut [f64]| {
+            m.gravity(q, &p, out).map_err(|e| e.to_string())
+        };
+        if let Some(a) = arrays::fast(py, [q], n, &[n], "the gravity vector", f)? {
+            return Ok(a);
+        }
+        let q = arrays::joints(q, "q", n)?;
         self.each(py, &q, &[n], "the gravity vector", |k, out| {
             m.gravity(row(&q, k, n), &p, out).map_err(|e| e.to_string())
         })
@@ -402,12 +421,19 @@ impl Robot {
         payload: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.dof_();
+        let p = self.payload(payload)?;
+        let m = self.model.get();
+        let f = |[q, qd, qdd]: [&[f64]; 3], out: &mut [f64]| {
+            m.inverse_dynamics(q, qd, qdd, &p, out)
+                .map_err(|e| e.to_string())
+        };
+        if let Some(a) = arrays::fast(py, [q, qd, qdd], n, &[n], "the joint torque", f)? {
+            return Ok(a);
+        }
         let q = arrays::joints(q, "q", n)?;
         let qd = arrays::joints(qd, "qd", n)?;
         let qdd = arrays::joints(qdd, "qdd", n)?;
         arrays::same_rows(&[("q", &q), ("qd", &qd), ("qdd", &qdd)])?;
-        let p = self.payload(payload)?;
-        let m = self.model.get();
         self.each(py, &q, &[n], "the joint torque", |k, out| {
             m.inverse_dynamics(row(&q, k, n), row(&qd, k, n), row(&qdd, k, n), &p, out)
                 .map_err(|e| e.to_string())
