@@ -46,16 +46,12 @@ pyo3::create_exception!(
 
 /// An `InputError` with the command line's `error: ` prefix, as the CLI prints it.
 pub fn input(message: impl std::fmt::Display) -> PyErr {
-    InputError::new_err(
-        energy::text::escape_lines(&format!("error: {message}")).into_owned(),
-    )
+    InputError::new_err(energy::text::escape_lines(&format!("error: {message}")).into_owned())
 }
 
 /// A `SpecError` for `errors`, its message exactly the command line's.
 pub fn spec(py: Python<'_>, errors: &robot_spec::SpecErrors) -> PyErr {
-    let err = SpecError::new_err(
-        energy::text::escape_lines(&errors.to_string()).into_owned(),
-    );
+    let err = SpecError::new_err(energy::text::escape_lines(&errors.to_string()).into_owned());
     if let Err(e) = fill_spec(py, &err, errors) {
         return e;
     }

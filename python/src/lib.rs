@@ -29,7 +29,10 @@ fn robot_energy_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<report::Optimum>()?;
     m.add_class::<report::SweepResult>()?;
     m.add_class::<simulation::SimulationResult>()?;
-    m.add("RobotEnergyError", py.get_type::<errors::RobotEnergyError>())?;
+    m.add(
+        "RobotEnergyError",
+        py.get_type::<errors::RobotEnergyError>(),
+    )?;
     m.add("SpecError", py.get_type::<errors::SpecError>())?;
     m.add("InputError", py.get_type::<errors::InputError>())?;
     m.add("InfeasibleError", py.get_type::<errors::InfeasibleError>())?;

@@ -121,9 +121,9 @@ fn regen(v: Option<&Bound<'_, PyAny>>) -> PyResult<Regen> {
     if let Ok(s) = v.extract::<String>() {
         return Regen::parse(&s).map_err(errors::input);
     }
-    let e: f64 = v.extract().map_err(|_| {
-        errors::input("regen must be \"net\", \"none\" or an efficiency in [0, 1]")
-    })?;
+    let e: f64 = v
+        .extract()
+        .map_err(|_| errors::input("regen must be \"net\", \"none\" or an efficiency in [0, 1]"))?;
     if (0.0..=1.0).contains(&e) {
         Ok(Regen::Efficiency(e))
     } else {

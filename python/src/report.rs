@@ -409,7 +409,11 @@ impl EnergyResult {
             self.report.duration_s,
             self.report.energy_j,
             self.report.total_j,
-            if self.report.feasible { "True" } else { "False" }
+            if self.report.feasible {
+                "True"
+            } else {
+                "False"
+            }
         )
     }
 }
@@ -632,7 +636,11 @@ impl SweepResult {
 
     /// The column `name` (a report field such as `energy_j`, `total_j`,
     /// `tcp_speed_mean_mps`) over the points, NaN where a point has no trajectory.
-    fn column<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+    fn column<'py>(
+        &self,
+        py: Python<'py>,
+        name: &str,
+    ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
         let Some((_, f)) = COLUMNS.iter().find(|(k, _)| *k == name) else {
             let names: Vec<&str> = COLUMNS.iter().map(|(k, _)| *k).collect();
             return Err(pyo3::exceptions::PyKeyError::new_err(format!(
@@ -649,7 +657,11 @@ impl SweepResult {
     }
 
     /// Columns by attribute: `sweep.energy_j` is `sweep.column("energy_j")`.
-    fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+    fn __getattr__<'py>(
+        &self,
+        py: Python<'py>,
+        name: &str,
+    ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
         if COLUMNS.iter().any(|(k, _)| *k == name) {
             return self.column(py, name);
         }

@@ -70,8 +70,7 @@ impl Robot {
         };
         if let Some(s) = shipped {
             let source = format!("generated/{}", s.file);
-            let robot =
-                robot_spec::load_str(s.yaml, &source).map_err(|e| errors::spec(py, &e))?;
+            let robot = robot_spec::load_str(s.yaml, &source).map_err(|e| errors::spec(py, &e))?;
             return Ok(Robot {
                 robot,
                 model: Model::Generated(s.model),
@@ -369,8 +368,7 @@ impl Robot {
         let p = self.payload(payload)?;
         let m = self.model.get();
         let f = |[q, qd]: [&[f64]; 2], out: &mut [f64]| {
-            m.coriolis_matrix(q, qd, &p, out)
-                .map_err(|e| e.to_string())
+            m.coriolis_matrix(q, qd, &p, out).map_err(|e| e.to_string())
         };
         if let Some(a) = arrays::fast(py, [q, qd], n, &[n, n], "the Coriolis matrix", f)? {
             return Ok(a);
@@ -395,9 +393,8 @@ impl Robot {
         let n = self.dof_();
         let p = self.payload(payload)?;
         let m = self.model.get();
-        let f = |[q]: [&[f64]; 1], out: &mut [f64]| {
-            m.gravity(q, &p, out).map_err(|e| e.to_string())
-        };
+        let f =
+            |[q]: [&[f64]; 1], out: &mut [f64]| m.gravity(q, &p, out).map_err(|e| e.to_string());
         if let Some(a) = arrays::fast(py, [q], n, &[n], "the gravity vector", f)? {
             return Ok(a);
         }

@@ -2,8 +2,7 @@
 //! with the traces as numpy arrays.
 
 use energy::simulate::{
-    Bandwidths, Command, DEFAULT_PWM_HZ, SimConfig, SimError, SimResult, Simulator,
-    Structure,
+    Bandwidths, Command, DEFAULT_PWM_HZ, SimConfig, SimError, SimResult, Simulator, Structure,
 };
 use energy::{caps, mass_matrix_check};
 use numpy::ndarray::Ix2;

@@ -75,14 +75,17 @@ def test_energy_options_match_cli(cli, options):
             for p in v:
                 args += ["--via", p]
         else:
-            args += ["--" + k.replace("_", "-"), str(v)]
+            flag = "payload-mass" if k == "payload" else k.replace("_", "-")
+            args += ["--" + flag, str(v)]
     p = cli.run(
         "energy", "kr5_arc", "--from", "start", "--to", "goal", "--duration", "1.7", *args,
-        "--json", ok=(0, 1),
+        "--json", ok=(0, 1, 2),
     )
-    if not p.stdout:
-        # No trajectory at all: the CLI's message, as an InfeasibleError.
-        with pytest.raises(re.InfeasibleError) as info:
+    if p.returncode == 2 or not p.stdout:
+        # Bad input (exit 2) or no trajectory at all (exit 1 without a report): the CLI's
+        # message, as the matching exception.
+        error = re.InputError if p.returncode == 2 else re.InfeasibleError
+        with pytest.raises(error) as info:
             robot.energy("start", "goal", 1.7, **options)
         assert str(info.value) == p.stderr.rstrip("\n")
         return
@@ -179,8 +182,10 @@ def test_dynamics_match_cli(cli, name):
 
 def test_simulation_matches_cli(cli):
     robot = re.Robot.load("planar2")
-    sim = robot.simulate("start", "goal", 1.0)
-    doc = cli.json("simulate", "planar2", "--from", "start", "--to", "goal", "--duration", "1")
+    sim = robot.simulate("start", "goal", 2.0)
+    doc = cli.json(
+        "simulate", "planar2", "--from", "start", "--to", "goal", "--duration", "2", ok=(0, 1)
+    )
     assert sim.to_dict() == doc
     # Traces: one row per sample, one column per joint, ending at the goal.
     assert sim.q.shape == (len(sim.t), robot.dof) == sim.i_q.shape
