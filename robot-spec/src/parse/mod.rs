@@ -18,10 +18,14 @@
 //! robotics extension); they arrive here in radians.
 
 use serde::Deserialize;
-use serde::de::{self, MapAccess, SeqAccess, Visitor};
+use serde::de::{self, MapAccess, Visitor};
 pub use serde_saphyr::Spanned;
 
-use crate::error::{SpecError, SpecErrors};
+use crate::error::{Source, SpecError, SpecErrors};
+pub(crate) use crate::schema::tree::path_in;
+
+mod yaml_error;
+use crate::schema::robot as format;
 
 /// Largest accepted input, bytes. A robot description with the maximum number of joints is a
 /// few tens of KiB; anything this large is a wrong file, rejected before parsing.
@@ -374,316 +378,21 @@ pub fn parse_str(text: &str, file: &str) -> Result<RawRobot, SpecErrors> {
                 | serde_saphyr::Error::SerdeMissingField { .. }
         ) && let Some(tree) = &tree
         {
-            let all = schema_errors(tree, text, file);
+            let all = crate::schema::field_errors(tree, &format::ROBOT, &Source { file, text });
             if !all.is_empty() {
                 return SpecErrors { errors: all };
             }
         }
-        SpecErrors::from(crate::error::from_yaml(&e, text, file, tree.as_ref()))
+        SpecErrors::from(yaml_error::translate(
+            &e,
+            &Source { file, text },
+            tree.as_ref(),
+        ))
     })
 }
 
-/// A mapping of the schema, for the whole-document check of field names.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Schema {
-    Robot,
-    Joint,
-    Link,
-    Inertia,
-    Drive,
-    Motor,
-    Cabinet,
-    Payload,
-    Friction,
-    Inverter,
-}
-
-impl Schema {
-    /// Every field, in declaration order (the order serde lists them in).
-    fn fields(self) -> &'static [&'static str] {
-        match self {
-            Schema::Robot => &[
-                "name",
-                "dh_convention",
-                "gravity",
-                "joints",
-                "cabinet",
-                "payload",
-                "tcp",
-                "poses",
-            ],
-            Schema::Joint => &[
-                "name",
-                "a",
-                "alpha",
-                "d",
-                "theta_offset",
-                "q_limits",
-                "qd_max",
-                "qdd_max",
-                "link",
-                "drive",
-                "friction",
-            ],
-            Schema::Link => &["mass", "com", "inertia"],
-            Schema::Inertia => &["xx", "yy", "zz", "xy", "xz", "yz"],
-            Schema::Drive => &[
-                "gear_ratio",
-                "gear_efficiency",
-                "gear_efficiency_backward",
-                "motor",
-                "inverter",
-            ],
-            Schema::Motor => &[
-                "pole_pairs",
-                "rs",
-                "ld",
-                "lq",
-                "psi_m",
-                "j",
-                "b",
-                "tau_c",
-                "i_max",
-                "speed_max",
-                "winding_temperature",
-                "copper_coefficient",
-            ],
-            Schema::Cabinet => &["dc_bus", "auxiliary_power", "dc_link", "supply_efficiency"],
-            Schema::Payload => &["mass", "com", "inertia"],
-            Schema::Friction => &["coulomb", "viscous"],
-            Schema::Inverter => &[
-                "v_threshold",
-                "r_on",
-                "switching_energy",
-                "switching_frequency",
-            ],
-        }
-    }
-
-    fn required(self) -> &'static [&'static str] {
-        match self {
-            Schema::Robot => &["name", "dh_convention", "joints"],
-            Schema::Joint => &["name", "a", "alpha", "d", "link"],
-            Schema::Link => &["mass", "com", "inertia"],
-            Schema::Inertia => Schema::Inertia.fields(),
-            Schema::Drive => &["gear_ratio", "motor"],
-            Schema::Motor => &["pole_pairs", "rs", "ld", "lq", "psi_m", "j", "b"],
-            Schema::Cabinet => &[],
-            Schema::Payload => &["mass"],
-            Schema::Friction => &[],
-            Schema::Inverter => &["v_threshold", "r_on"],
-        }
-    }
-
-    /// The schema of a field's value: a mapping, or a list of mappings.
-    fn child(self, key: &str) -> Option<(Schema, bool)> {
-        Some(match (self, key) {
-            (Schema::Robot, "joints") => (Schema::Joint, true),
-            (Schema::Robot, "cabinet") => (Schema::Cabinet, false),
-            (Schema::Robot, "payload") => (Schema::Payload, false),
-            (Schema::Joint, "link") => (Schema::Link, false),
-            (Schema::Joint, "drive") => (Schema::Drive, false),
-            (Schema::Joint, "friction") => (Schema::Friction, false),
-            (Schema::Drive, "inverter") => (Schema::Inverter, false),
-            (Schema::Link | Schema::Payload, "inertia") => (Schema::Inertia, false),
-            (Schema::Drive, "motor") => (Schema::Motor, false),
-            _ => return None,
-        })
-    }
-}
-
-/// Every unknown and missing field of the document, in file order (serde stops at the first;
-/// a typo rarely comes alone).
-fn schema_errors(tree: &Tree, text: &str, file: &str) -> Vec<SpecError> {
-    let mut errors = Vec::new();
-    check_fields(tree, Schema::Robot, "", text, file, &mut errors);
-    errors.sort_by_key(|e| (e.line, e.column));
-    errors
-}
-
-fn check_fields(
-    node: &Spanned<Node>,
-    schema: Schema,
-    path: &str,
-    text: &str,
-    file: &str,
-    out: &mut Vec<SpecError>,
-) {
-    let join = |key: &str| {
-        if path.is_empty() {
-            key.to_owned()
-        } else {
-            format!("{path}.{key}")
-        }
-    };
-    let Node::Map(entries) = &node.value else {
-        return;
-    };
-    for (key, value) in entries {
-        let k = key.value.as_str();
-        if !schema.fields().contains(&k) {
-            let loc = &key.referenced;
-            out.push(SpecError::at(
-                file,
-                text,
-                loc.line() as usize,
-                loc.column() as usize,
-                loc.span().len() as usize,
-                join(k),
-                format!("unknown field `{}`", crate::error::clip(k)),
-                Some(crate::error::suggestion(k, schema.fields(), "fields here")),
-            ));
-            continue;
-        }
-        match (schema.child(k), &value.value) {
-            (Some((child, false)), _) => check_fields(value, child, &join(k), text, file, out),
-            (Some((child, true)), Node::Seq(items)) => {
-                for (i, item) in items.iter().enumerate() {
-                    check_fields(item, child, &format!("{}[{i}]", join(k)), text, file, out);
-                }
-            }
-            _ => {}
-        }
-    }
-    // A misspelt required field is already reported as unknown, with this name as the
-    // suggestion; saying that it is missing too would be noise.
-    let suggested: Vec<&str> = entries
-        .iter()
-        .filter(|(k, _)| !schema.fields().contains(&k.value.as_str()))
-        .filter_map(|(k, _)| crate::error::nearest(&k.value, schema.fields()))
-        .collect();
-    for field in schema.required() {
-        if !entries.iter().any(|(k, _)| k.value == *field) && !suggested.contains(field) {
-            let loc = &node.referenced;
-            out.push(SpecError::at(
-                file,
-                text,
-                loc.line() as usize,
-                loc.column() as usize,
-                1,
-                path,
-                format!("missing field `{field}`"),
-                Some(format!(
-                    "add `{field}`: {}",
-                    crate::error::field_doc(field, Some(path))
-                )),
-            ));
-        }
-    }
-}
-
-/// A YAML node with positions, used only to name the key path of a parse error.
-#[derive(Debug)]
-pub(crate) enum Node {
-    Map(Vec<(Spanned<String>, Spanned<Node>)>),
-    Seq(Vec<Spanned<Node>>),
-    Scalar,
-}
-
-impl<'de> Deserialize<'de> for Node {
-    fn deserialize<D: de::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct NodeVisitor;
-        impl<'de> Visitor<'de> for NodeVisitor {
-            type Value = Node;
-            fn expecting(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-                f.write_str("any YAML node")
-            }
-            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Node, A::Error> {
-                let mut entries = Vec::new();
-                while let Some(key) = map.next_key::<Spanned<KeyText>>()? {
-                    let value = map.next_value::<Spanned<Node>>()?;
-                    entries.push((
-                        Spanned {
-                            value: key.value.0,
-                            referenced: key.referenced,
-                            defined: key.defined,
-                        },
-                        value,
-                    ));
-                }
-                Ok(Node::Map(entries))
-            }
-            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Node, A::Error> {
-                let mut items = Vec::new();
-                while let Some(item) = seq.next_element::<Spanned<Node>>()? {
-                    items.push(item);
-                }
-                Ok(Node::Seq(items))
-            }
-            fn visit_bool<E>(self, _: bool) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_i64<E>(self, _: i64) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_u64<E>(self, _: u64) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_i128<E>(self, _: i128) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_u128<E>(self, _: u128) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_f64<E>(self, _: f64) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_str<E>(self, _: &str) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_bytes<E>(self, _: &[u8]) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_unit<E>(self) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_none<E>(self) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_some<D: de::Deserializer<'de>>(self, d: D) -> Result<Node, D::Error> {
-                Node::deserialize(d)
-            }
-        }
-        deserializer.deserialize_any(NodeVisitor)
-    }
-}
-
-/// Any scalar map key, as text.
-struct KeyText(String);
-
-impl<'de> Deserialize<'de> for KeyText {
-    fn deserialize<D: de::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct KeyVisitor;
-        impl Visitor<'_> for KeyVisitor {
-            type Value = KeyText;
-            fn expecting(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-                f.write_str("a scalar key")
-            }
-            fn visit_str<E>(self, v: &str) -> Result<KeyText, E> {
-                Ok(KeyText(v.to_owned()))
-            }
-            fn visit_bool<E>(self, v: bool) -> Result<KeyText, E> {
-                Ok(KeyText(v.to_string()))
-            }
-            fn visit_i64<E>(self, v: i64) -> Result<KeyText, E> {
-                Ok(KeyText(v.to_string()))
-            }
-            fn visit_u64<E>(self, v: u64) -> Result<KeyText, E> {
-                Ok(KeyText(v.to_string()))
-            }
-            fn visit_f64<E>(self, v: f64) -> Result<KeyText, E> {
-                Ok(KeyText(v.to_string()))
-            }
-            fn visit_unit<E>(self) -> Result<KeyText, E> {
-                Ok(KeyText("~".to_owned()))
-            }
-        }
-        deserializer.deserialize_any(KeyVisitor)
-    }
-}
-
 /// A document as generic YAML with positions.
-pub(crate) type Tree = Spanned<Node>;
+pub(crate) type Tree = crate::schema::tree::Node;
 
 /// `text` as generic YAML, or `None` when it is not well-formed YAML within the budgets (then
 /// errors have no key path).
@@ -705,63 +414,10 @@ fn path_at(text: &str, line: usize, column: usize) -> Option<(String, bool)> {
     path_in(&tree(text)?, line, column)
 }
 
-/// The key path of the node at `line:column` of the document `root`, and whether that position
-/// is the key itself.
-pub(crate) fn path_in(root: &Tree, line: usize, column: usize) -> Option<(String, bool)> {
-    if line == 0 {
-        return None;
-    }
-    let target = (line as u64, column as u64);
-    let pos = |l: &serde_saphyr::Location| (l.line(), l.column());
-    let mut path = String::new();
-    let mut node = root;
-    let mut on_key = false;
-    loop {
-        match &node.value {
-            Node::Map(entries) => {
-                // The entry holding the target is the one whose key starts last at or before it
-                // (by position, not list order: merged `<<` entries come after explicit ones).
-                let Some((key, value)) = entries
-                    .iter()
-                    .filter(|(k, _)| pos(&k.referenced) <= target)
-                    .max_by_key(|(k, _)| pos(&k.referenced))
-                else {
-                    break;
-                };
-                if !path.is_empty() {
-                    path.push('.');
-                }
-                path.push_str(&key.value);
-                if pos(&key.referenced) == target {
-                    on_key = true;
-                    break;
-                }
-                if pos(&value.referenced) > target {
-                    break;
-                }
-                node = value;
-            }
-            Node::Seq(items) => {
-                let Some((i, item)) = items
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, it)| pos(&it.referenced) <= target)
-                    .max_by_key(|(_, it)| pos(&it.referenced))
-                else {
-                    break;
-                };
-                path.push_str(&format!("[{i}]"));
-                node = item;
-            }
-            Node::Scalar => break,
-        }
-    }
-    Some((path, on_key))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::schema::Table;
 
     const TEXT: &str =
         "name: x\njoints:\n  - name: a\n    link: {mass: 1, com: [0, 1, 2]}\n  - name: b\n";
@@ -822,16 +478,16 @@ mod tests {
             }
         }
         let y = "zz_unknown: 1\n";
-        assert_eq!(expected_of::<RawRobot>(y), Schema::Robot.fields());
-        assert_eq!(expected_of::<RawJoint>(y), Schema::Joint.fields());
-        assert_eq!(expected_of::<RawLink>(y), Schema::Link.fields());
-        assert_eq!(expected_of::<RawInertia>(y), Schema::Inertia.fields());
-        assert_eq!(expected_of::<RawDrive>(y), Schema::Drive.fields());
-        assert_eq!(expected_of::<RawMotor>(y), Schema::Motor.fields());
-        assert_eq!(expected_of::<RawCabinet>(y), Schema::Cabinet.fields());
-        assert_eq!(expected_of::<RawPayload>(y), Schema::Payload.fields());
-        assert_eq!(expected_of::<RawFriction>(y), Schema::Friction.fields());
-        assert_eq!(expected_of::<RawInverter>(y), Schema::Inverter.fields());
+        assert_eq!(expected_of::<RawRobot>(y), format::ROBOT.names());
+        assert_eq!(expected_of::<RawJoint>(y), format::JOINT.names());
+        assert_eq!(expected_of::<RawLink>(y), format::LINK.names());
+        assert_eq!(expected_of::<RawInertia>(y), format::INERTIA.names());
+        assert_eq!(expected_of::<RawDrive>(y), format::DRIVE.names());
+        assert_eq!(expected_of::<RawMotor>(y), format::MOTOR.names());
+        assert_eq!(expected_of::<RawCabinet>(y), format::CABINET.names());
+        assert_eq!(expected_of::<RawPayload>(y), format::PAYLOAD.names());
+        assert_eq!(expected_of::<RawFriction>(y), format::FRICTION.names());
+        assert_eq!(expected_of::<RawInverter>(y), format::INVERTER.names());
     }
 
     #[test]
@@ -850,9 +506,9 @@ mod tests {
         let inertia = "{xx: 1, yy: 1, zz: 1, xy: 0, xz: 0, yz: 0}";
         let motor = "{pole_pairs: 1, rs: 1, ld: 1, lq: 1, psi_m: 1, j: 1, b: 1}";
         let link = format!("{{mass: 1, com: [0, 0, 0], inertia: {inertia}}}");
-        let samples: Vec<(Schema, Vec<(&str, String)>)> = vec![
+        let samples: Vec<(&Table, Vec<(&str, String)>)> = vec![
             (
-                Schema::Robot,
+                &format::ROBOT,
                 vec![
                     ("name", "x".into()),
                     ("dh_convention", "standard".into()),
@@ -865,7 +521,7 @@ mod tests {
                 ],
             ),
             (
-                Schema::Joint,
+                &format::JOINT,
                 vec![
                     ("name", "q".into()),
                     ("a", "0".into()),
@@ -881,7 +537,7 @@ mod tests {
                 ],
             ),
             (
-                Schema::Link,
+                &format::LINK,
                 vec![
                     ("mass", "1".into()),
                     ("com", "[0, 0, 0]".into()),
@@ -889,14 +545,14 @@ mod tests {
                 ],
             ),
             (
-                Schema::Inertia,
+                &format::INERTIA,
                 ["xx", "yy", "zz", "xy", "xz", "yz"]
                     .iter()
                     .map(|k| (*k, "0".to_owned()))
                     .collect(),
             ),
             (
-                Schema::Drive,
+                &format::DRIVE,
                 vec![
                     ("gear_ratio", "1".into()),
                     ("gear_efficiency", "1".into()),
@@ -906,15 +562,15 @@ mod tests {
                 ],
             ),
             (
-                Schema::Motor,
-                Schema::Motor
-                    .fields()
+                &format::MOTOR,
+                format::MOTOR
+                    .names()
                     .iter()
                     .map(|k| (*k, "1".to_owned()))
                     .collect(),
             ),
             (
-                Schema::Cabinet,
+                &format::CABINET,
                 vec![
                     ("dc_bus", "1".into()),
                     ("auxiliary_power", "1".into()),
@@ -923,7 +579,7 @@ mod tests {
                 ],
             ),
             (
-                Schema::Payload,
+                &format::PAYLOAD,
                 vec![
                     ("mass", "1".into()),
                     ("com", "[0, 0, 0]".into()),
@@ -931,13 +587,13 @@ mod tests {
                 ],
             ),
             (
-                Schema::Friction,
+                &format::FRICTION,
                 vec![("coulomb", "1".into()), ("viscous", "1".into())],
             ),
             (
-                Schema::Inverter,
-                Schema::Inverter
-                    .fields()
+                &format::INVERTER,
+                format::INVERTER
+                    .names()
                     .iter()
                     .map(|k| (*k, "1".to_owned()))
                     .collect(),
@@ -947,8 +603,9 @@ mod tests {
             let keys: Vec<&str> = sample.iter().map(|(k, _)| *k).collect();
             assert_eq!(
                 keys,
-                schema.fields(),
-                "{schema:?}: sample covers every field"
+                schema.names(),
+                "{}: sample covers every field",
+                schema.many
             );
             for (left_out, _) in sample {
                 let mut yaml: String = sample
@@ -959,24 +616,33 @@ mod tests {
                 if yaml.is_empty() {
                     yaml = "{}".to_owned();
                 }
-                let got = match schema {
-                    Schema::Robot => missing_of::<RawRobot>(&yaml),
-                    Schema::Joint => missing_of::<RawJoint>(&yaml),
-                    Schema::Link => missing_of::<RawLink>(&yaml),
-                    Schema::Inertia => missing_of::<RawInertia>(&yaml),
-                    Schema::Drive => missing_of::<RawDrive>(&yaml),
-                    Schema::Motor => missing_of::<RawMotor>(&yaml),
-                    Schema::Cabinet => missing_of::<RawCabinet>(&yaml),
-                    Schema::Payload => missing_of::<RawPayload>(&yaml),
-                    Schema::Friction => missing_of::<RawFriction>(&yaml),
-                    Schema::Inverter => missing_of::<RawInverter>(&yaml),
+                let got = if std::ptr::eq(*schema, &format::ROBOT) {
+                    missing_of::<RawRobot>(&yaml)
+                } else if std::ptr::eq(*schema, &format::JOINT) {
+                    missing_of::<RawJoint>(&yaml)
+                } else if std::ptr::eq(*schema, &format::LINK) {
+                    missing_of::<RawLink>(&yaml)
+                } else if std::ptr::eq(*schema, &format::INERTIA) {
+                    missing_of::<RawInertia>(&yaml)
+                } else if std::ptr::eq(*schema, &format::DRIVE) {
+                    missing_of::<RawDrive>(&yaml)
+                } else if std::ptr::eq(*schema, &format::MOTOR) {
+                    missing_of::<RawMotor>(&yaml)
+                } else if std::ptr::eq(*schema, &format::CABINET) {
+                    missing_of::<RawCabinet>(&yaml)
+                } else if std::ptr::eq(*schema, &format::PAYLOAD) {
+                    missing_of::<RawPayload>(&yaml)
+                } else if std::ptr::eq(*schema, &format::FRICTION) {
+                    missing_of::<RawFriction>(&yaml)
+                } else {
+                    missing_of::<RawInverter>(&yaml)
                 };
                 let expected = if schema.required().contains(left_out) {
                     Err((*left_out).to_owned())
                 } else {
                     Ok(())
                 };
-                assert_eq!(got, expected, "{schema:?} without {left_out}");
+                assert_eq!(got, expected, "{} without {left_out}", schema.many);
             }
         }
     }
