@@ -51,7 +51,8 @@ pub enum StructureArg {
 }
 
 impl SimArgs {
-    /// The simulation settings with the regeneration policy and payload of `opts`.
+    /// The simulation settings with the regeneration policy, payload and DC-link topology of
+    /// `opts`.
     pub fn config(&self, opts: &EnergyOptions) -> Result<SimConfig, CliError> {
         let bandwidths = Bandwidths {
             pwm_hz: self.pwm_hz,
@@ -86,6 +87,7 @@ impl SimArgs {
                 StructureArg::FeedForward => Structure::FeedForward,
                 StructureArg::Paper => Structure::Paper(PaperConfig::default()),
             },
+            dc_link: opts.dc_link,
         })
     }
 }

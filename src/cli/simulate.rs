@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use serde_json::json;
 
 use robot_energy::progress::Progress;
-use robot_energy::simulate::{Command, SimError, SimResult, Simulator, Trace};
+use robot_energy::simulate::{Command, SimError, SimResult, Simulator, Structure, Trace, simulate};
 use robot_energy::{caps, mass_matrix_check};
 
 use super::motion_arg::{MotionArgs, duration};
@@ -79,31 +79,6 @@ pub fn run(args: Args) -> Result<(), CliError> {
     if let Some(why) = mass_matrix_check::diagnose(m, &q0, &payload).map_err(input)? {
         return Err(input(why));
     }
-    // A configuration the simulator rejects is bad input; a failure while running is not.
-    let mut sim = Simulator::new(m, Command::Track(&traj), &config).map_err(input)?;
-    caps::check_count(
-        &format!(
-            "simulation steps ({} s / step {} s)",
-            num(t),
-            num(sim.step_size())
-        ),
-        sim.steps() as u64,
-        args.max_steps,
-        Some("--max-steps"),
-    )
-    .map_err(input)?;
-    if args.out.is_some() || args.sim.decimate.is_some() {
-        config.decimation = args.sim.decimate.unwrap_or((sim.steps() / 2000).max(1));
-        caps::check_count(
-            &format!("trace samples (steps / --decimate {})", config.decimation),
-            (sim.steps() / config.decimation) as u64,
-            caps::MAX_TRACE_SAMPLES,
-            Some("a larger --decimate"),
-        )
-        .map_err(input)?;
-        sim = Simulator::new(m, Command::Track(&traj), &config).map_err(input)?;
-    }
-    let started = std::time::Instant::now();
     let run_failed = |e: SimError| match e {
         // Between states the inertia check above did not see.
         SimError::SingularMassMatrix => input(format!(
@@ -111,17 +86,45 @@ pub fn run(args: Args) -> Result<(), CliError> {
         )),
         e => CliError::Failed(format!("error: {e}")),
     };
-    let mut progress = Progress::new(format!("simulating {} s", num(t)), sim.steps() as u64);
-    let mut k = 0u64;
-    while !sim.done() {
-        sim.step().map_err(run_failed)?;
-        k += 1;
-        if k.is_multiple_of(4096) {
-            progress.update(k);
+    let started = std::time::Instant::now();
+    let r = match &config.structure {
+        Structure::FeedForward => run_feed_forward(m, &traj, &mut config, &args, t, &run_failed)?,
+        Structure::Paper(p) => {
+            // Whole current-controller periods, each `substeps` RK4 steps.
+            let periods = (t * p.current_rate_hz).round().max(1.0);
+            let steps = periods * p.substeps as f64;
+            caps::check_count(
+                &format!(
+                    "simulation steps ({} s at {} Hz, {} steps per period)",
+                    num(t),
+                    num(p.current_rate_hz),
+                    p.substeps
+                ),
+                steps as u64,
+                args.max_steps,
+                Some("--max-steps"),
+            )
+            .map_err(input)?;
+            if args.out.is_some() || args.sim.decimate.is_some() {
+                let periods = periods as usize;
+                config.decimation = args.sim.decimate.unwrap_or((periods / 2000).max(1));
+                caps::check_count(
+                    &format!("trace samples (periods / --decimate {})", config.decimation),
+                    (periods / config.decimation) as u64,
+                    caps::MAX_TRACE_SAMPLES,
+                    Some("a larger --decimate"),
+                )
+                .map_err(input)?;
+            }
+            let progress = Progress::new(format!("simulating {} s", num(t)), 1);
+            let r = simulate(m, Command::Track(&traj), &config).map_err(|e| match e {
+                SimError::BadConfig(_) | SimError::TooManyJoints { .. } => input(e),
+                e => run_failed(e),
+            })?;
+            progress.finish();
+            r
         }
-    }
-    progress.finish();
-    let r = sim.finish().map_err(run_failed)?;
+    };
     robot_energy::finite::check_sim_result(&r, m).map_err(input)?;
     let wall = started.elapsed().as_secs_f64();
     let names: Vec<String> = (0..m.dof())
@@ -252,6 +255,52 @@ pub fn run(args: Args) -> Result<(), CliError> {
             args.json,
         ))
     }
+}
+
+/// The feed-forward structure stepped here (for the progress line and the step-count guard).
+fn run_feed_forward(
+    m: &dyn robot_energy::RobotDynamics,
+    traj: &robot_energy::trajectory::Trajectory,
+    config: &mut robot_energy::simulate::SimConfig,
+    args: &Args,
+    t: f64,
+    run_failed: &dyn Fn(SimError) -> CliError,
+) -> Result<SimResult, CliError> {
+    // A configuration the simulator rejects is bad input; a failure while running is not.
+    let mut sim = Simulator::new(m, Command::Track(traj), config).map_err(input)?;
+    caps::check_count(
+        &format!(
+            "simulation steps ({} s / step {} s)",
+            num(t),
+            num(sim.step_size())
+        ),
+        sim.steps() as u64,
+        args.max_steps,
+        Some("--max-steps"),
+    )
+    .map_err(input)?;
+    if args.out.is_some() || args.sim.decimate.is_some() {
+        config.decimation = args.sim.decimate.unwrap_or((sim.steps() / 2000).max(1));
+        caps::check_count(
+            &format!("trace samples (steps / --decimate {})", config.decimation),
+            (sim.steps() / config.decimation) as u64,
+            caps::MAX_TRACE_SAMPLES,
+            Some("a larger --decimate"),
+        )
+        .map_err(input)?;
+        sim = Simulator::new(m, Command::Track(traj), config).map_err(input)?;
+    }
+    let mut progress = Progress::new(format!("simulating {} s", num(t)), sim.steps() as u64);
+    let mut k = 0u64;
+    while !sim.done() {
+        sim.step().map_err(run_failed)?;
+        k += 1;
+        if k.is_multiple_of(4096) {
+            progress.update(k);
+        }
+    }
+    progress.finish();
+    sim.finish().map_err(run_failed)
 }
 
 /// `i_q.*` (with its reference) and `tau_e.*` per drive (the paper's Figs. 7-8),

@@ -2,8 +2,9 @@
 //!
 //! Per drive, from the inside out (MODEL.md section 6):
 //! - d and q current PI loops, tuned by pole-zero cancellation (the "technical optimum" of
-//!   drive engineering): `Kp = L w_c`, `Ki = Rs w_c`. With the cross terms and the back-EMF
-//!   fed forward, each current loop is then exactly first order, `i(s)/i_ref(s) = w_c/(s+w_c)`.
+//!   drive engineering): `Kp = L w_c`, `Ki = Rs(T) w_c` (`Rs(T)` the winding resistance at its
+//!   temperature). With the cross terms and the back-EMF fed forward, each current loop is then
+//!   exactly first order, `i(s)/i_ref(s) = w_c/(s+w_c)`.
 //! - a speed PI loop on the rotor speed, `Kp = J w_s`, `Ki = Kp w_s / 4`, where `J` is the rotor
 //!   inertia plus the arm's inertia on that joint reflected through the gear, `B_ii(q0) / N^2`;
 //!   it adds to the torque feed-forward from the reference's inverse dynamics;
@@ -129,9 +130,9 @@ pub fn default_gains<M: RobotDynamics + ?Sized>(
                     let kp_speed = j * ws;
                     DriveGains {
                         kp_d: d.motor.ld * wc,
-                        ki_d: d.motor.rs * wc,
+                        ki_d: d.motor.resistance() * wc,
                         kp_q: d.motor.lq * wc,
-                        ki_q: d.motor.rs * wc,
+                        ki_q: d.motor.resistance() * wc,
                         current_bandwidth: wc,
                         kp_speed,
                         ki_speed: kp_speed * ws / 4.0,

@@ -8,10 +8,20 @@
 //! ```
 //!
 //! where `tau_m = tau_e - tau_c sign(w_m)` is the motor torque left after Coulomb friction and
-//! `k` is the gear's transmission factor for the direction the power flows: `k = eta` when the
-//! motor drives the joint (`tau_load w_m >= 0`, so also at standstill; the gear loss is taken from the motor's torque)
-//! and `k = 1/eta` when the joint drives the motor (braking: the loss is taken from the joint's
-//! torque). With `eta = 1` this is the ideal gear `tau_load = tau_i / N`.
+//! `k` is the gear's transmission factor for the direction the power flows: `k = eta_f` when
+//! the motor drives the joint (`tau_load w_m >= 0`, so also at standstill; the gear loss is
+//! taken from the motor's torque) and `k = 1/eta_b` when the joint drives the motor (braking:
+//! the loss is taken from the joint's torque). With `eta_f = eta_b = 1` this is the ideal gear
+//! `tau_load = tau_j / N`.
+//!
+//! Joint-side friction `tau_f(qd)` (MODEL.md section 3) acts before the gear: the gear carries
+//! `tau_j = tau + tau_f`, so the rigid-body equation is `B qdd + C qd + g = tau_j - tau_f` and
+//! `tau_f` joins the right-hand side. Its Coulomb part is `coulomb sign(qd)` with `sign(0) = 0`
+//! (the evaluator's) while [`DriveConstants::coulomb_band`] is zero, and the smooth
+//! `coulomb tanh(qd / v_s)` with `v_s` the band otherwise: the simulations set the band from
+//! their step ([`DriveConstants::set_coulomb_bands`]) so that a joint at or near rest neither
+//! chatters between `+coulomb` and `-coulomb` from one RK4 stage to the next nor makes the
+//! equations too stiff for the step.
 
 use robot_core::{Drive, Payload, RobotDynamics};
 
@@ -27,8 +37,12 @@ pub struct DriveConstants {
     pub n: usize,
     /// Gear ratio `N` (motor angle = `N` joint angle); 1 for an ideal torque source.
     pub gear_ratio: [f64; MAX_DOF],
-    /// Gear efficiency `eta` in (0, 1]; 1 for an ideal torque source.
+    /// Gear efficiency `eta_f` in (0, 1] when the motor drives the joint; 1 for an ideal
+    /// torque source.
     pub gear_efficiency: [f64; MAX_DOF],
+    /// Gear efficiency `eta_b` in (0, 1] when the joint drives the motor; 1 for an ideal
+    /// torque source.
+    pub gear_efficiency_backward: [f64; MAX_DOF],
     /// Rotor inertia `Jm`, kg m^2, motor side.
     pub rotor_inertia: [f64; MAX_DOF],
     /// Viscous friction `Bm`, N m s/rad, motor side.
@@ -37,6 +51,13 @@ pub struct DriveConstants {
     pub coulomb_friction: [f64; MAX_DOF],
     /// Whether the joint has a drive (otherwise the torque passed for it is a joint torque).
     pub driven: [bool; MAX_DOF],
+    /// Joint-side Coulomb friction, N m (before the gear).
+    pub joint_coulomb: [f64; MAX_DOF],
+    /// Joint-side viscous friction, N m s/rad (before the gear).
+    pub joint_viscous: [f64; MAX_DOF],
+    /// Speed band `v_s` of the smooth joint Coulomb friction `coulomb tanh(qd / v_s)`, rad/s;
+    /// 0 takes `coulomb sign(qd)` (module doc).
+    pub coulomb_band: [f64; MAX_DOF],
 }
 
 impl DriveConstants {
@@ -57,17 +78,26 @@ impl DriveConstants {
             viscous_friction: [0.0; MAX_DOF],
             coulomb_friction: [0.0; MAX_DOF],
             driven: [false; MAX_DOF],
+            gear_efficiency_backward: [1.0; MAX_DOF],
+            joint_coulomb: [0.0; MAX_DOF],
+            joint_viscous: [0.0; MAX_DOF],
+            coulomb_band: [0.0; MAX_DOF],
         };
         for i in 0..n {
+            let f = model.joint_friction(i);
+            c.joint_coulomb[i] = f.coulomb;
+            c.joint_viscous[i] = f.viscous;
             if let Some(Drive {
                 gear_ratio,
                 gear_efficiency,
+                gear_efficiency_backward,
                 motor,
                 ..
             }) = model.drive(i)
             {
                 c.gear_ratio[i] = gear_ratio;
                 c.gear_efficiency[i] = gear_efficiency;
+                c.gear_efficiency_backward[i] = gear_efficiency_backward;
                 c.rotor_inertia[i] = motor.j;
                 c.viscous_friction[i] = motor.b;
                 c.coulomb_friction[i] = motor.tau_c;
@@ -75,6 +105,52 @@ impl DriveConstants {
             }
         }
         Ok(c)
+    }
+
+    /// Sets the band of each joint's smooth Coulomb friction for an RK4 step `h` (s): `v_s =
+    /// 2 h coulomb / J`, with `J = B_ii + eta_f N^2 Jm` the joint's inertia (`b_diag`: the
+    /// arm's `B_ii` at the start pose), so that the friction's slope `coulomb / v_s` damps the
+    /// joint at `h / 2` per step, well inside RK4's stability region even where `B_ii` is a
+    /// third of its start value. Joints without Coulomb friction keep the band 0 (and so the
+    /// exact `sign`).
+    pub fn set_coulomb_bands(&mut self, h: f64, b_diag: &[f64]) {
+        for i in 0..self.n {
+            let c = self.joint_coulomb[i];
+            if c == 0.0 {
+                self.coulomb_band[i] = 0.0;
+                continue;
+            }
+            let nr = self.gear_ratio[i];
+            let rotor = if self.driven[i] {
+                self.gear_efficiency[i] * nr * nr * self.rotor_inertia[i]
+            } else {
+                0.0
+            };
+            let j = (b_diag[i] + rotor).max(1e-12);
+            self.coulomb_band[i] = 2.0 * h * c / j;
+        }
+    }
+
+    /// True when some joint has joint-side friction.
+    pub fn has_joint_friction(&self) -> bool {
+        (0..self.n).any(|i| self.joint_coulomb[i] != 0.0 || self.joint_viscous[i] != 0.0)
+    }
+
+    /// Joint-side friction torque of joint `i` at joint speed `qd`, N m (module doc).
+    #[inline]
+    pub fn joint_friction_torque(&self, i: usize, qd: f64) -> f64 {
+        let c = self.joint_coulomb[i];
+        let v = self.joint_viscous[i];
+        if c == 0.0 {
+            return v * qd;
+        }
+        let band = self.coulomb_band[i];
+        let s = if band > 0.0 {
+            (qd / band).tanh()
+        } else {
+            sign(qd)
+        };
+        c * s + v * qd
     }
 }
 
@@ -103,7 +179,8 @@ impl Default for Workspace {
 /// What [`forward_dynamics`] reports besides the accelerations.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JointSide {
-    /// Torque the drive exerts on joint `i` through the gear, N m (`tau_i` of Eq. 6).
+    /// Torque the drive exerts on joint `i` through the gear, N m: `tau_j = tau + tau_f`, the
+    /// rigid-body torque (`tau_i` of Eq. 6) plus the joint-side friction.
     pub tau_joint: [f64; MAX_DOF],
     /// Torque the gear takes from the motor, motor side, N m (`tau_load` of Eq. 9).
     pub tau_load: [f64; MAX_DOF],
@@ -186,7 +263,16 @@ pub fn forward_dynamics<M: RobotDynamics + ?Sized>(
         let w_m = drives.gear_ratio[i] * qd[i];
         tau_m[i] = tau_e[i] - drives.coulomb_friction[i] * sign(w_m);
     }
-    let lossy = (0..n).any(|i| drives.driven[i] && drives.gear_efficiency[i] < 1.0);
+    let lossy = (0..n).any(|i| {
+        drives.driven[i]
+            && (drives.gear_efficiency[i] < 1.0 || drives.gear_efficiency_backward[i] < 1.0)
+    });
+    // Joint-side friction joins the rigid-body bias: `B qdd = tau_j - (C qd + g + tau_f)`.
+    if drives.has_joint_friction() {
+        for i in 0..n {
+            bias[i] += drives.joint_friction_torque(i, qd[i]);
+        }
+    }
     if !lossy {
         for i in 0..n {
             ws.k[i] = 1.0;
@@ -227,11 +313,10 @@ pub fn forward_dynamics<M: RobotDynamics + ?Sized>(
                 side.tau_load[i] = tau_load;
                 side.tau_joint[i] = ws.k[i] * nr * tau_load;
                 if lossy {
-                    let eta = drives.gear_efficiency[i];
                     let want = if tau_load * nr * qd[i] >= 0.0 {
-                        eta
+                        drives.gear_efficiency[i]
                     } else {
-                        1.0 / eta
+                        1.0 / drives.gear_efficiency_backward[i]
                     };
                     if want != ws.k[i] {
                         consistent = false;

@@ -32,16 +32,19 @@
 //! Nothing in [`Simulator::step`] allocates when the trace is off; the trace's buffers are
 //! reserved up front.
 
+pub mod compare;
 pub mod control;
 pub mod forward;
 pub mod paper;
+mod plant;
 pub mod study;
 
-use robot_core::{DimensionError, Payload, PmsmState, RobotDynamics};
+use robot_core::{DcLink, DimensionError, Payload, RobotDynamics};
 
 use crate::drive::{DriveConsts, LimitKind, Violation};
 use crate::energy::{DriveEnergy, EnergyReport};
 use crate::trajectory::{Trajectory, TrajectoryError};
+use plant::{MotorConsts, electrics, joint_powers, rk4};
 
 pub use crate::energy::Regen;
 
@@ -52,6 +55,7 @@ pub const MAX_STEPS: usize = 1_000_000_000;
 /// Most values a trace may hold (samples times series, 8 bytes each: 400 MB).
 pub const MAX_TRACE_VALUES: usize = 50_000_000;
 
+pub use compare::{Comparison, compare};
 pub use control::{Bandwidths, DEFAULT_PWM_HZ, DriveGains, default_gains};
 pub use forward::{
     DriveConstants, JointSide, MAX_DOF, Workspace, cholesky_solve, forward_dynamics,
@@ -204,6 +208,9 @@ pub struct SimConfig {
     pub feed_forward: bool,
     /// Which drive structure is simulated.
     pub structure: Structure,
+    /// The DC-link topology the regeneration policy acts on (and, in the paper structure,
+    /// how many links are simulated); `None` takes the cabinet's.
+    pub dc_link: Option<DcLink>,
 }
 
 /// The drive structure a simulation builds.
@@ -229,24 +236,30 @@ impl Default for SimConfig {
             regen: Regen::Net,
             feed_forward: true,
             structure: Structure::FeedForward,
+            dc_link: None,
         }
     }
 }
 
 /// Energies of the simulated motion, J. The names and the split follow the algebraic
-/// evaluator's report (`regenerated_j` is what reaches the bus, `recovered_j` the part the
-/// policy credits; `friction_j` includes the gear loss `gear_j`), with
-/// `net_j = copper_j + friction_j + mechanical_j + rotor_j + magnetic_j`.
+/// evaluator's report (`regenerated_j` is what reaches the DC link(s), `recovered_j` the part
+/// the policy credits; `friction_j` includes the gear loss `gear_j`), with
+/// `net_j = copper_j + friction_j + joint_friction_j + inverter_j + mechanical_j + rotor_j +
+/// magnetic_j` and `energy_j = net_j + chopper_j + supply_j`.
 #[derive(Clone, Copy, Debug, PartialEq, Default, serde::Serialize)]
 pub struct SimEnergy {
-    /// Drives' input energy under the chosen regeneration policy, `drawn_j - recovered_j`.
+    /// Energy drawn from the grid under the chosen regeneration policy, through the supply:
+    /// `drawn_j - recovered_j` at the DC link(s), divided by the supply efficiency while drawing
+    /// and multiplied by it while feeding back.
     pub energy_j: f64,
-    /// `integral 3/2 sum(u_d i_d + u_q i_q) dt`, full regeneration (Eq. 14 integrated).
+    /// `integral sum_i P_i dt` with `P_i = 3/2 (u_d i_d + u_q i_q) + P_inv` (Eq. 14 plus the
+    /// inverter loss), full regeneration.
     pub net_j: f64,
-    /// Integral of the positive part of the total bus power (energy drawn from the supply).
+    /// Integral of the positive part of the power the policy sees (the shared link's, or each
+    /// drive's on per-drive links, summed): energy drawn at the DC link(s).
     pub drawn_j: f64,
-    /// Integral of the negative part of the total bus power, as a positive number (braking
-    /// energy the drives fed back into the bus).
+    /// Integral of the negative part of that power, as a positive number (braking energy the
+    /// drives fed back into their link).
     pub regenerated_j: f64,
     /// The part of `regenerated_j` that the policy credits.
     pub recovered_j: f64,
@@ -256,7 +269,16 @@ pub struct SimEnergy {
     pub friction_j: f64,
     /// Gear loss `tau_load w_m - tau_i qd` integrated (part of `friction_j`).
     pub gear_j: f64,
-    /// Mechanical work the drives do on the arm, `sum tau_i qd` integrated.
+    /// Joint-side friction loss `tau_f qd` integrated.
+    pub joint_friction_j: f64,
+    /// Inverter conduction and switching loss integrated.
+    pub inverter_j: f64,
+    /// Regenerated energy the policy does not credit (burnt in the brake chopper).
+    pub chopper_j: f64,
+    /// Supply (rectifier) loss between grid and DC link.
+    pub supply_j: f64,
+    /// Work on the arm's rigid bodies, `sum tau_i qd` integrated (`tau` the rigid-body torque,
+    /// without the joint friction): the arm's change of kinetic plus potential energy.
     pub mechanical_j: f64,
     /// Change of the rotors' kinetic energy `1/2 sum Jm w_m^2` from start to end.
     pub rotor_j: f64,
@@ -271,8 +293,8 @@ pub struct SimEnergy {
 /// Per-drive summary of a simulation.
 #[derive(Clone, Copy, Debug, PartialEq, Default, serde::Serialize)]
 pub struct DriveSummary {
-    /// `integral 3/2 (u_d i_d + u_q i_q) dt` of this drive, J (`tau qd` for a joint without
-    /// a drive).
+    /// `integral P_i dt` of this drive at its DC link (`3/2 (u_d i_d + u_q i_q)` plus the
+    /// inverter loss), J (`tau_j qd` for a joint without a drive).
     pub input_j: f64,
     /// Copper loss of this drive, J.
     pub copper_j: f64,
@@ -280,7 +302,11 @@ pub struct DriveSummary {
     pub friction_j: f64,
     /// Gear loss of this drive (part of `friction_j`), J.
     pub gear_j: f64,
-    /// Work this drive does on the arm, `integral tau_i qd dt`, J.
+    /// Joint-side friction loss of this joint, J.
+    pub joint_friction_j: f64,
+    /// Inverter loss of this drive, J.
+    pub inverter_j: f64,
+    /// Work on the arm's rigid bodies at this joint, `integral tau_i qd dt`, J.
     pub mechanical_j: f64,
     /// Largest `|tau_e|`, N m (joint torque for a joint without a drive).
     pub max_torque: f64,
@@ -463,16 +489,22 @@ const IQ: usize = 3 * S;
 const XD: usize = 4 * S;
 const XQ: usize = 5 * S;
 const XW: usize = 6 * S;
-// Energy accumulators per drive: input, copper, motor friction, gear, work on the arm.
+// Energy accumulators per drive: input, copper, motor friction, gear, work on the arm, joint
+// friction, inverter.
 const EIN: usize = 7 * S;
 const ECU: usize = 8 * S;
 const EFR: usize = 9 * S;
 const EGEAR: usize = 10 * S;
 const EMECH: usize = 11 * S;
-// Positive and negative parts of the total bus power.
-const EPOS: usize = 12 * S;
+const EJF: usize = 12 * S;
+const EINV: usize = 13 * S;
+// Positive and negative parts of the power the policy sees (the shared link's, or each drive's,
+// summed), and of the summed power after the policy (for a lossy supply on per-drive links).
+const EPOS: usize = 14 * S;
 const ENEG: usize = EPOS + 1;
-const NS: usize = EPOS + 2;
+const EAPOS: usize = EPOS + 2;
+const EANEG: usize = EPOS + 3;
+const NS: usize = EPOS + 4;
 
 /// The reference (or set-point) at one instant, with its feed-forward.
 #[derive(Clone, Copy)]
@@ -483,19 +515,6 @@ struct RefPoint {
     /// Motor-side torque feed-forward (joint torque for a joint without a drive), or the
     /// q-current set-point in current mode.
     ff: [f64; S],
-}
-
-/// Per-drive constants the controller needs, copied out of the model once.
-#[derive(Clone, Copy, Default)]
-struct MotorConsts {
-    p: f64,
-    rs: f64,
-    ld: f64,
-    lq: f64,
-    psi: f64,
-    kt: f64,
-    i_max: f64,
-    speed_max: f64,
 }
 
 /// Outputs of one derivative evaluation (recorded at the start of each step).
@@ -547,6 +566,8 @@ pub struct Simulator<'a, M: RobotDynamics + ?Sized> {
     payload: Payload,
     feed_forward: bool,
     regen: Regen,
+    dc_link: DcLink,
+    supply_efficiency: f64,
     auxiliary_power: f64,
     duration: f64,
     h: f64,
@@ -624,19 +645,10 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
         for (i, m) in motors.iter_mut().enumerate().take(n) {
             if let Some(d) = model.drive(i) {
                 let mo = d.motor;
-                *m = MotorConsts {
-                    p: mo.pole_pairs as f64,
-                    rs: mo.rs,
-                    ld: mo.ld,
-                    lq: mo.lq,
-                    psi: mo.psi_m,
-                    kt: 1.5 * mo.pole_pairs as f64 * mo.psi_m,
-                    i_max: mo.i_max.unwrap_or(f64::INFINITY),
-                    speed_max: mo.speed_max.unwrap_or(f64::INFINITY),
-                };
+                *m = MotorConsts::of(&d);
                 let g = &gains[i];
                 let wc = g.current_bandwidth.max(g.kp_q / mo.lq).max(g.kp_d / mo.ld);
-                fastest = fastest.max(wc + mo.rs / mo.lq.min(mo.ld));
+                fastest = fastest.max(wc + m.rs / mo.lq.min(mo.ld));
             }
             // The speed loop's own time constant matters when no drive is faster.
             let g = &gains[i];
@@ -686,9 +698,17 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
         let mut consts = [DriveConsts::new(None); S];
         let mut limits = [crate::drive::DriveLimits::default(); S];
         for i in 0..n {
-            consts[i] = DriveConsts::new(model.drive(i).as_ref());
+            consts[i] = DriveConsts::of(model, i);
             limits[i] = crate::drive::DriveLimits::of(model, i);
         }
+        let mut drives = drives;
+        if drives.has_joint_friction() {
+            let mut b = [0.0; S * S];
+            model.mass_matrix(&q0, &payload, &mut b[..n * n])?;
+            let diag: Vec<f64> = (0..n).map(|i| b[i * n + i]).collect();
+            drives.set_coulomb_bands(h, &diag);
+        }
+        let cabinet = model.cabinet();
         let mut sim = Simulator {
             model,
             command,
@@ -702,7 +722,9 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
             payload,
             feed_forward: config.feed_forward,
             regen: config.regen,
-            auxiliary_power: model.cabinet().auxiliary_power,
+            dc_link: config.dc_link.unwrap_or(cabinet.dc_link),
+            supply_efficiency: cabinet.supply_efficiency,
+            auxiliary_power: cabinet.auxiliary_power,
             duration,
             h,
             steps,
@@ -854,7 +876,6 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
         let tracking = matches!(self.command, Command::Track(_));
         let d = self.drives;
         let mut tau_e = [0.0; S];
-        let mut bus = 0.0;
         for i in 0..n {
             let g = &self.gains[i];
             let qd = x[QD + i];
@@ -872,7 +893,7 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
                 out.tau_e[i] = tau;
                 dx[ECU + i] = 0.0;
                 dx[EFR + i] = 0.0;
-                bus += tau * qd;
+                dx[EINV + i] = 0.0;
                 continue;
             }
             let m = self.motors[i];
@@ -913,26 +934,18 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
             let wc = g.current_bandwidth;
             dx[XD + i] = g.ki_d * e_d + wc * (u_d - ud_cmd);
             dx[XQ + i] = g.ki_q * e_q + wc * (u_q - uq_cmd);
-            let pm = self
-                .model
-                .pmsm_derivatives(i, PmsmState { i_d, i_q }, u_d, u_q, w_m)
-                .ok_or_else(|| {
-                    SimError::BadConfig(format!(
-                        "joint {i} has a drive but the model gives no PMSM update"
-                    ))
-                })?;
-            dx[ID + i] = pm.di_d;
-            dx[IQ + i] = pm.di_q;
-            tau_e[i] = pm.tau_e;
-            let p_i = 1.5 * (u_d * i_d + u_q * i_q);
+            let el = electrics(self.model, i, &m, i_d, i_q, u_d, u_q, w_m)?;
+            dx[ID + i] = el.di_d;
+            dx[IQ + i] = el.di_q;
+            tau_e[i] = el.tau_e;
             out.i_q_ref[i] = i_q_ref;
             out.u_d[i] = u_d;
             out.u_q[i] = u_q;
             out.u_demand[i] = demand;
-            out.tau_e[i] = pm.tau_e;
-            out.power[i] = p_i;
-            bus += p_i;
-            dx[ECU + i] = 1.5 * m.rs * (i_d * i_d + i_q * i_q);
+            out.tau_e[i] = el.tau_e;
+            out.power[i] = el.power;
+            dx[ECU + i] = el.copper;
+            dx[EINV + i] = el.inverter;
             dx[EFR + i] = d.viscous_friction[i] * w_m * w_m + d.coulomb_friction[i] * w_m.abs();
         }
         let mut qdd = [0.0; S];
@@ -956,16 +969,43 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
             dx[Q + i] = qd;
             dx[QD + i] = qdd[i];
             dx[EIN + i] = out.power[i];
-            dx[EGEAR + i] = if d.driven[i] {
-                side.tau_load[i] * d.gear_ratio[i] * qd - side.tau_joint[i] * qd
-            } else {
-                0.0
-            };
-            dx[EMECH + i] = side.tau_joint[i] * qd;
+            let jp = joint_powers(&d, &side, i, qd);
+            dx[EGEAR + i] = jp.gear;
+            dx[EJF + i] = jp.joint_friction;
+            dx[EMECH + i] = jp.mechanical;
             out.qdd[i] = qdd[i];
         }
-        dx[EPOS] = bus.max(0.0);
-        dx[ENEG] = bus.min(0.0);
+        let mut bus = 0.0;
+        for i in 0..n {
+            bus += out.power[i];
+        }
+        // The regeneration policy acts on the shared link's power or on each drive's.
+        match self.dc_link {
+            DcLink::Shared => {
+                dx[EPOS] = bus.max(0.0);
+                dx[ENEG] = bus.min(0.0);
+                dx[EAPOS] = 0.0;
+                dx[EANEG] = 0.0;
+            }
+            DcLink::PerDrive => {
+                let eta = self.regen.efficiency();
+                let (mut pos, mut neg, mut after) = (0.0, 0.0, 0.0);
+                for i in 0..n {
+                    let p = out.power[i];
+                    if p >= 0.0 {
+                        pos += p;
+                        after += p;
+                    } else {
+                        neg += p;
+                        after += eta * p;
+                    }
+                }
+                dx[EPOS] = pos;
+                dx[ENEG] = neg;
+                dx[EAPOS] = after.max(0.0);
+                dx[EANEG] = after.min(0.0);
+            }
+        }
         out.bus_power = bus;
         Ok(())
     }
@@ -1050,34 +1090,18 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
         let x = self.x;
         let mut out = Outputs::default();
         let mut k1 = [0.0; NS];
-        let mut k2 = [0.0; NS];
-        let mut k3 = [0.0; NS];
-        let mut k4 = [0.0; NS];
-        let mut xs = [0.0; NS];
         self.derivative(&r0, &x, &mut k1, &mut out)?;
         self.observe(&r0, &out)?;
         if self.decimation > 0 && self.k.is_multiple_of(self.decimation) {
             self.record(t, &r0, &out);
         }
         let mut scratch = Outputs::default();
-        for j in 0..NS {
-            xs[j] = x[j] + 0.5 * h * k1[j];
-        }
-        self.derivative(&rm, &xs, &mut k2, &mut scratch)?;
-        for j in 0..NS {
-            xs[j] = x[j] + 0.5 * h * k2[j];
-        }
-        self.derivative(&rm, &xs, &mut k3, &mut scratch)?;
-        for j in 0..NS {
-            xs[j] = x[j] + h * k3[j];
-        }
-        self.derivative(&r1, &xs, &mut k4, &mut scratch)?;
-        let mut finite = true;
-        for j in 0..NS {
-            let v = x[j] + h / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
-            finite &= v.is_finite();
-            self.x[j] = v;
-        }
+        let mut xn = x;
+        let finite = rk4(&mut xn, h, &k1, |stage, xs, dx| {
+            let r = if stage < 3 { &rm } else { &r1 };
+            self.derivative(r, xs, dx, &mut scratch)
+        })?;
+        self.x = xn;
         self.k += 1;
         self.ref_now = r1;
         if !finite {
@@ -1124,7 +1148,20 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
         let drawn = x1[EPOS];
         let regenerated = -x1[ENEG];
         let recovered = self.regen.efficiency() * regenerated;
-        let energy_j = drawn - recovered;
+        let at_link = drawn - recovered;
+        let eta_s = self.supply_efficiency;
+        // Through the supply, as the evaluator does: on a shared link the power after the
+        // policy has the link power's sign; on per-drive links its parts were integrated.
+        let (energy_j, supply_j) = if eta_s == 1.0 {
+            (at_link, 0.0)
+        } else {
+            let (after_pos, after_neg) = match self.dc_link {
+                DcLink::Shared => (drawn, recovered),
+                DcLink::PerDrive => (x1[EAPOS], -x1[EANEG]),
+            };
+            let e = after_pos / eta_s - eta_s * after_neg;
+            (e, e - at_link)
+        };
         let auxiliary_j = self.auxiliary_power * self.duration;
         let sum = |base: usize| (0..n).map(|i| x1[base + i]).sum::<f64>();
         let energy = SimEnergy {
@@ -1136,6 +1173,10 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
             copper_j: sum(ECU),
             friction_j: sum(EFR) + sum(EGEAR),
             gear_j: sum(EGEAR),
+            joint_friction_j: sum(EJF),
+            inverter_j: sum(EINV),
+            chopper_j: regenerated - recovered,
+            supply_j,
             mechanical_j: sum(EMECH),
             magnetic_j: magnetic,
             rotor_j: rotor,
@@ -1148,6 +1189,8 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
             d.copper_j = x1[ECU + i];
             d.friction_j = x1[EFR + i] + x1[EGEAR + i];
             d.gear_j = x1[EGEAR + i];
+            d.joint_friction_j = x1[EJF + i];
+            d.inverter_j = x1[EINV + i];
             d.mechanical_j = x1[EMECH + i];
         }
         let max_tracking_error = drives
@@ -1156,53 +1199,22 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
             .fold(0.0, f64::max);
         let violations = self.violations(&drives);
         let feasible = violations.is_empty();
-        // This simulation's drive chain has one shared link and no joint friction, inverter or
-        // supply loss.
-        let report = EnergyReport {
-            duration_s: self.duration,
-            regen: self.regen,
-            dc_link: robot_core::DcLink::Shared,
-            energy_j,
-            copper_j: energy.copper_j,
-            friction_j: energy.friction_j,
-            gear_j: energy.gear_j,
-            joint_friction_j: 0.0,
-            inverter_j: 0.0,
-            supply_j: 0.0,
-            chopper_j: regenerated - recovered,
-            mechanical_j: energy.mechanical_j,
-            rotor_j: rotor,
-            regenerated_j: regenerated,
-            recovered_j: recovered,
-            auxiliary_j,
-            total_j: energy.total_j,
-            error_estimate_j: (self.bus_trapezoid - energy.net_j).abs(),
-            tcp_speed_max_mps: self.tcp_max,
-            tcp_speed_mean_mps: self.tcp_integral / self.duration,
-            feasible,
-            violations: violations.clone(),
-            drives: drives
-                .iter()
-                .enumerate()
-                .map(|(i, d)| DriveEnergy {
-                    joint: i,
-                    driven: self.drives.driven[i],
-                    energy_j: d.input_j,
-                    copper_j: d.copper_j,
-                    friction_j: d.friction_j,
-                    gear_j: d.gear_j,
-                    joint_friction_j: 0.0,
-                    inverter_j: 0.0,
-                    mechanical_j: d.mechanical_j,
-                    peak_current_a: d.max_current,
-                    peak_voltage_v: d.max_voltage_demand.min(self.u_max),
-                    peak_torque_nm: d.max_torque,
-                    peak_motor_speed: d.max_speed,
-                    peak_joint_speed: d.max_joint_speed,
-                })
-                .collect(),
-            evaluations: 4 * self.steps + 1,
-        };
+        let report = sim_report(
+            &energy,
+            &drives,
+            ReportContext {
+                duration: self.duration,
+                regen: self.regen,
+                dc_link: self.dc_link,
+                error_estimate_j: (self.bus_trapezoid - energy.net_j).abs(),
+                tcp_speed_max_mps: self.tcp_max,
+                tcp_speed_mean_mps: self.tcp_integral / self.duration,
+                violations: &violations,
+                driven: &self.drives.driven[..n],
+                u_max: self.u_max,
+                evaluations: 4 * self.steps + 1,
+            },
+        );
         Ok(SimResult {
             duration_s: self.duration,
             step_s: self.h,
@@ -1224,6 +1236,75 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
     /// The limits the simulated motion hit (see [`SimResult::violations`]).
     fn violations(&self, drives: &[DriveSummary]) -> Vec<Violation> {
         build_violations(drives, &self.limits[..self.n])
+    }
+}
+
+/// What [`sim_report`] needs besides the energies.
+pub(crate) struct ReportContext<'a> {
+    pub duration: f64,
+    pub regen: Regen,
+    pub dc_link: DcLink,
+    pub error_estimate_j: f64,
+    pub tcp_speed_max_mps: f64,
+    pub tcp_speed_mean_mps: f64,
+    pub violations: &'a [Violation],
+    pub driven: &'a [bool],
+    /// Largest phase voltage the inverter gives, V (the reported peak voltage is capped by it).
+    pub u_max: f64,
+    pub evaluations: usize,
+}
+
+/// The evaluator-shaped report of a simulation (both structures), from its energies and
+/// per-drive summaries.
+pub(crate) fn sim_report(
+    e: &SimEnergy,
+    drives: &[DriveSummary],
+    c: ReportContext<'_>,
+) -> EnergyReport {
+    EnergyReport {
+        duration_s: c.duration,
+        regen: c.regen,
+        dc_link: c.dc_link,
+        energy_j: e.energy_j,
+        copper_j: e.copper_j,
+        friction_j: e.friction_j,
+        gear_j: e.gear_j,
+        joint_friction_j: e.joint_friction_j,
+        inverter_j: e.inverter_j,
+        supply_j: e.supply_j,
+        chopper_j: e.chopper_j,
+        mechanical_j: e.mechanical_j,
+        rotor_j: e.rotor_j,
+        regenerated_j: e.regenerated_j,
+        recovered_j: e.recovered_j,
+        auxiliary_j: e.auxiliary_j,
+        total_j: e.total_j,
+        error_estimate_j: c.error_estimate_j,
+        tcp_speed_max_mps: c.tcp_speed_max_mps,
+        tcp_speed_mean_mps: c.tcp_speed_mean_mps,
+        feasible: c.violations.is_empty(),
+        violations: c.violations.to_vec(),
+        drives: drives
+            .iter()
+            .enumerate()
+            .map(|(i, d)| DriveEnergy {
+                joint: i,
+                driven: c.driven[i],
+                energy_j: d.input_j,
+                copper_j: d.copper_j,
+                friction_j: d.friction_j,
+                gear_j: d.gear_j,
+                joint_friction_j: d.joint_friction_j,
+                inverter_j: d.inverter_j,
+                mechanical_j: d.mechanical_j,
+                peak_current_a: d.max_current,
+                peak_voltage_v: d.max_voltage_demand.min(c.u_max),
+                peak_torque_nm: d.max_torque,
+                peak_motor_speed: d.max_speed,
+                peak_joint_speed: d.max_joint_speed,
+            })
+            .collect(),
+        evaluations: c.evaluations,
     }
 }
 

@@ -19,14 +19,15 @@
 //! The plant (arm, motor currents, link voltages and the energy accumulators) is integrated by
 //! RK4 with the inverter voltages held between current samples.
 
-use robot_core::{Payload, PmsmState, RobotDynamics};
+use robot_core::{Payload, RobotDynamics};
 
 use super::forward::{DriveConstants, JointSide, MAX_DOF, Workspace, forward_dynamics};
+use super::plant::{MotorConsts, electrics, joint_powers, rk4};
 use super::{
-    DriveSummary, Reference, Regen, SimEnergy, SimError, SimResult, Trace, build_violations,
+    DriveSummary, Reference, Regen, ReportContext, SimEnergy, SimError, SimResult, Trace,
+    build_violations, sim_report,
 };
 use crate::drive::{DriveConsts, DriveLimits};
-use crate::energy::{DriveEnergy, EnergyReport};
 
 /// Settings of the paper-structure simulation; [`PaperConfig::default`] gives the documented
 /// defaults.
@@ -126,26 +127,16 @@ const ECU: usize = 6 * S;
 const EFR: usize = 7 * S;
 const EGEAR: usize = 8 * S;
 const EMECH: usize = 9 * S;
+const EJF: usize = 10 * S;
+const EINV: usize = 11 * S;
 // Supply input (through the supply efficiency), rectifier output U0 i_r, source-resistance
 // loss, chopper loss, and the negative part of the links' drive power (braking fed back).
-const EGRID: usize = 10 * S;
+const EGRID: usize = 12 * S;
 const ESRC: usize = EGRID + 1;
 const ERES: usize = EGRID + 2;
 const ECHOP: usize = EGRID + 3;
 const EBRAKE: usize = EGRID + 4;
 const NS: usize = EGRID + 5;
-
-#[derive(Clone, Copy, Default)]
-struct Motor {
-    p: f64,
-    rs: f64,
-    ld: f64,
-    lq: f64,
-    psi: f64,
-    kt: f64,
-    i_max: f64,
-    speed_max: f64,
-}
 
 /// The held inverter voltages and what the plant derivative reports.
 #[derive(Clone, Copy)]
@@ -165,6 +156,7 @@ struct Plant<'a, M: RobotDynamics + ?Sized> {
     n: usize,
     links: usize,
     drives: DriveConstants,
+    motors: [MotorConsts; S],
     payload: Payload,
     ws: Workspace,
     u0: f64,
@@ -197,25 +189,16 @@ impl<M: RobotDynamics + ?Sized> Plant<'_, M> {
             let w_m = d.gear_ratio[i] * x[QD + i];
             let (u_d, u_q) = (held.u_d[i], held.u_q[i]);
             let (i_d, i_q) = (x[ID + i], x[IQ + i]);
-            let pm = self
-                .model
-                .pmsm_derivatives(i, PmsmState { i_d, i_q }, u_d, u_q, w_m)
-                .ok_or_else(|| {
-                    SimError::BadConfig(format!(
-                        "joint {} has no drive: the paper structure needs a drive on every joint",
-                        i + 1
-                    ))
-                })?;
-            dx[ID + i] = pm.di_d;
-            dx[IQ + i] = pm.di_q;
-            tau_e[i] = pm.tau_e;
-            let p_i = 1.5 * (u_d * i_d + u_q * i_q);
-            out.power[i] = p_i;
-            out.tau_e[i] = pm.tau_e;
-            link_power[self.link_of(i)] += p_i;
-            dx[EIN + i] = p_i;
-            let rs = self.motor_rs(i);
-            dx[ECU + i] = 1.5 * rs * (i_d * i_d + i_q * i_q);
+            let el = electrics(self.model, i, &self.motors[i], i_d, i_q, u_d, u_q, w_m)?;
+            dx[ID + i] = el.di_d;
+            dx[IQ + i] = el.di_q;
+            tau_e[i] = el.tau_e;
+            out.power[i] = el.power;
+            out.tau_e[i] = el.tau_e;
+            link_power[self.link_of(i)] += el.power;
+            dx[EIN + i] = el.power;
+            dx[ECU + i] = el.copper;
+            dx[EINV + i] = el.inverter;
             dx[EFR + i] = d.viscous_friction[i] * w_m * w_m + d.coulomb_friction[i] * w_m.abs();
         }
         let mut qdd = [0.0; S];
@@ -238,8 +221,10 @@ impl<M: RobotDynamics + ?Sized> Plant<'_, M> {
             let qd = x[QD + i];
             dx[Q + i] = qd;
             dx[QD + i] = qdd[i];
-            dx[EGEAR + i] = side.tau_load[i] * d.gear_ratio[i] * qd - side.tau_joint[i] * qd;
-            dx[EMECH + i] = side.tau_joint[i] * qd;
+            let jp = joint_powers(&d, &side, i, qd);
+            dx[EGEAR + i] = jp.gear;
+            dx[EJF + i] = jp.joint_friction;
+            dx[EMECH + i] = jp.mechanical;
         }
         let (mut grid, mut src, mut res, mut chop, mut brake) = (0.0, 0.0, 0.0, 0.0, 0.0);
         for l in 0..self.links {
@@ -269,10 +254,6 @@ impl<M: RobotDynamics + ?Sized> Plant<'_, M> {
         dx[ECHOP] = chop;
         dx[EBRAKE] = brake;
         Ok(())
-    }
-
-    fn motor_rs(&self, i: usize) -> f64 {
-        self.model.drive(i).map_or(0.0, |d| d.motor.rs)
     }
 }
 
@@ -352,19 +333,11 @@ pub fn simulate_paper<M: RobotDynamics + ?Sized>(
         crate::energy::check_payload(p).map_err(SimError::BadConfig)?;
     }
     let payload = config.payload.unwrap_or_else(|| model.default_payload());
-    let mut motors = [Motor::default(); S];
+    let mut motors = [MotorConsts::default(); S];
     for (i, m) in motors.iter_mut().enumerate().take(n) {
-        let mo = model.drive(i).expect("checked above").motor;
-        *m = Motor {
-            p: mo.pole_pairs as f64,
-            rs: mo.rs,
-            ld: mo.ld,
-            lq: mo.lq,
-            psi: mo.psi_m,
-            kt: 1.5 * mo.pole_pairs as f64 * mo.psi_m,
-            i_max: mo.i_max.unwrap_or(f64::INFINITY),
-            speed_max: mo.speed_max.unwrap_or(f64::INFINITY),
-        };
+        if let Some(d) = model.drive(i) {
+            *m = MotorConsts::of(&d);
+        }
     }
     // The steps: whole current periods, the last one stretched or shrunk by at most half.
     let t_c = 1.0 / f_c;
@@ -379,7 +352,7 @@ pub fn simulate_paper<M: RobotDynamics + ?Sized>(
     let t_c = duration / periods as f64;
     let h = t_c / paper.substeps as f64;
     let t_s = t_c * per_speed as f64;
-    let shared = !per_drive_links(model);
+    let shared = config.dc_link.unwrap_or(cabinet.dc_link) == robot_core::DcLink::Shared;
     let links = if shared { 1 } else { n };
     let nf = n as f64;
     let (cap, r_s, r_b) = if shared {
@@ -396,11 +369,24 @@ pub fn simulate_paper<M: RobotDynamics + ?Sized>(
         )
     };
     let regen = config.regen;
+    // Gains: the same rules as the feed-forward simulation's (controls.rs), at these
+    // bandwidths, with the arm's inertia at the start pose.
+    let mut q0 = [0.0; S];
+    let (mut qd0, mut qdd0) = ([0.0; S], [0.0; S]);
+    reference.sample(0.0, &mut q0[..n], &mut qd0[..n], &mut qdd0[..n]);
+    let mut drives = drives;
+    if drives.has_joint_friction() {
+        let mut b = [0.0; S * S];
+        model.mass_matrix(&q0[..n], &payload, &mut b[..n * n])?;
+        let diag: Vec<f64> = (0..n).map(|i| b[i * n + i]).collect();
+        drives.set_coulomb_bands(h, &diag);
+    }
     let mut plant = Plant {
         model,
         n,
         links,
         drives,
+        motors,
         payload,
         ws: Workspace::default(),
         u0,
@@ -410,13 +396,8 @@ pub fn simulate_paper<M: RobotDynamics + ?Sized>(
         u_on: paper.chopper_on * u0,
         u_off: paper.chopper_off * u0,
         diode: matches!(regen, Regen::None),
-        supply_eta: supply_efficiency(model),
+        supply_eta: cabinet.supply_efficiency,
     };
-    // Gains: the same rules as the feed-forward simulation's (controls.rs), at these
-    // bandwidths, with the arm's inertia at the start pose.
-    let mut q0 = [0.0; S];
-    let (mut qd0, mut qdd0) = ([0.0; S], [0.0; S]);
-    reference.sample(0.0, &mut q0[..n], &mut qd0[..n], &mut qdd0[..n]);
     let bw = super::Bandwidths {
         pwm_hz: f_c,
         current: Some(w_c),
@@ -427,9 +408,7 @@ pub fn simulate_paper<M: RobotDynamics + ?Sized>(
     for g in &mut gains {
         g.kp_position = 0.0;
     }
-    let consts: Vec<DriveConsts> = (0..n)
-        .map(|i| DriveConsts::new(model.drive(i).as_ref()))
-        .collect();
+    let consts: Vec<DriveConsts> = (0..n).map(|i| DriveConsts::of(model, i)).collect();
     let limits: Vec<DriveLimits> = (0..n).map(|i| DriveLimits::of(model, i)).collect();
 
     // Start at rest on the reference, in the steady state that holds the start pose.
@@ -609,29 +588,11 @@ pub fn simulate_paper<M: RobotDynamics + ?Sized>(
         // The plant over one current period, voltages held.
         for _ in 0..paper.substeps {
             let mut k1 = [0.0; NS];
-            let mut k2 = [0.0; NS];
-            let mut k3 = [0.0; NS];
-            let mut k4 = [0.0; NS];
-            let mut xs = [0.0; NS];
             let mut scratch = out;
             plant.derivative(&x, &held, &mut k1, &mut scratch)?;
-            for j in 0..NS {
-                xs[j] = x[j] + 0.5 * h * k1[j];
-            }
-            plant.derivative(&xs, &held, &mut k2, &mut scratch)?;
-            for j in 0..NS {
-                xs[j] = x[j] + 0.5 * h * k2[j];
-            }
-            plant.derivative(&xs, &held, &mut k3, &mut scratch)?;
-            for j in 0..NS {
-                xs[j] = x[j] + h * k3[j];
-            }
-            plant.derivative(&xs, &held, &mut k4, &mut scratch)?;
-            let mut finite = true;
-            for j in 0..NS {
-                x[j] += h / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
-                finite &= x[j].is_finite();
-            }
+            let finite = rk4(&mut x, h, &k1, |_, xs, dx| {
+                plant.derivative(xs, &held, dx, &mut scratch)
+            })?;
             if !finite {
                 return Err(SimError::Diverged { t });
             }
@@ -667,6 +628,10 @@ pub fn simulate_paper<M: RobotDynamics + ?Sized>(
         copper_j: sum(ECU),
         friction_j: sum(EFR) + sum(EGEAR),
         gear_j: sum(EGEAR),
+        joint_friction_j: sum(EJF),
+        inverter_j: sum(EINV),
+        chopper_j: chopper,
+        supply_j: energy_j - x[ESRC],
         mechanical_j: sum(EMECH),
         rotor_j: rotor,
         magnetic_j: magnetic,
@@ -679,6 +644,8 @@ pub fn simulate_paper<M: RobotDynamics + ?Sized>(
         d.copper_j = x[ECU + i];
         d.friction_j = x[EFR + i] + x[EGEAR + i];
         d.gear_j = x[EGEAR + i];
+        d.joint_friction_j = x[EJF + i];
+        d.inverter_j = x[EINV + i];
         d.mechanical_j = x[EMECH + i];
     }
     let max_tracking_error = out_drives
@@ -691,56 +658,26 @@ pub fn simulate_paper<M: RobotDynamics + ?Sized>(
     let u_lim = u0 / 3f64.sqrt();
     let violations = build_violations(&out_drives, &limits);
     let feasible = violations.is_empty();
-    let report = EnergyReport {
-        duration_s: duration,
-        regen,
-        dc_link: if shared {
-            robot_core::DcLink::Shared
-        } else {
-            robot_core::DcLink::PerDrive
+    let report = sim_report(
+        &energy,
+        &out_drives,
+        ReportContext {
+            duration,
+            regen,
+            dc_link: if shared {
+                robot_core::DcLink::Shared
+            } else {
+                robot_core::DcLink::PerDrive
+            },
+            error_estimate_j: (bus_trap - motor_input).abs(),
+            tcp_speed_max_mps: tcp_max,
+            tcp_speed_mean_mps: tcp_int / duration,
+            violations: &violations,
+            driven: &[true; S][..n],
+            u_max: u_lim,
+            evaluations: 4 * periods * paper.substeps,
         },
-        energy_j,
-        // Not in this simulation's drive model yet (docs/simulation.md, limits).
-        joint_friction_j: 0.0,
-        inverter_j: 0.0,
-        supply_j: energy_j - x[ESRC],
-        chopper_j: chopper,
-        copper_j: energy.copper_j,
-        friction_j: energy.friction_j,
-        gear_j: energy.gear_j,
-        mechanical_j: energy.mechanical_j,
-        rotor_j: rotor,
-        regenerated_j: regenerated,
-        recovered_j: energy.recovered_j,
-        auxiliary_j,
-        total_j: energy.total_j,
-        error_estimate_j: (bus_trap - motor_input).abs(),
-        tcp_speed_max_mps: tcp_max,
-        tcp_speed_mean_mps: tcp_int / duration,
-        feasible,
-        violations: violations.clone(),
-        drives: out_drives
-            .iter()
-            .enumerate()
-            .map(|(i, d)| DriveEnergy {
-                joint: i,
-                driven: true,
-                energy_j: d.input_j,
-                copper_j: d.copper_j,
-                friction_j: d.friction_j,
-                gear_j: d.gear_j,
-                joint_friction_j: 0.0,
-                inverter_j: 0.0,
-                mechanical_j: d.mechanical_j,
-                peak_current_a: d.max_current,
-                peak_voltage_v: d.max_voltage_demand.min(u_lim),
-                peak_torque_nm: d.max_torque,
-                peak_motor_speed: d.max_speed,
-                peak_joint_speed: d.max_joint_speed,
-            })
-            .collect(),
-        evaluations: 4 * periods * paper.substeps,
-    };
+    );
     Ok(SimResult {
         duration_s: duration,
         step_s: h,
@@ -782,7 +719,7 @@ fn observe(
     r_q: &[f64; S],
     r_qdd: &[f64; S],
     out: &PlantOut,
-    motors: &[Motor; S],
+    motors: &[MotorConsts; S],
     drives: &DriveConstants,
     n: usize,
     i_demand: &[f64; S],
@@ -835,12 +772,4 @@ fn record(
         tr.tau_e.push(out.tau_e[i]);
         tr.power.push(out.power[i]);
     }
-}
-
-fn per_drive_links<M: RobotDynamics + ?Sized>(model: &M) -> bool {
-    model.cabinet().dc_link == robot_core::DcLink::PerDrive
-}
-
-fn supply_efficiency<M: RobotDynamics + ?Sized>(model: &M) -> f64 {
-    model.cabinet().supply_efficiency
 }
