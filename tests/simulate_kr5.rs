@@ -44,7 +44,15 @@ fn kr5_balance_work_and_tracking() {
     let r = run(&model, &a, &b, share, 0.3);
     let e = r.energy;
     let scale = e.drawn_j + e.regenerated_j;
-    let balance = e.net_j - (e.copper_j + e.friction_j + e.mechanical_j + e.rotor_j + e.magnetic_j);
+    let balance = e.net_j
+        - (e.copper_j
+            + e.friction_j
+            + e.joint_friction_j
+            + e.inverter_j
+            + e.mechanical_j
+            + e.rotor_j
+            + e.magnetic_j);
+    assert!(e.joint_friction_j > 0.0 && e.inverter_j > 0.0);
     // Same argument as the one-drive test: the accumulators share RK4 with the state.
     assert!(
         balance.abs() < 1e-7 * scale,
