@@ -16,12 +16,19 @@
 //!
 //! Joint-side friction `tau_f(qd)` (MODEL.md section 3) acts before the gear: the gear carries
 //! `tau_j = tau + tau_f`, so the rigid-body equation is `B qdd + C qd + g = tau_j - tau_f` and
-//! `tau_f` joins the right-hand side. Its Coulomb part is `coulomb sign(qd)` with `sign(0) = 0`
-//! (the evaluator's) while [`DriveConstants::coulomb_band`] is zero, and the smooth
-//! `coulomb tanh(qd / v_s)` with `v_s` the band otherwise: the simulations set the band from
-//! their step ([`DriveConstants::set_coulomb_bands`]) so that a joint at or near rest neither
-//! chatters between `+coulomb` and `-coulomb` from one RK4 stage to the next nor makes the
-//! equations too stiff for the step.
+//! `tau_f` joins the right-hand side. Its Coulomb part is the evaluator's `coulomb sign(qd)`
+//! wherever the joint moves faster than a small stick band `v_b`
+//! ([`DriveConstants::coulomb_band`]; the simulations set it from their step with
+//! [`DriveConstants::set_coulomb_bands`]). Inside the band (Karnopp's stick-slip model) the
+//! Coulomb part is the torque `s`, `|s| <= coulomb`, that brings the joint to rest over the
+//! relaxation time `t_r`: `s` makes `qdd_i = -qd_i / t_r`, and is clamped to `+-coulomb`, so a
+//! joint whose drive pushes harder than the friction breaks away with the full `coulomb`
+//! opposing it (the evaluator's one-sided limit at a motion's start), and a joint held by less
+//! than it sticks instead of chattering between `+coulomb` and `-coulomb` from one RK4 stage to
+//! the next. `s` comes from the joint's own row of `A^-1` (`s = (qdd0_i + qd_i / t_r) /
+//! (A^-1)_ii`, with `qdd0` the accelerations without it); two joints sticking at once are
+//! each treated so, one re-solve for all. With the band 0 the Coulomb part is `coulomb sign(qd)`
+//! everywhere, `sign(0) = 0`.
 
 use robot_core::{Drive, Payload, RobotDynamics};
 
@@ -55,9 +62,11 @@ pub struct DriveConstants {
     pub joint_coulomb: [f64; MAX_DOF],
     /// Joint-side viscous friction, N m s/rad (before the gear).
     pub joint_viscous: [f64; MAX_DOF],
-    /// Speed band `v_s` of the smooth joint Coulomb friction `coulomb tanh(qd / v_s)`, rad/s;
-    /// 0 takes `coulomb sign(qd)` (module doc).
+    /// Stick band `v_b` of the joint Coulomb friction, rad/s: below this speed the joint may
+    /// stick (module doc); 0 takes `coulomb sign(qd)` at every speed.
     pub coulomb_band: [f64; MAX_DOF],
+    /// Relaxation time `t_r` of a sticking joint, s (module doc).
+    pub stick_time: f64,
 }
 
 impl DriveConstants {
@@ -82,6 +91,7 @@ impl DriveConstants {
             joint_coulomb: [0.0; MAX_DOF],
             joint_viscous: [0.0; MAX_DOF],
             coulomb_band: [0.0; MAX_DOF],
+            stick_time: 0.0,
         };
         for i in 0..n {
             let f = model.joint_friction(i);
@@ -107,13 +117,14 @@ impl DriveConstants {
         Ok(c)
     }
 
-    /// Sets the band of each joint's smooth Coulomb friction for an RK4 step `h` (s): `v_s =
-    /// 2 h coulomb / J`, with `J = B_ii + eta_f N^2 Jm` the joint's inertia (`b_diag`: the
-    /// arm's `B_ii` at the start pose), so that the friction's slope `coulomb / v_s` damps the
-    /// joint at `h / 2` per step, well inside RK4's stability region even where `B_ii` is a
-    /// third of its start value. Joints without Coulomb friction keep the band 0 (and so the
-    /// exact `sign`).
+    /// Sets each joint's stick band for an RK4 step `h` (s): `v_b = 2 h coulomb / J`, with
+    /// `J = B_ii + eta_f N^2 Jm` the joint's inertia (`b_diag`: the arm's `B_ii` at the start
+    /// pose), twice the speed the full Coulomb torque changes in one step, so that a joint whose
+    /// speed crosses zero lands in the band instead of jumping over it; and the relaxation time
+    /// `t_r = 2 h`, so that the sticking joint's `qd' = -qd / t_r` is well inside RK4's
+    /// stability region. Joints without Coulomb friction keep the band 0.
     pub fn set_coulomb_bands(&mut self, h: f64, b_diag: &[f64]) {
+        self.stick_time = 2.0 * h;
         for i in 0..self.n {
             let c = self.joint_coulomb[i];
             if c == 0.0 {
@@ -136,7 +147,15 @@ impl DriveConstants {
         (0..self.n).any(|i| self.joint_coulomb[i] != 0.0 || self.joint_viscous[i] != 0.0)
     }
 
-    /// Joint-side friction torque of joint `i` at joint speed `qd`, N m (module doc).
+    /// True when joint `i` is inside its stick band at speed `qd` (module doc).
+    #[inline]
+    pub fn in_stick_band(&self, i: usize, qd: f64) -> bool {
+        self.joint_coulomb[i] != 0.0 && qd.abs() < self.coulomb_band[i]
+    }
+
+    /// Joint-side friction torque of joint `i` at joint speed `qd` outside its stick band,
+    /// `coulomb sign(qd) + viscous qd`, N m (inside it, [`forward_dynamics`] finds the Coulomb
+    /// part; [`Workspace::joint_friction`] has the torque it used).
     #[inline]
     pub fn joint_friction_torque(&self, i: usize, qd: f64) -> f64 {
         let c = self.joint_coulomb[i];
@@ -144,13 +163,7 @@ impl DriveConstants {
         if c == 0.0 {
             return v * qd;
         }
-        let band = self.coulomb_band[i];
-        let s = if band > 0.0 {
-            (qd / band).tanh()
-        } else {
-            sign(qd)
-        };
-        c * s + v * qd
+        c * sign(qd) + v * qd
     }
 }
 
@@ -163,6 +176,8 @@ pub struct Workspace {
     /// Transmission factor chosen per joint at the last call (see the module doc); kept so the
     /// next call starts from the mode that was right a moment ago.
     k: [f64; MAX_DOF],
+    /// Joint-side friction torque of the last call, N m.
+    tau_f: [f64; MAX_DOF],
 }
 
 impl Default for Workspace {
@@ -172,7 +187,16 @@ impl Default for Workspace {
             a: [0.0; MAX_DOF * MAX_DOF],
             rhs: [0.0; MAX_DOF],
             k: [1.0; MAX_DOF],
+            tau_f: [0.0; MAX_DOF],
         }
+    }
+}
+
+impl Workspace {
+    /// The joint-side friction torque `tau_f` of the last [`forward_dynamics`] call, per
+    /// joint, N m (the gear carries `tau + tau_f`).
+    pub fn joint_friction(&self) -> &[f64; MAX_DOF] {
+        &self.tau_f
     }
 }
 
@@ -190,6 +214,16 @@ pub struct JointSide {
 /// stride [`MAX_DOF`]) by Cholesky factorisation `A = L L^T`; `b` becomes `x`. Returns `false`
 /// when `A` is not positive definite (a pivot is not positive or not finite).
 pub fn cholesky_solve(n: usize, a: &mut [f64; MAX_DOF * MAX_DOF], b: &mut [f64; MAX_DOF]) -> bool {
+    if !cholesky_factor(n, a) {
+        return false;
+    }
+    cholesky_substitute(n, a, b);
+    true
+}
+
+/// Overwrites the lower triangle of `a` with `L`, `A = L L^T`; `false` when `A` is not positive
+/// definite.
+fn cholesky_factor(n: usize, a: &mut [f64; MAX_DOF * MAX_DOF]) -> bool {
     debug_assert!(n <= MAX_DOF);
     const S: usize = MAX_DOF;
     // Lower triangle of `a` is overwritten with L.
@@ -212,6 +246,12 @@ pub fn cholesky_solve(n: usize, a: &mut [f64; MAX_DOF * MAX_DOF], b: &mut [f64; 
             a[i * S + j] = s * inv;
         }
     }
+    true
+}
+
+/// Solves `L L^T x = b` in place with the factor of [`cholesky_factor`].
+fn cholesky_substitute(n: usize, a: &[f64; MAX_DOF * MAX_DOF], b: &mut [f64; MAX_DOF]) {
+    const S: usize = MAX_DOF;
     for i in 0..n {
         let mut s = b[i];
         for k in 0..i {
@@ -226,7 +266,22 @@ pub fn cholesky_solve(n: usize, a: &mut [f64; MAX_DOF * MAX_DOF], b: &mut [f64; 
         }
         b[i] = s / a[i * S + i];
     }
-    true
+}
+
+/// `(A^-1)_ii = |L^-1 e_i|^2` from the factor of [`cholesky_factor`].
+fn inverse_diagonal(n: usize, a: &[f64; MAX_DOF * MAX_DOF], i: usize) -> f64 {
+    const S: usize = MAX_DOF;
+    let mut y = [0.0; MAX_DOF];
+    let mut sum = 0.0;
+    for r in i..n {
+        let mut s = if r == i { 1.0 } else { 0.0 };
+        for k in i..r {
+            s -= a[r * S + k] * y[k];
+        }
+        y[r] = s / a[r * S + r];
+        sum += y[r] * y[r];
+    }
+    sum
 }
 
 /// Joint accelerations `qdd` of the arm with its drives, for motor torques `tau_e` (N m, motor
@@ -267,10 +322,21 @@ pub fn forward_dynamics<M: RobotDynamics + ?Sized>(
         drives.driven[i]
             && (drives.gear_efficiency[i] < 1.0 || drives.gear_efficiency_backward[i] < 1.0)
     });
-    // Joint-side friction joins the rigid-body bias: `B qdd = tau_j - (C qd + g + tau_f)`.
-    if drives.has_joint_friction() {
+    // Joint-side friction joins the rigid-body bias: `B qdd = tau_j - (C qd + g + tau_f)`;
+    // a joint in its stick band gets its Coulomb part after the first solve.
+    let friction = drives.has_joint_friction();
+    let mut sticking = false;
+    ws.tau_f = [0.0; MAX_DOF];
+    if friction {
         for i in 0..n {
-            bias[i] += drives.joint_friction_torque(i, qd[i]);
+            let f = if drives.in_stick_band(i, qd[i]) {
+                sticking = true;
+                drives.joint_viscous[i] * qd[i]
+            } else {
+                drives.joint_friction_torque(i, qd[i])
+            };
+            ws.tau_f[i] = f;
+            bias[i] += f;
         }
     }
     if !lossy {
@@ -299,8 +365,27 @@ pub fn forward_dynamics<M: RobotDynamics + ?Sized>(
                 ws.rhs[i] = tau_e[i] - bias[i];
             }
         }
-        if !cholesky_solve(n, &mut ws.a, &mut ws.rhs) {
+        if !cholesky_factor(n, &mut ws.a) {
             return Err(SimError::SingularMassMatrix);
+        }
+        let rhs0 = ws.rhs;
+        cholesky_substitute(n, &ws.a, &mut ws.rhs);
+        if sticking {
+            // The Coulomb torque that stops each sticking joint over t_r, within +-coulomb,
+            // taken off the right-hand side, then one more solve.
+            let mut rhs = rhs0;
+            for i in 0..n {
+                if drives.in_stick_band(i, qd[i]) {
+                    let g = inverse_diagonal(n, &ws.a, i);
+                    let target = -qd[i] / drives.stick_time;
+                    let c = drives.joint_coulomb[i];
+                    let s = ((ws.rhs[i] - target) / g).clamp(-c, c);
+                    ws.tau_f[i] = drives.joint_viscous[i] * qd[i] + s;
+                    rhs[i] -= s;
+                }
+            }
+            ws.rhs = rhs;
+            cholesky_substitute(n, &ws.a, &mut ws.rhs);
         }
         let mut consistent = true;
         for i in 0..n {

@@ -969,7 +969,7 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
             dx[Q + i] = qd;
             dx[QD + i] = qdd[i];
             dx[EIN + i] = out.power[i];
-            let jp = joint_powers(&d, &side, i, qd);
+            let jp = joint_powers(&d, &side, self.ws.joint_friction()[i], i, qd);
             dx[EGEAR + i] = jp.gear;
             dx[EJF + i] = jp.joint_friction;
             dx[EMECH + i] = jp.mechanical;

@@ -221,7 +221,7 @@ impl<M: RobotDynamics + ?Sized> Plant<'_, M> {
             let qd = x[QD + i];
             dx[Q + i] = qd;
             dx[QD + i] = qdd[i];
-            let jp = joint_powers(&d, &side, i, qd);
+            let jp = joint_powers(&d, &side, self.ws.joint_friction()[i], i, qd);
             dx[EGEAR + i] = jp.gear;
             dx[EJF + i] = jp.joint_friction;
             dx[EMECH + i] = jp.mechanical;

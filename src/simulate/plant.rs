@@ -140,9 +140,16 @@ pub(crate) struct JointPowers {
     pub mechanical: f64,
 }
 
-/// [`JointPowers`] of joint `i` at joint speed `qd`.
+/// [`JointPowers`] of joint `i` at joint speed `qd`, with the joint friction torque `tau_f` the
+/// forward dynamics used ([`super::forward::Workspace::joint_friction`]).
 #[inline]
-pub(crate) fn joint_powers(d: &DriveConstants, side: &JointSide, i: usize, qd: f64) -> JointPowers {
+pub(crate) fn joint_powers(
+    d: &DriveConstants,
+    side: &JointSide,
+    tau_f: f64,
+    i: usize,
+    qd: f64,
+) -> JointPowers {
     let gear = if d.driven[i] {
         side.tau_load[i] * d.gear_ratio[i] * qd - side.tau_joint[i] * qd
     } else {
@@ -156,7 +163,7 @@ pub(crate) fn joint_powers(d: &DriveConstants, side: &JointSide, i: usize, qd: f
             mechanical: through_gear,
         };
     }
-    let jf = d.joint_friction_torque(i, qd) * qd;
+    let jf = tau_f * qd;
     JointPowers {
         gear,
         joint_friction: jf,
