@@ -36,6 +36,7 @@ pub mod optimize;
 pub mod program;
 pub mod quadrature;
 pub mod recorded;
+pub mod report;
 pub mod sweep;
 pub mod text;
 pub mod trajectory;

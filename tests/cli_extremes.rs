@@ -199,6 +199,18 @@ fn json_of_extreme_but_valid_runs_is_finite() {
             "--json",
         ],
         words("simulate planar2 --from 0,0 --to 1,1 --duration 0.5 --accel-fraction 0.001 --json"),
+        // A gigawatt cabinet alone: totals of 1e9 W over the motion stay finite.
+        vec![
+            "energy",
+            a,
+            "--from",
+            "0,0",
+            "--to",
+            "1,0",
+            "--duration",
+            "1000",
+            "--json",
+        ],
     ];
     for args in runs {
         let out = run(&args);

@@ -7,6 +7,7 @@ use energy::energy::EnergyReport;
 use energy::sweep::{Objective, Optimum as RustOptimum, PAPER_DURATIONS, SweepPoint as RustPoint};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use energy::report::{dc_link_name, energy_json, optimum_json, point_document};
 use serde_json::{Value, json};
 
 use crate::errors::{self, guard};
@@ -45,60 +46,6 @@ pub fn to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
             }
             d.into_any()
         }
-    })
-}
-
-/// `shared` or `per_drive`.
-fn dc_link_name(d: energy::DcLink) -> &'static str {
-    match d {
-        energy::DcLink::Shared => "shared",
-        energy::DcLink::PerDrive => "per_drive",
-    }
-}
-
-/// The command line's energy report document (docs/cli-json.md).
-pub fn energy_json(r: &EnergyReport) -> Value {
-    json!({
-        "duration_s": r.duration_s,
-        "regen": r.regen.label(),
-        "dc_link": dc_link_name(r.dc_link),
-        "energy_j": r.energy_j,
-        "copper_j": r.copper_j,
-        "friction_j": r.friction_j,
-        "gear_j": r.gear_j,
-        "joint_friction_j": r.joint_friction_j,
-        "inverter_j": r.inverter_j,
-        "supply_j": r.supply_j,
-        "chopper_j": r.chopper_j,
-        "mechanical_j": r.mechanical_j,
-        "regenerated_j": r.regenerated_j,
-        "recovered_j": r.recovered_j,
-        "auxiliary_j": r.auxiliary_j,
-        "total_j": r.total_j,
-        "error_estimate_j": r.error_estimate_j,
-        "tcp_speed_max_mps": r.tcp_speed_max_mps,
-        "tcp_speed_mean_mps": r.tcp_speed_mean_mps,
-        "feasible": r.feasible,
-        "reason": r.reason(),
-        "violations": r.violations.iter().map(|v| json!({
-            "joint": v.joint + 1, "kind": v.kind.name(), "needed": v.needed, "limit": v.limit,
-        })).collect::<Vec<_>>(),
-        "drives": r.drives.iter().map(|d| json!({
-            "joint": d.joint + 1,
-            "driven": d.driven,
-            "energy_j": d.energy_j,
-            "copper_j": d.copper_j,
-            "friction_j": d.friction_j,
-            "gear_j": d.gear_j,
-            "joint_friction_j": d.joint_friction_j,
-            "inverter_j": d.inverter_j,
-            "mechanical_j": d.mechanical_j,
-            "peak_current_a": d.peak_current_a,
-            "peak_voltage_v": d.peak_voltage_v,
-            "peak_torque_nm": d.peak_torque_nm,
-            "peak_motor_speed_radps": d.peak_motor_speed,
-            "peak_joint_speed_radps": d.peak_joint_speed,
-        })).collect::<Vec<_>>(),
     })
 }
 
@@ -433,23 +380,7 @@ pub struct SweepPoint {
 }
 
 fn point_json(p: &SweepPoint) -> Value {
-    match &p.report {
-        Some(r) => {
-            let mut v = r.json();
-            v["feasible"] = json!(p.feasible);
-            v["reason"] = json!(p.reason);
-            v
-        }
-        None => json!({
-            "duration_s": p.duration_s,
-            "energy_j": null, "copper_j": null, "friction_j": null, "gear_j": null,
-            "joint_friction_j": null, "inverter_j": null, "supply_j": null, "chopper_j": null,
-            "mechanical_j": null, "regenerated_j": null, "recovered_j": null,
-            "auxiliary_j": null, "total_j": null, "error_estimate_j": null,
-            "tcp_speed_max_mps": null, "tcp_speed_mean_mps": null,
-            "feasible": false, "reason": p.reason, "violations": [], "drives": [],
-        }),
-    }
+    point_document(p.duration_s, p.report.as_ref().map(|r| &r.report), p.feasible, &p.reason)
 }
 
 #[pymethods]
@@ -472,23 +403,32 @@ impl SweepPoint {
 }
 
 /// The energy-optimal timing.
-#[pyclass(frozen, get_all, module = "robot_energy")]
+#[pyclass(frozen, module = "robot_energy")]
 #[derive(Clone)]
 pub struct Optimum {
     /// The optimal duration, s.
+    #[pyo3(get)]
     pub duration_s: f64,
     /// The acceleration fraction used (None for quintic or limit-derived timing).
+    #[pyo3(get)]
     pub accel_fraction: Option<f64>,
     /// The minimised field: `total_j` or `energy_j`.
+    #[pyo3(get)]
     pub objective: &'static str,
     /// Shortest feasible duration in the interval, s (None when none is feasible).
+    #[pyo3(get)]
     pub min_feasible_duration_s: Option<f64>,
     /// The searched interval, s (or fractions, for the acceleration optimum).
+    #[pyo3(get)]
     pub interval: (f64, f64),
     /// Energy evaluations spent.
+    #[pyo3(get)]
     pub evaluations: usize,
     /// The energy report at the optimum.
+    #[pyo3(get)]
     pub report: EnergyResult,
+    /// The library's optimum, for the JSON document.
+    inner: RustOptimum,
 }
 
 impl Optimum {
@@ -505,17 +445,12 @@ impl Optimum {
             interval: (o.interval[0], o.interval[1]),
             evaluations: o.evaluations,
             report,
+            inner: o.clone(),
         }
     }
 
     fn json(&self) -> Value {
-        let mut v = self.report.json();
-        v["objective"] = json!(self.objective);
-        v["accel_fraction"] = json!(self.accel_fraction);
-        v["min_feasible_duration_s"] = json!(self.min_feasible_duration_s);
-        v["interval"] = json!([self.interval.0, self.interval.1]);
-        v["evaluations"] = json!(self.evaluations);
-        v
+        optimum_json(&self.inner)
     }
 }
 

@@ -134,6 +134,36 @@ impl Robot {
         Ok(p)
     }
 
+    /// One dynamics call on `K` joint arrays named `inputs`: the single-state fast path when
+    /// it applies, else every input read as `(n,)` or `(N, n)` with the same `N` and `f`
+    /// evaluated per state (a batch without the GIL). `f` gets one row of each input.
+    fn call<'py, const K: usize, F>(
+        &self,
+        py: Python<'py>,
+        inputs: [(&Bound<'py, PyAny>, &'static str); K],
+        shape: &[usize],
+        what: &'static str,
+        f: F,
+    ) -> PyResult<Bound<'py, PyAny>>
+    where
+        F: Fn([&[f64]; K], &mut [f64]) -> Result<(), String> + Send + Sync,
+    {
+        let n = self.dof_();
+        if let Some(a) = arrays::fast(py, inputs.map(|(obj, _)| obj), n, shape, what, &f)? {
+            return Ok(a);
+        }
+        let joints = inputs
+            .iter()
+            .map(|(obj, name)| arrays::joints(obj, name, n))
+            .collect::<PyResult<Vec<_>>>()?;
+        let named: Vec<(&str, &Joints)> =
+            inputs.iter().zip(&joints).map(|((_, name), j)| (*name, j)).collect();
+        arrays::same_rows(&named)?;
+        self.each(py, &joints[0], shape, what, |k, out| {
+            f(std::array::from_fn(|i| row(&joints[i], k, n)), out)
+        })
+    }
+
     /// Evaluates `f(state, out)` for each state (without the GIL for a batch) and returns the
     /// results as an array of shape `shape` or `(N, *shape)`.
     fn each<'py, F>(
@@ -340,16 +370,8 @@ impl Robot {
         let n = self.dof_();
         let p = self.payload(payload)?;
         let m = self.model.get();
-        let f = |[q]: [&[f64]; 1], out: &mut [f64]| {
+        self.call(py, [(q, "q")], &[n, n], "the mass matrix", |[q], out| {
             m.mass_matrix(q, &p, out).map_err(|e| e.to_string())
-        };
-        if let Some(a) = arrays::fast(py, [q], n, &[n, n], "the mass matrix", f)? {
-            return Ok(a);
-        }
-        let q = arrays::joints(q, "q", n)?;
-        self.each(py, &q, &[n, n], "the mass matrix", |k, out| {
-            m.mass_matrix(row(&q, k, n), &p, out)
-                .map_err(|e| e.to_string())
         })
     }
 
@@ -367,18 +389,8 @@ impl Robot {
         let n = self.dof_();
         let p = self.payload(payload)?;
         let m = self.model.get();
-        let f = |[q, qd]: [&[f64]; 2], out: &mut [f64]| {
+        self.call(py, [(q, "q"), (qd, "qd")], &[n, n], "the Coriolis matrix", |[q, qd], out| {
             m.coriolis_matrix(q, qd, &p, out).map_err(|e| e.to_string())
-        };
-        if let Some(a) = arrays::fast(py, [q, qd], n, &[n, n], "the Coriolis matrix", f)? {
-            return Ok(a);
-        }
-        let q = arrays::joints(q, "q", n)?;
-        let qd = arrays::joints(qd, "qd", n)?;
-        arrays::same_rows(&[("q", &q), ("qd", &qd)])?;
-        self.each(py, &q, &[n, n], "the Coriolis matrix", |k, out| {
-            m.coriolis_matrix(row(&q, k, n), row(&qd, k, n), &p, out)
-                .map_err(|e| e.to_string())
         })
     }
 
@@ -393,14 +405,8 @@ impl Robot {
         let n = self.dof_();
         let p = self.payload(payload)?;
         let m = self.model.get();
-        let f =
-            |[q]: [&[f64]; 1], out: &mut [f64]| m.gravity(q, &p, out).map_err(|e| e.to_string());
-        if let Some(a) = arrays::fast(py, [q], n, &[n], "the gravity vector", f)? {
-            return Ok(a);
-        }
-        let q = arrays::joints(q, "q", n)?;
-        self.each(py, &q, &[n], "the gravity vector", |k, out| {
-            m.gravity(row(&q, k, n), &p, out).map_err(|e| e.to_string())
+        self.call(py, [(q, "q")], &[n], "the gravity vector", |[q], out| {
+            m.gravity(q, &p, out).map_err(|e| e.to_string())
         })
     }
 
@@ -420,19 +426,9 @@ impl Robot {
         let n = self.dof_();
         let p = self.payload(payload)?;
         let m = self.model.get();
-        let f = |[q, qd, qdd]: [&[f64]; 3], out: &mut [f64]| {
+        let inputs = [(q, "q"), (qd, "qd"), (qdd, "qdd")];
+        self.call(py, inputs, &[n], "the joint torque", |[q, qd, qdd], out| {
             m.inverse_dynamics(q, qd, qdd, &p, out)
-                .map_err(|e| e.to_string())
-        };
-        if let Some(a) = arrays::fast(py, [q, qd, qdd], n, &[n], "the joint torque", f)? {
-            return Ok(a);
-        }
-        let q = arrays::joints(q, "q", n)?;
-        let qd = arrays::joints(qd, "qd", n)?;
-        let qdd = arrays::joints(qdd, "qdd", n)?;
-        arrays::same_rows(&[("q", &q), ("qd", &qd), ("qdd", &qdd)])?;
-        self.each(py, &q, &[n], "the joint torque", |k, out| {
-            m.inverse_dynamics(row(&q, k, n), row(&qd, k, n), row(&qdd, k, n), &p, out)
                 .map_err(|e| e.to_string())
         })
     }
@@ -444,13 +440,10 @@ impl Robot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.dof_();
-        let q = arrays::joints(q, "q", n)?;
         let m = self.model.get();
-        self.each(py, &q, &[4, 4], "the transform", |k, out| {
+        self.call(py, [(q, "q")], &[4, 4], "the transform", |[q], out| {
             let mut t = [[0.0; 4]; 4];
-            m.forward_kinematics(row(&q, k, n), &mut t)
-                .map_err(|e| e.to_string())?;
+            m.forward_kinematics(q, &mut t).map_err(|e| e.to_string())?;
             for (r, dst) in t.iter().zip(out.chunks_mut(4)) {
                 dst.copy_from_slice(r);
             }
@@ -466,15 +459,10 @@ impl Robot {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.dof_();
-        let q = arrays::joints(q, "q", n)?;
-        let qd = arrays::joints(qd, "qd", n)?;
-        arrays::same_rows(&[("q", &q), ("qd", &qd)])?;
         let m = self.model.get();
-        self.each(py, &q, &[3], "the TCP velocity", |k, out| {
+        self.call(py, [(q, "q"), (qd, "qd")], &[3], "the TCP velocity", |[q, qd], out| {
             let mut v = [0.0; 3];
-            m.tcp_velocity(row(&q, k, n), row(&qd, k, n), &mut v)
-                .map_err(|e| e.to_string())?;
+            m.tcp_velocity(q, qd, &mut v).map_err(|e| e.to_string())?;
             out.copy_from_slice(&v);
             Ok(())
         })

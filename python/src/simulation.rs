@@ -54,41 +54,7 @@ per_joint!(q_ref, q, qd, i_d, i_q, i_q_ref, u_d, u_q, tau_e, power);
 
 impl SimulationResult {
     fn simulation_json(&self) -> Value {
-        let r = &self.result;
-        let diff = r.energy.energy_j - self.algebraic_j;
-        let rel = if self.algebraic_j != 0.0 {
-            100.0 * diff / self.algebraic_j.abs()
-        } else {
-            0.0
-        };
-        let mut v = json!({
-            "step_s": r.step_s,
-            "steps": r.steps,
-            "net_j": r.energy.net_j,
-            "magnetic_j": r.energy.magnetic_j,
-            "rotor_j": r.energy.rotor_j,
-            "max_tracking_error_rad": r.max_tracking_error,
-            "algebraic_energy_j": self.algebraic_j,
-            "difference_j": diff,
-            "difference_pct": rel,
-            "drives": r.drives.iter().enumerate().map(|(j, d)| json!({
-                "joint": j + 1,
-                "max_tracking_error_rad": d.max_tracking_error,
-                "max_voltage_demand_v": d.max_voltage_demand,
-                "max_current_a": d.max_current,
-                "max_current_demand_a": d.max_current_demand,
-                "max_motor_speed_radps": d.max_speed,
-                "voltage_limit_hit": d.voltage_limit_hit,
-                "current_limit_hit": d.current_limit_hit,
-                "speed_limit_hit": d.speed_limit_hit,
-            })).collect::<Vec<_>>(),
-            "gains": serde_json::to_value(&r.gains).unwrap_or(Value::Null),
-            "files": [],
-        });
-        if let Some(p) = &r.paper {
-            v["paper"] = serde_json::to_value(p).unwrap_or(Value::Null);
-        }
-        v
+        energy::report::simulation_json(&self.result, self.algebraic_j, &[])
     }
 }
 

@@ -1,98 +1,11 @@
-//! JSON and text renderings of energy reports, shared by `energy` and `sweep`
-//! (schema: docs/cli-json.md).
+//! Text renderings of energy reports and the infeasibility message, shared by `energy`,
+//! `simulate` and `sweep`; the JSON documents are the library's ([`robot_energy::report`]).
 
 use robot_energy::drive::{LimitKind, Violation};
 use robot_energy::energy::EnergyReport;
-use robot_energy::sweep::{Optimum, SweepPoint};
-use serde_json::{Value, json};
+pub use robot_energy::report::{energy_json, optimum_json, point_json};
 
 use super::{CliError, num, table};
-
-/// The energy fields of a report, in joules (plus duration, speeds, feasibility).
-pub fn energy_json(r: &EnergyReport) -> Value {
-    json!({
-        "duration_s": r.duration_s,
-        "regen": r.regen.label(),
-        "dc_link": dc_link_name(r.dc_link),
-        "energy_j": r.energy_j,
-        "copper_j": r.copper_j,
-        "friction_j": r.friction_j,
-        "gear_j": r.gear_j,
-        "joint_friction_j": r.joint_friction_j,
-        "inverter_j": r.inverter_j,
-        "supply_j": r.supply_j,
-        "chopper_j": r.chopper_j,
-        "mechanical_j": r.mechanical_j,
-        "regenerated_j": r.regenerated_j,
-        "recovered_j": r.recovered_j,
-        "auxiliary_j": r.auxiliary_j,
-        "total_j": r.total_j,
-        "error_estimate_j": r.error_estimate_j,
-        "tcp_speed_max_mps": r.tcp_speed_max_mps,
-        "tcp_speed_mean_mps": r.tcp_speed_mean_mps,
-        "feasible": r.feasible,
-        "reason": r.reason(),
-        "violations": r.violations.iter().map(|v| json!({
-            "joint": v.joint + 1, "kind": v.kind.name(), "needed": v.needed, "limit": v.limit,
-        })).collect::<Vec<_>>(),
-        "drives": r.drives.iter().map(|d| json!({
-            "joint": d.joint + 1,
-            "driven": d.driven,
-            "energy_j": d.energy_j,
-            "copper_j": d.copper_j,
-            "friction_j": d.friction_j,
-            "gear_j": d.gear_j,
-            "joint_friction_j": d.joint_friction_j,
-            "inverter_j": d.inverter_j,
-            "mechanical_j": d.mechanical_j,
-            "peak_current_a": d.peak_current_a,
-            "peak_voltage_v": d.peak_voltage_v,
-            "peak_torque_nm": d.peak_torque_nm,
-            "peak_motor_speed_radps": d.peak_motor_speed,
-            "peak_joint_speed_radps": d.peak_joint_speed,
-        })).collect::<Vec<_>>(),
-    })
-}
-
-/// `shared` or `per_drive`, as the robot format spells them.
-pub fn dc_link_name(d: robot_energy::DcLink) -> &'static str {
-    match d {
-        robot_energy::DcLink::Shared => "shared",
-        robot_energy::DcLink::PerDrive => "per_drive",
-    }
-}
-
-/// A sweep point: the report's fields, or `null` energies when no trajectory exists.
-pub fn point_json(p: &SweepPoint) -> Value {
-    match &p.report {
-        Some(r) => {
-            let mut v = energy_json(r);
-            v["feasible"] = json!(p.feasible);
-            v["reason"] = json!(p.reason);
-            v
-        }
-        None => json!({
-            "duration_s": p.duration_s,
-            "energy_j": null, "copper_j": null, "friction_j": null, "gear_j": null,
-            "joint_friction_j": null, "inverter_j": null, "supply_j": null, "chopper_j": null,
-            "mechanical_j": null, "regenerated_j": null, "recovered_j": null,
-            "auxiliary_j": null, "total_j": null, "error_estimate_j": null,
-            "tcp_speed_max_mps": null, "tcp_speed_mean_mps": null,
-            "feasible": false, "reason": p.reason, "violations": [], "drives": [],
-        }),
-    }
-}
-
-/// The optimum.
-pub fn optimum_json(o: &Optimum) -> Value {
-    let mut v = energy_json(&o.report);
-    v["objective"] = json!(o.objective.field());
-    v["accel_fraction"] = json!(o.accel_fraction);
-    v["min_feasible_duration_s"] = json!(o.min_feasible_duration_s);
-    v["interval"] = json!(o.interval);
-    v["evaluations"] = json!(o.evaluations);
-    v
-}
 
 /// The breakdown of one report as text.
 pub fn energy_text(r: &EnergyReport) -> String {

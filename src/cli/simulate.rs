@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use serde_json::json;
 
 use robot_energy::progress::Progress;
-use robot_energy::simulate::{Command, SimError, SimResult, Simulator, Trace};
+use robot_energy::simulate::{Command, SimError, Simulator, Trace};
 use robot_energy::{caps, mass_matrix_check};
 
 use super::motion_arg::{MotionArgs, duration};
@@ -150,16 +150,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
         super::commit(set)?;
     }
     let diff = r.energy.energy_j - alg.energy_j;
-    let rel = if alg.energy_j != 0.0 {
-        100.0 * diff / alg.energy_j.abs()
-    } else {
-        0.0
-    };
+    let rel = robot_energy::report::relative_difference_pct(diff, alg.energy_j);
     if args.json {
         let mut doc = energy_json(&r.report);
         session.tag_json(&mut doc);
         doc["method"] = json!("simulate");
-        doc["simulation"] = simulation_json(&r, &alg.energy_j, diff, rel, &files);
+        let files: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+        doc["simulation"] = robot_energy::report::simulation_json(&r, alg.energy_j, &files);
         super::print(&super::json_text(&doc))?;
     } else {
         let mut s = format!(
@@ -352,43 +349,4 @@ fn charts(
 
 fn yes(b: bool) -> String {
     if b { "yes" } else { "no" }.to_string()
-}
-
-fn simulation_json(
-    r: &SimResult,
-    algebraic_j: &f64,
-    diff: f64,
-    rel: f64,
-    files: &[PathBuf],
-) -> serde_json::Value {
-    // No wall time here: the same command must give the same bytes (the text output has it).
-    let mut v = json!({
-        "step_s": r.step_s,
-        "steps": r.steps,
-        "net_j": r.energy.net_j,
-        "magnetic_j": r.energy.magnetic_j,
-        "rotor_j": r.energy.rotor_j,
-        "max_tracking_error_rad": r.max_tracking_error,
-        "algebraic_energy_j": algebraic_j,
-        "difference_j": diff,
-        "difference_pct": rel,
-        "drives": r.drives.iter().enumerate().map(|(j, d)| json!({
-            "joint": j + 1,
-            "max_tracking_error_rad": d.max_tracking_error,
-            "max_voltage_demand_v": d.max_voltage_demand,
-            "max_current_a": d.max_current,
-            "max_current_demand_a": d.max_current_demand,
-            "max_motor_speed_radps": d.max_speed,
-            "voltage_limit_hit": d.voltage_limit_hit,
-            "current_limit_hit": d.current_limit_hit,
-            "speed_limit_hit": d.speed_limit_hit,
-        })).collect::<Vec<_>>(),
-        "gains": r.gains,
-        "files": files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
-    });
-    // Only the paper structure has these quantities; the key is absent otherwise (no `null`).
-    if let Some(p) = &r.paper {
-        v["paper"] = json!(p);
-    }
-    v
 }

@@ -1,0 +1,152 @@
+//! The JSON documents of the command line (schema: docs/cli-json.md), built once here so
+//! that the CLI and the Python bindings print the same keys from the same code.
+//!
+//! Each function turns one library result into a `serde_json::Value`; the callers add their
+//! own tags (robot, model, profile, files).
+
+use serde_json::{Value, json};
+
+use crate::energy::EnergyReport;
+use crate::simulate::SimResult;
+use crate::sweep::{Optimum, SweepPoint};
+
+/// The energy fields of a report, in joules (plus duration, speeds, feasibility).
+pub fn energy_json(r: &EnergyReport) -> Value {
+    json!({
+        "duration_s": r.duration_s,
+        "regen": r.regen.label(),
+        "dc_link": dc_link_name(r.dc_link),
+        "energy_j": r.energy_j,
+        "copper_j": r.copper_j,
+        "friction_j": r.friction_j,
+        "gear_j": r.gear_j,
+        "joint_friction_j": r.joint_friction_j,
+        "inverter_j": r.inverter_j,
+        "supply_j": r.supply_j,
+        "chopper_j": r.chopper_j,
+        "mechanical_j": r.mechanical_j,
+        "regenerated_j": r.regenerated_j,
+        "recovered_j": r.recovered_j,
+        "auxiliary_j": r.auxiliary_j,
+        "total_j": r.total_j,
+        "error_estimate_j": r.error_estimate_j,
+        "tcp_speed_max_mps": r.tcp_speed_max_mps,
+        "tcp_speed_mean_mps": r.tcp_speed_mean_mps,
+        "feasible": r.feasible,
+        "reason": r.reason(),
+        "violations": r.violations.iter().map(|v| json!({
+            "joint": v.joint + 1, "kind": v.kind.name(), "needed": v.needed, "limit": v.limit,
+        })).collect::<Vec<_>>(),
+        "drives": r.drives.iter().map(|d| json!({
+            "joint": d.joint + 1,
+            "driven": d.driven,
+            "energy_j": d.energy_j,
+            "copper_j": d.copper_j,
+            "friction_j": d.friction_j,
+            "gear_j": d.gear_j,
+            "joint_friction_j": d.joint_friction_j,
+            "inverter_j": d.inverter_j,
+            "mechanical_j": d.mechanical_j,
+            "peak_current_a": d.peak_current_a,
+            "peak_voltage_v": d.peak_voltage_v,
+            "peak_torque_nm": d.peak_torque_nm,
+            "peak_motor_speed_radps": d.peak_motor_speed,
+            "peak_joint_speed_radps": d.peak_joint_speed,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// `shared` or `per_drive`, as the robot format spells them.
+pub fn dc_link_name(d: crate::DcLink) -> &'static str {
+    match d {
+        crate::DcLink::Shared => "shared",
+        crate::DcLink::PerDrive => "per_drive",
+    }
+}
+
+/// A sweep point: the report's fields, or `null` energies when no trajectory exists.
+pub fn point_json(p: &SweepPoint) -> Value {
+    point_document(p.duration_s, p.report.as_ref(), p.feasible, &p.reason)
+}
+
+/// [`point_json`] from the parts of a point, for callers that keep their own point type.
+pub fn point_document(
+    duration_s: f64,
+    report: Option<&EnergyReport>,
+    feasible: bool,
+    reason: &str,
+) -> Value {
+    match report {
+        Some(r) => {
+            let mut v = energy_json(r);
+            v["feasible"] = json!(feasible);
+            v["reason"] = json!(reason);
+            v
+        }
+        None => json!({
+            "duration_s": duration_s,
+            "energy_j": null, "copper_j": null, "friction_j": null, "gear_j": null,
+            "joint_friction_j": null, "inverter_j": null, "supply_j": null, "chopper_j": null,
+            "mechanical_j": null, "regenerated_j": null, "recovered_j": null,
+            "auxiliary_j": null, "total_j": null, "error_estimate_j": null,
+            "tcp_speed_max_mps": null, "tcp_speed_mean_mps": null,
+            "feasible": false, "reason": reason, "violations": [], "drives": [],
+        }),
+    }
+}
+
+/// The optimum.
+pub fn optimum_json(o: &Optimum) -> Value {
+    let mut v = energy_json(&o.report);
+    v["objective"] = json!(o.objective.field());
+    v["accel_fraction"] = json!(o.accel_fraction);
+    v["min_feasible_duration_s"] = json!(o.min_feasible_duration_s);
+    v["interval"] = json!(o.interval);
+    v["evaluations"] = json!(o.evaluations);
+    v
+}
+
+/// The `simulation` object of `simulate --json`: the simulation's own quantities and its
+/// difference from the algebraic evaluator's `algebraic_j` for the same motion.
+pub fn simulation_json(r: &SimResult, algebraic_j: f64, files: &[String]) -> Value {
+    let diff = r.energy.energy_j - algebraic_j;
+    // No wall time here: the same command must give the same bytes (the text output has it).
+    let mut v = json!({
+        "step_s": r.step_s,
+        "steps": r.steps,
+        "net_j": r.energy.net_j,
+        "magnetic_j": r.energy.magnetic_j,
+        "rotor_j": r.energy.rotor_j,
+        "max_tracking_error_rad": r.max_tracking_error,
+        "algebraic_energy_j": algebraic_j,
+        "difference_j": diff,
+        "difference_pct": relative_difference_pct(diff, algebraic_j),
+        "drives": r.drives.iter().enumerate().map(|(j, d)| json!({
+            "joint": j + 1,
+            "max_tracking_error_rad": d.max_tracking_error,
+            "max_voltage_demand_v": d.max_voltage_demand,
+            "max_current_a": d.max_current,
+            "max_current_demand_a": d.max_current_demand,
+            "max_motor_speed_radps": d.max_speed,
+            "voltage_limit_hit": d.voltage_limit_hit,
+            "current_limit_hit": d.current_limit_hit,
+            "speed_limit_hit": d.speed_limit_hit,
+        })).collect::<Vec<_>>(),
+        "gains": r.gains,
+        "files": files,
+    });
+    // Only the paper structure has these quantities; the key is absent otherwise (no `null`).
+    if let Some(p) = &r.paper {
+        v["paper"] = json!(p);
+    }
+    v
+}
+
+/// `100 diff / |reference|`, or 0 when the reference is 0.
+pub fn relative_difference_pct(diff: f64, reference: f64) -> f64 {
+    if reference != 0.0 {
+        100.0 * diff / reference.abs()
+    } else {
+        0.0
+    }
+}
