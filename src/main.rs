@@ -35,6 +35,7 @@ commands! {
     MassProperties => mass_properties,
     Ops => ops,
     Dynamics => dynamics,
+    Fk => fk,
     Energy => energy,
     Sweep => sweep,
     Simulate => simulate,

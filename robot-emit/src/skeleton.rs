@@ -53,6 +53,7 @@ fn placeholder(name: &str, joints: &[String]) -> Robot {
         },
         drive: None,
         friction: JointFriction::ZERO,
+        frame: None,
     };
     Robot {
         name: name.to_owned(),

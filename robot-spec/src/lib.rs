@@ -10,6 +10,7 @@
 //! - [`numeric`]: the numeric reference model of any [`Robot`], built at run time;
 //! - [`sym`]: the symbolic engine (hash-consed expression arena, simplification,
 //!   differentiation, common-subexpression elimination);
+//! - [`urdf`]: a URDF file to a [`Robot`] whose joints carry their frames;
 //! - [`derive`](mod@derive): closed-form kinematics and dynamics of a [`Robot`] as symbolic
 //!   expressions, with their operation counts.
 //!
@@ -27,21 +28,34 @@ pub mod numeric;
 pub mod parse;
 pub mod schema;
 pub mod sym;
+pub mod urdf;
 pub mod validate;
 
 pub use error::{Source, Span, SpecError, SpecErrors};
-pub use model::{DhConvention, Joint, Link, Pose, Robot};
+pub use model::{DhConvention, Joint, JointFrame, Link, Pose, Pose3, Robot};
 pub use robot_core::{
     Cabinet, DcLink, Drive, Inertia, Inverter, JointFriction, JointLimits, Motor, Payload,
 };
 
-/// Reads, parses and validates the robot description at `path`.
+/// Reads, parses and validates the robot description at `path`: a robot YAML, or a URDF
+/// (extension `.urdf`, read by [`urdf::load`] with the default chain).
 ///
 /// Errors name the file as `path` displays; a file that cannot be read, or is larger than
 /// [`parse::MAX_INPUT_BYTES`], is rejected before parsing.
 pub fn load(path: &std::path::Path) -> Result<Robot, SpecErrors> {
-    use std::io::Read as _;
+    if urdf::is_urdf_path(path) {
+        return urdf::load(path, &urdf::UrdfOptions::default()).map(|u| u.robot);
+    }
     let file = path.display().to_string();
+    let text = read_text(path, &file)?;
+    load_str(&text, &file)
+}
+
+/// The UTF-8 text of the file at `path` (named `file` in errors), refused before reading when
+/// larger than [`parse::MAX_INPUT_BYTES`].
+pub(crate) fn read_text(path: &std::path::Path, file: &str) -> Result<String, SpecErrors> {
+    use std::io::Read as _;
+    let file = file.to_owned();
     let too_large = |len: u64| -> SpecErrors {
         SpecError::without_location(
             &file,
@@ -80,7 +94,7 @@ pub fn load(path: &std::path::Path) -> Result<Robot, SpecErrors> {
             Some("save the description as UTF-8".to_owned()),
         ))
     })?;
-    load_str(&text, &file)
+    Ok(text)
 }
 
 /// Parses and validates a robot description given as text; `file` names it in errors.

@@ -25,6 +25,76 @@ pub struct Link {
     pub inertia: Inertia,
 }
 
+/// A constant rigid transform: `p' = rot * p + trans` (a frame's axes, as columns of `rot`,
+/// and its origin `trans`, in the coordinates of the frame it is given in).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose3 {
+    /// Rotation, row-major.
+    pub rot: [[f64; 3]; 3],
+    /// Translation, m.
+    pub trans: [f64; 3],
+}
+
+impl Pose3 {
+    /// The identity.
+    pub const IDENTITY: Pose3 = Pose3 {
+        rot: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        trans: [0.0; 3],
+    };
+
+    /// `rot * p + trans`.
+    pub fn apply(&self, p: [f64; 3]) -> [f64; 3] {
+        let r = &self.rot;
+        [0, 1, 2].map(|k| r[k][0] * p[0] + r[k][1] * p[1] + r[k][2] * p[2] + self.trans[k])
+    }
+
+    /// `self * other`: `other` given in `self`'s frame, expressed in the frame `self` is
+    /// given in.
+    pub fn compose(&self, other: &Pose3) -> Pose3 {
+        let (a, b) = (&self.rot, &other.rot);
+        let rot = [0, 1, 2].map(|i| [0, 1, 2].map(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()));
+        let r = &self.rot;
+        let t = other.trans;
+        let trans =
+            [0, 1, 2].map(|k| r[k][0] * t[0] + r[k][1] * t[1] + r[k][2] * t[2] + self.trans[k]);
+        Pose3 { rot, trans }
+    }
+
+    /// Roll, pitch, yaw of `rot` in URDF's convention, `rot = Rz(yaw) Ry(pitch) Rx(roll)`,
+    /// rad, pitch in `[-pi/2, pi/2]`; at pitch `+-pi/2` (where only `yaw -+ roll` is
+    /// defined) roll is 0.
+    pub fn rpy(&self) -> [f64; 3] {
+        let r = &self.rot;
+        let cp = r[0][0].hypot(r[1][0]);
+        let pitch = (-r[2][0]).atan2(cp);
+        if cp < 1e-12 {
+            [0.0, pitch, (-r[0][1]).atan2(r[1][1])]
+        } else {
+            [r[2][1].atan2(r[2][2]), pitch, r[1][0].atan2(r[0][0])]
+        }
+    }
+
+    /// The inverse transform (`rot` is a rotation).
+    pub fn inverse(&self) -> Pose3 {
+        let rot = [0, 1, 2].map(|i| [0, 1, 2].map(|j| self.rot[j][i]));
+        let t = self.trans;
+        let trans = [0, 1, 2].map(|k| -(rot[k][0] * t[0] + rot[k][1] * t[1] + rot[k][2] * t[2]));
+        Pose3 { rot, trans }
+    }
+}
+
+/// A joint's frames given directly rather than by a DH row (a robot read from URDF): the
+/// joint frame `J_i` turns about its own `z` axis, `J_i = J_{i-1} * pre * Rz(q_i)`, and the
+/// link frame (the frame the link's mass properties, and for the last joint the payload and
+/// the tool centre point, are given in) is `J_i * link`. `J_0` is the base frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointFrame {
+    /// Joint frame `i` at `q_i = 0` in joint frame `i - 1`.
+    pub pre: Pose3,
+    /// Link frame `i` in joint frame `i`.
+    pub link: Pose3,
+}
+
 /// One revolute joint with the link it moves.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
@@ -46,6 +116,10 @@ pub struct Joint {
     pub drive: Option<Drive>,
     /// Joint-side friction ([`JointFriction::ZERO`] when the description gives none).
     pub friction: JointFriction,
+    /// The joint's frames when the description gives them directly (URDF), `None` for a DH
+    /// row. With a frame, `a`, `alpha`, `d` and `theta_offset` are 0 and unused, and so is
+    /// the robot's [`DhConvention`].
+    pub frame: Option<JointFrame>,
 }
 
 /// A named joint configuration, rad.
@@ -62,7 +136,8 @@ pub struct Pose {
 pub struct Robot {
     /// Robot name (an identifier: the generated type is named after it).
     pub name: String,
-    /// DH convention of the joint table.
+    /// DH convention of the joint table (unused when the joints carry their frames, see
+    /// [`Joint::frame`]).
     pub convention: DhConvention,
     /// Gravity acceleration in the base frame, m/s^2.
     pub gravity: [f64; 3],
@@ -87,6 +162,12 @@ impl Robot {
     /// The named pose, if the description has it.
     pub fn pose(&self, name: &str) -> Option<&Pose> {
         self.poses.iter().find(|p| p.name == name)
+    }
+
+    /// True when the joints are given by their frames (a robot read from URDF) rather than by
+    /// a DH table.
+    pub fn has_joint_frames(&self) -> bool {
+        self.joints.iter().any(|j| j.frame.is_some())
     }
 
     /// Total mass of the moving links, kg (without payload).

@@ -64,6 +64,11 @@ const KEYWORDS: &[&str] = &[
     "override", "priv", "try", "typeof", "unsized", "virtual", "yield",
 ];
 
+/// True when `name` is a Rust keyword (a robot may not be named so).
+pub(crate) fn is_keyword(name: &str) -> bool {
+    KEYWORDS.contains(&name)
+}
+
 /// The unit of the value at `path` (`joints[1].drive.motor.rs` -> `ohm`), from the format's
 /// tables; `""` for a unitless value.
 fn unit_at(path: &str) -> &'static str {
@@ -251,79 +256,13 @@ impl Checker<'_> {
             xz: v[4],
             yz: v[5],
         };
-        if mass == Some(0.0) {
-            if inertia != Inertia::ZERO {
-                self.error(
-                    raw,
-                    path,
-                    "a massless body must have a zero inertia tensor".to_owned(),
-                    Some("give the mass in kg, or set every inertia entry to 0"),
-                );
-                return None;
+        match inertia_problem(&inertia, mass) {
+            Some((message, help)) => {
+                self.error(raw, path, message, Some(help));
+                None
             }
-            return Some(inertia);
+            None => Some(inertia),
         }
-        let m = nalgebra::Matrix3::from_row_slice(&[
-            v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2],
-        ]);
-        let mut eig: Vec<f64> = m.symmetric_eigenvalues().iter().copied().collect();
-        eig.sort_by(f64::total_cmp);
-        let trace = v[0] + v[1] + v[2];
-        let tol = INERTIA_RTOL * trace.abs().max(f64::MIN_POSITIVE);
-        if eig[0] < -tol {
-            self.error(
-                raw,
-                path,
-                format!(
-                    "inertia tensor is not positive semi-definite: principal moments {:.6e}, {:.6e}, {:.6e}",
-                    eig[0], eig[1], eig[2]
-                ),
-                Some(
-                    "the tensor is about the centre of mass, with xx, yy, zz >= 0 and products \
-                     of inertia (xy, xz, yz) as the off-diagonal entries I = [[xx,xy,xz],[xy,yy,yz],[xz,yz,zz]]",
-                ),
-            );
-            return None;
-        }
-        // Diagonal first: a violation there has the clearest message.
-        let diag = [("xx", v[0]), ("yy", v[1]), ("zz", v[2])];
-        for k in 0..3 {
-            let (n3, i3) = diag[k];
-            let (n1, i1) = diag[(k + 1) % 3];
-            let (n2, i2) = diag[(k + 2) % 3];
-            if i1 + i2 < i3 - tol {
-                self.error(
-                    raw,
-                    path,
-                    format!(
-                        "inertia violates the triangle inequality: {n1} + {n2} = {} < {n3} = {}",
-                        num(i1 + i2),
-                        num(i3)
-                    ),
-                    Some(
-                        "no rigid body has one moment of inertia larger than the sum of the other \
-                         two; check the units (kg m^2) and the axes",
-                    ),
-                );
-                return None;
-            }
-        }
-        if eig[0] + eig[1] < eig[2] - tol {
-            self.error(
-                raw,
-                path,
-                format!(
-                    "inertia violates the triangle inequality in its principal axes: {:.6e} + {:.6e} < {:.6e}",
-                    eig[0], eig[1], eig[2]
-                ),
-                Some(
-                    "no rigid body has one principal moment larger than the sum of the other two; \
-                     check the products of inertia (xy, xz, yz)",
-                ),
-            );
-            return None;
-        }
-        Some(inertia)
     }
 
     /// An inverter's loss data.
@@ -435,6 +374,67 @@ impl Checker<'_> {
     }
 }
 
+/// What is wrong with the inertia tensor `i` about the centre of mass of a body of mass
+/// `mass` (the checks of the module documentation), with the help text; `None` when it is a
+/// real body's. Shared by the YAML and URDF readers.
+pub(crate) fn inertia_problem(i: &Inertia, mass: Option<f64>) -> Option<(String, &'static str)> {
+    let v = [i.xx, i.yy, i.zz, i.xy, i.xz, i.yz];
+    if mass == Some(0.0) {
+        if *i != Inertia::ZERO {
+            return Some((
+                "a massless body must have a zero inertia tensor".to_owned(),
+                "give the mass in kg, or set every inertia entry to 0",
+            ));
+        }
+        return None;
+    }
+    let m =
+        nalgebra::Matrix3::from_row_slice(&[v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2]]);
+    let mut eig: Vec<f64> = m.symmetric_eigenvalues().iter().copied().collect();
+    eig.sort_by(f64::total_cmp);
+    let trace = v[0] + v[1] + v[2];
+    let tol = INERTIA_RTOL * trace.abs().max(f64::MIN_POSITIVE);
+    if eig[0] < -tol {
+        return Some((
+            format!(
+                "inertia tensor is not positive semi-definite: principal moments {:.6e}, {:.6e}, {:.6e}",
+                eig[0], eig[1], eig[2]
+            ),
+            "the tensor is about the centre of mass, with xx, yy, zz >= 0 and products \
+             of inertia (xy, xz, yz) as the off-diagonal entries I = [[xx,xy,xz],[xy,yy,yz],[xz,yz,zz]]",
+        ));
+    }
+    // Diagonal first: a violation there has the clearest message.
+    let diag = [("xx", v[0]), ("yy", v[1]), ("zz", v[2])];
+    for k in 0..3 {
+        let (n3, i3) = diag[k];
+        let (n1, i1) = diag[(k + 1) % 3];
+        let (n2, i2) = diag[(k + 2) % 3];
+        if i1 + i2 < i3 - tol {
+            return Some((
+                format!(
+                    "inertia violates the triangle inequality: {n1} + {n2} = {} < {n3} = {}",
+                    num(i1 + i2),
+                    num(i3)
+                ),
+                "no rigid body has one moment of inertia larger than the sum of the other \
+                 two; check the units (kg m^2) and the axes",
+            ));
+        }
+    }
+    if eig[0] + eig[1] < eig[2] - tol {
+        return Some((
+            format!(
+                "inertia violates the triangle inequality in its principal axes: {:.6e} + {:.6e} < {:.6e}",
+                eig[0], eig[1], eig[2]
+            ),
+            "no rigid body has one principal moment larger than the sum of the other two; \
+             check the products of inertia (xy, xz, yz)",
+        ));
+    }
+    None
+}
+
 /// The text of a number written as a decimal integer with a redundant leading zero (`062`,
 /// `-007`), which YAML 1.1 and YAML 1.2 readers disagree on.
 fn leading_zero_integer<'t>(text: &'t str, at: &serde_saphyr::Location) -> Option<&'t str> {
@@ -450,7 +450,7 @@ fn leading_zero_integer<'t>(text: &'t str, at: &serde_saphyr::Location) -> Optio
 }
 
 /// A name's problem for a terminal or a file: a control character, or too many characters.
-fn name_problem(name: &str, what: &str) -> Option<(String, String)> {
+pub(crate) fn name_problem(name: &str, what: &str) -> Option<(String, String)> {
     if let Some(c) = name.chars().find(|c| c.is_control()) {
         return Some((
             format!(
@@ -578,6 +578,7 @@ impl Checker<'_> {
             link: Link { mass, com, inertia },
             drive: drive.flatten(),
             friction,
+            frame: None,
         })
     }
 

@@ -5,7 +5,7 @@ use robot_energy::finite::first_bad;
 use serde_json::{Value, json};
 
 use super::motion_arg::{Model, joint_values, joint_vector, payload};
-use super::robot_arg;
+use super::robot_arg::{self, UrdfArgs};
 use super::{CliError, num, table};
 
 /// The model at one state: B, C, g, tau (Eq. 6), and per drive tau_e, i_q, u_q, power
@@ -34,6 +34,8 @@ pub struct Args {
     /// Print JSON (keys: see docs/cli-json.md).
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub urdf: UrdfArgs,
 }
 
 fn rows(m: &[f64], n: usize) -> Vec<Vec<f64>> {
@@ -42,7 +44,7 @@ fn rows(m: &[f64], n: usize) -> Vec<Vec<f64>> {
 
 /// The JSON document of the command.
 pub fn document(args: &Args) -> Result<(Value, String), CliError> {
-    let arg = robot_arg::resolve(&args.robot)?;
+    let arg = robot_arg::resolve_with(&args.robot, &args.urdf)?;
     let model = Model::of(&arg);
     let m = model.get();
     let n = m.dof();

@@ -2,19 +2,23 @@
 
 use robot_spec::{DhConvention, Robot};
 
-use super::robot_arg::{self, RobotArg};
+use super::robot_arg::{self, RobotArg, UrdfArgs};
 use super::{CliError, num, table, vec_str};
 
-/// Print the validated model of a robot: DH table, links, drives, limits, poses, total mass.
+/// Print the validated model of a robot: DH table (or, for a URDF, the chain used), links,
+/// drives, limits, poses, total mass.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// A shipped robot's name (e.g. `kr5_arc`) or the path to a YAML robot description.
+    /// A shipped robot's name (e.g. `kr5_arc`) or the path to a YAML robot description or a
+    /// URDF file.
     pub robot: String,
+    #[command(flatten)]
+    pub urdf: UrdfArgs,
 }
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let resolved = robot_arg::resolve(&args.robot)?;
+    let resolved = robot_arg::resolve_with(&args.robot, &args.urdf)?;
     super::print(&report(&resolved))
 }
 
@@ -31,19 +35,27 @@ pub fn report(arg: &RobotArg) -> String {
     } else {
         "file"
     };
+    let kinematics = if r.has_joint_frames() {
+        "joint frames"
+    } else {
+        match r.convention {
+            DhConvention::Standard => "standard DH",
+            DhConvention::Modified => "modified DH",
+        }
+    };
     out.push_str(&format!(
-        "robot {} ({origin}: {})\n  {} joints, {} DH, gravity {} m/s^2, tcp {} m\n",
+        "robot {} ({origin}: {})\n  {} joints, {kinematics}, gravity {} m/s^2, tcp {} m\n",
         r.name,
         arg.source,
         r.dof(),
-        match r.convention {
-            DhConvention::Standard => "standard",
-            DhConvention::Modified => "modified",
-        },
         vec_str(&r.gravity),
         vec_str(&r.tcp),
     ));
-    dh_table(r, &mut out);
+    match &arg.urdf {
+        Some(chain) => urdf_chain(r, chain, &mut out),
+        None if r.has_joint_frames() => frame_table(r, &mut out),
+        None => dh_table(r, &mut out),
+    }
     links(r, &mut out);
     drives(r, &mut out);
     limits(r, &mut out);
@@ -90,6 +102,90 @@ fn dh_table(r: &Robot, out: &mut String) {
     out.push_str(&format!("\n{title}\n"));
     out.push_str(&table(
         &["#", "joint", a, alpha, "d [m]", "offset [deg]"],
+        &rows,
+    ));
+}
+
+/// The chain picked out of a URDF: root to tip, the movable joints, the merged links, and
+/// the joint frames.
+fn urdf_chain(r: &Robot, chain: &robot_spec::urdf::UrdfChain, out: &mut String) {
+    out.push_str(&format!(
+        "\nURDF chain: robot `{}`, root link `{}` (base frame) to tip link `{}` (last frame)\n",
+        chain.urdf_name, chain.root, chain.tip
+    ));
+    let rows: Vec<Vec<String>> = chain
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| {
+            vec![
+                (i + 1).to_string(),
+                j.name.clone(),
+                j.kind.to_owned(),
+                format!("{} -> {}", j.parent, j.child),
+                vec_str(&j.axis),
+            ]
+        })
+        .collect();
+    out.push_str(&table(
+        &["#", "joint", "type", "parent -> child", "axis"],
+        &rows,
+    ));
+    if chain.merged.is_empty() {
+        out.push_str("merged links: none\n");
+    } else {
+        let rows: Vec<Vec<String>> = chain
+            .merged
+            .iter()
+            .map(|m| {
+                vec![
+                    m.link.clone(),
+                    m.joint.clone(),
+                    m.into.clone(),
+                    if m.locked { "locked at 0" } else { "fixed" }.to_owned(),
+                ]
+            })
+            .collect();
+        out.push_str("merged links (rigid with the body they join; mass properties combined)\n");
+        out.push_str(&table(&["link", "joint", "into", "joint kind"], &rows));
+    }
+    frame_table(r, out);
+}
+
+/// Joint frames: `J_i = J_{i-1} P_i Rz(q_i)`, link frame `J_i X_i`.
+fn frame_table(r: &Robot, out: &mut String) {
+    let rows: Vec<Vec<String>> = r
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| {
+            let f = j.frame.unwrap_or(robot_spec::JointFrame {
+                pre: robot_spec::Pose3::IDENTITY,
+                link: robot_spec::Pose3::IDENTITY,
+            });
+            let deg = |p: &robot_spec::Pose3| p.rpy().map(f64::to_degrees);
+            vec![
+                (i + 1).to_string(),
+                j.name.clone(),
+                vec_str(&f.pre.trans),
+                vec_str(&deg(&f.pre)),
+                vec_str(&f.link.trans),
+                vec_str(&deg(&f.link)),
+            ]
+        })
+        .collect();
+    out.push_str(
+        "\njoint frames: J_i = J_{i-1} P_i Rz(q_i) (each axis turned to z), link frame i = J_i X_i\n",
+    );
+    out.push_str(&table(
+        &[
+            "#",
+            "joint",
+            "P_i xyz [m]",
+            "P_i rpy [deg]",
+            "X_i xyz [m]",
+            "X_i rpy [deg]",
+        ],
         &rows,
     ));
 }

@@ -4,6 +4,7 @@
 pub mod dynamics;
 pub mod energy;
 pub mod energy_recorded;
+pub mod fk;
 pub mod inspect;
 pub mod mass_properties;
 pub mod motion_arg;

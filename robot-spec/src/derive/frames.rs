@@ -35,28 +35,7 @@ pub fn exact_cos_sin(alpha: f64) -> (f64, f64) {
     }
 }
 
-/// A constant rigid transform: `p' = rot * p + trans`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Pose3 {
-    /// Rotation, row-major.
-    pub rot: [[f64; 3]; 3],
-    /// Translation.
-    pub trans: [f64; 3],
-}
-
-impl Pose3 {
-    /// The identity.
-    pub const IDENTITY: Pose3 = Pose3 {
-        rot: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-        trans: [0.0; 3],
-    };
-
-    /// `rot * p + trans`.
-    pub fn apply(&self, p: [f64; 3]) -> [f64; 3] {
-        let r = &self.rot;
-        [0, 1, 2].map(|k| r[k][0] * p[0] + r[k][1] * p[1] + r[k][2] * p[2] + self.trans[k])
-    }
-}
+pub use crate::model::Pose3;
 
 fn rx(c: f64, s: f64) -> [[f64; 3]; 3] {
     [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]
@@ -77,6 +56,17 @@ impl JointFrames {
         let n = robot.joints.len();
         let mut pre = Vec::with_capacity(n);
         let mut body_frame = Vec::with_capacity(n);
+        if robot.has_joint_frames() {
+            for j in &robot.joints {
+                let f = j.frame.unwrap_or(crate::model::JointFrame {
+                    pre: Pose3::IDENTITY,
+                    link: Pose3::IDENTITY,
+                });
+                pre.push(f.pre);
+                body_frame.push(f.link);
+            }
+            return JointFrames { pre, body_frame };
+        }
         match robot.convention {
             DhConvention::Modified => {
                 for j in &robot.joints {

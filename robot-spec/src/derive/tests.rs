@@ -276,6 +276,7 @@ fn planar_two_link_matches_textbook() {
         link: l,
         drive: None,
         friction: robot_core::JointFriction::ZERO,
+        frame: None,
     };
     let r = Robot {
         name: "planar2".into(),

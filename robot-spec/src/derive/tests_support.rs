@@ -81,6 +81,7 @@ fn joint(rng: &mut Rng, a: f64, alpha: f64, d: f64, off: f64) -> Joint {
             motor: motor(rng.range(0.5, 2.0)),
         }),
         friction: JointFriction::ZERO,
+        frame: None,
     }
 }
 

@@ -67,12 +67,47 @@ pub(crate) struct ChainPose {
     pub o: Vec<Vector3<f64>>,
 }
 
+impl From<&crate::model::Pose3> for Pose3 {
+    fn from(t: &crate::model::Pose3) -> Pose3 {
+        let r = &t.rot;
+        Pose3 {
+            r: Matrix3::new(
+                r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
+            ),
+            p: Vector3::from(t.trans),
+        }
+    }
+}
+
 /// Frames and joint axes of `robot` at `q` (`q.len()` must be the joint count).
 pub(crate) fn chain(robot: &Robot, q: &[f64]) -> ChainPose {
     let n = robot.joints.len();
     let mut frames = Vec::with_capacity(n);
     let mut z = Vec::with_capacity(n);
     let mut o = Vec::with_capacity(n);
+    if robot.has_joint_frames() {
+        // J_i = J_{i-1} P_i Rz(q_i): the joint turns about its own frame's z axis through its
+        // origin; the link hangs at J_i X_i.
+        let mut j_prev = Pose3::identity();
+        for (joint, &qi) in robot.joints.iter().zip(q) {
+            let (pre, link) = joint
+                .frame
+                .map_or((Pose3::identity(), Pose3::identity()), |f| {
+                    (Pose3::from(&f.pre), Pose3::from(&f.link))
+                });
+            let (s, c) = (qi + joint.theta_offset).sin_cos();
+            let turn = Pose3 {
+                r: rot_z(c, s),
+                p: Vector3::zeros(),
+            };
+            let j = j_prev.compose(&pre).compose(&turn);
+            z.push(j.r.column(2).into_owned());
+            o.push(j.p);
+            frames.push(j.compose(&link));
+            j_prev = j;
+        }
+        return ChainPose { frames, z, o };
+    }
     let mut t = Pose3::identity();
     for (joint, &qi) in robot.joints.iter().zip(q) {
         let next = t.compose(&dh_transform(robot.convention, joint, qi));

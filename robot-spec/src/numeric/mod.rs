@@ -27,7 +27,7 @@
 //! let link = Link { mass: 2.0, com: [-0.5, 0.0, 0.0], inertia: Inertia::ZERO };
 //! let joint = Joint {
 //!     name: "j1".into(), a: 1.0, alpha: 0.0, d: 0.0, theta_offset: 0.0,
-//!     limits: JointLimits::default(), link, drive: None, friction: JointFriction::ZERO,
+//!     limits: JointLimits::default(), link, drive: None, friction: JointFriction::ZERO, frame: None,
 //! };
 //! let robot = Robot {
 //!     name: "pendulum".into(), convention: DhConvention::Standard,

@@ -106,6 +106,7 @@ pub fn joint(name: &str, a: f64, alpha: f64, d: f64, theta_offset: f64, link: Li
         link,
         drive: None,
         friction: robot_spec::JointFriction::ZERO,
+        frame: None,
     }
 }
 
