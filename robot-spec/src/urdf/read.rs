@@ -237,13 +237,12 @@ impl<'a> Reader<'a> {
         } else {
             format!("`{}` is not three finite numbers", clip(text))
         };
-        self.error(
-            &loc,
-            message,
-            Some(format!(
-                "write e.g. {attr}=\"0 0 0.089159\" (m for xyz, rad for rpy)"
-            )),
-        );
+        let example = match attr {
+            "rpy" => "rpy=\"0 1.5707963267948966 0\" (roll, pitch, yaw in rad)",
+            "xyz" if path.ends_with("/axis") => "xyz=\"0 0 1\" (a unit vector)",
+            _ => "xyz=\"0 0 0.089159\" (in m)",
+        };
+        self.error(&loc, message, Some(format!("write e.g. {example}")));
         None
     }
 
