@@ -11,7 +11,7 @@
 use robot_energy::RobotDynamics;
 use robot_energy::energy::{EnergyOptions, Regen, energy};
 use robot_energy::simulate::{
-    Command, PaperConfig, SimConfig, Simulator, Structure, compare, simulate,
+    Command, PaperConfig, SimConfig, Simulator, Structure, WithCabinet, compare, simulate,
 };
 use robot_energy::sweep::joint_limits;
 use robot_energy::trajectory::{Profile, Trajectory};
@@ -62,10 +62,16 @@ fn feed_forward_simulation_agrees_with_the_evaluator() {
                 let alg = energy(&model, &tr, &opts).unwrap();
                 let config = SimConfig {
                     regen,
-                    dc_link: Some(dc_link),
                     ..SimConfig::default()
                 };
-                let sim = simulate(&model, Command::Track(&tr), &config).unwrap();
+                let linked = WithCabinet {
+                    model: &model,
+                    cabinet: robot_energy::Cabinet {
+                        dc_link,
+                        ..model.cabinet()
+                    },
+                };
+                let sim = simulate(&linked, Command::Track(&tr), &config).unwrap();
                 assert!(
                     alg.feasible && sim.feasible,
                     "{} / {}",
@@ -222,11 +228,17 @@ fn paper_structure_balance_closes_with_every_loss() {
     ] {
         let config = SimConfig {
             regen,
-            dc_link: Some(dc_link),
             structure: Structure::Paper(PaperConfig::default()),
             ..SimConfig::default()
         };
-        let r = simulate(&model, Command::Track(&tr), &config).unwrap();
+        let linked = WithCabinet {
+            model: &model,
+            cabinet: robot_energy::Cabinet {
+                dc_link,
+                ..model.cabinet()
+            },
+        };
+        let r = simulate(&linked, Command::Track(&tr), &config).unwrap();
         let p = r.paper.as_ref().unwrap();
         let e = r.energy;
         let scale = e.drawn_j + e.regenerated_j;

@@ -12,7 +12,9 @@
 use robot_energy::RobotDynamics;
 use robot_energy::drive::DriveConsts;
 use robot_energy::energy::{EnergyOptions, Regen, energy};
-use robot_energy::simulate::{Command, PaperConfig, SimConfig, Structure, compare, simulate};
+use robot_energy::simulate::{
+    Command, PaperConfig, SimConfig, Structure, WithCabinet, compare, simulate,
+};
 use robot_energy::sweep::joint_limits;
 use robot_energy::trajectory::{Profile, Trajectory};
 use robot_spec::numeric::NumericModel;
@@ -44,15 +46,21 @@ fn paper_structure_on_the_kr5_arc_paper_motion() {
             let alg = energy(&model, &tr, &opts).unwrap();
             let base = SimConfig {
                 regen,
-                dc_link: Some(dc_link),
                 ..SimConfig::default()
             };
-            let ff = simulate(&model, Command::Track(&tr), &base).unwrap();
+            let linked = WithCabinet {
+                model: &model,
+                cabinet: robot_energy::Cabinet {
+                    dc_link,
+                    ..model.cabinet()
+                },
+            };
+            let ff = simulate(&linked, Command::Track(&tr), &base).unwrap();
             let config = SimConfig {
                 structure: Structure::Paper(PaperConfig::default()),
                 ..base
             };
-            let r = simulate(&model, Command::Track(&tr), &config).unwrap();
+            let r = simulate(&linked, Command::Track(&tr), &config).unwrap();
             let p = r.paper.as_ref().unwrap();
             let c = compare(&r, &alg);
             let cf = compare(&ff, &alg);

@@ -325,7 +325,8 @@ pub fn compute(
         Method::Simulate => {
             let config = args.sim.config(&session.opts)?;
             for (k, &d) in durations.iter().enumerate() {
-                let (p, _) = simulate_point(session.model(), &session.motion, d, &config)
+                let model = super::sim_args::sim_model(session.model(), &session.opts);
+                let (p, _) = simulate_point(&model, &session.motion, d, &config)
                     .map_err(|e| input(e.to_string()))?;
                 points.push(p);
                 progress.update(k as u64 + 1);

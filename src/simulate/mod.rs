@@ -32,6 +32,7 @@
 //! Nothing in [`Simulator::step`] allocates when the trace is off; the trace's buffers are
 //! reserved up front.
 
+mod cabinet;
 pub mod compare;
 pub mod control;
 pub mod forward;
@@ -55,6 +56,7 @@ pub const MAX_STEPS: usize = 1_000_000_000;
 /// Most values a trace may hold (samples times series, 8 bytes each: 400 MB).
 pub const MAX_TRACE_VALUES: usize = 50_000_000;
 
+pub use cabinet::WithCabinet;
 pub use compare::{Comparison, compare};
 pub use control::{Bandwidths, DEFAULT_PWM_HZ, DriveGains, default_gains};
 pub use forward::{
@@ -206,11 +208,11 @@ pub struct SimConfig {
     /// Whether the torque feed-forward from the reference's inverse dynamics is on (the
     /// feed-forward structure only).
     pub feed_forward: bool,
-    /// Which drive structure is simulated.
+    /// Which drive structure is simulated. The DC-link topology (where the regeneration
+    /// policy acts; in the paper structure, how many links are simulated), the supply
+    /// efficiency and the bus voltage are the model's cabinet's ([`WithCabinet`] overrides
+    /// them).
     pub structure: Structure,
-    /// The DC-link topology the regeneration policy acts on (and, in the paper structure,
-    /// how many links are simulated); `None` takes the cabinet's.
-    pub dc_link: Option<DcLink>,
 }
 
 /// The drive structure a simulation builds.
@@ -236,7 +238,6 @@ impl Default for SimConfig {
             regen: Regen::Net,
             feed_forward: true,
             structure: Structure::FeedForward,
-            dc_link: None,
         }
     }
 }
@@ -722,7 +723,7 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
             payload,
             feed_forward: config.feed_forward,
             regen: config.regen,
-            dc_link: config.dc_link.unwrap_or(cabinet.dc_link),
+            dc_link: cabinet.dc_link,
             supply_efficiency: cabinet.supply_efficiency,
             auxiliary_power: cabinet.auxiliary_power,
             duration,

@@ -352,7 +352,7 @@ pub fn simulate_paper<M: RobotDynamics + ?Sized>(
     let t_c = duration / periods as f64;
     let h = t_c / paper.substeps as f64;
     let t_s = t_c * per_speed as f64;
-    let shared = config.dc_link.unwrap_or(cabinet.dc_link) == robot_core::DcLink::Shared;
+    let shared = cabinet.dc_link == robot_core::DcLink::Shared;
     let links = if shared { 1 } else { n };
     let nf = n as f64;
     let (cap, r_s, r_b) = if shared {
