@@ -205,3 +205,41 @@ fn urdf_errors_are_located_and_exit_2() {
     assert_eq!(out.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_robot_yaml_around_a_urdf_runs_with_its_drives() {
+    let dir = std::env::temp_dir().join(format!("urdf_cli_yaml_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/generated/robots/urdf/ur5.urdf"
+    );
+    let drive = "{gear_ratio: 101, motor: {pole_pairs: 4, rs: 0.5, ld: 1.0e-3, lq: 1.0e-3, psi_m: 0.05, j: 1.0e-5, b: 1.0e-5}}";
+    let yaml = dir.join("ur5_energy.yaml");
+    std::fs::write(
+        &yaml,
+        format!(
+            "name: ur5_energy\nurdf: {urdf}\ntip: tool0\ndrives:\n  shoulder_lift_joint: {drive}\n"
+        ),
+    )
+    .unwrap();
+    let y = yaml.to_str().unwrap();
+    let d = json_ok(&run(&["dynamics", y, "--q", "0,-1,1,0,0,0", "--json"]));
+    let drives = d["drives"].as_array().unwrap();
+    assert_eq!(drives[1]["driven"], true);
+    assert_eq!(drives[0]["driven"], false);
+    let bare = json_ok(&run(&[
+        "dynamics",
+        UR5,
+        "--tip",
+        "tool0",
+        "--q",
+        "0,-1,1,0,0,0",
+        "--json",
+    ]));
+    assert_eq!(d["tau"], bare["tau"]);
+    let out = run(&["inspect", y]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("6 joints, joint frames"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -114,13 +114,12 @@ pub fn try_expand(
             let known = match robot_spec::parse::parse_str(&text, &rel) {
                 Ok(raw) => Known {
                     name: raw.name.value.clone(),
-                    joints: Some(
-                        raw.joints
-                            .value
+                    joints: raw.joints.as_ref().map(|js| {
+                        js.value
                             .iter()
                             .map(|j| j.value.name.value.clone())
-                            .collect(),
-                    ),
+                            .collect()
+                    }),
                 },
                 Err(_) => by_stem(),
             };

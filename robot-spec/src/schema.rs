@@ -42,6 +42,14 @@ pub enum Kind {
         /// What each number of a list belongs to.
         per: &'static str,
     },
+    /// A mapping from names the file chooses (`key`, e.g. "joint") to mappings with the
+    /// fields of the table.
+    NamedMaps {
+        /// What the names name.
+        key: &'static str,
+        /// The mapping each name holds.
+        table: &'static Table,
+    },
 }
 
 /// Whether a field must be given.
@@ -147,6 +155,9 @@ impl Kind {
             Kind::NamedLists { key, per } => {
                 format!("a mapping from {key} names to lists of {per} values")
             }
+            Kind::NamedMaps { key, table } => {
+                format!("a mapping from {key} names to {}", table.many)
+            }
         }
     }
 }
@@ -196,6 +207,16 @@ pub fn expected_at(root: &'static Table, path: &str) -> Option<String> {
             (At::Map, Step::Key(k)) => At::Field(tables.last()?.field(k)?),
             (At::Field(f), Step::Key(_)) if matches!(f.kind, Kind::NamedLists { .. }) => {
                 At::Named(f)
+            }
+            (
+                At::Field(Field {
+                    kind: Kind::NamedMaps { table, .. },
+                    ..
+                }),
+                Step::Key(_),
+            ) => {
+                tables.push(table);
+                At::Map
             }
             (At::Field(f), Step::Index) => match f.kind {
                 Kind::List(t) => At::Item(t),
@@ -249,6 +270,11 @@ pub fn field_at(root: &'static Table, path: &str) -> Option<&'static Field> {
                 table = t;
                 field = None;
             }
+            // A name the file chose (a joint), then the fields of its mapping.
+            (Some(Kind::NamedMaps { table: t, .. }), Step::Key(_)) => {
+                table = t;
+                field = None;
+            }
             _ => return None,
         }
     }
@@ -268,6 +294,14 @@ pub fn table_at(root: &'static Table, path: &str) -> Option<&'static Table> {
             _ => None,
         };
     }
+    if let Some((parent, _)) = path.rsplit_once('.')
+        && let Some(Field {
+            kind: Kind::NamedMaps { table, .. },
+            ..
+        }) = field_at(root, parent)
+    {
+        return Some(table);
+    }
     match field_at(root, path)?.kind {
         Kind::Map(t) => Some(t),
         _ => None,
@@ -280,7 +314,7 @@ pub fn tables(root: &'static Table) -> Vec<&'static Table> {
     let mut i = 0;
     while let Some(t) = out.get(i).copied() {
         for f in t.fields {
-            if let Kind::Map(c) | Kind::List(c) = f.kind
+            if let Kind::Map(c) | Kind::List(c) | Kind::NamedMaps { table: c, .. } = f.kind
                 && !out.iter().any(|o| std::ptr::eq(*o, c))
             {
                 out.push(c);
@@ -357,6 +391,12 @@ fn walk(
                     walk(item, child, &format!("{}[{i}]", join(k)), source, out);
                 }
             }
+            (Kind::NamedMaps { table: child, .. }, Value::Map(named)) => {
+                for (name, item) in named {
+                    let p = format!("{}.{}", join(k), clip(&name.value));
+                    walk(item, child, &p, source, out);
+                }
+            }
             _ => {}
         }
     }
@@ -390,8 +430,10 @@ mod tests {
         let e = |p: &str| expected_at(&ROBOT, p);
         assert_eq!(
             e("").unwrap(),
-            "a robot description (a mapping with `name`, `dh_convention`, `joints`, ...)"
+            "a robot description (a mapping with `name`, ...)"
         );
+        assert_eq!(e("drives").unwrap(), "a mapping from joint names to drives");
+        assert_eq!(e("drives.a1.motor.rs").unwrap(), "a number");
         assert_eq!(e("joints").unwrap(), "a list of joints");
         assert!(
             e("joints[3]")
@@ -442,6 +484,14 @@ mod tests {
             Some("ohm")
         );
         assert_eq!(field_at(&ROBOT, "payload.mass").map(|f| f.unit), Some("kg"));
+        assert_eq!(
+            field_at(&ROBOT, "drives.a1.motor.rs").map(|f| f.unit),
+            Some("ohm")
+        );
+        assert!(std::ptr::eq(
+            table_at(&ROBOT, "drives.a1").unwrap(),
+            &super::robot::DRIVE
+        ));
         assert_eq!(
             field_at(&ROBOT, "poses.a.b[1]").map(|f| f.unit),
             Some("rad")

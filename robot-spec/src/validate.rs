@@ -35,7 +35,7 @@ use crate::error::{Source, Span, SpecError, SpecErrors, clip, num};
 use crate::model::{DhConvention, Joint, Link, Pose, Robot};
 use crate::parse::{
     MAX_JOINTS, RawCabinet, RawConvention, RawDcLink, RawDrive, RawFriction, RawInertia,
-    RawInverter, RawJoint, RawLink, RawMap, RawMotor, RawPayload, RawRobot, RawVec,
+    RawInverter, RawJoint, RawLink, RawMap, RawMotor, RawOffChain, RawPayload, RawRobot, RawVec,
 };
 use crate::schema::robot::ROBOT;
 
@@ -311,6 +311,196 @@ impl Checker<'_> {
             switching_energy: switching_energy?,
             switching_frequency: switching_frequency?,
         })
+    }
+
+    /// A field the document lacks: an error at its start; or, when the key is there with no
+    /// value (`joints:`), at that key.
+    fn missing(&mut self, field: &str, help: &str) {
+        let tree = crate::parse::tree(self.text);
+        let empty = tree.as_ref().and_then(|t| match &t.value {
+            crate::schema::tree::Value::Map(entries) => entries
+                .iter()
+                .find(|(k, _)| k.value == field)
+                .map(|(_, v)| v.referenced),
+            _ => None,
+        });
+        let error = match (empty, &tree) {
+            (Some(at), _) => {
+                let expected = crate::schema::expected_at(&ROBOT, field).unwrap_or_default();
+                let doc = ROBOT.field(field).map_or("", |f| f.doc);
+                SpecError::at(
+                    &self.source(),
+                    Span::of(&at),
+                    field,
+                    format!(
+                        "wrong type: expected {expected}, found nothing (an empty value or a \
+                         nested block)"
+                    ),
+                    Some(format!("`{field}` is {doc}")),
+                )
+            }
+            (None, t) => SpecError::at(
+                &self.source(),
+                t.as_ref()
+                    .map_or(Span::new(1, 1, 1), |t| Span::start_of(&t.referenced)),
+                "",
+                format!("missing field `{field}`"),
+                Some(help.to_owned()),
+            ),
+        };
+        self.errors.push(error);
+    }
+
+    /// A description without `urdf`: `dh_convention` and `joints` are required, the URDF
+    /// fields have nothing to apply to.
+    fn dh_only(&mut self, raw: &RawRobot) {
+        for (field, absent) in [
+            ("dh_convention", raw.dh_convention.is_none()),
+            ("joints", raw.joints.is_none()),
+        ] {
+            if absent {
+                let doc = ROBOT.field(field).map_or("", |f| f.doc);
+                self.missing(
+                    field,
+                    &format!("add `{field}`: {doc} (or give the arm as `urdf: path`)"),
+                );
+            }
+        }
+        let urdf_only = |r: &RawRobot| -> Vec<(&'static str, serde_saphyr::Location)> {
+            let mut v = Vec::new();
+            if let Some(t) = &r.tip {
+                v.push(("tip", t.referenced));
+            }
+            if let Some(t) = &r.off_chain {
+                v.push(("off_chain", t.referenced));
+            }
+            if let Some(t) = &r.drives {
+                v.push(("drives", t.referenced));
+            }
+            if let Some(t) = &r.friction {
+                v.push(("friction", t.referenced));
+            }
+            v
+        };
+        for (field, at) in urdf_only(raw) {
+            let help = if field == "drives" || field == "friction" {
+                "with a DH table, give each joint's `drive` and `friction` in its entry of `joints`"
+            } else {
+                "it picks the chain of a URDF: add `urdf: path`, or remove it"
+            };
+            self.errors.push(SpecError::at(
+                &self.source(),
+                Span::of(&at),
+                field,
+                format!("`{field}` applies to a robot given by `urdf`"),
+                Some(help.to_owned()),
+            ));
+        }
+    }
+
+    /// The arm of a description with `urdf: path`: the URDF's chain, with the drives and
+    /// friction named per joint. `Err` holds the URDF's own problems (located in it).
+    fn urdf_arm(
+        &mut self,
+        raw: &RawRobot,
+        u: &Spanned<String>,
+        dir: &std::path::Path,
+    ) -> Result<Vec<Joint>, SpecErrors> {
+        for (field, at) in [
+            (
+                "dh_convention",
+                raw.dh_convention.as_ref().map(|x| x.referenced),
+            ),
+            ("joints", raw.joints.as_ref().map(|x| x.referenced)),
+        ] {
+            if let Some(at) = at {
+                self.errors.push(SpecError::at(
+                    &self.source(),
+                    Span::of(&at),
+                    field,
+                    format!("`{field}` and `urdf` exclude each other"),
+                    Some(
+                        "the arm comes from the URDF: remove the DH table, or remove `urdf`"
+                            .to_owned(),
+                    ),
+                ));
+            }
+        }
+        let path = dir.join(&u.value);
+        let shown = if dir.as_os_str().is_empty() {
+            u.value.clone()
+        } else {
+            path.display().to_string()
+        };
+        if !crate::urdf::is_urdf_path(&path) {
+            self.error(
+                u,
+                "urdf",
+                format!("`{}` is not a `.urdf` file", clip(&u.value)),
+                Some("give the path of a URDF file (extension `.urdf`), relative to this file"),
+            );
+            return Ok(Vec::new());
+        }
+        let text = match crate::read_text(&path, &shown) {
+            Ok(t) => t,
+            Err(e) => {
+                let why = e
+                    .errors
+                    .first()
+                    .map_or_else(String::new, |e| e.message.clone());
+                self.error(
+                    u,
+                    "urdf",
+                    why,
+                    Some("the path is relative to the directory of this description"),
+                );
+                return Ok(Vec::new());
+            }
+        };
+        let options = crate::urdf::UrdfOptions {
+            tip: raw.tip.as_ref().map(|t| t.value.clone()),
+            off_chain: match raw.off_chain.as_ref().map(|o| o.value) {
+                Some(RawOffChain::Merge) => crate::urdf::OffChain::Merge,
+                _ => crate::urdf::OffChain::Refuse,
+            },
+        };
+        let mut joints = crate::urdf::from_str(&text, &shown, &options)?.robot.joints;
+        let names: Vec<String> = joints.iter().map(|j| j.name.clone()).collect();
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        let index = |c: &mut Self, name: &Spanned<String>, path: &str| -> Option<usize> {
+            let k = names.iter().position(|n| *n == name.value);
+            if k.is_none() {
+                c.error(
+                    name,
+                    path,
+                    format!(
+                        "`{}` is not a joint of the chain from the URDF",
+                        clip(&name.value)
+                    ),
+                    Some(&crate::error::suggestion(&name.value, &names, "joints")),
+                );
+            }
+            k
+        };
+        if let Some(d) = &raw.drives {
+            for (name, drive) in &d.value.0 {
+                let p = format!("drives.{}", clip(&name.value));
+                let k = index(self, name, &p);
+                if let (Some(k), Some(d)) = (k, self.drive(drive, &p)) {
+                    joints[k].drive = Some(d);
+                }
+            }
+        }
+        if let Some(f) = &raw.friction {
+            for (name, fr) in &f.value.0 {
+                let p = format!("friction.{}", clip(&name.value));
+                let k = index(self, name, &p);
+                if let (Some(k), Some(f)) = (k, self.friction(Some(fr), &p)) {
+                    joints[k].friction = f;
+                }
+            }
+        }
+        Ok(joints)
     }
 
     fn robot_name(&mut self, name: &Spanned<String>) {
@@ -903,14 +1093,16 @@ impl Checker<'_> {
     }
 
     /// The named poses that are valid (one value per joint, within the joint's limits).
+    /// Named poses, each within the limits of `joints` (name and position limits, base to
+    /// tool).
     fn poses(
         &mut self,
         raw: Option<&Spanned<RawMap<RawVec>>>,
-        joints_raw: &[Spanned<RawJoint>],
+        joints: &[(String, Option<[f64; 2]>)],
     ) -> Vec<Pose> {
         let mut poses = Vec::new();
         if let Some(sp) = raw {
-            let n = joints_raw.len();
+            let n = joints.len();
             for (name, values) in &sp.value.0 {
                 let path = format!("poses.{}", clip(&name.value));
                 if name.value.trim().is_empty() {
@@ -930,11 +1122,9 @@ impl Checker<'_> {
                     continue;
                 };
                 let mut inside = true;
-                for (i, (x, sj)) in q.iter().zip(joints_raw).enumerate() {
-                    if let Some(ql) = &sj.value.q_limits
-                        && let [lo, hi] = ql.value.as_slice()
-                        && lo.value < hi.value
-                        && !(lo.value..=hi.value).contains(x)
+                for (i, (x, (joint, limits))) in q.iter().zip(joints).enumerate() {
+                    if let Some([lo, hi]) = *limits
+                        && !(lo..=hi).contains(x)
                     {
                         self.error(
                             &values.value[i],
@@ -942,9 +1132,9 @@ impl Checker<'_> {
                             format!(
                                 "pose value {} rad is outside the limits [{}, {}] of joint `{}`",
                                 num(*x),
-                                num(lo.value),
-                                num(hi.value),
-                                clip(&sj.value.name.value)
+                                num(lo),
+                                num(hi),
+                                clip(joint)
                             ),
                             Some("a named pose must be reachable: keep it within `q_limits`"),
                         );
@@ -963,34 +1153,92 @@ impl Checker<'_> {
     }
 }
 
-/// Checks `raw` (parsed from `text`, the contents of `file`) and builds the [`Robot`].
+/// Checks `raw` (parsed from `text`, the contents of `file`) and builds the [`Robot`]. A
+/// `urdf:` path is relative to the directory of `file`.
 ///
 /// Returns every problem found, sorted in file order.
 pub fn validate(raw: &RawRobot, text: &str, file: &str) -> Result<Robot, SpecErrors> {
+    let dir = std::path::Path::new(file)
+        .parent()
+        .unwrap_or(std::path::Path::new(""));
+    validate_in(raw, text, file, dir)
+}
+
+/// [`validate`], with a `urdf:` path relative to `dir`.
+pub fn validate_in(
+    raw: &RawRobot,
+    text: &str,
+    file: &str,
+    dir: &std::path::Path,
+) -> Result<Robot, SpecErrors> {
     let mut c = Checker {
         file,
         text,
         errors: Vec::new(),
     };
+    // Problems in the URDF a description points to: located in that file, after this one's.
+    let mut urdf_errors = Vec::new();
     c.robot_name(&raw.name);
-    let convention = match raw.dh_convention.value {
-        RawConvention::Standard => DhConvention::Standard,
-        RawConvention::Modified => DhConvention::Modified,
-    };
     let gravity = match &raw.gravity {
         Some(g) => c.vec3(g, "gravity").unwrap_or(DEFAULT_GRAVITY),
         None => DEFAULT_GRAVITY,
     };
-    let joints = c.joints(&raw.joints);
+    let (convention, joints, limits) = match &raw.urdf {
+        None => {
+            c.dh_only(raw);
+            let convention = match raw.dh_convention.as_ref().map(|c| c.value) {
+                Some(RawConvention::Modified) => DhConvention::Modified,
+                _ => DhConvention::Standard,
+            };
+            let (joints, limits) = match &raw.joints {
+                Some(js) => {
+                    let limits = js
+                        .value
+                        .iter()
+                        .map(|j| {
+                            let q = j.value.q_limits.as_ref().and_then(|ql| {
+                                match ql.value.as_slice() {
+                                    [lo, hi] if lo.value < hi.value => Some([lo.value, hi.value]),
+                                    _ => None,
+                                }
+                            });
+                            (j.value.name.value.clone(), q)
+                        })
+                        .collect();
+                    (c.joints(js), limits)
+                }
+                None => (Vec::new(), Vec::new()),
+            };
+            (convention, joints, limits)
+        }
+        Some(u) => {
+            let joints = match c.urdf_arm(raw, u, dir) {
+                Ok(j) => j,
+                Err(e) => {
+                    urdf_errors = e.errors;
+                    Vec::new()
+                }
+            };
+            let limits = joints
+                .iter()
+                .map(|j| (j.name.clone(), j.limits.q))
+                .collect();
+            (DhConvention::Modified, joints, limits)
+        }
+    };
     let cabinet = c.cabinet(raw.cabinet.as_ref());
     let payload = c.payload(raw.payload.as_ref());
     let tcp = match &raw.tcp {
         Some(t) => c.vec3(t, "tcp").unwrap_or([0.0; 3]),
         None => [0.0; 3],
     };
-    let poses = c.poses(raw.poses.as_ref(), &raw.joints.value);
+    let poses = if urdf_errors.is_empty() {
+        c.poses(raw.poses.as_ref(), &limits)
+    } else {
+        Vec::new()
+    };
 
-    if c.errors.is_empty() {
+    if c.errors.is_empty() && urdf_errors.is_empty() {
         Ok(Robot {
             name: raw.name.value.clone(),
             convention,
@@ -1003,6 +1251,7 @@ pub fn validate(raw: &RawRobot, text: &str, file: &str) -> Result<Robot, SpecErr
         })
     } else {
         c.errors.sort_by_key(|e| (e.line, e.column));
+        c.errors.extend(urdf_errors);
         Err(SpecErrors { errors: c.errors })
     }
 }

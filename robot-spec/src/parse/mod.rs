@@ -57,6 +57,16 @@ pub enum RawConvention {
     Modified,
 }
 
+/// `off_chain` as written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RawOffChain {
+    /// `refuse`.
+    Refuse,
+    /// `merge`.
+    Merge,
+}
+
 /// A list of numbers, each with its position.
 pub type RawVec = Spanned<Vec<Spanned<f64>>>;
 
@@ -66,13 +76,30 @@ pub type RawVec = Spanned<Vec<Spanned<f64>>>;
 pub struct RawRobot {
     /// `name`.
     pub name: Spanned<String>,
-    /// `dh_convention`.
-    pub dh_convention: Spanned<RawConvention>,
+    /// `dh_convention` (required without `urdf`, checked in validation).
+    #[serde(default)]
+    pub dh_convention: Option<Spanned<RawConvention>>,
     /// `gravity`, m/s^2.
     #[serde(default)]
     pub gravity: Option<RawVec>,
-    /// `joints`, base to tool.
-    pub joints: Spanned<Vec<Spanned<RawJoint>>>,
+    /// `joints`, base to tool (required without `urdf`, checked in validation).
+    #[serde(default)]
+    pub joints: Option<Spanned<Vec<Spanned<RawJoint>>>>,
+    /// `urdf`: the arm from a URDF file instead of `joints`.
+    #[serde(default)]
+    pub urdf: Option<Spanned<String>>,
+    /// `tip`: the URDF link ending the chain.
+    #[serde(default)]
+    pub tip: Option<Spanned<String>>,
+    /// `off_chain`: what to do with URDF links behind movable joints off the chain.
+    #[serde(default)]
+    pub off_chain: Option<Spanned<RawOffChain>>,
+    /// `drives`, joint name to drive (URDF arms).
+    #[serde(default)]
+    pub drives: Option<Spanned<RawMap<Spanned<RawDrive>>>>,
+    /// `friction`, joint name to friction (URDF arms).
+    #[serde(default)]
+    pub friction: Option<Spanned<RawMap<Spanned<RawFriction>>>>,
     /// `cabinet`.
     #[serde(default)]
     pub cabinet: Option<Spanned<RawCabinet>>,
@@ -514,6 +541,11 @@ mod tests {
                     ("dh_convention", "standard".into()),
                     ("gravity", "[0, 0, 0]".into()),
                     ("joints", "[]".into()),
+                    ("urdf", "arm.urdf".into()),
+                    ("tip", "tool0".into()),
+                    ("off_chain", "merge".into()),
+                    ("drives", "{}".into()),
+                    ("friction", "{}".into()),
                     ("cabinet", "{}".into()),
                     ("payload", "{mass: 1}".into()),
                     ("tcp", "[0, 0, 0]".into()),

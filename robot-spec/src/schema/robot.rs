@@ -24,7 +24,7 @@ const fn field(
     }
 }
 
-use Kind::{Choice, List, Map, Name, NamedLists, Number, Numbers, Range};
+use Kind::{Choice, List, Map, Name, NamedLists, NamedMaps, Number, Numbers, Range};
 use Required::{If, No, Yes};
 
 /// The document: one robot.
@@ -44,7 +44,7 @@ pub static ROBOT: Table = Table {
             "dh_convention",
             Choice(&["standard", "modified"]),
             "",
-            Yes,
+            If("no `urdf` is given"),
             None,
             "`standard` or `modified` (which DH table the joints use)",
         ),
@@ -60,9 +60,55 @@ pub static ROBOT: Table = Table {
             "joints",
             List(&JOINT),
             "",
-            Yes,
+            If("no `urdf` is given"),
             None,
             "the list of joints, base to tool",
+        ),
+        field(
+            "urdf",
+            Name,
+            "",
+            No,
+            None,
+            "the path of a URDF file (relative to this file) giving the arm instead of `joints`",
+        ),
+        field(
+            "tip",
+            Name,
+            "",
+            No,
+            None,
+            "the URDF link that ends the chain (the tool flange)",
+        ),
+        field(
+            "off_chain",
+            Choice(&["refuse", "merge"]),
+            "",
+            No,
+            Some("refuse"),
+            "`refuse` or `merge`: URDF links behind movable joints off the chain",
+        ),
+        field(
+            "drives",
+            NamedMaps {
+                key: "joint",
+                table: &DRIVE,
+            },
+            "",
+            No,
+            None,
+            "for a URDF arm: a mapping from joint name to that joint's drive",
+        ),
+        field(
+            "friction",
+            NamedMaps {
+                key: "joint",
+                table: &FRICTION,
+            },
+            "",
+            No,
+            None,
+            "for a URDF arm: a mapping from joint name to that joint's friction",
         ),
         field(
             "cabinet",
