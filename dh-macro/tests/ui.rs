@@ -1,7 +1,12 @@
 //! Compile-fail tests of the `robot!` macro boundary: every error is a `compile_error!` at
 //! the call, naming the YAML file, line, column and key path.
 
+// Ignored in `cargo test --workspace`: trybuild builds the macro's whole dependency tree a
+// second time in its own target directory (about six minutes of a loaded 2-core machine), more
+// than every other test of the workspace together. CI runs it (`.ci/run`):
+// `cargo test -p dh-macro --test ui -- --ignored`.
 #[test]
+#[ignore = "builds its own copy of the dependencies; run with -- --ignored (CI does)"]
 fn ui() {
     // trybuild builds these in a scratch crate; the macro resolves the YAML paths against
     // this crate's directory through the override (see `robot_emit::manifest_dir`).
