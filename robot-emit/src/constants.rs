@@ -29,6 +29,32 @@ pub(crate) fn tokens(ctx: &Ctx, robot: &Robot) -> TokenStream {
         Some(dr) => dr.gear_ratio * dr.gear_ratio * dr.motor.j,
         None => 0.0,
     }));
+    let dh = if robot.has_joint_frames() {
+        // The URDF's joint frames are folded into the functions; the DH constants keep the
+        // type's surface the same for every robot.
+        quote! {
+            /// Zero: this robot's joints are given by their frames (URDF), not by a DH table.
+            pub const DH_A: [f64; #nn] = #a;
+            /// Zero: this robot's joints are given by their frames (URDF), not by a DH table.
+            pub const DH_ALPHA: [f64; #nn] = #alpha;
+            /// Zero: this robot's joints are given by their frames (URDF), not by a DH table.
+            pub const DH_D: [f64; #nn] = #d;
+            /// Joint angle offsets: `theta_i = q_i + THETA_OFFSET[i]`, rad (zero for URDF
+            /// joints).
+            pub const THETA_OFFSET: [f64; #nn] = #offset;
+        }
+    } else {
+        quote! {
+            /// DH `a` per joint, m (`a_{i-1}` for modified DH).
+            pub const DH_A: [f64; #nn] = #a;
+            /// DH `alpha` per joint, rad (`alpha_{i-1}` for modified DH).
+            pub const DH_ALPHA: [f64; #nn] = #alpha;
+            /// DH `d` per joint, m.
+            pub const DH_D: [f64; #nn] = #d;
+            /// Joint angle offsets: `theta_i = q_i + THETA_OFFSET[i]`, rad.
+            pub const THETA_OFFSET: [f64; #nn] = #offset;
+        }
+    };
     let cab = cabinet(core, &robot.cabinet);
     let payload = payload(core, &robot.payload);
     quote! {
@@ -38,14 +64,7 @@ pub(crate) fn tokens(ctx: &Ctx, robot: &Robot) -> TokenStream {
         pub const DOF: usize = #nn;
         /// Joint names, base to tool.
         pub const JOINT_NAMES: [&'static str; #nn] = [#(#names),*];
-        /// DH `a` per joint, m (`a_{i-1}` for modified DH).
-        pub const DH_A: [f64; #nn] = #a;
-        /// DH `alpha` per joint, rad (`alpha_{i-1}` for modified DH).
-        pub const DH_ALPHA: [f64; #nn] = #alpha;
-        /// DH `d` per joint, m.
-        pub const DH_D: [f64; #nn] = #d;
-        /// Joint angle offsets: `theta_i = q_i + THETA_OFFSET[i]`, rad.
-        pub const THETA_OFFSET: [f64; #nn] = #offset;
+        #dh
         /// Gravity in the base frame, m/s^2.
         pub const GRAVITY: [f64; 3] = #gravity;
         /// Tool centre point in the last frame, m.

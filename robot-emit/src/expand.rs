@@ -102,16 +102,43 @@ pub fn try_expand(
     let text = std::fs::read_to_string(&full)
         .map_err(|e| fail(invalid(unreadable(&rel, &e)), by_stem(), Some(&full_str)))?;
     // Errors name the file as the user wrote it, so messages do not depend on the machine.
-    match robot_spec::load_str(&text, &rel) {
-        Ok(robot) => Ok(robot_tokens_with(
-            &robot,
-            &robot_spec::derive::derive(&robot),
-            Some(&full_str),
-            &core,
-        )),
+    let dir = full.parent().unwrap_or(std::path::Path::new(dir));
+    let is_urdf = robot_spec::urdf::is_urdf_path(&full);
+    let loaded = if is_urdf {
+        robot_spec::urdf::from_str(&text, &rel, &robot_spec::urdf::UrdfOptions::default())
+            .map(|u| u.robot)
+    } else {
+        robot_spec::load_str_in(&text, &rel, dir)
+    };
+    match loaded {
+        Ok(robot) => {
+            let mut tokens = robot_tokens_with(
+                &robot,
+                &robot_spec::derive::derive(&robot),
+                Some(&full_str),
+                &core,
+            );
+            // A description that takes its arm from a URDF: cargo rebuilds when either
+            // file changes.
+            if let Ok(raw) = robot_spec::parse::parse_str(&text, &rel)
+                && let Some(u) = &raw.urdf
+                && !is_urdf
+            {
+                let urdf = dir.join(&u.value).to_string_lossy().into_owned();
+                tokens.extend(quote!(
+                    const _: &[u8] = ::core::include_bytes!(#urdf);
+                ));
+            }
+            Ok(tokens)
+        }
         Err(e) => {
             // A description that parses but fails validation still says what it meant.
-            let known = match robot_spec::parse::parse_str(&text, &rel) {
+            let parsed = if is_urdf {
+                Err(e.clone())
+            } else {
+                robot_spec::parse::parse_str(&text, &rel)
+            };
+            let known = match parsed {
                 Ok(raw) => Known {
                     name: raw.name.value.clone(),
                     joints: raw.joints.as_ref().map(|js| {

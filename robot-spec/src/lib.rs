@@ -118,3 +118,10 @@ pub fn load_str(text: &str, file: &str) -> Result<Robot, SpecErrors> {
     let raw = parse::parse_str(text, file)?;
     validate::validate(&raw, text, file)
 }
+
+/// [`load_str`] for a description that lives in the directory `dir` (where its `urdf:` path,
+/// if any, is read from; errors still name files relative to `file`).
+pub fn load_str_in(text: &str, file: &str, dir: &std::path::Path) -> Result<Robot, SpecErrors> {
+    let raw = parse::parse_str(text, file)?;
+    validate::validate_in(&raw, text, file, dir)
+}

@@ -427,11 +427,14 @@ impl Checker<'_> {
             }
         }
         let path = dir.join(&u.value);
-        let shown = if dir.as_os_str().is_empty() {
-            u.value.clone()
-        } else {
-            path.display().to_string()
-        };
+        // Named relative to the description as the caller names it, not to `dir` (a
+        // machine's absolute path would make messages differ between machines).
+        let shown = std::path::Path::new(self.file)
+            .parent()
+            .unwrap_or(std::path::Path::new(""))
+            .join(&u.value)
+            .display()
+            .to_string();
         if !crate::urdf::is_urdf_path(&path) {
             self.error(
                 u,

@@ -6,24 +6,27 @@
 //! with it `proc-macro2`, `quote` and `syn`) into the binary.
 
 use super::CliError;
-use super::robot_arg;
+use super::robot_arg::{self, UrdfArgs};
 
 /// Print the operation counts of every function `robot!` generates for a robot (adds, muls,
 /// divs, negations, sin_cos; before and after common-subexpression elimination), and
 /// optionally write the generated Rust source to a file.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// A shipped robot's name (e.g. `kr5_arc`) or the path to a YAML robot description.
+    /// A shipped robot's name (e.g. `kr5_arc`) or the path to a YAML robot description or a
+    /// URDF file.
     pub robot: String,
     /// Write the generated source (one line of tokens; run `rustfmt` on it to read) here.
     /// Needs a binary built with the `codegen` feature.
     #[arg(long, value_name = "FILE")]
     pub dump: Option<std::path::PathBuf>,
+    #[command(flatten)]
+    pub urdf: UrdfArgs,
 }
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let resolved = robot_arg::resolve(&args.robot)?;
+    let resolved = robot_arg::resolve_with(&args.robot, &args.urdf)?;
     let robot = &resolved.robot;
     let t0 = std::time::Instant::now();
     let dy = robot_spec::derive::derive(robot);
