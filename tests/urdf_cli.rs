@@ -243,3 +243,32 @@ fn a_robot_yaml_around_a_urdf_runs_with_its_drives() {
     assert!(text(&out.stdout).contains("6 joints, joint frames"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_prismatic_arm_runs_on_the_numeric_model_and_ops_refuses_it() {
+    let arm = "tests/fixtures/urdf/prismatic_arm.urdf";
+    let d = json_ok(&run(&[
+        "dynamics",
+        arm,
+        "--q",
+        "0.3,0.5,0.1,1",
+        "--qd",
+        "0.2,0.1,-0.1,0.5",
+        "--json",
+    ]));
+    assert_eq!(d["model"], "numeric");
+    assert_eq!(floats(&d["tau"]).len(), 4);
+    let out = run(&["ops", arm]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("prismatic joints"),
+        "{}",
+        text(&out.stderr)
+    );
+    let out = run(&["inspect", arm]);
+    assert!(
+        text(&out.stdout).contains("| reach      | prismatic"),
+        "{}",
+        text(&out.stdout)
+    );
+}

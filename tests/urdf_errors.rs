@@ -168,14 +168,18 @@ fn unsupported_joint_types_are_refused_with_the_reason() {
 }
 
 #[test]
-fn a_prismatic_joint_on_the_chain_is_refused() {
+fn a_prismatic_joint_on_the_chain_slides() {
     let text = arm(J2, "").replace(
         "name=\"j2\" type=\"revolute\"",
         "name=\"j2\" type=\"prismatic\"",
     );
-    let e = one(&text);
-    assert!(e.message.contains("prismatic"), "{e}");
-    assert_eq!(e.path, "/robot/joint[@name='j2']@type");
+    let r = from_str(&text, "arm.urdf", &UrdfOptions::default()).unwrap();
+    assert!(r.robot.has_prismatic_joints());
+    assert_eq!(r.chain.joints[1].kind, "prismatic");
+    assert_eq!(
+        r.robot.joints[1].frame.unwrap().kind,
+        robot_spec::JointKind::Prismatic
+    );
 }
 
 #[test]

@@ -58,6 +58,8 @@ fn compare(name: &str) -> Vec<(&'static str, f64)> {
         "{name}: the chain's joints are Pinocchio's"
     );
     let n = robot.dof();
+    // robot! refuses prismatic joints: there is no closed form to compare.
+    let closed_form = !robot.has_prismatic_joints();
     let dy = robot_spec::derive::derive(&robot);
     let model = NumericModel::new(robot);
     let p = Payload::NONE;
@@ -95,12 +97,16 @@ fn compare(name: &str) -> Vec<(&'static str, f64)> {
         // The expressions `robot!` turns into code, interpreted.
         let pm = [0.0; 7];
         let mut closed = 0.0f64;
-        for (ids, want) in [
-            (&dy.inverse_dynamics, floats(&s["tau"])),
-            (&dy.mass_matrix, floats(&s["mass_matrix"])),
-            (&dy.gravity, floats(&s["gravity_torque"])),
-            (&dy.forward_kinematics, floats(&s["tip_pose"])),
-        ] {
+        for (ids, want) in if closed_form {
+            vec![
+                (&dy.inverse_dynamics, floats(&s["tau"])),
+                (&dy.mass_matrix, floats(&s["mass_matrix"])),
+                (&dy.gravity, floats(&s["gravity_torque"])),
+                (&dy.forward_kinematics, floats(&s["tip_pose"])),
+            ]
+        } else {
+            vec![]
+        } {
             let v = dy.eval(ids, &q, &qd, &qdd, &p, &pm);
             closed = closed.max(worst(&v, &want));
         }
@@ -130,4 +136,47 @@ fn ur5_agrees_with_pinocchio() {
 #[test]
 fn panda_agrees_with_pinocchio() {
     assert_agrees("panda");
+}
+
+/// Prismatic joints (numeric model): a made-up arm with a vertical lift, a skewed revolute
+/// axis, a prismatic joint along a skewed axis and a continuous joint
+/// (`tests/fixtures/urdf/prismatic_arm.urdf`).
+#[test]
+fn a_prismatic_arm_agrees_with_pinocchio() {
+    assert_agrees("prismatic_arm");
+}
+
+/// Prismatic joints in the parts of the numeric model the fixtures do not cover: kinetic
+/// energy against `1/2 qd^T B qd`, the tool point's velocity against a difference of positions.
+#[test]
+fn prismatic_kinetic_energy_and_tcp_velocity_are_consistent() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/urdf/prismatic_arm.urdf"
+    );
+    let mut robot = load(std::path::Path::new(path), &UrdfOptions::default())
+        .unwrap()
+        .robot;
+    robot.tcp = [0.05, -0.02, 0.1];
+    let model = NumericModel::new(robot);
+    let (q, qd) = ([0.3, 0.5, 0.1, 1.0], [0.2, 0.1, -0.1, 0.5]);
+    let mut b = vec![0.0; 16];
+    model.mass_matrix(&q, &Payload::NONE, &mut b).unwrap();
+    let quad: f64 = (0..4)
+        .map(|i| (0..4).map(|j| qd[i] * b[i * 4 + j] * qd[j]).sum::<f64>())
+        .sum();
+    let ke = model.kinetic_energy(&q, &qd, &Payload::NONE).unwrap();
+    assert!((ke - 0.5 * quad).abs() < 1e-13, "{ke} {}", 0.5 * quad);
+    let mut v = [0.0; 3];
+    model.tcp_velocity(&q, &qd, &mut v).unwrap();
+    let h = 1e-6;
+    let at = |s: f64| {
+        let qs: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a + s * b).collect();
+        model.tcp_position(&qs).unwrap()
+    };
+    let (p1, p0) = (at(h), at(-h));
+    for k in 0..3 {
+        let fd = (p1[k] - p0[k]) / (2.0 * h);
+        assert!((fd - v[k]).abs() < 1e-8, "{k}: {fd} {}", v[k]);
+    }
 }

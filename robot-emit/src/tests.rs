@@ -215,3 +215,17 @@ fn drive_chain_fields_are_emitted_as_given() {
         assert!(code.contains(want), "`{want}` not in the generated code");
     }
 }
+
+#[test]
+fn prismatic_joints_are_refused_with_the_way_that_models_them() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let e = try_expand(quote!("tests/fixtures/urdf/prismatic_arm.urdf"), Some(dir)).unwrap_err();
+    let m = e.error.to_string();
+    assert!(m.contains("joint `lift`, `reach` is prismatic"), "{m}");
+    assert!(m.contains("NumericModel"), "{m}");
+    // The skeleton is sized by the chain and named after the robot.
+    assert!(pretty(e.fallback).contains("pub struct PrismaticArm;"));
+    // A revolute URDF expands.
+    let t = try_expand(quote!("generated/robots/urdf/ur5.urdf"), Some(dir)).unwrap();
+    assert!(pretty(t).contains("pub struct Ur5;"));
+}

@@ -32,7 +32,7 @@ pub mod urdf;
 pub mod validate;
 
 pub use error::{Source, Span, SpecError, SpecErrors};
-pub use model::{DhConvention, Joint, JointFrame, Link, Pose, Pose3, Robot};
+pub use model::{DhConvention, Joint, JointFrame, JointKind, Link, Pose, Pose3, Robot};
 pub use robot_core::{
     Cabinet, DcLink, Drive, Inertia, Inverter, JointFriction, JointLimits, Motor, Payload,
 };

@@ -83,16 +83,32 @@ impl Pose3 {
     }
 }
 
+/// How a joint moves its link, along or about the `z` axis of its joint frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum JointKind {
+    /// Rotation by `q_i` rad (every DH joint).
+    #[default]
+    Revolute,
+    /// Translation by `q_i` m (a URDF `prismatic` joint): joint torque, speed and limits are
+    /// then a force in N, a speed in m/s and positions in m, and a drive's `gear_ratio` is
+    /// motor radians per metre of travel (`2 pi / lead` for a ball screw of `lead` m per
+    /// motor turn).
+    Prismatic,
+}
+
 /// A joint's frames given directly rather than by a DH row (a robot read from URDF): the
-/// joint frame `J_i` turns about its own `z` axis, `J_i = J_{i-1} * pre * Rz(q_i)`, and the
-/// link frame (the frame the link's mass properties, and for the last joint the payload and
-/// the tool centre point, are given in) is `J_i * link`. `J_0` is the base frame.
+/// joint frame `J_i` turns about (or slides along) its own `z` axis,
+/// `J_i = J_{i-1} * pre * Rz(q_i)` (or `Tz(q_i)`), and the link frame (the frame the link's
+/// mass properties, and for the last joint the payload and the tool centre point, are given
+/// in) is `J_i * link`. `J_0` is the base frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JointFrame {
     /// Joint frame `i` at `q_i = 0` in joint frame `i - 1`.
     pub pre: Pose3,
     /// Link frame `i` in joint frame `i`.
     pub link: Pose3,
+    /// Revolute or prismatic.
+    pub kind: JointKind,
 }
 
 /// One revolute joint with the link it moves.
@@ -162,6 +178,13 @@ impl Robot {
     /// The named pose, if the description has it.
     pub fn pose(&self, name: &str) -> Option<&Pose> {
         self.poses.iter().find(|p| p.name == name)
+    }
+
+    /// True when some joint is prismatic (only a robot from URDF can have one).
+    pub fn has_prismatic_joints(&self) -> bool {
+        self.joints
+            .iter()
+            .any(|j| j.frame.is_some_and(|f| f.kind == JointKind::Prismatic))
     }
 
     /// True when the joints are given by their frames (a robot read from URDF) rather than by

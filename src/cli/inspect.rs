@@ -162,6 +162,7 @@ fn frame_table(r: &Robot, out: &mut String) {
             let f = j.frame.unwrap_or(robot_spec::JointFrame {
                 pre: robot_spec::Pose3::IDENTITY,
                 link: robot_spec::Pose3::IDENTITY,
+                kind: robot_spec::JointKind::Revolute,
             });
             let deg = |p: &robot_spec::Pose3| p.rpy().map(f64::to_degrees);
             vec![

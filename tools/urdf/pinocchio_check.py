@@ -13,7 +13,7 @@ it gives
 - `tip_pose`: the tip frame's placement (updateFramePlacements), 4 x 4.
 
     python tools/urdf/pinocchio_check.py fixtures
-        writes tests/fixtures/urdf/pinocchio_{ur5,panda}.json (the shipped URDFs)
+        writes tests/fixtures/urdf/pinocchio_{ur5,panda,prismatic_arm}.json
     python tools/urdf/pinocchio_check.py check FILE.urdf [--tip LINK] [--bin target/debug/robot-energy]
         runs `robot-energy dynamics FILE --q .. --qd .. --qdd .. --json` and `fk` on random
         states and prints the largest differences from Pinocchio.
@@ -32,6 +32,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 SHIPPED = [
     ("ur5", "generated/robots/urdf/ur5.urdf", "tool0"),
     ("panda", "generated/robots/urdf/panda.urdf", "panda_hand_tcp"),
+    # Not shipped: a made-up arm with prismatic joints (skewed axes, a continuous joint).
+    ("prismatic_arm", "tests/fixtures/urdf/prismatic_arm.urdf", "tool"),
 ]
 SAMPLES = 8
 

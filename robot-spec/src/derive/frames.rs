@@ -61,6 +61,7 @@ impl JointFrames {
                 let f = j.frame.unwrap_or(crate::model::JointFrame {
                     pre: Pose3::IDENTITY,
                     link: Pose3::IDENTITY,
+                    kind: crate::model::JointKind::Revolute,
                 });
                 pre.push(f.pre);
                 body_frame.push(f.link);

@@ -527,7 +527,9 @@ impl Model {
     }
 }
 
-/// Derives every function of `robot` (see the module documentation).
+/// Derives every function of `robot` (see the module documentation). Revolute joints only:
+/// a robot with prismatic joints ([`Robot::has_prismatic_joints`]) is refused by `robot!`
+/// and `ops` before it gets here, and its expressions would treat those joints as revolute.
 pub fn derive(robot: &Robot) -> Dynamics {
     let n = robot.joints.len();
     let mut a = Arena::new();

@@ -10,9 +10,22 @@ fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 }
 
 /// Column `j` of the linear Jacobian of the centre of mass `p` of a link moved by joint `j`:
-/// `z_j x (p - o_j)`.
+/// `z_j x (p - o_j)`, or `z_j` for a prismatic joint.
 fn jv_column(chain: &ChainPose, j: usize, p: &Vector3<f64>) -> Vector3<f64> {
-    chain.z[j].cross(&(p - chain.o[j]))
+    if chain.prismatic[j] {
+        chain.z[j]
+    } else {
+        chain.z[j].cross(&(p - chain.o[j]))
+    }
+}
+
+/// Column `j` of the angular Jacobian: `z_j`, or zero for a prismatic joint.
+fn jw_column(chain: &ChainPose, j: usize) -> Vector3<f64> {
+    if chain.prismatic[j] {
+        Vector3::zeros()
+    } else {
+        chain.z[j]
+    }
 }
 
 /// `B = sum_i m_i Jv_i^T Jv_i + Jw_i^T I_i Jw_i` (base-frame inertias), row-major into `b`.
@@ -25,17 +38,18 @@ pub(crate) fn mass_matrix(chain: &ChainPose, bodies: &[WorldBody], b: &mut [f64]
             *uj = jv_column(chain, j, &body.com);
         }
         for j in 0..=i {
-            let iz = body.inertia * chain.z[j];
+            let iz = body.inertia * jw_column(chain, j);
             for l in 0..=i {
-                b[j * n + l] += body.mass * u[j].dot(&u[l]) + chain.z[l].dot(&iz);
+                b[j * n + l] += body.mass * u[j].dot(&u[l]) + jw_column(chain, l).dot(&iz);
             }
         }
     }
 }
 
 /// `dB/dq_k`, exactly, by differentiating the terms of [`mass_matrix`]: every vector fixed
-/// to a body that joint `k` moves turns about `z_k`, so `dz/dq_k = z_k x z` for directions,
-/// `z_k x (p - o_k)` for points and `[z_k] I - I [z_k]` for base-frame inertia tensors.
+/// to a body that a revolute joint `k` moves turns about `z_k`, so `dz/dq_k = z_k x z` for
+/// directions, `z_k x (p - o_k)` for points and `[z_k] I - I [z_k]` for base-frame inertia
+/// tensors; a prismatic joint `k` moves points by `z_k` and turns nothing.
 pub(crate) fn mass_matrix_derivative(
     chain: &ChainPose,
     bodies: &[WorldBody],
@@ -45,32 +59,50 @@ pub(crate) fn mass_matrix_derivative(
     let n = bodies.len();
     db.fill(0.0);
     let zk = chain.z[k];
+    let slides = chain.prismatic[k];
     let s = skew(&zk);
     let mut u = vec![Vector3::zeros(); n];
     let mut du = vec![Vector3::zeros(); n];
     let mut dz = vec![Vector3::zeros(); n];
+    let w: Vec<Vector3<f64>> = (0..n).map(|j| jw_column(chain, j)).collect();
     // Links before k do not move with q_k.
     for (i, body) in bodies.iter().enumerate().skip(k) {
-        let dp = zk.cross(&(body.com - chain.o[k]));
-        let di = s * body.inertia - body.inertia * s;
+        let (dp, di) = if slides {
+            (zk, Matrix3::zeros())
+        } else {
+            (
+                zk.cross(&(body.com - chain.o[k])),
+                s * body.inertia - body.inertia * s,
+            )
+        };
         for j in 0..=i {
             u[j] = jv_column(chain, j, &body.com);
             if k < j {
-                // Axis j, its point and the centre of mass all turn about z_k.
-                dz[j] = zk.cross(&chain.z[j]);
-                du[j] = zk.cross(&u[j]);
+                if slides {
+                    // Axis j, its point and the centre of mass all move by z_k: nothing turns.
+                    dz[j] = Vector3::zeros();
+                    du[j] = Vector3::zeros();
+                } else {
+                    // Axis j, its point and the centre of mass all turn about z_k.
+                    dz[j] = zk.cross(&w[j]);
+                    du[j] = zk.cross(&u[j]);
+                }
             } else {
                 // Axis j sits on a body before joint k; only the centre of mass moves.
                 dz[j] = Vector3::zeros();
-                du[j] = chain.z[j].cross(&dp);
+                du[j] = if chain.prismatic[j] {
+                    Vector3::zeros()
+                } else {
+                    chain.z[j].cross(&dp)
+                };
             }
         }
         for j in 0..=i {
-            let iz = body.inertia * chain.z[j];
-            let diz = di * chain.z[j];
+            let iz = body.inertia * w[j];
+            let diz = di * w[j];
             let idz = body.inertia * dz[j];
             for l in 0..=i {
-                let zl = chain.z[l];
+                let zl = w[l];
                 db[j * n + l] += body.mass * (du[j].dot(&u[l]) + u[j].dot(&du[l]))
                     + dz[l].dot(&iz)
                     + zl.dot(&diz)
@@ -109,9 +141,14 @@ pub(crate) fn link_velocities(
     let mut v_ref = Vector3::zeros();
     let mut o_prev = Vector3::zeros();
     for (i, body) in bodies.iter().enumerate() {
-        // o_i is a point of link i-1 on joint i's axis: same velocity in link i.
-        let v_oi = v_ref + w.cross(&(chain.o[i] - o_prev));
-        w += chain.z[i] * qd[i];
+        // o_i as a point of link i-1; on a revolute joint's axis it has the same velocity in
+        // link i, along a prismatic one it slides.
+        let mut v_oi = v_ref + w.cross(&(chain.o[i] - o_prev));
+        if chain.prismatic[i] {
+            v_oi += chain.z[i] * qd[i];
+        } else {
+            w += chain.z[i] * qd[i];
+        }
         let v_c = v_oi + w.cross(&(body.com - chain.o[i]));
         out.push((w, v_c));
         v_ref = v_oi;
@@ -141,11 +178,16 @@ pub(crate) fn rnea(
         let r = chain.o[i] - o_prev;
         // Acceleration of o_i as a point of link i-1; a point on the joint axis has no
         // relative velocity or acceleration, so it is also o_i's acceleration in link i.
-        let a_oi = a_ref + wd.cross(&r) + w.cross(&w.cross(&r));
+        let mut a_oi = a_ref + wd.cross(&r) + w.cross(&w.cross(&r));
         let z = chain.z[i];
-        // z_i is fixed in link i-1, so dz_i/dt = w_{i-1} x z_i.
-        wd += z * qdd[i] + w.cross(&z) * qd[i];
-        w += z * qd[i];
+        if chain.prismatic[i] {
+            // o_i slides along z_i, fixed in link i-1: relative and Coriolis acceleration.
+            a_oi += z * qdd[i] + w.cross(&z) * (2.0 * qd[i]);
+        } else {
+            // z_i is fixed in link i-1, so dz_i/dt = w_{i-1} x z_i.
+            wd += z * qdd[i] + w.cross(&z) * qd[i];
+            w += z * qd[i];
+        }
         let rc = body.com - chain.o[i];
         let a_c = a_oi + wd.cross(&rc) + w.cross(&w.cross(&rc));
         acc.push((a_c, w, wd));
@@ -167,7 +209,12 @@ pub(crate) fn rnea(
         if i + 1 < n {
             m += (chain.o[i + 1] - oi).cross(&f_next);
         }
-        tau[i] = chain.z[i].dot(&m);
+        // A prismatic joint carries the force along its axis, a revolute one the moment.
+        tau[i] = if chain.prismatic[i] {
+            chain.z[i].dot(&f)
+        } else {
+            chain.z[i].dot(&m)
+        };
         f_next = f;
         m_next = m;
     }

@@ -62,9 +62,13 @@ pub(crate) struct ChainPose {
     pub frames: Vec<Pose3>,
     /// Unit axis of joint i (index i-1).
     pub z: Vec<Vector3<f64>>,
-    /// A point on the axis of joint i (index i-1). It is fixed in link i-1 and lies on the
-    /// rotation axis, so it has the same velocity and acceleration seen from link i-1 or i.
+    /// A point on the axis of joint i (index i-1). For a revolute joint it is fixed in link
+    /// i-1 and lies on the rotation axis, so it has the same velocity and acceleration seen
+    /// from link i-1 or i; for a prismatic joint it is the origin of joint frame i, fixed in
+    /// link i.
     pub o: Vec<Vector3<f64>>,
+    /// True for a prismatic joint (index i-1).
+    pub prismatic: Vec<bool>,
 }
 
 impl From<&crate::model::Pose3> for Pose3 {
@@ -86,27 +90,46 @@ pub(crate) fn chain(robot: &Robot, q: &[f64]) -> ChainPose {
     let mut z = Vec::with_capacity(n);
     let mut o = Vec::with_capacity(n);
     if robot.has_joint_frames() {
-        // J_i = J_{i-1} P_i Rz(q_i): the joint turns about its own frame's z axis through its
-        // origin; the link hangs at J_i X_i.
+        // J_i = J_{i-1} P_i Rz(q_i) (or Tz(q_i)): the joint turns about, or slides along, its
+        // own frame's z axis; the link hangs at J_i X_i.
         let mut j_prev = Pose3::identity();
+        let mut prismatic = Vec::with_capacity(n);
         for (joint, &qi) in robot.joints.iter().zip(q) {
-            let (pre, link) = joint
-                .frame
-                .map_or((Pose3::identity(), Pose3::identity()), |f| {
-                    (Pose3::from(&f.pre), Pose3::from(&f.link))
-                });
-            let (s, c) = (qi + joint.theta_offset).sin_cos();
-            let turn = Pose3 {
-                r: rot_z(c, s),
-                p: Vector3::zeros(),
+            let (pre, link, slides) =
+                joint
+                    .frame
+                    .map_or((Pose3::identity(), Pose3::identity(), false), |f| {
+                        (
+                            Pose3::from(&f.pre),
+                            Pose3::from(&f.link),
+                            f.kind == crate::model::JointKind::Prismatic,
+                        )
+                    });
+            let motion = if slides {
+                Pose3 {
+                    r: Matrix3::identity(),
+                    p: Vector3::new(0.0, 0.0, qi),
+                }
+            } else {
+                let (s, c) = (qi + joint.theta_offset).sin_cos();
+                Pose3 {
+                    r: rot_z(c, s),
+                    p: Vector3::zeros(),
+                }
             };
-            let j = j_prev.compose(&pre).compose(&turn);
+            let j = j_prev.compose(&pre).compose(&motion);
             z.push(j.r.column(2).into_owned());
             o.push(j.p);
+            prismatic.push(slides);
             frames.push(j.compose(&link));
             j_prev = j;
         }
-        return ChainPose { frames, z, o };
+        return ChainPose {
+            frames,
+            z,
+            o,
+            prismatic,
+        };
     }
     let mut t = Pose3::identity();
     for (joint, &qi) in robot.joints.iter().zip(q) {
@@ -122,7 +145,12 @@ pub(crate) fn chain(robot: &Robot, q: &[f64]) -> ChainPose {
         frames.push(next);
         t = next;
     }
-    ChainPose { frames, z, o }
+    ChainPose {
+        frames,
+        z,
+        o,
+        prismatic: vec![false; n],
+    }
 }
 
 /// A rigid body in the coordinates of the frame it is attached to.

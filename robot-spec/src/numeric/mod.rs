@@ -304,8 +304,9 @@ impl RobotDynamics for NumericModel {
         let chain = kinematics::chain(&self.robot, q);
         let p = self.tcp_point(&chain);
         let mut vel = Vector3::zeros();
-        for ((z, o), &qdj) in chain.z.iter().zip(&chain.o).zip(qd) {
-            vel += z.cross(&(p - o)) * qdj;
+        for (((z, o), &slides), &qdj) in chain.z.iter().zip(&chain.o).zip(&chain.prismatic).zip(qd)
+        {
+            vel += if slides { *z } else { z.cross(&(p - o)) } * qdj;
         }
         *v = vel.into();
         Ok(())

@@ -16,7 +16,7 @@ use super::read::{JointType, Loc, Origin, RawJoint, RawUrdf};
 use super::{ChainJoint, MergedLink, OffChain, UrdfChain, UrdfOptions};
 use crate::derive::frames::exact_cos_sin;
 use crate::error::{Source, SpecError, clip};
-use crate::model::{DhConvention, Joint, JointFrame, Link, Pose3, Robot};
+use crate::model::{DhConvention, Joint, JointFrame, JointKind, Link, Pose3, Robot};
 use crate::parse::MAX_JOINTS;
 use crate::validate::{DEFAULT_GRAVITY, inertia_problem, name_problem};
 
@@ -481,17 +481,7 @@ pub(crate) fn convert(
                     None => base_body = base_body.merge(&b),
                 }
             }
-            JointType::Prismatic => {
-                c.error(
-                    &joint.kind_loc,
-                    format!(
-                        "joint `{}` is prismatic: the dynamics of prismatic joints are not implemented yet",
-                        clip(&joint.name)
-                    ),
-                    Some("only revolute and continuous joints move in a robot-energy chain; a prismatic joint off the chain can be locked with `--off-chain merge`".into()),
-                );
-            }
-            JointType::Revolute | JointType::Continuous => {
+            JointType::Revolute | JointType::Continuous | JointType::Prismatic => {
                 let b = link_body(&mut c, child).unwrap_or(Body::NONE);
                 segs.push(Seg {
                     joint: j,
@@ -573,7 +563,7 @@ pub(crate) fn convert(
                 clip(&u.links[root].name),
                 clip(&u.links[tip].name)
             ),
-            Some("the chain needs at least one revolute or continuous joint; check `--tip`".into()),
+            Some("the chain needs at least one revolute, continuous or prismatic joint; check `--tip`".into()),
         );
         return Err(c.errors);
     }
@@ -650,7 +640,15 @@ pub(crate) fn convert(
             },
             drive: None,
             friction: JointFriction::ZERO,
-            frame: Some(JointFrame { pre, link }),
+            frame: Some(JointFrame {
+                pre,
+                link,
+                kind: if joint.kind == JointType::Prismatic {
+                    JointKind::Prismatic
+                } else {
+                    JointKind::Revolute
+                },
+            }),
         });
         report.push(ChainJoint {
             name: joint.name.clone(),
@@ -767,9 +765,20 @@ fn self_check(u: &RawUrdf, t: &Tree, path: &[usize], robot: &Robot) -> Result<()
         for &j in path {
             let joint = &u.joints[j];
             direct = direct.compose(&origin_pose(&joint.origin));
-            if joint.kind != JointType::Fixed {
-                direct = direct.compose(&axis_angle(joint.axis, q[k]));
-                k += 1;
+            match joint.kind {
+                JointType::Fixed => {}
+                JointType::Prismatic => {
+                    let a = Vector3::from(joint.axis).normalize() * q[k];
+                    direct = direct.compose(&Pose3 {
+                        rot: Pose3::IDENTITY.rot,
+                        trans: a.into(),
+                    });
+                    k += 1;
+                }
+                _ => {
+                    direct = direct.compose(&axis_angle(joint.axis, q[k]));
+                    k += 1;
+                }
             }
         }
         let mut jf = Pose3::IDENTITY;
@@ -777,9 +786,15 @@ fn self_check(u: &RawUrdf, t: &Tree, path: &[usize], robot: &Robot) -> Result<()
         for (joint, &qi) in robot.joints.iter().zip(q) {
             let f = joint.frame.ok_or("a joint without frame")?;
             let (s, c) = qi.sin_cos();
-            let turn = Pose3 {
-                rot: [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]],
-                trans: [0.0; 3],
+            let turn = match f.kind {
+                JointKind::Prismatic => Pose3 {
+                    rot: Pose3::IDENTITY.rot,
+                    trans: [0.0, 0.0, qi],
+                },
+                JointKind::Revolute => Pose3 {
+                    rot: [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]],
+                    trans: [0.0; 3],
+                },
             };
             jf = jf.compose(&f.pre).compose(&turn);
             tip = jf.compose(&f.link);
