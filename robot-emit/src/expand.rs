@@ -102,16 +102,68 @@ pub fn try_expand(
     let text = std::fs::read_to_string(&full)
         .map_err(|e| fail(invalid(unreadable(&rel, &e)), by_stem(), Some(&full_str)))?;
     // Errors name the file as the user wrote it, so messages do not depend on the machine.
-    match robot_spec::load_str(&text, &rel) {
-        Ok(robot) => Ok(robot_tokens_with(
-            &robot,
-            &robot_spec::derive::derive(&robot),
-            Some(&full_str),
-            &core,
-        )),
+    let dir = full.parent().unwrap_or(std::path::Path::new(dir));
+    let is_urdf = robot_spec::urdf::is_urdf_path(&full);
+    let loaded = if is_urdf {
+        robot_spec::urdf::from_str(&text, &rel, &robot_spec::urdf::UrdfOptions::default())
+            .map(|u| u.robot)
+    } else {
+        robot_spec::load_str_in(&text, &rel, dir)
+    };
+    match loaded {
+        Ok(robot) if robot.has_prismatic_joints() => {
+            let prismatic: Vec<&str> = robot
+                .joints
+                .iter()
+                .filter(|j| {
+                    j.frame
+                        .is_some_and(|f| f.kind == robot_spec::JointKind::Prismatic)
+                })
+                .map(|j| j.name.as_str())
+                .collect();
+            Err(fail(
+                format!(
+                    "`{rel}`: joint `{}` is prismatic, and robot! generates code for revolute \
+                     joints only\n  = help: load the description at run time instead \
+                     (`robot_spec::load` and `robot_spec::numeric::NumericModel`, or the \
+                     command line with the file's path), which model prismatic joints",
+                    prismatic.join("`, `")
+                ),
+                Known {
+                    name: robot.name.clone(),
+                    joints: Some(robot.joints.iter().map(|j| j.name.clone()).collect()),
+                },
+                Some(&full_str),
+            ))
+        }
+        Ok(robot) => {
+            let mut tokens = robot_tokens_with(
+                &robot,
+                &robot_spec::derive::derive(&robot),
+                Some(&full_str),
+                &core,
+            );
+            // A description that takes its arm from a URDF: cargo rebuilds when either
+            // file changes.
+            if let Ok(raw) = robot_spec::parse::parse_str(&text, &rel)
+                && let Some(u) = &raw.urdf
+                && !is_urdf
+            {
+                let urdf = dir.join(&u.value).to_string_lossy().into_owned();
+                tokens.extend(quote!(
+                    const _: &[u8] = ::core::include_bytes!(#urdf);
+                ));
+            }
+            Ok(tokens)
+        }
         Err(e) => {
             // A description that parses but fails validation still says what it meant.
-            let known = match robot_spec::parse::parse_str(&text, &rel) {
+            let parsed = if is_urdf {
+                Err(e.clone())
+            } else {
+                robot_spec::parse::parse_str(&text, &rel)
+            };
+            let known = match parsed {
                 Ok(raw) => Known {
                     name: raw.name.value.clone(),
                     joints: raw.joints.as_ref().map(|js| {

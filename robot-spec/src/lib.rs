@@ -32,7 +32,7 @@ pub mod urdf;
 pub mod validate;
 
 pub use error::{Source, Span, SpecError, SpecErrors};
-pub use model::{DhConvention, Joint, JointFrame, Link, Pose, Pose3, Robot};
+pub use model::{DhConvention, Joint, JointFrame, JointKind, Link, Pose, Pose3, Robot};
 pub use robot_core::{
     Cabinet, DcLink, Drive, Inertia, Inverter, JointFriction, JointLimits, Motor, Payload,
 };
@@ -117,4 +117,11 @@ pub(crate) fn read_text(path: &std::path::Path, file: &str) -> Result<String, Sp
 pub fn load_str(text: &str, file: &str) -> Result<Robot, SpecErrors> {
     let raw = parse::parse_str(text, file)?;
     validate::validate(&raw, text, file)
+}
+
+/// [`load_str`] for a description that lives in the directory `dir` (where its `urdf:` path,
+/// if any, is read from; errors still name files relative to `file`).
+pub fn load_str_in(text: &str, file: &str, dir: &std::path::Path) -> Result<Robot, SpecErrors> {
+    let raw = parse::parse_str(text, file)?;
+    validate::validate_in(&raw, text, file, dir)
 }
