@@ -139,6 +139,10 @@ pub fn simulation_json(r: &SimResult, algebraic_j: f64, files: &[String]) -> Val
     if let Some(p) = &r.paper {
         v["paper"] = json!(p);
     }
+    // Absent only when the evaluator could not run on the simulated motion.
+    if let Some(c) = &r.comparison {
+        v["comparison"] = json!(c);
+    }
     v
 }
 

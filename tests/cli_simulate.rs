@@ -5,10 +5,6 @@ mod common;
 use common::cli::{json, run, text};
 
 const MOTION: [&str; 5] = ["kr5_arc", "--from", "start", "--to", "goal"];
-/// A shipped robot whose file switches none of the drive-chain losses on: the simulation does
-/// not model joint friction, inverter, hot-winding or supply losses yet, and the KR 5 arc's
-/// file has all of them, so the energies are compared here.
-const LOSS_FREE: [&str; 5] = ["planar2", "--from", "start", "--to", "goal"];
 
 /// `energy_j` of `simulate` and of `energy` on `motion` at `duration`.
 fn simulated_and_algebraic(motion: [&str; 5], duration: &str) -> (f64, f64, serde_json::Value) {
@@ -39,14 +35,32 @@ fn simulate_json_agrees_with_energy_and_writes_the_trace() {
     let sim = json(&out);
     assert_eq!(sim["method"], "simulate");
     assert_eq!(sim["feasible"], true);
-    // The library test measures 0.02 % on a loss-free arm; the CLI must report the same
-    // physics.
-    let (es, ea, sim2) = simulated_and_algebraic(LOSS_FREE, "1.5");
+    // The library test measures 0.02 % on the KR 5 arc with every loss of its file; the CLI
+    // must report the same physics.
+    let (es, ea, sim2) = simulated_and_algebraic(MOTION, "1.5");
     assert_eq!(sim2["feasible"], true);
     assert!(
         ((es - ea) / ea).abs() < 0.02,
         "simulate {es} J, energy {ea} J"
     );
+    // The comparison splits the difference by part and names both peaks.
+    let c = &sim2["simulation"]["comparison"];
+    assert_eq!(c["energy"]["algebraic_j"].as_f64(), Some(ea));
+    assert_eq!(c["energy"]["simulated_j"].as_f64(), Some(es));
+    for part in ["copper", "joint_friction", "inverter", "supply"] {
+        let p = &c["parts"][part];
+        let (s, a) = (
+            p["simulated_j"].as_f64().unwrap(),
+            p["algebraic_j"].as_f64().unwrap(),
+        );
+        assert!(a > 0.0 && ((s - a) / a).abs() < 0.02, "{part}: {p}");
+    }
+    let peaks = c["peak_current"].as_array().unwrap();
+    assert_eq!(peaks.len(), 6);
+    for (k, d) in peaks.iter().zip(sim2["drives"].as_array().unwrap()) {
+        assert_eq!(k["simulated_peak_current_a"], d["peak_current_a"]);
+        assert!(k["algebraic_peak_i_q_a"].as_f64().unwrap() > 0.0, "{k}");
+    }
     for f in [
         "trace.csv",
         "i_q.svg",
@@ -117,7 +131,7 @@ fn simulate_reports_infeasible_and_bad_input() {
 fn sweep_with_the_simulation_agrees_with_the_algebraic_sweep() {
     let sweep = |method: &str| {
         let mut args = vec!["sweep"];
-        args.extend(LOSS_FREE);
+        args.extend(MOTION);
         args.extend(["--durations", "1.3,2.0", "--json", "--method", method]);
         let out = run(&args);
         assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
@@ -145,4 +159,33 @@ fn sweep_with_the_simulation_agrees_with_the_algebraic_sweep() {
         assert_ne!(es, ea);
         assert_eq!(s["feasible"], true);
     }
+}
+
+/// `--structure paper` runs from the command line (it reports its DC link and closes its
+/// balance), and `--dc-link` reaches the simulation as it reaches the evaluator.
+#[test]
+fn paper_structure_and_dc_link_from_the_command_line() {
+    let mut args = vec!["simulate"];
+    args.extend(["kr5_arc", "--from", "paper_start", "--to", "paper_goal"]);
+    args.extend(["--duration", "1.5", "--json", "--structure", "paper"]);
+    args.extend(["--dc-link", "per_drive"]);
+    let out = run(&args);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let doc = json(&out);
+    let p = &doc["simulation"]["paper"];
+    assert_eq!(p["dc_link"], "per_drive");
+    assert_eq!(doc["dc_link"], "per_drive");
+    let f = |v: &serde_json::Value| v.as_f64().unwrap();
+    // Supply input through the supply efficiency = rectifier output + supply loss.
+    assert!((f(&doc["energy_j"]) - f(&p["rectifier_j"]) - f(&doc["supply_j"])).abs() < 1e-9);
+    // No feed-forward: a few percent from the evaluator (docs/simulation.md), not 2x.
+    let pct = f(&doc["simulation"]["comparison"]["energy_difference_pct"]);
+    assert!(pct.abs() < 10.0, "{pct} %");
+    let mut args = vec!["simulate"];
+    args.extend(MOTION);
+    args.extend(["--duration", "1.5", "--json", "--dc-link", "per_drive"]);
+    let doc = json(&run(&args));
+    assert_eq!(doc["dc_link"], "per_drive");
+    let c = &doc["simulation"]["comparison"];
+    assert!(f(&c["energy_difference_pct"]).abs() < 2.0, "{c}");
 }

@@ -1,6 +1,6 @@
 //! With good tracking, the full simulation's energy agrees with the algebraic evaluator's
-//! (paper Eq. 18 with `i_d = 0` and `di_q/dt` neglected) on the loss-free KR 5 arc's default
-//! motion at every duration of the paper's Table 1.
+//! (paper Eq. 18 with `i_d = 0` and `di_q/dt` neglected) on the shipped KR 5 arc's default
+//! motion, every loss of its file on, at every duration of the paper's Table 1.
 //!
 //! The differences are small and explained: the simulation also pays the change of magnetic
 //! energy `3/4 Lq (i_q(T)^2 - i_q(0)^2)` of the motors (the algebraic evaluator neglects
@@ -23,12 +23,11 @@ use robot_energy::trajectory::{Profile, Trajectory};
     ignore = "long simulation: run with `cargo test --release --test simulate_vs_algebraic`"
 )]
 fn simulated_energy_matches_the_algebraic_evaluator_kr5() {
-    // The KR 5 arc as first shipped (tests/baseline/kr5_arc_lossless.yaml: the shipped file's
-    // kinematics, inertias and motors without the drive-chain losses, which the simulation
-    // does not model yet).
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/baseline/kr5_arc_lossless.yaml");
-    let robot = robot_spec::load(&path).expect("the frozen KR 5 arc file loads");
+    // The shipped KR 5 arc: joint friction, gear efficiencies, hot windings, inverters and a
+    // lossy supply, all of which the simulation models.
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("generated/robots/kr5_arc.yaml");
+    let robot = robot_spec::load(&path).expect("the shipped KR 5 arc file loads");
     let a = robot.pose("start").unwrap().q.clone();
     let b = robot.pose("goal").unwrap().q.clone();
     let numeric = robot_spec::numeric::NumericModel::new(robot);

@@ -192,6 +192,42 @@ pub fn run(args: Args) -> Result<(), CliError> {
             num(diff),
             num(rel)
         ));
+        if let Some(c) = &r.comparison {
+            let p = &c.parts;
+            s.push_str(&format!(
+                "  simulated - algebraic by part: copper {} J, motor friction and gear {} J, joint \
+                 friction {} J, inverter {} J, supply {} J, chopper {} J, mechanical {} J, rotor \
+                 {} J, magnetic {} J; rest {} J\n",
+                num(p.copper.difference_j),
+                num(p.friction.difference_j),
+                num(p.joint_friction.difference_j),
+                num(p.inverter.difference_j),
+                num(p.supply.difference_j),
+                num(p.chopper.difference_j),
+                num(p.mechanical.difference_j),
+                num(p.rotor.difference_j),
+                num(p.magnetic.difference_j),
+                num(c.rest_j),
+            ));
+            let peaks: Vec<String> = c
+                .peak_current
+                .iter()
+                .map(|k| {
+                    format!(
+                        "{} {} / {} A ({} %)",
+                        names[k.joint - 1],
+                        num(k.simulated_peak_current_a),
+                        num(k.algebraic_peak_i_q_a),
+                        num(k.difference_pct)
+                    )
+                })
+                .collect();
+            s.push_str(&format!(
+                "  peak current, simulated sqrt(i_d^2 + i_q^2) with transients / algebraic |i_q| \
+                 with ideal tracking: {}\n",
+                peaks.join(", ")
+            ));
+        }
         if let Some(p) = &r.paper {
             s.push_str(&format!(
                 "  paper structure ({} DC link, {} rectifier; speed / current loops sampled at {} / \

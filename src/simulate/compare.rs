@@ -11,9 +11,11 @@
 //! motion with ideal tracking and `i_d = 0`; the simulation's the largest current amplitude
 //! `sqrt(i_d^2 + i_q^2)` its drive carried, controller transients included.
 
-use crate::energy::EnergyReport;
+use robot_core::{Payload, RobotDynamics};
 
-use super::SimResult;
+use crate::energy::{EnergyOptions, EnergyReport, Regen};
+
+use super::{Reference, SimResult};
 
 /// One part of the energy from both sides, J.
 #[derive(Clone, Copy, Debug, PartialEq, Default, serde::Serialize)]
@@ -147,4 +149,24 @@ pub fn compare(sim: &SimResult, alg: &EnergyReport) -> Comparison {
             })
             .collect(),
     }
+}
+
+/// [`compare`] with the evaluator's report on `reference` when it is a trajectory (the
+/// simulation's `regen` and `payload`, the model's cabinet); `None` otherwise or when the
+/// evaluator fails (the simulation's own result stands).
+pub(crate) fn against_evaluator<M: RobotDynamics + ?Sized>(
+    model: &M,
+    reference: &dyn Reference,
+    regen: Regen,
+    payload: &Payload,
+    sim: &SimResult,
+) -> Option<Comparison> {
+    let tr = reference.trajectory()?;
+    let opts = EnergyOptions {
+        regen,
+        payload: Some(*payload),
+        ..EnergyOptions::default()
+    };
+    let alg = crate::energy::energy(model, tr, &opts).ok()?;
+    Some(compare(sim, &alg))
 }

@@ -135,6 +135,11 @@ pub trait Reference {
     /// Position, speed and acceleration of the reference at time `t` (rad, rad/s, rad/s^2);
     /// past the end it holds the final pose.
     fn sample(&self, t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]);
+    /// The reference as a [`Trajectory`], when it is one: the simulation then compares itself
+    /// with the algebraic evaluator on it ([`SimResult::comparison`]).
+    fn trajectory(&self) -> Option<&Trajectory> {
+        None
+    }
 }
 
 impl Reference for Trajectory {
@@ -146,6 +151,9 @@ impl Reference for Trajectory {
     }
     fn sample(&self, t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) {
         self.eval(t, q, qd, qdd)
+    }
+    fn trajectory(&self) -> Option<&Trajectory> {
+        Some(self)
     }
 }
 
@@ -472,6 +480,10 @@ pub struct SimResult {
     pub trace: Trace,
     /// What the paper-structure simulation adds (`None` for the feed-forward structure).
     pub paper: Option<PaperSummary>,
+    /// The algebraic evaluator on the same motion, with the simulation's regeneration policy,
+    /// payload and the model's cabinet, and the difference split by part ([`compare`]); `None`
+    /// when the reference is not a [`Trajectory`] or the evaluator failed.
+    pub comparison: Option<Comparison>,
 }
 
 impl SimResult {
@@ -1216,7 +1228,7 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
                 evaluations: 4 * self.steps + 1,
             },
         );
-        Ok(SimResult {
+        let mut result = SimResult {
             duration_s: self.duration,
             step_s: self.h,
             steps: self.steps,
@@ -1231,7 +1243,18 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
             gains: self.gains,
             trace: self.trace,
             paper: None,
-        })
+            comparison: None,
+        };
+        if let Command::Track(reference) = &self.command {
+            result.comparison = compare::against_evaluator(
+                self.model,
+                *reference,
+                self.regen,
+                &self.payload,
+                &result,
+            );
+        }
+        Ok(result)
     }
 
     /// The limits the simulated motion hit (see [`SimResult::violations`]).

@@ -678,7 +678,7 @@ pub fn simulate_paper<M: RobotDynamics + ?Sized>(
             evaluations: 4 * periods * paper.substeps,
         },
     );
-    Ok(SimResult {
+    let mut result = SimResult {
         duration_s: duration,
         step_s: h,
         steps: periods * paper.substeps,
@@ -709,7 +709,11 @@ pub fn simulate_paper<M: RobotDynamics + ?Sized>(
             link_voltage_max_v: u_max,
             final_tracking_error,
         }),
-    })
+        comparison: None,
+    };
+    result.comparison =
+        super::compare::against_evaluator(model, reference, regen, &payload, &result);
+    Ok(result)
 }
 
 #[allow(clippy::too_many_arguments)]
