@@ -2,7 +2,7 @@
 //! speeds, accelerations and measured torques, currents or electrical power
 //! (docs/recorded-format.md).
 //!
-//! [`load`] reads and checks a CSV log ([`csv`]), fills the speeds and accelerations the log
+//! [`load`] reads and checks a CSV log (module `csv`), fills the speeds and accelerations the log
 //! lacks with a smoothing differentiator ([`smooth`]), and gives a [`RecordedMotion`];
 //! [`energy::evaluate`] computes its energy with the same drive and loss model as the
 //! evaluator of planned motions ([`crate::drive`]) and compares it with the measured columns.
