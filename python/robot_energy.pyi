@@ -206,12 +206,65 @@ class SimulationResult:
     def to_dict(self) -> Dict[str, Any]:
         """The command line's `simulate --json` document (files empty)."""
 
+class RecordedResult:
+    """The energy of a recorded motion (`Robot.energy_recorded`)."""
+
+    @property
+    def report(self) -> EnergyResult: ...
+    @property
+    def energy_j(self) -> float:
+        """The drives' input energy, J."""
+    @property
+    def t(self) -> FloatArray:
+        """Sample times, s."""
+    @property
+    def power_w(self) -> FloatArray:
+        """The model's electrical power per sample (with the auxiliary power), W."""
+    @property
+    def tcp_speed_mps(self) -> FloatArray:
+        """Tool centre point speed per sample, m/s."""
+    @property
+    def comparison(self) -> Dict[str, Any]:
+        """Measured against modelled (torque, current, power; None where not logged)."""
+    def to_dict(self) -> Dict[str, Any]:
+        """The command line's `energy --trajectory FILE --json` document."""
+
+class ProgramResult:
+    """A cell program's study (`run_program`)."""
+
+    @property
+    def fastest_cycle_s(self) -> float: ...
+    @property
+    def fastest_total_j(self) -> float: ...
+    @property
+    def optimized_total_j(self) -> Optional[float]: ...
+    @property
+    def saving_j(self) -> Optional[float]: ...
+    @property
+    def pareto(self) -> List[Tuple[float, float]]:
+        """(cycle time s, total energy J) from the fastest cycle on."""
+    def to_dict(self) -> Dict[str, Any]:
+        """The command line's `program --json` document."""
+
+def run_program(
+    file: Union[str, os.PathLike[str]], *, pareto_points: int = 20
+) -> ProgramResult:
+    """The command line's `program`: fastest timing, energy-optimal timing at the program's
+    cycle time, Pareto front (docs/program-format.md)."""
+
 class Robot:
     """A robot description and its model (generated code or the numeric reference model)."""
 
     @staticmethod
-    def load(robot: Union[str, os.PathLike[str]]) -> Robot:
-        """A shipped robot's name (generated code) or a YAML path (numeric model)."""
+    def load(
+        robot: Union[str, os.PathLike[str]],
+        *,
+        tip: Optional[str] = None,
+        off_chain: Optional[str] = None,
+    ) -> Robot:
+        """A shipped robot's name (generated code), a YAML path or a `.urdf` path (numeric
+        model). tip, off_chain ('refuse' or 'merge'): for a URDF, the chain's end link and
+        what to do with movable joints off the chain."""
     @staticmethod
     def shipped() -> List[str]: ...
     @property
@@ -311,3 +364,13 @@ class Robot:
     ) -> SimulationResult:
         """The command line's `simulate` (feed-forward structure): step in s, pwm_hz in Hz,
         decimate keeps every k-th step in the traces."""
+    def energy_recorded(
+        self,
+        log: Union[str, os.PathLike[str]],
+        *,
+        window: int = 21,
+        regen: Union[str, float, None] = None,
+        dc_link: Optional[str] = None,
+        payload: Optional[float] = None,
+    ) -> RecordedResult:
+        """The command line's `energy --trajectory log.csv` (docs/recorded-format.md)."""

@@ -7,6 +7,11 @@
 use serde_json::{Value, json};
 
 use crate::energy::EnergyReport;
+use crate::program::cell::{CellReport, MoveReport};
+use crate::program::study::Study;
+use crate::program::{Certificate, Program};
+use crate::recorded::RecordedMotion;
+use crate::recorded::energy::{Comparison, RecordedEnergy, SignalComparison};
 use crate::simulate::SimResult;
 use crate::sweep::{Optimum, SweepPoint};
 
@@ -149,4 +154,140 @@ pub fn relative_difference_pct(diff: f64, reference: f64) -> f64 {
     } else {
         0.0
     }
+}
+
+/// The document of `robot-energy program --json` (docs/cli-json.md).
+pub fn program_json(p: &Program, study: &Study) -> Value {
+    let mut optimized = Value::Null;
+    if let Some(o) = &study.optimized {
+        optimized = cell_report_json(&o.report);
+        optimized["certificate"] = certificate_json(&o.certificate);
+    }
+    let (saving_j, saving_percent) = match study.saving() {
+        Some((a, b)) => (json!(a), json!(b)),
+        None => (Value::Null, Value::Null),
+    };
+    json!({
+        "program": p.file,
+        "cycle_time_s": p.cycle_time,
+        "min_cycle_time_s": study.fastest_cycle,
+        "regen": p.regen.label(),
+        "robots": p.robots.iter().zip(&study.kinds).map(|(r, k)| json!({
+            "name": r.name,
+            "robot": r.robot.name,
+            "model": k,
+            "auxiliary_power_w": r.robot.cabinet.auxiliary_power,
+        })).collect::<Vec<_>>(),
+        "fastest": cell_report_json(&study.fastest),
+        "optimized": optimized,
+        "saving_j": saving_j,
+        "saving_percent": saving_percent,
+        "pareto": study.pareto.iter().map(|q| json!({
+            "cycle_time_s": q.cycle_time_s,
+            "energy_j": q.energy_j,
+            "total_j": q.total_j,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+fn moves_json(ms: &[MoveReport]) -> Value {
+    Value::Array(
+        ms.iter()
+            .map(|m| {
+                json!({
+                    "robot": m.robot,
+                    "index": m.index,
+                    "kind": if m.dwell { "dwell" } else { "move" },
+                    "start_s": m.start_s,
+                    "duration_s": m.duration_s,
+                    "accel_fraction": m.accel_fraction,
+                    "energy_j": m.energy_j,
+                    "min_duration_s": m.min_duration_s,
+                    "fixed": m.fixed,
+                })
+            })
+            .collect(),
+    )
+}
+
+/// One timing of a cell: its energy, moves and waits.
+pub fn cell_report_json(r: &CellReport) -> Value {
+    json!({
+        "cycle_time_s": r.cycle_time_s,
+        "energy_j": r.energy_j,
+        "auxiliary_j": r.auxiliary_j,
+        "total_j": r.total_j,
+        "moves": moves_json(&r.moves),
+        "waits": r.waits.iter().map(|w| json!({
+            "robot": w.robot,
+            "after": w.after,
+            "start_s": w.start_s,
+            "duration_s": w.duration_s,
+            "energy_j": w.energy_j,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+fn certificate_json(c: &Certificate) -> Value {
+    json!({
+        "lower_bound_j": c.lower_bound_j,
+        "upper_bound_j": c.upper_bound_j,
+        "gap_j": c.gap_j,
+        "relative_gap": c.relative_gap,
+        "lp_primal_residual": c.lp_primal_residual,
+        "lp_dual_residual": c.lp_dual_residual,
+        "lp_duality_gap_j": c.lp_duality_gap_j,
+        "rounds": c.rounds,
+        "cuts": c.cuts,
+        "nonconvex_moves": c.nonconvex_moves,
+    })
+}
+
+/// The document of `energy --trajectory FILE --json` without the robot and model tags: the
+/// energy report of the recorded motion `r` read from `file`, how the log was read, and the
+/// comparison with its measured columns.
+pub fn recorded_json(r: &RecordedEnergy, motion: &RecordedMotion, file: &str) -> Value {
+    let mut doc = energy_json(&r.report);
+    doc["profile"] = json!("recorded");
+    doc["trajectory"] = json!({
+        "file": file,
+        "samples": motion.len(),
+        "window": motion.window,
+        "integration": "trapezoid",
+        "qd_source": motion.qd_source.iter().map(|d| d.name()).collect::<Vec<_>>(),
+        "qdd_source": motion.qdd_source.iter().map(|d| d.name()).collect::<Vec<_>>(),
+        "ignored_columns": motion.log.ignored,
+    });
+    doc["comparison"] = comparison_json(&r.comparison);
+    doc
+}
+
+fn signal_json(s: &Option<SignalComparison>, unit: &str) -> Value {
+    match s {
+        None => Value::Null,
+        Some(s) => json!({
+            format!("rmse_{unit}"): s.rmse,
+            "joints": s.joints.iter().map(|(j, e, rms)| json!({
+                "joint": j + 1,
+                format!("rmse_{unit}"): e,
+                format!("measured_rms_{unit}"): rms,
+            })).collect::<Vec<_>>(),
+        }),
+    }
+}
+
+/// The `comparison` object: the log's measured columns against the model.
+pub fn comparison_json(c: &Comparison) -> Value {
+    json!({
+        "torque": signal_json(&c.torque, "nm"),
+        "current": signal_json(&c.current, "a"),
+        "power": c.power.as_ref().map(|p| json!({
+            "rmse_w": p.rmse_w,
+            "measured_j": p.measured_j,
+            "modelled_j": p.modelled_j,
+            "difference_j": p.difference_j,
+            "relative_difference": p.relative_difference,
+        })),
+        "notes": c.notes,
+    })
 }

@@ -4,7 +4,8 @@
 //! through the same registry as the command line, or the numeric reference model of a file);
 //! its dynamics take and return numpy arrays, single states or `(N, n)` batches looped in
 //! Rust without the GIL; `energy`, `sweep` and `simulate` are the command line's commands,
-//! with the same numbers and key names (`to_dict()` is the command's `--json`). Errors are
+//! with the same numbers and key names (`to_dict()` is the command's `--json`);
+//! `Robot.energy_recorded` evaluates a logged motion and `run_program` a cell's program. Errors are
 //! Python exceptions with the command line's messages (python/robot_energy.pyi lists them).
 
 use pyo3::prelude::*;
@@ -12,6 +13,8 @@ use pyo3::prelude::*;
 mod arrays;
 mod errors;
 mod motion;
+mod program;
+mod recorded;
 mod report;
 mod robot;
 mod simulation;
@@ -29,6 +32,9 @@ fn robot_energy_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<report::Optimum>()?;
     m.add_class::<report::SweepResult>()?;
     m.add_class::<simulation::SimulationResult>()?;
+    m.add_class::<recorded::RecordedResult>()?;
+    m.add_class::<program::ProgramResult>()?;
+    m.add_function(wrap_pyfunction!(program::run_program, m)?)?;
     m.add(
         "RobotEnergyError",
         py.get_type::<errors::RobotEnergyError>(),

@@ -145,6 +145,21 @@ fn dc_link(v: Option<&str>) -> PyResult<Option<DcLink>> {
     }
 }
 
+/// The energy options of a call: regeneration policy, DC link and payload as given.
+pub fn energy_options(
+    robot: &Robot,
+    regen_arg: Option<&Bound<'_, PyAny>>,
+    dc_link_arg: Option<&str>,
+    payload: Option<f64>,
+) -> PyResult<EnergyOptions> {
+    Ok(EnergyOptions {
+        regen: regen(regen_arg)?,
+        payload: Some(robot.payload(payload)?),
+        dc_link: dc_link(dc_link_arg)?,
+        ..Default::default()
+    })
+}
+
 impl Session {
     /// The session of `args` on `robot`.
     pub fn new(robot: &Robot, args: &MotionArgs<'_, '_>) -> PyResult<Session> {
@@ -159,12 +174,7 @@ impl Session {
         } else {
             Motion::through(w, profile)
         };
-        let opts = EnergyOptions {
-            regen: regen(args.regen)?,
-            payload: Some(robot.payload(args.payload)?),
-            dc_link: dc_link(args.dc_link)?,
-            ..Default::default()
-        };
+        let opts = energy_options(robot, args.regen, args.dc_link, args.payload)?;
         Ok(Session {
             profile,
             motion,

@@ -45,7 +45,7 @@ fn looks_like_path(arg: &str) -> bool {
         || arg.contains(std::path::MAIN_SEPARATOR)
         || Path::new(arg)
             .extension()
-            .is_some_and(|e| e == "yaml" || e == "yml")
+            .is_some_and(|e| e == "yaml" || e == "yml" || e.eq_ignore_ascii_case("urdf"))
 }
 
 /// A robot: its validated description and its model.
@@ -62,7 +62,31 @@ pub struct Robot {
 
 impl Robot {
     /// Resolves a shipped robot's name or a path, as the command line's `<robot>` argument.
-    pub fn resolve(py: Python<'_>, arg: &str, is_path: bool) -> PyResult<Robot> {
+    pub fn resolve(
+        py: Python<'_>,
+        arg: &str,
+        is_path: bool,
+        urdf: &robot_spec::urdf::UrdfOptions,
+    ) -> PyResult<Robot> {
+        let path = Path::new(arg);
+        if robot_spec::urdf::is_urdf_path(path) {
+            if path.exists() {
+                energy::caps::check_input_file(path, "robot description", u64::MAX, None)
+                    .map_err(errors::input)?;
+            }
+            let u = robot_spec::urdf::load(path, urdf).map_err(|e| errors::spec(py, &e))?;
+            return Ok(Robot {
+                model: Model::Numeric(Box::new(NumericModel::new(u.robot.clone()))),
+                robot: u.robot,
+                source: arg.to_owned(),
+            });
+        }
+        if urdf != &robot_spec::urdf::UrdfOptions::default() {
+            return Err(errors::input(format!(
+                "tip and off_chain apply to a URDF robot, and `{}` is not a `.urdf` file",
+                arg.escape_debug()
+            )));
+        }
         let shipped: Option<&'static Shipped> = if is_path || looks_like_path(arg) {
             None
         } else {
@@ -77,7 +101,6 @@ impl Robot {
                 source,
             });
         }
-        let path = Path::new(arg);
         if is_path || looks_like_path(arg) || path.exists() {
             if path.exists() {
                 // Only regular files: a FIFO without a writer would block forever.
@@ -256,13 +279,24 @@ impl JointLimits {
 #[pymethods]
 impl Robot {
     /// Loads a robot: a shipped robot's name (`"kr5_arc"`, `"panda"`, `"planar2"`; generated
-    /// closed-form code) or the path to a YAML description (str or os.PathLike; the numeric
+    /// closed-form code), the path to a YAML description, or the path to a URDF file
+    /// (`.urdf`: the arm's dynamics, no drives) (str or os.PathLike; files use the numeric
     /// reference model). A name wins over a file of the same name in the working directory
-    /// unless the argument looks like a path (contains `/` or ends in `.yaml`/`.yml`).
+    /// unless the argument looks like a path (contains `/` or ends in `.yaml`/`.yml`/`.urdf`).
+    ///
+    /// tip (URDF only): the tip link, the end of the chain (default: the single leaf).
+    /// off_chain (URDF only): "refuse" (default) a file with movable joints off the chain, or
+    /// "merge": lock them at 0 and merge their links as fixed bodies (a gripper's fingers).
     ///
     /// Raises SpecError (a description with errors, located), InputError (unknown name).
     #[staticmethod]
-    fn load(py: Python<'_>, robot: &Bound<'_, PyAny>) -> PyResult<Robot> {
+    #[pyo3(signature = (robot, *, tip=None, off_chain=None))]
+    fn load(
+        py: Python<'_>,
+        robot: &Bound<'_, PyAny>,
+        tip: Option<String>,
+        off_chain: Option<&str>,
+    ) -> PyResult<Robot> {
         let (text, is_path) = match robot.extract::<String>() {
             Ok(s) => (s, false),
             Err(_) => {
@@ -275,7 +309,17 @@ impl Robot {
                 (p.extract::<String>()?, true)
             }
         };
-        guard(|| Robot::resolve(py, &text, is_path))
+        let off_chain = match off_chain {
+            None => robot_spec::urdf::OffChain::default(),
+            Some(s) => robot_spec::urdf::OffChain::parse(s).ok_or_else(|| {
+                errors::input(format!(
+                    "off_chain: `{}` is not a valid value\n  = help: valid values: refuse, merge",
+                    s.escape_debug()
+                ))
+            })?,
+        };
+        let urdf = robot_spec::urdf::UrdfOptions { tip, off_chain };
+        guard(|| Robot::resolve(py, &text, is_path, &urdf))
     }
 
     /// Names of the shipped robots (generated code).
@@ -552,6 +596,40 @@ impl Robot {
         let t = crate::motion::duration(duration, "duration")?;
         let report = guard(|| py.detach(|| s.point(self, t)))?;
         Ok(crate::report::EnergyResult::new(report, self, &s))
+    }
+
+    /// Energy of a recorded motion: the command line's `energy --trajectory log.csv`
+    /// (docs/recorded-format.md: column `t` in s, `q_<joint>` in rad, optional measured
+    /// `tau_<joint>`, `iq_<joint>`, `power_w`), with the model's power trace and its
+    /// comparison with the measured columns (`to_dict()` is the command's `--json`).
+    ///
+    /// log: path of the CSV file. window: samples of the Savitzky-Golay differentiator (odd,
+    /// default 21). regen, dc_link, payload as for `energy`.
+    ///
+    /// Raises InputError with the file, line and column for a bad log.
+    #[pyo3(signature = (log, *, window=21, regen=None, dc_link=None, payload=None))]
+    fn energy_recorded(
+        &self,
+        py: Python<'_>,
+        log: &Bound<'_, PyAny>,
+        window: usize,
+        regen: Option<&Bound<'_, PyAny>>,
+        dc_link: Option<&str>,
+        payload: Option<f64>,
+    ) -> PyResult<crate::recorded::RecordedResult> {
+        let path: String = py
+            .import("os")?
+            .call_method1("fspath", (log,))
+            .and_then(|p| p.extract())
+            .map_err(|_| {
+                pyo3::exceptions::PyTypeError::new_err(
+                    "energy_recorded: expected the path of a CSV log (str or os.PathLike)",
+                )
+            })?;
+        energy::recorded::smooth::check_window(window)
+            .map_err(|e| errors::input(format!("window: {e}")))?;
+        let opts = crate::motion::energy_options(self, regen, dc_link, payload)?;
+        crate::recorded::run(py, self, &path, window, opts)
     }
 
     /// Energy against duration (the paper's Table 1 and Fig. 9) and the energy-optimal

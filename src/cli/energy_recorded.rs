@@ -5,13 +5,13 @@ use std::path::Path;
 
 use serde_json::{Value, json};
 
-use robot_energy::recorded::energy::{Comparison, RecordedEnergy, SignalComparison};
+use robot_energy::recorded::energy::{Comparison, RecordedEnergy};
 use robot_energy::recorded::{self, RecordedMotion, RecordedOptions};
 
 use super::energy::Args;
 use super::motion_arg::Model;
 use super::plot::{Curve, Panel};
-use super::report::{energy_json, energy_text};
+use super::report::energy_text;
 use super::{CliError, csv_num, num, robot_arg};
 
 /// Runs `energy --trajectory`.
@@ -49,20 +49,9 @@ pub fn run(args: &Args, path: &Path) -> Result<(), CliError> {
     }
     let shown = path.display().to_string();
     if args.json {
-        let mut doc = energy_json(&r.report);
+        let mut doc = robot_energy::report::recorded_json(&r, &motion, &shown);
         doc["robot"] = json!(m.name());
         doc["model"] = json!(model.kind());
-        doc["profile"] = json!("recorded");
-        doc["trajectory"] = json!({
-            "file": shown,
-            "samples": motion.len(),
-            "window": motion.window,
-            "integration": "trapezoid",
-            "qd_source": motion.qd_source.iter().map(|d| d.name()).collect::<Vec<_>>(),
-            "qdd_source": motion.qdd_source.iter().map(|d| d.name()).collect::<Vec<_>>(),
-            "ignored_columns": motion.log.ignored,
-        });
-        doc["comparison"] = comparison_json(&r.comparison);
         super::print(&super::json_text(&doc))?;
     } else {
         let mut s = format!(
@@ -86,35 +75,6 @@ pub fn run(args: &Args, path: &Path) -> Result<(), CliError> {
             args.json,
         ))
     }
-}
-
-fn signal_json(s: &Option<SignalComparison>, unit: &str) -> Value {
-    match s {
-        None => Value::Null,
-        Some(s) => json!({
-            format!("rmse_{unit}"): s.rmse,
-            "joints": s.joints.iter().map(|(j, e, rms)| json!({
-                "joint": j + 1,
-                format!("rmse_{unit}"): e,
-                format!("measured_rms_{unit}"): rms,
-            })).collect::<Vec<_>>(),
-        }),
-    }
-}
-
-fn comparison_json(c: &Comparison) -> Value {
-    json!({
-        "torque": signal_json(&c.torque, "nm"),
-        "current": signal_json(&c.current, "a"),
-        "power": c.power.as_ref().map(|p| json!({
-            "rmse_w": p.rmse_w,
-            "measured_j": p.measured_j,
-            "modelled_j": p.modelled_j,
-            "difference_j": p.difference_j,
-            "relative_difference": p.relative_difference,
-        })),
-        "notes": c.notes,
-    })
 }
 
 fn comparison_text(c: &Comparison, names: &[String]) -> String {

@@ -7,11 +7,10 @@ use std::path::PathBuf;
 use plotters::prelude::*;
 use serde_json::{Value, json};
 
-use robot_energy::RobotDynamics;
 use robot_energy::output::OutputSet;
-use robot_energy::program::cell::{CellReport, MoveReport};
-use robot_energy::program::optimize::Optimizer;
-use robot_energy::program::{Cell, CellError, Certificate, Optimized, ParetoPoint, Program};
+use robot_energy::program::cell::CellReport;
+use robot_energy::program::study::{PARETO_POINTS, Study, study};
+use robot_energy::program::{CellError, Program};
 
 use super::CliError;
 
@@ -46,50 +45,17 @@ fn cell_error(e: CellError) -> CliError {
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<(), CliError> {
-    if !(2..=200).contains(&args.pareto_points) {
+    if !PARETO_POINTS.contains(&args.pareto_points) {
         return Err(CliError::Input(format!(
             "error: --pareto-points must be in 2..=200, got {}",
             args.pareto_points
         )));
     }
     let program = robot_energy::program::load(&args.file)?;
-    let handles = program.models();
-    let models: Vec<&dyn RobotDynamics> = handles.iter().map(|h| h.get()).collect();
-    let mut cell = Cell::new(&program, &models).map_err(cell_error)?;
-    let fastest_cycle = cell.fastest_timing(None).map_err(cell_error)?.cycle_time;
-    if let Some(c) = program.cycle_time
-        && c < fastest_cycle
-    {
-        return Err(CliError::Failed(format!(
-            "error: infeasible: the cycle time {c} s is shorter than the fastest cycle \
-             {fastest_cycle:.4} s by {:.4} s (every move at its shortest feasible duration)",
-            fastest_cycle - c
-        )));
-    }
-    let fastest_timing = cell
-        .fastest_timing(program.cycle_time)
-        .map_err(cell_error)?;
-    let fastest = cell.evaluate(&fastest_timing).map_err(cell_error)?;
-    let mut opt = Optimizer::new(&mut cell).map_err(cell_error)?;
-    let optimized = match program.cycle_time {
-        Some(c) => Some(opt.optimize(c).map_err(cell_error)?),
-        None => None,
-    };
-    let c_max = program
-        .cycle_time
-        .unwrap_or(0.0)
-        .max(PARETO_SPAN * fastest_cycle);
-    let pareto = opt.pareto(args.pareto_points, c_max).map_err(cell_error)?;
-    let aux_w = opt.cell().auxiliary_power();
+    let study = study(&program, args.pareto_points).map_err(cell_error)?;
     let out = Outcome {
         program: &program,
-        kinds: handles.iter().map(|h| h.kind()).collect(),
-        fastest_cycle,
-        fastest,
-        optimized,
-        pareto,
-        aux_w,
-        c_max,
+        study,
     };
     if let Some(dir) = &args.out {
         // Staged, and renamed into place only when every plot is drawn: a failure leaves an
@@ -110,113 +76,22 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
 }
 
-/// The Pareto front spans the fastest cycle to where the drive energy stops falling, at most
-/// this many times the fastest cycle (or the line's cycle time if longer).
-const PARETO_SPAN: f64 = 3.0;
-
+/// A program and its study.
 struct Outcome<'p> {
     program: &'p Program,
-    kinds: Vec<&'static str>,
-    fastest_cycle: f64,
-    fastest: CellReport,
-    optimized: Option<Optimized>,
-    pareto: Vec<ParetoPoint>,
-    aux_w: f64,
-    c_max: f64,
+    study: Study,
 }
 
-fn moves_json(ms: &[MoveReport]) -> Value {
-    Value::Array(
-        ms.iter()
-            .map(|m| {
-                json!({
-                    "robot": m.robot,
-                    "index": m.index,
-                    "kind": if m.dwell { "dwell" } else { "move" },
-                    "start_s": m.start_s,
-                    "duration_s": m.duration_s,
-                    "accel_fraction": m.accel_fraction,
-                    "energy_j": m.energy_j,
-                    "min_duration_s": m.min_duration_s,
-                    "fixed": m.fixed,
-                })
-            })
-            .collect(),
-    )
-}
-
-fn report_json(r: &CellReport) -> Value {
-    json!({
-        "cycle_time_s": r.cycle_time_s,
-        "energy_j": r.energy_j,
-        "auxiliary_j": r.auxiliary_j,
-        "total_j": r.total_j,
-        "moves": moves_json(&r.moves),
-        "waits": r.waits.iter().map(|w| json!({
-            "robot": w.robot,
-            "after": w.after,
-            "start_s": w.start_s,
-            "duration_s": w.duration_s,
-            "energy_j": w.energy_j,
-        })).collect::<Vec<_>>(),
-    })
-}
-
-fn certificate_json(c: &Certificate) -> Value {
-    json!({
-        "lower_bound_j": c.lower_bound_j,
-        "upper_bound_j": c.upper_bound_j,
-        "gap_j": c.gap_j,
-        "relative_gap": c.relative_gap,
-        "lp_primal_residual": c.lp_primal_residual,
-        "lp_dual_residual": c.lp_dual_residual,
-        "lp_duality_gap_j": c.lp_duality_gap_j,
-        "rounds": c.rounds,
-        "cuts": c.cuts,
-        "nonconvex_moves": c.nonconvex_moves,
-    })
+impl core::ops::Deref for Outcome<'_> {
+    type Target = Study;
+    fn deref(&self) -> &Study {
+        &self.study
+    }
 }
 
 impl Outcome<'_> {
-    fn saving(&self) -> Option<(f64, f64)> {
-        self.optimized.as_ref().map(|o| {
-            let s = self.fastest.total_j - o.report.total_j;
-            (s, 100.0 * s / self.fastest.total_j)
-        })
-    }
-
     fn json(&self) -> Value {
-        let p = self.program;
-        let mut optimized = Value::Null;
-        if let Some(o) = &self.optimized {
-            optimized = report_json(&o.report);
-            optimized["certificate"] = certificate_json(&o.certificate);
-        }
-        let (saving_j, saving_percent) = match self.saving() {
-            Some((a, b)) => (json!(a), json!(b)),
-            None => (Value::Null, Value::Null),
-        };
-        json!({
-            "program": p.file,
-            "cycle_time_s": p.cycle_time,
-            "min_cycle_time_s": self.fastest_cycle,
-            "regen": p.regen.label(),
-            "robots": p.robots.iter().zip(&self.kinds).map(|(r, k)| json!({
-                "name": r.name,
-                "robot": r.robot.name,
-                "model": k,
-                "auxiliary_power_w": r.robot.cabinet.auxiliary_power,
-            })).collect::<Vec<_>>(),
-            "fastest": report_json(&self.fastest),
-            "optimized": optimized,
-            "saving_j": saving_j,
-            "saving_percent": saving_percent,
-            "pareto": self.pareto.iter().map(|q| json!({
-                "cycle_time_s": q.cycle_time_s,
-                "energy_j": q.energy_j,
-                "total_j": q.total_j,
-            })).collect::<Vec<_>>(),
-        })
+        robot_energy::report::program_json(self.program, &self.study)
     }
 
     fn text(&self) -> String {
@@ -311,12 +186,12 @@ impl Outcome<'_> {
         s.push_str(&format!(
             "\nPareto front (least drive energy against cycle time, to {} s{}; auxiliary {} W):\n{}",
             num(end),
-            if end >= self.c_max * (1.0 - 1e-9) && self.pareto.len() > 1 {
+            if end >= self.pareto_limit_s * (1.0 - 1e-9) && self.pareto.len() > 1 {
                 ", the span's end: the energy still falls"
             } else {
                 ", where the drive energy stops falling"
             },
-            num(self.aux_w),
+            num(self.auxiliary_w),
             table(&["cycle [s]", "drives [J]", "total [J]"], &rows)
         ));
         s

@@ -20,6 +20,7 @@
 pub mod cell;
 pub mod optimize;
 pub mod parse;
+pub mod study;
 pub mod yaml;
 
 pub use cell::{Cell, CellError, CellReport, MoveReport, Timing};
