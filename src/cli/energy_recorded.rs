@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use serde_json::{Value, json};
+use serde_json::json;
 
 use robot_energy::recorded::energy::{Comparison, RecordedEnergy};
 use robot_energy::recorded::{self, RecordedMotion, RecordedOptions};

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use plotters::prelude::*;
-use serde_json::{Value, json};
+use serde_json::Value;
 
 use robot_energy::output::OutputSet;
 use robot_energy::program::cell::CellReport;
