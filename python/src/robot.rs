@@ -124,7 +124,7 @@ impl Robot {
             .map(|n| format!("did you mean `{n}`? "))
             .unwrap_or_default();
         Err(errors::input(format!(
-            "unknown robot `{}`: not a shipped robot and no such file\n  = help: {suggestion}shipped robots: {list}; or give the path to a YAML description",
+            "unknown robot `{}`: not a shipped robot and no such file\n  = help: {suggestion}shipped robots: {list}; or give the path to a YAML description or a URDF",
             arg.escape_debug()
         )))
     }
