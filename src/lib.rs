@@ -32,6 +32,7 @@ pub mod caps;
 pub mod drive;
 pub mod energy;
 pub mod finite;
+pub mod identify;
 pub mod optimize;
 pub mod program;
 pub mod quadrature;

@@ -39,6 +39,8 @@ commands! {
     Sweep => sweep,
     Simulate => simulate,
     Program => program,
+    Identify => identify,
+    Excite => excite,
 }
 
 fn main() -> std::process::ExitCode {

@@ -4,6 +4,8 @@
 pub mod dynamics;
 pub mod energy;
 pub mod energy_recorded;
+pub mod excite;
+pub mod identify;
 pub mod inspect;
 pub mod mass_properties;
 pub mod motion_arg;

@@ -1,0 +1,329 @@
+//! `robot-energy identify <robot> <log.csv>... --out calibrated.yaml`: fits the robot file's
+//! inertial, friction and drive loss parameters to recorded motions and writes the
+//! calibrated robot file (docs/identification.md; JSON keys in docs/cli-json.md).
+
+use std::path::{Path, PathBuf};
+
+use serde_json::{Value, json};
+
+use robot_energy::energy::Regen;
+use robot_energy::identify::{self, Identification, IdentifyOptions, Kind, Parameter};
+use robot_energy::recorded::energy::Comparison;
+use robot_energy::recorded::{self, RecordedMotion, RecordedOptions};
+
+use super::motion_arg::parse_regen;
+use super::{CliError, num, robot_arg};
+
+/// Identify a robot's parameters from recorded motions and write a calibrated robot file.
+///
+/// Torque (`tau_<joint>`) and current (`iq_<joint>`) columns give the base inertial
+/// parameters and the friction (weighted least squares); an electrical power column
+/// (`power_w`) gives the drive loss parameters (auxiliary power, winding resistances,
+/// inverter threshold). See docs/identification.md.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// A shipped robot's name (e.g. `kr5_arc`) or the path to a YAML robot description: the
+    /// nominal values, and what stays when the logs do not determine a parameter.
+    pub robot: String,
+    /// Logs to fit (CSV, docs/recorded-format.md).
+    #[arg(required = true, num_args = 1..)]
+    pub logs: Vec<PathBuf>,
+    /// A log not used in the fit, on which the calibrated robot's residuals are reported.
+    #[arg(long)]
+    pub holdout: Option<PathBuf>,
+    /// Where to write the calibrated robot description (YAML).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Window of the smoothing differentiator for speeds and accelerations the logs lack,
+    /// samples (odd, at least 5).
+    #[arg(long, default_value_t = recorded::smooth::DEFAULT_WINDOW)]
+    pub window: usize,
+    /// Most samples read from one log.
+    #[arg(long, default_value_t = recorded::MAX_RECORDED_SAMPLES)]
+    pub max_samples: usize,
+    /// Use every N-th sample in the fits (the derivatives use all).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=1000))]
+    pub stride: u64,
+    /// Regeneration policy of the cabinet behind a `power_w` column: `net`, `none` or an
+    /// efficiency in [0, 1].
+    #[arg(long, default_value = "net", allow_hyphen_values = true, value_parser = parse_regen)]
+    pub regen: Regen,
+    /// Seed of the random states that find the base parameters.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Print JSON (keys: see docs/cli-json.md).
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn load(
+    path: &Path,
+    names: &[String],
+    ropts: &RecordedOptions,
+) -> Result<RecordedMotion, CliError> {
+    let m = recorded::load(path, names, ropts).map_err(|e| CliError::Input(e.to_string()))?;
+    if !m.log.ignored.is_empty() {
+        super::note(&format!(
+            "note: {}: columns not read: {}",
+            path.display(),
+            m.log.ignored.join(", ")
+        ));
+    }
+    Ok(m)
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> Result<(), CliError> {
+    let arg = robot_arg::resolve(&args.robot)?;
+    let robot = &arg.robot;
+    let names: Vec<String> = robot.joints.iter().map(|j| j.name.clone()).collect();
+    let ropts = RecordedOptions {
+        window: args.window,
+        max_samples: args.max_samples,
+    };
+    let mut inputs: Vec<&Path> = args.logs.iter().map(PathBuf::as_path).collect();
+    if let Some(h) = &args.holdout {
+        inputs.push(h);
+    }
+    if arg.shipped.is_none() {
+        inputs.push(Path::new(&arg.source));
+    }
+    let (mut out, file_name) = robot_energy::output::OutputSet::for_file(&args.out)
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    for i in &inputs {
+        out.protect(i);
+    }
+    let logs: Vec<RecordedMotion> = args
+        .logs
+        .iter()
+        .map(|p| load(p, &names, &ropts))
+        .collect::<Result<_, _>>()?;
+    let shown: Vec<String> = args.logs.iter().map(|p| p.display().to_string()).collect();
+    let holdout = match &args.holdout {
+        Some(p) => Some((p.display().to_string(), load(p, &names, &ropts)?)),
+        None => None,
+    };
+    let pairs: Vec<(&str, &RecordedMotion)> =
+        shown.iter().map(String::as_str).zip(logs.iter()).collect();
+    let opts = IdentifyOptions {
+        payload: None,
+        regen: args.regen,
+        stride: args.stride as usize,
+        seed: args.seed,
+    };
+    let id = identify::identify(
+        robot,
+        &pairs,
+        holdout.as_ref().map(|(n, m)| (n.as_str(), m)),
+        &opts,
+    )
+    .map_err(|e| CliError::Input(e.to_string()))?;
+    let yaml = identify::yaml::write(&id.robot, &identify::notes(&id, &arg.source));
+    // The file must load like any other; a failure here is a bug, reported as such.
+    robot_spec::load_str(&yaml, &args.out.display().to_string()).map_err(|e| {
+        CliError::Failed(format!(
+            "error: the calibrated description does not validate (a bug, please report):\n{e}"
+        ))
+    })?;
+    super::stage(&mut out, &file_name, yaml.as_bytes())?;
+    super::commit(out)?;
+    for n in &id.notes {
+        super::note(&format!("note: {n}"));
+    }
+    if args.json {
+        let mut doc = json_doc(&id);
+        doc["robot"] = json!(robot.name);
+        doc["nominal"] = json!(arg.source);
+        doc["out"] = json!(args.out.display().to_string());
+        super::print(&super::json_text(&doc))
+    } else {
+        super::print(&text(&id, &arg.source, &args.out))
+    }
+}
+
+fn kind_name(k: Kind) -> &'static str {
+    match k {
+        Kind::Base(_) => "base_inertial",
+        Kind::JointViscous(_) => "joint_viscous",
+        Kind::JointCoulomb(_) => "joint_coulomb",
+        Kind::Rotor(_) => "rotor_inertia",
+        Kind::MotorViscous(_) => "motor_viscous",
+        Kind::MotorCoulomb(_) => "motor_coulomb",
+        Kind::Auxiliary => "auxiliary_power",
+        Kind::Resistance(_) => "resistance",
+        Kind::InverterShift => "inverter_threshold_shift",
+    }
+}
+
+fn param_json(p: &Parameter) -> Value {
+    let joint = match p.kind {
+        Kind::JointViscous(j)
+        | Kind::JointCoulomb(j)
+        | Kind::Rotor(j)
+        | Kind::MotorViscous(j)
+        | Kind::MotorCoulomb(j)
+        | Kind::Resistance(j) => json!(j + 1),
+        _ => Value::Null,
+    };
+    json!({
+        "name": p.name,
+        "kind": kind_name(p.kind),
+        "joint": joint,
+        "nominal": p.nominal,
+        "value": p.value,
+        "std": p.std,
+        "identified": p.identified,
+        "sources": if p.sources.is_empty() { Vec::new() } else {
+            p.sources.split(", ").map(str::to_owned).collect::<Vec<_>>()
+        },
+        "regrouping": p.regrouping,
+    })
+}
+
+fn comparison_json(c: &Comparison) -> Value {
+    json!({
+        "torque_rmse_nm": c.torque.as_ref().map(|s| s.rmse),
+        "current_rmse_a": c.current.as_ref().map(|s| s.rmse),
+        "power_rmse_w": c.power.as_ref().map(|p| p.rmse_w),
+        "power_energy_difference_j": c.power.as_ref().map(|p| p.difference_j),
+    })
+}
+
+fn json_doc(id: &Identification) -> Value {
+    let rigid = id.rigid.as_ref().map(|r| {
+        json!({
+            "rows": r.rows,
+            "iterations": r.iterations,
+            "condition_number": r.condition,
+            "signals": r.signals.iter().enumerate().map(|(g, s)| json!({
+                "kind": if s.current { "iq" } else { "tau" },
+                "joint": s.joint + 1,
+                "rmse": r.rmse[g],
+                "weight": r.weights[g],
+            })).collect::<Vec<_>>(),
+        })
+    });
+    let power = id.power.as_ref().map(|p| {
+        json!({
+            "rows": p.rows,
+            "iterations": p.iterations,
+            "condition_number": p.condition,
+            "rmse_w": p.rmse_w,
+        })
+    });
+    json!({
+        "parameters": id.parameters().into_iter().map(param_json).collect::<Vec<_>>(),
+        "rigid": rigid,
+        "power": power,
+        "links": id.links.iter().map(|l| json!({
+            "joint": l.joint + 1,
+            "kept": l.kept,
+            "violation": l.violation,
+            "mass": l.link.mass,
+        })).collect::<Vec<_>>(),
+        "logs": id.checks.iter().map(|c| json!({
+            "file": c.file,
+            "held_out": c.held_out,
+            "nominal": comparison_json(&c.nominal),
+            "calibrated": comparison_json(&c.calibrated),
+        })).collect::<Vec<_>>(),
+        "notes": id.notes,
+    })
+}
+
+fn text(id: &Identification, nominal: &str, out: &Path) -> String {
+    let mut s = format!(
+        "identified from the nominal {nominal}; wrote {}\n",
+        out.display()
+    );
+    if let Some(r) = &id.rigid {
+        s.push_str(&format!(
+            "\ntorque/current fit: {} rows, condition number {} (weighted, column-normalised)\n",
+            r.rows,
+            num(r.condition)
+        ));
+    }
+    if let Some(p) = &id.power {
+        s.push_str(&format!(
+            "power fit: {} samples, condition number {}, residual RMSE {} W\n",
+            p.rows,
+            num(p.condition),
+            num(p.rmse_w)
+        ));
+    }
+    let rows: Vec<Vec<String>> = id
+        .parameters()
+        .into_iter()
+        .map(|p| {
+            vec![
+                p.name.clone(),
+                num(p.nominal),
+                num(p.value),
+                if p.identified { num(p.std) } else { "-".into() },
+                if p.identified {
+                    "identified".into()
+                } else {
+                    "nominal (not determined)".into()
+                },
+            ]
+        })
+        .collect();
+    s.push('\n');
+    s.push_str(&super::table(
+        &["parameter", "nominal", "value", "std", "status"],
+        &rows,
+    ));
+    let rows: Vec<Vec<String>> = id
+        .checks
+        .iter()
+        .map(|c| {
+            let f = |c: &Comparison| {
+                let mut v = Vec::new();
+                if let Some(t) = &c.torque {
+                    v.push(format!("{} N m", num(t.rmse)));
+                }
+                if let Some(t) = &c.current {
+                    v.push(format!("{} A", num(t.rmse)));
+                }
+                if let Some(p) = &c.power {
+                    v.push(format!("{} W", num(p.rmse_w)));
+                }
+                v.join(", ")
+            };
+            vec![
+                c.file.clone(),
+                if c.held_out { "held out" } else { "fitted" }.into(),
+                f(&c.nominal),
+                f(&c.calibrated),
+            ]
+        })
+        .collect();
+    s.push_str("\nresidual RMSE per log\n");
+    s.push_str(&super::table(
+        &["log", "use", "nominal robot", "calibrated robot"],
+        &rows,
+    ));
+    if !id.links.is_empty() {
+        let bad: Vec<String> = id
+            .links
+            .iter()
+            .filter(|l| l.kept < 1.0)
+            .map(|l| {
+                format!(
+                    "joint {} ({:.0} % of the correction kept)",
+                    l.joint + 1,
+                    100.0 * l.kept
+                )
+            })
+            .collect();
+        s.push_str(&format!(
+            "\nphysical consistency (positive mass, triangle inequality): {}\n",
+            if bad.is_empty() {
+                "every link passes".to_owned()
+            } else {
+                bad.join(", ")
+            }
+        ));
+    }
+    s
+}

@@ -1,0 +1,162 @@
+//! Identification recovers a robot the project did not write: synthetic logs (noise,
+//! quantised positions) of an optimised excitation on the "true" arm of
+//! tests/fixtures/recorded/panda_drives_true.yaml (the shipped Panda, links by Gaz et al.
+//! 2019, with drives; other masses, friction, resistance and auxiliary power than the nominal
+//! panda_drives.yaml). The identified base parameters lie within their reported 3-sigma
+//! bounds of the true ones, and the calibrated file predicts the energy of held-out PTP
+//! motions within 1 %.
+
+#[path = "common/ident.rs"]
+mod ident;
+
+use robot_energy::energy::{EnergyOptions, energy};
+use robot_energy::identify::{self, IdentifyOptions, Kind};
+use robot_energy::recorded::{self, RecordedOptions};
+use robot_energy::trajectory::{Profile, Trajectory};
+use robot_spec::numeric::NumericModel;
+use robot_spec::numeric::regressor::base_parameters;
+
+#[test]
+fn fixtures_are_what_the_generator_writes_and_load() {
+    for (file, text) in [
+        ("panda_drives.yaml", ident::nominal_yaml()),
+        ("panda_drives_true.yaml", ident::truth_yaml()),
+    ] {
+        let path = ident::fixture(file);
+        if std::env::var("IDENTIFY_FIXTURES").as_deref() == Ok("write") {
+            std::fs::write(&path, &text).unwrap();
+        }
+        let on_disk = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(
+            on_disk, text,
+            "{file} is stale: rewrite it (tests/common/ident.rs)"
+        );
+        robot_spec::load(&path).unwrap();
+    }
+    assert_eq!(
+        robot_spec::load(&ident::fixture("panda_drives_true.yaml")).unwrap(),
+        ident::truth()
+    );
+}
+
+/// Rewrites the CLI's fixture log (slow in debug builds).
+#[test]
+#[ignore]
+fn write_fixtures() {
+    if std::env::var("IDENTIFY_FIXTURES").as_deref() == Ok("write") {
+        std::fs::write(ident::fixture("panda_excite.csv"), ident::cli_log()).unwrap();
+    }
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore)]
+fn recovers_base_parameters_and_ptp_energy() {
+    let nominal = ident::nominal();
+    let truth = ident::truth();
+    let names: Vec<String> = nominal.joints.iter().map(|j| j.name.clone()).collect();
+    let ropts = RecordedOptions::default();
+    let e = ident::excitation(1, 10.0, 200);
+    eprintln!(
+        "excitation: condition {:.1} (start {:.1})",
+        e.condition, e.initial_condition
+    );
+    let text = ident::log(&e, 500.0, true, true, 11);
+    let fit_log = recorded::parse_str(&text, "excite.csv", &names, &ropts).unwrap();
+    let e2 = ident::excitation(2, 10.0, 50);
+    let text2 = ident::log(&e2, 500.0, true, true, 12);
+    let held = recorded::parse_str(&text2, "holdout.csv", &names, &ropts).unwrap();
+    let opts = IdentifyOptions {
+        stride: 2,
+        ..Default::default()
+    };
+    let id = identify::identify(
+        &nominal,
+        &[("excite.csv", &fit_log)],
+        Some(("holdout.csv", &held)),
+        &opts,
+    )
+    .unwrap();
+    let rigid = id.rigid.as_ref().unwrap();
+    eprintln!(
+        "rigid: condition {:.1}, rows {}",
+        rigid.condition, rigid.rows
+    );
+    // The true base parameters, from the same base (same seed).
+    let model = NumericModel::new(nominal.clone());
+    let base = base_parameters(
+        &model,
+        &identify::rigid::link_columns(nominal.dof()),
+        60,
+        opts.seed,
+    );
+    let true_model = NumericModel::new(truth.clone());
+    let pi_true = true_model.standard_parameters(&robot_energy::Payload::NONE);
+    let b_true = base.values(&pi_true);
+    let mut worst = 0.0f64;
+    let mut worst_name = String::new();
+    for p in id.parameters() {
+        if !p.identified {
+            continue;
+        }
+        let want = match p.kind {
+            Kind::Base(k) => b_true[k],
+            Kind::JointViscous(j) => truth.joints[j].friction.viscous,
+            Kind::JointCoulomb(j) => truth.joints[j].friction.coulomb,
+            Kind::Rotor(j) => {
+                let d = truth.joints[j].drive.as_ref().unwrap();
+                d.gear_ratio * d.gear_ratio * d.motor.j
+            }
+            Kind::MotorViscous(_) | Kind::MotorCoulomb(_) => 0.0,
+            Kind::Resistance(j) => truth.joints[j].drive.as_ref().unwrap().motor.rs,
+            Kind::Auxiliary => truth.cabinet.auxiliary_power,
+            Kind::InverterShift => 0.0,
+        };
+        let z = (p.value - want).abs() / p.std;
+        if z > worst {
+            worst = z;
+            worst_name = p.name.clone();
+        }
+        assert!(
+            z < 3.0,
+            "{}: {} +- {} against the true {want} ({z:.2} sigma)",
+            p.name,
+            p.value,
+            p.std
+        );
+    }
+    eprintln!("worst: {worst_name} at {worst:.2} sigma");
+    for n in &id.notes {
+        eprintln!("note: {n}");
+    }
+    // The calibrated file loads, and predicts the held-out PTP motions' energy.
+    let yaml = identify::yaml::write(&id.robot, &identify::notes(&id, "panda_drives.yaml"));
+    let calibrated = NumericModel::new(robot_spec::load_str(&yaml, "calibrated.yaml").unwrap());
+    let pose = |n: &str| truth.pose(n).unwrap().q.clone();
+    let eopts = EnergyOptions::default();
+    for (a, b, t) in [
+        ("ready", "start", 2.0),
+        ("start", "goal", 2.5),
+        ("goal", "ready", 1.5),
+    ] {
+        let tr = Trajectory::ptp(&pose(a), &pose(b), t, Profile::Quintic, &[]).unwrap();
+        let want = energy(&true_model, &tr, &eopts).unwrap();
+        let got = energy(&calibrated, &tr, &eopts).unwrap();
+        let was = energy(&model, &tr, &eopts).unwrap();
+        eprintln!(
+            "{a} -> {b}: drives {:.2} J calibrated, {:.2} J true, {:.2} J nominal; total {:.2} / {:.2} / {:.2} J",
+            got.energy_j, want.energy_j, was.energy_j, got.total_j, want.total_j, was.total_j
+        );
+        for (g, w) in [(got.energy_j, want.energy_j), (got.total_j, want.total_j)] {
+            assert!((g - w).abs() < 0.01 * w.abs(), "{a} -> {b}: {g} vs {w}");
+        }
+    }
+    let h = id.checks.iter().find(|c| c.held_out).unwrap();
+    eprintln!(
+        "held out: torque RMSE {:.4} N m (nominal {:.4}), power RMSE {:.3} W (nominal {:.3})",
+        h.calibrated.torque.as_ref().unwrap().rmse,
+        h.nominal.torque.as_ref().unwrap().rmse,
+        h.calibrated.power.as_ref().unwrap().rmse_w,
+        h.nominal.power.as_ref().unwrap().rmse_w
+    );
+    assert!(h.calibrated.torque.as_ref().unwrap().rmse < 0.1);
+}
