@@ -60,7 +60,8 @@ fn recovers_base_parameters_and_ptp_energy() {
         "excitation: condition {:.1} (start {:.1})",
         e.condition, e.initial_condition
     );
-    let text = ident::log(&e, 500.0, true, true, 11);
+    let cur = std::env::var("IDENT_CURRENT").as_deref() != Ok("0");
+    let text = ident::log(&e, 500.0, true, cur, 11);
     let fit_log = recorded::parse_str(&text, "excite.csv", &names, &ropts).unwrap();
     let e2 = ident::excitation(2, 10.0, 50);
     let text2 = ident::log(&e2, 500.0, true, true, 12);
@@ -94,6 +95,7 @@ fn recovers_base_parameters_and_ptp_energy() {
     let b_true = base.values(&pi_true);
     let mut worst = 0.0f64;
     let mut worst_name = String::new();
+    let mut zs: Vec<(f64, String)> = Vec::new();
     for p in id.parameters() {
         if !p.identified {
             continue;
@@ -107,7 +109,7 @@ fn recovers_base_parameters_and_ptp_energy() {
                 d.gear_ratio * d.gear_ratio * d.motor.j
             }
             Kind::MotorViscous(_) | Kind::MotorCoulomb(_) => 0.0,
-            Kind::Resistance(j) => truth.joints[j].drive.as_ref().unwrap().motor.rs,
+            Kind::ResistanceScale => 1.12,
             Kind::Auxiliary => truth.cabinet.auxiliary_power,
             Kind::InverterShift => 0.0,
         };
@@ -116,15 +118,29 @@ fn recovers_base_parameters_and_ptp_energy() {
             worst = z;
             worst_name = p.name.clone();
         }
-        assert!(
-            z < 3.0,
-            "{}: {} +- {} against the true {want} ({z:.2} sigma)",
-            p.name,
-            p.value,
-            p.std
+        zs.push((
+            z,
+            format!(
+                "{}: {} +- {} against the true {want}",
+                p.name, p.value, p.std
+            ),
+        ));
+    }
+    zs.sort_by(|a, b| b.0.total_cmp(&a.0));
+    for (z, s) in zs.iter().take(8) {
+        eprintln!("{z:.2} sigma: {s}");
+    }
+    if let Some(c) = &id.consistency {
+        eprintln!(
+            "consistency: {} iterations, RMS misfit {:.2} sigma, worst {:.2}",
+            c.iterations, c.rms_sigma, c.worst_sigma.0
         );
     }
-    eprintln!("worst: {worst_name} at {worst:.2} sigma");
+    eprintln!(
+        "worst: {worst_name} at {worst:.2} sigma of {} parameters",
+        zs.len()
+    );
+    assert!(worst < 3.0, "{}", zs[0].1);
     for n in &id.notes {
         eprintln!("note: {n}");
     }

@@ -51,6 +51,10 @@ pub struct Args {
     /// Seed of the random states that find the base parameters.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// A joint's torque and current samples below this speed are not fitted, rad/s (near
+    /// rest friction leaves the Coulomb-plus-viscous model).
+    #[arg(long, default_value_t = identify::DEFAULT_MIN_SPEED)]
+    pub min_speed: f64,
     /// Print JSON (keys: see docs/cli-json.md).
     #[arg(long)]
     pub json: bool,
@@ -110,7 +114,14 @@ pub fn run(args: Args) -> Result<(), CliError> {
         regen: args.regen,
         stride: args.stride as usize,
         seed: args.seed,
+        min_speed: args.min_speed,
     };
+    if !(args.min_speed.is_finite() && args.min_speed >= 0.0) {
+        return Err(CliError::Input(format!(
+            "error: --min-speed: a speed >= 0 rad/s, got {}",
+            args.min_speed
+        )));
+    }
     let id = identify::identify(
         robot,
         &pairs,
@@ -150,7 +161,7 @@ fn kind_name(k: Kind) -> &'static str {
         Kind::MotorViscous(_) => "motor_viscous",
         Kind::MotorCoulomb(_) => "motor_coulomb",
         Kind::Auxiliary => "auxiliary_power",
-        Kind::Resistance(_) => "resistance",
+        Kind::ResistanceScale => "resistance_scale",
         Kind::InverterShift => "inverter_threshold_shift",
     }
 }
@@ -161,8 +172,7 @@ fn param_json(p: &Parameter) -> Value {
         | Kind::JointCoulomb(j)
         | Kind::Rotor(j)
         | Kind::MotorViscous(j)
-        | Kind::MotorCoulomb(j)
-        | Kind::Resistance(j) => json!(j + 1),
+        | Kind::MotorCoulomb(j) => json!(j + 1),
         _ => Value::Null,
     };
     json!({
@@ -215,12 +225,18 @@ fn json_doc(id: &Identification) -> Value {
         "parameters": id.parameters().into_iter().map(param_json).collect::<Vec<_>>(),
         "rigid": rigid,
         "power": power,
-        "links": id.links.iter().map(|l| json!({
-            "joint": l.joint + 1,
-            "kept": l.kept,
-            "violation": l.violation,
-            "mass": l.link.mass,
-        })).collect::<Vec<_>>(),
+        "consistency": id.consistency.as_ref().map(|c| json!({
+            "method": "physical parametrisation (log mass, centre of mass, Cholesky factor of the second moment), Levenberg-Marquardt",
+            "rms_misfit_sigma": c.rms_sigma,
+            "worst_misfit_sigma": c.worst_sigma.0,
+            "iterations": c.iterations,
+            "links": c.links.iter().map(|l| json!({
+                "joint": l.joint + 1,
+                "adjusted": l.adjusted,
+                "mass": l.link.mass,
+                "com": l.link.com,
+            })).collect::<Vec<_>>(),
+        })),
         "logs": id.checks.iter().map(|c| json!({
             "file": c.file,
             "held_out": c.held_out,
@@ -303,25 +319,23 @@ fn text(id: &Identification, nominal: &str, out: &Path) -> String {
         &["log", "use", "nominal robot", "calibrated robot"],
         &rows,
     ));
-    if !id.links.is_empty() {
-        let bad: Vec<String> = id
+    if let Some(c) = &id.consistency {
+        let adjusted: Vec<String> = c
             .links
             .iter()
-            .filter(|l| l.kept < 1.0)
-            .map(|l| {
-                format!(
-                    "joint {} ({:.0} % of the correction kept)",
-                    l.joint + 1,
-                    100.0 * l.kept
-                )
-            })
+            .filter(|l| l.adjusted)
+            .map(|l| (l.joint + 1).to_string())
             .collect();
         s.push_str(&format!(
-            "\nphysical consistency (positive mass, triangle inequality): {}\n",
-            if bad.is_empty() {
-                "every link passes".to_owned()
+            "\nphysical consistency: links by construction (positive mass, triangle \
+             inequality); they reproduce the identified base parameters to {} standard \
+             deviations RMS (worst {}); links adjusted: {}\n",
+            num(c.rms_sigma),
+            num(c.worst_sigma.0),
+            if adjusted.is_empty() {
+                "none".to_owned()
             } else {
-                bad.join(", ")
+                adjusted.join(", ")
             }
         ));
     }

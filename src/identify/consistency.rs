@@ -1,93 +1,155 @@
 //! From identified base parameters back to physically consistent links
 //! (docs/identification.md, section 5).
 //!
-//! The base parameters `b = K pi` fix only `r` combinations of the `10 n` link parameters.
-//! Among all `pi` with `K pi = b`, the one nearest to the nominal `pi0` in the scaled norm
-//! `|D^-1 (pi - pi0)|` is
+//! The base parameters `b = K pi` fix only `r` combinations of the `10 n` link parameters,
+//! and an unconstrained estimate of `b` need not belong to any physical arm. So the links are
+//! searched in a parametrisation that is physical by construction (after Wensing, Kim and
+//! Slotine, IEEE RA-L 2018: the density-realisable links are those whose second-moment
+//! matrix is positive semi-definite):
 //!
 //! ```text
-//! pi = pi0 + D^2 K^T (K D^2 K^T)^-1 (b - K pi0)
+//! m = exp(a),   c,   Sigma_c = L L^T (L lower triangular),   I_c = tr(Sigma_c) E - Sigma_c
 //! ```
 //!
-//! (`D` diagonal: each parameter's nominal magnitude plus a tenth of the largest of its kind
-//! in the same link, so corrections are relative and a zero product of inertia can still
-//! move). Each link is then checked: positive mass, and an inertia tensor about the centre
-//! of mass whose principal moments are non-negative and satisfy the triangle inequality. A
-//! link that fails keeps the largest fraction `t` of its correction, `pi0 + t (pi - pi0)`,
-//! that passes (bisection; `t = 0` is the nominal link), and this is reported: its base
-//! parameters then differ from the identified ones.
+//! (`Sigma_c` positive semi-definite is exactly: `I_c` positive semi-definite and its
+//! principal moments satisfying the triangle inequality). Over those, Levenberg-Marquardt
+//! minimises
+//!
+//! ```text
+//! |C^-1/2 (K pi(phi) - b)|^2 + mu |D^-1 (pi(phi) - pi0)|^2,   mu = 1e-3
+//! ```
+//!
+//! with `C` the covariance of the identified base parameters: the identified base
+//! parameters are reproduced within their uncertainty where a physical arm can, and the
+//! directions the data do not see stay nearest to the nominal `pi0` (`D` diagonal: each
+//! parameter's nominal magnitude plus a tenth of the largest of its kind in the link). Base
+//! parameters that the data did not determine are not constrained. The result reports how
+//! well the consistent links reproduce the identified base parameters (in standard
+//! deviations); a large misfit says the data and the model disagree (e.g. the payload is not
+//! the one the log was recorded with). A link whose nominal values are themselves not
+//! physical by this test (a massless link) is kept as the file gives it.
 
-use nalgebra::{DMatrix, DVector, Matrix3, SymmetricEigen};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use robot_spec::numeric::regressor::{BaseParameters, PER_JOINT};
 use robot_spec::{Inertia, Link};
+
+/// Weight of the distance to nominal against the base-parameter misfit.
+const MU: f64 = 1e-3;
 
 /// How one link came out.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinkCheck {
     /// 0-based joint.
     pub joint: usize,
-    /// Fraction of the minimum-norm correction kept (1: all, 0: nominal link).
-    pub kept: f64,
-    /// Why the full correction was not kept, when it was not.
-    pub violation: Option<String>,
+    /// Whether the link was adjusted (false: kept as the nominal file gives it).
+    pub adjusted: bool,
     /// The link written.
     pub link: Link,
 }
 
-/// Mass, centre of mass and inertia about it from the 10 parameters about the frame origin;
-/// `Err` says what is not physical.
-pub fn link_of(p: &[f64]) -> Result<Link, String> {
-    let m = p[0];
-    if !(m > 0.0) {
-        return Err(format!("mass {m} kg is not positive"));
-    }
-    let c = [p[1] / m, p[2] / m, p[3] / m];
-    let io = Matrix3::new(p[4], p[5], p[6], p[5], p[7], p[8], p[6], p[8], p[9]);
-    let cv = nalgebra::Vector3::from(c);
-    let ic = io - (Matrix3::identity() * cv.norm_squared() - cv * cv.transpose()) * m;
-    let e = SymmetricEigen::new(ic).eigenvalues;
-    let mut l = [e[0], e[1], e[2]];
-    l.sort_by(f64::total_cmp);
-    if l[0] < 0.0 {
-        return Err(format!(
-            "the inertia about the centre of mass has a negative principal moment ({:.3e} kg m^2)",
-            l[0]
-        ));
-    }
-    if l[0] + l[1] < l[2] {
-        return Err(format!(
-            "the principal moments {:.4e}, {:.4e}, {:.4e} kg m^2 break the triangle inequality",
-            l[0], l[1], l[2]
-        ));
-    }
-    let inertia = Inertia {
-        xx: ic[(0, 0)],
-        yy: ic[(1, 1)],
-        zz: ic[(2, 2)],
-        xy: ic[(0, 1)],
-        xz: ic[(0, 2)],
-        yz: ic[(1, 2)],
-    };
-    // The validator's own checks (axes and principal, with its tolerance) must pass too.
-    let t = inertia.xx + inertia.yy + inertia.zz;
-    if inertia.xx + inertia.yy < inertia.zz - 1e-9 * t
-        || inertia.xx + inertia.zz < inertia.yy - 1e-9 * t
-        || inertia.yy + inertia.zz < inertia.xx - 1e-9 * t
-    {
-        return Err("the moments break the triangle inequality in the frame's axes".into());
-    }
-    Ok(Link {
-        mass: m,
-        com: c,
-        inertia,
-    })
+/// The consistency step's outcome.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Consistency {
+    /// Per link.
+    pub links: Vec<LinkCheck>,
+    /// The consistent links' standard parameters (`PER_JOINT` layout; friction columns as
+    /// given).
+    pub pi: Vec<f64>,
+    /// RMS over the constrained base parameters of the misfit in standard deviations
+    /// (`|C^-1/2 (K pi - b)| / sqrt(r)`).
+    pub rms_sigma: f64,
+    /// Largest misfit of one base parameter, standard deviations, and its index.
+    pub worst_sigma: (f64, usize),
+    /// Levenberg-Marquardt iterations.
+    pub iterations: usize,
 }
 
-/// The link parameters (`PER_JOINT` layout, friction columns untouched) nearest to `pi0`
-/// whose base parameters are `b`, and the per-link checks (module docs).
-pub fn recover(base: &BaseParameters, b: &[f64], pi0: &[f64]) -> (Vec<f64>, Vec<LinkCheck>) {
+/// The 10 parameters about the frame origin from `phi = (a, c, L)`.
+fn pi_of(phi: &[f64]) -> [f64; 10] {
+    let m = phi[0].exp();
+    let c = Vector3::new(phi[1], phi[2], phi[3]);
+    let l = Matrix3::new(
+        phi[4], 0.0, 0.0, phi[5], phi[6], 0.0, phi[7], phi[8], phi[9],
+    );
+    let sigma = l * l.transpose();
+    let ic = Matrix3::identity() * sigma.trace() - sigma;
+    let io = ic + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m;
+    [
+        m,
+        m * c.x,
+        m * c.y,
+        m * c.z,
+        io[(0, 0)],
+        io[(0, 1)],
+        io[(0, 2)],
+        io[(1, 1)],
+        io[(1, 2)],
+        io[(2, 2)],
+    ]
+}
+
+/// `phi` of a nominal link, `None` when it is not physical in the strict sense.
+fn phi_of(link: &Link) -> Option<[f64; 10]> {
+    if !(link.mass > 0.0) {
+        return None;
+    }
+    let i = &link.inertia;
+    let ic = Matrix3::new(i.xx, i.xy, i.xz, i.xy, i.yy, i.yz, i.xz, i.yz, i.zz);
+    let tr = ic.trace();
+    let mut sigma = Matrix3::identity() * (0.5 * tr) - ic;
+    // A link on the boundary (a rod, a flat ring) gets a hair of thickness so the factor
+    // exists; the change is far below any value written.
+    sigma += Matrix3::identity() * (1e-9 * tr.abs() + 1e-15);
+    let l = sigma.cholesky()?.l();
+    Some([
+        link.mass.ln(),
+        link.com[0],
+        link.com[1],
+        link.com[2],
+        l[(0, 0)],
+        l[(1, 0)],
+        l[(1, 1)],
+        l[(2, 0)],
+        l[(2, 1)],
+        l[(2, 2)],
+    ])
+}
+
+/// The link of `phi`.
+fn link_of(phi: &[f64]) -> Link {
+    let m = phi[0].exp();
+    let l = Matrix3::new(
+        phi[4], 0.0, 0.0, phi[5], phi[6], 0.0, phi[7], phi[8], phi[9],
+    );
+    let sigma = l * l.transpose();
+    let ic = Matrix3::identity() * sigma.trace() - sigma;
+    Link {
+        mass: m,
+        com: [phi[1], phi[2], phi[3]],
+        inertia: Inertia {
+            xx: ic[(0, 0)],
+            yy: ic[(1, 1)],
+            zz: ic[(2, 2)],
+            xy: ic[(0, 1)],
+            xz: ic[(0, 2)],
+            yz: ic[(1, 2)],
+        },
+    }
+}
+
+/// Consistent links for the base parameters `b` (those with `constrained[k]`), covariance
+/// `cov` (`b.len()` squared, row-major), nominal links `nominal` and their standard
+/// parameters `pi0` (module docs).
+pub fn recover(
+    base: &BaseParameters,
+    b: &[f64],
+    cov: &[f64],
+    constrained: &[bool],
+    nominal: &[Link],
+    pi0: &[f64],
+) -> Consistency {
     let cols = pi0.len();
-    let n = cols / PER_JOINT;
+    let n = nominal.len();
     let r = base.len();
     // K: r x cols.
     let mut k = DMatrix::zeros(r, cols);
@@ -97,7 +159,26 @@ pub fn recover(base: &BaseParameters, b: &[f64], pi0: &[f64]) -> (Vec<f64>, Vec<
             k[(row, d)] = *bb;
         }
     }
-    let mut d2 = vec![0.0; cols];
+    // Whitening of the constrained base parameters: W = L^-1 with C = L L^T.
+    let rows: Vec<usize> = (0..r).filter(|&i| constrained[i]).collect();
+    let rc = rows.len();
+    let c = DMatrix::from_fn(rc, rc, |i, j| cov[rows[i] * r + rows[j]]);
+    let whiten = match c.clone().cholesky() {
+        Some(ch) => ch
+            .l()
+            .try_inverse()
+            .unwrap_or_else(|| DMatrix::identity(rc, rc)),
+        None => DMatrix::from_fn(rc, rc, |i, j| {
+            if i == j {
+                1.0 / c[(i, i)].max(1e-300).sqrt()
+            } else {
+                0.0
+            }
+        }),
+    };
+    let kc = DMatrix::from_fn(rc, cols, |i, j| k[(rows[i], j)]);
+    let bc = DVector::from_iterator(rc, rows.iter().map(|&i| b[i]));
+    let mut dinv = vec![0.0; cols];
     for j in 0..n {
         let o = PER_JOINT * j;
         for group in [0..1, 1..4, 4..10] {
@@ -106,91 +187,176 @@ pub fn recover(base: &BaseParameters, b: &[f64], pi0: &[f64]) -> (Vec<f64>, Vec<
                 .map(|c| pi0[o + c].abs())
                 .fold(0.0f64, f64::max);
             for c in group {
-                let s = pi0[o + c].abs() + 0.1 * biggest + 1e-9;
-                d2[o + c] = s * s;
+                dinv[o + c] = 1.0 / (pi0[o + c].abs() + 0.1 * biggest + 1e-9);
             }
         }
     }
-    let kd = DMatrix::from_fn(r, cols, |i, j| k[(i, j)] * d2[j]);
-    let m = &kd * k.transpose();
-    let p0 = DVector::from_column_slice(pi0);
-    let resid = DVector::from_column_slice(b) - &k * &p0;
-    let lambda = m
-        .clone()
-        .cholesky()
-        .map(|c| c.solve(&resid))
-        .or_else(|| m.clone().lu().solve(&resid))
-        .unwrap_or_else(|| DVector::zeros(r));
-    let pi_v = &p0 + kd.transpose() * lambda;
-    let mut pi: Vec<f64> = pi_v.iter().copied().collect();
-    let mut checks = Vec::with_capacity(n);
-    for j in 0..n {
-        let o = PER_JOINT * j;
-        let full: Vec<f64> = pi[o..o + 10].to_vec();
-        let nominal: Vec<f64> = pi0[o..o + 10].to_vec();
-        let at = |t: f64| -> Vec<f64> {
-            nominal
-                .iter()
-                .zip(&full)
-                .map(|(a, b)| a + t * (b - a))
-                .collect()
-        };
-        let (kept, violation, link) = match link_of(&full) {
-            Ok(l) => (1.0, None, l),
-            Err(why) => {
-                let (mut lo, mut hi) = (0.0, 1.0);
-                for _ in 0..50 {
-                    let mid = 0.5 * (lo + hi);
-                    if link_of(&at(mid)).is_ok() {
-                        lo = mid;
-                    } else {
-                        hi = mid;
+    // Links that take part, and their phi.
+    let phis: Vec<Option<[f64; 10]>> = nominal.iter().map(phi_of).collect();
+    let active: Vec<usize> = (0..n).filter(|&j| phis[j].is_some()).collect();
+    let dim = 10 * active.len();
+    let mut phi = DVector::zeros(dim);
+    for (a, &j) in active.iter().enumerate() {
+        for t in 0..10 {
+            phi[10 * a + t] = phis[j].map_or(0.0, |p| p[t]);
+        }
+    }
+    let pi_full = |phi: &DVector<f64>| -> Vec<f64> {
+        let mut pi = pi0.to_vec();
+        for (a, &j) in active.iter().enumerate() {
+            let p = pi_of(&phi.as_slice()[10 * a..10 * a + 10]);
+            pi[PER_JOINT * j..PER_JOINT * j + 10].copy_from_slice(&p);
+        }
+        pi
+    };
+    let residual = |pi: &[f64], mu: f64| -> DVector<f64> {
+        let pv = DVector::from_column_slice(pi);
+        let fit = &whiten * (&kc * &pv - &bc);
+        let mut out = DVector::zeros(rc + dim);
+        for i in 0..rc {
+            out[i] = fit[i];
+        }
+        for (a, &j) in active.iter().enumerate() {
+            for t in 0..10 {
+                let c = PER_JOINT * j + t;
+                out[rc + 10 * a + t] = mu.sqrt() * dinv[c] * (pi[c] - pi0[c]);
+            }
+        }
+        out
+    };
+    let cost = |v: &DVector<f64>| v.norm_squared();
+    let mut pi = pi_full(&phi);
+    let mut res = residual(&pi, MU);
+    let mut iterations = 0;
+    // Continuation in mu: the first stages stay near nominal and bend the links towards the
+    // data gradually, which the curved parametrisation needs to converge.
+    for mu in [1e2, 1e1, 1.0, 1e-1, 1e-2, MU] {
+        res = residual(&pi, mu);
+        let mut f = cost(&res);
+        let mut lambda = 1e-3;
+        for _ in 0..400 {
+            iterations += 1;
+            let mut jac = DMatrix::zeros(rc + dim, dim);
+            for (a, &j) in active.iter().enumerate() {
+                for t in 0..10 {
+                    let i = 10 * a + t;
+                    let h = 1e-6 * (1.0 + phi[i].abs());
+                    let mut p = phi.clone();
+                    p[i] += h;
+                    let up = pi_of(&p.as_slice()[10 * a..10 * a + 10]);
+                    p[i] -= 2.0 * h;
+                    let dn = pi_of(&p.as_slice()[10 * a..10 * a + 10]);
+                    let dpi: Vec<f64> = (0..10).map(|u| (up[u] - dn[u]) / (2.0 * h)).collect();
+                    for row in 0..rc {
+                        let mut s = 0.0;
+                        for u in 0..10 {
+                            s += kc[(row, PER_JOINT * j + u)] * dpi[u];
+                        }
+                        jac[(row, i)] = s;
                     }
-                }
-                match link_of(&at(lo)) {
-                    Ok(l) => (lo, Some(why), l),
-                    Err(_) => {
-                        // The nominal link itself fails the strict check: keep it as the
-                        // file gave it.
-                        (0.0, Some(why), link_of_unchecked(&nominal))
+                    for u in 0..10 {
+                        jac[(rc + 10 * a + u, i)] = mu.sqrt() * dinv[PER_JOINT * j + u] * dpi[u];
                     }
                 }
             }
-        };
-        if kept < 1.0 {
-            let p = at(kept);
-            pi[o..o + 10].copy_from_slice(&p);
+            // The fit rows are whitened after K.
+            let wj = &whiten * jac.rows(0, rc);
+            jac.rows_mut(0, rc).copy_from(&wj);
+            let jt = jac.transpose();
+            let g = &jt * &res;
+            let h = &jt * &jac;
+            let mut improved = false;
+            for _ in 0..30 {
+                let mut hd = h.clone();
+                for i in 0..dim {
+                    hd[(i, i)] += lambda * (h[(i, i)] + 1e-12);
+                }
+                let Some(step) = hd.cholesky().map(|c| c.solve(&(-&g))) else {
+                    lambda *= 10.0;
+                    continue;
+                };
+                let cand = &phi + &step;
+                let pc = pi_full(&cand);
+                let rcand = residual(&pc, mu);
+                let fc = cost(&rcand);
+                if fc.is_finite() && fc < f {
+                    // The cost is in squared standard deviations: a thousandth is nothing.
+                    improved = (f - fc) > 1e-3f64.max(1e-9 * f);
+                    phi = cand;
+                    pi = pc;
+                    res = rcand;
+                    f = fc;
+                    lambda = (lambda / 3.0).max(1e-12);
+                    break;
+                }
+                lambda *= 4.0;
+            }
+            if !improved {
+                break;
+            }
         }
-        checks.push(LinkCheck {
-            joint: j,
-            kept,
-            violation,
-            link,
-        });
     }
-    (pi, checks)
+    let fit: Vec<f64> = (0..rc).map(|i| res[i]).collect();
+    let rms_sigma = if rc > 0 {
+        (fit.iter().map(|v| v * v).sum::<f64>() / rc as f64).sqrt()
+    } else {
+        0.0
+    };
+    // Per-parameter misfit in its own standard deviation (not whitened, for reading).
+    let pv = DVector::from_column_slice(&pi);
+    let raw = &kc * &pv - &bc;
+    let worst_sigma = (0..rc)
+        .map(|i| (raw[i].abs() / c[(i, i)].max(1e-300).sqrt(), rows[i]))
+        .fold((0.0, 0), |a, x| if x.0 > a.0 { x } else { a });
+    let links = (0..n)
+        .map(|j| match active.iter().position(|&a| a == j) {
+            Some(a) => LinkCheck {
+                joint: j,
+                adjusted: true,
+                link: link_of(&phi.as_slice()[10 * a..10 * a + 10]),
+            },
+            None => LinkCheck {
+                joint: j,
+                adjusted: false,
+                link: nominal[j],
+            },
+        })
+        .collect();
+    Consistency {
+        links,
+        pi,
+        rms_sigma,
+        worst_sigma,
+        iterations,
+    }
 }
 
-fn link_of_unchecked(p: &[f64]) -> Link {
-    let m = p[0];
-    let c = if m > 0.0 {
-        [p[1] / m, p[2] / m, p[3] / m]
-    } else {
-        [0.0; 3]
-    };
-    let cv = nalgebra::Vector3::from(c);
-    let io = Matrix3::new(p[4], p[5], p[6], p[5], p[7], p[8], p[6], p[8], p[9]);
-    let ic = io - (Matrix3::identity() * cv.norm_squared() - cv * cv.transpose()) * m;
-    Link {
-        mass: m,
-        com: c,
-        inertia: Inertia {
-            xx: ic[(0, 0)],
-            yy: ic[(1, 1)],
-            zz: ic[(2, 2)],
-            xy: ic[(0, 1)],
-            xz: ic[(0, 2)],
-            yz: ic[(1, 2)],
-        },
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_parametrisation_is_physical_and_round_trips() {
+        let link = Link {
+            mass: 2.0,
+            com: [0.1, -0.05, 0.02],
+            inertia: Inertia {
+                xx: 0.02,
+                yy: 0.03,
+                zz: 0.025,
+                xy: 0.001,
+                xz: -0.002,
+                yz: 0.0005,
+            },
+        };
+        let phi = phi_of(&link).unwrap();
+        let back = link_of(&phi);
+        assert!((back.mass - 2.0).abs() < 1e-12);
+        assert!((back.inertia.xx - 0.02).abs() < 1e-8 && (back.inertia.yz - 0.0005).abs() < 1e-8);
+        // Any phi is a physical link: triangle inequality in the frame's axes.
+        let odd = [0.3, 0.0, 0.0, 0.0, 1.0, 5.0, -2.0, 0.1, 3.0, 0.0];
+        let l = link_of(&odd).inertia;
+        assert!(l.xx + l.yy >= l.zz - 1e-12 && l.xx + l.zz >= l.yy - 1e-12);
+        assert!(l.yy + l.zz >= l.xx - 1e-12 && l.xx >= 0.0 && l.yy >= 0.0 && l.zz >= 0.0);
     }
 }

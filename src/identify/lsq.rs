@@ -64,6 +64,9 @@ pub struct Solution {
     pub x: Vec<f64>,
     /// Standard deviation of each estimate (0 for a column not identified).
     pub std: Vec<f64>,
+    /// Covariance of the estimates, `cols x cols` row-major (zero rows and columns for
+    /// columns not identified).
+    pub cov: Vec<f64>,
     /// Whether each column was identified (others are fixed at 0 in `x`).
     pub identified: Vec<bool>,
     /// The weight of each group (1 / its residual standard deviation in the first fit).
@@ -264,6 +267,12 @@ pub fn solve(sys: &System, groups: usize, order: &[usize], gautier: bool) -> Opt
     for (k, &c) in keep.iter().enumerate() {
         std[c] = (sigma2 * fit.cov[(k, k)]).max(0.0).sqrt();
     }
+    let mut cov = vec![0.0; sys.cols * sys.cols];
+    for (a, &ca) in keep.iter().enumerate() {
+        for (b, &cb) in keep.iter().enumerate() {
+            cov[ca * sys.cols + cb] = sigma2 * fit.cov[(a, b)];
+        }
+    }
     let mut identified = vec![false; sys.cols];
     for &c in &keep {
         identified[c] = true;
@@ -271,6 +280,7 @@ pub fn solve(sys: &System, groups: usize, order: &[usize], gautier: bool) -> Opt
     Some(Solution {
         x,
         std,
+        cov,
         identified,
         weights,
         group_sigma,

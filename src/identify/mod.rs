@@ -48,8 +48,8 @@ pub enum Kind {
     MotorCoulomb(usize),
     /// Auxiliary power of the cabinet, W.
     Auxiliary,
-    /// Winding resistance `rs` (at 20 C) of a joint's motor, ohm.
-    Resistance(usize),
+    /// A factor on every drive's winding resistance.
+    ResistanceScale,
     /// A shift of every inverter's threshold voltage, V.
     InverterShift,
 }
@@ -101,6 +101,10 @@ pub struct IdentifyOptions {
     pub stride: usize,
     /// Seed of the random states that find the base parameters.
     pub seed: u64,
+    /// A joint's torque and current samples below this speed are not fitted, rad/s: near
+    /// rest, friction is not the Coulomb-plus-viscous model (stiction, Stribeck effect) and
+    /// the sign of a differentiated speed is not reliable.
+    pub min_speed: f64,
 }
 
 impl Default for IdentifyOptions {
@@ -110,6 +114,7 @@ impl Default for IdentifyOptions {
             regen: Regen::Net,
             stride: 1,
             seed: 1,
+            min_speed: DEFAULT_MIN_SPEED,
         }
     }
 }
@@ -134,8 +139,8 @@ pub struct Identification {
     pub rigid: Option<rigid::RigidFit>,
     /// The power fit, when a log had a `power_w` column.
     pub power: Option<power::PowerFit>,
-    /// Per link: how the consistency step came out (with a rigid fit).
-    pub links: Vec<consistency::LinkCheck>,
+    /// How the consistency step came out (with a rigid fit).
+    pub consistency: Option<consistency::Consistency>,
     /// Per log (fitted and held out): RMSE before and after.
     pub checks: Vec<LogCheck>,
     /// The calibrated robot.
@@ -169,6 +174,9 @@ impl core::fmt::Display for IdentifyError {
 }
 
 impl std::error::Error for IdentifyError {}
+
+/// Default of [`IdentifyOptions::min_speed`], rad/s.
+pub const DEFAULT_MIN_SPEED: f64 = 0.01;
 
 /// Above this condition number a fit is reported as poorly conditioned.
 pub const POOR_CONDITION: f64 = 1e4;
@@ -215,7 +223,7 @@ pub fn identify(
     let model = NumericModel::new(robot.clone());
     let mut notes = Vec::new();
     let mut calibrated = robot.clone();
-    let mut links = Vec::new();
+    let mut consistency = None;
     let has_rigid = logs.iter().any(|(_, l)| {
         l.log.tau.iter().any(Option::is_some)
             || l.log
@@ -226,14 +234,15 @@ pub fn identify(
     });
     let rigid = if has_rigid {
         let base = base_parameters(&model, &rigid::link_columns(n), 60, opts.seed);
-        let fit = rigid::fit(&model, &base, &payload, logs, opts.stride).ok_or_else(|| {
-            IdentifyError(
-                "error: the torque and current columns do not determine any parameter (too \
+        let fit = rigid::fit(&model, &base, &payload, logs, opts.stride, opts.min_speed)
+            .ok_or_else(|| {
+                IdentifyError(
+                    "error: the torque and current columns do not determine any parameter (too \
                  few samples, or a motion that does not move the joints); record a longer, \
                  richer motion (`robot-energy excite`)"
-                    .into(),
-            )
-        })?;
+                        .into(),
+                )
+            })?;
         if fit.condition > POOR_CONDITION {
             notes.push(format!(
                 "the torque/current fit is poorly conditioned (condition number {:.3e}): the \
@@ -242,15 +251,14 @@ pub fn identify(
                 fit.condition
             ));
         }
-        apply_rigid(
+        consistency = Some(apply_rigid(
             robot,
             &base,
             &model,
             &fit,
             &mut calibrated,
-            &mut links,
             &mut notes,
-        );
+        ));
         Some(fit)
     } else {
         None
@@ -271,7 +279,7 @@ pub fn identify(
                 for (c, q) in p.params.iter().enumerate() {
                     let bad = match q.kind {
                         Kind::Auxiliary => q.value < 0.0,
-                        Kind::Resistance(_) => q.value <= 0.0,
+                        Kind::ResistanceScale => q.value <= 0.0,
                         _ => false,
                     };
                     if bad {
@@ -323,7 +331,7 @@ pub fn identify(
     Ok(Identification {
         rigid,
         power,
-        links,
+        consistency,
         checks,
         robot: calibrated,
         notes,
@@ -338,44 +346,42 @@ fn apply_rigid(
     model: &NumericModel,
     fit: &rigid::RigidFit,
     calibrated: &mut Robot,
-    links: &mut Vec<consistency::LinkCheck>,
     notes: &mut Vec<String>,
-) {
-    let pi0 = model.standard_parameters(&Payload::NONE);
-    let b: Vec<f64> = fit
-        .params
-        .iter()
-        .filter(|p| matches!(p.kind, Kind::Base(_)))
-        .map(|p| p.value)
-        .collect();
-    let (pi, checks) = consistency::recover(base, &b, &pi0);
+) -> consistency::Consistency {
     use robot_spec::numeric::regressor::PER_JOINT;
-    for c in &checks {
-        let j = c.joint;
-        let o = PER_JOINT * j;
-        let moved = pi[o..o + 10] != pi0[o..o + 10];
-        if c.kept == 0.0 || !moved {
-            // Untouched or rejected: the file's link as written.
-        } else {
-            calibrated.joints[j].link = c.link;
-        }
-        if let Some(why) = &c.violation {
-            let name = &robot.joints[j].name;
-            if c.kept == 0.0 {
-                notes.push(format!(
-                    "link {name}: the parameters nearest to nominal are not physical ({why}); \
-                     the nominal link is kept"
-                ));
-            } else {
-                notes.push(format!(
-                    "link {name}: the parameters nearest to nominal are not physical ({why}); \
-                     {:.1} % of the correction is kept, the largest part that is",
-                    100.0 * c.kept
-                ));
-            }
+    let pi0 = model.standard_parameters(&Payload::NONE);
+    let r = base.len();
+    let cols = fit.params.len();
+    let b: Vec<f64> = fit.params[..r].iter().map(|p| p.value).collect();
+    let constrained: Vec<bool> = fit.params[..r].iter().map(|p| p.identified).collect();
+    let mut cov = vec![0.0; r * r];
+    for i in 0..r {
+        for j in 0..r {
+            cov[i * r + j] = fit.cov[i * cols + j];
         }
     }
-    links.extend(checks);
+    let nominal: Vec<robot_spec::Link> = robot.joints.iter().map(|j| j.link).collect();
+    let mut c = consistency::recover(base, &b, &cov, &constrained, &nominal, &pi0);
+    for l in c.links.iter_mut() {
+        let o = PER_JOINT * l.joint;
+        // A link the data did not move keeps the file's values exactly.
+        let scale = (0..10).map(|t| pi0[o + t].abs()).fold(0.0f64, f64::max);
+        let moved = (0..10).any(|t| (c.pi[o + t] - pi0[o + t]).abs() > 1e-6 * scale);
+        if l.adjusted && moved {
+            calibrated.joints[l.joint].link = l.link;
+        } else {
+            l.adjusted = false;
+        }
+    }
+    if c.rms_sigma > 3.0 {
+        let (w, k) = c.worst_sigma;
+        notes.push(format!(
+            "no physically consistent arm reproduces the identified base parameters within \
+             their uncertainty: RMS misfit {:.2} standard deviations, worst {:.1} ({}); the \
+             data and the model disagree (payload, friction model, a joint not moving)",
+            c.rms_sigma, w, fit.params[k].name
+        ));
+    }
     let clamp = |v: f64, what: &str, notes: &mut Vec<String>| -> f64 {
         if v < 0.0 {
             notes.push(format!("{what} came out {v} (negative); 0 is written"));
@@ -409,6 +415,7 @@ fn apply_rigid(
             _ => {}
         }
     }
+    c
 }
 
 /// The comments of the calibrated file: what was identified from which file.
@@ -422,23 +429,18 @@ pub fn notes(id: &Identification, nominal_source: &str) -> yaml::Notes {
          to the logs named beside it."
             .into(),
     );
-    for l in &id.links {
-        if l.kept > 0.0 {
-            let why = if l.kept < 1.0 {
-                format!(" ({:.1} % of the correction: consistency)", 100.0 * l.kept)
-            } else {
-                String::new()
-            };
-            let src = id
-                .rigid
-                .as_ref()
-                .and_then(|r| r.params.first())
-                .map_or(String::new(), |p| p.sources.clone());
+    let src = id
+        .rigid
+        .as_ref()
+        .and_then(|r| r.params.first())
+        .map_or(String::new(), |p| p.sources.clone());
+    for l in id.consistency.iter().flat_map(|c| &c.links) {
+        if l.adjusted {
             for f in ["mass", "com", "inertia"] {
                 out.fields.insert(
                     format!("joints[{}].link.{f}", l.joint),
                     format!(
-                        "[identified] nearest to nominal with the identified base parameters{why}; from {src}"
+                        "[identified] physically consistent, nearest to nominal with the identified base parameters; from {src}"
                     ),
                 );
             }
@@ -454,8 +456,21 @@ pub fn notes(id: &Identification, nominal_source: &str) -> yaml::Notes {
             Kind::Rotor(j) => format!("joints[{j}].drive.motor.j"),
             Kind::MotorViscous(j) => format!("joints[{j}].drive.motor.b"),
             Kind::MotorCoulomb(j) => format!("joints[{j}].drive.motor.tau_c"),
-            Kind::Resistance(j) => format!("joints[{j}].drive.motor.rs"),
             Kind::Auxiliary => "cabinet.auxiliary_power".into(),
+            Kind::ResistanceScale => {
+                for (j, joint) in id.robot.joints.iter().enumerate() {
+                    if joint.drive.is_some() {
+                        out.fields.insert(
+                            format!("joints[{j}].drive.motor.rs"),
+                            format!(
+                                "[identified] nominal x {:.4} +- {:.4} (all drives); from {}",
+                                p.value, p.std, p.sources
+                            ),
+                        );
+                    }
+                }
+                continue;
+            }
             Kind::InverterShift => {
                 for (j, joint) in id.robot.joints.iter().enumerate() {
                     if joint.drive.as_ref().is_some_and(|d| d.inverter.is_some()) {

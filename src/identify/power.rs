@@ -10,10 +10,13 @@
 //! ```
 //!
 //! `S` the regeneration policy and the supply (piecewise linear). At fixed currents `P` is
-//! piecewise linear in the auxiliary power, each winding's resistance `rs_j` (at 20 C; `Rs(T)
-//! = rs (1 + alpha (T - 20 C))`) and a common shift of the inverters' threshold voltage: a
+//! piecewise linear in the auxiliary power, a common factor `k` on every winding resistance
+//! (`rs_j = k rs_j,nominal`) and a common shift of the inverters' threshold voltage: a
 //! Gauss-Newton iteration on those parameters (slopes `dS/dP_j` of the current branch)
-//! converges once no sample changes branch. Friction and gear efficiencies are not fitted
+//! converges once no sample changes branch. One factor, not one resistance per drive: a
+//! meter at the cabinet sees the sum of the copper losses, which separate per drive only
+//! for motions that load one drive at a time, while the usual error of a catalogue
+//! resistance (the winding temperature) is common to all drives. Friction and gear efficiencies are not fitted
 //! here: they change the currents, so the problem is no longer linear, and a torque or
 //! current log determines friction much better.
 
@@ -48,9 +51,11 @@ pub fn apply(robot: &Robot, params: &[Parameter], x: &[f64]) -> Robot {
     for (p, &v) in params.iter().zip(x) {
         match p.kind {
             Kind::Auxiliary => r.cabinet.auxiliary_power = v,
-            Kind::Resistance(j) => {
-                if let Some(d) = &mut r.joints[j].drive {
-                    d.motor.rs = v;
+            Kind::ResistanceScale => {
+                for (jn, j) in r.joints.iter_mut().enumerate() {
+                    if let (Some(d), Some(d0)) = (&mut j.drive, &robot.joints[jn].drive) {
+                        d.motor.rs = d0.motor.rs * v;
+                    }
                 }
             }
             Kind::InverterShift => {
@@ -98,15 +103,13 @@ pub fn fit(
         robot.cabinet.auxiliary_power,
         &files,
     )];
-    for (j, joint) in robot.joints.iter().enumerate() {
-        if let Some(d) = &joint.drive {
-            params.push(Parameter::new(
-                Kind::Resistance(j),
-                format!("rs {}", joint.name),
-                d.motor.rs,
-                &files,
-            ));
-        }
+    if robot.joints.iter().any(|j| j.drive.is_some()) {
+        params.push(Parameter::new(
+            Kind::ResistanceScale,
+            "winding resistance scale (all drives)".into(),
+            1.0,
+            &files,
+        ));
     }
     if robot
         .joints
@@ -125,7 +128,6 @@ pub fn fit(
     let mut x = nominal.clone();
     let eta_r = opts.regen.efficiency();
     let eta_s = robot.cabinet.supply_efficiency;
-    let stride = stride.max(1);
     let mut last = None;
     let mut iterations = 0;
     while iterations < 8 {
@@ -136,7 +138,7 @@ pub fn fit(
         for (_, log) in &used {
             let r = evaluate(&current, log, opts).ok()?;
             let Some(pw) = &log.log.power_w else { continue };
-            for k in (0..log.len()).step_by(stride) {
+            for k in super::rigid::samples(log, stride) {
                 let tp = &r.trace[k];
                 row.fill(0.0);
                 let link = tp.link_w;
@@ -164,17 +166,21 @@ pub fn fit(
                 for (c, p) in params.iter().enumerate() {
                     row[c] = match p.kind {
                         Kind::Auxiliary => 1.0,
-                        Kind::Resistance(j) => {
-                            let d = &tp.drives[j];
-                            let m = &robot.joints[j].drive.as_ref()?.motor;
-                            let slope = slope(robot.cabinet.dc_link, link, d.power_w, eta_r);
-                            slope
-                                * supply
-                                * 1.5
-                                * (1.0 + m.copper_coefficient * (m.winding_temperature - 20.0))
-                                * d.i_q
-                                * d.i_q
-                        }
+                        Kind::ResistanceScale => (0..n)
+                            .filter_map(|j| {
+                                let m = &robot.joints[j].drive.as_ref()?.motor;
+                                let d = &tp.drives[j];
+                                // The copper loss at the nominal resistance.
+                                Some(
+                                    slope(robot.cabinet.dc_link, link, d.power_w, eta_r)
+                                        * supply
+                                        * 1.5
+                                        * m.resistance()
+                                        * d.i_q
+                                        * d.i_q,
+                                )
+                            })
+                            .sum(),
                         Kind::InverterShift => (0..n)
                             .filter(|&j| {
                                 robot.joints[j]

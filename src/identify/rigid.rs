@@ -49,6 +49,8 @@ pub struct RigidFit {
     pub weights: Vec<f64>,
     /// Condition number of the weighted, column-normalised regressor.
     pub condition: f64,
+    /// Covariance of the parameters, `params.len()` squared, row-major.
+    pub cov: Vec<f64>,
     /// Rows used.
     pub rows: usize,
     /// Fits run until the gear branches settled.
@@ -101,14 +103,32 @@ fn cache(
     }
 }
 
+/// The samples of `log` a fit uses: every `stride`-th, without the half window at either
+/// end where the differentiator is one-sided (when it was used).
+pub fn samples(log: &RecordedMotion, stride: usize) -> Vec<usize> {
+    let derived = log
+        .qd_source
+        .iter()
+        .chain(&log.qdd_source)
+        .any(|d| *d != crate::recorded::Derivative::Given);
+    let half = if derived { log.window / 2 } else { 0 };
+    let n = log.len();
+    if n <= 2 * half {
+        return Vec::new();
+    }
+    (half..n - half).step_by(stride.max(1)).collect()
+}
+
 /// Fits the base parameters `base` (over the link columns of `model`) and the friction and
-/// rotor terms to the torque and current columns of `logs`, every `stride`-th sample.
+/// rotor terms to the torque and current columns of `logs`, on [`samples`]; a joint's rows
+/// are left out where its speed is below `min_speed` (rad/s).
 pub fn fit(
     model: &NumericModel,
     base: &BaseParameters,
     payload: &Payload,
     logs: &[(&str, &RecordedMotion)],
     stride: usize,
+    min_speed: f64,
 ) -> Option<RigidFit> {
     let robot = model.robot();
     let n = robot.dof();
@@ -229,11 +249,7 @@ pub fn fit(
     let mv: Vec<Option<usize>> = (0..n).map(|j| col_of(Kind::MotorViscous(j))).collect();
     let mc: Vec<Option<usize>> = (0..n).map(|j| col_of(Kind::MotorCoulomb(j))).collect();
     // Sample selections and caches, per log.
-    let stride = stride.max(1);
-    let picks: Vec<Vec<usize>> = logs
-        .iter()
-        .map(|(_, l)| (0..l.len()).step_by(stride).collect())
-        .collect();
+    let picks: Vec<Vec<usize>> = logs.iter().map(|(_, l)| samples(l, stride)).collect();
     let caches: Vec<Cache> = logs
         .iter()
         .zip(&picks)
@@ -257,6 +273,9 @@ pub fn fit(
                     let tp = c.payload_tau[si * n + j];
                     let qd = log.qd[j][k];
                     let qdd = log.qdd[j][k];
+                    if qd.abs() < min_speed {
+                        continue;
+                    }
                     let s = sign(qd);
                     let joint_part = |row: &mut [f64], g: f64| {
                         row[..r].iter_mut().zip(yb).for_each(|(a, b)| *a = g * b);
@@ -368,6 +387,7 @@ pub fn fit(
         rmse,
         weights: sol.weights,
         condition: sol.condition,
+        cov: sol.cov,
         rows: sys.rows(),
         iterations,
     })

@@ -154,6 +154,7 @@ pub fn log(
         torque,
         current,
         power: true,
+        derivatives: std::env::var("IDENT_EXACT").as_deref() == Ok("1"),
         seed,
         ..Default::default()
     };
