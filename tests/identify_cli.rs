@@ -210,6 +210,20 @@ fn bad_logs_are_located() {
         cli::text(&o.stderr)
     );
     let _ = std::fs::remove_file(&out);
+    // A URDF robot has no YAML form to calibrate into.
+    let o = cli::run(&[
+        "identify",
+        "generated/robots/urdf/panda.urdf",
+        LOG,
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        cli::text(&o.stderr).contains("URDF"),
+        "{}",
+        cli::text(&o.stderr)
+    );
     // The output is not written over an input.
     let o = cli::run(&["identify", NOMINAL, LOG, "--out", NOMINAL]);
     assert_ne!(o.status.code(), Some(0));
@@ -235,7 +249,7 @@ fn written_descriptions_read_back_exactly() {
         notes
             .fields
             .insert("joints[0].link.mass".into(), "a note # with a hash".into());
-        let text = yaml::write(&r, &notes);
+        let text = yaml::write(&r, &notes).unwrap();
         let back = robot_spec::load_str(&text, "written.yaml")
             .unwrap_or_else(|e| panic!("{}: {e}\n{text}", r.name));
         assert_eq!(back, r, "{}", r.name);

@@ -145,7 +145,8 @@ fn recovers_base_parameters_and_ptp_energy() {
         eprintln!("note: {n}");
     }
     // The calibrated file loads, and predicts the held-out PTP motions' energy.
-    let yaml = identify::yaml::write(&id.robot, &identify::notes(&id, "panda_drives.yaml"));
+    let yaml =
+        identify::yaml::write(&id.robot, &identify::notes(&id, "panda_drives.yaml")).unwrap();
     let calibrated = NumericModel::new(robot_spec::load_str(&yaml, "calibrated.yaml").unwrap());
     let pose = |n: &str| truth.pose(n).unwrap().q.clone();
     let eopts = EnergyOptions::default();

@@ -92,6 +92,14 @@ pub fn run(args: Args) -> Result<(), CliError> {
     if arg.shipped.is_none() {
         inputs.push(Path::new(&arg.source));
     }
+    if let Some(j) = robot.joints.iter().find(|j| j.frame.is_some()) {
+        return Err(CliError::Input(format!(
+            "error: {}: joint {} has its frames from a URDF; identify writes a YAML robot \
+             description, which holds DH rows only\n  = help: give the robot as a YAML \
+             description (docs/robot-format.md)",
+            arg.source, j.name
+        )));
+    }
     let (mut out, file_name) = robot_energy::output::OutputSet::for_file(&args.out)
         .map_err(|e| CliError::Input(e.to_string()))?;
     for i in &inputs {
@@ -129,7 +137,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
         &opts,
     )
     .map_err(|e| CliError::Input(e.to_string()))?;
-    let yaml = identify::yaml::write(&id.robot, &identify::notes(&id, &arg.source));
+    let yaml = identify::yaml::write(&id.robot, &identify::notes(&id, &arg.source))
+        .map_err(|e| CliError::Input(format!("error: {e}")))?;
     // The file must load like any other; a failure here is a bug, reported as such.
     robot_spec::load_str(&yaml, &args.out.display().to_string()).map_err(|e| {
         CliError::Failed(format!(

@@ -93,8 +93,16 @@ impl Out<'_> {
     }
 }
 
-/// The description of `robot` as YAML text, with `notes` as comments.
-pub fn write(robot: &Robot, notes: &Notes) -> String {
+/// The description of `robot` as YAML text, with `notes` as comments. `Err` for a robot
+/// whose joints carry their own frames (read from a URDF): the YAML format has DH rows only.
+pub fn write(robot: &Robot, notes: &Notes) -> Result<String, String> {
+    if let Some(j) = robot.joints.iter().find(|j| j.frame.is_some()) {
+        return Err(format!(
+            "robot {} has joint frames from a URDF (joint {}): a YAML description holds DH rows \
+             only, so it cannot be written as one; give the robot as a YAML description",
+            robot.name, j.name
+        ));
+    }
     let mut o = Out {
         text: String::new(),
         notes,
@@ -256,7 +264,7 @@ pub fn write(robot: &Robot, notes: &Notes) -> String {
             let _ = writeln!(o.text, "  {}: {}", quoted(&pose.name), list(&pose.q));
         }
     }
-    o.text
+    Ok(o.text)
 }
 
 #[cfg(test)]

@@ -100,7 +100,7 @@ pub fn nominal_yaml() -> String {
         ],
         ..Default::default()
     };
-    yaml::write(&nominal(), &notes)
+    yaml::write(&nominal(), &notes).unwrap()
 }
 
 pub fn truth_yaml() -> String {
@@ -112,7 +112,7 @@ pub fn truth_yaml() -> String {
         ],
         ..Default::default()
     };
-    yaml::write(&truth(), &notes)
+    yaml::write(&truth(), &notes).unwrap()
 }
 
 /// An excitation of the nominal robot.
