@@ -62,14 +62,6 @@ fn identify_writes_a_calibrated_file_that_energy_reads() {
     ]);
     let doc = cli::json_ok(&e);
     assert!(doc["total_j"].as_f64().unwrap() > 0.0);
-    // Text output names the table and the consistency check.
-    let o = cli::run(&["identify", NOMINAL, LOG, "--out", out.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", cli::text(&o.stderr));
-    let t = cli::text(&o.stdout);
-    assert!(
-        t.contains("condition number") && t.contains("physical consistency"),
-        "{t}"
-    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -208,6 +200,14 @@ fn bad_logs_are_located() {
         cli::text(&o.stderr).contains("poorly conditioned"),
         "{}",
         cli::text(&o.stderr)
+    );
+    // Text output: the parameter table, the condition number, the consistency check.
+    let t = cli::text(&o.stdout);
+    assert!(
+        t.contains("condition number")
+            && t.contains("physical consistency")
+            && t.contains("base m_joint"),
+        "{t}"
     );
     let _ = std::fs::remove_file(&out);
     // A URDF robot has no YAML form to calibrate into.

@@ -104,6 +104,15 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .map_err(|e| CliError::Input(e.to_string()))?;
     for i in &inputs {
         out.protect(i);
+        // Refused before the work, not after it.
+        if let (Ok(a), Ok(b)) = (std::fs::canonicalize(&args.out), std::fs::canonicalize(i))
+            && a == b
+        {
+            return Err(CliError::Input(format!(
+                "error: --out {}: that file is an input of this run; choose another file",
+                args.out.display()
+            )));
+        }
     }
     let logs: Vec<RecordedMotion> = args
         .logs
