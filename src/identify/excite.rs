@@ -233,6 +233,13 @@ pub fn excite(robot: &Robot, opts: &ExciteOptions) -> Result<Excitation, String>
             opts.harmonics
         ));
     }
+    if robot.has_prismatic_joints() {
+        return Err(format!(
+            "robot {} has prismatic joints: the regressor behind the excitation's criterion \
+             handles revolute joints only",
+            robot.name
+        ));
+    }
     let n = robot.dof();
     let kk = opts.harmonics;
     let lim = limits(robot);
