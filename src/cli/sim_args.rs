@@ -1,7 +1,10 @@
 //! The full simulation's settings, shared by `simulate` and `sweep --method simulate`.
 
+use robot_energy::RobotDynamics;
 use robot_energy::energy::EnergyOptions;
-use robot_energy::simulate::{Bandwidths, DEFAULT_PWM_HZ, PaperConfig, SimConfig, Structure};
+use robot_energy::simulate::{
+    Bandwidths, DEFAULT_PWM_HZ, PaperConfig, SimConfig, Structure, WithCabinet,
+};
 
 use super::CliError;
 
@@ -51,7 +54,8 @@ pub enum StructureArg {
 }
 
 impl SimArgs {
-    /// The simulation settings with the regeneration policy and payload of `opts`.
+    /// The simulation settings with the regeneration policy and payload of `opts` (its DC-link
+    /// override goes on the model: [`robot_energy::simulate::WithCabinet`]).
     pub fn config(&self, opts: &EnergyOptions) -> Result<SimConfig, CliError> {
         let bandwidths = Bandwidths {
             pwm_hz: self.pwm_hz,
@@ -87,5 +91,21 @@ impl SimArgs {
                 StructureArg::Paper => Structure::Paper(PaperConfig::default()),
             },
         })
+    }
+}
+
+/// The model the simulation runs on: `m` with the cabinet's DC-link topology replaced by
+/// `--dc-link` when given (the evaluator takes it from `opts` directly).
+pub fn sim_model<'a>(
+    m: &'a dyn RobotDynamics,
+    opts: &EnergyOptions,
+) -> WithCabinet<'a, dyn RobotDynamics + 'a> {
+    let own = m.cabinet();
+    WithCabinet {
+        model: m,
+        cabinet: robot_energy::Cabinet {
+            dc_link: opts.dc_link.unwrap_or(own.dc_link),
+            ..own
+        },
     }
 }
