@@ -481,7 +481,7 @@ pub struct SimResult {
     /// What the paper-structure simulation adds (`None` for the feed-forward structure).
     pub paper: Option<PaperSummary>,
     /// The algebraic evaluator on the same motion, with the simulation's regeneration policy,
-    /// payload and the model's cabinet, and the difference split by part ([`compare`]); `None`
+    /// payload and the model's cabinet, and the difference split by part ([`mod@compare`]); `None`
     /// when the reference is not a [`Trajectory`] or the evaluator failed.
     pub comparison: Option<Comparison>,
 }
