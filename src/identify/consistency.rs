@@ -30,7 +30,7 @@
 //! physical by this test (a massless link) is kept as the file gives it.
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
-use robot_spec::numeric::regressor::{BaseParameters, PER_JOINT};
+use robot_spec::numeric::regressor::{BaseParameters, PER_JOINT, inertial_parameters};
 use robot_spec::{Inertia, Link};
 
 /// Weight of the distance to nominal against the base-parameter misfit.
@@ -73,19 +73,7 @@ fn pi_of(phi: &[f64]) -> [f64; 10] {
     );
     let sigma = l * l.transpose();
     let ic = Matrix3::identity() * sigma.trace() - sigma;
-    let io = ic + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m;
-    [
-        m,
-        m * c.x,
-        m * c.y,
-        m * c.z,
-        io[(0, 0)],
-        io[(0, 1)],
-        io[(0, 2)],
-        io[(1, 1)],
-        io[(1, 2)],
-        io[(2, 2)],
-    ]
+    inertial_parameters(m, c, ic)
 }
 
 /// `phi` of a nominal link, `None` when it is not physical in the strict sense.

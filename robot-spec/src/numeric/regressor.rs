@@ -55,9 +55,14 @@ pub const FC: usize = 12;
 /// The 10 inertial parameters of a body (mass, first moment and inertia about the frame
 /// origin, frame axes).
 fn inertial(b: &LocalBody) -> [f64; 10] {
-    let c = b.com;
-    let m = b.mass;
-    let io = b.inertia + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m;
+    inertial_parameters(b.mass, b.com, b.inertia)
+}
+
+/// The 10 standard inertial parameters `(m, m c, I_o)` (the order of [`NAMES`]'s
+/// first ten) of a body of mass `m` with its centre of mass at `c` and inertia `inertia_com`
+/// about it, all in the frame: `I_o = I_c + m (|c|^2 1 - c c^T)` (parallel axes).
+pub fn inertial_parameters(m: f64, c: Vector3<f64>, inertia_com: Matrix3<f64>) -> [f64; 10] {
+    let io = inertia_com + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m;
     [
         m,
         m * c.x,
