@@ -3,6 +3,8 @@
 //! located errors for bad logs.
 
 mod common;
+#[path = "common/ident_ur5.rs"]
+mod ident_ur5;
 
 use common::cli;
 
@@ -210,20 +212,6 @@ fn bad_logs_are_located() {
         "{t}"
     );
     let _ = std::fs::remove_file(&out);
-    // A URDF robot has no YAML form to calibrate into.
-    let o = cli::run(&[
-        "identify",
-        "generated/robots/urdf/panda.urdf",
-        LOG,
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        cli::text(&o.stderr).contains("URDF"),
-        "{}",
-        cli::text(&o.stderr)
-    );
     // The output is not written over an input.
     let o = cli::run(&["identify", NOMINAL, LOG, "--out", NOMINAL]);
     assert_ne!(o.status.code(), Some(0));
@@ -254,4 +242,76 @@ fn written_descriptions_read_back_exactly() {
             .unwrap_or_else(|e| panic!("{}: {e}\n{text}", r.name));
         assert_eq!(back, r, "{}", r.name);
     }
+}
+
+/// A robot whose arm comes from a URDF the project did not write (the UR5 of
+/// example-robot-data, drives added in tests/fixtures/recorded/ur5_drives.yaml): the
+/// calibrated arm is written as a URDF beside `--out` and the robot YAML naming it, which
+/// `energy` reads; an output whose URDF would overwrite an input is refused before the work.
+#[test]
+fn identify_writes_a_urdf_arm_as_a_urdf_and_a_yaml() {
+    let dir = scratch("urdf");
+    let e = ident_ur5::excitation(3, 6.0, 10);
+    let log = dir.join("ur5_excite.csv");
+    std::fs::write(&log, ident_ur5::log(&e, 100.0, true, false, 5)).unwrap();
+    let out = dir.join("calibrated.yaml");
+    let o = cli::run(&[
+        "identify",
+        ident_ur5::NOMINAL,
+        log.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    let doc = cli::json_ok(&o);
+    let urdf = dir.join("calibrated.urdf");
+    assert_eq!(doc["out_urdf"], urdf.to_str().unwrap());
+    let l = &doc["logs"][0];
+    let (before, after) = (
+        l["nominal"]["torque_rmse_nm"].as_f64().unwrap(),
+        l["calibrated"]["torque_rmse_nm"].as_f64().unwrap(),
+    );
+    assert!(after < 0.5 * before, "{after} vs {before}");
+    let yaml = std::fs::read_to_string(&out).unwrap();
+    assert!(yaml.contains("urdf: \"calibrated.urdf\"") && yaml.contains("[identified]"));
+    assert!(
+        std::fs::read_to_string(&urdf)
+            .unwrap()
+            .contains("[identified]")
+    );
+    let r = robot_spec::load(&out).unwrap();
+    assert!(r.has_joint_frames() && r.joints.iter().all(|j| j.drive.is_some()));
+    let doc = cli::json_ok(&cli::run(&[
+        "energy",
+        out.to_str().unwrap(),
+        "--from",
+        "ready",
+        "--to",
+        "start",
+        "--duration",
+        "2",
+        "--json",
+    ]));
+    assert!(doc["total_j"].as_f64().unwrap() > 0.0);
+    // `--out DIR/ur5.yaml` next to the input DIR/ur5.urdf would write DIR/ur5.urdf over it.
+    let input = dir.join("ur5.urdf");
+    std::fs::copy("generated/robots/urdf/ur5.urdf", &input).unwrap();
+    let before = std::fs::read(&input).unwrap();
+    let clash = dir.join("ur5.yaml");
+    let o = cli::run(&[
+        "identify",
+        input.to_str().unwrap(),
+        log.to_str().unwrap(),
+        "--out",
+        clash.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", cli::text(&o.stderr));
+    assert!(
+        cli::text(&o.stderr).contains("is an input of this run"),
+        "{}",
+        cli::text(&o.stderr)
+    );
+    assert_eq!(std::fs::read(&input).unwrap(), before);
+    assert!(!clash.exists());
+    let _ = std::fs::remove_dir_all(&dir);
 }

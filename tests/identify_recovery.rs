@@ -8,11 +8,14 @@
 
 #[path = "common/ident.rs"]
 mod ident;
+#[path = "common/ident_ur5.rs"]
+mod ident_ur5;
 
 use robot_energy::energy::{EnergyOptions, energy};
 use robot_energy::identify::{self, IdentifyOptions, Kind};
 use robot_energy::recorded::{self, RecordedOptions};
 use robot_energy::trajectory::{Profile, Trajectory};
+use robot_spec::Robot;
 use robot_spec::numeric::NumericModel;
 use robot_spec::numeric::regressor::base_parameters;
 
@@ -52,7 +55,6 @@ fn write_fixtures() {
 #[cfg_attr(debug_assertions, ignore)]
 fn recovers_base_parameters_and_ptp_energy() {
     let nominal = ident::nominal();
-    let truth = ident::truth();
     let names: Vec<String> = nominal.joints.iter().map(|j| j.name.clone()).collect();
     let ropts = RecordedOptions::default();
     let e = ident::excitation(1, 10.0, 200);
@@ -66,14 +68,100 @@ fn recovers_base_parameters_and_ptp_energy() {
     let e2 = ident::excitation(2, 10.0, 50);
     let text2 = ident::log(&e2, 500.0, true, true, 12);
     let held = recorded::parse_str(&text2, "holdout.csv", &names, &ropts).unwrap();
+    check_recovery(
+        &nominal,
+        &ident::truth(),
+        1.12,
+        &fit_log,
+        &held,
+        &[
+            ("ready", "start", 2.0),
+            ("start", "goal", 2.5),
+            ("goal", "ready", 1.5),
+        ],
+        "panda_drives.yaml",
+    );
+}
+
+/// The same on a robot file the project did not write, with general joint frames: the UR5
+/// URDF of example-robot-data with drives added per joint name
+/// (tests/fixtures/recorded/ur5_drives.yaml; the true arm ur5_drives_true.yaml/.urdf).
+#[test]
+#[cfg_attr(debug_assertions, ignore)]
+fn recovers_a_urdf_robot() {
+    let nominal = ident_ur5::nominal();
+    let names: Vec<String> = nominal.joints.iter().map(|j| j.name.clone()).collect();
+    let ropts = RecordedOptions::default();
+    let e = ident_ur5::excitation(1, 10.0, 200);
+    eprintln!(
+        "excitation: condition {:.1} (start {:.1})",
+        e.condition, e.initial_condition
+    );
+    let text = ident_ur5::log(&e, 500.0, true, true, 21);
+    let fit_log = recorded::parse_str(&text, "ur5_excite.csv", &names, &ropts).unwrap();
+    let e2 = ident_ur5::excitation(2, 10.0, 50);
+    let text2 = ident_ur5::log(&e2, 500.0, true, true, 22);
+    let held = recorded::parse_str(&text2, "ur5_holdout.csv", &names, &ropts).unwrap();
+    // Motions whose drives do net work: start -> goal lowers the arm and its drive energy
+    // is near 0 J under net regeneration (-0.5 J of 187 J in total), where 1 % says nothing.
+    check_recovery(
+        &nominal,
+        &ident_ur5::truth(),
+        1.12,
+        &fit_log,
+        &held,
+        &[
+            ("ready", "start", 2.0),
+            ("goal", "start", 2.5),
+            ("goal", "ready", 1.5),
+        ],
+        "ur5_drives.yaml",
+    );
+}
+
+/// The calibrated robot as a file would give it: written (a URDF beside the YAML for a URDF
+/// arm) into a scratch directory and loaded.
+fn calibrated_from_files(id: &identify::Identification, source: &str) -> Robot {
+    let dir = std::env::temp_dir().join(format!(
+        "identify_recovery_{}_{}",
+        std::process::id(),
+        id.robot.name
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (yaml, urdf) =
+        identify::yaml::write_with_urdf(&id.robot, &identify::notes(id, source), "calibrated.urdf")
+            .unwrap();
+    if let Some(u) = urdf {
+        std::fs::write(dir.join("calibrated.urdf"), u).unwrap();
+    }
+    let path = dir.join("calibrated.yaml");
+    std::fs::write(&path, yaml).unwrap();
+    let r = robot_spec::load(&path).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    r
+}
+
+/// Identifies `nominal` from `fit_log` (held out: `held`) and checks every identified
+/// parameter within 3 of its standard deviations of `truth`'s (`rs_scale` the true factor on
+/// the winding resistances), the calibrated file's energies of the PTP motions `ptp` within
+/// 1 % of the true arm's, and the held-out torque residual.
+fn check_recovery(
+    nominal: &Robot,
+    truth: &Robot,
+    rs_scale: f64,
+    fit_log: &recorded::RecordedMotion,
+    held: &recorded::RecordedMotion,
+    ptp: &[(&str, &str, f64)],
+    source: &str,
+) {
     let opts = IdentifyOptions {
         stride: 2,
         ..Default::default()
     };
     let id = identify::identify(
-        &nominal,
-        &[("excite.csv", &fit_log)],
-        Some(("holdout.csv", &held)),
+        nominal,
+        &[("excite.csv", fit_log)],
+        Some(("holdout.csv", held)),
         &opts,
     )
     .unwrap();
@@ -109,7 +197,7 @@ fn recovers_base_parameters_and_ptp_energy() {
                 d.gear_ratio * d.gear_ratio * d.motor.j
             }
             Kind::MotorViscous(_) | Kind::MotorCoulomb(_) => 0.0,
-            Kind::ResistanceScale => 1.12,
+            Kind::ResistanceScale => rs_scale,
             Kind::Auxiliary => truth.cabinet.auxiliary_power,
             Kind::InverterShift => 0.0,
         };
@@ -145,16 +233,10 @@ fn recovers_base_parameters_and_ptp_energy() {
         eprintln!("note: {n}");
     }
     // The calibrated file loads, and predicts the held-out PTP motions' energy.
-    let yaml =
-        identify::yaml::write(&id.robot, &identify::notes(&id, "panda_drives.yaml")).unwrap();
-    let calibrated = NumericModel::new(robot_spec::load_str(&yaml, "calibrated.yaml").unwrap());
+    let calibrated = NumericModel::new(calibrated_from_files(&id, source));
     let pose = |n: &str| truth.pose(n).unwrap().q.clone();
     let eopts = EnergyOptions::default();
-    for (a, b, t) in [
-        ("ready", "start", 2.0),
-        ("start", "goal", 2.5),
-        ("goal", "ready", 1.5),
-    ] {
+    for &(a, b, t) in ptp {
         let tr = Trajectory::ptp(&pose(a), &pose(b), t, Profile::Quintic, &[]).unwrap();
         let want = energy(&true_model, &tr, &eopts).unwrap();
         let got = energy(&calibrated, &tr, &eopts).unwrap();

@@ -1,5 +1,6 @@
 //! The regressor of the numeric model: `Y pi` is the inverse dynamics on every shipped robot
-//! (and with a payload) to 1e-12, and with the rotor and friction columns the motor torque
+//! and on robots with general joint frames (URDF, prismatic joints), with and without a
+//! payload, to 1e-12, and with the rotor and friction columns the motor torque
 //! referred to the joint; the base parameters reproduce `Y pi` at states they were not
 //! computed from.
 
@@ -8,10 +9,27 @@ use robot_energy::{Inertia, Payload, RobotDynamics};
 use robot_spec::numeric::NumericModel;
 use robot_spec::numeric::regressor::{FC, FV, IA, PER_JOINT, base_parameters};
 
+/// The robots whose torques are checked: every shipped robot, and robots with general joint
+/// frames read from URDF files the project did not write (the UR5 and Panda of
+/// example-robot-data, the UR5 with drives of the identification fixtures) and the made-up
+/// arm with prismatic joints along skewed axes.
+const URDF_ROBOTS: &[&str] = &[
+    "generated/robots/urdf/ur5.urdf",
+    "generated/robots/urdf/panda.urdf",
+    "tests/fixtures/recorded/ur5_drives.yaml",
+    "tests/fixtures/urdf/prismatic_arm.urdf",
+];
+
 fn models() -> Vec<NumericModel> {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     robot_generated::ROBOTS
         .iter()
         .map(|s| NumericModel::new(robot_spec::load_str(s.yaml, s.file).unwrap()))
+        .chain(
+            URDF_ROBOTS
+                .iter()
+                .map(|p| NumericModel::new(robot_spec::load(&root.join(p)).unwrap())),
+        )
         .collect()
 }
 
@@ -55,7 +73,13 @@ fn regressor_is_inverse_dynamics_on_every_shipped_robot() {
     let mut rng = Lcg(7);
     for m in models() {
         let n = m.dof();
-        let shipped = robot_generated::find(m.name()).unwrap().model;
+        // The generated closed form of a shipped robot; the URDF robots' numeric model is
+        // checked against Pinocchio (tests/urdf_pinocchio.rs).
+        let shipped = if m.robot().has_joint_frames() {
+            None
+        } else {
+            robot_generated::find(m.name()).map(|s| s.model)
+        };
         for p in [Payload::NONE, payload] {
             let pi = m.standard_parameters(&p);
             assert_eq!(pi.len(), PER_JOINT * n);
@@ -69,10 +93,10 @@ fn regressor_is_inverse_dynamics_on_every_shipped_robot() {
                 let rigid = product(&y, &pi, n, |c| c % PER_JOINT < IA);
                 let mut tau = vec![0.0; n];
                 m.inverse_dynamics(&q, &qd, &qdd, &p, &mut tau).unwrap();
-                let mut tau_g = vec![0.0; n];
-                shipped
-                    .inverse_dynamics(&q, &qd, &qdd, &p, &mut tau_g)
-                    .unwrap();
+                let mut tau_g = tau.clone();
+                if let Some(g) = shipped {
+                    g.inverse_dynamics(&q, &qd, &qdd, &p, &mut tau_g).unwrap();
+                }
                 let scale = tau.iter().fold(1.0f64, |a, t| a.max(t.abs()));
                 for j in 0..n {
                     worst = worst.max((rigid[j] - tau[j]).abs() / scale);

@@ -22,8 +22,10 @@ use super::{CliError, num, robot_arg};
 /// inverter threshold). See docs/identification.md.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// A shipped robot's name (e.g. `kr5_arc`) or the path to a YAML robot description: the
-    /// nominal values, and what stays when the logs do not determine a parameter.
+    /// A shipped robot's name (e.g. `kr5_arc`) or the path to a YAML robot description or a
+    /// URDF: the nominal values, and what stays when the logs do not determine a parameter.
+    /// A robot whose arm comes from a URDF is written as a URDF of its chain beside `--out`
+    /// (same name, extension `.urdf`) and the robot YAML `--out` naming it.
     pub robot: String,
     /// Logs to fit (CSV, docs/recorded-format.md).
     #[arg(required = true, num_args = 1..)]
@@ -31,7 +33,8 @@ pub struct Args {
     /// A log not used in the fit, on which the calibrated robot's residuals are reported.
     #[arg(long)]
     pub holdout: Option<PathBuf>,
-    /// Where to write the calibrated robot description (YAML).
+    /// Where to write the calibrated robot description (YAML; for a URDF arm also the URDF
+    /// beside it).
     #[arg(long)]
     pub out: PathBuf,
     /// Window of the smoothing differentiator for speeds and accelerations the logs lack,
@@ -92,26 +95,40 @@ pub fn run(args: Args) -> Result<(), CliError> {
     if arg.shipped.is_none() {
         inputs.push(Path::new(&arg.source));
     }
-    if let Some(j) = robot.joints.iter().find(|j| j.frame.is_some()) {
-        return Err(CliError::Input(format!(
-            "error: {}: joint {} has its frames from a URDF; identify writes a YAML robot \
-             description, which holds DH rows only\n  = help: give the robot as a YAML \
-             description (docs/robot-format.md)",
-            arg.source, j.name
-        )));
+    // A description that takes its arm from a URDF: that file is read too.
+    let referenced = referenced_urdf(&arg);
+    if let Some(u) = &referenced {
+        inputs.push(u.as_path());
     }
     let (mut out, file_name) = robot_energy::output::OutputSet::for_file(&args.out)
         .map_err(|e| CliError::Input(e.to_string()))?;
+    let urdf_name = urdf_file_name(&file_name);
+    let mut written = vec![args.out.clone()];
+    if robot.has_joint_frames() {
+        written.push(args.out.with_file_name(&urdf_name));
+    }
     for i in &inputs {
         out.protect(i);
         // Refused before the work, not after it.
-        if let (Ok(a), Ok(b)) = (std::fs::canonicalize(&args.out), std::fs::canonicalize(i))
-            && a == b
-        {
-            return Err(CliError::Input(format!(
-                "error: --out {}: that file is an input of this run; choose another file",
-                args.out.display()
-            )));
+        for w in &written {
+            if let (Ok(a), Ok(b)) = (std::fs::canonicalize(w), std::fs::canonicalize(i))
+                && a == b
+            {
+                return Err(CliError::Input(format!(
+                    "error: --out {}: {} is an input of this run; choose another file{}",
+                    args.out.display(),
+                    if *w == args.out {
+                        "that file".to_owned()
+                    } else {
+                        format!("the URDF written beside it, {},", w.display())
+                    },
+                    if *w == args.out {
+                        ""
+                    } else {
+                        " name (the URDF takes its stem)"
+                    }
+                )));
+            }
         }
     }
     let logs: Vec<RecordedMotion> = args
@@ -146,16 +163,21 @@ pub fn run(args: Args) -> Result<(), CliError> {
         &opts,
     )
     .map_err(|e| CliError::Input(e.to_string()))?;
-    let yaml = identify::yaml::write(&id.robot, &identify::notes(&id, &arg.source))
-        .map_err(|e| CliError::Input(format!("error: {e}")))?;
-    // The file must load like any other; a failure here is a bug, reported as such.
-    robot_spec::load_str(&yaml, &args.out.display().to_string()).map_err(|e| {
+    let (yaml, urdf) =
+        identify::yaml::write_with_urdf(&id.robot, &identify::notes(&id, &arg.source), &urdf_name)
+            .map_err(|e| CliError::Input(format!("error: {e}")))?;
+    // The files must load like any other; a failure here is a bug, reported as such.
+    validate(&yaml, urdf.as_deref(), &urdf_name, &args.out).map_err(|e| {
         CliError::Failed(format!(
             "error: the calibrated description does not validate (a bug, please report):\n{e}"
         ))
     })?;
+    if let Some(u) = &urdf {
+        super::stage(&mut out, &urdf_name, u.as_bytes())?;
+    }
     super::stage(&mut out, &file_name, yaml.as_bytes())?;
     super::commit(out)?;
+    let urdf_out = urdf.as_ref().map(|_| args.out.with_file_name(&urdf_name));
     for n in &id.notes {
         super::note(&format!("note: {n}"));
     }
@@ -164,10 +186,61 @@ pub fn run(args: Args) -> Result<(), CliError> {
         doc["robot"] = json!(robot.name);
         doc["nominal"] = json!(arg.source);
         doc["out"] = json!(args.out.display().to_string());
+        doc["out_urdf"] = json!(urdf_out.as_ref().map(|p| p.display().to_string()));
         super::print(&super::json_text(&doc))
     } else {
-        super::print(&text(&id, &arg.source, &args.out))
+        super::print(&text(&id, &arg.source, &args.out, urdf_out.as_deref()))
     }
+}
+
+/// The URDF a robot YAML takes its arm from (`urdf:`), as a path.
+fn referenced_urdf(arg: &robot_arg::RobotArg) -> Option<PathBuf> {
+    if arg.shipped.is_some() || arg.urdf.is_some() {
+        return None;
+    }
+    let path = Path::new(&arg.source);
+    let text = std::fs::read_to_string(path).ok()?;
+    let raw = robot_spec::parse::parse_str(&text, &arg.source).ok()?;
+    let u = raw.urdf?;
+    Some(path.parent().unwrap_or(Path::new("")).join(u.value))
+}
+
+/// The calibrated URDF's name beside the YAML `yaml_name`: `calibrated.yaml` ->
+/// `calibrated.urdf`.
+fn urdf_file_name(yaml_name: &str) -> String {
+    let stem = Path::new(yaml_name)
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or(yaml_name);
+    format!("{stem}.urdf")
+}
+
+/// Loads the calibrated description as it will be written (with its URDF, in a scratch
+/// directory, since the files are put in place only after this check).
+fn validate(yaml: &str, urdf: Option<&str>, urdf_name: &str, out: &Path) -> Result<(), String> {
+    let shown = out.display().to_string();
+    let Some(u) = urdf else {
+        return robot_spec::load_str(yaml, &shown)
+            .map(|_| ())
+            .map_err(|e| e.to_string());
+    };
+    let dir = std::env::temp_dir().join(format!(
+        "robot-energy-identify-{}-{}",
+        std::process::id(),
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos())
+    ));
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let result = std::fs::write(dir.join(urdf_name), u)
+        .map_err(|e| format!("{}: {e}", dir.display()))
+        .and_then(|()| {
+            robot_spec::load_str_in(yaml, &shown, &dir)
+                .map(|_| ())
+                .map_err(|e| e.to_string())
+        });
+    let _ = std::fs::remove_dir_all(&dir);
+    result
 }
 
 fn kind_name(k: Kind) -> &'static str {
@@ -265,11 +338,18 @@ fn json_doc(id: &Identification) -> Value {
     })
 }
 
-fn text(id: &Identification, nominal: &str, out: &Path) -> String {
-    let mut s = format!(
-        "identified from the nominal {nominal}; wrote {}\n",
-        out.display()
-    );
+fn text(id: &Identification, nominal: &str, out: &Path, urdf: Option<&Path>) -> String {
+    let mut s = match urdf {
+        Some(u) => format!(
+            "identified from the nominal {nominal}; wrote {} and the chain it names, {}\n",
+            out.display(),
+            u.display()
+        ),
+        None => format!(
+            "identified from the nominal {nominal}; wrote {}\n",
+            out.display()
+        ),
+    };
     if let Some(r) = &id.rigid {
         s.push_str(&format!(
             "\ntorque/current fit: {} rows, condition number {} (weighted, column-normalised)\n",

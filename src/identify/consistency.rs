@@ -22,7 +22,8 @@
 //! with `C` the covariance of the identified base parameters: the identified base
 //! parameters are reproduced within their uncertainty where a physical arm can, and the
 //! directions the data do not see stay nearest to the nominal `pi0` (`D` diagonal: each
-//! parameter's nominal magnitude plus a tenth of the largest of its kind in the link). Base
+//! parameter's nominal magnitude plus a tenth of the largest of its kind in the link, for the
+//! first moments at least the mass times a hundredth of the radius of gyration). Base
 //! parameters that the data did not determine are not constrained. The result reports how
 //! well the consistent links reproduce the identified base parameters (in standard
 //! deviations); a large misfit says the data and the model disagree (e.g. the payload is not
@@ -169,13 +170,23 @@ pub fn recover(
     let mut dinv = vec![0.0; cols];
     for j in 0..n {
         let o = PER_JOINT * j;
-        for group in [0..1, 1..4, 4..10] {
+        // A link whose centre of mass is nominally at its frame's origin (many URDFs) has no
+        // first moment to take a magnitude from: the mass times a hundredth of the link's
+        // radius of gyration about the origin is the floor, so its centre of mass can move.
+        let m0 = pi0[o].abs();
+        let trace = pi0[o + 4] + pi0[o + 7] + pi0[o + 9];
+        let gyration = if m0 > 0.0 {
+            (trace.max(0.0) / (2.0 * m0)).sqrt()
+        } else {
+            0.0
+        };
+        for (group, floor) in [(0..1, 0.0), (1..4, 0.01 * m0 * gyration), (4..10, 0.0)] {
             let biggest = group
                 .clone()
                 .map(|c| pi0[o + c].abs())
                 .fold(0.0f64, f64::max);
             for c in group {
-                dinv[o + c] = 1.0 / (pi0[o + c].abs() + 0.1 * biggest + 1e-9);
+                dinv[o + c] = 1.0 / ((pi0[o + c].abs() + 0.1 * biggest).max(floor) + 1e-9);
             }
         }
     }

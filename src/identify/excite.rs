@@ -27,8 +27,16 @@ use robot_spec::numeric::regressor::{IA, PER_JOINT, base_parameters};
 use super::lsq;
 use crate::recorded::synthetic::Normal;
 
-/// Speed limit assumed for a joint whose file gives none, rad/s.
+/// Speed limit assumed for a revolute joint whose file gives none, rad/s.
 pub const DEFAULT_QD_MAX: f64 = 2.0;
+
+/// Speed limit assumed for a prismatic joint whose file gives none, m/s.
+pub const DEFAULT_PRISMATIC_QD_MAX: f64 = 0.5;
+
+fn is_prismatic(j: &robot_spec::Joint) -> bool {
+    j.frame
+        .is_some_and(|f| f.kind == robot_spec::JointKind::Prismatic)
+}
 
 /// Without an acceleration limit in the file: the acceleration that reaches `qd_max` in this
 /// time, s (the KR 5 arc file sizes its gears on the same 0.3 s).
@@ -148,7 +156,11 @@ fn limits(robot: &Robot) -> Limits {
         let m = 0.05 * (b - a);
         l.lo.push(a + m);
         l.hi.push(b - m);
-        let v = j.limits.qd_max.unwrap_or(DEFAULT_QD_MAX);
+        let v = j.limits.qd_max.unwrap_or(if is_prismatic(j) {
+            DEFAULT_PRISMATIC_QD_MAX
+        } else {
+            DEFAULT_QD_MAX
+        });
         l.qd.push(0.95 * v);
         l.qdd
             .push(0.95 * j.limits.qdd_max.unwrap_or(v / DEFAULT_RAMP_S));
@@ -233,11 +245,15 @@ pub fn excite(robot: &Robot, opts: &ExciteOptions) -> Result<Excitation, String>
             opts.harmonics
         ));
     }
-    if robot.has_prismatic_joints() {
+    if let Some(j) = robot
+        .joints
+        .iter()
+        .find(|j| is_prismatic(j) && j.limits.q.is_none())
+    {
         return Err(format!(
-            "robot {} has prismatic joints: the regressor behind the excitation's criterion \
-             handles revolute joints only",
-            robot.name
+            "prismatic joint {} of robot {} has no position limits: the excitation needs its \
+             travel (give the joint's `lower` and `upper` limits in the URDF)",
+            j.name, robot.name
         ));
     }
     let n = robot.dof();

@@ -11,7 +11,8 @@
 //!   threshold) from an electrical power column;
 //!
 //! and returns the calibrated robot, every parameter with its standard deviation, the
-//! condition numbers and the residuals, which [`yaml::write`] turns into a robot file.
+//! condition numbers and the residuals, which [`yaml::write`] turns into a robot file
+//! ([`yaml::write_with_urdf`] a URDF and a robot file for a robot read from a URDF).
 //! [`excite`] makes the periodic excitation motion (Swevers et al. 1997) to log.
 //! [`lsq`] holds the least-squares machinery.
 
@@ -20,6 +21,7 @@ pub mod excite;
 pub mod lsq;
 pub mod power;
 pub mod rigid;
+pub mod urdf;
 pub mod yaml;
 
 use robot_core::Payload;

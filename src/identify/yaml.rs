@@ -1,7 +1,8 @@
 //! A [`Robot`] written back as a robot description (docs/robot-format.md) that
 //! `robot_spec::load` reads to the same `Robot`: every field explicit, numbers in their
 //! shortest exact form, names quoted, and a comment on any value the caller annotates (what
-//! was identified from which file).
+//! was identified from which file). A robot read from a URDF (joints with frames) is written
+//! as a URDF of its chain ([`super::urdf`]) and a YAML that names it ([`write_with_urdf`]).
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -94,12 +95,13 @@ impl Out<'_> {
 }
 
 /// The description of `robot` as YAML text, with `notes` as comments. `Err` for a robot
-/// whose joints carry their own frames (read from a URDF): the YAML format has DH rows only.
+/// whose joints carry their own frames (read from a URDF): the YAML format's joints are DH
+/// rows, so such a robot is written as a URDF and a YAML naming it ([`write_with_urdf`]).
 pub fn write(robot: &Robot, notes: &Notes) -> Result<String, String> {
     if let Some(j) = robot.joints.iter().find(|j| j.frame.is_some()) {
         return Err(format!(
-            "robot {} has joint frames from a URDF (joint {}): a YAML description holds DH rows \
-             only, so it cannot be written as one; give the robot as a YAML description",
+            "robot {} has joint frames from a URDF (joint {}): a YAML description's joints \
+             are DH rows; write it as a URDF with a robot YAML beside it (yaml::write_with_urdf)",
             robot.name, j.name
         ));
     }
@@ -157,79 +159,169 @@ pub fn write(robot: &Robot, notes: &Notes) -> Result<String, String> {
             &number(j.friction.viscous),
             &p("friction.viscous"),
         );
-        let Some(d) = &j.drive else { continue };
-        o.open(4, "drive");
-        o.line(
-            6,
-            "gear_ratio",
-            &number(d.gear_ratio),
-            &p("drive.gear_ratio"),
-        );
-        o.line(
-            6,
-            "gear_efficiency",
-            &number(d.gear_efficiency),
-            &p("drive.gear_efficiency"),
-        );
-        o.line(
-            6,
-            "gear_efficiency_backward",
-            &number(d.gear_efficiency_backward),
-            &p("drive.gear_efficiency_backward"),
-        );
-        o.open(6, "motor");
-        let m = &d.motor;
-        let mp = |f: &str| p(&format!("drive.motor.{f}"));
-        o.line(
-            8,
-            "pole_pairs",
-            &m.pole_pairs.to_string(),
-            &mp("pole_pairs"),
-        );
-        o.line(8, "rs", &number(m.rs), &mp("rs"));
-        o.line(8, "ld", &number(m.ld), &mp("ld"));
-        o.line(8, "lq", &number(m.lq), &mp("lq"));
-        o.line(8, "psi_m", &number(m.psi_m), &mp("psi_m"));
-        o.line(8, "j", &number(m.j), &mp("j"));
-        o.line(8, "b", &number(m.b), &mp("b"));
-        o.line(8, "tau_c", &number(m.tau_c), &mp("tau_c"));
-        if let Some(v) = m.i_max {
-            o.line(8, "i_max", &number(v), &mp("i_max"));
-        }
-        if let Some(v) = m.speed_max {
-            o.line(8, "speed_max", &number(v), &mp("speed_max"));
-        }
-        o.line(
-            8,
-            "winding_temperature",
-            &number(m.winding_temperature),
-            &mp("winding_temperature"),
-        );
-        o.line(
-            8,
-            "copper_coefficient",
-            &number(m.copper_coefficient),
-            &mp("copper_coefficient"),
-        );
-        if let Some(v) = &d.inverter {
-            o.open(6, "inverter");
-            let vp = |f: &str| p(&format!("drive.inverter.{f}"));
-            o.line(8, "v_threshold", &number(v.v_threshold), &vp("v_threshold"));
-            o.line(8, "r_on", &number(v.r_on), &vp("r_on"));
-            o.line(
-                8,
-                "switching_energy",
-                &number(v.switching_energy),
-                &vp("switching_energy"),
-            );
-            o.line(
-                8,
-                "switching_frequency",
-                &number(v.switching_frequency),
-                &vp("switching_frequency"),
-            );
+        if let Some(d) = &j.drive {
+            drive(&mut o, 4, "drive", d, &p("drive"));
         }
     }
+    rest(&mut o, robot);
+    Ok(o.text)
+}
+
+/// The files of `robot`'s description: the YAML text and, for a robot whose joints carry
+/// their frames, the URDF text it names as `urdf_name` (to be written beside it; the notes
+/// on links become comments in the URDF). A DH robot is one YAML file ([`write`]).
+pub fn write_with_urdf(
+    robot: &Robot,
+    notes: &Notes,
+    urdf_name: &str,
+) -> Result<(String, Option<String>), String> {
+    if !robot.has_joint_frames() {
+        return Ok((write(robot, notes)?, None));
+    }
+    let comments = (0..robot.dof())
+        .filter_map(|i| {
+            notes
+                .fields
+                .get(&format!("joints[{i}].link.mass"))
+                .map(|c| (i, c.clone()))
+        })
+        .collect();
+    let urdf = super::urdf::write(robot, &comments)?;
+    Ok((write_urdf_arm(robot, notes, urdf_name)?, Some(urdf)))
+}
+
+/// The robot YAML of a robot whose joints carry their frames: `urdf: <urdf>` (the file
+/// [`super::urdf::write`] makes of the same robot, relative to the YAML), `tip`, and per
+/// joint name the drives and friction, then gravity, cabinet, payload, tool centre point and
+/// poses as in [`write`]. Notes are looked up by the paths of [`write`]
+/// (`joints[1].friction.viscous`), written beside the values they annotate.
+pub fn write_urdf_arm(robot: &Robot, notes: &Notes, urdf: &str) -> Result<String, String> {
+    if !robot.has_joint_frames() {
+        return Err(format!(
+            "robot {} has DH rows, not joint frames: write it with yaml::write",
+            robot.name
+        ));
+    }
+    let mut o = Out {
+        text: String::new(),
+        notes,
+    };
+    for h in &notes.header {
+        let _ = writeln!(o.text, "# {}", h.replace('\n', " "));
+    }
+    o.line(0, "name", &robot.name, "name");
+    o.line(0, "urdf", &quoted(urdf), "urdf");
+    o.line(0, "tip", &quoted(super::urdf::TIP), "tip");
+    o.line(0, "gravity", &list(&robot.gravity), "gravity");
+    if robot.joints.iter().any(|j| j.drive.is_some()) {
+        o.open(0, "drives");
+        for (i, j) in robot.joints.iter().enumerate() {
+            if let Some(d) = &j.drive {
+                drive(
+                    &mut o,
+                    2,
+                    &quoted(&j.name),
+                    d,
+                    &format!("joints[{i}].drive"),
+                );
+            }
+        }
+    }
+    o.open(0, "friction");
+    for (i, j) in robot.joints.iter().enumerate() {
+        o.open(2, &quoted(&j.name));
+        let p = |f: &str| format!("joints[{i}].friction.{f}");
+        o.line(4, "coulomb", &number(j.friction.coulomb), &p("coulomb"));
+        o.line(4, "viscous", &number(j.friction.viscous), &p("viscous"));
+    }
+    rest(&mut o, robot);
+    Ok(o.text)
+}
+
+/// `key:` and the drive `d` below it at `indent`; `at` is the note path of the drive
+/// (`joints[2].drive`).
+fn drive(o: &mut Out<'_>, i: usize, key: &str, d: &robot_spec::Drive, at: &str) {
+    let p = |f: &str| format!("{at}{f}");
+    o.open(i, key);
+    o.line(
+        i + 2,
+        "gear_ratio",
+        &number(d.gear_ratio),
+        &p(".gear_ratio"),
+    );
+    o.line(
+        i + 2,
+        "gear_efficiency",
+        &number(d.gear_efficiency),
+        &p(".gear_efficiency"),
+    );
+    o.line(
+        i + 2,
+        "gear_efficiency_backward",
+        &number(d.gear_efficiency_backward),
+        &p(".gear_efficiency_backward"),
+    );
+    o.open(i + 2, "motor");
+    let m = &d.motor;
+    let mp = |f: &str| p(&format!(".motor.{f}"));
+    o.line(
+        i + 4,
+        "pole_pairs",
+        &m.pole_pairs.to_string(),
+        &mp("pole_pairs"),
+    );
+    o.line(i + 4, "rs", &number(m.rs), &mp("rs"));
+    o.line(i + 4, "ld", &number(m.ld), &mp("ld"));
+    o.line(i + 4, "lq", &number(m.lq), &mp("lq"));
+    o.line(i + 4, "psi_m", &number(m.psi_m), &mp("psi_m"));
+    o.line(i + 4, "j", &number(m.j), &mp("j"));
+    o.line(i + 4, "b", &number(m.b), &mp("b"));
+    o.line(i + 4, "tau_c", &number(m.tau_c), &mp("tau_c"));
+    if let Some(v) = m.i_max {
+        o.line(i + 4, "i_max", &number(v), &mp("i_max"));
+    }
+    if let Some(v) = m.speed_max {
+        o.line(i + 4, "speed_max", &number(v), &mp("speed_max"));
+    }
+    o.line(
+        i + 4,
+        "winding_temperature",
+        &number(m.winding_temperature),
+        &mp("winding_temperature"),
+    );
+    o.line(
+        i + 4,
+        "copper_coefficient",
+        &number(m.copper_coefficient),
+        &mp("copper_coefficient"),
+    );
+    if let Some(v) = &d.inverter {
+        o.open(i + 2, "inverter");
+        let vp = |f: &str| p(&format!(".inverter.{f}"));
+        o.line(
+            i + 4,
+            "v_threshold",
+            &number(v.v_threshold),
+            &vp("v_threshold"),
+        );
+        o.line(i + 4, "r_on", &number(v.r_on), &vp("r_on"));
+        o.line(
+            i + 4,
+            "switching_energy",
+            &number(v.switching_energy),
+            &vp("switching_energy"),
+        );
+        o.line(
+            i + 4,
+            "switching_frequency",
+            &number(v.switching_frequency),
+            &vp("switching_frequency"),
+        );
+    }
+}
+
+/// The cabinet, payload, tool centre point and poses, the fields after the arm.
+fn rest(o: &mut Out<'_>, robot: &Robot) {
     let c = &robot.cabinet;
     o.open(0, "cabinet");
     if let Some(v) = c.dc_bus {
@@ -264,7 +356,6 @@ pub fn write(robot: &Robot, notes: &Notes) -> Result<String, String> {
             let _ = writeln!(o.text, "  {}: {}", quoted(&pose.name), list(&pose.q));
         }
     }
-    Ok(o.text)
 }
 
 #[cfg(test)]

@@ -22,7 +22,10 @@
 //! and the acceleration `a_O` of the frame origin `O` (gravity as an upward acceleration of the
 //! base), in base coordinates, `f = m a_O + wd x (R h) + w x (w x (R h))` and
 //! `n_O = R I_O R^T wd + w x (R I_O R^T w) + (R h) x a_O`; joint `j <= i` carries
-//! `z_j . (n_O + (O - o_j) x f)` of it.
+//! `z_j . (n_O + (O - o_j) x f)` of it, a prismatic joint `z_j . f` (the force along its
+//! axis; its link's kinematics as in the recursive Newton-Euler pass: the joint point slides
+//! along `z_j` with the relative and Coriolis accelerations `z_j qdd_j + 2 w x z_j qd_j`).
+//! For a prismatic joint the friction columns are in N and N s/m, `Ia` in kg.
 //!
 //! Base parameters ([`base_parameters`]): the regressor is stacked over random states, its
 //! columns scaled to unit norm, and factored by Householder QR with column pivoting. The first
@@ -158,10 +161,14 @@ impl NumericModel {
         for i in 0..n {
             // The kinematic recursion of the recursive Newton-Euler pass (dynamics::rnea).
             let r = chain.o[i] - o_prev;
-            let a_oi = a_ref + wd.cross(&r) + w.cross(&w.cross(&r));
+            let mut a_oi = a_ref + wd.cross(&r) + w.cross(&w.cross(&r));
             let z = chain.z[i];
-            wd += z * qdd[i] + w.cross(&z) * qd[i];
-            w += z * qd[i];
+            if chain.prismatic[i] {
+                a_oi += z * qdd[i] + w.cross(&z) * (2.0 * qd[i]);
+            } else {
+                wd += z * qdd[i] + w.cross(&z) * qd[i];
+                w += z * qd[i];
+            }
             let frame = &chain.frames[i];
             let ro = frame.p - chain.o[i];
             let a_o = a_oi + wd.cross(&ro) + w.cross(&w.cross(&ro));
@@ -184,8 +191,13 @@ impl NumericModel {
             for j in 0..=i {
                 let arm = frame.p - chain.o[j];
                 let zj = chain.z[j];
+                let slides = chain.prismatic[j];
                 for (k, (f, m)) in wrench.iter().enumerate() {
-                    y[j * cols + PER_JOINT * i + k] = zj.dot(&(m + arm.cross(f)));
+                    y[j * cols + PER_JOINT * i + k] = if slides {
+                        zj.dot(f)
+                    } else {
+                        zj.dot(&(m + arm.cross(f)))
+                    };
                 }
             }
             y[i * cols + PER_JOINT * i + IA] = qdd[i];
