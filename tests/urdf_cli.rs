@@ -245,7 +245,7 @@ fn a_robot_yaml_around_a_urdf_runs_with_its_drives() {
 }
 
 #[test]
-fn a_prismatic_arm_runs_on_the_numeric_model_and_ops_refuses_it() {
+fn a_prismatic_arm_runs_on_the_numeric_model_and_ops_counts_its_closed_form() {
     let arm = "tests/fixtures/urdf/prismatic_arm.urdf";
     let d = json_ok(&run(&[
         "dynamics",
@@ -259,12 +259,11 @@ fn a_prismatic_arm_runs_on_the_numeric_model_and_ops_refuses_it() {
     assert_eq!(d["model"], "numeric");
     assert_eq!(floats(&d["tau"]).len(), 4);
     let out = run(&["ops", arm]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        text(&out.stderr).contains("prismatic joints"),
-        "{}",
-        text(&out.stderr)
-    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    // Two revolute joints: two `sin_cos` calls in the mass matrix.
+    let ops = text(&out.stdout);
+    let row = ops.lines().find(|l| l.starts_with("mass_matrix")).unwrap();
+    assert_eq!(row.split_whitespace().nth(7), Some("2"), "{ops}");
     let out = run(&["inspect", arm]);
     assert!(
         text(&out.stdout).contains("| reach      | prismatic"),

@@ -58,8 +58,6 @@ fn compare(name: &str) -> Vec<(&'static str, f64)> {
         "{name}: the chain's joints are Pinocchio's"
     );
     let n = robot.dof();
-    // robot! refuses prismatic joints: there is no closed form to compare.
-    let closed_form = !robot.has_prismatic_joints();
     let dy = robot_spec::derive::derive(&robot);
     let model = NumericModel::new(robot);
     let p = Payload::NONE;
@@ -97,16 +95,19 @@ fn compare(name: &str) -> Vec<(&'static str, f64)> {
         // The expressions `robot!` turns into code, interpreted.
         let pm = [0.0; 7];
         let mut closed = 0.0f64;
-        for (ids, want) in if closed_form {
-            vec![
-                (&dy.inverse_dynamics, floats(&s["tau"])),
-                (&dy.mass_matrix, floats(&s["mass_matrix"])),
-                (&dy.gravity, floats(&s["gravity_torque"])),
-                (&dy.forward_kinematics, floats(&s["tip_pose"])),
-            ]
-        } else {
-            vec![]
-        } {
+        let cqd_closed: Vec<f64> = {
+            let c = dy.eval(&dy.coriolis_matrix, &q, &qd, &qdd, &p, &pm);
+            (0..n)
+                .map(|i| (0..n).map(|j| c[i * n + j] * qd[j]).sum())
+                .collect()
+        };
+        closed = closed.max(worst(&cqd_closed, &floats(&s["coriolis_qd"])));
+        for (ids, want) in [
+            (&dy.inverse_dynamics, floats(&s["tau"])),
+            (&dy.mass_matrix, floats(&s["mass_matrix"])),
+            (&dy.gravity, floats(&s["gravity_torque"])),
+            (&dy.forward_kinematics, floats(&s["tip_pose"])),
+        ] {
             let v = dy.eval(ids, &q, &qd, &qdd, &p, &pm);
             closed = closed.max(worst(&v, &want));
         }
@@ -138,7 +139,7 @@ fn panda_agrees_with_pinocchio() {
     assert_agrees("panda");
 }
 
-/// Prismatic joints (numeric model): a made-up arm with a vertical lift, a skewed revolute
+/// Prismatic joints (numeric model and closed form): a made-up arm with a vertical lift, a skewed revolute
 /// axis, a prismatic joint along a skewed axis and a continuous joint
 /// (`tests/fixtures/urdf/prismatic_arm.urdf`).
 #[test]

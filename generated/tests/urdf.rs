@@ -1,6 +1,6 @@
 //! `robot!` on URDF arms, compiled in this (downstream) crate: a bare URDF
-//! (`robot!("robots/urdf/ur5.urdf")`, the default chain) and a robot YAML that takes its arm
-//! from one (`urdf:` and `tip: tool0`). Their generated code is compared with Pinocchio's
+//! (`robot!("robots/urdf/ur5.urdf")`, the default chain), a robot YAML that takes its arm
+//! from one (`urdf:` and `tip: tool0`), and a made-up arm with prismatic joints. Their generated code is compared with Pinocchio's
 //! answers (fixtures of `tools/urdf/pinocchio_check.py`) and with the numeric model.
 
 use robot_core::{Payload, RobotDynamics};
@@ -9,6 +9,7 @@ use robot_spec::numeric::NumericModel;
 robot_dynamics::robot!("robots/urdf/ur5.urdf");
 robot_dynamics::robot!("robots/urdf/panda.urdf");
 robot_dynamics::robot!("tests/urdf/ur5_tool0.yaml");
+robot_dynamics::robot!("../tests/fixtures/urdf/prismatic_arm.urdf");
 
 fn floats(v: &serde_json::Value) -> Vec<f64> {
     match v {
@@ -62,6 +63,10 @@ fn generated_urdf_robots_agree_with_pinocchio() {
     let d = against_pinocchio(&Ur5Tool0, "ur5");
     assert!(d < 1e-9, "ur5_tool0: {d:e}");
     eprintln!("generated UR5 (tip tool0) vs Pinocchio: {d:e}");
+    // Two prismatic joints, one on a skewed axis; the chain ends at `tool`, as the fixture's.
+    let d = against_pinocchio(&PrismaticArm, "prismatic_arm");
+    assert!(d < 1e-9, "prismatic_arm: {d:e}");
+    eprintln!("generated prismatic arm vs Pinocchio: {d:e}");
 }
 
 #[test]
@@ -72,6 +77,13 @@ fn the_bare_urdf_type_matches_the_numeric_model() {
         (
             &Panda as &dyn RobotDynamics,
             path.replace("ur5.urdf", "panda.urdf"),
+        ),
+        (
+            &PrismaticArm as &dyn RobotDynamics,
+            path.replace(
+                "robots/urdf/ur5.urdf",
+                "../tests/fixtures/urdf/prismatic_arm.urdf",
+            ),
         ),
     ] {
         let robot = robot_spec::load(std::path::Path::new(&file)).unwrap();
@@ -93,6 +105,23 @@ fn the_bare_urdf_type_matches_the_numeric_model() {
         generated.coriolis_matrix(&q, &qd, &p, &mut ca).unwrap();
         numeric.coriolis_matrix(&q, &qd, &p, &mut cb).unwrap();
         assert!(worst(&ca, &cb) < 1e-12, "{file}");
+        generated.mass_matrix(&q, &p, &mut ca).unwrap();
+        numeric.mass_matrix(&q, &p, &mut cb).unwrap();
+        assert!(worst(&ca, &cb) < 1e-12, "{file}");
+        generated.gravity(&q, &p, &mut a).unwrap();
+        numeric.gravity(&q, &p, &mut b).unwrap();
+        assert!(worst(&a, &b) < 1e-12, "{file}");
+        let (mut ta, mut tb) = ([[0.0; 4]; 4], [[0.0; 4]; 4]);
+        generated.forward_kinematics(&q, &mut ta).unwrap();
+        numeric.forward_kinematics(&q, &mut tb).unwrap();
+        assert!(
+            worst(ta.as_flattened(), tb.as_flattened()) < 1e-12,
+            "{file}"
+        );
+        let (mut va, mut vb) = ([0.0; 3], [0.0; 3]);
+        generated.tcp_velocity(&q, &qd, &mut va).unwrap();
+        numeric.tcp_velocity(&q, &qd, &mut vb).unwrap();
+        assert!(worst(&va, &vb) < 1e-12, "{file}");
     }
     assert_eq!(Ur5::JOINT_NAMES[0], "shoulder_pan_joint");
     assert_eq!(Ur5::DH_A, [0.0; 6]);

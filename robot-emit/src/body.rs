@@ -52,6 +52,16 @@ impl<'a> FunctionBody<'a> {
                 let c = format_ident!("c{}", j);
                 (quote!(#c), 4)
             }
+            Node::Travel(j) => {
+                let idx = Literal::usize_unsuffixed(j as usize);
+                match self.dy.offsets.get(j as usize).copied().unwrap_or(0.0) {
+                    0.0 => (quote!(q[#idx]), 4),
+                    off => {
+                        let o = lit(off);
+                        (quote!((q[#idx] + #o)), 4)
+                    }
+                }
+            }
             Node::Neg(x) => {
                 let x = self.operand(x, 3, false);
                 (quote!(-#x), 3)
@@ -167,7 +177,7 @@ impl<'a> FunctionBody<'a> {
             let id = Id(i as u32);
             let compound = !matches!(
                 a.node(id),
-                Node::Const(_) | Node::Var(_) | Node::Sin(_) | Node::Cos(_)
+                Node::Const(_) | Node::Var(_) | Node::Sin(_) | Node::Cos(_) | Node::Travel(_)
             );
             if !compound || self.uses[i] <= 1 {
                 continue;

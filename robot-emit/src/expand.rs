@@ -111,31 +111,6 @@ pub fn try_expand(
         robot_spec::load_str_in(&text, &rel, dir)
     };
     match loaded {
-        Ok(robot) if robot.has_prismatic_joints() => {
-            let prismatic: Vec<&str> = robot
-                .joints
-                .iter()
-                .filter(|j| {
-                    j.frame
-                        .is_some_and(|f| f.kind == robot_spec::JointKind::Prismatic)
-                })
-                .map(|j| j.name.as_str())
-                .collect();
-            Err(fail(
-                format!(
-                    "`{rel}`: joint `{}` is prismatic, and robot! generates code for revolute \
-                     joints only\n  = help: load the description at run time instead \
-                     (`robot_spec::load` and `robot_spec::numeric::NumericModel`, or the \
-                     command line with the file's path), which model prismatic joints",
-                    prismatic.join("`, `")
-                ),
-                Known {
-                    name: robot.name.clone(),
-                    joints: Some(robot.joints.iter().map(|j| j.name.clone()).collect()),
-                },
-                Some(&full_str),
-            ))
-        }
         Ok(robot) => {
             let mut tokens = robot_tokens_with(
                 &robot,

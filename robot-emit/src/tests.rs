@@ -217,15 +217,14 @@ fn drive_chain_fields_are_emitted_as_given() {
 }
 
 #[test]
-fn prismatic_joints_are_refused_with_the_way_that_models_them() {
+fn prismatic_joints_enter_the_code_as_their_travel() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-    let e = try_expand(quote!("tests/fixtures/urdf/prismatic_arm.urdf"), Some(dir)).unwrap_err();
-    let m = e.error.to_string();
-    assert!(m.contains("joint `lift`, `reach` is prismatic"), "{m}");
-    assert!(m.contains("NumericModel"), "{m}");
-    // The skeleton is sized by the chain and named after the robot.
-    assert!(pretty(e.fallback).contains("pub struct PrismaticArm;"));
-    // A revolute URDF expands.
-    let t = try_expand(quote!("generated/robots/urdf/ur5.urdf"), Some(dir)).unwrap();
-    assert!(pretty(t).contains("pub struct Ur5;"));
+    let code =
+        pretty(try_expand(quote!("tests/fixtures/urdf/prismatic_arm.urdf"), Some(dir)).unwrap());
+    assert!(code.contains("pub struct PrismaticArm;"));
+    // `lift` (joint 0) and `reach` (joint 2) slide: their coordinates are used as they are,
+    // only the revolute joints 1 and 3 take a `sin_cos`.
+    assert!(code.contains("sin_cos(q[1])") && code.contains("sin_cos(q[3])"));
+    assert!(!code.contains("sin_cos(q[0])") && !code.contains("sin_cos(q[2])"));
+    assert!(code.contains("q[0]") && code.contains("q[2]"));
 }

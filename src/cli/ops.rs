@@ -28,14 +28,6 @@ pub struct Args {
 pub fn run(args: Args) -> Result<(), CliError> {
     let resolved = robot_arg::resolve_with(&args.robot, &args.urdf)?;
     let robot = &resolved.robot;
-    if robot.has_prismatic_joints() {
-        return Err(CliError::Input(format!(
-            "error: `{}` has prismatic joints: robot! generates code for revolute joints only, \
-             so there are no operation counts to show\n  = help: the other commands use the \
-             numeric model, which models prismatic joints",
-            args.robot.escape_debug()
-        )));
-    }
     let t0 = std::time::Instant::now();
     let dy = robot_spec::derive::derive(robot);
     let derive_ms = t0.elapsed().as_secs_f64() * 1e3;

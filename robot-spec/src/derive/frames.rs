@@ -1,18 +1,20 @@
 //! The joint chain in joint frames, and small symbolic vector helpers.
 //!
-//! Both DH conventions are brought to one form: joint `i` rotates about the z axis of its
-//! own *joint frame* `J_i`, and `J_i = J_{i-1} * P_i * Rz(theta_i)` with a constant
-//! transform `P_i`:
+//! Both DH conventions and the joint frames of a URDF robot are brought to one form: joint
+//! `i` rotates about (a prismatic joint slides along) the z axis of its own *joint frame*
+//! `J_i`, and `J_i = J_{i-1} * P_i * Rz(theta_i)` (or `* Tz(q_i)`) with a constant transform
+//! `P_i`:
 //! - modified DH: `P_i = Rx(alpha_i) Tx(a_i) Tz(d_i)` (`Tz` commutes with `Rz`), and `J_i` is
 //!   DH frame `i` itself;
 //! - standard DH: DH frame `i` is `J_i * X_i` with `X_i = Tz(d_i) Tx(a_i) Rx(alpha_i)`, so
-//!   `P_1 = I`, `P_i = X_{i-1}`, and the last link, the payload and the tool carry `X_n`.
+//!   `P_1 = I`, `P_i = X_{i-1}`, and the last link, the payload and the tool carry `X_n`;
+//! - URDF: `P_i` and the link frame are [`crate::model::JointFrame`]'s `pre` and `link`.
 //!
 //! Each link's mass properties are moved into its joint frame once, numerically, so that the
 //! recursions always rotate about `z`: `omega_i = R^T omega_{i-1} + qd_i z` costs four
 //! products and two sums instead of a full 3x3 product.
 
-use crate::model::{DhConvention, Robot};
+use crate::model::{DhConvention, JointKind, Robot};
 use crate::sym::{Arena, Id};
 
 /// A symbolic 3-vector.
@@ -48,6 +50,8 @@ pub struct JointFrames {
     pub pre: Vec<Pose3>,
     /// DH frame `i` in joint frame `i`, per joint.
     pub body_frame: Vec<Pose3>,
+    /// True for a prismatic joint (only a robot with joint frames has one).
+    pub prismatic: Vec<bool>,
 }
 
 impl JointFrames {
@@ -56,17 +60,23 @@ impl JointFrames {
         let n = robot.joints.len();
         let mut pre = Vec::with_capacity(n);
         let mut body_frame = Vec::with_capacity(n);
+        let mut prismatic = vec![false; n];
         if robot.has_joint_frames() {
-            for j in &robot.joints {
+            for (i, j) in robot.joints.iter().enumerate() {
                 let f = j.frame.unwrap_or(crate::model::JointFrame {
                     pre: Pose3::IDENTITY,
                     link: Pose3::IDENTITY,
-                    kind: crate::model::JointKind::Revolute,
+                    kind: JointKind::Revolute,
                 });
                 pre.push(f.pre);
                 body_frame.push(f.link);
+                prismatic[i] = f.kind == JointKind::Prismatic;
             }
-            return JointFrames { pre, body_frame };
+            return JointFrames {
+                pre,
+                body_frame,
+                prismatic,
+            };
         }
         match robot.convention {
             DhConvention::Modified => {
@@ -93,7 +103,11 @@ impl JointFrames {
                 }
             }
         }
-        JointFrames { pre, body_frame }
+        JointFrames {
+            pre,
+            body_frame,
+            prismatic,
+        }
     }
 }
 

@@ -2,6 +2,10 @@
 //!
 //! [`derive()`] builds every function of the generated robot type in one [`Arena`], so all of
 //! them share the joint sines and cosines and every common subterm:
+//! Joint `i` is revolute (`q_i` an angle, `tau_i` a torque) or prismatic (`q_i` a travel in m
+//! along the joint axis, `tau_i` a force in N); only a robot read from URDF has prismatic
+//! joints, and a robot without them gets exactly the expressions of a revolute-only chain.
+//!
 //! - `T_0n(q)` and the tool centre point velocity (the exact directional derivative of the
 //!   TCP position along `qd`);
 //! - `tau(q, qd, qdd)` from a symbolic recursive Newton-Euler pass, unrolled, in joint frames
@@ -31,9 +35,9 @@ use frames::{JointFrames, V3, add3, cmat_t_vec, cmat_vec, const3, cross, rz, rz_
 /// with `n` joints (`k` is [`Input::var`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Input {
-    /// Joint speed `qd_i`, rad/s.
+    /// Joint speed `qd_i`, rad/s (m/s for a prismatic joint).
     Qd(usize),
-    /// Joint acceleration `qdd_i`, rad/s^2.
+    /// Joint acceleration `qdd_i`, rad/s^2 (m/s^2 for a prismatic joint).
     Qdd(usize),
     /// Payload mass, kg.
     PayloadMass,
@@ -320,6 +324,8 @@ struct Model {
     chain: JointFrames,
     bodies: Vec<OriginInertia>,
     trig: Vec<(Id, Id)>,
+    /// `q_i` of each prismatic joint (`None` for a revolute one).
+    travel: Vec<Option<Id>>,
     gravity: V3,
     /// Joint names, for the notes of the named nodes.
     joint_names: Vec<String>,
@@ -344,6 +350,40 @@ fn name3(a: &mut Arena, since: usize, v: V3, ident: &str, note: &Arc<str>) {
 }
 
 impl Model {
+    /// `v` in joint frame `i`'s axes, from the axes of `J_{i-1} P_i` (before the joint
+    /// moves): `Rz(theta_i)^T v`, or `v` for a prismatic joint (a slide turns nothing).
+    fn joint_in(&self, a: &mut Arena, i: usize, v: V3) -> V3 {
+        if self.travel[i].is_some() {
+            return v;
+        }
+        let (s, c) = self.trig[i];
+        rz_t(a, s, c, v)
+    }
+
+    /// The inverse of [`Model::joint_in`]: `Rz(theta_i) v`, or `v`.
+    fn joint_out(&self, a: &mut Arena, i: usize, v: V3) -> V3 {
+        if self.travel[i].is_some() {
+            return v;
+        }
+        let (s, c) = self.trig[i];
+        rz(a, s, c, v)
+    }
+
+    /// The origin of joint frame `i` in joint frame `i - 1`: `P_i`'s translation, plus
+    /// `q_i` along the joint axis (`P_i`'s rotated z) for a prismatic joint.
+    fn origin(&self, a: &mut Arena, i: usize) -> V3 {
+        let pre = self.chain.pre[i];
+        let pp = const3(a, pre.trans);
+        match self.travel[i] {
+            None => pp,
+            Some(q) => {
+                let axis = const3(a, [pre.rot[0][2], pre.rot[1][2], pre.rot[2][2]]);
+                let slide = scale3(a, q, axis);
+                add3(a, pp, slide)
+            }
+        }
+    }
+
     /// The note of joint `i`'s named nodes: `joint i (name), what`.
     fn note(&self, i: usize, what: &str) -> Arc<str> {
         let name = self.joint_names.get(i).map_or("", String::as_str);
@@ -374,16 +414,22 @@ impl Model {
             );
             name3(a, since, u, &format!("g{i}"), &note);
             g_pre.push(u);
-            let (s, c) = self.trig[i];
-            g = rz_t(a, s, c, u);
+            g = self.joint_in(a, i, u);
         }
         let zero = a.constant(0.0);
         let mut tau = vec![zero; n];
         let mut h = self.bodies[n - 1].h;
         let mut m = self.bodies[n - 1].m;
         for i in (0..n).rev() {
-            let (s, c) = self.trig[i];
-            let hr = rz(a, s, c, h);
+            // About the origin of `J_{i-1} P_i`: turned by a revolute joint, moved by `q_i z`
+            // (with the outboard mass) by a prismatic one.
+            let hr = match self.travel[i] {
+                None => self.joint_out(a, i, h),
+                Some(q) => {
+                    let mq = a.mul(m, q);
+                    [h[0], h[1], a.sum(h[2], mq)]
+                }
+            };
             let note = self.note(
                 i,
                 &format!(
@@ -397,9 +443,15 @@ impl Model {
                 a.set_name(m, &format!("m{i}"), &note);
             }
             let gp = g_pre[i];
-            let p = a.mul(hr[0], gp[1]);
-            let q = a.mul(hr[1], gp[0]);
-            tau[i] = a.sub(q, p);
+            tau[i] = if self.travel[i].is_some() {
+                // A slide holds the outboard weight along its axis: g_i = -M_i g0 . z_i.
+                let mg = a.mul(m, gp[2]);
+                a.neg(mg)
+            } else {
+                let p = a.mul(hr[0], gp[1]);
+                let q = a.mul(hr[1], gp[0]);
+                a.sub(q, p)
+            };
             if i > 0 {
                 let pre = self.chain.pre[i];
                 let moved = cmat_vec(a, &pre.rot, hr);
@@ -415,7 +467,8 @@ impl Model {
     }
 
     /// Recursive Newton-Euler in joint frames: joint torques for speeds `qd`, accelerations
-    /// `qdd` and gravity `grav` (base frame). Returns `tau_i = n_i . z` per joint.
+    /// `qdd` and gravity `grav` (base frame). Returns `tau_i = n_i . z` per revolute joint,
+    /// `f_i . z` per prismatic one.
     fn rnea(&self, a: &mut Arena, qd: &[Id], qdd: &[Id], grav: V3, pass: &Pass) -> Vec<Id> {
         let since = a.len();
         let n = self.bodies.len();
@@ -427,31 +480,48 @@ impl Model {
         let mut forces = Vec::with_capacity(n);
         for i in 0..n {
             let pre = self.chain.pre[i];
-            let (s, c) = self.trig[i];
-            let pp = const3(a, pre.trans);
+            let pp = self.origin(a, i);
             // Origin acceleration, still in J_{i-1} axes.
             let wxp = cross(a, w, pp);
             let wwxp = cross(a, w, wxp);
             let wdxp = cross(a, wd, pp);
             let acc_prev = add3(a, acc, wdxp);
             let acc_prev = add3(a, acc_prev, wwxp);
-            let acc_i = {
+            let acc_r = {
                 let u = cmat_t_vec(a, &pre.rot, acc_prev);
-                rz_t(a, s, c, u)
+                self.joint_in(a, i, u)
             };
             let wr = {
                 let u = cmat_t_vec(a, &pre.rot, w);
-                rz_t(a, s, c, u)
+                self.joint_in(a, i, u)
             };
             let wdr = {
                 let u = cmat_t_vec(a, &pre.rot, wd);
-                rz_t(a, s, c, u)
+                self.joint_in(a, i, u)
             };
-            let w_i = [wr[0], wr[1], a.sum(wr[2], qd[i])];
-            // wr x (qd z) = [wr1 qd, -wr0 qd, 0]
-            let t0 = a.mul(wr[1], qd[i]);
-            let t1 = a.mul(wr[0], qd[i]);
-            let wd_i = [a.sum(wdr[0], t0), a.sub(wdr[1], t1), a.sum(wdr[2], qdd[i])];
+            let (w_i, wd_i, acc_i) = if self.travel[i].is_none() {
+                let w_i = [wr[0], wr[1], a.sum(wr[2], qd[i])];
+                // wr x (qd z) = [wr1 qd, -wr0 qd, 0]
+                let t0 = a.mul(wr[1], qd[i]);
+                let t1 = a.mul(wr[0], qd[i]);
+                let wd_i = [a.sum(wdr[0], t0), a.sub(wdr[1], t1), a.sum(wdr[2], qdd[i])];
+                (w_i, wd_i, acc_r)
+            } else {
+                // The slide adds the Coriolis term 2 w x (qd z) = 2 qd [w1, -w0, 0] and qdd z
+                // (its travel's w x p terms are in `pp`).
+                let two_qd = {
+                    let two = a.constant(2.0);
+                    a.mul(two, qd[i])
+                };
+                let t0 = a.mul(wr[1], two_qd);
+                let t1 = a.mul(wr[0], two_qd);
+                let acc_i = [
+                    a.sum(acc_r[0], t0),
+                    a.sub(acc_r[1], t1),
+                    a.sum(acc_r[2], qdd[i]),
+                ];
+                (wr, wdr, acc_i)
+            };
             let b = self.bodies[i];
             // F = m a + wd x h + w x (w x h);  N = I wd + w x (I w) + h x a
             let ma = scale3(a, b.m, acc_i);
@@ -491,16 +561,15 @@ impl Model {
             let (mut f, mut m) = forces[i];
             if let Some((fc, mc)) = child {
                 let pre = self.chain.pre[i + 1];
-                let (s, c) = self.trig[i + 1];
                 let fr = {
-                    let u = rz(a, s, c, fc);
+                    let u = self.joint_out(a, i + 1, fc);
                     cmat_vec(a, &pre.rot, u)
                 };
                 let mr = {
-                    let u = rz(a, s, c, mc);
+                    let u = self.joint_out(a, i + 1, mc);
                     cmat_vec(a, &pre.rot, u)
                 };
-                let pp = const3(a, pre.trans);
+                let pp = self.origin(a, i + 1);
                 let pxf = cross(a, pp, fr);
                 f = add3(a, f, fr);
                 m = add3(a, m, mr);
@@ -514,27 +583,29 @@ impl Model {
                 i,
                 &format!(
                     "inward{}: force f{i} and moment n{i} on link {i} from {from} \
-                     (frame {i} axes; tau_{i} = n{i}_z)",
-                    pass.what
+                     (frame {i} axes; tau_{i} = {}{i}_z)",
+                    pass.what,
+                    if self.travel[i].is_some() { "f" } else { "n" },
                 ),
             );
             name3(a, since, f, &format!("{}f{i}", pass.prefix), &note);
             name3(a, since, m, &format!("{}n{i}", pass.prefix), &note);
-            tau[i] = m[2];
+            tau[i] = if self.travel[i].is_some() { f[2] } else { m[2] };
             child = Some((f, m));
         }
         tau
     }
 }
 
-/// Derives every function of `robot` (see the module documentation). Revolute joints only:
-/// a robot with prismatic joints ([`Robot::has_prismatic_joints`]) is refused by `robot!`
-/// and `ops` before it gets here, and its expressions would treat those joints as revolute.
+/// Derives every function of `robot` (see the module documentation).
 pub fn derive(robot: &Robot) -> Dynamics {
     let n = robot.joints.len();
     let mut a = Arena::new();
     let chain = JointFrames::new(robot);
     let trig: Vec<(Id, Id)> = (0..n as u32).map(|j| (a.sin(j), a.cos(j))).collect();
+    let travel: Vec<Option<Id>> = (0..n)
+        .map(|j| chain.prismatic[j].then(|| a.travel(j as u32)))
+        .collect();
     let qd: Vec<Id> = (0..n).map(|i| a.var(Input::Qd(i).var(n))).collect();
     let qdd: Vec<Id> = (0..n).map(|i| a.var(Input::Qdd(i).var(n))).collect();
     let zero = a.constant(0.0);
@@ -583,6 +654,7 @@ pub fn derive(robot: &Robot) -> Dynamics {
         chain,
         bodies,
         trig,
+        travel,
         gravity,
         joint_names: robot.joints.iter().map(|j| j.name.clone()).collect(),
     };
@@ -693,15 +765,22 @@ fn forward_kinematics(a: &mut Arena, model: &Model, robot: &Robot) -> (Vec<Id>, 
         let dp = mat_vec(a, &rot, pre.trans);
         pos = add3(a, pos, dp);
         let r = mat_cmat(a, &rot, &pre.rot);
-        // r * Rz(theta): columns 0, 1 mix, column 2 stays.
-        let (s, c) = model.trig[i];
-        rot = [0, 1, 2].map(|k| {
-            let x0 = a.mul(r[k][0], c);
-            let x1 = a.mul(r[k][1], s);
-            let y0 = a.mul(r[k][0], s);
-            let y1 = a.mul(r[k][1], c);
-            [a.sum(x0, x1), a.sub(y1, y0), r[k][2]]
-        });
+        if let Some(q) = model.travel[i] {
+            // r * Tz(q): the origin moves along column 2.
+            let slide: Vec<Id> = (0..3).map(|k| a.mul(r[k][2], q)).collect();
+            pos = [0, 1, 2].map(|k| a.sum(pos[k], slide[k]));
+            rot = r;
+        } else {
+            // r * Rz(theta): columns 0, 1 mix, column 2 stays.
+            let (s, c) = model.trig[i];
+            rot = [0, 1, 2].map(|k| {
+                let x0 = a.mul(r[k][0], c);
+                let x1 = a.mul(r[k][1], s);
+                let y0 = a.mul(r[k][0], s);
+                let y1 = a.mul(r[k][1], c);
+                [a.sum(x0, x1), a.sub(y1, y0), r[k][2]]
+            });
+        }
         let note = model.note(
             i,
             &format!("pose: rotation r{i} and origin p{i} of frame {i} in the base frame"),

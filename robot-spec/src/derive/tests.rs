@@ -384,7 +384,22 @@ fn op_counts_stay_small() {
 #[test]
 fn agrees_with_the_numeric_reference_model() {
     use robot_core::RobotDynamics;
-    for r in [six_axis(), seven_axis()] {
+    // Joint frames from URDF: a skewed revolute axis, and prismatic joints (one on a skewed
+    // axis) whose travel enters the expressions as it is.
+    let urdf = |rel: &str| {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(rel);
+        let mut r = crate::load(&path).unwrap();
+        r.tcp = [0.05, -0.02, 0.1];
+        r
+    };
+    let prismatic = urdf("../tests/fixtures/urdf/prismatic_arm.urdf");
+    assert!(prismatic.has_prismatic_joints());
+    for r in [
+        six_axis(),
+        seven_axis(),
+        prismatic,
+        urdf("../generated/robots/urdf/ur5.urdf"),
+    ] {
         let dy = derive(&r);
         let n = dy.dof;
         let model = crate::numeric::NumericModel::new(r.clone());

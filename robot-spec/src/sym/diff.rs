@@ -3,8 +3,9 @@
 use super::{Arena, Id, Node};
 
 impl Arena {
-    /// `d outputs / d theta_j`: the exact partial derivatives with respect to joint `j`'s
-    /// angle (only `Sin(j)` and `Cos(j)` depend on it; variables are independent of it).
+    /// `d outputs / d q_j`: the exact partial derivatives with respect to joint `j`'s
+    /// coordinate (only `Sin(j)`, `Cos(j)` and `Travel(j)` depend on it; variables are
+    /// independent of it).
     pub fn diff(&mut self, outputs: &[Id], j: u32) -> Vec<Id> {
         let mut tangent = |arena: &mut Arena, node: Node| -> Option<Id> {
             match node {
@@ -13,13 +14,14 @@ impl Arena {
                     let s = arena.sin(k);
                     Some(arena.neg(s))
                 }
+                Node::Travel(k) if k == j => Some(arena.constant(1.0)),
                 _ => None,
             }
         };
         self.forward(outputs, &mut tangent)
     }
 
-    /// The directional derivative `sum_j d outputs / d theta_j * rate[j]` (for example the
+    /// The directional derivative `sum_j d outputs / d q_j * rate[j]` (for example the
     /// time derivative along joint speeds `rate = qd`). `rate[j] = None` means joint `j` does
     /// not move.
     pub fn diff_dir(&mut self, outputs: &[Id], rate: &[Option<Id>]) -> Vec<Id> {
@@ -37,6 +39,7 @@ impl Arena {
                     let m = arena.mul(s, r);
                     Some(arena.neg(m))
                 }
+                Node::Travel(k) => *rate.get(k as usize)?,
                 _ => None,
             }
         };
@@ -60,7 +63,9 @@ impl Arena {
             }
             let node = self.nodes[i];
             d[i] = match node {
-                Node::Const(_) | Node::Var(_) | Node::Sin(_) | Node::Cos(_) => leaf(self, node),
+                Node::Const(_) | Node::Var(_) | Node::Sin(_) | Node::Cos(_) | Node::Travel(_) => {
+                    leaf(self, node)
+                }
                 Node::Neg(a) => d[a.index()].map(|da| self.neg(da)),
                 Node::Add(a, b) => match (d[a.index()], d[b.index()]) {
                     (None, None) => None,

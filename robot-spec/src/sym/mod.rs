@@ -10,9 +10,10 @@
 //! `a x + b x`, and `sin^2 + cos^2 = 1` of one joint angle).
 //!
 //! Leaves are constants, input variables ([`Node::Var`], whose meaning the caller keeps in
-//! its own table) and the sine and cosine of each joint angle ([`Node::Sin`], [`Node::Cos`]):
-//! a joint's `sin`/`cos` pair is one shared leaf pair, so all outputs share one `sin_cos` call
-//! per joint. Differentiation with respect to joint angles is exact ([`Arena::diff`],
+//! its own table), the sine and cosine of each revolute joint's angle ([`Node::Sin`],
+//! [`Node::Cos`]) and the travel of each prismatic joint ([`Node::Travel`]): a joint's
+//! `sin`/`cos` pair is one shared leaf pair, so all outputs share one `sin_cos` call per
+//! joint. Differentiation with respect to joint coordinates is exact ([`Arena::diff`],
 //! [`Arena::diff_dir`]).
 
 mod diff;
@@ -45,6 +46,9 @@ pub enum Node {
     Sin(u32),
     /// `cos(theta_j)` of joint `j`'s angle.
     Cos(u32),
+    /// The coordinate `q_j` itself (plus its offset) of joint `j`: a prismatic joint's
+    /// travel, m.
+    Travel(u32),
     /// `a + b`.
     Add(Id, Id),
     /// `a * b`.
@@ -121,7 +125,7 @@ impl Arena {
     pub fn set_name(&mut self, id: Id, ident: &str, note: &std::sync::Arc<str>) {
         if matches!(
             self.node(id),
-            Node::Const(_) | Node::Var(_) | Node::Sin(_) | Node::Cos(_)
+            Node::Const(_) | Node::Var(_) | Node::Sin(_) | Node::Cos(_) | Node::Travel(_)
         ) {
             return;
         }
@@ -190,6 +194,11 @@ impl Arena {
     /// `cos(theta_j)`.
     pub fn cos(&mut self, j: u32) -> Id {
         self.intern(Node::Cos(j))
+    }
+
+    /// The coordinate `q_j` of joint `j` (a prismatic joint's travel).
+    pub fn travel(&mut self, j: u32) -> Id {
+        self.intern(Node::Travel(j))
     }
 
     /// `-a`.
@@ -404,7 +413,8 @@ impl Arena {
         uses
     }
 
-    /// Evaluates `outputs`. `var(k)` gives input `k`, `angle(j)` the joint angle `theta_j`.
+    /// Evaluates `outputs`. `var(k)` gives input `k`, `angle(j)` joint `j`'s coordinate with
+    /// its offset (the angle `theta_j`, or the travel of a prismatic joint).
     pub fn eval(
         &self,
         outputs: &[Id],
@@ -423,6 +433,7 @@ impl Arena {
                 Node::Var(k) => var(k),
                 Node::Sin(j) => angle(j).sin(),
                 Node::Cos(j) => angle(j).cos(),
+                Node::Travel(j) => angle(j),
                 Node::Add(a, b) => val[a.index()] + val[b.index()],
                 Node::Mul(a, b) => val[a.index()] * val[b.index()],
                 Node::Div(a, b) => val[a.index()] / val[b.index()],
@@ -433,7 +444,7 @@ impl Arena {
     }
 
     /// The canonical printed form of `id` as a fully parenthesised tree (`v3` for a
-    /// variable, `s1`/`c1` for the sine/cosine of joint 1). Exponential in the worst case:
+    /// variable, `s1`/`c1` for the sine/cosine of joint 1, `q1` for its travel). Exponential in the worst case:
     /// meant for tests and small expressions.
     pub fn print(&self, id: Id) -> String {
         let mut s = String::new();
@@ -454,6 +465,9 @@ impl Arena {
             }
             Node::Cos(j) => {
                 let _ = write!(s, "c{j}");
+            }
+            Node::Travel(j) => {
+                let _ = write!(s, "q{j}");
             }
             Node::Add(a, b) => self.print_bin(a, "+", b, s),
             Node::Mul(a, b) => self.print_bin(a, "*", b, s),
