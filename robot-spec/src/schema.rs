@@ -5,12 +5,14 @@
 //! once ([`field_errors`]), the "expected ..." text of a wrongly typed value
 //! ([`expected_at`]), the help of a missing or wrongly typed field, and the unit named in
 //! messages about a value ([`Table::unit`]). The robot description format is [`robot`];
-//! `docs/robot-format.md` is checked against its tables by a test, and the serde structs of
-//! [`crate::parse`] against their field lists and required fields.
+//! `docs/robot-format.md` is checked against its tables by a test ([`doc::problems`]), and the
+//! serde structs of [`crate::parse`] against their field lists and required fields. Other
+//! formats (robot-energy's program files) declare their own tables with the same types.
 //!
 //! The walk runs on [`tree::Node`], a generic YAML tree with the position of every key and
 //! value, so any format read with serde-saphyr can use it.
 
+pub mod doc;
 pub mod robot;
 pub mod tree;
 
@@ -50,6 +52,9 @@ pub enum Kind {
         /// The mapping each name holds.
         table: &'static Table,
     },
+    /// A value the format's reader checks itself (a pose that is a name or a list of angles,
+    /// a word or a number); the text says what it is, as "expected ..." messages write it.
+    Other(&'static str),
 }
 
 /// Whether a field must be given.
@@ -158,6 +163,7 @@ impl Kind {
             Kind::NamedMaps { key, table } => {
                 format!("a mapping from {key} names to {}", table.many)
             }
+            Kind::Other(what) => (*what).to_owned(),
         }
     }
 }

@@ -4,6 +4,8 @@
 //! cyclic list of moves (with payload changes) and dwells, precedence constraints between the
 //! robots (interlocks), and optionally the cycle time the line imposes. The pipeline:
 //!
+//! - [`schema`]: the file format as tables (fields, kinds, units, defaults), which report
+//!   every unknown and missing field and are checked against docs/program-format.md;
 //! - [`parse`]: program file to [`Program`] (every error located: file, line, column, key
 //!   path, what would be valid), robots resolved by shipped name or path;
 //! - [`cell`]: the cell's energy at a given timing ([`Cell::evaluate`]): each move's energy
@@ -20,6 +22,7 @@
 pub mod cell;
 pub mod optimize;
 pub mod parse;
+pub mod schema;
 pub mod study;
 pub mod yaml;
 

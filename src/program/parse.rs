@@ -1,9 +1,11 @@
-//! Program file to [`Program`]: the schema walk over the YAML tree ([`super::yaml`]), robot
-//! resolution (shipped name, or a path relative to the program file), poses, bounds, the
-//! cyclic-program check and the precedence graph's check for cycles.
+//! Program file to [`Program`]: the format's tables ([`super::schema`]) report every unknown
+//! and missing field of the YAML tree ([`super::yaml`]); this reader then checks and converts
+//! the values: robot resolution (shipped name, or a path relative to the program file), poses,
+//! bounds, the cyclic-program check and the precedence graph's check for cycles.
 
 use std::path::{Path, PathBuf};
 
+use super::schema::{ENTRY, PROFILES, PROGRAM};
 use super::yaml::{self, Errors, Node, Value, join, suggestion};
 use super::{
     Entry, MAX_ENTRIES, MAX_PAYLOAD_KG, MAX_ROBOTS, MAX_SYNC, MAX_TIME_S, MAX_VIA, Move,
@@ -11,21 +13,11 @@ use super::{
 };
 use crate::energy::Regen;
 use crate::trajectory::{AccelTime, Profile};
-use robot_spec::{Robot, SpecError, SpecErrors};
+use robot_spec::schema;
+use robot_spec::{Robot, Source, SpecError, SpecErrors};
 
-const TOP_FIELDS: &[&str] = &["cycle_time", "regen", "robots", "sync"];
-const ROBOT_FIELDS: &[&str] = &["robot", "start", "moves"];
-const MOVE_FIELDS: &[&str] = &[
-    "to",
-    "via",
-    "profile",
-    "accel_fraction",
-    "jerk_fraction",
-    "duration",
-    "payload_mass",
-];
-const SYNC_FIELDS: &[&str] = &["after", "before"];
-const PROFILES: &[&str] = &["trapezoid", "scurve", "quintic"];
+/// The interlock's two ends, in the order of [`super::Precedence`].
+const SYNC_ENDS: [&str; 2] = ["after", "before"];
 
 /// Two poses closer than this (rad, every joint) are the same pose: the end-of-cycle check.
 const SAME_POSE_RAD: f64 = 1e-9;
@@ -77,6 +69,7 @@ pub fn load(path: &Path) -> Result<Program, SpecErrors> {
 pub fn load_str(text: &str, file: &str, dir: &Path) -> Result<Program, SpecErrors> {
     let root = yaml::tree(text, file)?;
     let mut errs = Errors::new(text, file);
+    errs.list = schema::field_errors(&root, &PROGRAM, &Source { file, text });
     let program = walk(&root, dir, &mut errs);
     errs.finish()?;
     Ok(program.expect("no errors means a program"))
@@ -92,7 +85,6 @@ fn walk(root: &Node, dir: &Path, errs: &mut Errors) -> Option<Program> {
         );
         return None;
     };
-    unknown_keys(top, TOP_FIELDS, "", "fields here", errs);
     let mut cycle_time = None;
     let mut regen = Regen::Net;
     let mut robots_node = None;
@@ -101,13 +93,16 @@ fn walk(root: &Node, dir: &Path, errs: &mut Errors) -> Option<Program> {
         match k.value.as_str() {
             "cycle_time" => {
                 cycle_time = number(v, "cycle_time", errs)
-                    .and_then(|t| in_range(v, "cycle_time", t, 0.0, false, MAX_TIME_S, "s", errs))
+                    .and_then(|t| in_range(v, "cycle_time", t, 0.0, false, MAX_TIME_S, errs))
             }
             "regen" => {
                 let s = match &v.value {
                     Value::Str(s) => s.clone(),
                     Value::Num(x) => x.to_string(),
-                    _ => String::new(),
+                    _ => {
+                        wrong_kind(v, "regen", errs);
+                        continue;
+                    }
                 };
                 match Regen::parse(&s) {
                     Ok(r) => regen = r,
@@ -119,17 +114,8 @@ fn walk(root: &Node, dir: &Path, errs: &mut Errors) -> Option<Program> {
             _ => {}
         }
     }
-    let Some(robots_node) = robots_node else {
-        errs.value(
-            root,
-            "",
-            "missing field `robots`",
-            Some(
-                "add `robots:`, a mapping from each robot's name in the cell to its program".into(),
-            ),
-        );
-        return None;
-    };
+    // Missing `robots` is reported by the tables' walk.
+    let robots_node = robots_node?;
     let Value::Map(robot_entries) = &robots_node.value else {
         errs.value(
             robots_node,
@@ -224,23 +210,17 @@ fn valid_name(s: &str) -> bool {
             .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
-fn unknown_keys(
-    map: &[(serde_saphyr::Spanned<String>, Node)],
-    fields: &[&str],
-    path: &str,
-    what: &str,
-    errs: &mut Errors,
-) {
-    for (k, _) in map {
-        if !fields.contains(&k.value.as_str()) {
-            errs.key(
-                k,
-                &join(path, &k.value),
-                format!("unknown field `{}`", yaml::clip(&k.value)),
-                Some(suggestion(&k.value, fields, what)),
-            );
-        }
-    }
+/// A value of the wrong kind at `path`: what the format's tables expect there, and the
+/// field's doc as help.
+fn wrong_kind(node: &Node, path: &str, errs: &mut Errors) {
+    let expected = schema::expected_at(&PROGRAM, path).unwrap_or_else(|| "a value".to_owned());
+    let help = schema::field_at(&PROGRAM, path).map(|f| format!("`{}`: {}", f.name, f.doc));
+    errs.value(
+        node,
+        path,
+        format!("expected {expected}, found {}", node.value.kind()),
+        help,
+    );
 }
 
 fn number(node: &Node, path: &str, errs: &mut Errors) -> Option<f64> {
@@ -250,19 +230,15 @@ fn number(node: &Node, path: &str, errs: &mut Errors) -> Option<f64> {
             errs.value(node, path, "the number is not finite", None);
             None
         }
-        other => {
-            errs.value(
-                node,
-                path,
-                format!("expected a number, found {}", other.kind()),
-                None,
-            );
+        _ => {
+            wrong_kind(node, path, errs);
             None
         }
     }
 }
 
-#[allow(clippy::too_many_arguments)]
+/// `x` if it lies in `(lo, hi]` (`[lo, hi]` when `lo_inclusive`), else an error naming the
+/// range in the field's unit (from the format's tables).
 fn in_range(
     node: &Node,
     path: &str,
@@ -270,7 +246,6 @@ fn in_range(
     lo: f64,
     lo_inclusive: bool,
     hi: f64,
-    unit: &str,
     errs: &mut Errors,
 ) -> Option<f64> {
     let ok = (if lo_inclusive { x >= lo } else { x > lo }) && x <= hi;
@@ -278,6 +253,7 @@ fn in_range(
         Some(x)
     } else {
         let open = if lo_inclusive { "[" } else { "(" };
+        let unit = schema::field_at(&PROGRAM, path).map_or("", |f| f.unit);
         errs.value(
             node,
             path,
@@ -423,12 +399,7 @@ fn resolve_robot(
     errs: &mut Errors,
 ) -> Option<(Robot, Option<&'static robot_generated::Shipped>, String)> {
     let Value::Str(s) = &node.value else {
-        errs.value(
-            node,
-            path,
-            format!("expected a robot name or path, found {}", node.value.kind()),
-            None,
-        );
+        wrong_kind(node, path, errs);
         return None;
     };
     let looks_like_path =
@@ -498,28 +469,13 @@ fn robot_program(
         return None;
     };
     let n0 = errs.list.len();
-    unknown_keys(fields, ROBOT_FIELDS, path, "fields here", errs);
     let get = |k: &str| {
         fields
             .iter()
             .find(|(key, _)| key.value == k)
             .map(|(_, v)| v)
     };
-    for f in ROBOT_FIELDS {
-        if get(f).is_none() {
-            let what = match *f {
-                "robot" => "a shipped robot's name (e.g. `kr5_arc`) or a path to a description",
-                "start" => "the start pose: a pose name or one angle per joint",
-                _ => "the list of moves and dwells, repeated every cycle",
-            };
-            errs.value(
-                node,
-                path,
-                format!("missing field `{f}`"),
-                Some(format!("add `{f}`: {what}")),
-            );
-        }
-    }
+    // A missing field is reported by the tables' walk.
     let (robot, shipped, source) = resolve_robot(get("robot")?, &join(path, "robot"), dir, errs)?;
     let start = pose(get("start")?, &join(path, "start"), &robot, errs);
     let moves_node = get("moves")?;
@@ -616,7 +572,8 @@ fn entry(node: &Node, path: &str, robot: &Robot, errs: &mut Errors) -> Option<En
     if let Some(d) = get("dwell") {
         let mut bad = false;
         for (k, _) in fields {
-            if k.value != "dwell" {
+            // Unknown keys are reported by the tables' walk; here the move's fields.
+            if k.value != "dwell" && ENTRY.field(&k.value).is_some() {
                 errs.key(
                     k,
                     &join(path, &k.value),
@@ -627,23 +584,19 @@ fn entry(node: &Node, path: &str, robot: &Robot, errs: &mut Errors) -> Option<En
             }
         }
         let t = number(d, &join(path, "dwell"), errs)
-            .and_then(|t| in_range(d, &join(path, "dwell"), t, 0.0, true, MAX_TIME_S, "s", errs));
+            .and_then(|t| in_range(d, &join(path, "dwell"), t, 0.0, true, MAX_TIME_S, errs));
         return if bad { None } else { t.map(Entry::Dwell) };
     }
-    unknown_keys(
-        fields,
-        MOVE_FIELDS,
-        path,
-        "fields of a move (or `dwell`)",
-        errs,
-    );
     let n0 = errs.list.len();
     let Some(to_node) = get("to") else {
         errs.value(
             node,
             path,
             "missing field `to`",
-            Some("a move needs `to: <pose>`; a dwell is `{dwell: s}`".into()),
+            Some(format!(
+                "{} (a move); a dwell is `{{dwell: s}}`",
+                schema::missing_help(&PROGRAM, Some(&ENTRY), "to")
+            )),
         );
         return None;
     };
@@ -665,12 +618,7 @@ fn entry(node: &Node, path: &str, robot: &Robot, errs: &mut Errors) -> Option<En
                 format!("{} via poses; a move has at most {MAX_VIA}", items.len()),
                 None,
             ),
-            other => errs.value(
-                v,
-                &vpath,
-                format!("`via` is a list of poses, found {}", other.kind()),
-                None,
-            ),
+            _ => wrong_kind(v, &vpath, errs),
         }
     }
     let fraction = |k: &str, errs: &mut Errors| -> Option<f64> {
@@ -687,7 +635,7 @@ fn entry(node: &Node, path: &str, robot: &Robot, errs: &mut Errors) -> Option<En
                     None
                 }
                 _ => number(v, &join(path, k), errs)
-                    .and_then(|f| in_range(v, &join(path, k), f, 0.0, false, 0.5, "", errs)),
+                    .and_then(|f| in_range(v, &join(path, k), f, 0.0, false, 0.5, errs)),
             },
         }
     };
@@ -712,13 +660,8 @@ fn entry(node: &Node, path: &str, robot: &Robot, errs: &mut Errors) -> Option<En
                 );
                 None
             }
-            other => {
-                errs.value(
-                    v,
-                    &join(path, "profile"),
-                    format!("expected a profile name, found {}", other.kind()),
-                    Some(suggestion("", PROFILES, "profiles")),
-                );
+            _ => {
+                wrong_kind(v, &join(path, "profile"), errs);
                 None
             }
         },
@@ -757,18 +700,7 @@ fn entry(node: &Node, path: &str, robot: &Robot, errs: &mut Errors) -> Option<En
     let duration = match get("duration") {
         None => Some(None),
         Some(v) => number(v, &join(path, "duration"), errs)
-            .and_then(|t| {
-                in_range(
-                    v,
-                    &join(path, "duration"),
-                    t,
-                    0.0,
-                    false,
-                    MAX_TIME_S,
-                    "s",
-                    errs,
-                )
-            })
+            .and_then(|t| in_range(v, &join(path, "duration"), t, 0.0, false, MAX_TIME_S, errs))
             .map(Some),
     };
     let payload_mass = match get("payload_mass") {
@@ -782,7 +714,6 @@ fn entry(node: &Node, path: &str, robot: &Robot, errs: &mut Errors) -> Option<En
                     0.0,
                     true,
                     MAX_PAYLOAD_KG,
-                    "kg",
                     errs,
                 )
             })
@@ -847,28 +778,15 @@ fn sync_list(
             );
             continue;
         };
-        unknown_keys(fields, SYNC_FIELDS, &path, "fields here", errs);
         let mut ends = [None, None];
-        for (slot, k) in SYNC_FIELDS.iter().enumerate() {
+        for (slot, k) in SYNC_ENDS.iter().enumerate() {
             let kpath = join(&path, k);
+            // A missing end is reported by the tables' walk.
             let Some((_, v)) = fields.iter().find(|(key, _)| key.value == *k) else {
-                errs.value(
-                    it,
-                    &path,
-                    format!("missing field `{k}`"),
-                    Some(format!(
-                        "add `{k}: robot.index` (an entry of a robot's `moves`, from 0)"
-                    )),
-                );
                 continue;
             };
             let Value::Str(s) = &v.value else {
-                errs.value(
-                    v,
-                    &kpath,
-                    format!("expected `robot.index`, found {}", v.value.kind()),
-                    None,
-                );
+                wrong_kind(v, &kpath, errs);
                 continue;
             };
             let Some((rname, idx)) = s.rsplit_once('.') else {

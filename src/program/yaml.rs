@@ -2,10 +2,10 @@
 //! located errors the reader of that tree reports.
 //!
 //! The program format is read in two steps: serde-saphyr turns the text into this tree (only
-//! YAML syntax and the budgets against hostile documents can fail here), then
-//! [`super::parse`] walks the tree against the schema. The walk reports every problem of the
-//! file at once, each with file, line, column, key path and what would be valid, in the same
-//! rendering as robot-description errors ([`robot_spec::SpecError`]).
+//! YAML syntax and the budgets against hostile documents can fail here), then the format's
+//! tables ([`super::schema`]) and [`super::parse`] walk it. Every problem of the file is
+//! reported at once, each with file, line, column, key path and what would be valid, in the
+//! same rendering as robot-description errors ([`robot_spec::SpecError`]).
 
 use robot_spec::{Source, Span, SpecError, SpecErrors};
 use serde_saphyr::Spanned;
@@ -195,8 +195,12 @@ impl<'a> Errors<'a> {
         self.list.extend(errs.errors);
     }
 
-    /// `Ok` when nothing was reported.
-    pub fn finish(self) -> Result<(), SpecErrors> {
+    /// `Ok` when nothing was reported; else the errors of this file in file order, then
+    /// those of the robot descriptions it names.
+    pub fn finish(mut self) -> Result<(), SpecErrors> {
+        let file = self.file;
+        self.list
+            .sort_by_key(|e| (e.file != file, e.file.clone(), e.line, e.column));
         if self.list.is_empty() {
             Ok(())
         } else {
