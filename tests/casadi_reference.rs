@@ -1,7 +1,8 @@
 //! The Rust models against the independent CasADi derivation.
 //!
-//! `tools/casadi/reference.py` derives each robot's dynamics in CasADi from the YAML alone and
-//! stores values at 200 seeded states, and energies of reference motions, in
+//! `tools/casadi/reference.py` derives each robot's dynamics in CasADi from the YAML alone (or
+//! from a URDF, read by its own parser: `tests/fixtures/<stem>_urdf.casadi.json`) and stores
+//! values at 200 seeded states, and energies of reference motions, in
 //! `tests/fixtures/<robot>.casadi.json`. Here the numeric reference model, the generated models
 //! and the energy evaluator must reproduce them.
 //!
@@ -402,8 +403,9 @@ fn generated_models_match_casadi() {
     let mut check = Check::default();
     let mut checked = 0;
     for fx in fixtures() {
-        // Test-only robots (tests/fixtures/robots/) are generated below, not shipped.
-        if !fx.source.starts_with("generated/robots/") {
+        // Test-only robots (tests/fixtures/robots/) and the URDF arms are generated below,
+        // not shipped as YAML.
+        if !fx.source.starts_with("generated/robots/") || fx.source.ends_with(".urdf") {
             continue;
         }
         let shipped = robot_generated::find(&fx.robot).unwrap_or_else(|| {
@@ -443,6 +445,30 @@ fn generated_test_robot_matches_casadi() {
     assert_eq!(Probe3.default_payload(), fx.payload());
     compare_model("generated probe3", &Probe3, &fx, &mut check);
     check.finish("generated probe3", fx.states.len());
+}
+
+// URDF arms, derived by the reference from the URDF file itself: the shipped UR5 (revolute
+// joints about y and z, the rpy of its joint origins) and a made-up arm with prismatic
+// joints (one on a skewed axis) and a skewed revolute axis.
+dh_macro::robot!("generated/robots/urdf/ur5.urdf");
+dh_macro::robot!("tests/fixtures/urdf/prismatic_arm.urdf");
+
+#[test]
+fn generated_urdf_robots_match_casadi() {
+    let mut check = Check::default();
+    let mut checked = 0;
+    for (source, model) in [
+        ("generated/robots/urdf/ur5.urdf", &Ur5 as &dyn RobotDynamics),
+        ("tests/fixtures/urdf/prismatic_arm.urdf", &PrismaticArm),
+    ] {
+        let fx = fixtures()
+            .into_iter()
+            .find(|f| f.source == source)
+            .unwrap_or_else(|| panic!("no CasADi fixture derived from {source}"));
+        compare_model(&format!("generated {source}"), model, &fx, &mut check);
+        checked += fx.states.len();
+    }
+    check.finish("generated URDF robots", checked);
 }
 
 /// Energies: the reference integrates each smooth piece between kinks with composite

@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Independent CasADi reference for robot-energy's dynamics and energies.
 
-Reads each robot YAML (the same files the `robot!` macro reads), derives the rigid-body model
-symbolically in CasADi SX from the DH table alone (no Rust code involved), evaluates it at seeded
-random states, integrates the electric energy of a few point-to-point motions, and writes
-`tests/fixtures/<robot>.casadi.json`, which the Rust tests compare against.
+Reads each robot YAML (the same files the `robot!` macro reads) and each URDF of `URDF_FILES`,
+derives the rigid-body model symbolically in CasADi SX from the DH table or the URDF's joint
+origins and axes alone (no Rust code involved; the URDF is read here with ElementTree), evaluates
+it at seeded random states, integrates the electric energy of a few point-to-point motions, and
+writes `tests/fixtures/<robot>.casadi.json` (`<file stem>_urdf.casadi.json` for a URDF), which
+the Rust tests compare against.
 
     python3 tools/casadi/reference.py --out DIR      # write fixtures into DIR
     python3 tools/casadi/reference.py --check        # regenerate, compare with tests/fixtures/
@@ -23,6 +25,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import xml.etree.ElementTree as ET
 import zlib
 
 import casadi as ca
@@ -31,6 +34,12 @@ import yaml
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 ROBOT_GLOBS = ["generated/robots/*.yaml", "tests/fixtures/robots/*.yaml", "tests/robots/*.yaml"]
+# Bare URDF arms, each with the tip link of the chain the Rust reader picks by default (a
+# different chain shows up as a T_0n mismatch in the Rust tests).
+URDF_FILES = [
+    ("generated/robots/urdf/ur5.urdf", "wrist_3_link"),
+    ("tests/fixtures/urdf/prismatic_arm.urdf", "tool"),
+]
 FIXTURES = "tests/fixtures"
 N_STATES = 200
 CHECK_RTOL = 1e-12
@@ -45,6 +54,16 @@ DEFINITIONS = {
     "c_ijk = 1/2 (dB_ij/dq_k + dB_ik/dq_j - dB_jk/dq_i), C_ij = sum_k c_ijk qd_k; "
     "E_p = -sum_i m_i g0^T p_ci; g = gradient(E_p, q). The payload is a rigid body fixed to the "
     "last frame (the YAML `payload`, none if absent), i.e. merged into the last link.",
+    "urdf": "a URDF chain is the path of joints from the root link to the tip link; each link's "
+    "frame is T_child = T_parent origin(xyz, rpy) M(q), rpy = Rz(yaw) Ry(pitch) Rx(roll), M = I for "
+    "a fixed joint, the Rodrigues rotation I + sin(q) K + (1 - cos(q)) K^2 (K = [axis]x, axis "
+    "normalised, default 1 0 0) for revolute and continuous, the translation q axis for "
+    "prismatic. Every link hanging on fixed joints from a chain link moves with it; each link's "
+    "inertial (mass, inertia about the centre of mass in the inertial origin's axes) is a body of "
+    "its own. Joint axis in the base frame: R_parent_origin axis; a prismatic joint adds q_i axis "
+    "to the positions, nothing to the angular velocity, and its generalised force is a force "
+    "along the axis. q_limits = limit lower/upper (revolute, prismatic), qd_max = limit velocity; "
+    "gravity [0, 0, -9.81]; the payload and the TCP are in the tip link's frame (none: a bare URDF).",
     "states": "q uniform over q_limits ([-pi, pi] if none); qd uniform in +-min(qd_max, "
     "speed_max/|N|) (2 rad/s if none); qdd uniform in +-qdd_max (10 rad/s^2 if none); "
     "Python random.Random(crc32(name)). Matrices are arrays of rows. fk = T_0n (4x4), "
@@ -233,6 +252,95 @@ def load_robot(path):
             "poses": [(k, vec(v, len(joints), f"{w}: poses.{k}", angle=True)) for k, v in poses.items()]}
 
 
+# ---------------------------------------------------------------- URDF ----------------------
+
+
+def _floats(text, n, where):
+    try:
+        v = [float(x) for x in text.split()]
+    except ValueError:
+        v = []
+    if len(v) != n or not all(math.isfinite(x) for x in v):
+        raise SpecError(f"{where}: expected {n} finite numbers, got {text!r}")
+    return v
+
+
+def _origin(el, where):
+    """The 4x4 transform of an `<origin xyz rpy>` child of `el` (identity if absent)."""
+    o = el.find("origin")
+    xyz = _floats(o.get("xyz", "0 0 0"), 3, where + "/origin@xyz") if o is not None else [0.0] * 3
+    rpy = _floats(o.get("rpy", "0 0 0"), 3, where + "/origin@rpy") if o is not None else [0.0] * 3
+    (cr, sr), (cp, sp), (cy, sy) = ((math.cos(a), math.sin(a)) for a in rpy)
+    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+    t = np.eye(4)
+    t[:3, :3] = rz @ ry @ rx
+    t[:3, 3] = xyz
+    return t
+
+
+def snake_case(name):
+    out, prev = [], "_"
+    for ch in name:
+        if ch.isupper() and prev.isalnum() and not prev.isupper():
+            out.append("_")
+        c = ch.lower() if ch.isalnum() else "_"
+        if not (c == "_" and out and out[-1] == "_"):
+            out.append(c)
+        prev = ch
+    return "".join(out).strip("_")
+
+
+def load_urdf(path, tip):
+    """The chain from the root link to `tip` and everything rigid with it, as plain floats."""
+    w = os.path.relpath(path, ROOT)
+    top = ET.parse(path).getroot()
+    links = {}
+    for el in top.findall("link"):
+        name = el.get("name")
+        inertial = el.find("inertial")
+        body_ = None
+        if inertial is not None:
+            lw = f"{w}: link {name}/inertial"
+            i = inertial.find("inertia")
+            body_ = {"origin": _origin(inertial, lw), "mass": float(inertial.find("mass").get("value")),
+                     "inertia": {k: float(i.get("i" + k, 0.0)) for k in ("xx", "yy", "zz", "xy", "xz", "yz")}}
+        links[name] = body_
+    joints = []
+    for el in top.findall("joint"):
+        jw = f"{w}: joint {el.get('name')}"
+        kind = el.get("type")
+        if kind not in ("revolute", "continuous", "prismatic", "fixed"):
+            raise SpecError(f"{jw}: type {kind!r} is not revolute, continuous, prismatic or fixed")
+        axis_el = el.find("axis")
+        axis = np.array(_floats(axis_el.get("xyz"), 3, jw + "/axis") if axis_el is not None else [1.0, 0.0, 0.0])
+        lim = el.find("limit")
+        joints.append({"name": el.get("name"), "type": kind, "parent": el.find("parent").get("link"),
+                       "child": el.find("child").get("link"), "origin": _origin(el, jw),
+                       "axis": axis / np.linalg.norm(axis),
+                       "q_limits": [float(lim.get("lower")), float(lim.get("upper"))]
+                       if lim is not None and kind != "continuous" and lim.get("lower") is not None else None,
+                       "qd_max": float(lim.get("velocity")) if lim is not None and lim.get("velocity") else None})
+    by_child = {j["child"]: j for j in joints}
+    if tip not in links:
+        raise SpecError(f"{w}: no link {tip!r}")
+    chain, link = [], tip
+    while link in by_child:
+        chain.insert(0, by_child[link])
+        link = by_child[link]["parent"]
+    movable = [j for j in chain if j["type"] != "fixed"]
+    if not movable:
+        raise SpecError(f"{w}: no movable joint between the root and {tip!r}")
+    robot_joints = [{"name": j["name"], "prismatic": j["type"] == "prismatic", "q_limits": j["q_limits"],
+                     "qd_max": j["qd_max"], "qdd_max": None, "drive": None,
+                     "friction": {"coulomb": 0.0, "viscous": 0.0}, "theta_offset": 0.0} for j in movable]
+    return {"name": snake_case(top.get("name")), "file": w, "convention": "urdf",
+            "urdf": {"root": link, "tip": tip, "chain": chain, "joints": joints, "links": links},
+            "gravity": [0.0, 0.0, -9.81], "joints": robot_joints, "payload": None, "tcp": [0.0, 0.0, 0.0],
+            "dc_bus": None, "aux": 0.0, "dc_link": "shared", "supply_eta": 1.0, "poses": []}
+
+
 # ---------------------------------------------------------------- model ---------------------
 
 
@@ -259,35 +367,101 @@ def inertia_matrix(i):
     return ca.DM([[i["xx"], i["xy"], i["xz"]], [i["xy"], i["yy"], i["yz"]], [i["xz"], i["yz"], i["zz"]]])
 
 
-def build(robot, prefix=""):
-    """CasADi Functions of the robot: B(q,p), C(q,qd,p), g(q,p), tau(q,qd,qdd,p), the RNEA tau,
-    fk(q), tcp(q,qd), with p the payload [m, cx, cy, cz, xx, yy, zz, xy, xz, yz]."""
-    n = len(robot["joints"])
-    q, qd, qdd, p = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("qdd", n), ca.SX.sym("p", 10)
+def dh_kinematics(robot, q):
+    """Frames T_0i, joint axes (z, point, revolute) in the base frame, and the tip frame."""
     T = ca.SX.eye(4)
     frames, axes = [], []
     for i, j in enumerate(robot["joints"]):
         theta = q[i] + j["theta_offset"]
         if robot["convention"] == "standard":
-            axes.append((T[:3, 2], T[:3, 3]))  # joint i turns about z of frame i-1
+            axes.append((T[:3, 2], T[:3, 3], True))  # joint i turns about z of frame i-1
             T = T @ rot_z(theta) @ trans(0, j["d"]) @ trans(j["a"], 0) @ rot_x(j["alpha"])
         else:
             T = T @ rot_x(j["alpha"]) @ trans(j["a"], 0) @ rot_z(theta) @ trans(0, j["d"])
-            axes.append((T[:3, 2], T[:3, 3]))  # joint i turns about z of frame i
+            axes.append((T[:3, 2], T[:3, 3], True))  # joint i turns about z of frame i
         frames.append(T)
-    bodies = [(j["link"]["mass"], ca.DM(j["link"]["com"]), inertia_matrix(j["link"]["inertia"]), i)
+    bodies = [(j["link"]["mass"], frames[i], ca.DM(j["link"]["com"]), inertia_matrix(j["link"]["inertia"]), i)
               for i, j in enumerate(robot["joints"])]
+    return frames, axes, bodies, frames[-1]
+
+
+def urdf_kinematics(robot, q):
+    """The URDF chain's frames by composing origins and joint motions (definitions["urdf"]):
+    per movable joint its child link's frame and its axis (z, point, revolute), the bodies
+    (mass, link frame, centre of mass and inertia in the link frame, moving joint) and the tip
+    frame. For a prismatic joint the point is the child frame's origin (it moves with the child)."""
+    u = robot["urdf"]
+    T = {u["root"]: ca.SX.eye(4)}
+    moved_by = {u["root"]: -1}
+    frames, axes = [], []
+    for j in u["chain"]:
+        tp = T[j["parent"]] @ ca.DM(j["origin"])
+        a = ca.DM(j["axis"])
+        k = len(frames)
+        if j["type"] == "fixed":
+            T[j["child"]] = tp
+            moved_by[j["child"]] = k - 1
+            continue
+        z = tp[:3, :3] @ a
+        if j["type"] == "prismatic":
+            m = ca.SX.eye(4)
+            m[:3, 3] = a * q[k]
+            tc = tp @ m
+            axes.append((z, tc[:3, 3], False))
+        else:
+            K = ca.DM([[0, -j["axis"][2], j["axis"][1]], [j["axis"][2], 0, -j["axis"][0]],
+                       [-j["axis"][1], j["axis"][0], 0]])
+            m = ca.SX.eye(4)
+            m[:3, :3] = ca.DM.eye(3) + ca.sin(q[k]) * K + (1 - ca.cos(q[k])) * (K @ K)
+            tc = tp @ m
+            axes.append((z, tp[:3, 3], True))
+        T[j["child"]] = tc
+        moved_by[j["child"]] = k
+        frames.append(tc)
+    # Links on fixed joints off the chain are rigid with the link they hang from.
+    grew = True
+    while grew:
+        grew = False
+        for j in u["joints"]:
+            if j["parent"] in T and j["child"] not in T:
+                if j["type"] != "fixed":
+                    raise SpecError(f"{robot['file']}: joint {j['name']} moves a link off the chain")
+                T[j["child"]] = T[j["parent"]] @ ca.DM(j["origin"])
+                moved_by[j["child"]] = moved_by[j["parent"]]
+                grew = True
+    bodies = []
+    for name in sorted(T):
+        b = u["links"].get(name)
+        if b is None or moved_by[name] < 0:
+            continue  # no inertial, or rigid with the base
+        ro = b["origin"]
+        i = inertia_matrix(b["inertia"])
+        bodies.append((b["mass"], T[name], ca.DM(ro[:3, 3]), ca.DM(ro[:3, :3]) @ i @ ca.DM(ro[:3, :3]).T,
+                       moved_by[name]))
+    return frames, axes, bodies, T[u["tip"]]
+
+
+def build(robot, prefix=""):
+    """CasADi Functions of the robot: B(q,p), C(q,qd,p), g(q,p), tau(q,qd,qdd,p), the RNEA tau,
+    fk(q), tcp(q,qd), with p the payload [m, cx, cy, cz, xx, yy, zz, xy, xz, yz]."""
+    n = len(robot["joints"])
+    q, qd, qdd, p = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("qdd", n), ca.SX.sym("p", 10)
+    kin = urdf_kinematics if robot["convention"] == "urdf" else dh_kinematics
+    frames, axes, local, tip = kin(robot, q)
     p_inertia = ca.vertcat(ca.horzcat(p[4], p[7], p[8]), ca.horzcat(p[7], p[5], p[9]), ca.horzcat(p[8], p[9], p[6]))
-    bodies.append((p[0], p[1:4], p_inertia, n - 1))
+    local.append((p[0], tip, p[1:4], p_inertia, n - 1))
+    # Each body in the base frame: mass, centre of mass, inertia tensor, the joint that moves it.
+    bodies = []
+    for m, T, com, inertia, i in local:
+        R, o = T[:3, :3], T[:3, 3]
+        bodies.append((m, o + R @ com, R @ inertia @ R.T, i))
     g0 = ca.DM(robot["gravity"])
     ek, ep = 0, 0
-    for m, com, inertia, i in bodies:
-        R, o = frames[i][:3, :3], frames[i][:3, 3]
-        pc = o + R @ com
+    for m, pc, inertia_w, i in bodies:
         jv = ca.jacobian(pc, q)
-        jw = ca.horzcat(*[axes[k][0] if k <= i else ca.SX.zeros(3) for k in range(n)])
+        jw = ca.horzcat(*[axes[k][0] if k <= i and axes[k][2] else ca.SX.zeros(3) for k in range(n)])
         v, w = jv @ qd, jw @ qd
-        ek += 0.5 * m * ca.dot(v, v) + 0.5 * ca.dot(w, R @ inertia @ R.T @ w)
+        ek += 0.5 * m * ca.dot(v, v) + 0.5 * ca.dot(w, inertia_w @ w)
         ep += -m * ca.dot(g0, pc)
     B = ca.hessian(ek, qd)[0]
     dB = ca.jacobian(ca.vec(B), q)  # row i + n*j (column-major vec) holds dB_ij/dq_k
@@ -298,7 +472,7 @@ def build(robot, prefix=""):
             C[i, j] = sum(0.5 * (d(i, j, k) + d(i, k, j) - d(j, k, i)) * qd[k] for k in range(n))
     g = ca.gradient(ep, q)
     tau = B @ qdd + C @ qd + g
-    tcp = frames[-1] @ ca.vertcat(ca.DM(robot["tcp"]), 1)
+    tcp = tip @ ca.vertcat(ca.DM(robot["tcp"]), 1)
     tcp_pos = tcp[:3]
     fn = lambda name, args, names, outs: ca.Function(  # dense outputs: plain arrays in C
         prefix + name, args, [ca.densify(o) for o in outs], names, [name] if len(outs) == 1 else
@@ -310,7 +484,7 @@ def build(robot, prefix=""):
         "tau": fn("tau", [q, qd, qdd, p], ["q", "qd", "qdd", "p"], [tau]),
         "tau_rnea": fn("tau_rnea", [q, qd, qdd, p], ["q", "qd", "qdd", "p"],
                        [rnea(robot, frames, axes, bodies, q, qd, qdd)]),
-        "fk": fn("fk", [q], ["q"], [frames[-1]]),
+        "fk": fn("fk", [q], ["q"], [tip]),
         "tcp": fn("tcp", [q, qd], ["q", "qd"], [tcp_pos, ca.jacobian(tcp_pos, q) @ qd]),
         "omega_check": fn("omega_check", [q, qd], ["q", "qd"], [omega_error(frames, axes, q, qd)]),
     }
@@ -319,8 +493,9 @@ def build(robot, prefix=""):
 def omega_error(frames, axes, q, qd):
     """|w_i - vee(dR_0i/dt R_0i^T)| over the links: guards the joint-axis choice per convention."""
     err, w = [], 0
-    for R, (z, _) in zip([f[:3, :3] for f in frames], axes):
-        w = w + z * qd[len(err)]
+    for R, (z, _, turns) in zip([f[:3, :3] for f in frames], axes):
+        if turns:
+            w = w + z * qd[len(err)]
         rdot = ca.reshape(ca.jacobian(ca.vec(R), q) @ qd, 3, 3)
         s = rdot @ R.T
         err.append(ca.vertcat(s[2, 1], s[0, 2], s[1, 0]) - w)
@@ -335,21 +510,23 @@ def rnea(robot, frames, axes, bodies, q, qd, qdd):
     o_prev = ca.SX.zeros(3)
     forces = []
     for i in range(n):
-        z, oz = axes[i]
+        z, oz, turns = axes[i]
         # Joint i sits at oz; propagate the origin acceleration from o_prev to oz, add the joint.
         ao = ao + ca.cross(wd, oz - o_prev) + ca.cross(w, ca.cross(w, oz - o_prev))
-        w_new = w + z * qd[i]
-        wd = wd + z * qdd[i] + ca.cross(w, z * qd[i])
-        w, o_prev = w_new, oz
-        R, o = frames[i][:3, :3], frames[i][:3, 3]
+        if turns:
+            w_new = w + z * qd[i]
+            wd = wd + z * qdd[i] + ca.cross(w, z * qd[i])
+            w = w_new
+        else:
+            # oz slides along z relative to the link before: Coriolis and relative acceleration.
+            ao = ao + 2 * ca.cross(w, z * qd[i]) + z * qdd[i]
+        o_prev = oz
         f, nm = ca.SX.zeros(3), ca.SX.zeros(3)
-        for m, com, inertia, k in bodies:
+        for m, pc, Iw, k in bodies:
             if k != i:
                 continue
-            pc = o + R @ com
             r = pc - oz
             ac = ao + ca.cross(wd, r) + ca.cross(w, ca.cross(w, r))
-            Iw = R @ inertia @ R.T
             fi = m * ac
             f += fi
             nm += Iw @ wd + ca.cross(w, Iw @ w) + ca.cross(pc - oz, fi)  # moment about oz
@@ -361,7 +538,7 @@ def rnea(robot, frames, axes, bodies, q, qd, qdd):
         if o_out is not None:
             nm = nm + n_out + ca.cross(o_out - oz, f_out)
         f = f + f_out
-        tau[i] = ca.dot(axes[i][0], nm)
+        tau[i] = ca.dot(axes[i][0], nm if axes[i][2] else f)
         f_out, n_out, o_out = f, nm, oz
     return ca.vertcat(*tau)
 
@@ -728,9 +905,9 @@ def fnv1a64(data):
     return f"{h:016x}"
 
 
-def fixture(path):
+def fixture(path, tip=None):
     t0 = time.perf_counter()
-    robot = load_robot(path)
+    robot = load_urdf(path, tip) if path.endswith(".urdf") else load_robot(path)
     fns = build(robot)
     p = payload_vector(robot)
     fx = {
@@ -770,6 +947,10 @@ def robot_files():
     return sorted(f for g in ROBOT_GLOBS for f in glob.glob(os.path.join(ROOT, g)))
 
 
+def urdf_files():
+    return [(os.path.join(ROOT, f), tip) for f, tip in URDF_FILES]
+
+
 def write_all(out):
     os.makedirs(out, exist_ok=True)
     files = robot_files()
@@ -783,7 +964,10 @@ def write_all(out):
         stem = name if names.count(name) == 1 or f.startswith(os.path.join(ROOT, "generated")) \
             else os.path.splitext(os.path.basename(f))[0]
         dump(fx, os.path.join(out, stem + ".casadi.json"))
-    return files
+    for f, tip in urdf_files():
+        stem = os.path.splitext(os.path.basename(f))[0]
+        dump(fixture(f, tip), os.path.join(out, stem + "_urdf.casadi.json"))
+    return files + [f for f, _ in urdf_files()]
 
 
 def numeric(x):
