@@ -87,6 +87,18 @@ fn excite_writes_a_log_that_energy_reads() {
     let doc = cli::json_ok(&o);
     let c = doc["condition_number"].as_f64().unwrap();
     assert!(c.is_finite() && c <= doc["initial_condition_number"].as_f64().unwrap());
+    // The drives' peaks along the motion, per joint; the file gives no drive limits.
+    let drives = doc["drives"].as_array().unwrap();
+    assert_eq!(drives.len(), 7);
+    for d in drives {
+        assert!(d["current_a"].as_f64().unwrap() > 0.0, "{d}");
+        assert!(
+            d["joint_speed"].as_f64().unwrap()
+                <= 0.95 * d["joint_speed_max"].as_f64().unwrap() + 1e-9,
+            "{d}"
+        );
+        assert!(d["i_max_a"].is_null(), "{d}");
+    }
     let e = cli::run(&[
         "energy",
         NOMINAL,

@@ -10,12 +10,12 @@ use robot_energy::identify::excite::{ExciteOptions, excite};
 use super::{CliError, num, robot_arg};
 
 /// Make a periodic Fourier-series excitation motion (Swevers et al. 1997) inside the joint
-/// limits, optimised for the condition number of the base regressor, and write it as a
+/// limits and the drives' (motor speed, current, voltage), optimised for the condition number of the base regressor, and write it as a
 /// log in the recorded format (run it on the arm, record torques, currents or power, then
 /// `robot-energy identify`).
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// A shipped robot's name or the path to a YAML robot description.
+    /// A shipped robot's name or the path to a YAML robot description or a URDF.
     pub robot: String,
     /// Period of the motion, s.
     #[arg(long)]
@@ -94,12 +94,57 @@ pub fn run(args: Args) -> Result<(), CliError> {
             "q0": e.q0,
             "a": e.a,
             "b": e.b,
+            "drives": e.peaks.iter().enumerate().map(|(j, p)| json!({
+                "joint": j + 1,
+                "name": names[j],
+                "joint_speed": p.joint_speed,
+                "joint_speed_max": p.joint_speed_max,
+                "motor_speed_rad_s": p.motor_speed,
+                "motor_speed_max_rad_s": p.motor_speed_max,
+                "motor_torque_nm": p.motor_torque,
+                "current_a": p.current,
+                "i_max_a": p.current_max,
+                "voltage_v": p.voltage,
+                "u_max_v": p.voltage_max,
+            })).collect::<Vec<_>>(),
         });
         super::print(&super::json_text(&doc))
     } else {
+        let limit = |x: f64, m: Option<f64>| match m {
+            Some(m) => format!("{} / {}", num(x), num(m)),
+            None => num(x),
+        };
+        let rows: Vec<Vec<String>> = e
+            .peaks
+            .iter()
+            .zip(&names)
+            .map(|(p, nm)| {
+                vec![
+                    nm.clone(),
+                    limit(p.joint_speed, Some(p.joint_speed_max)),
+                    limit(p.motor_speed, p.motor_speed_max),
+                    num(p.motor_torque),
+                    limit(p.current, p.current_max),
+                    limit(p.voltage, p.voltage_max),
+                ]
+            })
+            .collect();
+        let table = super::table(
+            &[
+                "joint",
+                "speed / limit",
+                "motor rad/s / limit",
+                "motor N m",
+                "current A / limit",
+                "voltage V / limit",
+            ],
+            &rows,
+        );
         super::print(&format!(
             "excitation of {} for {} base parameters: period {} s, {} harmonics; condition \
-             number {} (start {}, {} candidates)\nstarts at rest at q = {}\nwrote {}\n",
+             number {} (start {}, {} candidates)\nstarts at rest at q = {}\nwrote {}\n\n\
+             peaks along the motion (drive model, the file's payload; the motion keeps to 95 % \
+             of each limit):\n{table}",
             arg.robot.name,
             e.base_parameters,
             num(e.period),

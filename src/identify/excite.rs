@@ -19,12 +19,24 @@
 //! (the position range less 5 % at each end, 95 % of the speed and of the acceleration
 //! limit, checked on a grid of the period) is exactly reached, so every candidate is
 //! feasible on the grid and as large as the limits allow.
+//!
+//! The drive limits count too: a motor's `speed_max` is a joint speed limit of
+//! `speed_max / |N|` (the tighter of it and `qd_max`), and a candidate whose peak q-axis
+//! current or phase voltage on the grid, from the energy evaluator's drive model
+//! ([`crate::drive`], the file's payload), exceeds [`DRIVE_MARGIN`] of `i_max` or of
+//! `U_dc / sqrt(3)` is scaled down as a whole (bisection on one factor on every joint's series,
+//! about the centres of the position ranges) until it does not. [`Excitation::peaks`] reports
+//! per joint the peak joint and motor speed, motor torque, current and voltage with the
+//! limits.
 
 use robot_spec::Robot;
 use robot_spec::numeric::NumericModel;
 use robot_spec::numeric::regressor::{IA, PER_JOINT, base_parameters};
 
+use robot_core::RobotDynamics;
+
 use super::lsq;
+use crate::drive::{DriveConsts, DriveLimits};
 use crate::recorded::synthetic::Normal;
 
 /// Speed limit assumed for a revolute joint whose file gives none, rad/s.
@@ -88,6 +100,35 @@ pub struct Excitation {
     pub base_parameters: usize,
     /// Candidates evaluated.
     pub evaluations: usize,
+    /// Per joint, the peaks of the drive along the motion (on the grid), with the limits.
+    pub peaks: Vec<DrivePeaks>,
+}
+
+/// The peaks of one joint's drive along an excitation, from the drive model of the energy
+/// evaluator (`crate::drive`) with the robot file's payload, on the limits' grid; the limits
+/// the excitation was scaled into, `None` where the file gives none.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DrivePeaks {
+    /// Largest `|qd|`, rad/s (m/s for a prismatic joint).
+    pub joint_speed: f64,
+    /// The joint speed limit: the file's `qd_max`, or the motor's `speed_max / |N|` when lower
+    /// or alone, or the default; the motion keeps to 95 % of it.
+    pub joint_speed_max: f64,
+    /// Largest rotor speed `|N qd|`, rad/s (the joint speed for an ideal torque source).
+    pub motor_speed: f64,
+    /// The motor's `speed_max`, rad/s.
+    pub motor_speed_max: Option<f64>,
+    /// Largest electromagnetic torque `|tau_e|`, N m (the joint torque for an ideal torque
+    /// source).
+    pub motor_torque: f64,
+    /// Largest q-axis current `|i_q|`, A (0 without a drive).
+    pub current: f64,
+    /// The motor's `i_max`, A.
+    pub current_max: Option<f64>,
+    /// Largest phase voltage, V.
+    pub voltage: f64,
+    /// `U_dc / sqrt(3)` of the cabinet's DC bus, V.
+    pub voltage_max: Option<f64>,
 }
 
 impl Excitation {
@@ -141,6 +182,9 @@ struct Limits {
     qdd: Vec<f64>,
 }
 
+/// The fraction of a drive limit (current, voltage, motor speed) the excitation may use.
+pub const DRIVE_MARGIN: f64 = 0.95;
+
 fn limits(robot: &Robot) -> Limits {
     let mut l = Limits {
         lo: Vec::new(),
@@ -149,6 +193,13 @@ fn limits(robot: &Robot) -> Limits {
         qdd: Vec::new(),
     };
     for j in &robot.joints {
+        // The motor's speed limit, referred to the joint.
+        let motor = j.drive.as_ref().and_then(|d| {
+            d.motor
+                .speed_max
+                .filter(|_| d.gear_ratio != 0.0)
+                .map(|w| w / d.gear_ratio.abs())
+        });
         let [a, b] = j
             .limits
             .q
@@ -156,11 +207,12 @@ fn limits(robot: &Robot) -> Limits {
         let m = 0.05 * (b - a);
         l.lo.push(a + m);
         l.hi.push(b - m);
-        let v = j.limits.qd_max.unwrap_or(if is_prismatic(j) {
+        let v = j.limits.qd_max.or(motor).unwrap_or(if is_prismatic(j) {
             DEFAULT_PRISMATIC_QD_MAX
         } else {
             DEFAULT_QD_MAX
         });
+        let v = motor.map_or(v, |m| v.min(m));
         l.qd.push(0.95 * v);
         l.qdd
             .push(0.95 * j.limits.qdd_max.unwrap_or(v / DEFAULT_RAMP_S));
@@ -191,6 +243,7 @@ fn build(x: &[f64], n: usize, kk: usize, period: f64, lim: &Limits, grid: usize)
         condition: 0.0,
         base_parameters: 0,
         evaluations: 0,
+        peaks: Vec::new(),
     };
     let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut qmin = vec![f64::INFINITY; n];
@@ -228,6 +281,139 @@ fn build(x: &[f64], n: usize, kk: usize, period: f64, lim: &Limits, grid: usize)
         e.q0[j] = 0.5 * (lim.lo[j] + lim.hi[j]) - s * 0.5 * (qmax[j] + qmin[j]);
     }
     e
+}
+
+/// The drive model's view of a robot for the excitation's drive limits.
+struct DriveCheck {
+    model: NumericModel,
+    consts: Vec<DriveConsts>,
+    limits: Vec<DriveLimits>,
+    payload: robot_core::Payload,
+    qd_max: Vec<f64>,
+}
+
+impl DriveCheck {
+    fn new(robot: &Robot, lim: &Limits) -> DriveCheck {
+        let model = NumericModel::new(robot.clone());
+        let n = robot.dof();
+        DriveCheck {
+            consts: (0..n).map(|j| DriveConsts::of(&model, j)).collect(),
+            limits: (0..n).map(|j| DriveLimits::of(&model, j)).collect(),
+            payload: robot.payload,
+            qd_max: lim.qd.clone(),
+            model,
+        }
+    }
+
+    /// Whether any drive limit (current, voltage) is given: otherwise nothing to check.
+    fn any(&self) -> bool {
+        self.limits
+            .iter()
+            .any(|l| l.i_max.is_some() || l.u_max.is_some())
+    }
+
+    /// The peaks of `e` on `grid` points of its period.
+    fn peaks(&self, e: &Excitation, grid: usize) -> Vec<DrivePeaks> {
+        let n = self.consts.len();
+        let mut peaks: Vec<DrivePeaks> = (0..n)
+            .map(|j| DrivePeaks {
+                joint_speed: 0.0,
+                joint_speed_max: self.qd_max[j] / 0.95,
+                motor_speed: 0.0,
+                motor_speed_max: self.limits[j].speed_max,
+                motor_torque: 0.0,
+                current: 0.0,
+                current_max: self.limits[j].i_max,
+                voltage: 0.0,
+                voltage_max: self.limits[j].u_max,
+            })
+            .collect();
+        let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut tau = vec![0.0; n];
+        for i in 0..grid {
+            e.eval(e.period * i as f64 / grid as f64, &mut q, &mut qd, &mut qdd);
+            // Lengths are the model's own.
+            let _ = self
+                .model
+                .inverse_dynamics(&q, &qd, &qdd, &self.payload, &mut tau);
+            for j in 0..n {
+                let d = self.consts[j].point(tau[j], qd[j], qdd[j]);
+                let p = &mut peaks[j];
+                p.joint_speed = p.joint_speed.max(qd[j].abs());
+                p.motor_speed = p.motor_speed.max(d.w_m.abs());
+                p.motor_torque = p.motor_torque.max(d.tau_e.abs());
+                p.current = p.current.max(d.i_q.abs());
+                p.voltage = p.voltage.max(d.voltage());
+            }
+        }
+        peaks
+    }
+
+    /// The largest share of a current or voltage limit `e` uses (1 = at [`DRIVE_MARGIN`] of
+    /// it), and the peaks.
+    fn ratio(&self, e: &Excitation, grid: usize) -> (f64, Vec<DrivePeaks>) {
+        let peaks = self.peaks(e, grid);
+        let mut r = 0.0f64;
+        for p in &peaks {
+            if let Some(m) = p.current_max {
+                r = r.max(p.current / (DRIVE_MARGIN * m));
+            }
+            if let Some(m) = p.voltage_max {
+                r = r.max(p.voltage / (DRIVE_MARGIN * m));
+            }
+        }
+        (r, peaks)
+    }
+}
+
+/// `e` with every joint's series scaled by `s` about the centre of its position range (on
+/// `grid`), so positions, speeds and accelerations stay inside the limits they were scaled to.
+fn shrink(e: &Excitation, s: f64, grid: usize) -> Excitation {
+    let n = e.q0.len();
+    let mut lo = vec![f64::INFINITY; n];
+    let mut hi = vec![f64::NEG_INFINITY; n];
+    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for i in 0..grid {
+        e.eval(e.period * i as f64 / grid as f64, &mut q, &mut qd, &mut qdd);
+        for j in 0..n {
+            lo[j] = lo[j].min(q[j] - e.q0[j]);
+            hi[j] = hi[j].max(q[j] - e.q0[j]);
+        }
+    }
+    let mut out = e.clone();
+    for j in 0..n {
+        for k in 0..e.a[j].len() {
+            out.a[j][k] *= s;
+            out.b[j][k] *= s;
+        }
+        out.q0[j] += (1.0 - s) * 0.5 * (lo[j] + hi[j]);
+    }
+    out
+}
+
+/// `e` within the drive limits: as is when it is, else scaled down (bisection on the common
+/// factor of every joint's series; torques are not proportional to it, gravity is not
+/// scaled) until the peak current and voltage are at most [`DRIVE_MARGIN`] of their limits.
+/// `None` when even the arm nearly at rest in the centre of the ranges exceeds them.
+fn within_drive_limits(e: Excitation, check: &DriveCheck, grid: usize) -> Option<Excitation> {
+    let (r, peaks) = check.ratio(&e, grid);
+    if r <= 1.0 {
+        return Some(Excitation { peaks, ..e });
+    }
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    let mut best: Option<(Excitation, Vec<DrivePeaks>)> = None;
+    for _ in 0..14 {
+        let s = 0.5 * (lo + hi);
+        let cand = shrink(&e, s, grid);
+        let (r, peaks) = check.ratio(&cand, grid);
+        if r <= 1.0 {
+            lo = s;
+            best = Some((cand, peaks));
+        } else {
+            hi = s;
+        }
+    }
+    best.map(|(e, peaks)| Excitation { peaks, ..e })
 }
 
 /// Makes the excitation of `robot` (module docs). `Err` for options out of range.
@@ -295,16 +481,38 @@ pub fn excite(robot: &Robot, opts: &ExciteOptions) -> Result<Excitation, String>
             rng.sample() / k as f64
         })
         .collect();
-    let mut best = build(&x, n, kk, opts.period, &lim, grid);
+    let check = DriveCheck::new(robot, &lim);
+    let drives = check.any();
+    let make = |x: &[f64]| -> Option<Excitation> {
+        let e = build(x, n, kk, opts.period, &lim, grid);
+        if drives {
+            within_drive_limits(e, &check, grid)
+        } else {
+            Some(e)
+        }
+    };
+    let Some(mut best) = make(&x) else {
+        return Err(format!(
+            "robot {}: even slow, the excitation needs more current or voltage than the drives \
+             allow ({} % of i_max, U_dc / sqrt(3)) in the middle of the joint ranges; check \
+             the drives' i_max and the cabinet's dc_bus, or the payload",
+            robot.name,
+            (DRIVE_MARGIN * 100.0).round()
+        ));
+    };
     let mut fbest = objective(&best);
     let initial = fbest;
     let mut step = 0.3;
     let mut evaluations = 1;
     for _ in 0..opts.iterations {
         let cand: Vec<f64> = x.iter().map(|v| v + step * rng.sample()).collect();
-        let e = build(&cand, n, kk, opts.period, &lim, grid);
-        let f = objective(&e);
         evaluations += 1;
+        let Some(e) = make(&cand) else {
+            step *= 1.5f64.powf(-0.25);
+            step = step.clamp(1e-4, 2.0);
+            continue;
+        };
+        let f = objective(&e);
         if f < fbest {
             x = cand;
             best = e;
@@ -315,6 +523,9 @@ pub fn excite(robot: &Robot, opts: &ExciteOptions) -> Result<Excitation, String>
             step *= 1.5f64.powf(-0.25);
         }
         step = step.clamp(1e-4, 2.0);
+    }
+    if !drives {
+        best.peaks = check.peaks(&best, grid);
     }
     best.initial_condition = initial;
     best.condition = fbest;

@@ -4,6 +4,8 @@
 //! `IDENTIFY_FIXTURES=write cargo test --release --test identify_recovery -- --ignored
 //! write_fixtures` rewrites them.
 
+#![allow(dead_code)]
+
 use robot_energy::energy::EnergyOptions;
 use robot_energy::identify::excite::{ExciteOptions, excite};
 use robot_energy::identify::yaml;
