@@ -326,6 +326,32 @@ impl core::fmt::Display for DimensionError {
 
 impl core::error::Error for DimensionError {}
 
+/// Why [`RobotDynamics::regressor`] gave no regressor.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RegressorError {
+    /// A slice argument had the wrong length.
+    Dimension(DimensionError),
+    /// The model has no regressor (a model that does not override the method).
+    Unavailable,
+}
+
+impl From<DimensionError> for RegressorError {
+    fn from(e: DimensionError) -> Self {
+        RegressorError::Dimension(e)
+    }
+}
+
+impl core::fmt::Display for RegressorError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            RegressorError::Dimension(e) => e.fmt(f),
+            RegressorError::Unavailable => f.write_str("this robot model has no regressor"),
+        }
+    }
+}
+
+impl core::error::Error for RegressorError {}
+
 /// Checks that `slice` has length `expected`.
 #[inline]
 pub fn check_len(
@@ -419,5 +445,22 @@ pub trait RobotDynamics {
     ) -> Option<PmsmDerivatives> {
         self.drive(i)
             .map(|d| pmsm::derivatives(&d.motor, state, u_d, u_q, w_m))
+    }
+
+    /// The regressor `Y(q, qd, qdd)`, `n x 13 n` row-major into `y`: `tau = Y pi` with per
+    /// joint `i` the parameters `m, m c (3), I_O (XX, XY, XZ, YY, YZ, ZZ)` of link `i` about
+    /// the origin of link frame `i` (its axes), the rotor inertia `N^2 Jm` and viscous and
+    /// Coulomb friction referred to the joint (columns `qdd_i`, `qd_i`, `sign(qd_i)` in row
+    /// `i`). Generated models and the numeric model override it; the default is
+    /// [`RegressorError::Unavailable`].
+    fn regressor(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        y: &mut [f64],
+    ) -> Result<(), RegressorError> {
+        let _ = (q, qd, qdd, y);
+        Err(RegressorError::Unavailable)
     }
 }

@@ -9,7 +9,7 @@
 //! - inherent functions on fixed-size arrays (module `methods`): `mass_matrix`,
 //!   `mass_matrix_with_rotors` (`B + diag(N^2 Jm)`), `coriolis_matrix`, `gravity`,
 //!   `inverse_dynamics`, `forward_kinematics`, `tcp_position`, `tcp_velocity`,
-//!   `pmsm_derivatives`, `pmsm_voltages`;
+//!   `pmsm_derivatives`, `pmsm_voltages`, `regressor` (`Y(q, qd, qdd)`, module `regressor`);
 //! - `impl RobotDynamics` (module `slice_impl`), the slice versions, which check every length and
 //!   return a `DimensionError` instead of panicking.
 //!
@@ -49,6 +49,7 @@ mod constants;
 mod expand;
 mod literal;
 mod methods;
+mod regressor;
 mod skeleton;
 mod slice_impl;
 

@@ -22,6 +22,7 @@ pub(crate) enum Function {
     TcpVelocity,
     PmsmDerivatives,
     PmsmVoltages,
+    Regressor,
 }
 
 /// One inherent function: its doc and signature (`pub fn ... -> ...`), and the zero value
@@ -33,6 +34,15 @@ pub(crate) struct Method {
 }
 
 impl Method {
+    /// A function from its signature and the skeleton's body.
+    pub(crate) fn new(function: Function, sig: TokenStream, zero: TokenStream) -> Method {
+        Method {
+            function,
+            sig,
+            zero,
+        }
+    }
+
     /// The function with `body`.
     pub(crate) fn with_body(&self, body: TokenStream) -> TokenStream {
         let sig = &self.sig;
@@ -169,6 +179,7 @@ pub(crate) fn signatures(ctx: &Ctx, generic: bool) -> Vec<Method> {
             ),
             &none,
         ),
+        crate::regressor::method(ctx, &nn, &g),
     ]
 }
 
@@ -219,6 +230,7 @@ fn body(ctx: &Ctx, dy: &Dynamics, which: Function) -> TokenStream {
                 quote!(#core::PmsmDerivatives { di_d: #a0, di_q: #a1, tau_e: #a2 })
             },
         ),
+        Function::Regressor => crate::regressor::body(ctx, dy),
         Function::PmsmVoltages => pmsm_match(
             ctx,
             dy,

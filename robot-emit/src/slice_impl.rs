@@ -121,6 +121,16 @@ pub(crate) fn tokens(ctx: &Ctx) -> TokenStream {
             fn pmsm_derivatives(&self, i: usize, state: #core::PmsmState, u_d: f64, u_q: f64, w_m: f64) -> ::core::option::Option<#core::PmsmDerivatives> {
                 #ty::pmsm_derivatives(self, i, state, u_d, u_q, w_m)
             }
+            fn regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64], y: &mut [f64]) -> ::core::result::Result<(), #core::RegressorError> {
+                // The slice checks return a `DimensionError`; here it becomes a `RegressorError`.
+                let checked = |q: &[f64], qd: &[f64], qdd: &[f64], y: &mut [f64]| -> ::core::result::Result<(), #core::DimensionError> {
+                    #cq
+                    #cqd
+                    #cqdd
+                    #ty::regressor(self, q, qd, qdd, y)
+                };
+                checked(q, qd, qdd, y).map_err(#core::RegressorError::from)
+            }
         }
     }
 }

@@ -2120,6 +2120,829 @@ impl Kr5Arc {
             _ => ::core::option::Option::None,
         }
     }
+    /// The regressor `Y(q, qd, qdd)` into `out`, `n x 13 n` row-major: `tau = Y pi` with
+    /// per joint `i` the parameters `m, mx, my, mz, XX, XY, XZ, YY, YZ, ZZ` of link `i`
+    /// about the origin of link frame `i` (its axes), then `Ia` (`N^2 Jm`), `Fv`, `Fc`
+    /// (columns `qdd_i`, `qd_i`, `sign(qd_i)` in row `i`); see
+    /// `robot_spec::numeric::regressor`. `Err` when `out` does not have `13 n^2` entries.
+    #[inline]
+    pub fn regressor(
+        &self,
+        q: &[f64; 6],
+        qd: &[f64; 6],
+        qdd: &[f64; 6],
+        out: &mut [f64],
+    ) -> ::core::result::Result<(), ::robot_core::DimensionError> {
+        let got = out.len();
+        let out: &mut [f64; 468] = match <&mut [f64; 468]>::try_from(out) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "out",
+                    expected: 468,
+                    got,
+                });
+            }
+        };
+        let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
+        let (s2, c2) = ::robot_core::__private::sin_cos(q[2] - 1.5707963267948966f64);
+        let (s3, c3) = ::robot_core::__private::sin_cos(q[3]);
+        let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
+        let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
+        let x1 = qd[0] * qd[0];
+        /// joint 1 (a2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let acc1_z = 0.18f64 * qdd[0];
+        let acc1_x = -0.18f64 * (c1 * x1) - 9.81f64 * s1;
+        let acc1_y = 0.18f64 * (s1 * x1) - 9.81f64 * c1;
+        let x2 = s1 * qd[0];
+        let x3 = c1 * qd[0];
+        let x4 = qd[1] * x3;
+        let x5 = qd[1] * x2;
+        let x6 = s1 * qdd[0] + x4;
+        let dw1_y = x5 - c1 * qdd[0];
+        let x7 = x3 * x3;
+        let x8 = qd[1] * qd[1];
+        let x9 = -0.6f64 * x8;
+        let x10 = x2 * x3;
+        let x11 = -0.6f64 * x5;
+        let x12 = -0.6f64 * dw1_y;
+        let x13 = acc1_x + (x9 - 0.6f64 * x7);
+        let x14 = 0.6f64 * x10 + (acc1_y + 0.6f64 * qdd[1]);
+        /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let acc2_z = x11 + (acc1_z + x12);
+        let acc2_x = c2 * x13 + s2 * x14;
+        let acc2_y = c2 * x14 - s2 * x13;
+        let x15 = c2 * x2 + s2 * x3;
+        let w2_y = s2 * x2 - c2 * x3;
+        let w2_z = qd[1] + qd[2];
+        let dw2_x = s2 * dw1_y - c2 * x6 + qd[2] * w2_y;
+        let dw2_y = s2 * x6 + c2 * dw1_y + qd[2] * x15;
+        let dw2_z = qdd[1] + qdd[2];
+        let x16 = w2_y * w2_y;
+        let x17 = -0.12f64 * x16;
+        let x18 = w2_z * w2_z;
+        let x19 = -0.12f64 * x18;
+        let x20 = x15 * w2_y;
+        let x21 = x15 * w2_z;
+        let x22 = acc2_x + (x17 + x19);
+        let x23 = acc2_y + 0.12f64 * dw2_z - 0.12f64 * x20;
+        let x24 = acc2_z - 0.12f64 * dw2_y - 0.12f64 * x21;
+        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let acc3_x = c3 * x22 + s3 * x24;
+        let acc3_y = c3 * x24 - s3 * x22;
+        let w3_x = s3 * w2_z - c3 * x15;
+        let w3_y = s3 * x15 + c3 * w2_z;
+        let w3_z = qd[3] - w2_y;
+        let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
+        let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
+        let dw3_z = qdd[3] - dw2_y;
+        let x25 = w3_x * w3_z;
+        let x26 = w3_y * w3_z;
+        let x27 = -0.62f64 * x26;
+        let x28 = w3_x * w3_x;
+        let x29 = w3_y * w3_y;
+        let x30 = 0.62f64 * x29;
+        let x31 = 0.62f64 * dw3_x;
+        let x32 = acc3_x - 0.62f64 * dw3_y - 0.62f64 * x25;
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let acc4_z = x27 + (acc3_y + x31);
+        let x33 = 0.62f64 * x28 + x30 - x23;
+        let acc4_x = c4 * x32 - s4 * x33;
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let acc5_z = s4 * x32 + c4 * x33;
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let w4_x = c4 * w3_x - s4 * w3_z;
+        let x34 = s4 * w3_x + c4 * w3_z;
+        let w4_z = qd[4] + w3_y;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x34;
+        let x35 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_z = qdd[4] + dw3_y;
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let acc5_x = c5 * acc4_x + s5 * acc4_z;
+        let acc5_y = c5 * acc4_z - s5 * acc4_x;
+        let w5_x = c5 * w4_x + s5 * w4_z;
+        let w5_y = c5 * w4_z - s5 * w4_x;
+        let w5_z = qd[5] + x34;
+        let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
+        let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
+        let dw5_z = qdd[5] + x35;
+        let x36 = s1 * c2 + c1 * s2;
+        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let col0_dw2_y = s1 * s2 - c1 * c2;
+        let x37 = c3 * x36;
+        /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let col0_dw3_y = s3 * x36;
+        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col0_dw4_x = s4 * col0_dw2_y - c4 * x37;
+        let col0_dw4_y = s4 * x37 + c4 * col0_dw2_y;
+        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
+        let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
+        let x38 = 0.12f64 + 0.6f64 * c2;
+        let x39 = s2 * c3;
+        let x40 = s2 * s3;
+        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col1_dw4_x = s3 * c4;
+        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col1_dw5_z = s3 * s4;
+        let col1_dw5_x = c5 * col1_dw4_x + c3 * s5;
+        let col1_dw5_y = c3 * c5 - s5 * col1_dw4_x;
+        let x41 = s4 * c5;
+        /// joint 5 (a6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col3_dw5_y = s4 * s5;
+        let x42 = 0.18f64 * c1 - 0.4f64 * s1;
+        let x43 = -0.4f64 * c1 - 0.18f64 * s1;
+        let x44 = c1 * x42 - s1 * x43;
+        let x45 = x5 + dw1_y;
+        let x46 = x2 * x2;
+        let x47 = x4 + x6;
+        let x48 = 0.6f64 * x6;
+        let x49 = c1 * x5;
+        let x50 = s1 * x4;
+        let x51 = 0.6f64 + x42;
+        let x52 = c2 * x51 + s2 * x43;
+        let x53 = c2 * x43 - s2 * x51;
+        let x54 = w2_y * w2_z;
+        let x55 = 0.12f64 * acc2_y + (0.0144f64 * dw2_z - 0.0144f64 * x20);
+        let x56 = x36 * x53 + col0_dw2_y * x52;
+        let x57 = -x20;
+        let x58 = dw2_z - x20;
+        let x59 = dw2_y + x21;
+        let x60 = acc2_y + (0.24f64 * dw2_z - 0.24f64 * x20);
+        let x61 = x15 * x15;
+        let x62 = 0.12f64 * x61;
+        let x63 = 0.12f64 * x54;
+        let x64 = x63 - 0.12f64 * dw2_x;
+        let x65 = dw2_z + x20;
+        let x66 = dw2_x + x54;
+        let x67 = acc2_x + (x17 + x62);
+        let x68 = x21 * col0_dw2_y;
+        let x69 = dw2_x - x54;
+        let x70 = x16 - x61;
+        let x71 = x36 * x54;
+        let x72 = x21 - dw2_y;
+        let x73 = 0.12f64 + x52;
+        let x74 = c3 * x73;
+        let x75 = s3 * x73;
+        let x76 = c3 * x38;
+        let x77 = s3 * x38;
+        let x78 = w3_x * w3_y;
+        let x79 = 0.62f64 * acc3_y + (0.3844f64 * dw3_x - 0.3844f64 * x26);
+        let x80 = 0.3844f64 * dw3_y + 0.3844f64 * x25 - 0.62f64 * acc3_x;
+        let x81 = col0_dw3_y * x53 + col0_dw2_y * x75;
+        let x82 = col0_dw2_y * x74 + x37 * x53;
+        let x83 = x37 * x75 - col0_dw3_y * x74;
+        let x84 = s3 * x79 + c3 * x80;
+        let x85 = s3 * x77 + c3 * x76;
+        let x86 = w3_z * w3_z;
+        let x87 = x29 + x86;
+        let x88 = dw3_z + x78;
+        let x89 = x25 - dw3_y;
+        let x90 = 0.62f64 * dw3_z;
+        let x91 = x90 + 0.62f64 * x78;
+        let x92 = x23 + (0.62f64 * x86 - 0.62f64 * x28);
+        let x93 = acc3_y + (x27 + x31);
+        let x94 = s3 * x91 + c3 * x92;
+        let x95 = x28 + x29;
+        let x96 = dw3_y + x25;
+        let x97 = dw3_x - x26;
+        let x98 = acc3_y + (1.24f64 * dw3_x - 1.24f64 * x26);
+        let x99 = 1.24f64 * dw3_y + 1.24f64 * x25 - acc3_x;
+        let x100 = s3 * x98 + c3 * x99;
+        let x101 = x28 + x86;
+        let x102 = x78 - dw3_z;
+        let x103 = dw3_x + x26;
+        let x104 = x90 - 0.62f64 * x78;
+        let x105 = x30 - 0.62f64 * x86 - x23;
+        let x106 = 0.62f64 * x25 + 0.62f64 * dw3_y - acc3_x;
+        let x107 = s3 * x105 + c3 * x104;
+        let x108 = x25 * col0_dw3_y;
+        let x109 = col0_dw2_y * x78;
+        let x110 = c3 * x25;
+        let x111 = s3 * dw3_x + x110;
+        let x112 = x28 - x86;
+        let x113 = x26 - dw3_x;
+        let x114 = c3 * x112 - s3 * x88;
+        let x115 = x28 - x29;
+        let x116 = dw3_y - x25;
+        let x117 = s3 * x116 + c3 * x103;
+        let x118 = x26 * x37;
+        let x119 = s3 * x26;
+        let x120 = x119 - x110;
+        let x121 = x86 - x29;
+        let x122 = s3 * x121 + c3 * x102;
+        let x123 = c3 * dw3_y - x119;
+        let x124 = -0.62f64 - x53;
+        let x125 = c4 * x74 - s4 * x124;
+        let x126 = s4 * x74 + c4 * x124;
+        let x127 = 0.6f64 * s2 - 0.62f64;
+        let x128 = c4 * x76 - s4 * x127;
+        let x129 = s4 * x76 + c4 * x127;
+        let x130 = 0.12f64 * (c3 * c4) + 0.62f64 * s4;
+        let x131 = 0.62f64 * c4 - 0.12f64 * (c3 * s4);
+        let x132 = col0_dw3_y * x126 - col0_dw4_y * x75;
+        let x133 = col0_dw3_y * x125 + col0_dw4_x * x75;
+        let x134 = col0_dw4_x * x126 + col0_dw4_y * x125;
+        let x135 = col1_dw5_z * x77 + c3 * x129;
+        let x136 = c3 * x128 + col1_dw4_x * x77;
+        let x137 = col1_dw5_z * x128 - col1_dw4_x * x129;
+        let x138 = 0.12f64 * (s3 * col1_dw5_z) - c3 * x131;
+        let x139 = c3 * x130 + 0.12f64 * (s3 * col1_dw4_x);
+        let x140 = col1_dw4_x * x131 + col1_dw5_z * x130;
+        let x141 = x34 * x34;
+        let x142 = w4_z * w4_z;
+        let x143 = x141 + x142;
+        let x144 = w4_x * x34;
+        let x145 = w4_x * w4_z;
+        let x146 = dw4_z - x144;
+        let x147 = x35 + x145;
+        let x148 = acc4_z * col1_dw5_z - c3 * acc5_z;
+        let x149 = x34 * w4_z;
+        let x150 = w4_x * w4_x;
+        let x151 = x141 + x150;
+        let x152 = x145 - x35;
+        let x153 = dw4_x + x149;
+        let x154 = acc5_z * col1_dw4_x - acc4_x * col1_dw5_z;
+        let x155 = x142 + x150;
+        let x156 = dw4_z + x144;
+        let x157 = x149 - dw4_x;
+        let x158 = c3 * acc4_x - acc4_z * col1_dw4_x;
+        let x159 = col0_dw4_y * x145;
+        let x160 = col0_dw3_y * x144;
+        let x161 = col1_dw5_z * x145;
+        let x162 = c3 * x144;
+        let x163 = dw4_x * col1_dw4_x + (x162 - x161);
+        let x164 = c4 * x145;
+        let x165 = x142 - x150;
+        let x166 = col1_dw4_x * x146 + (c3 * x153 - col1_dw5_z * x165);
+        let x167 = x141 - x150;
+        let x168 = col1_dw4_x * x147 + (c3 * x167 - col1_dw5_z * x157);
+        let x169 = col0_dw4_x * x149;
+        let x170 = col1_dw4_x * x149;
+        let x171 = x161 + c3 * dw4_z - x170;
+        let x172 = s4 * x149;
+        let x173 = x142 - x141;
+        let x174 = x35 - x145;
+        let x175 = col1_dw4_x * x173 + (col1_dw5_z * x156 + c3 * x174);
+        let x176 = x170 + (x35 * col1_dw5_z - x162);
+        let x177 = c5 * x125 - s5 * x75;
+        let x178 = s5 * x125 + c5 * x75;
+        let x179 = c5 * x128 - s5 * x77;
+        let x180 = s5 * x128 + c5 * x77;
+        let x181 = c5 * x130 - 0.12f64 * (s3 * s5);
+        let x182 = -0.12f64 * (s3 * c5) - s5 * x130;
+        let x183 = -0.115f64 * dw5_y;
+        let x184 = 0.115f64 * dw5_x;
+        let x185 = w5_x * w5_z;
+        let x186 = -0.115f64 * x185;
+        let x187 = w5_y * w5_z;
+        let x188 = -0.115f64 * x187;
+        let x189 = w5_x * w5_x;
+        let x190 = w5_y * w5_y;
+        let x191 = x186 + (acc5_x + x183);
+        let x192 = x188 + (acc5_y + x184);
+        let x193 = acc5_z + (0.115f64 * x189 + 0.115f64 * x190);
+        let x194 = w5_x * w5_y;
+        let x195 = 0.115f64 * acc5_y + (0.013225f64 * dw5_x - 0.013225f64 * x187);
+        let x196 = 0.013225f64 * dw5_y + 0.013225f64 * x185 - 0.115f64 * acc5_x;
+        let x197 = col0_dw5_y * x126 - col0_dw4_y * x178;
+        let x198 = col0_dw4_y * x177 + col0_dw5_x * x126;
+        let x199 = col0_dw5_x * x178 + col0_dw5_y * x177;
+        let x200 = col1_dw5_x * x195 + col1_dw5_y * x196;
+        let x201 = col1_dw5_y * x129 + col1_dw5_z * x180;
+        let x202 = col1_dw5_z * x179 - col1_dw5_x * x129;
+        let x203 = col1_dw5_x * x180 + col1_dw5_y * x179;
+        let x204 = col1_dw5_y * x131 + col1_dw5_z * x182;
+        let x205 = col1_dw5_z * x181 + col1_dw5_x * x131;
+        let x206 = col1_dw5_x * x182 - col1_dw5_y * x181;
+        let x207 = w5_z * w5_z;
+        let x208 = x190 + x207;
+        let x209 = dw5_z + x194;
+        let x210 = x185 - dw5_y;
+        let x211 = 0.115f64 * x194;
+        let x212 = 0.115f64 * x207;
+        let x213 = 0.115f64 * dw5_z + x211;
+        let x214 = x212 - 0.115f64 * x189 - acc5_z;
+        let x215 = acc5_y + (x184 + x188);
+        let x216 = col1_dw5_x * x213 + (col1_dw5_y * x214 + col1_dw5_z * x215);
+        let x217 = x189 + x207;
+        let x218 = dw5_z - x194;
+        let x219 = dw5_x + x187;
+        let x220 = x211 - 0.115f64 * dw5_z;
+        let x221 = x212 - 0.115f64 * x190 - acc5_z;
+        let x222 = acc5_x + (x183 + x186);
+        let x223 = col1_dw5_x * x221 + (col1_dw5_y * x220 + col1_dw5_z * x222);
+        let x224 = x189 + x190;
+        let x225 = dw5_y + x185;
+        let x226 = dw5_x - x187;
+        let x227 = acc5_y + (0.23f64 * dw5_x - 0.23f64 * x187);
+        let x228 = 0.23f64 * dw5_y + 0.23f64 * x185 - acc5_x;
+        let x229 = col1_dw5_x * x227 + col1_dw5_y * x228;
+        let x230 = col0_dw5_y * x185;
+        let x231 = col0_dw4_y * x194;
+        let x232 = col1_dw5_y * x185;
+        let x233 = col1_dw5_z * x194;
+        let x234 = dw5_x * col1_dw5_x + (x232 - x233);
+        let x235 = col3_dw5_y * x185;
+        let x236 = c4 * x194;
+        let x237 = c5 * x185;
+        let x238 = x190 - x189;
+        let x239 = col1_dw5_x * x210 + (col1_dw5_z * x238 - col1_dw5_y * x219);
+        let x240 = x189 - x207;
+        let x241 = x187 - dw5_x;
+        let x242 = col1_dw5_y * x240 + col1_dw5_z * x241 - col1_dw5_x * x209;
+        let x243 = col0_dw5_x * x187;
+        let x244 = col1_dw5_x * x187;
+        let x245 = x233 + dw5_y * col1_dw5_y - x244;
+        let x246 = x41 * x187;
+        let x247 = s5 * x187;
+        let x248 = x190 - x207;
+        let x249 = col1_dw5_x * x248 + (col1_dw5_y * x218 + col1_dw5_z * x225);
+        let x250 = x244 + (dw5_z * col1_dw5_z - x232);
+        out[0] = 0.032399999999999984f64 * qdd[0];
+        out[1] = 0.36f64 * qdd[0];
+        out[2] = 0f64;
+        out[3] = 0f64;
+        out[4] = 0f64;
+        out[5] = 0f64;
+        out[6] = 0f64;
+        out[7] = qdd[0];
+        out[8] = 0f64;
+        out[9] = 0f64;
+        out[10] = qdd[0];
+        out[11] = qd[0];
+        out[12] = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
+        out[13] = acc2_z * x44
+            - c1 * (0.36f64 * dw1_y + 0.36f64 * x5 - 0.108f64 * qdd[0]);
+        out[14] = -(c1 * (1.2f64 * dw1_y + 1.2f64 * x5 - 0.18f64 * qdd[0]) + x44 * x45);
+        out[15] = -(s1 * (acc1_z + (x11 + x12)) + c1 * (x48 + 0.6f64 * x4) + x44 * x47);
+        out[16] = -(s1 * (-0.6f64 * x10 - 0.6f64 * qdd[1] - acc1_y)
+            + c1 * (acc1_x + (x9 + 0.6f64 * x46)) + x44 * (x7 + x46));
+        out[17] = s1 * x6 + x49;
+        out[18] = c1 * x47 - s1 * x45;
+        out[19] = -(s1 * (qdd[1] + x10) + c1 * (x8 - x46));
+        out[20] = -(x50 + c1 * dw1_y);
+        out[21] = -(s1 * (x7 - x8) + c1 * (qdd[1] - x10));
+        out[22] = x50 - x49;
+        out[23] = 0f64;
+        out[24] = 0f64;
+        out[25] = 0f64;
+        out[26] = col0_dw2_y * (0.0144f64 * dw2_y + 0.0144f64 * x21 - 0.12f64 * acc2_z)
+            - x24 * x56;
+        out[27] = col0_dw2_y * (0.24f64 * dw2_y + 0.24f64 * x21 - acc2_z) + x56 * x59;
+        out[28] = col0_dw2_y * (acc2_x + (x19 + x62))
+            - x36 * (0.12f64 * x20 - 0.12f64 * dw2_z - acc2_y) + x56 * (x16 + x61);
+        out[29] = col0_dw2_y * (x63 + 0.12f64 * dw2_x)
+            - x36 * (0.12f64 * dw2_y + 0.12f64 * x21 - acc2_z) + x56 * x66;
+        out[30] = -(dw2_x * x36 + x68);
+        out[31] = col0_dw2_y * (x18 - x61) - x36 * x58;
+        out[32] = x36 * x59 - col0_dw2_y * x66;
+        out[33] = x68 - x71;
+        out[34] = -(x36 * (x18 - x16) + col0_dw2_y * x65);
+        out[35] = x71 + dw2_y * col0_dw2_y;
+        out[36] = 0f64;
+        out[37] = 0f64;
+        out[38] = 0f64;
+        out[39] = col0_dw3_y * x80 - x37 * x79 + (x33 * x83 - acc4_z * x82 - x32 * x81);
+        out[40] = col0_dw3_y * x92 - col0_dw2_y * x93 - x37 * x91
+            + (x81 * x87 + (x83 * x89 - x82 * x88));
+        out[41] = col0_dw3_y * x99 - x37 * x98 + (x81 * x96 + (x83 * x95 - x82 * x97));
+        out[42] = col0_dw3_y * x104 - col0_dw2_y * x106 - x37 * x105
+            + (x82 * x101 + x83 * x103 - x81 * x102);
+        out[43] = x108 + x109 - dw3_x * x37;
+        out[44] = x37 * x88 + (col0_dw3_y * x112 - col0_dw2_y * x113);
+        out[45] = col0_dw3_y * x103 - col0_dw2_y * x115 - x37 * x116;
+        out[46] = -(x118 + (x108 + dw3_z * col0_dw2_y));
+        out[47] = col0_dw3_y * x102 + col0_dw2_y * x96 - x37 * x121;
+        out[48] = x118 + (dw3_y * col0_dw3_y - x109);
+        out[49] = 0f64;
+        out[50] = 0f64;
+        out[51] = 0f64;
+        out[52] = acc4_x * x132 - (acc5_z * x133 + acc4_z * x134);
+        out[53] = x133 * x146 - x134 * x147 - x132 * x143
+            - (acc4_z * col0_dw4_y + acc5_z * col0_dw3_y);
+        out[54] = acc5_z * col0_dw4_x + acc4_x * col0_dw4_y
+            + (x132 * x152 + (x134 * x151 - x133 * x153));
+        out[55] = acc4_x * col0_dw3_y - acc4_z * col0_dw4_x
+            + (x132 * x156 + (x133 * x155 - x134 * x157));
+        out[56] = dw4_x * col0_dw4_x + (x159 + x160);
+        out[57] = col0_dw4_x * x146 + (col0_dw4_y * x165 + col0_dw3_y * x153);
+        out[58] = col0_dw4_x * x147 + (col0_dw4_y * x157 + col0_dw3_y * x167);
+        out[59] = dw4_z * col0_dw3_y - x159 - x169;
+        out[60] = col0_dw4_x * x173 + (col0_dw3_y * x174 - col0_dw4_y * x156);
+        out[61] = x169 - (x160 + x35 * col0_dw4_y);
+        out[62] = 0f64;
+        out[63] = 0f64;
+        out[64] = 0f64;
+        out[65] = col0_dw5_x * x195 + col0_dw5_y * x196
+            + (x191 * x197 - (x192 * x198 + x193 * x199));
+        out[66] = col0_dw5_x * x213 + (col0_dw5_y * x214 - col0_dw4_y * x215)
+            - (x197 * x208 + (x198 * x209 + x199 * x210));
+        out[67] = col0_dw5_x * x221 + (col0_dw5_y * x220 - col0_dw4_y * x222)
+            + (x197 * x218 + (x199 * x219 - x198 * x217));
+        out[68] = col0_dw5_x * x227 + col0_dw5_y * x228
+            - (x197 * x225 + (x198 * x226 + x199 * x224));
+        out[69] = dw5_x * col0_dw5_x + (x230 + x231);
+        out[70] = col0_dw5_x * x210 - (col0_dw5_y * x219 + col0_dw4_y * x238);
+        out[71] = col0_dw5_y * x240 - col0_dw4_y * x241 - col0_dw5_x * x209;
+        out[72] = dw5_y * col0_dw5_y - x231 - x243;
+        out[73] = col0_dw5_x * x248 + (col0_dw5_y * x218 - col0_dw4_y * x225);
+        out[74] = x243 - (x230 + dw5_z * col0_dw4_y);
+        out[75] = 0f64;
+        out[76] = 0f64;
+        out[77] = 0f64;
+        out[78] = 0f64;
+        out[79] = 0f64;
+        out[80] = 0f64;
+        out[81] = 0f64;
+        out[82] = 0f64;
+        out[83] = 0f64;
+        out[84] = 0f64;
+        out[85] = 0f64;
+        out[86] = 0f64;
+        out[87] = 0f64;
+        out[88] = 0f64;
+        out[89] = 0f64;
+        out[90] = 0f64;
+        out[91] = 0.6f64 * acc1_y + (0.36f64 * qdd[1] + 0.36f64 * x10);
+        out[92] = acc1_y + (1.2f64 * qdd[1] + 1.2f64 * x10);
+        out[93] = 0.6f64 * x7 - 0.6f64 * x46 - acc1_x;
+        out[94] = x48 - 0.6f64 * x4;
+        out[95] = -x10;
+        out[96] = x46 - x7;
+        out[97] = x4 - x6;
+        out[98] = x10;
+        out[99] = dw1_y - x5;
+        out[100] = qdd[1];
+        out[101] = qdd[1];
+        out[102] = qd[1];
+        out[103] = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
+        out[104] = x55 + (0.6f64 * (s2 * x22) + 0.6f64 * (c2 * x23));
+        out[105] = x60 + (0.6f64 * (c2 * x58) - 0.6f64 * (s2 * (x16 + x18)));
+        out[106] = x64 + (0.6f64 * (s2 * (dw2_y - x21)) + 0.6f64 * (c2 * (x54 - dw2_x)));
+        out[107] = x67 + (0.6f64 * (s2 * x65) + 0.6f64 * (c2 * (x18 + x61)));
+        out[108] = x20;
+        out[109] = x69;
+        out[110] = x70;
+        out[111] = dw2_z;
+        out[112] = x72;
+        out[113] = x57;
+        out[114] = 0f64;
+        out[115] = 0f64;
+        out[116] = 0f64;
+        out[117] = x84 + (0.6f64 * (x32 * x39) + (-0.6f64 * (acc4_z * x40) - x33 * x85));
+        out[118] = x94 + (-0.6f64 * (x40 * x88) - x85 * x89 - 0.6f64 * (x39 * x87));
+        out[119] = x100 + (-0.6f64 * (x40 * x97) - x85 * x95 - 0.6f64 * (x39 * x96));
+        out[120] = x107 + (0.6f64 * (x39 * x102) + (0.6f64 * (x40 * x101) - x85 * x103));
+        out[121] = x111;
+        out[122] = x114;
+        out[123] = x117;
+        out[124] = x120;
+        out[125] = x122;
+        out[126] = x123;
+        out[127] = 0f64;
+        out[128] = 0f64;
+        out[129] = 0f64;
+        out[130] = acc4_x * x135 + (acc4_z * x137 - acc5_z * x136);
+        out[131] = x148 + (x136 * x146 + x137 * x147 - x135 * x143);
+        out[132] = x154 + (x135 * x152 - (x136 * x153 + x137 * x151));
+        out[133] = x158 + (x135 * x156 + (x136 * x155 + x137 * x157));
+        out[134] = x163;
+        out[135] = x166;
+        out[136] = x168;
+        out[137] = x171;
+        out[138] = x175;
+        out[139] = x176;
+        out[140] = 0f64;
+        out[141] = 0f64;
+        out[142] = 0f64;
+        out[143] = x200 + (x191 * x201 + (x192 * x202 - x193 * x203));
+        out[144] = x216 + (x202 * x209 - x203 * x210 - x201 * x208);
+        out[145] = x223 + (x201 * x218 + (x202 * x217 + x203 * x219));
+        out[146] = x229 + (x202 * x226 - x203 * x224 - x201 * x225);
+        out[147] = x234;
+        out[148] = x239;
+        out[149] = x242;
+        out[150] = x245;
+        out[151] = x249;
+        out[152] = x250;
+        out[153] = 0f64;
+        out[154] = 0f64;
+        out[155] = 0f64;
+        out[156] = 0f64;
+        out[157] = 0f64;
+        out[158] = 0f64;
+        out[159] = 0f64;
+        out[160] = 0f64;
+        out[161] = 0f64;
+        out[162] = 0f64;
+        out[163] = 0f64;
+        out[164] = 0f64;
+        out[165] = 0f64;
+        out[166] = 0f64;
+        out[167] = 0f64;
+        out[168] = 0f64;
+        out[169] = 0f64;
+        out[170] = 0f64;
+        out[171] = 0f64;
+        out[172] = 0f64;
+        out[173] = 0f64;
+        out[174] = 0f64;
+        out[175] = 0f64;
+        out[176] = 0f64;
+        out[177] = 0f64;
+        out[178] = 0f64;
+        out[179] = 0f64;
+        out[180] = 0f64;
+        out[181] = 0f64;
+        out[182] = x55;
+        out[183] = x60;
+        out[184] = x64;
+        out[185] = x67;
+        out[186] = x20;
+        out[187] = x69;
+        out[188] = x70;
+        out[189] = dw2_z;
+        out[190] = x72;
+        out[191] = x57;
+        out[192] = qdd[2];
+        out[193] = qd[2];
+        out[194] = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        out[195] = x84 - 0.12f64 * x33;
+        out[196] = x94 - 0.12f64 * x89;
+        out[197] = x100 - 0.12f64 * x95;
+        out[198] = x107 - 0.12f64 * x103;
+        out[199] = x111;
+        out[200] = x114;
+        out[201] = x117;
+        out[202] = x120;
+        out[203] = x122;
+        out[204] = x123;
+        out[205] = 0f64;
+        out[206] = 0f64;
+        out[207] = 0f64;
+        out[208] = acc4_x * x138 + (acc4_z * x140 - acc5_z * x139);
+        out[209] = x148 + (x139 * x146 + x140 * x147 - x138 * x143);
+        out[210] = x154 + (x138 * x152 - (x139 * x153 + x140 * x151));
+        out[211] = x158 + (x138 * x156 + (x139 * x155 + x140 * x157));
+        out[212] = x163;
+        out[213] = x166;
+        out[214] = x168;
+        out[215] = x171;
+        out[216] = x175;
+        out[217] = x176;
+        out[218] = 0f64;
+        out[219] = 0f64;
+        out[220] = 0f64;
+        out[221] = x200 + (x192 * x205 + x193 * x206 - x191 * x204);
+        out[222] = x216 + (x204 * x208 + (x205 * x209 + x206 * x210));
+        out[223] = x223 + (x205 * x217 - x206 * x219 - x204 * x218);
+        out[224] = x229 + (x204 * x225 + (x205 * x226 + x206 * x224));
+        out[225] = x234;
+        out[226] = x239;
+        out[227] = x242;
+        out[228] = x245;
+        out[229] = x249;
+        out[230] = x250;
+        out[231] = 0f64;
+        out[232] = 0f64;
+        out[233] = 0f64;
+        out[234] = 0f64;
+        out[235] = 0f64;
+        out[236] = 0f64;
+        out[237] = 0f64;
+        out[238] = 0f64;
+        out[239] = 0f64;
+        out[240] = 0f64;
+        out[241] = 0f64;
+        out[242] = 0f64;
+        out[243] = 0f64;
+        out[244] = 0f64;
+        out[245] = 0f64;
+        out[246] = 0f64;
+        out[247] = 0f64;
+        out[248] = 0f64;
+        out[249] = 0f64;
+        out[250] = 0f64;
+        out[251] = 0f64;
+        out[252] = 0f64;
+        out[253] = 0f64;
+        out[254] = 0f64;
+        out[255] = 0f64;
+        out[256] = 0f64;
+        out[257] = 0f64;
+        out[258] = 0f64;
+        out[259] = 0f64;
+        out[260] = 0f64;
+        out[261] = 0f64;
+        out[262] = 0f64;
+        out[263] = 0f64;
+        out[264] = 0f64;
+        out[265] = 0f64;
+        out[266] = 0f64;
+        out[267] = 0f64;
+        out[268] = 0f64;
+        out[269] = 0f64;
+        out[270] = 0f64;
+        out[271] = 0f64;
+        out[272] = 0f64;
+        out[273] = 0f64;
+        out[274] = x93;
+        out[275] = 0f64;
+        out[276] = x106;
+        out[277] = -x78;
+        out[278] = x113;
+        out[279] = x115;
+        out[280] = dw3_z;
+        out[281] = -x96;
+        out[282] = x78;
+        out[283] = qdd[3];
+        out[284] = qd[3];
+        out[285] = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
+        out[286] = 0f64;
+        out[287] = c4 * acc4_z;
+        out[288] = -(s4 * acc5_z + c4 * acc4_x);
+        out[289] = s4 * acc4_z;
+        out[290] = -(s4 * dw4_x + x164);
+        out[291] = -(s4 * x146 + c4 * x165);
+        out[292] = -(s4 * x147 + c4 * x157);
+        out[293] = x164 + x172;
+        out[294] = c4 * x156 - s4 * x173;
+        out[295] = c4 * x35 - x172;
+        out[296] = 0f64;
+        out[297] = 0f64;
+        out[298] = 0f64;
+        out[299] = col3_dw5_y * x196 - x41 * x195;
+        out[300] = col3_dw5_y * x214 + c4 * x215 - x41 * x213;
+        out[301] = col3_dw5_y * x220 + c4 * x222 - x41 * x221;
+        out[302] = col3_dw5_y * x228 - x41 * x227;
+        out[303] = x235 - x236 - dw5_x * x41;
+        out[304] = c4 * x238 - col3_dw5_y * x219 - x41 * x210;
+        out[305] = x41 * x209 + (col3_dw5_y * x240 + c4 * x241);
+        out[306] = x246 + (x236 + dw5_y * col3_dw5_y);
+        out[307] = col3_dw5_y * x218 + c4 * x225 - x41 * x248;
+        out[308] = c4 * dw5_z - x235 - x246;
+        out[309] = 0f64;
+        out[310] = 0f64;
+        out[311] = 0f64;
+        out[312] = 0f64;
+        out[313] = 0f64;
+        out[314] = 0f64;
+        out[315] = 0f64;
+        out[316] = 0f64;
+        out[317] = 0f64;
+        out[318] = 0f64;
+        out[319] = 0f64;
+        out[320] = 0f64;
+        out[321] = 0f64;
+        out[322] = 0f64;
+        out[323] = 0f64;
+        out[324] = 0f64;
+        out[325] = 0f64;
+        out[326] = 0f64;
+        out[327] = 0f64;
+        out[328] = 0f64;
+        out[329] = 0f64;
+        out[330] = 0f64;
+        out[331] = 0f64;
+        out[332] = 0f64;
+        out[333] = 0f64;
+        out[334] = 0f64;
+        out[335] = 0f64;
+        out[336] = 0f64;
+        out[337] = 0f64;
+        out[338] = 0f64;
+        out[339] = 0f64;
+        out[340] = 0f64;
+        out[341] = 0f64;
+        out[342] = 0f64;
+        out[343] = 0f64;
+        out[344] = 0f64;
+        out[345] = 0f64;
+        out[346] = 0f64;
+        out[347] = 0f64;
+        out[348] = 0f64;
+        out[349] = 0f64;
+        out[350] = 0f64;
+        out[351] = 0f64;
+        out[352] = 0f64;
+        out[353] = 0f64;
+        out[354] = 0f64;
+        out[355] = 0f64;
+        out[356] = 0f64;
+        out[357] = 0f64;
+        out[358] = 0f64;
+        out[359] = 0f64;
+        out[360] = 0f64;
+        out[361] = 0f64;
+        out[362] = 0f64;
+        out[363] = 0f64;
+        out[364] = 0f64;
+        out[365] = -acc5_z;
+        out[366] = 0f64;
+        out[367] = acc4_x;
+        out[368] = x144;
+        out[369] = x153;
+        out[370] = x167;
+        out[371] = dw4_z;
+        out[372] = x174;
+        out[373] = -x144;
+        out[374] = qdd[4];
+        out[375] = qd[4];
+        out[376] = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
+        out[377] = s5 * x195 + c5 * x196;
+        out[378] = s5 * x213 + c5 * x214;
+        out[379] = s5 * x221 + c5 * x220;
+        out[380] = s5 * x227 + c5 * x228;
+        out[381] = s5 * dw5_x + x237;
+        out[382] = s5 * x210 - c5 * x219;
+        out[383] = c5 * x240 - s5 * x209;
+        out[384] = c5 * dw5_y - x247;
+        out[385] = s5 * x248 + c5 * x218;
+        out[386] = x247 - x237;
+        out[387] = 0f64;
+        out[388] = 0f64;
+        out[389] = 0f64;
+        out[390] = 0f64;
+        out[391] = 0f64;
+        out[392] = 0f64;
+        out[393] = 0f64;
+        out[394] = 0f64;
+        out[395] = 0f64;
+        out[396] = 0f64;
+        out[397] = 0f64;
+        out[398] = 0f64;
+        out[399] = 0f64;
+        out[400] = 0f64;
+        out[401] = 0f64;
+        out[402] = 0f64;
+        out[403] = 0f64;
+        out[404] = 0f64;
+        out[405] = 0f64;
+        out[406] = 0f64;
+        out[407] = 0f64;
+        out[408] = 0f64;
+        out[409] = 0f64;
+        out[410] = 0f64;
+        out[411] = 0f64;
+        out[412] = 0f64;
+        out[413] = 0f64;
+        out[414] = 0f64;
+        out[415] = 0f64;
+        out[416] = 0f64;
+        out[417] = 0f64;
+        out[418] = 0f64;
+        out[419] = 0f64;
+        out[420] = 0f64;
+        out[421] = 0f64;
+        out[422] = 0f64;
+        out[423] = 0f64;
+        out[424] = 0f64;
+        out[425] = 0f64;
+        out[426] = 0f64;
+        out[427] = 0f64;
+        out[428] = 0f64;
+        out[429] = 0f64;
+        out[430] = 0f64;
+        out[431] = 0f64;
+        out[432] = 0f64;
+        out[433] = 0f64;
+        out[434] = 0f64;
+        out[435] = 0f64;
+        out[436] = 0f64;
+        out[437] = 0f64;
+        out[438] = 0f64;
+        out[439] = 0f64;
+        out[440] = 0f64;
+        out[441] = 0f64;
+        out[442] = 0f64;
+        out[443] = 0f64;
+        out[444] = 0f64;
+        out[445] = 0f64;
+        out[446] = 0f64;
+        out[447] = 0f64;
+        out[448] = 0f64;
+        out[449] = 0f64;
+        out[450] = 0f64;
+        out[451] = 0f64;
+        out[452] = 0f64;
+        out[453] = 0f64;
+        out[454] = 0f64;
+        out[455] = 0f64;
+        out[456] = x215;
+        out[457] = x222;
+        out[458] = 0f64;
+        out[459] = -x194;
+        out[460] = x238;
+        out[461] = x241;
+        out[462] = x194;
+        out[463] = x225;
+        out[464] = dw5_z;
+        out[465] = qdd[5];
+        out[466] = qd[5];
+        out[467] = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
+        ::core::result::Result::Ok(())
+    }
 }
 #[automatically_derived]
 impl ::robot_core::RobotDynamics for Kr5Arc {
@@ -2340,5 +3163,52 @@ impl ::robot_core::RobotDynamics for Kr5Arc {
         w_m: f64,
     ) -> ::core::option::Option<::robot_core::PmsmDerivatives> {
         Kr5Arc::pmsm_derivatives(self, i, state, u_d, u_q, w_m)
+    }
+    fn regressor(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        y: &mut [f64],
+    ) -> ::core::result::Result<(), ::robot_core::RegressorError> {
+        let checked = |
+            q: &[f64],
+            qd: &[f64],
+            qdd: &[f64],
+            y: &mut [f64],
+        | -> ::core::result::Result<(), ::robot_core::DimensionError> {
+            let q: &[f64; 6] = match <&[f64; 6]>::try_from(q) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "q",
+                        expected: 6,
+                        got: q.len(),
+                    });
+                }
+            };
+            let qd: &[f64; 6] = match <&[f64; 6]>::try_from(qd) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "qd",
+                        expected: 6,
+                        got: qd.len(),
+                    });
+                }
+            };
+            let qdd: &[f64; 6] = match <&[f64; 6]>::try_from(qdd) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "qdd",
+                        expected: 6,
+                        got: qdd.len(),
+                    });
+                }
+            };
+            Kr5Arc::regressor(self, q, qd, qdd, y)
+        };
+        checked(q, qd, qdd, y).map_err(::robot_core::RegressorError::from)
     }
 }

@@ -2808,6 +2808,1072 @@ impl Panda {
             _ => ::core::option::Option::None,
         }
     }
+    /// The regressor `Y(q, qd, qdd)` into `out`, `n x 13 n` row-major: `tau = Y pi` with
+    /// per joint `i` the parameters `m, mx, my, mz, XX, XY, XZ, YY, YZ, ZZ` of link `i`
+    /// about the origin of link frame `i` (its axes), then `Ia` (`N^2 Jm`), `Fv`, `Fc`
+    /// (columns `qdd_i`, `qd_i`, `sign(qd_i)` in row `i`); see
+    /// `robot_spec::numeric::regressor`. `Err` when `out` does not have `13 n^2` entries.
+    #[inline]
+    pub fn regressor(
+        &self,
+        q: &[f64; 7],
+        qd: &[f64; 7],
+        qdd: &[f64; 7],
+        out: &mut [f64],
+    ) -> ::core::result::Result<(), ::robot_core::DimensionError> {
+        let got = out.len();
+        let out: &mut [f64; 637] = match <&mut [f64; 637]>::try_from(out) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "out",
+                    expected: 637,
+                    got,
+                });
+            }
+        };
+        let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
+        let (s2, c2) = ::robot_core::__private::sin_cos(q[2]);
+        let (s3, c3) = ::robot_core::__private::sin_cos(q[3]);
+        let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
+        let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
+        let (s6, c6) = ::robot_core::__private::sin_cos(q[6]);
+        /// joint 1 (joint2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let acc1_y = -9.81f64 * c1;
+        let x1 = s1 * qd[0];
+        let x2 = c1 * qd[0];
+        let x3 = qd[1] * x2;
+        let x4 = qd[1] * x1;
+        let x5 = s1 * qdd[0] + x3;
+        let dw1_y = x4 - c1 * qdd[0];
+        let x6 = x1 * x2;
+        let x7 = qd[1] * qd[1];
+        let x8 = x1 * x1;
+        let x9 = 0.316f64 * qdd[1] - 9.81f64 * s1 - 0.316f64 * x6;
+        let x10 = acc1_y + (0.316f64 * x7 + 0.316f64 * x8);
+        let x11 = 0.316f64 * x3 + 0.316f64 * x5;
+        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let acc2_x = c2 * x9 + s2 * x11;
+        let acc2_y = c2 * x11 - s2 * x9;
+        let w2_x = s2 * qd[1] - c2 * x1;
+        let w2_y = s2 * x1 + c2 * qd[1];
+        let w2_z = qd[2] + x2;
+        let dw2_x = s2 * qdd[1] - c2 * x5 + qd[2] * w2_y;
+        let dw2_y = s2 * x5 + c2 * qdd[1] - qd[2] * w2_x;
+        let dw2_z = qdd[2] - dw1_y;
+        let x12 = w2_y * w2_y;
+        let x13 = w2_z * w2_z;
+        let x14 = w2_x * w2_y;
+        let x15 = w2_x * w2_z;
+        let x16 = acc2_x + (-0.0825f64 * x12 - 0.0825f64 * x13);
+        let x17 = 0.0825f64 * x14 + (acc2_y + 0.0825f64 * dw2_z);
+        let x18 = 0.0825f64 * x15 + (-x10 - 0.0825f64 * dw2_y);
+        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let acc3_x = c3 * x16 + s3 * x18;
+        let acc3_y = c3 * x18 - s3 * x16;
+        let w3_x = c3 * w2_x + s3 * w2_z;
+        let w3_y = c3 * w2_z - s3 * w2_x;
+        let w3_z = qd[3] - w2_y;
+        let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
+        let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
+        let dw3_z = qdd[3] - dw2_y;
+        let x19 = 0.384f64 * w3_x + 0.0825f64 * w3_y;
+        let x20 = w3_z * w3_z;
+        let x21 = w3_x * w3_z;
+        let x22 = w3_y * w3_z;
+        let x23 = w3_y * x19 + 0.0825f64 * x20 + (acc3_x - 0.384f64 * dw3_z);
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let acc4_z = -0.384f64 * x20 - w3_x * x19 + (acc3_y - 0.0825f64 * dw3_z);
+        let x24 = 0.384f64 * x22 - 0.0825f64 * x21
+            + (0.384f64 * dw3_x + 0.0825f64 * dw3_y - x17);
+        let acc4_x = c4 * x23 - s4 * x24;
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let acc5_z = s4 * x23 + c4 * x24;
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let w4_x = c4 * w3_x - s4 * w3_z;
+        let x25 = s4 * w3_x + c4 * w3_z;
+        let w4_z = qd[4] + w3_y;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x25;
+        let x26 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_z = qdd[4] + dw3_y;
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let acc5_x = c5 * acc4_x + s5 * acc4_z;
+        let acc5_y = c5 * acc4_z - s5 * acc4_x;
+        let w5_x = c5 * w4_x + s5 * w4_z;
+        let w5_y = c5 * w4_z - s5 * w4_x;
+        let w5_z = qd[5] + x25;
+        let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
+        let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
+        let dw5_z = qdd[5] + x26;
+        let x27 = w5_y * w5_y;
+        let x28 = w5_z * w5_z;
+        let x29 = w5_x * w5_y;
+        let x30 = w5_x * w5_z;
+        let x31 = acc5_x + (-0.088f64 * x27 - 0.088f64 * x28);
+        let x32 = 0.088f64 * x29 + (acc5_y + 0.088f64 * dw5_z);
+        let x33 = 0.088f64 * x30 + (acc5_z - 0.088f64 * dw5_y);
+        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let acc6_x = c6 * x31 + s6 * x33;
+        let acc6_y = c6 * x33 - s6 * x31;
+        let w6_x = c6 * w5_x + s6 * w5_z;
+        let w6_y = c6 * w5_z - s6 * w5_x;
+        let w6_z = qd[6] - w5_y;
+        let dw6_x = c6 * dw5_x + s6 * dw5_z + qd[6] * w6_y;
+        let dw6_y = c6 * dw5_z - s6 * dw5_x - qd[6] * w6_x;
+        let dw6_z = qdd[6] - dw5_y;
+        let x34 = s1 * c2;
+        let x35 = s1 * s2;
+        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let col0_dw3_x = c1 * s3 - c3 * x34;
+        let col0_dw3_y = s3 * x34 + c1 * c3;
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col0_dw4_x = s4 * x35 + c4 * col0_dw3_x;
+        let col0_dw4_y = c4 * x35 - s4 * col0_dw3_x;
+        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
+        let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
+        /// joint 6 (joint7), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let col0_dw6_x = c6 * col0_dw5_x - s6 * col0_dw4_y;
+        let x36 = s6 * col0_dw5_x + c6 * col0_dw4_y;
+        /// joint 3 (joint4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let col1_dw3_x = s2 * c3;
+        let x37 = s2 * s3;
+        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col1_dw4_x = c4 * col1_dw3_x + c2 * s4;
+        let col1_dw4_y = c2 * c4 - s4 * col1_dw3_x;
+        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col1_dw5_x = c5 * col1_dw4_x - s5 * x37;
+        /// joint 6 (joint7), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let col1_dw6_z = s5 * col1_dw4_x + c5 * x37;
+        let col1_dw6_x = c6 * col1_dw5_x - s6 * col1_dw4_y;
+        let x38 = s6 * col1_dw5_x + c6 * col1_dw4_y;
+        let x39 = 0.0825f64 * c3;
+        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col2_dw4_x = s3 * c4;
+        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col2_dw5_z = s3 * s4;
+        let col2_dw5_x = c5 * col2_dw4_x + c3 * s5;
+        let col2_dw5_y = c3 * c5 - s5 * col2_dw4_x;
+        /// joint 6 (joint7), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let col2_dw6_x = c6 * col2_dw5_x + s6 * col2_dw5_z;
+        let col2_dw6_y = c6 * col2_dw5_z - s6 * col2_dw5_x;
+        let x40 = s4 * c5;
+        /// joint 5 (joint6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col3_dw5_y = s4 * s5;
+        /// joint 6 (joint7), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let col3_dw6_x = c4 * s6 - c6 * x40;
+        let col3_dw6_y = s6 * x40 + c4 * c6;
+        let x41 = c5 * s6;
+        let x42 = c5 * c6;
+        /// joint 6 (joint7), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let col4_dw6_x = s5 * c6;
+        let x43 = s5 * s6;
+        let x44 = x2 * x2;
+        let x45 = c1 * x4;
+        let x46 = s1 * x3;
+        let x47 = acc2_x * x35;
+        let x48 = acc2_y * x34;
+        let x49 = c2 * acc2_x;
+        let x50 = s2 * acc2_y;
+        let x51 = x12 + x13;
+        let x52 = dw2_z + x14;
+        let x53 = x34 * x52;
+        let x54 = s2 * x52;
+        let x55 = w2_x * w2_x;
+        let x56 = x13 + x55;
+        let x57 = w2_y * w2_z;
+        let x58 = x14 - dw2_z;
+        let x59 = dw2_x + x57;
+        let x60 = dw2_y + x15;
+        let x61 = x57 - dw2_x;
+        let x62 = x15 * x35;
+        let x63 = c1 * x14;
+        let x64 = c2 * x15;
+        let x65 = x55 - x12;
+        let x66 = dw2_y - x15;
+        let x67 = x13 - x55;
+        let x68 = dw2_x - x57;
+        let x69 = x34 * x57;
+        let x70 = s2 * x57;
+        let x71 = x12 - x13;
+        let x72 = dw2_z - x14;
+        let x73 = x39 + 0.316f64 * s3;
+        let x74 = -0.0825f64 * s3;
+        let x75 = 0.316f64 * c3 + x74;
+        let x76 = x35 * x75;
+        let x77 = x35 * x73;
+        let x78 = col0_dw3_x * x75 - col0_dw3_y * x73;
+        let x79 = c2 * x75;
+        let x80 = c2 * x73;
+        let x81 = col1_dw3_x * x75 + x37 * x73;
+        let x82 = w3_y * w3_y;
+        let x83 = x20 + x82;
+        let x84 = w3_x * w3_y;
+        let x85 = dw3_z + x84;
+        let x86 = x21 - dw3_y;
+        let x87 = w3_x * w3_x;
+        let x88 = x20 + x87;
+        let x89 = x84 - dw3_z;
+        let x90 = dw3_x + x22;
+        let x91 = x82 + x87;
+        let x92 = dw3_y + x21;
+        let x93 = x22 - dw3_x;
+        let x94 = x21 * col0_dw3_y;
+        let x95 = x35 * x84;
+        let x96 = x21 * x37;
+        let x97 = c2 * x84;
+        let x98 = c3 * x21;
+        let x99 = x87 - x82;
+        let x100 = dw3_y - x21;
+        let x101 = x20 - x87;
+        let x102 = dw3_x - x22;
+        let x103 = x22 * col0_dw3_x;
+        let x104 = x22 * col1_dw3_x;
+        let x105 = s3 * x22;
+        let x106 = x82 - x20;
+        let x107 = dw3_z - x84;
+        let x108 = x73 - 0.0825f64;
+        let x109 = 0.384f64 + x75;
+        let x110 = c4 * x108;
+        let x111 = s4 * x108;
+        let x112 = x39 - 0.0825f64;
+        let x113 = 0.384f64 + x74;
+        let x114 = c4 * x112;
+        let x115 = s4 * x112;
+        let x116 = col0_dw4_y * x109 + col0_dw3_y * x111;
+        let x117 = col0_dw3_y * x110 - col0_dw4_x * x109;
+        let x118 = col0_dw4_x * x111 + col0_dw4_y * x110;
+        let x119 = col1_dw4_y * x109 - x37 * x111;
+        let x120 = x37 * x110 + col1_dw4_x * x109;
+        let x121 = col1_dw4_x * x111 + col1_dw4_y * x110;
+        let x122 = c3 * x115 - col2_dw5_z * x113;
+        let x123 = c3 * x114 - col2_dw4_x * x113;
+        let x124 = col2_dw5_z * x114 - col2_dw4_x * x115;
+        let x125 = c4 * acc4_x;
+        let x126 = s4 * acc5_z;
+        let x127 = x25 * x25;
+        let x128 = w4_z * w4_z;
+        let x129 = x127 + x128;
+        let x130 = w4_x * x25;
+        let x131 = w4_x * w4_z;
+        let x132 = dw4_z - x130;
+        let x133 = x26 + x131;
+        let x134 = s4 * x132;
+        let x135 = w4_x * w4_x;
+        let x136 = x128 + x135;
+        let x137 = x25 * w4_z;
+        let x138 = dw4_z + x130;
+        let x139 = dw4_x - x137;
+        let x140 = c4 * x138;
+        let x141 = x127 + x135;
+        let x142 = x131 - x26;
+        let x143 = dw4_x + x137;
+        let x144 = col0_dw4_y * x131;
+        let x145 = col0_dw3_y * x130;
+        let x146 = col1_dw4_y * x131;
+        let x147 = x37 * x130;
+        let x148 = col2_dw5_z * x131;
+        let x149 = c3 * x130;
+        let x150 = c4 * x131;
+        let x151 = x135 - x127;
+        let x152 = x128 - x135;
+        let x153 = col0_dw4_x * x137;
+        let x154 = col1_dw4_x * x137;
+        let x155 = col2_dw4_x * x137;
+        let x156 = s4 * x137;
+        let x157 = x127 - x128;
+        let x158 = c5 * x110 + s5 * x109;
+        let x159 = c5 * x109 - s5 * x110;
+        let x160 = c5 * x114 + s5 * x113;
+        let x161 = c5 * x113 - s5 * x114;
+        let x162 = 0.384f64 * s5 - 0.0825f64 * (c4 * c5);
+        let x163 = 0.384f64 * c5 + 0.0825f64 * (c4 * s5);
+        let x164 = col0_dw5_y * x111 + col0_dw4_y * x159;
+        let x165 = col0_dw4_y * x158 + col0_dw5_x * x111;
+        let x166 = col0_dw5_x * x159 - col0_dw5_y * x158;
+        let x167 = col1_dw4_y * x159 - col1_dw6_z * x111;
+        let x168 = col1_dw4_y * x158 + col1_dw5_x * x111;
+        let x169 = col1_dw5_x * x159 + col1_dw6_z * x158;
+        let x170 = col2_dw5_y * x115 - col2_dw5_z * x161;
+        let x171 = col2_dw5_z * x160 - col2_dw5_x * x115;
+        let x172 = col2_dw5_x * x161 - col2_dw5_y * x160;
+        let x173 = -0.0825f64 * (s4 * col3_dw5_y) - c4 * x163;
+        let x174 = c4 * x162 - 0.0825f64 * (s4 * x40);
+        let x175 = x40 * x163 + col3_dw5_y * x162;
+        let x176 = x27 + x28;
+        let x177 = dw5_z + x29;
+        let x178 = x30 - dw5_y;
+        let x179 = w5_x * w5_x;
+        let x180 = x28 + x179;
+        let x181 = w5_y * w5_z;
+        let x182 = x29 - dw5_z;
+        let x183 = dw5_x + x181;
+        let x184 = x27 + x179;
+        let x185 = dw5_y + x30;
+        let x186 = x181 - dw5_x;
+        let x187 = x30 * col0_dw5_y;
+        let x188 = x29 * col0_dw4_y;
+        let x189 = x30 * col1_dw6_z;
+        let x190 = x29 * col1_dw4_y;
+        let x191 = x30 * col2_dw5_y;
+        let x192 = x29 * col2_dw5_z;
+        let x193 = x30 * col3_dw5_y;
+        let x194 = c4 * x29;
+        let x195 = c5 * x30;
+        let x196 = x179 - x27;
+        let x197 = dw5_y - x30;
+        let x198 = x28 - x179;
+        let x199 = dw5_x - x181;
+        let x200 = col0_dw5_x * x181;
+        let x201 = col1_dw5_x * x181;
+        let x202 = col2_dw5_x * x181;
+        let x203 = x40 * x181;
+        let x204 = s5 * x181;
+        let x205 = x27 - x28;
+        let x206 = dw5_z - x29;
+        let x207 = 0.088f64 + x158;
+        let x208 = c6 * x207 + s6 * x111;
+        let x209 = c6 * x111 - s6 * x207;
+        let x210 = 0.088f64 + x160;
+        let x211 = c6 * x210 + s6 * x115;
+        let x212 = c6 * x115 - s6 * x210;
+        let x213 = 0.088f64 + x162;
+        let x214 = c6 * x213 - 0.0825f64 * (s4 * s6);
+        let x215 = -0.0825f64 * (s4 * c6) - s6 * x213;
+        let x216 = x36 * x159 + col0_dw5_y * x209;
+        let x217 = col0_dw6_x * x159 - col0_dw5_y * x208;
+        let x218 = col0_dw6_x * x209 + x36 * x208;
+        let x219 = x38 * x159 - col1_dw6_z * x209;
+        let x220 = col1_dw6_z * x208 + col1_dw6_x * x159;
+        let x221 = col1_dw6_x * x209 + x38 * x208;
+        let x222 = col2_dw5_y * x212 - col2_dw6_y * x161;
+        let x223 = col2_dw6_x * x161 - col2_dw5_y * x211;
+        let x224 = col2_dw6_x * x212 - col2_dw6_y * x211;
+        let x225 = col3_dw5_y * x215 - col3_dw6_y * x163;
+        let x226 = col3_dw6_x * x163 - col3_dw5_y * x214;
+        let x227 = col3_dw6_x * x215 - col3_dw6_y * x214;
+        let x228 = 0.088f64 * (c6 * x43) - 0.088f64 * (s6 * col4_dw6_x);
+        let x229 = w6_y * w6_y;
+        let x230 = w6_z * w6_z;
+        let x231 = x229 + x230;
+        let x232 = w6_x * w6_y;
+        let x233 = w6_x * w6_z;
+        let x234 = dw6_z + x232;
+        let x235 = x233 - dw6_y;
+        let x236 = w6_x * w6_x;
+        let x237 = x230 + x236;
+        let x238 = w6_y * w6_z;
+        let x239 = x232 - dw6_z;
+        let x240 = dw6_x + x238;
+        let x241 = x229 + x236;
+        let x242 = dw6_y + x233;
+        let x243 = x238 - dw6_x;
+        let x244 = x36 * x233;
+        let x245 = col0_dw5_y * x232;
+        let x246 = x38 * x233;
+        let x247 = col1_dw6_z * x232;
+        let x248 = col2_dw6_y * x233;
+        let x249 = col2_dw5_y * x232;
+        let x250 = col3_dw6_y * x233;
+        let x251 = col3_dw5_y * x232;
+        let x252 = x43 * x233;
+        let x253 = c5 * x232;
+        let x254 = c6 * x233;
+        let x255 = x236 - x229;
+        let x256 = dw6_y - x233;
+        let x257 = x230 - x236;
+        let x258 = dw6_x - x238;
+        let x259 = col0_dw6_x * x238;
+        let x260 = col1_dw6_x * x238;
+        let x261 = col2_dw6_x * x238;
+        let x262 = col3_dw6_x * x238;
+        let x263 = col4_dw6_x * x238;
+        let x264 = s6 * x238;
+        let x265 = x229 - x230;
+        let x266 = dw6_z - x232;
+        out[0] = 0f64;
+        out[1] = 0f64;
+        out[2] = 0f64;
+        out[3] = 0f64;
+        out[4] = 0f64;
+        out[5] = 0f64;
+        out[6] = 0f64;
+        out[7] = 0f64;
+        out[8] = 0f64;
+        out[9] = qdd[0];
+        out[10] = qdd[0];
+        out[11] = qd[0];
+        out[12] = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
+        out[13] = 0f64;
+        out[14] = 0f64;
+        out[15] = 0f64;
+        out[16] = 0f64;
+        out[17] = s1 * x5 + x45;
+        out[18] = c1 * (x3 + x5) - s1 * (x4 + dw1_y);
+        out[19] = -(s1 * (qdd[1] + x6) + c1 * (x7 - x8));
+        out[20] = -(x46 + c1 * dw1_y);
+        out[21] = -(s1 * (x44 - x7) + c1 * (qdd[1] - x6));
+        out[22] = x46 - x45;
+        out[23] = 0f64;
+        out[24] = 0f64;
+        out[25] = 0f64;
+        out[26] = 0.316f64 * x47 + 0.316f64 * x48;
+        out[27] = x10 * x35 + c1 * acc2_y + (0.316f64 * x53 - 0.316f64 * (x35 * x51));
+        out[28] = x10 * x34 - c1 * acc2_x
+            + (0.316f64 * (x35 * x58) - 0.316f64 * (x34 * x56));
+        out[29] = x47 + x48 + (0.316f64 * (x35 * x60) + 0.316f64 * (x34 * x61));
+        out[30] = x62 - x63 - dw2_x * x34;
+        out[31] = x35 * x59 + c1 * x65 - x34 * x66;
+        out[32] = x35 * x67 + c1 * x68 - x53;
+        out[33] = x69 + (x63 + dw2_y * x35);
+        out[34] = x35 * x72 + c1 * x60 - x34 * x71;
+        out[35] = c1 * dw2_z - x62 - x69;
+        out[36] = 0f64;
+        out[37] = 0f64;
+        out[38] = 0f64;
+        out[39] = acc3_x * x76 - (acc3_y * x77 + x17 * x78);
+        out[40] = x17 * col0_dw3_y - acc3_y * x35 + (x78 * x86 - x77 * x85 - x76 * x83);
+        out[41] = acc3_x * x35 - x17 * col0_dw3_x
+            + (x76 * x89 + (x77 * x88 + x78 * x90));
+        out[42] = acc3_x * col0_dw3_y - acc3_y * col0_dw3_x
+            + (x76 * x92 - (x77 * x93 + x78 * x91));
+        out[43] = dw3_x * col0_dw3_x + (x94 + x95);
+        out[44] = col0_dw3_x * x100 + (col0_dw3_y * x90 - x35 * x99);
+        out[45] = col0_dw3_x * x85 + (col0_dw3_y * x101 - x35 * x102);
+        out[46] = dw3_y * col0_dw3_y - x95 - x103;
+        out[47] = col0_dw3_x * x106 + (col0_dw3_y * x107 - x35 * x92);
+        out[48] = x103 - (x94 + dw3_z * x35);
+        out[49] = 0f64;
+        out[50] = 0f64;
+        out[51] = 0f64;
+        out[52] = acc4_x * x116 - (acc5_z * x117 + acc4_z * x118);
+        out[53] = x117 * x132 - x118 * x133 - x116 * x129
+            - (acc4_z * col0_dw4_y + acc5_z * col0_dw3_y);
+        out[54] = acc4_z * col0_dw4_x - acc4_x * col0_dw3_y
+            - (x116 * x138 + (x117 * x136 + x118 * x139));
+        out[55] = acc5_z * col0_dw4_x + acc4_x * col0_dw4_y
+            + (x116 * x142 + (x118 * x141 - x117 * x143));
+        out[56] = dw4_x * col0_dw4_x + (x144 + x145);
+        out[57] = col0_dw4_y * x139 + col0_dw3_y * x151 - col0_dw4_x * x133;
+        out[58] = col0_dw4_x * x132 + (col0_dw4_y * x152 + col0_dw3_y * x143);
+        out[59] = x153 - (x145 + x26 * col0_dw4_y);
+        out[60] = col0_dw4_x * x157 + (col0_dw4_y * x138 + col0_dw3_y * x142);
+        out[61] = dw4_z * col0_dw3_y - x144 - x153;
+        out[62] = 0f64;
+        out[63] = 0f64;
+        out[64] = 0f64;
+        out[65] = acc5_x * x164 + (acc5_z * x166 - acc5_y * x165);
+        out[66] = x166 * x178 - x165 * x177 - x164 * x176
+            - (acc5_z * col0_dw5_y + acc5_y * col0_dw4_y);
+        out[67] = acc5_z * col0_dw5_x + acc5_x * col0_dw4_y
+            + (x164 * x182 + (x165 * x180 + x166 * x183));
+        out[68] = acc5_x * col0_dw5_y - acc5_y * col0_dw5_x
+            + (x164 * x185 - (x165 * x186 + x166 * x184));
+        out[69] = dw5_x * col0_dw5_x + (x187 + x188);
+        out[70] = col0_dw5_x * x197 + (col0_dw5_y * x183 - col0_dw4_y * x196);
+        out[71] = col0_dw5_x * x177 + (col0_dw5_y * x198 - col0_dw4_y * x199);
+        out[72] = dw5_y * col0_dw5_y - x188 - x200;
+        out[73] = col0_dw5_x * x205 + (col0_dw5_y * x206 - col0_dw4_y * x185);
+        out[74] = x200 - (x187 + dw5_z * col0_dw4_y);
+        out[75] = 0f64;
+        out[76] = 0f64;
+        out[77] = 0f64;
+        out[78] = acc6_x * x216 + (acc6_y * x217 - x32 * x218);
+        out[79] = x217 * x234 + x218 * x235 - x216 * x231
+            - (x32 * x36 + acc6_y * col0_dw5_y);
+        out[80] = acc6_x * col0_dw5_y - x32 * col0_dw6_x
+            + (x216 * x239 + (x218 * x240 - x217 * x237));
+        out[81] = x216 * x242 + (x217 * x243 - x218 * x241)
+            - (acc6_y * col0_dw6_x + acc6_x * x36);
+        out[82] = dw6_x * col0_dw6_x + (x245 - x244);
+        out[83] = col0_dw6_x * x256 - (x36 * x240 + col0_dw5_y * x255);
+        out[84] = col0_dw6_x * x234 - (x36 * x257 + col0_dw5_y * x258);
+        out[85] = -(x259 + (x245 + dw6_y * x36));
+        out[86] = col0_dw6_x * x265 - (x36 * x266 + col0_dw5_y * x242);
+        out[87] = x259 + (x244 - dw6_z * col0_dw5_y);
+        out[88] = 0f64;
+        out[89] = 0f64;
+        out[90] = 0f64;
+        out[91] = 0f64;
+        out[92] = 0f64;
+        out[93] = 0f64;
+        out[94] = 0f64;
+        out[95] = 0f64;
+        out[96] = 0f64;
+        out[97] = 0f64;
+        out[98] = 0f64;
+        out[99] = 0f64;
+        out[100] = 0f64;
+        out[101] = 0f64;
+        out[102] = 0f64;
+        out[103] = 0f64;
+        out[104] = 0f64;
+        out[105] = acc1_y;
+        out[106] = 9.81f64 * s1;
+        out[107] = 0f64;
+        out[108] = -x6;
+        out[109] = x8 - x44;
+        out[110] = x3 - x5;
+        out[111] = x6;
+        out[112] = dw1_y - x4;
+        out[113] = qdd[1];
+        out[114] = qdd[1];
+        out[115] = qd[1];
+        out[116] = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
+        out[117] = 0.316f64 * x49 - 0.316f64 * x50;
+        out[118] = c2 * x10 + (-0.316f64 * (c2 * x51) - 0.316f64 * x54);
+        out[119] = 0.316f64 * (c2 * x58) + 0.316f64 * (s2 * x56) - s2 * x10;
+        out[120] = x49 - x50 + (0.316f64 * (c2 * x60) - 0.316f64 * (s2 * x61));
+        out[121] = s2 * dw2_x + x64;
+        out[122] = s2 * x66 + c2 * x59;
+        out[123] = x54 + c2 * x67;
+        out[124] = c2 * dw2_y - x70;
+        out[125] = s2 * x71 + c2 * x72;
+        out[126] = x70 - x64;
+        out[127] = 0f64;
+        out[128] = 0f64;
+        out[129] = 0f64;
+        out[130] = acc3_x * x79 - (acc3_y * x80 + x17 * x81);
+        out[131] = x81 * x86 - x80 * x85 - x79 * x83 - (x17 * x37 + c2 * acc3_y);
+        out[132] = c2 * acc3_x - x17 * col1_dw3_x
+            + (x79 * x89 + (x80 * x88 + x81 * x90));
+        out[133] = x79 * x92 - (x80 * x93 + x81 * x91)
+            - (acc3_y * col1_dw3_x + acc3_x * x37);
+        out[134] = dw3_x * col1_dw3_x + (x97 - x96);
+        out[135] = col1_dw3_x * x100 - (x37 * x90 + c2 * x99);
+        out[136] = col1_dw3_x * x85 - (x37 * x101 + c2 * x102);
+        out[137] = -(x104 + (x97 + dw3_y * x37));
+        out[138] = col1_dw3_x * x106 - (x37 * x107 + c2 * x92);
+        out[139] = x104 + (x96 - c2 * dw3_z);
+        out[140] = 0f64;
+        out[141] = 0f64;
+        out[142] = 0f64;
+        out[143] = acc4_x * x119 + (acc5_z * x120 - acc4_z * x121);
+        out[144] = acc5_z * x37 - acc4_z * col1_dw4_y
+            - (x119 * x129 + (x120 * x132 + x121 * x133));
+        out[145] = acc4_z * col1_dw4_x + acc4_x * x37
+            + (x120 * x136 - x121 * x139 - x119 * x138);
+        out[146] = acc5_z * col1_dw4_x + acc4_x * col1_dw4_y
+            + (x119 * x142 + (x120 * x143 + x121 * x141));
+        out[147] = dw4_x * col1_dw4_x + (x146 - x147);
+        out[148] = col1_dw4_y * x139 - x37 * x151 - col1_dw4_x * x133;
+        out[149] = col1_dw4_x * x132 + (col1_dw4_y * x152 - x37 * x143);
+        out[150] = x154 + (x147 - x26 * col1_dw4_y);
+        out[151] = col1_dw4_x * x157 + (col1_dw4_y * x138 - x37 * x142);
+        out[152] = -(x154 + (x146 + dw4_z * x37));
+        out[153] = 0f64;
+        out[154] = 0f64;
+        out[155] = 0f64;
+        out[156] = acc5_x * x167 + (acc5_z * x169 - acc5_y * x168);
+        out[157] = acc5_z * col1_dw6_z - acc5_y * col1_dw4_y
+            + (x169 * x178 - x168 * x177 - x167 * x176);
+        out[158] = acc5_z * col1_dw5_x + acc5_x * col1_dw4_y
+            + (x167 * x182 + (x168 * x180 + x169 * x183));
+        out[159] = x167 * x185 - (x168 * x186 + x169 * x184)
+            - (acc5_y * col1_dw5_x + acc5_x * col1_dw6_z);
+        out[160] = dw5_x * col1_dw5_x + (x190 - x189);
+        out[161] = col1_dw5_x * x197 - (col1_dw6_z * x183 + col1_dw4_y * x196);
+        out[162] = col1_dw5_x * x177 - (col1_dw6_z * x198 + col1_dw4_y * x199);
+        out[163] = -(x201 + (x190 + dw5_y * col1_dw6_z));
+        out[164] = col1_dw5_x * x205 - (col1_dw6_z * x206 + col1_dw4_y * x185);
+        out[165] = x201 + (x189 - dw5_z * col1_dw4_y);
+        out[166] = 0f64;
+        out[167] = 0f64;
+        out[168] = 0f64;
+        out[169] = acc6_x * x219 + (acc6_y * x220 - x32 * x221);
+        out[170] = acc6_y * col1_dw6_z - x32 * x38
+            + (x220 * x234 + x221 * x235 - x219 * x231);
+        out[171] = x219 * x239 + (x221 * x240 - x220 * x237)
+            - (x32 * col1_dw6_x + acc6_x * col1_dw6_z);
+        out[172] = x219 * x242 + (x220 * x243 - x221 * x241)
+            - (acc6_y * col1_dw6_x + acc6_x * x38);
+        out[173] = dw6_x * col1_dw6_x - (x246 + x247);
+        out[174] = col1_dw6_x * x256 + (col1_dw6_z * x255 - x38 * x240);
+        out[175] = col1_dw6_x * x234 + (col1_dw6_z * x258 - x38 * x257);
+        out[176] = x247 - dw6_y * x38 - x260;
+        out[177] = col1_dw6_x * x265 + (col1_dw6_z * x242 - x38 * x266);
+        out[178] = x260 + (x246 + dw6_z * col1_dw6_z);
+        out[179] = 0f64;
+        out[180] = 0f64;
+        out[181] = 0f64;
+        out[182] = 0f64;
+        out[183] = 0f64;
+        out[184] = 0f64;
+        out[185] = 0f64;
+        out[186] = 0f64;
+        out[187] = 0f64;
+        out[188] = 0f64;
+        out[189] = 0f64;
+        out[190] = 0f64;
+        out[191] = 0f64;
+        out[192] = 0f64;
+        out[193] = 0f64;
+        out[194] = 0f64;
+        out[195] = 0f64;
+        out[196] = 0f64;
+        out[197] = 0f64;
+        out[198] = 0f64;
+        out[199] = 0f64;
+        out[200] = 0f64;
+        out[201] = 0f64;
+        out[202] = 0f64;
+        out[203] = 0f64;
+        out[204] = 0f64;
+        out[205] = 0f64;
+        out[206] = 0f64;
+        out[207] = 0f64;
+        out[208] = 0f64;
+        out[209] = acc2_y;
+        out[210] = -acc2_x;
+        out[211] = 0f64;
+        out[212] = -x14;
+        out[213] = x65;
+        out[214] = x68;
+        out[215] = x14;
+        out[216] = x60;
+        out[217] = dw2_z;
+        out[218] = qdd[2];
+        out[219] = qd[2];
+        out[220] = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        out[221] = 0.0825f64 * x17;
+        out[222] = c3 * x17 - 0.0825f64 * x86;
+        out[223] = -(s3 * x17) - 0.0825f64 * x90;
+        out[224] = c3 * acc3_x - s3 * acc3_y + 0.0825f64 * x91;
+        out[225] = s3 * dw3_x + x98;
+        out[226] = s3 * x100 + c3 * x90;
+        out[227] = s3 * x85 + c3 * x101;
+        out[228] = c3 * dw3_y - x105;
+        out[229] = s3 * x106 + c3 * x107;
+        out[230] = x105 - x98;
+        out[231] = 0f64;
+        out[232] = 0f64;
+        out[233] = 0f64;
+        out[234] = acc4_x * x122 + (acc4_z * x124 - acc5_z * x123);
+        out[235] = acc4_z * col2_dw5_z - c3 * acc5_z
+            + (x123 * x132 + x124 * x133 - x122 * x129);
+        out[236] = acc4_z * col2_dw4_x - c3 * acc4_x
+            + (x124 * x139 - x123 * x136 - x122 * x138);
+        out[237] = acc5_z * col2_dw4_x - acc4_x * col2_dw5_z
+            + (x122 * x142 - (x123 * x143 + x124 * x141));
+        out[238] = dw4_x * col2_dw4_x + (x149 - x148);
+        out[239] = c3 * x151 - col2_dw5_z * x139 - col2_dw4_x * x133;
+        out[240] = col2_dw4_x * x132 + (c3 * x143 - col2_dw5_z * x152);
+        out[241] = x155 + (x26 * col2_dw5_z - x149);
+        out[242] = col2_dw4_x * x157 + (c3 * x142 - col2_dw5_z * x138);
+        out[243] = x148 + c3 * dw4_z - x155;
+        out[244] = 0f64;
+        out[245] = 0f64;
+        out[246] = 0f64;
+        out[247] = acc5_x * x170 + (acc5_y * x171 + acc5_z * x172);
+        out[248] = acc5_y * col2_dw5_z - acc5_z * col2_dw5_y
+            + (x171 * x177 + x172 * x178 - x170 * x176);
+        out[249] = acc5_z * col2_dw5_x - acc5_x * col2_dw5_z
+            + (x170 * x182 + (x172 * x183 - x171 * x180));
+        out[250] = acc5_x * col2_dw5_y - acc5_y * col2_dw5_x
+            + (x170 * x185 + (x171 * x186 - x172 * x184));
+        out[251] = dw5_x * col2_dw5_x + (x191 - x192);
+        out[252] = col2_dw5_x * x197 + (col2_dw5_y * x183 + col2_dw5_z * x196);
+        out[253] = col2_dw5_x * x177 + (col2_dw5_y * x198 + col2_dw5_z * x199);
+        out[254] = x192 + dw5_y * col2_dw5_y - x202;
+        out[255] = col2_dw5_x * x205 + (col2_dw5_y * x206 + col2_dw5_z * x185);
+        out[256] = x202 + (dw5_z * col2_dw5_z - x191);
+        out[257] = 0f64;
+        out[258] = 0f64;
+        out[259] = 0f64;
+        out[260] = acc6_x * x222 + (acc6_y * x223 - x32 * x224);
+        out[261] = x32 * col2_dw6_y - acc6_y * col2_dw5_y
+            + (x223 * x234 + x224 * x235 - x222 * x231);
+        out[262] = acc6_x * col2_dw5_y - x32 * col2_dw6_x
+            + (x222 * x239 + (x224 * x240 - x223 * x237));
+        out[263] = acc6_x * col2_dw6_y - acc6_y * col2_dw6_x
+            + (x222 * x242 + (x223 * x243 - x224 * x241));
+        out[264] = dw6_x * col2_dw6_x + (x248 + x249);
+        out[265] = col2_dw6_x * x256 + (col2_dw6_y * x240 - col2_dw5_y * x255);
+        out[266] = col2_dw6_x * x234 + (col2_dw6_y * x257 - col2_dw5_y * x258);
+        out[267] = dw6_y * col2_dw6_y - x249 - x261;
+        out[268] = col2_dw6_x * x265 + (col2_dw6_y * x266 - col2_dw5_y * x242);
+        out[269] = x261 - (x248 + dw6_z * col2_dw5_y);
+        out[270] = 0f64;
+        out[271] = 0f64;
+        out[272] = 0f64;
+        out[273] = 0f64;
+        out[274] = 0f64;
+        out[275] = 0f64;
+        out[276] = 0f64;
+        out[277] = 0f64;
+        out[278] = 0f64;
+        out[279] = 0f64;
+        out[280] = 0f64;
+        out[281] = 0f64;
+        out[282] = 0f64;
+        out[283] = 0f64;
+        out[284] = 0f64;
+        out[285] = 0f64;
+        out[286] = 0f64;
+        out[287] = 0f64;
+        out[288] = 0f64;
+        out[289] = 0f64;
+        out[290] = 0f64;
+        out[291] = 0f64;
+        out[292] = 0f64;
+        out[293] = 0f64;
+        out[294] = 0f64;
+        out[295] = 0f64;
+        out[296] = 0f64;
+        out[297] = 0f64;
+        out[298] = 0f64;
+        out[299] = 0f64;
+        out[300] = 0f64;
+        out[301] = 0f64;
+        out[302] = 0f64;
+        out[303] = 0f64;
+        out[304] = 0f64;
+        out[305] = 0f64;
+        out[306] = 0f64;
+        out[307] = 0f64;
+        out[308] = 0f64;
+        out[309] = 0f64;
+        out[310] = 0f64;
+        out[311] = 0f64;
+        out[312] = 0f64;
+        out[313] = acc3_y;
+        out[314] = -acc3_x;
+        out[315] = 0f64;
+        out[316] = -x84;
+        out[317] = x99;
+        out[318] = x102;
+        out[319] = x84;
+        out[320] = x92;
+        out[321] = dw3_z;
+        out[322] = qdd[3];
+        out[323] = qd[3];
+        out[324] = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
+        out[325] = -0.384f64 * x126 - 0.0825f64 * acc4_z - 0.384f64 * x125;
+        out[326] = c4 * acc4_z
+            + (0.384f64 * (c4 * x129) + (0.384f64 * x134 - 0.0825f64 * x133));
+        out[327] = 0.384f64 * x140 + (-0.384f64 * (s4 * x136) - 0.0825f64 * x139)
+            - s4 * acc4_z;
+        out[328] = 0.0825f64 * x141 - 0.384f64 * (s4 * x143) - 0.384f64 * (c4 * x142)
+            - (x125 + x126);
+        out[329] = -(s4 * dw4_x + x150);
+        out[330] = s4 * x133 - c4 * x139;
+        out[331] = -(x134 + c4 * x152);
+        out[332] = c4 * x26 - x156;
+        out[333] = -(x140 + s4 * x157);
+        out[334] = x150 + x156;
+        out[335] = 0f64;
+        out[336] = 0f64;
+        out[337] = 0f64;
+        out[338] = acc5_x * x173 + (acc5_y * x174 - acc5_z * x175);
+        out[339] = c4 * acc5_y - acc5_z * col3_dw5_y
+            + (x174 * x177 - x175 * x178 - x173 * x176);
+        out[340] = x173 * x182 - (x174 * x180 + x175 * x183)
+            - (acc5_z * x40 + c4 * acc5_x);
+        out[341] = acc5_y * x40 + acc5_x * col3_dw5_y
+            + (x173 * x185 + (x174 * x186 + x175 * x184));
+        out[342] = x193 - x194 - dw5_x * x40;
+        out[343] = col3_dw5_y * x183 + c4 * x196 - x40 * x197;
+        out[344] = col3_dw5_y * x198 + c4 * x199 - x40 * x177;
+        out[345] = x203 + (x194 + dw5_y * col3_dw5_y);
+        out[346] = col3_dw5_y * x206 + c4 * x185 - x40 * x205;
+        out[347] = c4 * dw5_z - x193 - x203;
+        out[348] = 0f64;
+        out[349] = 0f64;
+        out[350] = 0f64;
+        out[351] = acc6_x * x225 + (acc6_y * x226 - x32 * x227);
+        out[352] = x32 * col3_dw6_y - acc6_y * col3_dw5_y
+            + (x226 * x234 + x227 * x235 - x225 * x231);
+        out[353] = acc6_x * col3_dw5_y - x32 * col3_dw6_x
+            + (x225 * x239 + (x227 * x240 - x226 * x237));
+        out[354] = acc6_x * col3_dw6_y - acc6_y * col3_dw6_x
+            + (x225 * x242 + (x226 * x243 - x227 * x241));
+        out[355] = dw6_x * col3_dw6_x + (x250 + x251);
+        out[356] = col3_dw6_x * x256 + (col3_dw6_y * x240 - col3_dw5_y * x255);
+        out[357] = col3_dw6_x * x234 + (col3_dw6_y * x257 - col3_dw5_y * x258);
+        out[358] = dw6_y * col3_dw6_y - x251 - x262;
+        out[359] = col3_dw6_x * x265 + (col3_dw6_y * x266 - col3_dw5_y * x242);
+        out[360] = x262 - (x250 + dw6_z * col3_dw5_y);
+        out[361] = 0f64;
+        out[362] = 0f64;
+        out[363] = 0f64;
+        out[364] = 0f64;
+        out[365] = 0f64;
+        out[366] = 0f64;
+        out[367] = 0f64;
+        out[368] = 0f64;
+        out[369] = 0f64;
+        out[370] = 0f64;
+        out[371] = 0f64;
+        out[372] = 0f64;
+        out[373] = 0f64;
+        out[374] = 0f64;
+        out[375] = 0f64;
+        out[376] = 0f64;
+        out[377] = 0f64;
+        out[378] = 0f64;
+        out[379] = 0f64;
+        out[380] = 0f64;
+        out[381] = 0f64;
+        out[382] = 0f64;
+        out[383] = 0f64;
+        out[384] = 0f64;
+        out[385] = 0f64;
+        out[386] = 0f64;
+        out[387] = 0f64;
+        out[388] = 0f64;
+        out[389] = 0f64;
+        out[390] = 0f64;
+        out[391] = 0f64;
+        out[392] = 0f64;
+        out[393] = 0f64;
+        out[394] = 0f64;
+        out[395] = 0f64;
+        out[396] = 0f64;
+        out[397] = 0f64;
+        out[398] = 0f64;
+        out[399] = 0f64;
+        out[400] = 0f64;
+        out[401] = 0f64;
+        out[402] = 0f64;
+        out[403] = 0f64;
+        out[404] = 0f64;
+        out[405] = 0f64;
+        out[406] = 0f64;
+        out[407] = 0f64;
+        out[408] = 0f64;
+        out[409] = 0f64;
+        out[410] = 0f64;
+        out[411] = 0f64;
+        out[412] = 0f64;
+        out[413] = 0f64;
+        out[414] = 0f64;
+        out[415] = 0f64;
+        out[416] = 0f64;
+        out[417] = -acc5_z;
+        out[418] = -acc4_x;
+        out[419] = 0f64;
+        out[420] = x130;
+        out[421] = x151;
+        out[422] = x143;
+        out[423] = -x130;
+        out[424] = x142;
+        out[425] = dw4_z;
+        out[426] = qdd[4];
+        out[427] = qd[4];
+        out[428] = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
+        out[429] = 0f64;
+        out[430] = -(c5 * acc5_z);
+        out[431] = s5 * acc5_z;
+        out[432] = c5 * acc5_x - s5 * acc5_y;
+        out[433] = s5 * dw5_x + x195;
+        out[434] = s5 * x197 + c5 * x183;
+        out[435] = s5 * x177 + c5 * x198;
+        out[436] = c5 * dw5_y - x204;
+        out[437] = s5 * x205 + c5 * x206;
+        out[438] = x204 - x195;
+        out[439] = 0f64;
+        out[440] = 0f64;
+        out[441] = 0f64;
+        out[442] = -0.088f64 * (acc6_y * x42) - x32 * x228 - 0.088f64 * (acc6_x * x41);
+        out[443] = 0.088f64 * (x41 * x231) + (x228 * x235 - 0.088f64 * (x42 * x234))
+            - (x32 * x43 + c5 * acc6_y);
+        out[444] = c5 * acc6_x - x32 * col4_dw6_x
+            + (0.088f64 * (x42 * x237) + x228 * x240 - 0.088f64 * (x41 * x239));
+        out[445] = -0.088f64 * (x42 * x243) - x228 * x241 - 0.088f64 * (x41 * x242)
+            - (acc6_y * col4_dw6_x + acc6_x * x43);
+        out[446] = dw6_x * col4_dw6_x + (x253 - x252);
+        out[447] = col4_dw6_x * x256 - (x43 * x240 + c5 * x255);
+        out[448] = col4_dw6_x * x234 - (x43 * x257 + c5 * x258);
+        out[449] = -(x263 + (x253 + dw6_y * x43));
+        out[450] = col4_dw6_x * x265 - (x43 * x266 + c5 * x242);
+        out[451] = x263 + (x252 - c5 * dw6_z);
+        out[452] = 0f64;
+        out[453] = 0f64;
+        out[454] = 0f64;
+        out[455] = 0f64;
+        out[456] = 0f64;
+        out[457] = 0f64;
+        out[458] = 0f64;
+        out[459] = 0f64;
+        out[460] = 0f64;
+        out[461] = 0f64;
+        out[462] = 0f64;
+        out[463] = 0f64;
+        out[464] = 0f64;
+        out[465] = 0f64;
+        out[466] = 0f64;
+        out[467] = 0f64;
+        out[468] = 0f64;
+        out[469] = 0f64;
+        out[470] = 0f64;
+        out[471] = 0f64;
+        out[472] = 0f64;
+        out[473] = 0f64;
+        out[474] = 0f64;
+        out[475] = 0f64;
+        out[476] = 0f64;
+        out[477] = 0f64;
+        out[478] = 0f64;
+        out[479] = 0f64;
+        out[480] = 0f64;
+        out[481] = 0f64;
+        out[482] = 0f64;
+        out[483] = 0f64;
+        out[484] = 0f64;
+        out[485] = 0f64;
+        out[486] = 0f64;
+        out[487] = 0f64;
+        out[488] = 0f64;
+        out[489] = 0f64;
+        out[490] = 0f64;
+        out[491] = 0f64;
+        out[492] = 0f64;
+        out[493] = 0f64;
+        out[494] = 0f64;
+        out[495] = 0f64;
+        out[496] = 0f64;
+        out[497] = 0f64;
+        out[498] = 0f64;
+        out[499] = 0f64;
+        out[500] = 0f64;
+        out[501] = 0f64;
+        out[502] = 0f64;
+        out[503] = 0f64;
+        out[504] = 0f64;
+        out[505] = 0f64;
+        out[506] = 0f64;
+        out[507] = 0f64;
+        out[508] = 0f64;
+        out[509] = 0f64;
+        out[510] = 0f64;
+        out[511] = 0f64;
+        out[512] = 0f64;
+        out[513] = 0f64;
+        out[514] = 0f64;
+        out[515] = 0f64;
+        out[516] = 0f64;
+        out[517] = 0f64;
+        out[518] = 0f64;
+        out[519] = 0f64;
+        out[520] = 0f64;
+        out[521] = acc5_y;
+        out[522] = -acc5_x;
+        out[523] = 0f64;
+        out[524] = -x29;
+        out[525] = x196;
+        out[526] = x199;
+        out[527] = x29;
+        out[528] = x185;
+        out[529] = dw5_z;
+        out[530] = qdd[5];
+        out[531] = qd[5];
+        out[532] = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
+        out[533] = 0.088f64 * x32;
+        out[534] = c6 * x32 - 0.088f64 * x235;
+        out[535] = -(s6 * x32) - 0.088f64 * x240;
+        out[536] = c6 * acc6_x - s6 * acc6_y + 0.088f64 * x241;
+        out[537] = s6 * dw6_x + x254;
+        out[538] = s6 * x256 + c6 * x240;
+        out[539] = s6 * x234 + c6 * x257;
+        out[540] = c6 * dw6_y - x264;
+        out[541] = s6 * x265 + c6 * x266;
+        out[542] = x264 - x254;
+        out[543] = 0f64;
+        out[544] = 0f64;
+        out[545] = 0f64;
+        out[546] = 0f64;
+        out[547] = 0f64;
+        out[548] = 0f64;
+        out[549] = 0f64;
+        out[550] = 0f64;
+        out[551] = 0f64;
+        out[552] = 0f64;
+        out[553] = 0f64;
+        out[554] = 0f64;
+        out[555] = 0f64;
+        out[556] = 0f64;
+        out[557] = 0f64;
+        out[558] = 0f64;
+        out[559] = 0f64;
+        out[560] = 0f64;
+        out[561] = 0f64;
+        out[562] = 0f64;
+        out[563] = 0f64;
+        out[564] = 0f64;
+        out[565] = 0f64;
+        out[566] = 0f64;
+        out[567] = 0f64;
+        out[568] = 0f64;
+        out[569] = 0f64;
+        out[570] = 0f64;
+        out[571] = 0f64;
+        out[572] = 0f64;
+        out[573] = 0f64;
+        out[574] = 0f64;
+        out[575] = 0f64;
+        out[576] = 0f64;
+        out[577] = 0f64;
+        out[578] = 0f64;
+        out[579] = 0f64;
+        out[580] = 0f64;
+        out[581] = 0f64;
+        out[582] = 0f64;
+        out[583] = 0f64;
+        out[584] = 0f64;
+        out[585] = 0f64;
+        out[586] = 0f64;
+        out[587] = 0f64;
+        out[588] = 0f64;
+        out[589] = 0f64;
+        out[590] = 0f64;
+        out[591] = 0f64;
+        out[592] = 0f64;
+        out[593] = 0f64;
+        out[594] = 0f64;
+        out[595] = 0f64;
+        out[596] = 0f64;
+        out[597] = 0f64;
+        out[598] = 0f64;
+        out[599] = 0f64;
+        out[600] = 0f64;
+        out[601] = 0f64;
+        out[602] = 0f64;
+        out[603] = 0f64;
+        out[604] = 0f64;
+        out[605] = 0f64;
+        out[606] = 0f64;
+        out[607] = 0f64;
+        out[608] = 0f64;
+        out[609] = 0f64;
+        out[610] = 0f64;
+        out[611] = 0f64;
+        out[612] = 0f64;
+        out[613] = 0f64;
+        out[614] = 0f64;
+        out[615] = 0f64;
+        out[616] = 0f64;
+        out[617] = 0f64;
+        out[618] = 0f64;
+        out[619] = 0f64;
+        out[620] = 0f64;
+        out[621] = 0f64;
+        out[622] = 0f64;
+        out[623] = 0f64;
+        out[624] = 0f64;
+        out[625] = acc6_y;
+        out[626] = -acc6_x;
+        out[627] = 0f64;
+        out[628] = -x232;
+        out[629] = x255;
+        out[630] = x258;
+        out[631] = x232;
+        out[632] = x242;
+        out[633] = dw6_z;
+        out[634] = qdd[6];
+        out[635] = qd[6];
+        out[636] = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
+        ::core::result::Result::Ok(())
+    }
 }
 #[automatically_derived]
 impl ::robot_core::RobotDynamics for Panda {
@@ -3028,5 +4094,52 @@ impl ::robot_core::RobotDynamics for Panda {
         w_m: f64,
     ) -> ::core::option::Option<::robot_core::PmsmDerivatives> {
         Panda::pmsm_derivatives(self, i, state, u_d, u_q, w_m)
+    }
+    fn regressor(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        y: &mut [f64],
+    ) -> ::core::result::Result<(), ::robot_core::RegressorError> {
+        let checked = |
+            q: &[f64],
+            qd: &[f64],
+            qdd: &[f64],
+            y: &mut [f64],
+        | -> ::core::result::Result<(), ::robot_core::DimensionError> {
+            let q: &[f64; 7] = match <&[f64; 7]>::try_from(q) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "q",
+                        expected: 7,
+                        got: q.len(),
+                    });
+                }
+            };
+            let qd: &[f64; 7] = match <&[f64; 7]>::try_from(qd) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "qd",
+                        expected: 7,
+                        got: qd.len(),
+                    });
+                }
+            };
+            let qdd: &[f64; 7] = match <&[f64; 7]>::try_from(qdd) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "qdd",
+                        expected: 7,
+                        got: qdd.len(),
+                    });
+                }
+            };
+            Panda::regressor(self, q, qd, qdd, y)
+        };
+        checked(q, qd, qdd, y).map_err(::robot_core::RegressorError::from)
     }
 }

@@ -360,6 +360,98 @@ impl Planar2 {
             _ => ::core::option::Option::None,
         }
     }
+    /// The regressor `Y(q, qd, qdd)` into `out`, `n x 13 n` row-major: `tau = Y pi` with
+    /// per joint `i` the parameters `m, mx, my, mz, XX, XY, XZ, YY, YZ, ZZ` of link `i`
+    /// about the origin of link frame `i` (its axes), then `Ia` (`N^2 Jm`), `Fv`, `Fc`
+    /// (columns `qdd_i`, `qd_i`, `sign(qd_i)` in row `i`); see
+    /// `robot_spec::numeric::regressor`. `Err` when `out` does not have `13 n^2` entries.
+    #[inline]
+    pub fn regressor(
+        &self,
+        q: &[f64; 2],
+        qd: &[f64; 2],
+        qdd: &[f64; 2],
+        out: &mut [f64],
+    ) -> ::core::result::Result<(), ::robot_core::DimensionError> {
+        let got = out.len();
+        let out: &mut [f64; 52] = match <&mut [f64; 52]>::try_from(out) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "out",
+                    expected: 52,
+                    got,
+                });
+            }
+        };
+        let (s0, c0) = ::robot_core::__private::sin_cos(q[0]);
+        let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
+        /// joint 0 (shoulder), outward: angular velocity w0, acceleration dw0, origin acceleration acc0, inertial force fi0 and moment ni0 of link 0 (frame 0 axes)
+        let acc0_y = 9.81f64 * c0;
+        let x1 = qdd[0] + acc0_y;
+        let x2 = 9.81f64 * s0 - qd[0] * qd[0];
+        /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let acc1_x = c1 * x2 + s1 * x1;
+        let acc1_y = c1 * x1 - s1 * x2;
+        let w1_z = qd[0] + qd[1];
+        let dw1_z = qdd[0] + qdd[1];
+        let x3 = w1_z * w1_z;
+        let x4 = 0.6400000000000001f64 * dw1_z + 0.8f64 * acc1_y;
+        let x5 = acc1_y + 1.6f64 * dw1_z;
+        out[0] = x1;
+        out[1] = acc0_y + 2f64 * qdd[0];
+        out[2] = -9.81f64 * s0;
+        out[3] = 0f64;
+        out[4] = 0f64;
+        out[5] = 0f64;
+        out[6] = 0f64;
+        out[7] = 0f64;
+        out[8] = 0f64;
+        out[9] = qdd[0];
+        out[10] = qdd[0];
+        out[11] = qd[0];
+        out[12] = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
+        out[13] = x4 + (s1 * (acc1_x - 0.8f64 * x3) + c1 * (acc1_y + 0.8f64 * dw1_z));
+        out[14] = x5 + (c1 * dw1_z - s1 * x3);
+        out[15] = -(acc1_x + (s1 * dw1_z + c1 * x3));
+        out[16] = 0f64;
+        out[17] = 0f64;
+        out[18] = 0f64;
+        out[19] = 0f64;
+        out[20] = 0f64;
+        out[21] = 0f64;
+        out[22] = dw1_z;
+        out[23] = 0f64;
+        out[24] = 0f64;
+        out[25] = 0f64;
+        out[26] = 0f64;
+        out[27] = 0f64;
+        out[28] = 0f64;
+        out[29] = 0f64;
+        out[30] = 0f64;
+        out[31] = 0f64;
+        out[32] = 0f64;
+        out[33] = 0f64;
+        out[34] = 0f64;
+        out[35] = 0f64;
+        out[36] = 0f64;
+        out[37] = 0f64;
+        out[38] = 0f64;
+        out[39] = x4;
+        out[40] = x5;
+        out[41] = -acc1_x;
+        out[42] = 0f64;
+        out[43] = 0f64;
+        out[44] = 0f64;
+        out[45] = 0f64;
+        out[46] = 0f64;
+        out[47] = 0f64;
+        out[48] = dw1_z;
+        out[49] = qdd[1];
+        out[50] = qd[1];
+        out[51] = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
+        ::core::result::Result::Ok(())
+    }
 }
 #[automatically_derived]
 impl ::robot_core::RobotDynamics for Planar2 {
@@ -580,5 +672,52 @@ impl ::robot_core::RobotDynamics for Planar2 {
         w_m: f64,
     ) -> ::core::option::Option<::robot_core::PmsmDerivatives> {
         Planar2::pmsm_derivatives(self, i, state, u_d, u_q, w_m)
+    }
+    fn regressor(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        y: &mut [f64],
+    ) -> ::core::result::Result<(), ::robot_core::RegressorError> {
+        let checked = |
+            q: &[f64],
+            qd: &[f64],
+            qdd: &[f64],
+            y: &mut [f64],
+        | -> ::core::result::Result<(), ::robot_core::DimensionError> {
+            let q: &[f64; 2] = match <&[f64; 2]>::try_from(q) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "q",
+                        expected: 2,
+                        got: q.len(),
+                    });
+                }
+            };
+            let qd: &[f64; 2] = match <&[f64; 2]>::try_from(qd) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "qd",
+                        expected: 2,
+                        got: qd.len(),
+                    });
+                }
+            };
+            let qdd: &[f64; 2] = match <&[f64; 2]>::try_from(qdd) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "qdd",
+                        expected: 2,
+                        got: qdd.len(),
+                    });
+                }
+            };
+            Planar2::regressor(self, q, qd, qdd, y)
+        };
+        checked(q, qd, qdd, y).map_err(::robot_core::RegressorError::from)
     }
 }

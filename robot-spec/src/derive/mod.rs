@@ -24,6 +24,7 @@
 //! - the PMSM update of each drive (paper Eqs. 7-8, 10-12) with its motor constants folded.
 
 pub mod frames;
+pub mod regressor;
 
 use crate::model::Robot;
 use std::sync::Arc;
@@ -143,6 +144,9 @@ pub struct Dynamics {
     pub tcp_velocity: Vec<Id>,
     /// Generalised momentum `p = B(q) qd`, `n` (an intermediate of `C`, exposed for tests).
     pub momentum: Vec<Id>,
+    /// The regressor `Y(q, qd, qdd)`, `n x 13 n` row-major ([`regressor`]; its Coulomb
+    /// columns, `sign(qd_i)`, are the constant 0 here and written by the code generator).
+    pub regressor: Vec<Id>,
     /// PMSM update per joint (`None` for a joint without drive).
     pub pmsm: Vec<Option<PmsmExprs>>,
     /// Joint angle offsets: `theta_i = q_i + offsets[i]`, rad.
@@ -159,6 +163,7 @@ impl Dynamics {
             ("inverse_dynamics", &self.inverse_dynamics[..]),
             ("forward_kinematics", &self.forward_kinematics[..]),
             ("tcp_velocity", &self.tcp_velocity[..]),
+            ("regressor", &self.regressor[..]),
         ]
     }
 
@@ -705,6 +710,8 @@ pub fn derive(robot: &Robot) -> Dynamics {
     let (forward_kinematics, tcp_position) = forward_kinematics(&mut a, &model, robot);
     let tcp_velocity = a.diff_dir(&tcp_position, &rates);
 
+    let regressor = regressor::regressor(&mut a, &model, &qd, &qdd);
+
     let pmsm = robot
         .joints
         .iter()
@@ -722,6 +729,7 @@ pub fn derive(robot: &Robot) -> Dynamics {
         tcp_position,
         tcp_velocity,
         momentum,
+        regressor,
         pmsm,
         offsets: robot.joints.iter().map(|j| j.theta_offset).collect(),
     }

@@ -311,4 +311,13 @@ impl RobotDynamics for NumericModel {
         *v = vel.into();
         Ok(())
     }
+    fn regressor(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        y: &mut [f64],
+    ) -> Result<(), robot_core::RegressorError> {
+        NumericModel::regressor(self, q, qd, qdd, y).map_err(Into::into)
+    }
 }
