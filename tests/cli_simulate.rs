@@ -60,6 +60,10 @@ fn simulate_json_agrees_with_energy_and_writes_the_trace() {
     for (k, d) in peaks.iter().zip(sim2["drives"].as_array().unwrap()) {
         assert_eq!(k["simulated_peak_current_a"], d["peak_current_a"]);
         assert!(k["algebraic_peak_i_q_a"].as_f64().unwrap() > 0.0, "{k}");
+        // Both peaks of the motion, the simulation's starting from inside it as the
+        // evaluator's does; the simulation's adds only the current loop's transient.
+        let pct = k["difference_pct"].as_f64().unwrap();
+        assert!(pct.abs() < 5.0, "{k}");
     }
     for f in [
         "trace.csv",

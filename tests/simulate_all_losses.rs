@@ -8,10 +8,13 @@
 //! debug builds, run optimised by `.ci/run`
 //! (`cargo test --release --test simulate_all_losses`).
 
+mod common;
+
+use common::sim::{POLICIES_AND_LINKS, link_case};
 use robot_energy::RobotDynamics;
-use robot_energy::energy::{EnergyOptions, Regen, energy};
+use robot_energy::energy::{Regen, energy};
 use robot_energy::simulate::{
-    Command, PaperConfig, SimConfig, Simulator, Structure, WithCabinet, compare, simulate,
+    Command, PaperConfig, SimConfig, Simulator, Structure, compare, simulate,
 };
 use robot_energy::sweep::joint_limits;
 use robot_energy::trajectory::{Profile, Trajectory};
@@ -52,98 +55,81 @@ fn feed_forward_simulation_agrees_with_the_evaluator() {
     let (mut worst_e, mut worst_i): (f64, f64) = (0.0, 0.0);
     for t_f in [1.5, 2.0] {
         let tr = Trajectory::ptp(&a, &b, t_f, Profile::trapezoid(0.25), &limits).unwrap();
-        for regen in [Regen::Net, Regen::None] {
-            for dc_link in [robot_energy::DcLink::Shared, robot_energy::DcLink::PerDrive] {
-                let opts = EnergyOptions {
-                    regen,
-                    dc_link: Some(dc_link),
-                    ..EnergyOptions::default()
-                };
-                let alg = energy(&model, &tr, &opts).unwrap();
-                let config = SimConfig {
-                    regen,
-                    ..SimConfig::default()
-                };
-                let linked = WithCabinet {
-                    model: &model,
-                    cabinet: robot_energy::Cabinet {
-                        dc_link,
-                        ..model.cabinet()
-                    },
-                };
-                let sim = simulate(&linked, Command::Track(&tr), &config).unwrap();
-                assert!(
-                    alg.feasible && sim.feasible,
-                    "{} / {}",
-                    alg.reason(),
-                    sim.reason()
-                );
-                assert_eq!(sim.report.dc_link, dc_link);
-                let c = compare(&sim, &alg);
-                let p = &c.parts;
-                lines.push(format!(
-                    "T {t_f} s {} {dc_link:?}: sim {:.4} J, algebraic {:.4} J ({:+.4} %); \
+        for (regen, dc_link) in POLICIES_AND_LINKS {
+            let case = link_case(&model, regen, dc_link);
+            let alg = energy(&model, &tr, &case.opts).unwrap();
+            let sim = simulate(&case.model, Command::Track(&tr), &case.config).unwrap();
+            assert!(
+                alg.feasible && sim.feasible,
+                "{} / {}",
+                alg.reason(),
+                sim.reason()
+            );
+            assert_eq!(sim.report.dc_link, dc_link);
+            let c = compare(&sim, &alg);
+            let p = &c.parts;
+            lines.push(format!(
+                "T {t_f} s {} {dc_link:?}: sim {:.4} J, algebraic {:.4} J ({:+.4} %); \
                      differences: copper {:+.4}, friction {:+.4} (gear {:+.4}), joint friction \
                      {:+.4}, inverter {:+.4}, supply {:+.4}, chopper {:+.4}, mechanical {:+.4}, \
                      magnetic {:+.4}, rest {:+.1e} J; tracking {:.1e} rad",
-                    regen.label(),
-                    sim.energy.energy_j,
-                    alg.energy_j,
-                    c.energy_difference_pct,
-                    p.copper.difference_j,
-                    p.friction.difference_j,
-                    p.gear.difference_j,
-                    p.joint_friction.difference_j,
-                    p.inverter.difference_j,
-                    p.supply.difference_j,
-                    p.chopper.difference_j,
-                    p.mechanical.difference_j,
-                    p.magnetic.difference_j,
-                    c.rest_j,
-                    sim.max_tracking_error,
-                ));
-                for pk in &c.peak_current {
-                    lines.push(format!(
-                        "    A{}: peak current simulated {:.4} A, algebraic |i_q| {:.4} A \
+                regen.label(),
+                sim.energy.energy_j,
+                alg.energy_j,
+                c.energy_difference_pct,
+                p.copper.difference_j,
+                p.friction.difference_j,
+                p.gear.difference_j,
+                p.joint_friction.difference_j,
+                p.inverter.difference_j,
+                p.supply.difference_j,
+                p.chopper.difference_j,
+                p.mechanical.difference_j,
+                p.magnetic.difference_j,
+                c.rest_j,
+                sim.max_tracking_error,
+            ));
+            for pk in &c.peak_current {
+                lines.push(format!(
+                    "    A{}: peak current simulated {:.4} A, algebraic |i_q| {:.4} A \
                          ({:+.2} %)",
-                        pk.joint,
-                        pk.simulated_peak_current_a,
-                        pk.algebraic_peak_i_q_a,
-                        pk.difference_pct
-                    ));
-                    worst_i = worst_i.max(pk.difference_pct.abs());
-                }
-                worst_e = worst_e.max(c.energy_difference_pct.abs());
-                assert!(c.energy_difference_pct.abs() < 2.0, "{}", lines.join("\n"));
+                    pk.joint,
+                    pk.simulated_peak_current_a,
+                    pk.algebraic_peak_i_q_a,
+                    pk.difference_pct
+                ));
+                worst_i = worst_i.max(pk.difference_pct.abs());
+            }
+            worst_e = worst_e.max(c.energy_difference_pct.abs());
+            assert!(c.energy_difference_pct.abs() < 2.0, "{}", lines.join("\n"));
+            assert!(
+                c.peak_current
+                    .iter()
+                    .all(|pk| pk.difference_pct.abs() < 5.0),
+                "{}",
+                lines.join("\n")
+            );
+            // Every loss is there in both, and the split agrees part by part too.
+            for (name, d) in [
+                ("copper", p.copper),
+                ("joint friction", p.joint_friction),
+                ("inverter", p.inverter),
+                ("gear", p.gear),
+                ("supply", p.supply),
+            ] {
+                assert!(d.algebraic_j > 0.0 && d.simulated_j > 0.0, "{name}: {d:?}");
                 assert!(
-                    c.peak_current
-                        .iter()
-                        .all(|pk| pk.difference_pct.abs() < 5.0),
-                    "{}",
+                    (d.difference_j / d.algebraic_j).abs() < 0.02,
+                    "{name}: {d:?}\n{}",
                     lines.join("\n")
                 );
-                // Every loss is there in both, and the split agrees part by part too.
-                for (name, d) in [
-                    ("copper", p.copper),
-                    ("joint friction", p.joint_friction),
-                    ("inverter", p.inverter),
-                    ("gear", p.gear),
-                    ("supply", p.supply),
-                ] {
-                    assert!(d.algebraic_j > 0.0 && d.simulated_j > 0.0, "{name}: {d:?}");
-                    assert!(
-                        (d.difference_j / d.algebraic_j).abs() < 0.02,
-                        "{name}: {d:?}\n{}",
-                        lines.join("\n")
-                    );
-                }
-                // The parts add up to the energy: both balances close.
-                assert!(
-                    c.rest_j.abs() < 1e-6 * (alg.energy_j.abs() + alg.regenerated_j),
-                    "rest {}",
-                    c.rest_j
-                );
             }
+            // The parts add up to the energy: both balances close.
+            assert!(
+                c.rest_j.abs() < 1e-6 * (alg.energy_j.abs() + alg.regenerated_j),
+                "rest {}",
+                c.rest_j
+            );
         }
     }
     println!("{}", lines.join("\n"));
@@ -226,19 +212,12 @@ fn paper_structure_balance_closes_with_every_loss() {
         (Regen::Net, robot_energy::DcLink::Shared),
         (Regen::None, robot_energy::DcLink::PerDrive),
     ] {
+        let case = link_case(&model, regen, dc_link);
         let config = SimConfig {
-            regen,
             structure: Structure::Paper(PaperConfig::default()),
-            ..SimConfig::default()
+            ..case.config
         };
-        let linked = WithCabinet {
-            model: &model,
-            cabinet: robot_energy::Cabinet {
-                dc_link,
-                ..model.cabinet()
-            },
-        };
-        let r = simulate(&linked, Command::Track(&tr), &config).unwrap();
+        let r = simulate(&case.model, Command::Track(&tr), &config).unwrap();
         let p = r.paper.as_ref().unwrap();
         let e = r.energy;
         let scale = e.drawn_j + e.regenerated_j;

@@ -69,8 +69,8 @@ fn simulated_energy_matches_the_algebraic_evaluator_kr5() {
                 sim.max_tracking_error
             ));
             assert!(rel.abs() < 0.02, "{}", lines.last().unwrap());
-            // The magnetic energy explains most of it (measured: all but 1e-5 of the energy
-            // for `net`, 6e-5 for `none`, where the L di/dt power also moves across the sign
+            // The magnetic energy explains most of it (measured: all but 3e-5 of the energy
+            // for `net`, 4e-5 for `none`, where the L di/dt power also moves across the sign
             // changes of the bus power).
             assert!(
                 rest.abs() < 1e-3 * alg.energy_j,
@@ -95,71 +95,59 @@ fn simulated_energy_matches_the_algebraic_evaluator_kr5() {
     println!("{}", lines.join("\n"));
 }
 
-/// With a lossy gear and Coulomb friction on every drive, the two agree on energy and on each
-/// drive's peak current. The evaluator's peak is the supremum of `|i_q|` over the motion (with
-/// ideal tracking); the simulation's is the largest current its drive carried, which includes
-/// the current loop's transient at the trapezoid's acceleration steps (measured up to 1.7 %
-/// above, on A3 where the deceleration starts).
+/// With lossy gears and Coulomb friction (the shipped KR 5 arc: gear efficiencies of 80-85 %
+/// forward and 75-82 % backward, joint-side Coulomb friction on every joint; motor-side Coulomb
+/// friction is in tests/simulate_all_losses.rs), the two agree on energy and on each drive's peak
+/// current. The evaluator's peak is the supremum of `|i_q|` over the motion (with ideal
+/// tracking); the simulation's is the largest current its drive carried, which includes the
+/// current loop's transient at the trapezoid's acceleration steps. Both take the start as the
+/// limit from inside the motion: a joint at rest there with the first phase's acceleration on
+/// the gear's motoring branch is at no instant of the motion (on A3, which lowers, that start
+/// was 49 % above the motion's peak).
 #[test]
 #[cfg_attr(
     debug_assertions,
     ignore = "long simulation: run with `cargo test --release --test simulate_vs_algebraic`"
 )]
 fn lossy_drives_agree_on_energy_and_peak_current() {
-    // The KR 5 arc as first shipped (tests/baseline/kr5_arc_lossless.yaml: ideal gears, no
-    // Coulomb friction), with gear efficiency 0.8 and motor Coulomb friction 0.05 N m on every
-    // drive.
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/baseline/kr5_arc_lossless.yaml");
-    let text = std::fs::read_to_string(&path).expect("the frozen KR 5 arc file");
-    let yaml = text
-        .lines()
-        .map(|l| {
-            let (code, comment) = l.split_once('#').map_or((l, ""), |(c, r)| (c, r));
-            let code = if code.trim_start().starts_with("gear_efficiency:") {
-                code.replace("1.0", "0.8")
-            } else if code.trim_start().starts_with("tau_c:") {
-                code.replace("0.0", "0.05")
-            } else {
-                code.to_string()
-            };
-            if comment.is_empty() && !l.contains('#') {
-                code
-            } else {
-                format!("{code}#{comment}")
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n");
-    let robot = robot_spec::load_str(&yaml, "kr5_arc_lossy.yaml").expect("the lossy copy loads");
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("generated/robots/kr5_arc.yaml");
+    let robot = robot_spec::load(&path).expect("the shipped KR 5 arc file loads");
     let a = robot.pose("start").unwrap().q.clone();
     let b = robot.pose("goal").unwrap().q.clone();
     let model = robot_spec::numeric::NumericModel::new(robot);
+    // The losses this test is about are on in the shipped file.
     assert!((0..6).all(|i| {
         let d = model.drive(i).unwrap();
-        d.gear_efficiency == 0.8 && d.motor.tau_c == 0.05
+        d.gear_efficiency < 1.0
+            && d.gear_efficiency_backward < d.gear_efficiency
+            && model.joint_friction(i).coulomb > 0.0
     }));
     let limits = joint_limits(&model);
-    let tr = Trajectory::ptp(&a, &b, 1.5, Profile::trapezoid(0.25), &limits).unwrap();
-    let alg = energy(&model, &tr, &EnergyOptions::default()).unwrap();
-    let sim = simulate(&model, Command::Track(&tr), &SimConfig::default()).unwrap();
-    let rel = (sim.energy.energy_j - alg.energy_j) / alg.energy_j;
-    println!(
-        "lossy KR 5 arc, 1.5 s: sim {:.4} J, algebraic {:.4} J ({:+.4} %)",
-        sim.energy.energy_j,
-        alg.energy_j,
-        100.0 * rel
-    );
-    assert!(rel.abs() < 0.02);
-    for (j, (da, ds)) in alg.drives.iter().zip(&sim.report.drives).enumerate() {
-        let r = ds.peak_current_a / da.peak_current_a - 1.0;
-        println!(
-            "  A{}: peak current algebraic {:.5} A, simulated {:.5} A ({:+.3} %)",
-            j + 1,
-            da.peak_current_a,
-            ds.peak_current_a,
-            100.0 * r
-        );
-        assert!(r.abs() < 0.05, "A{}: {r}", j + 1);
+    let mut lines = Vec::new();
+    for &t_f in &PAPER_DURATIONS {
+        let tr = Trajectory::ptp(&a, &b, t_f, Profile::trapezoid(0.25), &limits).unwrap();
+        let alg = energy(&model, &tr, &EnergyOptions::default()).unwrap();
+        let sim = simulate(&model, Command::Track(&tr), &SimConfig::default()).unwrap();
+        let rel = (sim.energy.energy_j - alg.energy_j) / alg.energy_j;
+        lines.push(format!(
+            "shipped KR 5 arc, {t_f} s: sim {:.4} J, algebraic {:.4} J ({:+.4} %)",
+            sim.energy.energy_j,
+            alg.energy_j,
+            100.0 * rel
+        ));
+        assert!(rel.abs() < 0.02, "{}", lines.join("\n"));
+        for (j, (da, ds)) in alg.drives.iter().zip(&sim.report.drives).enumerate() {
+            let r = ds.peak_current_a / da.peak_current_a - 1.0;
+            lines.push(format!(
+                "  A{}: peak current algebraic {:.5} A, simulated {:.5} A ({:+.3} %)",
+                j + 1,
+                da.peak_current_a,
+                ds.peak_current_a,
+                100.0 * r
+            ));
+            assert!(r.abs() < 0.05, "A{}: {r}\n{}", j + 1, lines.join("\n"));
+        }
     }
+    println!("{}", lines.join("\n"));
 }

@@ -836,6 +836,44 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
         (self.x[ID + i], self.x[IQ + i])
     }
 
+    /// At the ends of the motion, the feed-forward of a joint at rest as the one-sided limit
+    /// from inside the motion (at `0+` and `T-`): the gear branch and the Coulomb friction of
+    /// the direction the joint moves in just after the start or just before the end (as the
+    /// evaluator's peak takes them), not those of a joint at rest. At rest, the gear's
+    /// motoring branch with the first or last phase's acceleration holds at no instant of the
+    /// motion: starting there put the KR 5 arc's A3 at 0.70 A where the motion needs 0.47 A.
+    /// A joint that does not move keeps its value at rest.
+    fn limit_from_inside(&self, t: f64, tau: &[f64], r: &mut RefPoint) {
+        let n = self.n;
+        let Command::Track(reference) = &self.command else {
+            return;
+        };
+        let inside = if t < 0.5 * self.h {
+            self.h
+        } else if t > self.duration - 0.5 * self.h {
+            self.duration - self.h
+        } else {
+            return;
+        };
+        let (mut q, mut qd, mut qdd) = ([0.0; S], [0.0; S], [0.0; S]);
+        reference.sample(inside, &mut q[..n], &mut qd[..n], &mut qdd[..n]);
+        for i in 0..n {
+            let dir = if qd[i] > 0.0 {
+                1.0
+            } else if qd[i] < 0.0 {
+                -1.0
+            } else {
+                0.0
+            };
+            // At rest there: a speed of zero, or a rounding error of either sign.
+            if dir != 0.0 && r.qd[i] * dir <= 0.0 {
+                r.ff[i] = self.consts[i]
+                    .point_moving(tau[i], dir * f64::MIN_POSITIVE, r.qdd[i], dir)
+                    .tau_e;
+            }
+        }
+    }
+
     /// The reference at `t` with the torque feed-forward (or the current set-point).
     fn reference(&self, t: f64) -> Result<RefPoint, SimError> {
         let n = self.n;
@@ -867,6 +905,7 @@ impl<'a, M: RobotDynamics + ?Sized> Simulator<'a, M> {
                     r.ff[i] = self.consts[i].point(tau[i], r.qd[i], qdd[i]).tau_e;
                     r.qdd[i] = qdd[i];
                 }
+                self.limit_from_inside(t, &tau[..n], &mut r);
                 return Ok(r);
             }
             Command::Current { i_q_ref, q0, .. } => {

@@ -1,8 +1,11 @@
 //! Support for the simulation tests: a small servo motor, the quintic rest-to-rest profile,
-//! and the parent module's one- and two-link robots built the way these tests use them.
+//! the parent module's one- and two-link robots built the way these tests use them, and the
+//! (regeneration policy, DC link) cases of the evaluator-against-simulation comparisons.
 
 use super::{OneLink, Planar2};
-use robot_energy::{Cabinet, Drive, JointLimits, Motor};
+use robot_energy::energy::{EnergyOptions, Regen};
+use robot_energy::simulate::{SimConfig, WithCabinet};
+use robot_energy::{Cabinet, DcLink, Drive, JointLimits, Motor, RobotDynamics};
 
 /// A small servo motor with distinct d and q inductances (so the cross terms matter).
 pub fn motor() -> Motor {
@@ -74,5 +77,52 @@ impl Planar2 {
                 ..Cabinet::default()
             },
         }
+    }
+}
+
+/// Every regeneration policy and DC-link topology pair the drive-chain tests run.
+pub const POLICIES_AND_LINKS: [(Regen, DcLink); 4] = [
+    (Regen::Net, DcLink::Shared),
+    (Regen::Net, DcLink::PerDrive),
+    (Regen::None, DcLink::Shared),
+    (Regen::None, DcLink::PerDrive),
+];
+
+/// One (regeneration policy, DC link) case of a comparison between the evaluator and a
+/// simulation: the evaluator's options, the simulation's configuration (the default
+/// feed-forward structure) and the model with that link (the simulations read the topology
+/// from the model's cabinet, as the command line's `--dc-link` sets it).
+pub struct LinkCase<'a, M: RobotDynamics + ?Sized> {
+    /// The evaluator's options.
+    pub opts: EnergyOptions,
+    /// The simulation's configuration.
+    pub config: SimConfig,
+    /// `model` with the case's DC link.
+    pub model: WithCabinet<'a, M>,
+}
+
+/// The case `(regen, dc_link)` on `model`.
+pub fn link_case<M: RobotDynamics + ?Sized>(
+    model: &M,
+    regen: Regen,
+    dc_link: DcLink,
+) -> LinkCase<'_, M> {
+    LinkCase {
+        opts: EnergyOptions {
+            regen,
+            dc_link: Some(dc_link),
+            ..EnergyOptions::default()
+        },
+        config: SimConfig {
+            regen,
+            ..SimConfig::default()
+        },
+        model: WithCabinet {
+            model,
+            cabinet: Cabinet {
+                dc_link,
+                ..model.cabinet()
+            },
+        },
     }
 }
