@@ -25,6 +25,11 @@
 //! kinetic power `Jm w_m dw_m/dt`. At standstill (`qd = 0`) the motoring branch is used, the
 //! conservative choice for a joint holding a load through its gear.
 //!
+//! For a prismatic joint (`qd` in m/s, `tau` a force in N) on a ball screw or rack of `lead`
+//! m per motor turn, `N = 2 pi / lead` motor rad per m (the description's `lead`, converted by
+//! `robot_spec` when it is read), so `w_m = 2 pi qd / lead` and `tau_load = tau_j lead /
+//! (2 pi eta_f)`: the same equations.
+//!
 //! A joint without a drive is an ideal torque source: `P = tau_j qd`, its only loss the joint
 //! friction.
 //!

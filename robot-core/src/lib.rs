@@ -194,7 +194,8 @@ impl Motor {
 /// The drive of one joint: a gear, a PMSM and optionally its inverter.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Drive {
-    /// Gear ratio `N`: motor angle = `N` times joint angle (the sign gives the direction).
+    /// Gear ratio `N`: motor angle = `N` times joint angle (the sign gives the direction); for
+    /// a prismatic joint motor radians per metre of travel, `2 pi / lead`.
     pub gear_ratio: f64,
     /// Gear efficiency in (0, 1] when the motor drives the load (`tau_j qd >= 0`); 1 for an
     /// ideal gear.

@@ -299,9 +299,12 @@ pub fn nearest<'a>(name: &str, candidates: &[&'a str]) -> Option<&'a str> {
                 || (c.len() >= 3 && lower.contains(c))
                 || (lower.len() >= 3 && c.starts_with(&lower))
         })
-        // Among equally near names, the one sharing the longest prefix is the likelier typo
-        // (`psi` is `psi_m`, not `rs`).
-        .min_by_key(|(d, c)| (*d, usize::MAX - common_prefix(c)))
+        // A name cut short is the likeliest typo (`gear` is `gear_ratio`, not `lead`); among
+        // equally near names, the one sharing the longest prefix (`psi` is `psi_m`, not `rs`).
+        .min_by_key(|(d, c)| {
+            let cut_short = lower.len() >= 3 && c.starts_with(&lower);
+            (!cut_short, *d, usize::MAX - common_prefix(c))
+        })
         .map(|(_, c)| c)
 }
 

@@ -91,8 +91,8 @@ pub enum JointKind {
     Revolute,
     /// Translation by `q_i` m (a URDF `prismatic` joint): joint torque, speed and limits are
     /// then a force in N, a speed in m/s and positions in m, and a drive's `gear_ratio` is
-    /// motor radians per metre of travel (`2 pi / lead` for a ball screw of `lead` m per
-    /// motor turn).
+    /// motor radians per metre of travel (`2 pi / lead`, from the description's `lead`: m
+    /// of travel per motor turn).
     Prismatic,
 }
 

@@ -489,7 +489,11 @@ impl Checker<'_> {
             for (name, drive) in &d.value.0 {
                 let p = format!("drives.{}", clip(&name.value));
                 let k = index(self, name, &p);
-                if let (Some(k), Some(d)) = (k, self.drive(drive, &p)) {
+                let Some(k) = k else { continue };
+                let prismatic = joints[k]
+                    .frame
+                    .is_some_and(|f| f.kind == crate::model::JointKind::Prismatic);
+                if let Some(d) = self.drive(drive, &p, prismatic) {
                     joints[k].drive = Some(d);
                 }
             }
@@ -749,7 +753,7 @@ impl Checker<'_> {
         let drive = j
             .drive
             .as_ref()
-            .map(|sd| self.drive(sd, &format!("{p}.drive")));
+            .map(|sd| self.drive(sd, &format!("{p}.drive"), false));
         let friction = self.friction(j.friction.as_ref(), &format!("{p}.friction"));
         let (a, alpha, d, theta_offset, mass, com, inertia, friction) = (
             a?,
@@ -836,17 +840,77 @@ impl Checker<'_> {
         (mass, com, inertia)
     }
 
-    /// A drive: gear ratio and efficiencies, inverter, motor.
-    fn drive(&mut self, sd: &Spanned<RawDrive>, dp: &str) -> Option<Drive> {
+    /// A drive: gear ratio (revolute joint) or lead (prismatic joint), efficiencies,
+    /// inverter, motor. A lead `L` in m per motor turn is the transmission ratio
+    /// `N = 2 pi / L` motor radians per metre (docs/MODEL.md section 3), so every later phase
+    /// treats both alike.
+    fn drive(&mut self, sd: &Spanned<RawDrive>, dp: &str, prismatic: bool) -> Option<Drive> {
         let dr = &sd.value;
-        let gear_ratio = self.check(
-            &dr.gear_ratio,
-            &format!("{dp}.gear_ratio"),
-            |x| x != 0.0,
-            "gear ratio must not be zero",
-            "the gear ratio is motor revolutions per joint revolution (its sign gives the \
-             direction), e.g. 121",
-        );
+        let gear_ratio = match (prismatic, &dr.gear_ratio, &dr.lead) {
+            (false, Some(g), None) => self.check(
+                g,
+                &format!("{dp}.gear_ratio"),
+                |x| x != 0.0,
+                "gear ratio must not be zero",
+                "the gear ratio is motor revolutions per joint revolution (its sign gives the \
+                 direction), e.g. 121",
+            ),
+            (true, None, Some(l)) => self
+                .check(
+                    l,
+                    &format!("{dp}.lead"),
+                    |x| x != 0.0 && (std::f64::consts::TAU / x).is_finite(),
+                    "lead must not be zero",
+                    "the lead is metres of travel per motor revolution (its sign gives the \
+                     direction), e.g. 0.01 for a 10 mm ball screw on the motor shaft",
+                )
+                .map(|l| std::f64::consts::TAU / l),
+            (false, _, Some(l)) => {
+                self.error(
+                    l,
+                    &format!("{dp}.lead"),
+                    "`lead` is for the drive of a prismatic joint, and this joint is revolute"
+                        .to_owned(),
+                    Some("give `gear_ratio`: motor revolutions per joint revolution, e.g. 121"),
+                );
+                None
+            }
+            (true, Some(g), _) => {
+                self.error(
+                    g,
+                    &format!("{dp}.gear_ratio"),
+                    "the joint is prismatic: its drive takes `lead`, not `gear_ratio`".to_owned(),
+                    Some(
+                        "give `lead`: metres of travel per motor revolution (a ball screw's \
+                         lead, a rack pinion's pitch circumference), any gearbox included, \
+                         e.g. `lead: 0.01`",
+                    ),
+                );
+                None
+            }
+            (false, None, None) => {
+                self.error(
+                    sd,
+                    &format!("{dp}.gear_ratio"),
+                    "the drive has no `gear_ratio`".to_owned(),
+                    Some("add `gear_ratio`: motor revolutions per joint revolution, e.g. 121"),
+                );
+                None
+            }
+            (true, None, None) => {
+                self.error(
+                    sd,
+                    &format!("{dp}.lead"),
+                    "the joint is prismatic: its drive needs `lead`".to_owned(),
+                    Some(
+                        "add `lead`: metres of travel per motor revolution (a ball screw's \
+                         lead, a rack pinion's pitch circumference), any gearbox included, \
+                         e.g. `lead: 0.01`",
+                    ),
+                );
+                None
+            }
+        };
         let gear_efficiency = match &dr.gear_efficiency {
             Some(e) => self.check(
                 e,

@@ -203,3 +203,92 @@ fn a_misspelt_field_in_a_named_drive_is_found_by_the_schema_walk() {
         "{e}"
     );
 }
+
+/// A scratch directory holding the prismatic test arm's URDF and `robot.yaml` with `drives`.
+fn prismatic_errors(case: &str, drives: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("urdf_yaml_{}_{case}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let arm = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/fixtures/urdf/prismatic_arm.urdf"
+    );
+    std::fs::copy(arm, dir.join("arm.urdf")).unwrap();
+    let yaml = dir.join("robot.yaml");
+    std::fs::write(
+        &yaml,
+        format!("name: arm\nurdf: arm.urdf\ndrives:\n{drives}"),
+    )
+    .unwrap();
+    let e = robot_spec::load(&yaml).unwrap_err().to_string();
+    let _ = std::fs::remove_dir_all(&dir);
+    e
+}
+
+const MOTOR: &str =
+    "{pole_pairs: 4, rs: 0.5, ld: 1.0e-3, lq: 1.0e-3, psi_m: 0.05, j: 1.0e-5, b: 1.0e-5}";
+
+#[test]
+fn a_prismatic_drive_takes_lead_in_metres_per_motor_turn() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/robots/screw_arm.yaml"
+    );
+    let r = robot_spec::load(Path::new(path)).unwrap();
+    assert_eq!(
+        r.joints[0].drive.unwrap().gear_ratio,
+        std::f64::consts::TAU / 0.01
+    );
+    assert_eq!(r.joints[1].drive.unwrap().gear_ratio, 100.0);
+    assert_eq!(
+        r.joints[2].drive.unwrap().gear_ratio,
+        std::f64::consts::TAU / -0.005
+    );
+}
+
+#[test]
+fn a_prismatic_drive_without_lead_is_refused_naming_lead() {
+    let e = prismatic_errors(
+        "no_lead",
+        &format!("  lift: {{gear_efficiency: 0.9, motor: {MOTOR}}}\n"),
+    );
+    assert!(
+        e.contains("error: drives.lift.lead: the joint is prismatic: its drive needs `lead`"),
+        "{e}"
+    );
+    assert!(e.contains("robot.yaml:4:9"), "{e}");
+    assert!(e.contains("metres of travel per motor revolution"), "{e}");
+    // `gear_ratio` on a prismatic joint, `lead` on a revolute one, a zero lead: each located.
+    let e = prismatic_errors(
+        "swapped",
+        &format!(
+            "  reach: {{gear_ratio: 100, motor: {MOTOR}}}\n  shoulder: {{lead: 0.01, motor: {MOTOR}}}\n  lift: {{lead: 0, motor: {MOTOR}}}\n"
+        ),
+    );
+    assert!(e.contains("error: drives.reach.gear_ratio: the joint is prismatic: its drive takes `lead`, not `gear_ratio`"), "{e}");
+    assert!(
+        e.contains("error: drives.shoulder.lead: `lead` is for the drive of a prismatic joint"),
+        "{e}"
+    );
+    assert!(
+        e.contains("error: drives.lift.lead: lead must not be zero"),
+        "{e}"
+    );
+    assert!(e.contains("3 errors"), "{e}");
+}
+
+#[test]
+fn a_dh_drive_is_revolute_and_refuses_lead() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/robots/two_link.yaml");
+    let text = std::fs::read_to_string(path).unwrap();
+    assert!(text.contains("gear_ratio: "));
+    let bad = text.replacen("gear_ratio: ", "lead: ", 1);
+    let e = robot_spec::load_str(&bad, "two_link.yaml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains(
+            ".drive.lead: `lead` is for the drive of a prismatic joint, and this joint is revolute"
+        ),
+        "{e}"
+    );
+}

@@ -26,6 +26,11 @@ fn opt(x: Option<f64>) -> String {
     x.map_or_else(|| "-".to_owned(), num)
 }
 
+fn is_prismatic(j: &robot_spec::Joint) -> bool {
+    j.frame
+        .is_some_and(|f| f.kind == robot_spec::JointKind::Prismatic)
+}
+
 /// The whole report, as printed.
 pub fn report(arg: &RobotArg) -> String {
     let r = &arg.robot;
@@ -175,9 +180,12 @@ fn frame_table(r: &Robot, out: &mut String) {
             ]
         })
         .collect();
-    out.push_str(
-        "\njoint frames: J_i = J_{i-1} P_i Rz(q_i) (each axis turned to z), link frame i = J_i X_i\n",
-    );
+    out.push_str(if r.has_prismatic_joints() {
+        "\njoint frames: J_i = J_{i-1} P_i Rz(q_i) (Tz(q_i) if prismatic; each axis turned to z), \
+         link frame i = J_i X_i\n"
+    } else {
+        "\njoint frames: J_i = J_{i-1} P_i Rz(q_i) (each axis turned to z), link frame i = J_i X_i\n"
+    });
     out.push_str(&table(
         &[
             "#",
@@ -238,10 +246,16 @@ fn drives(r: &Robot, out: &mut String) {
             ],
             Some(d) => {
                 let m = &d.motor;
+                // A prismatic joint's drive was given as a lead (m per motor turn).
+                let gear = if is_prismatic(j) {
+                    format!("lead {} m", num(std::f64::consts::TAU / d.gear_ratio))
+                } else {
+                    num(d.gear_ratio)
+                };
                 vec![
                     (i + 1).to_string(),
                     j.name.clone(),
-                    num(d.gear_ratio),
+                    gear,
                     num(d.gear_efficiency),
                     m.pole_pairs.to_string(),
                     num(m.rs),
@@ -258,9 +272,12 @@ fn drives(r: &Robot, out: &mut String) {
             }
         })
         .collect();
-    out.push_str(
-        "\ndrives (gear ratio = motor turns per joint turn; motor constants at the motor shaft)\n",
-    );
+    out.push_str(if r.has_prismatic_joints() {
+        "\ndrives (gear ratio = motor turns per joint turn, or lead = m per motor turn; motor \
+         constants at the motor shaft)\n"
+    } else {
+        "\ndrives (gear ratio = motor turns per joint turn; motor constants at the motor shaft)\n"
+    });
     out.push_str(&table(
         &[
             "#",
@@ -290,17 +307,31 @@ fn limits(r: &Robot, out: &mut String) {
         .enumerate()
         .map(|(i, j)| {
             let l = &j.limits;
+            // A prismatic joint's limits are lengths: m, m/s, m/s^2, marked with their unit.
+            let (pos, unit): (fn(f64) -> f64, &str) = if is_prismatic(j) {
+                (|x| x, " m")
+            } else {
+                (f64::to_degrees, "")
+            };
+            let with = |x: Option<f64>, u: &str| match x {
+                Some(x) if !unit.is_empty() => format!("{} {u}", num(x)),
+                x => opt(x),
+            };
             vec![
                 (i + 1).to_string(),
                 j.name.clone(),
-                l.q.map_or_else(|| "-".to_owned(), |q| num(q[0].to_degrees())),
-                l.q.map_or_else(|| "-".to_owned(), |q| num(q[1].to_degrees())),
-                opt(l.qd_max),
-                opt(l.qdd_max),
+                l.q.map_or_else(|| "-".to_owned(), |q| format!("{}{unit}", num(pos(q[0])))),
+                l.q.map_or_else(|| "-".to_owned(), |q| format!("{}{unit}", num(pos(q[1])))),
+                with(l.qd_max, "m/s"),
+                with(l.qdd_max, "m/s^2"),
             ]
         })
         .collect();
-    out.push_str("\nlimits (- = not given)\n");
+    out.push_str(if r.has_prismatic_joints() {
+        "\nlimits (- = not given; a prismatic joint's in m, m/s, m/s^2)\n"
+    } else {
+        "\nlimits (- = not given)\n"
+    });
     out.push_str(&table(
         &[
             "#",

@@ -72,7 +72,9 @@ DEFINITIONS = {
     "v_i = (q_goal_i - q_start_i) / (T - t_a), a_i = v_i / t_a; accelerate for t_a, cruise, "
     "decelerate for t_a. tau from the CasADi model with the fixture's payload.",
     "drive": "joint torque tau_j = tau + tau_f, tau_f = coulomb sign(qd) + viscous qd (joint "
-    "friction, sign(0) = 0); w_m = N qd; tau_load = tau_j / (N eta_f) when motoring (tau_j qd >= 0), "
+    "friction, sign(0) = 0); w_m = N qd, N = gear_ratio (for a prismatic joint's drive N = 2 pi / "
+    "lead, lead in m of travel per motor turn, tau_j a force: w_m = 2 pi qd / lead, tau_load = "
+    "tau_j lead / (2 pi eta_f) when motoring); tau_load = tau_j / (N eta_f) when motoring (tau_j qd >= 0), "
     "tau_j eta_b / N when braking (eta_b = gear_efficiency_backward, default eta_f); tau_e = tau_load "
     "+ Bm w_m + Jm N qdd + tau_c sign(w_m); i_q = tau_e / (3/2 p psi_m); Rs(T) = rs (1 + alpha (T - "
     "20)) (rs when T = 20); P_motor = 3/2 Rs(T) i_q^2 + w_m tau_e; inverter loss P_inv = 3 ((2/pi) "
@@ -184,11 +186,38 @@ def body(d, where):
                         for k in ("xx", "yy", "zz", "xy", "xz", "yz")}}
 
 
+def load_drive(d, dw, prismatic):
+    """A drive. A prismatic joint's drive gives `lead` L (m per motor turn) instead of
+    `gear_ratio`: its transmission ratio is N = 2 pi / L motor rad per m."""
+    ratio = "lead" if prismatic else "gear_ratio"
+    d = keys(d, dw, [ratio, "motor"], ["gear_efficiency", "gear_efficiency_backward", "inverter"])
+    m = keys(d["motor"], dw + ".motor", ["pole_pairs", "rs", "ld", "lq", "psi_m", "j", "b"],
+             ["tau_c", "i_max", "speed_max", "winding_temperature", "copper_coefficient"])
+    motor = {k: num(m[k], f"{dw}.motor.{k}") for k in m}
+    motor.setdefault("tau_c", 0.0)
+    motor.setdefault("winding_temperature", 20.0)
+    motor.setdefault("copper_coefficient", 0.00393)
+    eta = num(d.get("gear_efficiency", 1.0), dw + ".gear_efficiency")
+    inverter = None
+    if "inverter" in d:
+        iw = dw + ".inverter"
+        inv = keys(d["inverter"], iw, [],
+                   ["v_threshold", "r_on", "switching_energy", "switching_frequency"])
+        inverter = {k: num(inv.get(k, 0.0), f"{iw}.{k}")
+                    for k in ("v_threshold", "r_on", "switching_energy", "switching_frequency")}
+    n = 2 * math.pi / num(d["lead"], dw + ".lead") if prismatic else num(d["gear_ratio"], dw + ".gear_ratio")
+    return {"N": n, "eta": eta,
+            "eta_b": num(d.get("gear_efficiency_backward", eta), dw + ".gear_efficiency_backward"),
+            "inverter": inverter, "motor": motor}
+
+
 def load_robot(path):
     """The YAML of issue 2's schema as plain floats in SI units (radians)."""
     with open(path) as f:
         raw = yaml.safe_load(f)
     w = os.path.relpath(path, ROOT)
+    if "urdf" in raw:
+        return load_urdf_yaml(path, raw, w)
     keys(raw, w, ["name", "dh_convention", "joints"], ["gravity", "cabinet", "payload", "tcp", "poses"])
     if raw["dh_convention"] not in ("standard", "modified"):
         raise SpecError(f"{w}: dh_convention must be standard or modified, got {raw['dh_convention']!r}")
@@ -209,30 +238,17 @@ def load_robot(path):
             fr = keys(j["friction"], jw + ".friction", [], ["coulomb", "viscous"])
             joint["friction"] = {k: num(fr.get(k, 0.0), f"{jw}.friction.{k}") for k in ("coulomb", "viscous")}
         if "drive" in j:
-            dw = jw + ".drive"
-            d = keys(j["drive"], dw, ["gear_ratio", "motor"],
-                     ["gear_efficiency", "gear_efficiency_backward", "inverter"])
-            m = keys(d["motor"], dw + ".motor", ["pole_pairs", "rs", "ld", "lq", "psi_m", "j", "b"],
-                     ["tau_c", "i_max", "speed_max", "winding_temperature", "copper_coefficient"])
-            motor = {k: num(m[k], f"{dw}.motor.{k}") for k in m}
-            motor.setdefault("tau_c", 0.0)
-            motor.setdefault("winding_temperature", 20.0)
-            motor.setdefault("copper_coefficient", 0.00393)
-            eta = num(d.get("gear_efficiency", 1.0), dw + ".gear_efficiency")
-            inverter = None
-            if "inverter" in d:
-                iw = dw + ".inverter"
-                inv = keys(d["inverter"], iw, [],
-                           ["v_threshold", "r_on", "switching_energy", "switching_frequency"])
-                inverter = {k: num(inv.get(k, 0.0), f"{iw}.{k}")
-                            for k in ("v_threshold", "r_on", "switching_energy", "switching_frequency")}
-            joint["drive"] = {"N": num(d["gear_ratio"], dw + ".gear_ratio"), "eta": eta,
-                              "eta_b": num(d.get("gear_efficiency_backward", eta),
-                                           dw + ".gear_efficiency_backward"),
-                              "inverter": inverter, "motor": motor}
+            joint["drive"] = load_drive(j["drive"], jw + ".drive", prismatic=False)
         joints.append(joint)
     if not joints:
         raise SpecError(f"{w}: joints: at least one joint is needed")
+    robot = {"name": raw["name"], "file": w, "convention": raw["dh_convention"], "joints": joints}
+    robot.update(robot_extras(raw, w, len(joints)))
+    return robot
+
+
+def robot_extras(raw, w, n):
+    """gravity, cabinet, payload, tcp, poses: the same for a DH table and a URDF arm."""
     cab = keys(raw.get("cabinet", {}), w + ": cabinet", [],
                ["dc_bus", "auxiliary_power", "dc_link", "supply_efficiency"])
     dc_link = cab.get("dc_link", "shared")
@@ -240,16 +256,36 @@ def load_robot(path):
         raise SpecError(f"{w}: cabinet.dc_link must be shared or per_drive, got {dc_link!r}")
     poses = raw.get("poses") or {}
     keys(poses, w + ": poses", [], list(poses))
-    return {"name": raw["name"], "file": w, "convention": raw["dh_convention"],
-            "gravity": vec(raw.get("gravity", [0.0, 0.0, -9.81]), 3, w + ": gravity"),
-            "joints": joints,
+    return {"gravity": vec(raw.get("gravity", [0.0, 0.0, -9.81]), 3, w + ": gravity"),
             "payload": body(raw["payload"], w + ": payload") if "payload" in raw else None,
             "tcp": vec(raw.get("tcp", [0.0, 0.0, 0.0]), 3, w + ": tcp"),
             "dc_bus": num(cab["dc_bus"], w + ": cabinet.dc_bus") if "dc_bus" in cab else None,
             "aux": num(cab.get("auxiliary_power", 0.0), w + ": cabinet.auxiliary_power"),
             "dc_link": dc_link,
             "supply_eta": num(cab.get("supply_efficiency", 1.0), w + ": cabinet.supply_efficiency"),
-            "poses": [(k, vec(v, len(joints), f"{w}: poses.{k}", angle=True)) for k, v in poses.items()]}
+            "poses": [(k, vec(v, n, f"{w}: poses.{k}", angle=True)) for k, v in poses.items()]}
+
+
+def load_urdf_yaml(path, raw, w):
+    """A robot YAML whose arm is a URDF (`urdf:` relative to the YAML, `tip:`), with drives and
+    friction per joint name."""
+    keys(raw, w, ["name", "urdf"], ["tip", "drives", "friction", "gravity", "cabinet", "payload", "tcp", "poses"])
+    urdf_path = os.path.normpath(os.path.join(os.path.dirname(path), raw["urdf"]))
+    robot = load_urdf(urdf_path, raw.get("tip"))
+    robot["name"], robot["file"] = raw["name"], w
+    by_name = {j["name"]: j for j in robot["joints"]}
+    for section in ("drives", "friction"):
+        for name in raw.get(section) or {}:
+            if name not in by_name:
+                raise SpecError(f"{w}: {section}.{name}: not a joint of the chain {sorted(by_name)}")
+    for name, d in (raw.get("drives") or {}).items():
+        by_name[name]["drive"] = load_drive(d, f"{w}: drives.{name}", by_name[name]["prismatic"])
+    for name, fr in (raw.get("friction") or {}).items():
+        fw = f"{w}: friction.{name}"
+        keys(fr, fw, [], ["coulomb", "viscous"])
+        by_name[name]["friction"] = {k: num(fr.get(k, 0.0), f"{fw}.{k}") for k in ("coulomb", "viscous")}
+    robot.update(robot_extras(raw, w, len(robot["joints"])))
+    return robot
 
 
 # ---------------------------------------------------------------- URDF ----------------------
@@ -323,6 +359,11 @@ def load_urdf(path, tip):
                        if lim is not None and kind != "continuous" and lim.get("lower") is not None else None,
                        "qd_max": float(lim.get("velocity")) if lim is not None and lim.get("velocity") else None})
     by_child = {j["child"]: j for j in joints}
+    if tip is None:
+        leaves = [name for name in links if all(j["parent"] != name for j in joints)]
+        if len(leaves) != 1:
+            raise SpecError(f"{w}: {len(leaves)} leaf links {sorted(leaves)}: give the tip")
+        tip = leaves[0]
     if tip not in links:
         raise SpecError(f"{w}: no link {tip!r}")
     chain, link = [], tip

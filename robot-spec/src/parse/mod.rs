@@ -194,8 +194,12 @@ pub struct RawInertia {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawDrive {
-    /// `gear_ratio`.
-    pub gear_ratio: Spanned<f64>,
+    /// `gear_ratio` (a revolute joint's drive).
+    #[serde(default)]
+    pub gear_ratio: Option<Spanned<f64>>,
+    /// `lead` (a prismatic joint's drive).
+    #[serde(default)]
+    pub lead: Option<Spanned<f64>>,
     /// `gear_efficiency`.
     #[serde(default)]
     pub gear_efficiency: Option<Spanned<f64>>,
@@ -587,6 +591,7 @@ mod tests {
                 &format::DRIVE,
                 vec![
                     ("gear_ratio", "1".into()),
+                    ("lead", "0.01".into()),
                     ("gear_efficiency", "1".into()),
                     ("gear_efficiency_backward", "1".into()),
                     ("motor", motor.into()),

@@ -297,9 +297,18 @@ pub static DRIVE: Table = Table {
             "gear_ratio",
             Number,
             "",
-            Yes,
+            If("the joint is revolute"),
             None,
             "motor revolutions per joint revolution (non-zero)",
+        ),
+        field(
+            "lead",
+            Number,
+            "m",
+            If("the joint is prismatic"),
+            None,
+            "the travel per motor revolution in m (non-zero; a ball screw's lead, a rack \
+             pinion's pitch circumference), any gearbox included",
         ),
         field(
             "gear_efficiency",
