@@ -96,3 +96,25 @@ fn a_ball_screw_lift_matches_the_closed_form_up_and_down() {
         );
     }
 }
+
+/// A calibrated file written by `identify` (`write_urdf_arm`) gives a prismatic joint's drive
+/// as a `lead`, so it reads back with the same ratio.
+#[test]
+fn a_written_urdf_arm_keeps_the_lead() {
+    use robot_energy::identify::yaml::{Notes, write_urdf_arm};
+    let robot = lift();
+    let text = write_urdf_arm(&robot, &Notes::default(), "lift.urdf").unwrap();
+    assert!(text.contains("lead: 0.01"), "{text}");
+    let dir = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/urdf"));
+    // The writer names the tip link of the URDF `identify` writes beside it; this one's is
+    // `carriage`.
+    let tip = format!("tip: \"{}\"", robot_energy::identify::urdf::TIP);
+    assert!(text.contains(&tip), "{text}");
+    let text = text.replace(&tip, "tip: carriage");
+    let back = robot_spec::load_str_in(&text, "written.yaml", dir).unwrap();
+    let (a, b) = (
+        back.joints[0].drive.unwrap().gear_ratio,
+        robot.joints[0].drive.unwrap().gear_ratio,
+    );
+    assert!((a - b).abs() <= 1e-15 * b, "{a} {b}");
+}

@@ -160,7 +160,7 @@ pub fn write(robot: &Robot, notes: &Notes) -> Result<String, String> {
             &p("friction.viscous"),
         );
         if let Some(d) = &j.drive {
-            drive(&mut o, 4, "drive", d, &p("drive"));
+            drive(&mut o, 4, "drive", d, &p("drive"), false);
         }
     }
     rest(&mut o, robot);
@@ -217,12 +217,16 @@ pub fn write_urdf_arm(robot: &Robot, notes: &Notes, urdf: &str) -> Result<String
         o.open(0, "drives");
         for (i, j) in robot.joints.iter().enumerate() {
             if let Some(d) = &j.drive {
+                let prismatic = j
+                    .frame
+                    .is_some_and(|f| f.kind == robot_spec::JointKind::Prismatic);
                 drive(
                     &mut o,
                     2,
                     &quoted(&j.name),
                     d,
                     &format!("joints[{i}].drive"),
+                    prismatic,
                 );
             }
         }
@@ -239,16 +243,22 @@ pub fn write_urdf_arm(robot: &Robot, notes: &Notes, urdf: &str) -> Result<String
 }
 
 /// `key:` and the drive `d` below it at `indent`; `at` is the note path of the drive
-/// (`joints[2].drive`).
-fn drive(o: &mut Out<'_>, i: usize, key: &str, d: &robot_spec::Drive, at: &str) {
+/// (`joints[2].drive`). A prismatic joint's drive is written with its `lead` (m per motor
+/// turn, `2 pi / gear_ratio`), as the format takes it.
+fn drive(o: &mut Out<'_>, i: usize, key: &str, d: &robot_spec::Drive, at: &str, prismatic: bool) {
     let p = |f: &str| format!("{at}{f}");
     o.open(i, key);
-    o.line(
-        i + 2,
-        "gear_ratio",
-        &number(d.gear_ratio),
-        &p(".gear_ratio"),
-    );
+    if prismatic {
+        let lead = std::f64::consts::TAU / d.gear_ratio;
+        o.line(i + 2, "lead", &number(lead), &p(".gear_ratio"));
+    } else {
+        o.line(
+            i + 2,
+            "gear_ratio",
+            &number(d.gear_ratio),
+            &p(".gear_ratio"),
+        );
+    }
     o.line(
         i + 2,
         "gear_efficiency",
