@@ -271,3 +271,21 @@ fn a_prismatic_arm_runs_on_the_numeric_model_and_ops_counts_its_closed_form() {
         text(&out.stdout)
     );
 }
+
+/// `inspect` on a robot YAML around a URDF prints the chain as for the bare URDF, and a
+/// prismatic joint's drive by its lead, its limits in m.
+#[test]
+fn inspect_of_a_yaml_around_a_urdf_prints_the_chain_and_leads() {
+    let out = run(&["inspect", "tests/robots/screw_arm.yaml"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let s = text(&out.stdout);
+    for want in [
+        "URDF chain: robot `prismatic_arm`, root link `base` (base frame) to tip link `tool` (last frame)",
+        "  3 | reach      | prismatic  | upper -> slider   | [0.36, 0.48, 0.8]",
+        "  tool | tool_mount | wrist | fixed",
+        "  1 | lift       | lead 0.01 m   |  0.9 |",
+        "  1 | lift       | 0 m         | 0.8 m       | 0.5 m/s        |",
+    ] {
+        assert!(s.contains(want), "missing {want:?} in\n{s}");
+    }
+}

@@ -105,6 +105,31 @@ impl Inertia {
             [self.xz, self.yz, self.zz],
         ]
     }
+
+    /// The entries in the order of [`Inertia::from`] (`[xx, yy, zz, xy, xz, yz]`).
+    pub fn to_array(&self) -> [f64; 6] {
+        [self.xx, self.yy, self.zz, self.xy, self.xz, self.yz]
+    }
+}
+
+/// From `[xx, yy, zz, xy, xz, yz]`, kg m^2 (the order of the description formats).
+///
+/// ```
+/// let i = robot_core::Inertia::from([0.1, 0.2, 0.3, 0.01, 0.02, 0.03]);
+/// assert_eq!((i.yy, i.xz), (0.2, 0.02));
+/// assert_eq!(i.to_array(), [0.1, 0.2, 0.3, 0.01, 0.02, 0.03]);
+/// ```
+impl From<[f64; 6]> for Inertia {
+    fn from(v: [f64; 6]) -> Inertia {
+        Inertia {
+            xx: v[0],
+            yy: v[1],
+            zz: v[2],
+            xy: v[3],
+            xz: v[4],
+            yz: v[5],
+        }
+    }
 }
 
 /// A rigid body fixed to the last joint's frame (the tool or the workpiece).

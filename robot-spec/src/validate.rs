@@ -248,14 +248,7 @@ impl Checker<'_> {
         if !ok {
             return None;
         }
-        let inertia = Inertia {
-            xx: v[0],
-            yy: v[1],
-            zz: v[2],
-            xy: v[3],
-            xz: v[4],
-            yz: v[5],
-        };
+        let inertia = Inertia::from(v);
         match inertia_problem(&inertia, mass) {
             Some((message, help)) => {
                 self.error(raw, path, message, Some(help));
@@ -380,11 +373,15 @@ impl Checker<'_> {
             if let Some(t) = &r.friction {
                 v.push(("friction", t.referenced));
             }
+            if let Some(t) = &r.qdd_max {
+                v.push(("qdd_max", t.referenced));
+            }
             v
         };
         for (field, at) in urdf_only(raw) {
-            let help = if field == "drives" || field == "friction" {
-                "with a DH table, give each joint's `drive` and `friction` in its entry of `joints`"
+            let help = if field == "drives" || field == "friction" || field == "qdd_max" {
+                "with a DH table, give each joint's `drive`, `friction` and `qdd_max` in its \
+                 entry of `joints`"
             } else {
                 "it picks the chain of a URDF: add `urdf: path`, or remove it"
             };
@@ -495,6 +492,21 @@ impl Checker<'_> {
                     .is_some_and(|f| f.kind == crate::model::JointKind::Prismatic);
                 if let Some(d) = self.drive(drive, &p, prismatic) {
                     joints[k].drive = Some(d);
+                }
+            }
+        }
+        if let Some(q) = &raw.qdd_max {
+            for (name, v) in &q.value.0 {
+                let p = format!("qdd_max.{}", clip(&name.value));
+                let k = index(self, name, &p);
+                let limit = self.positive(
+                    v,
+                    &p,
+                    "the joint acceleration limit is a magnitude in rad/s^2 (m/s^2 for a \
+                     prismatic joint)",
+                );
+                if let (Some(k), Some(x)) = (k, limit) {
+                    joints[k].limits.qdd_max = Some(x);
                 }
             }
         }

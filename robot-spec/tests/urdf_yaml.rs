@@ -292,3 +292,31 @@ fn a_dh_drive_is_revolute_and_refuses_lead() {
         "{e}"
     );
 }
+
+#[test]
+fn acceleration_limits_are_given_per_joint_name() {
+    let body = good().replace(
+        "friction:\n",
+        "qdd_max: {shoulder_pan_joint: 10, elbow_joint: 8}\nfriction:\n",
+    );
+    let yaml = scratch("qdd_max", &body);
+    let r = robot_spec::load(&yaml).unwrap();
+    let _ = std::fs::remove_dir_all(yaml.parent().unwrap());
+    assert_eq!(r.joints[0].limits.qdd_max, Some(10.0));
+    assert_eq!(r.joints[1].limits.qdd_max, None);
+    assert_eq!(r.joints[2].limits.qdd_max, Some(8.0));
+    let bad = good().replace(
+        "friction:\n",
+        "qdd_max: {shoulder_pan_joint: -1, elbw_joint: 8}\nfriction:\n",
+    );
+    let e = errors("qdd_max_bad", &bad).to_string();
+    assert!(
+        e.contains("error: qdd_max.shoulder_pan_joint: must be positive"),
+        "{e}"
+    );
+    assert!(
+        e.contains("error: qdd_max.elbw_joint: `elbw_joint` is not a joint of the chain"),
+        "{e}"
+    );
+    assert!(e.contains("did you mean `elbow_joint`?"), "{e}");
+}

@@ -56,8 +56,8 @@ pub fn report(arg: &RobotArg) -> String {
         vec_str(&r.gravity),
         vec_str(&r.tcp),
     ));
-    match &arg.urdf {
-        Some(chain) => urdf_chain(r, chain, &mut out),
+    match arg.urdf.clone().or_else(|| yaml_chain(arg)) {
+        Some(chain) => urdf_chain(r, &chain, &mut out),
         None if r.has_joint_frames() => frame_table(r, &mut out),
         None => dh_table(r, &mut out),
     }
@@ -109,6 +109,28 @@ fn dh_table(r: &Robot, out: &mut String) {
         &["#", "joint", a, alpha, "d [m]", "offset [deg]"],
         &rows,
     ));
+}
+
+/// The chain of a robot YAML that takes its arm from a URDF (`urdf:`, `tip:`, `off_chain:`),
+/// read again from the files: the validated robot keeps the joints, not the report.
+fn yaml_chain(arg: &RobotArg) -> Option<robot_spec::urdf::UrdfChain> {
+    if arg.shipped.is_some() {
+        return None;
+    }
+    let path = std::path::Path::new(&arg.source);
+    let text = std::fs::read_to_string(path).ok()?;
+    let raw = robot_spec::parse::parse_str(&text, &arg.source).ok()?;
+    let urdf = path.parent()?.join(&raw.urdf?.value);
+    let options = robot_spec::urdf::UrdfOptions {
+        tip: raw.tip.map(|t| t.value),
+        off_chain: match raw.off_chain.map(|o| o.value) {
+            Some(robot_spec::parse::RawOffChain::Merge) => robot_spec::urdf::OffChain::Merge,
+            _ => robot_spec::urdf::OffChain::Refuse,
+        },
+    };
+    robot_spec::urdf::load(&urdf, &options)
+        .ok()
+        .map(|u| u.chain)
 }
 
 /// The chain picked out of a URDF: root to tip, the movable joints, the merged links, and

@@ -269,12 +269,13 @@ def robot_extras(raw, w, n):
 def load_urdf_yaml(path, raw, w):
     """A robot YAML whose arm is a URDF (`urdf:` relative to the YAML, `tip:`), with drives and
     friction per joint name."""
-    keys(raw, w, ["name", "urdf"], ["tip", "drives", "friction", "gravity", "cabinet", "payload", "tcp", "poses"])
+    keys(raw, w, ["name", "urdf"],
+         ["tip", "drives", "friction", "qdd_max", "gravity", "cabinet", "payload", "tcp", "poses"])
     urdf_path = os.path.normpath(os.path.join(os.path.dirname(path), raw["urdf"]))
     robot = load_urdf(urdf_path, raw.get("tip"))
     robot["name"], robot["file"] = raw["name"], w
     by_name = {j["name"]: j for j in robot["joints"]}
-    for section in ("drives", "friction"):
+    for section in ("drives", "friction", "qdd_max"):
         for name in raw.get(section) or {}:
             if name not in by_name:
                 raise SpecError(f"{w}: {section}.{name}: not a joint of the chain {sorted(by_name)}")
@@ -284,6 +285,8 @@ def load_urdf_yaml(path, raw, w):
         fw = f"{w}: friction.{name}"
         keys(fr, fw, [], ["coulomb", "viscous"])
         by_name[name]["friction"] = {k: num(fr.get(k, 0.0), f"{fw}.{k}") for k in ("coulomb", "viscous")}
+    for name, v in (raw.get("qdd_max") or {}).items():
+        by_name[name]["qdd_max"] = num(v, f"{w}: qdd_max.{name}")
     robot.update(robot_extras(raw, w, len(robot["joints"])))
     return robot
 

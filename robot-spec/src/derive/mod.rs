@@ -615,15 +615,7 @@ pub fn derive(robot: &Robot) -> Dynamics {
         let frame = chain.body_frame[i];
         let l = &j.link;
         let com = frame.apply(l.com);
-        let i6 = [
-            l.inertia.xx,
-            l.inertia.yy,
-            l.inertia.zz,
-            l.inertia.xy,
-            l.inertia.xz,
-            l.inertia.yz,
-        ];
-        let i6 = i6.map(|x| a.constant(x));
+        let i6 = l.inertia.to_array().map(|x| a.constant(x));
         let ic = rotate_inertia(&mut a, &frame.rot, i6);
         let m = a.constant(l.mass);
         let c = const3(&mut a, com);

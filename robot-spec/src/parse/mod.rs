@@ -100,6 +100,9 @@ pub struct RawRobot {
     /// `friction`, joint name to friction (URDF arms).
     #[serde(default)]
     pub friction: Option<Spanned<RawMap<Spanned<RawFriction>>>>,
+    /// `qdd_max`, joint name to acceleration limit (URDF arms: a URDF has none).
+    #[serde(default)]
+    pub qdd_max: Option<Spanned<RawMap<Spanned<f64>>>>,
     /// `cabinet`.
     #[serde(default)]
     pub cabinet: Option<Spanned<RawCabinet>>,
@@ -550,6 +553,7 @@ mod tests {
                     ("off_chain", "merge".into()),
                     ("drives", "{}".into()),
                     ("friction", "{}".into()),
+                    ("qdd_max", "{}".into()),
                     ("cabinet", "{}".into()),
                     ("payload", "{mass: 1}".into()),
                     ("tcp", "[0, 0, 0]".into()),

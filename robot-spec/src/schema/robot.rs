@@ -111,6 +111,15 @@ pub static ROBOT: Table = Table {
             "for a URDF arm: a mapping from joint name to that joint's friction",
         ),
         field(
+            "qdd_max",
+            Kind::Other("a mapping from joint name to a number"),
+            "",
+            No,
+            None,
+            "for a URDF arm: a mapping from joint name to that joint's acceleration limit \
+             (rad/s^2, m/s^2 for a prismatic joint)",
+        ),
+        field(
             "cabinet",
             Map(&CABINET),
             "",

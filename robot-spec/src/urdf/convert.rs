@@ -158,14 +158,7 @@ fn link_body(c: &mut Converter<'_>, link: usize) -> Option<Body> {
         ok = false;
     }
     let v = i.inertia;
-    let inertia = Inertia {
-        xx: v[0],
-        yy: v[1],
-        zz: v[2],
-        xy: v[3],
-        xz: v[4],
-        yz: v[5],
-    };
+    let inertia = Inertia::from(v);
     if ok && let Some((message, help)) = inertia_problem(&inertia, Some(i.mass)) {
         let loc = i.inertia_loc.clone();
         c.error(&loc, message, Some(help.to_owned()));
