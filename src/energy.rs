@@ -354,6 +354,11 @@ impl<'m, M: RobotDynamics + ?Sized> EnergyEvaluator<'m, M> {
         Ok(EnergyEvaluator { model, cfg, ws })
     }
 
+    /// The model it evaluates.
+    pub fn model(&self) -> &'m M {
+        self.model
+    }
+
     /// The options in use.
     pub fn options(&self) -> &EnergyOptions {
         &self.cfg.opts

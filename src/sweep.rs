@@ -482,6 +482,81 @@ impl<'m, M: RobotDynamics + ?Sized> Sweeper<'m, M> {
     }
 }
 
+impl<'m, M: RobotDynamics + Sync + ?Sized> Sweeper<'m, M> {
+    /// [`Self::sweep`] spread over `threads` threads (the calling one included), each with its
+    /// own evaluator of the same model and options: the same points, bit for bit, in the
+    /// same order, and on a failure the error of the first failing duration, as the
+    /// sequential sweep gives. The threads take the next duration as they finish one, so
+    /// slow and fast points balance. `progress` is called on the calling thread with the
+    /// number of points done so far.
+    pub fn sweep_parallel(
+        &mut self,
+        durations: &[f64],
+        threads: usize,
+        mut progress: impl FnMut(usize),
+    ) -> Result<Vec<SweepPoint>, EnergyError> {
+        use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+        let threads = threads.clamp(1, durations.len().max(1));
+        if threads == 1 {
+            let mut out = Vec::with_capacity(durations.len());
+            for (k, &d) in durations.iter().enumerate() {
+                out.push(self.point(d)?);
+                progress(k + 1);
+            }
+            return Ok(out);
+        }
+        let next = AtomicUsize::new(0);
+        let done = AtomicUsize::new(0);
+        let failed = AtomicBool::new(false);
+        let (model, opts) = (self.eval.model(), *self.eval.options());
+        let (limits, motion) = (&self.limits, &self.motion);
+        // Each worker's points with their indices; merged in order below.
+        let work = |eval: &mut EnergyEvaluator<'_, M>, tick: &mut dyn FnMut(usize)| {
+            let mut got = Vec::new();
+            while !failed.load(Ordering::Relaxed) {
+                let k = next.fetch_add(1, Ordering::Relaxed);
+                let Some(&d) = durations.get(k) else { break };
+                let r = point_of(eval, limits, motion, d);
+                if r.is_err() {
+                    failed.store(true, Ordering::Relaxed);
+                }
+                got.push((k, r));
+                tick(done.fetch_add(1, Ordering::Relaxed) + 1);
+            }
+            got
+        };
+        let mut all = std::thread::scope(|scope| {
+            let workers: Vec<_> = (1..threads)
+                .map(|_| {
+                    scope.spawn(|| match EnergyEvaluator::new(model, opts) {
+                        Ok(mut eval) => Ok(work(&mut eval, &mut |_| {})),
+                        Err(e) => Err(e),
+                    })
+                })
+                .collect();
+            let mut mine = work(&mut self.eval, &mut progress);
+            for w in workers {
+                // A worker's panic is the evaluator's bug: pass it on as it is.
+                match w.join() {
+                    Ok(Ok(got)) => mine.extend(got),
+                    Ok(Err(e)) => return Err(e),
+                    Err(panic) => std::panic::resume_unwind(panic),
+                }
+                progress(done.load(Ordering::Relaxed));
+            }
+            Ok(mine)
+        })?;
+        all.sort_unstable_by_key(|(k, _)| *k);
+        // The points before the first failure are all there (every index below a taken one
+        // was taken and finished); return that failure, as the sequential sweep would.
+        let mut out = Vec::with_capacity(durations.len());
+        for (_, r) in all {
+            out.push(r?);
+        }
+        Ok(out)
+    }
+}
+
 fn point_of<M: RobotDynamics + ?Sized>(
     eval: &mut EnergyEvaluator<'_, M>,
     limits: &[JointLimits],

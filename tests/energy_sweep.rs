@@ -143,3 +143,42 @@ fn bad_arguments_are_errors_not_panics() {
         Ok(_) | Err(OptimizeError::Infeasible(_))
     ));
 }
+
+#[test]
+fn a_parallel_sweep_gives_the_sequential_points_bit_for_bit() {
+    // The shipped KR 5 arc with every loss of its file: kinks, splits, infeasible points.
+    let kr5 = robot_generated::find("kr5_arc").unwrap();
+    let robot = robot_spec::load_str(kr5.yaml, kr5.file).unwrap();
+    let (start, goal) = (
+        &robot.pose("start").unwrap().q,
+        &robot.pose("goal").unwrap().q,
+    );
+    let motion = Motion::ptp(start, goal, Profile::trapezoid(0.25));
+    let durations: Vec<f64> = (0..61).map(|k| 0.4 + 0.05 * k as f64).collect();
+    let mut s = Sweeper::new(kr5.model, motion, EnergyOptions::default()).unwrap();
+    let sequential = s.sweep(&durations).unwrap();
+    assert!(sequential.iter().any(|p| !p.feasible) && sequential.iter().any(|p| p.feasible));
+    for threads in [1, 2, 3, 8] {
+        let mut seen = Vec::new();
+        let parallel = s
+            .sweep_parallel(&durations, threads, |k| seen.push(k))
+            .unwrap();
+        assert_eq!(
+            format!("{parallel:?}"),
+            format!("{sequential:?}"),
+            "{threads} threads"
+        );
+        assert_eq!(
+            seen.last(),
+            Some(&durations.len()),
+            "{threads} threads: {seen:?}"
+        );
+    }
+    // A bad duration: the error of the first bad one, as the sequential sweep gives.
+    let bad = [1.5, 2.0, -1.0, 1.0, f64::NAN, 3.0];
+    let want = s.sweep(&bad).unwrap_err();
+    for threads in [2, 4] {
+        let got = s.sweep_parallel(&bad, threads, |_| {}).unwrap_err();
+        assert_eq!(got.to_string(), want.to_string(), "{threads} threads");
+    }
+}

@@ -30,8 +30,8 @@ impl Model {
         }
     }
 
-    /// The model as a trait object.
-    pub fn get(&self) -> &dyn RobotDynamics {
+    /// The model as a trait object (shared between the threads of a parallel sweep).
+    pub fn get(&self) -> &(dyn RobotDynamics + Sync) {
         match self {
             Model::Generated(m) => *m,
             Model::Numeric(m) => m.as_ref(),

@@ -13,7 +13,7 @@ use super::motion_arg::{Model, MotionArgs};
 use super::robot_arg;
 
 /// A sweeper borrowing a session's model.
-pub type SessionSweeper<'a> = Sweeper<'a, dyn RobotDynamics + 'a>;
+pub type SessionSweeper<'a> = Sweeper<'a, dyn RobotDynamics + Sync + 'a>;
 
 /// A resolved robot's model, a motion on it and the energy options.
 pub struct Session {
@@ -53,7 +53,7 @@ impl Session {
     }
 
     /// The model as a trait object.
-    pub fn model(&self) -> &dyn RobotDynamics {
+    pub fn model(&self) -> &(dyn RobotDynamics + Sync) {
         self.model.get()
     }
 

@@ -99,6 +99,10 @@ pub struct Args {
     /// Most durations one sweep evaluates (a guard against a mistyped list).
     #[arg(long, value_name = "N", default_value_t = robot_energy::caps::MAX_SWEEP_POINTS)]
     pub max_points: usize,
+    /// Threads for the swept points (algebraic method) [default: the machine's cores]; the
+    /// points are the same for any number.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub threads: Option<u16>,
 }
 
 fn input(m: String) -> CliError {
@@ -317,10 +321,13 @@ pub fn compute(
     let mut points = Vec::with_capacity(durations.len());
     match args.method {
         Method::Algebraic => {
-            for (k, &d) in durations.iter().enumerate() {
-                points.push(sweeper.point(d).map_err(|e| input(e.to_string()))?);
-                progress.update(k as u64 + 1);
-            }
+            let threads = args.threads.map_or_else(
+                || std::thread::available_parallelism().map_or(1, |n| n.get()),
+                usize::from,
+            );
+            points = sweeper
+                .sweep_parallel(&durations, threads, |k| progress.update(k as u64))
+                .map_err(|e| input(e.to_string()))?;
         }
         Method::Simulate => {
             let config = args.sim.config(&session.opts)?;
