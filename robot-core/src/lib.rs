@@ -405,6 +405,54 @@ pub trait RobotDynamics {
     /// Linear velocity of the tool centre point in base coordinates, m/s.
     fn tcp_velocity(&self, q: &[f64], qd: &[f64], v: &mut [f64; 3]) -> Result<(), DimensionError>;
 
+    /// [`Self::inverse_dynamics`] and [`Self::tcp_velocity`] at one state, as the energy
+    /// evaluator needs them at every quadrature node. Generated models override it with one
+    /// function that computes the shared trigonometry and kinematics once.
+    fn inverse_dynamics_and_tcp_velocity(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &Payload,
+        tau: &mut [f64],
+        v: &mut [f64; 3],
+    ) -> Result<(), DimensionError> {
+        self.inverse_dynamics(q, qd, qdd, payload, tau)?;
+        self.tcp_velocity(q, qd, v)
+    }
+    /// [`Self::mass_matrix`] and [`Self::inverse_dynamics`] at one state: with `qdd = 0`,
+    /// the inertia matrix and the bias `C qd + g` that forward dynamics solves with. Generated
+    /// models override it with one function sharing their common terms.
+    fn mass_matrix_and_inverse_dynamics(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &Payload,
+        b: &mut [f64],
+        tau: &mut [f64],
+    ) -> Result<(), DimensionError> {
+        self.mass_matrix(q, payload, b)?;
+        self.inverse_dynamics(q, qd, qdd, payload, tau)
+    }
+    /// [`Self::mass_matrix`], [`Self::coriolis_matrix`] and [`Self::gravity`] at one state.
+    /// One call for the caller; generated models do not fuse it (a second copy of the
+    /// Coriolis matrix, the largest generated function, would cost more compile time than
+    /// the trigonometry it shares saves at run time).
+    fn mass_coriolis_gravity(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        payload: &Payload,
+        b: &mut [f64],
+        c: &mut [f64],
+        g: &mut [f64],
+    ) -> Result<(), DimensionError> {
+        self.mass_matrix(q, payload, b)?;
+        self.coriolis_matrix(q, qd, payload, c)?;
+        self.gravity(q, payload, g)
+    }
+
     /// The PMSM update of drive `i` (MODEL.md Eqs. 10-12): current derivatives and
     /// electromagnetic torque for the given currents, phase voltages and rotor speed `w_m`
     /// (rad/s, mechanical). `None` when joint `i` has no drive. Generated models override this

@@ -20,6 +20,8 @@ pub(crate) enum Function {
     ForwardKinematics,
     TcpPosition,
     TcpVelocity,
+    InverseDynamicsAndTcpVelocity,
+    MassMatrixAndInverseDynamics,
     PmsmDerivatives,
     PmsmVoltages,
 }
@@ -147,6 +149,26 @@ pub(crate) fn signatures(ctx: &Ctx, generic: bool) -> Vec<Method> {
             &quote!([0.0; 3]),
         ),
         m(
+            Function::InverseDynamicsAndTcpVelocity,
+            quote!(
+                /// [`Self::inverse_dynamics`] and [`Self::tcp_velocity`] in one function: the
+                /// trigonometry and the kinematics they share computed once.
+                #[inline]
+                pub fn inverse_dynamics_and_tcp_velocity #g (&self, q: &[f64; #nn], qd: &[f64; #nn], qdd: &[f64; #nn], payload: &#core::Payload) -> ([f64; #nn], [f64; 3])
+            ),
+            &quote!(([0.0; #nn], [0.0; 3])),
+        ),
+        m(
+            Function::MassMatrixAndInverseDynamics,
+            quote!(
+                /// [`Self::mass_matrix`] and [`Self::inverse_dynamics`] in one function (with
+                /// `qdd = 0`, the inertia matrix and the bias `C qd + g` of forward dynamics).
+                #[inline]
+                pub fn mass_matrix_and_inverse_dynamics #g (&self, q: &[f64; #nn], qd: &[f64; #nn], qdd: &[f64; #nn], payload: &#core::Payload) -> ([[f64; #nn]; #nn], [f64; #nn])
+            ),
+            &quote!((#square, #vector)),
+        ),
+        m(
             Function::PmsmDerivatives,
             quote!(
                 /// PMSM update of drive `joint` (paper Eqs. 10-12) with its constants folded:
@@ -210,6 +232,19 @@ fn body(ctx: &Ctx, dy: &Dynamics, which: Function) -> TokenStream {
         Function::ForwardKinematics => straight(&dy.forward_kinematics, Some((4, 4))),
         Function::TcpPosition => straight(&dy.tcp_position, None),
         Function::TcpVelocity => straight(&dy.tcp_velocity, None),
+        Function::InverseDynamicsAndTcpVelocity => fused(
+            dy,
+            core,
+            &[(&dy.inverse_dynamics, None), (&dy.tcp_velocity, None)],
+        ),
+        Function::MassMatrixAndInverseDynamics => fused(
+            dy,
+            core,
+            &[
+                (&dy.mass_matrix, Some((n, n))),
+                (&dy.inverse_dynamics, None),
+            ],
+        ),
         Function::PmsmDerivatives => pmsm_match(
             ctx,
             dy,
@@ -229,6 +264,31 @@ fn body(ctx: &Ctx, dy: &Dynamics, which: Function) -> TokenStream {
             },
         ),
     }
+}
+
+/// One function returning the tuple of several outputs (each a vector, or a matrix of the
+/// given shape) from one set of temporaries, so that what they share is computed once.
+fn fused(
+    dy: &Dynamics,
+    core: &TokenStream,
+    parts: &[(&[robot_spec::sym::Id], Option<(usize, usize)>)],
+) -> TokenStream {
+    let all: Vec<robot_spec::sym::Id> = parts
+        .iter()
+        .flat_map(|(ids, _)| ids.iter().copied())
+        .collect();
+    let (lets, out) = function(dy, &all, core);
+    let mut rest = &out[..];
+    let values = parts.iter().map(|(ids, shape)| {
+        let (mine, tail) = rest.split_at(ids.len());
+        rest = tail;
+        match shape {
+            Some((rows, cols)) => matrix(mine, *rows, *cols),
+            None => quote!([#(#mine),*]),
+        }
+    });
+    let values: Vec<TokenStream> = values.collect();
+    quote!(#lets (#(#values),*))
 }
 
 /// `match joint { 0 => { lets; Some(value) } ... _ => None }` over the joints with a drive.

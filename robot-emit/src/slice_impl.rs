@@ -118,6 +118,33 @@ pub(crate) fn tokens(ctx: &Ctx) -> TokenStream {
                 *v = #ty::tcp_velocity(self, q, qd);
                 ::core::result::Result::Ok(())
             }
+            fn inverse_dynamics_and_tcp_velocity(&self, q: &[f64], qd: &[f64], qdd: &[f64], payload: &#core::Payload, tau: &mut [f64], v: &mut [f64; 3]) -> ::core::result::Result<(), #core::DimensionError> {
+                #cq
+                #cqd
+                #cqdd
+                #ct
+                let (t, w) = #ty::inverse_dynamics_and_tcp_velocity(self, q, qd, qdd, payload);
+                for (dst, src) in tau.iter_mut().zip(t.iter()) {
+                    *dst = *src;
+                }
+                *v = w;
+                ::core::result::Result::Ok(())
+            }
+            fn mass_matrix_and_inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64], payload: &#core::Payload, b: &mut [f64], tau: &mut [f64]) -> ::core::result::Result<(), #core::DimensionError> {
+                #cq
+                #cqd
+                #cqdd
+                #cb
+                #ct
+                let (m, t) = #ty::mass_matrix_and_inverse_dynamics(self, q, qd, qdd, payload);
+                for (dst, src) in b.iter_mut().zip(m.iter().flatten()) {
+                    *dst = *src;
+                }
+                for (dst, src) in tau.iter_mut().zip(t.iter()) {
+                    *dst = *src;
+                }
+                ::core::result::Result::Ok(())
+            }
             fn pmsm_derivatives(&self, i: usize, state: #core::PmsmState, u_d: f64, u_q: f64, w_m: f64) -> ::core::option::Option<#core::PmsmDerivatives> {
                 #ty::pmsm_derivatives(self, i, state, u_d, u_q, w_m)
             }

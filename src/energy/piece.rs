@@ -318,7 +318,8 @@ impl Workspace {
         })
     }
 
-    /// The arm's inverse dynamics (and the TCP speed) at the rule's nodes on `[a, b]`.
+    /// The arm's inverse dynamics (and the TCP speed, from the same fused call) at the rule's
+    /// nodes on `[a, b]`.
     fn node_dynamics<M: RobotDynamics + ?Sized>(
         &mut self,
         cfg: &Config,
@@ -332,7 +333,26 @@ impl Workspace {
         for k in 0..m {
             let t = cfg.gl.map(a, b, k);
             traj.eval_piece(p, t, &mut self.q, &mut self.qd, &mut self.qdd);
-            model.inverse_dynamics(&self.q, &self.qd, &self.qdd, &cfg.payload, &mut self.tau)?;
+            let mut v = [0.0; 3];
+            if cfg.opts.tcp_speed {
+                model.inverse_dynamics_and_tcp_velocity(
+                    &self.q,
+                    &self.qd,
+                    &self.qdd,
+                    &cfg.payload,
+                    &mut self.tau,
+                    &mut v,
+                )?;
+                self.node_speed[k] = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            } else {
+                model.inverse_dynamics(
+                    &self.q,
+                    &self.qd,
+                    &self.qdd,
+                    &cfg.payload,
+                    &mut self.tau,
+                )?;
+            }
             self.evaluations += 1;
             for (j, &v) in self.tau.iter().enumerate() {
                 if !v.is_finite() {
@@ -342,11 +362,6 @@ impl Workspace {
                     )));
                 }
                 self.node_tau[j * m + k] = v;
-            }
-            if cfg.opts.tcp_speed {
-                let mut v = [0.0; 3];
-                model.tcp_velocity(&self.q, &self.qd, &mut v)?;
-                self.node_speed[k] = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
             }
         }
         Ok(())

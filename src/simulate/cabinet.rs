@@ -86,6 +86,41 @@ impl<M: RobotDynamics + ?Sized> RobotDynamics for WithCabinet<'_, M> {
     ) -> Result<(), DimensionError> {
         self.model.inverse_dynamics(q, qd, qdd, payload, tau)
     }
+    fn inverse_dynamics_and_tcp_velocity(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &Payload,
+        tau: &mut [f64],
+        v: &mut [f64; 3],
+    ) -> Result<(), DimensionError> {
+        self.model
+            .inverse_dynamics_and_tcp_velocity(q, qd, qdd, payload, tau, v)
+    }
+    fn mass_matrix_and_inverse_dynamics(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &Payload,
+        b: &mut [f64],
+        tau: &mut [f64],
+    ) -> Result<(), DimensionError> {
+        self.model
+            .mass_matrix_and_inverse_dynamics(q, qd, qdd, payload, b, tau)
+    }
+    fn mass_coriolis_gravity(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        payload: &Payload,
+        b: &mut [f64],
+        c: &mut [f64],
+        g: &mut [f64],
+    ) -> Result<(), DimensionError> {
+        self.model.mass_coriolis_gravity(q, qd, payload, b, c, g)
+    }
     fn forward_kinematics(&self, q: &[f64], t: &mut [[f64; 4]; 4]) -> Result<(), DimensionError> {
         self.model.forward_kinematics(q, t)
     }

@@ -307,12 +307,19 @@ pub fn forward_dynamics<M: RobotDynamics + ?Sized>(
     robot_core::check_len("qd", qd.len(), n)?;
     robot_core::check_len("tau_e", tau_e.len(), n)?;
     robot_core::check_len("qdd", qdd.len(), n)?;
-    model.mass_matrix(q, payload, &mut ws.b[..n * n])?;
     // The rigid-body bias C qd + g, shared by every gear-mode attempt, is the inverse dynamics
-    // at zero acceleration: one recursive pass instead of the n x n Coriolis matrix.
+    // at zero acceleration: one recursive pass instead of the n x n Coriolis matrix, fused
+    // with the inertia matrix so that their common terms are computed once.
     let zero = [0.0; MAX_DOF];
     let mut bias = [0.0; MAX_DOF];
-    model.inverse_dynamics(q, qd, &zero[..n], payload, &mut bias[..n])?;
+    model.mass_matrix_and_inverse_dynamics(
+        q,
+        qd,
+        &zero[..n],
+        payload,
+        &mut ws.b[..n * n],
+        &mut bias[..n],
+    )?;
     let mut tau_m = [0.0; MAX_DOF];
     for i in 0..n {
         let w_m = drives.gear_ratio[i] * qd[i];

@@ -1973,6 +1973,822 @@ impl Kr5Arc {
                         + (c4 * x11 - (s1 * s2 - c1 * c2) * x9)),
         ]
     }
+    /// [`Self::inverse_dynamics`] and [`Self::tcp_velocity`] in one function: the
+    /// trigonometry and the kinematics they share computed once.
+    #[inline]
+    pub fn inverse_dynamics_and_tcp_velocity(
+        &self,
+        q: &[f64; 6],
+        qd: &[f64; 6],
+        qdd: &[f64; 6],
+        payload: &::robot_core::Payload,
+    ) -> ([f64; 6], [f64; 3]) {
+        let (s0, c0) = ::robot_core::__private::sin_cos(q[0]);
+        let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
+        let (s2, c2) = ::robot_core::__private::sin_cos(q[2] - 1.5707963267948966f64);
+        let (s3, c3) = ::robot_core::__private::sin_cos(q[3]);
+        let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
+        let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
+        let x1 = -0.115f64 - payload.com[2];
+        let x2 = payload.mass * payload.com[0];
+        let x3 = payload.mass * payload.com[1];
+        let x4 = payload.com[0] * payload.com[0];
+        let x5 = payload.com[1] * payload.com[1];
+        let x6 = x1 * x1;
+        let x7 = payload.mass * (payload.com[0] * payload.com[1]) - payload.inertia.xy;
+        let x8 = payload.inertia.xz + payload.mass * (payload.com[0] * x1);
+        let x9 = payload.inertia.yz + payload.mass * (payload.com[1] * x1);
+        let x10 = 0.014012f64 + payload.mass;
+        let x11 = payload.mass * x1 - 0.001567725614f64;
+        let x12 = 0.000177985196459583f64
+            + (payload.inertia.xx + payload.mass * (x5 + x6));
+        let x13 = 0.000177740696459583f64
+            + (payload.inertia.yy + payload.mass * (x4 + x6));
+        let x14 = 0.0000048285f64 + (payload.inertia.zz + payload.mass * (x4 + x5));
+        let x15 = qd[0] * qd[0];
+        /// joint 1 (a2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let acc1_x = -0.18f64 * (c1 * x15) - 9.81f64 * s1;
+        let acc1_y = 0.18f64 * (s1 * x15) - 9.81f64 * c1;
+        let x16 = s1 * qd[0];
+        let x17 = c1 * qd[0];
+        let x18 = qd[1] * x16;
+        let x19 = s1 * qdd[0] + qd[1] * x17;
+        let dw1_y = x18 - c1 * qdd[0];
+        let x20 = 0.012443686001792001f64 * x17 + 0.6194816715071999f64 * qd[1]
+            - 0.5340742157125593f64 * x16;
+        let x21 = 0.012443686001792001f64 * x16
+            + (0.0056419187461760004f64 * qd[1] - 3.2075573543840004f64 * x17);
+        let x22 = 2.7301005984933595f64 * qd[1] - 0.0056419187461760004f64 * x17
+            - 0.6194816715071999f64 * x16;
+        let x23 = acc1_x + (-0.6f64 * (x17 * x17) - 0.6f64 * (qd[1] * qd[1]));
+        let x24 = 0.6f64 * (x16 * x17) + (acc1_y + 0.6f64 * qdd[1]);
+        /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let acc2_z = 0.18f64 * qdd[0] - 0.6f64 * dw1_y - 0.6f64 * x18;
+        let acc2_x = c2 * x23 + s2 * x24;
+        let acc2_y = c2 * x24 - s2 * x23;
+        let x25 = c2 * x16 + s2 * x17;
+        let w2_y = s2 * x16 - c2 * x17;
+        let w2_z = qd[1] + qd[2];
+        let dw2_x = s2 * dw1_y - c2 * x19 + qd[2] * w2_y;
+        let dw2_y = s2 * x19 + c2 * dw1_y + qd[2] * x25;
+        let dw2_z = qdd[1] + qdd[2];
+        let x26 = -0.386858376f64 * w2_y - 0.855965016f64 * w2_z;
+        let x27 = 2.2006711259999996f64 * w2_z - 0.386858376f64 * x25;
+        let x28 = -0.855965016f64 * x25 - 2.2006711259999996f64 * w2_y;
+        let x29 = 0.007860955443015991f64 * w2_z - 0.09906021015925599f64 * w2_y
+            - 0.758239991474112f64 * x25;
+        let x30 = 0.09906021015925599f64 * x25
+            + (0.37166328297978196f64 * w2_y - 0.0006359167797440023f64 * w2_z);
+        let x31 = 0.9461208518258619f64 * w2_z - 0.0006359167797440023f64 * w2_y
+            - 0.007860955443015991f64 * x25;
+        let x32 = acc2_x + (-0.12f64 * (w2_y * w2_y) - 0.12f64 * (w2_z * w2_z));
+        let x33 = acc2_y + 0.12f64 * dw2_z - 0.12f64 * (x25 * w2_y);
+        let x34 = acc2_z - 0.12f64 * dw2_y - 0.12f64 * (x25 * w2_z);
+        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let acc3_x = c3 * x32 + s3 * x34;
+        let acc3_y = c3 * x34 - s3 * x32;
+        let w3_x = s3 * w2_z - c3 * x25;
+        let w3_y = s3 * x25 + c3 * w2_z;
+        let w3_z = qd[3] - w2_y;
+        let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
+        let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
+        let dw3_z = qdd[3] - dw2_y;
+        let x35 = 0.03398247929999999f64 * w3_z - 2.564159416f64 * w3_y;
+        let x36 = 0.0001898168426f64 * w3_z + 2.564159416f64 * w3_x;
+        let x37 = -0.03398247929999999f64 * w3_x - 0.0001898168426f64 * w3_y;
+        let x38 = 1.266352528203376f64 * w3_x
+            + (0.00009588066322538399f64 * w3_z - 0.0000020577524631893f64 * w3_y);
+        let x39 = 1.2620257826257846f64 * w3_y - 0.019056105429412f64 * w3_z
+            - 0.0000020577524631893f64 * w3_x;
+        let x40 = 0.00009588066322538399f64 * w3_x
+            + (0.012282758978281077f64 * w3_z - 0.019056105429412f64 * w3_y);
+        let x41 = acc3_x - 0.62f64 * dw3_y - 0.62f64 * (w3_x * w3_z);
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let acc4_z = acc3_y + 0.62f64 * dw3_x - 0.62f64 * (w3_y * w3_z);
+        let x42 = 0.62f64 * (w3_x * w3_x) + 0.62f64 * (w3_y * w3_y) - x33;
+        let acc4_x = c4 * x41 - s4 * x42;
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let acc5_z = s4 * x41 + c4 * x42;
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let w4_x = c4 * w3_x - s4 * w3_z;
+        let x43 = s4 * w3_x + c4 * w3_z;
+        let w4_z = qd[4] + w3_y;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x43;
+        let x44 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_z = qdd[4] + dw3_y;
+        let x45 = -0.0142356164f64 * x43 - 0.048129465f64 * w4_z;
+        let x46 = -0.00019689995f64 * w4_z - 0.0142356164f64 * w4_x;
+        let x47 = 0.048129465f64 * w4_x - 0.00019689995f64 * x43;
+        let x48 = 0.00487908954469512f64 * w4_x
+            + (0.00000154480903596f64 * w4_z - 0.0000004813353634999997f64 * x43);
+        let x49 = 0.0000004813353634999997f64 * w4_x
+            + (-0.0014577385201484249f64 * x43 - 0.00010848172477200002f64 * w4_z);
+        let x50 = 0.00000154480903596f64 * w4_x
+            + (0.00010848172477200002f64 * x43 + 0.004675303754353304f64 * w4_z);
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let acc5_x = c5 * acc4_x + s5 * acc4_z;
+        let acc5_y = c5 * acc4_z - s5 * acc4_x;
+        let w5_x = c5 * w4_x + s5 * w4_z;
+        let w5_y = c5 * w4_z - s5 * w4_x;
+        let w5_z = qd[5] + x43;
+        let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
+        let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
+        let dw5_z = qdd[5] + x44;
+        let x51 = x11 * w5_y + x3 * w5_z;
+        let x52 = x2 * w5_z - x11 * w5_x;
+        let x53 = x3 * w5_x + x2 * w5_y;
+        let fi5_x = x10 * acc5_x + (x11 * dw5_y + x3 * dw5_z)
+            - (w5_y * x53 + w5_z * x52);
+        let fi5_y = w5_z * x51 + w5_x * x53
+            + (x10 * acc5_y + (x2 * dw5_z - x11 * dw5_x));
+        let x54 = x12 * w5_x + (x7 * w5_y - x8 * w5_z);
+        let x55 = x7 * w5_x + (x13 * w5_y + x9 * w5_z);
+        let x56 = x9 * w5_y + x14 * w5_z - x8 * w5_x;
+        let ni5_x = x12 * dw5_x + (x7 * dw5_y - x8 * dw5_z) + (w5_y * x56 - w5_z * x55)
+            - (x3 * acc5_z + x11 * acc5_y);
+        let ni5_y = x11 * acc5_x - x2 * acc5_z
+            + (x7 * dw5_x + (x13 * dw5_y + x9 * dw5_z) + (w5_z * x54 - w5_x * x56));
+        let ni5_z = x2 * acc5_y + x3 * acc5_x
+            + (x9 * dw5_y + x14 * dw5_z - x8 * dw5_x + (w5_x * x55 - w5_y * x54));
+        /// joint 4 (a5), inward: force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        let f4_x = 1.4705f64 * acc4_x + (-0.0142356164f64 * x44 - 0.048129465f64 * dw4_z)
+            - (x43 * x47 + w4_z * x46) + (c5 * fi5_x - s5 * fi5_y);
+        let f4_y = w4_z * x45 - w4_x * x47
+            + (-0.00019689995f64 * dw4_z - 0.0142356164f64 * dw4_x - 1.4705f64 * acc5_z)
+            - (w5_x * x52 - w5_y * x51 + (x10 * acc5_z - (x3 * dw5_x + x2 * dw5_y)));
+        let f4_z = w4_x * x46 + x43 * x45
+            + (1.4705f64 * acc4_z + (0.048129465f64 * dw4_x - 0.00019689995f64 * x44))
+            + (s5 * fi5_x + c5 * fi5_y);
+        let n4_x = 0.048129465f64 * acc4_z + 0.0142356164f64 * acc5_z
+            + (0.00487908954469512f64 * dw4_x
+                + (0.00000154480903596f64 * dw4_z - 0.0000004813353634999997f64 * x44)
+                - (x43 * x50 + w4_z * x49)) + (c5 * ni5_x - s5 * ni5_y);
+        let n4_y = 0.0142356164f64 * acc4_x + 0.00019689995f64 * acc4_z
+            + (0.0000004813353634999997f64 * dw4_x
+                + (-0.0014577385201484249f64 * x44 - 0.00010848172477200002f64 * dw4_z)
+                + (w4_z * x48 - w4_x * x50)) - ni5_z;
+        let n4_z = 0.00019689995f64 * acc5_z - 0.048129465f64 * acc4_x
+            + (0.00000154480903596f64 * dw4_x
+                + (0.00010848172477200002f64 * x44 + 0.004675303754353304f64 * dw4_z)
+                + (w4_x * x49 + x43 * x48)) + (s5 * ni5_x + c5 * ni5_y);
+        let x57 = c4 * f4_x - s4 * f4_y;
+        /// joint 3 (a4), inward: force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
+        let f3_x = w3_y * x37 - w3_z * x36
+            + (5.3774f64 * acc3_x
+                + (0.03398247929999999f64 * dw3_z - 2.564159416f64 * dw3_y)) + x57;
+        let f3_y = w3_z * x35 - w3_x * x37
+            + (5.3774f64 * acc3_y
+                + (0.0001898168426f64 * dw3_z + 2.564159416f64 * dw3_x)) + f4_z;
+        let f3_z = w3_x * x36 - w3_y * x35
+            + (-0.03398247929999999f64 * dw3_x - 0.0001898168426f64 * dw3_y
+                - 5.3774f64 * x33) - (s4 * f4_x + c4 * f4_y);
+        let n3_z = 0.0001898168426f64 * acc3_y + 0.03398247929999999f64 * acc3_x
+            + (0.00009588066322538399f64 * dw3_x
+                + (0.012282758978281077f64 * dw3_z - 0.019056105429412f64 * dw3_y)
+                + (w3_x * x39 - w3_y * x38)) - (s4 * n4_x + c4 * n4_y);
+        let n3_x = 0.62f64 * f4_z
+            + (0.03398247929999999f64 * x33 + 2.564159416f64 * acc3_y
+                + (1.266352528203376f64 * dw3_x
+                    + (0.00009588066322538399f64 * dw3_z
+                        - 0.0000020577524631893f64 * dw3_y) + (w3_y * x40 - w3_z * x39))
+                + (c4 * n4_x - s4 * n4_y));
+        let n3_y = 0.0001898168426f64 * x33 - 2.564159416f64 * acc3_x
+            + (1.2620257826257846f64 * dw3_y - 0.019056105429412f64 * dw3_z
+                - 0.0000020577524631893f64 * dw3_x + (w3_z * x38 - w3_x * x40)) + n4_z
+            - 0.62f64 * x57;
+        let x58 = s3 * f3_x + c3 * f3_y;
+        /// joint 2 (a3), inward: force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
+        let f2_z = 22.086f64 * acc2_z
+            + (0.855965016f64 * dw2_x - 2.2006711259999996f64 * dw2_y)
+            - (x25 * x27 + w2_y * x26) + x58;
+        let n2_x = 0.855965016f64 * acc2_z + 0.386858376f64 * acc2_y
+            + (0.758239991474112f64 * dw2_x
+                + (0.007860955443015991f64 * dw2_z - 0.09906021015925599f64 * dw2_y)
+                + (w2_y * x31 - w2_z * x30)) + (c3 * n3_x - s3 * n3_y);
+        let n2_y = -0.386858376f64 * acc2_x - 2.2006711259999996f64 * acc2_z
+            + (0.37166328297978196f64 * dw2_y - 0.0006359167797440023f64 * dw2_z
+                - 0.09906021015925599f64 * dw2_x + (w2_z * x29 + x25 * x31)) - n3_z
+            - 0.12f64 * x58;
+        let n2_z = 2.2006711259999996f64 * acc2_y - 0.855965016f64 * acc2_x
+            + (0.007860955443015991f64 * dw2_x
+                + (0.9461208518258619f64 * dw2_z - 0.0006359167797440023f64 * dw2_y)
+                - (x25 * x30 + w2_y * x29)) + (s3 * n3_x + c3 * n3_y) - 0.12f64 * f3_z;
+        let x59 = s1 * c2 + c1 * s2;
+        let x60 = c1 * qd[1];
+        let x61 = s1 * qd[1];
+        let x62 = c2 * qd[2];
+        let x63 = s2 * qd[2];
+        let x64 = c3 * qd[3];
+        let x65 = s3 * qd[3];
+        let x66 = c4 * qd[4];
+        let x67 = s4 * qd[4];
+        let x68 = c2 * x60 - s1 * x63 + (c1 * x62 - s2 * x61);
+        let x69 = s2 * x60 + s1 * x62 + (c2 * x61 + c1 * x63);
+        /// joint 1 (a2), pose: rotation r1 and origin p1 of frame 1 in the base frame
+        let r1_00 = c0 * c1;
+        let x70 = c0 * s1;
+        let r1_10 = s0 * c1;
+        let x71 = s0 * s1;
+        /// joint 2 (a3), pose: rotation r2 and origin p2 of frame 2 in the base frame
+        let r2_00 = c2 * r1_00 - s2 * x70;
+        let r2_10 = c2 * r1_10 - s2 * x71;
+        let x72 = c0 * qd[0];
+        let x73 = s0 * qd[0];
+        let x74 = c1 * x73 + c0 * x61;
+        let x75 = c0 * x60 - s1 * x73;
+        let x76 = c1 * x72 - s0 * x61;
+        let x77 = s1 * x72 + s0 * x60;
+        let x78 = x63 * r1_00 + c2 * x74 + (x62 * x70 + s2 * x75);
+        let x79 = x62 * r1_00 - s2 * x74 + (c2 * x75 - x63 * x70);
+        let x80 = c2 * x76 - x63 * r1_10 - (x62 * x71 + s2 * x77);
+        let x81 = x62 * r1_10 + s2 * x76 + (c2 * x77 - x63 * x71);
+        (
+            [
+                0.18f64
+                    * (x17 * (2.49766992f64 * x17 - 0.0300282912f64 * qd[1])
+                        - x16 * (5.942744640000001f64 * qd[1] - 2.49766992f64 * x16)
+                        + (3.33072f64 * qdd[0]
+                            + (-0.0300282912f64 * x19 - 5.942744640000001f64 * dw1_y))
+                        + f2_z)
+                    + (0.6635813307326017f64 * qdd[0]
+                        - (s1
+                            * (0.005405092416f64 * qdd[0] + 2.49766992f64 * acc1_y
+                                + (0.6194816715071999f64 * qdd[1]
+                                    - 0.012443686001792001f64 * dw1_y
+                                    - 0.5340742157125593f64 * x19 - (x17 * x22 + qd[1] * x21))
+                                + (c2 * n2_x - s2 * n2_y))
+                            + c1
+                                * (-2.49766992f64 * acc1_x - 1.0696940352000002f64 * qdd[0]
+                                    + (0.012443686001792001f64 * x19
+                                        + (3.2075573543840004f64 * dw1_y
+                                            + 0.0056419187461760004f64 * qdd[1])
+                                        + (qd[1] * x20 + x16 * x22)) + (s2 * n2_x + c2 * n2_y)
+                                    - 0.6f64 * f2_z))),
+                0.6f64
+                    * (s2
+                        * (w2_y * x28 - w2_z * x27
+                            + (22.086f64 * acc2_x
+                                + (-0.386858376f64 * dw2_y - 0.855965016f64 * dw2_z))
+                            + (c3 * f3_x - s3 * f3_y))
+                        + c2
+                            * (w2_z * x26 + x25 * x28
+                                + (22.086f64 * acc2_y
+                                    + (2.2006711259999996f64 * dw2_z + 0.386858376f64 * dw2_x))
+                                - f3_z))
+                    + (5.942744640000001f64 * acc1_y - 0.0300282912f64 * acc1_x
+                        + (0.0056419187461760004f64 * dw1_y
+                            + 2.7301005984933595f64 * qdd[1]
+                            - 0.6194816715071999f64 * x19 + (x17 * x20 - x16 * x21))
+                        + n2_z),
+                n2_z,
+                n3_z,
+                n4_z,
+                ni5_z,
+            ],
+            [
+                -0.18f64 * x73 - 0.6f64 * x74 - 0.12f64 * x78 - 0.62f64 * x79
+                    - 0.115f64
+                        * (x66 * (c3 * r2_00 - s0 * s3)
+                            - s4 * (x65 * r2_00 + c3 * x78 + (s3 * x72 + s0 * x64))
+                            + (c4 * x79 - x67 * (s2 * r1_00 + c2 * x70))),
+                0.18f64 * x72 + 0.6f64 * x76 + 0.12f64 * x80 - 0.62f64 * x81
+                    - 0.115f64
+                        * (x66 * (c3 * r2_10 + c0 * s3)
+                            + s4 * (c3 * x80 - x65 * r2_10 + (c0 * x64 - s3 * x73))
+                            + (c4 * x81 - x67 * (s2 * r1_10 + c2 * x71))),
+                -0.6f64 * x60 - 0.12f64 * x68 + 0.62f64 * x69
+                    + 0.115f64
+                        * (c3 * x59 * x66 + s4 * (c3 * x68 - x59 * x65)
+                            + (c4 * x69 - (s1 * s2 - c1 * c2) * x67)),
+            ],
+        )
+    }
+    /// [`Self::mass_matrix`] and [`Self::inverse_dynamics`] in one function (with
+    /// `qdd = 0`, the inertia matrix and the bias `C qd + g` of forward dynamics).
+    #[inline]
+    pub fn mass_matrix_and_inverse_dynamics(
+        &self,
+        q: &[f64; 6],
+        qd: &[f64; 6],
+        qdd: &[f64; 6],
+        payload: &::robot_core::Payload,
+    ) -> ([[f64; 6]; 6], [f64; 6]) {
+        let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
+        let (s2, c2) = ::robot_core::__private::sin_cos(q[2] - 1.5707963267948966f64);
+        let (s3, c3) = ::robot_core::__private::sin_cos(q[3]);
+        let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
+        let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
+        let x1 = -0.115f64 - payload.com[2];
+        let x2 = payload.mass * payload.com[0];
+        let x3 = payload.mass * payload.com[1];
+        let x4 = payload.com[0] * payload.com[0];
+        let x5 = payload.com[1] * payload.com[1];
+        let x6 = x1 * x1;
+        let x7 = payload.mass * (payload.com[0] * payload.com[1]) - payload.inertia.xy;
+        let x8 = payload.inertia.xz + payload.mass * (payload.com[0] * x1);
+        let x9 = payload.inertia.yz + payload.mass * (payload.com[1] * x1);
+        let x10 = 0.014012f64 + payload.mass;
+        let x11 = payload.mass * x1 - 0.001567725614f64;
+        let x12 = 0.000177985196459583f64
+            + (payload.inertia.xx + payload.mass * (x5 + x6));
+        let x13 = 0.000177740696459583f64
+            + (payload.inertia.yy + payload.mass * (x4 + x6));
+        let x14 = 0.0000048285f64 + (payload.inertia.zz + payload.mass * (x4 + x5));
+        let x15 = qd[0] * qd[0];
+        /// joint 1 (a2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let acc1_x = -0.18f64 * (c1 * x15) - 9.81f64 * s1;
+        let acc1_y = 0.18f64 * (s1 * x15) - 9.81f64 * c1;
+        let x16 = s1 * qd[0];
+        let x17 = c1 * qd[0];
+        let x18 = qd[1] * x16;
+        let x19 = s1 * qdd[0] + qd[1] * x17;
+        let dw1_y = x18 - c1 * qdd[0];
+        let x20 = 0.012443686001792001f64 * x17 + 0.6194816715071999f64 * qd[1]
+            - 0.5340742157125593f64 * x16;
+        let x21 = 0.012443686001792001f64 * x16
+            + (0.0056419187461760004f64 * qd[1] - 3.2075573543840004f64 * x17);
+        let x22 = 2.7301005984933595f64 * qd[1] - 0.0056419187461760004f64 * x17
+            - 0.6194816715071999f64 * x16;
+        let x23 = acc1_x + (-0.6f64 * (x17 * x17) - 0.6f64 * (qd[1] * qd[1]));
+        let x24 = 0.6f64 * (x16 * x17) + (acc1_y + 0.6f64 * qdd[1]);
+        /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let acc2_z = 0.18f64 * qdd[0] - 0.6f64 * dw1_y - 0.6f64 * x18;
+        let acc2_x = c2 * x23 + s2 * x24;
+        let acc2_y = c2 * x24 - s2 * x23;
+        let x25 = c2 * x16 + s2 * x17;
+        let w2_y = s2 * x16 - c2 * x17;
+        let w2_z = qd[1] + qd[2];
+        let dw2_x = s2 * dw1_y - c2 * x19 + qd[2] * w2_y;
+        let dw2_y = s2 * x19 + c2 * dw1_y + qd[2] * x25;
+        let dw2_z = qdd[1] + qdd[2];
+        let x26 = -0.386858376f64 * w2_y - 0.855965016f64 * w2_z;
+        let x27 = 2.2006711259999996f64 * w2_z - 0.386858376f64 * x25;
+        let x28 = -0.855965016f64 * x25 - 2.2006711259999996f64 * w2_y;
+        let x29 = 0.007860955443015991f64 * w2_z - 0.09906021015925599f64 * w2_y
+            - 0.758239991474112f64 * x25;
+        let x30 = 0.09906021015925599f64 * x25
+            + (0.37166328297978196f64 * w2_y - 0.0006359167797440023f64 * w2_z);
+        let x31 = 0.9461208518258619f64 * w2_z - 0.0006359167797440023f64 * w2_y
+            - 0.007860955443015991f64 * x25;
+        let x32 = acc2_x + (-0.12f64 * (w2_y * w2_y) - 0.12f64 * (w2_z * w2_z));
+        let x33 = acc2_y + 0.12f64 * dw2_z - 0.12f64 * (x25 * w2_y);
+        let x34 = acc2_z - 0.12f64 * dw2_y - 0.12f64 * (x25 * w2_z);
+        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let acc3_x = c3 * x32 + s3 * x34;
+        let acc3_y = c3 * x34 - s3 * x32;
+        let w3_x = s3 * w2_z - c3 * x25;
+        let w3_y = s3 * x25 + c3 * w2_z;
+        let w3_z = qd[3] - w2_y;
+        let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
+        let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
+        let dw3_z = qdd[3] - dw2_y;
+        let x35 = 0.03398247929999999f64 * w3_z - 2.564159416f64 * w3_y;
+        let x36 = 0.0001898168426f64 * w3_z + 2.564159416f64 * w3_x;
+        let x37 = -0.03398247929999999f64 * w3_x - 0.0001898168426f64 * w3_y;
+        let x38 = 1.266352528203376f64 * w3_x
+            + (0.00009588066322538399f64 * w3_z - 0.0000020577524631893f64 * w3_y);
+        let x39 = 1.2620257826257846f64 * w3_y - 0.019056105429412f64 * w3_z
+            - 0.0000020577524631893f64 * w3_x;
+        let x40 = 0.00009588066322538399f64 * w3_x
+            + (0.012282758978281077f64 * w3_z - 0.019056105429412f64 * w3_y);
+        let x41 = acc3_x - 0.62f64 * dw3_y - 0.62f64 * (w3_x * w3_z);
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let acc4_z = acc3_y + 0.62f64 * dw3_x - 0.62f64 * (w3_y * w3_z);
+        let x42 = 0.62f64 * (w3_x * w3_x) + 0.62f64 * (w3_y * w3_y) - x33;
+        let acc4_x = c4 * x41 - s4 * x42;
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let acc5_z = s4 * x41 + c4 * x42;
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let w4_x = c4 * w3_x - s4 * w3_z;
+        let x43 = s4 * w3_x + c4 * w3_z;
+        let w4_z = qd[4] + w3_y;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x43;
+        let x44 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_z = qdd[4] + dw3_y;
+        let x45 = -0.0142356164f64 * x43 - 0.048129465f64 * w4_z;
+        let x46 = -0.00019689995f64 * w4_z - 0.0142356164f64 * w4_x;
+        let x47 = 0.048129465f64 * w4_x - 0.00019689995f64 * x43;
+        let x48 = 0.00487908954469512f64 * w4_x
+            + (0.00000154480903596f64 * w4_z - 0.0000004813353634999997f64 * x43);
+        let x49 = 0.0000004813353634999997f64 * w4_x
+            + (-0.0014577385201484249f64 * x43 - 0.00010848172477200002f64 * w4_z);
+        let x50 = 0.00000154480903596f64 * w4_x
+            + (0.00010848172477200002f64 * x43 + 0.004675303754353304f64 * w4_z);
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let acc5_x = c5 * acc4_x + s5 * acc4_z;
+        let acc5_y = c5 * acc4_z - s5 * acc4_x;
+        let w5_x = c5 * w4_x + s5 * w4_z;
+        let w5_y = c5 * w4_z - s5 * w4_x;
+        let w5_z = qd[5] + x43;
+        let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
+        let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
+        let dw5_z = qdd[5] + x44;
+        let x51 = x11 * w5_y + x3 * w5_z;
+        let x52 = x2 * w5_z - x11 * w5_x;
+        let x53 = x3 * w5_x + x2 * w5_y;
+        let fi5_x = x10 * acc5_x + (x11 * dw5_y + x3 * dw5_z)
+            - (w5_y * x53 + w5_z * x52);
+        let fi5_y = w5_z * x51 + w5_x * x53
+            + (x10 * acc5_y + (x2 * dw5_z - x11 * dw5_x));
+        let x54 = x12 * w5_x + (x7 * w5_y - x8 * w5_z);
+        let x55 = x7 * w5_x + (x13 * w5_y + x9 * w5_z);
+        let x56 = x9 * w5_y + x14 * w5_z - x8 * w5_x;
+        let ni5_x = x12 * dw5_x + (x7 * dw5_y - x8 * dw5_z) + (w5_y * x56 - w5_z * x55)
+            - (x3 * acc5_z + x11 * acc5_y);
+        let ni5_y = x11 * acc5_x - x2 * acc5_z
+            + (x7 * dw5_x + (x13 * dw5_y + x9 * dw5_z) + (w5_z * x54 - w5_x * x56));
+        let ni5_z = x2 * acc5_y + x3 * acc5_x
+            + (x9 * dw5_y + x14 * dw5_z - x8 * dw5_x + (w5_x * x55 - w5_y * x54));
+        /// joint 4 (a5), inward: force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        let f4_x = 1.4705f64 * acc4_x + (-0.0142356164f64 * x44 - 0.048129465f64 * dw4_z)
+            - (x43 * x47 + w4_z * x46) + (c5 * fi5_x - s5 * fi5_y);
+        let f4_y = w4_z * x45 - w4_x * x47
+            + (-0.00019689995f64 * dw4_z - 0.0142356164f64 * dw4_x - 1.4705f64 * acc5_z)
+            - (w5_x * x52 - w5_y * x51 + (x10 * acc5_z - (x3 * dw5_x + x2 * dw5_y)));
+        let f4_z = w4_x * x46 + x43 * x45
+            + (1.4705f64 * acc4_z + (0.048129465f64 * dw4_x - 0.00019689995f64 * x44))
+            + (s5 * fi5_x + c5 * fi5_y);
+        let n4_x = 0.048129465f64 * acc4_z + 0.0142356164f64 * acc5_z
+            + (0.00487908954469512f64 * dw4_x
+                + (0.00000154480903596f64 * dw4_z - 0.0000004813353634999997f64 * x44)
+                - (x43 * x50 + w4_z * x49)) + (c5 * ni5_x - s5 * ni5_y);
+        let n4_y = 0.0142356164f64 * acc4_x + 0.00019689995f64 * acc4_z
+            + (0.0000004813353634999997f64 * dw4_x
+                + (-0.0014577385201484249f64 * x44 - 0.00010848172477200002f64 * dw4_z)
+                + (w4_z * x48 - w4_x * x50)) - ni5_z;
+        let n4_z = 0.00019689995f64 * acc5_z - 0.048129465f64 * acc4_x
+            + (0.00000154480903596f64 * dw4_x
+                + (0.00010848172477200002f64 * x44 + 0.004675303754353304f64 * dw4_z)
+                + (w4_x * x49 + x43 * x48)) + (s5 * ni5_x + c5 * ni5_y);
+        let x57 = c4 * f4_x - s4 * f4_y;
+        /// joint 3 (a4), inward: force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
+        let f3_x = w3_y * x37 - w3_z * x36
+            + (5.3774f64 * acc3_x
+                + (0.03398247929999999f64 * dw3_z - 2.564159416f64 * dw3_y)) + x57;
+        let f3_y = w3_z * x35 - w3_x * x37
+            + (5.3774f64 * acc3_y
+                + (0.0001898168426f64 * dw3_z + 2.564159416f64 * dw3_x)) + f4_z;
+        let f3_z = w3_x * x36 - w3_y * x35
+            + (-0.03398247929999999f64 * dw3_x - 0.0001898168426f64 * dw3_y
+                - 5.3774f64 * x33) - (s4 * f4_x + c4 * f4_y);
+        let n3_z = 0.0001898168426f64 * acc3_y + 0.03398247929999999f64 * acc3_x
+            + (0.00009588066322538399f64 * dw3_x
+                + (0.012282758978281077f64 * dw3_z - 0.019056105429412f64 * dw3_y)
+                + (w3_x * x39 - w3_y * x38)) - (s4 * n4_x + c4 * n4_y);
+        let n3_x = 0.62f64 * f4_z
+            + (0.03398247929999999f64 * x33 + 2.564159416f64 * acc3_y
+                + (1.266352528203376f64 * dw3_x
+                    + (0.00009588066322538399f64 * dw3_z
+                        - 0.0000020577524631893f64 * dw3_y) + (w3_y * x40 - w3_z * x39))
+                + (c4 * n4_x - s4 * n4_y));
+        let n3_y = 0.0001898168426f64 * x33 - 2.564159416f64 * acc3_x
+            + (1.2620257826257846f64 * dw3_y - 0.019056105429412f64 * dw3_z
+                - 0.0000020577524631893f64 * dw3_x + (w3_z * x38 - w3_x * x40)) + n4_z
+            - 0.62f64 * x57;
+        let x58 = s3 * f3_x + c3 * f3_y;
+        /// joint 2 (a3), inward: force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
+        let f2_z = 22.086f64 * acc2_z
+            + (0.855965016f64 * dw2_x - 2.2006711259999996f64 * dw2_y)
+            - (x25 * x27 + w2_y * x26) + x58;
+        let n2_x = 0.855965016f64 * acc2_z + 0.386858376f64 * acc2_y
+            + (0.758239991474112f64 * dw2_x
+                + (0.007860955443015991f64 * dw2_z - 0.09906021015925599f64 * dw2_y)
+                + (w2_y * x31 - w2_z * x30)) + (c3 * n3_x - s3 * n3_y);
+        let n2_y = -0.386858376f64 * acc2_x - 2.2006711259999996f64 * acc2_z
+            + (0.37166328297978196f64 * dw2_y - 0.0006359167797440023f64 * dw2_z
+                - 0.09906021015925599f64 * dw2_x + (w2_z * x29 + x25 * x31)) - n3_z
+            - 0.12f64 * x58;
+        let n2_z = 2.2006711259999996f64 * acc2_y - 0.855965016f64 * acc2_x
+            + (0.007860955443015991f64 * dw2_x
+                + (0.9461208518258619f64 * dw2_z - 0.0006359167797440023f64 * dw2_y)
+                - (x25 * x30 + w2_y * x29)) + (s3 * n3_x + c3 * n3_y) - 0.12f64 * f3_z;
+        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let col0_acc2_z = 0.18f64 + 0.6f64 * c1;
+        let x59 = s1 * c2 + c1 * s2;
+        let col0_dw2_y = s1 * s2 - c1 * c2;
+        let x60 = col0_acc2_z - 0.12f64 * col0_dw2_y;
+        /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let col0_acc3_x = s3 * x60;
+        let col0_acc3_y = c3 * x60;
+        let x61 = c3 * x59;
+        let col0_dw3_y = s3 * x59;
+        let x62 = col0_acc3_x - 0.62f64 * col0_dw3_y;
+        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col0_acc4_z = col0_acc3_y - 0.62f64 * x61;
+        let col0_acc4_x = c4 * x62;
+        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col0_acc5_z = s4 * x62;
+        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col0_dw4_x = s4 * col0_dw2_y - c4 * x61;
+        let col0_dw4_y = s4 * x61 + c4 * col0_dw2_y;
+        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col0_acc5_x = c5 * col0_acc4_x + s5 * col0_acc4_z;
+        let col0_acc5_y = c5 * col0_acc4_z - s5 * col0_acc4_x;
+        let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
+        let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
+        let col0_fi5_x = x10 * col0_acc5_x + (x11 * col0_dw5_y - x3 * col0_dw4_y);
+        let col0_fi5_y = x10 * col0_acc5_y - (x2 * col0_dw4_y + x11 * col0_dw5_x);
+        let col0_ni5_x = x12 * col0_dw5_x + (x7 * col0_dw5_y + x8 * col0_dw4_y)
+            - (x3 * col0_acc5_z + x11 * col0_acc5_y);
+        let col0_ni5_y = x7 * col0_dw5_x + (x13 * col0_dw5_y - x9 * col0_dw4_y)
+            + (x11 * col0_acc5_x - x2 * col0_acc5_z);
+        let col0_ni5_z = x9 * col0_dw5_y - x14 * col0_dw4_y - x8 * col0_dw5_x
+            + (x2 * col0_acc5_y + x3 * col0_acc5_x);
+        /// joint 4 (a5), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        let col0_f4_x = 1.4705f64 * col0_acc4_x
+            + (0.0142356164f64 * col0_dw4_y - 0.048129465f64 * col0_dw3_y)
+            + (c5 * col0_fi5_x - s5 * col0_fi5_y);
+        let col0_f4_y = -0.00019689995f64 * col0_dw3_y - 0.0142356164f64 * col0_dw4_x
+            - 1.4705f64 * col0_acc5_z
+            - (x10 * col0_acc5_z - (x3 * col0_dw5_x + x2 * col0_dw5_y));
+        let col0_f4_z = 1.4705f64 * col0_acc4_z
+            + (0.048129465f64 * col0_dw4_x + 0.00019689995f64 * col0_dw4_y)
+            + (s5 * col0_fi5_x + c5 * col0_fi5_y);
+        let col0_n4_x = 0.00487908954469512f64 * col0_dw4_x
+            + (0.0000004813353634999997f64 * col0_dw4_y
+                + 0.00000154480903596f64 * col0_dw3_y)
+            + (0.048129465f64 * col0_acc4_z + 0.0142356164f64 * col0_acc5_z)
+            + (c5 * col0_ni5_x - s5 * col0_ni5_y);
+        let col0_n4_y = 0.0000004813353634999997f64 * col0_dw4_x
+            + (0.0014577385201484249f64 * col0_dw4_y
+                - 0.00010848172477200002f64 * col0_dw3_y)
+            + (0.0142356164f64 * col0_acc4_x + 0.00019689995f64 * col0_acc4_z)
+            - col0_ni5_z;
+        let col0_n4_z = 0.00000154480903596f64 * col0_dw4_x
+            + (0.004675303754353304f64 * col0_dw3_y
+                - 0.00010848172477200002f64 * col0_dw4_y)
+            + (0.00019689995f64 * col0_acc5_z - 0.048129465f64 * col0_acc4_x)
+            + (s5 * col0_ni5_x + c5 * col0_ni5_y);
+        let x63 = c4 * col0_f4_x - s4 * col0_f4_y;
+        /// joint 3 (a4), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
+        let col0_f3_x = 5.3774f64 * col0_acc3_x
+            + (-2.564159416f64 * col0_dw3_y - 0.03398247929999999f64 * col0_dw2_y) + x63;
+        let col0_f3_y = 5.3774f64 * col0_acc3_y
+            + (-0.0001898168426f64 * col0_dw2_y - 2.564159416f64 * x61) + col0_f4_z;
+        let col0_f3_z = 0.03398247929999999f64 * x61 - 0.0001898168426f64 * col0_dw3_y
+            - (s4 * col0_f4_x + c4 * col0_f4_y);
+        let col0_n3_z = -0.019056105429412f64 * col0_dw3_y
+            - 0.012282758978281077f64 * col0_dw2_y - 0.00009588066322538399f64 * x61
+            + (0.0001898168426f64 * col0_acc3_y + 0.03398247929999999f64 * col0_acc3_x)
+            - (s4 * col0_n4_x + c4 * col0_n4_y);
+        let col0_n3_x = 0.62f64 * col0_f4_z
+            + (-0.0000020577524631893f64 * col0_dw3_y
+                - 0.00009588066322538399f64 * col0_dw2_y - 1.266352528203376f64 * x61
+                + 2.564159416f64 * col0_acc3_y + (c4 * col0_n4_x - s4 * col0_n4_y));
+        let col0_n3_y = 0.0000020577524631893f64 * x61
+            + (1.2620257826257846f64 * col0_dw3_y + 0.019056105429412f64 * col0_dw2_y)
+            - 2.564159416f64 * col0_acc3_x + col0_n4_z - 0.62f64 * x63;
+        let x64 = s3 * col0_f3_x + c3 * col0_f3_y;
+        /// joint 2 (a3), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
+        let col0_f2_z = 22.086f64 * col0_acc2_z
+            + (-0.855965016f64 * x59 - 2.2006711259999996f64 * col0_dw2_y) + x64;
+        let col0_n2_x = -0.758239991474112f64 * x59 - 0.09906021015925599f64 * col0_dw2_y
+            + 0.855965016f64 * col0_acc2_z + (c3 * col0_n3_x - s3 * col0_n3_y);
+        let col0_n2_y = 0.09906021015925599f64 * x59
+            + 0.37166328297978196f64 * col0_dw2_y - 2.2006711259999996f64 * col0_acc2_z
+            - col0_n3_z - 0.12f64 * x64;
+        let col0_n2_z = -0.007860955443015991f64 * x59
+            - 0.0006359167797440023f64 * col0_dw2_y + (s3 * col0_n3_x + c3 * col0_n3_y)
+            - 0.12f64 * col0_f3_z;
+        /// joint 1 (a2), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f1 and moment n1 on link 1 from link 0 (frame 1 axes; tau_1 = n1_z)
+        let col0_n1_z = 0.6f64
+            * (s2 * (c3 * col0_f3_x - s3 * col0_f3_y - 0.386858376f64 * col0_dw2_y)
+                + c2 * (-0.386858376f64 * x59 - col0_f3_z))
+            + (-0.6194816715071999f64 * s1 - 0.0056419187461760004f64 * c1 + col0_n2_z);
+        let x65 = 0.12f64 + 0.6f64 * c2;
+        let x66 = s2 * c3;
+        let x67 = s2 * s3;
+        let x68 = -0.03398247929999999f64 * s3 - 0.0001898168426f64 * c3;
+        let x69 = 1.266352528203376f64 * s3 - 0.0000020577524631893f64 * c3;
+        let x70 = 1.2620257826257846f64 * c3 - 0.0000020577524631893f64 * s3;
+        let x71 = 0.00009588066322538399f64 * s3 - 0.019056105429412f64 * c3;
+        let x72 = 0.6f64 * x66 - 0.62f64 * c3;
+        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col1_acc4_z = 0.62f64 * s3 - 0.6f64 * x67;
+        let col1_acc4_x = c4 * x72 + s4 * x65;
+        let col1_acc4_y = c4 * x65 - s4 * x72;
+        let col1_dw4_x = s3 * c4;
+        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col1_dw5_z = s3 * s4;
+        let x73 = -0.0142356164f64 * col1_dw5_z - 0.048129465f64 * c3;
+        let x74 = -0.00019689995f64 * c3 - 0.0142356164f64 * col1_dw4_x;
+        let x75 = 0.048129465f64 * col1_dw4_x - 0.00019689995f64 * col1_dw5_z;
+        let x76 = 0.00487908954469512f64 * col1_dw4_x
+            + (0.00000154480903596f64 * c3 - 0.0000004813353634999997f64 * col1_dw5_z);
+        let x77 = 0.0000004813353634999997f64 * col1_dw4_x
+            + (-0.0014577385201484249f64 * col1_dw5_z - 0.00010848172477200002f64 * c3);
+        let x78 = 0.00000154480903596f64 * col1_dw4_x
+            + (0.00010848172477200002f64 * col1_dw5_z + 0.004675303754353304f64 * c3);
+        let col1_acc5_x = c5 * col1_acc4_x + s5 * col1_acc4_z;
+        let col1_acc5_y = c5 * col1_acc4_z - s5 * col1_acc4_x;
+        let col1_dw5_x = c5 * col1_dw4_x + c3 * s5;
+        let col1_dw5_y = c3 * c5 - s5 * col1_dw4_x;
+        let x79 = x11 * col1_dw5_y + x3 * col1_dw5_z;
+        let x80 = x2 * col1_dw5_z - x11 * col1_dw5_x;
+        let x81 = x3 * col1_dw5_x + x2 * col1_dw5_y;
+        let col1_fi5_x = x10 * col1_acc5_x + x79;
+        let col1_fi5_y = x10 * col1_acc5_y + x80;
+        let x82 = x12 * col1_dw5_x + (x7 * col1_dw5_y - x8 * col1_dw5_z);
+        let x83 = x7 * col1_dw5_x + (x13 * col1_dw5_y + x9 * col1_dw5_z);
+        let x84 = x9 * col1_dw5_y + x14 * col1_dw5_z - x8 * col1_dw5_x;
+        let col1_ni5_x = x82 + (x3 * col1_acc4_y - x11 * col1_acc5_y);
+        let col1_ni5_y = x83 + (x11 * col1_acc5_x + x2 * col1_acc4_y);
+        let col1_ni5_z = x84 + (x2 * col1_acc5_y + x3 * col1_acc5_x);
+        /// joint 4 (a5), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        let col1_f4_x = 1.4705f64 * col1_acc4_x + x73
+            + (c5 * col1_fi5_x - s5 * col1_fi5_y);
+        let col1_f4_y = 1.4705f64 * col1_acc4_y + x74 + (x10 * col1_acc4_y + x81);
+        let col1_f4_z = 1.4705f64 * col1_acc4_z + x75
+            + (s5 * col1_fi5_x + c5 * col1_fi5_y);
+        let col1_n4_x = x76
+            + (0.048129465f64 * col1_acc4_z - 0.0142356164f64 * col1_acc4_y)
+            + (c5 * col1_ni5_x - s5 * col1_ni5_y);
+        let col1_n4_y = x77
+            + (0.0142356164f64 * col1_acc4_x + 0.00019689995f64 * col1_acc4_z)
+            - col1_ni5_z;
+        let col1_n4_z = x78
+            + (-0.00019689995f64 * col1_acc4_y - 0.048129465f64 * col1_acc4_x)
+            + (s5 * col1_ni5_x + c5 * col1_ni5_y);
+        let x85 = c4 * col1_f4_x - s4 * col1_f4_y;
+        /// joint 3 (a4), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
+        let col1_f3_z = x68 - 5.3774f64 * x65 - (s4 * col1_f4_x + c4 * col1_f4_y);
+        let col1_n3_z = x71 + (0.020389487579999994f64 * x66 - 0.00011389010556f64 * x67)
+            - (s4 * col1_n4_x + c4 * col1_n4_y);
+        /// joint 2 (a3), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
+        let col1_n2_z = 0.9461208518258619f64
+            + (1.3204026755999998f64 * c2 - 0.5135790095999999f64 * s2)
+            + (s3
+                * (0.62f64 * col1_f4_z
+                    + (x69 + (0.03398247929999999f64 * x65 - 1.5384956496f64 * x67)
+                        + (c4 * col1_n4_x - s4 * col1_n4_y)))
+                + c3
+                    * (x70 + (0.0001898168426f64 * x65 - 1.5384956496f64 * x66)
+                        + col1_n4_z - 0.62f64 * x85)) - 0.12f64 * col1_f3_z;
+        /// joint 4 (a5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col2_acc4_x = 0.12f64 * s4 - 0.62f64 * (c3 * c4);
+        let col2_acc4_y = 0.12f64 * c4 + 0.62f64 * (c3 * s4);
+        /// joint 5 (a6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col2_acc5_x = c5 * col2_acc4_x + 0.62f64 * (s3 * s5);
+        let col2_acc5_y = 0.62f64 * (s3 * c5) - s5 * col2_acc4_x;
+        let col2_fi5_x = x79 + x10 * col2_acc5_x;
+        let col2_fi5_y = x80 + x10 * col2_acc5_y;
+        let col2_ni5_x = x82 + (x3 * col2_acc4_y - x11 * col2_acc5_y);
+        let col2_ni5_y = x83 + (x11 * col2_acc5_x + x2 * col2_acc4_y);
+        let col2_ni5_z = x84 + (x2 * col2_acc5_y + x3 * col2_acc5_x);
+        /// joint 4 (a5), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        let col2_f4_x = x73 + 1.4705f64 * col2_acc4_x
+            + (c5 * col2_fi5_x - s5 * col2_fi5_y);
+        let col2_f4_y = x74 + 1.4705f64 * col2_acc4_y + (x81 + x10 * col2_acc4_y);
+        let col2_n4_x = x76 + (0.0298402683f64 * s3 - 0.0142356164f64 * col2_acc4_y)
+            + (c5 * col2_ni5_x - s5 * col2_ni5_y);
+        let col2_n4_y = x77 + (0.0142356164f64 * col2_acc4_x + 0.000122077969f64 * s3)
+            - col2_ni5_z;
+        let col2_n4_z = x78
+            + (-0.00019689995f64 * col2_acc4_y - 0.048129465f64 * col2_acc4_x)
+            + (s5 * col2_ni5_x + c5 * col2_ni5_y);
+        /// joint 3 (a4), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
+        let col2_n3_z = x71 - (s4 * col2_n4_x + c4 * col2_n4_y);
+        let x86 = s4 * c5;
+        /// joint 5 (a6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col3_dw5_y = s4 * s5;
+        let col3_ni5_x = x7 * col3_dw5_y - c4 * x8 - x12 * x86;
+        let col3_ni5_y = x13 * col3_dw5_y + c4 * x9 - x7 * x86;
+        let col3_ni5_z = x8 * x86 + (x9 * col3_dw5_y + c4 * x14);
+        /// joint 4 (a5), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        let col3_n4_z = 0.00010848172477200002f64 * c4 - 0.00000154480903596f64 * s4
+            + (s5 * col3_ni5_x + c5 * col3_ni5_y);
+        /// joint 5 (a6), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col4_ni5_z = c5 * x9 - s5 * x8;
+        (
+            [
+                [
+                    0.18f64
+                        * (3.33072f64
+                            + (5.942744640000001f64 * c1 - 0.0300282912f64 * s1)
+                            + col0_f2_z)
+                        + (0.6635813307326017f64
+                            - (s1
+                                * (0.005405092416f64
+                                    + (0.012443686001792001f64 * c1
+                                        - 0.5340742157125593f64 * s1)
+                                    + (c2 * col0_n2_x - s2 * col0_n2_y))
+                                + c1
+                                    * (0.012443686001792001f64 * s1 - 3.2075573543840004f64 * c1
+                                        - 1.0696940352000002f64 + (s2 * col0_n2_x + c2 * col0_n2_y)
+                                        - 0.6f64 * col0_f2_z))),
+                    col0_n1_z,
+                    col0_n2_z,
+                    col0_n3_z,
+                    col0_n4_z,
+                    col0_ni5_z,
+                ],
+                [
+                    col0_n1_z,
+                    0.6f64
+                        * (s2
+                            * (13.251599999999998f64 * s2 - 0.855965016f64
+                                + (c3
+                                    * (3.2264399999999998f64 * x66 - 2.564159416f64 * c3 + x85)
+                                    - s3
+                                        * (2.564159416f64 * s3 - 3.2264399999999998f64 * x67
+                                            + col1_f4_z)))
+                            + c2
+                                * (2.2006711259999996f64 + 13.251599999999998f64 * c2
+                                    - col1_f3_z)) + (2.7301005984933595f64 + col1_n2_z),
+                    col1_n2_z,
+                    col1_n3_z,
+                    col1_n4_z,
+                    col1_ni5_z,
+                ],
+                [
+                    col0_n2_z,
+                    col1_n2_z,
+                    0.9461208518258619f64
+                        + (s3
+                            * (0.62f64
+                                * (x75 + 0.9117099999999999f64 * s3
+                                    + (s5 * col2_fi5_x + c5 * col2_fi5_y))
+                                + (0.004077897515999999f64 + x69
+                                    + (c4 * col2_n4_x - s4 * col2_n4_y)))
+                            + c3
+                                * (0.000022778021112f64 + x70 + col2_n4_z
+                                    - 0.62f64 * (c4 * col2_f4_x - s4 * col2_f4_y)))
+                        - 0.12f64
+                            * (x68 - 0.645288f64 - (s4 * col2_f4_x + c4 * col2_f4_y)),
+                    col2_n3_z,
+                    col2_n4_z,
+                    col2_ni5_z,
+                ],
+                [
+                    col0_n3_z,
+                    col1_n3_z,
+                    col2_n3_z,
+                    0.012282758978281077f64
+                        - (s4
+                            * (-0.00487908954469512f64 * s4
+                                - 0.0000004813353634999997f64 * c4
+                                + (c5 * col3_ni5_x - s5 * col3_ni5_y))
+                            + c4
+                                * (-0.0000004813353634999997f64 * s4
+                                    - 0.0014577385201484249f64 * c4 - col3_ni5_z)),
+                    col3_n4_z,
+                    col3_ni5_z,
+                ],
+                [
+                    col0_n4_z,
+                    col1_n4_z,
+                    col2_n4_z,
+                    col3_n4_z,
+                    0.004675303754353304f64
+                        + (s5 * (s5 * x12 + c5 * x7) + c5 * (s5 * x7 + c5 * x13)),
+                    col4_ni5_z,
+                ],
+                [col0_ni5_z, col1_ni5_z, col2_ni5_z, col3_ni5_z, col4_ni5_z, x14],
+            ],
+            [
+                0.18f64
+                    * (x17 * (2.49766992f64 * x17 - 0.0300282912f64 * qd[1])
+                        - x16 * (5.942744640000001f64 * qd[1] - 2.49766992f64 * x16)
+                        + (3.33072f64 * qdd[0]
+                            + (-0.0300282912f64 * x19 - 5.942744640000001f64 * dw1_y))
+                        + f2_z)
+                    + (0.6635813307326017f64 * qdd[0]
+                        - (s1
+                            * (0.005405092416f64 * qdd[0] + 2.49766992f64 * acc1_y
+                                + (0.6194816715071999f64 * qdd[1]
+                                    - 0.012443686001792001f64 * dw1_y
+                                    - 0.5340742157125593f64 * x19 - (x17 * x22 + qd[1] * x21))
+                                + (c2 * n2_x - s2 * n2_y))
+                            + c1
+                                * (-2.49766992f64 * acc1_x - 1.0696940352000002f64 * qdd[0]
+                                    + (0.012443686001792001f64 * x19
+                                        + (3.2075573543840004f64 * dw1_y
+                                            + 0.0056419187461760004f64 * qdd[1])
+                                        + (qd[1] * x20 + x16 * x22)) + (s2 * n2_x + c2 * n2_y)
+                                    - 0.6f64 * f2_z))),
+                0.6f64
+                    * (s2
+                        * (w2_y * x28 - w2_z * x27
+                            + (22.086f64 * acc2_x
+                                + (-0.386858376f64 * dw2_y - 0.855965016f64 * dw2_z))
+                            + (c3 * f3_x - s3 * f3_y))
+                        + c2
+                            * (w2_z * x26 + x25 * x28
+                                + (22.086f64 * acc2_y
+                                    + (2.2006711259999996f64 * dw2_z + 0.386858376f64 * dw2_x))
+                                - f3_z))
+                    + (5.942744640000001f64 * acc1_y - 0.0300282912f64 * acc1_x
+                        + (0.0056419187461760004f64 * dw1_y
+                            + 2.7301005984933595f64 * qdd[1]
+                            - 0.6194816715071999f64 * x19 + (x17 * x20 - x16 * x21))
+                        + n2_z),
+                n2_z,
+                n3_z,
+                n4_z,
+                ni5_z,
+            ],
+        )
+    }
     /// PMSM update of drive `joint` (paper Eqs. 10-12) with its constants folded:
     /// `di_d/dt`, `di_q/dt` (A/s) and `tau_e` (N m) for currents `state` (A), phase
     /// voltages `u_d`, `u_q` (V) and mechanical rotor speed `w_m` (rad/s). `None` for a
@@ -2329,6 +3145,109 @@ impl ::robot_core::RobotDynamics for Kr5Arc {
             }
         };
         *v = Kr5Arc::tcp_velocity(self, q, qd);
+        ::core::result::Result::Ok(())
+    }
+    fn inverse_dynamics_and_tcp_velocity(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &::robot_core::Payload,
+        tau: &mut [f64],
+        v: &mut [f64; 3],
+    ) -> ::core::result::Result<(), ::robot_core::DimensionError> {
+        let q: &[f64; 6] = match <&[f64; 6]>::try_from(q) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "q",
+                    expected: 6,
+                    got: q.len(),
+                });
+            }
+        };
+        let qd: &[f64; 6] = match <&[f64; 6]>::try_from(qd) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "qd",
+                    expected: 6,
+                    got: qd.len(),
+                });
+            }
+        };
+        let qdd: &[f64; 6] = match <&[f64; 6]>::try_from(qdd) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "qdd",
+                    expected: 6,
+                    got: qdd.len(),
+                });
+            }
+        };
+        ::robot_core::check_len("tau", tau.len(), 6)?;
+        let (t, w) = Kr5Arc::inverse_dynamics_and_tcp_velocity(
+            self,
+            q,
+            qd,
+            qdd,
+            payload,
+        );
+        for (dst, src) in tau.iter_mut().zip(t.iter()) {
+            *dst = *src;
+        }
+        *v = w;
+        ::core::result::Result::Ok(())
+    }
+    fn mass_matrix_and_inverse_dynamics(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &::robot_core::Payload,
+        b: &mut [f64],
+        tau: &mut [f64],
+    ) -> ::core::result::Result<(), ::robot_core::DimensionError> {
+        let q: &[f64; 6] = match <&[f64; 6]>::try_from(q) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "q",
+                    expected: 6,
+                    got: q.len(),
+                });
+            }
+        };
+        let qd: &[f64; 6] = match <&[f64; 6]>::try_from(qd) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "qd",
+                    expected: 6,
+                    got: qd.len(),
+                });
+            }
+        };
+        let qdd: &[f64; 6] = match <&[f64; 6]>::try_from(qdd) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "qdd",
+                    expected: 6,
+                    got: qdd.len(),
+                });
+            }
+        };
+        ::robot_core::check_len("b", b.len(), 36)?;
+        ::robot_core::check_len("tau", tau.len(), 6)?;
+        let (m, t) = Kr5Arc::mass_matrix_and_inverse_dynamics(self, q, qd, qdd, payload);
+        for (dst, src) in b.iter_mut().zip(m.iter().flatten()) {
+            *dst = *src;
+        }
+        for (dst, src) in tau.iter_mut().zip(t.iter()) {
+            *dst = *src;
+        }
         ::core::result::Result::Ok(())
     }
     fn pmsm_derivatives(

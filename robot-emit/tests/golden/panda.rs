@@ -2775,6 +2775,1160 @@ impl Panda {
                     * (c5 * x15 - col0_dw3_y * x12 - (col0_dw4_x * x11 + s5 * x16)),
         ]
     }
+    /// [`Self::inverse_dynamics`] and [`Self::tcp_velocity`] in one function: the
+    /// trigonometry and the kinematics they share computed once.
+    #[inline]
+    pub fn inverse_dynamics_and_tcp_velocity(
+        &self,
+        q: &[f64; 7],
+        qd: &[f64; 7],
+        qdd: &[f64; 7],
+        payload: &::robot_core::Payload,
+    ) -> ([f64; 7], [f64; 3]) {
+        let (s0, c0) = ::robot_core::__private::sin_cos(q[0]);
+        let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
+        let (s2, c2) = ::robot_core::__private::sin_cos(q[2]);
+        let (s3, c3) = ::robot_core::__private::sin_cos(q[3]);
+        let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
+        let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
+        let (s6, c6) = ::robot_core::__private::sin_cos(q[6]);
+        let x1 = payload.com[0] * payload.com[0];
+        let x2 = payload.com[1] * payload.com[1];
+        let x3 = payload.com[2] * payload.com[2];
+        let x4 = 0.735522f64 + payload.mass;
+        let x5 = 0.007735484874f64 + payload.mass * payload.com[0];
+        let x6 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
+        let x7 = 0.045305948634f64 + payload.mass * payload.com[2];
+        let x8 = 0.015320008390949585f64
+            + (payload.inertia.xx + payload.mass * (x2 + x3));
+        let x9 = 0.012899064612428356f64
+            + (payload.inertia.yy + payload.mass * (x1 + x3));
+        let x10 = 0.004909651967360946f64
+            + (payload.inertia.zz + payload.mass * (x1 + x2));
+        let x11 = payload.inertia.xy - payload.mass * (payload.com[0] * payload.com[1])
+            - 0.000395108718315752f64;
+        let x12 = payload.inertia.xz - payload.mass * (payload.com[0] * payload.com[2])
+            - 0.001672482661783778f64;
+        let x13 = payload.inertia.yz - payload.mass * (payload.com[1] * payload.com[2])
+            - 0.000548359106408232f64;
+        let x14 = s1 * qd[0];
+        let x15 = c1 * qd[0];
+        let x16 = qd[1] * x15;
+        let x17 = s1 * qdd[0] + x16;
+        /// joint 1 (joint2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let dw1_y = qd[1] * x14 - c1 * qdd[0];
+        let x18 = 0.00398335888393552f64 * x15 + 0.01026110182100817f64 * qd[1]
+            - 0.00850351162402155f64 * x14;
+        let x19 = 0.00398335888393552f64 * x14
+            + (0.0007689361029464f64 * qd[1] - 0.028124284712194955f64 * x15);
+        let x20 = 0.026534991901690206f64 * qd[1] - 0.0007689361029464f64 * x15
+            - 0.01026110182100817f64 * x14;
+        let x21 = 0.316f64 * qdd[1] - 9.81f64 * s1 - 0.316f64 * (x14 * x15);
+        let x22 = 0.316f64 * (qd[1] * qd[1]) + 0.316f64 * (x14 * x14) - 9.81f64 * c1;
+        let x23 = 0.316f64 * x16 + 0.316f64 * x17;
+        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let acc2_x = c2 * x21 + s2 * x23;
+        let acc2_y = c2 * x23 - s2 * x21;
+        let w2_x = s2 * qd[1] - c2 * x14;
+        let w2_y = s2 * x14 + c2 * qd[1];
+        let w2_z = qd[2] + x15;
+        let dw2_x = s2 * qdd[1] - c2 * x17 + qd[2] * w2_y;
+        let dw2_y = s2 * x17 + c2 * qdd[1] - qd[2] * w2_x;
+        let dw2_z = qdd[2] - dw1_y;
+        let x24 = 0.126729164208f64 * w2_x - 0.088844724872f64 * w2_y;
+        let x25 = 0.05649492601407083f64 * w2_x
+            + (-0.008248333140675744f64 * w2_y - 0.005487648106562256f64 * w2_z);
+        let x26 = 0.05287838199960611f64 * w2_y - 0.004377257121839584f64 * w2_z
+            - 0.008248333140675744f64 * w2_x;
+        let x27 = 0.01824920229252011f64 * w2_z - 0.004377257121839584f64 * w2_y
+            - 0.005487648106562256f64 * w2_x;
+        let x28 = acc2_x + (-0.0825f64 * (w2_y * w2_y) - 0.0825f64 * (w2_z * w2_z));
+        let x29 = 0.0825f64 * (w2_x * w2_y) + (acc2_y + 0.0825f64 * dw2_z);
+        let x30 = 0.0825f64 * (w2_x * w2_z) + (-x22 - 0.0825f64 * dw2_y);
+        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let acc3_x = c3 * x28 + s3 * x30;
+        let acc3_y = c3 * x30 - s3 * x28;
+        let w3_x = c3 * w2_x + s3 * w2_z;
+        let w3_y = c3 * w2_z - s3 * w2_x;
+        let w3_z = qd[3] - w2_y;
+        let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
+        let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
+        let dw3_z = qdd[3] - dw2_y;
+        let x31 = 0.09850206933f64 * w3_y - 0.374644408005f64 * w3_z;
+        let x32 = -0.19076837715f64 * w3_z - 0.09850206933f64 * w3_x;
+        let x33 = 0.374644408005f64 * w3_x + 0.19076837715f64 * w3_y;
+        let x34 = 0.06767727025085991f64 * w3_x
+            + (0.02771584317362585f64 * w3_y + 0.0039053550262761003f64 * w3_z);
+        let x35 = 0.02771584317362585f64 * w3_x
+            + (0.03239943042445132f64 * w3_y - 0.0016444875773692705f64 * w3_z);
+        let x36 = 0.0039053550262761003f64 * w3_x
+            + (0.0775861490525396f64 * w3_z - 0.0016444875773692705f64 * w3_y);
+        let x37 = 0.384f64 * w3_x + 0.0825f64 * w3_y;
+        let x38 = w3_z * w3_z;
+        let x39 = w3_y * x37 + 0.0825f64 * x38 + (acc3_x - 0.384f64 * dw3_z);
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let acc4_z = -0.384f64 * x38 - w3_x * x37 + (acc3_y - 0.0825f64 * dw3_z);
+        let x40 = 0.384f64 * (w3_y * w3_z) - 0.0825f64 * (w3_x * w3_z)
+            + (0.384f64 * dw3_x + 0.0825f64 * dw3_y - x29);
+        let acc4_x = c4 * x39 - s4 * x40;
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let acc5_z = s4 * x39 + c4 * x40;
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let w4_x = c4 * w3_x - s4 * w3_z;
+        let x41 = s4 * w3_x + c4 * w3_z;
+        let w4_z = qd[4] + w3_y;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x41;
+        let x42 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_z = qdd[4] + dw3_y;
+        let x43 = 0.047121686402f64 * x41 - 0.05034347249f64 * w4_z;
+        let x44 = 0.047121686402f64 * w4_x - 0.014653732538f64 * w4_z;
+        let x45 = 0.05034347249f64 * w4_x - 0.014653732538f64 * x41;
+        let x46 = 0.03942757095803552f64 * w4_x
+            + (0.0015152444733270301f64 * x41 - 0.004600245517563105f64 * w4_z);
+        let x47 = 0.0021640520520981297f64 * w4_z - 0.03146037232526039f64 * x41
+            - 0.0015152444733270301f64 * w4_x;
+        let x48 = 0.010869510762828563f64 * w4_z - 0.0021640520520981297f64 * x41
+            - 0.004600245517563105f64 * w4_x;
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let acc5_x = c5 * acc4_x + s5 * acc4_z;
+        let acc5_y = c5 * acc4_z - s5 * acc4_x;
+        let w5_x = c5 * w4_x + s5 * w4_z;
+        let w5_y = c5 * w4_z - s5 * w4_x;
+        let w5_z = qd[5] + x41;
+        let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
+        let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
+        let dw5_z = qdd[5] + x42;
+        let x49 = 0.023526756935f64 * w5_z - 0.017527158935000002f64 * w5_y;
+        let x50 = 0.10024161669500001f64 * w5_z + 0.017527158935000002f64 * w5_x;
+        let x51 = -0.023526756935f64 * w5_x - 0.10024161669500001f64 * w5_y;
+        let x52 = 0.00248046035817079f64 * w5_x
+            + (0.001524110902883315f64 * w5_y - 0.00010375891721868492f64 * w5_z);
+        let x53 = 0.001524110902883315f64 * w5_x
+            + (0.010567766133106952f64 * w5_y + 0.000093569097314605f64 * w5_z);
+        let x54 = 0.000093569097314605f64 * w5_y + 0.01179456023023895f64 * w5_z
+            - 0.00010375891721868492f64 * w5_x;
+        let x55 = acc5_x + (-0.088f64 * (w5_y * w5_y) - 0.088f64 * (w5_z * w5_z));
+        let x56 = 0.088f64 * (w5_x * w5_y) + (acc5_y + 0.088f64 * dw5_z);
+        let x57 = 0.088f64 * (w5_x * w5_z) + (acc5_z - 0.088f64 * dw5_y);
+        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let acc6_x = c6 * x55 + s6 * x57;
+        let acc6_y = c6 * x57 - s6 * x55;
+        let w6_x = c6 * w5_x + s6 * w5_z;
+        let w6_y = c6 * w5_z - s6 * w5_x;
+        let w6_z = qd[6] - w5_y;
+        let dw6_x = c6 * dw5_x + s6 * dw5_z + qd[6] * w6_y;
+        let dw6_y = c6 * dw5_z - s6 * dw5_x - qd[6] * w6_x;
+        let dw6_z = qdd[6] - dw5_y;
+        let x58 = x7 * w6_y - x6 * w6_z;
+        let x59 = x5 * w6_z - x7 * w6_x;
+        let x60 = x6 * w6_x - x5 * w6_y;
+        let fi6_x = w6_y * x60 - w6_z * x59 + (x4 * acc6_x + (x7 * dw6_y - x6 * dw6_z));
+        let fi6_y = w6_z * x58 - w6_x * x60 + (x4 * acc6_y + (x5 * dw6_z - x7 * dw6_x));
+        let fi6_z = w6_x * x59 - w6_y * x58 + (x6 * dw6_x - x5 * dw6_y - x4 * x56);
+        let x61 = x8 * w6_x + (x11 * w6_y + x12 * w6_z);
+        let x62 = x11 * w6_x + (x9 * w6_y + x13 * w6_z);
+        let x63 = x12 * w6_x + (x13 * w6_y + x10 * w6_z);
+        let ni6_x = x8 * dw6_x + (x11 * dw6_y + x12 * dw6_z) + (w6_y * x63 - w6_z * x62)
+            - (x6 * x56 + x7 * acc6_y);
+        let ni6_y = x7 * acc6_x + x5 * x56
+            + (x11 * dw6_x + (x9 * dw6_y + x13 * dw6_z) + (w6_z * x61 - w6_x * x63));
+        let ni6_z = x5 * acc6_y - x6 * acc6_x
+            + (x12 * dw6_x + (x13 * dw6_y + x10 * dw6_z) + (w6_x * x62 - w6_y * x61));
+        let x64 = s6 * fi6_x + c6 * fi6_y;
+        /// joint 5 (joint6), inward: force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
+        let f5_x = w5_y * x51 - w5_z * x50
+            + (1.666555f64 * acc5_x
+                + (0.023526756935f64 * dw5_z - 0.017527158935000002f64 * dw5_y))
+            + (c6 * fi6_x - s6 * fi6_y);
+        let f5_y = w5_z * x49 - w5_x * x51
+            + (1.666555f64 * acc5_y
+                + (0.10024161669500001f64 * dw5_z + 0.017527158935000002f64 * dw5_x))
+            - fi6_z;
+        let n5_x = 0.017527158935000002f64 * acc5_y - 0.023526756935f64 * acc5_z
+            + (0.00248046035817079f64 * dw5_x
+                + (0.001524110902883315f64 * dw5_y - 0.00010375891721868492f64 * dw5_z)
+                + (w5_y * x54 - w5_z * x53)) + (c6 * ni6_x - s6 * ni6_y);
+        let n5_y = -0.017527158935000002f64 * acc5_x - 0.10024161669500001f64 * acc5_z
+            + (0.001524110902883315f64 * dw5_x
+                + (0.010567766133106952f64 * dw5_y + 0.000093569097314605f64 * dw5_z)
+                + (w5_z * x52 - w5_x * x54)) - ni6_z - 0.088f64 * x64;
+        let n5_z = 0.10024161669500001f64 * acc5_y + 0.023526756935f64 * acc5_x
+            + (0.000093569097314605f64 * dw5_y + 0.01179456023023895f64 * dw5_z
+                - 0.00010375891721868492f64 * dw5_x + (w5_x * x53 - w5_y * x52))
+            + (s6 * ni6_x + c6 * ni6_y) - 0.088f64 * fi6_z;
+        /// joint 4 (joint5), inward: force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        let f4_x = 1.225946f64 * acc4_x
+            + (0.047121686402f64 * x42 - 0.05034347249f64 * dw4_z)
+            - (x41 * x45 + w4_z * x44) + (c5 * f5_x - s5 * f5_y);
+        let f4_y = w4_z * x43 - w4_x * x45
+            + (0.047121686402f64 * dw4_x - 0.014653732538f64 * dw4_z
+                - 1.225946f64 * acc5_z)
+            - (w5_x * x50 - w5_y * x49
+                + (1.666555f64 * acc5_z
+                    + (-0.023526756935f64 * dw5_x - 0.10024161669500001f64 * dw5_y))
+                + x64);
+        let f4_z = w4_x * x44 + x41 * x43
+            + (1.225946f64 * acc4_z
+                + (0.05034347249f64 * dw4_x - 0.014653732538f64 * x42))
+            + (s5 * f5_x + c5 * f5_y);
+        let n4_x = 0.05034347249f64 * acc4_z - 0.047121686402f64 * acc5_z
+            + (0.03942757095803552f64 * dw4_x
+                + (0.0015152444733270301f64 * x42 - 0.004600245517563105f64 * dw4_z)
+                - (x41 * x48 + w4_z * x47)) + (c5 * n5_x - s5 * n5_y);
+        let n4_y = 0.014653732538f64 * acc4_z - 0.047121686402f64 * acc4_x
+            + (0.0021640520520981297f64 * dw4_z - 0.03146037232526039f64 * x42
+                - 0.0015152444733270301f64 * dw4_x + (w4_z * x46 - w4_x * x48)) - n5_z;
+        let n4_z = 0.014653732538f64 * acc5_z - 0.05034347249f64 * acc4_x
+            + (0.010869510762828563f64 * dw4_z - 0.0021640520520981297f64 * x42
+                - 0.004600245517563105f64 * dw4_x + (w4_x * x47 + x41 * x46))
+            + (s5 * n5_x + c5 * n5_y);
+        let x65 = c4 * f4_x - s4 * f4_y;
+        let x66 = s4 * f4_x + c4 * f4_y;
+        /// joint 3 (joint4), inward: force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
+        let f3_x = w3_y * x33 - w3_z * x32
+            + (3.587895f64 * acc3_x
+                + (0.09850206933f64 * dw3_y - 0.374644408005f64 * dw3_z)) + x65;
+        let f3_y = w3_z * x31 - w3_x * x33
+            + (3.587895f64 * acc3_y
+                + (-0.19076837715f64 * dw3_z - 0.09850206933f64 * dw3_x)) + f4_z;
+        let f3_z = w3_x * x32 - w3_y * x31
+            + (0.374644408005f64 * dw3_x + 0.19076837715f64 * dw3_y - 3.587895f64 * x29)
+            - x66;
+        let n3_x = -0.374644408005f64 * x29 - 0.09850206933f64 * acc3_y
+            + (0.06767727025085991f64 * dw3_x
+                + (0.02771584317362585f64 * dw3_y + 0.0039053550262761003f64 * dw3_z)
+                + (w3_y * x36 - w3_z * x35)) + (c4 * n4_x - s4 * n4_y) - 0.384f64 * x66;
+        let n3_y = 0.09850206933f64 * acc3_x - 0.19076837715f64 * x29
+            + (0.02771584317362585f64 * dw3_x
+                + (0.03239943042445132f64 * dw3_y - 0.0016444875773692705f64 * dw3_z)
+                + (w3_z * x34 - w3_x * x36)) + n4_z - 0.0825f64 * x66;
+        let n3_z = -0.0825f64 * f4_z - 0.384f64 * x65
+            + (-0.19076837715f64 * acc3_y - 0.374644408005f64 * acc3_x
+                + (0.0039053550262761003f64 * dw3_x
+                    + (0.0775861490525396f64 * dw3_z - 0.0016444875773692705f64 * dw3_y)
+                    + (w3_x * x35 - w3_y * x34)) - (s4 * n4_x + c4 * n4_y));
+        /// joint 2 (joint3), inward: force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
+        let f2_x = w2_y * x24
+            - w2_z * (0.088844724872f64 * w2_z + 0.214708623208f64 * w2_x)
+            + (3.228604f64 * acc2_x
+                + (-0.214708623208f64 * dw2_y - 0.126729164208f64 * dw2_z))
+            + (c3 * f3_x - s3 * f3_y);
+        let f2_y = w2_z * (-0.214708623208f64 * w2_y - 0.126729164208f64 * w2_z)
+            - w2_x * x24
+            + (3.228604f64 * acc2_y
+                + (0.088844724872f64 * dw2_z + 0.214708623208f64 * dw2_x)) - f3_z;
+        let n2_x = 0.214708623208f64 * acc2_y - 0.126729164208f64 * x22
+            + (0.05649492601407083f64 * dw2_x
+                + (-0.008248333140675744f64 * dw2_y - 0.005487648106562256f64 * dw2_z)
+                + (w2_y * x27 - w2_z * x26)) + (c3 * n3_x - s3 * n3_y);
+        let n2_y = 0.088844724872f64 * x22 - 0.214708623208f64 * acc2_x
+            + (0.05287838199960611f64 * dw2_y - 0.004377257121839584f64 * dw2_z
+                - 0.008248333140675744f64 * dw2_x + (w2_z * x25 - w2_x * x27)) - n3_z
+            - 0.0825f64 * (s3 * f3_x + c3 * f3_y);
+        let n2_z = 0.088844724872f64 * acc2_y - 0.126729164208f64 * acc2_x
+            + (0.01824920229252011f64 * dw2_z - 0.004377257121839584f64 * dw2_y
+                - 0.005487648106562256f64 * dw2_x + (w2_x * x26 - w2_y * x25))
+            + (s3 * n3_x + c3 * n3_y) - 0.0825f64 * f3_z;
+        let x67 = s1 * c2;
+        let x68 = s1 * s2;
+        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let col0_dw3_x = c1 * s3 - c3 * x67;
+        let col0_dw3_y = s3 * x67 + c1 * c3;
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col0_dw4_x = s4 * x68 + c4 * col0_dw3_x;
+        let x69 = c1 * qd[1];
+        let x70 = s1 * qd[1];
+        let x71 = c2 * qd[2];
+        let x72 = s2 * qd[2];
+        let x73 = c3 * qd[3];
+        let x74 = s3 * qd[3];
+        let x75 = c4 * qd[4];
+        let x76 = s4 * qd[4];
+        let x77 = c5 * qd[5];
+        let x78 = s5 * qd[5];
+        let x79 = c2 * x69 - s1 * x72;
+        let x80 = c1 * x73 - s3 * x70 - (c3 * x79 - x67 * x74);
+        let x81 = x67 * x73 + s3 * x79 - (c3 * x70 + c1 * x74);
+        let x82 = x68 * x75 + s4 * (s2 * x69 + s1 * x71) + (c4 * x80 - col0_dw3_x * x76);
+        /// joint 1 (joint2), pose: rotation r1 and origin p1 of frame 1 in the base frame
+        let r1_00 = c0 * c1;
+        /// joint 2 (joint3), pose: rotation r2 and origin p2 of frame 2 in the base frame
+        let r2_02 = c0 * s1;
+        /// joint 1 (joint2), pose: rotation r1 and origin p1 of frame 1 in the base frame
+        let r1_10 = s0 * c1;
+        /// joint 2 (joint3), pose: rotation r2 and origin p2 of frame 2 in the base frame
+        let r2_12 = s0 * s1;
+        let r2_00 = c2 * r1_00 - s0 * s2;
+        /// joint 3 (joint4), pose: rotation r3 and origin p3 of frame 3 in the base frame
+        let r3_02 = s2 * r1_00 + s0 * c2;
+        /// joint 2 (joint3), pose: rotation r2 and origin p2 of frame 2 in the base frame
+        let r2_10 = c2 * r1_10 + c0 * s2;
+        let r2_11 = c0 * c2 - s2 * r1_10;
+        /// joint 3 (joint4), pose: rotation r3 and origin p3 of frame 3 in the base frame
+        let r3_00 = c3 * r2_00 + s3 * r2_02;
+        let r3_01 = c3 * r2_02 - s3 * r2_00;
+        let r3_10 = c3 * r2_10 + s3 * r2_12;
+        let r3_11 = c3 * r2_12 - s3 * r2_10;
+        /// joint 4 (joint5), pose: rotation r4 and origin p4 of frame 4 in the base frame
+        let r4_00 = c4 * r3_00 - s4 * r3_02;
+        let r4_10 = c4 * r3_10 + s4 * r2_11;
+        let x83 = c0 * qd[0];
+        let x84 = s0 * qd[0];
+        let x85 = c1 * x84 + c0 * x70;
+        let x86 = c0 * x69 - s1 * x84;
+        let x87 = c1 * x83 - s0 * x70;
+        let x88 = s1 * x83 + s0 * x69;
+        let x89 = x72 * r1_00 + c2 * x85 + (s2 * x83 + s0 * x71);
+        let x90 = c2 * x87 - x72 * r1_10 + (c0 * x71 - s2 * x84);
+        let x91 = x73 * r2_02 + s3 * x86 - (x74 * r2_00 + c3 * x89);
+        let x92 = c3 * x86 - x74 * r2_02 - (x73 * r2_00 - s3 * x89);
+        let x93 = c3 * x90 - x74 * r2_10 + (x73 * r2_12 + s3 * x88);
+        let x94 = c3 * x88 - x74 * r2_12 - (x73 * r2_10 + s3 * x90);
+        let x95 = c4 * x91 - x76 * r3_00
+            - (x75 * r3_02 + s4 * (x71 * r1_00 - s2 * x85 + (c2 * x83 - s0 * x72)));
+        let x96 = c4 * x93 - x76 * r3_10
+            + (x75 * r2_11 - s4 * (x71 * r1_10 + s2 * x87 + (c2 * x84 + c0 * x72)));
+        (
+            [
+                0.009213163777211224f64 * qdd[0]
+                    - (s1
+                        * (0.0221804724897f64 * c1
+                            + (0.01026110182100817f64 * qdd[1]
+                                - 0.00398335888393552f64 * dw1_y
+                                - 0.00850351162402155f64 * x17 - (x15 * x20 + qd[1] * x19))
+                            + (c2 * n2_x - s2 * n2_y)
+                            - 0.316f64 * (s2 * f2_x + c2 * f2_y))
+                        + c1
+                            * (0.00398335888393552f64 * x17
+                                + (0.028124284712194955f64 * dw1_y
+                                    + 0.0007689361029464f64 * qdd[1])
+                                + (qd[1] * x18 + x14 * x20) - 0.0221804724897f64 * s1
+                                - n2_z)),
+                0.316f64 * (c2 * f2_x - s2 * f2_y)
+                    + (0.01993386669246f64 * c1 - 0.18226700140319999f64 * s1
+                        + (0.0007689361029464f64 * dw1_y
+                            + 0.026534991901690206f64 * qdd[1]
+                            - 0.01026110182100817f64 * x17 + (x15 * x18 - x14 * x19))
+                        + (s2 * n2_x + c2 * n2_y)),
+                n2_z,
+                n3_z,
+                n4_z,
+                n5_z,
+                ni6_z,
+            ],
+            [
+                0.316f64 * x86 - 0.0825f64 * x89 + (0.384f64 * x92 - 0.0825f64 * x91)
+                    + 0.088f64 * (c5 * x95 - x78 * r4_00 + (x77 * r3_01 + s5 * x92))
+                    - 0.107f64 * (c5 * x92 - x78 * r3_01 - (x77 * r4_00 + s5 * x95)),
+                0.316f64 * x88 + 0.0825f64 * x90 + (0.384f64 * x94 - 0.0825f64 * x93)
+                    + 0.088f64 * (c5 * x96 - x78 * r4_10 + (x77 * r3_11 + s5 * x94))
+                    - 0.107f64 * (c5 * x94 - x78 * r3_11 - (x77 * r4_10 + s5 * x96)),
+                -0.316f64 * x70 - 0.0825f64 * x79 + (0.384f64 * x81 - 0.0825f64 * x80)
+                    + 0.088f64
+                        * (c5 * x82 - col0_dw4_x * x78 + (col0_dw3_y * x77 + s5 * x81))
+                    - 0.107f64
+                        * (c5 * x81 - col0_dw3_y * x78 - (col0_dw4_x * x77 + s5 * x82)),
+            ],
+        )
+    }
+    /// [`Self::mass_matrix`] and [`Self::inverse_dynamics`] in one function (with
+    /// `qdd = 0`, the inertia matrix and the bias `C qd + g` of forward dynamics).
+    #[inline]
+    pub fn mass_matrix_and_inverse_dynamics(
+        &self,
+        q: &[f64; 7],
+        qd: &[f64; 7],
+        qdd: &[f64; 7],
+        payload: &::robot_core::Payload,
+    ) -> ([[f64; 7]; 7], [f64; 7]) {
+        let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
+        let (s2, c2) = ::robot_core::__private::sin_cos(q[2]);
+        let (s3, c3) = ::robot_core::__private::sin_cos(q[3]);
+        let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
+        let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
+        let (s6, c6) = ::robot_core::__private::sin_cos(q[6]);
+        let x1 = payload.com[0] * payload.com[0];
+        let x2 = payload.com[1] * payload.com[1];
+        let x3 = payload.com[2] * payload.com[2];
+        let x4 = 0.735522f64 + payload.mass;
+        let x5 = 0.007735484874f64 + payload.mass * payload.com[0];
+        let x6 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
+        let x7 = 0.045305948634f64 + payload.mass * payload.com[2];
+        let x8 = 0.015320008390949585f64
+            + (payload.inertia.xx + payload.mass * (x2 + x3));
+        let x9 = 0.012899064612428356f64
+            + (payload.inertia.yy + payload.mass * (x1 + x3));
+        let x10 = 0.004909651967360946f64
+            + (payload.inertia.zz + payload.mass * (x1 + x2));
+        let x11 = payload.inertia.xy - payload.mass * (payload.com[0] * payload.com[1])
+            - 0.000395108718315752f64;
+        let x12 = payload.inertia.xz - payload.mass * (payload.com[0] * payload.com[2])
+            - 0.001672482661783778f64;
+        let x13 = payload.inertia.yz - payload.mass * (payload.com[1] * payload.com[2])
+            - 0.000548359106408232f64;
+        let x14 = s1 * qd[0];
+        let x15 = c1 * qd[0];
+        let x16 = qd[1] * x15;
+        let x17 = s1 * qdd[0] + x16;
+        /// joint 1 (joint2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let dw1_y = qd[1] * x14 - c1 * qdd[0];
+        let x18 = 0.00398335888393552f64 * x15 + 0.01026110182100817f64 * qd[1]
+            - 0.00850351162402155f64 * x14;
+        let x19 = 0.00398335888393552f64 * x14
+            + (0.0007689361029464f64 * qd[1] - 0.028124284712194955f64 * x15);
+        let x20 = 0.026534991901690206f64 * qd[1] - 0.0007689361029464f64 * x15
+            - 0.01026110182100817f64 * x14;
+        let x21 = 0.316f64 * qdd[1] - 9.81f64 * s1 - 0.316f64 * (x14 * x15);
+        let x22 = 0.316f64 * (qd[1] * qd[1]) + 0.316f64 * (x14 * x14) - 9.81f64 * c1;
+        let x23 = 0.316f64 * x16 + 0.316f64 * x17;
+        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let acc2_x = c2 * x21 + s2 * x23;
+        let acc2_y = c2 * x23 - s2 * x21;
+        let w2_x = s2 * qd[1] - c2 * x14;
+        let w2_y = s2 * x14 + c2 * qd[1];
+        let w2_z = qd[2] + x15;
+        let dw2_x = s2 * qdd[1] - c2 * x17 + qd[2] * w2_y;
+        let dw2_y = s2 * x17 + c2 * qdd[1] - qd[2] * w2_x;
+        let dw2_z = qdd[2] - dw1_y;
+        let x24 = 0.126729164208f64 * w2_x - 0.088844724872f64 * w2_y;
+        let x25 = 0.05649492601407083f64 * w2_x
+            + (-0.008248333140675744f64 * w2_y - 0.005487648106562256f64 * w2_z);
+        let x26 = 0.05287838199960611f64 * w2_y - 0.004377257121839584f64 * w2_z
+            - 0.008248333140675744f64 * w2_x;
+        let x27 = 0.01824920229252011f64 * w2_z - 0.004377257121839584f64 * w2_y
+            - 0.005487648106562256f64 * w2_x;
+        let x28 = acc2_x + (-0.0825f64 * (w2_y * w2_y) - 0.0825f64 * (w2_z * w2_z));
+        let x29 = 0.0825f64 * (w2_x * w2_y) + (acc2_y + 0.0825f64 * dw2_z);
+        let x30 = 0.0825f64 * (w2_x * w2_z) + (-x22 - 0.0825f64 * dw2_y);
+        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let acc3_x = c3 * x28 + s3 * x30;
+        let acc3_y = c3 * x30 - s3 * x28;
+        let w3_x = c3 * w2_x + s3 * w2_z;
+        let w3_y = c3 * w2_z - s3 * w2_x;
+        let w3_z = qd[3] - w2_y;
+        let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
+        let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
+        let dw3_z = qdd[3] - dw2_y;
+        let x31 = 0.09850206933f64 * w3_y - 0.374644408005f64 * w3_z;
+        let x32 = -0.19076837715f64 * w3_z - 0.09850206933f64 * w3_x;
+        let x33 = 0.374644408005f64 * w3_x + 0.19076837715f64 * w3_y;
+        let x34 = 0.06767727025085991f64 * w3_x
+            + (0.02771584317362585f64 * w3_y + 0.0039053550262761003f64 * w3_z);
+        let x35 = 0.02771584317362585f64 * w3_x
+            + (0.03239943042445132f64 * w3_y - 0.0016444875773692705f64 * w3_z);
+        let x36 = 0.0039053550262761003f64 * w3_x
+            + (0.0775861490525396f64 * w3_z - 0.0016444875773692705f64 * w3_y);
+        let x37 = 0.384f64 * w3_x + 0.0825f64 * w3_y;
+        let x38 = w3_z * w3_z;
+        let x39 = w3_y * x37 + 0.0825f64 * x38 + (acc3_x - 0.384f64 * dw3_z);
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let acc4_z = -0.384f64 * x38 - w3_x * x37 + (acc3_y - 0.0825f64 * dw3_z);
+        let x40 = 0.384f64 * (w3_y * w3_z) - 0.0825f64 * (w3_x * w3_z)
+            + (0.384f64 * dw3_x + 0.0825f64 * dw3_y - x29);
+        let acc4_x = c4 * x39 - s4 * x40;
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let acc5_z = s4 * x39 + c4 * x40;
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let w4_x = c4 * w3_x - s4 * w3_z;
+        let x41 = s4 * w3_x + c4 * w3_z;
+        let w4_z = qd[4] + w3_y;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x41;
+        let x42 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_z = qdd[4] + dw3_y;
+        let x43 = 0.047121686402f64 * x41 - 0.05034347249f64 * w4_z;
+        let x44 = 0.047121686402f64 * w4_x - 0.014653732538f64 * w4_z;
+        let x45 = 0.05034347249f64 * w4_x - 0.014653732538f64 * x41;
+        let x46 = 0.03942757095803552f64 * w4_x
+            + (0.0015152444733270301f64 * x41 - 0.004600245517563105f64 * w4_z);
+        let x47 = 0.0021640520520981297f64 * w4_z - 0.03146037232526039f64 * x41
+            - 0.0015152444733270301f64 * w4_x;
+        let x48 = 0.010869510762828563f64 * w4_z - 0.0021640520520981297f64 * x41
+            - 0.004600245517563105f64 * w4_x;
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let acc5_x = c5 * acc4_x + s5 * acc4_z;
+        let acc5_y = c5 * acc4_z - s5 * acc4_x;
+        let w5_x = c5 * w4_x + s5 * w4_z;
+        let w5_y = c5 * w4_z - s5 * w4_x;
+        let w5_z = qd[5] + x41;
+        let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
+        let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
+        let dw5_z = qdd[5] + x42;
+        let x49 = 0.023526756935f64 * w5_z - 0.017527158935000002f64 * w5_y;
+        let x50 = 0.10024161669500001f64 * w5_z + 0.017527158935000002f64 * w5_x;
+        let x51 = -0.023526756935f64 * w5_x - 0.10024161669500001f64 * w5_y;
+        let x52 = 0.00248046035817079f64 * w5_x
+            + (0.001524110902883315f64 * w5_y - 0.00010375891721868492f64 * w5_z);
+        let x53 = 0.001524110902883315f64 * w5_x
+            + (0.010567766133106952f64 * w5_y + 0.000093569097314605f64 * w5_z);
+        let x54 = 0.000093569097314605f64 * w5_y + 0.01179456023023895f64 * w5_z
+            - 0.00010375891721868492f64 * w5_x;
+        let x55 = acc5_x + (-0.088f64 * (w5_y * w5_y) - 0.088f64 * (w5_z * w5_z));
+        let x56 = 0.088f64 * (w5_x * w5_y) + (acc5_y + 0.088f64 * dw5_z);
+        let x57 = 0.088f64 * (w5_x * w5_z) + (acc5_z - 0.088f64 * dw5_y);
+        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let acc6_x = c6 * x55 + s6 * x57;
+        let acc6_y = c6 * x57 - s6 * x55;
+        let w6_x = c6 * w5_x + s6 * w5_z;
+        let w6_y = c6 * w5_z - s6 * w5_x;
+        let w6_z = qd[6] - w5_y;
+        let dw6_x = c6 * dw5_x + s6 * dw5_z + qd[6] * w6_y;
+        let dw6_y = c6 * dw5_z - s6 * dw5_x - qd[6] * w6_x;
+        let dw6_z = qdd[6] - dw5_y;
+        let x58 = x7 * w6_y - x6 * w6_z;
+        let x59 = x5 * w6_z - x7 * w6_x;
+        let x60 = x6 * w6_x - x5 * w6_y;
+        let fi6_x = w6_y * x60 - w6_z * x59 + (x4 * acc6_x + (x7 * dw6_y - x6 * dw6_z));
+        let fi6_y = w6_z * x58 - w6_x * x60 + (x4 * acc6_y + (x5 * dw6_z - x7 * dw6_x));
+        let fi6_z = w6_x * x59 - w6_y * x58 + (x6 * dw6_x - x5 * dw6_y - x4 * x56);
+        let x61 = x8 * w6_x + (x11 * w6_y + x12 * w6_z);
+        let x62 = x11 * w6_x + (x9 * w6_y + x13 * w6_z);
+        let x63 = x12 * w6_x + (x13 * w6_y + x10 * w6_z);
+        let ni6_x = x8 * dw6_x + (x11 * dw6_y + x12 * dw6_z) + (w6_y * x63 - w6_z * x62)
+            - (x6 * x56 + x7 * acc6_y);
+        let ni6_y = x7 * acc6_x + x5 * x56
+            + (x11 * dw6_x + (x9 * dw6_y + x13 * dw6_z) + (w6_z * x61 - w6_x * x63));
+        let ni6_z = x5 * acc6_y - x6 * acc6_x
+            + (x12 * dw6_x + (x13 * dw6_y + x10 * dw6_z) + (w6_x * x62 - w6_y * x61));
+        let x64 = s6 * fi6_x + c6 * fi6_y;
+        /// joint 5 (joint6), inward: force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
+        let f5_x = w5_y * x51 - w5_z * x50
+            + (1.666555f64 * acc5_x
+                + (0.023526756935f64 * dw5_z - 0.017527158935000002f64 * dw5_y))
+            + (c6 * fi6_x - s6 * fi6_y);
+        let f5_y = w5_z * x49 - w5_x * x51
+            + (1.666555f64 * acc5_y
+                + (0.10024161669500001f64 * dw5_z + 0.017527158935000002f64 * dw5_x))
+            - fi6_z;
+        let n5_x = 0.017527158935000002f64 * acc5_y - 0.023526756935f64 * acc5_z
+            + (0.00248046035817079f64 * dw5_x
+                + (0.001524110902883315f64 * dw5_y - 0.00010375891721868492f64 * dw5_z)
+                + (w5_y * x54 - w5_z * x53)) + (c6 * ni6_x - s6 * ni6_y);
+        let n5_y = -0.017527158935000002f64 * acc5_x - 0.10024161669500001f64 * acc5_z
+            + (0.001524110902883315f64 * dw5_x
+                + (0.010567766133106952f64 * dw5_y + 0.000093569097314605f64 * dw5_z)
+                + (w5_z * x52 - w5_x * x54)) - ni6_z - 0.088f64 * x64;
+        let n5_z = 0.10024161669500001f64 * acc5_y + 0.023526756935f64 * acc5_x
+            + (0.000093569097314605f64 * dw5_y + 0.01179456023023895f64 * dw5_z
+                - 0.00010375891721868492f64 * dw5_x + (w5_x * x53 - w5_y * x52))
+            + (s6 * ni6_x + c6 * ni6_y) - 0.088f64 * fi6_z;
+        /// joint 4 (joint5), inward: force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        let f4_x = 1.225946f64 * acc4_x
+            + (0.047121686402f64 * x42 - 0.05034347249f64 * dw4_z)
+            - (x41 * x45 + w4_z * x44) + (c5 * f5_x - s5 * f5_y);
+        let f4_y = w4_z * x43 - w4_x * x45
+            + (0.047121686402f64 * dw4_x - 0.014653732538f64 * dw4_z
+                - 1.225946f64 * acc5_z)
+            - (w5_x * x50 - w5_y * x49
+                + (1.666555f64 * acc5_z
+                    + (-0.023526756935f64 * dw5_x - 0.10024161669500001f64 * dw5_y))
+                + x64);
+        let f4_z = w4_x * x44 + x41 * x43
+            + (1.225946f64 * acc4_z
+                + (0.05034347249f64 * dw4_x - 0.014653732538f64 * x42))
+            + (s5 * f5_x + c5 * f5_y);
+        let n4_x = 0.05034347249f64 * acc4_z - 0.047121686402f64 * acc5_z
+            + (0.03942757095803552f64 * dw4_x
+                + (0.0015152444733270301f64 * x42 - 0.004600245517563105f64 * dw4_z)
+                - (x41 * x48 + w4_z * x47)) + (c5 * n5_x - s5 * n5_y);
+        let n4_y = 0.014653732538f64 * acc4_z - 0.047121686402f64 * acc4_x
+            + (0.0021640520520981297f64 * dw4_z - 0.03146037232526039f64 * x42
+                - 0.0015152444733270301f64 * dw4_x + (w4_z * x46 - w4_x * x48)) - n5_z;
+        let n4_z = 0.014653732538f64 * acc5_z - 0.05034347249f64 * acc4_x
+            + (0.010869510762828563f64 * dw4_z - 0.0021640520520981297f64 * x42
+                - 0.004600245517563105f64 * dw4_x + (w4_x * x47 + x41 * x46))
+            + (s5 * n5_x + c5 * n5_y);
+        let x65 = c4 * f4_x - s4 * f4_y;
+        let x66 = s4 * f4_x + c4 * f4_y;
+        /// joint 3 (joint4), inward: force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
+        let f3_x = w3_y * x33 - w3_z * x32
+            + (3.587895f64 * acc3_x
+                + (0.09850206933f64 * dw3_y - 0.374644408005f64 * dw3_z)) + x65;
+        let f3_y = w3_z * x31 - w3_x * x33
+            + (3.587895f64 * acc3_y
+                + (-0.19076837715f64 * dw3_z - 0.09850206933f64 * dw3_x)) + f4_z;
+        let f3_z = w3_x * x32 - w3_y * x31
+            + (0.374644408005f64 * dw3_x + 0.19076837715f64 * dw3_y - 3.587895f64 * x29)
+            - x66;
+        let n3_x = -0.374644408005f64 * x29 - 0.09850206933f64 * acc3_y
+            + (0.06767727025085991f64 * dw3_x
+                + (0.02771584317362585f64 * dw3_y + 0.0039053550262761003f64 * dw3_z)
+                + (w3_y * x36 - w3_z * x35)) + (c4 * n4_x - s4 * n4_y) - 0.384f64 * x66;
+        let n3_y = 0.09850206933f64 * acc3_x - 0.19076837715f64 * x29
+            + (0.02771584317362585f64 * dw3_x
+                + (0.03239943042445132f64 * dw3_y - 0.0016444875773692705f64 * dw3_z)
+                + (w3_z * x34 - w3_x * x36)) + n4_z - 0.0825f64 * x66;
+        let n3_z = -0.0825f64 * f4_z - 0.384f64 * x65
+            + (-0.19076837715f64 * acc3_y - 0.374644408005f64 * acc3_x
+                + (0.0039053550262761003f64 * dw3_x
+                    + (0.0775861490525396f64 * dw3_z - 0.0016444875773692705f64 * dw3_y)
+                    + (w3_x * x35 - w3_y * x34)) - (s4 * n4_x + c4 * n4_y));
+        /// joint 2 (joint3), inward: force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
+        let f2_x = w2_y * x24
+            - w2_z * (0.088844724872f64 * w2_z + 0.214708623208f64 * w2_x)
+            + (3.228604f64 * acc2_x
+                + (-0.214708623208f64 * dw2_y - 0.126729164208f64 * dw2_z))
+            + (c3 * f3_x - s3 * f3_y);
+        let f2_y = w2_z * (-0.214708623208f64 * w2_y - 0.126729164208f64 * w2_z)
+            - w2_x * x24
+            + (3.228604f64 * acc2_y
+                + (0.088844724872f64 * dw2_z + 0.214708623208f64 * dw2_x)) - f3_z;
+        let n2_x = 0.214708623208f64 * acc2_y - 0.126729164208f64 * x22
+            + (0.05649492601407083f64 * dw2_x
+                + (-0.008248333140675744f64 * dw2_y - 0.005487648106562256f64 * dw2_z)
+                + (w2_y * x27 - w2_z * x26)) + (c3 * n3_x - s3 * n3_y);
+        let n2_y = 0.088844724872f64 * x22 - 0.214708623208f64 * acc2_x
+            + (0.05287838199960611f64 * dw2_y - 0.004377257121839584f64 * dw2_z
+                - 0.008248333140675744f64 * dw2_x + (w2_z * x25 - w2_x * x27)) - n3_z
+            - 0.0825f64 * (s3 * f3_x + c3 * f3_y);
+        let n2_z = 0.088844724872f64 * acc2_y - 0.126729164208f64 * acc2_x
+            + (0.01824920229252011f64 * dw2_z - 0.004377257121839584f64 * dw2_y
+                - 0.005487648106562256f64 * dw2_x + (w2_x * x26 - w2_y * x25))
+            + (s3 * n3_x + c3 * n3_y) - 0.0825f64 * f3_z;
+        let x67 = s1 * c2;
+        let x68 = s1 * s2;
+        let x69 = 0.316f64 * x67 + 0.0825f64 * c1;
+        let x70 = c3 * x68;
+        let x71 = s3 * x68;
+        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let col0_acc3_x = 0.316f64 * x70 - 0.0825f64 * x71;
+        let col0_acc3_y = -0.0825f64 * x70 - 0.316f64 * x71;
+        let col0_dw3_x = c1 * s3 - c3 * x67;
+        let col0_dw3_y = s3 * x67 + c1 * c3;
+        let x72 = col0_acc3_x + 0.384f64 * x68;
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col0_acc4_z = 0.0825f64 * x68 + col0_acc3_y;
+        let x73 = 0.384f64 * col0_dw3_x + 0.0825f64 * col0_dw3_y - x69;
+        let col0_acc4_x = c4 * x72 - s4 * x73;
+        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col0_acc5_z = s4 * x72 + c4 * x73;
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col0_dw4_x = s4 * x68 + c4 * col0_dw3_x;
+        let col0_dw4_y = c4 * x68 - s4 * col0_dw3_x;
+        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col0_acc5_x = c5 * col0_acc4_x + s5 * col0_acc4_z;
+        let col0_acc5_y = c5 * col0_acc4_z - s5 * col0_acc4_x;
+        let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
+        let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
+        let x74 = col0_acc5_y - 0.088f64 * col0_dw4_y;
+        let x75 = col0_acc5_z - 0.088f64 * col0_dw5_y;
+        /// joint 6 (joint7), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let col0_acc6_x = c6 * col0_acc5_x + s6 * x75;
+        let col0_acc6_y = c6 * x75 - s6 * col0_acc5_x;
+        let col0_dw6_x = c6 * col0_dw5_x - s6 * col0_dw4_y;
+        let x76 = s6 * col0_dw5_x + c6 * col0_dw4_y;
+        let col0_fi6_x = x4 * col0_acc6_x + (x6 * col0_dw5_y - x7 * x76);
+        let col0_fi6_y = x4 * col0_acc6_y - (x5 * col0_dw5_y + x7 * col0_dw6_x);
+        let col0_fi6_z = x6 * col0_dw6_x + x5 * x76 - x4 * x74;
+        let col0_ni6_x = x8 * col0_dw6_x - (x11 * x76 + x12 * col0_dw5_y)
+            - (x6 * x74 + x7 * col0_acc6_y);
+        let col0_ni6_y = x11 * col0_dw6_x - (x9 * x76 + x13 * col0_dw5_y)
+            + (x7 * col0_acc6_x + x5 * x74);
+        let col0_ni6_z = x12 * col0_dw6_x - (x13 * x76 + x10 * col0_dw5_y)
+            + (x5 * col0_acc6_y - x6 * col0_acc6_x);
+        let x77 = s6 * col0_fi6_x + c6 * col0_fi6_y;
+        /// joint 5 (joint6), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
+        let col0_f5_x = 1.666555f64 * col0_acc5_x
+            + (-0.017527158935000002f64 * col0_dw5_y - 0.023526756935f64 * col0_dw4_y)
+            + (c6 * col0_fi6_x - s6 * col0_fi6_y);
+        let col0_f5_y = 1.666555f64 * col0_acc5_y
+            + (0.017527158935000002f64 * col0_dw5_x
+                - 0.10024161669500001f64 * col0_dw4_y) - col0_fi6_z;
+        let col0_n5_x = 0.00248046035817079f64 * col0_dw5_x
+            + (0.001524110902883315f64 * col0_dw5_y
+                + 0.00010375891721868492f64 * col0_dw4_y)
+            + (0.017527158935000002f64 * col0_acc5_y - 0.023526756935f64 * col0_acc5_z)
+            + (c6 * col0_ni6_x - s6 * col0_ni6_y);
+        let col0_n5_y = 0.001524110902883315f64 * col0_dw5_x
+            + (0.010567766133106952f64 * col0_dw5_y
+                - 0.000093569097314605f64 * col0_dw4_y)
+            + (-0.017527158935000002f64 * col0_acc5_x
+                - 0.10024161669500001f64 * col0_acc5_z) - col0_ni6_z - 0.088f64 * x77;
+        let col0_n5_z = 0.000093569097314605f64 * col0_dw5_y
+            - 0.01179456023023895f64 * col0_dw4_y
+            - 0.00010375891721868492f64 * col0_dw5_x
+            + (0.10024161669500001f64 * col0_acc5_y + 0.023526756935f64 * col0_acc5_x)
+            + (s6 * col0_ni6_x + c6 * col0_ni6_y) - 0.088f64 * col0_fi6_z;
+        /// joint 4 (joint5), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        let col0_f4_x = 1.225946f64 * col0_acc4_x
+            + (-0.047121686402f64 * col0_dw4_y - 0.05034347249f64 * col0_dw3_y)
+            + (c5 * col0_f5_x - s5 * col0_f5_y);
+        let col0_f4_y = 0.047121686402f64 * col0_dw4_x - 0.014653732538f64 * col0_dw3_y
+            - 1.225946f64 * col0_acc5_z
+            - (1.666555f64 * col0_acc5_z
+                + (-0.023526756935f64 * col0_dw5_x - 0.10024161669500001f64 * col0_dw5_y)
+                + x77);
+        let col0_f4_z = 1.225946f64 * col0_acc4_z
+            + (0.05034347249f64 * col0_dw4_x + 0.014653732538f64 * col0_dw4_y)
+            + (s5 * col0_f5_x + c5 * col0_f5_y);
+        let col0_n4_x = 0.03942757095803552f64 * col0_dw4_x
+            + (-0.0015152444733270301f64 * col0_dw4_y
+                - 0.004600245517563105f64 * col0_dw3_y)
+            + (0.05034347249f64 * col0_acc4_z - 0.047121686402f64 * col0_acc5_z)
+            + (c5 * col0_n5_x - s5 * col0_n5_y);
+        let col0_n4_y = 0.03146037232526039f64 * col0_dw4_y
+            + 0.0021640520520981297f64 * col0_dw3_y
+            - 0.0015152444733270301f64 * col0_dw4_x
+            + (0.014653732538f64 * col0_acc4_z - 0.047121686402f64 * col0_acc4_x)
+            - col0_n5_z;
+        let col0_n4_z = 0.0021640520520981297f64 * col0_dw4_y
+            + 0.010869510762828563f64 * col0_dw3_y - 0.004600245517563105f64 * col0_dw4_x
+            + (0.014653732538f64 * col0_acc5_z - 0.05034347249f64 * col0_acc4_x)
+            + (s5 * col0_n5_x + c5 * col0_n5_y);
+        let x78 = c4 * col0_f4_x - s4 * col0_f4_y;
+        let x79 = s4 * col0_f4_x + c4 * col0_f4_y;
+        /// joint 3 (joint4), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
+        let col0_f3_x = 3.587895f64 * col0_acc3_x
+            + (0.09850206933f64 * col0_dw3_y + 0.374644408005f64 * x68) + x78;
+        let col0_f3_y = 3.587895f64 * col0_acc3_y
+            + (0.19076837715f64 * x68 - 0.09850206933f64 * col0_dw3_x) + col0_f4_z;
+        let col0_f3_z = 0.374644408005f64 * col0_dw3_x + 0.19076837715f64 * col0_dw3_y
+            - 3.587895f64 * x69 - x79;
+        let col0_n3_x = 0.06767727025085991f64 * col0_dw3_x
+            + (0.02771584317362585f64 * col0_dw3_y - 0.0039053550262761003f64 * x68)
+            + (-0.374644408005f64 * x69 - 0.09850206933f64 * col0_acc3_y)
+            + (c4 * col0_n4_x - s4 * col0_n4_y) - 0.384f64 * x79;
+        let col0_n3_y = 0.02771584317362585f64 * col0_dw3_x
+            + (0.03239943042445132f64 * col0_dw3_y + 0.0016444875773692705f64 * x68)
+            + (0.09850206933f64 * col0_acc3_x - 0.19076837715f64 * x69) + col0_n4_z
+            - 0.0825f64 * x79;
+        let col0_n3_z = -0.0825f64 * col0_f4_z - 0.384f64 * x78
+            + (0.0039053550262761003f64 * col0_dw3_x
+                + (-0.0016444875773692705f64 * col0_dw3_y - 0.0775861490525396f64 * x68)
+                + (-0.19076837715f64 * col0_acc3_y - 0.374644408005f64 * col0_acc3_x)
+                - (s4 * col0_n4_x + c4 * col0_n4_y));
+        /// joint 2 (joint3), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
+        let col0_f2_x = 1.020238864f64 * x68
+            + (-0.214708623208f64 * x68 - 0.126729164208f64 * c1)
+            + (c3 * col0_f3_x - s3 * col0_f3_y);
+        let col0_f2_y = 1.020238864f64 * x67
+            + (0.088844724872f64 * c1 - 0.214708623208f64 * x67) - col0_f3_z;
+        let col0_n2_x = -0.008248333140675744f64 * x68 - 0.005487648106562256f64 * c1
+            - 0.05649492601407083f64 * x67 + 0.067847924933728f64 * x67
+            + (c3 * col0_n3_x - s3 * col0_n3_y);
+        let col0_n2_y = 0.008248333140675744f64 * x67
+            + (0.05287838199960611f64 * x68 - 0.004377257121839584f64 * c1)
+            - 0.067847924933728f64 * x68 - col0_n3_z
+            - 0.0825f64 * (s3 * col0_f3_x + c3 * col0_f3_y);
+        let col0_n2_z = 0.005487648106562256f64 * x67
+            + (0.01824920229252011f64 * c1 - 0.004377257121839584f64 * x68)
+            + (0.028074933059552f64 * x67 - 0.040046415889728f64 * x68)
+            + (s3 * col0_n3_x + c3 * col0_n3_y) - 0.0825f64 * col0_f3_z;
+        /// joint 1 (joint2), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f1 and moment n1 on link 1 from link 0 (frame 1 axes; tau_1 = n1_z)
+        let col0_n1_z = 0.316f64 * (c2 * col0_f2_x - s2 * col0_f2_y)
+            + (-0.01026110182100817f64 * s1 - 0.0007689361029464f64 * c1
+                + (s2 * col0_n2_x + c2 * col0_n2_y));
+        let x80 = c2 * c3;
+        let x81 = c2 * s3;
+        /// joint 3 (joint4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let col1_acc3_x = 0.316f64 * x80 - 0.0825f64 * x81;
+        let col1_acc3_y = -0.0825f64 * x80 - 0.316f64 * x81;
+        let col1_dw3_x = s2 * c3;
+        let x82 = s2 * s3;
+        let x83 = col1_acc3_x + 0.384f64 * c2;
+        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col1_acc4_z = 0.0825f64 * c2 + col1_acc3_y;
+        let x84 = 0.316f64 * s2 + (0.384f64 * col1_dw3_x - 0.0825f64 * x82);
+        let col1_acc4_x = c4 * x83 - s4 * x84;
+        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col1_acc5_z = s4 * x83 + c4 * x84;
+        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col1_dw4_x = c4 * col1_dw3_x + c2 * s4;
+        let col1_dw4_y = c2 * c4 - s4 * col1_dw3_x;
+        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col1_acc5_x = c5 * col1_acc4_x + s5 * col1_acc4_z;
+        let col1_acc5_y = c5 * col1_acc4_z - s5 * col1_acc4_x;
+        let col1_dw5_x = c5 * col1_dw4_x - s5 * x82;
+        /// joint 6 (joint7), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let col1_dw6_z = s5 * col1_dw4_x + c5 * x82;
+        let x85 = col1_acc5_y - 0.088f64 * col1_dw4_y;
+        let x86 = col1_acc5_z + 0.088f64 * col1_dw6_z;
+        let col1_acc6_x = c6 * col1_acc5_x + s6 * x86;
+        let col1_acc6_y = c6 * x86 - s6 * col1_acc5_x;
+        let col1_dw6_x = c6 * col1_dw5_x - s6 * col1_dw4_y;
+        let x87 = s6 * col1_dw5_x + c6 * col1_dw4_y;
+        let col1_fi6_x = x4 * col1_acc6_x - (x7 * x87 + x6 * col1_dw6_z);
+        let col1_fi6_y = x4 * col1_acc6_y + (x5 * col1_dw6_z - x7 * col1_dw6_x);
+        let col1_fi6_z = x6 * col1_dw6_x + x5 * x87 - x4 * x85;
+        let col1_ni6_x = x8 * col1_dw6_x + (x12 * col1_dw6_z - x11 * x87)
+            - (x6 * x85 + x7 * col1_acc6_y);
+        let col1_ni6_y = x11 * col1_dw6_x + (x13 * col1_dw6_z - x9 * x87)
+            + (x7 * col1_acc6_x + x5 * x85);
+        let col1_ni6_z = x12 * col1_dw6_x + (x10 * col1_dw6_z - x13 * x87)
+            + (x5 * col1_acc6_y - x6 * col1_acc6_x);
+        let x88 = s6 * col1_fi6_x + c6 * col1_fi6_y;
+        /// joint 5 (joint6), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
+        let col1_f5_x = 1.666555f64 * col1_acc5_x
+            + (0.017527158935000002f64 * col1_dw6_z - 0.023526756935f64 * col1_dw4_y)
+            + (c6 * col1_fi6_x - s6 * col1_fi6_y);
+        let col1_f5_y = 1.666555f64 * col1_acc5_y
+            + (0.017527158935000002f64 * col1_dw5_x
+                - 0.10024161669500001f64 * col1_dw4_y) - col1_fi6_z;
+        let col1_n5_x = 0.00248046035817079f64 * col1_dw5_x
+            + (0.00010375891721868492f64 * col1_dw4_y
+                - 0.001524110902883315f64 * col1_dw6_z)
+            + (0.017527158935000002f64 * col1_acc5_y - 0.023526756935f64 * col1_acc5_z)
+            + (c6 * col1_ni6_x - s6 * col1_ni6_y);
+        let col1_n5_y = 0.001524110902883315f64 * col1_dw5_x
+            + (-0.010567766133106952f64 * col1_dw6_z
+                - 0.000093569097314605f64 * col1_dw4_y)
+            + (-0.017527158935000002f64 * col1_acc5_x
+                - 0.10024161669500001f64 * col1_acc5_z) - col1_ni6_z - 0.088f64 * x88;
+        let col1_n5_z = -0.000093569097314605f64 * col1_dw6_z
+            - 0.01179456023023895f64 * col1_dw4_y
+            - 0.00010375891721868492f64 * col1_dw5_x
+            + (0.10024161669500001f64 * col1_acc5_y + 0.023526756935f64 * col1_acc5_x)
+            + (s6 * col1_ni6_x + c6 * col1_ni6_y) - 0.088f64 * col1_fi6_z;
+        /// joint 4 (joint5), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        let col1_f4_x = 1.225946f64 * col1_acc4_x
+            + (0.05034347249f64 * x82 - 0.047121686402f64 * col1_dw4_y)
+            + (c5 * col1_f5_x - s5 * col1_f5_y);
+        let col1_f4_y = 0.014653732538f64 * x82 + 0.047121686402f64 * col1_dw4_x
+            - 1.225946f64 * col1_acc5_z
+            - (1.666555f64 * col1_acc5_z
+                + (0.10024161669500001f64 * col1_dw6_z - 0.023526756935f64 * col1_dw5_x)
+                + x88);
+        let col1_f4_z = 1.225946f64 * col1_acc4_z
+            + (0.05034347249f64 * col1_dw4_x + 0.014653732538f64 * col1_dw4_y)
+            + (s5 * col1_f5_x + c5 * col1_f5_y);
+        let col1_n4_x = 0.03942757095803552f64 * col1_dw4_x
+            + (0.004600245517563105f64 * x82 - 0.0015152444733270301f64 * col1_dw4_y)
+            + (0.05034347249f64 * col1_acc4_z - 0.047121686402f64 * col1_acc5_z)
+            + (c5 * col1_n5_x - s5 * col1_n5_y);
+        let col1_n4_y = 0.03146037232526039f64 * col1_dw4_y
+            - 0.0021640520520981297f64 * x82 - 0.0015152444733270301f64 * col1_dw4_x
+            + (0.014653732538f64 * col1_acc4_z - 0.047121686402f64 * col1_acc4_x)
+            - col1_n5_z;
+        let col1_n4_z = 0.0021640520520981297f64 * col1_dw4_y
+            - 0.010869510762828563f64 * x82 - 0.004600245517563105f64 * col1_dw4_x
+            + (0.014653732538f64 * col1_acc5_z - 0.05034347249f64 * col1_acc4_x)
+            + (s5 * col1_n5_x + c5 * col1_n5_y);
+        let x89 = c4 * col1_f4_x - s4 * col1_f4_y;
+        let x90 = s4 * col1_f4_x + c4 * col1_f4_y;
+        /// joint 3 (joint4), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
+        let col1_f3_x = 3.587895f64 * col1_acc3_x
+            + (0.374644408005f64 * c2 - 0.09850206933f64 * x82) + x89;
+        let col1_f3_y = 3.587895f64 * col1_acc3_y
+            + (0.19076837715f64 * c2 - 0.09850206933f64 * col1_dw3_x) + col1_f4_z;
+        let col1_f3_z = 1.13377482f64 * s2
+            + (0.374644408005f64 * col1_dw3_x - 0.19076837715f64 * x82) - x90;
+        let col1_n3_x = 0.06767727025085991f64 * col1_dw3_x
+            + (-0.02771584317362585f64 * x82 - 0.0039053550262761003f64 * c2)
+            + (0.11838763292958f64 * s2 - 0.09850206933f64 * col1_acc3_y)
+            + (c4 * col1_n4_x - s4 * col1_n4_y) - 0.384f64 * x90;
+        let col1_n3_y = 0.02771584317362585f64 * col1_dw3_x
+            + (0.0016444875773692705f64 * c2 - 0.03239943042445132f64 * x82)
+            + (0.09850206933f64 * col1_acc3_x + 0.0602828071794f64 * s2) + col1_n4_z
+            - 0.0825f64 * x90;
+        let col1_n3_z = -0.0825f64 * col1_f4_z - 0.384f64 * x89
+            + (0.0039053550262761003f64 * col1_dw3_x
+                + (0.0016444875773692705f64 * x82 - 0.0775861490525396f64 * c2)
+                + (-0.19076837715f64 * col1_acc3_y - 0.374644408005f64 * col1_acc3_x)
+                - (s4 * col1_n4_x + c4 * col1_n4_y));
+        /// joint 2 (joint3), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
+        let col1_n2_z = -0.005487648106562256f64 * s2 - 0.004377257121839584f64 * c2
+            + (-0.028074933059552f64 * s2 - 0.040046415889728f64 * c2)
+            + (s3 * col1_n3_x + c3 * col1_n3_y) - 0.0825f64 * col1_f3_z;
+        let x91 = 0.384f64 * s3 + 0.0825f64 * c3 - 0.0825f64;
+        let x92 = s4 * x91;
+        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col2_acc5_z = c4 * x91;
+        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col2_dw4_x = s3 * c4;
+        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col2_dw5_z = s3 * s4;
+        let x93 = c5 * x92;
+        let col2_acc5_y = s5 * x92;
+        let col2_dw5_x = c5 * col2_dw4_x + c3 * s5;
+        let col2_dw5_y = c3 * c5 - s5 * col2_dw4_x;
+        let x94 = col2_acc5_y + 0.088f64 * col2_dw5_z;
+        let x95 = col2_acc5_z - 0.088f64 * col2_dw5_y;
+        /// joint 6 (joint7), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let col2_acc6_x = s6 * x95 - c6 * x93;
+        let col2_acc6_y = s6 * x93 + c6 * x95;
+        let col2_dw6_x = c6 * col2_dw5_x + s6 * col2_dw5_z;
+        let col2_dw6_y = c6 * col2_dw5_z - s6 * col2_dw5_x;
+        let col2_fi6_x = x4 * col2_acc6_x + (x7 * col2_dw6_y + x6 * col2_dw5_y);
+        let col2_fi6_y = x4 * col2_acc6_y - (x5 * col2_dw5_y + x7 * col2_dw6_x);
+        let col2_fi6_z = x6 * col2_dw6_x - x5 * col2_dw6_y - x4 * x94;
+        let col2_ni6_x = x8 * col2_dw6_x + (x11 * col2_dw6_y - x12 * col2_dw5_y)
+            - (x6 * x94 + x7 * col2_acc6_y);
+        let col2_ni6_y = x11 * col2_dw6_x + (x9 * col2_dw6_y - x13 * col2_dw5_y)
+            + (x7 * col2_acc6_x + x5 * x94);
+        let col2_ni6_z = x12 * col2_dw6_x + (x13 * col2_dw6_y - x10 * col2_dw5_y)
+            + (x5 * col2_acc6_y - x6 * col2_acc6_x);
+        let x96 = s6 * col2_fi6_x + c6 * col2_fi6_y;
+        /// joint 5 (joint6), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
+        let col2_f5_x = 0.023526756935f64 * col2_dw5_z
+            - 0.017527158935000002f64 * col2_dw5_y - 1.666555f64 * x93
+            + (c6 * col2_fi6_x - s6 * col2_fi6_y);
+        let col2_f5_y = 1.666555f64 * col2_acc5_y
+            + (0.10024161669500001f64 * col2_dw5_z
+                + 0.017527158935000002f64 * col2_dw5_x) - col2_fi6_z;
+        let col2_n5_x = 0.00248046035817079f64 * col2_dw5_x
+            + (0.001524110902883315f64 * col2_dw5_y
+                - 0.00010375891721868492f64 * col2_dw5_z)
+            + (0.017527158935000002f64 * col2_acc5_y - 0.023526756935f64 * col2_acc5_z)
+            + (c6 * col2_ni6_x - s6 * col2_ni6_y);
+        let col2_n5_y = 0.001524110902883315f64 * col2_dw5_x
+            + (0.010567766133106952f64 * col2_dw5_y
+                + 0.000093569097314605f64 * col2_dw5_z)
+            + (0.017527158935000002f64 * x93 - 0.10024161669500001f64 * col2_acc5_z)
+            - col2_ni6_z - 0.088f64 * x96;
+        let col2_n5_z = 0.000093569097314605f64 * col2_dw5_y
+            + 0.01179456023023895f64 * col2_dw5_z
+            - 0.00010375891721868492f64 * col2_dw5_x
+            + (0.10024161669500001f64 * col2_acc5_y - 0.023526756935f64 * x93)
+            + (s6 * col2_ni6_x + c6 * col2_ni6_y) - 0.088f64 * col2_fi6_z;
+        /// joint 4 (joint5), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        let col2_f4_x = 0.047121686402f64 * col2_dw5_z - 0.05034347249f64 * c3
+            - 1.225946f64 * x92 + (c5 * col2_f5_x - s5 * col2_f5_y);
+        let col2_f4_y = 0.047121686402f64 * col2_dw4_x - 0.014653732538f64 * c3
+            - 1.225946f64 * col2_acc5_z
+            - (1.666555f64 * col2_acc5_z
+                + (-0.023526756935f64 * col2_dw5_x - 0.10024161669500001f64 * col2_dw5_y)
+                + x96);
+        let col2_n4_x = 0.03942757095803552f64 * col2_dw4_x
+            + (0.0015152444733270301f64 * col2_dw5_z - 0.004600245517563105f64 * c3)
+            - 0.047121686402f64 * col2_acc5_z + (c5 * col2_n5_x - s5 * col2_n5_y);
+        let col2_n4_y = 0.0021640520520981297f64 * c3
+            - 0.03146037232526039f64 * col2_dw5_z - 0.0015152444733270301f64 * col2_dw4_x
+            + 0.047121686402f64 * x92 - col2_n5_z;
+        let col2_n4_z = 0.010869510762828563f64 * c3
+            - 0.0021640520520981297f64 * col2_dw5_z
+            - 0.004600245517563105f64 * col2_dw4_x
+            + (0.014653732538f64 * col2_acc5_z + 0.05034347249f64 * x92)
+            + (s5 * col2_n5_x + c5 * col2_n5_y);
+        let x97 = s4 * col2_f4_x + c4 * col2_f4_y;
+        /// joint 3 (joint4), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
+        let col2_n3_z = -0.0825f64
+            * (0.05034347249f64 * col2_dw4_x - 0.014653732538f64 * col2_dw5_z
+                + (s5 * col2_f5_x + c5 * col2_f5_y))
+            - 0.384f64 * (c4 * col2_f4_x - s4 * col2_f4_y)
+            + (0.0039053550262761003f64 * s3 - 0.0016444875773692705f64 * c3
+                - (s4 * col2_n4_x + c4 * col2_n4_y));
+        /// joint 5 (joint6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col3_acc5_x = -0.384f64 * (c4 * c5) - 0.0825f64 * s5;
+        let col3_acc5_y = 0.384f64 * (c4 * s5) - 0.0825f64 * c5;
+        let x98 = s4 * c5;
+        let col3_dw5_y = s4 * s5;
+        let x99 = col3_acc5_y + 0.088f64 * c4;
+        let x100 = -0.384f64 * s4 - 0.088f64 * col3_dw5_y;
+        /// joint 6 (joint7), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let col3_acc6_x = c6 * col3_acc5_x + s6 * x100;
+        let col3_acc6_y = c6 * x100 - s6 * col3_acc5_x;
+        let col3_dw6_x = c4 * s6 - c6 * x98;
+        let col3_dw6_y = s6 * x98 + c4 * c6;
+        let col3_fi6_x = x4 * col3_acc6_x + (x7 * col3_dw6_y + x6 * col3_dw5_y);
+        let col3_fi6_y = x4 * col3_acc6_y - (x5 * col3_dw5_y + x7 * col3_dw6_x);
+        let col3_fi6_z = x6 * col3_dw6_x - x5 * col3_dw6_y - x4 * x99;
+        let col3_ni6_x = x8 * col3_dw6_x + (x11 * col3_dw6_y - x12 * col3_dw5_y)
+            - (x6 * x99 + x7 * col3_acc6_y);
+        let col3_ni6_y = x11 * col3_dw6_x + (x9 * col3_dw6_y - x13 * col3_dw5_y)
+            + (x7 * col3_acc6_x + x5 * x99);
+        let col3_ni6_z = x12 * col3_dw6_x + (x13 * col3_dw6_y - x10 * col3_dw5_y)
+            + (x5 * col3_acc6_y - x6 * col3_acc6_x);
+        let x101 = s6 * col3_fi6_x + c6 * col3_fi6_y;
+        /// joint 5 (joint6), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
+        let col3_f5_x = 1.666555f64 * col3_acc5_x
+            + (0.023526756935f64 * c4 - 0.017527158935000002f64 * col3_dw5_y)
+            + (c6 * col3_fi6_x - s6 * col3_fi6_y);
+        let col3_f5_y = 1.666555f64 * col3_acc5_y
+            + (0.10024161669500001f64 * c4 - 0.017527158935000002f64 * x98) - col3_fi6_z;
+        let col3_n5_x = 0.001524110902883315f64 * col3_dw5_y
+            - 0.00010375891721868492f64 * c4 - 0.00248046035817079f64 * x98
+            + (0.00903427466304f64 * s4 + 0.017527158935000002f64 * col3_acc5_y)
+            + (c6 * col3_ni6_x - s6 * col3_ni6_y);
+        let col3_n5_y = 0.010567766133106952f64 * col3_dw5_y
+            + 0.000093569097314605f64 * c4 - 0.001524110902883315f64 * x98
+            + (0.038492780810880006f64 * s4 - 0.017527158935000002f64 * col3_acc5_x)
+            - col3_ni6_z - 0.088f64 * x101;
+        let col3_n5_z = 0.00010375891721868492f64 * x98
+            + (0.000093569097314605f64 * col3_dw5_y + 0.01179456023023895f64 * c4)
+            + (0.10024161669500001f64 * col3_acc5_y + 0.023526756935f64 * col3_acc5_x)
+            + (s6 * col3_ni6_x + c6 * col3_ni6_y) - 0.088f64 * col3_fi6_z;
+        /// joint 4 (joint5), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        let col3_n4_z = 0.004600245517563105f64 * s4 - 0.0021640520520981297f64 * c4
+            + (0.01933189343616f64 * c4 - 0.005627033294592f64 * s4)
+            + (s5 * col3_n5_x + c5 * col3_n5_y);
+        let x102 = c5 * s6;
+        let x103 = c5 * c6;
+        /// joint 6 (joint7), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let col4_dw6_x = s5 * c6;
+        let x104 = s5 * s6;
+        let col4_ni6_x = x8 * col4_dw6_x - (x11 * x104 + c5 * x12)
+            + 0.088f64 * (x7 * x103);
+        let col4_ni6_y = x11 * col4_dw6_x - (x9 * x104 + c5 * x13)
+            - 0.088f64 * (x7 * x102);
+        let col4_ni6_z = x12 * col4_dw6_x - (x13 * x104 + c5 * x10)
+            + (0.088f64 * (x6 * x102) - 0.088f64 * (x5 * x103));
+        /// joint 5 (joint6), inward, column 4 of B (qdd = e_4, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
+        let col4_n5_z = 0.000093569097314605f64 * c5 - 0.00010375891721868492f64 * s5
+            + (s6 * col4_ni6_x + c6 * col4_ni6_y)
+            - 0.088f64 * (x6 * col4_dw6_x + x5 * x104);
+        /// joint 6 (joint7), outward, column 5 of B (qdd = e_5, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let col5_ni6_z = s6 * x12 + c6 * x13;
+        (
+            [
+                [
+                    0.009213163777211224f64
+                        - (s1
+                            * (0.00398335888393552f64 * c1 - 0.00850351162402155f64 * s1
+                                + (c2 * col0_n2_x - s2 * col0_n2_y)
+                                - 0.316f64 * (s2 * col0_f2_x + c2 * col0_f2_y))
+                            + c1
+                                * (0.00398335888393552f64 * s1
+                                    - 0.028124284712194955f64 * c1 - col0_n2_z)),
+                    col0_n1_z,
+                    col0_n2_z,
+                    col0_n3_z,
+                    col0_n4_z,
+                    col0_n5_z,
+                    col0_ni6_z,
+                ],
+                [
+                    col0_n1_z,
+                    0.316f64
+                        * (c2
+                            * (0.805530240792f64 * c2
+                                + (c3 * col1_f3_x - s3 * col1_f3_y))
+                            - s2 * (-0.805530240792f64 * s2 - col1_f3_z))
+                        + (0.026534991901690206f64
+                            + (s2
+                                * (0.05649492601407083f64 * s2
+                                    - 0.008248333140675744f64 * c2 - 0.067847924933728f64 * s2
+                                    + (c3 * col1_n3_x - s3 * col1_n3_y))
+                                + c2
+                                    * (0.05287838199960611f64 * c2
+                                        - 0.008248333140675744f64 * s2 - 0.067847924933728f64 * c2
+                                        - col1_n3_z
+                                        - 0.0825f64 * (s3 * col1_f3_x + c3 * col1_f3_y)))),
+                    col1_n2_z,
+                    col1_n3_z,
+                    col1_n4_z,
+                    col1_n5_z,
+                    col1_ni6_z,
+                ],
+                [
+                    col0_n2_z,
+                    col1_n2_z,
+                    0.01824920229252011f64
+                        + (s3
+                            * (0.06767727025085991f64 * s3 + 0.02771584317362585f64 * c3
+                                - 0.0309081636604125f64 + (c4 * col2_n4_x - s4 * col2_n4_y)
+                                - 0.384f64 * x97)
+                            + c3
+                                * (0.02771584317362585f64 * s3 + 0.03239943042445132f64 * c3
+                                    - 0.015738391114875f64 + col2_n4_z - 0.0825f64 * x97))
+                        - 0.0825f64
+                            * (0.374644408005f64 * s3 + 0.19076837715f64 * c3
+                                - 0.2960013375f64 - x97),
+                    col2_n3_z,
+                    col2_n4_z,
+                    col2_n5_z,
+                    col2_ni6_z,
+                ],
+                [
+                    col0_n3_z,
+                    col1_n3_z,
+                    col2_n3_z,
+                    -0.0825f64
+                        * (-0.05034347249f64 * s4 - 0.014653732538f64 * c4
+                            - 0.101140545f64 + (s5 * col3_f5_x + c5 * col3_f5_y))
+                        - 0.384f64
+                            * (c4
+                                * (c5 * col3_f5_x - s5 * col3_f5_y
+                                    - 0.42364157759800003f64 * c4)
+                                - s4
+                                    * (0.42364157759800003f64 * s4
+                                        - (0.023526756935f64 * x98
+                                            - 0.10024161669500001f64 * col3_dw5_y - 0.63995712f64 * s4
+                                            + x101)))
+                        + (0.0775861490525396f64
+                            - (s4
+                                * (0.0015152444733270301f64 * c4
+                                    - 0.03942757095803552f64 * s4
+                                    + (0.018094727578368f64 * s4 - 0.004153336480425f64)
+                                    + (c5 * col3_n5_x - s5 * col3_n5_y))
+                                + c4
+                                    * (0.0015152444733270301f64 * s4
+                                        - 0.03146037232526039f64 * c4
+                                        + (0.018094727578368f64 * c4 - 0.001208932934385f64)
+                                        - col3_n5_z))),
+                    col3_n4_z,
+                    col3_n5_z,
+                    col3_ni6_z,
+                ],
+                [
+                    col0_n4_z,
+                    col1_n4_z,
+                    col2_n4_z,
+                    col3_n4_z,
+                    0.010869510762828563f64
+                        + (s5
+                            * (0.00248046035817079f64 * s5 + 0.001524110902883315f64 * c5
+                                + (c6 * col4_ni6_x - s6 * col4_ni6_y))
+                            + c5
+                                * (0.001524110902883315f64 * s5
+                                    + 0.010567766133106952f64 * c5 - col4_ni6_z
+                                    - 0.088f64
+                                        * (s6 * (c5 * x6 - x7 * x104 - 0.088f64 * (x4 * x102))
+                                            + c6
+                                                * (-0.088f64 * (x4 * x103)
+                                                    - (c5 * x5 + x7 * col4_dw6_x))))),
+                    col4_n5_z,
+                    col4_ni6_z,
+                ],
+                [
+                    col0_n5_z,
+                    col1_n5_z,
+                    col2_n5_z,
+                    col3_n5_z,
+                    col4_n5_z,
+                    0.01179456023023895f64
+                        + (s6 * (s6 * x8 + c6 * x11 - 0.088f64 * x6)
+                            + c6 * (s6 * x11 + c6 * x9 + 0.088f64 * x5))
+                        - 0.088f64 * (s6 * x6 - c6 * x5 - 0.088f64 * x4),
+                    col5_ni6_z,
+                ],
+                [
+                    col0_ni6_z,
+                    col1_ni6_z,
+                    col2_ni6_z,
+                    col3_ni6_z,
+                    col4_ni6_z,
+                    col5_ni6_z,
+                    x10,
+                ],
+            ],
+            [
+                0.009213163777211224f64 * qdd[0]
+                    - (s1
+                        * (0.0221804724897f64 * c1
+                            + (0.01026110182100817f64 * qdd[1]
+                                - 0.00398335888393552f64 * dw1_y
+                                - 0.00850351162402155f64 * x17 - (x15 * x20 + qd[1] * x19))
+                            + (c2 * n2_x - s2 * n2_y)
+                            - 0.316f64 * (s2 * f2_x + c2 * f2_y))
+                        + c1
+                            * (0.00398335888393552f64 * x17
+                                + (0.028124284712194955f64 * dw1_y
+                                    + 0.0007689361029464f64 * qdd[1])
+                                + (qd[1] * x18 + x14 * x20) - 0.0221804724897f64 * s1
+                                - n2_z)),
+                0.316f64 * (c2 * f2_x - s2 * f2_y)
+                    + (0.01993386669246f64 * c1 - 0.18226700140319999f64 * s1
+                        + (0.0007689361029464f64 * dw1_y
+                            + 0.026534991901690206f64 * qdd[1]
+                            - 0.01026110182100817f64 * x17 + (x15 * x18 - x14 * x19))
+                        + (s2 * n2_x + c2 * n2_y)),
+                n2_z,
+                n3_z,
+                n4_z,
+                n5_z,
+                ni6_z,
+            ],
+        )
+    }
     /// PMSM update of drive `joint` (paper Eqs. 10-12) with its constants folded:
     /// `di_d/dt`, `di_q/dt` (A/s) and `tau_e` (N m) for currents `state` (A), phase
     /// voltages `u_d`, `u_q` (V) and mechanical rotor speed `w_m` (rad/s). `None` for a
@@ -3017,6 +4171,103 @@ impl ::robot_core::RobotDynamics for Panda {
             }
         };
         *v = Panda::tcp_velocity(self, q, qd);
+        ::core::result::Result::Ok(())
+    }
+    fn inverse_dynamics_and_tcp_velocity(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &::robot_core::Payload,
+        tau: &mut [f64],
+        v: &mut [f64; 3],
+    ) -> ::core::result::Result<(), ::robot_core::DimensionError> {
+        let q: &[f64; 7] = match <&[f64; 7]>::try_from(q) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "q",
+                    expected: 7,
+                    got: q.len(),
+                });
+            }
+        };
+        let qd: &[f64; 7] = match <&[f64; 7]>::try_from(qd) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "qd",
+                    expected: 7,
+                    got: qd.len(),
+                });
+            }
+        };
+        let qdd: &[f64; 7] = match <&[f64; 7]>::try_from(qdd) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "qdd",
+                    expected: 7,
+                    got: qdd.len(),
+                });
+            }
+        };
+        ::robot_core::check_len("tau", tau.len(), 7)?;
+        let (t, w) = Panda::inverse_dynamics_and_tcp_velocity(self, q, qd, qdd, payload);
+        for (dst, src) in tau.iter_mut().zip(t.iter()) {
+            *dst = *src;
+        }
+        *v = w;
+        ::core::result::Result::Ok(())
+    }
+    fn mass_matrix_and_inverse_dynamics(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &::robot_core::Payload,
+        b: &mut [f64],
+        tau: &mut [f64],
+    ) -> ::core::result::Result<(), ::robot_core::DimensionError> {
+        let q: &[f64; 7] = match <&[f64; 7]>::try_from(q) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "q",
+                    expected: 7,
+                    got: q.len(),
+                });
+            }
+        };
+        let qd: &[f64; 7] = match <&[f64; 7]>::try_from(qd) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "qd",
+                    expected: 7,
+                    got: qd.len(),
+                });
+            }
+        };
+        let qdd: &[f64; 7] = match <&[f64; 7]>::try_from(qdd) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "qdd",
+                    expected: 7,
+                    got: qdd.len(),
+                });
+            }
+        };
+        ::robot_core::check_len("b", b.len(), 49)?;
+        ::robot_core::check_len("tau", tau.len(), 7)?;
+        let (m, t) = Panda::mass_matrix_and_inverse_dynamics(self, q, qd, qdd, payload);
+        for (dst, src) in b.iter_mut().zip(m.iter().flatten()) {
+            *dst = *src;
+        }
+        for (dst, src) in tau.iter_mut().zip(t.iter()) {
+            *dst = *src;
+        }
         ::core::result::Result::Ok(())
     }
     fn pmsm_derivatives(

@@ -295,6 +295,100 @@ impl Planar2 {
             0f64,
         ]
     }
+    /// [`Self::inverse_dynamics`] and [`Self::tcp_velocity`] in one function: the
+    /// trigonometry and the kinematics they share computed once.
+    #[inline]
+    pub fn inverse_dynamics_and_tcp_velocity(
+        &self,
+        q: &[f64; 2],
+        qd: &[f64; 2],
+        qdd: &[f64; 2],
+        payload: &::robot_core::Payload,
+    ) -> ([f64; 2], [f64; 3]) {
+        let (s0, c0) = ::robot_core::__private::sin_cos(q[0]);
+        let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
+        let x1 = 0.8f64 + payload.com[0];
+        let x2 = payload.mass * payload.com[1];
+        let x3 = 1f64 + payload.mass;
+        let x4 = 0.4f64 + payload.mass * x1;
+        /// joint 0 (shoulder), outward: angular velocity w0, acceleration dw0, origin acceleration acc0, inertial force fi0 and moment ni0 of link 0 (frame 0 axes)
+        let acc0_y = 9.81f64 * c0;
+        let x5 = qdd[0] + acc0_y;
+        let x6 = 9.81f64 * s0 - qd[0] * qd[0];
+        /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let acc1_x = c1 * x6 + s1 * x5;
+        let acc1_y = c1 * x5 - s1 * x6;
+        let w1_z = qd[0] + qd[1];
+        let dw1_z = qdd[0] + qdd[1];
+        let ni1_z = (0.21000000000000002f64
+            + (payload.inertia.zz
+                + payload.mass * (x1 * x1 + payload.com[1] * payload.com[1]))) * dw1_z
+            + (x4 * acc1_y - x2 * acc1_x);
+        let x7 = c1 * qd[1];
+        let x8 = s1 * qd[1];
+        let x9 = c0 * qd[0];
+        let x10 = s0 * qd[0];
+        (
+            [
+                s1 * (x3 * acc1_x - x2 * dw1_z - w1_z * (x4 * w1_z))
+                    + c1 * (x3 * acc1_y + x4 * dw1_z - w1_z * (x2 * w1_z))
+                    + (acc0_y + 0.67f64 * qdd[0] + ni1_z),
+                ni1_z,
+            ],
+            [
+                -x10 - 0.8f64 * (s1 * x9 + s0 * x7 + (c1 * x10 + c0 * x8)),
+                x9 + 0.8f64 * (c1 * x9 - s0 * x8 + (c0 * x7 - s1 * x10)),
+                0f64,
+            ],
+        )
+    }
+    /// [`Self::mass_matrix`] and [`Self::inverse_dynamics`] in one function (with
+    /// `qdd = 0`, the inertia matrix and the bias `C qd + g` of forward dynamics).
+    #[inline]
+    pub fn mass_matrix_and_inverse_dynamics(
+        &self,
+        q: &[f64; 2],
+        qd: &[f64; 2],
+        qdd: &[f64; 2],
+        payload: &::robot_core::Payload,
+    ) -> ([[f64; 2]; 2], [f64; 2]) {
+        let (s0, c0) = ::robot_core::__private::sin_cos(q[0]);
+        let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
+        let x1 = 0.8f64 + payload.com[0];
+        let x2 = payload.mass * payload.com[1];
+        let x3 = 1f64 + payload.mass;
+        let x4 = 0.4f64 + payload.mass * x1;
+        let x5 = 0.21000000000000002f64
+            + (payload.inertia.zz
+                + payload.mass * (x1 * x1 + payload.com[1] * payload.com[1]));
+        /// joint 0 (shoulder), outward: angular velocity w0, acceleration dw0, origin acceleration acc0, inertial force fi0 and moment ni0 of link 0 (frame 0 axes)
+        let acc0_y = 9.81f64 * c0;
+        let x6 = qdd[0] + acc0_y;
+        let x7 = 9.81f64 * s0 - qd[0] * qd[0];
+        /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let acc1_x = c1 * x7 + s1 * x6;
+        let acc1_y = c1 * x6 - s1 * x7;
+        let w1_z = qd[0] + qd[1];
+        let dw1_z = qdd[0] + qdd[1];
+        let ni1_z = x5 * dw1_z + (x4 * acc1_y - x2 * acc1_x);
+        /// joint 1 (elbow), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let col0_ni1_z = x5 + (c1 * x4 - s1 * x2);
+        (
+            [
+                [
+                    s1 * (s1 * x3 - x2) + c1 * (x4 + c1 * x3) + (0.67f64 + col0_ni1_z),
+                    col0_ni1_z,
+                ],
+                [col0_ni1_z, x5],
+            ],
+            [
+                s1 * (x3 * acc1_x - x2 * dw1_z - w1_z * (x4 * w1_z))
+                    + c1 * (x3 * acc1_y + x4 * dw1_z - w1_z * (x2 * w1_z))
+                    + (acc0_y + 0.67f64 * qdd[0] + ni1_z),
+                ni1_z,
+            ],
+        )
+    }
     /// PMSM update of drive `joint` (paper Eqs. 10-12) with its constants folded:
     /// `di_d/dt`, `di_q/dt` (A/s) and `tau_e` (N m) for currents `state` (A), phase
     /// voltages `u_d`, `u_q` (V) and mechanical rotor speed `w_m` (rad/s). `None` for a
@@ -569,6 +663,115 @@ impl ::robot_core::RobotDynamics for Planar2 {
             }
         };
         *v = Planar2::tcp_velocity(self, q, qd);
+        ::core::result::Result::Ok(())
+    }
+    fn inverse_dynamics_and_tcp_velocity(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &::robot_core::Payload,
+        tau: &mut [f64],
+        v: &mut [f64; 3],
+    ) -> ::core::result::Result<(), ::robot_core::DimensionError> {
+        let q: &[f64; 2] = match <&[f64; 2]>::try_from(q) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "q",
+                    expected: 2,
+                    got: q.len(),
+                });
+            }
+        };
+        let qd: &[f64; 2] = match <&[f64; 2]>::try_from(qd) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "qd",
+                    expected: 2,
+                    got: qd.len(),
+                });
+            }
+        };
+        let qdd: &[f64; 2] = match <&[f64; 2]>::try_from(qdd) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "qdd",
+                    expected: 2,
+                    got: qdd.len(),
+                });
+            }
+        };
+        ::robot_core::check_len("tau", tau.len(), 2)?;
+        let (t, w) = Planar2::inverse_dynamics_and_tcp_velocity(
+            self,
+            q,
+            qd,
+            qdd,
+            payload,
+        );
+        for (dst, src) in tau.iter_mut().zip(t.iter()) {
+            *dst = *src;
+        }
+        *v = w;
+        ::core::result::Result::Ok(())
+    }
+    fn mass_matrix_and_inverse_dynamics(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &::robot_core::Payload,
+        b: &mut [f64],
+        tau: &mut [f64],
+    ) -> ::core::result::Result<(), ::robot_core::DimensionError> {
+        let q: &[f64; 2] = match <&[f64; 2]>::try_from(q) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "q",
+                    expected: 2,
+                    got: q.len(),
+                });
+            }
+        };
+        let qd: &[f64; 2] = match <&[f64; 2]>::try_from(qd) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "qd",
+                    expected: 2,
+                    got: qd.len(),
+                });
+            }
+        };
+        let qdd: &[f64; 2] = match <&[f64; 2]>::try_from(qdd) {
+            ::core::result::Result::Ok(x) => x,
+            ::core::result::Result::Err(_) => {
+                return ::core::result::Result::Err(::robot_core::DimensionError {
+                    argument: "qdd",
+                    expected: 2,
+                    got: qdd.len(),
+                });
+            }
+        };
+        ::robot_core::check_len("b", b.len(), 4)?;
+        ::robot_core::check_len("tau", tau.len(), 2)?;
+        let (m, t) = Planar2::mass_matrix_and_inverse_dynamics(
+            self,
+            q,
+            qd,
+            qdd,
+            payload,
+        );
+        for (dst, src) in b.iter_mut().zip(m.iter().flatten()) {
+            *dst = *src;
+        }
+        for (dst, src) in tau.iter_mut().zip(t.iter()) {
+            *dst = *src;
+        }
         ::core::result::Result::Ok(())
     }
     fn pmsm_derivatives(

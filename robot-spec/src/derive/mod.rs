@@ -158,6 +158,25 @@ impl Dynamics {
         ]
     }
 
+    /// The fused functions (several outputs from one set of temporaries) with the functions
+    /// they join, in emission order: their op counts against the sum of the parts show
+    /// what sharing saves.
+    pub fn fused_functions(&self) -> Vec<(&'static str, Vec<&'static str>, Vec<Id>)> {
+        let join = |parts: &[&[Id]]| parts.iter().flat_map(|p| p.iter().copied()).collect();
+        vec![
+            (
+                "inverse_dynamics_and_tcp_velocity",
+                vec!["inverse_dynamics", "tcp_velocity"],
+                join(&[&self.inverse_dynamics, &self.tcp_velocity]),
+            ),
+            (
+                "mass_matrix_and_inverse_dynamics",
+                vec!["mass_matrix", "inverse_dynamics"],
+                join(&[&self.mass_matrix, &self.inverse_dynamics]),
+            ),
+        ]
+    }
+
     /// Operation counts of every generated function: `(name, before CSE, after CSE)`, where
     /// "before" evaluates each output as an independent expression tree and "after" computes
     /// every shared node once (what the emitted code does). The PMSM functions are counted
@@ -186,6 +205,13 @@ impl Dynamics {
             .flatten()
             .flat_map(|e| e.voltages)
             .collect();
+        for (name, _, ids) in self.fused_functions() {
+            out.push((
+                name,
+                self.arena.op_count_tree(&ids),
+                self.arena.op_count(&ids),
+            ));
+        }
         out.push((
             "pmsm_derivatives",
             self.arena.op_count_tree(&d),
@@ -209,13 +235,13 @@ impl Dynamics {
         let _ = writeln!(s, "{name}: {} joints", self.dof);
         let _ = writeln!(
             s,
-            "{:<20} {:>14} | {:>7} {:>7} {:>5} {:>5} {:>7} {:>8}",
+            "{:<33} {:>14} | {:>7} {:>7} {:>5} {:>5} {:>7} {:>8}",
             "function", "ops before CSE", "adds", "muls", "divs", "negs", "sin_cos", "total"
         );
         for (f, before, after) in self.op_counts() {
             let _ = writeln!(
                 s,
-                "{:<20} {:>14.0} | {:>7.0} {:>7.0} {:>5.0} {:>5.0} {:>7.0} {:>8.0}",
+                "{:<33} {:>14.0} | {:>7.0} {:>7.0} {:>5.0} {:>5.0} {:>7.0} {:>8.0}",
                 f,
                 before.arithmetic(),
                 after.adds,
