@@ -18,6 +18,12 @@ ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
 Pose = Union[str, ArrayLike]
 """A named pose of the robot (see Robot.poses) or one angle per joint, rad."""
+PayloadArg = Union[float, Dict[str, Any], None]
+"""A payload: None for the description's; a mass in kg (at the description's payload centre of
+mass, or the tool centre point), as the command line's --payload-mass; or a dict as the
+description's `payload` mapping: {"mass": kg, "com": [x, y, z] m in the last frame (default 0),
+"inertia": {"xx", "yy", "zz", "xy", "xz", "yz"} kg m^2 about the centre of mass (default 0)}."""
+PathArg = Union[str, os.PathLike[str]]
 
 class RobotEnergyError(ValueError):
     """Base class of the errors robot_energy raises for bad input."""
@@ -252,6 +258,67 @@ def run_program(
     """The command line's `program`: fastest timing, energy-optimal timing at the program's
     cycle time, Pareto front (docs/program-format.md)."""
 
+class IdentificationResult:
+    """Parameters identified from recorded motions (`Robot.identify`): the command line's
+    `identify --json` document, with the calibrated description."""
+
+    @property
+    def parameters(self) -> List[Dict[str, Any]]:
+        """Each: name, kind, joint (1-based or None), nominal, value, std (the parameter's
+        unit), identified, sources, regrouping."""
+    @property
+    def rigid(self) -> Optional[Dict[str, Any]]:
+        """The torque/current fit: rows, iterations, condition_number, signals."""
+    @property
+    def power(self) -> Optional[Dict[str, Any]]:
+        """The drive-loss fit from power_w: rows, iterations, condition_number, rmse_w (W)."""
+    @property
+    def consistency(self) -> Optional[Dict[str, Any]]:
+        """The physical-consistency step: misfit in standard deviations, adjusted links."""
+    @property
+    def logs(self) -> List[Dict[str, Any]]:
+        """Per log: file, held_out, nominal and calibrated residuals (N m, A, W; J)."""
+    @property
+    def notes(self) -> List[str]: ...
+    @property
+    def yaml(self) -> str:
+        """The calibrated robot description (YAML), what `out` receives."""
+    @property
+    def out(self) -> Optional[str]:
+        """Where the calibrated description was written, or None."""
+    def robot(self) -> Robot:
+        """The calibrated robot on the numeric model."""
+    def to_dict(self) -> Dict[str, Any]:
+        """The command line's `identify --json` document."""
+
+class ExcitationResult:
+    """A periodic excitation motion (`Robot.excite`)."""
+
+    @property
+    def t(self) -> FloatArray:
+        """Sample times, s: (samples,), the CSV's rows."""
+    @property
+    def q(self) -> FloatArray:
+        """Joint angles, rad: (samples, dof)."""
+    @property
+    def qd(self) -> FloatArray:
+        """Joint speeds, rad/s: (samples, dof)."""
+    @property
+    def qdd(self) -> FloatArray:
+        """Joint accelerations, rad/s^2: (samples, dof)."""
+    @property
+    def period_s(self) -> float: ...
+    @property
+    def condition_number(self) -> float:
+        """Of the column-normalised base regressor on the motion."""
+    @property
+    def base_parameters(self) -> int: ...
+    @property
+    def out(self) -> Optional[str]:
+        """Where the CSV was written, or None."""
+    def to_dict(self) -> Dict[str, Any]:
+        """The command line's `excite --json` document (q0 rad, a and b rad/s)."""
+
 class Robot:
     """A robot description and its model (generated code or the numeric reference model)."""
 
@@ -286,20 +353,20 @@ class Robot:
     @property
     def payload_mass(self) -> float:
         """The description's payload mass, kg."""
-    def mass_matrix(self, q: ArrayLike, payload: Optional[float] = None) -> FloatArray:
-        """B(q), kg m^2: (n, n), or (N, n, n) for q of shape (N, n). payload: mass, kg."""
+    def mass_matrix(self, q: ArrayLike, payload: PayloadArg = None) -> FloatArray:
+        """B(q), kg m^2: (n, n), or (N, n, n) for q of shape (N, n). payload: see PayloadArg."""
     def coriolis_matrix(
-        self, q: ArrayLike, qd: ArrayLike, payload: Optional[float] = None
+        self, q: ArrayLike, qd: ArrayLike, payload: PayloadArg = None
     ) -> FloatArray:
         """C(q, qd) (Christoffel form), kg m^2/s: (n, n) or (N, n, n)."""
-    def gravity(self, q: ArrayLike, payload: Optional[float] = None) -> FloatArray:
+    def gravity(self, q: ArrayLike, payload: PayloadArg = None) -> FloatArray:
         """g(q), N m: (n,) or (N, n)."""
     def inverse_dynamics(
         self,
         q: ArrayLike,
         qd: ArrayLike,
         qdd: ArrayLike,
-        payload: Optional[float] = None,
+        payload: PayloadArg = None,
     ) -> FloatArray:
         """tau = B qdd + C qd + g, N m (rad, rad/s, rad/s^2 in): (n,) or (N, n)."""
     def forward_kinematics(self, q: ArrayLike) -> FloatArray:
@@ -318,11 +385,12 @@ class Robot:
         jerk_fraction: float = 0.25,
         regen: Union[str, float, None] = None,
         dc_link: Optional[str] = None,
-        payload: Optional[float] = None,
+        payload: PayloadArg = None,
     ) -> EnergyResult:
         """The command line's `energy`: duration in s; profile trapezoid, scurve or quintic;
         accel_fraction in (0, 0.5] (default 0.25) or 'limits'; regen 'net' (default), 'none'
-        or an efficiency in [0, 1]; dc_link 'shared' or 'per_drive'; payload mass in kg."""
+        or an efficiency in [0, 1]; dc_link 'shared' or 'per_drive'; payload a mass in kg or a
+        dict (PayloadArg)."""
     def sweep(
         self,
         from_: Optional[Pose] = None,
@@ -338,7 +406,7 @@ class Robot:
         jerk_fraction: float = 0.25,
         regen: Union[str, float, None] = None,
         dc_link: Optional[str] = None,
-        payload: Optional[float] = None,
+        payload: PayloadArg = None,
     ) -> SweepResult:
         """The command line's `sweep`: from_/to default the poses start and goal; durations
         in s (default the paper's 1.3 ... 2.0),
@@ -355,7 +423,7 @@ class Robot:
         jerk_fraction: float = 0.25,
         regen: Union[str, float, None] = None,
         dc_link: Optional[str] = None,
-        payload: Optional[float] = None,
+        payload: PayloadArg = None,
         step: Optional[float] = None,
         pwm_hz: Optional[float] = None,
         decimate: Optional[int] = None,
@@ -371,6 +439,37 @@ class Robot:
         window: int = 21,
         regen: Union[str, float, None] = None,
         dc_link: Optional[str] = None,
-        payload: Optional[float] = None,
+        payload: PayloadArg = None,
     ) -> RecordedResult:
         """The command line's `energy --trajectory log.csv` (docs/recorded-format.md)."""
+    def identify(
+        self,
+        logs: Union[PathArg, Sequence[PathArg]],
+        *,
+        out: Optional[PathArg] = None,
+        holdout: Optional[PathArg] = None,
+        window: Optional[int] = None,
+        max_samples: Optional[int] = None,
+        stride: int = 1,
+        regen: Union[str, float, None] = None,
+        seed: int = 1,
+        min_speed: Optional[float] = None,
+    ) -> IdentificationResult:
+        """The command line's `identify <robot> <log.csv>... --out calibrated.yaml --json`
+        (docs/identification.md): out writes the calibrated YAML; holdout is a log not
+        fitted; window (samples, odd, default 21) differentiates what the logs lack; stride
+        fits every N-th sample; regen is the policy behind power_w; min_speed in rad/s
+        (default 0.01)."""
+    def excite(
+        self,
+        duration: float,
+        harmonics: int = 5,
+        *,
+        seed: int = 1,
+        iterations: int = 300,
+        rate: float = 100.0,
+        periods: int = 1,
+        out: Optional[PathArg] = None,
+    ) -> ExcitationResult:
+        """The command line's `excite --duration T --harmonics K --json`: period in s,
+        samples at rate Hz over periods periods; out writes the CSV log."""

@@ -295,3 +295,142 @@ pub fn comparison_json(c: &Comparison) -> Value {
         "notes": c.notes,
     })
 }
+
+/// The `kind` of an identified parameter in the `identify` document.
+fn parameter_kind(k: crate::identify::Kind) -> &'static str {
+    use crate::identify::Kind;
+    match k {
+        Kind::Base(_) => "base_inertial",
+        Kind::JointViscous(_) => "joint_viscous",
+        Kind::JointCoulomb(_) => "joint_coulomb",
+        Kind::Rotor(_) => "rotor_inertia",
+        Kind::MotorViscous(_) => "motor_viscous",
+        Kind::MotorCoulomb(_) => "motor_coulomb",
+        Kind::Auxiliary => "auxiliary_power",
+        Kind::ResistanceScale => "resistance_scale",
+        Kind::InverterShift => "inverter_threshold_shift",
+    }
+}
+
+fn parameter_json(p: &crate::identify::Parameter) -> Value {
+    use crate::identify::Kind;
+    let joint = match p.kind {
+        Kind::JointViscous(j)
+        | Kind::JointCoulomb(j)
+        | Kind::Rotor(j)
+        | Kind::MotorViscous(j)
+        | Kind::MotorCoulomb(j) => json!(j + 1),
+        _ => Value::Null,
+    };
+    json!({
+        "name": p.name,
+        "kind": parameter_kind(p.kind),
+        "joint": joint,
+        "nominal": p.nominal,
+        "value": p.value,
+        "std": p.std,
+        "identified": p.identified,
+        "sources": if p.sources.is_empty() { Vec::new() } else {
+            p.sources.split(", ").map(str::to_owned).collect::<Vec<_>>()
+        },
+        "regrouping": p.regrouping,
+    })
+}
+
+/// A log's residuals in the `identify` document.
+fn residuals_json(c: &Comparison) -> Value {
+    json!({
+        "torque_rmse_nm": c.torque.as_ref().map(|s| s.rmse),
+        "current_rmse_a": c.current.as_ref().map(|s| s.rmse),
+        "power_rmse_w": c.power.as_ref().map(|p| p.rmse_w),
+        "power_energy_difference_j": c.power.as_ref().map(|p| p.difference_j),
+    })
+}
+
+/// The `identify --json` document of `id`: the parameters, the fits, the physical
+/// consistency step and each log's residuals; the caller adds `robot`, `nominal` and `out`.
+pub fn identification_json(id: &crate::identify::Identification) -> Value {
+    let rigid = id.rigid.as_ref().map(|r| {
+        json!({
+            "rows": r.rows,
+            "iterations": r.iterations,
+            "condition_number": r.condition,
+            "signals": r.signals.iter().enumerate().map(|(g, s)| json!({
+                "kind": if s.current { "iq" } else { "tau" },
+                "joint": s.joint + 1,
+                "rmse": r.rmse[g],
+                "weight": r.weights[g],
+            })).collect::<Vec<_>>(),
+        })
+    });
+    let power = id.power.as_ref().map(|p| {
+        json!({
+            "rows": p.rows,
+            "iterations": p.iterations,
+            "condition_number": p.condition,
+            "rmse_w": p.rmse_w,
+        })
+    });
+    json!({
+        "parameters": id.parameters().into_iter().map(parameter_json).collect::<Vec<_>>(),
+        "rigid": rigid,
+        "power": power,
+        "consistency": id.consistency.as_ref().map(|c| json!({
+            "method": "physical parametrisation (log mass, centre of mass, Cholesky factor of the second moment), Levenberg-Marquardt",
+            "rms_misfit_sigma": c.rms_sigma,
+            "worst_misfit_sigma": c.worst_sigma.0,
+            "iterations": c.iterations,
+            "links": c.links.iter().map(|l| json!({
+                "joint": l.joint + 1,
+                "adjusted": l.adjusted,
+                "mass": l.link.mass,
+                "com": l.link.com,
+            })).collect::<Vec<_>>(),
+        })),
+        "logs": id.checks.iter().map(|c| json!({
+            "file": c.file,
+            "held_out": c.held_out,
+            "nominal": residuals_json(&c.nominal),
+            "calibrated": residuals_json(&c.calibrated),
+        })).collect::<Vec<_>>(),
+        "notes": id.notes,
+    })
+}
+
+/// The `excite --json` document of `e` (made with `harmonics` harmonics, for the joints
+/// `names`); the caller adds `robot` and `out`. `start` is the pose at `t = 0`, rad; `drives`
+/// each drive's peaks along the motion with its limits.
+pub fn excitation_json(
+    e: &crate::identify::excite::Excitation,
+    harmonics: usize,
+    names: &[String],
+) -> Value {
+    let n = e.q0.len();
+    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    e.eval(0.0, &mut q, &mut qd, &mut qdd);
+    json!({
+        "period_s": e.period,
+        "harmonics": harmonics,
+        "base_parameters": e.base_parameters,
+        "initial_condition_number": e.initial_condition,
+        "condition_number": e.condition,
+        "evaluations": e.evaluations,
+        "start": q,
+        "q0": e.q0,
+        "a": e.a,
+        "b": e.b,
+        "drives": e.peaks.iter().enumerate().map(|(j, p)| json!({
+            "joint": j + 1,
+            "name": names.get(j),
+            "joint_speed": p.joint_speed,
+            "joint_speed_max": p.joint_speed_max,
+            "motor_speed_rad_s": p.motor_speed,
+            "motor_speed_max_rad_s": p.motor_speed_max,
+            "motor_torque_nm": p.motor_torque,
+            "current_a": p.current,
+            "i_max_a": p.current_max,
+            "voltage_v": p.voltage,
+            "u_max_v": p.voltage_max,
+        })).collect::<Vec<_>>(),
+    })
+}

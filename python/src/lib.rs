@@ -5,13 +5,15 @@
 //! its dynamics take and return numpy arrays, single states or `(N, n)` batches looped in
 //! Rust without the GIL; `energy`, `sweep` and `simulate` are the command line's commands,
 //! with the same numbers and key names (`to_dict()` is the command's `--json`);
-//! `Robot.energy_recorded` evaluates a logged motion and `run_program` a cell's program. Errors are
+//! `Robot.energy_recorded` evaluates a logged motion, `Robot.identify` and `Robot.excite` are
+//! the identification workflow, and `run_program` evaluates a cell's program. Errors are
 //! Python exceptions with the command line's messages (python/robot_energy.pyi lists them).
 
 use pyo3::prelude::*;
 
 mod arrays;
 mod errors;
+mod identify;
 mod motion;
 mod program;
 mod recorded;
@@ -34,6 +36,8 @@ fn robot_energy_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<simulation::SimulationResult>()?;
     m.add_class::<recorded::RecordedResult>()?;
     m.add_class::<program::ProgramResult>()?;
+    m.add_class::<identify::IdentificationResult>()?;
+    m.add_class::<identify::ExcitationResult>()?;
     m.add_function(wrap_pyfunction!(program::run_program, m)?)?;
     m.add(
         "RobotEnergyError",

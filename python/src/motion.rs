@@ -21,7 +21,7 @@ pub struct MotionArgs<'a, 'py> {
     pub jerk_fraction: f64,
     pub regen: Option<&'a Bound<'py, PyAny>>,
     pub dc_link: Option<&'a str>,
-    pub payload: Option<f64>,
+    pub payload: Option<&'a Bound<'py, PyAny>>,
 }
 
 /// A motion on a robot with its energy options (the command line's session).
@@ -116,7 +116,7 @@ fn profile(args: &MotionArgs<'_, '_>) -> PyResult<Profile> {
     }
 }
 
-fn regen(v: Option<&Bound<'_, PyAny>>) -> PyResult<Regen> {
+pub fn regen(v: Option<&Bound<'_, PyAny>>) -> PyResult<Regen> {
     let Some(v) = v else { return Ok(Regen::Net) };
     if let Ok(s) = v.extract::<String>() {
         return Regen::parse(&s).map_err(errors::input);
@@ -150,7 +150,7 @@ pub fn energy_options(
     robot: &Robot,
     regen_arg: Option<&Bound<'_, PyAny>>,
     dc_link_arg: Option<&str>,
-    payload: Option<f64>,
+    payload: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<EnergyOptions> {
     Ok(EnergyOptions {
         regen: regen(regen_arg)?,

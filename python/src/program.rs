@@ -86,8 +86,8 @@ pub fn run_program(
             )
         })?;
     guard(|| {
-        let program = energy::program::load(std::path::Path::new(&path))
-            .map_err(|e| errors::spec(py, &e))?;
+        let program =
+            energy::program::load(std::path::Path::new(&path)).map_err(|e| errors::spec(py, &e))?;
         let s = py
             .detach(|| study(&program, pareto_points))
             .map_err(|e| match e {

@@ -4,10 +4,10 @@
 
 use energy::drive::Violation as RustViolation;
 use energy::energy::EnergyReport;
+use energy::report::{dc_link_name, energy_json, optimum_json, point_document};
 use energy::sweep::{Objective, Optimum as RustOptimum, PAPER_DURATIONS, SweepPoint as RustPoint};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use energy::report::{dc_link_name, energy_json, optimum_json, point_document};
 use serde_json::{Value, json};
 
 use crate::errors::{self, guard};
@@ -380,7 +380,12 @@ pub struct SweepPoint {
 }
 
 fn point_json(p: &SweepPoint) -> Value {
-    point_document(p.duration_s, p.report.as_ref().map(|r| &r.report), p.feasible, &p.reason)
+    point_document(
+        p.duration_s,
+        p.report.as_ref().map(|r| &r.report),
+        p.feasible,
+        &p.reason,
+    )
 }
 
 #[pymethods]

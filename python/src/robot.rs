@@ -133,20 +133,28 @@ impl Robot {
         self.robot.dof()
     }
 
-    /// The payload: the description's, or one of `mass` kg at its centre of mass (the tool
-    /// centre point when the description has none), as the command line's `--payload-mass`.
-    pub fn payload(&self, mass: Option<f64>) -> PyResult<Payload> {
+    /// The payload of a call: `None` for the description's; a number for one of that many kg
+    /// at the description's payload centre of mass (the tool centre point when it has none),
+    /// as the command line's `--payload-mass`; or a dict as the description's `payload`
+    /// mapping (docs/robot-format.md): `mass` in kg, `com` `[x, y, z]` in m in the last frame
+    /// (default `[0, 0, 0]`), `inertia` a dict `xx, yy, zz, xy, xz, yz` in kg m^2 about the
+    /// centre of mass (default zero), the key names from the format's tables.
+    pub fn payload(&self, arg: Option<&Bound<'_, PyAny>>) -> PyResult<Payload> {
         let m = self.model.get();
         let mut p = m.default_payload();
-        if let Some(mass) = mass {
+        let Some(arg) = arg else { return Ok(p) };
+        if let Ok(d) = arg.cast::<PyDict>() {
+            p = payload_dict(d)?;
+        } else {
+            let mass: f64 = arg.extract().map_err(|_| {
+                errors::input(
+                    "payload: a mass in kg, or a dict {mass, com, inertia} as the robot \
+                     description's `payload`",
+                )
+            })?;
             if !(mass.is_finite() && mass >= 0.0) {
                 return Err(errors::input(format!(
                     "payload must be a non-negative number of kg, got {mass}"
-                )));
-            }
-            if mass > MAX_PAYLOAD_KG {
-                return Err(errors::input(format!(
-                    "payload must be at most {MAX_PAYLOAD_KG:e} kg, got {mass} kg"
                 )));
             }
             if p.is_none() {
@@ -154,6 +162,13 @@ impl Robot {
             }
             p.mass = mass;
         }
+        if p.mass > MAX_PAYLOAD_KG {
+            return Err(errors::input(format!(
+                "payload must be at most {MAX_PAYLOAD_KG:e} kg, got {} kg",
+                p.mass
+            )));
+        }
+        energy::energy::check_payload(&p).map_err(errors::input)?;
         Ok(p)
     }
 
@@ -179,8 +194,11 @@ impl Robot {
             .iter()
             .map(|(obj, name)| arrays::joints(obj, name, n))
             .collect::<PyResult<Vec<_>>>()?;
-        let named: Vec<(&str, &Joints)> =
-            inputs.iter().zip(&joints).map(|((_, name), j)| (*name, j)).collect();
+        let named: Vec<(&str, &Joints)> = inputs
+            .iter()
+            .zip(&joints)
+            .map(|((_, name), j)| (*name, j))
+            .collect();
         arrays::same_rows(&named)?;
         self.each(py, &joints[0], shape, what, |k, out| {
             f(std::array::from_fn(|i| row(&joints[i], k, n)), out)
@@ -236,6 +254,81 @@ impl Robot {
         dims.extend_from_slice(shape);
         arrays::array(py, IxDyn(&dims), out)
     }
+}
+
+/// A payload given as the description's `payload` mapping (see [`Robot::payload`]); the
+/// keys and units are the robot format's tables' (`robot_spec::schema::robot::PAYLOAD`).
+fn payload_dict(d: &Bound<'_, PyDict>) -> PyResult<Payload> {
+    use robot_spec::schema::robot::{INERTIA, PAYLOAD};
+    let unknown = |key: &str, table: &robot_spec::schema::Table, path: &str| {
+        errors::input(format!(
+            "payload{path}: unknown key `{}`\n  = help: {}",
+            key.escape_debug(),
+            robot_spec::error::suggestion(key, &table.names(), "keys")
+        ))
+    };
+    let number = |v: &Bound<'_, PyAny>, name: &str, unit: &str| -> PyResult<f64> {
+        v.extract::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| {
+                errors::input(format!(
+                    "payload.{name}: expected a finite number in {unit}"
+                ))
+            })
+    };
+    let mut p = Payload::NONE;
+    let mut mass = None;
+    for (k, v) in d.iter() {
+        let key: String = k
+            .extract()
+            .map_err(|_| errors::input("payload: the keys of the dict are strings"))?;
+        match key.as_str() {
+            "mass" => mass = Some(number(&v, "mass", PAYLOAD.unit("mass"))?),
+            "com" => {
+                let c: Vec<f64> = v
+                    .extract()
+                    .map_err(|_| errors::input("payload.com: expected 3 numbers [x, y, z] in m"))?;
+                p.com = c.try_into().map_err(|c: Vec<f64>| {
+                    errors::input(format!(
+                        "payload.com: expected 3 numbers [x, y, z] in m, got {}",
+                        c.len()
+                    ))
+                })?;
+            }
+            "inertia" => {
+                let i = v.cast::<PyDict>().map_err(|_| {
+                    errors::input(
+                        "payload.inertia: expected a dict with xx, yy, zz, xy, xz, yz in kg m^2",
+                    )
+                })?;
+                for (k, v) in i.iter() {
+                    let name: String = k.extract().map_err(|_| {
+                        errors::input("payload.inertia: the keys of the dict are strings")
+                    })?;
+                    let x = number(&v, &format!("inertia.{name}"), "kg m^2");
+                    let slot = match name.as_str() {
+                        "xx" => &mut p.inertia.xx,
+                        "yy" => &mut p.inertia.yy,
+                        "zz" => &mut p.inertia.zz,
+                        "xy" => &mut p.inertia.xy,
+                        "xz" => &mut p.inertia.xz,
+                        "yz" => &mut p.inertia.yz,
+                        _ => return Err(unknown(&name, &INERTIA, ".inertia")),
+                    };
+                    *slot = x?;
+                }
+            }
+            _ => return Err(unknown(&key, &PAYLOAD, "")),
+        }
+    }
+    p.mass = mass.ok_or_else(|| {
+        errors::input(format!(
+            "payload: missing key `mass`\n  = help: {}",
+            robot_spec::schema::missing_help(&PAYLOAD, Some(&PAYLOAD), "mass")
+        ))
+    })?;
+    Ok(p)
 }
 
 /// Heaviest payload accepted, kg (the command line's bound).
@@ -400,16 +493,18 @@ impl Robot {
 
     /// Inertia matrix B(q) of the arm (no rotor inertia), kg m^2.
     ///
-    /// q: joint angles, rad, shape (n,) or a batch (N, n). payload: payload mass in kg (at
-    /// the description's payload centre of mass, or the tool centre point), default the
-    /// description's payload. Returns shape (n, n), or (N, n, n) for a batch (computed without
+    /// q: joint angles, rad, shape (n,) or a batch (N, n). payload: default the
+    /// description's payload; a mass in kg (at the description's payload centre of mass, or
+    /// the tool centre point), or a dict as the description's `payload`: `mass` kg, `com`
+    /// [x, y, z] m in the last frame, `inertia` {xx, yy, zz, xy, xz, yz} kg m^2 about the
+    /// centre of mass. Returns shape (n, n), or (N, n, n) for a batch (computed without
     /// the GIL).
     #[pyo3(signature = (q, payload=None))]
     fn mass_matrix<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
-        payload: Option<f64>,
+        payload: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.dof_();
         let p = self.payload(payload)?;
@@ -428,14 +523,18 @@ impl Robot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
-        payload: Option<f64>,
+        payload: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.dof_();
         let p = self.payload(payload)?;
         let m = self.model.get();
-        self.call(py, [(q, "q"), (qd, "qd")], &[n, n], "the Coriolis matrix", |[q, qd], out| {
-            m.coriolis_matrix(q, qd, &p, out).map_err(|e| e.to_string())
-        })
+        self.call(
+            py,
+            [(q, "q"), (qd, "qd")],
+            &[n, n],
+            "the Coriolis matrix",
+            |[q, qd], out| m.coriolis_matrix(q, qd, &p, out).map_err(|e| e.to_string()),
+        )
     }
 
     /// Gravity torques g(q), N m. q: rad, (n,) or (N, n). Returns (n,) or (N, n).
@@ -444,7 +543,7 @@ impl Robot {
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
-        payload: Option<f64>,
+        payload: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.dof_();
         let p = self.payload(payload)?;
@@ -465,7 +564,7 @@ impl Robot {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
-        payload: Option<f64>,
+        payload: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.dof_();
         let p = self.payload(payload)?;
@@ -504,12 +603,18 @@ impl Robot {
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let m = self.model.get();
-        self.call(py, [(q, "q"), (qd, "qd")], &[3], "the TCP velocity", |[q, qd], out| {
-            let mut v = [0.0; 3];
-            m.tcp_velocity(q, qd, &mut v).map_err(|e| e.to_string())?;
-            out.copy_from_slice(&v);
-            Ok(())
-        })
+        self.call(
+            py,
+            [(q, "q"), (qd, "qd")],
+            &[3],
+            "the TCP velocity",
+            |[q, qd], out| {
+                let mut v = [0.0; 3];
+                m.tcp_velocity(q, qd, &mut v).map_err(|e| e.to_string())?;
+                out.copy_from_slice(&v);
+                Ok(())
+            },
+        )
     }
 
     /// For python/bench.py: seconds a plain Rust loop of `inverse_dynamics` over the (N, n)
@@ -522,7 +627,7 @@ impl Robot {
         q: &Bound<'_, PyAny>,
         qd: &Bound<'_, PyAny>,
         qdd: &Bound<'_, PyAny>,
-        payload: Option<f64>,
+        payload: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<f64> {
         let n = self.dof_();
         let q = arrays::joints(q, "q", n)?;
@@ -559,7 +664,8 @@ impl Robot {
     /// "quintic". accel_fraction: acceleration time per segment duration in (0, 0.5], or
     /// "limits". jerk_fraction: S-curve jerk time per acceleration time in (0, 0.5].
     /// regen: "net", "none" or an efficiency in [0, 1]. dc_link: None (the description's),
-    /// "shared" or "per_drive". payload: payload mass, kg.
+    /// "shared" or "per_drive". payload: a mass in kg or a dict {mass, com, inertia} (as
+    /// for `mass_matrix`).
     ///
     /// A motion that exceeds a drive limit returns a result with feasible=False; a motion
     /// for which no trajectory exists raises InfeasibleError.
@@ -577,7 +683,7 @@ impl Robot {
         jerk_fraction: f64,
         regen: Option<&Bound<'_, PyAny>>,
         dc_link: Option<&str>,
-        payload: Option<f64>,
+        payload: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<crate::report::EnergyResult> {
         let s = crate::motion::Session::new(
             self,
@@ -615,7 +721,7 @@ impl Robot {
         window: usize,
         regen: Option<&Bound<'_, PyAny>>,
         dc_link: Option<&str>,
-        payload: Option<f64>,
+        payload: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<crate::recorded::RecordedResult> {
         let path: String = py
             .import("os")?
@@ -656,7 +762,7 @@ impl Robot {
         jerk_fraction: f64,
         regen: Option<&Bound<'_, PyAny>>,
         dc_link: Option<&str>,
-        payload: Option<f64>,
+        payload: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<crate::report::SweepResult> {
         // The command line's defaults: the poses named `start` and `goal`.
         let start = pyo3::types::PyString::new(py, "start").into_any();
@@ -702,7 +808,7 @@ impl Robot {
         jerk_fraction: f64,
         regen: Option<&Bound<'_, PyAny>>,
         dc_link: Option<&str>,
-        payload: Option<f64>,
+        payload: Option<&Bound<'_, PyAny>>,
         step: Option<f64>,
         pwm_hz: Option<f64>,
         decimate: Option<usize>,
@@ -737,5 +843,98 @@ impl Robot {
                 max_steps,
             },
         )
+    }
+
+    /// Identifies the robot's parameters from recorded motions: the command line's
+    /// `identify <robot> <log.csv>... --out calibrated.yaml --json` (docs/identification.md),
+    /// with the same report (`to_dict()` is its JSON, key for key).
+    ///
+    /// logs: one CSV log or a list of them (docs/recorded-format.md; `tau_<joint>` in N m and
+    /// `iq_<joint>` in A give the inertial and friction parameters, `power_w` in W the drive
+    /// losses). out: where to write the calibrated description (YAML), default nowhere (the
+    /// text is `yaml`). holdout: a log not fitted, on which the residuals are reported.
+    /// window: samples of the differentiator for speeds and accelerations the logs lack (odd,
+    /// >= 5, default 21). max_samples: most samples read per log. stride: fit every N-th
+    /// sample. regen: the policy of the cabinet behind `power_w`. seed: of the random states
+    /// that find the base parameters. min_speed: samples of a joint slower than this (rad/s,
+    /// default 0.01) are not fitted.
+    ///
+    /// Raises InputError for a bad log (with file, line and column) or option.
+    #[pyo3(signature = (logs, *, out=None, holdout=None, window=None, max_samples=None, stride=1, regen=None, seed=1, min_speed=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn identify(
+        &self,
+        py: Python<'_>,
+        logs: &Bound<'_, PyAny>,
+        out: Option<&Bound<'_, PyAny>>,
+        holdout: Option<&Bound<'_, PyAny>>,
+        window: Option<usize>,
+        max_samples: Option<usize>,
+        stride: usize,
+        regen: Option<&Bound<'_, PyAny>>,
+        seed: u64,
+        min_speed: Option<f64>,
+    ) -> PyResult<crate::identify::IdentificationResult> {
+        use crate::identify::path_arg;
+        let logs: Vec<String> = match path_arg(py, logs, "logs") {
+            Ok(one) => vec![one],
+            Err(_) => logs
+                .try_iter()
+                .map_err(|_| {
+                    pyo3::exceptions::PyTypeError::new_err(
+                        "logs: expected a path or a list of paths (str or os.PathLike)",
+                    )
+                })?
+                .map(|p| path_arg(py, &p?, "logs"))
+                .collect::<PyResult<_>>()?,
+        };
+        let args = crate::identify::IdentifyArgs {
+            logs,
+            holdout: holdout.map(|h| path_arg(py, h, "holdout")).transpose()?,
+            out: out.map(|o| path_arg(py, o, "out")).transpose()?,
+            window: window.unwrap_or(energy::recorded::smooth::DEFAULT_WINDOW),
+            max_samples: max_samples.unwrap_or(energy::recorded::MAX_RECORDED_SAMPLES),
+            stride,
+            regen: crate::motion::regen(regen)?,
+            seed,
+            min_speed: min_speed.unwrap_or(energy::identify::DEFAULT_MIN_SPEED),
+        };
+        crate::identify::run_identify(py, self, &args)
+    }
+
+    /// A periodic excitation motion for identification (a Fourier series from rest inside
+    /// the joint limits, optimised for the condition number of the base regressor): the
+    /// command line's `excite --duration T --harmonics K --json`, with the samples as numpy
+    /// arrays (`t` in s; `q`, `qd`, `qdd` in rad, rad/s, rad/s^2, shape (samples, dof)).
+    ///
+    /// duration: period, s. harmonics: 2 to 50. seed: of the start point and the optimiser.
+    /// iterations: candidates tried. rate: sample rate, Hz. periods: periods sampled (and
+    /// written). out: where to write the motion as a CSV log (`t`, `q_`, `qd_`, `qdd_` per
+    /// joint), default nowhere.
+    #[pyo3(signature = (duration, harmonics=5, *, seed=1, iterations=300, rate=100.0, periods=1, out=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn excite(
+        &self,
+        py: Python<'_>,
+        duration: f64,
+        harmonics: usize,
+        seed: u64,
+        iterations: usize,
+        rate: f64,
+        periods: usize,
+        out: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<crate::identify::ExcitationResult> {
+        let args = crate::identify::ExciteArgs {
+            duration,
+            harmonics,
+            seed,
+            iterations,
+            rate,
+            periods,
+            out: out
+                .map(|o| crate::identify::path_arg(py, o, "out"))
+                .transpose()?,
+        };
+        crate::identify::run_excite(py, self, &args)
     }
 }

@@ -77,39 +77,15 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     super::stage(&mut out, &file, csv.as_bytes())?;
     super::commit(out)?;
-    let n = names.len();
-    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    e.eval(0.0, &mut q, &mut qd, &mut qdd);
     if args.json {
-        let doc = json!({
-            "robot": arg.robot.name,
-            "out": args.out.display().to_string(),
-            "period_s": e.period,
-            "harmonics": args.harmonics,
-            "base_parameters": e.base_parameters,
-            "initial_condition_number": e.initial_condition,
-            "condition_number": e.condition,
-            "evaluations": e.evaluations,
-            "start": q,
-            "q0": e.q0,
-            "a": e.a,
-            "b": e.b,
-            "drives": e.peaks.iter().enumerate().map(|(j, p)| json!({
-                "joint": j + 1,
-                "name": names[j],
-                "joint_speed": p.joint_speed,
-                "joint_speed_max": p.joint_speed_max,
-                "motor_speed_rad_s": p.motor_speed,
-                "motor_speed_max_rad_s": p.motor_speed_max,
-                "motor_torque_nm": p.motor_torque,
-                "current_a": p.current,
-                "i_max_a": p.current_max,
-                "voltage_v": p.voltage,
-                "u_max_v": p.voltage_max,
-            })).collect::<Vec<_>>(),
-        });
+        let mut doc = robot_energy::report::excitation_json(&e, args.harmonics, &names);
+        doc["robot"] = json!(arg.robot.name);
+        doc["out"] = json!(args.out.display().to_string());
         super::print(&super::json_text(&doc))
     } else {
+        let n = names.len();
+        let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        e.eval(0.0, &mut q, &mut qd, &mut qdd);
         let limit = |x: f64, m: Option<f64>| match m {
             Some(m) => format!("{} / {}", num(x), num(m)),
             None => num(x),

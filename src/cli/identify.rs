@@ -4,10 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
-use serde_json::{Value, json};
+use serde_json::json;
 
 use robot_energy::energy::Regen;
-use robot_energy::identify::{self, Identification, IdentifyOptions, Kind, Parameter};
+use robot_energy::identify::{self, Identification, IdentifyOptions};
 use robot_energy::recorded::energy::Comparison;
 use robot_energy::recorded::{self, RecordedMotion, RecordedOptions};
 
@@ -182,7 +182,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         super::note(&format!("note: {n}"));
     }
     if args.json {
-        let mut doc = json_doc(&id);
+        let mut doc = robot_energy::report::identification_json(&id);
         doc["robot"] = json!(robot.name);
         doc["nominal"] = json!(arg.source);
         doc["out"] = json!(args.out.display().to_string());
@@ -241,101 +241,6 @@ fn validate(yaml: &str, urdf: Option<&str>, urdf_name: &str, out: &Path) -> Resu
         });
     let _ = std::fs::remove_dir_all(&dir);
     result
-}
-
-fn kind_name(k: Kind) -> &'static str {
-    match k {
-        Kind::Base(_) => "base_inertial",
-        Kind::JointViscous(_) => "joint_viscous",
-        Kind::JointCoulomb(_) => "joint_coulomb",
-        Kind::Rotor(_) => "rotor_inertia",
-        Kind::MotorViscous(_) => "motor_viscous",
-        Kind::MotorCoulomb(_) => "motor_coulomb",
-        Kind::Auxiliary => "auxiliary_power",
-        Kind::ResistanceScale => "resistance_scale",
-        Kind::InverterShift => "inverter_threshold_shift",
-    }
-}
-
-fn param_json(p: &Parameter) -> Value {
-    let joint = match p.kind {
-        Kind::JointViscous(j)
-        | Kind::JointCoulomb(j)
-        | Kind::Rotor(j)
-        | Kind::MotorViscous(j)
-        | Kind::MotorCoulomb(j) => json!(j + 1),
-        _ => Value::Null,
-    };
-    json!({
-        "name": p.name,
-        "kind": kind_name(p.kind),
-        "joint": joint,
-        "nominal": p.nominal,
-        "value": p.value,
-        "std": p.std,
-        "identified": p.identified,
-        "sources": if p.sources.is_empty() { Vec::new() } else {
-            p.sources.split(", ").map(str::to_owned).collect::<Vec<_>>()
-        },
-        "regrouping": p.regrouping,
-    })
-}
-
-fn comparison_json(c: &Comparison) -> Value {
-    json!({
-        "torque_rmse_nm": c.torque.as_ref().map(|s| s.rmse),
-        "current_rmse_a": c.current.as_ref().map(|s| s.rmse),
-        "power_rmse_w": c.power.as_ref().map(|p| p.rmse_w),
-        "power_energy_difference_j": c.power.as_ref().map(|p| p.difference_j),
-    })
-}
-
-fn json_doc(id: &Identification) -> Value {
-    let rigid = id.rigid.as_ref().map(|r| {
-        json!({
-            "rows": r.rows,
-            "iterations": r.iterations,
-            "condition_number": r.condition,
-            "signals": r.signals.iter().enumerate().map(|(g, s)| json!({
-                "kind": if s.current { "iq" } else { "tau" },
-                "joint": s.joint + 1,
-                "rmse": r.rmse[g],
-                "weight": r.weights[g],
-            })).collect::<Vec<_>>(),
-        })
-    });
-    let power = id.power.as_ref().map(|p| {
-        json!({
-            "rows": p.rows,
-            "iterations": p.iterations,
-            "condition_number": p.condition,
-            "rmse_w": p.rmse_w,
-        })
-    });
-    json!({
-        "parameters": id.parameters().into_iter().map(param_json).collect::<Vec<_>>(),
-        "rigid": rigid,
-        "power": power,
-        "consistency": id.consistency.as_ref().map(|c| json!({
-            "method": "physical parametrisation (log mass, centre of mass, Cholesky factor of the second moment), Levenberg-Marquardt",
-            "rms_misfit_sigma": c.rms_sigma,
-            "worst_misfit_sigma": c.worst_sigma.0,
-            "iterations": c.iterations,
-            "links": c.links.iter().map(|l| json!({
-                "joint": l.joint + 1,
-                "adjusted": l.adjusted,
-                "mass": l.link.mass,
-                "com": l.link.com,
-            })).collect::<Vec<_>>(),
-        })),
-        "logs": id.checks.iter().map(|c| json!({
-            "file": c.file,
-            "held_out": c.held_out,
-            "nominal": comparison_json(&c.nominal),
-            "calibrated": comparison_json(&c.calibrated),
-        })).collect::<Vec<_>>(),
-        "notes": id.notes,
-    })
 }
 
 fn text(id: &Identification, nominal: &str, out: &Path, urdf: Option<&Path>) -> String {
