@@ -22,7 +22,7 @@ fn base() -> EnergyOptions {
     }
 }
 
-fn run(name: &str, model: &dyn RobotDynamics, start: &[f64], goal: &[f64]) {
+fn run(name: &str, model: &(dyn RobotDynamics + Sync), start: &[f64], goal: &[f64]) {
     let limits = joint_limits(model);
     let tr = Trajectory::ptp(start, goal, 1.5, Profile::trapezoid(0.25), &limits).unwrap();
     for regen in [Regen::Net, Regen::None] {
@@ -54,6 +54,16 @@ fn run(name: &str, model: &dyn RobotDynamics, start: &[f64], goal: &[f64]) {
         "{name}: 1000-duration sweep {:.2} ms ({} feasible)",
         dt * 1e3,
         pts.iter().filter(|p| p.feasible).count()
+    );
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let t0 = Instant::now();
+    let par = s.sweep_parallel(&d, threads, |_| {}).unwrap();
+    let dt_par = t0.elapsed().as_secs_f64();
+    assert_eq!(par.len(), pts.len());
+    println!(
+        "{name}: the same sweep on {threads} threads {:.2} ms ({:.2}x)",
+        dt_par * 1e3,
+        dt / dt_par
     );
     let t0 = Instant::now();
     let o = s
