@@ -372,6 +372,29 @@ struct Pass {
 /// Names the components of `v` `{ident}_x`, `{ident}_y`, `{ident}_z` if the current pass,
 /// which began when the arena had `since` nodes, built them: a node built earlier (by
 /// another pass, or the mass properties) is not what this pass's name says.
+/// The inertial wrench of a body with mass `m`, first moment `h` and inertia `io` about its
+/// frame origin, moving with `w`, `wd` and origin acceleration `acc` (all in its frame):
+/// `F = m a + wd x h + w x (w x h)`, `N = I wd + w x (I w) + h x a`.
+fn body_wrench(
+    a: &mut Arena,
+    (m, h, io): (Id, V3, &[Id; 6]),
+    (w, wd, acc): (V3, V3, V3),
+) -> (V3, V3) {
+    let ma = scale3(a, m, acc);
+    let wdxh = cross(a, wd, h);
+    let wxh = cross(a, w, h);
+    let wwxh = cross(a, w, wxh);
+    let f = add3(a, ma, wdxh);
+    let f = add3(a, f, wwxh);
+    let iwd = inertia_times(a, io, wd);
+    let iw = inertia_times(a, io, w);
+    let wxiw = cross(a, w, iw);
+    let hxa = cross(a, h, acc);
+    let n = add3(a, iwd, wxiw);
+    let n = add3(a, n, hxa);
+    (f, n)
+}
+
 fn name3(a: &mut Arena, since: usize, v: V3, ident: &str, note: &Arc<str>) {
     for (k, axis) in ["x", "y", "z"].into_iter().enumerate() {
         if v[k].index() >= since {
@@ -497,6 +520,62 @@ impl Model {
         tau
     }
 
+    /// One step of the Newton-Euler outward pass: joint `i`'s angular velocity, angular
+    /// acceleration and origin acceleration (frame `i` axes) from those of frame `i - 1`
+    /// (`prev`; for `i = 0` the base's, with gravity as an upward base acceleration).
+    fn outward_step(
+        &self,
+        a: &mut Arena,
+        i: usize,
+        (w, wd, acc): (V3, V3, V3),
+        qd: &[Id],
+        qdd: &[Id],
+    ) -> (V3, V3, V3) {
+        let pre = self.chain.pre[i];
+        let pp = self.origin(a, i);
+        // Origin acceleration, still in J_{i-1} axes.
+        let wxp = cross(a, w, pp);
+        let wwxp = cross(a, w, wxp);
+        let wdxp = cross(a, wd, pp);
+        let acc_prev = add3(a, acc, wdxp);
+        let acc_prev = add3(a, acc_prev, wwxp);
+        let acc_r = {
+            let u = cmat_t_vec(a, &pre.rot, acc_prev);
+            self.joint_in(a, i, u)
+        };
+        let wr = {
+            let u = cmat_t_vec(a, &pre.rot, w);
+            self.joint_in(a, i, u)
+        };
+        let wdr = {
+            let u = cmat_t_vec(a, &pre.rot, wd);
+            self.joint_in(a, i, u)
+        };
+        if self.travel[i].is_none() {
+            let w_i = [wr[0], wr[1], a.sum(wr[2], qd[i])];
+            // wr x (qd z) = [wr1 qd, -wr0 qd, 0]
+            let t0 = a.mul(wr[1], qd[i]);
+            let t1 = a.mul(wr[0], qd[i]);
+            let wd_i = [a.sum(wdr[0], t0), a.sub(wdr[1], t1), a.sum(wdr[2], qdd[i])];
+            (w_i, wd_i, acc_r)
+        } else {
+            // The slide adds the Coriolis term 2 w x (qd z) = 2 qd [w1, -w0, 0] and qdd z
+            // (its travel's w x p terms are in `pp`).
+            let two_qd = {
+                let two = a.constant(2.0);
+                a.mul(two, qd[i])
+            };
+            let t0 = a.mul(wr[1], two_qd);
+            let t1 = a.mul(wr[0], two_qd);
+            let acc_i = [
+                a.sum(acc_r[0], t0),
+                a.sub(acc_r[1], t1),
+                a.sum(acc_r[2], qdd[i]),
+            ];
+            (wr, wdr, acc_i)
+        }
+    }
+
     /// Recursive Newton-Euler in joint frames: joint torques for speeds `qd`, accelerations
     /// `qdd` and gravity `grav` (base frame). Returns `tau_i = n_i . z` per revolute joint,
     /// `f_i . z` per prismatic one.
@@ -510,63 +589,9 @@ impl Model {
         let mut acc = grav.map(|g| a.neg(g));
         let mut forces = Vec::with_capacity(n);
         for i in 0..n {
-            let pre = self.chain.pre[i];
-            let pp = self.origin(a, i);
-            // Origin acceleration, still in J_{i-1} axes.
-            let wxp = cross(a, w, pp);
-            let wwxp = cross(a, w, wxp);
-            let wdxp = cross(a, wd, pp);
-            let acc_prev = add3(a, acc, wdxp);
-            let acc_prev = add3(a, acc_prev, wwxp);
-            let acc_r = {
-                let u = cmat_t_vec(a, &pre.rot, acc_prev);
-                self.joint_in(a, i, u)
-            };
-            let wr = {
-                let u = cmat_t_vec(a, &pre.rot, w);
-                self.joint_in(a, i, u)
-            };
-            let wdr = {
-                let u = cmat_t_vec(a, &pre.rot, wd);
-                self.joint_in(a, i, u)
-            };
-            let (w_i, wd_i, acc_i) = if self.travel[i].is_none() {
-                let w_i = [wr[0], wr[1], a.sum(wr[2], qd[i])];
-                // wr x (qd z) = [wr1 qd, -wr0 qd, 0]
-                let t0 = a.mul(wr[1], qd[i]);
-                let t1 = a.mul(wr[0], qd[i]);
-                let wd_i = [a.sum(wdr[0], t0), a.sub(wdr[1], t1), a.sum(wdr[2], qdd[i])];
-                (w_i, wd_i, acc_r)
-            } else {
-                // The slide adds the Coriolis term 2 w x (qd z) = 2 qd [w1, -w0, 0] and qdd z
-                // (its travel's w x p terms are in `pp`).
-                let two_qd = {
-                    let two = a.constant(2.0);
-                    a.mul(two, qd[i])
-                };
-                let t0 = a.mul(wr[1], two_qd);
-                let t1 = a.mul(wr[0], two_qd);
-                let acc_i = [
-                    a.sum(acc_r[0], t0),
-                    a.sub(acc_r[1], t1),
-                    a.sum(acc_r[2], qdd[i]),
-                ];
-                (wr, wdr, acc_i)
-            };
+            let (w_i, wd_i, acc_i) = self.outward_step(a, i, (w, wd, acc), qd, qdd);
             let b = self.bodies[i];
-            // F = m a + wd x h + w x (w x h);  N = I wd + w x (I w) + h x a
-            let ma = scale3(a, b.m, acc_i);
-            let wdxh = cross(a, wd_i, b.h);
-            let wxh = cross(a, w_i, b.h);
-            let wwxh = cross(a, w_i, wxh);
-            let f = add3(a, ma, wdxh);
-            let f = add3(a, f, wwxh);
-            let iwd = inertia_times(a, &b.io, wd_i);
-            let iw = inertia_times(a, &b.io, w_i);
-            let wxiw = cross(a, w_i, iw);
-            let hxa = cross(a, b.h, acc_i);
-            let m = add3(a, iwd, wxiw);
-            let m = add3(a, m, hxa);
+            let (f, m) = body_wrench(a, (b.m, b.h, &b.io), (w_i, wd_i, acc_i));
             let note = self.note(
                 i,
                 &format!(

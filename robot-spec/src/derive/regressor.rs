@@ -18,8 +18,8 @@
 //! 0 here and the code generator writes `sign(qd_i)` into them.
 
 use super::Model;
-use super::frames::{V3, add3, cmat_t_vec, cross, scale3};
-use super::inertia_times;
+use super::body_wrench;
+use super::frames::{V3, add3, cmat_t_vec, cross};
 use crate::sym::{Arena, Id};
 
 /// Parameters per joint (as [`crate::numeric::regressor::PER_JOINT`]).
@@ -82,45 +82,7 @@ pub(super) fn regressor(a: &mut Arena, model: &Model, qd: &[Id], qdd: &[Id]) -> 
     let mut acc = model.gravity.map(|g| a.neg(g));
     let mut kin = Vec::with_capacity(n);
     for i in 0..n {
-        let pre = model.chain.pre[i];
-        let pp = model.origin(a, i);
-        let wxp = cross(a, w, pp);
-        let wwxp = cross(a, w, wxp);
-        let wdxp = cross(a, wd, pp);
-        let acc_prev = add3(a, acc, wdxp);
-        let acc_prev = add3(a, acc_prev, wwxp);
-        let acc_r = {
-            let u = cmat_t_vec(a, &pre.rot, acc_prev);
-            model.joint_in(a, i, u)
-        };
-        let wr = {
-            let u = cmat_t_vec(a, &pre.rot, w);
-            model.joint_in(a, i, u)
-        };
-        let wdr = {
-            let u = cmat_t_vec(a, &pre.rot, wd);
-            model.joint_in(a, i, u)
-        };
-        let (w_i, wd_i, acc_i) = if model.travel[i].is_none() {
-            let w_i = [wr[0], wr[1], a.sum(wr[2], qd[i])];
-            let t0 = a.mul(wr[1], qd[i]);
-            let t1 = a.mul(wr[0], qd[i]);
-            let wd_i = [a.sum(wdr[0], t0), a.sub(wdr[1], t1), a.sum(wdr[2], qdd[i])];
-            (w_i, wd_i, acc_r)
-        } else {
-            let two_qd = {
-                let two = a.constant(2.0);
-                a.mul(two, qd[i])
-            };
-            let t0 = a.mul(wr[1], two_qd);
-            let t1 = a.mul(wr[0], two_qd);
-            let acc_i = [
-                a.sum(acc_r[0], t0),
-                a.sub(acc_r[1], t1),
-                a.sum(acc_r[2], qdd[i]),
-            ];
-            (wr, wdr, acc_i)
-        };
+        let (w_i, wd_i, acc_i) = model.outward_step(a, i, (w, wd, acc), qd, qdd);
         kin.push((w_i, wd_i, acc_i));
         w = w_i;
         wd = wd_i;
@@ -149,18 +111,7 @@ pub(super) fn regressor(a: &mut Arena, model: &Model, qd: &[Id], qdd: &[Id]) -> 
             let m = a.constant(m);
             let h = h.map(|x| a.constant(x));
             let io = io.map(|x| a.constant(x));
-            let ma = scale3(a, m, acc_i);
-            let wdxh = cross(a, wd_i, h);
-            let wxh = cross(a, w_i, h);
-            let wwxh = cross(a, w_i, wxh);
-            let f = add3(a, ma, wdxh);
-            let f = add3(a, f, wwxh);
-            let iwd = inertia_times(a, &io, wd_i);
-            let iw = inertia_times(a, &io, w_i);
-            let wxiw = cross(a, w_i, iw);
-            let hxa = cross(a, h, acc_i);
-            let mo = add3(a, iwd, wxiw);
-            let mo = add3(a, mo, hxa);
+            let (f, mo) = body_wrench(a, (m, h, &io), (w_i, wd_i, acc_i));
             for (j, &(z, r)) in axes.iter().enumerate() {
                 y[j * cols + PER_JOINT * i + k] = if model.travel[j].is_some() {
                     dot(a, z, f)
