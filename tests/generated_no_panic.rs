@@ -9,7 +9,7 @@
 //!   `include_bytes!` (the rebuild trigger), evaluated at compile time;
 //! - out-of-bounds indexing: every `x[..]` must hold a single integer literal, smaller than
 //!   the largest array the generated functions take (`dof` joints, `[f64; 3]`, `[[f64; 4];
-//!   4]`). All indexed values are fixed-size arrays (`&[f64; N]` arguments, arrays built in
+//!   4]`; for `out`, the regressor's `[f64; 13 n^2]`). All indexed values are fixed-size arrays (`&[f64; N]` arguments, arrays built in
 //!   the body, associated `const` arrays); an out-of-range constant index into an array is
 //!   rejected by rustc at compile time (the deny-by-default `unconditional_panic` lint), so
 //!   a constant index that compiles cannot panic. No slice is indexed and no range is
@@ -57,6 +57,13 @@ const ALLOWED_CALLS: &[&str] = &[
     "tcp_velocity",
     "pmsm_derivatives",
     "pmsm_voltages",
+    "inverse_dynamics_and_tcp_velocity",
+    "mass_matrix_and_inverse_dynamics",
+    "regressor",
+    // The regressor's trait method: a local closure of the length checks, then the error
+    // type's `From` conversion (robot-core, a plain enum wrap).
+    "checked",
+    "map_err",
 ];
 
 /// Identifiers that would mean a panicking operation, wherever they appear.
@@ -118,7 +125,10 @@ fn is_integer_operand(t: &TokenTree) -> bool {
         || matches!(t, TokenTree::Ident(i) if INTEGER_VARS.contains(&i.to_string().as_str()))
 }
 
-fn scan(ts: TokenStream, max_len: usize, f: &mut Findings, path: &str) {
+/// Scans `ts` for possibly panicking operations (module docs). Constant indices must be below
+/// `max_len` (the largest array a generated function takes), or below `regressor_len` for
+/// `out`, the regressor's output array.
+fn scan(ts: TokenStream, (max_len, regressor_len): (usize, usize), f: &mut Findings, path: &str) {
     let toks: Vec<TokenTree> = ts.into_iter().collect();
     for (k, t) in toks.iter().enumerate() {
         let prev = k.checked_sub(1).and_then(|j| toks.get(j));
@@ -188,9 +198,14 @@ fn scan(ts: TokenStream, max_len: usize, f: &mut Findings, path: &str) {
                     if after_value && !attribute {
                         f.indexings += 1;
                         let inner: Vec<TokenTree> = g.stream().into_iter().collect();
+                        // The regressor writes its `n x 13 n` entries into `out`.
+                        let bound = match prev {
+                            Some(TokenTree::Ident(i)) if i == "out" => max_len.max(regressor_len),
+                            _ => max_len,
+                        };
                         let ok = match inner.as_slice() {
                             [lit] if is_int_literal(lit) => {
-                                lit.to_string().parse::<usize>().is_ok_and(|v| v < max_len)
+                                lit.to_string().parse::<usize>().is_ok_and(|v| v < bound)
                             }
                             _ => false,
                         };
@@ -209,7 +224,7 @@ fn scan(ts: TokenStream, max_len: usize, f: &mut Findings, path: &str) {
                     // Attributes run nothing at run time, except what a derive generates.
                     check_attribute(g.stream(), f, path);
                 } else {
-                    scan(g.stream(), max_len, f, path);
+                    scan(g.stream(), (max_len, regressor_len), f, path);
                 }
             }
             TokenTree::Literal(_) => {}
@@ -251,8 +266,9 @@ fn generated_code_has_no_panicking_operations() {
             .unwrap_or_else(|e| panic!("{} does not load: {e}", shipped.file));
         let tokens = robot_emit::robot_tokens(&robot, None);
         let max_len = robot.dof().max(4);
+        let regressor_len = 13 * robot.dof() * robot.dof();
         let mut f = Findings::default();
-        scan(tokens, max_len, &mut f, shipped.name);
+        scan(tokens, (max_len, regressor_len), &mut f, shipped.name);
         assert!(
             f.problems.is_empty(),
             "{}: {} possibly panicking operations:\n{}",
@@ -298,7 +314,7 @@ fn scanner_catches_panicking_code() {
     for (code, what) in bad {
         let ts: TokenStream = code.parse().expect("test code tokenizes");
         let mut f = Findings::default();
-        scan(ts, 6, &mut f, "test");
+        scan(ts, (6, 6), &mut f, "test");
         assert!(
             f.problems.iter().any(|p| p.contains(what)),
             "`{code}`: expected a finding with `{what}`, got {:?}",
@@ -309,7 +325,7 @@ fn scanner_catches_panicking_code() {
         .parse()
         .expect("test code tokenizes");
     let mut f = Findings::default();
-    scan(good, 6, &mut f, "test");
+    scan(good, (6, 6), &mut f, "test");
     assert!(f.problems.is_empty(), "{:?}", f.problems);
     assert_eq!((f.indexings, f.divisions), (2, 1));
 }
