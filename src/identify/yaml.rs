@@ -169,7 +169,7 @@ pub fn write(robot: &Robot, notes: &Notes) -> Result<String, String> {
 
 /// The files of `robot`'s description: the YAML text and, for a robot whose joints carry
 /// their frames, the URDF text it names as `urdf_name` (to be written beside it; the notes
-/// on links become comments in the URDF). A DH robot is one YAML file ([`write`]).
+/// on links become comments in the URDF). A DH robot is one YAML file ([`write()`]).
 pub fn write_with_urdf(
     robot: &Robot,
     notes: &Notes,
@@ -193,7 +193,7 @@ pub fn write_with_urdf(
 /// The robot YAML of a robot whose joints carry their frames: `urdf: <urdf>` (the file
 /// [`super::urdf::write`] makes of the same robot, relative to the YAML), `tip`, and per
 /// joint name the drives and friction, then gravity, cabinet, payload, tool centre point and
-/// poses as in [`write`]. Notes are looked up by the paths of [`write`]
+/// poses as in [`write()`]. Notes are looked up by the paths of [`write()`]
 /// (`joints[1].friction.viscous`), written beside the values they annotate.
 pub fn write_urdf_arm(robot: &Robot, notes: &Notes, urdf: &str) -> Result<String, String> {
     if !robot.has_joint_frames() {
