@@ -3,15 +3,16 @@
 //! origin of link frame `i`, in its axes, then `Ia, Fv, Fc`), `n x 13 n` row-major.
 //!
 //! Built from the Newton-Euler equations directly rather than by differentiating `tau`: the
-//! outward pass of [`super::Model::rnea`] gives each link's angular velocity `w`, angular
-//! acceleration `wd` and origin acceleration `a` in joint frame `i`; a unit parameter of link
-//! `i` (moved into joint frame `i` numerically, by the link frame's constant pose) has the
-//! wrench `f = m a + wd x h + w x (w x h)`, `n = I wd + w x (I w) + h x a` about the joint
-//! frame's origin, most of whose terms vanish (the unit parameter's other entries are zero
-//! constants, folded away). Joint `j <= i` carries `z . n + (z x r) . f` of it, or `z . f`
-//! for a prismatic joint, with `z` joint `j`'s axis and `r` the offset from joint `j`'s
-//! origin to joint frame `i`'s, both in joint frame `i` axes: one rotation per pair `j <= i`
-//! (shared by the ten parameters), then a dot product per entry.
+//! outward pass of the Newton-Euler inverse dynamics (`Model::rnea`) gives each link's
+//! angular velocity `w`, angular acceleration `wd` and origin acceleration `a` in joint frame
+//! `i`; a unit parameter of link `i` (moved into joint frame `i` numerically, by the link
+//! frame's constant pose) has the wrench `f = m a + wd x h + w x (w x h)`,
+//! `n = I wd + w x (I w) + h x a` about the joint frame's origin, most of whose terms vanish
+//! (the unit parameter's other entries are zero constants, folded away). Joint `j <= i`
+//! carries `z . n + (z x r) . f` of it, or `z . f` for a prismatic joint, with `z` joint `j`'s
+//! axis and `r` the offset from joint `j`'s origin to joint frame `i`'s, both in joint frame
+//! `i` axes: one rotation per pair `j <= i` (shared by the ten parameters), then a dot product
+//! per entry.
 //!
 //! The rotor and viscous columns are `qdd_i` and `qd_i`; the Coulomb column `sign(qd_i)` is
 //! not an expression of the arena (it has no sign function), so its entries are the constant
