@@ -4,10 +4,16 @@
 //! of this run's medians.
 //!
 //! Run: `cargo bench --bench dynamics` (add `-- kr5_arc/` to time one robot).
+//!
+//! Besides Criterion's hot set of 64 states, `--large N P [ROBOT]` times the generated code and
+//! CasADi's C on N states (the same seeded stream, so the first 64 are the hot set), each sample
+//! one pass over all of them in order, P samples per function: a set larger than the caches and
+//! the branch predictors' memory. `tools/compare/pinocchio.py --states N --rounds R` runs it
+//! interleaved with Pinocchio's harness on the same states.
 mod common;
 
 use std::hint::black_box;
-use std::time::SystemTime;
+use std::time::{Instant, SystemTime};
 
 use common::{STATES, State, payload, payload_vec, states};
 use criterion::Criterion;
@@ -537,11 +543,164 @@ fn instruction_mode(k: usize, only: Option<&str>) {
     }
 }
 
+/// Median and minimum over `passes` samples of the mean time per call (ns) of one pass of `f`
+/// over the states `0..count`, in order.
+fn time_passes(count: usize, passes: usize, mut f: impl FnMut(usize)) -> (f64, f64) {
+    let mut per_call: Vec<f64> = (0..passes)
+        .map(|_| {
+            let t0 = Instant::now();
+            for k in 0..count {
+                f(k);
+            }
+            t0.elapsed().as_secs_f64() * 1e9 / count as f64
+        })
+        .collect();
+    per_call.sort_by(f64::total_cmp);
+    (per_call[passes / 2], per_call[0])
+}
+
+fn report(robot: &str, op: &str, implementation: &str, (median, min): (f64, f64)) {
+    println!("time {robot} {op} {implementation} {median:.2} {min:.2}");
+}
+
+/// The large-set timings of the generated model's inherent API (see the module comment).
+macro_rules! large_generated {
+    ($robot:literal, $ty:ty, $n:literal, $count:expr, $passes:expr) => {{
+        const N: usize = $n;
+        let (count, passes) = ($count, $passes);
+        let m: $ty = <$ty>::default();
+        let arr = |v: &[f64]| -> [f64; N] { v.try_into().expect("state length") };
+        let st: Vec<([f64; N], [f64; N], [f64; N])> = states(&m, count, SEED)
+            .iter()
+            .map(|s| (arr(&s.q), arr(&s.qd), arr(&s.qdd)))
+            .collect();
+        let p = payload();
+        let t = time_passes(count, passes, |k| {
+            black_box(m.mass_matrix(black_box(&st[k].0), &p));
+        });
+        report($robot, "mass_matrix", "generated", t);
+        let t = time_passes(count, passes, |k| {
+            let s = &st[k];
+            black_box(m.coriolis_matrix(black_box(&s.0), black_box(&s.1), &p));
+        });
+        report($robot, "coriolis_matrix", "generated", t);
+        let t = time_passes(count, passes, |k| {
+            black_box(m.gravity(black_box(&st[k].0), &p));
+        });
+        report($robot, "gravity", "generated", t);
+        let t = time_passes(count, passes, |k| {
+            let s = &st[k];
+            black_box(m.inverse_dynamics(black_box(&s.0), black_box(&s.1), black_box(&s.2), &p));
+        });
+        report($robot, "inverse_dynamics", "generated", t);
+        let t = time_passes(count, passes, |k| {
+            let s = &st[k];
+            let (q, qd) = (black_box(&s.0), black_box(&s.1));
+            black_box((
+                m.mass_matrix(q, &p),
+                m.coriolis_matrix(q, qd, &p),
+                m.gravity(q, &p),
+            ));
+        });
+        report($robot, "b_c_g", "generated", t);
+    }};
+}
+
+/// The large-set timings of CasADi's C (skipped, with the reason, where it is not built).
+fn large_casadi(robot: &str, count: usize, passes: usize) {
+    let mut cs = match casadi_c_bench::robot(robot) {
+        Ok(cs) => cs,
+        Err(why) => {
+            println!("skipped {robot} casadi_c {why}");
+            return;
+        }
+    };
+    let reference = numeric_model(robot);
+    let n = cs.dof();
+    let st = states(&reference, count, SEED);
+    let p = payload();
+    let pv = payload_vec(&p);
+    check_casadi(
+        &mut cs,
+        robot,
+        &reference,
+        &st[..STATES.min(count)],
+        &p,
+        &pv,
+    );
+    let (mut mat, mut mat2, mut v) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n]);
+    let t = time_passes(count, passes, |k| {
+        cs.mass_matrix(black_box(&st[k].q), &pv, &mut mat);
+        black_box(&mat);
+    });
+    report(robot, "mass_matrix", "casadi_c", t);
+    let t = time_passes(count, passes, |k| {
+        let s = &st[k];
+        cs.coriolis_matrix_col_major(black_box(&s.q), black_box(&s.qd), &pv, &mut mat);
+        black_box(&mat);
+    });
+    report(robot, "coriolis_matrix", "casadi_c", t);
+    let t = time_passes(count, passes, |k| {
+        cs.gravity(black_box(&st[k].q), &pv, &mut v);
+        black_box(&v);
+    });
+    report(robot, "gravity", "casadi_c", t);
+    let t = time_passes(count, passes, |k| {
+        let s = &st[k];
+        cs.inverse_dynamics_rnea(
+            black_box(&s.q),
+            black_box(&s.qd),
+            black_box(&s.qdd),
+            &pv,
+            &mut v,
+        );
+        black_box(&v);
+    });
+    report(robot, "inverse_dynamics", "casadi_c_rnea", t);
+    let t = time_passes(count, passes, |k| {
+        let s = &st[k];
+        let (q, qd) = (black_box(&s.q), black_box(&s.qd));
+        cs.mass_matrix(q, &pv, &mut mat);
+        cs.coriolis_matrix_col_major(q, qd, &pv, &mut mat2);
+        cs.gravity(q, &pv, &mut v);
+        black_box((&mat, &mat2, &v));
+    });
+    report(robot, "b_c_g", "casadi_c", t);
+}
+
+/// `--large N P [ROBOT]`: the large-set mode of the module comment, one `time ROBOT OP IMPL
+/// MEDIAN_NS MIN_NS` line per function.
+fn large_mode(count: usize, passes: usize, only: Option<&str>) {
+    let wanted = |r: &str| only.is_none_or(|o| o == r);
+    if wanted("kr5_arc") {
+        large_generated!("kr5_arc", robot_generated::Kr5Arc, 6, count, passes);
+        large_casadi("kr5_arc", count, passes);
+    }
+    if wanted("panda") {
+        large_generated!("panda", robot_generated::Panda, 7, count, passes);
+        large_casadi("panda", count, passes);
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if let Some(i) = args.iter().position(|a| a == "--instructions") {
         let k = args.get(i + 1).and_then(|s| s.parse().ok()).unwrap_or(1000);
         instruction_mode(k, args.get(i + 2).map(String::as_str));
+        return;
+    }
+    if let Some(i) = args.iter().position(|a| a == "--large") {
+        let number = |j: usize, default: usize| {
+            args.get(i + j)
+                .and_then(|s| s.parse().ok())
+                .filter(|&v| v > 0)
+                .unwrap_or(default)
+        };
+        large_mode(
+            number(1, 20_000),
+            number(2, 21),
+            args.get(i + 3).map(String::as_str),
+        );
         return;
     }
     let since = SystemTime::now();

@@ -15,13 +15,20 @@
 //! - On `[-pi/4, pi/4]`, fdlibm's minimax polynomials: degree 13 for `sin` and 14 for `cos`,
 //!   whose approximation error is below 2^-58 relative, with the tail `y1` folded in to
 //!   first order.
+//! - The quadrant is applied by a `match` (a jump table) and `|x| < pi/4` skips the
+//!   reduction: branches that random angles mispredict, but whose outcome changes rarely along
+//!   a trajectory, which is what the runtime evaluates. A branchless variant (bit masks, no
+//!   early return) was measured 11-18 % faster on 20 000 random states, up to 30 % slower on a
+//!   small repeating set, no different on the energy path, with 20-25 more instructions per
+//!   call (BENCHMARKS.md, sin/cos section).
 //!
 //! Accuracy: within 1 ulp of glibc's `sin` and `cos` (which round correctly in nearly every
 //! case): over `[-4 pi, 4 pi]`, 3.1 % of 2 million seeded values differ from glibc's, each by
 //! 1 ulp, the rest are equal; bit-identical to the `libm` crate's `sincos`, which uses the same
-//! method. `tests/trig.rs` checks the 1 ulp bound over the joint range, near every multiple
-//! of `pi/2` up to `2^16 pi/2`, up to `1e6` rad and beyond, and at the special values. No
-//! table: the constants below are the whole data.
+//! method, except below `pi/4`, where that crate evaluates `sin` without the tail term (1.3 %
+//! of such values differ by 1 ulp). `tests/trig.rs` checks the 1 ulp bound over the joint
+//! range, near every multiple of `pi/2` up to `2^16 pi/2`, up to `1e6` rad and beyond, and at
+//! the special values. No table: the constants below are the whole data.
 
 /// `(sin x, cos x)`.
 #[inline(always)]

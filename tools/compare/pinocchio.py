@@ -4,6 +4,7 @@
     python3 tools/compare/pinocchio.py                  # kr5_arc and panda: check + time
     python3 tools/compare/pinocchio.py --robot kr5_arc --no-time
     python3 tools/compare/pinocchio.py --with-rust      # also run our Criterion bench, print ratios
+    python3 tools/compare/pinocchio.py --large 20000    # large set: ours, Pinocchio, CasADi C interleaved
 
 On first use it makes a virtual environment in tools/compare/.venv and pip-installs `pin`
 (Pinocchio's Python package, which ships its shared libraries and C++ headers), `cmeel-eigen`,
@@ -21,6 +22,10 @@ For each robot it
    libraries) and times the four algorithms, and the three calls of B + C + g together, on the
    same 64 seeded states and 2 kg payload as `cargo bench --bench dynamics` (the same SplitMix64
    stream and joint limits).
+With --large N, step 3 times the first N states of that stream instead (each sample one pass
+over all of them), and runs `cargo bench --bench dynamics`'s --large mode (our generated code and
+CasADi's C on the same states) after the harness in each of --rounds rounds, so the three are
+timed interleaved on a set too large for the caches and branch predictors to learn.
 Not part of CI: the C++ build takes minutes.
 """
 import argparse
@@ -174,9 +179,9 @@ class SplitMix64:
         return lo + (hi - lo) * self.unit()
 
 
-def bench_states(robot):
+def bench_states(robot, count=BENCH_STATES):
     rng, out = SplitMix64(BENCH_SEED), []
-    for _ in range(BENCH_STATES):
+    for _ in range(count):
         q, qd, qdd = [], [], []
         for j in robot["joints"]:
             lo, hi = j["q_limits"] or (-math.pi, math.pi)
@@ -232,9 +237,9 @@ def compile_harness(variant):
     return exe
 
 
-def write_input(robot, path):
+def write_input(robot, path, count=BENCH_STATES):
     model = build_model(robot, BENCH_PAYLOAD)
-    states = bench_states(robot)
+    states = bench_states(robot, count)
     with open(path, "w") as f:
         g = model.gravity.linear
         f.write(f"{float(g[0])!r} {float(g[1])!r} {float(g[2])!r} {model.nq}\n")
@@ -249,8 +254,9 @@ def write_input(robot, path):
     return model, states
 
 
-def run_harness(exe, input_path, model, states):
-    out = subprocess.run([exe, input_path], check=True, capture_output=True, text=True).stdout
+def run_harness(exe, input_path, model, states, passes=None):
+    cmd = [exe, input_path] + (["passes", str(passes)] if passes else [])
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     checks, times = {}, {}
     for line in out.splitlines():
         w = line.split()
@@ -296,6 +302,93 @@ def run_rust(robots):
     return t0
 
 
+# ------------------------------------------------------------------ large set ----------------
+
+LARGE_OPS = {  # our bench's op name -> Pinocchio timing
+    "mass_matrix": "crba", "coriolis_matrix": "computeCoriolisMatrix",
+    "gravity": "computeGeneralizedGravity", "inverse_dynamics": "rnea",
+    "b_c_g": "crba+coriolis+gravity",
+}
+
+
+def bench_binary():
+    """Builds the dynamics bench (optimised, with CasADi's C where casadi is installed) and
+    returns its executable."""
+    cmd = ["cargo", "bench", "--bench", "dynamics", "--no-run", "--message-format=json"]
+    print("building:", " ".join(cmd[:5]), flush=True)
+    out = subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True, text=True).stdout
+    for line in out.splitlines():
+        msg = json.loads(line)
+        if msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "dynamics" \
+                and msg.get("executable"):
+            return msg["executable"]
+    raise SystemExit("cargo did not report the dynamics bench's executable")
+
+
+def run_large(exe, name, count, passes):
+    """Our generated code's and CasADi C's medians: {(op, impl): median ns}."""
+    out = subprocess.run([exe, "--large", str(count), str(passes), name], cwd=ROOT, check=True,
+                         capture_output=True, text=True).stdout
+    times = {}
+    for line in out.splitlines():
+        w = line.split()
+        if w and w[0] == "time":
+            times[(w[2], w[3])] = float(w[4])
+        elif w and w[0] == "skipped":
+            print("  " + line, flush=True)
+    return times
+
+
+def large(robots, count, passes, rounds):
+    """Pinocchio, our generated code and CasADi C on the same `count` states, interleaved:
+    each round runs the harness, then our bench; the table gives the median over the rounds of
+    each round's median (and the range of the round medians)."""
+    exe_rust = bench_binary()
+    exe_cpp = compile_harness("header")
+    for name in robots:
+        files = [f for f in reference.robot_files() if reference.load_robot(f)["name"] == name]
+        robot = reference.load_robot(files[0])
+        inp = os.path.join(BUILD, f"{name}_input_{count}.txt")
+        model, states = write_input(robot, inp, count)
+        samples = {}
+        for r in range(rounds):
+            for op, (med, _) in run_harness(exe_cpp, inp, model, states, passes).items():
+                samples.setdefault(("pinocchio", op), []).append(med)
+            for (op, impl), med in run_large(exe_rust, name, count, passes).items():
+                samples.setdefault((impl, LARGE_OPS[op]), []).append(med)
+            print(f"  {name}: round {r + 1} of {rounds} done", flush=True)
+        med = {k: float(np.median(v)) for k, v in samples.items()}
+        spread = {k: (min(v), max(v)) for k, v in samples.items()}
+
+        def ratio(op, other):
+            """Median over the rounds of each round's ratio: a round's timings are seconds apart,
+            so a slow spell of the shared machine moves both sides of a ratio together."""
+            ours = samples.get(("generated", op))
+            theirs = samples.get(other)
+            if not ours or not theirs:
+                return f"{'-':>19}"
+            r = [a / b for a, b in zip(ours, theirs)]
+            return f"{np.median(r):.3f} ({min(r):.2f}-{max(r):.2f})".rjust(19)
+
+        print(f"\n{name}: {count} states, {passes} passes per function per round, {rounds} rounds "
+              "(median of the round medians, ns, and their range; ratios: median of the rounds' ratios)")
+        print(f"  {'Pinocchio call':<26}{'Pinocchio':>20}{'generated':>20}{'CasADi C':>20}"
+              f"{'gen/Pinocchio':>19}{'gen/CasADi':>19}")
+        for op in LARGE_OPS.values():
+            cells = []
+            casadi = next((k for k in (("casadi_c", op), ("casadi_c_rnea", op)) if k in med), None)
+            for key in (("pinocchio", op), ("generated", op), casadi):
+                if key is None or key not in med:
+                    cells.append(f"{'-':>20}")
+                    continue
+                lo, hi = spread[key]
+                cells.append(f"{med[key]:>9.1f} ({lo:.0f}-{hi:.0f})".rjust(20))
+            print(f"  {op:<26}" + "".join(cells) + ratio(op, ("pinocchio", op))
+                  + (ratio(op, casadi) if casadi else f"{'-':>19}"))
+        if any(k[0] == "casadi_c_rnea" for k in med):
+            print("  (CasADi C's inverse dynamics is its symbolic RNEA, tau_rnea)")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--robot", action="append", help="robot name (default: kr5_arc and panda)")
@@ -303,9 +396,15 @@ def main():
     ap.add_argument("--variant", choices=["header", "shared", "both"], default="both")
     ap.add_argument("--with-rust", action="store_true",
                     help="also run `cargo bench --bench dynamics` for our generated functions and print ratios")
+    ap.add_argument("--large", type=int, metavar="N",
+                    help="time ours, Pinocchio and CasADi C interleaved on N states (e.g. 20000)")
+    ap.add_argument("--passes", type=int, default=11, help="with --large: samples per function per round")
+    ap.add_argument("--rounds", type=int, default=3, help="with --large: interleaved rounds")
     args = ap.parse_args()
     robots = args.robot or ["kr5_arc", "panda"]
     print(f"Pinocchio {pin.__version__}, numpy {np.__version__}")
+    if args.large is not None and (args.large < 1 or args.passes < 1 or args.rounds < 1):
+        raise SystemExit("--large, --passes and --rounds take positive counts")
     results = {}
     for name in robots:
         files = [f for f in reference.robot_files() if reference.load_robot(f)["name"] == name]
@@ -319,7 +418,7 @@ def main():
               + ", ".join(f"{k} {v:.1e}" for k, v in worst.items()))
         if max(worst.values()) > 1e-10:
             raise SystemExit(f"{name}: Pinocchio disagrees with the fixture; not timing a different model")
-        if args.no_time:
+        if args.no_time or args.large:
             continue
         inp = os.path.join(BUILD, f"{name}_input.txt")
         os.makedirs(BUILD, exist_ok=True)
@@ -330,6 +429,8 @@ def main():
             results[(name, variant)] = times
             for k, (med, mn) in times.items():
                 print(f"  {name} {variant:>6} {k:<28} median {med:9.1f} ns   min {mn:9.1f} ns")
+    if args.large and not args.no_time:
+        large(robots, args.large, args.passes, args.rounds)
     if args.with_rust and results:
         t0 = run_rust(robots)
         print("\nratios (generated Rust median / Pinocchio median, same session):")

@@ -8,9 +8,15 @@
 //              mass, centre of mass (3), inertia about the centre of mass (3x3, row-major)
 //   count, then count states: q (n) qd (n) qdd (n)
 // Output: "check <name> v..." lines, then "time <name> <median ns> <min ns>" lines.
+//
+// Two timing protocols: by default (the hot set) each sample is about 2 ms of calls cycling
+// through the states, 200 samples; with a second argument `passes P` (the large set), each
+// sample is one pass over every state in order, P samples per function, so that a set larger
+// than the caches and the branch predictors' memory is timed as it is.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -51,6 +57,22 @@ static std::pair<double, double> time_it(F f, int count) {
   return {per_call[per_call.size() / 2], per_call.front()};
 }
 
+// Median and minimum over `passes` samples of the mean time per call of one pass over all
+// `count` states.
+template <class F>
+static std::pair<double, double> time_passes(F f, int count, int passes) {
+  using clk = std::chrono::steady_clock;
+  std::vector<double> per_call;
+  for (int s = 0; s < passes; ++s) {
+    auto t0 = clk::now();
+    for (int k = 0; k < count; ++k) f(k);
+    double dt = std::chrono::duration<double, std::nano>(clk::now() - t0).count();
+    per_call.push_back(dt / count);
+  }
+  std::sort(per_call.begin(), per_call.end());
+  return {per_call[per_call.size() / 2], per_call.front()};
+}
+
 static void print_vec(const char* name, const Eigen::MatrixXd& m) {
   std::printf("check %s", name);
   for (int i = 0; i < m.rows(); ++i)
@@ -59,8 +81,10 @@ static void print_vec(const char* name, const Eigen::MatrixXd& m) {
 }
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: %s MODEL_AND_STATES.txt\n", argv[0]);
+  int passes = 0;
+  if (argc == 4 && std::string(argv[2]) == "passes") passes = std::atoi(argv[3]);
+  if (!(argc == 2 || passes > 0)) {
+    std::fprintf(stderr, "usage: %s MODEL_AND_STATES.txt [passes P]\n", argv[0]);
     return 2;
   }
   std::ifstream in(argv[1]);
@@ -109,6 +133,9 @@ int main(int argc, char** argv) {
 
   auto report = [](const char* name, std::pair<double, double> t) {
     std::printf("time %s %.2f %.2f\n", name, t.first, t.second);
+  };
+  auto time_it = [&](auto f, int count) {
+    return passes > 0 ? time_passes(f, count, passes) : ::time_it(f, count);
   };
   report("crba", time_it([&](int k) { pin::crba(model, data, q[k]); sink = data.M(0, 0); }, count));
   report("computeCoriolisMatrix", time_it([&](int k) {
