@@ -8,8 +8,9 @@
 //! Besides Criterion's hot set of 64 states, `--large N P [ROBOT]` times the generated code and
 //! CasADi's C on N states (the same seeded stream, so the first 64 are the hot set), each sample
 //! one pass over all of them in order, P samples per function: a set larger than the caches and
-//! the branch predictors' memory. `tools/compare/pinocchio.py --states N --rounds R` runs it
-//! interleaved with Pinocchio's harness on the same states.
+//! the branch predictors' memory (both checked against the numeric model on the hot set
+//! first). `tools/compare/pinocchio.py --large N --rounds R` runs it interleaved with
+//! Pinocchio's harness on the same states.
 mod common;
 
 use std::hint::black_box;
@@ -569,6 +570,7 @@ macro_rules! large_generated {
         const N: usize = $n;
         let (count, passes) = ($count, $passes);
         let m: $ty = <$ty>::default();
+        check_generated(&m, $robot);
         let arr = |v: &[f64]| -> [f64; N] { v.try_into().expect("state length") };
         let st: Vec<([f64; N], [f64; N], [f64; N])> = states(&m, count, SEED)
             .iter()
