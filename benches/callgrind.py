@@ -10,12 +10,13 @@ instruction count by K. The generated and numeric models are counted through the
 `RobotDynamics` trait methods (the generated ones include the slice-length checks and the copy
 into the caller's slice, a few dozen instructions); CasADi through its exported C functions.
 """
-import json
 import os
 import re
 import subprocess
 import sys
 import tempfile
+
+from bench_exe import dynamics_bench
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ROBOTS = {"kr5_arc": "Kr5Arc", "panda": "Panda"}
@@ -23,17 +24,6 @@ TRAIT_FNS = ["mass_matrix", "coriolis_matrix", "gravity", "inverse_dynamics", "f
              "tcp_velocity"]
 CASADI_FNS = {"B": "mass_matrix", "C": "coriolis_matrix", "g": "gravity", "tau": "inverse_dynamics",
               "tau_rnea": "inverse_dynamics (RNEA)"}
-
-
-def bench_binary():
-    out = subprocess.run(["cargo", "bench", "--bench", "dynamics", "--no-run", "--message-format=json"],
-                         cwd=ROOT, check=True, capture_output=True, text=True).stdout
-    for line in out.splitlines():
-        msg = json.loads(line)
-        if msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "dynamics" \
-                and msg.get("executable"):
-            return msg["executable"]
-    raise SystemExit("could not find the dynamics bench executable")
 
 
 def inclusive(exe, k, robot):
@@ -60,7 +50,7 @@ def find(costs, pattern):
 
 def main():
     k = int(sys.argv[1]) if len(sys.argv) > 1 else 2000
-    exe = bench_binary()
+    exe = dynamics_bench()
     print(f"callgrind, {k} calls per function; instructions per call\n")
     print(f"{'robot':<9}{'function':<26}{'generated':>11}{'numeric':>11}{'casadi_c':>11}{'casadi_rnea':>13}")
     for robot, ty in ROBOTS.items():

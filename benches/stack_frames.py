@@ -11,24 +11,14 @@ instructions read or write the stack (`[rsp+...]`), i.e. spills and reloads, sin
 straight-line functions are load/store bound. A trait method whose body was not inlined is
 followed into the inherent function it calls.
 """
-import json
 import re
 import subprocess
 import sys
 import os
 
+from bench_exe import dynamics_bench
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-
-def binary():
-    out = subprocess.run(["cargo", "bench", "--bench", "dynamics", "--no-run", "--message-format=json"],
-                         cwd=ROOT, check=True, capture_output=True, text=True).stdout
-    for line in out.splitlines():
-        msg = json.loads(line)
-        if msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "dynamics" \
-                and msg.get("executable"):
-            return msg["executable"]
-    raise SystemExit("no dynamics bench executable")
 
 
 def functions(exe):
@@ -74,7 +64,7 @@ def stats(body, name):
 
 
 def main():
-    body = functions(binary())
+    body = functions(dynamics_bench())
     print(f"{'function':<62}{'frame B':>9}{'insns':>8}{'[rsp] ops':>11}")
     for ty, robot in (("Kr5Arc", "kr5_arc"), ("Panda", "panda")):
         for f in ["mass_matrix", "coriolis_matrix", "gravity", "inverse_dynamics", "forward_kinematics",

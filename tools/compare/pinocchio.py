@@ -73,6 +73,9 @@ import pinocchio as pin  # noqa: E402
 sys.path.insert(0, os.path.join(ROOT, "tools", "casadi"))
 import reference  # noqa: E402  (its YAML loader: same parsing, units and angle syntax)
 
+sys.path.insert(0, os.path.join(ROOT, "benches"))
+from bench_exe import dynamics_bench  # noqa: E402
+
 # The bench payload of benches/common/mod.rs: a 2 kg tool off the flange axis.
 BENCH_PAYLOAD = {"mass": 2.0, "com": [0.01, -0.02, 0.08],
                  "inertia": {"xx": 0.010, "yy": 0.012, "zz": 0.008, "xy": 1e-4, "xz": -2e-4, "yz": 3e-4}}
@@ -311,20 +314,6 @@ LARGE_OPS = {  # our bench's op name -> Pinocchio timing
 }
 
 
-def bench_binary():
-    """Builds the dynamics bench (optimised, with CasADi's C where casadi is installed) and
-    returns its executable."""
-    cmd = ["cargo", "bench", "--bench", "dynamics", "--no-run", "--message-format=json"]
-    print("building:", " ".join(cmd[:5]), flush=True)
-    out = subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True, text=True).stdout
-    for line in out.splitlines():
-        msg = json.loads(line)
-        if msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "dynamics" \
-                and msg.get("executable"):
-            return msg["executable"]
-    raise SystemExit("cargo did not report the dynamics bench's executable")
-
-
 def run_large(exe, name, count, passes):
     """Our generated code's and CasADi C's medians: {(op, impl): median ns}."""
     out = subprocess.run([exe, "--large", str(count), str(passes), name], cwd=ROOT, check=True,
@@ -343,7 +332,8 @@ def large(robots, count, passes, rounds):
     """Pinocchio, our generated code and CasADi C on the same `count` states, interleaved:
     each round runs the harness, then our bench; the table gives the median over the rounds of
     each round's median (and the range of the round medians)."""
-    exe_rust = bench_binary()
+    print("building: cargo bench --bench dynamics --no-run", flush=True)
+    exe_rust = dynamics_bench()
     exe_cpp = compile_harness("header")
     for name in robots:
         files = [f for f in reference.robot_files() if reference.load_robot(f)["name"] == name]
