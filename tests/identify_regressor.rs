@@ -4,6 +4,10 @@
 //! referred to the joint; the base parameters reproduce `Y pi` at states they were not
 //! computed from.
 
+#[path = "common/lcg.rs"]
+mod lcg;
+use lcg::Lcg;
+
 use robot_energy::drive::DriveConsts;
 use robot_energy::{Inertia, Payload, RobotDynamics};
 use robot_spec::numeric::NumericModel;
@@ -31,17 +35,6 @@ fn models() -> Vec<NumericModel> {
                 .map(|p| NumericModel::new(robot_spec::load(&root.join(p)).unwrap())),
         )
         .collect()
-}
-
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
 }
 
 fn product(y: &[f64], pi: &[f64], n: usize, mask: impl Fn(usize) -> bool) -> Vec<f64> {

@@ -3,6 +3,10 @@
 //! read back to the same arm (frames, links, drives, limits; the link frames, and so the
 //! regressor's parameters, unchanged); and the UR5 fixtures are what the generator writes.
 
+#[path = "common/lcg.rs"]
+mod lcg;
+use lcg::Lcg;
+
 #[path = "common/ident_ur5.rs"]
 mod ident_ur5;
 
@@ -19,17 +23,6 @@ fn scratch(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("identify_urdf_{}_{name}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d
-}
-
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
 }
 
 /// Writes `robot` as `<dir>/<stem>.yaml` and `.urdf` and loads it back.

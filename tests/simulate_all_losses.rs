@@ -10,7 +10,7 @@
 
 mod common;
 
-use common::sim::{POLICIES_AND_LINKS, link_case};
+use common::sim::{POLICIES_AND_LINKS, link_case, paper_balances};
 use robot_energy::RobotDynamics;
 use robot_energy::energy::{Regen, energy};
 use robot_energy::simulate::{
@@ -221,22 +221,15 @@ fn paper_structure_balance_closes_with_every_loss() {
         let p = r.paper.as_ref().unwrap();
         let e = r.energy;
         let scale = e.drawn_j + e.regenerated_j;
-        let link = p.rectifier_j - (p.source_resistance_j + p.chopper_j + p.capacitor_j);
+        let (link, drives) = paper_balances(&e, p);
         assert!(
-            (link - p.motor_input_j).abs() < 1e-6 * scale,
-            "link: {link} J vs drives' input {} J",
+            link.abs() < 1e-6 * scale,
+            "link: residual {link:e} J of the drives' input {} J",
             p.motor_input_j
         );
-        let drives = e.copper_j
-            + e.friction_j
-            + e.joint_friction_j
-            + e.inverter_j
-            + e.mechanical_j
-            + e.rotor_j
-            + e.magnetic_j;
         assert!(
-            (drives - p.motor_input_j).abs() < 1e-6 * scale,
-            "drives: {drives} J vs input {} J",
+            drives.abs() < 1e-6 * scale,
+            "drives: residual {drives:e} J of their input {} J",
             p.motor_input_j
         );
         assert!((e.energy_j - (p.rectifier_j + e.supply_j)).abs() < 1e-9 * scale);

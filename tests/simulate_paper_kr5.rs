@@ -11,7 +11,7 @@
 
 mod common;
 
-use common::sim::{POLICIES_AND_LINKS, link_case};
+use common::sim::{POLICIES_AND_LINKS, link_case, paper_balances};
 use robot_energy::RobotDynamics;
 use robot_energy::drive::DriveConsts;
 use robot_energy::energy::energy;
@@ -117,22 +117,10 @@ fn paper_structure_on_the_kr5_arc_paper_motion() {
         );
         // The balances close (the paper structure's two, as in tests/simulate_paper.rs).
         let scale = e.drawn_j + e.regenerated_j;
-        let link = p.rectifier_j - (p.source_resistance_j + p.chopper_j + p.capacitor_j);
+        let (link, drives) = paper_balances(&e, p);
         assert!(
-            (link - p.motor_input_j).abs() < 1e-6 * scale,
-            "{}",
-            lines.join("\n")
-        );
-        let drives = e.copper_j
-            + e.friction_j
-            + e.joint_friction_j
-            + e.inverter_j
-            + e.mechanical_j
-            + e.rotor_j
-            + e.magnetic_j;
-        assert!(
-            (drives - p.motor_input_j).abs() < 1e-6 * scale,
-            "{}",
+            link.abs() < 1e-6 * scale && drives.abs() < 1e-6 * scale,
+            "link residual {link:e} J, drives' residual {drives:e} J\n{}",
             lines.join("\n")
         );
         // Tracking: without a position loop, what the speed loop lets through integrates

@@ -8,6 +8,10 @@
 //! flange. The DH Panda's link 1 has its centre of mass at z = 0 where the URDF has
 //! -0.04762 m: along joint 1's axis, which changes no torque.
 
+#[path = "common/lcg.rs"]
+mod lcg;
+use lcg::Lcg;
+
 use robot_core::{Payload, RobotDynamics};
 use robot_spec::numeric::NumericModel;
 use robot_spec::urdf::{UrdfOptions, from_str};
@@ -37,19 +41,6 @@ fn dh_arm() -> robot_spec::Robot {
         "/generated/robots/panda.yaml"
     )))
     .unwrap()
-}
-
-/// A small deterministic generator (no dependency), uniform in [-1, 1).
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
 }
 
 fn worst(a: &[f64], b: &[f64]) -> f64 {

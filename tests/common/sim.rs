@@ -1,10 +1,11 @@
 //! Support for the simulation tests: a small servo motor, the quintic rest-to-rest profile,
 //! the parent module's one- and two-link robots built the way these tests use them, and the
-//! (regeneration policy, DC link) cases of the evaluator-against-simulation comparisons.
+//! (regeneration policy, DC link) cases of the evaluator-against-simulation comparisons, and
+//! the paper structure's energy balances.
 
 use super::{OneLink, Planar2};
 use robot_energy::energy::{EnergyOptions, Regen};
-use robot_energy::simulate::{SimConfig, WithCabinet};
+use robot_energy::simulate::{PaperSummary, SimConfig, SimEnergy, WithCabinet};
 use robot_energy::{Cabinet, DcLink, Drive, JointLimits, Motor, RobotDynamics};
 
 /// A small servo motor with distinct d and q inductances (so the cross terms matter).
@@ -125,4 +126,20 @@ pub fn link_case<M: RobotDynamics + ?Sized>(
             },
         },
     }
+}
+
+/// The paper structure's two balances as residuals, J: the DC link's (the rectifier's energy
+/// is the source resistance's, the chopper's and the capacitor's plus the drives' input) and
+/// the drives' (their input is every drive loss plus the stored energies plus the work on the
+/// arm).
+pub fn paper_balances(e: &SimEnergy, p: &PaperSummary) -> (f64, f64) {
+    let link = p.rectifier_j - (p.source_resistance_j + p.chopper_j + p.capacitor_j);
+    let drives = e.copper_j
+        + e.friction_j
+        + e.joint_friction_j
+        + e.inverter_j
+        + e.mechanical_j
+        + e.rotor_j
+        + e.magnetic_j;
+    (link - p.motor_input_j, drives - p.motor_input_j)
 }
