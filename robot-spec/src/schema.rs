@@ -87,6 +87,26 @@ pub struct Field {
     pub doc: &'static str,
 }
 
+/// A [`Field`] from its parts in declaration order: the tables of both formats are long lists
+/// of these.
+pub const fn field(
+    name: &'static str,
+    kind: Kind,
+    unit: &'static str,
+    required: Required,
+    default: Option<&'static str>,
+    doc: &'static str,
+) -> Field {
+    Field {
+        name,
+        kind,
+        unit,
+        required,
+        default,
+        doc,
+    }
+}
+
 /// One mapping of a format.
 #[derive(Debug)]
 pub struct Table {

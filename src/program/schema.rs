@@ -7,28 +7,10 @@
 //! what the tables cannot say (poses against the robot, ranges, the cyclic-program and
 //! interlock checks). `tests/program_format_doc.rs` checks the document against them.
 
-use robot_spec::schema::{Field, Kind, Required, Table};
+use robot_spec::schema::{Kind, Required, Table, field};
 
 use Kind::{Choice, List, NamedMaps, Number, Other};
 use Required::{If, No, Yes};
-
-const fn field(
-    name: &'static str,
-    kind: Kind,
-    unit: &'static str,
-    required: Required,
-    default: Option<&'static str>,
-    doc: &'static str,
-) -> Field {
-    Field {
-        name,
-        kind,
-        unit,
-        required,
-        default,
-        doc,
-    }
-}
 
 /// The velocity profiles a move may use.
 pub const PROFILES: &[&str] = &["trapezoid", "scurve", "quintic"];

@@ -4,25 +4,7 @@
 //! same fields in the same order with the same required ones, and that the document's tables
 //! give the same names, required fields, units and defaults.
 
-use super::{Field, Kind, Required, Table};
-
-const fn field(
-    name: &'static str,
-    kind: Kind,
-    unit: &'static str,
-    required: Required,
-    default: Option<&'static str>,
-    doc: &'static str,
-) -> Field {
-    Field {
-        name,
-        kind,
-        unit,
-        required,
-        default,
-        doc,
-    }
-}
+use super::{Kind, Required, Table, field};
 
 use Kind::{Choice, List, Map, Name, NamedLists, NamedMaps, Number, Numbers, Range};
 use Required::{If, No, Yes};
