@@ -39,6 +39,12 @@ use crate::parse::{
 };
 use crate::schema::robot::ROBOT;
 
+/// What a drive's `gear_ratio` is, for the help of a missing or misplaced one.
+const GEAR_RATIO_HELP: &str = "motor revolutions per joint revolution, e.g. 121";
+/// What a drive's `lead` is, for the help of a missing or misplaced one.
+const LEAD_HELP: &str = "metres of travel per motor revolution (a ball screw's lead, a rack \
+                         pinion's pitch circumference), any gearbox included, e.g. `lead: 0.01`";
+
 /// Relative tolerance of the inertia checks, as a fraction of the tensor's trace. Inertia data
 /// is usually given to about six significant digits, so a tensor that is exactly on the
 /// boundary (a thin rod or disc: `I3 = I1 + I2`) can miss it by that much after rounding.
@@ -883,7 +889,7 @@ impl Checker<'_> {
                     &format!("{dp}.lead"),
                     "`lead` is for the drive of a prismatic joint, and this joint is revolute"
                         .to_owned(),
-                    Some("give `gear_ratio`: motor revolutions per joint revolution, e.g. 121"),
+                    Some(format!("give `gear_ratio`: {GEAR_RATIO_HELP}").as_str()),
                 );
                 None
             }
@@ -892,11 +898,7 @@ impl Checker<'_> {
                     g,
                     &format!("{dp}.gear_ratio"),
                     "the joint is prismatic: its drive takes `lead`, not `gear_ratio`".to_owned(),
-                    Some(
-                        "give `lead`: metres of travel per motor revolution (a ball screw's \
-                         lead, a rack pinion's pitch circumference), any gearbox included, \
-                         e.g. `lead: 0.01`",
-                    ),
+                    Some(format!("give `lead`: {LEAD_HELP}").as_str()),
                 );
                 None
             }
@@ -905,7 +907,7 @@ impl Checker<'_> {
                     sd,
                     &format!("{dp}.gear_ratio"),
                     "the drive has no `gear_ratio`".to_owned(),
-                    Some("add `gear_ratio`: motor revolutions per joint revolution, e.g. 121"),
+                    Some(format!("add `gear_ratio`: {GEAR_RATIO_HELP}").as_str()),
                 );
                 None
             }
@@ -914,11 +916,7 @@ impl Checker<'_> {
                     sd,
                     &format!("{dp}.lead"),
                     "the joint is prismatic: its drive needs `lead`".to_owned(),
-                    Some(
-                        "add `lead`: metres of travel per motor revolution (a ball screw's \
-                         lead, a rack pinion's pitch circumference), any gearbox included, \
-                         e.g. `lead: 0.01`",
-                    ),
+                    Some(format!("add `lead`: {LEAD_HELP}").as_str()),
                 );
                 None
             }
