@@ -53,6 +53,11 @@ fn fused_calls_equal_the_separate_calls_bit_for_bit() {
             assert_eq!(bits(&b3), bits(&b), "{}: B", shipped.name);
             assert_eq!(bits(&c3), bits(&c), "{}: C", shipped.name);
             assert_eq!(bits(&g3), bits(&g), "{}: g", shipped.name);
+
+            let (mut tau4, mut dq, mut dqd) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n * n]);
+            m.inverse_dynamics_derivatives(&q, &qd, &qdd, &pl, &mut tau4, &mut dq, &mut dqd)
+                .unwrap();
+            assert_eq!(bits(&tau4), bits(&tau), "{}: tau", shipped.name);
         }
     }
 }
@@ -99,5 +104,17 @@ fn fused_calls_check_every_slice() {
             .mass_coriolis_gravity(&z, &z, &pl, &mut b, &mut c, &mut g[1..])
             .unwrap_err();
         assert_eq!(e.argument, "g");
+        let d = |q: &[f64], tau: &mut [f64], dq: &mut [f64], dqd: &mut [f64]| match m
+            .inverse_dynamics_derivatives(q, &z, &z, &pl, tau, dq, dqd)
+            .unwrap_err()
+        {
+            robot_core::DerivativesError::Dimension(e) => (e.argument, e.expected, e.got),
+            robot_core::DerivativesError::Unavailable => panic!("{}: no derivatives", shipped.name),
+        };
+        let (mut dq, mut dqd) = (vec![0.0; n * n], vec![0.0; n * n]);
+        assert_eq!(d(&z[1..], &mut t, &mut dq, &mut dqd), ("q", n, n - 1));
+        assert_eq!(d(&z, &mut t[1..], &mut dq, &mut dqd).0, "tau");
+        assert_eq!(d(&z, &mut t, &mut dq[1..], &mut dqd), ("dtau_dq", n * n, n * n - 1));
+        assert_eq!(d(&z, &mut t, &mut zz.clone(), &mut dqd[1..]).0, "dtau_dqd");
     }
 }

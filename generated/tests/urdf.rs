@@ -69,6 +69,54 @@ fn generated_urdf_robots_agree_with_pinocchio() {
     eprintln!("generated prismatic arm vs Pinocchio: {d:e}");
 }
 
+/// Largest difference of `d tau / d q` and `d tau / d qd` from Pinocchio's
+/// `computeRNEADerivatives` over the fixture's samples, relative to `max(1, |Pinocchio's|)`;
+/// the torque of the same call is checked to equal `inverse_dynamics` bit for bit.
+fn derivatives_against_pinocchio(m: &dyn RobotDynamics, fixture: &str) -> f64 {
+    let path = format!(
+        "{}/../tests/fixtures/urdf/pinocchio_{fixture}.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let fx: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let n = m.dof();
+    let p = Payload::NONE;
+    let rel = |a: &[f64], b: &[f64]| {
+        assert_eq!(a.len(), b.len());
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs() / y.abs().max(1.0))
+            .fold(0.0, f64::max)
+    };
+    let mut largest = 0.0f64;
+    for s in fx["samples"].as_array().unwrap() {
+        let (q, qd, qdd) = (floats(&s["q"]), floats(&s["qd"]), floats(&s["qdd"]));
+        let (mut tau, mut dq, mut dqd) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n * n]);
+        m.inverse_dynamics_derivatives(&q, &qd, &qdd, &p, &mut tau, &mut dq, &mut dqd)
+            .unwrap();
+        let mut alone = vec![0.0; n];
+        m.inverse_dynamics(&q, &qd, &qdd, &p, &mut alone).unwrap();
+        assert_eq!(tau, alone, "{fixture}: tau of the derivatives call");
+        largest = largest
+            .max(rel(&dq, &floats(&s["dtau_dq"])))
+            .max(rel(&dqd, &floats(&s["dtau_dqd"])));
+    }
+    largest
+}
+
+#[test]
+fn generated_derivatives_agree_with_pinocchio() {
+    for (m, fixture) in [
+        (&Ur5 as &dyn RobotDynamics, "ur5"),
+        (&Panda, "panda"),
+        (&PrismaticArm, "prismatic_arm"),
+    ] {
+        let d = derivatives_against_pinocchio(m, fixture);
+        eprintln!("generated {fixture} d tau / d (q, qd) vs computeRNEADerivatives: {d:e}");
+        assert!(d < 1e-10, "{fixture}: {d:e}");
+    }
+}
+
 #[test]
 fn the_bare_urdf_type_matches_the_numeric_model() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/robots/urdf/ur5.urdf");

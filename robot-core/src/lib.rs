@@ -378,6 +378,34 @@ impl core::fmt::Display for RegressorError {
 
 impl core::error::Error for RegressorError {}
 
+/// Why [`RobotDynamics::inverse_dynamics_derivatives`] gave no derivatives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DerivativesError {
+    /// A slice argument had the wrong length.
+    Dimension(DimensionError),
+    /// The model has no derivatives (a model that does not override the method).
+    Unavailable,
+}
+
+impl From<DimensionError> for DerivativesError {
+    fn from(e: DimensionError) -> Self {
+        DerivativesError::Dimension(e)
+    }
+}
+
+impl core::fmt::Display for DerivativesError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            DerivativesError::Dimension(e) => e.fmt(f),
+            DerivativesError::Unavailable => {
+                f.write_str("this robot model has no inverse-dynamics derivatives")
+            }
+        }
+    }
+}
+
+impl core::error::Error for DerivativesError {}
+
 /// Checks that `slice` has length `expected`.
 #[inline]
 pub fn check_len(
@@ -536,5 +564,26 @@ pub trait RobotDynamics {
     ) -> Result<(), RegressorError> {
         let _ = (q, qd, qdd, y);
         Err(RegressorError::Unavailable)
+    }
+
+    /// The inverse dynamics and its exact partial derivatives at one state: `tau` (`n`),
+    /// `d tau / d q` and `d tau / d qd` (`n x n` row-major, entry `i * n + j` the derivative of
+    /// `tau_i` with respect to `q_j` or `qd_j`); `d tau / d qdd` is [`Self::mass_matrix`].
+    /// The rigid-body torque of [`Self::inverse_dynamics`] (no friction, no rotor inertia),
+    /// the quantity Pinocchio's `computeRNEADerivatives` differentiates. Generated models
+    /// override it; the default is [`DerivativesError::Unavailable`].
+    #[allow(clippy::too_many_arguments)]
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &Payload,
+        tau: &mut [f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+    ) -> Result<(), DerivativesError> {
+        let _ = (q, qd, qdd, payload, tau, dtau_dq, dtau_dqd);
+        Err(DerivativesError::Unavailable)
     }
 }

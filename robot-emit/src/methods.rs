@@ -22,6 +22,7 @@ pub(crate) enum Function {
     TcpVelocity,
     InverseDynamicsAndTcpVelocity,
     MassMatrixAndInverseDynamics,
+    InverseDynamicsDerivatives,
     PmsmDerivatives,
     PmsmVoltages,
     Regressor,
@@ -179,6 +180,18 @@ pub(crate) fn signatures(ctx: &Ctx, generic: bool) -> Vec<Method> {
             &quote!((#square, #vector)),
         ),
         m(
+            Function::InverseDynamicsDerivatives,
+            quote!(
+                /// [`Self::inverse_dynamics`] and its exact partial derivatives
+                /// `(tau, d tau / d q, d tau / d qd)`, entry `[i][j]` of a matrix the derivative
+                /// of `tau_i` with respect to `q_j` or `qd_j` (`d tau / d qdd` is
+                /// [`Self::mass_matrix`]), from one set of temporaries.
+                #[inline]
+                pub fn inverse_dynamics_derivatives #g (&self, q: &[f64; #nn], qd: &[f64; #nn], qdd: &[f64; #nn], payload: &#core::Payload) -> ([f64; #nn], [[f64; #nn]; #nn], [[f64; #nn]; #nn])
+            ),
+            &quote!((#vector, #square, #square)),
+        ),
+        m(
             Function::PmsmDerivatives,
             quote!(
                 /// PMSM update of drive `joint` (paper Eqs. 10-12) with its constants folded:
@@ -254,6 +267,15 @@ fn body(ctx: &Ctx, dy: &Dynamics, which: Function) -> TokenStream {
             &[
                 (&dy.mass_matrix, Some((n, n))),
                 (&dy.inverse_dynamics, None),
+            ],
+        ),
+        Function::InverseDynamicsDerivatives => fused(
+            dy,
+            core,
+            &[
+                (&dy.inverse_dynamics, None),
+                (&dy.inverse_dynamics_dq, Some((n, n))),
+                (&dy.inverse_dynamics_dqd, Some((n, n))),
             ],
         ),
         Function::PmsmDerivatives => pmsm_match(

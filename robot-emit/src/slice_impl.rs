@@ -32,6 +32,7 @@ pub(crate) fn tokens(ctx: &Ctx) -> TokenStream {
     let (cq, cqd, cqdd) = (input("q"), input("qd"), input("qdd"));
     let (cb, cc) = (output("b", &nsq), output("c", &nsq));
     let (cg, ct) = (output("g", nn), output("tau", nn));
+    let (cdq, cdqd) = (output("dtau_dq", &nsq), output("dtau_dqd", &nsq));
     quote! {
         #[automatically_derived]
         impl #core::RobotDynamics for #ty {
@@ -144,6 +145,29 @@ pub(crate) fn tokens(ctx: &Ctx) -> TokenStream {
                     *dst = *src;
                 }
                 ::core::result::Result::Ok(())
+            }
+            fn inverse_dynamics_derivatives(&self, q: &[f64], qd: &[f64], qdd: &[f64], payload: &#core::Payload, tau: &mut [f64], dtau_dq: &mut [f64], dtau_dqd: &mut [f64]) -> ::core::result::Result<(), #core::DerivativesError> {
+                // The slice checks return a `DimensionError`; here it becomes a `DerivativesError`.
+                let checked = |tau: &mut [f64], dtau_dq: &mut [f64], dtau_dqd: &mut [f64]| -> ::core::result::Result<(), #core::DimensionError> {
+                    #cq
+                    #cqd
+                    #cqdd
+                    #ct
+                    #cdq
+                    #cdqd
+                    let (t, dq, dqd) = #ty::inverse_dynamics_derivatives(self, q, qd, qdd, payload);
+                    for (dst, src) in tau.iter_mut().zip(t.iter()) {
+                        *dst = *src;
+                    }
+                    for (dst, src) in dtau_dq.iter_mut().zip(dq.iter().flatten()) {
+                        *dst = *src;
+                    }
+                    for (dst, src) in dtau_dqd.iter_mut().zip(dqd.iter().flatten()) {
+                        *dst = *src;
+                    }
+                    ::core::result::Result::Ok(())
+                };
+                checked(tau, dtau_dq, dtau_dqd).map_err(#core::DerivativesError::from)
             }
             fn pmsm_derivatives(&self, i: usize, state: #core::PmsmState, u_d: f64, u_q: f64, w_m: f64) -> ::core::option::Option<#core::PmsmDerivatives> {
                 #ty::pmsm_derivatives(self, i, state, u_d, u_q, w_m)

@@ -3,8 +3,8 @@
 //! command line's `--dc-link` wraps the model rather than adding a setting.
 
 use robot_core::{
-    Cabinet, DimensionError, Drive, JointFriction, JointLimits, Payload, PmsmDerivatives,
-    PmsmState, RobotDynamics,
+    Cabinet, DerivativesError, DimensionError, Drive, JointFriction, JointLimits, Payload,
+    PmsmDerivatives, PmsmState, RegressorError, RobotDynamics,
 };
 
 /// `model` with `cabinet` in place of its own; every other call goes to `model`.
@@ -136,5 +136,27 @@ impl<M: RobotDynamics + ?Sized> RobotDynamics for WithCabinet<'_, M> {
         w_m: f64,
     ) -> Option<PmsmDerivatives> {
         self.model.pmsm_derivatives(i, state, u_d, u_q, w_m)
+    }
+    fn regressor(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        y: &mut [f64],
+    ) -> Result<(), RegressorError> {
+        self.model.regressor(q, qd, qdd, y)
+    }
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &Payload,
+        tau: &mut [f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+    ) -> Result<(), DerivativesError> {
+        self.model
+            .inverse_dynamics_derivatives(q, qd, qdd, payload, tau, dtau_dq, dtau_dqd)
     }
 }

@@ -223,7 +223,7 @@ pub fn cholesky_solve(n: usize, a: &mut [f64; MAX_DOF * MAX_DOF], b: &mut [f64; 
 
 /// Overwrites the lower triangle of `a` with `L`, `A = L L^T`; `false` when `A` is not positive
 /// definite.
-fn cholesky_factor(n: usize, a: &mut [f64; MAX_DOF * MAX_DOF]) -> bool {
+pub(super) fn cholesky_factor(n: usize, a: &mut [f64; MAX_DOF * MAX_DOF]) -> bool {
     debug_assert!(n <= MAX_DOF);
     const S: usize = MAX_DOF;
     // Lower triangle of `a` is overwritten with L.
@@ -250,7 +250,7 @@ fn cholesky_factor(n: usize, a: &mut [f64; MAX_DOF * MAX_DOF]) -> bool {
 }
 
 /// Solves `L L^T x = b` in place with the factor of [`cholesky_factor`].
-fn cholesky_substitute(n: usize, a: &[f64; MAX_DOF * MAX_DOF], b: &mut [f64; MAX_DOF]) {
+pub(super) fn cholesky_substitute(n: usize, a: &[f64; MAX_DOF * MAX_DOF], b: &mut [f64; MAX_DOF]) {
     const S: usize = MAX_DOF;
     for i in 0..n {
         let mut s = b[i];

@@ -34,6 +34,7 @@
 
 mod cabinet;
 pub mod compare;
+pub mod derivatives;
 pub mod control;
 pub mod forward;
 pub mod paper;
@@ -58,6 +59,7 @@ pub const MAX_TRACE_VALUES: usize = 50_000_000;
 
 pub use cabinet::WithCabinet;
 pub use compare::{Comparison, compare};
+pub use derivatives::{ForwardDerivatives, forward_dynamics_derivatives};
 pub use control::{Bandwidths, DEFAULT_PWM_HZ, DriveGains, default_gains};
 pub use forward::{
     DriveConstants, JointSide, MAX_DOF, Workspace, cholesky_solve, forward_dynamics,
@@ -83,6 +85,11 @@ pub enum SimError {
     BadConfig(String),
     /// The motion could not be built (bad poses or duration).
     Trajectory(TrajectoryError),
+    /// The model has no inverse-dynamics derivatives (it does not override
+    /// [`RobotDynamics::inverse_dynamics_derivatives`]).
+    NoDerivatives,
+    /// A result was not finite (an input was not, or the state is out of the model's range).
+    NonFinite,
     /// The state stopped being finite at time `t` (the step is too large for the gains, or the
     /// model returned NaN).
     Diverged {
@@ -102,6 +109,11 @@ impl core::fmt::Display for SimError {
             SimError::SingularMassMatrix => {
                 write!(f, "the mass matrix is not positive definite at some state")
             }
+            SimError::NoDerivatives => write!(
+                f,
+                "this robot model has no inverse-dynamics derivatives (a robot! type has them)"
+            ),
+            SimError::NonFinite => write!(f, "a result was not finite"),
             SimError::BadConfig(m) => write!(f, "{m}"),
             SimError::Trajectory(e) => write!(f, "{e}"),
             SimError::Diverged { t } => write!(

@@ -10,7 +10,10 @@ it gives
 - `gravity_torque`: computeGeneralizedGravity(q);
 - `coriolis_qd`: nonLinearEffects(q, qd) - gravity (the Coriolis and centrifugal torque
   `C(q, qd) qd`, the same for every valid factorisation of `C`);
-- `tip_pose`: the tip frame's placement (updateFramePlacements), 4 x 4.
+- `tip_pose`: the tip frame's placement (updateFramePlacements), 4 x 4;
+- `dtau_dq`, `dtau_dqd`: computeRNEADerivatives(q, qd, qdd), rows the torques;
+- `dqdd_dq`, `dqdd_dqd`, `dqdd_dtau`: computeABADerivatives(q, qd, tau) (the forward
+  dynamics at this state's `tau`, whose acceleration is `qdd`), rows the accelerations.
 
     python tools/urdf/pinocchio_check.py fixtures
         writes tests/fixtures/urdf/pinocchio_{ur5,panda,prismatic_arm}.json
@@ -74,6 +77,11 @@ def answers(model, data, tip: str, angles, qd, qdd):
     b = np.triu(b) + np.triu(b, 1).T
     g = pin.computeGeneralizedGravity(model, data, q).copy()
     nle = pin.nonLinearEffects(model, data, q, qd).copy()
+    dtau_dq, dtau_dqd, _ = (x.copy() for x in pin.computeRNEADerivatives(model, data, q, qd, qdd))
+    dqdd_dq, dqdd_dqd, dqdd_dtau = (
+        x.copy() for x in pin.computeABADerivatives(model, data, q, qd, tau)
+    )
+    dqdd_dtau = np.triu(dqdd_dtau) + np.triu(dqdd_dtau, 1).T
     pin.forwardKinematics(model, data, q)
     pin.updateFramePlacements(model, data)
     pose = data.oMf[model.getFrameId(tip)].homogeneous
@@ -86,6 +94,11 @@ def answers(model, data, tip: str, angles, qd, qdd):
         "gravity_torque": g.tolist(),
         "coriolis_qd": (nle - g).tolist(),
         "tip_pose": pose.tolist(),
+        "dtau_dq": dtau_dq.tolist(),
+        "dtau_dqd": dtau_dqd.tolist(),
+        "dqdd_dq": dqdd_dq.tolist(),
+        "dqdd_dqd": dqdd_dqd.tolist(),
+        "dqdd_dtau": dqdd_dtau.tolist(),
     }
 
 

@@ -2789,6 +2789,1386 @@ impl Kr5Arc {
             ],
         )
     }
+    /// [`Self::inverse_dynamics`] and its exact partial derivatives
+    /// `(tau, d tau / d q, d tau / d qd)`, entry `[i][j]` of a matrix the derivative
+    /// of `tau_i` with respect to `q_j` or `qd_j` (`d tau / d qdd` is
+    /// [`Self::mass_matrix`]), from one set of temporaries.
+    #[inline]
+    pub fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64; 6],
+        qd: &[f64; 6],
+        qdd: &[f64; 6],
+        payload: &::robot_core::Payload,
+    ) -> ([f64; 6], [[f64; 6]; 6], [[f64; 6]; 6]) {
+        let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
+        let (s2, c2) = ::robot_core::__private::sin_cos(q[2] - 1.5707963267948966f64);
+        let (s3, c3) = ::robot_core::__private::sin_cos(q[3]);
+        let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
+        let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
+        let x1 = -0.115f64 - payload.com[2];
+        let x2 = payload.mass * payload.com[0];
+        let x3 = payload.mass * payload.com[1];
+        let x4 = payload.com[0] * payload.com[0];
+        let x5 = payload.com[1] * payload.com[1];
+        let x6 = x1 * x1;
+        let x7 = payload.mass * (payload.com[0] * payload.com[1]) - payload.inertia.xy;
+        let x8 = payload.inertia.xz + payload.mass * (payload.com[0] * x1);
+        let x9 = payload.inertia.yz + payload.mass * (payload.com[1] * x1);
+        let x10 = 0.014012f64 + payload.mass;
+        let x11 = payload.mass * x1 - 0.001567725614f64;
+        let x12 = 0.000177985196459583f64
+            + (payload.inertia.xx + payload.mass * (x5 + x6));
+        let x13 = 0.000177740696459583f64
+            + (payload.inertia.yy + payload.mass * (x4 + x6));
+        let x14 = 0.0000048285f64 + (payload.inertia.zz + payload.mass * (x4 + x5));
+        let x15 = qd[0] * qd[0];
+        let x16 = c1 * x15;
+        /// joint 1 (a2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let acc1_x = -0.18f64 * x16 - 9.81f64 * s1;
+        let acc1_y = 0.18f64 * (s1 * x15) - 9.81f64 * c1;
+        let x17 = s1 * qd[0];
+        let x18 = c1 * qd[0];
+        let x19 = c1 * qdd[0];
+        let x20 = qd[1] * x18;
+        let x21 = qd[1] * x17;
+        let x22 = s1 * qdd[0] + x20;
+        let dw1_y = x21 - x19;
+        let x23 = 2.49766992f64 * x18 - 0.0300282912f64 * qd[1];
+        let x24 = 5.942744640000001f64 * qd[1] - 2.49766992f64 * x17;
+        let x25 = 0.012443686001792001f64 * x18;
+        let x26 = 0.6194816715071999f64 * qd[1];
+        let x27 = x25 + x26 - 0.5340742157125593f64 * x17;
+        let x28 = 0.0056419187461760004f64 * qd[1];
+        let x29 = 0.012443686001792001f64 * x17 + (x28 - 3.2075573543840004f64 * x18);
+        let x30 = 2.7301005984933595f64 * qd[1] - 0.0056419187461760004f64 * x18
+            - 0.6194816715071999f64 * x17;
+        let x31 = x18 * x30;
+        let x32 = x17 * x30;
+        let x33 = x18 * x18;
+        let x34 = x17 * x18;
+        let x35 = acc1_x + (-0.6f64 * x33 - 0.6f64 * (qd[1] * qd[1]));
+        let x36 = 0.6f64 * x34 + (acc1_y + 0.6f64 * qdd[1]);
+        /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let acc2_z = 0.18f64 * qdd[0] - 0.6f64 * dw1_y - 0.6f64 * x21;
+        let acc2_x = c2 * x35 + s2 * x36;
+        let acc2_y = c2 * x36 - s2 * x35;
+        let x37 = s2 * x17;
+        let x38 = c2 * x18;
+        let x39 = c2 * x17 + s2 * x18;
+        let w2_y = x37 - x38;
+        let x40 = c2 * x22;
+        let x41 = s2 * dw1_y;
+        let x42 = s2 * x22;
+        let w2_z = qd[1] + qd[2];
+        let x43 = qd[2] * x39;
+        let dw2_x = x41 - x40 + qd[2] * w2_y;
+        let dw2_y = x42 + c2 * dw1_y + x43;
+        let dw2_z = qdd[1] + qdd[2];
+        let x44 = 22.086f64 * acc2_y;
+        let x45 = -0.855965016f64 * w2_z;
+        let x46 = x45 - 0.386858376f64 * w2_y;
+        let x47 = 2.2006711259999996f64 * w2_z;
+        let x48 = -0.386858376f64 * x39;
+        let x49 = x47 + x48;
+        let x50 = -0.855965016f64 * x39 - 2.2006711259999996f64 * w2_y;
+        let x51 = x39 * x50;
+        let x52 = -0.09906021015925599f64 * dw2_y;
+        let x53 = -0.09906021015925599f64 * w2_y;
+        let x54 = 0.007860955443015991f64 * w2_z;
+        let x55 = x53 + x54 - 0.758239991474112f64 * x39;
+        let x56 = -0.0006359167797440023f64 * w2_z;
+        let x57 = 0.09906021015925599f64 * x39 + (0.37166328297978196f64 * w2_y + x56);
+        let x58 = 0.9461208518258619f64 * w2_z - 0.0006359167797440023f64 * w2_y
+            - 0.007860955443015991f64 * x39;
+        let x59 = x39 * x58;
+        let x60 = -0.386858376f64 * acc2_x;
+        let x61 = x39 * w2_y;
+        let x62 = x39 * w2_z;
+        let x63 = acc2_x + (-0.12f64 * (w2_y * w2_y) - 0.12f64 * (w2_z * w2_z));
+        let x64 = acc2_y + 0.12f64 * dw2_z - 0.12f64 * x61;
+        let x65 = acc2_z - 0.12f64 * dw2_y - 0.12f64 * x62;
+        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let acc3_x = c3 * x63 + s3 * x65;
+        let acc3_y = c3 * x65 - s3 * x63;
+        let x66 = c3 * x39;
+        let x67 = s3 * w2_z;
+        let x68 = s3 * x39;
+        let x69 = c3 * w2_z;
+        let w3_x = x67 - x66;
+        let w3_y = x68 + x69;
+        let x70 = c3 * dw2_z - s3 * dw2_x;
+        let w3_z = qd[3] - w2_y;
+        let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
+        let dw3_y = x70 - qd[3] * w3_x;
+        let dw3_z = qdd[3] - dw2_y;
+        let x71 = 5.3774f64 * acc3_y;
+        let x72 = 2.564159416f64 * dw3_x;
+        let x73 = 0.03398247929999999f64 * w3_z;
+        let x74 = x73 - 2.564159416f64 * w3_y;
+        let x75 = 0.0001898168426f64 * w3_z;
+        let x76 = 2.564159416f64 * w3_x;
+        let x77 = x75 + x76;
+        let x78 = -0.03398247929999999f64 * w3_x - 0.0001898168426f64 * w3_y;
+        let x79 = w3_y * x78;
+        let x80 = -0.0000020577524631893f64 * w3_y;
+        let x81 = 0.00009588066322538399f64 * w3_z;
+        let x82 = 1.266352528203376f64 * w3_x + (x80 + x81);
+        let x83 = -0.019056105429412f64 * w3_z;
+        let x84 = 1.2620257826257846f64 * w3_y + x83 - 0.0000020577524631893f64 * w3_x;
+        let x85 = 0.00009588066322538399f64 * w3_x
+            + (0.012282758978281077f64 * w3_z - 0.019056105429412f64 * w3_y);
+        let x86 = w3_y * x85;
+        let x87 = -2.564159416f64 * acc3_x;
+        let x88 = w3_y * w3_z;
+        let x89 = acc3_x - 0.62f64 * dw3_y - 0.62f64 * (w3_x * w3_z);
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let acc4_z = acc3_y + 0.62f64 * dw3_x - 0.62f64 * x88;
+        let x90 = 0.62f64 * (w3_x * w3_x) + 0.62f64 * (w3_y * w3_y) - x64;
+        let acc4_x = c4 * x89 - s4 * x90;
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let acc5_z = s4 * x89 + c4 * x90;
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let w4_x = c4 * w3_x - s4 * w3_z;
+        let x91 = s4 * w3_x + c4 * w3_z;
+        let w4_z = qd[4] + w3_y;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x91;
+        let x92 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_z = qdd[4] + dw3_y;
+        let x93 = -1.4705f64 * acc5_z;
+        let x94 = -0.0142356164f64 * dw4_x;
+        let x95 = -0.048129465f64 * w4_z;
+        let x96 = x95 - 0.0142356164f64 * x91;
+        let x97 = -0.00019689995f64 * w4_z;
+        let x98 = -0.0142356164f64 * w4_x;
+        let x99 = x97 + x98;
+        let x100 = 0.048129465f64 * w4_x - 0.00019689995f64 * x91;
+        let x101 = x91 * x100;
+        let x102 = w4_x * x100;
+        let x103 = -0.0000004813353634999997f64 * x92;
+        let x104 = -0.0000004813353634999997f64 * x91;
+        let x105 = 0.00000154480903596f64 * w4_z;
+        let x106 = 0.00487908954469512f64 * w4_x + (x104 + x105);
+        let x107 = -0.00010848172477200002f64 * w4_z;
+        let x108 = 0.0000004813353634999997f64 * w4_x
+            + (x107 - 0.0014577385201484249f64 * x91);
+        let x109 = 0.00000154480903596f64 * w4_x
+            + (0.00010848172477200002f64 * x91 + 0.004675303754353304f64 * w4_z);
+        let x110 = x91 * x109;
+        let x111 = w4_x * x109;
+        let x112 = 0.0142356164f64 * acc4_x;
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let acc5_x = c5 * acc4_x + s5 * acc4_z;
+        let acc5_y = c5 * acc4_z - s5 * acc4_x;
+        let w5_x = c5 * w4_x + s5 * w4_z;
+        let w5_y = c5 * w4_z - s5 * w4_x;
+        let w5_z = qd[5] + x91;
+        let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
+        let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
+        let dw5_z = qdd[5] + x92;
+        let x113 = x10 * acc5_x;
+        let x114 = x10 * acc5_y;
+        let x115 = x11 * dw5_y;
+        let x116 = x11 * dw5_x;
+        let x117 = x11 * w5_y;
+        let x118 = x3 * w5_z;
+        let x119 = x117 + x118;
+        let x120 = x2 * w5_z;
+        let x121 = x11 * w5_x;
+        let x122 = x120 - x121;
+        let x123 = x3 * w5_x + x2 * w5_y;
+        let x124 = w5_y * x123;
+        let x125 = w5_x * x123;
+        let fi5_x = x113 + (x115 + x3 * dw5_z) - (x124 + w5_z * x122);
+        let fi5_y = w5_z * x119 + x125 + (x114 + (x2 * dw5_z - x116));
+        let x126 = x7 * dw5_y;
+        let x127 = x7 * dw5_x;
+        let x128 = x7 * w5_y;
+        let x129 = x8 * w5_z;
+        let x130 = x12 * w5_x + (x128 - x129);
+        let x131 = x7 * w5_x;
+        let x132 = x9 * w5_z;
+        let x133 = x131 + (x13 * w5_y + x132);
+        let x134 = x9 * w5_y + x14 * w5_z - x8 * w5_x;
+        let x135 = w5_y * x134;
+        let x136 = w5_x * x134;
+        let x137 = x11 * acc5_y;
+        let x138 = x11 * acc5_x;
+        let ni5_x = x12 * dw5_x + (x126 - x8 * dw5_z) + (x135 - w5_z * x133)
+            - (x3 * acc5_z + x137);
+        let ni5_y = x138 - x2 * acc5_z
+            + (x127 + (x13 * dw5_y + x9 * dw5_z) + (w5_z * x130 - x136));
+        let ni5_z = x2 * acc5_y + x3 * acc5_x
+            + (x9 * dw5_y + x14 * dw5_z - x8 * dw5_x + (w5_x * x133 - w5_y * x130));
+        let x139 = c5 * fi5_x;
+        let x140 = s5 * fi5_y;
+        let x141 = s5 * fi5_x;
+        let x142 = c5 * fi5_y;
+        let x143 = c5 * ni5_x;
+        let x144 = s5 * ni5_y;
+        let x145 = s5 * ni5_x;
+        let x146 = c5 * ni5_y;
+        /// joint 4 (a5), inward: force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        let f4_x = 1.4705f64 * acc4_x + (-0.0142356164f64 * x92 - 0.048129465f64 * dw4_z)
+            - (x101 + w4_z * x99) + (x139 - x140);
+        let f4_y = w4_z * x96 - x102 + (x93 + (x94 - 0.00019689995f64 * dw4_z))
+            - (w5_x * x122 - w5_y * x119 + (x10 * acc5_z - (x3 * dw5_x + x2 * dw5_y)));
+        let f4_z = w4_x * x99 + x91 * x96
+            + (1.4705f64 * acc4_z + (0.048129465f64 * dw4_x - 0.00019689995f64 * x92))
+            + (x141 + x142);
+        let n4_x = 0.048129465f64 * acc4_z + 0.0142356164f64 * acc5_z
+            + (0.00487908954469512f64 * dw4_x + (x103 + 0.00000154480903596f64 * dw4_z)
+                - (x110 + w4_z * x108)) + (x143 - x144);
+        let n4_y = x112 + 0.00019689995f64 * acc4_z
+            + (0.0000004813353634999997f64 * dw4_x
+                + (-0.0014577385201484249f64 * x92 - 0.00010848172477200002f64 * dw4_z)
+                + (w4_z * x106 - x111)) - ni5_z;
+        let n4_z = 0.00019689995f64 * acc5_z - 0.048129465f64 * acc4_x
+            + (0.00000154480903596f64 * dw4_x
+                + (0.00010848172477200002f64 * x92 + 0.004675303754353304f64 * dw4_z)
+                + (w4_x * x108 + x91 * x106)) + (x145 + x146);
+        let x147 = c4 * f4_x;
+        let x148 = s4 * f4_y;
+        let x149 = s4 * f4_x;
+        let x150 = c4 * f4_y;
+        let x151 = x147 - x148;
+        let x152 = c4 * n4_x;
+        let x153 = s4 * n4_y;
+        let x154 = s4 * n4_x;
+        let x155 = c4 * n4_y;
+        /// joint 3 (a4), inward: force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
+        let f3_x = x79 - w3_z * x77
+            + (5.3774f64 * acc3_x
+                + (0.03398247929999999f64 * dw3_z - 2.564159416f64 * dw3_y)) + x151;
+        let f3_y = w3_z * x74 - w3_x * x78 + (x71 + (0.0001898168426f64 * dw3_z + x72))
+            + f4_z;
+        let f3_z = w3_x * x77 - w3_y * x74
+            + (-0.03398247929999999f64 * dw3_x - 0.0001898168426f64 * dw3_y
+                - 5.3774f64 * x64) - (x149 + x150);
+        let n3_z = 0.0001898168426f64 * acc3_y + 0.03398247929999999f64 * acc3_x
+            + (0.00009588066322538399f64 * dw3_x
+                + (0.012282758978281077f64 * dw3_z - 0.019056105429412f64 * dw3_y)
+                + (w3_x * x84 - w3_y * x82)) - (x154 + x155);
+        let n3_x = 0.62f64 * f4_z
+            + (0.03398247929999999f64 * x64 + 2.564159416f64 * acc3_y
+                + (1.266352528203376f64 * dw3_x
+                    + (0.00009588066322538399f64 * dw3_z
+                        - 0.0000020577524631893f64 * dw3_y) + (x86 - w3_z * x84))
+                + (x152 - x153));
+        let n3_y = x87 + 0.0001898168426f64 * x64
+            + (1.2620257826257846f64 * dw3_y - 0.019056105429412f64 * dw3_z
+                - 0.0000020577524631893f64 * dw3_x + (w3_z * x82 - w3_x * x85)) + n4_z
+            - 0.62f64 * x151;
+        let x156 = c3 * f3_x;
+        let x157 = s3 * f3_y;
+        let x158 = s3 * f3_x;
+        let x159 = c3 * f3_y;
+        let x160 = x158 + x159;
+        let x161 = c3 * n3_x;
+        let x162 = s3 * n3_y;
+        let x163 = s3 * n3_x;
+        let x164 = c3 * n3_y;
+        /// joint 2 (a3), inward: force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
+        let f2_x = w2_y * x50 - w2_z * x49
+            + (22.086f64 * acc2_x + (-0.386858376f64 * dw2_y - 0.855965016f64 * dw2_z))
+            + (x156 - x157);
+        let f2_y = w2_z * x46 + x51
+            + (x44 + (2.2006711259999996f64 * dw2_z + 0.386858376f64 * dw2_x)) - f3_z;
+        let f2_z = 22.086f64 * acc2_z
+            + (0.855965016f64 * dw2_x - 2.2006711259999996f64 * dw2_y)
+            - (x39 * x49 + w2_y * x46) + x160;
+        let n2_x = 0.855965016f64 * acc2_z + 0.386858376f64 * acc2_y
+            + (0.758239991474112f64 * dw2_x + (x52 + 0.007860955443015991f64 * dw2_z)
+                + (w2_y * x58 - w2_z * x57)) + (x161 - x162);
+        let n2_y = x60 - 2.2006711259999996f64 * acc2_z
+            + (0.37166328297978196f64 * dw2_y - 0.0006359167797440023f64 * dw2_z
+                - 0.09906021015925599f64 * dw2_x + (w2_z * x55 + x59)) - n3_z
+            - 0.12f64 * x160;
+        let n2_z = 2.2006711259999996f64 * acc2_y - 0.855965016f64 * acc2_x
+            + (0.007860955443015991f64 * dw2_x
+                + (0.9461208518258619f64 * dw2_z - 0.0006359167797440023f64 * dw2_y)
+                - (x39 * x57 + w2_y * x55)) + (x163 + x164) - 0.12f64 * f3_z;
+        let x165 = c2 * n2_x;
+        let x166 = s2 * n2_y;
+        let x167 = s2 * n2_x;
+        let x168 = c2 * n2_y;
+        /// joint 1 (a2), inward: force f1 and moment n1 on link 1 from link 0 (frame 1 axes; tau_1 = n1_z)
+        let n1_x = 0.005405092416f64 * qdd[0] + 2.49766992f64 * acc1_y
+            + (0.6194816715071999f64 * qdd[1] - 0.012443686001792001f64 * dw1_y
+                - 0.5340742157125593f64 * x22 - (x31 + qd[1] * x29)) + (x165 - x166);
+        let n1_y = -2.49766992f64 * acc1_x - 1.0696940352000002f64 * qdd[0]
+            + (0.012443686001792001f64 * x22
+                + (3.2075573543840004f64 * dw1_y + 0.0056419187461760004f64 * qdd[1])
+                + (qd[1] * x27 + x32)) + (x167 + x168) - 0.6f64 * f2_z;
+        /// joint 5 (a6), gravity: mass m5 and first moment h5 of links 5.. about origin 5 (hr5: turned by the joint)
+        let hr5_x = c5 * x2 + s5 * x3;
+        let x169 = 0.012443686001792001f64 * c1 - 0.5340742157125593f64 * s1;
+        let x170 = 0.012443686001792001f64 * s1 - 3.2075573543840004f64 * c1;
+        /// joint 1 (a2), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let col0_ni1_z = -0.6194816715071999f64 * s1 - 0.0056419187461760004f64 * c1;
+        let x171 = s1 * c2 + c1 * s2;
+        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let col0_dw2_y = s1 * s2 - c1 * c2;
+        let x172 = -0.855965016f64 * x171 - 2.2006711259999996f64 * col0_dw2_y;
+        let x173 = -0.758239991474112f64 * x171 - 0.09906021015925599f64 * col0_dw2_y;
+        let x174 = 0.09906021015925599f64 * x171 + 0.37166328297978196f64 * col0_dw2_y;
+        let col0_ni2_z = -0.007860955443015991f64 * x171
+            - 0.0006359167797440023f64 * col0_dw2_y;
+        let x175 = c3 * x171;
+        /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let col0_dw3_y = s3 * x171;
+        let x176 = -2.564159416f64 * col0_dw3_y - 0.03398247929999999f64 * col0_dw2_y;
+        let x177 = -0.0001898168426f64 * col0_dw2_y - 2.564159416f64 * x175;
+        let col0_fi3_z = 0.03398247929999999f64 * x175 - 0.0001898168426f64 * col0_dw3_y;
+        let x178 = -0.0000020577524631893f64 * col0_dw3_y
+            - 0.00009588066322538399f64 * col0_dw2_y - 1.266352528203376f64 * x175;
+        let x179 = 0.0000020577524631893f64 * x175
+            + (1.2620257826257846f64 * col0_dw3_y + 0.019056105429412f64 * col0_dw2_y);
+        let x180 = -0.019056105429412f64 * col0_dw3_y
+            - 0.012282758978281077f64 * col0_dw2_y - 0.00009588066322538399f64 * x175;
+        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col0_dw4_x = s4 * col0_dw2_y - c4 * x175;
+        let col0_dw4_y = s4 * x175 + c4 * col0_dw2_y;
+        let x181 = 0.0142356164f64 * col0_dw4_y - 0.048129465f64 * col0_dw3_y;
+        let x182 = -0.00019689995f64 * col0_dw3_y - 0.0142356164f64 * col0_dw4_x;
+        let x183 = 0.048129465f64 * col0_dw4_x + 0.00019689995f64 * col0_dw4_y;
+        let x184 = 0.00487908954469512f64 * col0_dw4_x
+            + (0.0000004813353634999997f64 * col0_dw4_y
+                + 0.00000154480903596f64 * col0_dw3_y);
+        let x185 = 0.0000004813353634999997f64 * col0_dw4_x
+            + (0.0014577385201484249f64 * col0_dw4_y
+                - 0.00010848172477200002f64 * col0_dw3_y);
+        let x186 = 0.00000154480903596f64 * col0_dw4_x
+            + (0.004675303754353304f64 * col0_dw3_y
+                - 0.00010848172477200002f64 * col0_dw4_y);
+        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
+        let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
+        let x187 = x11 * col0_dw5_y - x3 * col0_dw4_y;
+        let x188 = x2 * col0_dw4_y + x11 * col0_dw5_x;
+        let x189 = x3 * col0_dw5_x + x2 * col0_dw5_y;
+        let x190 = x12 * col0_dw5_x + (x7 * col0_dw5_y + x8 * col0_dw4_y);
+        let x191 = x7 * col0_dw5_x + (x13 * col0_dw5_y - x9 * col0_dw4_y);
+        let x192 = x9 * col0_dw5_y - x14 * col0_dw4_y - x8 * col0_dw5_x;
+        let x193 = -0.03398247929999999f64 * s3 - 0.0001898168426f64 * c3;
+        let x194 = 1.266352528203376f64 * s3 - 0.0000020577524631893f64 * c3;
+        let x195 = 1.2620257826257846f64 * c3 - 0.0000020577524631893f64 * s3;
+        let x196 = 0.00009588066322538399f64 * s3 - 0.019056105429412f64 * c3;
+        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col1_dw4_x = s3 * c4;
+        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col1_dw5_z = s3 * s4;
+        let x197 = -0.0142356164f64 * col1_dw5_z - 0.048129465f64 * c3;
+        let x198 = -0.00019689995f64 * c3 - 0.0142356164f64 * col1_dw4_x;
+        let x199 = 0.048129465f64 * col1_dw4_x - 0.00019689995f64 * col1_dw5_z;
+        let x200 = 0.00487908954469512f64 * col1_dw4_x
+            + (0.00000154480903596f64 * c3 - 0.0000004813353634999997f64 * col1_dw5_z);
+        let x201 = 0.0000004813353634999997f64 * col1_dw4_x
+            + (-0.0014577385201484249f64 * col1_dw5_z - 0.00010848172477200002f64 * c3);
+        let x202 = 0.00000154480903596f64 * col1_dw4_x
+            + (0.00010848172477200002f64 * col1_dw5_z + 0.004675303754353304f64 * c3);
+        let col1_dw5_x = c5 * col1_dw4_x + c3 * s5;
+        let col1_dw5_y = c3 * c5 - s5 * col1_dw4_x;
+        let x203 = x11 * col1_dw5_y + x3 * col1_dw5_z;
+        let x204 = x2 * col1_dw5_z - x11 * col1_dw5_x;
+        let x205 = x3 * col1_dw5_x + x2 * col1_dw5_y;
+        let x206 = x12 * col1_dw5_x + (x7 * col1_dw5_y - x8 * col1_dw5_z);
+        let x207 = x7 * col1_dw5_x + (x13 * col1_dw5_y + x9 * col1_dw5_z);
+        let x208 = x9 * col1_dw5_y + x14 * col1_dw5_z - x8 * col1_dw5_x;
+        /// joint 4 (a5), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col3_fi4_z = -0.048129465f64 * s4 - 0.00019689995f64 * c4;
+        let col3_ni4_x = -0.00487908954469512f64 * s4 - 0.0000004813353634999997f64 * c4;
+        let col3_ni4_y = -0.0000004813353634999997f64 * s4
+            - 0.0014577385201484249f64 * c4;
+        let col3_ni4_z = 0.00010848172477200002f64 * c4 - 0.00000154480903596f64 * s4;
+        let x209 = s4 * c5;
+        /// joint 5 (a6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col3_dw5_y = s4 * s5;
+        let col3_fi5_x = x11 * col3_dw5_y + c4 * x3;
+        let col3_fi5_y = c4 * x2 + x11 * x209;
+        let col3_ni5_x = x7 * col3_dw5_y - c4 * x8 - x12 * x209;
+        let col3_ni5_y = x13 * col3_dw5_y + c4 * x9 - x7 * x209;
+        let col3_ni5_z = x8 * x209 + (x9 * col3_dw5_y + c4 * x14);
+        /// joint 5 (a6), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col4_fi5_x = c5 * x11;
+        let x210 = s5 * x11;
+        let col4_ni5_x = s5 * x12 + c5 * x7;
+        let col4_ni5_y = s5 * x7 + c5 * x13;
+        let col4_ni5_z = c5 * x9 - s5 * x8;
+        let x211 = s2 * qd[1];
+        let x212 = c2 * qd[1];
+        let x213 = -0.5340742157125593f64 * x18 - 0.012443686001792001f64 * x17;
+        let x214 = x25 + 3.2075573543840004f64 * x17;
+        let x215 = 0.0056419187461760004f64 * x17 - 0.6194816715071999f64 * x18;
+        let x216 = x38 - x37;
+        let x217 = -2.2006711259999996f64 * x39;
+        let x218 = x217 - 0.855965016f64 * x216;
+        let x219 = -0.09906021015925599f64 * x39;
+        let x220 = x219 - 0.758239991474112f64 * x216;
+        let x221 = 0.37166328297978196f64 * x39;
+        let x222 = 0.09906021015925599f64 * x216 + x221;
+        let x223 = -0.007860955443015991f64 * x216 - 0.0006359167797440023f64 * x39;
+        let x224 = -0.12f64 * x39;
+        let x225 = c3 * x216;
+        let x226 = s3 * x216;
+        let x227 = -0.03398247929999999f64 * x39;
+        let x228 = x227 - 2.564159416f64 * x226;
+        let x229 = -0.0001898168426f64 * x39;
+        let x230 = x229 - 2.564159416f64 * x225;
+        let x231 = 0.03398247929999999f64 * x225 - 0.0001898168426f64 * x226;
+        let x232 = -0.00009588066322538399f64 * x39;
+        let x233 = x232 - 0.0000020577524631893f64 * x226 - 1.266352528203376f64 * x225;
+        let x234 = 0.019056105429412f64 * x39;
+        let x235 = 0.0000020577524631893f64 * x225
+            + (1.2620257826257846f64 * x226 + x234);
+        let x236 = -0.012282758978281077f64 * x39;
+        let x237 = x236 - 0.019056105429412f64 * x226 - 0.00009588066322538399f64 * x225;
+        let x238 = s4 * x39;
+        let x239 = c4 * x39;
+        let x240 = x238 - c4 * x225;
+        let x241 = s4 * x225 + x239;
+        let x242 = 0.0142356164f64 * x241 - 0.048129465f64 * x226;
+        let x243 = -0.00019689995f64 * x226 - 0.0142356164f64 * x240;
+        let x244 = 0.048129465f64 * x240 + 0.00019689995f64 * x241;
+        let x245 = 0.00487908954469512f64 * x240
+            + (0.0000004813353634999997f64 * x241 + 0.00000154480903596f64 * x226);
+        let x246 = 0.0000004813353634999997f64 * x240
+            + (0.0014577385201484249f64 * x241 - 0.00010848172477200002f64 * x226);
+        let x247 = 0.00000154480903596f64 * x240
+            + (0.004675303754353304f64 * x226 - 0.00010848172477200002f64 * x241);
+        let x248 = c5 * x240 + s5 * x226;
+        let x249 = c5 * x226 - s5 * x240;
+        let x250 = x11 * x249 - x3 * x241;
+        let x251 = x2 * x241 + x11 * x248;
+        let x252 = x3 * x248 + x2 * x249;
+        let x253 = x12 * x248 + (x7 * x249 + x8 * x241);
+        let x254 = x7 * x248 + (x13 * x249 - x9 * x241);
+        let x255 = x9 * x249 - x14 * x241 - x8 * x248;
+        let x256 = x66 - x67;
+        let x257 = -0.03398247929999999f64 * w3_y;
+        let x258 = x257 - 0.0001898168426f64 * x256;
+        let x259 = 1.266352528203376f64 * w3_y;
+        let x260 = x259 - 0.0000020577524631893f64 * x256;
+        let x261 = x80 + 1.2620257826257846f64 * x256;
+        let x262 = 0.00009588066322538399f64 * w3_y;
+        let x263 = x262 - 0.019056105429412f64 * x256;
+        let x264 = c4 * w3_y;
+        let x265 = s4 * w3_y;
+        let x266 = -0.0142356164f64 * x265 - 0.048129465f64 * x256;
+        let x267 = -0.00019689995f64 * x256 - 0.0142356164f64 * x264;
+        let x268 = 0.048129465f64 * x264 - 0.00019689995f64 * x265;
+        let x269 = 0.00487908954469512f64 * x264
+            + (0.00000154480903596f64 * x256 - 0.0000004813353634999997f64 * x265);
+        let x270 = 0.0000004813353634999997f64 * x264
+            + (-0.0014577385201484249f64 * x265 - 0.00010848172477200002f64 * x256);
+        let x271 = 0.00000154480903596f64 * x264
+            + (0.00010848172477200002f64 * x265 + 0.004675303754353304f64 * x256);
+        let x272 = c5 * x264 + s5 * x256;
+        let x273 = c5 * x256 - s5 * x264;
+        let x274 = x11 * x273 + x3 * x265;
+        let x275 = x2 * x265 - x11 * x272;
+        let x276 = x3 * x272 + x2 * x273;
+        let x277 = x12 * x272 + (x7 * x273 - x8 * x265);
+        let x278 = x7 * x272 + (x13 * x273 + x9 * x265);
+        let x279 = x9 * x273 + x14 * x265 - x8 * x272;
+        let x280 = -0.048129465f64 * x91 - 0.00019689995f64 * w4_x;
+        let x281 = -0.00487908954469512f64 * x91 - 0.0000004813353634999997f64 * w4_x;
+        let x282 = x104 - 0.0014577385201484249f64 * w4_x;
+        let x283 = 0.00010848172477200002f64 * w4_x - 0.00000154480903596f64 * x91;
+        let x284 = c5 * x91;
+        let x285 = s5 * x91;
+        let x286 = x3 * w4_x;
+        let x287 = x11 * x285 + x286;
+        let x288 = x2 * w4_x;
+        let x289 = x288 + x11 * x284;
+        let x290 = x2 * x285 - x3 * x284;
+        let x291 = x8 * w4_x;
+        let x292 = x7 * x285 - x291 - x12 * x284;
+        let x293 = x9 * w4_x;
+        let x294 = x13 * x285 + x293 - x7 * x284;
+        let x295 = x14 * w4_x;
+        let x296 = x8 * x284 + (x9 * x285 + x295);
+        let x297 = x3 * w5_y;
+        let x298 = x2 * w5_x;
+        let x299 = x297 - x298;
+        let x300 = x12 * w5_y - x131;
+        let x301 = x128 - x13 * w5_x;
+        let x302 = x8 * w5_y + x9 * w5_x;
+        let x303 = c1 * qd[1];
+        let x304 = s1 * qd[1];
+        let x305 = -0.24f64 * x61;
+        let x306 = w3_x * w3_y;
+        let x307 = w4_x * x91;
+        let x308 = 9.81f64 * s1 + 0.18f64 * x16;
+        let x309 = x19 - x21;
+        let x310 = -2.49766992f64 * x34;
+        let x311 = acc1_y + 1.2f64 * x34;
+        let x312 = x308 + 0.6f64 * (x33 - x17 * x17);
+        let x313 = -0.6f64 * x20 - 0.6f64 * x22;
+        let x314 = c2 * x311 + s2 * x312;
+        let x315 = c2 * x312 - s2 * x311;
+        let x316 = qd[2] * x216;
+        let x317 = x43 + (x42 - c2 * x309);
+        let x318 = x40 + s2 * x309 + x316;
+        let x319 = w2_z * x216;
+        let x320 = x51 + w2_y * x218 + 0.386858376f64 * x319;
+        let x321 = x50 * x216 + x39 * x218 - 0.386858376f64 * x62;
+        let x322 = x49 * x216 - 0.386858376f64 * (x39 * x216)
+            + (x39 * x46 - 0.386858376f64 * x61);
+        let x323 = x59 + w2_y * x223 - w2_z * x222;
+        let x324 = w2_z * x220 + (x58 * x216 + x39 * x223);
+        let x325 = x57 * x216 + x39 * x222 + (x39 * x55 + w2_y * x220);
+        let x326 = -0.12f64 * (x39 * x39 + w2_y * x216);
+        let x327 = -0.12f64 * x319;
+        let x328 = x305 + x314;
+        let x329 = x315 + x326;
+        let x330 = x327 + (x313 - 0.12f64 * x318);
+        let x331 = c3 * x328 + s3 * x330;
+        let x332 = c3 * x330 - s3 * x328;
+        let x333 = qd[3] * x226;
+        let x334 = qd[3] * x225;
+        let x335 = c3 * x317 + x333;
+        let x336 = x334 - s3 * x317;
+        let x337 = x78 * x226 + w3_y * x231 - (w3_z * x230 - x39 * x77);
+        let x338 = w3_z * x228 - x39 * x74 - (w3_x * x231 - x78 * x225);
+        let x339 = w3_x * x230 - x77 * x225 - (x74 * x226 + w3_y * x228);
+        let x340 = x85 * x226 + w3_y * x237 - (w3_z * x235 - x39 * x84);
+        let x341 = w3_z * x233 - x39 * x82 - (w3_x * x237 - x85 * x225);
+        let x342 = w3_x * x235 - x84 * x225 - (x82 * x226 + w3_y * x233);
+        let x343 = 0.62f64 * (w3_z * x225 + x39 * w3_x);
+        let x344 = -0.62f64 * (w3_z * x226 - x39 * w3_y);
+        let x345 = 1.24f64 * (w3_y * x226) - 1.24f64 * (w3_x * x225);
+        let x346 = x343 + (x331 - 0.62f64 * x336);
+        let x347 = x344 + (x332 + 0.62f64 * x335);
+        let x348 = x345 - x329;
+        let x349 = c4 * x346 - s4 * x348;
+        let x350 = s4 * x346 + c4 * x348;
+        let x351 = qd[4] * x241;
+        let x352 = qd[4] * x240;
+        let x353 = c4 * x335 + s4 * x318 + x351;
+        let x354 = s4 * x335 - c4 * x318 + x352;
+        let x355 = x91 * x244 - x100 * x241 + (x99 * x226 + w4_z * x243);
+        let x356 = x96 * x226 + w4_z * x242 - (x100 * x240 + w4_x * x244);
+        let x357 = x99 * x240 + w4_x * x243 + (x91 * x242 - x96 * x241);
+        let x358 = x91 * x247 - x109 * x241 + (x108 * x226 + w4_z * x246);
+        let x359 = x106 * x226 + w4_z * x245 - (x109 * x240 + w4_x * x247);
+        let x360 = x108 * x240 + w4_x * x246 + (x91 * x245 - x106 * x241);
+        let x361 = c5 * x349 + s5 * x347;
+        let x362 = c5 * x347 - s5 * x349;
+        let x363 = qd[5] * x249;
+        let x364 = qd[5] * x248;
+        let x365 = c5 * x353 + s5 * x336 + x363;
+        let x366 = c5 * x336 - s5 * x353 - x364;
+        let x367 = x123 * x249 + w5_y * x252 - (x122 * x241 + w5_z * x251);
+        let x368 = w5_z * x250 - x119 * x241 + (x123 * x248 + w5_x * x252);
+        let x369 = x122 * x248 - w5_x * x251 - (x119 * x249 + w5_y * x250);
+        let x370 = x10 * x361 + (x11 * x366 + x3 * x354) - x367;
+        let x371 = x368 + (x10 * x362 + (x2 * x354 - x11 * x365));
+        let x372 = x134 * x249 + w5_y * x255 - (w5_z * x254 - x133 * x241);
+        let x373 = w5_z * x253 - x130 * x241 - (x134 * x248 + w5_x * x255);
+        let x374 = x133 * x248 + w5_x * x254 - (x130 * x249 + w5_y * x253);
+        let x375 = x12 * x365 + (x7 * x366 - x8 * x354) + x372
+            - (x3 * x350 + x11 * x362);
+        let x376 = x11 * x361 - x2 * x350
+            + (x7 * x365 + (x13 * x366 + x9 * x354) + x373);
+        let x377 = x2 * x362 + x3 * x361 + (x9 * x366 + x14 * x354 - x8 * x365 + x374);
+        let x378 = 1.4705f64 * x349 + (-0.0142356164f64 * x354 - 0.048129465f64 * x336)
+            - x355 + (c5 * x370 - s5 * x371);
+        let x379 = x356
+            + (-0.00019689995f64 * x336 - 0.0142356164f64 * x353 - 1.4705f64 * x350)
+            - (x369 + (x10 * x350 - (x3 * x365 + x2 * x366)));
+        let x380 = x357
+            + (1.4705f64 * x347 + (0.048129465f64 * x353 - 0.00019689995f64 * x354))
+            + (s5 * x370 + c5 * x371);
+        let x381 = 0.048129465f64 * x347 + 0.0142356164f64 * x350
+            + (0.00487908954469512f64 * x353
+                + (0.00000154480903596f64 * x336 - 0.0000004813353634999997f64 * x354)
+                - x358) + (c5 * x375 - s5 * x376);
+        let x382 = 0.0142356164f64 * x349 + 0.00019689995f64 * x347
+            + (0.0000004813353634999997f64 * x353
+                + (-0.0014577385201484249f64 * x354 - 0.00010848172477200002f64 * x336)
+                + x359) - x377;
+        let x383 = 0.00019689995f64 * x350 - 0.048129465f64 * x349
+            + (0.00000154480903596f64 * x353
+                + (0.00010848172477200002f64 * x354 + 0.004675303754353304f64 * x336)
+                + x360) + (s5 * x375 + c5 * x376);
+        let x384 = c4 * x378 - s4 * x379;
+        let x385 = x337
+            + (5.3774f64 * x331
+                + (-2.564159416f64 * x336 - 0.03398247929999999f64 * x318)) + x384;
+        let x386 = x338
+            + (5.3774f64 * x332 + (2.564159416f64 * x335 - 0.0001898168426f64 * x318))
+            + x380;
+        let x387 = x339
+            + (-0.03398247929999999f64 * x335 - 0.0001898168426f64 * x336
+                - 5.3774f64 * x329) - (s4 * x378 + c4 * x379);
+        let x388 = 0.0001898168426f64 * x332 + 0.03398247929999999f64 * x331
+            + (0.00009588066322538399f64 * x335
+                + (-0.019056105429412f64 * x336 - 0.012282758978281077f64 * x318) + x342)
+            - (s4 * x381 + c4 * x382);
+        let x389 = 0.62f64 * x380
+            + (0.03398247929999999f64 * x329 + 2.564159416f64 * x332
+                + (1.266352528203376f64 * x335
+                    + (-0.0000020577524631893f64 * x336
+                        - 0.00009588066322538399f64 * x318) + x340)
+                + (c4 * x381 - s4 * x382));
+        let x390 = 0.0001898168426f64 * x329 - 2.564159416f64 * x331
+            + (1.2620257826257846f64 * x336 + 0.019056105429412f64 * x318
+                - 0.0000020577524631893f64 * x335 + x341) + x383 - 0.62f64 * x384;
+        let x391 = s3 * x385 + c3 * x386;
+        let x392 = 22.086f64 * x313
+            + (0.855965016f64 * x317 - 2.2006711259999996f64 * x318) - x322 + x391;
+        let x393 = 0.855965016f64 * x313 + 0.386858376f64 * x315
+            + (0.758239991474112f64 * x317 - 0.09906021015925599f64 * x318 + x323)
+            + (c3 * x389 - s3 * x390);
+        let x394 = -0.386858376f64 * x314 - 2.2006711259999996f64 * x313
+            + (0.37166328297978196f64 * x318 - 0.09906021015925599f64 * x317 + x324)
+            - x388 - 0.12f64 * x391;
+        let x395 = 2.2006711259999996f64 * x315 - 0.855965016f64 * x314
+            + (0.007860955443015991f64 * x317 - 0.0006359167797440023f64 * x318 - x325)
+            + (s3 * x389 + c3 * x390) - 0.12f64 * x387;
+        let x396 = x316 + (x40 - x41);
+        let x397 = acc2_y + x305;
+        let x398 = x326 - acc2_x;
+        let x399 = x327 - 0.12f64 * x396;
+        let x400 = c3 * x397 + s3 * x399;
+        let x401 = c3 * x399 - s3 * x397;
+        let x402 = x333 + c3 * dw2_y;
+        let x403 = x334 - s3 * dw2_y;
+        let x404 = x343 + (x400 - 0.62f64 * x403);
+        let x405 = x344 + (x401 + 0.62f64 * x402);
+        let x406 = x345 - x398;
+        let x407 = c4 * x404 - s4 * x406;
+        let x408 = s4 * x404 + c4 * x406;
+        let x409 = x351 + (c4 * x402 + s4 * x396);
+        let x410 = x352 + (s4 * x402 - c4 * x396);
+        let x411 = c5 * x407 + s5 * x405;
+        let x412 = c5 * x405 - s5 * x407;
+        let x413 = x363 + (c5 * x409 + s5 * x403);
+        let x414 = c5 * x403 - s5 * x409 - x364;
+        let x415 = x10 * x411 + (x11 * x414 + x3 * x410) - x367;
+        let x416 = x368 + (x10 * x412 + (x2 * x410 - x11 * x413));
+        let x417 = x372 + (x12 * x413 + (x7 * x414 - x8 * x410))
+            - (x3 * x408 + x11 * x412);
+        let x418 = x11 * x411 - x2 * x408
+            + (x373 + (x7 * x413 + (x13 * x414 + x9 * x410)));
+        let x419 = x2 * x412 + x3 * x411 + (x374 + (x9 * x414 + x14 * x410 - x8 * x413));
+        let x420 = 1.4705f64 * x407 + (-0.0142356164f64 * x410 - 0.048129465f64 * x403)
+            - x355 + (c5 * x415 - s5 * x416);
+        let x421 = x356
+            + (-0.00019689995f64 * x403 - 0.0142356164f64 * x409 - 1.4705f64 * x408)
+            - (x369 + (x10 * x408 - (x3 * x413 + x2 * x414)));
+        let x422 = x357
+            + (1.4705f64 * x405 + (0.048129465f64 * x409 - 0.00019689995f64 * x410))
+            + (s5 * x415 + c5 * x416);
+        let x423 = 0.048129465f64 * x405 + 0.0142356164f64 * x408
+            + (0.00487908954469512f64 * x409
+                + (0.00000154480903596f64 * x403 - 0.0000004813353634999997f64 * x410)
+                - x358) + (c5 * x417 - s5 * x418);
+        let x424 = 0.0142356164f64 * x407 + 0.00019689995f64 * x405
+            + (x359
+                + (0.0000004813353634999997f64 * x409
+                    + (-0.0014577385201484249f64 * x410
+                        - 0.00010848172477200002f64 * x403))) - x419;
+        let x425 = 0.00019689995f64 * x408 - 0.048129465f64 * x407
+            + (x360
+                + (0.00000154480903596f64 * x409
+                    + (0.00010848172477200002f64 * x410
+                        + 0.004675303754353304f64 * x403))) + (s5 * x417 + c5 * x418);
+        let x426 = c4 * x420 - s4 * x421;
+        let x427 = x337
+            + (5.3774f64 * x400
+                + (-2.564159416f64 * x403 - 0.03398247929999999f64 * x396)) + x426;
+        let x428 = x338
+            + (5.3774f64 * x401 + (2.564159416f64 * x402 - 0.0001898168426f64 * x396))
+            + x422;
+        let x429 = x339
+            + (-0.03398247929999999f64 * x402 - 0.0001898168426f64 * x403
+                - 5.3774f64 * x398) - (s4 * x420 + c4 * x421);
+        let x430 = 0.0001898168426f64 * x401 + 0.03398247929999999f64 * x400
+            + (x342
+                + (0.00009588066322538399f64 * x402
+                    + (-0.019056105429412f64 * x403 - 0.012282758978281077f64 * x396)))
+            - (s4 * x423 + c4 * x424);
+        let x431 = 0.62f64 * x422
+            + (0.03398247929999999f64 * x398 + 2.564159416f64 * x401
+                + (x340
+                    + (1.266352528203376f64 * x402
+                        + (-0.0000020577524631893f64 * x403
+                            - 0.00009588066322538399f64 * x396)))
+                + (c4 * x423 - s4 * x424));
+        let x432 = 0.0001898168426f64 * x398 - 2.564159416f64 * x400
+            + (x341
+                + (1.2620257826257846f64 * x403 + 0.019056105429412f64 * x396
+                    - 0.0000020577524631893f64 * x402)) + x425 - 0.62f64 * x426;
+        let x433 = s3 * x427 + c3 * x428;
+        let x434 = 0.855965016f64 * dw2_y - 2.2006711259999996f64 * x396 - x322 + x433;
+        let x435 = x60
+            + (x323 + (0.758239991474112f64 * dw2_y - 0.09906021015925599f64 * x396))
+            + (c3 * x431 - s3 * x432);
+        let x436 = x324 + (x52 + 0.37166328297978196f64 * x396) - 0.386858376f64 * acc2_y
+            - x430 - 0.12f64 * x433;
+        let x437 = -2.2006711259999996f64 * acc2_x - 0.855965016f64 * acc2_y
+            + (0.007860955443015991f64 * dw2_y - 0.0006359167797440023f64 * x396 - x325)
+            + (s3 * x431 + c3 * x432) - 0.12f64 * x429;
+        let x438 = x70 + qd[3] * x256;
+        let x439 = w3_z * x256;
+        let x440 = w3_y * x256;
+        let x441 = 1.24f64 * x306 + 1.24f64 * x440;
+        let x442 = 0.62f64 * x438 - acc3_x - 0.62f64 * x439;
+        let x443 = c4 * acc4_z - s4 * x441;
+        let x444 = s4 * acc4_z + c4 * x441;
+        let x445 = c4 * x438 - qd[4] * x265;
+        let x446 = s4 * x438 + qd[4] * x264;
+        let x447 = c5 * x443 + s5 * x442;
+        let x448 = c5 * x442 - s5 * x443;
+        let x449 = c5 * x445 - s5 * dw3_x + qd[5] * x273;
+        let x450 = s5 * x445 + c5 * dw3_x + qd[5] * x272;
+        let x451 = x10 * x447 + (x3 * x446 - x11 * x450)
+            - (x123 * x273 + w5_y * x276 + (x122 * x265 + w5_z * x275));
+        let x452 = x119 * x265 + w5_z * x274 + (x123 * x272 + w5_x * x276)
+            + (x10 * x448 + (x2 * x446 - x11 * x449));
+        let x453 = x12 * x449 - (x7 * x450 + x8 * x446)
+            + (x134 * x273 + w5_y * x279 - (x133 * x265 + w5_z * x278))
+            - (x3 * x444 + x11 * x448);
+        let x454 = x11 * x447 - x2 * x444
+            + (x7 * x449 + (x9 * x446 - x13 * x450)
+                + (x130 * x265 + w5_z * x277 - (x134 * x272 + w5_x * x279)));
+        let x455 = x2 * x448 + x3 * x447
+            + (x14 * x446 - x9 * x450 - x8 * x449
+                + (x133 * x272 + w5_x * x278 - (x130 * x273 + w5_y * x277)));
+        let x456 = 1.4705f64 * x443 + (0.048129465f64 * dw3_x - 0.0142356164f64 * x446)
+            - (x100 * x265 + x91 * x268 + (x99 * x256 + w4_z * x267))
+            + (c5 * x451 - s5 * x452);
+        let x457 = x96 * x256 + w4_z * x266 - (x100 * x264 + w4_x * x268)
+            + (0.00019689995f64 * dw3_x - 0.0142356164f64 * x445 - 1.4705f64 * x444)
+            - (x122 * x272 + w5_x * x275 - (x119 * x273 + w5_y * x274)
+                + (x10 * x444 - (x3 * x449 - x2 * x450)));
+        let x458 = x99 * x264 + w4_x * x267 + (x96 * x265 + x91 * x266)
+            + (1.4705f64 * x442 + (0.048129465f64 * x445 - 0.00019689995f64 * x446))
+            + (s5 * x451 + c5 * x452);
+        let x459 = 0.048129465f64 * x442 + 0.0142356164f64 * x444
+            + (0.00487908954469512f64 * x445
+                + (-0.0000004813353634999997f64 * x446 - 0.00000154480903596f64 * dw3_x)
+                - (x109 * x265 + x91 * x271 + (x108 * x256 + w4_z * x270)))
+            + (c5 * x453 - s5 * x454);
+        let x460 = 0.0142356164f64 * x443 + 0.00019689995f64 * x442
+            + (0.0000004813353634999997f64 * x445
+                + (0.00010848172477200002f64 * dw3_x - 0.0014577385201484249f64 * x446)
+                + (x106 * x256 + w4_z * x269 - (x109 * x264 + w4_x * x271))) - x455;
+        let x461 = 0.00019689995f64 * x444 - 0.048129465f64 * x443
+            + (0.00000154480903596f64 * x445
+                + (0.00010848172477200002f64 * x446 - 0.004675303754353304f64 * dw3_x)
+                + (x108 * x264 + w4_x * x270 + (x106 * x265 + x91 * x269)))
+            + (s5 * x453 + c5 * x454);
+        let x462 = c4 * x456 - s4 * x457;
+        let x463 = x78 * x256 + w3_y * x258 - 2.564159416f64 * x88 + (x71 + x72) + x462;
+        let x464 = -2.564159416f64 * x439 - (x79 + w3_x * x258)
+            + (2.564159416f64 * x438 - 5.3774f64 * acc3_x) + x458;
+        let x465 = 0.0001898168426f64 * dw3_x - 0.03398247929999999f64 * x438
+            + (w3_y * x77 + 2.564159416f64 * x306 - (x74 * x256 - 2.564159416f64 * x440))
+            - (s4 * x456 + c4 * x457);
+        let x466 = 0.03398247929999999f64 * acc3_y - 0.0001898168426f64 * acc3_x
+            + (0.00009588066322538399f64 * x438 + 0.019056105429412f64 * dw3_x
+                + (w3_y * x84 + w3_x * x261 - (x82 * x256 + w3_y * x260)))
+            - (s4 * x459 + c4 * x460);
+        let x467 = 0.62f64 * x458
+            + (x87
+                + (1.266352528203376f64 * x438 + 0.0000020577524631893f64 * dw3_x
+                    + (x85 * x256 + w3_y * x263 - w3_z * x261))
+                + (c4 * x459 - s4 * x460));
+        let x468 = -0.0000020577524631893f64 * x438 - 1.2620257826257846f64 * dw3_x
+            + (w3_z * x260 - (x86 + w3_x * x263)) - 2.564159416f64 * acc3_y + x461
+            - 0.62f64 * x462;
+        let x469 = x156 + s3 * x463 + (c3 * x464 - x157);
+        let x470 = c3 * x467 - x163 - (x164 + s3 * x468);
+        let x471 = -x466 - 0.12f64 * x469;
+        let x472 = x161 + s3 * x467 + (c3 * x468 - x162) - 0.12f64 * x465;
+        let x473 = c5 * acc5_z;
+        let x474 = s5 * acc5_z;
+        let x475 = qd[5] * x285 - c5 * x92;
+        let x476 = s5 * x92 + qd[5] * x284;
+        let x477 = x11 * x476 + x3 * dw4_x - x10 * x473
+            - (x123 * x285 + w5_y * x290 + (w4_x * x122 + w5_z * x289));
+        let x478 = w4_x * x119 + w5_z * x287 + (w5_x * x290 - x123 * x284)
+            + (x10 * x474 + (x2 * dw4_x - x11 * x475));
+        let x479 = x12 * x475 + (x7 * x476 - x8 * dw4_x)
+            + (x134 * x285 + w5_y * x296 - (w4_x * x133 + w5_z * x294))
+            - (x3 * acc4_x + x11 * x474);
+        let x480 = x7 * x475 + (x13 * x476 + x9 * dw4_x)
+            + (w4_x * x130 + w5_z * x292 - (w5_x * x296 - x134 * x284))
+            - (x11 * x473 + x2 * acc4_x);
+        let x481 = x2 * x474 - x3 * x473
+            + (x9 * x476 + x14 * dw4_x - x8 * x475
+                + (w5_x * x294 - x133 * x284 - (x130 * x285 + w5_y * x292)));
+        let x482 = x93 + x94 - (x102 + x91 * x280 + 0.0142356164f64 * (x91 * w4_z))
+            + (c5 * x477 - s5 * x478);
+        let x483 = -0.0142356164f64 * (w4_x * w4_z) - (w4_x * x280 - x101)
+            + (0.0142356164f64 * x92 - 1.4705f64 * acc4_x)
+            - (w5_x * x289 - x122 * x284 - (x119 * x285 + w5_y * x287)
+                + (x10 * acc4_x - (x3 * x475 + x2 * x476)));
+        let x484 = -0.048129465f64 * x92 - 0.00019689995f64 * dw4_x
+            + (0.0142356164f64 * x307 - x91 * x99
+                + (w4_x * x96 - 0.0142356164f64 * x307)) + (s5 * x477 + c5 * x478);
+        let x485 = x112
+            + (-0.00487908954469512f64 * x92 - 0.0000004813353634999997f64 * dw4_x
+                - (x111 + x91 * x283 + w4_z * x282)) + (c5 * x479 - s5 * x480);
+        let x486 = x103 - 0.0014577385201484249f64 * dw4_x
+            + (w4_z * x281 - (w4_x * x283 - x110)) - 0.0142356164f64 * acc5_z - x481;
+        let x487 = 0.00019689995f64 * acc4_x + 0.048129465f64 * acc5_z
+            + (0.00010848172477200002f64 * dw4_x - 0.00000154480903596f64 * x92
+                + (w4_x * x282 - x91 * x108 + (w4_x * x106 + x91 * x281)))
+            + (s5 * x479 + c5 * x480);
+        let x488 = c4 * x482 - x149 - (x150 + s4 * x483);
+        let x489 = x147 + s4 * x482 + (c4 * x483 - x148);
+        let x490 = x152 + s4 * x485 + (c4 * x486 - x153);
+        let x491 = c4 * x485 - x154 - (x155 + s4 * x486) + 0.62f64 * x484;
+        let x492 = x487 - 0.62f64 * x488;
+        let x493 = s3 * x488 + c3 * x484;
+        let x494 = c3 * x491 - s3 * x492;
+        let x495 = x490 - 0.12f64 * x493;
+        let x496 = s3 * x491 + c3 * x492 + 0.12f64 * x489;
+        let x497 = x114 - x116 - (w5_y * x299 - x125 - w5_z * x117);
+        let x498 = x124 + w5_x * x299 - w5_z * x121 - (x113 + x115);
+        let x499 = w5_y * x122 - w5_x * x117 + (w5_x * x119 + w5_y * x121)
+            - (x3 * dw5_y - x2 * dw5_x);
+        let x500 = x138 + (x12 * dw5_y - x127 - (x136 + w5_y * x302 + w5_z * x301));
+        let x501 = x137 + (x126 - x13 * dw5_x + (w5_z * x300 - (x135 - w5_x * x302)));
+        let x502 = x3 * acc5_y - x2 * acc5_x
+            + (w5_y * x133 + w5_x * x301 - (w5_y * x300 - w5_x * x130)
+                - (x8 * dw5_y + x9 * dw5_x));
+        let x503 = c5 * x497 - x141 - (x142 + s5 * x498);
+        let x504 = x139 + s5 * x497 + (c5 * x498 - x140);
+        let x505 = c5 * x500 - x145 - (x146 + s5 * x501);
+        let x506 = x143 + s5 * x500 + (c5 * x501 - x144);
+        let x507 = c4 * x503 + s4 * x499;
+        let x508 = s4 * x503 - c4 * x499;
+        let x509 = s4 * x505 - c4 * x502;
+        let x510 = c4 * x505 + s4 * x502 + 0.62f64 * x504;
+        let x511 = x506 - 0.62f64 * x507;
+        let x512 = s3 * x507 + c3 * x504;
+        let x513 = c3 * x510 - s3 * x511;
+        let x514 = x509 - 0.12f64 * x512;
+        let x515 = s3 * x510 + c3 * x511 + 0.12f64 * x508;
+        let x516 = c1 * x18;
+        let x517 = -0.36f64 * x18 - 1.2f64 * x516;
+        let x518 = 0.36f64 * x17 + 0.6f64 * (s1 * x18 + c1 * x17);
+        let x519 = c2 * x517 + s2 * x518;
+        let x520 = c2 * x518 - s2 * x517;
+        let x521 = s2 * x304 - c2 * x303 + qd[2] * col0_dw2_y;
+        let x522 = s2 * x303 + c2 * x304 + qd[2] * x171;
+        let x523 = w2_z * x171;
+        let x524 = w2_y * col0_dw2_y;
+        let x525 = x519 - 0.24f64 * x524;
+        let x526 = x520 - 0.12f64 * (w2_y * x171 + x39 * col0_dw2_y);
+        let x527 = -1.2f64 * x304 - 0.12f64 * x522 - 0.12f64 * x523;
+        let x528 = c3 * x525 + s3 * x527;
+        let x529 = c3 * x527 - s3 * x525;
+        let x530 = c3 * x521 + qd[3] * col0_dw3_y;
+        let x531 = qd[3] * x175 - s3 * x521;
+        let x532 = 0.62f64 * (w3_z * x175 + w3_x * col0_dw2_y) + (x528 - 0.62f64 * x531);
+        let x533 = x529 + 0.62f64 * x530
+            - 0.62f64 * (w3_z * col0_dw3_y - w3_y * col0_dw2_y);
+        let x534 = 1.24f64 * (w3_y * col0_dw3_y) - 1.24f64 * (w3_x * x175) - x526;
+        let x535 = c4 * x532 - s4 * x534;
+        let x536 = s4 * x532 + c4 * x534;
+        let x537 = c4 * x530 + s4 * x522 + qd[4] * col0_dw4_y;
+        let x538 = s4 * x530 - c4 * x522 + qd[4] * col0_dw4_x;
+        let x539 = c5 * x535 + s5 * x533;
+        let x540 = c5 * x533 - s5 * x535;
+        let x541 = c5 * x537 + s5 * x531 + qd[5] * col0_dw5_y;
+        let x542 = c5 * x531 - s5 * x537 - qd[5] * col0_dw5_x;
+        let x543 = x10 * x539 + (x11 * x542 + x3 * x538)
+            - (x123 * col0_dw5_y + w5_y * x189 - (x122 * col0_dw4_y + w5_z * x188));
+        let x544 = w5_z * x187 - x119 * col0_dw4_y + (x123 * col0_dw5_x + w5_x * x189)
+            + (x10 * x540 + (x2 * x538 - x11 * x541));
+        let x545 = x12 * x541 + (x7 * x542 - x8 * x538)
+            + (x134 * col0_dw5_y + w5_y * x192 - (w5_z * x191 - x133 * col0_dw4_y))
+            - (x3 * x536 + x11 * x540);
+        let x546 = x11 * x539 - x2 * x536
+            + (x7 * x541 + (x13 * x542 + x9 * x538)
+                + (w5_z * x190 - x130 * col0_dw4_y - (x134 * col0_dw5_x + w5_x * x192)));
+        let x547 = x2 * x540 + x3 * x539
+            + (x9 * x542 + x14 * x538 - x8 * x541
+                + (x133 * col0_dw5_x + w5_x * x191 - (x130 * col0_dw5_y + w5_y * x190)));
+        let x548 = 1.4705f64 * x535 + (-0.0142356164f64 * x538 - 0.048129465f64 * x531)
+            - (x91 * x183 - x100 * col0_dw4_y + (x99 * col0_dw3_y + w4_z * x182))
+            + (c5 * x543 - s5 * x544);
+        let x549 = x96 * col0_dw3_y + w4_z * x181 - (x100 * col0_dw4_x + w4_x * x183)
+            + (-0.00019689995f64 * x531 - 0.0142356164f64 * x537 - 1.4705f64 * x536)
+            - (x122 * col0_dw5_x - w5_x * x188 - (x119 * col0_dw5_y + w5_y * x187)
+                + (x10 * x536 - (x3 * x541 + x2 * x542)));
+        let x550 = x99 * col0_dw4_x + w4_x * x182 + (x91 * x181 - x96 * col0_dw4_y)
+            + (1.4705f64 * x533 + (0.048129465f64 * x537 - 0.00019689995f64 * x538))
+            + (s5 * x543 + c5 * x544);
+        let x551 = 0.048129465f64 * x533 + 0.0142356164f64 * x536
+            + (0.00487908954469512f64 * x537
+                + (0.00000154480903596f64 * x531 - 0.0000004813353634999997f64 * x538)
+                - (x91 * x186 - x109 * col0_dw4_y + (x108 * col0_dw3_y + w4_z * x185)))
+            + (c5 * x545 - s5 * x546);
+        let x552 = 0.0142356164f64 * x535 + 0.00019689995f64 * x533
+            + (0.0000004813353634999997f64 * x537
+                + (-0.0014577385201484249f64 * x538 - 0.00010848172477200002f64 * x531)
+                + (x106 * col0_dw3_y + w4_z * x184 - (x109 * col0_dw4_x + w4_x * x186)))
+            - x547;
+        let x553 = 0.00019689995f64 * x536 - 0.048129465f64 * x535
+            + (0.00000154480903596f64 * x537
+                + (0.00010848172477200002f64 * x538 + 0.004675303754353304f64 * x531)
+                + (x108 * col0_dw4_x + w4_x * x185 + (x91 * x184 - x106 * col0_dw4_y)))
+            + (s5 * x545 + c5 * x546);
+        let x554 = c4 * x548 - s4 * x549;
+        let x555 = x78 * col0_dw3_y + w3_y * col0_fi3_z
+            - (w3_z * x177 - x77 * col0_dw2_y)
+            + (5.3774f64 * x528
+                + (-2.564159416f64 * x531 - 0.03398247929999999f64 * x522)) + x554;
+        let x556 = w3_z * x176 - x74 * col0_dw2_y - (w3_x * col0_fi3_z - x78 * x175)
+            + (5.3774f64 * x529 + (2.564159416f64 * x530 - 0.0001898168426f64 * x522))
+            + x550;
+        let x557 = w3_x * x177 - x77 * x175 - (x74 * col0_dw3_y + w3_y * x176)
+            + (-0.03398247929999999f64 * x530 - 0.0001898168426f64 * x531
+                - 5.3774f64 * x526) - (s4 * x548 + c4 * x549);
+        let x558 = 0.0001898168426f64 * x529 + 0.03398247929999999f64 * x528
+            + (0.00009588066322538399f64 * x530
+                + (-0.019056105429412f64 * x531 - 0.012282758978281077f64 * x522)
+                + (w3_x * x179 - x84 * x175 - (x82 * col0_dw3_y + w3_y * x178)))
+            - (s4 * x551 + c4 * x552);
+        let x559 = 0.62f64 * x550
+            + (0.03398247929999999f64 * x526 + 2.564159416f64 * x529
+                + (1.266352528203376f64 * x530
+                    + (-0.0000020577524631893f64 * x531
+                        - 0.00009588066322538399f64 * x522)
+                    + (x85 * col0_dw3_y + w3_y * x180
+                        - (w3_z * x179 - x84 * col0_dw2_y))) + (c4 * x551 - s4 * x552));
+        let x560 = 0.0001898168426f64 * x526 - 2.564159416f64 * x528
+            + (1.2620257826257846f64 * x531 + 0.019056105429412f64 * x522
+                - 0.0000020577524631893f64 * x530
+                + (w3_z * x178 - x82 * col0_dw2_y - (w3_x * x180 - x85 * x175))) + x553
+            - 0.62f64 * x554;
+        let x561 = s3 * x555 + c3 * x556;
+        let x562 = 0.855965016f64 * x521 - 2.2006711259999996f64 * x522
+            - 26.503199999999996f64 * x304
+            - (x49 * x171 - 0.386858376f64 * (x39 * x171)
+                + (x46 * col0_dw2_y - 0.386858376f64 * x524)) + x561;
+        let x563 = 0.386858376f64 * x520 - 1.0271580191999998f64 * x304
+            + (0.758239991474112f64 * x521 - 0.09906021015925599f64 * x522
+                + (x58 * col0_dw2_y + w2_y * col0_ni2_z - w2_z * x174))
+            + (c3 * x559 - s3 * x560);
+        let x564 = 2.6408053511999996f64 * x304 - 0.386858376f64 * x519
+            + (0.37166328297978196f64 * x522 - 0.09906021015925599f64 * x521
+                + (w2_z * x173 + (x58 * x171 + x39 * col0_ni2_z))) - x558
+            - 0.12f64 * x561;
+        let x565 = 2.2006711259999996f64 * x520 - 0.855965016f64 * x519
+            + (0.007860955443015991f64 * x521 - 0.0006359167797440023f64 * x522
+                - (x57 * x171 + x39 * x174 + (x55 * col0_dw2_y + w2_y * x173)))
+            + (s3 * x559 + c3 * x560) - 0.12f64 * x557;
+        let x566 = 0.386858376f64 * w2_y;
+        let x567 = x217 + 0.855965016f64 * w2_y;
+        let x568 = x47 + x49;
+        let x569 = x45 + x46;
+        let x570 = 2.2006711259999996f64 * x39 - 0.855965016f64 * w2_y;
+        let x571 = x219 + 0.758239991474112f64 * w2_y
+            + (0.9461208518258619f64 * w2_y - (x56 + x57));
+        let x572 = x53 + x221 + (x54 + x55 + 0.9461208518258619f64 * x39);
+        let x573 = -1.2f64 * x212 - 0.24f64 * w2_z;
+        let x574 = x224 + (x224 - 1.2f64 * x17);
+        let x575 = c3 * x573 + s3 * x574;
+        let x576 = c3 * x574 - s3 * x573;
+        let x577 = c3 * qd[3] + c3 * w2_y;
+        let x578 = s3 * qd[3] + s3 * w2_y;
+        let x579 = x227 + 2.564159416f64 * x578;
+        let x580 = x229 + 2.564159416f64 * x577;
+        let x581 = 0.0001898168426f64 * x578 - 0.03398247929999999f64 * x577;
+        let x582 = s3 * w3_z;
+        let x583 = c3 * x78 + w3_y * x193 - 2.564159416f64 * x582;
+        let x584 = c3 * w3_z;
+        let x585 = -2.564159416f64 * x584 - (s3 * x78 + w3_x * x193);
+        let x586 = s3 * w3_x;
+        let x587 = c3 * w3_y;
+        let x588 = s3 * x77 + 2.564159416f64 * x586 - (c3 * x74 - 2.564159416f64 * x587);
+        let x589 = 1.266352528203376f64 * x577 + (x232 + 0.0000020577524631893f64 * x578)
+            + (c3 * x85 + w3_y * x196 - w3_z * x195);
+        let x590 = x234 - 1.2620257826257846f64 * x578 - 0.0000020577524631893f64 * x577
+            + (w3_z * x194 - (s3 * x85 + w3_x * x196));
+        let x591 = 0.00009588066322538399f64 * x577
+            + (x236 + 0.019056105429412f64 * x578)
+            + (s3 * x84 + w3_x * x195 - (c3 * x82 + w3_y * x194));
+        let x592 = -0.62f64 * x582;
+        let x593 = -0.62f64 * x584;
+        let x594 = 1.24f64 * x586 + 1.24f64 * x587;
+        let x595 = 0.62f64 * x578;
+        let x596 = 0.62f64 * x577;
+        let x597 = x592 + (x575 + x595);
+        let x598 = x593 + (x576 + x596);
+        let x599 = x594 - 1.2f64 * x211;
+        let x600 = c4 * x597 - s4 * x599;
+        let x601 = s4 * x597 + c4 * x599;
+        let x602 = x238 + c4 * x577 - qd[4] * col1_dw5_z;
+        let x603 = s4 * x577 - x239 + qd[4] * col1_dw4_x;
+        let x604 = 0.048129465f64 * x578 - 0.0142356164f64 * x603;
+        let x605 = 0.00019689995f64 * x578 - 0.0142356164f64 * x602;
+        let x606 = 0.048129465f64 * x602 - 0.00019689995f64 * x603;
+        let x607 = x100 * col1_dw5_z + x91 * x199 + (c3 * x99 + w4_z * x198);
+        let x608 = c3 * x96 + w4_z * x197 - (x100 * col1_dw4_x + w4_x * x199);
+        let x609 = x99 * col1_dw4_x + w4_x * x198 + (x96 * col1_dw5_z + x91 * x197);
+        let x610 = 0.00487908954469512f64 * x602
+            + (-0.0000004813353634999997f64 * x603 - 0.00000154480903596f64 * x578)
+            - (x109 * col1_dw5_z + x91 * x202 + (c3 * x108 + w4_z * x201));
+        let x611 = 0.0000004813353634999997f64 * x602
+            + (0.00010848172477200002f64 * x578 - 0.0014577385201484249f64 * x603)
+            + (c3 * x106 + w4_z * x200 - (x109 * col1_dw4_x + w4_x * x202));
+        let x612 = 0.00000154480903596f64 * x602
+            + (0.00010848172477200002f64 * x603 - 0.004675303754353304f64 * x578)
+            + (x108 * col1_dw4_x + w4_x * x201 + (x106 * col1_dw5_z + x91 * x200));
+        let x613 = c5 * x600 + s5 * x598;
+        let x614 = c5 * x598 - s5 * x600;
+        let x615 = c5 * x602 - s5 * x578 + qd[5] * col1_dw5_y;
+        let x616 = s5 * x602 + c5 * x578 + qd[5] * col1_dw5_x;
+        let x617 = x3 * x603 - x11 * x616;
+        let x618 = x2 * x603 - x11 * x615;
+        let x619 = x3 * x615 - x2 * x616;
+        let x620 = x123 * col1_dw5_y + w5_y * x205 + (x122 * col1_dw5_z + w5_z * x204);
+        let x621 = x119 * col1_dw5_z + w5_z * x203 + (x123 * col1_dw5_x + w5_x * x205);
+        let x622 = x122 * col1_dw5_x + w5_x * x204 - (x119 * col1_dw5_y + w5_y * x203);
+        let x623 = x10 * x613 + x617 - x620;
+        let x624 = x621 + (x10 * x614 + x618);
+        let x625 = x12 * x615 - (x7 * x616 + x8 * x603)
+            + (x134 * col1_dw5_y + w5_y * x208 - (x133 * col1_dw5_z + w5_z * x207));
+        let x626 = x7 * x615 + (x9 * x603 - x13 * x616)
+            + (x130 * col1_dw5_z + w5_z * x206 - (x134 * col1_dw5_x + w5_x * x208));
+        let x627 = x14 * x603 - x9 * x616 - x8 * x615
+            + (x133 * col1_dw5_x + w5_x * x207 - (x130 * col1_dw5_y + w5_y * x206));
+        let x628 = x625 - (x3 * x601 + x11 * x614);
+        let x629 = x11 * x613 - x2 * x601 + x626;
+        let x630 = x2 * x614 + x3 * x613 + x627;
+        let x631 = 1.4705f64 * x600 + x604 - x607 + (c5 * x623 - s5 * x624);
+        let x632 = x608 + (x605 - 1.4705f64 * x601) - (x622 + (x10 * x601 - x619));
+        let x633 = x609 + (1.4705f64 * x598 + x606) + (s5 * x623 + c5 * x624);
+        let x634 = 0.048129465f64 * x598 + 0.0142356164f64 * x601 + x610
+            + (c5 * x628 - s5 * x629);
+        let x635 = 0.0142356164f64 * x600 + 0.00019689995f64 * x598 + x611 - x630;
+        let x636 = 0.00019689995f64 * x601 - 0.048129465f64 * x600 + x612
+            + (s5 * x628 + c5 * x629);
+        let x637 = c4 * x631 - s4 * x632;
+        let x638 = x583 + (5.3774f64 * x575 + x579) + x637;
+        let x639 = x585 + (5.3774f64 * x576 + x580) + x633;
+        let x640 = x588 + (x581 - 6.4528799999999995f64 * x211)
+            - (s4 * x631 + c4 * x632);
+        let x641 = 0.0001898168426f64 * x576 + 0.03398247929999999f64 * x575 + x591
+            - (s4 * x634 + c4 * x635);
+        let x642 = 0.62f64 * x633
+            + (0.04077897515999999f64 * x211 + 2.564159416f64 * x576 + x589
+                + (c4 * x634 - s4 * x635));
+        let x643 = 0.00022778021112f64 * x211 - 2.564159416f64 * x575 + x590 + x636
+            - 0.62f64 * x637;
+        let x644 = s3 * x638 + c3 * x639;
+        let x645 = x567 - 26.503199999999996f64 * x17 - x570 + x644;
+        let x646 = 0.4642300512f64 * x211 - 1.0271580191999998f64 * x17 + x571
+            + (c3 * x642 - s3 * x643);
+        let x647 = 0.4642300512f64 * x212 + 2.6408053511999996f64 * x17 + x572 - x641
+            - 0.12f64 * x644;
+        let x648 = 2.6408053511999996f64 * x211 + 1.0271580191999998f64 * x212
+            + (s3 * x642 + c3 * x643) - 0.12f64 * x640;
+        let x649 = -0.24f64 * x69 - 0.24f64 * x68;
+        let x650 = 0.24f64 * x67 - 0.24f64 * x66;
+        let x651 = x592 + (x595 + x649);
+        let x652 = x593 + (x596 + x650);
+        let x653 = c4 * x651 - s4 * x594;
+        let x654 = s4 * x651 + c4 * x594;
+        let x655 = c5 * x653 + s5 * x652;
+        let x656 = c5 * x652 - s5 * x653;
+        let x657 = x617 + x10 * x655 - x620;
+        let x658 = x621 + (x618 + x10 * x656);
+        let x659 = x625 - (x3 * x654 + x11 * x656);
+        let x660 = x626 + (x11 * x655 - x2 * x654);
+        let x661 = x627 + (x2 * x656 + x3 * x655);
+        let x662 = x604 + 1.4705f64 * x653 - x607 + (c5 * x657 - s5 * x658);
+        let x663 = x608 + (x605 - 1.4705f64 * x654) - (x622 + (x10 * x654 - x619));
+        let x664 = x609 + (x606 + 1.4705f64 * x652) + (s5 * x657 + c5 * x658);
+        let x665 = x610 + (0.048129465f64 * x652 + 0.0142356164f64 * x654)
+            + (c5 * x659 - s5 * x660);
+        let x666 = x611 + (0.0142356164f64 * x653 + 0.00019689995f64 * x652) - x661;
+        let x667 = x612 + (0.00019689995f64 * x654 - 0.048129465f64 * x653)
+            + (s5 * x659 + c5 * x660);
+        let x668 = c4 * x662 - s4 * x663;
+        let x669 = x583 + (x579 + 5.3774f64 * x649) + x668;
+        let x670 = x585 + (x580 + 5.3774f64 * x650) + x664;
+        let x671 = x581 + x588 - (s4 * x662 + c4 * x663);
+        let x672 = x591 + (0.0001898168426f64 * x650 + 0.03398247929999999f64 * x649)
+            - (s4 * x665 + c4 * x666);
+        let x673 = 0.62f64 * x664
+            + (x589 + 2.564159416f64 * x650 + (c4 * x665 - s4 * x666));
+        let x674 = x590 - 2.564159416f64 * x649 + x667 - 0.62f64 * x668;
+        let x675 = s3 * x669 + c3 * x670;
+        let x676 = x567 - x570 + x675;
+        let x677 = x571 + (c3 * x673 - s3 * x674);
+        let x678 = x572 - x672 - 0.12f64 * x675;
+        let x679 = s3 * x673 + c3 * x674 - 0.12f64 * x671;
+        let x680 = x264 - c4 * qd[4];
+        let x681 = x265 - s4 * qd[4];
+        let x682 = c5 * x680 - s5 * w3_x + qd[5] * col3_dw5_y;
+        let x683 = qd[5] * x209 - (s5 * x680 + c5 * w3_x);
+        let x684 = x2 * col3_dw5_y - x3 * x209;
+        let x685 = x11 * x683 + x3 * x681
+            - (x123 * col3_dw5_y + w5_y * x684 + (c4 * x122 + w5_z * col3_fi5_y));
+        let x686 = x2 * x681 - x11 * x682
+            + (c4 * x119 + w5_z * col3_fi5_x + (w5_x * x684 - x123 * x209));
+        let x687 = x12 * x682 + (x7 * x683 - x8 * x681)
+            + (x134 * col3_dw5_y + w5_y * col3_ni5_z - (c4 * x133 + w5_z * col3_ni5_y));
+        let x688 = x7 * x682 + (x13 * x683 + x9 * x681)
+            + (c4 * x130 + w5_z * col3_ni5_x - (w5_x * col3_ni5_z - x134 * x209));
+        let x689 = x9 * x683 + x14 * x681 - x8 * x682
+            + (w5_x * col3_ni5_y - x133 * x209
+                - (x130 * col3_dw5_y + w5_y * col3_ni5_x));
+        let x690 = 0.048129465f64 * w3_x - 0.0142356164f64 * x681
+            - (c4 * x100 + x91 * col3_fi4_z + 0.0142356164f64 * (s4 * w4_z))
+            + (c5 * x685 - s5 * x686);
+        let x691 = 0.00019689995f64 * w3_x - 0.0142356164f64 * x680
+            + (-0.0142356164f64 * (c4 * w4_z) - (w4_x * col3_fi4_z - s4 * x100))
+            - (w5_x * col3_fi5_y - x122 * x209 - (x119 * col3_dw5_y + w5_y * col3_fi5_x)
+                - (x3 * x682 + x2 * x683));
+        let x692 = 0.048129465f64 * x680 - 0.00019689995f64 * x681
+            + (0.0142356164f64 * (s4 * w4_x) - s4 * x99
+                + (c4 * x96 - 0.0142356164f64 * (c4 * x91))) + (s5 * x685 + c5 * x686);
+        let x693 = 0.00487908954469512f64 * x680
+            + (-0.0000004813353634999997f64 * x681 - 0.00000154480903596f64 * w3_x)
+            - (c4 * x109 + x91 * col3_ni4_z + w4_z * col3_ni4_y)
+            + (c5 * x687 - s5 * x688);
+        let x694 = 0.0000004813353634999997f64 * x680
+            + (0.00010848172477200002f64 * w3_x - 0.0014577385201484249f64 * x681)
+            + (w4_z * col3_ni4_x - (w4_x * col3_ni4_z - s4 * x109)) - x689;
+        let x695 = 0.00000154480903596f64 * x680
+            + (0.00010848172477200002f64 * x681 - 0.004675303754353304f64 * w3_x)
+            + (w4_x * col3_ni4_y - s4 * x108 + (c4 * x106 + x91 * col3_ni4_x))
+            + (s5 * x687 + c5 * x688);
+        let x696 = c4 * x690 - s4 * x691;
+        let x697 = x76 - (x75 + x77) + x696;
+        let x698 = 2.564159416f64 * w3_y + (x73 + x74) + x692;
+        let x699 = 2f64 * (x257 + 0.0001898168426f64 * w3_x) - (s4 * x690 + c4 * x691);
+        let x700 = x262 + 0.019056105429412f64 * w3_x
+            + (-0.019056105429412f64 * w3_x - 0.00009588066322538399f64 * w3_y)
+            - (s4 * x693 + c4 * x694);
+        let x701 = 0.62f64 * x692
+            + (x259 + 0.0000020577524631893f64 * w3_x
+                + (0.012282758978281077f64 * w3_y - (x83 + x84))
+                + (c4 * x693 - s4 * x694));
+        let x702 = x80 - 1.2620257826257846f64 * w3_x
+            + (x81 + x82 - 0.012282758978281077f64 * w3_x) + x695 - 0.62f64 * x696;
+        let x703 = s3 * x697 + c3 * x698;
+        let x704 = c3 * x701 - s3 * x702;
+        let x705 = -x700 - 0.12f64 * x703;
+        let x706 = s3 * x701 + c3 * x702 - 0.12f64 * x699;
+        let x707 = c5 * qd[5] - x284;
+        let x708 = x285 - s5 * qd[5];
+        let x709 = x286 + x11 * x708 - (c5 * x123 + w5_y * hr5_x - w5_z * x210);
+        let x710 = x288 - x11 * x707 + (w5_z * col4_fi5_x + (s5 * x123 + w5_x * hr5_x));
+        let x711 = x12 * x707 + (x7 * x708 - x291)
+            + (c5 * x134 + w5_y * col4_ni5_z - w5_z * col4_ni5_y);
+        let x712 = x7 * x707 + (x293 + x13 * x708)
+            + (w5_z * col4_ni5_x - (s5 * x134 + w5_x * col4_ni5_z));
+        let x713 = x295 + x9 * x708 - x8 * x707
+            + (s5 * x133 + w5_x * col4_ni5_y - (c5 * x130 + w5_y * col4_ni5_x));
+        let x714 = x98 - (x97 + x99) + (c5 * x709 - s5 * x710);
+        let x715 = 0.0142356164f64 * x91 + (x95 + x96)
+            - (s5 * x122 - w5_x * x210 - (c5 * x119 + w5_y * col4_fi5_x)
+                - (x3 * x707 + x2 * x708));
+        let x716 = 2f64 * x280 + (s5 * x709 + c5 * x710);
+        let x717 = x281 - (0.004675303754353304f64 * x91 + (x107 + x108))
+            + (c5 * x711 - s5 * x712);
+        let x718 = x282 + (x105 + x106 - 0.004675303754353304f64 * w4_x) - x713;
+        let x719 = x283
+            + (0.00000154480903596f64 * x91 - 0.00010848172477200002f64 * w4_x)
+            + (s5 * x711 + c5 * x712);
+        let x720 = c4 * x714 - s4 * x715;
+        let x721 = s4 * x714 + c4 * x715;
+        let x722 = s4 * x717 + c4 * x718;
+        let x723 = c4 * x717 - s4 * x718 + 0.62f64 * x716;
+        let x724 = x719 - 0.62f64 * x720;
+        let x725 = s3 * x720 + c3 * x716;
+        let x726 = c3 * x723 - s3 * x724;
+        let x727 = x722 - 0.12f64 * x725;
+        let x728 = s3 * x723 + c3 * x724 + 0.12f64 * x721;
+        let x729 = x121 + (x120 + x122);
+        let x730 = x118 + x119 - x117;
+        let x731 = x298 - x297 - x299;
+        let x732 = x300 + (x14 * w5_y - (x132 + x133));
+        let x733 = x301 + (x130 - x129 - x14 * w5_x);
+        let x734 = c5 * x729 + s5 * x730;
+        let x735 = c5 * x730 - s5 * x729;
+        let x736 = c5 * x732 - s5 * x733;
+        let x737 = s5 * x732 + c5 * x733;
+        let x738 = s4 * x731 - c4 * x734;
+        let x739 = s4 * x734 + c4 * x731;
+        let x740 = s4 * x736;
+        let x741 = c4 * x736 + 0.62f64 * x735;
+        let x742 = x737 - 0.62f64 * x738;
+        let x743 = s3 * x738 + c3 * x735;
+        let x744 = c3 * x741 - s3 * x742;
+        let x745 = x740 - 0.12f64 * x743;
+        let x746 = s3 * x741 + c3 * x742 - 0.12f64 * x739;
+        (
+            [
+                0.18f64
+                    * (x18 * x23 - x17 * x24
+                        + (3.33072f64 * qdd[0]
+                            + (-0.0300282912f64 * x22 - 5.942744640000001f64 * dw1_y))
+                        + f2_z)
+                    + (0.6635813307326017f64 * qdd[0] - (s1 * n1_x + c1 * n1_y)),
+                0.6f64 * (s2 * f2_x + c2 * f2_y)
+                    + (5.942744640000001f64 * acc1_y - 0.0300282912f64 * acc1_x
+                        + (0.0056419187461760004f64 * dw1_y
+                            + 2.7301005984933595f64 * qdd[1]
+                            - 0.6194816715071999f64 * x22 + (x18 * x27 - x17 * x29))
+                        + n2_z),
+                n2_z,
+                n3_z,
+                n4_z,
+                ni5_z,
+            ],
+            [
+                [
+                    0f64,
+                    0.18f64
+                        * (-0.0300282912f64 * x309 - 5.942744640000001f64 * x22
+                            + (x310 - x17 * x23 - (x18 * x24 + x310)) + x392)
+                        - (c1 * n1_x
+                            + s1
+                                * (2.49766992f64 * x308
+                                    + (-0.5340742157125593f64 * x309
+                                        - 0.012443686001792001f64 * x22
+                                        - (x18 * x215 - x32 + qd[1] * x214))
+                                    + (c2 * x393 - s2 * x394))
+                            + (c1
+                                * (0.012443686001792001f64 * x309
+                                    + 3.2075573543840004f64 * x22
+                                    + (qd[1] * x213 + (x31 + x17 * x215))
+                                    - 2.49766992f64 * acc1_y + (s2 * x393 + c2 * x394)
+                                    - 0.6f64 * x392) - s1 * n1_y)),
+                    0.18f64 * x434
+                        - (s1 * (c2 * x435 - x167 - (x168 + s2 * x436))
+                            + c1
+                                * (x165 + s2 * x435 + (c2 * x436 - x166) - 0.6f64 * x434)),
+                    0.18f64 * x469
+                        - (s1 * (c2 * x470 - s2 * x471)
+                            + c1 * (s2 * x470 + c2 * x471 - 0.6f64 * x469)),
+                    0.18f64 * x493
+                        - (s1 * (c2 * x494 - s2 * x495)
+                            + c1 * (s2 * x494 + c2 * x495 - 0.6f64 * x493)),
+                    0.18f64 * x512
+                        - (s1 * (c2 * x513 - s2 * x514)
+                            + c1 * (s2 * x513 + c2 * x514 - 0.6f64 * x512)),
+                ],
+                [
+                    0f64,
+                    0.6f64
+                        * (s2
+                            * (x320 + (22.086f64 * x314 - 0.386858376f64 * x318)
+                                + (c3 * x385 - s3 * x386))
+                            + c2
+                                * (x321 + (22.086f64 * x315 + 0.386858376f64 * x317)
+                                    - x387))
+                        + (5.942744640000001f64 * x308 - 0.0300282912f64 * acc1_y
+                            + (0.0056419187461760004f64 * x22
+                                - 0.6194816715071999f64 * x309
+                                + (x18 * x213 - x17 * x27 - (x18 * x29 + x17 * x214)))
+                            + x395),
+                    x437
+                        + 0.6f64
+                            * (c2 * f2_x
+                                + s2
+                                    * (x320 + (x44 - 0.386858376f64 * x396)
+                                        + (c3 * x427 - s3 * x428))
+                                + (c2
+                                    * (x321 + (0.386858376f64 * dw2_y - 22.086f64 * acc2_x)
+                                        - x429) - s2 * f2_y)),
+                    x472
+                        + 0.6f64
+                            * (s2 * (c3 * x463 - x158 - (x159 + s3 * x464)) - c2 * x465),
+                    x496 + 0.6f64 * (s2 * (c3 * x488 - s3 * x484) + c2 * x489),
+                    x515 + 0.6f64 * (s2 * (c3 * x507 - s3 * x504) + c2 * x508),
+                ],
+                [0f64, x395, x437, x472, x496, x515],
+                [0f64, x388, x430, x466, -x490, -x509],
+                [0f64, x383, x425, x461, x487, x506],
+                [0f64, x377, x419, x455, x481, x502],
+            ],
+            [
+                [
+                    0.18f64
+                        * (-0.0300282912f64 * x303 - 5.942744640000001f64 * x304
+                            + (c1 * x23 + 2.49766992f64 * x516
+                                - (s1 * x24 - 2.49766992f64 * (s1 * x17))) + x562)
+                        - (s1
+                            * (0.8991611711999999f64 * x17
+                                + (-0.5340742157125593f64 * x303
+                                    - 0.012443686001792001f64 * x304
+                                    - (c1 * x30 + x18 * col0_ni1_z + qd[1] * x170))
+                                + (c2 * x563 - s2 * x564))
+                            + c1
+                                * (0.8991611711999999f64 * x18
+                                    + (0.012443686001792001f64 * x303
+                                        + 3.2075573543840004f64 * x304
+                                        + (qd[1] * x169 + (s1 * x30 + x17 * col0_ni1_z)))
+                                    + (s2 * x563 + c2 * x564) - 0.6f64 * x562)),
+                    0.18f64
+                        * (2f64 * (-0.0300282912f64 * x18 - 5.942744640000001f64 * x17)
+                            + x645)
+                        - (s1
+                            * (x213 - (2.7301005984933595f64 * x18 + (x28 + x29))
+                                + (c2 * x646 - s2 * x647))
+                            + c1
+                                * (x214 + (x26 + x27 + 2.7301005984933595f64 * x17)
+                                    + (s2 * x646 + c2 * x647) - 0.6f64 * x645)),
+                    0.18f64 * x676
+                        - (s1 * (c2 * x677 - s2 * x678)
+                            + c1 * (s2 * x677 + c2 * x678 - 0.6f64 * x676)),
+                    0.18f64 * x703
+                        - (s1 * (c2 * x704 - s2 * x705)
+                            + c1 * (s2 * x704 + c2 * x705 - 0.6f64 * x703)),
+                    0.18f64 * x725
+                        - (s1 * (c2 * x726 - s2 * x727)
+                            + c1 * (s2 * x726 + c2 * x727 - 0.6f64 * x725)),
+                    0.18f64 * x743
+                        - (s1 * (c2 * x744 - s2 * x745)
+                            + c1 * (s2 * x744 + c2 * x745 - 0.6f64 * x743)),
+                ],
+                [
+                    0.6f64
+                        * (s2
+                            * (x50 * col0_dw2_y + w2_y * x172 + 0.386858376f64 * x523
+                                + (22.086f64 * x519 - 0.386858376f64 * x522)
+                                + (c3 * x555 - s3 * x556))
+                            + c2
+                                * (x50 * x171 + x39 * x172
+                                    - 0.386858376f64 * (w2_z * col0_dw2_y)
+                                    + (22.086f64 * x520 + 0.386858376f64 * x521) - x557))
+                        + (2.1393880704000003f64 * x17 + 0.010810184832f64 * x18
+                            + (0.0056419187461760004f64 * x304
+                                - 0.6194816715071999f64 * x303
+                                + (c1 * x27 + x18 * x169 - (s1 * x29 + x17 * x170)))
+                            + x565),
+                    0.6f64
+                        * (s2
+                            * (x48 - 26.503199999999996f64 * x212 - x568
+                                + (c3 * x638 - s3 * x639))
+                            + c2 * (x569 + (26.503199999999996f64 * x211 + x566) - x640))
+                        + (x215
+                            + (0.6194816715071999f64 * x18
+                                - 0.0056419187461760004f64 * x17) + x648),
+                    x679
+                        + 0.6f64
+                            * (s2 * (x48 - x568 + (c3 * x669 - s3 * x670))
+                                + c2 * (x566 + x569 - x671)),
+                    x706 + 0.6f64 * (s2 * (c3 * x697 - s3 * x698) - c2 * x699),
+                    x728 + 0.6f64 * (s2 * (c3 * x720 - s3 * x716) + c2 * x721),
+                    x746 + 0.6f64 * (s2 * (c3 * x738 - s3 * x735) - c2 * x739),
+                ],
+                [x565, x648, x679, x706, x728, x746],
+                [x558, x641, x672, x700, -x722, -x740],
+                [x553, x636, x667, x695, x719, x737],
+                [x547, x630, x661, x689, x713, 0f64],
+            ],
+        )
+    }
     /// PMSM update of drive `joint` (paper Eqs. 10-12) with its constants folded:
     /// `di_d/dt`, `di_q/dt` (A/s) and `tau_e` (N m) for currents `state` (A), phase
     /// voltages `u_d`, `u_q` (V) and mechanical rotor speed `w_m` (rad/s). `None` for a
@@ -4072,6 +5452,74 @@ impl ::robot_core::RobotDynamics for Kr5Arc {
             *dst = *src;
         }
         ::core::result::Result::Ok(())
+    }
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &::robot_core::Payload,
+        tau: &mut [f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+    ) -> ::core::result::Result<(), ::robot_core::DerivativesError> {
+        let checked = |
+            tau: &mut [f64],
+            dtau_dq: &mut [f64],
+            dtau_dqd: &mut [f64],
+        | -> ::core::result::Result<(), ::robot_core::DimensionError> {
+            let q: &[f64; 6] = match <&[f64; 6]>::try_from(q) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "q",
+                        expected: 6,
+                        got: q.len(),
+                    });
+                }
+            };
+            let qd: &[f64; 6] = match <&[f64; 6]>::try_from(qd) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "qd",
+                        expected: 6,
+                        got: qd.len(),
+                    });
+                }
+            };
+            let qdd: &[f64; 6] = match <&[f64; 6]>::try_from(qdd) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "qdd",
+                        expected: 6,
+                        got: qdd.len(),
+                    });
+                }
+            };
+            ::robot_core::check_len("tau", tau.len(), 6)?;
+            ::robot_core::check_len("dtau_dq", dtau_dq.len(), 36)?;
+            ::robot_core::check_len("dtau_dqd", dtau_dqd.len(), 36)?;
+            let (t, dq, dqd) = Kr5Arc::inverse_dynamics_derivatives(
+                self,
+                q,
+                qd,
+                qdd,
+                payload,
+            );
+            for (dst, src) in tau.iter_mut().zip(t.iter()) {
+                *dst = *src;
+            }
+            for (dst, src) in dtau_dq.iter_mut().zip(dq.iter().flatten()) {
+                *dst = *src;
+            }
+            for (dst, src) in dtau_dqd.iter_mut().zip(dqd.iter().flatten()) {
+                *dst = *src;
+            }
+            ::core::result::Result::Ok(())
+        };
+        checked(tau, dtau_dq, dtau_dqd).map_err(::robot_core::DerivativesError::from)
     }
     fn pmsm_derivatives(
         &self,

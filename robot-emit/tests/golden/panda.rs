@@ -3929,6 +3929,2146 @@ impl Panda {
             ],
         )
     }
+    /// [`Self::inverse_dynamics`] and its exact partial derivatives
+    /// `(tau, d tau / d q, d tau / d qd)`, entry `[i][j]` of a matrix the derivative
+    /// of `tau_i` with respect to `q_j` or `qd_j` (`d tau / d qdd` is
+    /// [`Self::mass_matrix`]), from one set of temporaries.
+    #[inline]
+    pub fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64; 7],
+        qd: &[f64; 7],
+        qdd: &[f64; 7],
+        payload: &::robot_core::Payload,
+    ) -> ([f64; 7], [[f64; 7]; 7], [[f64; 7]; 7]) {
+        let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
+        let (s2, c2) = ::robot_core::__private::sin_cos(q[2]);
+        let (s3, c3) = ::robot_core::__private::sin_cos(q[3]);
+        let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
+        let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
+        let (s6, c6) = ::robot_core::__private::sin_cos(q[6]);
+        let x1 = payload.com[0] * payload.com[0];
+        let x2 = payload.com[1] * payload.com[1];
+        let x3 = payload.com[2] * payload.com[2];
+        let x4 = 0.735522f64 + payload.mass;
+        let x5 = 0.007735484874f64 + payload.mass * payload.com[0];
+        let x6 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
+        let x7 = 0.045305948634f64 + payload.mass * payload.com[2];
+        let x8 = 0.015320008390949585f64
+            + (payload.inertia.xx + payload.mass * (x2 + x3));
+        let x9 = 0.012899064612428356f64
+            + (payload.inertia.yy + payload.mass * (x1 + x3));
+        let x10 = 0.004909651967360946f64
+            + (payload.inertia.zz + payload.mass * (x1 + x2));
+        let x11 = payload.inertia.xy - payload.mass * (payload.com[0] * payload.com[1])
+            - 0.000395108718315752f64;
+        let x12 = payload.inertia.xz - payload.mass * (payload.com[0] * payload.com[2])
+            - 0.001672482661783778f64;
+        let x13 = payload.inertia.yz - payload.mass * (payload.com[1] * payload.com[2])
+            - 0.000548359106408232f64;
+        /// joint 1 (joint2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let acc1_y = -9.81f64 * c1;
+        let x14 = s1 * qd[0];
+        let x15 = c1 * qd[0];
+        let x16 = c1 * qdd[0];
+        let x17 = qd[1] * x15;
+        let x18 = qd[1] * x14;
+        let x19 = s1 * qdd[0] + x17;
+        let dw1_y = x18 - x16;
+        let x20 = 0.00398335888393552f64 * x15;
+        let x21 = 0.01026110182100817f64 * qd[1];
+        let x22 = x20 + x21 - 0.00850351162402155f64 * x14;
+        let x23 = 0.0007689361029464f64 * qd[1];
+        let x24 = 0.00398335888393552f64 * x14 + (x23 - 0.028124284712194955f64 * x15);
+        let x25 = 0.026534991901690206f64 * qd[1] - 0.0007689361029464f64 * x15
+            - 0.01026110182100817f64 * x14;
+        let x26 = x15 * x25;
+        let x27 = x14 * x25;
+        let x28 = -0.0221804724897f64 * s1;
+        let x29 = x14 * x15;
+        let x30 = x14 * x14;
+        let x31 = 0.316f64 * qdd[1] - 9.81f64 * s1 - 0.316f64 * x29;
+        let x32 = acc1_y + (0.316f64 * (qd[1] * qd[1]) + 0.316f64 * x30);
+        let x33 = 0.316f64 * x17 + 0.316f64 * x19;
+        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let acc2_x = c2 * x31 + s2 * x33;
+        let acc2_y = c2 * x33 - s2 * x31;
+        let x34 = c2 * x14;
+        let x35 = s2 * qd[1];
+        let w2_x = x35 - x34;
+        let w2_y = s2 * x14 + c2 * qd[1];
+        let x36 = c2 * x19;
+        let x37 = s2 * qdd[1];
+        let x38 = s2 * x19 + c2 * qdd[1];
+        let w2_z = qd[2] + x15;
+        let x39 = qd[2] * w2_y;
+        let dw2_x = x37 - x36 + x39;
+        let dw2_y = x38 - qd[2] * w2_x;
+        let dw2_z = qdd[2] - dw1_y;
+        let x40 = 3.228604f64 * acc2_y;
+        let x41 = -0.126729164208f64 * w2_z;
+        let x42 = x41 - 0.214708623208f64 * w2_y;
+        let x43 = 0.088844724872f64 * w2_z;
+        let x44 = 0.214708623208f64 * w2_x;
+        let x45 = x43 + x44;
+        let x46 = 0.126729164208f64 * w2_x - 0.088844724872f64 * w2_y;
+        let x47 = w2_y * x46;
+        let x48 = -0.008248333140675744f64 * w2_y;
+        let x49 = -0.005487648106562256f64 * w2_z;
+        let x50 = 0.05649492601407083f64 * w2_x + (x48 + x49);
+        let x51 = -0.004377257121839584f64 * w2_z;
+        let x52 = 0.05287838199960611f64 * w2_y + x51 - 0.008248333140675744f64 * w2_x;
+        let x53 = 0.01824920229252011f64 * w2_z - 0.004377257121839584f64 * w2_y
+            - 0.005487648106562256f64 * w2_x;
+        let x54 = w2_y * x53;
+        let x55 = -0.214708623208f64 * acc2_x;
+        let x56 = w2_y * w2_y;
+        let x57 = acc2_x + (-0.0825f64 * x56 - 0.0825f64 * (w2_z * w2_z));
+        let x58 = 0.0825f64 * (w2_x * w2_y) + (acc2_y + 0.0825f64 * dw2_z);
+        let x59 = 0.0825f64 * (w2_x * w2_z) + (-x32 - 0.0825f64 * dw2_y);
+        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let acc3_x = c3 * x57 + s3 * x59;
+        let acc3_y = c3 * x59 - s3 * x57;
+        let x60 = c3 * w2_x;
+        let x61 = s3 * w2_z;
+        let x62 = s3 * w2_x;
+        let x63 = c3 * w2_z;
+        let w3_x = x60 + x61;
+        let w3_y = x63 - x62;
+        let w3_z = qd[3] - w2_y;
+        let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
+        let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
+        let dw3_z = qdd[3] - dw2_y;
+        let x64 = 3.587895f64 * acc3_y;
+        let x65 = -0.09850206933f64 * dw3_x;
+        let x66 = -0.374644408005f64 * w3_z;
+        let x67 = 0.09850206933f64 * w3_y + x66;
+        let x68 = -0.19076837715f64 * w3_z;
+        let x69 = -0.09850206933f64 * w3_x;
+        let x70 = x68 + x69;
+        let x71 = 0.374644408005f64 * w3_x + 0.19076837715f64 * w3_y;
+        let x72 = w3_y * x71;
+        let x73 = w3_x * x71;
+        let x74 = 0.02771584317362585f64 * dw3_y;
+        let x75 = 0.02771584317362585f64 * w3_y;
+        let x76 = 0.0039053550262761003f64 * w3_z;
+        let x77 = 0.06767727025085991f64 * w3_x + (x75 + x76);
+        let x78 = -0.0016444875773692705f64 * w3_z;
+        let x79 = 0.02771584317362585f64 * w3_x + (0.03239943042445132f64 * w3_y + x78);
+        let x80 = 0.0039053550262761003f64 * w3_x
+            + (0.0775861490525396f64 * w3_z - 0.0016444875773692705f64 * w3_y);
+        let x81 = w3_y * x80;
+        let x82 = w3_x * x80;
+        let x83 = 0.09850206933f64 * acc3_x;
+        let x84 = 0.384f64 * w3_x + 0.0825f64 * w3_y;
+        let x85 = w3_y * x84;
+        let x86 = w3_z * w3_z;
+        let x87 = w3_x * x84;
+        let x88 = w3_x * w3_z;
+        let x89 = w3_y * w3_z;
+        let x90 = x85 + 0.0825f64 * x86 + (acc3_x - 0.384f64 * dw3_z);
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let acc4_z = -0.384f64 * x86 - x87 + (acc3_y - 0.0825f64 * dw3_z);
+        let x91 = 0.384f64 * x89 - 0.0825f64 * x88
+            + (0.384f64 * dw3_x + 0.0825f64 * dw3_y - x58);
+        let acc4_x = c4 * x90 - s4 * x91;
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let acc5_z = s4 * x90 + c4 * x91;
+        let x92 = s4 * w3_z;
+        let x93 = c4 * w3_z;
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let w4_x = c4 * w3_x - x92;
+        let x94 = s4 * w3_x + x93;
+        let w4_z = qd[4] + w3_y;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x94;
+        let x95 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_z = qdd[4] + dw3_y;
+        let x96 = -1.225946f64 * acc5_z;
+        let x97 = 0.047121686402f64 * dw4_x;
+        let x98 = -0.05034347249f64 * w4_z;
+        let x99 = 0.047121686402f64 * x94 + x98;
+        let x100 = -0.014653732538f64 * w4_z;
+        let x101 = 0.047121686402f64 * w4_x;
+        let x102 = x100 + x101;
+        let x103 = 0.05034347249f64 * w4_x - 0.014653732538f64 * x94;
+        let x104 = x94 * x103;
+        let x105 = w4_x * x103;
+        let x106 = 0.0015152444733270301f64 * x95;
+        let x107 = 0.0015152444733270301f64 * x94;
+        let x108 = -0.004600245517563105f64 * w4_z;
+        let x109 = 0.03942757095803552f64 * w4_x + (x107 + x108);
+        let x110 = 0.0021640520520981297f64 * w4_z;
+        let x111 = x110 - 0.03146037232526039f64 * x94 - 0.0015152444733270301f64 * w4_x;
+        let x112 = 0.010869510762828563f64 * w4_z - 0.0021640520520981297f64 * x94
+            - 0.004600245517563105f64 * w4_x;
+        let x113 = x94 * x112;
+        let x114 = w4_x * x112;
+        let x115 = -0.047121686402f64 * acc4_x;
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let acc5_x = c5 * acc4_x + s5 * acc4_z;
+        let acc5_y = c5 * acc4_z - s5 * acc4_x;
+        let w5_x = c5 * w4_x + s5 * w4_z;
+        let w5_y = c5 * w4_z - s5 * w4_x;
+        let w5_z = qd[5] + x94;
+        let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
+        let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
+        let dw5_z = qdd[5] + x95;
+        let x116 = 1.666555f64 * acc5_y;
+        let x117 = 0.017527158935000002f64 * dw5_x;
+        let x118 = 0.023526756935f64 * w5_z;
+        let x119 = x118 - 0.017527158935000002f64 * w5_y;
+        let x120 = 0.10024161669500001f64 * w5_z;
+        let x121 = 0.017527158935000002f64 * w5_x;
+        let x122 = x120 + x121;
+        let x123 = -0.023526756935f64 * w5_x - 0.10024161669500001f64 * w5_y;
+        let x124 = w5_y * x123;
+        let x125 = w5_x * x123;
+        let x126 = 0.001524110902883315f64 * dw5_y;
+        let x127 = 0.001524110902883315f64 * w5_y;
+        let x128 = -0.00010375891721868492f64 * w5_z;
+        let x129 = 0.00248046035817079f64 * w5_x + (x127 + x128);
+        let x130 = 0.000093569097314605f64 * w5_z;
+        let x131 = 0.001524110902883315f64 * w5_x
+            + (0.010567766133106952f64 * w5_y + x130);
+        let x132 = 0.000093569097314605f64 * w5_y + 0.01179456023023895f64 * w5_z
+            - 0.00010375891721868492f64 * w5_x;
+        let x133 = w5_y * x132;
+        let x134 = w5_x * x132;
+        let x135 = -0.017527158935000002f64 * acc5_x;
+        let x136 = w5_y * w5_y;
+        let x137 = w5_x * w5_y;
+        let x138 = w5_x * w5_z;
+        let x139 = acc5_x + (-0.088f64 * x136 - 0.088f64 * (w5_z * w5_z));
+        let x140 = 0.088f64 * x137 + (acc5_y + 0.088f64 * dw5_z);
+        let x141 = 0.088f64 * x138 + (acc5_z - 0.088f64 * dw5_y);
+        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let acc6_x = c6 * x139 + s6 * x141;
+        let acc6_y = c6 * x141 - s6 * x139;
+        let x142 = c6 * w5_x;
+        let x143 = s6 * w5_z;
+        let x144 = s6 * w5_x;
+        let x145 = c6 * w5_z;
+        let w6_x = x142 + x143;
+        let w6_y = x145 - x144;
+        let w6_z = qd[6] - w5_y;
+        let dw6_x = c6 * dw5_x + s6 * dw5_z + qd[6] * w6_y;
+        let dw6_y = c6 * dw5_z - s6 * dw5_x - qd[6] * w6_x;
+        let dw6_z = qdd[6] - dw5_y;
+        let x146 = x4 * acc6_x;
+        let x147 = x4 * acc6_y;
+        let x148 = x7 * dw6_y;
+        let x149 = x7 * dw6_x;
+        let x150 = x7 * w6_y;
+        let x151 = x6 * w6_z;
+        let x152 = x150 - x151;
+        let x153 = x5 * w6_z;
+        let x154 = x7 * w6_x;
+        let x155 = x153 - x154;
+        let x156 = x6 * w6_x - x5 * w6_y;
+        let x157 = w6_y * x156;
+        let x158 = w6_x * x156;
+        let fi6_x = x157 - w6_z * x155 + (x146 + (x148 - x6 * dw6_z));
+        let fi6_y = w6_z * x152 - x158 + (x147 + (x5 * dw6_z - x149));
+        let fi6_z = w6_x * x155 - w6_y * x152 + (x6 * dw6_x - x5 * dw6_y - x4 * x140);
+        let x159 = x11 * dw6_y;
+        let x160 = x11 * dw6_x;
+        let x161 = x11 * w6_y;
+        let x162 = x12 * w6_z;
+        let x163 = x8 * w6_x + (x161 + x162);
+        let x164 = x11 * w6_x;
+        let x165 = x13 * w6_z;
+        let x166 = x164 + (x9 * w6_y + x165);
+        let x167 = x12 * w6_x + (x13 * w6_y + x10 * w6_z);
+        let x168 = w6_y * x167;
+        let x169 = w6_x * x167;
+        let x170 = x7 * acc6_y;
+        let x171 = x7 * acc6_x;
+        let ni6_x = x8 * dw6_x + (x159 + x12 * dw6_z) + (x168 - w6_z * x166)
+            - (x6 * x140 + x170);
+        let ni6_y = x171 + x5 * x140
+            + (x160 + (x9 * dw6_y + x13 * dw6_z) + (w6_z * x163 - x169));
+        let ni6_z = x5 * acc6_y - x6 * acc6_x
+            + (x12 * dw6_x + (x13 * dw6_y + x10 * dw6_z) + (w6_x * x166 - w6_y * x163));
+        let x172 = c6 * fi6_x;
+        let x173 = s6 * fi6_y;
+        let x174 = s6 * fi6_x;
+        let x175 = c6 * fi6_y;
+        let x176 = x174 + x175;
+        let x177 = c6 * ni6_x;
+        let x178 = s6 * ni6_y;
+        let x179 = s6 * ni6_x;
+        let x180 = c6 * ni6_y;
+        /// joint 5 (joint6), inward: force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
+        let f5_x = x124 - w5_z * x122
+            + (1.666555f64 * acc5_x
+                + (0.023526756935f64 * dw5_z - 0.017527158935000002f64 * dw5_y))
+            + (x172 - x173);
+        let f5_y = w5_z * x119 - x125 + (x116 + (0.10024161669500001f64 * dw5_z + x117))
+            - fi6_z;
+        let n5_x = 0.017527158935000002f64 * acc5_y - 0.023526756935f64 * acc5_z
+            + (0.00248046035817079f64 * dw5_x
+                + (x126 - 0.00010375891721868492f64 * dw5_z) + (x133 - w5_z * x131))
+            + (x177 - x178);
+        let n5_y = x135 - 0.10024161669500001f64 * acc5_z
+            + (0.001524110902883315f64 * dw5_x
+                + (0.010567766133106952f64 * dw5_y + 0.000093569097314605f64 * dw5_z)
+                + (w5_z * x129 - x134)) - ni6_z - 0.088f64 * x176;
+        let n5_z = 0.10024161669500001f64 * acc5_y + 0.023526756935f64 * acc5_x
+            + (0.000093569097314605f64 * dw5_y + 0.01179456023023895f64 * dw5_z
+                - 0.00010375891721868492f64 * dw5_x + (w5_x * x131 - w5_y * x129))
+            + (x179 + x180) - 0.088f64 * fi6_z;
+        let x181 = c5 * f5_x;
+        let x182 = s5 * f5_y;
+        let x183 = s5 * f5_x;
+        let x184 = c5 * f5_y;
+        let x185 = c5 * n5_x;
+        let x186 = s5 * n5_y;
+        let x187 = s5 * n5_x;
+        let x188 = c5 * n5_y;
+        /// joint 4 (joint5), inward: force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        let f4_x = 1.225946f64 * acc4_x
+            + (0.047121686402f64 * x95 - 0.05034347249f64 * dw4_z) - (x104 + w4_z * x102)
+            + (x181 - x182);
+        let f4_y = w4_z * x99 - x105 + (x96 + (x97 - 0.014653732538f64 * dw4_z))
+            - (w5_x * x122 - w5_y * x119
+                + (1.666555f64 * acc5_z
+                    + (-0.023526756935f64 * dw5_x - 0.10024161669500001f64 * dw5_y))
+                + x176);
+        let f4_z = w4_x * x102 + x94 * x99
+            + (1.225946f64 * acc4_z
+                + (0.05034347249f64 * dw4_x - 0.014653732538f64 * x95)) + (x183 + x184);
+        let n4_x = 0.05034347249f64 * acc4_z - 0.047121686402f64 * acc5_z
+            + (0.03942757095803552f64 * dw4_x + (x106 - 0.004600245517563105f64 * dw4_z)
+                - (x113 + w4_z * x111)) + (x185 - x186);
+        let n4_y = x115 + 0.014653732538f64 * acc4_z
+            + (0.0021640520520981297f64 * dw4_z - 0.03146037232526039f64 * x95
+                - 0.0015152444733270301f64 * dw4_x + (w4_z * x109 - x114)) - n5_z;
+        let n4_z = 0.014653732538f64 * acc5_z - 0.05034347249f64 * acc4_x
+            + (0.010869510762828563f64 * dw4_z - 0.0021640520520981297f64 * x95
+                - 0.004600245517563105f64 * dw4_x + (w4_x * x111 + x94 * x109))
+            + (x187 + x188);
+        let x189 = c4 * f4_x;
+        let x190 = s4 * f4_y;
+        let x191 = s4 * f4_x;
+        let x192 = c4 * f4_y;
+        let x193 = x189 - x190;
+        let x194 = x191 + x192;
+        let x195 = c4 * n4_x;
+        let x196 = s4 * n4_y;
+        let x197 = s4 * n4_x;
+        let x198 = c4 * n4_y;
+        /// joint 3 (joint4), inward: force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
+        let f3_x = x72 - w3_z * x70
+            + (3.587895f64 * acc3_x
+                + (0.09850206933f64 * dw3_y - 0.374644408005f64 * dw3_z)) + x193;
+        let f3_y = w3_z * x67 - x73 + (x64 + (x65 - 0.19076837715f64 * dw3_z)) + f4_z;
+        let f3_z = w3_x * x70 - w3_y * x67
+            + (0.374644408005f64 * dw3_x + 0.19076837715f64 * dw3_y - 3.587895f64 * x58)
+            - x194;
+        let n3_x = -0.374644408005f64 * x58 - 0.09850206933f64 * acc3_y
+            + (0.06767727025085991f64 * dw3_x + (x74 + 0.0039053550262761003f64 * dw3_z)
+                + (x81 - w3_z * x79)) + (x195 - x196) - 0.384f64 * x194;
+        let n3_y = x83 - 0.19076837715f64 * x58
+            + (0.02771584317362585f64 * dw3_x
+                + (0.03239943042445132f64 * dw3_y - 0.0016444875773692705f64 * dw3_z)
+                + (w3_z * x77 - x82)) + n4_z - 0.0825f64 * x194;
+        let n3_z = -0.0825f64 * f4_z - 0.384f64 * x193
+            + (-0.19076837715f64 * acc3_y - 0.374644408005f64 * acc3_x
+                + (0.0039053550262761003f64 * dw3_x
+                    + (0.0775861490525396f64 * dw3_z - 0.0016444875773692705f64 * dw3_y)
+                    + (w3_x * x79 - w3_y * x77)) - (x197 + x198));
+        let x199 = c3 * f3_x;
+        let x200 = s3 * f3_y;
+        let x201 = s3 * f3_x;
+        let x202 = c3 * f3_y;
+        let x203 = c3 * n3_x;
+        let x204 = s3 * n3_y;
+        let x205 = s3 * n3_x;
+        let x206 = c3 * n3_y;
+        /// joint 2 (joint3), inward: force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
+        let f2_x = x47 - w2_z * x45
+            + (3.228604f64 * acc2_x
+                + (-0.214708623208f64 * dw2_y - 0.126729164208f64 * dw2_z))
+            + (x199 - x200);
+        let f2_y = w2_z * x42 - w2_x * x46
+            + (x40 + (0.088844724872f64 * dw2_z + 0.214708623208f64 * dw2_x)) - f3_z;
+        let n2_x = 0.214708623208f64 * acc2_y - 0.126729164208f64 * x32
+            + (0.05649492601407083f64 * dw2_x
+                + (-0.008248333140675744f64 * dw2_y - 0.005487648106562256f64 * dw2_z)
+                + (x54 - w2_z * x52)) + (x203 - x204);
+        let n2_y = x55 + 0.088844724872f64 * x32
+            + (0.05287838199960611f64 * dw2_y - 0.004377257121839584f64 * dw2_z
+                - 0.008248333140675744f64 * dw2_x + (w2_z * x50 - w2_x * x53)) - n3_z
+            - 0.0825f64 * (x201 + x202);
+        let n2_z = 0.088844724872f64 * acc2_y - 0.126729164208f64 * acc2_x
+            + (0.01824920229252011f64 * dw2_z - 0.004377257121839584f64 * dw2_y
+                - 0.005487648106562256f64 * dw2_x + (w2_x * x52 - w2_y * x50))
+            + (x205 + x206) - 0.0825f64 * f3_z;
+        let x207 = c2 * f2_x;
+        let x208 = s2 * f2_y;
+        let x209 = s2 * f2_x;
+        let x210 = c2 * f2_y;
+        let x211 = c2 * n2_x;
+        let x212 = s2 * n2_y;
+        let x213 = s2 * n2_x;
+        let x214 = c2 * n2_y;
+        /// joint 1 (joint2), inward: force f1 and moment n1 on link 1 from link 0 (frame 1 axes; tau_1 = n1_z)
+        let n1_y = x28
+            + (0.00398335888393552f64 * x19
+                + (0.028124284712194955f64 * dw1_y + 0.0007689361029464f64 * qdd[1])
+                + (qd[1] * x22 + x27)) - n2_z;
+        let n1_x = 0.0221804724897f64 * c1
+            + (0.01026110182100817f64 * qdd[1] - 0.00398335888393552f64 * dw1_y
+                - 0.00850351162402155f64 * x19 - (x26 + qd[1] * x24)) + (x211 - x212)
+            - 0.316f64 * (x209 + x210);
+        let x215 = s1 * c2;
+        let x216 = s1 * s2;
+        /// joint 1 (joint2), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let col0_ni1_x = 0.00398335888393552f64 * c1 - 0.00850351162402155f64 * s1;
+        let col0_ni1_y = 0.00398335888393552f64 * s1 - 0.028124284712194955f64 * c1;
+        let col0_ni1_z = -0.01026110182100817f64 * s1 - 0.0007689361029464f64 * c1;
+        /// joint 2 (joint3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let col0_fi2_z = -0.126729164208f64 * x215 - 0.088844724872f64 * x216;
+        let x217 = -0.008248333140675744f64 * x216 - 0.005487648106562256f64 * c1
+            - 0.05649492601407083f64 * x215;
+        let x218 = 0.008248333140675744f64 * x215
+            + (0.05287838199960611f64 * x216 - 0.004377257121839584f64 * c1);
+        let x219 = 0.005487648106562256f64 * x215
+            + (0.01824920229252011f64 * c1 - 0.004377257121839584f64 * x216);
+        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let col0_dw3_x = c1 * s3 - c3 * x215;
+        let col0_dw3_y = s3 * x215 + c1 * c3;
+        let x220 = 0.09850206933f64 * col0_dw3_y + 0.374644408005f64 * x216;
+        let x221 = 0.19076837715f64 * x216 - 0.09850206933f64 * col0_dw3_x;
+        let x222 = 0.374644408005f64 * col0_dw3_x + 0.19076837715f64 * col0_dw3_y;
+        let x223 = 0.06767727025085991f64 * col0_dw3_x
+            + (0.02771584317362585f64 * col0_dw3_y - 0.0039053550262761003f64 * x216);
+        let x224 = 0.02771584317362585f64 * col0_dw3_x
+            + (0.03239943042445132f64 * col0_dw3_y + 0.0016444875773692705f64 * x216);
+        let x225 = 0.0039053550262761003f64 * col0_dw3_x
+            + (-0.0016444875773692705f64 * col0_dw3_y - 0.0775861490525396f64 * x216);
+        let x226 = 0.384f64 * col0_dw3_x + 0.0825f64 * col0_dw3_y;
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col0_dw4_x = s4 * x216 + c4 * col0_dw3_x;
+        let x227 = 0.047121686402f64 * col0_dw4_x - 0.014653732538f64 * col0_dw3_y;
+        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
+        let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
+        let x228 = -0.023526756935f64 * col0_dw5_x - 0.10024161669500001f64 * col0_dw5_y;
+        /// joint 2 (joint3), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let col1_fi2_z = 0.126729164208f64 * s2 - 0.088844724872f64 * c2;
+        let x229 = 0.05649492601407083f64 * s2 - 0.008248333140675744f64 * c2;
+        let x230 = 0.05287838199960611f64 * c2 - 0.008248333140675744f64 * s2;
+        let x231 = -0.005487648106562256f64 * s2 - 0.004377257121839584f64 * c2;
+        /// joint 3 (joint4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let col1_dw3_x = s2 * c3;
+        let x232 = s2 * s3;
+        let x233 = 0.374644408005f64 * c2 - 0.09850206933f64 * x232;
+        let x234 = 0.19076837715f64 * c2 - 0.09850206933f64 * col1_dw3_x;
+        let x235 = 0.374644408005f64 * col1_dw3_x - 0.19076837715f64 * x232;
+        let x236 = 0.06767727025085991f64 * col1_dw3_x
+            + (-0.02771584317362585f64 * x232 - 0.0039053550262761003f64 * c2);
+        let x237 = 0.02771584317362585f64 * col1_dw3_x
+            + (0.0016444875773692705f64 * c2 - 0.03239943042445132f64 * x232);
+        let x238 = 0.0039053550262761003f64 * col1_dw3_x
+            + (0.0016444875773692705f64 * x232 - 0.0775861490525396f64 * c2);
+        let x239 = 0.384f64 * col1_dw3_x - 0.0825f64 * x232;
+        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col1_dw4_x = c4 * col1_dw3_x + c2 * s4;
+        let x240 = 0.014653732538f64 * x232 + 0.047121686402f64 * col1_dw4_x;
+        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col1_dw5_x = c5 * col1_dw4_x - s5 * x232;
+        /// joint 6 (joint7), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let col1_dw6_z = s5 * col1_dw4_x + c5 * x232;
+        let x241 = 0.10024161669500001f64 * col1_dw6_z - 0.023526756935f64 * col1_dw5_x;
+        let x242 = 0.374644408005f64 * s3 + 0.19076837715f64 * c3;
+        let x243 = 0.06767727025085991f64 * s3 + 0.02771584317362585f64 * c3;
+        let x244 = 0.02771584317362585f64 * s3 + 0.03239943042445132f64 * c3;
+        /// joint 3 (joint4), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let col2_ni3_z = 0.0039053550262761003f64 * s3 - 0.0016444875773692705f64 * c3;
+        let x245 = 0.384f64 * s3 + 0.0825f64 * c3;
+        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col2_dw4_x = s3 * c4;
+        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col2_dw5_z = s3 * s4;
+        let x246 = 0.047121686402f64 * col2_dw5_z - 0.05034347249f64 * c3;
+        let x247 = 0.047121686402f64 * col2_dw4_x - 0.014653732538f64 * c3;
+        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col2_fi4_z = 0.05034347249f64 * col2_dw4_x - 0.014653732538f64 * col2_dw5_z;
+        let x248 = 0.03942757095803552f64 * col2_dw4_x
+            + (0.0015152444733270301f64 * col2_dw5_z - 0.004600245517563105f64 * c3);
+        let x249 = 0.0021640520520981297f64 * c3 - 0.03146037232526039f64 * col2_dw5_z
+            - 0.0015152444733270301f64 * col2_dw4_x;
+        let x250 = 0.010869510762828563f64 * c3 - 0.0021640520520981297f64 * col2_dw5_z
+            - 0.004600245517563105f64 * col2_dw4_x;
+        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col2_dw5_x = c5 * col2_dw4_x + c3 * s5;
+        let col2_dw5_y = c3 * c5 - s5 * col2_dw4_x;
+        let x251 = 0.023526756935f64 * col2_dw5_z - 0.017527158935000002f64 * col2_dw5_y;
+        let x252 = 0.10024161669500001f64 * col2_dw5_z
+            + 0.017527158935000002f64 * col2_dw5_x;
+        let x253 = -0.023526756935f64 * col2_dw5_x - 0.10024161669500001f64 * col2_dw5_y;
+        let x254 = 0.00248046035817079f64 * col2_dw5_x
+            + (0.001524110902883315f64 * col2_dw5_y
+                - 0.00010375891721868492f64 * col2_dw5_z);
+        let x255 = 0.001524110902883315f64 * col2_dw5_x
+            + (0.010567766133106952f64 * col2_dw5_y
+                + 0.000093569097314605f64 * col2_dw5_z);
+        let x256 = 0.000093569097314605f64 * col2_dw5_y
+            + 0.01179456023023895f64 * col2_dw5_z
+            - 0.00010375891721868492f64 * col2_dw5_x;
+        /// joint 6 (joint7), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let col2_dw6_x = c6 * col2_dw5_x + s6 * col2_dw5_z;
+        let col2_dw6_y = c6 * col2_dw5_z - s6 * col2_dw5_x;
+        let x257 = x7 * col2_dw6_y + x6 * col2_dw5_y;
+        let x258 = x5 * col2_dw5_y + x7 * col2_dw6_x;
+        let x259 = x6 * col2_dw6_x - x5 * col2_dw6_y;
+        let x260 = x8 * col2_dw6_x + (x11 * col2_dw6_y - x12 * col2_dw5_y);
+        let x261 = x11 * col2_dw6_x + (x9 * col2_dw6_y - x13 * col2_dw5_y);
+        let x262 = x12 * col2_dw6_x + (x13 * col2_dw6_y - x10 * col2_dw5_y);
+        let x263 = -0.05034347249f64 * s4 - 0.014653732538f64 * c4;
+        let x264 = 0.0015152444733270301f64 * c4 - 0.03942757095803552f64 * s4;
+        let x265 = 0.0015152444733270301f64 * s4 - 0.03146037232526039f64 * c4;
+        let x266 = 0.004600245517563105f64 * s4 - 0.0021640520520981297f64 * c4;
+        let x267 = s4 * c5;
+        /// joint 5 (joint6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col3_dw5_y = s4 * s5;
+        let x268 = 0.023526756935f64 * c4 - 0.017527158935000002f64 * col3_dw5_y;
+        let x269 = 0.10024161669500001f64 * c4 - 0.017527158935000002f64 * x267;
+        let x270 = 0.023526756935f64 * x267 - 0.10024161669500001f64 * col3_dw5_y;
+        let x271 = 0.001524110902883315f64 * col3_dw5_y - 0.00010375891721868492f64 * c4
+            - 0.00248046035817079f64 * x267;
+        let x272 = 0.010567766133106952f64 * col3_dw5_y + 0.000093569097314605f64 * c4
+            - 0.001524110902883315f64 * x267;
+        let x273 = 0.00010375891721868492f64 * x267
+            + (0.000093569097314605f64 * col3_dw5_y + 0.01179456023023895f64 * c4);
+        /// joint 6 (joint7), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let col3_dw6_x = c4 * s6 - c6 * x267;
+        let col3_dw6_y = s6 * x267 + c4 * c6;
+        let x274 = x7 * col3_dw6_y + x6 * col3_dw5_y;
+        let x275 = x5 * col3_dw5_y + x7 * col3_dw6_x;
+        let x276 = x6 * col3_dw6_x - x5 * col3_dw6_y;
+        let x277 = x8 * col3_dw6_x + (x11 * col3_dw6_y - x12 * col3_dw5_y);
+        let x278 = x11 * col3_dw6_x + (x9 * col3_dw6_y - x13 * col3_dw5_y);
+        let x279 = x12 * col3_dw6_x + (x13 * col3_dw6_y - x10 * col3_dw5_y);
+        /// joint 5 (joint6), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col4_fi5_z = -0.023526756935f64 * s5 - 0.10024161669500001f64 * c5;
+        let col4_ni5_x = 0.00248046035817079f64 * s5 + 0.001524110902883315f64 * c5;
+        let col4_ni5_y = 0.001524110902883315f64 * s5 + 0.010567766133106952f64 * c5;
+        let col4_ni5_z = 0.000093569097314605f64 * c5 - 0.00010375891721868492f64 * s5;
+        /// joint 6 (joint7), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let col4_dw6_x = s5 * c6;
+        let x280 = s5 * s6;
+        let x281 = c5 * x6 - x7 * x280;
+        let x282 = c5 * x5 + x7 * col4_dw6_x;
+        let col4_fi6_z = x6 * col4_dw6_x + x5 * x280;
+        let x283 = x8 * col4_dw6_x - (x11 * x280 + c5 * x12);
+        let x284 = x11 * col4_dw6_x - (x9 * x280 + c5 * x13);
+        let x285 = x12 * col4_dw6_x - (x13 * x280 + c5 * x10);
+        /// joint 6 (joint7), outward, column 5 of B (qdd = e_5, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let col5_fi6_x = c6 * x7;
+        let x286 = s6 * x7;
+        let x287 = s6 * x6 - c6 * x5;
+        let x288 = s6 * x8 + c6 * x11;
+        let x289 = s6 * x11 + c6 * x9;
+        let col5_ni6_z = s6 * x12 + c6 * x13;
+        let x290 = s3 * w2_y;
+        let x291 = c3 * w2_y;
+        let x292 = -0.00850351162402155f64 * x15 - 0.00398335888393552f64 * x14;
+        let x293 = x20 + 0.028124284712194955f64 * x14;
+        let x294 = 0.0007689361029464f64 * x14 - 0.01026110182100817f64 * x15;
+        let x295 = c2 * x15;
+        let x296 = s2 * x15;
+        let x297 = 0.126729164208f64 * x14;
+        let x298 = -0.088844724872f64 * x14;
+        let x299 = 0.005487648106562256f64 * x14;
+        let x300 = x299 - 0.008248333140675744f64 * x296 - 0.05649492601407083f64 * x295;
+        let x301 = 0.004377257121839584f64 * x14;
+        let x302 = 0.008248333140675744f64 * x295
+            + (0.05287838199960611f64 * x296 + x301);
+        let x303 = -0.01824920229252011f64 * x14;
+        let x304 = 0.005487648106562256f64 * x295
+            + (x303 - 0.004377257121839584f64 * x296);
+        let x305 = s3 * x14;
+        let x306 = c3 * x14;
+        let x307 = c3 * x295 + x305;
+        let x308 = s3 * x295 - x306;
+        let x309 = 0.09850206933f64 * x308 + 0.374644408005f64 * x296;
+        let x310 = 0.19076837715f64 * x296 + 0.09850206933f64 * x307;
+        let x311 = 0.19076837715f64 * x308 - 0.374644408005f64 * x307;
+        let x312 = 0.02771584317362585f64 * x308 - 0.0039053550262761003f64 * x296
+            - 0.06767727025085991f64 * x307;
+        let x313 = 0.03239943042445132f64 * x308 + 0.0016444875773692705f64 * x296
+            - 0.02771584317362585f64 * x307;
+        let x314 = -0.0016444875773692705f64 * x308 - 0.0775861490525396f64 * x296
+            - 0.0039053550262761003f64 * x307;
+        let x315 = 0.0825f64 * x308 - 0.384f64 * x307;
+        let x316 = s4 * x296 - c4 * x307;
+        let x317 = s4 * x307 + c4 * x296;
+        let x318 = -0.047121686402f64 * x317 - 0.05034347249f64 * x308;
+        let x319 = 0.047121686402f64 * x316 - 0.014653732538f64 * x308;
+        let x320 = 0.05034347249f64 * x316 + 0.014653732538f64 * x317;
+        let x321 = 0.03942757095803552f64 * x316
+            + (-0.0015152444733270301f64 * x317 - 0.004600245517563105f64 * x308);
+        let x322 = 0.03146037232526039f64 * x317 + 0.0021640520520981297f64 * x308
+            - 0.0015152444733270301f64 * x316;
+        let x323 = 0.0021640520520981297f64 * x317 + 0.010869510762828563f64 * x308
+            - 0.004600245517563105f64 * x316;
+        let x324 = c5 * x316 + s5 * x308;
+        let x325 = c5 * x308 - s5 * x316;
+        let x326 = -0.017527158935000002f64 * x325 - 0.023526756935f64 * x317;
+        let x327 = 0.017527158935000002f64 * x324 - 0.10024161669500001f64 * x317;
+        let x328 = -0.023526756935f64 * x324 - 0.10024161669500001f64 * x325;
+        let x329 = 0.00248046035817079f64 * x324
+            + (0.001524110902883315f64 * x325 + 0.00010375891721868492f64 * x317);
+        let x330 = 0.001524110902883315f64 * x324
+            + (0.010567766133106952f64 * x325 - 0.000093569097314605f64 * x317);
+        let x331 = 0.000093569097314605f64 * x325 - 0.01179456023023895f64 * x317
+            - 0.00010375891721868492f64 * x324;
+        let x332 = c6 * x324 - s6 * x317;
+        let x333 = s6 * x324 + c6 * x317;
+        let x334 = x6 * x325 - x7 * x333;
+        let x335 = x5 * x325 + x7 * x332;
+        let x336 = x6 * x332 + x5 * x333;
+        let x337 = x8 * x332 - (x11 * x333 + x12 * x325);
+        let x338 = x11 * x332 - (x9 * x333 + x13 * x325);
+        let x339 = x12 * x332 - (x13 * x333 + x10 * x325);
+        let x340 = x34 - x35;
+        let x341 = 0.05649492601407083f64 * w2_y;
+        let x342 = x341 - 0.008248333140675744f64 * x340;
+        let x343 = x48 + 0.05287838199960611f64 * x340;
+        let x344 = -0.005487648106562256f64 * w2_y;
+        let x345 = x344 - 0.004377257121839584f64 * x340;
+        let x346 = 0.374644408005f64 * x340 - 0.09850206933f64 * x290;
+        let x347 = 0.19076837715f64 * x340 - 0.09850206933f64 * x291;
+        let x348 = 0.374644408005f64 * x291 - 0.19076837715f64 * x290;
+        let x349 = 0.06767727025085991f64 * x291
+            + (-0.02771584317362585f64 * x290 - 0.0039053550262761003f64 * x340);
+        let x350 = 0.02771584317362585f64 * x291
+            + (0.0016444875773692705f64 * x340 - 0.03239943042445132f64 * x290);
+        let x351 = 0.0039053550262761003f64 * x291
+            + (0.0016444875773692705f64 * x290 - 0.0775861490525396f64 * x340);
+        let x352 = 0.384f64 * x291 - 0.0825f64 * x290;
+        let x353 = c4 * x291 + s4 * x340;
+        let x354 = s4 * x291 - c4 * x340;
+        let x355 = 0.047121686402f64 * x354 + 0.05034347249f64 * x290;
+        let x356 = 0.014653732538f64 * x290 + 0.047121686402f64 * x353;
+        let x357 = 0.05034347249f64 * x353 - 0.014653732538f64 * x354;
+        let x358 = 0.03942757095803552f64 * x353
+            + (0.0015152444733270301f64 * x354 + 0.004600245517563105f64 * x290);
+        let x359 = -0.03146037232526039f64 * x354 - 0.0021640520520981297f64 * x290
+            - 0.0015152444733270301f64 * x353;
+        let x360 = -0.0021640520520981297f64 * x354 - 0.010869510762828563f64 * x290
+            - 0.004600245517563105f64 * x353;
+        let x361 = c5 * x353 - s5 * x290;
+        let x362 = s5 * x353 + c5 * x290;
+        let x363 = 0.017527158935000002f64 * x362 + 0.023526756935f64 * x354;
+        let x364 = 0.10024161669500001f64 * x354 + 0.017527158935000002f64 * x361;
+        let x365 = 0.10024161669500001f64 * x362 - 0.023526756935f64 * x361;
+        let x366 = 0.00248046035817079f64 * x361
+            + (-0.001524110902883315f64 * x362 - 0.00010375891721868492f64 * x354);
+        let x367 = 0.001524110902883315f64 * x361
+            + (0.000093569097314605f64 * x354 - 0.010567766133106952f64 * x362);
+        let x368 = 0.01179456023023895f64 * x354 - 0.000093569097314605f64 * x362
+            - 0.00010375891721868492f64 * x361;
+        let x369 = c6 * x361 + s6 * x354;
+        let x370 = c6 * x354 - s6 * x361;
+        let x371 = x7 * x370 - x6 * x362;
+        let x372 = x5 * x362 - x7 * x369;
+        let x373 = x6 * x369 - x5 * x370;
+        let x374 = x8 * x369 + (x11 * x370 + x12 * x362);
+        let x375 = x11 * x369 + (x9 * x370 + x13 * x362);
+        let x376 = x12 * x369 + (x13 * x370 + x10 * x362);
+        let x377 = 0.374644408005f64 * w3_y - 0.19076837715f64 * w3_x;
+        let x378 = 0.06767727025085991f64 * w3_y - 0.02771584317362585f64 * w3_x;
+        let x379 = x75 - 0.03239943042445132f64 * w3_x;
+        let x380 = 0.0039053550262761003f64 * w3_y + 0.0016444875773692705f64 * w3_x;
+        let x381 = 0.384f64 * w3_y - 0.0825f64 * w3_x;
+        let x382 = c4 * w3_y;
+        let x383 = s4 * w3_y;
+        let x384 = 0.05034347249f64 * w3_x;
+        let x385 = 0.047121686402f64 * x383 + x384;
+        let x386 = 0.014653732538f64 * w3_x;
+        let x387 = x386 + 0.047121686402f64 * x382;
+        let x388 = 0.05034347249f64 * x382 - 0.014653732538f64 * x383;
+        let x389 = 0.004600245517563105f64 * w3_x;
+        let x390 = 0.03942757095803552f64 * x382
+            + (0.0015152444733270301f64 * x383 + x389);
+        let x391 = -0.0021640520520981297f64 * w3_x;
+        let x392 = x391 - 0.03146037232526039f64 * x383
+            - 0.0015152444733270301f64 * x382;
+        let x393 = -0.010869510762828563f64 * w3_x;
+        let x394 = x393 - 0.0021640520520981297f64 * x383
+            - 0.004600245517563105f64 * x382;
+        let x395 = s5 * w3_x;
+        let x396 = c5 * w3_x;
+        let x397 = c5 * x382 - x395;
+        let x398 = s5 * x382 + x396;
+        let x399 = 0.017527158935000002f64 * x398 + 0.023526756935f64 * x383;
+        let x400 = 0.10024161669500001f64 * x383 + 0.017527158935000002f64 * x397;
+        let x401 = 0.10024161669500001f64 * x398 - 0.023526756935f64 * x397;
+        let x402 = 0.00248046035817079f64 * x397
+            + (-0.001524110902883315f64 * x398 - 0.00010375891721868492f64 * x383);
+        let x403 = 0.001524110902883315f64 * x397
+            + (0.000093569097314605f64 * x383 - 0.010567766133106952f64 * x398);
+        let x404 = 0.01179456023023895f64 * x383 - 0.000093569097314605f64 * x398
+            - 0.00010375891721868492f64 * x397;
+        let x405 = c6 * x397 + s6 * x383;
+        let x406 = c6 * x383 - s6 * x397;
+        let x407 = x7 * x406 - x6 * x398;
+        let x408 = x5 * x398 - x7 * x405;
+        let x409 = x6 * x405 - x5 * x406;
+        let x410 = x8 * x405 + (x11 * x406 + x12 * x398);
+        let x411 = x11 * x405 + (x9 * x406 + x13 * x398);
+        let x412 = x12 * x405 + (x13 * x406 + x10 * x398);
+        let x413 = -0.05034347249f64 * x94 - 0.014653732538f64 * w4_x;
+        let x414 = 0.0015152444733270301f64 * w4_x - 0.03942757095803552f64 * x94;
+        let x415 = x107 - 0.03146037232526039f64 * w4_x;
+        let x416 = 0.004600245517563105f64 * x94 - 0.0021640520520981297f64 * w4_x;
+        let x417 = c5 * x94;
+        let x418 = s5 * x94;
+        let x419 = 0.023526756935f64 * w4_x;
+        let x420 = x419 - 0.017527158935000002f64 * x418;
+        let x421 = 0.10024161669500001f64 * w4_x;
+        let x422 = x421 - 0.017527158935000002f64 * x417;
+        let x423 = 0.023526756935f64 * x417 - 0.10024161669500001f64 * x418;
+        let x424 = -0.00010375891721868492f64 * w4_x;
+        let x425 = 0.001524110902883315f64 * x418 + x424 - 0.00248046035817079f64 * x417;
+        let x426 = 0.000093569097314605f64 * w4_x;
+        let x427 = 0.010567766133106952f64 * x418 + x426
+            - 0.001524110902883315f64 * x417;
+        let x428 = 0.01179456023023895f64 * w4_x;
+        let x429 = 0.00010375891721868492f64 * x417
+            + (0.000093569097314605f64 * x418 + x428);
+        let x430 = s6 * w4_x;
+        let x431 = c6 * w4_x;
+        let x432 = x430 - c6 * x417;
+        let x433 = s6 * x417 + x431;
+        let x434 = x7 * x433 + x6 * x418;
+        let x435 = x5 * x418 + x7 * x432;
+        let x436 = x6 * x432 - x5 * x433;
+        let x437 = x8 * x432 + (x11 * x433 - x12 * x418);
+        let x438 = x11 * x432 + (x9 * x433 - x13 * x418);
+        let x439 = x12 * x432 + (x13 * x433 - x10 * x418);
+        let x440 = 0.10024161669500001f64 * w5_x - 0.023526756935f64 * w5_y;
+        let x441 = 0.00248046035817079f64 * w5_y - 0.001524110902883315f64 * w5_x;
+        let x442 = x127 - 0.010567766133106952f64 * w5_x;
+        let x443 = -0.00010375891721868492f64 * w5_y - 0.000093569097314605f64 * w5_x;
+        let x444 = c6 * w5_y;
+        let x445 = s6 * w5_y;
+        let x446 = x6 * w5_x;
+        let x447 = x7 * x445 + x446;
+        let x448 = x5 * w5_x;
+        let x449 = x448 - x7 * x444;
+        let x450 = x6 * x444 + x5 * x445;
+        let x451 = x12 * w5_x;
+        let x452 = x8 * x444 + (x451 - x11 * x445);
+        let x453 = x13 * w5_x;
+        let x454 = x11 * x444 + (x453 - x9 * x445);
+        let x455 = x10 * w5_x;
+        let x456 = x12 * x444 + (x455 - x13 * x445);
+        let x457 = x6 * w6_y + x5 * w6_x;
+        let x458 = x8 * w6_y - x164;
+        let x459 = x161 - x9 * w6_x;
+        let x460 = x12 * w6_y;
+        let x461 = x13 * w6_x;
+        let x462 = x460 - x461;
+        let x463 = c1 * qd[1];
+        let x464 = s1 * qd[1];
+        let x465 = c2 * x463;
+        let x466 = s2 * x463;
+        let x467 = w2_y * w2_z;
+        let x468 = w4_x * x94;
+        let x469 = c5 * acc5_z;
+        let x470 = w5_y * w5_z;
+        let x471 = s5 * acc5_z;
+        let x472 = x16 - x18;
+        let x473 = acc1_y - 0.316f64 * (x15 * x15 - x30);
+        let x474 = 9.81f64 * s1 + 0.632f64 * x29;
+        let x475 = 0.316f64 * x472 - 0.316f64 * x18;
+        let x476 = c2 * x473 + s2 * x475;
+        let x477 = c2 * x475 - s2 * x473;
+        let x478 = qd[2] * x296 - c2 * x472;
+        let x479 = s2 * x472 + qd[2] * x295;
+        let x480 = -0.126729164208f64 * x295 - 0.088844724872f64 * x296;
+        let x481 = x476 + (0.165f64 * (x14 * w2_z) - 0.165f64 * (w2_y * x296));
+        let x482 = 0.0825f64 * (w2_x * x296 - w2_y * x295) + (x477 - 0.0825f64 * x19);
+        let x483 = -x474 - 0.0825f64 * x479 - 0.0825f64 * (w2_z * x295 + x14 * w2_x);
+        let x484 = c3 * x481 + s3 * x483;
+        let x485 = c3 * x483 - s3 * x481;
+        let x486 = c3 * x478 - s3 * x19 + qd[3] * x308;
+        let x487 = qd[3] * x307 - (s3 * x478 + c3 * x19);
+        let x488 = w3_z * x296;
+        let x489 = x84 * x308 + w3_y * x315 - 0.165f64 * x488 + (x484 + 0.384f64 * x479);
+        let x490 = 0.768f64 * x488 - (w3_x * x315 - x84 * x307)
+            + (x485 + 0.0825f64 * x479);
+        let x491 = 0.0825f64 * (w3_z * x307 + w3_x * x296)
+            + 0.384f64 * (w3_z * x308 - w3_y * x296)
+            + (0.384f64 * x486 + 0.0825f64 * x487 - x482);
+        let x492 = c4 * x489 - s4 * x491;
+        let x493 = s4 * x489 + c4 * x491;
+        let x494 = c4 * x486 + s4 * x479 + qd[4] * x317;
+        let x495 = s4 * x486 - c4 * x479 + qd[4] * x316;
+        let x496 = c5 * x492 + s5 * x490;
+        let x497 = c5 * x490 - s5 * x492;
+        let x498 = c5 * x494 + s5 * x487 + qd[5] * x325;
+        let x499 = c5 * x487 - s5 * x494 - qd[5] * x324;
+        let x500 = x496 + (0.176f64 * (w5_z * x317) - 0.176f64 * (w5_y * x325));
+        let x501 = 0.088f64 * (w5_y * x324 + w5_x * x325) + (x497 + 0.088f64 * x495);
+        let x502 = 0.088f64 * (w5_z * x324 - w5_x * x317) + (x493 - 0.088f64 * x499);
+        let x503 = c6 * x500 + s6 * x502;
+        let x504 = c6 * x502 - s6 * x500;
+        let x505 = c6 * x498 + s6 * x495 - qd[6] * x333;
+        let x506 = c6 * x495 - s6 * x498 - qd[6] * x332;
+        let x507 = w6_y * x336 - x156 * x333 + (x155 * x325 + w6_z * x335)
+            + (x4 * x503 + (x7 * x506 + x6 * x499));
+        let x508 = w6_z * x334 - x152 * x325 - (x156 * x332 + w6_x * x336)
+            + (x4 * x504 - (x5 * x499 + x7 * x505));
+        let x509 = x155 * x332 - w6_x * x335 - (w6_y * x334 - x152 * x333)
+            + (x6 * x505 - x5 * x506 - x4 * x501);
+        let x510 = x8 * x505 + (x11 * x506 - x12 * x499)
+            + (w6_y * x339 - x167 * x333 - (w6_z * x338 - x166 * x325))
+            - (x6 * x501 + x7 * x504);
+        let x511 = x7 * x503 + x5 * x501
+            + (x11 * x505 + (x9 * x506 - x13 * x499)
+                + (w6_z * x337 - x163 * x325 - (x167 * x332 + w6_x * x339)));
+        let x512 = x5 * x504 - x6 * x503
+            + (x12 * x505 + (x13 * x506 - x10 * x499)
+                + (x166 * x332 + w6_x * x338 - (w6_y * x337 - x163 * x333)));
+        let x513 = s6 * x507 + c6 * x508;
+        let x514 = x123 * x325 + w5_y * x328 - (w5_z * x327 - x122 * x317)
+            + (1.666555f64 * x496
+                + (0.023526756935f64 * x495 - 0.017527158935000002f64 * x499))
+            + (c6 * x507 - s6 * x508);
+        let x515 = w5_z * x326 - x119 * x317 - (x123 * x324 + w5_x * x328)
+            + (1.666555f64 * x497
+                + (0.10024161669500001f64 * x495 + 0.017527158935000002f64 * x498))
+            - x509;
+        let x516 = 0.017527158935000002f64 * x497 - 0.023526756935f64 * x493
+            + (0.00248046035817079f64 * x498
+                + (0.001524110902883315f64 * x499 - 0.00010375891721868492f64 * x495)
+                + (x132 * x325 + w5_y * x331 - (w5_z * x330 - x131 * x317)))
+            + (c6 * x510 - s6 * x511);
+        let x517 = -0.017527158935000002f64 * x496 - 0.10024161669500001f64 * x493
+            + (0.001524110902883315f64 * x498
+                + (0.010567766133106952f64 * x499 + 0.000093569097314605f64 * x495)
+                + (w5_z * x329 - x129 * x317 - (x132 * x324 + w5_x * x331))) - x512
+            - 0.088f64 * x513;
+        let x518 = 0.10024161669500001f64 * x497 + 0.023526756935f64 * x496
+            + (0.000093569097314605f64 * x499 + 0.01179456023023895f64 * x495
+                - 0.00010375891721868492f64 * x498
+                + (x131 * x324 + w5_x * x330 - (x129 * x325 + w5_y * x329)))
+            + (s6 * x510 + c6 * x511) - 0.088f64 * x509;
+        let x519 = 1.225946f64 * x492
+            + (0.047121686402f64 * x495 - 0.05034347249f64 * x487)
+            - (x94 * x320 - x103 * x317 + (x102 * x308 + w4_z * x319))
+            + (c5 * x514 - s5 * x515);
+        let x520 = x99 * x308 + w4_z * x318 - (x103 * x316 + w4_x * x320)
+            + (0.047121686402f64 * x494 - 0.014653732538f64 * x487 - 1.225946f64 * x493)
+            - (x122 * x324 + w5_x * x327 - (x119 * x325 + w5_y * x326)
+                + (1.666555f64 * x493
+                    + (-0.023526756935f64 * x498 - 0.10024161669500001f64 * x499))
+                + x513);
+        let x521 = x102 * x316 + w4_x * x319 + (x94 * x318 - x99 * x317)
+            + (1.225946f64 * x490 + (0.05034347249f64 * x494 - 0.014653732538f64 * x495))
+            + (s5 * x514 + c5 * x515);
+        let x522 = 0.05034347249f64 * x490 - 0.047121686402f64 * x493
+            + (0.03942757095803552f64 * x494
+                + (0.0015152444733270301f64 * x495 - 0.004600245517563105f64 * x487)
+                - (x94 * x323 - x112 * x317 + (x111 * x308 + w4_z * x322)))
+            + (c5 * x516 - s5 * x517);
+        let x523 = 0.014653732538f64 * x490 - 0.047121686402f64 * x492
+            + (0.0021640520520981297f64 * x487 - 0.03146037232526039f64 * x495
+                - 0.0015152444733270301f64 * x494
+                + (x109 * x308 + w4_z * x321 - (x112 * x316 + w4_x * x323))) - x518;
+        let x524 = 0.014653732538f64 * x493 - 0.05034347249f64 * x492
+            + (0.010869510762828563f64 * x487 - 0.0021640520520981297f64 * x495
+                - 0.004600245517563105f64 * x494
+                + (x111 * x316 + w4_x * x322 + (x94 * x321 - x109 * x317)))
+            + (s5 * x516 + c5 * x517);
+        let x525 = c4 * x519 - s4 * x520;
+        let x526 = s4 * x519 + c4 * x520;
+        let x527 = x71 * x308 + w3_y * x311 - (w3_z * x310 - x70 * x296)
+            + (3.587895f64 * x484 + (0.09850206933f64 * x487 + 0.374644408005f64 * x479))
+            + x525;
+        let x528 = w3_z * x309 - x67 * x296 - (w3_x * x311 - x71 * x307)
+            + (3.587895f64 * x485 + (0.19076837715f64 * x479 - 0.09850206933f64 * x486))
+            + x521;
+        let x529 = w3_x * x310 - x70 * x307 - (x67 * x308 + w3_y * x309)
+            + (0.374644408005f64 * x486 + 0.19076837715f64 * x487 - 3.587895f64 * x482)
+            - x526;
+        let x530 = -0.374644408005f64 * x482 - 0.09850206933f64 * x485
+            + (0.06767727025085991f64 * x486
+                + (0.02771584317362585f64 * x487 - 0.0039053550262761003f64 * x479)
+                + (x80 * x308 + w3_y * x314 - (w3_z * x313 - x79 * x296)))
+            + (c4 * x522 - s4 * x523) - 0.384f64 * x526;
+        let x531 = 0.09850206933f64 * x484 - 0.19076837715f64 * x482
+            + (0.02771584317362585f64 * x486
+                + (0.03239943042445132f64 * x487 + 0.0016444875773692705f64 * x479)
+                + (w3_z * x312 - x77 * x296 - (w3_x * x314 - x80 * x307))) + x524
+            - 0.0825f64 * x526;
+        let x532 = -0.0825f64 * x521 - 0.384f64 * x525
+            + (-0.19076837715f64 * x485 - 0.374644408005f64 * x484
+                + (0.0039053550262761003f64 * x486
+                    + (-0.0016444875773692705f64 * x487 - 0.0775861490525396f64 * x479)
+                    + (w3_x * x313 - x79 * x307 - (x77 * x308 + w3_y * x312)))
+                - (s4 * x522 + c4 * x523));
+        let x533 = x46 * x296 + w2_y * x480
+            - (w2_z * (x298 - 0.214708623208f64 * x295) - x14 * x45)
+            + (3.228604f64 * x476 + (0.126729164208f64 * x19 - 0.214708623208f64 * x479))
+            + (c3 * x527 - s3 * x528);
+        let x534 = w2_z * (x297 - 0.214708623208f64 * x296) - x14 * x42
+            - (w2_x * x480 - x46 * x295)
+            + (3.228604f64 * x477 + (0.214708623208f64 * x478 - 0.088844724872f64 * x19))
+            - x529;
+        let x535 = 0.214708623208f64 * x477 - 0.126729164208f64 * x474
+            + (0.05649492601407083f64 * x478
+                + (0.005487648106562256f64 * x19 - 0.008248333140675744f64 * x479)
+                + (x53 * x296 + w2_y * x304 - (w2_z * x302 - x14 * x52)))
+            + (c3 * x530 - s3 * x531);
+        let x536 = 0.088844724872f64 * x474 - 0.214708623208f64 * x476
+            + (0.05287838199960611f64 * x479 + 0.004377257121839584f64 * x19
+                - 0.008248333140675744f64 * x478
+                + (w2_z * x300 - x14 * x50 - (w2_x * x304 - x53 * x295))) - x532
+            - 0.0825f64 * (s3 * x527 + c3 * x528);
+        let x537 = 0.088844724872f64 * x477 - 0.126729164208f64 * x476
+            + (-0.004377257121839584f64 * x479 - 0.01824920229252011f64 * x19
+                - 0.005487648106562256f64 * x478
+                + (w2_x * x302 - x52 * x295 - (x50 * x296 + w2_y * x300)))
+            + (s3 * x530 + c3 * x531) - 0.0825f64 * x529;
+        let x538 = x38 + qd[2] * x340;
+        let x539 = x36 - x37 - x39;
+        let x540 = 0.126729164208f64 * w2_y - 0.088844724872f64 * x340;
+        let x541 = acc2_y - 0.165f64 * (w2_y * x340);
+        let x542 = 0.0825f64 * (x56 + w2_x * x340) - acc2_x;
+        let x543 = 0.0825f64 * x467 - 0.0825f64 * x539;
+        let x544 = c3 * x541 + s3 * x543;
+        let x545 = c3 * x543 - s3 * x541;
+        let x546 = c3 * x538 - qd[3] * x290;
+        let x547 = s3 * x538 + qd[3] * x291;
+        let x548 = w3_z * x340;
+        let x549 = w3_y * x352 - x84 * x290 - 0.165f64 * x548 + (x544 + 0.384f64 * x539);
+        let x550 = 0.768f64 * x548 - (x84 * x291 + w3_x * x352)
+            + (x545 + 0.0825f64 * x539);
+        let x551 = -0.0825f64 * (w3_z * x291 - w3_x * x340)
+            - 0.384f64 * (w3_z * x290 + w3_y * x340)
+            + (0.384f64 * x546 - 0.0825f64 * x547 - x542);
+        let x552 = c4 * x549 - s4 * x551;
+        let x553 = s4 * x549 + c4 * x551;
+        let x554 = c4 * x546 + s4 * x539 - qd[4] * x354;
+        let x555 = s4 * x546 - c4 * x539 + qd[4] * x353;
+        let x556 = c5 * x552 + s5 * x550;
+        let x557 = c5 * x550 - s5 * x552;
+        let x558 = c5 * x554 - s5 * x547 - qd[5] * x362;
+        let x559 = s5 * x554 + c5 * x547 + qd[5] * x361;
+        let x560 = x556 + (0.176f64 * (w5_y * x362) - 0.176f64 * (w5_z * x354));
+        let x561 = 0.088f64 * (w5_y * x361 - w5_x * x362) + (x557 + 0.088f64 * x555);
+        let x562 = 0.088f64 * (w5_z * x361 + w5_x * x354) + (x553 + 0.088f64 * x559);
+        let x563 = c6 * x560 + s6 * x562;
+        let x564 = c6 * x562 - s6 * x560;
+        let x565 = c6 * x558 + s6 * x555 + qd[6] * x370;
+        let x566 = c6 * x555 - s6 * x558 - qd[6] * x369;
+        let x567 = x156 * x370 + w6_y * x373 - (x155 * x362 + w6_z * x372)
+            + (x4 * x563 + (x7 * x566 - x6 * x559));
+        let x568 = x152 * x362 + w6_z * x371 - (x156 * x369 + w6_x * x373)
+            + (x4 * x564 + (x5 * x559 - x7 * x565));
+        let x569 = x155 * x369 + w6_x * x372 - (x152 * x370 + w6_y * x371)
+            + (x6 * x565 - x5 * x566 - x4 * x561);
+        let x570 = x8 * x565 + (x11 * x566 + x12 * x559)
+            + (x167 * x370 + w6_y * x376 - (x166 * x362 + w6_z * x375))
+            - (x6 * x561 + x7 * x564);
+        let x571 = x7 * x563 + x5 * x561
+            + (x11 * x565 + (x9 * x566 + x13 * x559)
+                + (x163 * x362 + w6_z * x374 - (x167 * x369 + w6_x * x376)));
+        let x572 = x5 * x564 - x6 * x563
+            + (x12 * x565 + (x13 * x566 + x10 * x559)
+                + (x166 * x369 + w6_x * x375 - (x163 * x370 + w6_y * x374)));
+        let x573 = s6 * x567 + c6 * x568;
+        let x574 = w5_y * x365 - x123 * x362 - (x122 * x354 + w5_z * x364)
+            + (1.666555f64 * x556
+                + (0.017527158935000002f64 * x559 + 0.023526756935f64 * x555))
+            + (c6 * x567 - s6 * x568);
+        let x575 = x119 * x354 + w5_z * x363 - (x123 * x361 + w5_x * x365)
+            + (1.666555f64 * x557
+                + (0.10024161669500001f64 * x555 + 0.017527158935000002f64 * x558))
+            - x569;
+        let x576 = 0.017527158935000002f64 * x557 - 0.023526756935f64 * x553
+            + (0.00248046035817079f64 * x558
+                + (-0.001524110902883315f64 * x559 - 0.00010375891721868492f64 * x555)
+                + (w5_y * x368 - x132 * x362 - (x131 * x354 + w5_z * x367)))
+            + (c6 * x570 - s6 * x571);
+        let x577 = -0.017527158935000002f64 * x556 - 0.10024161669500001f64 * x553
+            + (0.001524110902883315f64 * x558
+                + (0.000093569097314605f64 * x555 - 0.010567766133106952f64 * x559)
+                + (x129 * x354 + w5_z * x366 - (x132 * x361 + w5_x * x368))) - x572
+            - 0.088f64 * x573;
+        let x578 = 0.10024161669500001f64 * x557 + 0.023526756935f64 * x556
+            + (0.01179456023023895f64 * x555 - 0.000093569097314605f64 * x559
+                - 0.00010375891721868492f64 * x558
+                + (x131 * x361 + w5_x * x367 - (w5_y * x366 - x129 * x362)))
+            + (s6 * x570 + c6 * x571) - 0.088f64 * x569;
+        let x579 = 1.225946f64 * x552
+            + (0.047121686402f64 * x555 + 0.05034347249f64 * x547)
+            - (x103 * x354 + x94 * x357 + (w4_z * x356 - x102 * x290))
+            + (c5 * x574 - s5 * x575);
+        let x580 = w4_z * x355 - x99 * x290 - (x103 * x353 + w4_x * x357)
+            + (0.014653732538f64 * x547 + 0.047121686402f64 * x554 - 1.225946f64 * x553)
+            - (x122 * x361 + w5_x * x364 - (w5_y * x363 - x119 * x362)
+                + (1.666555f64 * x553
+                    + (0.10024161669500001f64 * x559 - 0.023526756935f64 * x558))
+                + x573);
+        let x581 = x102 * x353 + w4_x * x356 + (x99 * x354 + x94 * x355)
+            + (1.225946f64 * x550 + (0.05034347249f64 * x554 - 0.014653732538f64 * x555))
+            + (s5 * x574 + c5 * x575);
+        let x582 = 0.05034347249f64 * x550 - 0.047121686402f64 * x553
+            + (0.03942757095803552f64 * x554
+                + (0.0015152444733270301f64 * x555 + 0.004600245517563105f64 * x547)
+                - (x112 * x354 + x94 * x360 + (w4_z * x359 - x111 * x290)))
+            + (c5 * x576 - s5 * x577);
+        let x583 = 0.014653732538f64 * x550 - 0.047121686402f64 * x552
+            + (-0.03146037232526039f64 * x555 - 0.0021640520520981297f64 * x547
+                - 0.0015152444733270301f64 * x554
+                + (w4_z * x358 - x109 * x290 - (x112 * x353 + w4_x * x360))) - x578;
+        let x584 = 0.014653732538f64 * x553 - 0.05034347249f64 * x552
+            + (-0.0021640520520981297f64 * x555 - 0.010869510762828563f64 * x547
+                - 0.004600245517563105f64 * x554
+                + (x111 * x353 + w4_x * x359 + (x109 * x354 + x94 * x358)))
+            + (s5 * x576 + c5 * x577);
+        let x585 = c4 * x579 - s4 * x580;
+        let x586 = s4 * x579 + c4 * x580;
+        let x587 = w3_y * x348 - x71 * x290 - (w3_z * x347 - x70 * x340)
+            + (3.587895f64 * x544 + (0.374644408005f64 * x539 - 0.09850206933f64 * x547))
+            + x585;
+        let x588 = w3_z * x346 - x67 * x340 - (x71 * x291 + w3_x * x348)
+            + (3.587895f64 * x545 + (0.19076837715f64 * x539 - 0.09850206933f64 * x546))
+            + x581;
+        let x589 = x70 * x291 + w3_x * x347 - (w3_y * x346 - x67 * x290)
+            + (0.374644408005f64 * x546 - 0.19076837715f64 * x547 - 3.587895f64 * x542)
+            - x586;
+        let x590 = -0.374644408005f64 * x542 - 0.09850206933f64 * x545
+            + (0.06767727025085991f64 * x546
+                + (-0.02771584317362585f64 * x547 - 0.0039053550262761003f64 * x539)
+                + (w3_y * x351 - x80 * x290 - (w3_z * x350 - x79 * x340)))
+            + (c4 * x582 - s4 * x583) - 0.384f64 * x586;
+        let x591 = 0.09850206933f64 * x544 - 0.19076837715f64 * x542
+            + (0.02771584317362585f64 * x546
+                + (0.0016444875773692705f64 * x539 - 0.03239943042445132f64 * x547)
+                + (w3_z * x349 - x77 * x340 - (x80 * x291 + w3_x * x351))) + x584
+            - 0.0825f64 * x586;
+        let x592 = -0.0825f64 * x581 - 0.384f64 * x585
+            + (-0.19076837715f64 * x545 - 0.374644408005f64 * x544
+                + (0.0039053550262761003f64 * x546
+                    + (0.0016444875773692705f64 * x547 - 0.0775861490525396f64 * x539)
+                    + (x79 * x291 + w3_x * x350 - (w3_y * x349 - x77 * x290)))
+                - (s4 * x582 + c4 * x583));
+        let x593 = x46 * x340 + w2_y * x540 - 0.214708623208f64 * x467
+            + (x40 - 0.214708623208f64 * x539) + (c3 * x587 - s3 * x588);
+        let x594 = -0.214708623208f64 * (w2_z * x340) - (x47 + w2_x * x540)
+            + (0.214708623208f64 * x538 - 3.228604f64 * acc2_x) - x589;
+        let x595 = x55
+            + (0.05649492601407083f64 * x538 - 0.008248333140675744f64 * x539
+                + (x53 * x340 + w2_y * x345 - w2_z * x343)) + (c3 * x590 - s3 * x591);
+        let x596 = 0.05287838199960611f64 * x539 - 0.008248333140675744f64 * x538
+            + (w2_z * x342 - (x54 + w2_x * x345)) - 0.214708623208f64 * acc2_y - x592
+            - 0.0825f64 * (s3 * x587 + c3 * x588);
+        let x597 = -0.088844724872f64 * acc2_x - 0.126729164208f64 * acc2_y
+            + (-0.005487648106562256f64 * x538 - 0.004377257121839584f64 * x539
+                + (w2_y * x52 + w2_x * x343 - (x50 * x340 + w2_y * x342)))
+            + (s3 * x590 + c3 * x591) - 0.0825f64 * x589;
+        let x598 = -0.09850206933f64 * (w3_x * w3_y);
+        let x599 = acc3_y + (w3_y * x381 - x87);
+        let x600 = acc3_x + (x85 + w3_x * x381);
+        let x601 = -0.0825f64 * x89 - 0.384f64 * x88
+            + (0.384f64 * dw3_y - 0.0825f64 * dw3_x);
+        let x602 = c4 * x599 - s4 * x601;
+        let x603 = s4 * x599 + c4 * x601;
+        let x604 = c4 * dw3_y - qd[4] * x383;
+        let x605 = s4 * dw3_y + qd[4] * x382;
+        let x606 = c5 * x602 - s5 * x600;
+        let x607 = s5 * x602 + c5 * x600;
+        let x608 = c5 * x604 - s5 * dw3_x - qd[5] * x398;
+        let x609 = s5 * x604 + c5 * dw3_x + qd[5] * x397;
+        let x610 = x606 + (0.176f64 * (w5_y * x398) - 0.176f64 * (w5_z * x383));
+        let x611 = 0.088f64 * (w5_y * x397 - w5_x * x398) + (0.088f64 * x605 - x607);
+        let x612 = 0.088f64 * (w5_z * x397 + w5_x * x383) + (x603 + 0.088f64 * x609);
+        let x613 = c6 * x610 + s6 * x612;
+        let x614 = c6 * x612 - s6 * x610;
+        let x615 = c6 * x608 + s6 * x605 + qd[6] * x406;
+        let x616 = c6 * x605 - s6 * x608 - qd[6] * x405;
+        let x617 = x156 * x406 + w6_y * x409 - (x155 * x398 + w6_z * x408)
+            + (x4 * x613 + (x7 * x616 - x6 * x609));
+        let x618 = x152 * x398 + w6_z * x407 - (x156 * x405 + w6_x * x409)
+            + (x4 * x614 + (x5 * x609 - x7 * x615));
+        let x619 = x155 * x405 + w6_x * x408 - (x152 * x406 + w6_y * x407)
+            + (x6 * x615 - x5 * x616 - x4 * x611);
+        let x620 = x8 * x615 + (x11 * x616 + x12 * x609)
+            + (x167 * x406 + w6_y * x412 - (x166 * x398 + w6_z * x411))
+            - (x6 * x611 + x7 * x614);
+        let x621 = x7 * x613 + x5 * x611
+            + (x11 * x615 + (x9 * x616 + x13 * x609)
+                + (x163 * x398 + w6_z * x410 - (x167 * x405 + w6_x * x412)));
+        let x622 = x5 * x614 - x6 * x613
+            + (x12 * x615 + (x13 * x616 + x10 * x609)
+                + (x166 * x405 + w6_x * x411 - (x163 * x406 + w6_y * x410)));
+        let x623 = s6 * x617 + c6 * x618;
+        let x624 = w5_y * x401 - x123 * x398 - (x122 * x383 + w5_z * x400)
+            + (1.666555f64 * x606
+                + (0.017527158935000002f64 * x609 + 0.023526756935f64 * x605))
+            + (c6 * x617 - s6 * x618);
+        let x625 = x119 * x383 + w5_z * x399 - (x123 * x397 + w5_x * x401)
+            + (0.10024161669500001f64 * x605 + 0.017527158935000002f64 * x608
+                - 1.666555f64 * x607) - x619;
+        let x626 = -0.023526756935f64 * x603 - 0.017527158935000002f64 * x607
+            + (0.00248046035817079f64 * x608
+                + (-0.001524110902883315f64 * x609 - 0.00010375891721868492f64 * x605)
+                + (w5_y * x404 - x132 * x398 - (x131 * x383 + w5_z * x403)))
+            + (c6 * x620 - s6 * x621);
+        let x627 = -0.017527158935000002f64 * x606 - 0.10024161669500001f64 * x603
+            + (0.001524110902883315f64 * x608
+                + (0.000093569097314605f64 * x605 - 0.010567766133106952f64 * x609)
+                + (x129 * x383 + w5_z * x402 - (x132 * x397 + w5_x * x404))) - x622
+            - 0.088f64 * x623;
+        let x628 = 0.023526756935f64 * x606 - 0.10024161669500001f64 * x607
+            + (0.01179456023023895f64 * x605 - 0.000093569097314605f64 * x609
+                - 0.00010375891721868492f64 * x608
+                + (x131 * x397 + w5_x * x403 - (w5_y * x402 - x129 * x398)))
+            + (s6 * x620 + c6 * x621) - 0.088f64 * x619;
+        let x629 = 1.225946f64 * x602
+            + (0.047121686402f64 * x605 + 0.05034347249f64 * dw3_x)
+            - (x103 * x383 + x94 * x388 + (w4_z * x387 - w3_x * x102))
+            + (c5 * x624 - s5 * x625);
+        let x630 = w4_z * x385 - w3_x * x99 - (x103 * x382 + w4_x * x388)
+            + (0.014653732538f64 * dw3_x + 0.047121686402f64 * x604 - 1.225946f64 * x603)
+            - (x122 * x397 + w5_x * x400 - (w5_y * x399 - x119 * x398)
+                + (1.666555f64 * x603
+                    + (0.10024161669500001f64 * x609 - 0.023526756935f64 * x608))
+                + x623);
+        let x631 = x102 * x382 + w4_x * x387 + (x99 * x383 + x94 * x385)
+            + (0.05034347249f64 * x604 - 0.014653732538f64 * x605 - 1.225946f64 * x600)
+            + (s5 * x624 + c5 * x625);
+        let x632 = -0.05034347249f64 * x600 - 0.047121686402f64 * x603
+            + (0.03942757095803552f64 * x604
+                + (0.0015152444733270301f64 * x605 + 0.004600245517563105f64 * dw3_x)
+                - (x112 * x383 + x94 * x394 + (w4_z * x392 - w3_x * x111)))
+            + (c5 * x626 - s5 * x627);
+        let x633 = -0.047121686402f64 * x602 - 0.014653732538f64 * x600
+            + (-0.03146037232526039f64 * x605 - 0.0021640520520981297f64 * dw3_x
+                - 0.0015152444733270301f64 * x604
+                + (w4_z * x390 - w3_x * x109 - (x112 * x382 + w4_x * x394))) - x628;
+        let x634 = 0.014653732538f64 * x603 - 0.05034347249f64 * x602
+            + (-0.0021640520520981297f64 * x605 - 0.010869510762828563f64 * dw3_x
+                - 0.004600245517563105f64 * x604
+                + (x111 * x382 + w4_x * x392 + (x109 * x383 + x94 * x390)))
+            + (s5 * x626 + c5 * x627);
+        let x635 = c4 * x629 - s4 * x630;
+        let x636 = s4 * x629 + c4 * x630;
+        let x637 = w3_y * x377 - x73 + 0.09850206933f64 * x89 + (x64 + x65) + x635;
+        let x638 = -0.09850206933f64 * x88 - (x72 + w3_x * x377)
+            + (-3.587895f64 * acc3_x - 0.09850206933f64 * dw3_y) + x631;
+        let x639 = 0.374644408005f64 * dw3_y - 0.19076837715f64 * dw3_x
+            + (w3_y * x70 + x598 - (x598 - w3_x * x67)) - x636;
+        let x640 = x83
+            + (0.06767727025085991f64 * dw3_y - 0.02771584317362585f64 * dw3_x
+                + (w3_y * x380 - x82 - w3_z * x379)) + (c4 * x632 - s4 * x633)
+            - 0.384f64 * x636;
+        let x641 = 0.09850206933f64 * acc3_y
+            + (x74 - 0.03239943042445132f64 * dw3_x
+                + (w3_z * x378 - (x81 + w3_x * x380))) + x634 - 0.0825f64 * x636;
+        let x642 = -0.0825f64 * x631 - 0.384f64 * x635
+            + (0.19076837715f64 * acc3_x - 0.374644408005f64 * acc3_y
+                + (0.0039053550262761003f64 * dw3_y + 0.0016444875773692705f64 * dw3_x
+                    + (w3_y * x79 + w3_x * x379 - (w3_y * x378 - w3_x * x77)))
+                - (s4 * x632 + c4 * x633));
+        let x643 = c3 * x637 - x201 - (x202 + s3 * x638);
+        let x644 = c3 * x640 - x205 - (x206 + s3 * x641);
+        let x645 = -x642 - 0.0825f64 * (x199 + s3 * x637 + (c3 * x638 - x200));
+        let x646 = x203 + s3 * x640 + (c3 * x641 - x204) - 0.0825f64 * x639;
+        let x647 = qd[5] * x418 - c5 * x95;
+        let x648 = s5 * x95 + qd[5] * x417;
+        let x649 = -0.176f64 * (w5_y * x418) - 0.176f64 * (w4_x * w5_z) - x469;
+        let x650 = 0.088f64 * (w5_x * x418 - w5_y * x417) + (x471 + 0.088f64 * dw4_x);
+        let x651 = 0.088f64 * (w4_x * w5_x - w5_z * x417) + (acc4_x - 0.088f64 * x648);
+        let x652 = c6 * x649 + s6 * x651;
+        let x653 = c6 * x651 - s6 * x649;
+        let x654 = c6 * x647 + s6 * dw4_x + qd[6] * x433;
+        let x655 = c6 * dw4_x - s6 * x647 - qd[6] * x432;
+        let x656 = x156 * x433 + w6_y * x436 + (x155 * x418 + w6_z * x435)
+            + (x4 * x652 + (x7 * x655 + x6 * x648));
+        let x657 = w6_z * x434 - x152 * x418 - (x156 * x432 + w6_x * x436)
+            + (x4 * x653 - (x5 * x648 + x7 * x654));
+        let x658 = x155 * x432 - w6_x * x435 - (x152 * x433 + w6_y * x434)
+            + (x6 * x654 - x5 * x655 - x4 * x650);
+        let x659 = x8 * x654 + (x11 * x655 - x12 * x648)
+            + (x167 * x433 + w6_y * x439 - (w6_z * x438 - x166 * x418))
+            - (x6 * x650 + x7 * x653);
+        let x660 = x7 * x652 + x5 * x650
+            + (x11 * x654 + (x9 * x655 - x13 * x648)
+                + (w6_z * x437 - x163 * x418 - (x167 * x432 + w6_x * x439)));
+        let x661 = x5 * x653 - x6 * x652
+            + (x12 * x654 + (x13 * x655 - x10 * x648)
+                + (x166 * x432 + w6_x * x438 - (x163 * x433 + w6_y * x437)));
+        let x662 = s6 * x656 + c6 * x657;
+        let x663 = x123 * x418 + w5_y * x423 - (w4_x * x122 + w5_z * x422)
+            + (0.023526756935f64 * dw4_x - 0.017527158935000002f64 * x648
+                - 1.666555f64 * x469) + (c6 * x656 - s6 * x657);
+        let x664 = w4_x * x119 + w5_z * x420 - (w5_x * x423 - x123 * x417)
+            + (1.666555f64 * x471
+                + (0.10024161669500001f64 * dw4_x + 0.017527158935000002f64 * x647))
+            - x658;
+        let x665 = 0.017527158935000002f64 * x471 - 0.023526756935f64 * acc4_x
+            + (0.00248046035817079f64 * x647
+                + (0.001524110902883315f64 * x648 - 0.00010375891721868492f64 * dw4_x)
+                + (x132 * x418 + w5_y * x429 - (w4_x * x131 + w5_z * x427)))
+            + (c6 * x659 - s6 * x660);
+        let x666 = 0.017527158935000002f64 * x469 - 0.10024161669500001f64 * acc4_x
+            + (0.001524110902883315f64 * x647
+                + (0.010567766133106952f64 * x648 + 0.000093569097314605f64 * dw4_x)
+                + (w4_x * x129 + w5_z * x425 - (w5_x * x429 - x132 * x417))) - x661
+            - 0.088f64 * x662;
+        let x667 = 0.10024161669500001f64 * x471 - 0.023526756935f64 * x469
+            + (0.000093569097314605f64 * x648 + 0.01179456023023895f64 * dw4_x
+                - 0.00010375891721868492f64 * x647
+                + (w5_x * x427 - x131 * x417 - (x129 * x418 + w5_y * x425)))
+            + (s6 * x659 + c6 * x660) - 0.088f64 * x658;
+        let x668 = x96 + x97 - (x105 + x94 * x413 - 0.047121686402f64 * (x94 * w4_z))
+            + (c5 * x663 - s5 * x664);
+        let x669 = 0.047121686402f64 * (w4_x * w4_z) - (w4_x * x413 - x104)
+            + (-1.225946f64 * acc4_x - 0.047121686402f64 * x95)
+            - (w5_x * x422 - x122 * x417 - (x119 * x418 + w5_y * x420)
+                + (1.666555f64 * acc4_x
+                    + (-0.023526756935f64 * x647 - 0.10024161669500001f64 * x648))
+                + x662);
+        let x670 = -0.05034347249f64 * x95 - 0.014653732538f64 * dw4_x
+            + (-(x94 * x102) - 0.047121686402f64 * x468
+                + (w4_x * x99 + 0.047121686402f64 * x468)) + (s5 * x663 + c5 * x664);
+        let x671 = x115
+            + (0.0015152444733270301f64 * dw4_x - 0.03942757095803552f64 * x95
+                - (x114 + x94 * x416 + w4_z * x415)) + (c5 * x665 - s5 * x666);
+        let x672 = 0.047121686402f64 * acc5_z
+            + (x106 - 0.03146037232526039f64 * dw4_x
+                + (w4_z * x414 - (w4_x * x416 - x113))) - x667;
+        let x673 = 0.014653732538f64 * acc4_x + 0.05034347249f64 * acc5_z
+            + (0.004600245517563105f64 * x95 - 0.0021640520520981297f64 * dw4_x
+                + (w4_x * x415 - x94 * x111 + (w4_x * x109 + x94 * x414)))
+            + (s5 * x665 + c5 * x666);
+        let x674 = c4 * x668 - x191 - (x192 + s4 * x669);
+        let x675 = x189 + s4 * x668 + (c4 * x669 - x190);
+        let x676 = c4 * x671 - x197 - (x198 + s4 * x672) - 0.384f64 * x675;
+        let x677 = x673 - 0.0825f64 * x675;
+        let x678 = -0.0825f64 * x670 - 0.384f64 * x674
+            - (x195 + s4 * x671 + (c4 * x672 - x196));
+        let x679 = c3 * x674 - s3 * x670;
+        let x680 = c3 * x676 - s3 * x677;
+        let x681 = -x678 - 0.0825f64 * (s3 * x674 + c3 * x670);
+        let x682 = s3 * x676 + c3 * x677 + 0.0825f64 * x675;
+        let x683 = 0.017527158935000002f64 * x137;
+        let x684 = acc5_y + 0.176f64 * x137;
+        let x685 = 0.088f64 * (x136 - w5_x * w5_x) - acc5_x;
+        let x686 = 0.088f64 * x470 + 0.088f64 * dw5_x;
+        let x687 = c6 * x684 + s6 * x686;
+        let x688 = c6 * x686 - s6 * x684;
+        let x689 = c6 * dw5_y - qd[6] * x445;
+        let x690 = s6 * dw5_y + qd[6] * x444;
+        let x691 = w6_y * x450 - x156 * x445 - (w5_x * x155 + w6_z * x449)
+            + (x4 * x687 - (x7 * x690 + x6 * dw5_x));
+        let x692 = w5_x * x152 - w6_z * x447 - (x156 * x444 + w6_x * x450)
+            + (x4 * x688 + (x5 * dw5_x - x7 * x689));
+        let x693 = x155 * x444 + w6_x * x449 + (x152 * x445 + w6_y * x447)
+            + (x6 * x689 + x5 * x690 - x4 * x685);
+        let x694 = x8 * x689 + (x12 * dw5_x - x11 * x690)
+            + (w6_y * x456 - x167 * x445 - (w5_x * x166 + w6_z * x454))
+            - (x6 * x685 + x7 * x688);
+        let x695 = x7 * x687 + x5 * x685
+            + (x11 * x689 + (x13 * dw5_x - x9 * x690)
+                + (w5_x * x163 + w6_z * x452 - (x167 * x444 + w6_x * x456)));
+        let x696 = x5 * x688 - x6 * x687
+            + (x12 * x689 + (x10 * dw5_x - x13 * x690)
+                + (x166 * x444 + w6_x * x454 - (w6_y * x452 - x163 * x445)));
+        let x697 = s6 * x691 + c6 * x692;
+        let x698 = w5_y * x440 - x125 - 0.017527158935000002f64 * x470 + (x116 + x117)
+            + (c6 * x691 - s6 * x692);
+        let x699 = 0.017527158935000002f64 * x138 - (x124 + w5_x * x440)
+            + (0.017527158935000002f64 * dw5_y - 1.666555f64 * acc5_x) - x693;
+        let x700 = 0.10024161669500001f64 * dw5_x - 0.023526756935f64 * dw5_y
+            + (w5_y * x122 + x683 - (x683 - w5_x * x119)) + x697;
+        let x701 = x135
+            + (0.00248046035817079f64 * dw5_y - 0.001524110902883315f64 * dw5_x
+                + (w5_y * x443 - x134 - w5_z * x442)) + (c6 * x694 - s6 * x695);
+        let x702 = x126 - 0.010567766133106952f64 * dw5_x
+            + (w5_z * x441 - (x133 + w5_x * x443)) - 0.017527158935000002f64 * acc5_y
+            - x696 - 0.088f64 * x697;
+        let x703 = 0.023526756935f64 * acc5_y - 0.10024161669500001f64 * acc5_x
+            + (-0.00010375891721868492f64 * dw5_y - 0.000093569097314605f64 * dw5_x
+                + (w5_y * x131 + w5_x * x442 - (w5_y * x441 - w5_x * x129)))
+            + (s6 * x694 + c6 * x695) - 0.088f64 * x693;
+        let x704 = c5 * x698 - x183 - (x184 + s5 * x699);
+        let x705 = x181 + s5 * x698 + (c5 * x699 - x182);
+        let x706 = c5 * x701 - x187 - (x188 + s5 * x702);
+        let x707 = x185 + s5 * x701 + (c5 * x702 - x186);
+        let x708 = c4 * x704 + s4 * x700;
+        let x709 = s4 * x704 - c4 * x700;
+        let x710 = c4 * x706 + s4 * x703 - 0.384f64 * x709;
+        let x711 = x707 - 0.0825f64 * x709;
+        let x712 = -0.0825f64 * x705 - 0.384f64 * x708 - (s4 * x706 - c4 * x703);
+        let x713 = c3 * x708 - s3 * x705;
+        let x714 = c3 * x710 - s3 * x711;
+        let x715 = -x712 - 0.0825f64 * (s3 * x708 + c3 * x705);
+        let x716 = s3 * x710 + c3 * x711 + 0.0825f64 * x709;
+        let x717 = w6_y * x457 - x158 + w6_z * x150 + (x147 - x149);
+        let x718 = w6_z * x154 + (x157 + w6_x * x457) + (x146 + x148);
+        let x719 = x6 * dw6_y + x5 * dw6_x
+            + (w6_y * x155 - w6_x * x150 + (w6_x * x152 + w6_y * x154));
+        let x720 = x171 + (x8 * dw6_y - x160 + (w6_y * x462 - x169 - w6_z * x459));
+        let x721 = x170 + (x159 - x9 * dw6_x + (w6_z * x458 - (x168 + w6_x * x462)));
+        let x722 = x12 * dw6_y - x13 * dw6_x
+            + (w6_y * x166 + w6_x * x459 - (w6_y * x458 - w6_x * x163))
+            - (x5 * acc6_x + x6 * acc6_y);
+        let x723 = c6 * x717 - x174 - (x175 - s6 * x718);
+        let x724 = x172 + s6 * x717 - (x173 + c6 * x718);
+        let x725 = c6 * x720 - x179 - (x180 + s6 * x721);
+        let x726 = -x722 - 0.088f64 * x724;
+        let x727 = x177 + s6 * x720 + (c6 * x721 - x178) - 0.088f64 * x719;
+        let x728 = c5 * x723 + s5 * x719;
+        let x729 = s5 * x723 - c5 * x719;
+        let x730 = c5 * x725 - s5 * x726;
+        let x731 = s5 * x725 + c5 * x726;
+        let x732 = c4 * x728 + s4 * x724;
+        let x733 = s4 * x728 - c4 * x724;
+        let x734 = c4 * x730 + s4 * x727 - 0.384f64 * x733;
+        let x735 = x731 - 0.0825f64 * x733;
+        let x736 = -0.0825f64 * x729 - 0.384f64 * x732 - (s4 * x730 - c4 * x727);
+        let x737 = c3 * x732 - s3 * x729;
+        let x738 = c3 * x734 - s3 * x735;
+        let x739 = -x736 - 0.0825f64 * (s3 * x732 + c3 * x729);
+        let x740 = s3 * x734 + c3 * x735 + 0.0825f64 * x733;
+        let x741 = s1 * x15 + c1 * x14;
+        let x742 = s1 * x14;
+        let x743 = 0.632f64 * x466 - 0.316f64 * (c2 * x741);
+        let x744 = 0.632f64 * x465 + 0.316f64 * (s2 * x741);
+        let x745 = qd[2] * x216 - x465;
+        let x746 = x466 + qd[2] * x215;
+        let x747 = x743 + (-0.165f64 * (w2_y * x216) - 0.165f64 * (c1 * w2_z));
+        let x748 = 0.0825f64 * (w2_x * x216 - w2_y * x215) + (x744 - 0.0825f64 * x464);
+        let x749 = 0.0825f64 * (c1 * w2_x - w2_z * x215)
+            + (-0.632f64 * x742 - 0.0825f64 * x746);
+        let x750 = c3 * x747 + s3 * x749;
+        let x751 = c3 * x749 - s3 * x747;
+        let x752 = c3 * x745 - s3 * x464 + qd[3] * col0_dw3_y;
+        let x753 = c3 * x464 + s3 * x745 + qd[3] * col0_dw3_x;
+        let x754 = w3_z * x216;
+        let x755 = x84 * col0_dw3_y + w3_y * x226 - 0.165f64 * x754
+            + (x750 + 0.384f64 * x746);
+        let x756 = 0.768f64 * x754 - (x84 * col0_dw3_x + w3_x * x226)
+            + (x751 + 0.0825f64 * x746);
+        let x757 = 0.384f64 * (w3_z * col0_dw3_y - w3_y * x216)
+            - 0.0825f64 * (w3_z * col0_dw3_x - w3_x * x216)
+            + (0.384f64 * x752 - 0.0825f64 * x753 - x748);
+        let x758 = c4 * x755 - s4 * x757;
+        let x759 = s4 * x755 + c4 * x757;
+        let x760 = s4 * col0_dw3_x - c4 * x216;
+        let x761 = c4 * x752 + s4 * x746 - qd[4] * x760;
+        let x762 = s4 * x752 - c4 * x746 + qd[4] * col0_dw4_x;
+        let x763 = 0.047121686402f64 * x760 - 0.05034347249f64 * col0_dw3_y;
+        let x764 = 0.05034347249f64 * col0_dw4_x - 0.014653732538f64 * x760;
+        let x765 = 0.03942757095803552f64 * col0_dw4_x
+            + (0.0015152444733270301f64 * x760 - 0.004600245517563105f64 * col0_dw3_y);
+        let x766 = 0.0021640520520981297f64 * col0_dw3_y - 0.03146037232526039f64 * x760
+            - 0.0015152444733270301f64 * col0_dw4_x;
+        let x767 = 0.010869510762828563f64 * col0_dw3_y - 0.0021640520520981297f64 * x760
+            - 0.004600245517563105f64 * col0_dw4_x;
+        let x768 = c5 * x758 + s5 * x756;
+        let x769 = c5 * x756 - s5 * x758;
+        let x770 = c5 * x761 - s5 * x753 + qd[5] * col0_dw5_y;
+        let x771 = s5 * x761 + c5 * x753 + qd[5] * col0_dw5_x;
+        let x772 = 0.023526756935f64 * x760 - 0.017527158935000002f64 * col0_dw5_y;
+        let x773 = 0.017527158935000002f64 * col0_dw5_x + 0.10024161669500001f64 * x760;
+        let x774 = 0.00248046035817079f64 * col0_dw5_x
+            + (0.001524110902883315f64 * col0_dw5_y - 0.00010375891721868492f64 * x760);
+        let x775 = 0.001524110902883315f64 * col0_dw5_x
+            + (0.010567766133106952f64 * col0_dw5_y + 0.000093569097314605f64 * x760);
+        let x776 = 0.000093569097314605f64 * col0_dw5_y + 0.01179456023023895f64 * x760
+            - 0.00010375891721868492f64 * col0_dw5_x;
+        let x777 = x768 + (-0.176f64 * (w5_y * col0_dw5_y) - 0.176f64 * (w5_z * x760));
+        let x778 = 0.088f64 * (w5_y * col0_dw5_x + w5_x * col0_dw5_y)
+            + (x769 + 0.088f64 * x762);
+        let x779 = 0.088f64 * (w5_z * col0_dw5_x + w5_x * x760)
+            + (x759 + 0.088f64 * x771);
+        let x780 = c6 * x777 + s6 * x779;
+        let x781 = c6 * x779 - s6 * x777;
+        let x782 = c6 * col0_dw5_x + s6 * x760;
+        let x783 = c6 * x760 - s6 * col0_dw5_x;
+        let x784 = c6 * x770 + s6 * x762 + qd[6] * x783;
+        let x785 = c6 * x762 - s6 * x770 - qd[6] * x782;
+        let x786 = x6 * col0_dw5_y + x7 * x783;
+        let x787 = x5 * col0_dw5_y + x7 * x782;
+        let x788 = x6 * x782 - x5 * x783;
+        let x789 = x156 * x783 + w6_y * x788 + (x155 * col0_dw5_y + w6_z * x787)
+            + (x4 * x780 + (x7 * x785 - x6 * x771));
+        let x790 = w6_z * x786 - x152 * col0_dw5_y - (x156 * x782 + w6_x * x788)
+            + (x4 * x781 + (x5 * x771 - x7 * x784));
+        let x791 = x155 * x782 - w6_x * x787 - (x152 * x783 + w6_y * x786)
+            + (x6 * x784 - x5 * x785 - x4 * x778);
+        let x792 = x8 * x782 + (x11 * x783 - x12 * col0_dw5_y);
+        let x793 = x11 * x782 + (x9 * x783 - x13 * col0_dw5_y);
+        let x794 = x12 * x782 + (x13 * x783 - x10 * col0_dw5_y);
+        let x795 = x8 * x784 + (x11 * x785 + x12 * x771)
+            + (x167 * x783 + w6_y * x794 - (w6_z * x793 - x166 * col0_dw5_y))
+            - (x6 * x778 + x7 * x781);
+        let x796 = x7 * x780 + x5 * x778
+            + (x11 * x784 + (x9 * x785 + x13 * x771)
+                + (w6_z * x792 - x163 * col0_dw5_y - (x167 * x782 + w6_x * x794)));
+        let x797 = x5 * x781 - x6 * x780
+            + (x12 * x784 + (x13 * x785 + x10 * x771)
+                + (x166 * x782 + w6_x * x793 - (x163 * x783 + w6_y * x792)));
+        let x798 = s6 * x789 + c6 * x790;
+        let x799 = x123 * col0_dw5_y + w5_y * x228 - (x122 * x760 + w5_z * x773)
+            + (1.666555f64 * x768
+                + (0.017527158935000002f64 * x771 + 0.023526756935f64 * x762))
+            + (c6 * x789 - s6 * x790);
+        let x800 = x119 * x760 + w5_z * x772 - (x123 * col0_dw5_x + w5_x * x228)
+            + (1.666555f64 * x769
+                + (0.10024161669500001f64 * x762 + 0.017527158935000002f64 * x770))
+            - x791;
+        let x801 = 0.017527158935000002f64 * x769 - 0.023526756935f64 * x759
+            + (0.00248046035817079f64 * x770
+                + (-0.001524110902883315f64 * x771 - 0.00010375891721868492f64 * x762)
+                + (x132 * col0_dw5_y + w5_y * x776 - (x131 * x760 + w5_z * x775)))
+            + (c6 * x795 - s6 * x796);
+        let x802 = -0.017527158935000002f64 * x768 - 0.10024161669500001f64 * x759
+            + (0.001524110902883315f64 * x770
+                + (0.000093569097314605f64 * x762 - 0.010567766133106952f64 * x771)
+                + (x129 * x760 + w5_z * x774 - (x132 * col0_dw5_x + w5_x * x776))) - x797
+            - 0.088f64 * x798;
+        let x803 = 0.10024161669500001f64 * x769 + 0.023526756935f64 * x768
+            + (0.01179456023023895f64 * x762 - 0.000093569097314605f64 * x771
+                - 0.00010375891721868492f64 * x770
+                + (x131 * col0_dw5_x + w5_x * x775 - (x129 * col0_dw5_y + w5_y * x774)))
+            + (s6 * x795 + c6 * x796) - 0.088f64 * x791;
+        let x804 = 1.225946f64 * x758
+            + (0.047121686402f64 * x762 + 0.05034347249f64 * x753)
+            - (x103 * x760 + x94 * x764 + (x102 * col0_dw3_y + w4_z * x227))
+            + (c5 * x799 - s5 * x800);
+        let x805 = x99 * col0_dw3_y + w4_z * x763 - (x103 * col0_dw4_x + w4_x * x764)
+            + (0.014653732538f64 * x753 + 0.047121686402f64 * x761 - 1.225946f64 * x759)
+            - (x122 * col0_dw5_x + w5_x * x773 - (x119 * col0_dw5_y + w5_y * x772)
+                + (1.666555f64 * x759
+                    + (0.10024161669500001f64 * x771 - 0.023526756935f64 * x770))
+                + x798);
+        let x806 = x102 * col0_dw4_x + w4_x * x227 + (x99 * x760 + x94 * x763)
+            + (1.225946f64 * x756 + (0.05034347249f64 * x761 - 0.014653732538f64 * x762))
+            + (s5 * x799 + c5 * x800);
+        let x807 = 0.05034347249f64 * x756 - 0.047121686402f64 * x759
+            + (0.03942757095803552f64 * x761
+                + (0.0015152444733270301f64 * x762 + 0.004600245517563105f64 * x753)
+                - (x112 * x760 + x94 * x767 + (x111 * col0_dw3_y + w4_z * x766)))
+            + (c5 * x801 - s5 * x802);
+        let x808 = 0.014653732538f64 * x756 - 0.047121686402f64 * x758
+            + (-0.03146037232526039f64 * x762 - 0.0021640520520981297f64 * x753
+                - 0.0015152444733270301f64 * x761
+                + (x109 * col0_dw3_y + w4_z * x765 - (x112 * col0_dw4_x + w4_x * x767)))
+            - x803;
+        let x809 = 0.014653732538f64 * x759 - 0.05034347249f64 * x758
+            + (-0.0021640520520981297f64 * x762 - 0.010869510762828563f64 * x753
+                - 0.004600245517563105f64 * x761
+                + (x111 * col0_dw4_x + w4_x * x766 + (x109 * x760 + x94 * x765)))
+            + (s5 * x801 + c5 * x802);
+        let x810 = c4 * x804 - s4 * x805;
+        let x811 = s4 * x804 + c4 * x805;
+        let x812 = x71 * col0_dw3_y + w3_y * x222 - (w3_z * x221 - x70 * x216)
+            + (3.587895f64 * x750 + (0.374644408005f64 * x746 - 0.09850206933f64 * x753))
+            + x810;
+        let x813 = w3_z * x220 - x67 * x216 - (x71 * col0_dw3_x + w3_x * x222)
+            + (3.587895f64 * x751 + (0.19076837715f64 * x746 - 0.09850206933f64 * x752))
+            + x806;
+        let x814 = x70 * col0_dw3_x + w3_x * x221 - (x67 * col0_dw3_y + w3_y * x220)
+            + (0.374644408005f64 * x752 - 0.19076837715f64 * x753 - 3.587895f64 * x748)
+            - x811;
+        let x815 = -0.374644408005f64 * x748 - 0.09850206933f64 * x751
+            + (0.06767727025085991f64 * x752
+                + (-0.02771584317362585f64 * x753 - 0.0039053550262761003f64 * x746)
+                + (x80 * col0_dw3_y + w3_y * x225 - (w3_z * x224 - x79 * x216)))
+            + (c4 * x807 - s4 * x808) - 0.384f64 * x811;
+        let x816 = 0.09850206933f64 * x750 - 0.19076837715f64 * x748
+            + (0.02771584317362585f64 * x752
+                + (0.0016444875773692705f64 * x746 - 0.03239943042445132f64 * x753)
+                + (w3_z * x223 - x77 * x216 - (x80 * col0_dw3_x + w3_x * x225))) + x809
+            - 0.0825f64 * x811;
+        let x817 = -0.0825f64 * x806 - 0.384f64 * x810
+            + (-0.19076837715f64 * x751 - 0.374644408005f64 * x750
+                + (0.0039053550262761003f64 * x752
+                    + (0.0016444875773692705f64 * x753 - 0.0775861490525396f64 * x746)
+                    + (x79 * col0_dw3_x + w3_x * x224
+                        - (x77 * col0_dw3_y + w3_y * x223))) - (s4 * x807 + c4 * x808));
+        let x818 = x46 * x216 + w2_y * col0_fi2_z
+            - (c1 * x45 + w2_z * (0.088844724872f64 * c1 - 0.214708623208f64 * x215))
+            + (3.228604f64 * x743
+                + (0.126729164208f64 * x464 - 0.214708623208f64 * x746))
+            + (c3 * x812 - s3 * x813);
+        let x819 = c1 * x42 + w2_z * (-0.214708623208f64 * x216 - 0.126729164208f64 * c1)
+            - (w2_x * col0_fi2_z - x46 * x215)
+            + (3.228604f64 * x744
+                + (0.214708623208f64 * x745 - 0.088844724872f64 * x464)) - x814;
+        let x820 = 0.214708623208f64 * x744 - 0.080092831779456f64 * x742
+            + (0.05649492601407083f64 * x745
+                + (0.005487648106562256f64 * x464 - 0.008248333140675744f64 * x746)
+                + (x53 * x216 + w2_y * x219 - (c1 * x52 + w2_z * x218)))
+            + (c3 * x815 - s3 * x816);
+        let x821 = 0.056149866119104f64 * x742 - 0.214708623208f64 * x743
+            + (0.004377257121839584f64 * x464 + 0.05287838199960611f64 * x746
+                - 0.008248333140675744f64 * x745
+                + (c1 * x50 + w2_z * x217 - (w2_x * x219 - x53 * x215))) - x817
+            - 0.0825f64 * (s3 * x812 + c3 * x813);
+        let x822 = 0.088844724872f64 * x744 - 0.126729164208f64 * x743
+            + (-0.01824920229252011f64 * x464 - 0.004377257121839584f64 * x746
+                - 0.005487648106562256f64 * x745
+                + (w2_x * x218 - x52 * x215 - (x50 * x216 + w2_y * x217)))
+            + (s3 * x815 + c3 * x816) - 0.0825f64 * x814;
+        let x823 = c2 * qd[2] - x295;
+        let x824 = x296 - s2 * qd[2];
+        let x825 = s2 * w2_z;
+        let x826 = 0.632f64 * x296 - 0.165f64 * (c2 * w2_y);
+        let x827 = 0.0825f64 * (s2 * w2_y + c2 * w2_x)
+            + (0.632f64 * x295 - 0.0825f64 * x14);
+        let x828 = 0.0825f64 * x825 + (-0.632f64 * qd[1] - 0.0825f64 * x824);
+        let x829 = c3 * x826 + s3 * x828;
+        let x830 = c3 * x828 - s3 * x826;
+        let x831 = c3 * x823 - x305 - qd[3] * x232;
+        let x832 = x306 + s3 * x823 + qd[3] * col1_dw3_x;
+        let x833 = c2 * w3_z;
+        let x834 = w3_y * x239 - x84 * x232 - 0.165f64 * x833 + (x829 + 0.384f64 * x824);
+        let x835 = 0.768f64 * x833 - (x84 * col1_dw3_x + w3_x * x239)
+            + (x830 + 0.0825f64 * x824);
+        let x836 = -0.0825f64 * (w3_z * col1_dw3_x - c2 * w3_x)
+            - 0.384f64 * (w3_z * x232 + c2 * w3_y)
+            + (0.384f64 * x831 - 0.0825f64 * x832 - x827);
+        let x837 = c4 * x834 - s4 * x836;
+        let x838 = s4 * x834 + c4 * x836;
+        let x839 = s4 * col1_dw3_x - c2 * c4;
+        let x840 = c4 * x831 + s4 * x824 - qd[4] * x839;
+        let x841 = s4 * x831 - c4 * x824 + qd[4] * col1_dw4_x;
+        let x842 = 0.05034347249f64 * x232 + 0.047121686402f64 * x839;
+        let x843 = 0.05034347249f64 * col1_dw4_x - 0.014653732538f64 * x839;
+        let x844 = 0.03942757095803552f64 * col1_dw4_x
+            + (0.004600245517563105f64 * x232 + 0.0015152444733270301f64 * x839);
+        let x845 = -0.0021640520520981297f64 * x232 - 0.03146037232526039f64 * x839
+            - 0.0015152444733270301f64 * col1_dw4_x;
+        let x846 = -0.010869510762828563f64 * x232 - 0.0021640520520981297f64 * x839
+            - 0.004600245517563105f64 * col1_dw4_x;
+        let x847 = c5 * x837 + s5 * x835;
+        let x848 = c5 * x835 - s5 * x837;
+        let x849 = c5 * x840 - s5 * x832 - qd[5] * col1_dw6_z;
+        let x850 = s5 * x840 + c5 * x832 + qd[5] * col1_dw5_x;
+        let x851 = 0.017527158935000002f64 * col1_dw6_z + 0.023526756935f64 * x839;
+        let x852 = 0.017527158935000002f64 * col1_dw5_x + 0.10024161669500001f64 * x839;
+        let x853 = 0.00248046035817079f64 * col1_dw5_x
+            + (-0.001524110902883315f64 * col1_dw6_z - 0.00010375891721868492f64 * x839);
+        let x854 = 0.001524110902883315f64 * col1_dw5_x
+            + (0.000093569097314605f64 * x839 - 0.010567766133106952f64 * col1_dw6_z);
+        let x855 = 0.01179456023023895f64 * x839 - 0.000093569097314605f64 * col1_dw6_z
+            - 0.00010375891721868492f64 * col1_dw5_x;
+        let x856 = x847 + (0.176f64 * (w5_y * col1_dw6_z) - 0.176f64 * (w5_z * x839));
+        let x857 = 0.088f64 * (w5_y * col1_dw5_x - w5_x * col1_dw6_z)
+            + (x848 + 0.088f64 * x841);
+        let x858 = 0.088f64 * (w5_z * col1_dw5_x + w5_x * x839)
+            + (x838 + 0.088f64 * x850);
+        let x859 = c6 * x856 + s6 * x858;
+        let x860 = c6 * x858 - s6 * x856;
+        let x861 = c6 * col1_dw5_x + s6 * x839;
+        let x862 = c6 * x839 - s6 * col1_dw5_x;
+        let x863 = c6 * x849 + s6 * x841 + qd[6] * x862;
+        let x864 = c6 * x841 - s6 * x849 - qd[6] * x861;
+        let x865 = x7 * x862 - x6 * col1_dw6_z;
+        let x866 = x5 * col1_dw6_z - x7 * x861;
+        let x867 = x6 * x861 - x5 * x862;
+        let x868 = x156 * x862 + w6_y * x867 - (x155 * col1_dw6_z + w6_z * x866)
+            + (x4 * x859 + (x7 * x864 - x6 * x850));
+        let x869 = x152 * col1_dw6_z + w6_z * x865 - (x156 * x861 + w6_x * x867)
+            + (x4 * x860 + (x5 * x850 - x7 * x863));
+        let x870 = x155 * x861 + w6_x * x866 - (x152 * x862 + w6_y * x865)
+            + (x6 * x863 - x5 * x864 - x4 * x857);
+        let x871 = x8 * x861 + (x12 * col1_dw6_z + x11 * x862);
+        let x872 = x11 * x861 + (x13 * col1_dw6_z + x9 * x862);
+        let x873 = x12 * x861 + (x10 * col1_dw6_z + x13 * x862);
+        let x874 = x8 * x863 + (x11 * x864 + x12 * x850)
+            + (x167 * x862 + w6_y * x873 - (x166 * col1_dw6_z + w6_z * x872))
+            - (x6 * x857 + x7 * x860);
+        let x875 = x7 * x859 + x5 * x857
+            + (x11 * x863 + (x9 * x864 + x13 * x850)
+                + (x163 * col1_dw6_z + w6_z * x871 - (x167 * x861 + w6_x * x873)));
+        let x876 = x5 * x860 - x6 * x859
+            + (x12 * x863 + (x13 * x864 + x10 * x850)
+                + (x166 * x861 + w6_x * x872 - (x163 * x862 + w6_y * x871)));
+        let x877 = s6 * x868 + c6 * x869;
+        let x878 = w5_y * x241 - x123 * col1_dw6_z - (x122 * x839 + w5_z * x852)
+            + (1.666555f64 * x847
+                + (0.017527158935000002f64 * x850 + 0.023526756935f64 * x841))
+            + (c6 * x868 - s6 * x869);
+        let x879 = x119 * x839 + w5_z * x851 - (x123 * col1_dw5_x + w5_x * x241)
+            + (1.666555f64 * x848
+                + (0.10024161669500001f64 * x841 + 0.017527158935000002f64 * x849))
+            - x870;
+        let x880 = 0.017527158935000002f64 * x848 - 0.023526756935f64 * x838
+            + (0.00248046035817079f64 * x849
+                + (-0.001524110902883315f64 * x850 - 0.00010375891721868492f64 * x841)
+                + (w5_y * x855 - x132 * col1_dw6_z - (x131 * x839 + w5_z * x854)))
+            + (c6 * x874 - s6 * x875);
+        let x881 = -0.017527158935000002f64 * x847 - 0.10024161669500001f64 * x838
+            + (0.001524110902883315f64 * x849
+                + (0.000093569097314605f64 * x841 - 0.010567766133106952f64 * x850)
+                + (x129 * x839 + w5_z * x853 - (x132 * col1_dw5_x + w5_x * x855))) - x876
+            - 0.088f64 * x877;
+        let x882 = 0.10024161669500001f64 * x848 + 0.023526756935f64 * x847
+            + (0.01179456023023895f64 * x841 - 0.000093569097314605f64 * x850
+                - 0.00010375891721868492f64 * x849
+                + (x131 * col1_dw5_x + w5_x * x854 - (w5_y * x853 - x129 * col1_dw6_z)))
+            + (s6 * x874 + c6 * x875) - 0.088f64 * x870;
+        let x883 = 1.225946f64 * x837
+            + (0.047121686402f64 * x841 + 0.05034347249f64 * x832)
+            - (x103 * x839 + x94 * x843 + (w4_z * x240 - x102 * x232))
+            + (c5 * x878 - s5 * x879);
+        let x884 = w4_z * x842 - x99 * x232 - (x103 * col1_dw4_x + w4_x * x843)
+            + (0.014653732538f64 * x832 + 0.047121686402f64 * x840 - 1.225946f64 * x838)
+            - (x122 * col1_dw5_x + w5_x * x852 - (w5_y * x851 - x119 * col1_dw6_z)
+                + (1.666555f64 * x838
+                    + (0.10024161669500001f64 * x850 - 0.023526756935f64 * x849))
+                + x877);
+        let x885 = x102 * col1_dw4_x + w4_x * x240 + (x99 * x839 + x94 * x842)
+            + (1.225946f64 * x835 + (0.05034347249f64 * x840 - 0.014653732538f64 * x841))
+            + (s5 * x878 + c5 * x879);
+        let x886 = 0.05034347249f64 * x835 - 0.047121686402f64 * x838
+            + (0.03942757095803552f64 * x840
+                + (0.0015152444733270301f64 * x841 + 0.004600245517563105f64 * x832)
+                - (x112 * x839 + x94 * x846 + (w4_z * x845 - x111 * x232)))
+            + (c5 * x880 - s5 * x881);
+        let x887 = 0.014653732538f64 * x835 - 0.047121686402f64 * x837
+            + (-0.03146037232526039f64 * x841 - 0.0021640520520981297f64 * x832
+                - 0.0015152444733270301f64 * x840
+                + (w4_z * x844 - x109 * x232 - (x112 * col1_dw4_x + w4_x * x846)))
+            - x882;
+        let x888 = 0.014653732538f64 * x838 - 0.05034347249f64 * x837
+            + (-0.0021640520520981297f64 * x841 - 0.010869510762828563f64 * x832
+                - 0.004600245517563105f64 * x840
+                + (x111 * col1_dw4_x + w4_x * x845 + (x109 * x839 + x94 * x844)))
+            + (s5 * x880 + c5 * x881);
+        let x889 = c4 * x883 - s4 * x884;
+        let x890 = s4 * x883 + c4 * x884;
+        let x891 = w3_y * x235 - x71 * x232 - (w3_z * x234 - c2 * x70)
+            + (3.587895f64 * x829 + (0.374644408005f64 * x824 - 0.09850206933f64 * x832))
+            + x889;
+        let x892 = w3_z * x233 - c2 * x67 - (x71 * col1_dw3_x + w3_x * x235)
+            + (3.587895f64 * x830 + (0.19076837715f64 * x824 - 0.09850206933f64 * x831))
+            + x885;
+        let x893 = x70 * col1_dw3_x + w3_x * x234 - (w3_y * x233 - x67 * x232)
+            + (0.374644408005f64 * x831 - 0.19076837715f64 * x832 - 3.587895f64 * x827)
+            - x890;
+        let x894 = -0.374644408005f64 * x827 - 0.09850206933f64 * x830
+            + (0.06767727025085991f64 * x831
+                + (-0.02771584317362585f64 * x832 - 0.0039053550262761003f64 * x824)
+                + (w3_y * x238 - x80 * x232 - (w3_z * x237 - c2 * x79)))
+            + (c4 * x886 - s4 * x887) - 0.384f64 * x890;
+        let x895 = 0.09850206933f64 * x829 - 0.19076837715f64 * x827
+            + (0.02771584317362585f64 * x831
+                + (0.0016444875773692705f64 * x824 - 0.03239943042445132f64 * x832)
+                + (w3_z * x236 - c2 * x77 - (x80 * col1_dw3_x + w3_x * x238))) + x888
+            - 0.0825f64 * x890;
+        let x896 = -0.0825f64 * x885 - 0.384f64 * x889
+            + (-0.19076837715f64 * x830 - 0.374644408005f64 * x829
+                + (0.0039053550262761003f64 * x831
+                    + (0.0016444875773692705f64 * x832 - 0.0775861490525396f64 * x824)
+                    + (x79 * col1_dw3_x + w3_x * x237 - (w3_y * x236 - x77 * x232)))
+                - (s4 * x886 + c4 * x887));
+        let x897 = c2 * x46 + w2_y * col1_fi2_z - 0.214708623208f64 * x825
+            + (2.040477728f64 * x296 + (x297 - 0.214708623208f64 * x824))
+            + (c3 * x891 - s3 * x892);
+        let x898 = -0.214708623208f64 * (c2 * w2_z) - (s2 * x46 + w2_x * col1_fi2_z)
+            + (2.040477728f64 * x295 + (x298 + 0.214708623208f64 * x823)) - x893;
+        let x899 = 0.135695849867456f64 * x295 - 0.080092831779456f64 * qd[1]
+            + (0.05649492601407083f64 * x823 + (x299 - 0.008248333140675744f64 * x824)
+                + (c2 * x53 + w2_y * x231 - w2_z * x230)) + (c3 * x894 - s3 * x895);
+        let x900 = 0.056149866119104f64 * qd[1] - 0.135695849867456f64 * x296
+            + (x301 + 0.05287838199960611f64 * x824 - 0.008248333140675744f64 * x823
+                + (w2_z * x229 - (s2 * x53 + w2_x * x231))) - x896
+            - 0.0825f64 * (s3 * x891 + c3 * x892);
+        let x901 = 0.056149866119104f64 * x295 - 0.080092831779456f64 * x296
+            + (x303 - 0.004377257121839584f64 * x824 - 0.005487648106562256f64 * x823
+                + (s2 * x52 + w2_x * x230 - (c2 * x50 + w2_y * x229)))
+            + (s3 * x894 + c3 * x895) - 0.0825f64 * x893;
+        let x902 = 0.165f64 * x62 - 0.165f64 * x63;
+        let x903 = 0.165f64 * x60 + 0.165f64 * x61;
+        let x904 = x291 + c3 * qd[3];
+        let x905 = x290 + s3 * qd[3];
+        let x906 = s3 * w3_z;
+        let x907 = c3 * w3_z;
+        let x908 = c3 * x84 + w3_y * x245 + (x902 - 0.384f64 * w2_x);
+        let x909 = x903 - 0.0825f64 * w2_x - (s3 * x84 + w3_x * x245);
+        let x910 = 0.384f64 * x907 - 0.0825f64 * x906
+            + (0.384f64 * x904 - 0.0825f64 * x905);
+        let x911 = c4 * x908 - s4 * x910;
+        let x912 = s4 * x908 + c4 * x910;
+        let x913 = c4 * x904 - s4 * w2_x - qd[4] * col2_dw5_z;
+        let x914 = s4 * x904 + c4 * w2_x + qd[4] * col2_dw4_x;
+        let x915 = c5 * x911 + s5 * x909;
+        let x916 = c5 * x909 - s5 * x911;
+        let x917 = c5 * x913 - s5 * x905 + qd[5] * col2_dw5_y;
+        let x918 = s5 * x913 + c5 * x905 + qd[5] * col2_dw5_x;
+        let x919 = x915
+            + (-0.176f64 * (w5_y * col2_dw5_y) - 0.176f64 * (w5_z * col2_dw5_z));
+        let x920 = 0.088f64 * (w5_y * col2_dw5_x + w5_x * col2_dw5_y)
+            + (x916 + 0.088f64 * x914);
+        let x921 = 0.088f64 * (w5_z * col2_dw5_x + w5_x * col2_dw5_z)
+            + (x912 + 0.088f64 * x918);
+        let x922 = c6 * x919 + s6 * x921;
+        let x923 = c6 * x921 - s6 * x919;
+        let x924 = c6 * x917 + s6 * x914 + qd[6] * col2_dw6_y;
+        let x925 = c6 * x914 - s6 * x917 - qd[6] * col2_dw6_x;
+        let x926 = x156 * col2_dw6_y + w6_y * x259 + (x155 * col2_dw5_y + w6_z * x258)
+            + (x4 * x922 + (x7 * x925 - x6 * x918));
+        let x927 = w6_z * x257 - x152 * col2_dw5_y - (x156 * col2_dw6_x + w6_x * x259)
+            + (x4 * x923 + (x5 * x918 - x7 * x924));
+        let x928 = x155 * col2_dw6_x - w6_x * x258 - (x152 * col2_dw6_y + w6_y * x257)
+            + (x6 * x924 - x5 * x925 - x4 * x920);
+        let x929 = x8 * x924 + (x11 * x925 + x12 * x918)
+            + (x167 * col2_dw6_y + w6_y * x262 - (w6_z * x261 - x166 * col2_dw5_y))
+            - (x6 * x920 + x7 * x923);
+        let x930 = x7 * x922 + x5 * x920
+            + (x11 * x924 + (x9 * x925 + x13 * x918)
+                + (w6_z * x260 - x163 * col2_dw5_y - (x167 * col2_dw6_x + w6_x * x262)));
+        let x931 = x5 * x923 - x6 * x922
+            + (x12 * x924 + (x13 * x925 + x10 * x918)
+                + (x166 * col2_dw6_x + w6_x * x261 - (x163 * col2_dw6_y + w6_y * x260)));
+        let x932 = s6 * x926 + c6 * x927;
+        let x933 = x123 * col2_dw5_y + w5_y * x253 - (x122 * col2_dw5_z + w5_z * x252)
+            + (1.666555f64 * x915
+                + (0.017527158935000002f64 * x918 + 0.023526756935f64 * x914))
+            + (c6 * x926 - s6 * x927);
+        let x934 = x119 * col2_dw5_z + w5_z * x251 - (x123 * col2_dw5_x + w5_x * x253)
+            + (1.666555f64 * x916
+                + (0.10024161669500001f64 * x914 + 0.017527158935000002f64 * x917))
+            - x928;
+        let x935 = 0.017527158935000002f64 * x916 - 0.023526756935f64 * x912
+            + (0.00248046035817079f64 * x917
+                + (-0.001524110902883315f64 * x918 - 0.00010375891721868492f64 * x914)
+                + (x132 * col2_dw5_y + w5_y * x256 - (x131 * col2_dw5_z + w5_z * x255)))
+            + (c6 * x929 - s6 * x930);
+        let x936 = -0.017527158935000002f64 * x915 - 0.10024161669500001f64 * x912
+            + (0.001524110902883315f64 * x917
+                + (0.000093569097314605f64 * x914 - 0.010567766133106952f64 * x918)
+                + (x129 * col2_dw5_z + w5_z * x254 - (x132 * col2_dw5_x + w5_x * x256)))
+            - x931 - 0.088f64 * x932;
+        let x937 = 0.10024161669500001f64 * x916 + 0.023526756935f64 * x915
+            + (0.01179456023023895f64 * x914 - 0.000093569097314605f64 * x918
+                - 0.00010375891721868492f64 * x917
+                + (x131 * col2_dw5_x + w5_x * x255 - (x129 * col2_dw5_y + w5_y * x254)))
+            + (s6 * x929 + c6 * x930) - 0.088f64 * x928;
+        let x938 = 1.225946f64 * x911
+            + (0.047121686402f64 * x914 + 0.05034347249f64 * x905)
+            - (x103 * col2_dw5_z + x94 * col2_fi4_z + (c3 * x102 + w4_z * x247))
+            + (c5 * x933 - s5 * x934);
+        let x939 = c3 * x99 + w4_z * x246 - (x103 * col2_dw4_x + w4_x * col2_fi4_z)
+            + (0.014653732538f64 * x905 + 0.047121686402f64 * x913 - 1.225946f64 * x912)
+            - (x122 * col2_dw5_x + w5_x * x252 - (x119 * col2_dw5_y + w5_y * x251)
+                + (1.666555f64 * x912
+                    + (0.10024161669500001f64 * x918 - 0.023526756935f64 * x917))
+                + x932);
+        let x940 = x102 * col2_dw4_x + w4_x * x247 + (x99 * col2_dw5_z + x94 * x246)
+            + (1.225946f64 * x909 + (0.05034347249f64 * x913 - 0.014653732538f64 * x914))
+            + (s5 * x933 + c5 * x934);
+        let x941 = 0.05034347249f64 * x909 - 0.047121686402f64 * x912
+            + (0.03942757095803552f64 * x913
+                + (0.0015152444733270301f64 * x914 + 0.004600245517563105f64 * x905)
+                - (x112 * col2_dw5_z + x94 * x250 + (c3 * x111 + w4_z * x249)))
+            + (c5 * x935 - s5 * x936);
+        let x942 = 0.014653732538f64 * x909 - 0.047121686402f64 * x911
+            + (-0.03146037232526039f64 * x914 - 0.0021640520520981297f64 * x905
+                - 0.0015152444733270301f64 * x913
+                + (c3 * x109 + w4_z * x248 - (x112 * col2_dw4_x + w4_x * x250))) - x937;
+        let x943 = 0.014653732538f64 * x912 - 0.05034347249f64 * x911
+            + (-0.0021640520520981297f64 * x914 - 0.010869510762828563f64 * x905
+                - 0.004600245517563105f64 * x913
+                + (x111 * col2_dw4_x + w4_x * x249 + (x109 * col2_dw5_z + x94 * x248)))
+            + (s5 * x935 + c5 * x936);
+        let x944 = c4 * x938 - s4 * x939;
+        let x945 = s4 * x938 + c4 * x939;
+        let x946 = c3 * x71 + w3_y * x242 + 0.09850206933f64 * x906
+            + (3.587895f64 * x902
+                + (-0.09850206933f64 * x905 - 0.374644408005f64 * w2_x)) + x944;
+        let x947 = 0.09850206933f64 * x907 - (s3 * x71 + w3_x * x242)
+            + (3.587895f64 * x903 + (-0.19076837715f64 * w2_x - 0.09850206933f64 * x904))
+            + x940;
+        let x948 = 0.374644408005f64 * x904 - 0.19076837715f64 * x905
+            + (s3 * x70 - 0.09850206933f64 * (s3 * w3_x)
+                - (c3 * x67 + 0.09850206933f64 * (c3 * w3_y))) - x945;
+        let x949 = 0.06767727025085991f64 * x904
+            + (0.0039053550262761003f64 * w2_x - 0.02771584317362585f64 * x905)
+            + (c3 * x80 + w3_y * col2_ni3_z - w3_z * x244) - 0.09850206933f64 * x903
+            + (c4 * x941 - s4 * x942) - 0.384f64 * x945;
+        let x950 = 0.09850206933f64 * x902
+            + (0.02771584317362585f64 * x904
+                + (-0.03239943042445132f64 * x905 - 0.0016444875773692705f64 * w2_x)
+                + (w3_z * x243 - (s3 * x80 + w3_x * col2_ni3_z))) + x943
+            - 0.0825f64 * x945;
+        let x951 = -0.0825f64 * x940 - 0.384f64 * x944
+            + (-0.19076837715f64 * x903 - 0.374644408005f64 * x902
+                + (0.0039053550262761003f64 * x904
+                    + (0.0016444875773692705f64 * x905 + 0.0775861490525396f64 * w2_x)
+                    + (s3 * x79 + w3_x * x244 - (c3 * x77 + w3_y * x243)))
+                - (s4 * x941 + c4 * x942));
+        let x952 = x44 - (x43 + x45) + (c3 * x946 - s3 * x947);
+        let x953 = 0.214708623208f64 * w2_y + (x41 + x42) - x948;
+        let x954 = x341 + 0.008248333140675744f64 * w2_x
+            + (0.01824920229252011f64 * w2_y - (x51 + x52)) + (c3 * x949 - s3 * x950);
+        let x955 = x48 - 0.05287838199960611f64 * w2_x
+            + (x49 + x50 - 0.01824920229252011f64 * w2_x) - x951
+            - 0.0825f64 * (s3 * x946 + c3 * x947);
+        let x956 = x344 + 0.004377257121839584f64 * w2_x
+            + (0.005487648106562256f64 * w2_y - 0.004377257121839584f64 * w2_x)
+            + (s3 * x949 + c3 * x950) - 0.0825f64 * x948;
+        let x957 = 0.165f64 * x93 - 2f64 * (s4 * x381);
+        let x958 = 0.165f64 * x92 + 2f64 * (c4 * x381);
+        let x959 = x382 - c4 * qd[4];
+        let x960 = x383 - s4 * qd[4];
+        let x961 = c5 * x957 - 0.768f64 * (s5 * w3_z);
+        let x962 = -0.768f64 * (c5 * w3_z) - s5 * x957;
+        let x963 = c5 * x959 - x395 + qd[5] * col3_dw5_y;
+        let x964 = qd[5] * x267 - (x396 + s5 * x959);
+        let x965 = x961 + (-0.176f64 * (w5_y * col3_dw5_y) - 0.176f64 * (c4 * w5_z));
+        let x966 = 0.088f64 * (w5_x * col3_dw5_y - w5_y * x267)
+            + (x962 + 0.088f64 * x960);
+        let x967 = 0.088f64 * (c4 * w5_x - w5_z * x267) + (x958 - 0.088f64 * x964);
+        let x968 = c6 * x965 + s6 * x967;
+        let x969 = c6 * x967 - s6 * x965;
+        let x970 = c6 * x963 + s6 * x960 + qd[6] * col3_dw6_y;
+        let x971 = c6 * x960 - s6 * x963 - qd[6] * col3_dw6_x;
+        let x972 = x156 * col3_dw6_y + w6_y * x276 + (x155 * col3_dw5_y + w6_z * x275)
+            + (x4 * x968 + (x7 * x971 + x6 * x964));
+        let x973 = w6_z * x274 - x152 * col3_dw5_y - (x156 * col3_dw6_x + w6_x * x276)
+            + (x4 * x969 - (x5 * x964 + x7 * x970));
+        let x974 = x155 * col3_dw6_x - w6_x * x275 - (x152 * col3_dw6_y + w6_y * x274)
+            + (x6 * x970 - x5 * x971 - x4 * x966);
+        let x975 = x8 * x970 + (x11 * x971 - x12 * x964)
+            + (x167 * col3_dw6_y + w6_y * x279 - (w6_z * x278 - x166 * col3_dw5_y))
+            - (x6 * x966 + x7 * x969);
+        let x976 = x7 * x968 + x5 * x966
+            + (x11 * x970 + (x9 * x971 - x13 * x964)
+                + (w6_z * x277 - x163 * col3_dw5_y - (x167 * col3_dw6_x + w6_x * x279)));
+        let x977 = x5 * x969 - x6 * x968
+            + (x12 * x970 + (x13 * x971 - x10 * x964)
+                + (x166 * col3_dw6_x + w6_x * x278 - (x163 * col3_dw6_y + w6_y * x277)));
+        let x978 = s6 * x972 + c6 * x973;
+        let x979 = x123 * col3_dw5_y + w5_y * x270 - (c4 * x122 + w5_z * x269)
+            + (1.666555f64 * x961
+                + (0.023526756935f64 * x960 - 0.017527158935000002f64 * x964))
+            + (c6 * x972 - s6 * x973);
+        let x980 = c4 * x119 + w5_z * x268 - (w5_x * x270 - x123 * x267)
+            + (1.666555f64 * x962
+                + (0.10024161669500001f64 * x960 + 0.017527158935000002f64 * x963))
+            - x974;
+        let x981 = 0.017527158935000002f64 * x962 - 0.023526756935f64 * x958
+            + (0.00248046035817079f64 * x963
+                + (0.001524110902883315f64 * x964 - 0.00010375891721868492f64 * x960)
+                + (x132 * col3_dw5_y + w5_y * x273 - (c4 * x131 + w5_z * x272)))
+            + (c6 * x975 - s6 * x976);
+        let x982 = -0.017527158935000002f64 * x961 - 0.10024161669500001f64 * x958
+            + (0.001524110902883315f64 * x963
+                + (0.010567766133106952f64 * x964 + 0.000093569097314605f64 * x960)
+                + (c4 * x129 + w5_z * x271 - (w5_x * x273 - x132 * x267))) - x977
+            - 0.088f64 * x978;
+        let x983 = 0.10024161669500001f64 * x962 + 0.023526756935f64 * x961
+            + (0.000093569097314605f64 * x964 + 0.01179456023023895f64 * x960
+                - 0.00010375891721868492f64 * x963
+                + (w5_x * x272 - x131 * x267 - (x129 * col3_dw5_y + w5_y * x271)))
+            + (s6 * x975 + c6 * x976) - 0.088f64 * x974;
+        let x984 = 1.225946f64 * x957 + (x384 + 0.047121686402f64 * x960)
+            - (c4 * x103 + x94 * x263 - 0.047121686402f64 * (s4 * w4_z))
+            + (c5 * x979 - s5 * x980);
+        let x985 = 0.047121686402f64 * (c4 * w4_z) - (w4_x * x263 - s4 * x103)
+            + (x386 + 0.047121686402f64 * x959 - 1.225946f64 * x958)
+            - (w5_x * x269 - x122 * x267 - (x119 * col3_dw5_y + w5_y * x268)
+                + (1.666555f64 * x958
+                    + (-0.023526756935f64 * x963 - 0.10024161669500001f64 * x964))
+                + x978);
+        let x986 = -(s4 * x102) - 0.047121686402f64 * (s4 * w4_x)
+            + (c4 * x99 + 0.047121686402f64 * (c4 * x94))
+            + (0.05034347249f64 * x959 - 0.014653732538f64 * x960
+                - 0.941526528f64 * w3_z) + (s5 * x979 + c5 * x980);
+        let x987 = -0.03866378687232f64 * w3_z - 0.047121686402f64 * x958
+            + (0.03942757095803552f64 * x959 + (x389 + 0.0015152444733270301f64 * x960)
+                - (c4 * x112 + x94 * x266 + w4_z * x265)) + (c5 * x981 - s5 * x982);
+        let x988 = -0.047121686402f64 * x957 - 0.011254066589184f64 * w3_z
+            + (x391 - 0.03146037232526039f64 * x960 - 0.0015152444733270301f64 * x959
+                + (w4_z * x264 - (w4_x * x266 - s4 * x112))) - x983;
+        let x989 = 0.014653732538f64 * x958 - 0.05034347249f64 * x957
+            + (x393 - 0.0021640520520981297f64 * x960 - 0.004600245517563105f64 * x959
+                + (w4_x * x265 - s4 * x111 + (c4 * x109 + x94 * x264)))
+            + (s5 * x981 + c5 * x982);
+        let x990 = c4 * x984 - s4 * x985;
+        let x991 = s4 * x984 + c4 * x985;
+        let x992 = x69 - (x68 + x70) + x990;
+        let x993 = x66 + x67 - 0.09850206933f64 * w3_y + x986;
+        let x994 = 2f64 * x377 - x991;
+        let x995 = x378 + (0.0775861490525396f64 * w3_y - (x78 + x79))
+            + (c4 * x987 - s4 * x988) - 0.384f64 * x991;
+        let x996 = x379 + (x76 + x77 - 0.0775861490525396f64 * w3_x) + x989
+            - 0.0825f64 * x991;
+        let x997 = -0.0825f64 * x986 - 0.384f64 * x990
+            + (x380
+                + (-0.0016444875773692705f64 * w3_x - 0.0039053550262761003f64 * w3_y)
+                - (s4 * x987 + c4 * x988));
+        let x998 = c3 * x992 - s3 * x993;
+        let x999 = c3 * x995 - s3 * x996;
+        let x1000 = -x997 - 0.0825f64 * (s3 * x992 + c3 * x993);
+        let x1001 = s3 * x995 + c3 * x996 - 0.0825f64 * x994;
+        let x1002 = c5 * qd[5] - x417;
+        let x1003 = x418 - s5 * qd[5];
+        let x1004 = s5 * w5_z;
+        let x1005 = c5 * w5_y;
+        let x1006 = 0.088f64 * w4_x + 0.088f64 * (s5 * w5_y + c5 * w5_x);
+        let x1007 = 0.088f64 * x1004 - 0.088f64 * x1003;
+        let x1008 = s6 * x1007 - 0.176f64 * (c6 * x1005);
+        let x1009 = c6 * x1007 + 0.176f64 * (s6 * x1005);
+        let x1010 = x430 + c6 * x1002 - qd[6] * x280;
+        let x1011 = x431 - s6 * x1002 - qd[6] * col4_dw6_x;
+        let x1012 = w6_y * col4_fi6_z - x156 * x280 + (c5 * x155 + w6_z * x282)
+            + (x4 * x1008 + (x7 * x1011 + x6 * x1003));
+        let x1013 = w6_z * x281 - c5 * x152 - (x156 * col4_dw6_x + w6_x * col4_fi6_z)
+            + (x4 * x1009 - (x5 * x1003 + x7 * x1010));
+        let x1014 = x155 * col4_dw6_x - w6_x * x282 - (w6_y * x281 - x152 * x280)
+            + (x6 * x1010 - x5 * x1011 - x4 * x1006);
+        let x1015 = x8 * x1010 + (x11 * x1011 - x12 * x1003)
+            + (w6_y * x285 - x167 * x280 - (w6_z * x284 - c5 * x166))
+            - (x6 * x1006 + x7 * x1009);
+        let x1016 = x7 * x1008 + x5 * x1006
+            + (x11 * x1010 + (x9 * x1011 - x13 * x1003)
+                + (w6_z * x283 - c5 * x163 - (x167 * col4_dw6_x + w6_x * x285)));
+        let x1017 = x5 * x1009 - x6 * x1008
+            + (x12 * x1010 + (x13 * x1011 - x10 * x1003)
+                + (x166 * col4_dw6_x + w6_x * x284 - (w6_y * x283 - x163 * x280)));
+        let x1018 = s6 * x1012 + c6 * x1013;
+        let x1019 = x419 - 0.017527158935000002f64 * x1003
+            + (c5 * x123 + w5_y * col4_fi5_z - 0.017527158935000002f64 * x1004)
+            + (c6 * x1012 - s6 * x1013);
+        let x1020 = x421 + 0.017527158935000002f64 * x1002
+            + (-0.017527158935000002f64 * (c5 * w5_z) - (s5 * x123 + w5_x * col4_fi5_z))
+            - x1014;
+        let x1021 = 0.00248046035817079f64 * x1002
+            + (x424 + 0.001524110902883315f64 * x1003)
+            + (c5 * x132 + w5_y * col4_ni5_z - w5_z * col4_ni5_y)
+            + (c6 * x1015 - s6 * x1016);
+        let x1022 = 0.001524110902883315f64 * x1002
+            + (x426 + 0.010567766133106952f64 * x1003)
+            + (w5_z * col4_ni5_x - (s5 * x132 + w5_x * col4_ni5_z)) - x1017
+            - 0.088f64 * x1018;
+        let x1023 = x428 + 0.000093569097314605f64 * x1003
+            - 0.00010375891721868492f64 * x1002
+            + (s5 * x131 + w5_x * col4_ni5_y - (c5 * x129 + w5_y * col4_ni5_x))
+            + (s6 * x1015 + c6 * x1016) - 0.088f64 * x1014;
+        let x1024 = x101 - (x100 + x102) + (c5 * x1019 - s5 * x1020);
+        let x1025 = x98 + x99 - 0.047121686402f64 * x94
+            - (-0.023526756935f64 * x1002 - 0.10024161669500001f64 * x1003
+                + (s5 * x122 + 0.017527158935000002f64 * (s5 * w5_x)
+                    - (c5 * x119 - 0.017527158935000002f64 * x1005)) + x1018);
+        let x1026 = 2f64 * x413 + (s5 * x1019 + c5 * x1020);
+        let x1027 = x414 - (0.010869510762828563f64 * x94 + (x110 + x111))
+            + (c5 * x1021 - s5 * x1022);
+        let x1028 = x415 + (x108 + x109 - 0.010869510762828563f64 * w4_x) - x1023;
+        let x1029 = x416
+            + (0.0021640520520981297f64 * w4_x - 0.004600245517563105f64 * x94)
+            + (s5 * x1021 + c5 * x1022);
+        let x1030 = c4 * x1024 - s4 * x1025;
+        let x1031 = s4 * x1024 + c4 * x1025;
+        let x1032 = c4 * x1027 - s4 * x1028 - 0.384f64 * x1031;
+        let x1033 = x1029 - 0.0825f64 * x1031;
+        let x1034 = -0.0825f64 * x1026 - 0.384f64 * x1030 - (s4 * x1027 + c4 * x1028);
+        let x1035 = c3 * x1030 - s3 * x1026;
+        let x1036 = c3 * x1032 - s3 * x1033;
+        let x1037 = -x1034 - 0.0825f64 * (s3 * x1030 + c3 * x1026);
+        let x1038 = s3 * x1032 + c3 * x1033 + 0.0825f64 * x1031;
+        let x1039 = 0.176f64 * x144 - 0.176f64 * x145;
+        let x1040 = 0.176f64 * x142 + 0.176f64 * x143;
+        let x1041 = x444 + c6 * qd[6];
+        let x1042 = x445 + s6 * qd[6];
+        let x1043 = c6 * x156 + w6_y * x287 + w6_z * x286
+            + (x4 * x1039 - (x446 + x7 * x1042));
+        let x1044 = w6_z * col5_fi6_x - (s6 * x156 + w6_x * x287)
+            + (x4 * x1040 + (x448 - x7 * x1041));
+        let x1045 = x6 * x1041 + x5 * x1042
+            + (s6 * x155 - w6_x * x286 - (c6 * x152 + w6_y * col5_fi6_x));
+        let x1046 = x8 * x1041 + (x451 - x11 * x1042)
+            + (c6 * x167 + w6_y * col5_ni6_z - w6_z * x289) - x7 * x1040;
+        let x1047 = x7 * x1039
+            + (x11 * x1041 + (x453 - x9 * x1042)
+                + (w6_z * x288 - (s6 * x167 + w6_x * col5_ni6_z)));
+        let x1048 = x5 * x1040 - x6 * x1039
+            + (x12 * x1041 + (x455 - x13 * x1042)
+                + (s6 * x166 + w6_x * x289 - (c6 * x163 + w6_y * x288)));
+        let x1049 = s6 * x1043 + c6 * x1044;
+        let x1050 = x121 - (x120 + x122) + (c6 * x1043 - s6 * x1044);
+        let x1051 = 0.017527158935000002f64 * w5_y + (x118 + x119) - x1045;
+        let x1052 = 2f64 * x440 + x1049;
+        let x1053 = x441 + (0.01179456023023895f64 * w5_y - (x130 + x131))
+            + (c6 * x1046 - s6 * x1047);
+        let x1054 = x442 + (x128 + x129 - 0.01179456023023895f64 * w5_x) - x1048
+            - 0.088f64 * x1049;
+        let x1055 = x443
+            + (0.000093569097314605f64 * w5_x + 0.00010375891721868492f64 * w5_y)
+            + (s6 * x1046 + c6 * x1047) - 0.088f64 * x1045;
+        let x1056 = c5 * x1050 - s5 * x1051;
+        let x1057 = s5 * x1050 + c5 * x1051;
+        let x1058 = c5 * x1053 - s5 * x1054;
+        let x1059 = s5 * x1053 + c5 * x1054;
+        let x1060 = c4 * x1056 + s4 * x1052;
+        let x1061 = s4 * x1056 - c4 * x1052;
+        let x1062 = c4 * x1058 + s4 * x1055 - 0.384f64 * x1061;
+        let x1063 = x1059 - 0.0825f64 * x1061;
+        let x1064 = -0.0825f64 * x1057 - 0.384f64 * x1060 - (s4 * x1058 - c4 * x1055);
+        let x1065 = c3 * x1060 - s3 * x1057;
+        let x1066 = c3 * x1062 - s3 * x1063;
+        let x1067 = -x1064 - 0.0825f64 * (s3 * x1060 + c3 * x1057);
+        let x1068 = s3 * x1062 + c3 * x1063 + 0.0825f64 * x1061;
+        let x1069 = x154 + (x153 + x155);
+        let x1070 = x152 - x151 - x150;
+        let x1071 = x458 + (x10 * w6_y - (x165 + x166));
+        let x1072 = x459 + (x162 + x163 - x10 * w6_x);
+        let x1073 = x462 + (x461 - x460);
+        let x1074 = c6 * x1069 + s6 * x1070;
+        let x1075 = c6 * x1070 - s6 * x1069;
+        let x1076 = c6 * x1071 - s6 * x1072;
+        let x1077 = -x1073 - 0.088f64 * x1075;
+        let x1078 = s6 * x1071 + c6 * x1072 - 0.176f64 * x457;
+        let x1079 = 2f64 * (s5 * x457) - c5 * x1074;
+        let x1080 = -(s5 * x1074) - 2f64 * (c5 * x457);
+        let x1081 = c5 * x1076 - s5 * x1077;
+        let x1082 = s5 * x1076 + c5 * x1077;
+        let x1083 = c4 * x1079 + s4 * x1075;
+        let x1084 = s4 * x1079 - c4 * x1075;
+        let x1085 = c4 * x1081 + s4 * x1078 - 0.384f64 * x1084;
+        let x1086 = x1082 - 0.0825f64 * x1084;
+        let x1087 = -0.0825f64 * x1080 - 0.384f64 * x1083 - (s4 * x1081 - c4 * x1078);
+        let x1088 = c3 * x1083 - s3 * x1080;
+        let x1089 = c3 * x1085 - s3 * x1086;
+        let x1090 = -x1087 - 0.0825f64 * (s3 * x1083 + c3 * x1080);
+        let x1091 = s3 * x1085 + c3 * x1086 + 0.0825f64 * x1084;
+        (
+            [
+                0.009213163777211224f64 * qdd[0] - (s1 * n1_x + c1 * n1_y),
+                0.316f64 * (x207 - x208)
+                    + (0.01993386669246f64 * c1 - 0.18226700140319999f64 * s1
+                        + (0.0007689361029464f64 * dw1_y
+                            + 0.026534991901690206f64 * qdd[1]
+                            - 0.01026110182100817f64 * x19 + (x15 * x22 - x14 * x24))
+                        + (x213 + x214)),
+                n2_z,
+                n3_z,
+                n4_z,
+                n5_z,
+                ni6_z,
+            ],
+            [
+                [
+                    0f64,
+                    -(c1 * n1_x
+                        + s1
+                            * (x28
+                                + (-0.00850351162402155f64 * x472
+                                    - 0.00398335888393552f64 * x19
+                                    - (x15 * x294 - x27 + qd[1] * x293))
+                                + (c2 * x535 - s2 * x536)
+                                - 0.316f64 * (s2 * x533 + c2 * x534))
+                        + (c1
+                            * (0.00398335888393552f64 * x472
+                                + 0.028124284712194955f64 * x19
+                                + (qd[1] * x292 + (x26 + x14 * x294))
+                                - 0.0221804724897f64 * c1 - x537) - s1 * n1_y)),
+                    -(s1
+                        * (c2 * x595 - x213 - (x214 + s2 * x596)
+                            - 0.316f64 * (x207 + s2 * x593 + (c2 * x594 - x208)))
+                        - c1 * x597),
+                    -(s1 * (c2 * x644 - s2 * x645 - 0.316f64 * (s2 * x643 - c2 * x639))
+                        - c1 * x646),
+                    -(s1 * (c2 * x680 - s2 * x681 - 0.316f64 * (s2 * x679 + c2 * x675))
+                        - c1 * x682),
+                    -(s1 * (c2 * x714 - s2 * x715 - 0.316f64 * (s2 * x713 + c2 * x709))
+                        - c1 * x716),
+                    -(s1 * (c2 * x738 - s2 * x739 - 0.316f64 * (s2 * x737 + c2 * x733))
+                        - c1 * x740),
+                ],
+                [
+                    0f64,
+                    0.316f64 * (c2 * x533 - s2 * x534)
+                        + (-0.01993386669246f64 * s1 - 0.18226700140319999f64 * c1
+                            + (0.0007689361029464f64 * x19
+                                - 0.01026110182100817f64 * x472
+                                + (x15 * x292 - x14 * x22 - (x15 * x24 + x14 * x293)))
+                            + (s2 * x535 + c2 * x536)),
+                    x211 + s2 * x595 + (c2 * x596 - x212)
+                        + 0.316f64 * (c2 * x593 - x209 - (x210 + s2 * x594)),
+                    s2 * x644 + c2 * x645 + 0.316f64 * (c2 * x643 + s2 * x639),
+                    s2 * x680 + c2 * x681 + 0.316f64 * (c2 * x679 - s2 * x675),
+                    s2 * x714 + c2 * x715 + 0.316f64 * (c2 * x713 - s2 * x709),
+                    s2 * x738 + c2 * x739 + 0.316f64 * (c2 * x737 - s2 * x733),
+                ],
+                [0f64, x537, x597, x646, x682, x716, x740],
+                [0f64, x532, x592, x642, x678, x712, x736],
+                [0f64, x524, x584, x634, x673, x707, x731],
+                [0f64, x518, x578, x628, x667, x703, x727],
+                [0f64, x512, x572, x622, x661, x696, x722],
+            ],
+            [
+                [
+                    -(s1
+                        * (-0.00850351162402155f64 * x463 - 0.00398335888393552f64 * x464
+                            - (c1 * x25 + x15 * col0_ni1_z + qd[1] * col0_ni1_y)
+                            + (c2 * x820 - s2 * x821)
+                            - 0.316f64 * (s2 * x818 + c2 * x819))
+                        + c1
+                            * (0.00398335888393552f64 * x463
+                                + 0.028124284712194955f64 * x464
+                                + (qd[1] * col0_ni1_x + (s1 * x25 + x14 * col0_ni1_z))
+                                - x822)),
+                    -(s1
+                        * (x292 - (0.026534991901690206f64 * x15 + (x23 + x24))
+                            + (c2 * x899 - s2 * x900)
+                            - 0.316f64 * (s2 * x897 + c2 * x898))
+                        + c1
+                            * (x293 + (x21 + x22 + 0.026534991901690206f64 * x14)
+                                - x901)),
+                    -(s1 * (c2 * x954 - s2 * x955 - 0.316f64 * (s2 * x952 + c2 * x953))
+                        - c1 * x956),
+                    -(s1 * (c2 * x999 - s2 * x1000 - 0.316f64 * (s2 * x998 - c2 * x994))
+                        - c1 * x1001),
+                    -(s1
+                        * (c2 * x1036 - s2 * x1037
+                            - 0.316f64 * (s2 * x1035 + c2 * x1031)) - c1 * x1038),
+                    -(s1
+                        * (c2 * x1066 - s2 * x1067
+                            - 0.316f64 * (s2 * x1065 + c2 * x1061)) - c1 * x1068),
+                    -(s1
+                        * (c2 * x1089 - s2 * x1090
+                            - 0.316f64 * (s2 * x1088 + c2 * x1084)) - c1 * x1091),
+                ],
+                [
+                    0.316f64 * (c2 * x818 - s2 * x819)
+                        + (0.0007689361029464f64 * x464 - 0.01026110182100817f64 * x463
+                            + (c1 * x22 + x15 * col0_ni1_x
+                                - (s1 * x24 + x14 * col0_ni1_y)) + (s2 * x820 + c2 * x821)),
+                    0.316f64 * (c2 * x897 - s2 * x898)
+                        + (x294
+                            + (0.01026110182100817f64 * x15
+                                - 0.0007689361029464f64 * x14) + (s2 * x899 + c2 * x900)),
+                    s2 * x954 + c2 * x955 + 0.316f64 * (c2 * x952 - s2 * x953),
+                    s2 * x999 + c2 * x1000 + 0.316f64 * (c2 * x998 + s2 * x994),
+                    s2 * x1036 + c2 * x1037 + 0.316f64 * (c2 * x1035 - s2 * x1031),
+                    s2 * x1066 + c2 * x1067 + 0.316f64 * (c2 * x1065 - s2 * x1061),
+                    s2 * x1089 + c2 * x1090 + 0.316f64 * (c2 * x1088 - s2 * x1084),
+                ],
+                [x822, x901, x956, x1001, x1038, x1068, x1091],
+                [x817, x896, x951, x997, x1034, x1064, x1087],
+                [x809, x888, x943, x989, x1029, x1059, x1082],
+                [x803, x882, x937, x983, x1023, x1055, x1078],
+                [x797, x876, x931, x977, x1017, x1048, x1073],
+            ],
+        )
+    }
     /// PMSM update of drive `joint` (paper Eqs. 10-12) with its constants folded:
     /// `di_d/dt`, `di_q/dt` (A/s) and `tau_e` (N m) for currents `state` (A), phase
     /// voltages `u_d`, `u_q` (V) and mechanical rotor speed `w_m` (rad/s). `None` for a
@@ -5335,6 +7475,74 @@ impl ::robot_core::RobotDynamics for Panda {
             *dst = *src;
         }
         ::core::result::Result::Ok(())
+    }
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &::robot_core::Payload,
+        tau: &mut [f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+    ) -> ::core::result::Result<(), ::robot_core::DerivativesError> {
+        let checked = |
+            tau: &mut [f64],
+            dtau_dq: &mut [f64],
+            dtau_dqd: &mut [f64],
+        | -> ::core::result::Result<(), ::robot_core::DimensionError> {
+            let q: &[f64; 7] = match <&[f64; 7]>::try_from(q) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "q",
+                        expected: 7,
+                        got: q.len(),
+                    });
+                }
+            };
+            let qd: &[f64; 7] = match <&[f64; 7]>::try_from(qd) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "qd",
+                        expected: 7,
+                        got: qd.len(),
+                    });
+                }
+            };
+            let qdd: &[f64; 7] = match <&[f64; 7]>::try_from(qdd) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "qdd",
+                        expected: 7,
+                        got: qdd.len(),
+                    });
+                }
+            };
+            ::robot_core::check_len("tau", tau.len(), 7)?;
+            ::robot_core::check_len("dtau_dq", dtau_dq.len(), 49)?;
+            ::robot_core::check_len("dtau_dqd", dtau_dqd.len(), 49)?;
+            let (t, dq, dqd) = Panda::inverse_dynamics_derivatives(
+                self,
+                q,
+                qd,
+                qdd,
+                payload,
+            );
+            for (dst, src) in tau.iter_mut().zip(t.iter()) {
+                *dst = *src;
+            }
+            for (dst, src) in dtau_dq.iter_mut().zip(dq.iter().flatten()) {
+                *dst = *src;
+            }
+            for (dst, src) in dtau_dqd.iter_mut().zip(dqd.iter().flatten()) {
+                *dst = *src;
+            }
+            ::core::result::Result::Ok(())
+        };
+        checked(tau, dtau_dq, dtau_dqd).map_err(::robot_core::DerivativesError::from)
     }
     fn pmsm_derivatives(
         &self,

@@ -389,6 +389,71 @@ impl Planar2 {
             ],
         )
     }
+    /// [`Self::inverse_dynamics`] and its exact partial derivatives
+    /// `(tau, d tau / d q, d tau / d qd)`, entry `[i][j]` of a matrix the derivative
+    /// of `tau_i` with respect to `q_j` or `qd_j` (`d tau / d qdd` is
+    /// [`Self::mass_matrix`]), from one set of temporaries.
+    #[inline]
+    pub fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64; 2],
+        qd: &[f64; 2],
+        qdd: &[f64; 2],
+        payload: &::robot_core::Payload,
+    ) -> ([f64; 2], [[f64; 2]; 2], [[f64; 2]; 2]) {
+        let (s0, c0) = ::robot_core::__private::sin_cos(q[0]);
+        let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
+        let x1 = 0.8f64 + payload.com[0];
+        let x2 = payload.mass * payload.com[1];
+        let x3 = 1f64 + payload.mass;
+        let x4 = 0.4f64 + payload.mass * x1;
+        /// joint 0 (shoulder), outward: angular velocity w0, acceleration dw0, origin acceleration acc0, inertial force fi0 and moment ni0 of link 0 (frame 0 axes)
+        let acc0_y = 9.81f64 * c0;
+        let x5 = qdd[0] + acc0_y;
+        let x6 = 9.81f64 * s0 - qd[0] * qd[0];
+        /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let acc1_x = c1 * x6 + s1 * x5;
+        let acc1_y = c1 * x5 - s1 * x6;
+        let w1_z = qd[0] + qd[1];
+        let dw1_z = qdd[0] + qdd[1];
+        let x7 = x3 * acc1_x;
+        let x8 = x3 * acc1_y;
+        let x9 = x2 * w1_z;
+        let x10 = x4 * w1_z;
+        let fi1_x = x7 - x2 * dw1_z - w1_z * x10;
+        let fi1_y = x8 + x4 * dw1_z - w1_z * x9;
+        let ni1_z = (0.21000000000000002f64
+            + (payload.inertia.zz
+                + payload.mass * (x1 * x1 + payload.com[1] * payload.com[1]))) * dw1_z
+            + (x4 * acc1_y - x2 * acc1_x);
+        let x11 = -9.81f64 * (s0 * c1) - 9.81f64 * (c0 * s1);
+        /// joint 1 (elbow), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let mom_acc1_x = s1 * qd[0];
+        let mom_acc1_y = c1 * qd[0];
+        let x12 = 9.81f64 * (c0 * c1) - 9.81f64 * (s0 * s1);
+        let x13 = x4 * x11 - x2 * x12;
+        let x14 = x4 * acc1_x + x2 * acc1_y;
+        let x15 = 2f64 * (x4 * mom_acc1_x) + 2f64 * (x2 * mom_acc1_y);
+        (
+            [s1 * fi1_x + c1 * fi1_y + (acc0_y + 0.67f64 * qdd[0] + ni1_z), ni1_z],
+            [
+                [
+                    s1 * (x3 * x12) + c1 * (x3 * x11) + (x13 - 9.81f64 * s0),
+                    c1 * fi1_x + s1 * x8 - (s1 * fi1_y + c1 * x7) - x14,
+                ],
+                [x13, -x14],
+            ],
+            [
+                [
+                    x15
+                        + (s1 * (-2f64 * (x3 * mom_acc1_y) - 2f64 * x10)
+                            + c1 * (2f64 * (x3 * mom_acc1_x) - 2f64 * x9)),
+                    -2f64 * (s1 * x10) - 2f64 * (c1 * x9),
+                ],
+                [x15, 0f64],
+            ],
+        )
+    }
     /// PMSM update of drive `joint` (paper Eqs. 10-12) with its constants folded:
     /// `di_d/dt`, `di_q/dt` (A/s) and `tau_e` (N m) for currents `state` (A), phase
     /// voltages `u_d`, `u_q` (V) and mechanical rotor speed `w_m` (rad/s). `None` for a
@@ -865,6 +930,74 @@ impl ::robot_core::RobotDynamics for Planar2 {
             *dst = *src;
         }
         ::core::result::Result::Ok(())
+    }
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &::robot_core::Payload,
+        tau: &mut [f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+    ) -> ::core::result::Result<(), ::robot_core::DerivativesError> {
+        let checked = |
+            tau: &mut [f64],
+            dtau_dq: &mut [f64],
+            dtau_dqd: &mut [f64],
+        | -> ::core::result::Result<(), ::robot_core::DimensionError> {
+            let q: &[f64; 2] = match <&[f64; 2]>::try_from(q) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "q",
+                        expected: 2,
+                        got: q.len(),
+                    });
+                }
+            };
+            let qd: &[f64; 2] = match <&[f64; 2]>::try_from(qd) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "qd",
+                        expected: 2,
+                        got: qd.len(),
+                    });
+                }
+            };
+            let qdd: &[f64; 2] = match <&[f64; 2]>::try_from(qdd) {
+                ::core::result::Result::Ok(x) => x,
+                ::core::result::Result::Err(_) => {
+                    return ::core::result::Result::Err(::robot_core::DimensionError {
+                        argument: "qdd",
+                        expected: 2,
+                        got: qdd.len(),
+                    });
+                }
+            };
+            ::robot_core::check_len("tau", tau.len(), 2)?;
+            ::robot_core::check_len("dtau_dq", dtau_dq.len(), 4)?;
+            ::robot_core::check_len("dtau_dqd", dtau_dqd.len(), 4)?;
+            let (t, dq, dqd) = Planar2::inverse_dynamics_derivatives(
+                self,
+                q,
+                qd,
+                qdd,
+                payload,
+            );
+            for (dst, src) in tau.iter_mut().zip(t.iter()) {
+                *dst = *src;
+            }
+            for (dst, src) in dtau_dq.iter_mut().zip(dq.iter().flatten()) {
+                *dst = *src;
+            }
+            for (dst, src) in dtau_dqd.iter_mut().zip(dqd.iter().flatten()) {
+                *dst = *src;
+            }
+            ::core::result::Result::Ok(())
+        };
+        checked(tau, dtau_dq, dtau_dqd).map_err(::robot_core::DerivativesError::from)
     }
     fn pmsm_derivatives(
         &self,

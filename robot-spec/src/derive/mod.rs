@@ -147,6 +147,11 @@ pub struct Dynamics {
     /// The regressor `Y(q, qd, qdd)`, `n x 13 n` row-major ([`regressor`]; its Coulomb
     /// columns, `sign(qd_i)`, are the constant 0 here and written by the code generator).
     pub regressor: Vec<Id>,
+    /// `d tau / d q`, `n * n` row-major (`[i * n + j]` is `d tau_i / d q_j`): the exact
+    /// derivative of [`Dynamics::inverse_dynamics`], forward mode over its expressions.
+    pub inverse_dynamics_dq: Vec<Id>,
+    /// `d tau / d qd`, `n * n` row-major, likewise (`d tau / d qdd` is `B(q)`).
+    pub inverse_dynamics_dqd: Vec<Id>,
     /// PMSM update per joint (`None` for a joint without drive).
     pub pmsm: Vec<Option<PmsmExprs>>,
     /// Joint angle offsets: `theta_i = q_i + offsets[i]`, rad.
@@ -186,6 +191,17 @@ impl Dynamics {
         ]
     }
 
+    /// The outputs of the generated `inverse_dynamics_derivatives`: `tau`, then `d tau / d q`
+    /// and `d tau / d qd` row-major, computed together.
+    pub fn inverse_dynamics_derivatives(&self) -> Vec<Id> {
+        [
+            &self.inverse_dynamics[..],
+            &self.inverse_dynamics_dq,
+            &self.inverse_dynamics_dqd,
+        ]
+        .concat()
+    }
+
     /// Operation counts of every generated function: `(name, before CSE, after CSE)`, where
     /// "before" evaluates each output as an independent expression tree and "after" computes
     /// every shared node once (what the emitted code does). The PMSM functions are counted
@@ -221,6 +237,12 @@ impl Dynamics {
                 self.arena.op_count(&ids),
             ));
         }
+        let dd = self.inverse_dynamics_derivatives();
+        out.push((
+            "inverse_dynamics_derivatives",
+            self.arena.op_count_tree(&dd),
+            self.arena.op_count(&dd),
+        ));
         out.push((
             "pmsm_derivatives",
             self.arena.op_count_tree(&d),
@@ -761,6 +783,10 @@ pub fn derive(robot: &Robot) -> Dynamics {
         .map(|j| j.drive.map(|d| pmsm_exprs(&mut a, &d.motor, n)))
         .collect();
 
+    // Last, so that the functions above keep their node numbers (and their emitted code).
+    let (inverse_dynamics_dq, inverse_dynamics_dqd) =
+        inverse_dynamics_derivatives(&mut a, &inverse_dynamics, n);
+
     Dynamics {
         arena: a,
         dof: n,
@@ -774,8 +800,26 @@ pub fn derive(robot: &Robot) -> Dynamics {
         momentum,
         regressor,
         pmsm,
+        inverse_dynamics_dq,
+        inverse_dynamics_dqd,
         offsets: robot.joints.iter().map(|j| j.theta_offset).collect(),
     }
+}
+
+/// `d tau / d q` and `d tau / d qd`, each `n * n` row-major: one forward-mode pass per
+/// joint coordinate and per joint speed. A pass only touches what depends on its variable
+/// (joint `j`'s angle enters the links from `j` outward), and the arena's hash-consing shares
+/// what the passes and `tau` have in common.
+fn inverse_dynamics_derivatives(a: &mut Arena, tau: &[Id], n: usize) -> (Vec<Id>, Vec<Id>) {
+    let by_q: Vec<Vec<Id>> = (0..n as u32).map(|j| a.diff(tau, j)).collect();
+    let by_qd: Vec<Vec<Id>> = (0..n)
+        .map(|j| a.diff_var(tau, Input::Qd(j).var(n)))
+        .collect();
+    // Column j of each matrix is one pass; store row-major.
+    let row_major = |cols: &[Vec<Id>]| -> Vec<Id> {
+        (0..n * n).map(|k| cols[k % n][k / n]).collect()
+    };
+    (row_major(&by_q), row_major(&by_qd))
 }
 
 /// `T_0n` (16 entries, row-major) and the TCP position.

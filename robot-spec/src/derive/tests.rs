@@ -442,3 +442,73 @@ fn agrees_with_the_numeric_reference_model() {
         }
     }
 }
+
+#[test]
+fn inverse_dynamics_derivatives_are_the_derivatives_of_tau() {
+    // d tau / d qd: the rigid-body torque is a quadratic polynomial in qd, so a central
+    // difference with a unit step is exact up to rounding. d tau / d q: Richardson-extrapolated
+    // central differences (error O(h^4)).
+    let prismatic = crate::load(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../tests/fixtures/urdf/prismatic_arm.urdf"),
+    )
+    .unwrap();
+    for r in [six_axis(), seven_axis(), prismatic] {
+        let dy = derive(&r);
+        let n = dy.dof;
+        let mut rng = Rng::new(7);
+        for trial in 0..10 {
+            let q = rng.vec(n, -3.0, 3.0);
+            let qd = rng.vec(n, -2.0, 2.0);
+            let qdd = rng.vec(n, -5.0, 5.0);
+            let pl = if trial % 2 == 0 {
+                payload()
+            } else {
+                Payload::NONE
+            };
+            let tau = |q: &[f64], qd: &[f64]| {
+                dy.eval(&dy.inverse_dynamics, q, qd, &qdd, &pl, &[0.0; 7])
+            };
+            let all = dy.eval(
+                &dy.inverse_dynamics_derivatives(),
+                &q,
+                &qd,
+                &qdd,
+                &pl,
+                &[0.0; 7],
+            );
+            assert_eq!(&all[..n], &tau(&q, &qd)[..], "tau itself");
+            let (dq, dqd) = all[n..].split_at(n * n);
+            let scale = 1.0 + tau(&q, &qd).iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for j in 0..n {
+                let at = |x: &[f64], j: usize, h: f64| {
+                    let mut y = x.to_vec();
+                    y[j] += h;
+                    y
+                };
+                let (p, m) = (tau(&q, &at(&qd, j, 1.0)), tau(&q, &at(&qd, j, -1.0)));
+                let central = |h: f64| -> Vec<f64> {
+                    let (p, m) = (tau(&at(&q, j, h), &qd), tau(&at(&q, j, -h), &qd));
+                    p.iter().zip(&m).map(|(a, b)| (a - b) / (2.0 * h)).collect()
+                };
+                let (d1, d2) = (central(2e-3), central(1e-3));
+                for i in 0..n {
+                    let exact = (p[i] - m[i]) / 2.0;
+                    assert!(
+                        (dqd[i * n + j] - exact).abs() <= 1e-13 * scale,
+                        "{}: d tau_{i} / d qd_{j} = {} vs {exact}",
+                        r.name,
+                        dqd[i * n + j]
+                    );
+                    let fd = (4.0 * d2[i] - d1[i]) / 3.0;
+                    assert!(
+                        (dq[i * n + j] - fd).abs() <= 1e-8 * scale,
+                        "{}: d tau_{i} / d q_{j} = {} vs {fd}",
+                        r.name,
+                        dq[i * n + j]
+                    );
+                }
+            }
+        }
+    }
+}

@@ -21,6 +21,18 @@ impl Arena {
         self.forward(outputs, &mut tangent)
     }
 
+    /// `d outputs / d Var(k)`: the exact partial derivatives with respect to input variable
+    /// `k` (for example a joint speed); the joint coordinates are independent of it.
+    pub fn diff_var(&mut self, outputs: &[Id], k: u32) -> Vec<Id> {
+        let mut tangent = |arena: &mut Arena, node: Node| -> Option<Id> {
+            match node {
+                Node::Var(v) if v == k => Some(arena.constant(1.0)),
+                _ => None,
+            }
+        };
+        self.forward(outputs, &mut tangent)
+    }
+
     /// The directional derivative `sum_j d outputs / d q_j * rate[j]` (for example the
     /// time derivative along joint speeds `rate = qd`). `rate[j] = None` means joint `j` does
     /// not move.
