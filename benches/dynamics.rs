@@ -605,6 +605,35 @@ macro_rules! large_generated {
             ));
         });
         report($robot, "b_c_g", "generated", t);
+        let t = time_passes(count, passes, |k| {
+            let s = &st[k];
+            let (q, qd, qdd) = (black_box(&s.0), black_box(&s.1), black_box(&s.2));
+            black_box((
+                m.inverse_dynamics_derivatives(q, qd, qdd, &p),
+                m.mass_matrix(q, &p),
+            ));
+        });
+        report($robot, "rnea_derivatives", "generated", t);
+        // At each state's own torque, so that the accelerations are the states' (as in the
+        // C++ harness); the torques are computed before the timing.
+        let tau: Vec<[f64; N]> = st
+            .iter()
+            .map(|s| m.inverse_dynamics(&s.0, &s.1, &s.2, &p))
+            .collect();
+        let t = time_passes(count, passes, |k| {
+            let s = &st[k];
+            black_box(
+                robot_energy::simulate::forward_dynamics_derivatives(
+                    &m,
+                    black_box(&s.0),
+                    black_box(&s.1),
+                    black_box(&tau[k]),
+                    &p,
+                )
+                .unwrap(),
+            );
+        });
+        report($robot, "aba_derivatives", "generated", t);
     }};
 }
 

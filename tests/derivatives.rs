@@ -60,11 +60,20 @@ fn forward_dynamics_derivatives_refuse_what_they_cannot_give() {
     let n = Ur5.dof();
     let z = vec![0.0; n];
     let e = forward_dynamics_derivatives(&Ur5, &z, &z, &z[1..], &Payload::NONE).unwrap_err();
-    assert!(matches!(e, SimError::Dimension(d) if d.argument == "tau"), "{e:?}");
+    assert!(
+        matches!(e, SimError::Dimension(d) if d.argument == "tau"),
+        "{e:?}"
+    );
     let e = forward_dynamics_derivatives(&Ur5, &z[1..], &z, &z, &Payload::NONE).unwrap_err();
-    assert!(matches!(e, SimError::Dimension(d) if d.argument == "q"), "{e:?}");
+    assert!(
+        matches!(e, SimError::Dimension(d) if d.argument == "q"),
+        "{e:?}"
+    );
     // The numeric model has no derivatives: an error, not numbers.
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/generated/robots/urdf/ur5.urdf");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/generated/robots/urdf/ur5.urdf"
+    );
     let numeric = robot_spec::numeric::NumericModel::new(
         robot_spec::load(std::path::Path::new(path)).unwrap(),
     );

@@ -114,7 +114,10 @@ fn fused_calls_check_every_slice() {
         let (mut dq, mut dqd) = (vec![0.0; n * n], vec![0.0; n * n]);
         assert_eq!(d(&z[1..], &mut t, &mut dq, &mut dqd), ("q", n, n - 1));
         assert_eq!(d(&z, &mut t[1..], &mut dq, &mut dqd).0, "tau");
-        assert_eq!(d(&z, &mut t, &mut dq[1..], &mut dqd), ("dtau_dq", n * n, n * n - 1));
+        assert_eq!(
+            d(&z, &mut t, &mut dq[1..], &mut dqd),
+            ("dtau_dq", n * n, n * n - 1)
+        );
         assert_eq!(d(&z, &mut t, &mut zz.clone(), &mut dqd[1..]).0, "dtau_dqd");
     }
 }

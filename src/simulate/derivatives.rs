@@ -47,7 +47,6 @@ pub fn forward_dynamics_derivatives<M: RobotDynamics + ?Sized>(
     tau: &[f64],
     payload: &Payload,
 ) -> Result<ForwardDerivatives, SimError> {
-    const S: usize = MAX_DOF;
     let n = model.dof();
     if n > MAX_DOF {
         return Err(SimError::TooManyJoints {
@@ -56,12 +55,20 @@ pub fn forward_dynamics_derivatives<M: RobotDynamics + ?Sized>(
         });
     }
     robot_core::check_len("tau", tau.len(), n)?;
-    let mut b = [0.0; MAX_DOF * MAX_DOF];
-    let mut bias = [0.0; MAX_DOF];
-    let zero = [0.0; MAX_DOF];
+    const S: usize = MAX_DOF;
+    let mut b = [0.0; S * S];
+    let mut bias = [0.0; S];
+    let zero = [0.0; S];
     // `B` and the bias `C qd + g` (the inverse dynamics at zero acceleration) in one call.
-    let mut b_dense = vec![0.0; n * n];
-    model.mass_matrix_and_inverse_dynamics(q, qd, &zero[..n], payload, &mut b_dense, &mut bias[..n])?;
+    let mut b_dense = [0.0; S * S];
+    model.mass_matrix_and_inverse_dynamics(
+        q,
+        qd,
+        &zero[..n],
+        payload,
+        &mut b_dense[..n * n],
+        &mut bias[..n],
+    )?;
     for i in 0..n {
         b[i * S..i * S + n].copy_from_slice(&b_dense[i * n..(i + 1) * n]);
     }
@@ -74,17 +81,17 @@ pub fn forward_dynamics_derivatives<M: RobotDynamics + ?Sized>(
     }
     cholesky_substitute(n, &b, &mut qdd);
 
-    let mut tau_id = vec![0.0; n];
-    let (mut dtau_dq, mut dtau_dqd) = (vec![0.0; n * n], vec![0.0; n * n]);
+    let mut tau_id = [0.0; S];
+    let (mut dtau_dq, mut dtau_dqd) = ([0.0; S * S], [0.0; S * S]);
     model
         .inverse_dynamics_derivatives(
             q,
             qd,
             &qdd[..n],
             payload,
-            &mut tau_id,
-            &mut dtau_dq,
-            &mut dtau_dqd,
+            &mut tau_id[..n],
+            &mut dtau_dq[..n * n],
+            &mut dtau_dqd[..n * n],
         )
         .map_err(|e| match e {
             DerivativesError::Dimension(d) => SimError::Dimension(d),

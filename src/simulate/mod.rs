@@ -34,8 +34,8 @@
 
 mod cabinet;
 pub mod compare;
-pub mod derivatives;
 pub mod control;
+pub mod derivatives;
 pub mod forward;
 pub mod paper;
 mod plant;
@@ -59,8 +59,8 @@ pub const MAX_TRACE_VALUES: usize = 50_000_000;
 
 pub use cabinet::WithCabinet;
 pub use compare::{Comparison, compare};
-pub use derivatives::{ForwardDerivatives, forward_dynamics_derivatives};
 pub use control::{Bandwidths, DEFAULT_PWM_HZ, DriveGains, default_gains};
+pub use derivatives::{ForwardDerivatives, forward_dynamics_derivatives};
 pub use forward::{
     DriveConstants, JointSide, MAX_DOF, Workspace, cholesky_solve, forward_dynamics,
 };

@@ -142,7 +142,8 @@ def dynamics(model, data, q, qd, qdd):
     C = pin.computeCoriolisMatrix(model, data, q, qd).copy()
     g = pin.computeGeneralizedGravity(model, data, q).copy()
     tau = pin.rnea(model, data, q, qd, qdd).copy()
-    return {"B": B, "C": C, "g": g, "tau": tau}
+    dtau_dq, dtau_dqd, _ = (x.copy() for x in pin.computeRNEADerivatives(model, data, q, qd, qdd))
+    return {"B": B, "C": C, "g": g, "tau": tau, "dtau_dq": dtau_dq, "dtau_dqd": dtau_dqd}
 
 
 def rel(a, b):
@@ -311,6 +312,10 @@ LARGE_OPS = {  # our bench's op name -> Pinocchio timing
     "mass_matrix": "crba", "coriolis_matrix": "computeCoriolisMatrix",
     "gravity": "computeGeneralizedGravity", "inverse_dynamics": "rnea",
     "b_c_g": "crba+coriolis+gravity",
+    # Ours: inverse_dynamics_derivatives and mass_matrix (Pinocchio's call fills M too).
+    "rnea_derivatives": "computeRNEADerivatives",
+    # Ours: robot_energy::simulate::forward_dynamics_derivatives.
+    "aba_derivatives": "computeABADerivatives",
 }
 
 

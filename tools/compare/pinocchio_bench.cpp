@@ -1,4 +1,5 @@
-// Times Pinocchio's crba, computeCoriolisMatrix, computeGeneralizedGravity and rnea on the robot
+// Times Pinocchio's crba, computeCoriolisMatrix, computeGeneralizedGravity, rnea and the partial
+// derivatives of rnea and aba (computeRNEADerivatives, computeABADerivatives) on the robot
 // and states that tools/compare/pinocchio.py writes, and prints the results at the first state
 // so the script can check that this model is the one it verified.
 //
@@ -22,7 +23,9 @@
 #include <string>
 #include <vector>
 
+#include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody.hpp>
 
@@ -130,6 +133,9 @@ int main(int argc, char** argv) {
   print_vec("C", pin::computeCoriolisMatrix(model, data, q[0], qd[0]));
   print_vec("g", pin::computeGeneralizedGravity(model, data, q[0]));
   print_vec("tau", pin::rnea(model, data, q[0], qd[0], qdd[0]));
+  pin::computeRNEADerivatives(model, data, q[0], qd[0], qdd[0]);
+  print_vec("dtau_dq", data.dtau_dq);
+  print_vec("dtau_dqd", data.dtau_dv);
 
   auto report = [](const char* name, std::pair<double, double> t) {
     std::printf("time %s %.2f %.2f\n", name, t.first, t.second);
@@ -143,6 +149,17 @@ int main(int argc, char** argv) {
   report("computeGeneralizedGravity", time_it([&](int k) {
     sink = pin::computeGeneralizedGravity(model, data, q[k])(0); }, count));
   report("rnea", time_it([&](int k) { sink = pin::rnea(model, data, q[k], qd[k], qdd[k])(0); }, count));
+  // Both fill data.M too (computeABADerivatives its inverse): the partial derivatives of tau
+  // and of qdd with respect to q, qd and qdd or tau.
+  report("computeRNEADerivatives", time_it([&](int k) {
+    pin::computeRNEADerivatives(model, data, q[k], qd[k], qdd[k]);
+    sink = data.dtau_dq(0, 0); }, count));
+  // At each state's rnea torque, precomputed, so that only the derivatives are timed.
+  std::vector<Vec> tau(count);
+  for (int k = 0; k < count; ++k) tau[k] = pin::rnea(model, data, q[k], qd[k], qdd[k]);
+  report("computeABADerivatives", time_it([&](int k) {
+    pin::computeABADerivatives(model, data, q[k], qd[k], tau[k]);
+    sink = data.ddq_dq(0, 0); }, count));
   report("crba+coriolis+gravity", time_it([&](int k) {
     pin::crba(model, data, q[k]);
     double s = data.M(0, 0);

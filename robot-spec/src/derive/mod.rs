@@ -816,9 +816,8 @@ fn inverse_dynamics_derivatives(a: &mut Arena, tau: &[Id], n: usize) -> (Vec<Id>
         .map(|j| a.diff_var(tau, Input::Qd(j).var(n)))
         .collect();
     // Column j of each matrix is one pass; store row-major.
-    let row_major = |cols: &[Vec<Id>]| -> Vec<Id> {
-        (0..n * n).map(|k| cols[k % n][k / n]).collect()
-    };
+    let row_major =
+        |cols: &[Vec<Id>]| -> Vec<Id> { (0..n * n).map(|k| cols[k % n][k / n]).collect() };
     (row_major(&by_q), row_major(&by_qd))
 }
 

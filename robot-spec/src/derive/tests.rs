@@ -466,9 +466,8 @@ fn inverse_dynamics_derivatives_are_the_derivatives_of_tau() {
             } else {
                 Payload::NONE
             };
-            let tau = |q: &[f64], qd: &[f64]| {
-                dy.eval(&dy.inverse_dynamics, q, qd, &qdd, &pl, &[0.0; 7])
-            };
+            let tau =
+                |q: &[f64], qd: &[f64]| dy.eval(&dy.inverse_dynamics, q, qd, &qdd, &pl, &[0.0; 7]);
             let all = dy.eval(
                 &dy.inverse_dynamics_derivatives(),
                 &q,
