@@ -164,6 +164,59 @@ fn dynamics_json_keys() {
 }
 
 #[test]
+fn dynamics_derivatives_from_both_models() {
+    let state = [
+        "--q",
+        "0.3,-1.2,0.8,0.4,-0.6,1.0",
+        "--qd",
+        "0.5,-0.3,0.8,-1.0,0.2,0.7",
+        "--qdd",
+        "1,-2,0.5,3,-1,2",
+    ];
+    let doc = |robot: &str, extra: &[&str]| {
+        let mut a = vec!["dynamics", robot];
+        a.extend_from_slice(&state);
+        a.extend_from_slice(extra);
+        a.push("--json");
+        json(&run(&a))
+    };
+    let plain = doc("kr5_arc", &[]);
+    assert!(plain.get("dtau_dq").is_none(), "only with --derivatives");
+    let g = doc("kr5_arc", &["--derivatives"]);
+    let n = doc(YAML, &["--derivatives"]);
+    assert_eq!(n["model"], "numeric");
+    let (m, _) = kr5();
+    let p = m.default_payload();
+    let f = |k: &str| -> Vec<f64> {
+        state[2 * ["--q", "--qd", "--qdd"]
+            .iter()
+            .position(|x| *x == k)
+            .unwrap()
+            + 1]
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect()
+    };
+    let (q, qd, qdd) = (f("--q"), f("--qd"), f("--qdd"));
+    let (mut t, mut dq, mut dqd) = (vec![0.0; 6], vec![0.0; 36], vec![0.0; 36]);
+    m.inverse_dynamics_derivatives(&q, &qd, &qdd, &p, &mut t, &mut dq, &mut dqd)
+        .unwrap();
+    for (key, lib) in [("dtau_dq", &dq), ("dtau_dqd", &dqd)] {
+        for i in 0..6 {
+            for j in 0..6 {
+                let want = lib[i * 6 + j];
+                assert_eq!(g[key][i][j].as_f64().unwrap(), want, "{key}[{i}][{j}]");
+                let b = n[key][i][j].as_f64().unwrap();
+                assert!(
+                    (b - want).abs() < 1e-9 * (1.0 + want.abs()),
+                    "{key}[{i}][{j}]"
+                );
+            }
+        }
+    }
+}
+
+#[test]
 fn bad_arguments_fail_cleanly() {
     let base = ["energy", "kr5_arc", "--from", "start", "--to", "goal"];
     for (extra, code, needle) in [

@@ -56,6 +56,34 @@ fn forward_dynamics_derivatives_agree_with_pinocchio() {
 }
 
 #[test]
+fn the_numeric_model_gives_the_generated_derivatives() {
+    // The numeric model interprets the derivation robot! compiles: the same numbers to rounding.
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/generated/robots/urdf/ur5.urdf"
+    );
+    let numeric = robot_spec::numeric::NumericModel::new(
+        robot_spec::load(std::path::Path::new(path)).unwrap(),
+    );
+    let q = [0.3, -1.1, 0.7, 2.0, -0.4, 1.3];
+    let qd = [0.5, -0.2, 1.1, -0.8, 0.3, 0.9];
+    let tau = [10.0, -40.0, 12.0, 1.0, -0.5, 0.2];
+    let p = Payload::NONE;
+    let a = forward_dynamics_derivatives(&Ur5, &q, &qd, &tau, &p).unwrap();
+    let b = forward_dynamics_derivatives(&numeric, &q, &qd, &tau, &p).unwrap();
+    let worst = |x: &[f64], y: &[f64]| {
+        x.iter()
+            .zip(y)
+            .map(|(u, v)| (u - v).abs() / v.abs().max(1.0))
+            .fold(0.0, f64::max)
+    };
+    assert!(worst(&a.qdd, &b.qdd) < 1e-12);
+    assert!(worst(&a.dqdd_dq, &b.dqdd_dq) < 1e-12);
+    assert!(worst(&a.dqdd_dqd, &b.dqdd_dqd) < 1e-12);
+    assert!(worst(&a.dqdd_dtau, &b.dqdd_dtau) < 1e-12);
+}
+
+#[test]
 fn forward_dynamics_derivatives_refuse_what_they_cannot_give() {
     let n = Ur5.dof();
     let z = vec![0.0; n];
@@ -69,17 +97,6 @@ fn forward_dynamics_derivatives_refuse_what_they_cannot_give() {
         matches!(e, SimError::Dimension(d) if d.argument == "q"),
         "{e:?}"
     );
-    // The numeric model has no derivatives: an error, not numbers.
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/generated/robots/urdf/ur5.urdf"
-    );
-    let numeric = robot_spec::numeric::NumericModel::new(
-        robot_spec::load(std::path::Path::new(path)).unwrap(),
-    );
-    let e = forward_dynamics_derivatives(&numeric, &z, &z, &z, &Payload::NONE).unwrap_err();
-    assert!(matches!(e, SimError::NoDerivatives), "{e:?}");
-    assert!(e.to_string().contains("no inverse-dynamics derivatives"));
     let mut bad = z.clone();
     bad[2] = f64::NAN;
     let e = forward_dynamics_derivatives(&Ur5, &bad, &z, &z, &Payload::NONE).unwrap_err();

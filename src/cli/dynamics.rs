@@ -31,6 +31,10 @@ pub struct Args {
     /// Payload mass, kg; default: the description's payload.
     #[arg(long, allow_hyphen_values = true)]
     pub payload_mass: Option<f64>,
+    /// Also give the partial derivatives of tau with respect to q and qd (d tau / d qdd is
+    /// the mass matrix), exact, from the expressions robot! generates.
+    #[arg(long)]
+    pub derivatives: bool,
     /// Print JSON (keys: see docs/cli-json.md).
     #[arg(long)]
     pub json: bool,
@@ -96,6 +100,24 @@ pub fn document(args: &Args) -> Result<(Value, String), CliError> {
             ),
         ));
     }
+    let derivatives = if args.derivatives {
+        let (mut t, mut dq, mut dqd) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n * n]);
+        m.inverse_dynamics_derivatives(&q, &qd, &qdd, &p, &mut t, &mut dq, &mut dqd)
+            .map_err(|e| CliError::Failed(format!("error: {e}")))?;
+        if first_bad(&dq).is_some() || first_bad(&dqd).is_some() {
+            return Err(overflow(
+                "d tau / d q or d tau / d qd",
+                format!(
+                    "--qdd (largest |qdd| {} rad/s^2) or --qd (largest |qd| {} rad/s)",
+                    num(largest(&qdd)),
+                    num(largest(&qd))
+                ),
+            ));
+        }
+        Some((dq, dqd))
+    } else {
+        None
+    };
     let mut drives = Vec::new();
     let mut text_rows = Vec::new();
     let mut total = 0.0;
@@ -140,7 +162,7 @@ pub fn document(args: &Args) -> Result<(Value, String), CliError> {
             num(d.power_w),
         ]);
     }
-    let doc = json!({
+    let mut doc = json!({
         "robot": m.name(),
         "model": model.kind(),
         "q": q, "qd": qd, "qdd": qdd,
@@ -152,6 +174,10 @@ pub fn document(args: &Args) -> Result<(Value, String), CliError> {
         "drives": drives,
         "power_w": total,
     });
+    if let Some((dq, dqd)) = &derivatives {
+        doc["dtau_dq"] = json!(rows(dq, n));
+        doc["dtau_dqd"] = json!(rows(dqd, n));
+    }
     let mut text = format!(
         "robot {} ({} model), payload {} kg\n",
         m.name(),
@@ -173,6 +199,10 @@ pub fn document(args: &Args) -> Result<(Value, String), CliError> {
     };
     mat("mass matrix B(q) [kg m^2]", &b, &mut text);
     mat("Coriolis matrix C(q, qd) [kg m^2/s]", &c, &mut text);
+    if let Some((dq, dqd)) = &derivatives {
+        mat("d tau / d q [N m/rad] (row i: tau_i)", dq, &mut text);
+        mat("d tau / d qd [N m s/rad]", dqd, &mut text);
+    }
     text.push_str("\njoint torques (arm alone, Eq. 6) and drives\n");
     text.push_str(&table(
         &[

@@ -96,13 +96,20 @@ impl std::error::Error for NumericError {}
 pub struct NumericModel {
     robot: Robot,
     gravity: Vector3<f64>,
+    /// The symbolic derivation, made on the first call that needs it (the inverse-dynamics
+    /// derivatives): a few milliseconds, once.
+    derived: std::sync::OnceLock<Box<crate::derive::Dynamics>>,
 }
 
 impl NumericModel {
     /// The model of `robot`.
     pub fn new(robot: Robot) -> Self {
         let gravity = Vector3::from(robot.gravity);
-        NumericModel { robot, gravity }
+        NumericModel {
+            robot,
+            gravity,
+            derived: std::sync::OnceLock::new(),
+        }
     }
 
     /// The robot this model was built from.
@@ -319,5 +326,42 @@ impl RobotDynamics for NumericModel {
         y: &mut [f64],
     ) -> Result<(), robot_core::RegressorError> {
         NumericModel::regressor(self, q, qd, qdd, y).map_err(Into::into)
+    }
+    /// Interprets the symbolic derivation's exact derivatives ([`crate::derive::derive`], the
+    /// expressions `robot!` compiles): tens of microseconds per call, not a hot path.
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &Payload,
+        tau: &mut [f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+    ) -> Result<(), robot_core::DerivativesError> {
+        let n = self.robot.dof();
+        check_len("q", q.len(), n)?;
+        check_len("qd", qd.len(), n)?;
+        check_len("qdd", qdd.len(), n)?;
+        check_len("tau", tau.len(), n)?;
+        check_len("dtau_dq", dtau_dq.len(), n * n)?;
+        check_len("dtau_dqd", dtau_dqd.len(), n * n)?;
+        let dy = self
+            .derived
+            .get_or_init(|| Box::new(crate::derive::derive(&self.robot)));
+        let all = dy.eval(
+            &dy.inverse_dynamics_derivatives(),
+            q,
+            qd,
+            qdd,
+            payload,
+            &[0.0; 7],
+        );
+        let (t, rest) = all.split_at(n);
+        let (dq, dqd) = rest.split_at(n * n);
+        tau.copy_from_slice(t);
+        dtau_dq.copy_from_slice(dq);
+        dtau_dqd.copy_from_slice(dqd);
+        Ok(())
     }
 }
