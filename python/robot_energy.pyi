@@ -369,6 +369,14 @@ class Robot:
         payload: PayloadArg = None,
     ) -> FloatArray:
         """tau = B qdd + C qd + g, N m (rad, rad/s, rad/s^2 in): (n,) or (N, n)."""
+    def inverse_dynamics_derivatives(
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        qdd: ArrayLike,
+        payload: PayloadArg = None,
+    ) -> FloatArray:
+        """d tau/d q and d tau/d qd, exact: (2, n, n) (`dq, dqd = ...`) or (N, 2, n, n)."""
     def forward_kinematics(self, q: ArrayLike) -> FloatArray:
         """T_0n(q), the last frame in the base frame (m): (4, 4) or (N, 4, 4)."""
     def tcp_velocity(self, q: ArrayLike, qd: ArrayLike) -> FloatArray:

@@ -576,6 +576,33 @@ impl Robot {
         })
     }
 
+    /// The exact partial derivatives of the inverse dynamics: d tau/d q (N m/rad) and
+    /// d tau/d qd (N m s/rad), row i the derivatives of tau_i (d tau/d qdd is the mass matrix).
+    ///
+    /// Inputs as for `inverse_dynamics`. Returns (2, n, n), unpacked as `dq, dqd = ...`, or
+    /// (N, 2, n, n) for a batch. Shipped robots use their generated code; a robot loaded from a
+    /// file interprets the same derivation (slower, the same numbers to rounding).
+    #[pyo3(signature = (q, qd, qdd, payload=None))]
+    fn inverse_dynamics_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+        payload: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.dof_();
+        let p = self.payload(payload)?;
+        let m = self.model.get();
+        let inputs = [(q, "q"), (qd, "qd"), (qdd, "qdd")];
+        self.call(py, inputs, &[2, n, n], "the torque derivatives", |[q, qd, qdd], out| {
+            let mut tau = vec![0.0; n];
+            let (dq, dqd) = out.split_at_mut(n * n);
+            m.inverse_dynamics_derivatives(q, qd, qdd, &p, &mut tau, dq, dqd)
+                .map_err(|e| e.to_string())
+        })
+    }
+
     /// Homogeneous transform T_0n(q) of the last frame in the base frame (rotation and
     /// translation in m). q: rad, (n,) or (N, n). Returns (4, 4) or (N, 4, 4).
     fn forward_kinematics<'py>(

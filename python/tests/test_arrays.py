@@ -66,6 +66,29 @@ def test_dynamics_are_consistent(kr5):
     assert all(a.dtype == np.float64 for a in (B, tau, T))
 
 
+@pytest.mark.parametrize("source", ["kr5_arc", "generated/robots/kr5_arc.yaml"])
+def test_derivatives_are_the_derivatives_of_tau(source):
+    """d tau/d qd exactly (tau is quadratic in qd: a unit central difference is exact), d tau/d q
+    to central-difference accuracy; shipped (generated) and file (interpreted) robots agree."""
+    import pathlib
+
+    root = pathlib.Path(__file__).resolve().parents[2]
+    robot = re.Robot.load(source if source == "kr5_arc" else str(root / source))
+    q, qd, qdd = (x[0] for x in states(robot, 1))
+    dq, dqd = robot.inverse_dynamics_derivatives(q, qd, qdd)
+    n = robot.dof
+    assert dq.shape == (n, n) and dqd.shape == (n, n)
+    eye = np.eye(n)
+    for j in range(n):
+        fd = (robot.inverse_dynamics(q, qd + eye[j], qdd) - robot.inverse_dynamics(q, qd - eye[j], qdd)) / 2
+        np.testing.assert_allclose(dqd[:, j], fd, rtol=1e-10, atol=1e-10)
+        h = 1e-6
+        fd = (robot.inverse_dynamics(q + h * eye[j], qd, qdd) - robot.inverse_dynamics(q - h * eye[j], qd, qdd)) / (2 * h)
+        np.testing.assert_allclose(dq[:, j], fd, rtol=1e-6, atol=1e-6)
+    batch = robot.inverse_dynamics_derivatives(*states(robot, 4))
+    assert batch.shape == (4, 2, n, n)
+
+
 def test_input_kinds_are_converted(kr5):
     q = kr5.poses["start"]
     ref = kr5.gravity(q)
