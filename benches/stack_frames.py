@@ -68,7 +68,7 @@ def main():
     print(f"{'function':<62}{'frame B':>9}{'insns':>8}{'[rsp] ops':>11}")
     for ty, robot in (("Kr5Arc", "kr5_arc"), ("Panda", "panda")):
         for f in ["mass_matrix", "coriolis_matrix", "gravity", "inverse_dynamics", "forward_kinematics",
-                  "tcp_velocity", "pmsm_derivatives"]:
+                  "tcp_velocity", "inverse_dynamics_derivatives", "pmsm_derivatives"]:
             name = f"<robot_generated::{ty} as robot_core::RobotDynamics>::{f}"
             if name not in body:
                 continue

@@ -511,3 +511,4 @@ fn inverse_dynamics_derivatives_are_the_derivatives_of_tau() {
         }
     }
 }
+
