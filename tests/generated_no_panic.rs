@@ -60,7 +60,8 @@ const ALLOWED_CALLS: &[&str] = &[
     "inverse_dynamics_and_tcp_velocity",
     "mass_matrix_and_inverse_dynamics",
     "regressor",
-    // The regressor's trait method: a local closure of the length checks, then the error
+    "inverse_dynamics_derivatives",
+    // The regressor's and the derivatives' trait methods: a local closure of the length checks, then the error
     // type's `From` conversion (robot-core, a plain enum wrap).
     "checked",
     "map_err",
