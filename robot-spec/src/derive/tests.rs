@@ -511,4 +511,3 @@ fn inverse_dynamics_derivatives_are_the_derivatives_of_tau() {
         }
     }
 }
-
