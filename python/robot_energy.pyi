@@ -284,8 +284,14 @@ class IdentificationResult:
     def yaml(self) -> str:
         """The calibrated robot description (YAML), what `out` receives."""
     @property
+    def urdf(self) -> Optional[str]:
+        """The calibrated URDF of an arm from a URDF (the YAML names it), or None."""
+    @property
     def out(self) -> Optional[str]:
         """Where the calibrated description was written, or None."""
+    @property
+    def out_urdf(self) -> Optional[str]:
+        """Where the calibrated URDF was written (beside `out`), or None."""
     def robot(self) -> Robot:
         """The calibrated robot on the numeric model."""
     def to_dict(self) -> Dict[str, Any]:

@@ -3,10 +3,10 @@
 //! its `excite --json` (docs/identification.md), through the library
 //! (`robot_energy::identify`) and its documents (`robot_energy::report`).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use energy::identify::excite::{Excitation, ExciteOptions, excite};
-use energy::identify::{self, IdentifyOptions};
+use energy::identify::{self, IdentifyOptions, files};
 use energy::recorded::{self, RecordedMotion, RecordedOptions};
 use numpy::ndarray::Ix2;
 use pyo3::prelude::*;
@@ -52,6 +52,7 @@ fn write_output(out: &str, inputs: &[&Path], bytes: &[u8]) -> Result<(), String>
 pub struct IdentificationResult {
     doc: Value,
     yaml: String,
+    urdf: Option<String>,
     calibrated: robot_spec::Robot,
 }
 
@@ -97,10 +98,21 @@ impl IdentificationResult {
     fn yaml(&self) -> &str {
         &self.yaml
     }
+    /// The calibrated URDF of an arm whose joints come from a URDF (what `out_urdf`
+    /// receives; the YAML names it), or None for a DH robot.
+    #[getter]
+    fn urdf(&self) -> Option<&str> {
+        self.urdf.as_deref()
+    }
     /// Where the calibrated description was written, or None.
     #[getter]
     fn out(&self) -> Option<&str> {
         self.doc["out"].as_str()
+    }
+    /// Where the calibrated URDF was written (beside `out`, with its stem), or None.
+    #[getter]
+    fn out_urdf(&self) -> Option<&str> {
+        self.doc["out_urdf"].as_str()
     }
     /// The calibrated robot, on the numeric model (as `Robot.load` of the written file).
     fn robot(&self) -> Robot {
@@ -166,26 +178,35 @@ pub fn run_identify(
             a.min_speed
         )));
     }
-    // As the command line (src/cli/identify.rs): the calibrated file is a YAML description,
-    // which holds DH rows only.
-    if let Some(j) = r.joints.iter().find(|j| j.frame.is_some()) {
-        return Err(input(format!(
-            "{}: joint {} has its frames from a URDF; Robot.identify writes a YAML robot \
-             description of DH rows\n  = help: for a URDF arm use the command line's \
-             `robot-energy identify`, which writes the calibrated URDF beside the YAML",
-            robot.source, j.name
-        )));
-    }
+    // As the command line (src/cli/identify.rs): an arm whose joints come from a URDF is
+    // written as a URDF of its chain beside the YAML that names it.
+    let referenced = files::referenced_urdf(Path::new(&robot.source));
+    let mut inputs: Vec<PathBuf> = a.logs.iter().chain(&a.holdout).map(PathBuf::from).collect();
+    inputs.push(PathBuf::from(&robot.source));
+    inputs.extend(referenced);
+    let urdf_name = files::urdf_name_beside(
+        a.out
+            .as_deref()
+            .and_then(|o| Path::new(o).file_name())
+            .and_then(|n| n.to_str())
+            .unwrap_or("calibrated.yaml"),
+    );
+    let out_urdf: Option<PathBuf> = match &a.out {
+        Some(o) if r.has_joint_frames() => Some(Path::new(o).with_file_name(&urdf_name)),
+        _ => None,
+    };
     if let Some(out) = &a.out {
-        let mut inputs: Vec<&String> = a.logs.iter().chain(&a.holdout).collect();
-        inputs.push(&robot.source);
-        for i in inputs {
-            if let (Ok(x), Ok(y)) = (std::fs::canonicalize(out), std::fs::canonicalize(i))
-                && x == y
-            {
-                return Err(input(format!(
-                    "out {out}: that file is an input of this run; choose another file"
-                )));
+        for i in &inputs {
+            for (w, what) in [(Some(Path::new(out)), "that file"), (out_urdf.as_deref(), "the URDF written beside it")] {
+                let Some(w) = w else { continue };
+                if let (Ok(x), Ok(y)) = (std::fs::canonicalize(w), std::fs::canonicalize(i))
+                    && x == y
+                {
+                    return Err(input(format!(
+                        "out {out}: {what}, {}, is an input of this run; choose another file",
+                        w.display()
+                    )));
+                }
             }
         }
     }
@@ -201,7 +222,7 @@ pub fn run_identify(
         seed: a.seed,
         min_speed: a.min_speed,
     };
-    let (doc, yaml, calibrated) = guard(|| {
+    let (doc, yaml, urdf, calibrated) = guard(|| {
         py.detach(|| {
             let load = |p: &str| -> Result<RecordedMotion, String> {
                 recorded::load(Path::new(p), &names, &ropts).map_err(|e| e.to_string())
@@ -216,29 +237,39 @@ pub fn run_identify(
                 a.logs.iter().map(String::as_str).zip(logs.iter()).collect();
             let id = identify::identify(r, &pairs, holdout.as_ref().map(|(n, m)| (*n, m)), &opts)
                 .map_err(|e| e.to_string())?;
-            let yaml = identify::yaml::write(&id.robot, &identify::notes(&id, &robot.source))
-                .map_err(|e| e.to_string())?;
+            let (yaml, urdf) = identify::yaml::write_with_urdf(
+                &id.robot,
+                &identify::notes(&id, &robot.source),
+                &urdf_name,
+            )?;
             let shown = a.out.as_deref().unwrap_or("<calibrated>");
-            let calibrated = robot_spec::load_str(&yaml, shown).map_err(|e| {
-                format!("the calibrated description does not validate (a bug, please report):\n{e}")
-            })?;
+            let calibrated = files::load_written(&yaml, urdf.as_deref(), &urdf_name, shown)
+                .map_err(|e| {
+                    format!(
+                        "the calibrated description does not validate (a bug, please report):\n{e}"
+                    )
+                })?;
             let mut doc = energy::report::identification_json(&id);
             doc["robot"] = json!(r.name);
             doc["nominal"] = json!(robot.source);
             doc["out"] = json!(a.out);
-            doc["out_urdf"] = Value::Null;
-            Ok::<_, String>((doc, yaml, calibrated))
+            doc["out_urdf"] = json!(out_urdf.as_ref().map(|p| p.display().to_string()));
+            Ok::<_, String>((doc, yaml, urdf, calibrated))
         })
         .map_err(input)
     })?;
     if let Some(out) = &a.out {
-        let mut inputs: Vec<&Path> = a.logs.iter().chain(&a.holdout).map(Path::new).collect();
-        inputs.push(Path::new(&robot.source));
+        let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+        // The URDF first: the YAML names it, so it is never in place without it.
+        if let (Some(u), Some(path)) = (&urdf, &out_urdf) {
+            write_output(&path.display().to_string(), &inputs, u.as_bytes()).map_err(input)?;
+        }
         write_output(out, &inputs, yaml.as_bytes()).map_err(input)?;
     }
     Ok(IdentificationResult {
         doc,
         yaml,
+        urdf,
         calibrated,
     })
 }

@@ -38,6 +38,52 @@ def test_identify_equals_the_cli(cli, tmp_path):
     assert r2.out is None and r2.to_dict()["parameters"] == doc["parameters"]
 
 
+def test_identify_a_urdf_arm_equals_the_cli(cli, tmp_path):
+    """A UR5 whose arm comes from a URDF: the calibrated URDF beside the YAML, as the CLI."""
+    nominal = REPO / "tests" / "fixtures" / "recorded" / "ur5_drives.yaml"
+    robot = re.Robot.load(nominal)
+    e = robot.excite(4.0, 3, iterations=5)
+    tau = robot.inverse_dynamics(e.q, e.qd, e.qdd)
+    log = tmp_path / "ur5.csv"
+    with open(log, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["t"] + [f"{k}_{j}" for j in robot.joint_names for k in ("q", "tau")])
+        for i, t in enumerate(e.t):
+            w.writerow([repr(float(t))] + [repr(float(x)) for j in range(robot.dof) for x in (e.q[i, j], tau[i, j])])
+    (tmp_path / "cli").mkdir()
+    (tmp_path / "py").mkdir()
+    out_cli, out_py = tmp_path / "cli" / "cal.yaml", tmp_path / "py" / "cal.yaml"
+    doc = cli.json("identify", str(nominal), str(log), "--out", str(out_cli))
+    r = robot.identify(log, out=out_py)
+    got = r.to_dict()
+    assert got.pop("out") == r.out == str(out_py) and doc.pop("out") == str(out_cli)
+    assert got.pop("out_urdf") == r.out_urdf == str(out_py.with_suffix(".urdf"))
+    assert doc.pop("out_urdf") == str(out_cli.with_suffix(".urdf"))
+    assert got == doc
+    assert out_py.read_text() == out_cli.read_text() == r.yaml
+    assert "urdf:" in r.yaml
+    assert out_py.with_suffix(".urdf").read_text() == out_cli.with_suffix(".urdf").read_text() == r.urdf
+    # The calibrated robot loads from the written pair and equals the returned one.
+    q = e.q[5]
+    np.testing.assert_array_equal(
+        re.Robot.load(out_py).mass_matrix(q), r.robot().mass_matrix(q)
+    )
+    # A DH robot has no URDF.
+    assert robot.identify(log).urdf is not None
+    assert re.Robot.load(NOMINAL).identify(LOG).urdf is None
+    # The URDF beside the output may not overwrite an input either: here the nominal's own.
+    arm = tmp_path / "arm"
+    arm.mkdir()
+    (arm / "ur5.urdf").write_text((REPO / "generated" / "robots" / "urdf" / "ur5.urdf").read_text())
+    (arm / "nominal.yaml").write_text(
+        nominal.read_text().replace("urdf: ../../../generated/robots/urdf/ur5.urdf", "urdf: ur5.urdf")
+    )
+    with pytest.raises(re.InputError) as err:
+        re.Robot.load(arm / "nominal.yaml").identify(log, out=arm / "ur5.yaml")
+    assert "the URDF written beside it" in str(err.value) and "input" in str(err.value)
+    assert (arm / "ur5.urdf").read_text() == (REPO / "generated" / "robots" / "urdf" / "ur5.urdf").read_text()
+
+
 def test_identify_errors(tmp_path):
     robot = re.Robot.load(NOMINAL)
     bad = tmp_path / "bad.csv"

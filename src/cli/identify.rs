@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use serde_json::json;
 
 use robot_energy::energy::Regen;
-use robot_energy::identify::{self, Identification, IdentifyOptions};
+use robot_energy::identify::{self, Identification, IdentifyOptions, files};
 use robot_energy::recorded::energy::Comparison;
 use robot_energy::recorded::{self, RecordedMotion, RecordedOptions};
 
@@ -102,7 +102,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     let (mut out, file_name) = robot_energy::output::OutputSet::for_file(&args.out)
         .map_err(|e| CliError::Input(e.to_string()))?;
-    let urdf_name = urdf_file_name(&file_name);
+    let urdf_name = files::urdf_name_beside(&file_name);
     let mut written = vec![args.out.clone()];
     if robot.has_joint_frames() {
         written.push(args.out.with_file_name(&urdf_name));
@@ -167,7 +167,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
         identify::yaml::write_with_urdf(&id.robot, &identify::notes(&id, &arg.source), &urdf_name)
             .map_err(|e| CliError::Input(format!("error: {e}")))?;
     // The files must load like any other; a failure here is a bug, reported as such.
-    validate(&yaml, urdf.as_deref(), &urdf_name, &args.out).map_err(|e| {
+    files::load_written(
+        &yaml,
+        urdf.as_deref(),
+        &urdf_name,
+        &args.out.display().to_string(),
+    )
+    .map_err(|e| {
         CliError::Failed(format!(
             "error: the calibrated description does not validate (a bug, please report):\n{e}"
         ))
@@ -198,49 +204,7 @@ fn referenced_urdf(arg: &robot_arg::RobotArg) -> Option<PathBuf> {
     if arg.shipped.is_some() || arg.urdf.is_some() {
         return None;
     }
-    let path = Path::new(&arg.source);
-    let text = std::fs::read_to_string(path).ok()?;
-    let raw = robot_spec::parse::parse_str(&text, &arg.source).ok()?;
-    let u = raw.urdf?;
-    Some(path.parent().unwrap_or(Path::new("")).join(u.value))
-}
-
-/// The calibrated URDF's name beside the YAML `yaml_name`: `calibrated.yaml` ->
-/// `calibrated.urdf`.
-fn urdf_file_name(yaml_name: &str) -> String {
-    let stem = Path::new(yaml_name)
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .unwrap_or(yaml_name);
-    format!("{stem}.urdf")
-}
-
-/// Loads the calibrated description as it will be written (with its URDF, in a scratch
-/// directory, since the files are put in place only after this check).
-fn validate(yaml: &str, urdf: Option<&str>, urdf_name: &str, out: &Path) -> Result<(), String> {
-    let shown = out.display().to_string();
-    let Some(u) = urdf else {
-        return robot_spec::load_str(yaml, &shown)
-            .map(|_| ())
-            .map_err(|e| e.to_string());
-    };
-    let dir = std::env::temp_dir().join(format!(
-        "robot-energy-identify-{}-{}",
-        std::process::id(),
-        std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map_or(0, |d| d.as_nanos())
-    ));
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let result = std::fs::write(dir.join(urdf_name), u)
-        .map_err(|e| format!("{}: {e}", dir.display()))
-        .and_then(|()| {
-            robot_spec::load_str_in(yaml, &shown, &dir)
-                .map(|_| ())
-                .map_err(|e| e.to_string())
-        });
-    let _ = std::fs::remove_dir_all(&dir);
-    result
+    files::referenced_urdf(Path::new(&arg.source))
 }
 
 fn text(id: &Identification, nominal: &str, out: &Path, urdf: Option<&Path>) -> String {

@@ -18,6 +18,7 @@
 
 pub mod consistency;
 pub mod excite;
+pub mod files;
 pub mod lsq;
 pub mod power;
 pub mod rigid;
