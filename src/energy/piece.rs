@@ -204,6 +204,10 @@ pub(super) struct Workspace {
     tau: Vec<f64>,
     /// Torques at the nodes, joint-major: `node_tau[j * m + k]`.
     node_tau: Vec<f64>,
+    /// Joint speeds and accelerations at the nodes, node-major: `node_qd[k * n + j]` (the
+    /// samples reuse them instead of evaluating the trajectory again).
+    node_qd: Vec<f64>,
+    node_qdd: Vec<f64>,
     node_speed: Vec<f64>,
     /// One drive's power at the nodes (for its error estimate).
     node_power: Vec<f64>,
@@ -237,6 +241,8 @@ impl Workspace {
             qdd: vec![0.0; n],
             tau: vec![0.0; n],
             node_tau: vec![0.0; n * m],
+            node_qd: vec![0.0; n * m],
+            node_qdd: vec![0.0; n * m],
             node_speed: vec![0.0; m],
             node_power: vec![0.0; m],
             samples: Samples {
@@ -329,7 +335,7 @@ impl Workspace {
         a: f64,
         b: f64,
     ) -> Result<(), EnergyError> {
-        let m = cfg.gl.len();
+        let (n, m) = (cfg.n, cfg.gl.len());
         for k in 0..m {
             let t = cfg.gl.map(a, b, k);
             traj.eval_piece(p, t, &mut self.q, &mut self.qd, &mut self.qdd);
@@ -354,6 +360,8 @@ impl Workspace {
                 )?;
             }
             self.evaluations += 1;
+            self.node_qd[k * n..(k + 1) * n].copy_from_slice(&self.qd);
+            self.node_qdd[k * n..(k + 1) * n].copy_from_slice(&self.qdd);
             for (j, &v) in self.tau.iter().enumerate() {
                 if !v.is_finite() {
                     return Err(EnergyError::NonFinite(format!(
@@ -401,40 +409,40 @@ impl Workspace {
         self.sens.clear();
         self.sens.resize(n, 0.0);
         if cfg.any_joint_friction() {
-            traj.eval_piece(
-                p,
-                cfg.gl.map(a, b, m / 2),
-                &mut self.q,
-                &mut self.dir,
-                &mut self.qdd,
-            );
+            // The speeds at the middle node.
+            self.dir
+                .copy_from_slice(&self.node_qd[(m / 2) * n..(m / 2 + 1) * n]);
         }
         let split_after = cfg.split_after_policy();
         for s in 0..ns {
             let end = s == 0 || s == ns - 1;
-            if end {
+            let (qd, qdd): (&[f64], &[f64]) = if end {
                 // The direction each joint moves in just inside the piece, from the nearest node.
-                let t_in = sm.t[if s == 0 { 1 } else { ns - 2 }];
-                traj.eval_piece(p, t_in, &mut self.q, &mut self.qd, &mut self.qdd);
+                let k_in = if s == 0 { 0 } else { m - 1 };
                 for j in 0..n {
-                    self.inward[j] = sign(self.qd[j]);
+                    self.inward[j] = sign(self.node_qd[k_in * n + j]);
                 }
-            }
-            let t = sm.t[s];
-            traj.eval_piece(p, t, &mut self.q, &mut self.qd, &mut self.qdd);
-            let end = s == 0 || s == ns - 1;
+                rates(traj, p, sm.t[s], &mut self.qd, &mut self.qdd);
+                (&self.qd, &self.qdd)
+            } else {
+                let k = s - 1;
+                (
+                    &self.node_qd[k * n..(k + 1) * n],
+                    &self.node_qdd[k * n..(k + 1) * n],
+                )
+            };
             let mut tot = 0.0;
             for j in 0..n {
                 let c = &cfg.consts[j];
                 let d = if end {
-                    c.point_moving(sm.tau[s * n + j], self.qd[j], self.qdd[j], self.dir[j])
+                    c.point_moving(sm.tau[s * n + j], qd[j], qdd[j], self.dir[j])
                 } else {
-                    c.point(sm.tau[s * n + j], self.qd[j], self.qdd[j])
+                    c.point(sm.tau[s * n + j], qd[j], qdd[j])
                 };
-                self.sens[j] = self.sens[j].max(c.dpower_dtau(&d, self.qd[j]).abs());
+                self.sens[j] = self.sens[j].max(c.dpower_dtau(&d, qd[j]).abs());
                 tot += d.power_w;
                 if end {
-                    let qd = self.qd[j];
+                    let qd = qd[j];
                     sm.peak_ends
                         .push(if self.inward[j] != 0.0 && qd * self.inward[j] <= 0.0 {
                             // A joint at rest at a piece end (the start and the end of a
@@ -447,7 +455,7 @@ impl Workspace {
                             c.point_moving(
                                 sm.tau[s * n + j],
                                 self.inward[j] * f64::MIN_POSITIVE,
-                                self.qdd[j],
+                                qdd[j],
                                 self.inward[j],
                             )
                         } else {
@@ -455,7 +463,7 @@ impl Workspace {
                         });
                 }
                 sm.points.push(d);
-                sm.qd.push(self.qd[j]);
+                sm.qd.push(qd[j]);
             }
             sm.power.push(tot);
             if split_after {
@@ -595,10 +603,7 @@ impl Workspace {
                             sm.qd[s * n + j]
                         }
                     },
-                    |ws, t| {
-                        traj.eval_piece(p, t, &mut ws.q, &mut ws.qd, &mut ws.qdd);
-                        ws.qd[j]
-                    },
+                    |_, t| joint_rates(traj, p, t, j).0,
                 );
             }
             if c.has_inverter() {
@@ -606,10 +611,7 @@ impl Workspace {
                     a,
                     b,
                     |sm, s| sm.points[s * n + j].tau_e,
-                    |ws, t| {
-                        ws.interp_tau(cfg, a, b, t);
-                        ws.drive_point(cfg, traj, p, t, j).tau_e
-                    },
+                    |ws, t| ws.drive_point(cfg, traj, p, a, b, t, j).tau_e,
                 );
             }
         }
@@ -632,10 +634,7 @@ impl Workspace {
                         a,
                         b,
                         |sm, s| sm.points[s * n + j].power_w,
-                        |ws, t| {
-                            ws.interp_tau(cfg, a, b, t);
-                            ws.drive_point(cfg, traj, p, t, j).power_w
-                        },
+                        |ws, t| ws.drive_point(cfg, traj, p, a, b, t, j).power_w,
                     );
                 }
                 if cfg.split_after_policy() {
@@ -693,30 +692,40 @@ impl Workspace {
         let v = self.interp_one(cfg, a, b, t, j);
         let c = &cfg.consts[j];
         if c.has_joint_friction() {
-            traj.eval_piece(p, t, &mut self.q, &mut self.qd, &mut self.qdd);
-            v + c.joint_friction.torque(self.qd[j])
+            v + c.joint_friction.torque(joint_rates(traj, p, t, j).0)
         } else {
             v
         }
     }
 
-    /// Joint `j`'s drive at `t` from the interpolated torques (`self.tau` must hold them).
+    /// Joint `j`'s drive at `t` from its row of the interpolant of the piece `[a, b]` (a root
+    /// of one drive's quantity needs only that joint).
     #[inline]
+    #[allow(clippy::too_many_arguments)]
     fn drive_point(
         &mut self,
         cfg: &Config,
         traj: &Trajectory,
         p: &Piece,
+        a: f64,
+        b: f64,
         t: f64,
         j: usize,
     ) -> DrivePoint {
-        traj.eval_piece(p, t, &mut self.q, &mut self.qd, &mut self.qdd);
-        cfg.consts[j].point(self.tau[j], self.qd[j], self.qdd[j])
+        let tau = self.interp_one(cfg, a, b, t, j);
+        let (qd, qdd) = joint_rates(traj, p, t, j);
+        cfg.consts[j].point(tau, qd, qdd)
+    }
+
+    /// The joint speeds and accelerations at `t` of piece `p` into `self.qd`, `self.qdd`.
+    #[inline]
+    fn rates(&mut self, traj: &Trajectory, p: &Piece, t: f64) {
+        rates(traj, p, t, &mut self.qd, &mut self.qdd);
     }
 
     /// The power after the regeneration policy at `t` from the interpolated torques.
     fn after_policy_at(&mut self, cfg: &Config, traj: &Trajectory, p: &Piece, t: f64) -> f64 {
-        traj.eval_piece(p, t, &mut self.q, &mut self.qd, &mut self.qdd);
+        self.rates(traj, p, t);
         let n = cfg.n;
         for j in 0..n {
             self.samples.points[j] = cfg.consts[j].point(self.tau[j], self.qd[j], self.qdd[j]);
@@ -825,7 +834,7 @@ impl Workspace {
             for k in 0..m {
                 let t = cfg.gl.map(c0, c1, k);
                 self.interp_tau(cfg, a, b, t);
-                traj.eval_piece(p, t, &mut self.q, &mut self.qd, &mut self.qdd);
+                self.rates(traj, p, t);
                 // Sample slot 0 holds this point.
                 for j in 0..n {
                     self.samples.points[j] =
@@ -862,7 +871,7 @@ impl Workspace {
     /// Total power at `t` from the interpolated torques (`self.tau` must hold them).
     #[inline]
     fn total_power(&mut self, cfg: &Config, traj: &Trajectory, p: &Piece, t: f64) -> f64 {
-        traj.eval_piece(p, t, &mut self.q, &mut self.qd, &mut self.qdd);
+        self.rates(traj, p, t);
         let mut s = 0.0;
         for j in 0..cfg.n {
             s += cfg.consts[j]
@@ -960,5 +969,26 @@ fn sign(x: f64) -> f64 {
         -1.0
     } else {
         0.0
+    }
+}
+
+/// Joint `j`'s speed and acceleration at `t` of piece `p`, as [`Trajectory::eval_piece`] gives
+/// them.
+#[inline]
+fn joint_rates(traj: &Trajectory, p: &Piece, t: f64, j: usize) -> (f64, f64) {
+    let (_, sd, sdd) = traj.norm_piece(p, t);
+    let d = traj.segments()[p.segment].dq[j];
+    (d * sd, d * sdd)
+}
+
+/// The joint speeds and accelerations at `t` of piece `p`, as [`Trajectory::eval_piece`] gives
+/// them (the drive model does not need the joint values).
+#[inline]
+fn rates(traj: &Trajectory, p: &Piece, t: f64, qd: &mut [f64], qdd: &mut [f64]) {
+    let (_, sd, sdd) = traj.norm_piece(p, t);
+    let dq = &traj.segments()[p.segment].dq;
+    for ((v, a), &d) in qd.iter_mut().zip(qdd.iter_mut()).zip(dq) {
+        *v = d * sd;
+        *a = d * sdd;
     }
 }
