@@ -835,12 +835,15 @@ impl Workspace {
                 let t = cfg.gl.map(c0, c1, k);
                 self.interp_tau(cfg, a, b, t);
                 self.rates(traj, p, t);
-                // Sample slot 0 holds this point.
-                for j in 0..n {
-                    self.samples.points[j] =
-                        cfg.consts[j].point(self.tau[j], self.qd[j], self.qdd[j]);
-                }
-                self.accumulate(cfg, acc, joint, 0, hh * cfg.gl.weights()[k]);
+                // The drive points go straight into the sums (not through memory).
+                let (tau, qd, qdd) = (&self.tau, &self.qd, &self.qdd);
+                accumulate_points(
+                    cfg,
+                    acc,
+                    &mut self.joint_acc[joint..joint + n],
+                    hh * cfg.gl.weights()[k],
+                    |j| cfg.consts[j].point(tau[j], qd[j], qdd[j]),
+                );
             }
         }
         self.cuts = cuts;
@@ -895,44 +898,60 @@ impl Workspace {
     #[inline]
     fn accumulate(&mut self, cfg: &Config, acc: &mut Acc, joint: usize, s: usize, w: f64) {
         let n = cfg.n;
-        let mut tot = 0.0;
-        let (mut pd_pos, mut pd_neg) = (0.0, 0.0);
-        for j in 0..n {
-            let d = &self.samples.points[s * n + j];
-            tot += d.power_w;
-            if d.power_w >= 0.0 {
-                pd_pos += d.power_w;
-            } else {
-                pd_neg -= d.power_w;
-            }
-            acc.copper += w * d.copper_w;
-            acc.friction += w * (d.friction_w + d.gear_w);
-            acc.gear += w * d.gear_w;
-            acc.mech += w * d.mechanical_w;
-            acc.rotor += w * d.rotor_w;
-            acc.joint_friction += w * d.joint_friction_w;
-            acc.inverter += w * d.inverter_w;
-            acc.abs += w * d.power_w.abs();
-            self.joint_acc[joint + j].add_point(w, d);
+        let pts = &self.samples.points[s * n..(s + 1) * n];
+        accumulate_points(cfg, acc, &mut self.joint_acc[joint..joint + n], w, |j| {
+            pts[j]
+        });
+    }
+}
+
+/// Adds the drive points `point(j)` of one instant with weight `w` to `acc` and to the joints'
+/// sums `joint_acc`.
+#[inline(always)]
+fn accumulate_points(
+    cfg: &Config,
+    acc: &mut Acc,
+    joint_acc: &mut [JointAcc],
+    w: f64,
+    point: impl Fn(usize) -> DrivePoint,
+) {
+    let mut tot = 0.0;
+    let (mut pd_pos, mut pd_neg) = (0.0, 0.0);
+    for (j, ja) in joint_acc.iter_mut().enumerate() {
+        let d = &point(j);
+        tot += d.power_w;
+        if d.power_w >= 0.0 {
+            pd_pos += d.power_w;
+        } else {
+            pd_neg -= d.power_w;
         }
-        match cfg.dc_link {
-            DcLink::Shared => {
-                if tot >= 0.0 {
-                    acc.pos += w * tot;
-                } else {
-                    acc.neg -= w * tot;
-                }
+        acc.copper += w * d.copper_w;
+        acc.friction += w * (d.friction_w + d.gear_w);
+        acc.gear += w * d.gear_w;
+        acc.mech += w * d.mechanical_w;
+        acc.rotor += w * d.rotor_w;
+        acc.joint_friction += w * d.joint_friction_w;
+        acc.inverter += w * d.inverter_w;
+        acc.abs += w * d.power_w.abs();
+        ja.add_point(w, d);
+    }
+    match cfg.dc_link {
+        DcLink::Shared => {
+            if tot >= 0.0 {
+                acc.pos += w * tot;
+            } else {
+                acc.neg -= w * tot;
             }
-            DcLink::PerDrive => {
-                acc.pos += w * pd_pos;
-                acc.neg += w * pd_neg;
-                if cfg.split_after_policy() {
-                    let after = pd_pos - cfg.eta_regen * pd_neg;
-                    if after >= 0.0 {
-                        acc.after_pos += w * after;
-                    } else {
-                        acc.after_neg -= w * after;
-                    }
+        }
+        DcLink::PerDrive => {
+            acc.pos += w * pd_pos;
+            acc.neg += w * pd_neg;
+            if cfg.split_after_policy() {
+                let after = pd_pos - cfg.eta_regen * pd_neg;
+                if after >= 0.0 {
+                    acc.after_pos += w * after;
+                } else {
+                    acc.after_neg -= w * after;
                 }
             }
         }
