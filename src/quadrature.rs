@@ -130,13 +130,36 @@ impl GaussLegendre {
     /// `[-1, 1]`, written into `out` (length `n`): the interpolant is `sum_k out[k] f_k`.
     pub fn interpolation_factors(&self, x: f64, out: &mut [f64]) {
         debug_assert_eq!(out.len(), self.len());
-        if let Some(k) = self.x.iter().position(|&xk| xk == x) {
+        // The energy evaluator's default rule with the loops unrolled (the same operations).
+        if let (Ok(out), Ok(xs), Ok(bary)) = (
+            <&mut [f64; 12]>::try_from(&mut *out),
+            <&[f64; 12]>::try_from(&self.x[..]),
+            <&[f64; 12]>::try_from(&self.bary[..]),
+        ) {
+            return factors(x, xs, bary, out);
+        }
+        factors(x, &self.x, &self.bary, out)
+    }
+}
+
+/// [`GaussLegendre::interpolation_factors`] from the nodes `xs` and barycentric weights
+/// `bary`, generic so that a fixed-size call is unrolled.
+#[inline(always)]
+fn factors<X: AsRef<[f64]> + ?Sized, O: AsMut<[f64]> + ?Sized>(
+    x: f64,
+    xs: &X,
+    bary: &X,
+    out: &mut O,
+) {
+    let (xs, bary, out) = (xs.as_ref(), bary.as_ref(), out.as_mut());
+    {
+        if let Some(k) = xs.iter().position(|&xk| xk == x) {
             out.fill(0.0);
             out[k] = 1.0;
             return;
         }
         let mut sum = 0.0;
-        for ((o, &b), &xk) in out.iter_mut().zip(&self.bary).zip(&self.x) {
+        for ((o, &b), &xk) in out.iter_mut().zip(bary).zip(xs) {
             let l = b / (x - xk);
             *o = l;
             sum += l;
@@ -146,7 +169,9 @@ impl GaussLegendre {
             *o *= inv;
         }
     }
+}
 
+impl GaussLegendre {
     /// The degree `n - 1` interpolant of the node values `f` at `x` in `[-1, 1]`.
     pub fn interpolate(&self, f: &[f64], x: f64) -> f64 {
         let mut l = vec![0.0; self.len()];

@@ -856,8 +856,7 @@ impl Workspace {
         cfg.gl.interpolation_factors(x, &mut self.fac);
         let m = cfg.gl.len();
         for j in 0..cfg.n {
-            let row = &self.node_tau[j * m..(j + 1) * m];
-            self.tau[j] = row.iter().zip(&self.fac).map(|(f, v)| f * v).sum();
+            self.tau[j] = dot(&self.node_tau[j * m..(j + 1) * m], &self.fac);
         }
     }
 
@@ -867,8 +866,7 @@ impl Workspace {
         let x = ((2.0 * t - a - b) / (b - a)).clamp(-1.0, 1.0);
         cfg.gl.interpolation_factors(x, &mut self.fac);
         let m = cfg.gl.len();
-        let row = &self.node_tau[j * m..(j + 1) * m];
-        row.iter().zip(&self.fac).map(|(f, v)| f * v).sum()
+        dot(&self.node_tau[j * m..(j + 1) * m], &self.fac)
     }
 
     /// Total power at `t` from the interpolated torques (`self.tau` must hold them).
@@ -1010,4 +1008,14 @@ fn rates(traj: &Trajectory, p: &Piece, t: f64, qd: &mut [f64], qdd: &mut [f64]) 
         *v = d * sd;
         *a = d * sdd;
     }
+}
+
+/// `sum_k row[k] fac[k]` in the order of `k` (like `Iterator::sum`), unrolled for the default
+/// 12-node rule.
+#[inline(always)]
+fn dot(row: &[f64], fac: &[f64]) -> f64 {
+    if let (Ok(row), Ok(fac)) = (<&[f64; 12]>::try_from(row), <&[f64; 12]>::try_from(fac)) {
+        return row.iter().zip(fac).map(|(f, v)| f * v).sum();
+    }
+    row.iter().zip(fac).map(|(f, v)| f * v).sum()
 }
