@@ -191,14 +191,7 @@ impl GaussLegendre {
     /// coefficients and the observed geometric decay rate `r = sqrt(A / B)` (at most 1),
     /// `B = max(|c_{n-3}|, |c_{n-4}|)`.
     fn decay(&self, f: &[f64]) -> (f64, f64) {
-        let c = |k: usize| -> f64 {
-            self.tail[k]
-                .iter()
-                .zip(f)
-                .map(|(x, y)| x * y)
-                .sum::<f64>()
-                .abs()
-        };
+        let c = |k: usize| -> f64 { dot(&self.tail[k], f).abs() };
         let big_a = c(0).max(c(1));
         let big_b = c(2).max(c(3));
         let r = if big_b > big_a {
@@ -232,6 +225,16 @@ impl GaussLegendre {
             big_a * r / (1.0 - r)
         }
     }
+}
+
+/// `sum_k a[k] b[k]` in the order of `k` (like `Iterator::sum`), unrolled for 12 nodes (the
+/// energy evaluator's default rule).
+#[inline(always)]
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    if let (Ok(a), Ok(b)) = (<&[f64; 12]>::try_from(a), <&[f64; 12]>::try_from(b)) {
+        return a.iter().zip(b).map(|(x, y)| x * y).sum();
+    }
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// A root of `f` in `[a, b]`, given `fa = f(a)` and `fb = f(b)` of opposite signs, by the

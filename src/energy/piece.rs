@@ -4,7 +4,7 @@
 
 use super::{EnergyError, EnergyOptions};
 use crate::drive::{DriveConsts, DriveLimits, DrivePoint};
-use crate::quadrature::{GaussLegendre, find_root};
+use crate::quadrature::{GaussLegendre, dot, find_root};
 use crate::trajectory::{Piece, Trajectory};
 use robot_core::{DcLink, Payload, RobotDynamics};
 
@@ -1008,14 +1008,4 @@ fn rates(traj: &Trajectory, p: &Piece, t: f64, qd: &mut [f64], qdd: &mut [f64]) 
         *v = d * sd;
         *a = d * sdd;
     }
-}
-
-/// `sum_k row[k] fac[k]` in the order of `k` (like `Iterator::sum`), unrolled for the default
-/// 12-node rule.
-#[inline(always)]
-fn dot(row: &[f64], fac: &[f64]) -> f64 {
-    if let (Ok(row), Ok(fac)) = (<&[f64; 12]>::try_from(row), <&[f64; 12]>::try_from(fac)) {
-        return row.iter().zip(fac).map(|(f, v)| f * v).sum();
-    }
-    row.iter().zip(fac).map(|(f, v)| f * v).sum()
 }
