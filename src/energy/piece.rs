@@ -204,6 +204,8 @@ pub(super) struct Workspace {
     tau: Vec<f64>,
     /// Torques at the nodes, joint-major: `node_tau[j * m + k]`.
     node_tau: Vec<f64>,
+    /// The same, node-major: `node_tau_km[k * n + j]` (the samples' layout).
+    node_tau_km: Vec<f64>,
     /// Joint speeds and accelerations at the nodes, node-major: `node_qd[k * n + j]` (the
     /// samples reuse them instead of evaluating the trajectory again).
     node_qd: Vec<f64>,
@@ -241,6 +243,7 @@ impl Workspace {
             qdd: vec![0.0; n],
             tau: vec![0.0; n],
             node_tau: vec![0.0; n * m],
+            node_tau_km: vec![0.0; n * m],
             node_qd: vec![0.0; n * m],
             node_qdd: vec![0.0; n * m],
             node_speed: vec![0.0; m],
@@ -371,6 +374,7 @@ impl Workspace {
                 }
                 self.node_tau[j * m + k] = v;
             }
+            self.node_tau_km[k * n..(k + 1) * n].copy_from_slice(&self.tau);
         }
         Ok(())
     }
@@ -393,19 +397,10 @@ impl Workspace {
             sm.t.push(cfg.gl.map(a, b, k));
         }
         sm.t.push(b);
-        for s in 0..ns {
-            for j in 0..n {
-                let row = &self.node_tau[j * m..(j + 1) * m];
-                let v = if s == 0 {
-                    row.iter().zip(&cfg.fac_lo).map(|(x, y)| x * y).sum()
-                } else if s == ns - 1 {
-                    row.iter().zip(&cfg.fac_hi).map(|(x, y)| x * y).sum()
-                } else {
-                    row[s - 1]
-                };
-                sm.tau.push(v);
-            }
-        }
+        let rows = || self.node_tau.chunks_exact(m);
+        sm.tau.extend(rows().map(|row| dot(row, &cfg.fac_lo)));
+        sm.tau.extend_from_slice(&self.node_tau_km);
+        sm.tau.extend(rows().map(|row| dot(row, &cfg.fac_hi)));
         self.sens.clear();
         self.sens.resize(n, 0.0);
         if cfg.any_joint_friction() {
@@ -415,36 +410,37 @@ impl Workspace {
         }
         let split_after = cfg.split_after_policy();
         for s in 0..ns {
-            let end = s == 0 || s == ns - 1;
-            let (qd, qdd): (&[f64], &[f64]) = if end {
+            let mut tot = 0.0;
+            if s > 0 && s < ns - 1 {
+                // A node: its speeds and accelerations are those of the dynamics call.
+                let k = s - 1;
+                let qd = &self.node_qd[k * n..(k + 1) * n];
+                let qdd = &self.node_qdd[k * n..(k + 1) * n];
+                let tau = &sm.tau[s * n..(s + 1) * n];
+                for j in 0..n {
+                    let c = &cfg.consts[j];
+                    let d = c.point(tau[j], qd[j], qdd[j]);
+                    self.sens[j] = self.sens[j].max(c.dpower_dtau(&d, qd[j]).abs());
+                    tot += d.power_w;
+                    sm.points.push(d);
+                }
+                sm.qd.extend_from_slice(qd);
+            } else {
                 // The direction each joint moves in just inside the piece, from the nearest node.
                 let k_in = if s == 0 { 0 } else { m - 1 };
                 for j in 0..n {
                     self.inward[j] = sign(self.node_qd[k_in * n + j]);
                 }
-                rates(traj, p, sm.t[s], &mut self.qd, &mut self.qdd);
-                (&self.qd, &self.qdd)
-            } else {
-                let k = s - 1;
-                (
-                    &self.node_qd[k * n..(k + 1) * n],
-                    &self.node_qdd[k * n..(k + 1) * n],
-                )
-            };
-            let mut tot = 0.0;
-            for j in 0..n {
-                let c = &cfg.consts[j];
-                let d = if end {
-                    c.point_moving(sm.tau[s * n + j], qd[j], qdd[j], self.dir[j])
-                } else {
-                    c.point(sm.tau[s * n + j], qd[j], qdd[j])
-                };
-                self.sens[j] = self.sens[j].max(c.dpower_dtau(&d, qd[j]).abs());
-                tot += d.power_w;
-                if end {
-                    let qd = qd[j];
+                let (qd, qdd) = (&mut self.qd, &mut self.qdd);
+                rates(traj, p, sm.t[s], qd, qdd);
+                for j in 0..n {
+                    let c = &cfg.consts[j];
+                    let d = c.point_moving(sm.tau[s * n + j], qd[j], qdd[j], self.dir[j]);
+                    self.sens[j] = self.sens[j].max(c.dpower_dtau(&d, qd[j]).abs());
+                    tot += d.power_w;
+                    let inward = self.inward[j];
                     sm.peak_ends
-                        .push(if self.inward[j] != 0.0 && qd * self.inward[j] <= 0.0 {
+                        .push(if inward != 0.0 && qd[j] * inward <= 0.0 {
                             // A joint at rest at a piece end (the start and the end of a
                             // rest-to-rest motion, where the acceleration jumps; its speed there is
                             // zero or a rounding error of either sign) has its peak taken as the
@@ -454,16 +450,16 @@ impl Workspace {
                             // acceleration, no instant of the motion has).
                             c.point_moving(
                                 sm.tau[s * n + j],
-                                self.inward[j] * f64::MIN_POSITIVE,
+                                inward * f64::MIN_POSITIVE,
                                 qdd[j],
-                                self.inward[j],
+                                inward,
                             )
                         } else {
                             d
                         });
+                    sm.points.push(d);
                 }
-                sm.points.push(d);
-                sm.qd.push(qd[j]);
+                sm.qd.extend_from_slice(qd);
             }
             sm.power.push(tot);
             if split_after {
