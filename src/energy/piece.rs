@@ -661,13 +661,16 @@ impl Workspace {
         // A root off by d moves the split integral by O(d^2): 1e-11 is plenty.
         let tol = 1e-11 * (b - a);
         let ns = self.samples.t.len();
+        // Each sample once (a root search does not change the samples these read).
+        let mut f0 = sample(&self.samples, 0);
         for s in 0..ns - 1 {
-            let (f0, f1) = (sample(&self.samples, s), sample(&self.samples, s + 1));
+            let f1 = sample(&self.samples, s + 1);
             if (f0 < 0.0) != (f1 < 0.0) && f0 != 0.0 && f1 != 0.0 {
                 let (t0, t1) = (self.samples.t[s], self.samples.t[s + 1]);
                 let r = find_root(|t| f(self, t), t0, t1, f0, f1, tol);
                 self.roots.push(r);
             }
+            f0 = f1;
         }
     }
 
