@@ -841,7 +841,12 @@ impl Workspace {
                     acc,
                     &mut self.joint_acc[joint..joint + n],
                     hh * cfg.gl.weights()[k],
-                    |j| cfg.consts[j].point(tau[j], qd[j], qdd[j]),
+                    cfg.consts
+                        .iter()
+                        .zip(tau)
+                        .zip(qd)
+                        .zip(qdd)
+                        .map(|(((c, &tau), &qd), &qdd)| c.point(tau, qd, qdd)),
                 );
             }
         }
@@ -896,26 +901,30 @@ impl Workspace {
     fn accumulate(&mut self, cfg: &Config, acc: &mut Acc, joint: usize, s: usize, w: f64) {
         let n = cfg.n;
         let pts = &self.samples.points[s * n..(s + 1) * n];
-        accumulate_points(cfg, acc, &mut self.joint_acc[joint..joint + n], w, |j| {
-            pts[j]
-        });
+        accumulate_points(
+            cfg,
+            acc,
+            &mut self.joint_acc[joint..joint + n],
+            w,
+            pts.iter().copied(),
+        );
     }
 }
 
-/// Adds the drive points `point(j)` of one instant with weight `w` to `acc` and to the joints'
-/// sums `joint_acc`.
+/// Adds the drive points `points` (one per joint) of one instant with weight `w` to `acc` and
+/// to the joints' sums `joint_acc`.
 #[inline(always)]
 fn accumulate_points(
     cfg: &Config,
     acc: &mut Acc,
     joint_acc: &mut [JointAcc],
     w: f64,
-    point: impl Fn(usize) -> DrivePoint,
+    points: impl Iterator<Item = DrivePoint>,
 ) {
     let mut tot = 0.0;
     let (mut pd_pos, mut pd_neg) = (0.0, 0.0);
-    for (j, ja) in joint_acc.iter_mut().enumerate() {
-        let d = &point(j);
+    for (ja, d) in joint_acc.iter_mut().zip(points) {
+        let d = &d;
         tot += d.power_w;
         if d.power_w >= 0.0 {
             pd_pos += d.power_w;
