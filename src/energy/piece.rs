@@ -417,10 +417,10 @@ impl Workspace {
                 let qd = &self.node_qd[k * n..(k + 1) * n];
                 let qdd = &self.node_qdd[k * n..(k + 1) * n];
                 let tau = &sm.tau[s * n..(s + 1) * n];
-                for j in 0..n {
-                    let c = &cfg.consts[j];
-                    let d = c.point(tau[j], qd[j], qdd[j]);
-                    self.sens[j] = self.sens[j].max(c.dpower_dtau(&d, qd[j]).abs());
+                let joints = cfg.consts.iter().zip(&mut self.sens);
+                for (((c, sens), &tau), (&qd, &qdd)) in joints.zip(tau).zip(qd.iter().zip(qdd)) {
+                    let d = c.point(tau, qd, qdd);
+                    *sens = sens.max(c.dpower_dtau(&d, qd).abs());
                     tot += d.power_w;
                     sm.points.push(d);
                 }
