@@ -495,44 +495,52 @@ impl Workspace {
             if !cfg.consts[j].driven {
                 continue;
             }
+            let point = |s: usize| -> &DrivePoint {
+                if s == 0 {
+                    &sm.peak_ends[j]
+                } else if s == ns - 1 {
+                    &sm.peak_ends[n + j]
+                } else {
+                    &sm.points[s * n + j]
+                }
+            };
+            let get = |s: usize| -> [f64; 3] {
+                let d = point(s);
+                [
+                    d.i_q.abs(),
+                    (d.u_d * d.u_d + d.u_q * d.u_q).sqrt(),
+                    d.tau_e.abs(),
+                ]
+            };
+            // The three quantities' largest samples in one pass (the first of equal ones).
+            let mut v = get(0);
+            let mut best = [0usize; 3];
+            for s in 1..ns {
+                let x = get(s);
+                for w in 0..3 {
+                    if x[w] > v[w] {
+                        best[w] = s;
+                        v[w] = x[w];
+                    }
+                }
+            }
             let pk = &mut self.peaks[j];
             for (w, slot) in [&mut pk.current, &mut pk.voltage, &mut pk.torque]
                 .into_iter()
                 .enumerate()
             {
-                let get = |s: usize| -> f64 {
-                    let d = if s == 0 {
-                        &sm.peak_ends[j]
-                    } else if s == ns - 1 {
-                        &sm.peak_ends[n + j]
-                    } else {
-                        &sm.points[s * n + j]
-                    };
-                    match w {
-                        0 => d.i_q.abs(),
-                        1 => (d.u_d * d.u_d + d.u_q * d.u_q).sqrt(),
-                        _ => d.tau_e.abs(),
-                    }
-                };
-                let (mut best, mut v) = (0usize, get(0));
-                for s in 1..ns {
-                    let x = get(s);
-                    if x > v {
-                        best = s;
-                        v = x;
-                    }
-                }
-                if best > 0 && best < ns - 1 {
-                    v = parabolic_peak(
-                        sm.t[best - 1],
-                        get(best - 1),
-                        sm.t[best],
-                        v,
-                        sm.t[best + 1],
-                        get(best + 1),
+                let (b, mut vw) = (best[w], v[w]);
+                if b > 0 && b < ns - 1 {
+                    vw = parabolic_peak(
+                        sm.t[b - 1],
+                        get(b - 1)[w],
+                        sm.t[b],
+                        vw,
+                        sm.t[b + 1],
+                        get(b + 1)[w],
                     );
                 }
-                *slot = slot.max(v);
+                *slot = slot.max(vw);
             }
         }
     }
