@@ -866,9 +866,9 @@ impl Workspace {
     fn interp_tau(&mut self, cfg: &Config, a: f64, b: f64, t: f64) {
         let x = ((2.0 * t - a - b) / (b - a)).clamp(-1.0, 1.0);
         cfg.gl.interpolation_factors(x, &mut self.fac);
-        let m = cfg.gl.len();
-        for j in 0..cfg.n {
-            self.tau[j] = dot(&self.node_tau[j * m..(j + 1) * m], &self.fac);
+        let rows = self.node_tau.chunks_exact(cfg.gl.len());
+        for (tau, row) in self.tau.iter_mut().zip(rows) {
+            *tau = dot(row, &self.fac);
         }
     }
 
