@@ -341,31 +341,27 @@ impl Workspace {
         let (n, m) = (cfg.n, cfg.gl.len());
         for k in 0..m {
             let t = cfg.gl.map(a, b, k);
-            traj.eval_piece(p, t, &mut self.q, &mut self.qd, &mut self.qdd);
+            // Straight into the node-major buffers the samples read.
+            let qd = &mut self.node_qd[k * n..(k + 1) * n];
+            let qdd = &mut self.node_qdd[k * n..(k + 1) * n];
+            let tau = &mut self.node_tau_km[k * n..(k + 1) * n];
+            traj.eval_piece(p, t, &mut self.q, qd, qdd);
             let mut v = [0.0; 3];
             if cfg.opts.tcp_speed {
                 model.inverse_dynamics_and_tcp_velocity(
                     &self.q,
-                    &self.qd,
-                    &self.qdd,
+                    qd,
+                    qdd,
                     &cfg.payload,
-                    &mut self.tau,
+                    tau,
                     &mut v,
                 )?;
                 self.node_speed[k] = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
             } else {
-                model.inverse_dynamics(
-                    &self.q,
-                    &self.qd,
-                    &self.qdd,
-                    &cfg.payload,
-                    &mut self.tau,
-                )?;
+                model.inverse_dynamics(&self.q, qd, qdd, &cfg.payload, tau)?;
             }
             self.evaluations += 1;
-            self.node_qd[k * n..(k + 1) * n].copy_from_slice(&self.qd);
-            self.node_qdd[k * n..(k + 1) * n].copy_from_slice(&self.qdd);
-            for (j, &v) in self.tau.iter().enumerate() {
+            for (j, &v) in tau.iter().enumerate() {
                 if !v.is_finite() {
                     return Err(EnergyError::NonFinite(format!(
                         "the model's joint torque {} is not finite at t = {t:e} s",
@@ -374,7 +370,6 @@ impl Workspace {
                 }
                 self.node_tau[j * m + k] = v;
             }
-            self.node_tau_km[k * n..(k + 1) * n].copy_from_slice(&self.tau);
         }
         Ok(())
     }
