@@ -2,11 +2,16 @@
 //! reference model: one point-to-point energy at the default accuracy, a 1000-duration
 //! sweep, and the optimum search. Run with
 //! `cargo run --release --example energy_timing`.
+//!
+//! `EVALS=K` instead makes `K` PTP energies of the generated model with one evaluator and
+//! prints the last one's numbers to all digits, for instruction counts (`EVALS=200 valgrind
+//! --tool=callgrind target/release/examples/energy_timing`, minus the same with `EVALS=0`)
+//! and for comparing two builds' results.
 
 use std::time::Instant;
 
 use robot_energy::RobotDynamics;
-use robot_energy::energy::{EnergyOptions, Regen, energy};
+use robot_energy::energy::{EnergyEvaluator, EnergyOptions, Regen, energy};
 use robot_energy::sweep::{Motion, Objective, Sweeper, joint_limits};
 use robot_energy::trajectory::{Profile, Trajectory};
 
@@ -84,6 +89,9 @@ fn main() {
     let robot = robot_spec::load_str(shipped.yaml, shipped.file).unwrap();
     let start = robot.pose("start").unwrap().q.clone();
     let goal = robot.pose("goal").unwrap().q.clone();
+    if let Some(k) = std::env::var("EVALS").ok().and_then(|s| s.parse().ok()) {
+        return evals(shipped.model, &start, &goal, k);
+    }
     model_calls(shipped.model, &start);
     run("generated", shipped.model, &start, &goal);
     let numeric = robot_spec::numeric::NumericModel::new(robot);
@@ -121,5 +129,27 @@ pub fn model_calls(model: &dyn RobotDynamics, q: &[f64]) {
         model.name(),
         id * 1e9,
         tv * 1e9
+    );
+}
+
+/// `k` PTP energies with one evaluator (the `EVALS` mode, module docs).
+fn evals(model: &(dyn RobotDynamics + Sync), start: &[f64], goal: &[f64], k: usize) {
+    let limits = joint_limits(model);
+    let tr = Trajectory::ptp(start, goal, 1.5, Profile::trapezoid(0.25), &limits).unwrap();
+    let mut ev = EnergyEvaluator::new(model, base()).unwrap();
+    for _ in 0..k {
+        std::hint::black_box(ev.evaluate(std::hint::black_box(&tr)).unwrap());
+    }
+    let r = ev.evaluate(&tr).unwrap();
+    println!(
+        "{k} evaluations: E = {:.17e} J, total {:.17e}, copper {:.17e}, inverter {:.17e}, \
+         regenerated {:.17e}, estimate {:.3e}, {} dynamics evaluations",
+        r.energy_j,
+        r.total_j,
+        r.copper_j,
+        r.inverter_j,
+        r.regenerated_j,
+        r.error_estimate_j,
+        r.evaluations
     );
 }
