@@ -140,38 +140,7 @@ impl GaussLegendre {
         }
         factors(x, &self.x, &self.bary, out)
     }
-}
 
-/// [`GaussLegendre::interpolation_factors`] from the nodes `xs` and barycentric weights
-/// `bary`, generic so that a fixed-size call is unrolled.
-#[inline(always)]
-fn factors<X: AsRef<[f64]> + ?Sized, O: AsMut<[f64]> + ?Sized>(
-    x: f64,
-    xs: &X,
-    bary: &X,
-    out: &mut O,
-) {
-    let (xs, bary, out) = (xs.as_ref(), bary.as_ref(), out.as_mut());
-    {
-        if let Some(k) = xs.iter().position(|&xk| xk == x) {
-            out.fill(0.0);
-            out[k] = 1.0;
-            return;
-        }
-        let mut sum = 0.0;
-        for ((o, &b), &xk) in out.iter_mut().zip(bary).zip(xs) {
-            let l = b / (x - xk);
-            *o = l;
-            sum += l;
-        }
-        let inv = 1.0 / sum;
-        for o in out.iter_mut() {
-            *o *= inv;
-        }
-    }
-}
-
-impl GaussLegendre {
     /// The degree `n - 1` interpolant of the node values `f` at `x` in `[-1, 1]`.
     pub fn interpolate(&self, f: &[f64], x: f64) -> f64 {
         let mut l = vec![0.0; self.len()];
@@ -224,6 +193,33 @@ impl GaussLegendre {
         } else {
             big_a * r / (1.0 - r)
         }
+    }
+}
+
+/// [`GaussLegendre::interpolation_factors`] from the nodes `xs` and barycentric weights
+/// `bary`, generic so that a fixed-size call is unrolled.
+#[inline(always)]
+fn factors<X: AsRef<[f64]> + ?Sized, O: AsMut<[f64]> + ?Sized>(
+    x: f64,
+    xs: &X,
+    bary: &X,
+    out: &mut O,
+) {
+    let (xs, bary, out) = (xs.as_ref(), bary.as_ref(), out.as_mut());
+    if let Some(k) = xs.iter().position(|&xk| xk == x) {
+        out.fill(0.0);
+        out[k] = 1.0;
+        return;
+    }
+    let mut sum = 0.0;
+    for ((o, &b), &xk) in out.iter_mut().zip(bary).zip(xs) {
+        let l = b / (x - xk);
+        *o = l;
+        sum += l;
+    }
+    let inv = 1.0 / sum;
+    for o in out.iter_mut() {
+        *o *= inv;
     }
 }
 
