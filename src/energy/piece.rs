@@ -664,7 +664,8 @@ impl Workspace {
         // A root off by d moves the split integral by O(d^2): 1e-11 is plenty.
         let tol = 1e-11 * (b - a);
         let ns = self.samples.t.len();
-        // Each sample once (a root search does not change the samples these read).
+        // Each sample once: no root search writes what a scan reads (`after_policy_at` uses
+        // slot 0 of `points` as scratch, and only in the last scan, which reads `after`).
         let mut f0 = sample(&self.samples, 0);
         for s in 0..ns - 1 {
             let f1 = sample(&self.samples, s + 1);
