@@ -130,21 +130,15 @@ impl GaussLegendre {
     /// `[-1, 1]`, written into `out` (length `n`): the interpolant is `sum_k out[k] f_k`.
     pub fn interpolation_factors(&self, x: f64, out: &mut [f64]) {
         debug_assert_eq!(out.len(), self.len());
-        if let Some(k) = self.x.iter().position(|&xk| xk == x) {
-            out.fill(0.0);
-            out[k] = 1.0;
-            return;
+        // The energy evaluator's default rule with the loops unrolled (the same operations).
+        if let (Ok(out), Ok(xs), Ok(bary)) = (
+            <&mut [f64; 12]>::try_from(&mut *out),
+            <&[f64; 12]>::try_from(&self.x[..]),
+            <&[f64; 12]>::try_from(&self.bary[..]),
+        ) {
+            return factors(x, xs, bary, out);
         }
-        let mut sum = 0.0;
-        for ((o, &b), &xk) in out.iter_mut().zip(&self.bary).zip(&self.x) {
-            let l = b / (x - xk);
-            *o = l;
-            sum += l;
-        }
-        let inv = 1.0 / sum;
-        for o in out.iter_mut() {
-            *o *= inv;
-        }
+        factors(x, &self.x, &self.bary, out)
     }
 
     /// The degree `n - 1` interpolant of the node values `f` at `x` in `[-1, 1]`.
@@ -166,14 +160,7 @@ impl GaussLegendre {
     /// coefficients and the observed geometric decay rate `r = sqrt(A / B)` (at most 1),
     /// `B = max(|c_{n-3}|, |c_{n-4}|)`.
     fn decay(&self, f: &[f64]) -> (f64, f64) {
-        let c = |k: usize| -> f64 {
-            self.tail[k]
-                .iter()
-                .zip(f)
-                .map(|(x, y)| x * y)
-                .sum::<f64>()
-                .abs()
-        };
+        let c = |k: usize| -> f64 { dot(&self.tail[k], f).abs() };
         let big_a = c(0).max(c(1));
         let big_b = c(2).max(c(3));
         let r = if big_b > big_a {
@@ -207,6 +194,43 @@ impl GaussLegendre {
             big_a * r / (1.0 - r)
         }
     }
+}
+
+/// [`GaussLegendre::interpolation_factors`] from the nodes `xs` and barycentric weights
+/// `bary`, generic so that a fixed-size call is unrolled.
+#[inline(always)]
+fn factors<X: AsRef<[f64]> + ?Sized, O: AsMut<[f64]> + ?Sized>(
+    x: f64,
+    xs: &X,
+    bary: &X,
+    out: &mut O,
+) {
+    let (xs, bary, out) = (xs.as_ref(), bary.as_ref(), out.as_mut());
+    if let Some(k) = xs.iter().position(|&xk| xk == x) {
+        out.fill(0.0);
+        out[k] = 1.0;
+        return;
+    }
+    let mut sum = 0.0;
+    for ((o, &b), &xk) in out.iter_mut().zip(bary).zip(xs) {
+        let l = b / (x - xk);
+        *o = l;
+        sum += l;
+    }
+    let inv = 1.0 / sum;
+    for o in out.iter_mut() {
+        *o *= inv;
+    }
+}
+
+/// `sum_k a[k] b[k]` in the order of `k` (like `Iterator::sum`), unrolled for 12 nodes (the
+/// energy evaluator's default rule).
+#[inline(always)]
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    if let (Ok(a), Ok(b)) = (<&[f64; 12]>::try_from(a), <&[f64; 12]>::try_from(b)) {
+        return a.iter().zip(b).map(|(x, y)| x * y).sum();
+    }
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// A root of `f` in `[a, b]`, given `fa = f(a)` and `fb = f(b)` of opposite signs, by the

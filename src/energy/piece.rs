@@ -4,7 +4,7 @@
 
 use super::{EnergyError, EnergyOptions};
 use crate::drive::{DriveConsts, DriveLimits, DrivePoint};
-use crate::quadrature::{GaussLegendre, find_root};
+use crate::quadrature::{GaussLegendre, dot, find_root};
 use crate::trajectory::{Piece, Trajectory};
 use robot_core::{DcLink, Payload, RobotDynamics};
 
@@ -204,6 +204,12 @@ pub(super) struct Workspace {
     tau: Vec<f64>,
     /// Torques at the nodes, joint-major: `node_tau[j * m + k]`.
     node_tau: Vec<f64>,
+    /// The same, node-major: `node_tau_km[k * n + j]` (the samples' layout).
+    node_tau_km: Vec<f64>,
+    /// Joint speeds and accelerations at the nodes, node-major: `node_qd[k * n + j]` (the
+    /// samples reuse them instead of evaluating the trajectory again).
+    node_qd: Vec<f64>,
+    node_qdd: Vec<f64>,
     node_speed: Vec<f64>,
     /// One drive's power at the nodes (for its error estimate).
     node_power: Vec<f64>,
@@ -237,6 +243,9 @@ impl Workspace {
             qdd: vec![0.0; n],
             tau: vec![0.0; n],
             node_tau: vec![0.0; n * m],
+            node_tau_km: vec![0.0; n * m],
+            node_qd: vec![0.0; n * m],
+            node_qdd: vec![0.0; n * m],
             node_speed: vec![0.0; m],
             node_power: vec![0.0; m],
             samples: Samples {
@@ -329,32 +338,30 @@ impl Workspace {
         a: f64,
         b: f64,
     ) -> Result<(), EnergyError> {
-        let m = cfg.gl.len();
+        let (n, m) = (cfg.n, cfg.gl.len());
         for k in 0..m {
             let t = cfg.gl.map(a, b, k);
-            traj.eval_piece(p, t, &mut self.q, &mut self.qd, &mut self.qdd);
+            // Straight into the node-major buffers the samples read.
+            let qd = &mut self.node_qd[k * n..(k + 1) * n];
+            let qdd = &mut self.node_qdd[k * n..(k + 1) * n];
+            let tau = &mut self.node_tau_km[k * n..(k + 1) * n];
+            traj.eval_piece(p, t, &mut self.q, qd, qdd);
             let mut v = [0.0; 3];
             if cfg.opts.tcp_speed {
                 model.inverse_dynamics_and_tcp_velocity(
                     &self.q,
-                    &self.qd,
-                    &self.qdd,
+                    qd,
+                    qdd,
                     &cfg.payload,
-                    &mut self.tau,
+                    tau,
                     &mut v,
                 )?;
                 self.node_speed[k] = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
             } else {
-                model.inverse_dynamics(
-                    &self.q,
-                    &self.qd,
-                    &self.qdd,
-                    &cfg.payload,
-                    &mut self.tau,
-                )?;
+                model.inverse_dynamics(&self.q, qd, qdd, &cfg.payload, tau)?;
             }
             self.evaluations += 1;
-            for (j, &v) in self.tau.iter().enumerate() {
+            for (j, &v) in tau.iter().enumerate() {
                 if !v.is_finite() {
                     return Err(EnergyError::NonFinite(format!(
                         "the model's joint torque {} is not finite at t = {t:e} s",
@@ -385,58 +392,50 @@ impl Workspace {
             sm.t.push(cfg.gl.map(a, b, k));
         }
         sm.t.push(b);
-        for s in 0..ns {
-            for j in 0..n {
-                let row = &self.node_tau[j * m..(j + 1) * m];
-                let v = if s == 0 {
-                    row.iter().zip(&cfg.fac_lo).map(|(x, y)| x * y).sum()
-                } else if s == ns - 1 {
-                    row.iter().zip(&cfg.fac_hi).map(|(x, y)| x * y).sum()
-                } else {
-                    row[s - 1]
-                };
-                sm.tau.push(v);
-            }
-        }
+        let rows = || self.node_tau.chunks_exact(m);
+        sm.tau.extend(rows().map(|row| dot(row, &cfg.fac_lo)));
+        sm.tau.extend_from_slice(&self.node_tau_km);
+        sm.tau.extend(rows().map(|row| dot(row, &cfg.fac_hi)));
         self.sens.clear();
         self.sens.resize(n, 0.0);
         if cfg.any_joint_friction() {
-            traj.eval_piece(
-                p,
-                cfg.gl.map(a, b, m / 2),
-                &mut self.q,
-                &mut self.dir,
-                &mut self.qdd,
-            );
+            // The speeds at the middle node.
+            self.dir
+                .copy_from_slice(&self.node_qd[(m / 2) * n..(m / 2 + 1) * n]);
         }
         let split_after = cfg.split_after_policy();
         for s in 0..ns {
-            let end = s == 0 || s == ns - 1;
-            if end {
-                // The direction each joint moves in just inside the piece, from the nearest node.
-                let t_in = sm.t[if s == 0 { 1 } else { ns - 2 }];
-                traj.eval_piece(p, t_in, &mut self.q, &mut self.qd, &mut self.qdd);
-                for j in 0..n {
-                    self.inward[j] = sign(self.qd[j]);
-                }
-            }
-            let t = sm.t[s];
-            traj.eval_piece(p, t, &mut self.q, &mut self.qd, &mut self.qdd);
-            let end = s == 0 || s == ns - 1;
             let mut tot = 0.0;
-            for j in 0..n {
-                let c = &cfg.consts[j];
-                let d = if end {
-                    c.point_moving(sm.tau[s * n + j], self.qd[j], self.qdd[j], self.dir[j])
-                } else {
-                    c.point(sm.tau[s * n + j], self.qd[j], self.qdd[j])
-                };
-                self.sens[j] = self.sens[j].max(c.dpower_dtau(&d, self.qd[j]).abs());
-                tot += d.power_w;
-                if end {
-                    let qd = self.qd[j];
+            if s > 0 && s < ns - 1 {
+                // A node: its speeds and accelerations are those of the dynamics call.
+                let k = s - 1;
+                let qd = &self.node_qd[k * n..(k + 1) * n];
+                let qdd = &self.node_qdd[k * n..(k + 1) * n];
+                let tau = &sm.tau[s * n..(s + 1) * n];
+                let joints = cfg.consts.iter().zip(&mut self.sens);
+                for (((c, sens), &tau), (&qd, &qdd)) in joints.zip(tau).zip(qd.iter().zip(qdd)) {
+                    let d = c.point(tau, qd, qdd);
+                    *sens = sens.max(c.dpower_dtau(&d, qd).abs());
+                    tot += d.power_w;
+                    sm.points.push(d);
+                }
+                sm.qd.extend_from_slice(qd);
+            } else {
+                // The direction each joint moves in just inside the piece, from the nearest node.
+                let k_in = if s == 0 { 0 } else { m - 1 };
+                for j in 0..n {
+                    self.inward[j] = sign(self.node_qd[k_in * n + j]);
+                }
+                let (qd, qdd) = (&mut self.qd, &mut self.qdd);
+                rates(traj, p, sm.t[s], qd, qdd);
+                for j in 0..n {
+                    let c = &cfg.consts[j];
+                    let d = c.point_moving(sm.tau[s * n + j], qd[j], qdd[j], self.dir[j]);
+                    self.sens[j] = self.sens[j].max(c.dpower_dtau(&d, qd[j]).abs());
+                    tot += d.power_w;
+                    let inward = self.inward[j];
                     sm.peak_ends
-                        .push(if self.inward[j] != 0.0 && qd * self.inward[j] <= 0.0 {
+                        .push(if inward != 0.0 && qd[j] * inward <= 0.0 {
                             // A joint at rest at a piece end (the start and the end of a
                             // rest-to-rest motion, where the acceleration jumps; its speed there is
                             // zero or a rounding error of either sign) has its peak taken as the
@@ -446,16 +445,16 @@ impl Workspace {
                             // acceleration, no instant of the motion has).
                             c.point_moving(
                                 sm.tau[s * n + j],
-                                self.inward[j] * f64::MIN_POSITIVE,
-                                self.qdd[j],
-                                self.inward[j],
+                                inward * f64::MIN_POSITIVE,
+                                qdd[j],
+                                inward,
                             )
                         } else {
                             d
                         });
+                    sm.points.push(d);
                 }
-                sm.points.push(d);
-                sm.qd.push(self.qd[j]);
+                sm.qd.extend_from_slice(qd);
             }
             sm.power.push(tot);
             if split_after {
@@ -491,44 +490,52 @@ impl Workspace {
             if !cfg.consts[j].driven {
                 continue;
             }
+            let point = |s: usize| -> &DrivePoint {
+                if s == 0 {
+                    &sm.peak_ends[j]
+                } else if s == ns - 1 {
+                    &sm.peak_ends[n + j]
+                } else {
+                    &sm.points[s * n + j]
+                }
+            };
+            let get = |s: usize| -> [f64; 3] {
+                let d = point(s);
+                [
+                    d.i_q.abs(),
+                    (d.u_d * d.u_d + d.u_q * d.u_q).sqrt(),
+                    d.tau_e.abs(),
+                ]
+            };
+            // The three quantities' largest samples in one pass (the first of equal ones).
+            let mut v = get(0);
+            let mut best = [0usize; 3];
+            for s in 1..ns {
+                let x = get(s);
+                for w in 0..3 {
+                    if x[w] > v[w] {
+                        best[w] = s;
+                        v[w] = x[w];
+                    }
+                }
+            }
             let pk = &mut self.peaks[j];
             for (w, slot) in [&mut pk.current, &mut pk.voltage, &mut pk.torque]
                 .into_iter()
                 .enumerate()
             {
-                let get = |s: usize| -> f64 {
-                    let d = if s == 0 {
-                        &sm.peak_ends[j]
-                    } else if s == ns - 1 {
-                        &sm.peak_ends[n + j]
-                    } else {
-                        &sm.points[s * n + j]
-                    };
-                    match w {
-                        0 => d.i_q.abs(),
-                        1 => (d.u_d * d.u_d + d.u_q * d.u_q).sqrt(),
-                        _ => d.tau_e.abs(),
-                    }
-                };
-                let (mut best, mut v) = (0usize, get(0));
-                for s in 1..ns {
-                    let x = get(s);
-                    if x > v {
-                        best = s;
-                        v = x;
-                    }
-                }
-                if best > 0 && best < ns - 1 {
-                    v = parabolic_peak(
-                        sm.t[best - 1],
-                        get(best - 1),
-                        sm.t[best],
-                        v,
-                        sm.t[best + 1],
-                        get(best + 1),
+                let (b, mut vw) = (best[w], v[w]);
+                if b > 0 && b < ns - 1 {
+                    vw = parabolic_peak(
+                        sm.t[b - 1],
+                        get(b - 1)[w],
+                        sm.t[b],
+                        vw,
+                        sm.t[b + 1],
+                        get(b + 1)[w],
                     );
                 }
-                *slot = slot.max(v);
+                *slot = slot.max(vw);
             }
         }
     }
@@ -595,10 +602,7 @@ impl Workspace {
                             sm.qd[s * n + j]
                         }
                     },
-                    |ws, t| {
-                        traj.eval_piece(p, t, &mut ws.q, &mut ws.qd, &mut ws.qdd);
-                        ws.qd[j]
-                    },
+                    |_, t| joint_rates(traj, p, t, j).0,
                 );
             }
             if c.has_inverter() {
@@ -606,10 +610,7 @@ impl Workspace {
                     a,
                     b,
                     |sm, s| sm.points[s * n + j].tau_e,
-                    |ws, t| {
-                        ws.interp_tau(cfg, a, b, t);
-                        ws.drive_point(cfg, traj, p, t, j).tau_e
-                    },
+                    |ws, t| ws.drive_point(cfg, traj, p, a, b, t, j).tau_e,
                 );
             }
         }
@@ -632,10 +633,7 @@ impl Workspace {
                         a,
                         b,
                         |sm, s| sm.points[s * n + j].power_w,
-                        |ws, t| {
-                            ws.interp_tau(cfg, a, b, t);
-                            ws.drive_point(cfg, traj, p, t, j).power_w
-                        },
+                        |ws, t| ws.drive_point(cfg, traj, p, a, b, t, j).power_w,
                     );
                 }
                 if cfg.split_after_policy() {
@@ -666,13 +664,17 @@ impl Workspace {
         // A root off by d moves the split integral by O(d^2): 1e-11 is plenty.
         let tol = 1e-11 * (b - a);
         let ns = self.samples.t.len();
+        // Each sample once: no root search writes what a scan reads (`after_policy_at` uses
+        // slot 0 of `points` as scratch, and only in the last scan, which reads `after`).
+        let mut f0 = sample(&self.samples, 0);
         for s in 0..ns - 1 {
-            let (f0, f1) = (sample(&self.samples, s), sample(&self.samples, s + 1));
+            let f1 = sample(&self.samples, s + 1);
             if (f0 < 0.0) != (f1 < 0.0) && f0 != 0.0 && f1 != 0.0 {
                 let (t0, t1) = (self.samples.t[s], self.samples.t[s + 1]);
                 let r = find_root(|t| f(self, t), t0, t1, f0, f1, tol);
                 self.roots.push(r);
             }
+            f0 = f1;
         }
     }
 
@@ -693,30 +695,40 @@ impl Workspace {
         let v = self.interp_one(cfg, a, b, t, j);
         let c = &cfg.consts[j];
         if c.has_joint_friction() {
-            traj.eval_piece(p, t, &mut self.q, &mut self.qd, &mut self.qdd);
-            v + c.joint_friction.torque(self.qd[j])
+            v + c.joint_friction.torque(joint_rates(traj, p, t, j).0)
         } else {
             v
         }
     }
 
-    /// Joint `j`'s drive at `t` from the interpolated torques (`self.tau` must hold them).
+    /// Joint `j`'s drive at `t` from its row of the interpolant of the piece `[a, b]` (a root
+    /// of one drive's quantity needs only that joint).
     #[inline]
+    #[allow(clippy::too_many_arguments)]
     fn drive_point(
         &mut self,
         cfg: &Config,
         traj: &Trajectory,
         p: &Piece,
+        a: f64,
+        b: f64,
         t: f64,
         j: usize,
     ) -> DrivePoint {
-        traj.eval_piece(p, t, &mut self.q, &mut self.qd, &mut self.qdd);
-        cfg.consts[j].point(self.tau[j], self.qd[j], self.qdd[j])
+        let tau = self.interp_one(cfg, a, b, t, j);
+        let (qd, qdd) = joint_rates(traj, p, t, j);
+        cfg.consts[j].point(tau, qd, qdd)
+    }
+
+    /// The joint speeds and accelerations at `t` of piece `p` into `self.qd`, `self.qdd`.
+    #[inline]
+    fn rates(&mut self, traj: &Trajectory, p: &Piece, t: f64) {
+        rates(traj, p, t, &mut self.qd, &mut self.qdd);
     }
 
     /// The power after the regeneration policy at `t` from the interpolated torques.
     fn after_policy_at(&mut self, cfg: &Config, traj: &Trajectory, p: &Piece, t: f64) -> f64 {
-        traj.eval_piece(p, t, &mut self.q, &mut self.qd, &mut self.qdd);
+        self.rates(traj, p, t);
         let n = cfg.n;
         for j in 0..n {
             self.samples.points[j] = cfg.consts[j].point(self.tau[j], self.qd[j], self.qdd[j]);
@@ -825,13 +837,21 @@ impl Workspace {
             for k in 0..m {
                 let t = cfg.gl.map(c0, c1, k);
                 self.interp_tau(cfg, a, b, t);
-                traj.eval_piece(p, t, &mut self.q, &mut self.qd, &mut self.qdd);
-                // Sample slot 0 holds this point.
-                for j in 0..n {
-                    self.samples.points[j] =
-                        cfg.consts[j].point(self.tau[j], self.qd[j], self.qdd[j]);
-                }
-                self.accumulate(cfg, acc, joint, 0, hh * cfg.gl.weights()[k]);
+                self.rates(traj, p, t);
+                // The drive points go straight into the sums (not through memory).
+                let (tau, qd, qdd) = (&self.tau, &self.qd, &self.qdd);
+                accumulate_points(
+                    cfg,
+                    acc,
+                    &mut self.joint_acc[joint..joint + n],
+                    hh * cfg.gl.weights()[k],
+                    cfg.consts
+                        .iter()
+                        .zip(tau)
+                        .zip(qd)
+                        .zip(qdd)
+                        .map(|(((c, &tau), &qd), &qdd)| c.point(tau, qd, qdd)),
+                );
             }
         }
         self.cuts = cuts;
@@ -842,10 +862,9 @@ impl Workspace {
     fn interp_tau(&mut self, cfg: &Config, a: f64, b: f64, t: f64) {
         let x = ((2.0 * t - a - b) / (b - a)).clamp(-1.0, 1.0);
         cfg.gl.interpolation_factors(x, &mut self.fac);
-        let m = cfg.gl.len();
-        for j in 0..cfg.n {
-            let row = &self.node_tau[j * m..(j + 1) * m];
-            self.tau[j] = row.iter().zip(&self.fac).map(|(f, v)| f * v).sum();
+        let rows = self.node_tau.chunks_exact(cfg.gl.len());
+        for (tau, row) in self.tau.iter_mut().zip(rows) {
+            *tau = dot(row, &self.fac);
         }
     }
 
@@ -855,14 +874,13 @@ impl Workspace {
         let x = ((2.0 * t - a - b) / (b - a)).clamp(-1.0, 1.0);
         cfg.gl.interpolation_factors(x, &mut self.fac);
         let m = cfg.gl.len();
-        let row = &self.node_tau[j * m..(j + 1) * m];
-        row.iter().zip(&self.fac).map(|(f, v)| f * v).sum()
+        dot(&self.node_tau[j * m..(j + 1) * m], &self.fac)
     }
 
     /// Total power at `t` from the interpolated torques (`self.tau` must hold them).
     #[inline]
     fn total_power(&mut self, cfg: &Config, traj: &Trajectory, p: &Piece, t: f64) -> f64 {
-        traj.eval_piece(p, t, &mut self.q, &mut self.qd, &mut self.qdd);
+        self.rates(traj, p, t);
         let mut s = 0.0;
         for j in 0..cfg.n {
             s += cfg.consts[j]
@@ -886,44 +904,64 @@ impl Workspace {
     #[inline]
     fn accumulate(&mut self, cfg: &Config, acc: &mut Acc, joint: usize, s: usize, w: f64) {
         let n = cfg.n;
-        let mut tot = 0.0;
-        let (mut pd_pos, mut pd_neg) = (0.0, 0.0);
-        for j in 0..n {
-            let d = &self.samples.points[s * n + j];
-            tot += d.power_w;
-            if d.power_w >= 0.0 {
-                pd_pos += d.power_w;
-            } else {
-                pd_neg -= d.power_w;
-            }
-            acc.copper += w * d.copper_w;
-            acc.friction += w * (d.friction_w + d.gear_w);
-            acc.gear += w * d.gear_w;
-            acc.mech += w * d.mechanical_w;
-            acc.rotor += w * d.rotor_w;
-            acc.joint_friction += w * d.joint_friction_w;
-            acc.inverter += w * d.inverter_w;
-            acc.abs += w * d.power_w.abs();
-            self.joint_acc[joint + j].add_point(w, d);
+        let pts = &self.samples.points[s * n..(s + 1) * n];
+        accumulate_points(
+            cfg,
+            acc,
+            &mut self.joint_acc[joint..joint + n],
+            w,
+            pts.iter().copied(),
+        );
+    }
+}
+
+/// Adds the drive points `points` (one per joint) of one instant with weight `w` to `acc` and
+/// to the joints' sums `joint_acc`.
+#[inline(always)]
+fn accumulate_points(
+    cfg: &Config,
+    acc: &mut Acc,
+    joint_acc: &mut [JointAcc],
+    w: f64,
+    points: impl Iterator<Item = DrivePoint>,
+) {
+    let mut tot = 0.0;
+    let (mut pd_pos, mut pd_neg) = (0.0, 0.0);
+    for (ja, d) in joint_acc.iter_mut().zip(points) {
+        let d = &d;
+        tot += d.power_w;
+        if d.power_w >= 0.0 {
+            pd_pos += d.power_w;
+        } else {
+            pd_neg -= d.power_w;
         }
-        match cfg.dc_link {
-            DcLink::Shared => {
-                if tot >= 0.0 {
-                    acc.pos += w * tot;
-                } else {
-                    acc.neg -= w * tot;
-                }
+        acc.copper += w * d.copper_w;
+        acc.friction += w * (d.friction_w + d.gear_w);
+        acc.gear += w * d.gear_w;
+        acc.mech += w * d.mechanical_w;
+        acc.rotor += w * d.rotor_w;
+        acc.joint_friction += w * d.joint_friction_w;
+        acc.inverter += w * d.inverter_w;
+        acc.abs += w * d.power_w.abs();
+        ja.add_point(w, d);
+    }
+    match cfg.dc_link {
+        DcLink::Shared => {
+            if tot >= 0.0 {
+                acc.pos += w * tot;
+            } else {
+                acc.neg -= w * tot;
             }
-            DcLink::PerDrive => {
-                acc.pos += w * pd_pos;
-                acc.neg += w * pd_neg;
-                if cfg.split_after_policy() {
-                    let after = pd_pos - cfg.eta_regen * pd_neg;
-                    if after >= 0.0 {
-                        acc.after_pos += w * after;
-                    } else {
-                        acc.after_neg -= w * after;
-                    }
+        }
+        DcLink::PerDrive => {
+            acc.pos += w * pd_pos;
+            acc.neg += w * pd_neg;
+            if cfg.split_after_policy() {
+                let after = pd_pos - cfg.eta_regen * pd_neg;
+                if after >= 0.0 {
+                    acc.after_pos += w * after;
+                } else {
+                    acc.after_neg -= w * after;
                 }
             }
         }
@@ -960,5 +998,26 @@ fn sign(x: f64) -> f64 {
         -1.0
     } else {
         0.0
+    }
+}
+
+/// Joint `j`'s speed and acceleration at `t` of piece `p`, as [`Trajectory::eval_piece`] gives
+/// them.
+#[inline]
+fn joint_rates(traj: &Trajectory, p: &Piece, t: f64, j: usize) -> (f64, f64) {
+    let (_, sd, sdd) = traj.norm_piece(p, t);
+    let d = traj.segments()[p.segment].dq[j];
+    (d * sd, d * sdd)
+}
+
+/// The joint speeds and accelerations at `t` of piece `p`, as [`Trajectory::eval_piece`] gives
+/// them (the drive model does not need the joint values).
+#[inline]
+fn rates(traj: &Trajectory, p: &Piece, t: f64, qd: &mut [f64], qdd: &mut [f64]) {
+    let (_, sd, sdd) = traj.norm_piece(p, t);
+    let dq = &traj.segments()[p.segment].dq;
+    for ((v, a), &d) in qd.iter_mut().zip(qdd.iter_mut()).zip(dq) {
+        *v = d * sd;
+        *a = d * sdd;
     }
 }
