@@ -9,7 +9,9 @@
 //! - inherent functions on fixed-size arrays (module `methods`): `mass_matrix`,
 //!   `mass_matrix_with_rotors` (`B + diag(N^2 Jm)`), `coriolis_matrix`, `gravity`,
 //!   `inverse_dynamics`, `forward_kinematics`, `tcp_position`, `tcp_velocity`,
-//!   `pmsm_derivatives`, `pmsm_voltages`, `regressor` (`Y(q, qd, qdd)`, module `regressor`);
+//!   `pmsm_derivatives`, `pmsm_voltages`, `regressor` (`Y(q, qd, qdd)`, module `regressor`),
+//!   the fused `inverse_dynamics_and_tcp_velocity` and `mass_matrix_and_inverse_dynamics`, and
+//!   `inverse_dynamics_derivatives` (`tau`, `d tau / d q`, `d tau / d qd`);
 //! - `impl RobotDynamics` (module `slice_impl`), the slice versions, which check every length and
 //!   return a `DimensionError` instead of panicking.
 //!
