@@ -197,7 +197,10 @@ pub fn run_identify(
     };
     if let Some(out) = &a.out {
         for i in &inputs {
-            for (w, what) in [(Some(Path::new(out)), "that file"), (out_urdf.as_deref(), "the URDF written beside it")] {
+            for (w, what) in [
+                (Some(Path::new(out)), "that file"),
+                (out_urdf.as_deref(), "the URDF written beside it"),
+            ] {
                 let Some(w) = w else { continue };
                 if let (Ok(x), Ok(y)) = (std::fs::canonicalize(w), std::fs::canonicalize(i))
                     && x == y

@@ -595,12 +595,18 @@ impl Robot {
         let p = self.payload(payload)?;
         let m = self.model.get();
         let inputs = [(q, "q"), (qd, "qd"), (qdd, "qdd")];
-        self.call(py, inputs, &[2, n, n], "the torque derivatives", |[q, qd, qdd], out| {
-            let mut tau = vec![0.0; n];
-            let (dq, dqd) = out.split_at_mut(n * n);
-            m.inverse_dynamics_derivatives(q, qd, qdd, &p, &mut tau, dq, dqd)
-                .map_err(|e| e.to_string())
-        })
+        self.call(
+            py,
+            inputs,
+            &[2, n, n],
+            "the torque derivatives",
+            |[q, qd, qdd], out| {
+                let mut tau = vec![0.0; n];
+                let (dq, dqd) = out.split_at_mut(n * n);
+                m.inverse_dynamics_derivatives(q, qd, qdd, &p, &mut tau, dq, dqd)
+                    .map_err(|e| e.to_string())
+            },
+        )
     }
 
     /// Homogeneous transform T_0n(q) of the last frame in the base frame (rotation and

@@ -38,7 +38,7 @@ pub struct ForwardDerivatives {
 
 /// [`ForwardDerivatives`] of `model` at `(q, qd)` under joint torques `tau` (slices of length
 /// `model.dof()`, at most [`MAX_DOF`]). Fails when the model has no inverse-dynamics
-/// derivatives ([`SimError::NoDerivatives`]: the numeric model; `robot!` types have them),
+/// derivatives ([`SimError::NoDerivatives`]; `robot!` types and the numeric model have them),
 /// when `B(q)` is not positive definite, or when a result is not finite.
 pub fn forward_dynamics_derivatives<M: RobotDynamics + ?Sized>(
     model: &M,

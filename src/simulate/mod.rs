@@ -111,7 +111,7 @@ impl core::fmt::Display for SimError {
             }
             SimError::NoDerivatives => write!(
                 f,
-                "this robot model has no inverse-dynamics derivatives (a robot! type has them)"
+                "this robot model has no inverse-dynamics derivatives (robot! types and the numeric model have them)"
             ),
             SimError::NonFinite => write!(f, "a result was not finite"),
             SimError::BadConfig(m) => write!(f, "{m}"),
