@@ -634,6 +634,26 @@ macro_rules! large_generated {
             );
         });
         report($robot, "aba_derivatives", "generated", t);
+        // robot_energy::batch over the whole set, per state, on 1 and 2 threads (the
+        // same single-state calls through the trait, so the 1-thread row is the trait's cost).
+        let flat = |f: fn(&([f64; N], [f64; N], [f64; N])) -> &[f64; N]| -> Vec<f64> {
+            st.iter().flat_map(|s| f(s).iter().copied()).collect()
+        };
+        let (q, qd, qdd) = (flat(|s| &s.0), flat(|s| &s.1), flat(|s| &s.2));
+        let mut out = vec![0.0; count * N];
+        for (threads, name) in [(1, "batch_1_thread"), (2, "batch_2_threads")] {
+            let (med, min) = time_passes(1, passes, |_| {
+                robot_energy::batch::inverse_dynamics(&m, &q, &qd, &qdd, &p, &mut out, threads)
+                    .unwrap();
+                black_box(&out);
+            });
+            report(
+                $robot,
+                "inverse_dynamics",
+                name,
+                (med / count as f64, min / count as f64),
+            );
+        }
     }};
 }
 

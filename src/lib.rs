@@ -28,6 +28,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod batch;
 pub mod caps;
 pub mod drive;
 pub mod energy;
