@@ -98,7 +98,21 @@ pub struct NumericModel {
     gravity: Vector3<f64>,
     /// The symbolic derivation, made on the first call that needs it (the inverse-dynamics
     /// derivatives): a few milliseconds, once.
-    derived: std::sync::OnceLock<Box<crate::derive::Dynamics>>,
+    derived: Derived,
+}
+
+/// [`NumericModel`]'s cached derivation; its `Debug` does not print the expression graph.
+#[derive(Clone, Default)]
+struct Derived(std::sync::OnceLock<Box<crate::derive::Dynamics>>);
+
+impl std::fmt::Debug for Derived {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(if self.0.get().is_some() {
+            "Derived(made)"
+        } else {
+            "Derived(not yet)"
+        })
+    }
 }
 
 impl NumericModel {
@@ -108,7 +122,7 @@ impl NumericModel {
         NumericModel {
             robot,
             gravity,
-            derived: std::sync::OnceLock::new(),
+            derived: Derived::default(),
         }
     }
 
@@ -348,6 +362,7 @@ impl RobotDynamics for NumericModel {
         check_len("dtau_dqd", dtau_dqd.len(), n * n)?;
         let dy = self
             .derived
+            .0
             .get_or_init(|| Box::new(crate::derive::derive(&self.robot)));
         let all = dy.eval(
             &dy.inverse_dynamics_derivatives(),
