@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import robot_energy as re
+from conftest import REPO
 
 SHIPPED = re.Robot.shipped()
 
@@ -70,10 +71,7 @@ def test_dynamics_are_consistent(kr5):
 def test_derivatives_are_the_derivatives_of_tau(source):
     """d tau/d qd exactly (tau is quadratic in qd: a unit central difference is exact), d tau/d q
     to central-difference accuracy; shipped (generated) and file (interpreted) robots agree."""
-    import pathlib
-
-    root = pathlib.Path(__file__).resolve().parents[2]
-    robot = re.Robot.load(source if source == "kr5_arc" else str(root / source))
+    robot = re.Robot.load(source if source == "kr5_arc" else str(REPO / source))
     q, qd, qdd = (x[0] for x in states(robot, 1))
     dq, dqd = robot.inverse_dynamics_derivatives(q, qd, qdd)
     n = robot.dof

@@ -113,7 +113,11 @@ impl core::fmt::Display for SimError {
                 f,
                 "this robot model has no inverse-dynamics derivatives (robot! types and the numeric model have them)"
             ),
-            SimError::NonFinite => write!(f, "a result was not finite"),
+            SimError::NonFinite => write!(
+                f,
+                "a result is not finite (an input is not, or the state is outside the range the \
+                 model can represent)"
+            ),
             SimError::BadConfig(m) => write!(f, "{m}"),
             SimError::Trajectory(e) => write!(f, "{e}"),
             SimError::Diverged { t } => write!(
