@@ -331,231 +331,213 @@ impl Kr5Arc {
         let x1 = -0.115f64 - payload.com[2];
         let x2 = payload.mass * payload.com[0];
         let x3 = payload.mass * payload.com[1];
-        let x4 = payload.com[0] * payload.com[0];
-        let x5 = payload.com[1] * payload.com[1];
-        let x6 = x1 * x1;
-        let x7 = payload.mass * (payload.com[0] * payload.com[1]) - payload.inertia.xy;
-        let x8 = payload.inertia.xz + payload.mass * (payload.com[0] * x1);
-        let x9 = payload.inertia.yz + payload.mass * (payload.com[1] * x1);
-        let x10 = 0.014012f64 + payload.mass;
-        let x11 = payload.mass * x1 - 0.001567725614f64;
-        let x12 = 0.000177985196459583f64
-            + (payload.inertia.xx + payload.mass * (x5 + x6));
-        let x13 = 0.000177740696459583f64
-            + (payload.inertia.yy + payload.mass * (x4 + x6));
-        let x14 = 0.0000048285f64 + (payload.inertia.zz + payload.mass * (x4 + x5));
-        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let x4 = payload.mass * x1;
+        let x5 = payload.com[0] * payload.com[0];
+        let x6 = payload.com[1] * payload.com[1];
+        let x7 = x1 * x1;
+        let x8 = payload.inertia.yy + payload.mass * (x5 + x7);
+        let x9 = payload.mass * (payload.com[0] * payload.com[1]) - payload.inertia.xy;
+        let x10 = payload.inertia.xz + payload.mass * (payload.com[0] * x1);
+        let x11 = payload.inertia.yz + payload.mass * (payload.com[1] * x1);
+        let x12 = 0.0000002445000000000008f64
+            + (payload.inertia.xx + payload.mass * (x6 + x7));
+        let x13 = 0.0000048285f64 + (payload.inertia.zz + payload.mass * (x5 + x6));
+        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
         let col0_acc2_z = 0.18f64 + 0.6f64 * c1;
-        let x15 = s1 * c2 + c1 * s2;
+        let x14 = s1 * c2 + c1 * s2;
         let col0_dw2_y = s1 * s2 - c1 * c2;
-        let x16 = col0_acc2_z - 0.12f64 * col0_dw2_y;
-        /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let col0_acc3_x = s3 * x16;
-        let col0_acc3_y = c3 * x16;
-        let x17 = c3 * x15;
-        let col0_dw3_y = s3 * x15;
-        let x18 = col0_acc3_x - 0.62f64 * col0_dw3_y;
-        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col0_acc4_z = col0_acc3_y - 0.62f64 * x17;
-        let col0_acc4_x = c4 * x18;
-        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col0_acc5_z = s4 * x18;
-        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col0_dw4_x = s4 * col0_dw2_y - c4 * x17;
-        let col0_dw4_y = s4 * x17 + c4 * col0_dw2_y;
-        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x15 = col0_acc2_z - 0.12f64 * col0_dw2_y;
+        /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col0_acc3_x = s3 * x15;
+        let col0_acc3_y = c3 * x15;
+        let x16 = c3 * x14;
+        let col0_dw3_y = s3 * x14;
+        let x17 = col0_acc3_x - 0.62f64 * col0_dw3_y;
+        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col0_acc4_z = col0_acc3_y - 0.62f64 * x16;
+        let col0_acc4_x = c4 * x17;
+        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col0_acc5_z = s4 * x17;
+        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col0_dw4_x = s4 * col0_dw2_y - c4 * x16;
+        let col0_dw4_y = s4 * x16 + c4 * col0_dw2_y;
+        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col0_acc5_x = c5 * col0_acc4_x + s5 * col0_acc4_z;
         let col0_acc5_y = c5 * col0_acc4_z - s5 * col0_acc4_x;
         let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
         let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
-        let col0_fi5_x = x10 * col0_acc5_x + (x11 * col0_dw5_y - x3 * col0_dw4_y);
-        let col0_fi5_y = x10 * col0_acc5_y - (x2 * col0_dw4_y + x11 * col0_dw5_x);
-        let col0_ni5_x = x12 * col0_dw5_x + (x7 * col0_dw5_y + x8 * col0_dw4_y)
-            - (x3 * col0_acc5_z + x11 * col0_acc5_y);
-        let col0_ni5_y = x7 * col0_dw5_x + (x13 * col0_dw5_y - x9 * col0_dw4_y)
-            + (x11 * col0_acc5_x - x2 * col0_acc5_z);
-        let col0_ni5_z = x9 * col0_dw5_y - x14 * col0_dw4_y - x8 * col0_dw5_x
+        let col0_fi5_x = payload.mass * col0_acc5_x
+            + (x4 * col0_dw5_y - x3 * col0_dw4_y);
+        let col0_fi5_y = payload.mass * col0_acc5_y
+            - (x2 * col0_dw4_y + x4 * col0_dw5_x);
+        let col0_ni5_x = x12 * col0_dw5_x + (x9 * col0_dw5_y + x10 * col0_dw4_y)
+            - (x3 * col0_acc5_z + x4 * col0_acc5_y);
+        let col0_ni5_y = x9 * col0_dw5_x + (x8 * col0_dw5_y - x11 * col0_dw4_y)
+            + (x4 * col0_acc5_x - x2 * col0_acc5_z);
+        let col0_ni5_z = x11 * col0_dw5_y - x13 * col0_dw4_y - x10 * col0_dw5_x
             + (x2 * col0_acc5_y + x3 * col0_acc5_x);
-        /// joint 4 (a5), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col0_f4_x = 1.4705f64 * col0_acc4_x
-            + (0.0142356164f64 * col0_dw4_y - 0.048129465f64 * col0_dw3_y)
-            + (c5 * col0_fi5_x - s5 * col0_fi5_y);
-        let col0_f4_y = -0.00019689995f64 * col0_dw3_y - 0.0142356164f64 * col0_dw4_x
-            - 1.4705f64 * col0_acc5_z
-            - (x10 * col0_acc5_z - (x3 * col0_dw5_x + x2 * col0_dw5_y));
-        let col0_f4_z = 1.4705f64 * col0_acc4_z
-            + (0.048129465f64 * col0_dw4_x + 0.00019689995f64 * col0_dw4_y)
-            + (s5 * col0_fi5_x + c5 * col0_fi5_y);
-        let col0_n4_x = 0.00487908954469512f64 * col0_dw4_x
+        /// joint 4 (a5), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col0_f4_x = c5 * col0_fi5_x - s5 * col0_fi5_y
+            - 0.049697190614000006f64 * col0_dw3_y;
+        let col0_f4_y = -0.00019689995f64 * col0_dw3_y
+            - (payload.mass * col0_acc5_z - (x3 * col0_dw5_x + x2 * col0_dw5_y));
+        let col0_f4_z = 0.049697190614000006f64 * col0_dw4_x
+            + 0.00019689995f64 * col0_dw4_y + (s5 * col0_fi5_x + c5 * col0_fi5_y);
+        let col0_n4_x = 0.003599091721006278f64 * col0_dw4_x
             + (0.0000004813353634999997f64 * col0_dw4_y
                 + 0.00000154480903596f64 * col0_dw3_y)
-            + (0.048129465f64 * col0_acc4_z + 0.0142356164f64 * col0_acc5_z)
+            + 0.049697190614000006f64 * col0_acc4_z
             + (c5 * col0_ni5_x - s5 * col0_ni5_y);
         let col0_n4_y = 0.0000004813353634999997f64 * col0_dw4_x
-            + (0.0014577385201484249f64 * col0_dw4_y
-                - 0.00010848172477200002f64 * col0_dw3_y)
-            + (0.0142356164f64 * col0_acc4_x + 0.00019689995f64 * col0_acc4_z)
+            - 0.00010848172477200002f64 * col0_dw3_y + 0.00019689995f64 * col0_acc4_z
             - col0_ni5_z;
         let col0_n4_z = 0.00000154480903596f64 * col0_dw4_x
-            + (0.004675303754353304f64 * col0_dw3_y
+            + (0.004853044450812887f64 * col0_dw3_y
                 - 0.00010848172477200002f64 * col0_dw4_y)
-            + (0.00019689995f64 * col0_acc5_z - 0.048129465f64 * col0_acc4_x)
+            + (0.00019689995f64 * col0_acc5_z - 0.049697190614000006f64 * col0_acc4_x)
             + (s5 * col0_ni5_x + c5 * col0_ni5_y);
-        let x19 = c4 * col0_f4_x - s4 * col0_f4_y;
-        /// joint 3 (a4), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let col0_f3_x = 5.3774f64 * col0_acc3_x
-            + (-2.564159416f64 * col0_dw3_y - 0.03398247929999999f64 * col0_dw2_y) + x19;
-        let col0_f3_y = 5.3774f64 * col0_acc3_y
-            + (-0.0001898168426f64 * col0_dw2_y - 2.564159416f64 * x17) + col0_f4_z;
-        let col0_f3_z = 0.03398247929999999f64 * x17 - 0.0001898168426f64 * col0_dw3_y
+        let x18 = c4 * col0_f4_x - s4 * col0_f4_y;
+        /// joint 3 (a4), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let col0_f3_x = x18 - 0.019746862899999995f64 * col0_dw2_y;
+        let col0_f3_y = col0_f4_z - 0.0001898168426f64 * col0_dw2_y;
+        let col0_f3_z = 0.019746862899999995f64 * x16 - 0.0001898168426f64 * col0_dw3_y
             - (s4 * col0_f4_x + c4 * col0_f4_y);
-        let col0_n3_z = -0.019056105429412f64 * col0_dw3_y
-            - 0.012282758978281077f64 * col0_dw2_y - 0.00009588066322538399f64 * x17
-            + (0.0001898168426f64 * col0_acc3_y + 0.03398247929999999f64 * col0_acc3_x)
+        let col0_n3_z = -0.010230023261412f64 * col0_dw3_y
+            - 0.013740497498429444f64 * col0_dw2_y - 0.00009588066322538399f64 * x16
+            + (0.0001898168426f64 * col0_acc3_y + 0.019746862899999995f64 * col0_acc3_x)
             - (s4 * col0_n4_x + c4 * col0_n4_y);
         let col0_n3_x = 0.62f64 * col0_f4_z
             + (-0.0000020577524631893f64 * col0_dw3_y
-                - 0.00009588066322538399f64 * col0_dw2_y - 1.266352528203376f64 * x17
-                + 2.564159416f64 * col0_acc3_y + (c4 * col0_n4_x - s4 * col0_n4_y));
-        let col0_n3_y = 0.0000020577524631893f64 * x17
-            + (1.2620257826257846f64 * col0_dw3_y + 0.019056105429412f64 * col0_dw2_y)
-            - 2.564159416f64 * col0_acc3_x + col0_n4_z - 0.62f64 * x19;
-        let x20 = s3 * col0_f3_x + c3 * col0_f3_y;
-        /// joint 2 (a3), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let col0_f2_z = 22.086f64 * col0_acc2_z
-            + (-0.855965016f64 * x15 - 2.2006711259999996f64 * col0_dw2_y) + x20;
-        let col0_n2_x = -0.758239991474112f64 * x15 - 0.09906021015925599f64 * col0_dw2_y
-            + 0.855965016f64 * col0_acc2_z + (c3 * col0_n3_x - s3 * col0_n3_y);
-        let col0_n2_y = 0.09906021015925599f64 * x15
-            + 0.37166328297978196f64 * col0_dw2_y - 2.2006711259999996f64 * col0_acc2_z
-            - col0_n3_z - 0.12f64 * x20;
-        let col0_n2_z = -0.007860955443015991f64 * x15
+                - 0.00009588066322538399f64 * col0_dw2_y - 0.005784484097739906f64 * x16
+                + (c4 * col0_n4_x - s4 * col0_n4_y));
+        let col0_n3_y = 0.0000020577524631893f64 * x16
+            + 0.010230023261412f64 * col0_dw2_y + col0_n4_z - 0.62f64 * x18;
+        let x19 = s3 * col0_f3_x + c3 * col0_f3_y;
+        /// joint 2 (a3), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let col0_f2_z = -4.340521872f64 * x14 - 3.0241005659999995f64 * col0_dw2_y + x19;
+        let col0_n2_x = -2.120437371120115f64 * x14 - 0.517207032879256f64 * col0_dw2_y
+            + 4.340521872f64 * col0_acc2_z + (c3 * col0_n3_x - s3 * col0_n3_y);
+        let col0_n2_y = 0.517207032879256f64 * x14 - 3.0241005659999995f64 * col0_acc2_z
+            - col0_n3_z - 0.12f64 * x19;
+        let col0_n2_z = -0.007860955443015991f64 * x14
             - 0.0006359167797440023f64 * col0_dw2_y + (s3 * col0_n3_x + c3 * col0_n3_y)
             - 0.12f64 * col0_f3_z;
-        /// joint 1 (a2), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f1 and moment n1 on link 1 from link 0 (frame 1 axes; tau_1 = n1_z)
+        /// joint 1 (a2), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f1 and moment n1 on link 1 from link 0, regrouped parameters (frame 1 axes; tau_1 = n1_z)
         let col0_n1_z = 0.6f64
-            * (s2 * (c3 * col0_f3_x - s3 * col0_f3_y - 0.386858376f64 * col0_dw2_y)
-                + c2 * (-0.386858376f64 * x15 - col0_f3_z))
-            + (-0.6194816715071999f64 * s1 - 0.0056419187461760004f64 * c1 + col0_n2_z);
-        let x21 = 0.12f64 + 0.6f64 * c2;
-        let x22 = s2 * c3;
-        let x23 = s2 * s3;
-        let x24 = -0.03398247929999999f64 * s3 - 0.0001898168426f64 * c3;
-        let x25 = 1.266352528203376f64 * s3 - 0.0000020577524631893f64 * c3;
-        let x26 = 1.2620257826257846f64 * c3 - 0.0000020577524631893f64 * s3;
-        let x27 = 0.00009588066322538399f64 * s3 - 0.019056105429412f64 * c3;
-        let x28 = 0.6f64 * x22 - 0.62f64 * c3;
-        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col1_acc4_z = 0.62f64 * s3 - 0.6f64 * x23;
-        let col1_acc4_x = c4 * x28 + s4 * x21;
-        let col1_acc4_y = c4 * x21 - s4 * x28;
+            * (s2 * (c3 * col0_f3_x - s3 * col0_f3_y) - c2 * col0_f3_z)
+            + (-0.8515966971071999f64 * s1 - 0.0056419187461760004f64 * c1 + col0_n2_z);
+        let x20 = 0.12f64 + 0.6f64 * c2;
+        let x21 = s2 * c3;
+        let x22 = s2 * s3;
+        /// joint 3 (a4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col1_fi3_z = -0.019746862899999995f64 * s3 - 0.0001898168426f64 * c3;
+        let x23 = 0.005784484097739906f64 * s3 - 0.0000020577524631893f64 * c3;
+        let x24 = -0.0000020577524631893f64 * s3;
+        let x25 = 0.00009588066322538399f64 * s3 - 0.010230023261412f64 * c3;
+        let x26 = 0.6f64 * x21 - 0.62f64 * c3;
+        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col1_acc4_z = 0.62f64 * s3 - 0.6f64 * x22;
+        let col1_acc4_x = c4 * x26 + s4 * x20;
+        let col1_acc4_y = c4 * x20 - s4 * x26;
         let col1_dw4_x = s3 * c4;
-        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col1_dw5_z = s3 * s4;
-        let x29 = -0.0142356164f64 * col1_dw5_z - 0.048129465f64 * c3;
-        let x30 = -0.00019689995f64 * c3 - 0.0142356164f64 * col1_dw4_x;
-        let x31 = 0.048129465f64 * col1_dw4_x - 0.00019689995f64 * col1_dw5_z;
-        let x32 = 0.00487908954469512f64 * col1_dw4_x
+        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col1_fi4_x = -0.049697190614000006f64 * c3;
+        let col1_fi4_y = -0.00019689995f64 * c3;
+        let col1_fi4_z = 0.049697190614000006f64 * col1_dw4_x
+            - 0.00019689995f64 * col1_dw5_z;
+        let x27 = 0.003599091721006278f64 * col1_dw4_x
             + (0.00000154480903596f64 * c3 - 0.0000004813353634999997f64 * col1_dw5_z);
-        let x33 = 0.0000004813353634999997f64 * col1_dw4_x
-            + (-0.0014577385201484249f64 * col1_dw5_z - 0.00010848172477200002f64 * c3);
-        let x34 = 0.00000154480903596f64 * col1_dw4_x
-            + (0.00010848172477200002f64 * col1_dw5_z + 0.004675303754353304f64 * c3);
+        let x28 = 0.0000004813353634999997f64 * col1_dw4_x
+            - 0.00010848172477200002f64 * c3;
+        let x29 = 0.00000154480903596f64 * col1_dw4_x
+            + (0.00010848172477200002f64 * col1_dw5_z + 0.004853044450812887f64 * c3);
+        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col1_acc5_x = c5 * col1_acc4_x + s5 * col1_acc4_z;
         let col1_acc5_y = c5 * col1_acc4_z - s5 * col1_acc4_x;
         let col1_dw5_x = c5 * col1_dw4_x + c3 * s5;
         let col1_dw5_y = c3 * c5 - s5 * col1_dw4_x;
-        let x35 = x11 * col1_dw5_y + x3 * col1_dw5_z;
-        let x36 = x2 * col1_dw5_z - x11 * col1_dw5_x;
-        let x37 = x3 * col1_dw5_x + x2 * col1_dw5_y;
-        let col1_fi5_x = x10 * col1_acc5_x + x35;
-        let col1_fi5_y = x10 * col1_acc5_y + x36;
-        let x38 = x12 * col1_dw5_x + (x7 * col1_dw5_y - x8 * col1_dw5_z);
-        let x39 = x7 * col1_dw5_x + (x13 * col1_dw5_y + x9 * col1_dw5_z);
-        let x40 = x9 * col1_dw5_y + x14 * col1_dw5_z - x8 * col1_dw5_x;
-        let col1_ni5_x = x38 + (x3 * col1_acc4_y - x11 * col1_acc5_y);
-        let col1_ni5_y = x39 + (x11 * col1_acc5_x + x2 * col1_acc4_y);
-        let col1_ni5_z = x40 + (x2 * col1_acc5_y + x3 * col1_acc5_x);
-        /// joint 4 (a5), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col1_f4_x = 1.4705f64 * col1_acc4_x + x29
-            + (c5 * col1_fi5_x - s5 * col1_fi5_y);
-        let col1_f4_y = 1.4705f64 * col1_acc4_y + x30 + (x10 * col1_acc4_y + x37);
-        let col1_f4_z = 1.4705f64 * col1_acc4_z + x31
-            + (s5 * col1_fi5_x + c5 * col1_fi5_y);
-        let col1_n4_x = x32
-            + (0.048129465f64 * col1_acc4_z - 0.0142356164f64 * col1_acc4_y)
+        let x30 = x4 * col1_dw5_y + x3 * col1_dw5_z;
+        let x31 = x2 * col1_dw5_z - x4 * col1_dw5_x;
+        let x32 = x3 * col1_dw5_x + x2 * col1_dw5_y;
+        let col1_fi5_x = payload.mass * col1_acc5_x + x30;
+        let col1_fi5_y = payload.mass * col1_acc5_y + x31;
+        let x33 = x12 * col1_dw5_x + (x9 * col1_dw5_y - x10 * col1_dw5_z);
+        let x34 = x9 * col1_dw5_x + (x8 * col1_dw5_y + x11 * col1_dw5_z);
+        let x35 = x11 * col1_dw5_y + x13 * col1_dw5_z - x10 * col1_dw5_x;
+        let col1_ni5_x = x33 + (x3 * col1_acc4_y - x4 * col1_acc5_y);
+        let col1_ni5_y = x34 + (x4 * col1_acc5_x + x2 * col1_acc4_y);
+        let col1_ni5_z = x35 + (x2 * col1_acc5_y + x3 * col1_acc5_x);
+        /// joint 4 (a5), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col1_f4_x = col1_fi4_x + (c5 * col1_fi5_x - s5 * col1_fi5_y);
+        let col1_f4_y = col1_fi4_y + (payload.mass * col1_acc4_y + x32);
+        let col1_f4_z = col1_fi4_z + (s5 * col1_fi5_x + c5 * col1_fi5_y);
+        let col1_n4_x = x27 + 0.049697190614000006f64 * col1_acc4_z
             + (c5 * col1_ni5_x - s5 * col1_ni5_y);
-        let col1_n4_y = x33
-            + (0.0142356164f64 * col1_acc4_x + 0.00019689995f64 * col1_acc4_z)
-            - col1_ni5_z;
-        let col1_n4_z = x34
-            + (-0.00019689995f64 * col1_acc4_y - 0.048129465f64 * col1_acc4_x)
+        let col1_n4_y = x28 + 0.00019689995f64 * col1_acc4_z - col1_ni5_z;
+        let col1_n4_z = x29
+            + (-0.00019689995f64 * col1_acc4_y - 0.049697190614000006f64 * col1_acc4_x)
             + (s5 * col1_ni5_x + c5 * col1_ni5_y);
-        let x41 = c4 * col1_f4_x - s4 * col1_f4_y;
-        /// joint 3 (a4), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let col1_f3_z = x24 - 5.3774f64 * x21 - (s4 * col1_f4_x + c4 * col1_f4_y);
-        let col1_n3_z = x27 + (0.020389487579999994f64 * x22 - 0.00011389010556f64 * x23)
+        /// joint 3 (a4), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let col1_f3_x = c4 * col1_f4_x - s4 * col1_f4_y;
+        let col1_f3_z = col1_fi3_z - (s4 * col1_f4_x + c4 * col1_f4_y);
+        let col1_n3_z = x25 + (0.011848117739999997f64 * x21 - 0.00011389010556f64 * x22)
             - (s4 * col1_n4_x + c4 * col1_n4_y);
-        /// joint 2 (a3), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let col1_n2_z = 0.9461208518258619f64
-            + (1.3204026755999998f64 * c2 - 0.5135790095999999f64 * s2)
+        /// joint 2 (a3), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let col1_n2_z = 2.8776045800516465f64
+            + (1.8144603395999996f64 * c2 - 2.6043131232f64 * s2)
             + (s3
                 * (0.62f64 * col1_f4_z
-                    + (x25 + (0.03398247929999999f64 * x21 - 1.5384956496f64 * x23)
+                    + (x23 + 0.019746862899999995f64 * x20
                         + (c4 * col1_n4_x - s4 * col1_n4_y)))
                 + c3
-                    * (x26 + (0.0001898168426f64 * x21 - 1.5384956496f64 * x22)
-                        + col1_n4_z - 0.62f64 * x41)) - 0.12f64 * col1_f3_z;
-        /// joint 4 (a5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+                    * (x24 + 0.0001898168426f64 * x20 + col1_n4_z - 0.62f64 * col1_f3_x))
+            - 0.12f64 * col1_f3_z;
+        /// joint 4 (a5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col2_acc4_x = 0.12f64 * s4 - 0.62f64 * (c3 * c4);
         let col2_acc4_y = 0.12f64 * c4 + 0.62f64 * (c3 * s4);
-        /// joint 5 (a6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (a6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col2_acc5_x = c5 * col2_acc4_x + 0.62f64 * (s3 * s5);
         let col2_acc5_y = 0.62f64 * (s3 * c5) - s5 * col2_acc4_x;
-        let col2_fi5_x = x35 + x10 * col2_acc5_x;
-        let col2_fi5_y = x36 + x10 * col2_acc5_y;
-        let col2_ni5_x = x38 + (x3 * col2_acc4_y - x11 * col2_acc5_y);
-        let col2_ni5_y = x39 + (x11 * col2_acc5_x + x2 * col2_acc4_y);
-        let col2_ni5_z = x40 + (x2 * col2_acc5_y + x3 * col2_acc5_x);
-        /// joint 4 (a5), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col2_f4_x = x29 + 1.4705f64 * col2_acc4_x
-            + (c5 * col2_fi5_x - s5 * col2_fi5_y);
-        let col2_f4_y = x30 + 1.4705f64 * col2_acc4_y + (x37 + x10 * col2_acc4_y);
-        let col2_n4_x = x32 + (0.0298402683f64 * s3 - 0.0142356164f64 * col2_acc4_y)
+        let col2_fi5_x = x30 + payload.mass * col2_acc5_x;
+        let col2_fi5_y = x31 + payload.mass * col2_acc5_y;
+        let col2_ni5_x = x33 + (x3 * col2_acc4_y - x4 * col2_acc5_y);
+        let col2_ni5_y = x34 + (x4 * col2_acc5_x + x2 * col2_acc4_y);
+        let col2_ni5_z = x35 + (x2 * col2_acc5_y + x3 * col2_acc5_x);
+        /// joint 4 (a5), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col2_f4_x = col1_fi4_x + (c5 * col2_fi5_x - s5 * col2_fi5_y);
+        let col2_f4_y = col1_fi4_y + (x32 + payload.mass * col2_acc4_y);
+        let col2_n4_x = x27 + 0.030812258180680004f64 * s3
             + (c5 * col2_ni5_x - s5 * col2_ni5_y);
-        let col2_n4_y = x33 + (0.0142356164f64 * col2_acc4_x + 0.000122077969f64 * s3)
-            - col2_ni5_z;
-        let col2_n4_z = x34
-            + (-0.00019689995f64 * col2_acc4_y - 0.048129465f64 * col2_acc4_x)
+        let col2_n4_y = x28 + 0.000122077969f64 * s3 - col2_ni5_z;
+        let col2_n4_z = x29
+            + (-0.00019689995f64 * col2_acc4_y - 0.049697190614000006f64 * col2_acc4_x)
             + (s5 * col2_ni5_x + c5 * col2_ni5_y);
-        /// joint 3 (a4), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let col2_n3_z = x27 - (s4 * col2_n4_x + c4 * col2_n4_y);
-        let x42 = s4 * c5;
-        /// joint 5 (a6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 3 (a4), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let col2_n3_z = x25 - (s4 * col2_n4_x + c4 * col2_n4_y);
+        let x36 = s4 * c5;
+        /// joint 5 (a6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col3_dw5_y = s4 * s5;
-        let col3_ni5_x = x7 * col3_dw5_y - c4 * x8 - x12 * x42;
-        let col3_ni5_y = x13 * col3_dw5_y + c4 * x9 - x7 * x42;
-        let col3_ni5_z = x8 * x42 + (x9 * col3_dw5_y + c4 * x14);
-        /// joint 4 (a5), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        let col3_ni5_x = x9 * col3_dw5_y - c4 * x10 - x12 * x36;
+        let col3_ni5_y = x8 * col3_dw5_y + c4 * x11 - x9 * x36;
+        let col3_ni5_z = x10 * x36 + (x11 * col3_dw5_y + c4 * x13);
+        /// joint 4 (a5), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
         let col3_n4_z = 0.00010848172477200002f64 * c4 - 0.00000154480903596f64 * s4
             + (s5 * col3_ni5_x + c5 * col3_ni5_y);
-        /// joint 5 (a6), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col4_ni5_z = c5 * x9 - s5 * x8;
+        /// joint 5 (a6), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col4_ni5_z = c5 * x11 - s5 * x10;
         [
             [
-                0.18f64
-                    * (3.33072f64 + (5.942744640000001f64 * c1 - 0.0300282912f64 * s1)
-                        + col0_f2_z)
-                    + (0.6635813307326017f64
+                0.18f64 * (23.31149184f64 * c1 - 0.0300282912f64 * s1 + col0_f2_z)
+                    + (16.300303769696384f64
                         - (s1
                             * (0.005405092416f64
-                                + (0.012443686001792001f64 * c1
-                                    - 0.5340742157125593f64 * s1)
+                                + (13.09473145867144f64 * s1 + 0.012443686001792001f64 * c1)
                                 + (c2 * col0_n2_x - s2 * col0_n2_y))
                             + c1
-                                * (0.012443686001792001f64 * s1 - 3.2075573543840004f64 * c1
-                                    - 1.0696940352000002f64 + (s2 * col0_n2_x + c2 * col0_n2_y)
-                                    - 0.6f64 * col0_f2_z))),
+                                * (0.012443686001792001f64 * s1 - 4.1960685312f64
+                                    + (s2 * col0_n2_x + c2 * col0_n2_y) - 0.6f64 * col0_f2_z))),
                 col0_n1_z,
                 col0_n2_z,
                 col0_n3_z,
@@ -565,16 +547,9 @@ impl Kr5Arc {
             [
                 col0_n1_z,
                 0.6f64
-                    * (s2
-                        * (13.251599999999998f64 * s2 - 0.855965016f64
-                            + (c3
-                                * (3.2264399999999998f64 * x22 - 2.564159416f64 * c3 + x41)
-                                - s3
-                                    * (2.564159416f64 * s3 - 3.2264399999999998f64 * x23
-                                        + col1_f4_z)))
-                        + c2
-                            * (2.2006711259999996f64 + 13.251599999999998f64 * c2
-                                - col1_f3_z)) + (2.7301005984933595f64 + col1_n2_z),
+                    * (s2 * (c3 * col1_f3_x - s3 * col1_f4_z - 4.340521872f64)
+                        + c2 * (3.0241005659999995f64 - col1_f3_z))
+                    + (13.151348918493358f64 + col1_n2_z),
                 col1_n2_z,
                 col1_n3_z,
                 col1_n4_z,
@@ -583,17 +558,15 @@ impl Kr5Arc {
             [
                 col0_n2_z,
                 col1_n2_z,
-                0.9461208518258619f64
+                2.8776045800516465f64
                     + (s3
-                        * (0.62f64
-                            * (x31 + 0.9117099999999999f64 * s3
-                                + (s5 * col2_fi5_x + c5 * col2_fi5_y))
-                            + (0.004077897515999999f64 + x25
+                        * (0.62f64 * (col1_fi4_z + (s5 * col2_fi5_x + c5 * col2_fi5_y))
+                            + (0.0023696235479999995f64 + x23
                                 + (c4 * col2_n4_x - s4 * col2_n4_y)))
                         + c3
-                            * (0.000022778021112f64 + x26 + col2_n4_z
+                            * (0.000022778021112f64 + x24 + col2_n4_z
                                 - 0.62f64 * (c4 * col2_f4_x - s4 * col2_f4_y)))
-                    - 0.12f64 * (x24 - 0.645288f64 - (s4 * col2_f4_x + c4 * col2_f4_y)),
+                    - 0.12f64 * (col1_fi3_z - (s4 * col2_f4_x + c4 * col2_f4_y)),
                 col2_n3_z,
                 col2_n4_z,
                 col2_ni5_z,
@@ -602,14 +575,12 @@ impl Kr5Arc {
                 col0_n3_z,
                 col1_n3_z,
                 col2_n3_z,
-                0.012282758978281077f64
+                0.013740497498429444f64
                     - (s4
-                        * (-0.00487908954469512f64 * s4
+                        * (-0.003599091721006278f64 * s4
                             - 0.0000004813353634999997f64 * c4
                             + (c5 * col3_ni5_x - s5 * col3_ni5_y))
-                        + c4
-                            * (-0.0000004813353634999997f64 * s4
-                                - 0.0014577385201484249f64 * c4 - col3_ni5_z)),
+                        + c4 * (-0.0000004813353634999997f64 * s4 - col3_ni5_z)),
                 col3_n4_z,
                 col3_ni5_z,
             ],
@@ -618,11 +589,11 @@ impl Kr5Arc {
                 col1_n4_z,
                 col2_n4_z,
                 col3_n4_z,
-                0.004675303754353304f64
-                    + (s5 * (s5 * x12 + c5 * x7) + c5 * (s5 * x7 + c5 * x13)),
+                0.004853044450812887f64
+                    + (s5 * (s5 * x12 + c5 * x9) + c5 * (s5 * x9 + c5 * x8)),
                 col4_ni5_z,
             ],
-            [col0_ni5_z, col1_ni5_z, col2_ni5_z, col3_ni5_z, col4_ni5_z, x14],
+            [col0_ni5_z, col1_ni5_z, col2_ni5_z, col3_ni5_z, col4_ni5_z, x13],
         ]
     }
     /// `B(q) + diag(N^2 Jm)`: the inertia seen from the joints with the rotors (see
@@ -659,876 +630,796 @@ impl Kr5Arc {
         let x1 = -0.115f64 - payload.com[2];
         let x2 = payload.mass * payload.com[0];
         let x3 = payload.mass * payload.com[1];
-        let x4 = payload.com[0] * payload.com[0];
-        let x5 = payload.com[1] * payload.com[1];
-        let x6 = x1 * x1;
-        let x7 = payload.mass * (payload.com[0] * payload.com[1]) - payload.inertia.xy;
-        let x8 = payload.inertia.xz + payload.mass * (payload.com[0] * x1);
-        let x9 = payload.inertia.yz + payload.mass * (payload.com[1] * x1);
-        let x10 = 0.014012f64 + payload.mass;
-        let x11 = payload.mass * x1 - 0.001567725614f64;
-        let x12 = 0.000177985196459583f64
-            + (payload.inertia.xx + payload.mass * (x5 + x6));
-        let x13 = 0.000177740696459583f64
-            + (payload.inertia.yy + payload.mass * (x4 + x6));
-        let x14 = 0.0000048285f64 + (payload.inertia.zz + payload.mass * (x4 + x5));
-        let x15 = s1 * qd[0];
-        let x16 = c1 * qd[0];
-        let x17 = 0.012443686001792001f64 * x16;
-        let x18 = s2 * x15;
-        let x19 = c2 * x16;
-        let x20 = c2 * x15 + s2 * x16;
-        /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
-        let w2_y = x18 - x19;
+        let x4 = payload.mass * x1;
+        let x5 = payload.com[0] * payload.com[0];
+        let x6 = payload.com[1] * payload.com[1];
+        let x7 = x1 * x1;
+        let x8 = payload.inertia.yy + payload.mass * (x5 + x7);
+        let x9 = payload.mass * (payload.com[0] * payload.com[1]) - payload.inertia.xy;
+        let x10 = payload.inertia.xz + payload.mass * (payload.com[0] * x1);
+        let x11 = payload.inertia.yz + payload.mass * (payload.com[1] * x1);
+        let x12 = 0.0000002445000000000008f64
+            + (payload.inertia.xx + payload.mass * (x6 + x7));
+        let x13 = 0.0000048285f64 + (payload.inertia.zz + payload.mass * (x5 + x6));
+        let x14 = s1 * qd[0];
+        let x15 = c1 * qd[0];
+        let x16 = 0.012443686001792001f64 * x15;
+        let x17 = s2 * x14;
+        let x18 = c2 * x15;
+        let x19 = c2 * x14 + s2 * x15;
+        /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
+        let w2_y = x17 - x18;
         let w2_z = qd[1] + qd[2];
-        let x21 = -0.386858376f64 * x20;
-        let x22 = c3 * x20;
-        let x23 = s3 * w2_z;
-        let x24 = s3 * x20;
-        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let w3_x = x23 - x22;
-        let w3_y = x24 + c3 * w2_z;
+        let x20 = c3 * x19;
+        let x21 = s3 * w2_z;
+        let x22 = s3 * x19;
+        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let w3_x = x21 - x20;
+        let w3_y = x22 + c3 * w2_z;
         let w3_z = qd[3] - w2_y;
-        let x25 = -0.0000020577524631893f64 * w3_y;
-        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x23 = -0.0000020577524631893f64 * w3_y;
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let w4_x = c4 * w3_x - s4 * w3_z;
-        let x26 = s4 * w3_x + c4 * w3_z;
+        let x24 = s4 * w3_x + c4 * w3_z;
         let w4_z = qd[4] + w3_y;
-        let x27 = -0.0142356164f64 * w4_x;
-        let x28 = -0.0000004813353634999997f64 * x26;
-        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x25 = -0.0000004813353634999997f64 * x24;
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let w5_x = c5 * w4_x + s5 * w4_z;
         let w5_y = c5 * w4_z - s5 * w4_x;
-        let w5_z = qd[5] + x26;
-        let x29 = x11 * w5_y;
-        let x30 = x11 * w5_x;
-        let x31 = x7 * w5_y;
-        let x32 = x7 * w5_x;
-        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let w5_z = qd[5] + x24;
+        let x26 = x4 * w5_y;
+        let x27 = x4 * w5_x;
+        let x28 = x9 * w5_y;
+        let x29 = x9 * w5_x;
+        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
         let col0_acc2_z = 0.18f64 + 0.6f64 * c1;
-        let x33 = s1 * c2 + c1 * s2;
+        let x30 = s1 * c2 + c1 * s2;
         let col0_dw2_y = s1 * s2 - c1 * c2;
-        let x34 = col0_acc2_z - 0.12f64 * col0_dw2_y;
-        /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let col0_acc3_x = s3 * x34;
-        let col0_acc3_y = c3 * x34;
-        let x35 = c3 * x33;
-        let col0_dw3_y = s3 * x33;
-        let x36 = col0_acc3_x - 0.62f64 * col0_dw3_y;
-        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col0_acc4_z = col0_acc3_y - 0.62f64 * x35;
-        let col0_acc4_x = c4 * x36;
-        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col0_acc5_z = s4 * x36;
-        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col0_dw4_x = s4 * col0_dw2_y - c4 * x35;
-        let col0_dw4_y = s4 * x35 + c4 * col0_dw2_y;
-        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x31 = col0_acc2_z - 0.12f64 * col0_dw2_y;
+        /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col0_acc3_x = s3 * x31;
+        let col0_acc3_y = c3 * x31;
+        let x32 = c3 * x30;
+        let col0_dw3_y = s3 * x30;
+        let x33 = col0_acc3_x - 0.62f64 * col0_dw3_y;
+        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col0_acc4_z = col0_acc3_y - 0.62f64 * x32;
+        let col0_acc4_x = c4 * x33;
+        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col0_acc5_z = s4 * x33;
+        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col0_dw4_x = s4 * col0_dw2_y - c4 * x32;
+        let col0_dw4_y = s4 * x32 + c4 * col0_dw2_y;
+        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col0_acc5_x = c5 * col0_acc4_x + s5 * col0_acc4_z;
         let col0_acc5_y = c5 * col0_acc4_z - s5 * col0_acc4_x;
         let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
         let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
-        let col0_fi5_x = x10 * col0_acc5_x + (x11 * col0_dw5_y - x3 * col0_dw4_y);
-        let col0_fi5_y = x10 * col0_acc5_y - (x2 * col0_dw4_y + x11 * col0_dw5_x);
-        let col0_ni5_x = x12 * col0_dw5_x + (x7 * col0_dw5_y + x8 * col0_dw4_y)
-            - (x3 * col0_acc5_z + x11 * col0_acc5_y);
-        let col0_ni5_y = x7 * col0_dw5_x + (x13 * col0_dw5_y - x9 * col0_dw4_y)
-            + (x11 * col0_acc5_x - x2 * col0_acc5_z);
-        /// joint 4 (a5), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col0_f4_x = 1.4705f64 * col0_acc4_x
-            + (0.0142356164f64 * col0_dw4_y - 0.048129465f64 * col0_dw3_y)
-            + (c5 * col0_fi5_x - s5 * col0_fi5_y);
-        let col0_f4_y = -0.00019689995f64 * col0_dw3_y - 0.0142356164f64 * col0_dw4_x
-            - 1.4705f64 * col0_acc5_z
-            - (x10 * col0_acc5_z - (x3 * col0_dw5_x + x2 * col0_dw5_y));
-        let col0_f4_z = 1.4705f64 * col0_acc4_z
-            + (0.048129465f64 * col0_dw4_x + 0.00019689995f64 * col0_dw4_y)
-            + (s5 * col0_fi5_x + c5 * col0_fi5_y);
-        let col0_n4_x = 0.00487908954469512f64 * col0_dw4_x
+        let col0_fi5_x = payload.mass * col0_acc5_x
+            + (x4 * col0_dw5_y - x3 * col0_dw4_y);
+        let col0_fi5_y = payload.mass * col0_acc5_y
+            - (x2 * col0_dw4_y + x4 * col0_dw5_x);
+        let col0_ni5_x = x12 * col0_dw5_x + (x9 * col0_dw5_y + x10 * col0_dw4_y)
+            - (x3 * col0_acc5_z + x4 * col0_acc5_y);
+        let col0_ni5_y = x9 * col0_dw5_x + (x8 * col0_dw5_y - x11 * col0_dw4_y)
+            + (x4 * col0_acc5_x - x2 * col0_acc5_z);
+        /// joint 4 (a5), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col0_f4_x = c5 * col0_fi5_x - s5 * col0_fi5_y
+            - 0.049697190614000006f64 * col0_dw3_y;
+        let col0_f4_y = -0.00019689995f64 * col0_dw3_y
+            - (payload.mass * col0_acc5_z - (x3 * col0_dw5_x + x2 * col0_dw5_y));
+        let col0_f4_z = 0.049697190614000006f64 * col0_dw4_x
+            + 0.00019689995f64 * col0_dw4_y + (s5 * col0_fi5_x + c5 * col0_fi5_y);
+        let col0_n4_x = 0.003599091721006278f64 * col0_dw4_x
             + (0.0000004813353634999997f64 * col0_dw4_y
                 + 0.00000154480903596f64 * col0_dw3_y)
-            + (0.048129465f64 * col0_acc4_z + 0.0142356164f64 * col0_acc5_z)
+            + 0.049697190614000006f64 * col0_acc4_z
             + (c5 * col0_ni5_x - s5 * col0_ni5_y);
         let col0_n4_y = 0.0000004813353634999997f64 * col0_dw4_x
-            + (0.0014577385201484249f64 * col0_dw4_y
-                - 0.00010848172477200002f64 * col0_dw3_y)
-            + (0.0142356164f64 * col0_acc4_x + 0.00019689995f64 * col0_acc4_z)
-            - (x9 * col0_dw5_y - x14 * col0_dw4_y - x8 * col0_dw5_x
+            - 0.00010848172477200002f64 * col0_dw3_y + 0.00019689995f64 * col0_acc4_z
+            - (x11 * col0_dw5_y - x13 * col0_dw4_y - x10 * col0_dw5_x
                 + (x2 * col0_acc5_y + x3 * col0_acc5_x));
-        let x37 = c4 * col0_f4_x - s4 * col0_f4_y;
-        /// joint 3 (a4), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let col0_f3_x = 5.3774f64 * col0_acc3_x
-            + (-2.564159416f64 * col0_dw3_y - 0.03398247929999999f64 * col0_dw2_y) + x37;
-        let col0_f3_y = 5.3774f64 * col0_acc3_y
-            + (-0.0001898168426f64 * col0_dw2_y - 2.564159416f64 * x35) + col0_f4_z;
+        let x34 = c4 * col0_f4_x - s4 * col0_f4_y;
+        /// joint 3 (a4), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let col0_f3_x = x34 - 0.019746862899999995f64 * col0_dw2_y;
+        let col0_f3_y = col0_f4_z - 0.0001898168426f64 * col0_dw2_y;
         let col0_n3_x = 0.62f64 * col0_f4_z
             + (-0.0000020577524631893f64 * col0_dw3_y
-                - 0.00009588066322538399f64 * col0_dw2_y - 1.266352528203376f64 * x35
-                + 2.564159416f64 * col0_acc3_y + (c4 * col0_n4_x - s4 * col0_n4_y));
-        let col0_n3_y = 0.0000020577524631893f64 * x35
-            + (1.2620257826257846f64 * col0_dw3_y + 0.019056105429412f64 * col0_dw2_y)
-            - 2.564159416f64 * col0_acc3_x
+                - 0.00009588066322538399f64 * col0_dw2_y - 0.005784484097739906f64 * x32
+                + (c4 * col0_n4_x - s4 * col0_n4_y));
+        let col0_n3_y = 0.0000020577524631893f64 * x32
+            + 0.010230023261412f64 * col0_dw2_y
             + (0.00000154480903596f64 * col0_dw4_x
-                + (0.004675303754353304f64 * col0_dw3_y
+                + (0.004853044450812887f64 * col0_dw3_y
                     - 0.00010848172477200002f64 * col0_dw4_y)
-                + (0.00019689995f64 * col0_acc5_z - 0.048129465f64 * col0_acc4_x)
-                + (s5 * col0_ni5_x + c5 * col0_ni5_y)) - 0.62f64 * x37;
-        let x38 = s3 * col0_f3_x + c3 * col0_f3_y;
-        /// joint 2 (a3), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let col0_n2_x = -0.758239991474112f64 * x33 - 0.09906021015925599f64 * col0_dw2_y
-            + 0.855965016f64 * col0_acc2_z + (c3 * col0_n3_x - s3 * col0_n3_y);
-        let col0_n2_y = 0.09906021015925599f64 * x33
-            + 0.37166328297978196f64 * col0_dw2_y - 2.2006711259999996f64 * col0_acc2_z
-            - (-0.019056105429412f64 * col0_dw3_y - 0.012282758978281077f64 * col0_dw2_y
-                - 0.00009588066322538399f64 * x35
+                + (0.00019689995f64 * col0_acc5_z
+                    - 0.049697190614000006f64 * col0_acc4_x)
+                + (s5 * col0_ni5_x + c5 * col0_ni5_y)) - 0.62f64 * x34;
+        let x35 = s3 * col0_f3_x + c3 * col0_f3_y;
+        /// joint 2 (a3), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let col0_n2_x = -2.120437371120115f64 * x30 - 0.517207032879256f64 * col0_dw2_y
+            + 4.340521872f64 * col0_acc2_z + (c3 * col0_n3_x - s3 * col0_n3_y);
+        let col0_n2_y = 0.517207032879256f64 * x30 - 3.0241005659999995f64 * col0_acc2_z
+            - (-0.010230023261412f64 * col0_dw3_y - 0.013740497498429444f64 * col0_dw2_y
+                - 0.00009588066322538399f64 * x32
                 + (0.0001898168426f64 * col0_acc3_y
-                    + 0.03398247929999999f64 * col0_acc3_x)
-                - (s4 * col0_n4_x + c4 * col0_n4_y)) - 0.12f64 * x38;
-        let x39 = 0.12f64 + 0.6f64 * c2;
-        let x40 = s2 * c3;
-        let x41 = s2 * s3;
-        let x42 = 1.266352528203376f64 * s3 - 0.0000020577524631893f64 * c3;
-        let x43 = 1.2620257826257846f64 * c3 - 0.0000020577524631893f64 * s3;
-        let x44 = 0.6f64 * x40 - 0.62f64 * c3;
-        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col1_acc4_z = 0.62f64 * s3 - 0.6f64 * x41;
-        let col1_acc4_x = c4 * x44 + s4 * x39;
-        let col1_acc4_y = c4 * x39 - s4 * x44;
+                    + 0.019746862899999995f64 * col0_acc3_x)
+                - (s4 * col0_n4_x + c4 * col0_n4_y)) - 0.12f64 * x35;
+        let x36 = 0.12f64 + 0.6f64 * c2;
+        let x37 = 0.005784484097739906f64 * s3 - 0.0000020577524631893f64 * c3;
+        let x38 = -0.0000020577524631893f64 * s3;
+        let x39 = 0.6f64 * (s2 * c3) - 0.62f64 * c3;
+        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col1_acc4_z = 0.62f64 * s3 - 0.6f64 * (s2 * s3);
+        let col1_acc4_x = c4 * x39 + s4 * x36;
+        let col1_acc4_y = c4 * x36 - s4 * x39;
         let col1_dw4_x = s3 * c4;
-        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col1_dw5_z = s3 * s4;
-        let x45 = -0.0142356164f64 * col1_dw5_z - 0.048129465f64 * c3;
-        let x46 = -0.00019689995f64 * c3 - 0.0142356164f64 * col1_dw4_x;
-        let x47 = 0.048129465f64 * col1_dw4_x - 0.00019689995f64 * col1_dw5_z;
-        let x48 = 0.00487908954469512f64 * col1_dw4_x
+        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col1_fi4_x = -0.049697190614000006f64 * c3;
+        let col1_fi4_y = -0.00019689995f64 * c3;
+        let col1_fi4_z = 0.049697190614000006f64 * col1_dw4_x
+            - 0.00019689995f64 * col1_dw5_z;
+        let x40 = 0.003599091721006278f64 * col1_dw4_x
             + (0.00000154480903596f64 * c3 - 0.0000004813353634999997f64 * col1_dw5_z);
-        let x49 = 0.0000004813353634999997f64 * col1_dw4_x
-            + (-0.0014577385201484249f64 * col1_dw5_z - 0.00010848172477200002f64 * c3);
-        let x50 = 0.00000154480903596f64 * col1_dw4_x
-            + (0.00010848172477200002f64 * col1_dw5_z + 0.004675303754353304f64 * c3);
+        let x41 = 0.0000004813353634999997f64 * col1_dw4_x
+            - 0.00010848172477200002f64 * c3;
+        let x42 = 0.00000154480903596f64 * col1_dw4_x
+            + (0.00010848172477200002f64 * col1_dw5_z + 0.004853044450812887f64 * c3);
+        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col1_acc5_x = c5 * col1_acc4_x + s5 * col1_acc4_z;
         let col1_acc5_y = c5 * col1_acc4_z - s5 * col1_acc4_x;
         let col1_dw5_x = c5 * col1_dw4_x + c3 * s5;
         let col1_dw5_y = c3 * c5 - s5 * col1_dw4_x;
-        let x51 = x11 * col1_dw5_y + x3 * col1_dw5_z;
-        let x52 = x2 * col1_dw5_z - x11 * col1_dw5_x;
-        let x53 = x3 * col1_dw5_x + x2 * col1_dw5_y;
-        let col1_fi5_x = x10 * col1_acc5_x + x51;
-        let col1_fi5_y = x10 * col1_acc5_y + x52;
-        let x54 = x12 * col1_dw5_x + (x7 * col1_dw5_y - x8 * col1_dw5_z);
-        let x55 = x7 * col1_dw5_x + (x13 * col1_dw5_y + x9 * col1_dw5_z);
-        let x56 = x9 * col1_dw5_y + x14 * col1_dw5_z - x8 * col1_dw5_x;
-        let col1_ni5_x = x54 + (x3 * col1_acc4_y - x11 * col1_acc5_y);
-        let col1_ni5_y = x55 + (x11 * col1_acc5_x + x2 * col1_acc4_y);
-        /// joint 4 (a5), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col1_f4_x = 1.4705f64 * col1_acc4_x + x45
-            + (c5 * col1_fi5_x - s5 * col1_fi5_y);
-        let col1_f4_y = 1.4705f64 * col1_acc4_y + x46 + (x10 * col1_acc4_y + x53);
-        let col1_f4_z = 1.4705f64 * col1_acc4_z + x47
-            + (s5 * col1_fi5_x + c5 * col1_fi5_y);
-        let col1_n4_x = x48
-            + (0.048129465f64 * col1_acc4_z - 0.0142356164f64 * col1_acc4_y)
+        let x43 = x4 * col1_dw5_y + x3 * col1_dw5_z;
+        let x44 = x2 * col1_dw5_z - x4 * col1_dw5_x;
+        let x45 = x3 * col1_dw5_x + x2 * col1_dw5_y;
+        let col1_fi5_x = payload.mass * col1_acc5_x + x43;
+        let col1_fi5_y = payload.mass * col1_acc5_y + x44;
+        let x46 = x12 * col1_dw5_x + (x9 * col1_dw5_y - x10 * col1_dw5_z);
+        let x47 = x9 * col1_dw5_x + (x8 * col1_dw5_y + x11 * col1_dw5_z);
+        let x48 = x11 * col1_dw5_y + x13 * col1_dw5_z - x10 * col1_dw5_x;
+        let col1_ni5_x = x46 + (x3 * col1_acc4_y - x4 * col1_acc5_y);
+        let col1_ni5_y = x47 + (x4 * col1_acc5_x + x2 * col1_acc4_y);
+        /// joint 4 (a5), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col1_f4_x = col1_fi4_x + (c5 * col1_fi5_x - s5 * col1_fi5_y);
+        let col1_f4_y = col1_fi4_y + (payload.mass * col1_acc4_y + x45);
+        let col1_f4_z = col1_fi4_z + (s5 * col1_fi5_x + c5 * col1_fi5_y);
+        let col1_n4_x = x40 + 0.049697190614000006f64 * col1_acc4_z
             + (c5 * col1_ni5_x - s5 * col1_ni5_y);
-        let col1_n4_y = x49
-            + (0.0142356164f64 * col1_acc4_x + 0.00019689995f64 * col1_acc4_z)
-            - (x56 + (x2 * col1_acc5_y + x3 * col1_acc5_x));
-        let x57 = c4 * col1_f4_x - s4 * col1_f4_y;
-        /// joint 3 (a4), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let col1_f3_x = 3.2264399999999998f64 * x40 - 2.564159416f64 * c3 + x57;
-        let col1_f3_y = 2.564159416f64 * s3 - 3.2264399999999998f64 * x41 + col1_f4_z;
-        /// joint 4 (a5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col1_n4_y = x41 + 0.00019689995f64 * col1_acc4_z
+            - (x48 + (x2 * col1_acc5_y + x3 * col1_acc5_x));
+        /// joint 3 (a4), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let col1_f3_x = c4 * col1_f4_x - s4 * col1_f4_y;
+        /// joint 4 (a5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col2_acc4_x = 0.12f64 * s4 - 0.62f64 * (c3 * c4);
         let col2_acc4_y = 0.12f64 * c4 + 0.62f64 * (c3 * s4);
-        /// joint 5 (a6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (a6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col2_acc5_x = c5 * col2_acc4_x + 0.62f64 * (s3 * s5);
         let col2_acc5_y = 0.62f64 * (s3 * c5) - s5 * col2_acc4_x;
-        let col2_fi5_x = x51 + x10 * col2_acc5_x;
-        let col2_fi5_y = x52 + x10 * col2_acc5_y;
-        let col2_ni5_x = x54 + (x3 * col2_acc4_y - x11 * col2_acc5_y);
-        let col2_ni5_y = x55 + (x11 * col2_acc5_x + x2 * col2_acc4_y);
-        /// joint 4 (a5), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col2_f4_x = x45 + 1.4705f64 * col2_acc4_x
-            + (c5 * col2_fi5_x - s5 * col2_fi5_y);
-        let col2_f4_y = x46 + 1.4705f64 * col2_acc4_y + (x53 + x10 * col2_acc4_y);
-        let col2_n4_x = x48 + (0.0298402683f64 * s3 - 0.0142356164f64 * col2_acc4_y)
+        let col2_fi5_x = x43 + payload.mass * col2_acc5_x;
+        let col2_fi5_y = x44 + payload.mass * col2_acc5_y;
+        let col2_ni5_x = x46 + (x3 * col2_acc4_y - x4 * col2_acc5_y);
+        let col2_ni5_y = x47 + (x4 * col2_acc5_x + x2 * col2_acc4_y);
+        /// joint 4 (a5), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col2_f4_x = col1_fi4_x + (c5 * col2_fi5_x - s5 * col2_fi5_y);
+        let col2_f4_y = col1_fi4_y + (x45 + payload.mass * col2_acc4_y);
+        let col2_n4_x = x40 + 0.030812258180680004f64 * s3
             + (c5 * col2_ni5_x - s5 * col2_ni5_y);
-        let col2_n4_y = x49 + (0.0142356164f64 * col2_acc4_x + 0.000122077969f64 * s3)
-            - (x56 + (x2 * col2_acc5_y + x3 * col2_acc5_x));
-        let x58 = s4 * c5;
-        /// joint 5 (a6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let col2_n4_y = x41 + 0.000122077969f64 * s3
+            - (x48 + (x2 * col2_acc5_y + x3 * col2_acc5_x));
+        let x49 = s4 * c5;
+        /// joint 5 (a6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col3_dw5_y = s4 * s5;
-        let col3_ni5_x = x7 * col3_dw5_y - c4 * x8 - x12 * x58;
-        let col3_ni5_y = x13 * col3_dw5_y + c4 * x9 - x7 * x58;
-        /// joint 2 (a3), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
-        let mom_acc2_z = 0.18f64 * qd[0] + 0.6f64 * x16;
-        let x59 = s2 * qd[1];
-        let x60 = c2 * qd[1];
-        let x61 = 13.251599999999998f64 * x60;
-        let x62 = -0.2321150256f64 * x59;
-        let x63 = 0.12f64 * w2_z + 0.6f64 * x60;
-        let x64 = mom_acc2_z - 0.12f64 * w2_y;
-        let x65 = c3 * x59;
-        let x66 = s3 * x64;
-        /// joint 3 (a4), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let mom_acc3_x = 0.6f64 * x65 + x66;
-        let mom_acc3_y = c3 * x64 - 0.6f64 * (s3 * x59);
-        let x67 = 5.3774f64 * mom_acc3_y;
-        let x68 = mom_acc3_x - 0.62f64 * w3_y;
-        /// joint 4 (a5), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let col3_ni5_x = x9 * col3_dw5_y - c4 * x10 - x12 * x49;
+        let col3_ni5_y = x8 * col3_dw5_y + c4 * x11 - x9 * x49;
+        /// joint 2 (a3), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
+        let mom_acc2_z = 0.18f64 * qd[0] + 0.6f64 * x15;
+        let x50 = s2 * qd[1];
+        let x51 = c2 * qd[1];
+        let x52 = 0.12f64 * w2_z + 0.6f64 * x51;
+        let x53 = mom_acc2_z - 0.12f64 * w2_y;
+        let x54 = c3 * x50;
+        let x55 = s3 * x53;
+        /// joint 3 (a4), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let mom_acc3_x = 0.6f64 * x54 + x55;
+        let mom_acc3_y = c3 * x53 - 0.6f64 * (s3 * x50);
+        let x56 = mom_acc3_x - 0.62f64 * w3_y;
+        /// joint 4 (a5), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let mom_acc4_z = 0.62f64 * w3_x + mom_acc3_y;
-        let mom_acc4_x = c4 * x68 + s4 * x63;
-        let mom_acc4_y = c4 * x63 - s4 * x68;
-        let x69 = 1.4705f64 * mom_acc4_y;
-        let x70 = 0.0142356164f64 * mom_acc4_x;
-        /// joint 5 (a6), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let mom_acc4_x = c4 * x56 + s4 * x52;
+        let mom_acc4_y = c4 * x52 - s4 * x56;
+        /// joint 5 (a6), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let mom_acc5_x = c5 * mom_acc4_x + s5 * mom_acc4_z;
         let mom_acc5_y = c5 * mom_acc4_z - s5 * mom_acc4_x;
-        let x71 = x10 * mom_acc5_x;
-        let x72 = x10 * mom_acc5_y;
-        let mom_fi5_x = x29 + x3 * w5_z + x71;
-        let mom_fi5_y = x2 * w5_z - x30 + x72;
-        let x73 = x11 * mom_acc5_y;
-        let x74 = x11 * mom_acc5_x;
-        let mom_ni5_x = x12 * w5_x + (x31 - x8 * w5_z) + (x3 * mom_acc4_y - x73);
-        let mom_ni5_y = x32 + (x13 * w5_y + x9 * w5_z) + (x74 + x2 * mom_acc4_y);
-        let x75 = c5 * mom_fi5_x;
-        let x76 = s5 * mom_fi5_y;
-        let x77 = s5 * mom_fi5_x;
-        let x78 = c5 * mom_fi5_y;
-        let x79 = c5 * mom_ni5_x;
-        let x80 = s5 * mom_ni5_y;
-        let x81 = s5 * mom_ni5_x;
-        let x82 = c5 * mom_ni5_y;
-        /// joint 4 (a5), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let mom_f4_x = -0.0142356164f64 * x26 - 0.048129465f64 * w4_z
-            + 1.4705f64 * mom_acc4_x + (x75 - x76);
-        let mom_f4_y = x27 - 0.00019689995f64 * w4_z + x69
-            + (x3 * w5_x + x2 * w5_y + x10 * mom_acc4_y);
-        let mom_f4_z = 0.048129465f64 * w4_x - 0.00019689995f64 * x26
-            + 1.4705f64 * mom_acc4_z + (x77 + x78);
-        let mom_n4_x = 0.00487908954469512f64 * w4_x
-            + (x28 + 0.00000154480903596f64 * w4_z)
-            + (0.048129465f64 * mom_acc4_z - 0.0142356164f64 * mom_acc4_y) + (x79 - x80);
+        let x57 = payload.mass * mom_acc5_x;
+        let x58 = payload.mass * mom_acc5_y;
+        let mom_fi5_x = x26 + x3 * w5_z + x57;
+        let mom_fi5_y = x2 * w5_z - x27 + x58;
+        let x59 = x4 * mom_acc5_y;
+        let x60 = x4 * mom_acc5_x;
+        let mom_ni5_x = x12 * w5_x + (x28 - x10 * w5_z) + (x3 * mom_acc4_y - x59);
+        let mom_ni5_y = x29 + (x8 * w5_y + x11 * w5_z) + (x60 + x2 * mom_acc4_y);
+        let x61 = c5 * mom_fi5_x;
+        let x62 = s5 * mom_fi5_y;
+        let x63 = s5 * mom_fi5_x;
+        let x64 = c5 * mom_fi5_y;
+        let x65 = c5 * mom_ni5_x;
+        let x66 = s5 * mom_ni5_y;
+        let x67 = s5 * mom_ni5_x;
+        let x68 = c5 * mom_ni5_y;
+        /// joint 4 (a5), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let mom_f4_x = x61 - x62 - 0.049697190614000006f64 * w4_z;
+        let mom_f4_y = x3 * w5_x + x2 * w5_y + payload.mass * mom_acc4_y
+            - 0.00019689995f64 * w4_z;
+        let mom_f4_z = 0.049697190614000006f64 * w4_x - 0.00019689995f64 * x24
+            + (x63 + x64);
+        let mom_n4_x = 0.003599091721006278f64 * w4_x
+            + (x25 + 0.00000154480903596f64 * w4_z)
+            + 0.049697190614000006f64 * mom_acc4_z + (x65 - x66);
         let mom_n4_y = 0.0000004813353634999997f64 * w4_x
-            + (-0.0014577385201484249f64 * x26 - 0.00010848172477200002f64 * w4_z)
-            + (x70 + 0.00019689995f64 * mom_acc4_z)
-            - (x9 * w5_y + x14 * w5_z - x8 * w5_x + (x2 * mom_acc5_y + x3 * mom_acc5_x));
-        let x83 = c4 * mom_f4_x;
-        let x84 = s4 * mom_f4_y;
-        let x85 = s4 * mom_f4_x;
-        let x86 = c4 * mom_f4_y;
-        let x87 = x83 - x84;
-        let x88 = c4 * mom_n4_x;
-        let x89 = s4 * mom_n4_y;
-        let x90 = s4 * mom_n4_x;
-        let x91 = c4 * mom_n4_y;
-        /// joint 3 (a4), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let mom_f3_x = 0.03398247929999999f64 * w3_z - 2.564159416f64 * w3_y
-            + 5.3774f64 * mom_acc3_x + x87;
-        let mom_f3_y = 0.0001898168426f64 * w3_z + 2.564159416f64 * w3_x + x67
-            + mom_f4_z;
+            - 0.00010848172477200002f64 * w4_z + 0.00019689995f64 * mom_acc4_z
+            - (x11 * w5_y + x13 * w5_z - x10 * w5_x
+                + (x2 * mom_acc5_y + x3 * mom_acc5_x));
+        let x69 = c4 * mom_f4_x;
+        let x70 = s4 * mom_f4_y;
+        let x71 = s4 * mom_f4_x;
+        let x72 = c4 * mom_f4_y;
+        let x73 = x69 - x70;
+        let x74 = c4 * mom_n4_x;
+        let x75 = s4 * mom_n4_y;
+        let x76 = s4 * mom_n4_x;
+        let x77 = c4 * mom_n4_y;
+        /// joint 3 (a4), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let mom_f3_x = 0.019746862899999995f64 * w3_z + x73;
+        let mom_f3_y = 0.0001898168426f64 * w3_z + mom_f4_z;
         let mom_n3_x = 0.62f64 * mom_f4_z
-            + (1.266352528203376f64 * w3_x + (x25 + 0.00009588066322538399f64 * w3_z)
-                + (0.03398247929999999f64 * x63 + 2.564159416f64 * mom_acc3_y)
-                + (x88 - x89));
-        let mom_n3_y = 1.2620257826257846f64 * w3_y - 0.019056105429412f64 * w3_z
-            - 0.0000020577524631893f64 * w3_x
-            + (0.0001898168426f64 * x63 - 2.564159416f64 * mom_acc3_x)
+            + (0.005784484097739906f64 * w3_x + (x23 + 0.00009588066322538399f64 * w3_z)
+                + 0.019746862899999995f64 * x52 + (x74 - x75));
+        let mom_n3_y = -0.0000020577524631893f64 * w3_x - 0.010230023261412f64 * w3_z
+            + 0.0001898168426f64 * x52
             + (0.00000154480903596f64 * w4_x
-                + (0.00010848172477200002f64 * x26 + 0.004675303754353304f64 * w4_z)
-                + (-0.00019689995f64 * mom_acc4_y - 0.048129465f64 * mom_acc4_x)
-                + (x81 + x82)) - 0.62f64 * x87;
-        let x92 = c3 * mom_f3_x;
-        let x93 = s3 * mom_f3_y;
-        let x94 = s3 * mom_f3_x;
-        let x95 = c3 * mom_f3_y;
-        let x96 = x94 + x95;
-        let x97 = c3 * mom_n3_x;
-        let x98 = s3 * mom_n3_y;
-        /// joint 2 (a3), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let mom_n2_x = 0.007860955443015991f64 * w2_z - 0.09906021015925599f64 * w2_y
-            - 0.758239991474112f64 * x20
-            + (0.855965016f64 * mom_acc2_z + 0.2321150256f64 * x60) + (x97 - x98);
-        let mom_n2_y = 0.09906021015925599f64 * x20
-            + (0.37166328297978196f64 * w2_y - 0.0006359167797440023f64 * w2_z)
-            + (x62 - 2.2006711259999996f64 * mom_acc2_z)
+                + (0.00010848172477200002f64 * x24 + 0.004853044450812887f64 * w4_z)
+                + (-0.00019689995f64 * mom_acc4_y - 0.049697190614000006f64 * mom_acc4_x)
+                + (x67 + x68)) - 0.62f64 * x73;
+        let x78 = c3 * mom_f3_x;
+        let x79 = s3 * mom_f3_y;
+        let x80 = s3 * mom_f3_x;
+        let x81 = c3 * mom_f3_y;
+        let x82 = x80 + x81;
+        let x83 = c3 * mom_n3_x;
+        let x84 = s3 * mom_n3_y;
+        /// joint 2 (a3), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let mom_n2_x = 0.007860955443015991f64 * w2_z - 0.517207032879256f64 * w2_y
+            - 2.120437371120115f64 * x19 + 4.340521872f64 * mom_acc2_z + (x83 - x84);
+        let mom_n2_y = 0.517207032879256f64 * x19 - 0.0006359167797440023f64 * w2_z
+            - 3.0241005659999995f64 * mom_acc2_z
             - (0.00009588066322538399f64 * w3_x
-                + (0.012282758978281077f64 * w3_z - 0.019056105429412f64 * w3_y)
-                + (0.0001898168426f64 * mom_acc3_y + 0.03398247929999999f64 * mom_acc3_x)
-                - (x90 + x91)) - 0.12f64 * x96;
-        let x99 = c2 * mom_n2_x;
-        let x100 = s2 * mom_n2_y;
-        let x101 = s2 * mom_n2_x;
-        let x102 = c2 * mom_n2_y;
-        let x103 = x19 - x18;
-        let x104 = -0.855965016f64 * x103 - 2.2006711259999996f64 * x20;
-        let x105 = -0.758239991474112f64 * x103 - 0.09906021015925599f64 * x20;
-        let x106 = 0.09906021015925599f64 * x103 + 0.37166328297978196f64 * x20;
-        let x107 = -0.007860955443015991f64 * x103 - 0.0006359167797440023f64 * x20;
-        let x108 = c3 * x103;
-        let x109 = s3 * x103;
-        let x110 = -2.564159416f64 * x109 - 0.03398247929999999f64 * x20;
-        let x111 = -0.0001898168426f64 * x20 - 2.564159416f64 * x108;
-        let x112 = 0.03398247929999999f64 * x108 - 0.0001898168426f64 * x109;
-        let x113 = -0.0000020577524631893f64 * x109 - 0.00009588066322538399f64 * x20
-            - 1.266352528203376f64 * x108;
-        let x114 = 0.0000020577524631893f64 * x108
-            + (1.2620257826257846f64 * x109 + 0.019056105429412f64 * x20);
-        let x115 = -0.019056105429412f64 * x109 - 0.012282758978281077f64 * x20
-            - 0.00009588066322538399f64 * x108;
-        let x116 = -0.62f64 * x109;
-        let x117 = -0.62f64 * x108;
-        let x118 = s4 * x20 - c4 * x108;
-        let x119 = s4 * x108 + c4 * x20;
-        let x120 = 0.0142356164f64 * x119 - 0.048129465f64 * x109;
-        let x121 = -0.00019689995f64 * x109 - 0.0142356164f64 * x118;
-        let x122 = 0.048129465f64 * x118 + 0.00019689995f64 * x119;
-        let x123 = 0.00487908954469512f64 * x118
-            + (0.0000004813353634999997f64 * x119 + 0.00000154480903596f64 * x109);
-        let x124 = 0.0000004813353634999997f64 * x118
-            + (0.0014577385201484249f64 * x119 - 0.00010848172477200002f64 * x109);
-        let x125 = 0.00000154480903596f64 * x118
-            + (0.004675303754353304f64 * x109 - 0.00010848172477200002f64 * x119);
-        let x126 = c5 * x118 + s5 * x109;
-        let x127 = c5 * x109 - s5 * x118;
-        let x128 = x11 * x127 - x3 * x119;
-        let x129 = x2 * x119 + x11 * x126;
-        let x130 = x3 * x126 + x2 * x127;
-        let x131 = x12 * x126 + (x7 * x127 + x8 * x119);
-        let x132 = x7 * x126 + (x13 * x127 - x9 * x119);
-        let x133 = x9 * x127 - x14 * x119 - x8 * x126;
-        let x134 = -0.6f64 * x15 - 0.12f64 * x20;
-        let x135 = s3 * x134;
-        let x136 = c3 * x134;
-        let x137 = x116 + x135;
-        let x138 = x117 + x136;
-        let x139 = c4 * x137;
-        let x140 = s4 * x137;
-        let x141 = c5 * x139 + s5 * x138;
-        let x142 = c5 * x138 - s5 * x139;
-        let x143 = x128 + x10 * x141;
-        let x144 = x10 * x142 - x129;
-        let x145 = x131 - (x3 * x140 + x11 * x142);
-        let x146 = x132 + (x11 * x141 - x2 * x140);
-        let x147 = x133 + (x2 * x142 + x3 * x141);
-        let x148 = x120 + 1.4705f64 * x139 + (c5 * x143 - s5 * x144);
-        let x149 = x121 - 1.4705f64 * x140 + (x130 - x10 * x140);
-        let x150 = x122 + 1.4705f64 * x138 + (s5 * x143 + c5 * x144);
-        let x151 = x123 + (0.048129465f64 * x138 + 0.0142356164f64 * x140)
-            + (c5 * x145 - s5 * x146);
-        let x152 = x124 + (0.0142356164f64 * x139 + 0.00019689995f64 * x138) - x147;
-        let x153 = x125 + (0.00019689995f64 * x140 - 0.048129465f64 * x139)
-            + (s5 * x145 + c5 * x146);
-        let x154 = c4 * x148 - s4 * x149;
-        let x155 = x115 + (0.0001898168426f64 * x136 + 0.03398247929999999f64 * x135)
-            - (s4 * x151 + c4 * x152);
-        let x156 = 0.62f64 * x150
-            + (x113 + 2.564159416f64 * x136 + (c4 * x151 - s4 * x152));
-        let x157 = x114 - 2.564159416f64 * x135 + x153 - 0.62f64 * x154;
-        let x158 = s3 * (x110 + 5.3774f64 * x135 + x154)
-            + c3 * (x111 + 5.3774f64 * x136 + x150);
-        let x159 = x104 - 13.251599999999998f64 * x15 + x158;
-        let x160 = x105 - 0.5135790095999999f64 * x15 + (c3 * x156 - s3 * x157);
-        let x161 = x106 + 1.3204026755999998f64 * x15 - x155 - 0.12f64 * x158;
-        let x162 = x107 + (s3 * x156 + c3 * x157)
-            - 0.12f64 * (x112 - (s4 * x148 + c4 * x149));
-        let x163 = 0.18f64 * (-0.0300282912f64 * x16 - 5.942744640000001f64 * x15 + x159)
+                + (0.013740497498429444f64 * w3_z - 0.010230023261412f64 * w3_y)
+                + (0.0001898168426f64 * mom_acc3_y
+                    + 0.019746862899999995f64 * mom_acc3_x) - (x76 + x77))
+            - 0.12f64 * x82;
+        let x85 = c2 * mom_n2_x;
+        let x86 = s2 * mom_n2_y;
+        let x87 = s2 * mom_n2_x;
+        let x88 = c2 * mom_n2_y;
+        let x89 = x18 - x17;
+        let x90 = -4.340521872f64 * x89 - 3.0241005659999995f64 * x19;
+        let x91 = -2.120437371120115f64 * x89 - 0.517207032879256f64 * x19;
+        let x92 = 0.517207032879256f64 * x89;
+        let x93 = -0.007860955443015991f64 * x89 - 0.0006359167797440023f64 * x19;
+        let x94 = c3 * x89;
+        let x95 = s3 * x89;
+        let x96 = -0.019746862899999995f64 * x19;
+        let x97 = -0.0001898168426f64 * x19;
+        let x98 = 0.019746862899999995f64 * x94 - 0.0001898168426f64 * x95;
+        let x99 = -0.0000020577524631893f64 * x95 - 0.00009588066322538399f64 * x19
+            - 0.005784484097739906f64 * x94;
+        let x100 = 0.0000020577524631893f64 * x94 + 0.010230023261412f64 * x19;
+        let x101 = -0.010230023261412f64 * x95 - 0.013740497498429444f64 * x19
+            - 0.00009588066322538399f64 * x94;
+        let x102 = -0.62f64 * x95;
+        let x103 = -0.62f64 * x94;
+        let x104 = s4 * x19 - c4 * x94;
+        let x105 = s4 * x94 + c4 * x19;
+        let x106 = -0.049697190614000006f64 * x95;
+        let x107 = -0.00019689995f64 * x95;
+        let x108 = 0.049697190614000006f64 * x104 + 0.00019689995f64 * x105;
+        let x109 = 0.003599091721006278f64 * x104
+            + (0.0000004813353634999997f64 * x105 + 0.00000154480903596f64 * x95);
+        let x110 = 0.0000004813353634999997f64 * x104 - 0.00010848172477200002f64 * x95;
+        let x111 = 0.00000154480903596f64 * x104
+            + (0.004853044450812887f64 * x95 - 0.00010848172477200002f64 * x105);
+        let x112 = c5 * x104 + s5 * x95;
+        let x113 = c5 * x95 - s5 * x104;
+        let x114 = x4 * x113 - x3 * x105;
+        let x115 = x2 * x105 + x4 * x112;
+        let x116 = x3 * x112 + x2 * x113;
+        let x117 = x12 * x112 + (x9 * x113 + x10 * x105);
+        let x118 = x9 * x112 + (x8 * x113 - x11 * x105);
+        let x119 = x11 * x113 - x13 * x105 - x10 * x112;
+        let x120 = -0.6f64 * x14 - 0.12f64 * x19;
+        let x121 = s3 * x120;
+        let x122 = c3 * x120;
+        let x123 = x102 + x121;
+        let x124 = x103 + x122;
+        let x125 = c4 * x123;
+        let x126 = s4 * x123;
+        let x127 = c5 * x125 + s5 * x124;
+        let x128 = c5 * x124 - s5 * x125;
+        let x129 = x114 + payload.mass * x127;
+        let x130 = payload.mass * x128 - x115;
+        let x131 = x117 - (x3 * x126 + x4 * x128);
+        let x132 = x118 + (x4 * x127 - x2 * x126);
+        let x133 = x119 + (x2 * x128 + x3 * x127);
+        let x134 = x106 + (c5 * x129 - s5 * x130);
+        let x135 = x107 + (x116 - payload.mass * x126);
+        let x136 = x108 + (s5 * x129 + c5 * x130);
+        let x137 = x109 + 0.049697190614000006f64 * x124 + (c5 * x131 - s5 * x132);
+        let x138 = x110 + 0.00019689995f64 * x124 - x133;
+        let x139 = x111 + (0.00019689995f64 * x126 - 0.049697190614000006f64 * x125)
+            + (s5 * x131 + c5 * x132);
+        let x140 = c4 * x134 - s4 * x135;
+        let x141 = x101 + (0.0001898168426f64 * x122 + 0.019746862899999995f64 * x121)
+            - (s4 * x137 + c4 * x138);
+        let x142 = 0.62f64 * x136 + (x99 + (c4 * x137 - s4 * x138));
+        let x143 = x100 + x139 - 0.62f64 * x140;
+        let x144 = s3 * (x96 + x140) + c3 * (x97 + x136);
+        let x145 = x90 + x144;
+        let x146 = x91 - 2.6043131232f64 * x14 + (c3 * x142 - s3 * x143);
+        let x147 = x92 + 1.8144603395999996f64 * x14 - x141 - 0.12f64 * x144;
+        let x148 = x93 + (s3 * x142 + c3 * x143)
+            - 0.12f64 * (x98 - (s4 * x134 + c4 * x135));
+        let x149 = 0.18f64 * (-0.0300282912f64 * x15 - 23.31149184f64 * x14 + x145)
             - (c1
-                * (x17 + 0.6194816715071999f64 * qd[1] - 0.5340742157125593f64 * x15
-                    + 0.005405092416f64 * qd[0] + (x99 - x100))
+                * (13.09473145867144f64 * x14 + (x16 + 0.8515966971071999f64 * qd[1])
+                    + 0.005405092416f64 * qd[0] + (x85 - x86))
                 + s1
-                    * (-0.5340742157125593f64 * x16 - 0.012443686001792001f64 * x15
-                        + (c2 * x160 - s2 * x161))
-                + (c1
-                    * (x17 + 3.2075573543840004f64 * x15 + (s2 * x160 + c2 * x161)
-                        - 0.6f64 * x159)
+                    * (13.09473145867144f64 * x15 - 0.012443686001792001f64 * x14
+                        + (c2 * x146 - s2 * x147))
+                + (c1 * (x16 + (s2 * x146 + c2 * x147) - 0.6f64 * x145)
                     - s1
-                        * (0.012443686001792001f64 * x15
-                            + (0.0056419187461760004f64 * qd[1]
-                                - 3.2075573543840004f64 * x16)
-                            - 1.0696940352000002f64 * qd[0] + (x101 + x102)
+                        * (0.012443686001792001f64 * x14
+                            + 0.0056419187461760004f64 * qd[1] - 4.1960685312f64 * qd[0]
+                            + (x87 + x88)
                             - 0.6f64
-                                * (-0.855965016f64 * x20 - 2.2006711259999996f64 * w2_y
-                                    + 22.086f64 * mom_acc2_z + x96))));
-        let x164 = 0.6f64 * (c3 * x60) - 0.12f64 * x24;
-        let x165 = -0.12f64 * x22 - 0.6f64 * (s3 * x60);
-        let x166 = x116 + x164;
-        let x167 = x117 + x165;
-        let x168 = c4 * x166 - 0.6f64 * (s4 * x59);
-        let x169 = -0.6f64 * (c4 * x59) - s4 * x166;
-        let x170 = c5 * x168 + s5 * x167;
-        let x171 = c5 * x167 - s5 * x168;
-        let x172 = x128 + x10 * x170;
-        let x173 = x10 * x171 - x129;
-        let x174 = x131 + (x3 * x169 - x11 * x171);
-        let x175 = x132 + (x11 * x170 + x2 * x169);
-        let x176 = x133 + (x2 * x171 + x3 * x170);
-        let x177 = x120 + 1.4705f64 * x168 + (c5 * x172 - s5 * x173);
-        let x178 = x121 + 1.4705f64 * x169 + (x130 + x10 * x169);
-        let x179 = x122 + 1.4705f64 * x167 + (s5 * x172 + c5 * x173);
-        let x180 = x123 + (0.048129465f64 * x167 - 0.0142356164f64 * x169)
-            + (c5 * x174 - s5 * x175);
-        let x181 = x124 + (0.0142356164f64 * x168 + 0.00019689995f64 * x167) - x176;
-        let x182 = x125 + (-0.00019689995f64 * x169 - 0.048129465f64 * x168)
-            + (s5 * x174 + c5 * x175);
-        let x183 = c4 * x177 - s4 * x178;
-        let x184 = x110 + 5.3774f64 * x164 + x183;
-        let x185 = x111 + 5.3774f64 * x165 + x179;
-        let x186 = x112 + 3.2264399999999998f64 * x59 - (s4 * x177 + c4 * x178);
-        let x187 = x115 + (0.0001898168426f64 * x165 + 0.03398247929999999f64 * x164)
-            - (s4 * x180 + c4 * x181);
-        let x188 = 0.62f64 * x179
-            + (x113 + (2.564159416f64 * x165 - 0.020389487579999994f64 * x59)
-                + (c4 * x180 - s4 * x181));
-        let x189 = x114 + (-2.564159416f64 * x164 - 0.00011389010556f64 * x59) + x182
-            - 0.62f64 * x183;
-        let x190 = s3 * x184 + c3 * x185;
-        let x191 = x104 + x190;
-        let x192 = x62 + x105 + (c3 * x188 - s3 * x189);
-        let x193 = x106 - 0.2321150256f64 * x60 - x187 - 0.12f64 * x190;
-        let x194 = x107 + (-1.3204026755999998f64 * x59 - 0.5135790095999999f64 * x60)
-            + (s3 * x188 + c3 * x189) - 0.12f64 * x186
+                                * (-4.340521872f64 * x19 - 3.0241005659999995f64 * w2_y
+                                    + x82))));
+        let x150 = 0.6f64 * (c3 * x51) - 0.12f64 * x22;
+        let x151 = -0.12f64 * x20 - 0.6f64 * (s3 * x51);
+        let x152 = x102 + x150;
+        let x153 = x103 + x151;
+        let x154 = c4 * x152 - 0.6f64 * (s4 * x50);
+        let x155 = -0.6f64 * (c4 * x50) - s4 * x152;
+        let x156 = c5 * x154 + s5 * x153;
+        let x157 = c5 * x153 - s5 * x154;
+        let x158 = x114 + payload.mass * x156;
+        let x159 = payload.mass * x157 - x115;
+        let x160 = x117 + (x3 * x155 - x4 * x157);
+        let x161 = x118 + (x4 * x156 + x2 * x155);
+        let x162 = x119 + (x2 * x157 + x3 * x156);
+        let x163 = x106 + (c5 * x158 - s5 * x159);
+        let x164 = x107 + (x116 + payload.mass * x155);
+        let x165 = x108 + (s5 * x158 + c5 * x159);
+        let x166 = x109 + 0.049697190614000006f64 * x153 + (c5 * x160 - s5 * x161);
+        let x167 = x110 + 0.00019689995f64 * x153 - x162;
+        let x168 = x111 + (-0.00019689995f64 * x155 - 0.049697190614000006f64 * x154)
+            + (s5 * x160 + c5 * x161);
+        let x169 = c4 * x163 - s4 * x164;
+        let x170 = x96 + x169;
+        let x171 = x97 + x165;
+        let x172 = x98 - (s4 * x163 + c4 * x164);
+        let x173 = x101 + (0.0001898168426f64 * x151 + 0.019746862899999995f64 * x150)
+            - (s4 * x166 + c4 * x167);
+        let x174 = 0.62f64 * x165
+            + (x99 - 0.011848117739999997f64 * x50 + (c4 * x166 - s4 * x167));
+        let x175 = x100 - 0.00011389010556f64 * x50 + x168 - 0.62f64 * x169;
+        let x176 = s3 * x170 + c3 * x171;
+        let x177 = x90 + x176;
+        let x178 = x91 + (c3 * x174 - s3 * x175);
+        let x179 = x92 - x173 - 0.12f64 * x176;
+        let x180 = x93 + (-1.8144603395999996f64 * x50 - 2.6043131232f64 * x51)
+            + (s3 * x174 + c3 * x175) - 0.12f64 * x172
             + 0.6f64
-                * (c2
-                    * (-0.386858376f64 * w2_y - 0.855965016f64 * w2_z
-                        + 13.251599999999998f64 * x59 + (x92 - x93))
-                    + s2 * (x21 + x61 + (c3 * x184 - s3 * x185))
-                    + (c2 * (-0.386858376f64 * x103 - 13.251599999999998f64 * x59 - x186)
-                        - s2
-                            * (2.2006711259999996f64 * w2_z + x21 + x61
-                                - (-0.03398247929999999f64 * w3_x
-                                    - 0.0001898168426f64 * w3_y - 5.3774f64 * x63
-                                    - (x85 + x86)))));
-        let x195 = 0.18f64 * x191
-            - (s1 * (c2 * x192 - x101 - (x102 + s2 * x193))
-                + c1 * (x99 + s2 * x192 + (c2 * x193 - x100) - 0.6f64 * x191));
-        let x196 = x22 - x23;
-        let x197 = c4 * w3_y;
-        let x198 = s4 * w3_y;
-        let x199 = c5 * x197 + s5 * x196;
-        let x200 = c5 * x196 - s5 * x197;
-        let x201 = -x66 - 0.6f64 * x65;
-        let x202 = mom_acc3_y - 0.62f64 * x196;
-        let x203 = 0.62f64 * w3_y + x201;
-        let x204 = c4 * x202;
-        let x205 = s4 * x202;
-        let x206 = c5 * x204 + s5 * x203;
-        let x207 = c5 * x203 - s5 * x204;
-        let x208 = x11 * x200 + x3 * x198 + x10 * x206;
-        let x209 = x2 * x198 - x11 * x199 + x10 * x207;
-        let x210 = x12 * x199 + (x7 * x200 - x8 * x198) - (x3 * x205 + x11 * x207);
-        let x211 = x7 * x199 + (x13 * x200 + x9 * x198) + (x11 * x206 - x2 * x205);
-        let x212 = x9 * x200 + x14 * x198 - x8 * x199 + (x2 * x207 + x3 * x206);
-        let x213 = -0.0142356164f64 * x198 - 0.048129465f64 * x196 + 1.4705f64 * x204
-            + (c5 * x208 - s5 * x209);
-        let x214 = -0.00019689995f64 * x196 - 0.0142356164f64 * x197 - 1.4705f64 * x205
-            + (x3 * x199 + x2 * x200 - x10 * x205);
-        let x215 = 0.048129465f64 * x197 - 0.00019689995f64 * x198 + 1.4705f64 * x203
-            + (s5 * x208 + c5 * x209);
-        let x216 = 0.00487908954469512f64 * x197
-            + (0.00000154480903596f64 * x196 - 0.0000004813353634999997f64 * x198)
-            + (0.048129465f64 * x203 + 0.0142356164f64 * x205) + (c5 * x210 - s5 * x211);
-        let x217 = 0.0000004813353634999997f64 * x197
-            + (-0.0014577385201484249f64 * x198 - 0.00010848172477200002f64 * x196)
-            + (0.0142356164f64 * x204 + 0.00019689995f64 * x203) - x212;
-        let x218 = 0.00000154480903596f64 * x197
-            + (0.00010848172477200002f64 * x198 + 0.004675303754353304f64 * x196)
-            + (0.00019689995f64 * x205 - 0.048129465f64 * x204)
-            + (s5 * x210 + c5 * x211);
-        let x219 = c4 * x213 - s4 * x214;
-        let x220 = x67 - 2.564159416f64 * x196 + x219;
-        let x221 = 2.564159416f64 * w3_y + 5.3774f64 * x201 + x215;
-        let x222 = -0.03398247929999999f64 * w3_y - 0.0001898168426f64 * x196
-            - (s4 * x213 + c4 * x214);
-        let x223 = 0.62f64 * x215
-            + (1.266352528203376f64 * w3_y - 0.0000020577524631893f64 * x196
-                + 2.564159416f64 * x201 + (c4 * x216 - s4 * x217));
-        let x224 = x25 + 1.2620257826257846f64 * x196 - 2.564159416f64 * mom_acc3_y
-            + x218 - 0.62f64 * x219;
-        let x225 = x92 + s3 * x220 + (c3 * x221 - x93);
-        let x226 = c3 * x223 - s3 * mom_n3_x - (c3 * mom_n3_y + s3 * x224);
-        let x227 = -(0.00009588066322538399f64 * w3_y - 0.019056105429412f64 * x196
-            + (0.0001898168426f64 * x201 + 0.03398247929999999f64 * mom_acc3_y)
-            - (s4 * x216 + c4 * x217)) - 0.12f64 * x225;
-        let x228 = x97 + s3 * x223 + (c3 * x224 - x98) - 0.12f64 * x222;
-        let x229 = x228
-            + 0.6f64 * (s2 * (c3 * x220 - x94 - (x95 + s3 * x221)) - c2 * x222);
-        let x230 = 0.18f64 * x225
-            - (s1 * (c2 * x226 - s2 * x227)
-                + c1 * (s2 * x226 + c2 * x227 - 0.6f64 * x225));
-        let x231 = c5 * x26;
-        let x232 = s5 * x26;
-        let x233 = c5 * mom_acc4_y;
-        let x234 = s5 * mom_acc4_y;
-        let x235 = x11 * x232 + x3 * w4_x + x10 * x233;
-        let x236 = x2 * w4_x + x11 * x231 - x10 * x234;
-        let x237 = x7 * x232 - x8 * w4_x - x12 * x231 + (x11 * x234 - x3 * mom_acc4_x);
-        let x238 = x13 * x232 + x9 * w4_x - x7 * x231 + (x11 * x233 - x2 * mom_acc4_x);
-        let x239 = x8 * x231 + (x9 * x232 + x14 * w4_x) + (x3 * x233 - x2 * x234);
-        let x240 = x27 + x69 + (c5 * x235 - s5 * x236);
-        let x241 = 0.0142356164f64 * x26 - 1.4705f64 * mom_acc4_x
-            + (x2 * x232 - x3 * x231 - x10 * mom_acc4_x);
-        let x242 = -0.048129465f64 * x26 - 0.00019689995f64 * w4_x
-            + (s5 * x235 + c5 * x236);
-        let x243 = x70
-            + (-0.00487908954469512f64 * x26 - 0.0000004813353634999997f64 * w4_x)
-            + (c5 * x237 - s5 * x238);
-        let x244 = 0.0142356164f64 * mom_acc4_y + (x28 - 0.0014577385201484249f64 * w4_x)
-            - x239;
-        let x245 = c4 * x240 - x85 - (x86 + s4 * x241);
-        let x246 = x83 + s4 * x240 + (c4 * x241 - x84);
-        let x247 = x88 + s4 * x243 + (c4 * x244 - x89);
-        let x248 = c4 * x243 - x90 - (x91 + s4 * x244) + 0.62f64 * x242;
-        let x249 = 0.00010848172477200002f64 * w4_x - 0.00000154480903596f64 * x26
-            + (0.00019689995f64 * mom_acc4_x - 0.048129465f64 * mom_acc4_y)
-            + (s5 * x237 + c5 * x238) - 0.62f64 * x245;
-        let x250 = s3 * x245 + c3 * x242;
-        let x251 = c3 * x248 - s3 * x249;
-        let x252 = x247 - 0.12f64 * x250;
-        let x253 = s3 * x248 + c3 * x249 + 0.12f64 * x246;
-        let x254 = x253 + 0.6f64 * (s2 * (c3 * x245 - s3 * x242) + c2 * x246);
-        let x255 = 0.18f64 * x250
-            - (s1 * (c2 * x251 - s2 * x252)
-                + c1 * (s2 * x251 + c2 * x252 - 0.6f64 * x250));
-        let x256 = x3 * w5_y - x2 * w5_x;
-        let x257 = x72 - x30;
-        let x258 = x29 + x71;
-        let x259 = x74 + (x12 * w5_y - x32);
-        let x260 = x73 + (x31 - x13 * w5_x);
-        let x261 = x3 * mom_acc5_y - x2 * mom_acc5_x - (x8 * w5_y + x9 * w5_x);
-        let x262 = c5 * x257 - x77 - (x78 - s5 * x258);
-        let x263 = x75 + s5 * x257 - (x76 + c5 * x258);
-        let x264 = c5 * x259 - x81 - (x82 + s5 * x260);
-        let x265 = x79 + s5 * x259 + (c5 * x260 - x80);
-        let x266 = c4 * x262 - s4 * x256;
-        let x267 = s4 * x262 + c4 * x256;
-        let x268 = s4 * x264 - c4 * x261;
-        let x269 = c4 * x264 + s4 * x261 + 0.62f64 * x263;
-        let x270 = x265 - 0.62f64 * x266;
-        let x271 = s3 * x266 + c3 * x263;
-        let x272 = c3 * x269 - s3 * x270;
-        let x273 = x268 - 0.12f64 * x271;
-        let x274 = s3 * x269 + c3 * x270 + 0.12f64 * x267;
-        let x275 = x274 + 0.6f64 * (s2 * (c3 * x266 - s3 * x263) + c2 * x267);
-        let x276 = 0.18f64 * x271
-            - (s1 * (c2 * x272 - s2 * x273)
-                + c1 * (s2 * x272 + c2 * x273 - 0.6f64 * x271));
-        let x277 = c1 * qd[1];
-        let x278 = s1 * qd[1];
-        let x279 = c2 * qd[2];
-        let x280 = s2 * qd[2];
-        let x281 = c3 * qd[3];
-        let x282 = s3 * qd[3];
-        let x283 = c4 * qd[4];
-        let x284 = s4 * qd[4];
-        let x285 = c5 * qd[5];
-        let x286 = s5 * qd[5];
-        let x287 = c2 * x277 - s1 * x280 + (c1 * x279 - s2 * x278);
-        let x288 = s2 * x277 + s1 * x279 + (c2 * x278 + c1 * x280);
-        let x289 = -0.6f64 * x278 - 0.12f64 * x288;
-        let x290 = x34 * x281 + s3 * x289;
-        let x291 = c3 * x289 - x34 * x282;
-        let x292 = c3 * x287 - x33 * x282;
-        let x293 = x33 * x281 + s3 * x287;
-        let x294 = x290 - 0.62f64 * x293;
-        let x295 = x291 - 0.62f64 * x292;
-        let x296 = c4 * x294 - x36 * x284;
-        let x297 = x36 * x283 + s4 * x294;
-        let x298 = col0_dw2_y * x283 + s4 * x288 - (c4 * x292 - x35 * x284);
-        let x299 = x35 * x283 + s4 * x292 + (c4 * x288 - col0_dw2_y * x284);
-        let x300 = c5 * x296 - col0_acc4_x * x286 + (col0_acc4_z * x285 + s5 * x295);
-        let x301 = c5 * x295 - col0_acc4_z * x286 - (col0_acc4_x * x285 + s5 * x296);
-        let x302 = c5 * x298 - col0_dw4_x * x286 + (col0_dw3_y * x285 + s5 * x293);
-        let x303 = c5 * x293 - col0_dw3_y * x286 - (col0_dw4_x * x285 + s5 * x298);
-        let x304 = x10 * x300 + (x11 * x303 - x3 * x299);
-        let x305 = x10 * x301 - (x2 * x299 + x11 * x302);
-        let x306 = x12 * x302 + (x7 * x303 + x8 * x299) - (x3 * x297 + x11 * x301);
-        let x307 = x7 * x302 + (x13 * x303 - x9 * x299) + (x11 * x300 - x2 * x297);
-        let x308 = x9 * x303 - x14 * x299 - x8 * x302 + (x2 * x301 + x3 * x300);
-        let x309 = 1.4705f64 * x296 + (0.0142356164f64 * x299 - 0.048129465f64 * x293)
-            + (c5 * x304 - col0_fi5_x * x286 - (col0_fi5_y * x285 + s5 * x305));
-        let x310 = -0.00019689995f64 * x293 - 0.0142356164f64 * x298 - 1.4705f64 * x297
-            - (x10 * x297 - (x3 * x302 + x2 * x303));
-        let x311 = 1.4705f64 * x295 + (0.048129465f64 * x298 + 0.00019689995f64 * x299)
-            + (col0_fi5_x * x285 + s5 * x304 + (c5 * x305 - col0_fi5_y * x286));
-        let x312 = 0.00487908954469512f64 * x298
-            + (0.0000004813353634999997f64 * x299 + 0.00000154480903596f64 * x293)
-            + (0.048129465f64 * x295 + 0.0142356164f64 * x297)
-            + (c5 * x306 - col0_ni5_x * x286 - (col0_ni5_y * x285 + s5 * x307));
-        let x313 = 0.0000004813353634999997f64 * x298
-            + (0.0014577385201484249f64 * x299 - 0.00010848172477200002f64 * x293)
-            + (0.0142356164f64 * x296 + 0.00019689995f64 * x295) - x308;
-        let x314 = 0.00000154480903596f64 * x298
-            + (0.004675303754353304f64 * x293 - 0.00010848172477200002f64 * x299)
-            + (0.00019689995f64 * x297 - 0.048129465f64 * x296)
-            + (col0_ni5_x * x285 + s5 * x306 + (c5 * x307 - col0_ni5_y * x286));
-        let x315 = c4 * x309 - col0_f4_x * x284 - (col0_f4_y * x283 + s4 * x310);
-        let x316 = 5.3774f64 * x290
-            + (-2.564159416f64 * x293 - 0.03398247929999999f64 * x288) + x315;
-        let x317 = 5.3774f64 * x291
-            + (-0.0001898168426f64 * x288 - 2.564159416f64 * x292) + x311;
-        let x318 = 0.03398247929999999f64 * x292 - 0.0001898168426f64 * x293
-            - (col0_f4_x * x283 + s4 * x309 + (c4 * x310 - col0_f4_y * x284));
-        let x319 = -0.019056105429412f64 * x293 - 0.012282758978281077f64 * x288
-            - 0.00009588066322538399f64 * x292
-            + (0.0001898168426f64 * x291 + 0.03398247929999999f64 * x290)
-            - (col0_n4_x * x283 + s4 * x312 + (c4 * x313 - col0_n4_y * x284));
-        let x320 = 0.62f64 * x311
-            + (-0.0000020577524631893f64 * x293 - 0.00009588066322538399f64 * x288
-                - 1.266352528203376f64 * x292 + 2.564159416f64 * x291
-                + (c4 * x312 - col0_n4_x * x284 - (col0_n4_y * x283 + s4 * x313)));
-        let x321 = 0.0000020577524631893f64 * x292
-            + (1.2620257826257846f64 * x293 + 0.019056105429412f64 * x288)
-            - 2.564159416f64 * x290 + x314 - 0.62f64 * x315;
-        let x322 = col0_f3_x * x281 + s3 * x316 + (c3 * x317 - col0_f3_y * x282);
-        let x323 = -0.855965016f64 * x287 - 2.2006711259999996f64 * x288
-            - 13.251599999999998f64 * x278 + x322;
-        let x324 = -0.758239991474112f64 * x287 - 0.09906021015925599f64 * x288
-            - 0.5135790095999999f64 * x278
-            + (c3 * x320 - col0_n3_x * x282 - (col0_n3_y * x281 + s3 * x321));
-        let x325 = 0.09906021015925599f64 * x287 + 0.37166328297978196f64 * x288
-            + 1.3204026755999998f64 * x278 - x319 - 0.12f64 * x322;
-        let x326 = -0.007860955443015991f64 * x287 - 0.0006359167797440023f64 * x288
-            + (col0_n3_x * x281 + s3 * x320 + (c3 * x321 - col0_n3_y * x282))
-            - 0.12f64 * x318;
-        let x327 = 0.6f64
-            * ((c3 * col0_f3_x - s3 * col0_f3_y - 0.386858376f64 * col0_dw2_y) * x279
-                + s2
-                    * (c3 * x316 - col0_f3_x * x282 - (col0_f3_y * x281 + s3 * x317)
-                        - 0.386858376f64 * x288)
-                + (c2 * (-0.386858376f64 * x287 - x318)
-                    - (-0.386858376f64 * x33
-                        - (0.03398247929999999f64 * x35 - 0.0001898168426f64 * col0_dw3_y
-                            - (s4 * col0_f4_x + c4 * col0_f4_y))) * x280))
-            + (0.0056419187461760004f64 * x278 - 0.6194816715071999f64 * x277 + x326);
-        let x328 = c3 * x279 - s2 * x282;
-        let x329 = s3 * x279 + s2 * x281;
-        let x330 = 0.0001898168426f64 * x282 - 0.03398247929999999f64 * x281;
-        let x331 = 1.266352528203376f64 * x281 + 0.0000020577524631893f64 * x282;
-        let x332 = -0.0000020577524631893f64 * x281 - 1.2620257826257846f64 * x282;
-        let x333 = 0.00009588066322538399f64 * x281 + 0.019056105429412f64 * x282;
-        let x334 = 0.6f64 * x328 + 0.62f64 * x282;
-        let x335 = 0.62f64 * x281 - 0.6f64 * x329;
-        let x336 = c4 * x334 - x44 * x284 + (x39 * x283 - 0.6f64 * (s4 * x280));
-        let x337 = -(x39 * x284) - 0.6f64 * (c4 * x280) - (x44 * x283 + s4 * x334);
-        let x338 = c4 * x281 - s3 * x284;
-        let x339 = s4 * x281 + s3 * x283;
-        let x340 = 0.048129465f64 * x282 - 0.0142356164f64 * x339;
-        let x341 = 0.00019689995f64 * x282 - 0.0142356164f64 * x338;
-        let x342 = 0.048129465f64 * x338 - 0.00019689995f64 * x339;
-        let x343 = 0.00487908954469512f64 * x338
-            + (-0.0000004813353634999997f64 * x339 - 0.00000154480903596f64 * x282);
-        let x344 = 0.0000004813353634999997f64 * x338
-            + (0.00010848172477200002f64 * x282 - 0.0014577385201484249f64 * x339);
-        let x345 = 0.00000154480903596f64 * x338
-            + (0.00010848172477200002f64 * x339 - 0.004675303754353304f64 * x282);
-        let x346 = c5 * x336 - col1_acc4_x * x286 + (col1_acc4_z * x285 + s5 * x335);
-        let x347 = c5 * x335 - col1_acc4_z * x286 - (col1_acc4_x * x285 + s5 * x336);
-        let x348 = c5 * x338 - col1_dw4_x * x286 + (c3 * x285 - s5 * x282);
-        let x349 = col1_dw4_x * x285 + s5 * x338 + (c5 * x282 + c3 * x286);
-        let x350 = x3 * x339 - x11 * x349;
-        let x351 = x2 * x339 - x11 * x348;
-        let x352 = x3 * x348 - x2 * x349;
-        let x353 = x10 * x346 + x350;
-        let x354 = x10 * x347 + x351;
-        let x355 = x12 * x348 - (x7 * x349 + x8 * x339);
-        let x356 = x7 * x348 + (x9 * x339 - x13 * x349);
-        let x357 = x14 * x339 - x9 * x349 - x8 * x348;
-        let x358 = x355 + (x3 * x337 - x11 * x347);
-        let x359 = x356 + (x11 * x346 + x2 * x337);
-        let x360 = x357 + (x2 * x347 + x3 * x346);
-        let x361 = 1.4705f64 * x336 + x340
-            + (c5 * x353 - col1_fi5_x * x286 - (col1_fi5_y * x285 + s5 * x354));
-        let x362 = 1.4705f64 * x337 + x341 + (x10 * x337 + x352);
-        let x363 = 1.4705f64 * x335 + x342
-            + (col1_fi5_x * x285 + s5 * x353 + (c5 * x354 - col1_fi5_y * x286));
-        let x364 = x343 + (0.048129465f64 * x335 - 0.0142356164f64 * x337)
-            + (c5 * x358 - col1_ni5_x * x286 - (col1_ni5_y * x285 + s5 * x359));
-        let x365 = x344 + (0.0142356164f64 * x336 + 0.00019689995f64 * x335) - x360;
-        let x366 = x345 + (-0.00019689995f64 * x337 - 0.048129465f64 * x336)
-            + (col1_ni5_x * x285 + s5 * x358 + (c5 * x359 - col1_ni5_y * x286));
-        let x367 = c4 * x361 - col1_f4_x * x284 - (col1_f4_y * x283 + s4 * x362);
-        let x368 = 3.2264399999999998f64 * x280 + x330
-            - (col1_f4_x * x283 + s4 * x361 + (c4 * x362 - col1_f4_y * x284));
-        let x369 = x333 + (0.020389487579999994f64 * x328 - 0.00011389010556f64 * x329)
-            - (col1_n4_x * x283 + s4 * x364 + (c4 * x365 - col1_n4_y * x284));
-        let x370 = -1.3204026755999998f64 * x280 - 0.5135790095999999f64 * x279
+                * (c2 * (x78 - x79 - 4.340521872f64 * w2_z)
+                    + s2 * (c3 * x170 - s3 * x171)
+                    - (s2
+                        * (3.0241005659999995f64 * w2_z
+                            - (-0.019746862899999995f64 * w3_x
+                                - 0.0001898168426f64 * w3_y - (x71 + x72))) + c2 * x172));
+        let x181 = 0.18f64 * x177
+            - (s1 * (c2 * x178 - x87 - (x88 + s2 * x179))
+                + c1 * (x85 + s2 * x178 + (c2 * x179 - x86) - 0.6f64 * x177));
+        let x182 = x20 - x21;
+        let x183 = c4 * w3_y;
+        let x184 = s4 * w3_y;
+        let x185 = c5 * x183 + s5 * x182;
+        let x186 = c5 * x182 - s5 * x183;
+        let x187 = -x55 - 0.6f64 * x54;
+        let x188 = mom_acc3_y - 0.62f64 * x182;
+        let x189 = 0.62f64 * w3_y + x187;
+        let x190 = c4 * x188;
+        let x191 = s4 * x188;
+        let x192 = c5 * x190 + s5 * x189;
+        let x193 = c5 * x189 - s5 * x190;
+        let x194 = x4 * x186 + x3 * x184 + payload.mass * x192;
+        let x195 = x2 * x184 - x4 * x185 + payload.mass * x193;
+        let x196 = x12 * x185 + (x9 * x186 - x10 * x184) - (x3 * x191 + x4 * x193);
+        let x197 = x9 * x185 + (x8 * x186 + x11 * x184) + (x4 * x192 - x2 * x191);
+        let x198 = x11 * x186 + x13 * x184 - x10 * x185 + (x2 * x193 + x3 * x192);
+        let x199 = c5 * x194 - s5 * x195 - 0.049697190614000006f64 * x182;
+        let x200 = x3 * x185 + x2 * x186 - payload.mass * x191 - 0.00019689995f64 * x182;
+        let x201 = 0.049697190614000006f64 * x183 - 0.00019689995f64 * x184
+            + (s5 * x194 + c5 * x195);
+        let x202 = 0.003599091721006278f64 * x183
+            + (0.00000154480903596f64 * x182 - 0.0000004813353634999997f64 * x184)
+            + 0.049697190614000006f64 * x189 + (c5 * x196 - s5 * x197);
+        let x203 = 0.0000004813353634999997f64 * x183 - 0.00010848172477200002f64 * x182
+            + 0.00019689995f64 * x189 - x198;
+        let x204 = 0.00000154480903596f64 * x183
+            + (0.00010848172477200002f64 * x184 + 0.004853044450812887f64 * x182)
+            + (0.00019689995f64 * x191 - 0.049697190614000006f64 * x190)
+            + (s5 * x196 + c5 * x197);
+        let x205 = c4 * x199 - s4 * x200;
+        let x206 = -0.019746862899999995f64 * w3_y - 0.0001898168426f64 * x182
+            - (s4 * x199 + c4 * x200);
+        let x207 = 0.62f64 * x201
+            + (0.005784484097739906f64 * w3_y - 0.0000020577524631893f64 * x182
+                + (c4 * x202 - s4 * x203));
+        let x208 = x23 + x204 - 0.62f64 * x205;
+        let x209 = x78 + s3 * x205 + (c3 * x201 - x79);
+        let x210 = c3 * x207 - s3 * mom_n3_x - (c3 * mom_n3_y + s3 * x208);
+        let x211 = -(0.00009588066322538399f64 * w3_y - 0.010230023261412f64 * x182
+            + (0.0001898168426f64 * x187 + 0.019746862899999995f64 * mom_acc3_y)
+            - (s4 * x202 + c4 * x203)) - 0.12f64 * x209;
+        let x212 = x83 + s3 * x207 + (c3 * x208 - x84) - 0.12f64 * x206;
+        let x213 = x212
+            + 0.6f64 * (s2 * (c3 * x205 - x80 - (x81 + s3 * x201)) - c2 * x206);
+        let x214 = 0.18f64 * x209
+            - (s1 * (c2 * x210 - s2 * x211)
+                + c1 * (s2 * x210 + c2 * x211 - 0.6f64 * x209));
+        let x215 = c5 * x24;
+        let x216 = s5 * x24;
+        let x217 = c5 * mom_acc4_y;
+        let x218 = s5 * mom_acc4_y;
+        let x219 = x4 * x216 + x3 * w4_x + payload.mass * x217;
+        let x220 = x2 * w4_x + x4 * x215 - payload.mass * x218;
+        let x221 = x2 * x216 - x3 * x215 - payload.mass * mom_acc4_x;
+        let x222 = x9 * x216 - x10 * w4_x - x12 * x215 + (x4 * x218 - x3 * mom_acc4_x);
+        let x223 = x8 * x216 + x11 * w4_x - x9 * x215 + (x4 * x217 - x2 * mom_acc4_x);
+        let x224 = x10 * x215 + (x11 * x216 + x13 * w4_x) + (x3 * x217 - x2 * x218);
+        let x225 = c5 * x219 - s5 * x220;
+        let x226 = -0.049697190614000006f64 * x24 - 0.00019689995f64 * w4_x
+            + (s5 * x219 + c5 * x220);
+        let x227 = -0.003599091721006278f64 * x24 - 0.0000004813353634999997f64 * w4_x
+            + (c5 * x222 - s5 * x223);
+        let x228 = x25 - x224;
+        let x229 = c4 * x225 - x71 - (x72 + s4 * x221);
+        let x230 = x69 + s4 * x225 + (c4 * x221 - x70);
+        let x231 = x74 + s4 * x227 + (c4 * x228 - x75);
+        let x232 = c4 * x227 - x76 - (x77 + s4 * x228) + 0.62f64 * x226;
+        let x233 = 0.00010848172477200002f64 * w4_x - 0.00000154480903596f64 * x24
+            + (0.00019689995f64 * mom_acc4_x - 0.049697190614000006f64 * mom_acc4_y)
+            + (s5 * x222 + c5 * x223) - 0.62f64 * x229;
+        let x234 = s3 * x229 + c3 * x226;
+        let x235 = c3 * x232 - s3 * x233;
+        let x236 = x231 - 0.12f64 * x234;
+        let x237 = s3 * x232 + c3 * x233 + 0.12f64 * x230;
+        let x238 = x237 + 0.6f64 * (s2 * (c3 * x229 - s3 * x226) + c2 * x230);
+        let x239 = 0.18f64 * x234
+            - (s1 * (c2 * x235 - s2 * x236)
+                + c1 * (s2 * x235 + c2 * x236 - 0.6f64 * x234));
+        let x240 = x3 * w5_y - x2 * w5_x;
+        let x241 = x58 - x27;
+        let x242 = x26 + x57;
+        let x243 = x60 + (x12 * w5_y - x29);
+        let x244 = x59 + (x28 - x8 * w5_x);
+        let x245 = x3 * mom_acc5_y - x2 * mom_acc5_x - (x10 * w5_y + x11 * w5_x);
+        let x246 = c5 * x241 - x63 - (x64 - s5 * x242);
+        let x247 = x61 + s5 * x241 - (x62 + c5 * x242);
+        let x248 = c5 * x243 - x67 - (x68 + s5 * x244);
+        let x249 = x65 + s5 * x243 + (c5 * x244 - x66);
+        let x250 = c4 * x246 - s4 * x240;
+        let x251 = s4 * x246 + c4 * x240;
+        let x252 = s4 * x248 - c4 * x245;
+        let x253 = c4 * x248 + s4 * x245 + 0.62f64 * x247;
+        let x254 = x249 - 0.62f64 * x250;
+        let x255 = s3 * x250 + c3 * x247;
+        let x256 = c3 * x253 - s3 * x254;
+        let x257 = x252 - 0.12f64 * x255;
+        let x258 = s3 * x253 + c3 * x254 + 0.12f64 * x251;
+        let x259 = x258 + 0.6f64 * (s2 * (c3 * x250 - s3 * x247) + c2 * x251);
+        let x260 = 0.18f64 * x255
+            - (s1 * (c2 * x256 - s2 * x257)
+                + c1 * (s2 * x256 + c2 * x257 - 0.6f64 * x255));
+        let x261 = c1 * qd[1];
+        let x262 = s1 * qd[1];
+        let x263 = c2 * qd[2];
+        let x264 = s2 * qd[2];
+        let x265 = c3 * qd[3];
+        let x266 = s3 * qd[3];
+        let x267 = c4 * qd[4];
+        let x268 = s4 * qd[4];
+        let x269 = c5 * qd[5];
+        let x270 = s5 * qd[5];
+        let x271 = c2 * x261 - s1 * x264 + (c1 * x263 - s2 * x262);
+        let x272 = s2 * x261 + s1 * x263 + (c2 * x262 + c1 * x264);
+        let x273 = -0.6f64 * x262 - 0.12f64 * x272;
+        let x274 = x31 * x265 + s3 * x273;
+        let x275 = c3 * x273 - x31 * x266;
+        let x276 = c3 * x271 - x30 * x266;
+        let x277 = x30 * x265 + s3 * x271;
+        let x278 = x274 - 0.62f64 * x277;
+        let x279 = x275 - 0.62f64 * x276;
+        let x280 = c4 * x278 - x33 * x268;
+        let x281 = x33 * x267 + s4 * x278;
+        let x282 = col0_dw2_y * x267 + s4 * x272 - (c4 * x276 - x32 * x268);
+        let x283 = x32 * x267 + s4 * x276 + (c4 * x272 - col0_dw2_y * x268);
+        let x284 = c5 * x280 - col0_acc4_x * x270 + (col0_acc4_z * x269 + s5 * x279);
+        let x285 = c5 * x279 - col0_acc4_z * x270 - (col0_acc4_x * x269 + s5 * x280);
+        let x286 = c5 * x282 - col0_dw4_x * x270 + (col0_dw3_y * x269 + s5 * x277);
+        let x287 = c5 * x277 - col0_dw3_y * x270 - (col0_dw4_x * x269 + s5 * x282);
+        let x288 = payload.mass * x284 + (x4 * x287 - x3 * x283);
+        let x289 = payload.mass * x285 - (x2 * x283 + x4 * x286);
+        let x290 = x12 * x286 + (x9 * x287 + x10 * x283) - (x3 * x281 + x4 * x285);
+        let x291 = x9 * x286 + (x8 * x287 - x11 * x283) + (x4 * x284 - x2 * x281);
+        let x292 = x11 * x287 - x13 * x283 - x10 * x286 + (x2 * x285 + x3 * x284);
+        let x293 = c5 * x288 - col0_fi5_x * x270 - (col0_fi5_y * x269 + s5 * x289)
+            - 0.049697190614000006f64 * x277;
+        let x294 = -0.00019689995f64 * x277
+            - (payload.mass * x281 - (x3 * x286 + x2 * x287));
+        let x295 = 0.049697190614000006f64 * x282 + 0.00019689995f64 * x283
+            + (col0_fi5_x * x269 + s5 * x288 + (c5 * x289 - col0_fi5_y * x270));
+        let x296 = 0.003599091721006278f64 * x282
+            + (0.0000004813353634999997f64 * x283 + 0.00000154480903596f64 * x277)
+            + 0.049697190614000006f64 * x279
+            + (c5 * x290 - col0_ni5_x * x270 - (col0_ni5_y * x269 + s5 * x291));
+        let x297 = 0.0000004813353634999997f64 * x282 - 0.00010848172477200002f64 * x277
+            + 0.00019689995f64 * x279 - x292;
+        let x298 = 0.00000154480903596f64 * x282
+            + (0.004853044450812887f64 * x277 - 0.00010848172477200002f64 * x283)
+            + (0.00019689995f64 * x281 - 0.049697190614000006f64 * x280)
+            + (col0_ni5_x * x269 + s5 * x290 + (c5 * x291 - col0_ni5_y * x270));
+        let x299 = c4 * x293 - col0_f4_x * x268 - (col0_f4_y * x267 + s4 * x294);
+        let x300 = x299 - 0.019746862899999995f64 * x272;
+        let x301 = x295 - 0.0001898168426f64 * x272;
+        let x302 = 0.019746862899999995f64 * x276 - 0.0001898168426f64 * x277
+            - (col0_f4_x * x267 + s4 * x293 + (c4 * x294 - col0_f4_y * x268));
+        let x303 = -0.010230023261412f64 * x277 - 0.013740497498429444f64 * x272
+            - 0.00009588066322538399f64 * x276
+            + (0.0001898168426f64 * x275 + 0.019746862899999995f64 * x274)
+            - (col0_n4_x * x267 + s4 * x296 + (c4 * x297 - col0_n4_y * x268));
+        let x304 = 0.62f64 * x295
+            + (-0.0000020577524631893f64 * x277 - 0.00009588066322538399f64 * x272
+                - 0.005784484097739906f64 * x276
+                + (c4 * x296 - col0_n4_x * x268 - (col0_n4_y * x267 + s4 * x297)));
+        let x305 = 0.0000020577524631893f64 * x276 + 0.010230023261412f64 * x272 + x298
+            - 0.62f64 * x299;
+        let x306 = col0_f3_x * x265 + s3 * x300 + (c3 * x301 - col0_f3_y * x266);
+        let x307 = -4.340521872f64 * x271 - 3.0241005659999995f64 * x272 + x306;
+        let x308 = -2.120437371120115f64 * x271 - 0.517207032879256f64 * x272
+            - 2.6043131232f64 * x262
+            + (c3 * x304 - col0_n3_x * x266 - (col0_n3_y * x265 + s3 * x305));
+        let x309 = 0.517207032879256f64 * x271 + 1.8144603395999996f64 * x262 - x303
+            - 0.12f64 * x306;
+        let x310 = -0.007860955443015991f64 * x271 - 0.0006359167797440023f64 * x272
+            + (col0_n3_x * x265 + s3 * x304 + (c3 * x305 - col0_n3_y * x266))
+            - 0.12f64 * x302;
+        let x311 = 0.6f64
+            * ((c3 * col0_f3_x - s3 * col0_f3_y) * x263
+                + s2 * (c3 * x300 - col0_f3_x * x266 - (col0_f3_y * x265 + s3 * x301))
+                - (c2 * x302
+                    - (0.019746862899999995f64 * x32 - 0.0001898168426f64 * col0_dw3_y
+                        - (s4 * col0_f4_x + c4 * col0_f4_y)) * x264))
+            + (0.0056419187461760004f64 * x262 - 0.8515966971071999f64 * x261 + x310);
+        let x312 = c3 * x263 - s2 * x266;
+        let x313 = s3 * x263 + s2 * x265;
+        let x314 = 0.0001898168426f64 * x266 - 0.019746862899999995f64 * x265;
+        let x315 = 0.005784484097739906f64 * x265 + 0.0000020577524631893f64 * x266;
+        let x316 = -0.0000020577524631893f64 * x265;
+        let x317 = 0.00009588066322538399f64 * x265 + 0.010230023261412f64 * x266;
+        let x318 = 0.6f64 * x312 + 0.62f64 * x266;
+        let x319 = 0.62f64 * x265 - 0.6f64 * x313;
+        let x320 = c4 * x318 - x39 * x268 + (x36 * x267 - 0.6f64 * (s4 * x264));
+        let x321 = -(x36 * x268) - 0.6f64 * (c4 * x264) - (x39 * x267 + s4 * x318);
+        let x322 = c4 * x265 - s3 * x268;
+        let x323 = s4 * x265 + s3 * x267;
+        let x324 = 0.049697190614000006f64 * x266;
+        let x325 = 0.00019689995f64 * x266;
+        let x326 = 0.049697190614000006f64 * x322 - 0.00019689995f64 * x323;
+        let x327 = 0.003599091721006278f64 * x322
+            + (-0.0000004813353634999997f64 * x323 - 0.00000154480903596f64 * x266);
+        let x328 = 0.0000004813353634999997f64 * x322 + 0.00010848172477200002f64 * x266;
+        let x329 = 0.00000154480903596f64 * x322
+            + (0.00010848172477200002f64 * x323 - 0.004853044450812887f64 * x266);
+        let x330 = c5 * x320 - col1_acc4_x * x270 + (col1_acc4_z * x269 + s5 * x319);
+        let x331 = c5 * x319 - col1_acc4_z * x270 - (col1_acc4_x * x269 + s5 * x320);
+        let x332 = c5 * x322 - col1_dw4_x * x270 + (c3 * x269 - s5 * x266);
+        let x333 = col1_dw4_x * x269 + s5 * x322 + (c5 * x266 + c3 * x270);
+        let x334 = x3 * x323 - x4 * x333;
+        let x335 = x2 * x323 - x4 * x332;
+        let x336 = x3 * x332 - x2 * x333;
+        let x337 = payload.mass * x330 + x334;
+        let x338 = payload.mass * x331 + x335;
+        let x339 = x12 * x332 - (x9 * x333 + x10 * x323);
+        let x340 = x9 * x332 + (x11 * x323 - x8 * x333);
+        let x341 = x13 * x323 - x11 * x333 - x10 * x332;
+        let x342 = x339 + (x3 * x321 - x4 * x331);
+        let x343 = x340 + (x4 * x330 + x2 * x321);
+        let x344 = x341 + (x2 * x331 + x3 * x330);
+        let x345 = x324
+            + (c5 * x337 - col1_fi5_x * x270 - (col1_fi5_y * x269 + s5 * x338));
+        let x346 = x325 + (payload.mass * x321 + x336);
+        let x347 = x326
+            + (col1_fi5_x * x269 + s5 * x337 + (c5 * x338 - col1_fi5_y * x270));
+        let x348 = x327 + 0.049697190614000006f64 * x319
+            + (c5 * x342 - col1_ni5_x * x270 - (col1_ni5_y * x269 + s5 * x343));
+        let x349 = x328 + 0.00019689995f64 * x319 - x344;
+        let x350 = x329 + (-0.00019689995f64 * x321 - 0.049697190614000006f64 * x320)
+            + (col1_ni5_x * x269 + s5 * x342 + (c5 * x343 - col1_ni5_y * x270));
+        let x351 = c4 * x345 - col1_f4_x * x268 - (col1_f4_y * x267 + s4 * x346);
+        let x352 = x314
+            - (col1_f4_x * x267 + s4 * x345 + (c4 * x346 - col1_f4_y * x268));
+        let x353 = x317 + (0.011848117739999997f64 * x312 - 0.00011389010556f64 * x313)
+            - (col1_n4_x * x267 + s4 * x348 + (c4 * x349 - col1_n4_y * x268));
+        let x354 = -1.8144603395999996f64 * x264 - 2.6043131232f64 * x263
             + ((0.62f64 * col1_f4_z
-                + (x42 + (0.03398247929999999f64 * x39 - 1.5384956496f64 * x41)
-                    + (c4 * col1_n4_x - s4 * col1_n4_y))) * x281
+                + (x37 + 0.019746862899999995f64 * x36
+                    + (c4 * col1_n4_x - s4 * col1_n4_y))) * x265
                 + s3
-                    * (0.62f64 * x363
-                        + (x331
-                            + (-0.020389487579999994f64 * x280 - 1.5384956496f64 * x329)
-                            + (c4 * x364 - col1_n4_x * x284
-                                - (col1_n4_y * x283 + s4 * x365))))
-                + (c3
-                    * (x332 + (-1.5384956496f64 * x328 - 0.00011389010556f64 * x280)
-                        + x366 - 0.62f64 * x367)
-                    - (x43 + (0.0001898168426f64 * x39 - 1.5384956496f64 * x40)
-                        + (x50
+                    * (0.62f64 * x347
+                        + (x315 - 0.011848117739999997f64 * x264
+                            + (c4 * x348 - col1_n4_x * x268
+                                - (col1_n4_y * x267 + s4 * x349))))
+                + (c3 * (x316 - 0.00011389010556f64 * x264 + x350 - 0.62f64 * x351)
+                    - (x38 + 0.0001898168426f64 * x36
+                        + (x42
                             + (-0.00019689995f64 * col1_acc4_y
-                                - 0.048129465f64 * col1_acc4_x)
-                            + (s5 * col1_ni5_x + c5 * col1_ni5_y)) - 0.62f64 * x57)
-                        * x282)) - 0.12f64 * x368;
-        let x371 = 0.62f64 * (c4 * x282 + c3 * x284) + 0.12f64 * x283;
-        let x372 = 0.62f64 * (c3 * x283 - s4 * x282) - 0.12f64 * x284;
-        let x373 = c5 * x371 - col2_acc4_x * x286 + 0.62f64 * (s5 * x281 + s3 * x285);
-        let x374 = 0.62f64 * (c5 * x281 - s3 * x286) - (col2_acc4_x * x285 + s5 * x371);
-        let x375 = x350 + x10 * x373;
-        let x376 = x351 + x10 * x374;
-        let x377 = x355 + (x3 * x372 - x11 * x374);
-        let x378 = x356 + (x11 * x373 + x2 * x372);
-        let x379 = x357 + (x2 * x374 + x3 * x373);
-        let x380 = x340 + 1.4705f64 * x371
-            + (c5 * x375 - col2_fi5_x * x286 - (col2_fi5_y * x285 + s5 * x376));
-        let x381 = x341 + 1.4705f64 * x372 + (x352 + x10 * x372);
-        let x382 = x343 + (0.0298402683f64 * x281 - 0.0142356164f64 * x372)
-            + (c5 * x377 - col2_ni5_x * x286 - (col2_ni5_y * x285 + s5 * x378));
-        let x383 = x344 + (0.0142356164f64 * x371 + 0.000122077969f64 * x281) - x379;
-        let x384 = x345 + (-0.00019689995f64 * x372 - 0.048129465f64 * x371)
-            + (col2_ni5_x * x285 + s5 * x377 + (c5 * x378 - col2_ni5_y * x286));
-        let x385 = x333
-            - (col2_n4_x * x283 + s4 * x382 + (c4 * x383 - col2_n4_y * x284));
-        let x386 = c5 * x283 - s4 * x286;
-        let x387 = s5 * x283 + s4 * x285;
-        let x388 = x7 * x387 + x8 * x284 - x12 * x386;
-        let x389 = x13 * x387 - x9 * x284 - x7 * x386;
-        let x390 = x8 * x386 + (x9 * x387 - x14 * x284);
-        let x391 = -0.00000154480903596f64 * x283 - 0.00010848172477200002f64 * x284
-            + (col3_ni5_x * x285 + s5 * x388 + (c5 * x389 - col3_ni5_y * x286));
-        let x392 = x8 * x285 + x9 * x286;
-        let x393 = x218 + x247;
-        let x394 = x212 + x268;
+                                - 0.049697190614000006f64 * col1_acc4_x)
+                            + (s5 * col1_ni5_x + c5 * col1_ni5_y)) - 0.62f64 * col1_f3_x)
+                        * x266)) - 0.12f64 * x352;
+        let x355 = 0.62f64 * (c4 * x266 + c3 * x268) + 0.12f64 * x267;
+        let x356 = 0.62f64 * (c3 * x267 - s4 * x266) - 0.12f64 * x268;
+        let x357 = c5 * x355 - col2_acc4_x * x270 + 0.62f64 * (s5 * x265 + s3 * x269);
+        let x358 = 0.62f64 * (c5 * x265 - s3 * x270) - (col2_acc4_x * x269 + s5 * x355);
+        let x359 = x334 + payload.mass * x357;
+        let x360 = x335 + payload.mass * x358;
+        let x361 = x339 + (x3 * x356 - x4 * x358);
+        let x362 = x340 + (x4 * x357 + x2 * x356);
+        let x363 = x341 + (x2 * x358 + x3 * x357);
+        let x364 = x324
+            + (c5 * x359 - col2_fi5_x * x270 - (col2_fi5_y * x269 + s5 * x360));
+        let x365 = x325 + (x336 + payload.mass * x356);
+        let x366 = x327 + 0.030812258180680004f64 * x265
+            + (c5 * x361 - col2_ni5_x * x270 - (col2_ni5_y * x269 + s5 * x362));
+        let x367 = x328 + 0.000122077969f64 * x265 - x363;
+        let x368 = x329 + (-0.00019689995f64 * x356 - 0.049697190614000006f64 * x355)
+            + (col2_ni5_x * x269 + s5 * x361 + (c5 * x362 - col2_ni5_y * x270));
+        let x369 = x317
+            - (col2_n4_x * x267 + s4 * x366 + (c4 * x367 - col2_n4_y * x268));
+        let x370 = c5 * x267 - s4 * x270;
+        let x371 = s5 * x267 + s4 * x269;
+        let x372 = x9 * x371 + x10 * x268 - x12 * x370;
+        let x373 = x8 * x371 - x11 * x268 - x9 * x370;
+        let x374 = x10 * x370 + (x11 * x371 - x13 * x268);
+        let x375 = -0.00000154480903596f64 * x267 - 0.00010848172477200002f64 * x268
+            + (col3_ni5_x * x269 + s5 * x372 + (c5 * x373 - col3_ni5_y * x270));
+        let x376 = x10 * x269 + x11 * x270;
+        let x377 = x204 + x231;
+        let x378 = x198 + x252;
         [
             [
                 0.5f64
-                    * (0.18f64
-                        * (-0.0300282912f64 * x277 - 5.942744640000001f64 * x278 + x323)
+                    * (0.18f64 * (-0.0300282912f64 * x261 - 23.31149184f64 * x262 + x307)
                         - ((0.005405092416f64
-                            + (0.012443686001792001f64 * c1 - 0.5340742157125593f64 * s1)
-                            + (c2 * col0_n2_x - s2 * col0_n2_y)) * x277
+                            + (13.09473145867144f64 * s1 + 0.012443686001792001f64 * c1)
+                            + (c2 * col0_n2_x - s2 * col0_n2_y)) * x261
                             + s1
-                                * (-0.5340742157125593f64 * x277
-                                    - 0.012443686001792001f64 * x278
-                                    + (c2 * x324 - col0_n2_x * x280
-                                        - (col0_n2_y * x279 + s2 * x325)))
+                                * (13.09473145867144f64 * x261
+                                    - 0.012443686001792001f64 * x262
+                                    + (c2 * x308 - col0_n2_x * x264
+                                        - (col0_n2_y * x263 + s2 * x309)))
                             + (c1
-                                * (0.012443686001792001f64 * x277
-                                    + 3.2075573543840004f64 * x278
-                                    + (col0_n2_x * x279 + s2 * x324
-                                        + (c2 * x325 - col0_n2_y * x280)) - 0.6f64 * x323)
-                                - (0.012443686001792001f64 * s1 - 3.2075573543840004f64 * c1
-                                    - 1.0696940352000002f64 + (s2 * col0_n2_x + c2 * col0_n2_y)
+                                * (0.012443686001792001f64 * x261
+                                    + (col0_n2_x * x263 + s2 * x308
+                                        + (c2 * x309 - col0_n2_y * x264)) - 0.6f64 * x307)
+                                - (0.012443686001792001f64 * s1 - 4.1960685312f64
+                                    + (s2 * col0_n2_x + c2 * col0_n2_y)
                                     - 0.6f64
-                                        * (22.086f64 * col0_acc2_z
-                                            + (-0.855965016f64 * x33
-                                                - 2.2006711259999996f64 * col0_dw2_y) + x38)) * x278))),
-                0.5f64 * (x163 + x327),
-                0.5f64 * (x195 + x326),
-                0.5f64 * (x230 + x319),
-                0.5f64 * (x255 + x314),
-                0.5f64 * (x276 + x308),
+                                        * (-4.340521872f64 * x30
+                                            - 3.0241005659999995f64 * col0_dw2_y + x35)) * x262))),
+                0.5f64 * (x149 + x311),
+                0.5f64 * (x181 + x310),
+                0.5f64 * (x214 + x303),
+                0.5f64 * (x239 + x298),
+                0.5f64 * (x260 + x292),
             ],
             [
-                0.5f64 * (x327 - x163),
+                0.5f64 * (x311 - x149),
                 0.5f64
-                    * (x370
+                    * (x354
                         + 0.6f64
-                            * ((13.251599999999998f64 * s2 - 0.855965016f64
-                                + (c3 * col1_f3_x - s3 * col1_f3_y)) * x279
+                            * ((c3 * col1_f3_x - s3 * col1_f4_z - 4.340521872f64) * x263
                                 + s2
-                                    * (13.251599999999998f64 * x279
-                                        + (c3
-                                            * (3.2264399999999998f64 * x328 + 2.564159416f64 * x282
-                                                + x367) - col1_f3_x * x282
-                                            - (col1_f3_y * x281
-                                                + s3
-                                                    * (2.564159416f64 * x281 - 3.2264399999999998f64 * x329
-                                                        + x363))))
-                                + (c2 * (-13.251599999999998f64 * x280 - x368)
-                                    - (2.2006711259999996f64 + 13.251599999999998f64 * c2
-                                        - (-0.03398247929999999f64 * s3 - 0.0001898168426f64 * c3
-                                            - 5.3774f64 * x39 - (s4 * col1_f4_x + c4 * col1_f4_y)))
-                                        * x280))),
-                0.5f64 * (x370 + (x194 - x162)),
-                0.5f64 * (x369 + (x229 - x155)),
-                0.5f64 * (x366 + (x254 - x153)),
-                0.5f64 * (x360 + (x275 - x147)),
+                                    * (c3 * x351 - col1_f3_x * x266
+                                        - (col1_f4_z * x265 + s3 * x347))
+                                - ((3.0241005659999995f64
+                                    - (-0.019746862899999995f64 * s3 - 0.0001898168426f64 * c3
+                                        - (s4 * col1_f4_x + c4 * col1_f4_y))) * x264 + c2 * x352))),
+                0.5f64 * (x354 + (x180 - x148)),
+                0.5f64 * (x353 + (x213 - x141)),
+                0.5f64 * (x350 + (x238 - x139)),
+                0.5f64 * (x344 + (x259 - x133)),
             ],
             [
-                0.5f64 * (x326 - x195),
-                0.5f64 * (x370 + (x162 - x194)),
+                0.5f64 * (x310 - x181),
+                0.5f64 * (x354 + (x148 - x180)),
                 0.5f64
-                    * ((0.62f64
-                        * (x47 + 0.9117099999999999f64 * s3
-                            + (s5 * col2_fi5_x + c5 * col2_fi5_y))
-                        + (0.004077897515999999f64 + x42
-                            + (c4 * col2_n4_x - s4 * col2_n4_y))) * x281
+                    * ((0.62f64 * (col1_fi4_z + (s5 * col2_fi5_x + c5 * col2_fi5_y))
+                        + (0.0023696235479999995f64 + x37
+                            + (c4 * col2_n4_x - s4 * col2_n4_y))) * x265
                         + s3
                             * (0.62f64
-                                * (x342 + 0.9117099999999999f64 * x281
-                                    + (col2_fi5_x * x285 + s5 * x375
-                                        + (c5 * x376 - col2_fi5_y * x286)))
-                                + (x331
-                                    + (c4 * x382 - col2_n4_x * x284
-                                        - (col2_n4_y * x283 + s4 * x383))))
+                                * (x326
+                                    + (col2_fi5_x * x269 + s5 * x359
+                                        + (c5 * x360 - col2_fi5_y * x270)))
+                                + (x315
+                                    + (c4 * x366 - col2_n4_x * x268
+                                        - (col2_n4_y * x267 + s4 * x367))))
                         + (c3
-                            * (x332 + x384
+                            * (x316 + x368
                                 - 0.62f64
-                                    * (c4 * x380 - col2_f4_x * x284
-                                        - (col2_f4_y * x283 + s4 * x381)))
-                            - (0.000022778021112f64 + x43
-                                + (x50
+                                    * (c4 * x364 - col2_f4_x * x268
+                                        - (col2_f4_y * x267 + s4 * x365)))
+                            - (0.000022778021112f64 + x38
+                                + (x42
                                     + (-0.00019689995f64 * col2_acc4_y
-                                        - 0.048129465f64 * col2_acc4_x)
+                                        - 0.049697190614000006f64 * col2_acc4_x)
                                     + (s5 * col2_ni5_x + c5 * col2_ni5_y))
-                                - 0.62f64 * (c4 * col2_f4_x - s4 * col2_f4_y)) * x282)
+                                - 0.62f64 * (c4 * col2_f4_x - s4 * col2_f4_y)) * x266)
                         - 0.12f64
-                            * (x330
-                                - (col2_f4_x * x283 + s4 * x380
-                                    + (c4 * x381 - col2_f4_y * x284)))),
-                0.5f64 * (x385 + (x228 - x187)),
-                0.5f64 * (x384 + (x253 - x182)),
-                0.5f64 * (x379 + (x274 - x176)),
+                            * (x314
+                                - (col2_f4_x * x267 + s4 * x364
+                                    + (c4 * x365 - col2_f4_y * x268)))),
+                0.5f64 * (x369 + (x212 - x173)),
+                0.5f64 * (x368 + (x237 - x168)),
+                0.5f64 * (x363 + (x258 - x162)),
             ],
             [
-                0.5f64 * (x319 - x230),
-                0.5f64 * (x369 + (x155 - x229)),
-                0.5f64 * (x385 + (x187 - x228)),
+                0.5f64 * (x303 - x214),
+                0.5f64 * (x353 + (x141 - x213)),
+                0.5f64 * (x369 + (x173 - x212)),
                 -0.5f64
-                    * ((-0.00487908954469512f64 * s4 - 0.0000004813353634999997f64 * c4
-                        + (c5 * col3_ni5_x - s5 * col3_ni5_y)) * x283
+                    * ((-0.003599091721006278f64 * s4 - 0.0000004813353634999997f64 * c4
+                        + (c5 * col3_ni5_x - s5 * col3_ni5_y)) * x267
                         + s4
-                            * (0.0000004813353634999997f64 * x284
-                                - 0.00487908954469512f64 * x283
-                                + (c5 * x388 - col3_ni5_x * x286
-                                    - (col3_ni5_y * x285 + s5 * x389)))
-                        + (c4
-                            * (0.0014577385201484249f64 * x284
-                                - 0.0000004813353634999997f64 * x283 - x390)
+                            * (0.0000004813353634999997f64 * x268
+                                - 0.003599091721006278f64 * x267
+                                + (c5 * x372 - col3_ni5_x * x270
+                                    - (col3_ni5_y * x269 + s5 * x373)))
+                        + (c4 * (-0.0000004813353634999997f64 * x267 - x374)
                             - (-0.0000004813353634999997f64 * s4
-                                - 0.0014577385201484249f64 * c4
-                                - (x8 * x58 + (x9 * col3_dw5_y + c4 * x14))) * x284)),
-                0.5f64 * (x391 - x393),
-                0.5f64 * (x390 - x394),
+                                - (x10 * x49 + (x11 * col3_dw5_y + c4 * x13))) * x268)),
+                0.5f64 * (x375 - x377),
+                0.5f64 * (x374 - x378),
             ],
             [
-                0.5f64 * (x314 - x255),
-                0.5f64 * (x366 + (x153 - x254)),
-                0.5f64 * (x384 + (x182 - x253)),
-                0.5f64 * (x391 + x393),
+                0.5f64 * (x298 - x239),
+                0.5f64 * (x350 + (x139 - x238)),
+                0.5f64 * (x368 + (x168 - x237)),
+                0.5f64 * (x375 + x377),
                 0.5f64
-                    * ((s5 * x12 + c5 * x7) * x285 + s5 * (x12 * x285 - x7 * x286)
-                        + (c5 * (x7 * x285 - x13 * x286) - (s5 * x7 + c5 * x13) * x286)),
-                0.5f64 * (x265 - x239 - x392),
+                    * ((s5 * x12 + c5 * x9) * x269 + s5 * (x12 * x269 - x9 * x270)
+                        + (c5 * (x9 * x269 - x8 * x270) - (s5 * x9 + c5 * x8) * x270)),
+                0.5f64 * (x249 - x224 - x376),
             ],
             [
-                0.5f64 * (x308 - x276),
-                0.5f64 * (x360 + (x147 - x275)),
-                0.5f64 * (x379 + (x176 - x274)),
-                0.5f64 * (x390 + x394),
-                0.5f64 * (x239 - x265 - x392),
+                0.5f64 * (x292 - x260),
+                0.5f64 * (x344 + (x133 - x259)),
+                0.5f64 * (x363 + (x162 - x258)),
+                0.5f64 * (x374 + x378),
+                0.5f64 * (x224 - x249 - x376),
                 0f64,
             ],
         ]
@@ -1553,24 +1444,22 @@ impl Kr5Arc {
         let hr5_y = s5 * x1 - c5 * x2;
         /// joint 4 (a5), gravity: mass m4 and first moment h4 of links 4.. about origin 4 (hr4: turned by the joint)
         let h4_x = hr5_x - 0.00019689995f64;
-        let h4_y = 0.048129465f64
-            - (payload.mass * (-0.115f64 - payload.com[2]) - 0.001567725614f64);
-        let m4 = 1.4705f64 + (0.014012f64 + payload.mass);
+        let h4_y = 0.049697190614000006f64 - payload.mass * (-0.115f64 - payload.com[2]);
         let hr4_x = c4 * h4_x - s4 * h4_y;
         let hr4_y = s4 * h4_x + c4 * h4_y;
         /// joint 3 (a4), gravity: mass m3 and first moment h3 of links 3.. about origin 3 (hr3: turned by the joint)
         let h3_x = 0.0001898168426f64 + hr4_x;
-        let h3_y = 0.0142356164f64 + hr5_y - 0.03398247929999999f64;
-        let m3 = 5.3774f64 + m4;
+        let h3_y = hr5_y - 0.019746862899999995f64;
         /// joint 2 (a3), gravity: mass m2 and first moment h2 of links 2.. about origin 2 (hr2: turned by the joint)
-        let h2_y = 0.855965016f64 - (-2.564159416f64 - hr4_y - 0.62f64 * m4);
-        let h2_x = 0.12f64 * m3 + (2.2006711259999996f64 + (c3 * h3_x - s3 * h3_y));
+        let h2_y = 4.340521872f64 - (-hr4_y - 0.62f64 * payload.mass);
+        let h2_x = 0.12f64 * payload.mass
+            + (3.0241005659999995f64 + (c3 * h3_x - s3 * h3_y));
         let hr2_x = c2 * h2_x - s2 * h2_y;
         let hr2_y = s2 * h2_x + c2 * h2_y;
         [
             0f64,
             -9.81f64
-                * (c1 * (0.6f64 * (22.086f64 + m3) + (5.942744640000001f64 + hr2_x))
+                * (c1 * (0.6f64 * payload.mass + (23.31149184f64 + hr2_x))
                     - s1 * (0.0300282912f64 + hr2_y)),
             9.81f64 * (s1 * hr2_y) - 9.81f64 * (c1 * hr2_x),
             g3_x * (s3 * h3_x + c3 * h3_y),
@@ -1596,59 +1485,56 @@ impl Kr5Arc {
         let x1 = -0.115f64 - payload.com[2];
         let x2 = payload.mass * payload.com[0];
         let x3 = payload.mass * payload.com[1];
-        let x4 = payload.com[0] * payload.com[0];
-        let x5 = payload.com[1] * payload.com[1];
-        let x6 = x1 * x1;
-        let x7 = payload.mass * (payload.com[0] * payload.com[1]) - payload.inertia.xy;
-        let x8 = payload.inertia.xz + payload.mass * (payload.com[0] * x1);
-        let x9 = payload.inertia.yz + payload.mass * (payload.com[1] * x1);
-        let x10 = 0.014012f64 + payload.mass;
-        let x11 = payload.mass * x1 - 0.001567725614f64;
-        let x12 = 0.000177985196459583f64
-            + (payload.inertia.xx + payload.mass * (x5 + x6));
-        let x13 = 0.000177740696459583f64
-            + (payload.inertia.yy + payload.mass * (x4 + x6));
-        let x14 = 0.0000048285f64 + (payload.inertia.zz + payload.mass * (x4 + x5));
-        let x15 = qd[0] * qd[0];
-        /// joint 1 (a2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
-        let acc1_x = -0.18f64 * (c1 * x15) - 9.81f64 * s1;
-        let acc1_y = 0.18f64 * (s1 * x15) - 9.81f64 * c1;
-        let x16 = s1 * qd[0];
-        let x17 = c1 * qd[0];
-        let x18 = qd[1] * x16;
-        let x19 = s1 * qdd[0] + qd[1] * x17;
+        let x4 = payload.mass * x1;
+        let x5 = payload.com[0] * payload.com[0];
+        let x6 = payload.com[1] * payload.com[1];
+        let x7 = x1 * x1;
+        let x8 = payload.inertia.yy + payload.mass * (x5 + x7);
+        let x9 = payload.mass * (payload.com[0] * payload.com[1]) - payload.inertia.xy;
+        let x10 = payload.inertia.xz + payload.mass * (payload.com[0] * x1);
+        let x11 = payload.inertia.yz + payload.mass * (payload.com[1] * x1);
+        let x12 = 0.0000002445000000000008f64
+            + (payload.inertia.xx + payload.mass * (x6 + x7));
+        let x13 = 0.0000048285f64 + (payload.inertia.zz + payload.mass * (x5 + x6));
+        let x14 = qd[0] * qd[0];
+        /// joint 1 (a2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
+        let acc1_x = -0.18f64 * (c1 * x14) - 9.81f64 * s1;
+        let acc1_y = 0.18f64 * (s1 * x14) - 9.81f64 * c1;
+        let x15 = s1 * qd[0];
+        let x16 = c1 * qd[0];
+        let x17 = qd[1] * x16;
+        let x18 = qd[1] * x15;
+        let x19 = s1 * qdd[0] + x17;
         let dw1_y = x18 - c1 * qdd[0];
-        let x20 = 0.012443686001792001f64 * x17 + 0.6194816715071999f64 * qd[1]
-            - 0.5340742157125593f64 * x16;
-        let x21 = 0.012443686001792001f64 * x16
-            + (0.0056419187461760004f64 * qd[1] - 3.2075573543840004f64 * x17);
-        let x22 = 2.7301005984933595f64 * qd[1] - 0.0056419187461760004f64 * x17
-            - 0.6194816715071999f64 * x16;
-        let x23 = acc1_x + (-0.6f64 * (x17 * x17) - 0.6f64 * (qd[1] * qd[1]));
-        let x24 = 0.6f64 * (x16 * x17) + (acc1_y + 0.6f64 * qdd[1]);
-        /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let x20 = 13.09473145867144f64 * x15
+            + (0.012443686001792001f64 * x16 + 0.8515966971071999f64 * qd[1]);
+        let x21 = 0.012443686001792001f64 * x15 + 0.0056419187461760004f64 * qd[1];
+        let x22 = 13.151348918493358f64 * qd[1] - 0.0056419187461760004f64 * x16
+            - 0.8515966971071999f64 * x15;
+        let x23 = acc1_x + (-0.6f64 * (x16 * x16) - 0.6f64 * (qd[1] * qd[1]));
+        let x24 = 0.6f64 * (x15 * x16) + (acc1_y + 0.6f64 * qdd[1]);
+        /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
         let acc2_z = 0.18f64 * qdd[0] - 0.6f64 * dw1_y - 0.6f64 * x18;
         let acc2_x = c2 * x23 + s2 * x24;
         let acc2_y = c2 * x24 - s2 * x23;
-        let x25 = c2 * x16 + s2 * x17;
-        let w2_y = s2 * x16 - c2 * x17;
+        let x25 = c2 * x15 + s2 * x16;
+        let w2_y = s2 * x15 - c2 * x16;
         let w2_z = qd[1] + qd[2];
         let dw2_x = s2 * dw1_y - c2 * x19 + qd[2] * w2_y;
         let dw2_y = s2 * x19 + c2 * dw1_y + qd[2] * x25;
         let dw2_z = qdd[1] + qdd[2];
-        let x26 = -0.386858376f64 * w2_y - 0.855965016f64 * w2_z;
-        let x27 = 2.2006711259999996f64 * w2_z - 0.386858376f64 * x25;
-        let x28 = -0.855965016f64 * x25 - 2.2006711259999996f64 * w2_y;
-        let x29 = 0.007860955443015991f64 * w2_z - 0.09906021015925599f64 * w2_y
-            - 0.758239991474112f64 * x25;
-        let x30 = 0.09906021015925599f64 * x25
-            + (0.37166328297978196f64 * w2_y - 0.0006359167797440023f64 * w2_z);
-        let x31 = 0.9461208518258619f64 * w2_z - 0.0006359167797440023f64 * w2_y
+        let x26 = -4.340521872f64 * x25 - 3.0241005659999995f64 * w2_y;
+        let x27 = w2_z * w2_z;
+        let x28 = x25 * w2_z;
+        let x29 = 0.007860955443015991f64 * w2_z - 0.517207032879256f64 * w2_y
+            - 2.120437371120115f64 * x25;
+        let x30 = 0.517207032879256f64 * x25 - 0.0006359167797440023f64 * w2_z;
+        let x31 = 2.8776045800516465f64 * w2_z - 0.0006359167797440023f64 * w2_y
             - 0.007860955443015991f64 * x25;
-        let x32 = acc2_x + (-0.12f64 * (w2_y * w2_y) - 0.12f64 * (w2_z * w2_z));
+        let x32 = acc2_x + (-0.12f64 * (w2_y * w2_y) - 0.12f64 * x27);
         let x33 = acc2_y + 0.12f64 * dw2_z - 0.12f64 * (x25 * w2_y);
-        let x34 = acc2_z - 0.12f64 * dw2_y - 0.12f64 * (x25 * w2_z);
-        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let x34 = acc2_z - 0.12f64 * dw2_y - 0.12f64 * x28;
+        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
         let acc3_x = c3 * x32 + s3 * x34;
         let acc3_y = c3 * x34 - s3 * x32;
         let w3_x = s3 * w2_z - c3 * x25;
@@ -1657,161 +1543,144 @@ impl Kr5Arc {
         let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
         let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
         let dw3_z = qdd[3] - dw2_y;
-        let x35 = 0.03398247929999999f64 * w3_z - 2.564159416f64 * w3_y;
-        let x36 = 0.0001898168426f64 * w3_z + 2.564159416f64 * w3_x;
-        let x37 = -0.03398247929999999f64 * w3_x - 0.0001898168426f64 * w3_y;
-        let x38 = 1.266352528203376f64 * w3_x
+        let x35 = -0.019746862899999995f64 * w3_x - 0.0001898168426f64 * w3_y;
+        let x36 = w3_z * w3_z;
+        let x37 = w3_x * w3_z;
+        let x38 = w3_y * w3_z;
+        let x39 = 0.005784484097739906f64 * w3_x
             + (0.00009588066322538399f64 * w3_z - 0.0000020577524631893f64 * w3_y);
-        let x39 = 1.2620257826257846f64 * w3_y - 0.019056105429412f64 * w3_z
-            - 0.0000020577524631893f64 * w3_x;
-        let x40 = 0.00009588066322538399f64 * w3_x
-            + (0.012282758978281077f64 * w3_z - 0.019056105429412f64 * w3_y);
-        let x41 = acc3_x - 0.62f64 * dw3_y - 0.62f64 * (w3_x * w3_z);
-        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let acc4_z = acc3_y + 0.62f64 * dw3_x - 0.62f64 * (w3_y * w3_z);
-        let x42 = 0.62f64 * (w3_x * w3_x) + 0.62f64 * (w3_y * w3_y) - x33;
-        let acc4_x = c4 * x41 - s4 * x42;
-        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let acc5_z = s4 * x41 + c4 * x42;
-        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x40 = -0.0000020577524631893f64 * w3_x - 0.010230023261412f64 * w3_z;
+        let x41 = 0.00009588066322538399f64 * w3_x
+            + (0.013740497498429444f64 * w3_z - 0.010230023261412f64 * w3_y);
+        let x42 = acc3_x - 0.62f64 * dw3_y - 0.62f64 * x37;
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let acc4_z = acc3_y + 0.62f64 * dw3_x - 0.62f64 * x38;
+        let x43 = 0.62f64 * (w3_x * w3_x) + 0.62f64 * (w3_y * w3_y) - x33;
+        let acc4_x = c4 * x42 - s4 * x43;
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let acc5_z = s4 * x42 + c4 * x43;
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let w4_x = c4 * w3_x - s4 * w3_z;
-        let x43 = s4 * w3_x + c4 * w3_z;
+        let x44 = s4 * w3_x + c4 * w3_z;
         let w4_z = qd[4] + w3_y;
-        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x43;
-        let x44 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x44;
+        let x45 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
         let dw4_z = qdd[4] + dw3_y;
-        let x45 = -0.0142356164f64 * x43 - 0.048129465f64 * w4_z;
-        let x46 = -0.00019689995f64 * w4_z - 0.0142356164f64 * w4_x;
-        let x47 = 0.048129465f64 * w4_x - 0.00019689995f64 * x43;
-        let x48 = 0.00487908954469512f64 * w4_x
-            + (0.00000154480903596f64 * w4_z - 0.0000004813353634999997f64 * x43);
-        let x49 = 0.0000004813353634999997f64 * w4_x
-            + (-0.0014577385201484249f64 * x43 - 0.00010848172477200002f64 * w4_z);
+        let x46 = 0.049697190614000006f64 * w4_x - 0.00019689995f64 * x44;
+        let x47 = w4_z * w4_z;
+        let x48 = 0.003599091721006278f64 * w4_x
+            + (0.00000154480903596f64 * w4_z - 0.0000004813353634999997f64 * x44);
+        let x49 = 0.0000004813353634999997f64 * w4_x - 0.00010848172477200002f64 * w4_z;
         let x50 = 0.00000154480903596f64 * w4_x
-            + (0.00010848172477200002f64 * x43 + 0.004675303754353304f64 * w4_z);
-        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+            + (0.00010848172477200002f64 * x44 + 0.004853044450812887f64 * w4_z);
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let acc5_x = c5 * acc4_x + s5 * acc4_z;
         let acc5_y = c5 * acc4_z - s5 * acc4_x;
         let w5_x = c5 * w4_x + s5 * w4_z;
         let w5_y = c5 * w4_z - s5 * w4_x;
-        let w5_z = qd[5] + x43;
+        let w5_z = qd[5] + x44;
         let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
         let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
-        let dw5_z = qdd[5] + x44;
-        let x51 = x11 * w5_y + x3 * w5_z;
-        let x52 = x2 * w5_z - x11 * w5_x;
+        let dw5_z = qdd[5] + x45;
+        let x51 = x4 * w5_y + x3 * w5_z;
+        let x52 = x2 * w5_z - x4 * w5_x;
         let x53 = x3 * w5_x + x2 * w5_y;
-        let fi5_x = x10 * acc5_x + (x11 * dw5_y + x3 * dw5_z)
+        let fi5_x = payload.mass * acc5_x + (x4 * dw5_y + x3 * dw5_z)
             - (w5_y * x53 + w5_z * x52);
         let fi5_y = w5_z * x51 + w5_x * x53
-            + (x10 * acc5_y + (x2 * dw5_z - x11 * dw5_x));
-        let x54 = x12 * w5_x + (x7 * w5_y - x8 * w5_z);
-        let x55 = x7 * w5_x + (x13 * w5_y + x9 * w5_z);
-        let x56 = x9 * w5_y + x14 * w5_z - x8 * w5_x;
-        let ni5_x = x12 * dw5_x + (x7 * dw5_y - x8 * dw5_z) + (w5_y * x56 - w5_z * x55)
-            - (x3 * acc5_z + x11 * acc5_y);
-        let ni5_y = x11 * acc5_x - x2 * acc5_z
-            + (x7 * dw5_x + (x13 * dw5_y + x9 * dw5_z) + (w5_z * x54 - w5_x * x56));
+            + (payload.mass * acc5_y + (x2 * dw5_z - x4 * dw5_x));
+        let x54 = x12 * w5_x + (x9 * w5_y - x10 * w5_z);
+        let x55 = x9 * w5_x + (x8 * w5_y + x11 * w5_z);
+        let x56 = x11 * w5_y + x13 * w5_z - x10 * w5_x;
+        let ni5_x = x12 * dw5_x + (x9 * dw5_y - x10 * dw5_z) + (w5_y * x56 - w5_z * x55)
+            - (x3 * acc5_z + x4 * acc5_y);
+        let ni5_y = x4 * acc5_x - x2 * acc5_z
+            + (x9 * dw5_x + (x8 * dw5_y + x11 * dw5_z) + (w5_z * x54 - w5_x * x56));
         let ni5_z = x2 * acc5_y + x3 * acc5_x
-            + (x9 * dw5_y + x14 * dw5_z - x8 * dw5_x + (w5_x * x55 - w5_y * x54));
-        /// joint 4 (a5), inward: force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let f4_x = 1.4705f64 * acc4_x + (-0.0142356164f64 * x44 - 0.048129465f64 * dw4_z)
-            - (x43 * x47 + w4_z * x46) + (c5 * fi5_x - s5 * fi5_y);
-        let f4_y = w4_z * x45 - w4_x * x47
-            + (-0.00019689995f64 * dw4_z - 0.0142356164f64 * dw4_x - 1.4705f64 * acc5_z)
-            - (w5_x * x52 - w5_y * x51 + (x10 * acc5_z - (x3 * dw5_x + x2 * dw5_y)));
-        let f4_z = w4_x * x46 + x43 * x45
-            + (1.4705f64 * acc4_z + (0.048129465f64 * dw4_x - 0.00019689995f64 * x44))
-            + (s5 * fi5_x + c5 * fi5_y);
-        let n4_x = 0.048129465f64 * acc4_z + 0.0142356164f64 * acc5_z
-            + (0.00487908954469512f64 * dw4_x
-                + (0.00000154480903596f64 * dw4_z - 0.0000004813353634999997f64 * x44)
-                - (x43 * x50 + w4_z * x49)) + (c5 * ni5_x - s5 * ni5_y);
-        let n4_y = 0.0142356164f64 * acc4_x + 0.00019689995f64 * acc4_z
-            + (0.0000004813353634999997f64 * dw4_x
-                + (-0.0014577385201484249f64 * x44 - 0.00010848172477200002f64 * dw4_z)
+            + (x11 * dw5_y + x13 * dw5_z - x10 * dw5_x + (w5_x * x55 - w5_y * x54));
+        /// joint 4 (a5), inward: force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let f4_x = 0.00019689995f64 * x47 - x44 * x46 - 0.049697190614000006f64 * dw4_z
+            + (c5 * fi5_x - s5 * fi5_y);
+        let f4_y = -0.049697190614000006f64 * x47 - w4_x * x46 - 0.00019689995f64 * dw4_z
+            - (w5_x * x52 - w5_y * x51
+                + (payload.mass * acc5_z - (x3 * dw5_x + x2 * dw5_y)));
+        let f4_z = 0.049697190614000006f64 * dw4_x - 0.00019689995f64 * x45
+            + (-0.00019689995f64 * (w4_x * w4_z)
+                - 0.049697190614000006f64 * (x44 * w4_z)) + (s5 * fi5_x + c5 * fi5_y);
+        let n4_x = 0.049697190614000006f64 * acc4_z
+            + (0.003599091721006278f64 * dw4_x
+                + (0.00000154480903596f64 * dw4_z - 0.0000004813353634999997f64 * x45)
+                - (x44 * x50 + w4_z * x49)) + (c5 * ni5_x - s5 * ni5_y);
+        let n4_y = 0.00019689995f64 * acc4_z
+            + (0.0000004813353634999997f64 * dw4_x - 0.00010848172477200002f64 * dw4_z
                 + (w4_z * x48 - w4_x * x50)) - ni5_z;
-        let n4_z = 0.00019689995f64 * acc5_z - 0.048129465f64 * acc4_x
+        let n4_z = 0.00019689995f64 * acc5_z - 0.049697190614000006f64 * acc4_x
             + (0.00000154480903596f64 * dw4_x
-                + (0.00010848172477200002f64 * x44 + 0.004675303754353304f64 * dw4_z)
-                + (w4_x * x49 + x43 * x48)) + (s5 * ni5_x + c5 * ni5_y);
+                + (0.00010848172477200002f64 * x45 + 0.004853044450812887f64 * dw4_z)
+                + (w4_x * x49 + x44 * x48)) + (s5 * ni5_x + c5 * ni5_y);
         let x57 = c4 * f4_x - s4 * f4_y;
-        /// joint 3 (a4), inward: force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let f3_x = w3_y * x37 - w3_z * x36
-            + (5.3774f64 * acc3_x
-                + (0.03398247929999999f64 * dw3_z - 2.564159416f64 * dw3_y)) + x57;
-        let f3_y = w3_z * x35 - w3_x * x37
-            + (5.3774f64 * acc3_y
-                + (0.0001898168426f64 * dw3_z + 2.564159416f64 * dw3_x)) + f4_z;
-        let f3_z = w3_x * x36 - w3_y * x35
-            + (-0.03398247929999999f64 * dw3_x - 0.0001898168426f64 * dw3_y
-                - 5.3774f64 * x33) - (s4 * f4_x + c4 * f4_y);
-        let n3_z = 0.0001898168426f64 * acc3_y + 0.03398247929999999f64 * acc3_x
+        /// joint 3 (a4), inward: force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let f3_x = 0.019746862899999995f64 * dw3_z
+            + (w3_y * x35 - 0.0001898168426f64 * x36) + x57;
+        let f3_y = 0.0001898168426f64 * dw3_z
+            + (0.019746862899999995f64 * x36 - w3_x * x35) + f4_z;
+        let f3_z = -0.019746862899999995f64 * dw3_x - 0.0001898168426f64 * dw3_y
+            + (0.0001898168426f64 * x37 - 0.019746862899999995f64 * x38)
+            - (s4 * f4_x + c4 * f4_y);
+        let n3_z = 0.0001898168426f64 * acc3_y + 0.019746862899999995f64 * acc3_x
             + (0.00009588066322538399f64 * dw3_x
-                + (0.012282758978281077f64 * dw3_z - 0.019056105429412f64 * dw3_y)
-                + (w3_x * x39 - w3_y * x38)) - (s4 * n4_x + c4 * n4_y);
+                + (0.013740497498429444f64 * dw3_z - 0.010230023261412f64 * dw3_y)
+                + (w3_x * x40 - w3_y * x39)) - (s4 * n4_x + c4 * n4_y);
         let n3_x = 0.62f64 * f4_z
-            + (0.03398247929999999f64 * x33 + 2.564159416f64 * acc3_y
-                + (1.266352528203376f64 * dw3_x
+            + (0.019746862899999995f64 * x33
+                + (0.005784484097739906f64 * dw3_x
                     + (0.00009588066322538399f64 * dw3_z
-                        - 0.0000020577524631893f64 * dw3_y) + (w3_y * x40 - w3_z * x39))
+                        - 0.0000020577524631893f64 * dw3_y) + (w3_y * x41 - w3_z * x40))
                 + (c4 * n4_x - s4 * n4_y));
-        let n3_y = 0.0001898168426f64 * x33 - 2.564159416f64 * acc3_x
-            + (1.2620257826257846f64 * dw3_y - 0.019056105429412f64 * dw3_z
-                - 0.0000020577524631893f64 * dw3_x + (w3_z * x38 - w3_x * x40)) + n4_z
-            - 0.62f64 * x57;
+        let n3_y = 0.0001898168426f64 * x33
+            + (-0.0000020577524631893f64 * dw3_x - 0.010230023261412f64 * dw3_z
+                + (w3_z * x39 - w3_x * x41)) + n4_z - 0.62f64 * x57;
         let x58 = s3 * f3_x + c3 * f3_y;
-        /// joint 2 (a3), inward: force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let f2_z = 22.086f64 * acc2_z
-            + (0.855965016f64 * dw2_x - 2.2006711259999996f64 * dw2_y)
-            - (x25 * x27 + w2_y * x26) + x58;
-        let n2_x = 0.855965016f64 * acc2_z + 0.386858376f64 * acc2_y
-            + (0.758239991474112f64 * dw2_x
-                + (0.007860955443015991f64 * dw2_z - 0.09906021015925599f64 * dw2_y)
+        /// joint 2 (a3), inward: force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let f2_z = 4.340521872f64 * dw2_x - 3.0241005659999995f64 * dw2_y
+            + (4.340521872f64 * (w2_y * w2_z) - 3.0241005659999995f64 * x28) + x58;
+        let n2_x = 4.340521872f64 * acc2_z
+            + (2.120437371120115f64 * dw2_x
+                + (0.007860955443015991f64 * dw2_z - 0.517207032879256f64 * dw2_y)
                 + (w2_y * x31 - w2_z * x30)) + (c3 * n3_x - s3 * n3_y);
-        let n2_y = -0.386858376f64 * acc2_x - 2.2006711259999996f64 * acc2_z
-            + (0.37166328297978196f64 * dw2_y - 0.0006359167797440023f64 * dw2_z
-                - 0.09906021015925599f64 * dw2_x + (w2_z * x29 + x25 * x31)) - n3_z
+        let n2_y = -0.517207032879256f64 * dw2_x - 0.0006359167797440023f64 * dw2_z
+            + (w2_z * x29 + x25 * x31) - 3.0241005659999995f64 * acc2_z - n3_z
             - 0.12f64 * x58;
-        let n2_z = 2.2006711259999996f64 * acc2_y - 0.855965016f64 * acc2_x
+        let n2_z = 3.0241005659999995f64 * acc2_y - 4.340521872f64 * acc2_x
             + (0.007860955443015991f64 * dw2_x
-                + (0.9461208518258619f64 * dw2_z - 0.0006359167797440023f64 * dw2_y)
+                + (2.8776045800516465f64 * dw2_z - 0.0006359167797440023f64 * dw2_y)
                 - (x25 * x30 + w2_y * x29)) + (s3 * n3_x + c3 * n3_y) - 0.12f64 * f3_z;
         [
             0.18f64
-                * (x17 * (2.49766992f64 * x17 - 0.0300282912f64 * qd[1])
-                    - x16 * (5.942744640000001f64 * qd[1] - 2.49766992f64 * x16)
-                    + (3.33072f64 * qdd[0]
-                        + (-0.0300282912f64 * x19 - 5.942744640000001f64 * dw1_y))
-                    + f2_z)
-                + (0.6635813307326017f64 * qdd[0]
+                * (-0.0300282912f64 * x19 - 23.31149184f64 * dw1_y
+                    + (-23.31149184f64 * x18 - 0.0300282912f64 * x17) + f2_z)
+                + (16.300303769696384f64 * qdd[0]
                     - (s1
-                        * (0.005405092416f64 * qdd[0] + 2.49766992f64 * acc1_y
-                            + (0.6194816715071999f64 * qdd[1]
-                                - 0.012443686001792001f64 * dw1_y
-                                - 0.5340742157125593f64 * x19 - (x17 * x22 + qd[1] * x21))
-                            + (c2 * n2_x - s2 * n2_y))
+                        * (0.005405092416f64 * qdd[0]
+                            + (13.09473145867144f64 * x19
+                                + (0.8515966971071999f64 * qdd[1]
+                                    - 0.012443686001792001f64 * dw1_y)
+                                - (x16 * x22 + qd[1] * x21)) + (c2 * n2_x - s2 * n2_y))
                         + c1
-                            * (-2.49766992f64 * acc1_x - 1.0696940352000002f64 * qdd[0]
-                                + (0.012443686001792001f64 * x19
-                                    + (3.2075573543840004f64 * dw1_y
-                                        + 0.0056419187461760004f64 * qdd[1])
-                                    + (qd[1] * x20 + x16 * x22)) + (s2 * n2_x + c2 * n2_y)
-                                - 0.6f64 * f2_z))),
+                            * (0.012443686001792001f64 * x19
+                                + 0.0056419187461760004f64 * qdd[1]
+                                + (qd[1] * x20 + x15 * x22) - 4.1960685312f64 * qdd[0]
+                                + (s2 * n2_x + c2 * n2_y) - 0.6f64 * f2_z))),
             0.6f64
                 * (s2
-                    * (w2_y * x28 - w2_z * x27
-                        + (22.086f64 * acc2_x
-                            + (-0.386858376f64 * dw2_y - 0.855965016f64 * dw2_z))
+                    * (w2_y * x26 - 3.0241005659999995f64 * x27 - 4.340521872f64 * dw2_z
                         + (c3 * f3_x - s3 * f3_y))
                     + c2
-                        * (w2_z * x26 + x25 * x28
-                            + (22.086f64 * acc2_y
-                                + (2.2006711259999996f64 * dw2_z + 0.386858376f64 * dw2_x))
-                            - f3_z))
-                + (5.942744640000001f64 * acc1_y - 0.0300282912f64 * acc1_x
-                    + (0.0056419187461760004f64 * dw1_y + 2.7301005984933595f64 * qdd[1]
-                        - 0.6194816715071999f64 * x19 + (x17 * x20 - x16 * x21)) + n2_z),
+                        * (3.0241005659999995f64 * dw2_z
+                            + (x25 * x26 - 4.340521872f64 * x27) - f3_z))
+                + (23.31149184f64 * acc1_y - 0.0300282912f64 * acc1_x
+                    + (0.0056419187461760004f64 * dw1_y + 13.151348918493358f64 * qdd[1]
+                        - 0.8515966971071999f64 * x19 + (x16 * x20 - x15 * x21)) + n2_z),
             n2_z,
             n3_z,
             n4_z,
@@ -1828,12 +1697,12 @@ impl Kr5Arc {
         let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
         let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
         let x1 = s1 * c2 + c1 * s2;
-        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
         let col0_dw2_y = s1 * s2 - c1 * c2;
         let x2 = c3 * x1;
-        /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
         let col0_dw3_y = s3 * x1;
-        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col0_dw4_x = s4 * col0_dw2_y - c4 * x2;
         let col0_dw4_y = s4 * x2 + c4 * col0_dw2_y;
         /// joint 1 (a2), pose: rotation r1 and origin p1 of frame 1 in the base frame
@@ -1895,7 +1764,7 @@ impl Kr5Arc {
         let (s3, c3) = ::robot_core::__private::sin_cos(q[3]);
         let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
         let x1 = s1 * c2 + c1 * s2;
-        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
         let col0_dw2_y = s1 * s2 - c1 * c2;
         /// joint 1 (a2), pose: rotation r1 and origin p1 of frame 1 in the base frame
         let r1_00 = c0 * c1;
@@ -1992,59 +1861,56 @@ impl Kr5Arc {
         let x1 = -0.115f64 - payload.com[2];
         let x2 = payload.mass * payload.com[0];
         let x3 = payload.mass * payload.com[1];
-        let x4 = payload.com[0] * payload.com[0];
-        let x5 = payload.com[1] * payload.com[1];
-        let x6 = x1 * x1;
-        let x7 = payload.mass * (payload.com[0] * payload.com[1]) - payload.inertia.xy;
-        let x8 = payload.inertia.xz + payload.mass * (payload.com[0] * x1);
-        let x9 = payload.inertia.yz + payload.mass * (payload.com[1] * x1);
-        let x10 = 0.014012f64 + payload.mass;
-        let x11 = payload.mass * x1 - 0.001567725614f64;
-        let x12 = 0.000177985196459583f64
-            + (payload.inertia.xx + payload.mass * (x5 + x6));
-        let x13 = 0.000177740696459583f64
-            + (payload.inertia.yy + payload.mass * (x4 + x6));
-        let x14 = 0.0000048285f64 + (payload.inertia.zz + payload.mass * (x4 + x5));
-        let x15 = qd[0] * qd[0];
-        /// joint 1 (a2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
-        let acc1_x = -0.18f64 * (c1 * x15) - 9.81f64 * s1;
-        let acc1_y = 0.18f64 * (s1 * x15) - 9.81f64 * c1;
-        let x16 = s1 * qd[0];
-        let x17 = c1 * qd[0];
-        let x18 = qd[1] * x16;
-        let x19 = s1 * qdd[0] + qd[1] * x17;
+        let x4 = payload.mass * x1;
+        let x5 = payload.com[0] * payload.com[0];
+        let x6 = payload.com[1] * payload.com[1];
+        let x7 = x1 * x1;
+        let x8 = payload.inertia.yy + payload.mass * (x5 + x7);
+        let x9 = payload.mass * (payload.com[0] * payload.com[1]) - payload.inertia.xy;
+        let x10 = payload.inertia.xz + payload.mass * (payload.com[0] * x1);
+        let x11 = payload.inertia.yz + payload.mass * (payload.com[1] * x1);
+        let x12 = 0.0000002445000000000008f64
+            + (payload.inertia.xx + payload.mass * (x6 + x7));
+        let x13 = 0.0000048285f64 + (payload.inertia.zz + payload.mass * (x5 + x6));
+        let x14 = qd[0] * qd[0];
+        /// joint 1 (a2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
+        let acc1_x = -0.18f64 * (c1 * x14) - 9.81f64 * s1;
+        let acc1_y = 0.18f64 * (s1 * x14) - 9.81f64 * c1;
+        let x15 = s1 * qd[0];
+        let x16 = c1 * qd[0];
+        let x17 = qd[1] * x16;
+        let x18 = qd[1] * x15;
+        let x19 = s1 * qdd[0] + x17;
         let dw1_y = x18 - c1 * qdd[0];
-        let x20 = 0.012443686001792001f64 * x17 + 0.6194816715071999f64 * qd[1]
-            - 0.5340742157125593f64 * x16;
-        let x21 = 0.012443686001792001f64 * x16
-            + (0.0056419187461760004f64 * qd[1] - 3.2075573543840004f64 * x17);
-        let x22 = 2.7301005984933595f64 * qd[1] - 0.0056419187461760004f64 * x17
-            - 0.6194816715071999f64 * x16;
-        let x23 = acc1_x + (-0.6f64 * (x17 * x17) - 0.6f64 * (qd[1] * qd[1]));
-        let x24 = 0.6f64 * (x16 * x17) + (acc1_y + 0.6f64 * qdd[1]);
-        /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let x20 = 13.09473145867144f64 * x15
+            + (0.012443686001792001f64 * x16 + 0.8515966971071999f64 * qd[1]);
+        let x21 = 0.012443686001792001f64 * x15 + 0.0056419187461760004f64 * qd[1];
+        let x22 = 13.151348918493358f64 * qd[1] - 0.0056419187461760004f64 * x16
+            - 0.8515966971071999f64 * x15;
+        let x23 = acc1_x + (-0.6f64 * (x16 * x16) - 0.6f64 * (qd[1] * qd[1]));
+        let x24 = 0.6f64 * (x15 * x16) + (acc1_y + 0.6f64 * qdd[1]);
+        /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
         let acc2_z = 0.18f64 * qdd[0] - 0.6f64 * dw1_y - 0.6f64 * x18;
         let acc2_x = c2 * x23 + s2 * x24;
         let acc2_y = c2 * x24 - s2 * x23;
-        let x25 = c2 * x16 + s2 * x17;
-        let w2_y = s2 * x16 - c2 * x17;
+        let x25 = c2 * x15 + s2 * x16;
+        let w2_y = s2 * x15 - c2 * x16;
         let w2_z = qd[1] + qd[2];
         let dw2_x = s2 * dw1_y - c2 * x19 + qd[2] * w2_y;
         let dw2_y = s2 * x19 + c2 * dw1_y + qd[2] * x25;
         let dw2_z = qdd[1] + qdd[2];
-        let x26 = -0.386858376f64 * w2_y - 0.855965016f64 * w2_z;
-        let x27 = 2.2006711259999996f64 * w2_z - 0.386858376f64 * x25;
-        let x28 = -0.855965016f64 * x25 - 2.2006711259999996f64 * w2_y;
-        let x29 = 0.007860955443015991f64 * w2_z - 0.09906021015925599f64 * w2_y
-            - 0.758239991474112f64 * x25;
-        let x30 = 0.09906021015925599f64 * x25
-            + (0.37166328297978196f64 * w2_y - 0.0006359167797440023f64 * w2_z);
-        let x31 = 0.9461208518258619f64 * w2_z - 0.0006359167797440023f64 * w2_y
+        let x26 = -4.340521872f64 * x25 - 3.0241005659999995f64 * w2_y;
+        let x27 = w2_z * w2_z;
+        let x28 = x25 * w2_z;
+        let x29 = 0.007860955443015991f64 * w2_z - 0.517207032879256f64 * w2_y
+            - 2.120437371120115f64 * x25;
+        let x30 = 0.517207032879256f64 * x25 - 0.0006359167797440023f64 * w2_z;
+        let x31 = 2.8776045800516465f64 * w2_z - 0.0006359167797440023f64 * w2_y
             - 0.007860955443015991f64 * x25;
-        let x32 = acc2_x + (-0.12f64 * (w2_y * w2_y) - 0.12f64 * (w2_z * w2_z));
+        let x32 = acc2_x + (-0.12f64 * (w2_y * w2_y) - 0.12f64 * x27);
         let x33 = acc2_y + 0.12f64 * dw2_z - 0.12f64 * (x25 * w2_y);
-        let x34 = acc2_z - 0.12f64 * dw2_y - 0.12f64 * (x25 * w2_z);
-        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let x34 = acc2_z - 0.12f64 * dw2_y - 0.12f64 * x28;
+        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
         let acc3_x = c3 * x32 + s3 * x34;
         let acc3_y = c3 * x34 - s3 * x32;
         let w3_x = s3 * w2_z - c3 * x25;
@@ -2053,125 +1919,117 @@ impl Kr5Arc {
         let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
         let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
         let dw3_z = qdd[3] - dw2_y;
-        let x35 = 0.03398247929999999f64 * w3_z - 2.564159416f64 * w3_y;
-        let x36 = 0.0001898168426f64 * w3_z + 2.564159416f64 * w3_x;
-        let x37 = -0.03398247929999999f64 * w3_x - 0.0001898168426f64 * w3_y;
-        let x38 = 1.266352528203376f64 * w3_x
+        let x35 = -0.019746862899999995f64 * w3_x - 0.0001898168426f64 * w3_y;
+        let x36 = w3_z * w3_z;
+        let x37 = w3_x * w3_z;
+        let x38 = w3_y * w3_z;
+        let x39 = 0.005784484097739906f64 * w3_x
             + (0.00009588066322538399f64 * w3_z - 0.0000020577524631893f64 * w3_y);
-        let x39 = 1.2620257826257846f64 * w3_y - 0.019056105429412f64 * w3_z
-            - 0.0000020577524631893f64 * w3_x;
-        let x40 = 0.00009588066322538399f64 * w3_x
-            + (0.012282758978281077f64 * w3_z - 0.019056105429412f64 * w3_y);
-        let x41 = acc3_x - 0.62f64 * dw3_y - 0.62f64 * (w3_x * w3_z);
-        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let acc4_z = acc3_y + 0.62f64 * dw3_x - 0.62f64 * (w3_y * w3_z);
-        let x42 = 0.62f64 * (w3_x * w3_x) + 0.62f64 * (w3_y * w3_y) - x33;
-        let acc4_x = c4 * x41 - s4 * x42;
-        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let acc5_z = s4 * x41 + c4 * x42;
-        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x40 = -0.0000020577524631893f64 * w3_x - 0.010230023261412f64 * w3_z;
+        let x41 = 0.00009588066322538399f64 * w3_x
+            + (0.013740497498429444f64 * w3_z - 0.010230023261412f64 * w3_y);
+        let x42 = acc3_x - 0.62f64 * dw3_y - 0.62f64 * x37;
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let acc4_z = acc3_y + 0.62f64 * dw3_x - 0.62f64 * x38;
+        let x43 = 0.62f64 * (w3_x * w3_x) + 0.62f64 * (w3_y * w3_y) - x33;
+        let acc4_x = c4 * x42 - s4 * x43;
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let acc5_z = s4 * x42 + c4 * x43;
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let w4_x = c4 * w3_x - s4 * w3_z;
-        let x43 = s4 * w3_x + c4 * w3_z;
+        let x44 = s4 * w3_x + c4 * w3_z;
         let w4_z = qd[4] + w3_y;
-        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x43;
-        let x44 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x44;
+        let x45 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
         let dw4_z = qdd[4] + dw3_y;
-        let x45 = -0.0142356164f64 * x43 - 0.048129465f64 * w4_z;
-        let x46 = -0.00019689995f64 * w4_z - 0.0142356164f64 * w4_x;
-        let x47 = 0.048129465f64 * w4_x - 0.00019689995f64 * x43;
-        let x48 = 0.00487908954469512f64 * w4_x
-            + (0.00000154480903596f64 * w4_z - 0.0000004813353634999997f64 * x43);
-        let x49 = 0.0000004813353634999997f64 * w4_x
-            + (-0.0014577385201484249f64 * x43 - 0.00010848172477200002f64 * w4_z);
+        let x46 = 0.049697190614000006f64 * w4_x - 0.00019689995f64 * x44;
+        let x47 = w4_z * w4_z;
+        let x48 = 0.003599091721006278f64 * w4_x
+            + (0.00000154480903596f64 * w4_z - 0.0000004813353634999997f64 * x44);
+        let x49 = 0.0000004813353634999997f64 * w4_x - 0.00010848172477200002f64 * w4_z;
         let x50 = 0.00000154480903596f64 * w4_x
-            + (0.00010848172477200002f64 * x43 + 0.004675303754353304f64 * w4_z);
-        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+            + (0.00010848172477200002f64 * x44 + 0.004853044450812887f64 * w4_z);
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let acc5_x = c5 * acc4_x + s5 * acc4_z;
         let acc5_y = c5 * acc4_z - s5 * acc4_x;
         let w5_x = c5 * w4_x + s5 * w4_z;
         let w5_y = c5 * w4_z - s5 * w4_x;
-        let w5_z = qd[5] + x43;
+        let w5_z = qd[5] + x44;
         let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
         let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
-        let dw5_z = qdd[5] + x44;
-        let x51 = x11 * w5_y + x3 * w5_z;
-        let x52 = x2 * w5_z - x11 * w5_x;
+        let dw5_z = qdd[5] + x45;
+        let x51 = x4 * w5_y + x3 * w5_z;
+        let x52 = x2 * w5_z - x4 * w5_x;
         let x53 = x3 * w5_x + x2 * w5_y;
-        let fi5_x = x10 * acc5_x + (x11 * dw5_y + x3 * dw5_z)
+        let fi5_x = payload.mass * acc5_x + (x4 * dw5_y + x3 * dw5_z)
             - (w5_y * x53 + w5_z * x52);
         let fi5_y = w5_z * x51 + w5_x * x53
-            + (x10 * acc5_y + (x2 * dw5_z - x11 * dw5_x));
-        let x54 = x12 * w5_x + (x7 * w5_y - x8 * w5_z);
-        let x55 = x7 * w5_x + (x13 * w5_y + x9 * w5_z);
-        let x56 = x9 * w5_y + x14 * w5_z - x8 * w5_x;
-        let ni5_x = x12 * dw5_x + (x7 * dw5_y - x8 * dw5_z) + (w5_y * x56 - w5_z * x55)
-            - (x3 * acc5_z + x11 * acc5_y);
-        let ni5_y = x11 * acc5_x - x2 * acc5_z
-            + (x7 * dw5_x + (x13 * dw5_y + x9 * dw5_z) + (w5_z * x54 - w5_x * x56));
+            + (payload.mass * acc5_y + (x2 * dw5_z - x4 * dw5_x));
+        let x54 = x12 * w5_x + (x9 * w5_y - x10 * w5_z);
+        let x55 = x9 * w5_x + (x8 * w5_y + x11 * w5_z);
+        let x56 = x11 * w5_y + x13 * w5_z - x10 * w5_x;
+        let ni5_x = x12 * dw5_x + (x9 * dw5_y - x10 * dw5_z) + (w5_y * x56 - w5_z * x55)
+            - (x3 * acc5_z + x4 * acc5_y);
+        let ni5_y = x4 * acc5_x - x2 * acc5_z
+            + (x9 * dw5_x + (x8 * dw5_y + x11 * dw5_z) + (w5_z * x54 - w5_x * x56));
         let ni5_z = x2 * acc5_y + x3 * acc5_x
-            + (x9 * dw5_y + x14 * dw5_z - x8 * dw5_x + (w5_x * x55 - w5_y * x54));
-        /// joint 4 (a5), inward: force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let f4_x = 1.4705f64 * acc4_x + (-0.0142356164f64 * x44 - 0.048129465f64 * dw4_z)
-            - (x43 * x47 + w4_z * x46) + (c5 * fi5_x - s5 * fi5_y);
-        let f4_y = w4_z * x45 - w4_x * x47
-            + (-0.00019689995f64 * dw4_z - 0.0142356164f64 * dw4_x - 1.4705f64 * acc5_z)
-            - (w5_x * x52 - w5_y * x51 + (x10 * acc5_z - (x3 * dw5_x + x2 * dw5_y)));
-        let f4_z = w4_x * x46 + x43 * x45
-            + (1.4705f64 * acc4_z + (0.048129465f64 * dw4_x - 0.00019689995f64 * x44))
-            + (s5 * fi5_x + c5 * fi5_y);
-        let n4_x = 0.048129465f64 * acc4_z + 0.0142356164f64 * acc5_z
-            + (0.00487908954469512f64 * dw4_x
-                + (0.00000154480903596f64 * dw4_z - 0.0000004813353634999997f64 * x44)
-                - (x43 * x50 + w4_z * x49)) + (c5 * ni5_x - s5 * ni5_y);
-        let n4_y = 0.0142356164f64 * acc4_x + 0.00019689995f64 * acc4_z
-            + (0.0000004813353634999997f64 * dw4_x
-                + (-0.0014577385201484249f64 * x44 - 0.00010848172477200002f64 * dw4_z)
+            + (x11 * dw5_y + x13 * dw5_z - x10 * dw5_x + (w5_x * x55 - w5_y * x54));
+        /// joint 4 (a5), inward: force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let f4_x = 0.00019689995f64 * x47 - x44 * x46 - 0.049697190614000006f64 * dw4_z
+            + (c5 * fi5_x - s5 * fi5_y);
+        let f4_y = -0.049697190614000006f64 * x47 - w4_x * x46 - 0.00019689995f64 * dw4_z
+            - (w5_x * x52 - w5_y * x51
+                + (payload.mass * acc5_z - (x3 * dw5_x + x2 * dw5_y)));
+        let f4_z = 0.049697190614000006f64 * dw4_x - 0.00019689995f64 * x45
+            + (-0.00019689995f64 * (w4_x * w4_z)
+                - 0.049697190614000006f64 * (x44 * w4_z)) + (s5 * fi5_x + c5 * fi5_y);
+        let n4_x = 0.049697190614000006f64 * acc4_z
+            + (0.003599091721006278f64 * dw4_x
+                + (0.00000154480903596f64 * dw4_z - 0.0000004813353634999997f64 * x45)
+                - (x44 * x50 + w4_z * x49)) + (c5 * ni5_x - s5 * ni5_y);
+        let n4_y = 0.00019689995f64 * acc4_z
+            + (0.0000004813353634999997f64 * dw4_x - 0.00010848172477200002f64 * dw4_z
                 + (w4_z * x48 - w4_x * x50)) - ni5_z;
-        let n4_z = 0.00019689995f64 * acc5_z - 0.048129465f64 * acc4_x
+        let n4_z = 0.00019689995f64 * acc5_z - 0.049697190614000006f64 * acc4_x
             + (0.00000154480903596f64 * dw4_x
-                + (0.00010848172477200002f64 * x44 + 0.004675303754353304f64 * dw4_z)
-                + (w4_x * x49 + x43 * x48)) + (s5 * ni5_x + c5 * ni5_y);
+                + (0.00010848172477200002f64 * x45 + 0.004853044450812887f64 * dw4_z)
+                + (w4_x * x49 + x44 * x48)) + (s5 * ni5_x + c5 * ni5_y);
         let x57 = c4 * f4_x - s4 * f4_y;
-        /// joint 3 (a4), inward: force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let f3_x = w3_y * x37 - w3_z * x36
-            + (5.3774f64 * acc3_x
-                + (0.03398247929999999f64 * dw3_z - 2.564159416f64 * dw3_y)) + x57;
-        let f3_y = w3_z * x35 - w3_x * x37
-            + (5.3774f64 * acc3_y
-                + (0.0001898168426f64 * dw3_z + 2.564159416f64 * dw3_x)) + f4_z;
-        let f3_z = w3_x * x36 - w3_y * x35
-            + (-0.03398247929999999f64 * dw3_x - 0.0001898168426f64 * dw3_y
-                - 5.3774f64 * x33) - (s4 * f4_x + c4 * f4_y);
-        let n3_z = 0.0001898168426f64 * acc3_y + 0.03398247929999999f64 * acc3_x
+        /// joint 3 (a4), inward: force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let f3_x = 0.019746862899999995f64 * dw3_z
+            + (w3_y * x35 - 0.0001898168426f64 * x36) + x57;
+        let f3_y = 0.0001898168426f64 * dw3_z
+            + (0.019746862899999995f64 * x36 - w3_x * x35) + f4_z;
+        let f3_z = -0.019746862899999995f64 * dw3_x - 0.0001898168426f64 * dw3_y
+            + (0.0001898168426f64 * x37 - 0.019746862899999995f64 * x38)
+            - (s4 * f4_x + c4 * f4_y);
+        let n3_z = 0.0001898168426f64 * acc3_y + 0.019746862899999995f64 * acc3_x
             + (0.00009588066322538399f64 * dw3_x
-                + (0.012282758978281077f64 * dw3_z - 0.019056105429412f64 * dw3_y)
-                + (w3_x * x39 - w3_y * x38)) - (s4 * n4_x + c4 * n4_y);
+                + (0.013740497498429444f64 * dw3_z - 0.010230023261412f64 * dw3_y)
+                + (w3_x * x40 - w3_y * x39)) - (s4 * n4_x + c4 * n4_y);
         let n3_x = 0.62f64 * f4_z
-            + (0.03398247929999999f64 * x33 + 2.564159416f64 * acc3_y
-                + (1.266352528203376f64 * dw3_x
+            + (0.019746862899999995f64 * x33
+                + (0.005784484097739906f64 * dw3_x
                     + (0.00009588066322538399f64 * dw3_z
-                        - 0.0000020577524631893f64 * dw3_y) + (w3_y * x40 - w3_z * x39))
+                        - 0.0000020577524631893f64 * dw3_y) + (w3_y * x41 - w3_z * x40))
                 + (c4 * n4_x - s4 * n4_y));
-        let n3_y = 0.0001898168426f64 * x33 - 2.564159416f64 * acc3_x
-            + (1.2620257826257846f64 * dw3_y - 0.019056105429412f64 * dw3_z
-                - 0.0000020577524631893f64 * dw3_x + (w3_z * x38 - w3_x * x40)) + n4_z
-            - 0.62f64 * x57;
+        let n3_y = 0.0001898168426f64 * x33
+            + (-0.0000020577524631893f64 * dw3_x - 0.010230023261412f64 * dw3_z
+                + (w3_z * x39 - w3_x * x41)) + n4_z - 0.62f64 * x57;
         let x58 = s3 * f3_x + c3 * f3_y;
-        /// joint 2 (a3), inward: force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let f2_z = 22.086f64 * acc2_z
-            + (0.855965016f64 * dw2_x - 2.2006711259999996f64 * dw2_y)
-            - (x25 * x27 + w2_y * x26) + x58;
-        let n2_x = 0.855965016f64 * acc2_z + 0.386858376f64 * acc2_y
-            + (0.758239991474112f64 * dw2_x
-                + (0.007860955443015991f64 * dw2_z - 0.09906021015925599f64 * dw2_y)
+        /// joint 2 (a3), inward: force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let f2_z = 4.340521872f64 * dw2_x - 3.0241005659999995f64 * dw2_y
+            + (4.340521872f64 * (w2_y * w2_z) - 3.0241005659999995f64 * x28) + x58;
+        let n2_x = 4.340521872f64 * acc2_z
+            + (2.120437371120115f64 * dw2_x
+                + (0.007860955443015991f64 * dw2_z - 0.517207032879256f64 * dw2_y)
                 + (w2_y * x31 - w2_z * x30)) + (c3 * n3_x - s3 * n3_y);
-        let n2_y = -0.386858376f64 * acc2_x - 2.2006711259999996f64 * acc2_z
-            + (0.37166328297978196f64 * dw2_y - 0.0006359167797440023f64 * dw2_z
-                - 0.09906021015925599f64 * dw2_x + (w2_z * x29 + x25 * x31)) - n3_z
+        let n2_y = -0.517207032879256f64 * dw2_x - 0.0006359167797440023f64 * dw2_z
+            + (w2_z * x29 + x25 * x31) - 3.0241005659999995f64 * acc2_z - n3_z
             - 0.12f64 * x58;
-        let n2_z = 2.2006711259999996f64 * acc2_y - 0.855965016f64 * acc2_x
+        let n2_z = 3.0241005659999995f64 * acc2_y - 4.340521872f64 * acc2_x
             + (0.007860955443015991f64 * dw2_x
-                + (0.9461208518258619f64 * dw2_z - 0.0006359167797440023f64 * dw2_y)
+                + (2.8776045800516465f64 * dw2_z - 0.0006359167797440023f64 * dw2_y)
                 - (x25 * x30 + w2_y * x29)) + (s3 * n3_x + c3 * n3_y) - 0.12f64 * f3_z;
         let x59 = s1 * c2 + c1 * s2;
         let x60 = c1 * qd[1];
@@ -2205,40 +2063,31 @@ impl Kr5Arc {
         (
             [
                 0.18f64
-                    * (x17 * (2.49766992f64 * x17 - 0.0300282912f64 * qd[1])
-                        - x16 * (5.942744640000001f64 * qd[1] - 2.49766992f64 * x16)
-                        + (3.33072f64 * qdd[0]
-                            + (-0.0300282912f64 * x19 - 5.942744640000001f64 * dw1_y))
-                        + f2_z)
-                    + (0.6635813307326017f64 * qdd[0]
+                    * (-0.0300282912f64 * x19 - 23.31149184f64 * dw1_y
+                        + (-23.31149184f64 * x18 - 0.0300282912f64 * x17) + f2_z)
+                    + (16.300303769696384f64 * qdd[0]
                         - (s1
-                            * (0.005405092416f64 * qdd[0] + 2.49766992f64 * acc1_y
-                                + (0.6194816715071999f64 * qdd[1]
-                                    - 0.012443686001792001f64 * dw1_y
-                                    - 0.5340742157125593f64 * x19 - (x17 * x22 + qd[1] * x21))
-                                + (c2 * n2_x - s2 * n2_y))
+                            * (0.005405092416f64 * qdd[0]
+                                + (13.09473145867144f64 * x19
+                                    + (0.8515966971071999f64 * qdd[1]
+                                        - 0.012443686001792001f64 * dw1_y)
+                                    - (x16 * x22 + qd[1] * x21)) + (c2 * n2_x - s2 * n2_y))
                             + c1
-                                * (-2.49766992f64 * acc1_x - 1.0696940352000002f64 * qdd[0]
-                                    + (0.012443686001792001f64 * x19
-                                        + (3.2075573543840004f64 * dw1_y
-                                            + 0.0056419187461760004f64 * qdd[1])
-                                        + (qd[1] * x20 + x16 * x22)) + (s2 * n2_x + c2 * n2_y)
-                                    - 0.6f64 * f2_z))),
+                                * (0.012443686001792001f64 * x19
+                                    + 0.0056419187461760004f64 * qdd[1]
+                                    + (qd[1] * x20 + x15 * x22) - 4.1960685312f64 * qdd[0]
+                                    + (s2 * n2_x + c2 * n2_y) - 0.6f64 * f2_z))),
                 0.6f64
                     * (s2
-                        * (w2_y * x28 - w2_z * x27
-                            + (22.086f64 * acc2_x
-                                + (-0.386858376f64 * dw2_y - 0.855965016f64 * dw2_z))
-                            + (c3 * f3_x - s3 * f3_y))
+                        * (w2_y * x26 - 3.0241005659999995f64 * x27
+                            - 4.340521872f64 * dw2_z + (c3 * f3_x - s3 * f3_y))
                         + c2
-                            * (w2_z * x26 + x25 * x28
-                                + (22.086f64 * acc2_y
-                                    + (2.2006711259999996f64 * dw2_z + 0.386858376f64 * dw2_x))
-                                - f3_z))
-                    + (5.942744640000001f64 * acc1_y - 0.0300282912f64 * acc1_x
+                            * (3.0241005659999995f64 * dw2_z
+                                + (x25 * x26 - 4.340521872f64 * x27) - f3_z))
+                    + (23.31149184f64 * acc1_y - 0.0300282912f64 * acc1_x
                         + (0.0056419187461760004f64 * dw1_y
-                            + 2.7301005984933595f64 * qdd[1]
-                            - 0.6194816715071999f64 * x19 + (x17 * x20 - x16 * x21))
+                            + 13.151348918493358f64 * qdd[1]
+                            - 0.8515966971071999f64 * x19 + (x16 * x20 - x15 * x21))
                         + n2_z),
                 n2_z,
                 n3_z,
@@ -2281,59 +2130,56 @@ impl Kr5Arc {
         let x1 = -0.115f64 - payload.com[2];
         let x2 = payload.mass * payload.com[0];
         let x3 = payload.mass * payload.com[1];
-        let x4 = payload.com[0] * payload.com[0];
-        let x5 = payload.com[1] * payload.com[1];
-        let x6 = x1 * x1;
-        let x7 = payload.mass * (payload.com[0] * payload.com[1]) - payload.inertia.xy;
-        let x8 = payload.inertia.xz + payload.mass * (payload.com[0] * x1);
-        let x9 = payload.inertia.yz + payload.mass * (payload.com[1] * x1);
-        let x10 = 0.014012f64 + payload.mass;
-        let x11 = payload.mass * x1 - 0.001567725614f64;
-        let x12 = 0.000177985196459583f64
-            + (payload.inertia.xx + payload.mass * (x5 + x6));
-        let x13 = 0.000177740696459583f64
-            + (payload.inertia.yy + payload.mass * (x4 + x6));
-        let x14 = 0.0000048285f64 + (payload.inertia.zz + payload.mass * (x4 + x5));
-        let x15 = qd[0] * qd[0];
-        /// joint 1 (a2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
-        let acc1_x = -0.18f64 * (c1 * x15) - 9.81f64 * s1;
-        let acc1_y = 0.18f64 * (s1 * x15) - 9.81f64 * c1;
-        let x16 = s1 * qd[0];
-        let x17 = c1 * qd[0];
-        let x18 = qd[1] * x16;
-        let x19 = s1 * qdd[0] + qd[1] * x17;
+        let x4 = payload.mass * x1;
+        let x5 = payload.com[0] * payload.com[0];
+        let x6 = payload.com[1] * payload.com[1];
+        let x7 = x1 * x1;
+        let x8 = payload.inertia.yy + payload.mass * (x5 + x7);
+        let x9 = payload.mass * (payload.com[0] * payload.com[1]) - payload.inertia.xy;
+        let x10 = payload.inertia.xz + payload.mass * (payload.com[0] * x1);
+        let x11 = payload.inertia.yz + payload.mass * (payload.com[1] * x1);
+        let x12 = 0.0000002445000000000008f64
+            + (payload.inertia.xx + payload.mass * (x6 + x7));
+        let x13 = 0.0000048285f64 + (payload.inertia.zz + payload.mass * (x5 + x6));
+        let x14 = qd[0] * qd[0];
+        /// joint 1 (a2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
+        let acc1_x = -0.18f64 * (c1 * x14) - 9.81f64 * s1;
+        let acc1_y = 0.18f64 * (s1 * x14) - 9.81f64 * c1;
+        let x15 = s1 * qd[0];
+        let x16 = c1 * qd[0];
+        let x17 = qd[1] * x16;
+        let x18 = qd[1] * x15;
+        let x19 = s1 * qdd[0] + x17;
         let dw1_y = x18 - c1 * qdd[0];
-        let x20 = 0.012443686001792001f64 * x17 + 0.6194816715071999f64 * qd[1]
-            - 0.5340742157125593f64 * x16;
-        let x21 = 0.012443686001792001f64 * x16
-            + (0.0056419187461760004f64 * qd[1] - 3.2075573543840004f64 * x17);
-        let x22 = 2.7301005984933595f64 * qd[1] - 0.0056419187461760004f64 * x17
-            - 0.6194816715071999f64 * x16;
-        let x23 = acc1_x + (-0.6f64 * (x17 * x17) - 0.6f64 * (qd[1] * qd[1]));
-        let x24 = 0.6f64 * (x16 * x17) + (acc1_y + 0.6f64 * qdd[1]);
-        /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let x20 = 13.09473145867144f64 * x15
+            + (0.012443686001792001f64 * x16 + 0.8515966971071999f64 * qd[1]);
+        let x21 = 0.012443686001792001f64 * x15 + 0.0056419187461760004f64 * qd[1];
+        let x22 = 13.151348918493358f64 * qd[1] - 0.0056419187461760004f64 * x16
+            - 0.8515966971071999f64 * x15;
+        let x23 = acc1_x + (-0.6f64 * (x16 * x16) - 0.6f64 * (qd[1] * qd[1]));
+        let x24 = 0.6f64 * (x15 * x16) + (acc1_y + 0.6f64 * qdd[1]);
+        /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
         let acc2_z = 0.18f64 * qdd[0] - 0.6f64 * dw1_y - 0.6f64 * x18;
         let acc2_x = c2 * x23 + s2 * x24;
         let acc2_y = c2 * x24 - s2 * x23;
-        let x25 = c2 * x16 + s2 * x17;
-        let w2_y = s2 * x16 - c2 * x17;
+        let x25 = c2 * x15 + s2 * x16;
+        let w2_y = s2 * x15 - c2 * x16;
         let w2_z = qd[1] + qd[2];
         let dw2_x = s2 * dw1_y - c2 * x19 + qd[2] * w2_y;
         let dw2_y = s2 * x19 + c2 * dw1_y + qd[2] * x25;
         let dw2_z = qdd[1] + qdd[2];
-        let x26 = -0.386858376f64 * w2_y - 0.855965016f64 * w2_z;
-        let x27 = 2.2006711259999996f64 * w2_z - 0.386858376f64 * x25;
-        let x28 = -0.855965016f64 * x25 - 2.2006711259999996f64 * w2_y;
-        let x29 = 0.007860955443015991f64 * w2_z - 0.09906021015925599f64 * w2_y
-            - 0.758239991474112f64 * x25;
-        let x30 = 0.09906021015925599f64 * x25
-            + (0.37166328297978196f64 * w2_y - 0.0006359167797440023f64 * w2_z);
-        let x31 = 0.9461208518258619f64 * w2_z - 0.0006359167797440023f64 * w2_y
+        let x26 = -4.340521872f64 * x25 - 3.0241005659999995f64 * w2_y;
+        let x27 = w2_z * w2_z;
+        let x28 = x25 * w2_z;
+        let x29 = 0.007860955443015991f64 * w2_z - 0.517207032879256f64 * w2_y
+            - 2.120437371120115f64 * x25;
+        let x30 = 0.517207032879256f64 * x25 - 0.0006359167797440023f64 * w2_z;
+        let x31 = 2.8776045800516465f64 * w2_z - 0.0006359167797440023f64 * w2_y
             - 0.007860955443015991f64 * x25;
-        let x32 = acc2_x + (-0.12f64 * (w2_y * w2_y) - 0.12f64 * (w2_z * w2_z));
+        let x32 = acc2_x + (-0.12f64 * (w2_y * w2_y) - 0.12f64 * x27);
         let x33 = acc2_y + 0.12f64 * dw2_z - 0.12f64 * (x25 * w2_y);
-        let x34 = acc2_z - 0.12f64 * dw2_y - 0.12f64 * (x25 * w2_z);
-        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let x34 = acc2_z - 0.12f64 * dw2_y - 0.12f64 * x28;
+        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
         let acc3_x = c3 * x32 + s3 * x34;
         let acc3_y = c3 * x34 - s3 * x32;
         let w3_x = s3 * w2_z - c3 * x25;
@@ -2342,340 +2188,315 @@ impl Kr5Arc {
         let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
         let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
         let dw3_z = qdd[3] - dw2_y;
-        let x35 = 0.03398247929999999f64 * w3_z - 2.564159416f64 * w3_y;
-        let x36 = 0.0001898168426f64 * w3_z + 2.564159416f64 * w3_x;
-        let x37 = -0.03398247929999999f64 * w3_x - 0.0001898168426f64 * w3_y;
-        let x38 = 1.266352528203376f64 * w3_x
+        let x35 = -0.019746862899999995f64 * w3_x - 0.0001898168426f64 * w3_y;
+        let x36 = w3_z * w3_z;
+        let x37 = w3_x * w3_z;
+        let x38 = w3_y * w3_z;
+        let x39 = 0.005784484097739906f64 * w3_x
             + (0.00009588066322538399f64 * w3_z - 0.0000020577524631893f64 * w3_y);
-        let x39 = 1.2620257826257846f64 * w3_y - 0.019056105429412f64 * w3_z
-            - 0.0000020577524631893f64 * w3_x;
-        let x40 = 0.00009588066322538399f64 * w3_x
-            + (0.012282758978281077f64 * w3_z - 0.019056105429412f64 * w3_y);
-        let x41 = acc3_x - 0.62f64 * dw3_y - 0.62f64 * (w3_x * w3_z);
-        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let acc4_z = acc3_y + 0.62f64 * dw3_x - 0.62f64 * (w3_y * w3_z);
-        let x42 = 0.62f64 * (w3_x * w3_x) + 0.62f64 * (w3_y * w3_y) - x33;
-        let acc4_x = c4 * x41 - s4 * x42;
-        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let acc5_z = s4 * x41 + c4 * x42;
-        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x40 = -0.0000020577524631893f64 * w3_x - 0.010230023261412f64 * w3_z;
+        let x41 = 0.00009588066322538399f64 * w3_x
+            + (0.013740497498429444f64 * w3_z - 0.010230023261412f64 * w3_y);
+        let x42 = acc3_x - 0.62f64 * dw3_y - 0.62f64 * x37;
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let acc4_z = acc3_y + 0.62f64 * dw3_x - 0.62f64 * x38;
+        let x43 = 0.62f64 * (w3_x * w3_x) + 0.62f64 * (w3_y * w3_y) - x33;
+        let acc4_x = c4 * x42 - s4 * x43;
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let acc5_z = s4 * x42 + c4 * x43;
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let w4_x = c4 * w3_x - s4 * w3_z;
-        let x43 = s4 * w3_x + c4 * w3_z;
+        let x44 = s4 * w3_x + c4 * w3_z;
         let w4_z = qd[4] + w3_y;
-        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x43;
-        let x44 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x44;
+        let x45 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
         let dw4_z = qdd[4] + dw3_y;
-        let x45 = -0.0142356164f64 * x43 - 0.048129465f64 * w4_z;
-        let x46 = -0.00019689995f64 * w4_z - 0.0142356164f64 * w4_x;
-        let x47 = 0.048129465f64 * w4_x - 0.00019689995f64 * x43;
-        let x48 = 0.00487908954469512f64 * w4_x
-            + (0.00000154480903596f64 * w4_z - 0.0000004813353634999997f64 * x43);
-        let x49 = 0.0000004813353634999997f64 * w4_x
-            + (-0.0014577385201484249f64 * x43 - 0.00010848172477200002f64 * w4_z);
+        let x46 = 0.049697190614000006f64 * w4_x - 0.00019689995f64 * x44;
+        let x47 = w4_z * w4_z;
+        let x48 = 0.003599091721006278f64 * w4_x
+            + (0.00000154480903596f64 * w4_z - 0.0000004813353634999997f64 * x44);
+        let x49 = 0.0000004813353634999997f64 * w4_x - 0.00010848172477200002f64 * w4_z;
         let x50 = 0.00000154480903596f64 * w4_x
-            + (0.00010848172477200002f64 * x43 + 0.004675303754353304f64 * w4_z);
-        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+            + (0.00010848172477200002f64 * x44 + 0.004853044450812887f64 * w4_z);
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let acc5_x = c5 * acc4_x + s5 * acc4_z;
         let acc5_y = c5 * acc4_z - s5 * acc4_x;
         let w5_x = c5 * w4_x + s5 * w4_z;
         let w5_y = c5 * w4_z - s5 * w4_x;
-        let w5_z = qd[5] + x43;
+        let w5_z = qd[5] + x44;
         let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
         let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
-        let dw5_z = qdd[5] + x44;
-        let x51 = x11 * w5_y + x3 * w5_z;
-        let x52 = x2 * w5_z - x11 * w5_x;
+        let dw5_z = qdd[5] + x45;
+        let x51 = x4 * w5_y + x3 * w5_z;
+        let x52 = x2 * w5_z - x4 * w5_x;
         let x53 = x3 * w5_x + x2 * w5_y;
-        let fi5_x = x10 * acc5_x + (x11 * dw5_y + x3 * dw5_z)
+        let fi5_x = payload.mass * acc5_x + (x4 * dw5_y + x3 * dw5_z)
             - (w5_y * x53 + w5_z * x52);
         let fi5_y = w5_z * x51 + w5_x * x53
-            + (x10 * acc5_y + (x2 * dw5_z - x11 * dw5_x));
-        let x54 = x12 * w5_x + (x7 * w5_y - x8 * w5_z);
-        let x55 = x7 * w5_x + (x13 * w5_y + x9 * w5_z);
-        let x56 = x9 * w5_y + x14 * w5_z - x8 * w5_x;
-        let ni5_x = x12 * dw5_x + (x7 * dw5_y - x8 * dw5_z) + (w5_y * x56 - w5_z * x55)
-            - (x3 * acc5_z + x11 * acc5_y);
-        let ni5_y = x11 * acc5_x - x2 * acc5_z
-            + (x7 * dw5_x + (x13 * dw5_y + x9 * dw5_z) + (w5_z * x54 - w5_x * x56));
+            + (payload.mass * acc5_y + (x2 * dw5_z - x4 * dw5_x));
+        let x54 = x12 * w5_x + (x9 * w5_y - x10 * w5_z);
+        let x55 = x9 * w5_x + (x8 * w5_y + x11 * w5_z);
+        let x56 = x11 * w5_y + x13 * w5_z - x10 * w5_x;
+        let ni5_x = x12 * dw5_x + (x9 * dw5_y - x10 * dw5_z) + (w5_y * x56 - w5_z * x55)
+            - (x3 * acc5_z + x4 * acc5_y);
+        let ni5_y = x4 * acc5_x - x2 * acc5_z
+            + (x9 * dw5_x + (x8 * dw5_y + x11 * dw5_z) + (w5_z * x54 - w5_x * x56));
         let ni5_z = x2 * acc5_y + x3 * acc5_x
-            + (x9 * dw5_y + x14 * dw5_z - x8 * dw5_x + (w5_x * x55 - w5_y * x54));
-        /// joint 4 (a5), inward: force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let f4_x = 1.4705f64 * acc4_x + (-0.0142356164f64 * x44 - 0.048129465f64 * dw4_z)
-            - (x43 * x47 + w4_z * x46) + (c5 * fi5_x - s5 * fi5_y);
-        let f4_y = w4_z * x45 - w4_x * x47
-            + (-0.00019689995f64 * dw4_z - 0.0142356164f64 * dw4_x - 1.4705f64 * acc5_z)
-            - (w5_x * x52 - w5_y * x51 + (x10 * acc5_z - (x3 * dw5_x + x2 * dw5_y)));
-        let f4_z = w4_x * x46 + x43 * x45
-            + (1.4705f64 * acc4_z + (0.048129465f64 * dw4_x - 0.00019689995f64 * x44))
-            + (s5 * fi5_x + c5 * fi5_y);
-        let n4_x = 0.048129465f64 * acc4_z + 0.0142356164f64 * acc5_z
-            + (0.00487908954469512f64 * dw4_x
-                + (0.00000154480903596f64 * dw4_z - 0.0000004813353634999997f64 * x44)
-                - (x43 * x50 + w4_z * x49)) + (c5 * ni5_x - s5 * ni5_y);
-        let n4_y = 0.0142356164f64 * acc4_x + 0.00019689995f64 * acc4_z
-            + (0.0000004813353634999997f64 * dw4_x
-                + (-0.0014577385201484249f64 * x44 - 0.00010848172477200002f64 * dw4_z)
+            + (x11 * dw5_y + x13 * dw5_z - x10 * dw5_x + (w5_x * x55 - w5_y * x54));
+        /// joint 4 (a5), inward: force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let f4_x = 0.00019689995f64 * x47 - x44 * x46 - 0.049697190614000006f64 * dw4_z
+            + (c5 * fi5_x - s5 * fi5_y);
+        let f4_y = -0.049697190614000006f64 * x47 - w4_x * x46 - 0.00019689995f64 * dw4_z
+            - (w5_x * x52 - w5_y * x51
+                + (payload.mass * acc5_z - (x3 * dw5_x + x2 * dw5_y)));
+        let f4_z = 0.049697190614000006f64 * dw4_x - 0.00019689995f64 * x45
+            + (-0.00019689995f64 * (w4_x * w4_z)
+                - 0.049697190614000006f64 * (x44 * w4_z)) + (s5 * fi5_x + c5 * fi5_y);
+        let n4_x = 0.049697190614000006f64 * acc4_z
+            + (0.003599091721006278f64 * dw4_x
+                + (0.00000154480903596f64 * dw4_z - 0.0000004813353634999997f64 * x45)
+                - (x44 * x50 + w4_z * x49)) + (c5 * ni5_x - s5 * ni5_y);
+        let n4_y = 0.00019689995f64 * acc4_z
+            + (0.0000004813353634999997f64 * dw4_x - 0.00010848172477200002f64 * dw4_z
                 + (w4_z * x48 - w4_x * x50)) - ni5_z;
-        let n4_z = 0.00019689995f64 * acc5_z - 0.048129465f64 * acc4_x
+        let n4_z = 0.00019689995f64 * acc5_z - 0.049697190614000006f64 * acc4_x
             + (0.00000154480903596f64 * dw4_x
-                + (0.00010848172477200002f64 * x44 + 0.004675303754353304f64 * dw4_z)
-                + (w4_x * x49 + x43 * x48)) + (s5 * ni5_x + c5 * ni5_y);
+                + (0.00010848172477200002f64 * x45 + 0.004853044450812887f64 * dw4_z)
+                + (w4_x * x49 + x44 * x48)) + (s5 * ni5_x + c5 * ni5_y);
         let x57 = c4 * f4_x - s4 * f4_y;
-        /// joint 3 (a4), inward: force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let f3_x = w3_y * x37 - w3_z * x36
-            + (5.3774f64 * acc3_x
-                + (0.03398247929999999f64 * dw3_z - 2.564159416f64 * dw3_y)) + x57;
-        let f3_y = w3_z * x35 - w3_x * x37
-            + (5.3774f64 * acc3_y
-                + (0.0001898168426f64 * dw3_z + 2.564159416f64 * dw3_x)) + f4_z;
-        let f3_z = w3_x * x36 - w3_y * x35
-            + (-0.03398247929999999f64 * dw3_x - 0.0001898168426f64 * dw3_y
-                - 5.3774f64 * x33) - (s4 * f4_x + c4 * f4_y);
-        let n3_z = 0.0001898168426f64 * acc3_y + 0.03398247929999999f64 * acc3_x
+        /// joint 3 (a4), inward: force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let f3_x = 0.019746862899999995f64 * dw3_z
+            + (w3_y * x35 - 0.0001898168426f64 * x36) + x57;
+        let f3_y = 0.0001898168426f64 * dw3_z
+            + (0.019746862899999995f64 * x36 - w3_x * x35) + f4_z;
+        let f3_z = -0.019746862899999995f64 * dw3_x - 0.0001898168426f64 * dw3_y
+            + (0.0001898168426f64 * x37 - 0.019746862899999995f64 * x38)
+            - (s4 * f4_x + c4 * f4_y);
+        let n3_z = 0.0001898168426f64 * acc3_y + 0.019746862899999995f64 * acc3_x
             + (0.00009588066322538399f64 * dw3_x
-                + (0.012282758978281077f64 * dw3_z - 0.019056105429412f64 * dw3_y)
-                + (w3_x * x39 - w3_y * x38)) - (s4 * n4_x + c4 * n4_y);
+                + (0.013740497498429444f64 * dw3_z - 0.010230023261412f64 * dw3_y)
+                + (w3_x * x40 - w3_y * x39)) - (s4 * n4_x + c4 * n4_y);
         let n3_x = 0.62f64 * f4_z
-            + (0.03398247929999999f64 * x33 + 2.564159416f64 * acc3_y
-                + (1.266352528203376f64 * dw3_x
+            + (0.019746862899999995f64 * x33
+                + (0.005784484097739906f64 * dw3_x
                     + (0.00009588066322538399f64 * dw3_z
-                        - 0.0000020577524631893f64 * dw3_y) + (w3_y * x40 - w3_z * x39))
+                        - 0.0000020577524631893f64 * dw3_y) + (w3_y * x41 - w3_z * x40))
                 + (c4 * n4_x - s4 * n4_y));
-        let n3_y = 0.0001898168426f64 * x33 - 2.564159416f64 * acc3_x
-            + (1.2620257826257846f64 * dw3_y - 0.019056105429412f64 * dw3_z
-                - 0.0000020577524631893f64 * dw3_x + (w3_z * x38 - w3_x * x40)) + n4_z
-            - 0.62f64 * x57;
+        let n3_y = 0.0001898168426f64 * x33
+            + (-0.0000020577524631893f64 * dw3_x - 0.010230023261412f64 * dw3_z
+                + (w3_z * x39 - w3_x * x41)) + n4_z - 0.62f64 * x57;
         let x58 = s3 * f3_x + c3 * f3_y;
-        /// joint 2 (a3), inward: force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let f2_z = 22.086f64 * acc2_z
-            + (0.855965016f64 * dw2_x - 2.2006711259999996f64 * dw2_y)
-            - (x25 * x27 + w2_y * x26) + x58;
-        let n2_x = 0.855965016f64 * acc2_z + 0.386858376f64 * acc2_y
-            + (0.758239991474112f64 * dw2_x
-                + (0.007860955443015991f64 * dw2_z - 0.09906021015925599f64 * dw2_y)
+        /// joint 2 (a3), inward: force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let f2_z = 4.340521872f64 * dw2_x - 3.0241005659999995f64 * dw2_y
+            + (4.340521872f64 * (w2_y * w2_z) - 3.0241005659999995f64 * x28) + x58;
+        let n2_x = 4.340521872f64 * acc2_z
+            + (2.120437371120115f64 * dw2_x
+                + (0.007860955443015991f64 * dw2_z - 0.517207032879256f64 * dw2_y)
                 + (w2_y * x31 - w2_z * x30)) + (c3 * n3_x - s3 * n3_y);
-        let n2_y = -0.386858376f64 * acc2_x - 2.2006711259999996f64 * acc2_z
-            + (0.37166328297978196f64 * dw2_y - 0.0006359167797440023f64 * dw2_z
-                - 0.09906021015925599f64 * dw2_x + (w2_z * x29 + x25 * x31)) - n3_z
+        let n2_y = -0.517207032879256f64 * dw2_x - 0.0006359167797440023f64 * dw2_z
+            + (w2_z * x29 + x25 * x31) - 3.0241005659999995f64 * acc2_z - n3_z
             - 0.12f64 * x58;
-        let n2_z = 2.2006711259999996f64 * acc2_y - 0.855965016f64 * acc2_x
+        let n2_z = 3.0241005659999995f64 * acc2_y - 4.340521872f64 * acc2_x
             + (0.007860955443015991f64 * dw2_x
-                + (0.9461208518258619f64 * dw2_z - 0.0006359167797440023f64 * dw2_y)
+                + (2.8776045800516465f64 * dw2_z - 0.0006359167797440023f64 * dw2_y)
                 - (x25 * x30 + w2_y * x29)) + (s3 * n3_x + c3 * n3_y) - 0.12f64 * f3_z;
-        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
         let col0_acc2_z = 0.18f64 + 0.6f64 * c1;
         let x59 = s1 * c2 + c1 * s2;
         let col0_dw2_y = s1 * s2 - c1 * c2;
         let x60 = col0_acc2_z - 0.12f64 * col0_dw2_y;
-        /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
         let col0_acc3_x = s3 * x60;
         let col0_acc3_y = c3 * x60;
         let x61 = c3 * x59;
         let col0_dw3_y = s3 * x59;
         let x62 = col0_acc3_x - 0.62f64 * col0_dw3_y;
-        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col0_acc4_z = col0_acc3_y - 0.62f64 * x61;
         let col0_acc4_x = c4 * x62;
-        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col0_acc5_z = s4 * x62;
-        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col0_dw4_x = s4 * col0_dw2_y - c4 * x61;
         let col0_dw4_y = s4 * x61 + c4 * col0_dw2_y;
-        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col0_acc5_x = c5 * col0_acc4_x + s5 * col0_acc4_z;
         let col0_acc5_y = c5 * col0_acc4_z - s5 * col0_acc4_x;
         let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
         let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
-        let col0_fi5_x = x10 * col0_acc5_x + (x11 * col0_dw5_y - x3 * col0_dw4_y);
-        let col0_fi5_y = x10 * col0_acc5_y - (x2 * col0_dw4_y + x11 * col0_dw5_x);
-        let col0_ni5_x = x12 * col0_dw5_x + (x7 * col0_dw5_y + x8 * col0_dw4_y)
-            - (x3 * col0_acc5_z + x11 * col0_acc5_y);
-        let col0_ni5_y = x7 * col0_dw5_x + (x13 * col0_dw5_y - x9 * col0_dw4_y)
-            + (x11 * col0_acc5_x - x2 * col0_acc5_z);
-        let col0_ni5_z = x9 * col0_dw5_y - x14 * col0_dw4_y - x8 * col0_dw5_x
+        let col0_fi5_x = payload.mass * col0_acc5_x
+            + (x4 * col0_dw5_y - x3 * col0_dw4_y);
+        let col0_fi5_y = payload.mass * col0_acc5_y
+            - (x2 * col0_dw4_y + x4 * col0_dw5_x);
+        let col0_ni5_x = x12 * col0_dw5_x + (x9 * col0_dw5_y + x10 * col0_dw4_y)
+            - (x3 * col0_acc5_z + x4 * col0_acc5_y);
+        let col0_ni5_y = x9 * col0_dw5_x + (x8 * col0_dw5_y - x11 * col0_dw4_y)
+            + (x4 * col0_acc5_x - x2 * col0_acc5_z);
+        let col0_ni5_z = x11 * col0_dw5_y - x13 * col0_dw4_y - x10 * col0_dw5_x
             + (x2 * col0_acc5_y + x3 * col0_acc5_x);
-        /// joint 4 (a5), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col0_f4_x = 1.4705f64 * col0_acc4_x
-            + (0.0142356164f64 * col0_dw4_y - 0.048129465f64 * col0_dw3_y)
-            + (c5 * col0_fi5_x - s5 * col0_fi5_y);
-        let col0_f4_y = -0.00019689995f64 * col0_dw3_y - 0.0142356164f64 * col0_dw4_x
-            - 1.4705f64 * col0_acc5_z
-            - (x10 * col0_acc5_z - (x3 * col0_dw5_x + x2 * col0_dw5_y));
-        let col0_f4_z = 1.4705f64 * col0_acc4_z
-            + (0.048129465f64 * col0_dw4_x + 0.00019689995f64 * col0_dw4_y)
-            + (s5 * col0_fi5_x + c5 * col0_fi5_y);
-        let col0_n4_x = 0.00487908954469512f64 * col0_dw4_x
+        /// joint 4 (a5), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col0_f4_x = c5 * col0_fi5_x - s5 * col0_fi5_y
+            - 0.049697190614000006f64 * col0_dw3_y;
+        let col0_f4_y = -0.00019689995f64 * col0_dw3_y
+            - (payload.mass * col0_acc5_z - (x3 * col0_dw5_x + x2 * col0_dw5_y));
+        let col0_f4_z = 0.049697190614000006f64 * col0_dw4_x
+            + 0.00019689995f64 * col0_dw4_y + (s5 * col0_fi5_x + c5 * col0_fi5_y);
+        let col0_n4_x = 0.003599091721006278f64 * col0_dw4_x
             + (0.0000004813353634999997f64 * col0_dw4_y
                 + 0.00000154480903596f64 * col0_dw3_y)
-            + (0.048129465f64 * col0_acc4_z + 0.0142356164f64 * col0_acc5_z)
+            + 0.049697190614000006f64 * col0_acc4_z
             + (c5 * col0_ni5_x - s5 * col0_ni5_y);
         let col0_n4_y = 0.0000004813353634999997f64 * col0_dw4_x
-            + (0.0014577385201484249f64 * col0_dw4_y
-                - 0.00010848172477200002f64 * col0_dw3_y)
-            + (0.0142356164f64 * col0_acc4_x + 0.00019689995f64 * col0_acc4_z)
+            - 0.00010848172477200002f64 * col0_dw3_y + 0.00019689995f64 * col0_acc4_z
             - col0_ni5_z;
         let col0_n4_z = 0.00000154480903596f64 * col0_dw4_x
-            + (0.004675303754353304f64 * col0_dw3_y
+            + (0.004853044450812887f64 * col0_dw3_y
                 - 0.00010848172477200002f64 * col0_dw4_y)
-            + (0.00019689995f64 * col0_acc5_z - 0.048129465f64 * col0_acc4_x)
+            + (0.00019689995f64 * col0_acc5_z - 0.049697190614000006f64 * col0_acc4_x)
             + (s5 * col0_ni5_x + c5 * col0_ni5_y);
         let x63 = c4 * col0_f4_x - s4 * col0_f4_y;
-        /// joint 3 (a4), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let col0_f3_x = 5.3774f64 * col0_acc3_x
-            + (-2.564159416f64 * col0_dw3_y - 0.03398247929999999f64 * col0_dw2_y) + x63;
-        let col0_f3_y = 5.3774f64 * col0_acc3_y
-            + (-0.0001898168426f64 * col0_dw2_y - 2.564159416f64 * x61) + col0_f4_z;
-        let col0_f3_z = 0.03398247929999999f64 * x61 - 0.0001898168426f64 * col0_dw3_y
+        /// joint 3 (a4), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let col0_f3_x = x63 - 0.019746862899999995f64 * col0_dw2_y;
+        let col0_f3_y = col0_f4_z - 0.0001898168426f64 * col0_dw2_y;
+        let col0_f3_z = 0.019746862899999995f64 * x61 - 0.0001898168426f64 * col0_dw3_y
             - (s4 * col0_f4_x + c4 * col0_f4_y);
-        let col0_n3_z = -0.019056105429412f64 * col0_dw3_y
-            - 0.012282758978281077f64 * col0_dw2_y - 0.00009588066322538399f64 * x61
-            + (0.0001898168426f64 * col0_acc3_y + 0.03398247929999999f64 * col0_acc3_x)
+        let col0_n3_z = -0.010230023261412f64 * col0_dw3_y
+            - 0.013740497498429444f64 * col0_dw2_y - 0.00009588066322538399f64 * x61
+            + (0.0001898168426f64 * col0_acc3_y + 0.019746862899999995f64 * col0_acc3_x)
             - (s4 * col0_n4_x + c4 * col0_n4_y);
         let col0_n3_x = 0.62f64 * col0_f4_z
             + (-0.0000020577524631893f64 * col0_dw3_y
-                - 0.00009588066322538399f64 * col0_dw2_y - 1.266352528203376f64 * x61
-                + 2.564159416f64 * col0_acc3_y + (c4 * col0_n4_x - s4 * col0_n4_y));
+                - 0.00009588066322538399f64 * col0_dw2_y - 0.005784484097739906f64 * x61
+                + (c4 * col0_n4_x - s4 * col0_n4_y));
         let col0_n3_y = 0.0000020577524631893f64 * x61
-            + (1.2620257826257846f64 * col0_dw3_y + 0.019056105429412f64 * col0_dw2_y)
-            - 2.564159416f64 * col0_acc3_x + col0_n4_z - 0.62f64 * x63;
+            + 0.010230023261412f64 * col0_dw2_y + col0_n4_z - 0.62f64 * x63;
         let x64 = s3 * col0_f3_x + c3 * col0_f3_y;
-        /// joint 2 (a3), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let col0_f2_z = 22.086f64 * col0_acc2_z
-            + (-0.855965016f64 * x59 - 2.2006711259999996f64 * col0_dw2_y) + x64;
-        let col0_n2_x = -0.758239991474112f64 * x59 - 0.09906021015925599f64 * col0_dw2_y
-            + 0.855965016f64 * col0_acc2_z + (c3 * col0_n3_x - s3 * col0_n3_y);
-        let col0_n2_y = 0.09906021015925599f64 * x59
-            + 0.37166328297978196f64 * col0_dw2_y - 2.2006711259999996f64 * col0_acc2_z
+        /// joint 2 (a3), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let col0_f2_z = -4.340521872f64 * x59 - 3.0241005659999995f64 * col0_dw2_y + x64;
+        let col0_n2_x = -2.120437371120115f64 * x59 - 0.517207032879256f64 * col0_dw2_y
+            + 4.340521872f64 * col0_acc2_z + (c3 * col0_n3_x - s3 * col0_n3_y);
+        let col0_n2_y = 0.517207032879256f64 * x59 - 3.0241005659999995f64 * col0_acc2_z
             - col0_n3_z - 0.12f64 * x64;
         let col0_n2_z = -0.007860955443015991f64 * x59
             - 0.0006359167797440023f64 * col0_dw2_y + (s3 * col0_n3_x + c3 * col0_n3_y)
             - 0.12f64 * col0_f3_z;
-        /// joint 1 (a2), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f1 and moment n1 on link 1 from link 0 (frame 1 axes; tau_1 = n1_z)
+        /// joint 1 (a2), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f1 and moment n1 on link 1 from link 0, regrouped parameters (frame 1 axes; tau_1 = n1_z)
         let col0_n1_z = 0.6f64
-            * (s2 * (c3 * col0_f3_x - s3 * col0_f3_y - 0.386858376f64 * col0_dw2_y)
-                + c2 * (-0.386858376f64 * x59 - col0_f3_z))
-            + (-0.6194816715071999f64 * s1 - 0.0056419187461760004f64 * c1 + col0_n2_z);
+            * (s2 * (c3 * col0_f3_x - s3 * col0_f3_y) - c2 * col0_f3_z)
+            + (-0.8515966971071999f64 * s1 - 0.0056419187461760004f64 * c1 + col0_n2_z);
         let x65 = 0.12f64 + 0.6f64 * c2;
         let x66 = s2 * c3;
         let x67 = s2 * s3;
-        let x68 = -0.03398247929999999f64 * s3 - 0.0001898168426f64 * c3;
-        let x69 = 1.266352528203376f64 * s3 - 0.0000020577524631893f64 * c3;
-        let x70 = 1.2620257826257846f64 * c3 - 0.0000020577524631893f64 * s3;
-        let x71 = 0.00009588066322538399f64 * s3 - 0.019056105429412f64 * c3;
-        let x72 = 0.6f64 * x66 - 0.62f64 * c3;
-        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        /// joint 3 (a4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col1_fi3_z = -0.019746862899999995f64 * s3 - 0.0001898168426f64 * c3;
+        let x68 = 0.005784484097739906f64 * s3 - 0.0000020577524631893f64 * c3;
+        let x69 = -0.0000020577524631893f64 * s3;
+        let x70 = 0.00009588066322538399f64 * s3 - 0.010230023261412f64 * c3;
+        let x71 = 0.6f64 * x66 - 0.62f64 * c3;
+        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col1_acc4_z = 0.62f64 * s3 - 0.6f64 * x67;
-        let col1_acc4_x = c4 * x72 + s4 * x65;
-        let col1_acc4_y = c4 * x65 - s4 * x72;
+        let col1_acc4_x = c4 * x71 + s4 * x65;
+        let col1_acc4_y = c4 * x65 - s4 * x71;
         let col1_dw4_x = s3 * c4;
-        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col1_dw5_z = s3 * s4;
-        let x73 = -0.0142356164f64 * col1_dw5_z - 0.048129465f64 * c3;
-        let x74 = -0.00019689995f64 * c3 - 0.0142356164f64 * col1_dw4_x;
-        let x75 = 0.048129465f64 * col1_dw4_x - 0.00019689995f64 * col1_dw5_z;
-        let x76 = 0.00487908954469512f64 * col1_dw4_x
+        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col1_fi4_x = -0.049697190614000006f64 * c3;
+        let col1_fi4_y = -0.00019689995f64 * c3;
+        let col1_fi4_z = 0.049697190614000006f64 * col1_dw4_x
+            - 0.00019689995f64 * col1_dw5_z;
+        let x72 = 0.003599091721006278f64 * col1_dw4_x
             + (0.00000154480903596f64 * c3 - 0.0000004813353634999997f64 * col1_dw5_z);
-        let x77 = 0.0000004813353634999997f64 * col1_dw4_x
-            + (-0.0014577385201484249f64 * col1_dw5_z - 0.00010848172477200002f64 * c3);
-        let x78 = 0.00000154480903596f64 * col1_dw4_x
-            + (0.00010848172477200002f64 * col1_dw5_z + 0.004675303754353304f64 * c3);
+        let x73 = 0.0000004813353634999997f64 * col1_dw4_x
+            - 0.00010848172477200002f64 * c3;
+        let x74 = 0.00000154480903596f64 * col1_dw4_x
+            + (0.00010848172477200002f64 * col1_dw5_z + 0.004853044450812887f64 * c3);
+        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col1_acc5_x = c5 * col1_acc4_x + s5 * col1_acc4_z;
         let col1_acc5_y = c5 * col1_acc4_z - s5 * col1_acc4_x;
         let col1_dw5_x = c5 * col1_dw4_x + c3 * s5;
         let col1_dw5_y = c3 * c5 - s5 * col1_dw4_x;
-        let x79 = x11 * col1_dw5_y + x3 * col1_dw5_z;
-        let x80 = x2 * col1_dw5_z - x11 * col1_dw5_x;
-        let x81 = x3 * col1_dw5_x + x2 * col1_dw5_y;
-        let col1_fi5_x = x10 * col1_acc5_x + x79;
-        let col1_fi5_y = x10 * col1_acc5_y + x80;
-        let x82 = x12 * col1_dw5_x + (x7 * col1_dw5_y - x8 * col1_dw5_z);
-        let x83 = x7 * col1_dw5_x + (x13 * col1_dw5_y + x9 * col1_dw5_z);
-        let x84 = x9 * col1_dw5_y + x14 * col1_dw5_z - x8 * col1_dw5_x;
-        let col1_ni5_x = x82 + (x3 * col1_acc4_y - x11 * col1_acc5_y);
-        let col1_ni5_y = x83 + (x11 * col1_acc5_x + x2 * col1_acc4_y);
-        let col1_ni5_z = x84 + (x2 * col1_acc5_y + x3 * col1_acc5_x);
-        /// joint 4 (a5), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col1_f4_x = 1.4705f64 * col1_acc4_x + x73
-            + (c5 * col1_fi5_x - s5 * col1_fi5_y);
-        let col1_f4_y = 1.4705f64 * col1_acc4_y + x74 + (x10 * col1_acc4_y + x81);
-        let col1_f4_z = 1.4705f64 * col1_acc4_z + x75
-            + (s5 * col1_fi5_x + c5 * col1_fi5_y);
-        let col1_n4_x = x76
-            + (0.048129465f64 * col1_acc4_z - 0.0142356164f64 * col1_acc4_y)
+        let x75 = x4 * col1_dw5_y + x3 * col1_dw5_z;
+        let x76 = x2 * col1_dw5_z - x4 * col1_dw5_x;
+        let x77 = x3 * col1_dw5_x + x2 * col1_dw5_y;
+        let col1_fi5_x = payload.mass * col1_acc5_x + x75;
+        let col1_fi5_y = payload.mass * col1_acc5_y + x76;
+        let x78 = x12 * col1_dw5_x + (x9 * col1_dw5_y - x10 * col1_dw5_z);
+        let x79 = x9 * col1_dw5_x + (x8 * col1_dw5_y + x11 * col1_dw5_z);
+        let x80 = x11 * col1_dw5_y + x13 * col1_dw5_z - x10 * col1_dw5_x;
+        let col1_ni5_x = x78 + (x3 * col1_acc4_y - x4 * col1_acc5_y);
+        let col1_ni5_y = x79 + (x4 * col1_acc5_x + x2 * col1_acc4_y);
+        let col1_ni5_z = x80 + (x2 * col1_acc5_y + x3 * col1_acc5_x);
+        /// joint 4 (a5), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col1_f4_x = col1_fi4_x + (c5 * col1_fi5_x - s5 * col1_fi5_y);
+        let col1_f4_y = col1_fi4_y + (payload.mass * col1_acc4_y + x77);
+        let col1_f4_z = col1_fi4_z + (s5 * col1_fi5_x + c5 * col1_fi5_y);
+        let col1_n4_x = x72 + 0.049697190614000006f64 * col1_acc4_z
             + (c5 * col1_ni5_x - s5 * col1_ni5_y);
-        let col1_n4_y = x77
-            + (0.0142356164f64 * col1_acc4_x + 0.00019689995f64 * col1_acc4_z)
-            - col1_ni5_z;
-        let col1_n4_z = x78
-            + (-0.00019689995f64 * col1_acc4_y - 0.048129465f64 * col1_acc4_x)
+        let col1_n4_y = x73 + 0.00019689995f64 * col1_acc4_z - col1_ni5_z;
+        let col1_n4_z = x74
+            + (-0.00019689995f64 * col1_acc4_y - 0.049697190614000006f64 * col1_acc4_x)
             + (s5 * col1_ni5_x + c5 * col1_ni5_y);
-        let x85 = c4 * col1_f4_x - s4 * col1_f4_y;
-        /// joint 3 (a4), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let col1_f3_z = x68 - 5.3774f64 * x65 - (s4 * col1_f4_x + c4 * col1_f4_y);
-        let col1_n3_z = x71 + (0.020389487579999994f64 * x66 - 0.00011389010556f64 * x67)
+        /// joint 3 (a4), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let col1_f3_x = c4 * col1_f4_x - s4 * col1_f4_y;
+        let col1_f3_z = col1_fi3_z - (s4 * col1_f4_x + c4 * col1_f4_y);
+        let col1_n3_z = x70 + (0.011848117739999997f64 * x66 - 0.00011389010556f64 * x67)
             - (s4 * col1_n4_x + c4 * col1_n4_y);
-        /// joint 2 (a3), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let col1_n2_z = 0.9461208518258619f64
-            + (1.3204026755999998f64 * c2 - 0.5135790095999999f64 * s2)
+        /// joint 2 (a3), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let col1_n2_z = 2.8776045800516465f64
+            + (1.8144603395999996f64 * c2 - 2.6043131232f64 * s2)
             + (s3
                 * (0.62f64 * col1_f4_z
-                    + (x69 + (0.03398247929999999f64 * x65 - 1.5384956496f64 * x67)
+                    + (x68 + 0.019746862899999995f64 * x65
                         + (c4 * col1_n4_x - s4 * col1_n4_y)))
                 + c3
-                    * (x70 + (0.0001898168426f64 * x65 - 1.5384956496f64 * x66)
-                        + col1_n4_z - 0.62f64 * x85)) - 0.12f64 * col1_f3_z;
-        /// joint 4 (a5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+                    * (x69 + 0.0001898168426f64 * x65 + col1_n4_z - 0.62f64 * col1_f3_x))
+            - 0.12f64 * col1_f3_z;
+        /// joint 4 (a5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col2_acc4_x = 0.12f64 * s4 - 0.62f64 * (c3 * c4);
         let col2_acc4_y = 0.12f64 * c4 + 0.62f64 * (c3 * s4);
-        /// joint 5 (a6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (a6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col2_acc5_x = c5 * col2_acc4_x + 0.62f64 * (s3 * s5);
         let col2_acc5_y = 0.62f64 * (s3 * c5) - s5 * col2_acc4_x;
-        let col2_fi5_x = x79 + x10 * col2_acc5_x;
-        let col2_fi5_y = x80 + x10 * col2_acc5_y;
-        let col2_ni5_x = x82 + (x3 * col2_acc4_y - x11 * col2_acc5_y);
-        let col2_ni5_y = x83 + (x11 * col2_acc5_x + x2 * col2_acc4_y);
-        let col2_ni5_z = x84 + (x2 * col2_acc5_y + x3 * col2_acc5_x);
-        /// joint 4 (a5), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col2_f4_x = x73 + 1.4705f64 * col2_acc4_x
-            + (c5 * col2_fi5_x - s5 * col2_fi5_y);
-        let col2_f4_y = x74 + 1.4705f64 * col2_acc4_y + (x81 + x10 * col2_acc4_y);
-        let col2_n4_x = x76 + (0.0298402683f64 * s3 - 0.0142356164f64 * col2_acc4_y)
+        let col2_fi5_x = x75 + payload.mass * col2_acc5_x;
+        let col2_fi5_y = x76 + payload.mass * col2_acc5_y;
+        let col2_ni5_x = x78 + (x3 * col2_acc4_y - x4 * col2_acc5_y);
+        let col2_ni5_y = x79 + (x4 * col2_acc5_x + x2 * col2_acc4_y);
+        let col2_ni5_z = x80 + (x2 * col2_acc5_y + x3 * col2_acc5_x);
+        /// joint 4 (a5), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col2_f4_x = col1_fi4_x + (c5 * col2_fi5_x - s5 * col2_fi5_y);
+        let col2_f4_y = col1_fi4_y + (x77 + payload.mass * col2_acc4_y);
+        let col2_n4_x = x72 + 0.030812258180680004f64 * s3
             + (c5 * col2_ni5_x - s5 * col2_ni5_y);
-        let col2_n4_y = x77 + (0.0142356164f64 * col2_acc4_x + 0.000122077969f64 * s3)
-            - col2_ni5_z;
-        let col2_n4_z = x78
-            + (-0.00019689995f64 * col2_acc4_y - 0.048129465f64 * col2_acc4_x)
+        let col2_n4_y = x73 + 0.000122077969f64 * s3 - col2_ni5_z;
+        let col2_n4_z = x74
+            + (-0.00019689995f64 * col2_acc4_y - 0.049697190614000006f64 * col2_acc4_x)
             + (s5 * col2_ni5_x + c5 * col2_ni5_y);
-        /// joint 3 (a4), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let col2_n3_z = x71 - (s4 * col2_n4_x + c4 * col2_n4_y);
-        let x86 = s4 * c5;
-        /// joint 5 (a6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 3 (a4), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let col2_n3_z = x70 - (s4 * col2_n4_x + c4 * col2_n4_y);
+        let x81 = s4 * c5;
+        /// joint 5 (a6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col3_dw5_y = s4 * s5;
-        let col3_ni5_x = x7 * col3_dw5_y - c4 * x8 - x12 * x86;
-        let col3_ni5_y = x13 * col3_dw5_y + c4 * x9 - x7 * x86;
-        let col3_ni5_z = x8 * x86 + (x9 * col3_dw5_y + c4 * x14);
-        /// joint 4 (a5), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        let col3_ni5_x = x9 * col3_dw5_y - c4 * x10 - x12 * x81;
+        let col3_ni5_y = x8 * col3_dw5_y + c4 * x11 - x9 * x81;
+        let col3_ni5_z = x10 * x81 + (x11 * col3_dw5_y + c4 * x13);
+        /// joint 4 (a5), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
         let col3_n4_z = 0.00010848172477200002f64 * c4 - 0.00000154480903596f64 * s4
             + (s5 * col3_ni5_x + c5 * col3_ni5_y);
-        /// joint 5 (a6), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col4_ni5_z = c5 * x9 - s5 * x8;
+        /// joint 5 (a6), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col4_ni5_z = c5 * x11 - s5 * x10;
         (
             [
                 [
-                    0.18f64
-                        * (3.33072f64
-                            + (5.942744640000001f64 * c1 - 0.0300282912f64 * s1)
-                            + col0_f2_z)
-                        + (0.6635813307326017f64
+                    0.18f64 * (23.31149184f64 * c1 - 0.0300282912f64 * s1 + col0_f2_z)
+                        + (16.300303769696384f64
                             - (s1
                                 * (0.005405092416f64
-                                    + (0.012443686001792001f64 * c1
-                                        - 0.5340742157125593f64 * s1)
+                                    + (13.09473145867144f64 * s1 + 0.012443686001792001f64 * c1)
                                     + (c2 * col0_n2_x - s2 * col0_n2_y))
                                 + c1
-                                    * (0.012443686001792001f64 * s1 - 3.2075573543840004f64 * c1
-                                        - 1.0696940352000002f64 + (s2 * col0_n2_x + c2 * col0_n2_y)
-                                        - 0.6f64 * col0_f2_z))),
+                                    * (0.012443686001792001f64 * s1 - 4.1960685312f64
+                                        + (s2 * col0_n2_x + c2 * col0_n2_y) - 0.6f64 * col0_f2_z))),
                     col0_n1_z,
                     col0_n2_z,
                     col0_n3_z,
@@ -2685,16 +2506,9 @@ impl Kr5Arc {
                 [
                     col0_n1_z,
                     0.6f64
-                        * (s2
-                            * (13.251599999999998f64 * s2 - 0.855965016f64
-                                + (c3
-                                    * (3.2264399999999998f64 * x66 - 2.564159416f64 * c3 + x85)
-                                    - s3
-                                        * (2.564159416f64 * s3 - 3.2264399999999998f64 * x67
-                                            + col1_f4_z)))
-                            + c2
-                                * (2.2006711259999996f64 + 13.251599999999998f64 * c2
-                                    - col1_f3_z)) + (2.7301005984933595f64 + col1_n2_z),
+                        * (s2 * (c3 * col1_f3_x - s3 * col1_f4_z - 4.340521872f64)
+                            + c2 * (3.0241005659999995f64 - col1_f3_z))
+                        + (13.151348918493358f64 + col1_n2_z),
                     col1_n2_z,
                     col1_n3_z,
                     col1_n4_z,
@@ -2703,18 +2517,16 @@ impl Kr5Arc {
                 [
                     col0_n2_z,
                     col1_n2_z,
-                    0.9461208518258619f64
+                    2.8776045800516465f64
                         + (s3
                             * (0.62f64
-                                * (x75 + 0.9117099999999999f64 * s3
-                                    + (s5 * col2_fi5_x + c5 * col2_fi5_y))
-                                + (0.004077897515999999f64 + x69
+                                * (col1_fi4_z + (s5 * col2_fi5_x + c5 * col2_fi5_y))
+                                + (0.0023696235479999995f64 + x68
                                     + (c4 * col2_n4_x - s4 * col2_n4_y)))
                             + c3
-                                * (0.000022778021112f64 + x70 + col2_n4_z
+                                * (0.000022778021112f64 + x69 + col2_n4_z
                                     - 0.62f64 * (c4 * col2_f4_x - s4 * col2_f4_y)))
-                        - 0.12f64
-                            * (x68 - 0.645288f64 - (s4 * col2_f4_x + c4 * col2_f4_y)),
+                        - 0.12f64 * (col1_fi3_z - (s4 * col2_f4_x + c4 * col2_f4_y)),
                     col2_n3_z,
                     col2_n4_z,
                     col2_ni5_z,
@@ -2723,14 +2535,12 @@ impl Kr5Arc {
                     col0_n3_z,
                     col1_n3_z,
                     col2_n3_z,
-                    0.012282758978281077f64
+                    0.013740497498429444f64
                         - (s4
-                            * (-0.00487908954469512f64 * s4
+                            * (-0.003599091721006278f64 * s4
                                 - 0.0000004813353634999997f64 * c4
                                 + (c5 * col3_ni5_x - s5 * col3_ni5_y))
-                            + c4
-                                * (-0.0000004813353634999997f64 * s4
-                                    - 0.0014577385201484249f64 * c4 - col3_ni5_z)),
+                            + c4 * (-0.0000004813353634999997f64 * s4 - col3_ni5_z)),
                     col3_n4_z,
                     col3_ni5_z,
                 ],
@@ -2739,48 +2549,39 @@ impl Kr5Arc {
                     col1_n4_z,
                     col2_n4_z,
                     col3_n4_z,
-                    0.004675303754353304f64
-                        + (s5 * (s5 * x12 + c5 * x7) + c5 * (s5 * x7 + c5 * x13)),
+                    0.004853044450812887f64
+                        + (s5 * (s5 * x12 + c5 * x9) + c5 * (s5 * x9 + c5 * x8)),
                     col4_ni5_z,
                 ],
-                [col0_ni5_z, col1_ni5_z, col2_ni5_z, col3_ni5_z, col4_ni5_z, x14],
+                [col0_ni5_z, col1_ni5_z, col2_ni5_z, col3_ni5_z, col4_ni5_z, x13],
             ],
             [
                 0.18f64
-                    * (x17 * (2.49766992f64 * x17 - 0.0300282912f64 * qd[1])
-                        - x16 * (5.942744640000001f64 * qd[1] - 2.49766992f64 * x16)
-                        + (3.33072f64 * qdd[0]
-                            + (-0.0300282912f64 * x19 - 5.942744640000001f64 * dw1_y))
-                        + f2_z)
-                    + (0.6635813307326017f64 * qdd[0]
+                    * (-0.0300282912f64 * x19 - 23.31149184f64 * dw1_y
+                        + (-23.31149184f64 * x18 - 0.0300282912f64 * x17) + f2_z)
+                    + (16.300303769696384f64 * qdd[0]
                         - (s1
-                            * (0.005405092416f64 * qdd[0] + 2.49766992f64 * acc1_y
-                                + (0.6194816715071999f64 * qdd[1]
-                                    - 0.012443686001792001f64 * dw1_y
-                                    - 0.5340742157125593f64 * x19 - (x17 * x22 + qd[1] * x21))
-                                + (c2 * n2_x - s2 * n2_y))
+                            * (0.005405092416f64 * qdd[0]
+                                + (13.09473145867144f64 * x19
+                                    + (0.8515966971071999f64 * qdd[1]
+                                        - 0.012443686001792001f64 * dw1_y)
+                                    - (x16 * x22 + qd[1] * x21)) + (c2 * n2_x - s2 * n2_y))
                             + c1
-                                * (-2.49766992f64 * acc1_x - 1.0696940352000002f64 * qdd[0]
-                                    + (0.012443686001792001f64 * x19
-                                        + (3.2075573543840004f64 * dw1_y
-                                            + 0.0056419187461760004f64 * qdd[1])
-                                        + (qd[1] * x20 + x16 * x22)) + (s2 * n2_x + c2 * n2_y)
-                                    - 0.6f64 * f2_z))),
+                                * (0.012443686001792001f64 * x19
+                                    + 0.0056419187461760004f64 * qdd[1]
+                                    + (qd[1] * x20 + x15 * x22) - 4.1960685312f64 * qdd[0]
+                                    + (s2 * n2_x + c2 * n2_y) - 0.6f64 * f2_z))),
                 0.6f64
                     * (s2
-                        * (w2_y * x28 - w2_z * x27
-                            + (22.086f64 * acc2_x
-                                + (-0.386858376f64 * dw2_y - 0.855965016f64 * dw2_z))
-                            + (c3 * f3_x - s3 * f3_y))
+                        * (w2_y * x26 - 3.0241005659999995f64 * x27
+                            - 4.340521872f64 * dw2_z + (c3 * f3_x - s3 * f3_y))
                         + c2
-                            * (w2_z * x26 + x25 * x28
-                                + (22.086f64 * acc2_y
-                                    + (2.2006711259999996f64 * dw2_z + 0.386858376f64 * dw2_x))
-                                - f3_z))
-                    + (5.942744640000001f64 * acc1_y - 0.0300282912f64 * acc1_x
+                            * (3.0241005659999995f64 * dw2_z
+                                + (x25 * x26 - 4.340521872f64 * x27) - f3_z))
+                    + (23.31149184f64 * acc1_y - 0.0300282912f64 * acc1_x
                         + (0.0056419187461760004f64 * dw1_y
-                            + 2.7301005984933595f64 * qdd[1]
-                            - 0.6194816715071999f64 * x19 + (x17 * x20 - x16 * x21))
+                            + 13.151348918493358f64 * qdd[1]
+                            - 0.8515966971071999f64 * x19 + (x16 * x20 - x15 * x21))
                         + n2_z),
                 n2_z,
                 n3_z,
@@ -2809,1215 +2610,1119 @@ impl Kr5Arc {
         let x1 = -0.115f64 - payload.com[2];
         let x2 = payload.mass * payload.com[0];
         let x3 = payload.mass * payload.com[1];
-        let x4 = payload.com[0] * payload.com[0];
-        let x5 = payload.com[1] * payload.com[1];
-        let x6 = x1 * x1;
-        let x7 = payload.mass * (payload.com[0] * payload.com[1]) - payload.inertia.xy;
-        let x8 = payload.inertia.xz + payload.mass * (payload.com[0] * x1);
-        let x9 = payload.inertia.yz + payload.mass * (payload.com[1] * x1);
-        let x10 = 0.014012f64 + payload.mass;
-        let x11 = payload.mass * x1 - 0.001567725614f64;
-        let x12 = 0.000177985196459583f64
-            + (payload.inertia.xx + payload.mass * (x5 + x6));
-        let x13 = 0.000177740696459583f64
-            + (payload.inertia.yy + payload.mass * (x4 + x6));
-        let x14 = 0.0000048285f64 + (payload.inertia.zz + payload.mass * (x4 + x5));
-        let x15 = qd[0] * qd[0];
-        let x16 = c1 * x15;
-        /// joint 1 (a2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
-        let acc1_x = -0.18f64 * x16 - 9.81f64 * s1;
-        let acc1_y = 0.18f64 * (s1 * x15) - 9.81f64 * c1;
-        let x17 = s1 * qd[0];
-        let x18 = c1 * qd[0];
-        let x19 = c1 * qdd[0];
-        let x20 = qd[1] * x18;
-        let x21 = qd[1] * x17;
-        let x22 = s1 * qdd[0] + x20;
-        let dw1_y = x21 - x19;
-        let x23 = 2.49766992f64 * x18 - 0.0300282912f64 * qd[1];
-        let x24 = 5.942744640000001f64 * qd[1] - 2.49766992f64 * x17;
-        let x25 = 0.012443686001792001f64 * x18;
-        let x26 = 0.6194816715071999f64 * qd[1];
-        let x27 = x25 + x26 - 0.5340742157125593f64 * x17;
-        let x28 = 0.0056419187461760004f64 * qd[1];
-        let x29 = 0.012443686001792001f64 * x17 + (x28 - 3.2075573543840004f64 * x18);
-        let x30 = 2.7301005984933595f64 * qd[1] - 0.0056419187461760004f64 * x18
-            - 0.6194816715071999f64 * x17;
-        let x31 = x18 * x30;
-        let x32 = x17 * x30;
-        let x33 = x18 * x18;
-        let x34 = x17 * x18;
-        let x35 = acc1_x + (-0.6f64 * x33 - 0.6f64 * (qd[1] * qd[1]));
-        let x36 = 0.6f64 * x34 + (acc1_y + 0.6f64 * qdd[1]);
-        /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
-        let acc2_z = 0.18f64 * qdd[0] - 0.6f64 * dw1_y - 0.6f64 * x21;
-        let acc2_x = c2 * x35 + s2 * x36;
-        let acc2_y = c2 * x36 - s2 * x35;
-        let x37 = s2 * x17;
-        let x38 = c2 * x18;
-        let x39 = c2 * x17 + s2 * x18;
-        let w2_y = x37 - x38;
-        let x40 = c2 * x22;
-        let x41 = s2 * dw1_y;
-        let x42 = s2 * x22;
+        let x4 = payload.mass * x1;
+        let x5 = payload.com[0] * payload.com[0];
+        let x6 = payload.com[1] * payload.com[1];
+        let x7 = x1 * x1;
+        let x8 = payload.inertia.yy + payload.mass * (x5 + x7);
+        let x9 = payload.mass * (payload.com[0] * payload.com[1]) - payload.inertia.xy;
+        let x10 = payload.inertia.xz + payload.mass * (payload.com[0] * x1);
+        let x11 = payload.inertia.yz + payload.mass * (payload.com[1] * x1);
+        let x12 = 0.0000002445000000000008f64
+            + (payload.inertia.xx + payload.mass * (x6 + x7));
+        let x13 = 0.0000048285f64 + (payload.inertia.zz + payload.mass * (x5 + x6));
+        let x14 = qd[0] * qd[0];
+        let x15 = c1 * x14;
+        /// joint 1 (a2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
+        let acc1_x = -0.18f64 * x15 - 9.81f64 * s1;
+        let acc1_y = 0.18f64 * (s1 * x14) - 9.81f64 * c1;
+        let x16 = s1 * qd[0];
+        let x17 = c1 * qd[0];
+        let x18 = c1 * qdd[0];
+        let x19 = qd[1] * x17;
+        let x20 = qd[1] * x16;
+        let x21 = s1 * qdd[0] + x19;
+        let dw1_y = x20 - x18;
+        let x22 = 0.012443686001792001f64 * x17;
+        let x23 = 0.8515966971071999f64 * qd[1];
+        let x24 = 13.09473145867144f64 * x16 + (x22 + x23);
+        let x25 = 0.0056419187461760004f64 * qd[1];
+        let x26 = 0.012443686001792001f64 * x16 + x25;
+        let x27 = 13.151348918493358f64 * qd[1] - 0.0056419187461760004f64 * x17
+            - 0.8515966971071999f64 * x16;
+        let x28 = x17 * x27;
+        let x29 = x16 * x27;
+        let x30 = x17 * x17;
+        let x31 = x16 * x17;
+        let x32 = acc1_x + (-0.6f64 * x30 - 0.6f64 * (qd[1] * qd[1]));
+        let x33 = 0.6f64 * x31 + (acc1_y + 0.6f64 * qdd[1]);
+        /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
+        let acc2_z = 0.18f64 * qdd[0] - 0.6f64 * dw1_y - 0.6f64 * x20;
+        let acc2_x = c2 * x32 + s2 * x33;
+        let acc2_y = c2 * x33 - s2 * x32;
+        let x34 = s2 * x16;
+        let x35 = c2 * x17;
+        let x36 = c2 * x16 + s2 * x17;
+        let w2_y = x34 - x35;
+        let x37 = c2 * x21;
+        let x38 = s2 * dw1_y;
+        let x39 = s2 * x21;
         let w2_z = qd[1] + qd[2];
-        let x43 = qd[2] * x39;
-        let dw2_x = x41 - x40 + qd[2] * w2_y;
-        let dw2_y = x42 + c2 * dw1_y + x43;
+        let x40 = qd[2] * x36;
+        let dw2_x = x38 - x37 + qd[2] * w2_y;
+        let dw2_y = x39 + c2 * dw1_y + x40;
         let dw2_z = qdd[1] + qdd[2];
-        let x44 = 22.086f64 * acc2_y;
-        let x45 = -0.855965016f64 * w2_z;
-        let x46 = x45 - 0.386858376f64 * w2_y;
-        let x47 = 2.2006711259999996f64 * w2_z;
-        let x48 = -0.386858376f64 * x39;
-        let x49 = x47 + x48;
-        let x50 = -0.855965016f64 * x39 - 2.2006711259999996f64 * w2_y;
-        let x51 = x39 * x50;
-        let x52 = -0.09906021015925599f64 * dw2_y;
-        let x53 = -0.09906021015925599f64 * w2_y;
-        let x54 = 0.007860955443015991f64 * w2_z;
-        let x55 = x53 + x54 - 0.758239991474112f64 * x39;
-        let x56 = -0.0006359167797440023f64 * w2_z;
-        let x57 = 0.09906021015925599f64 * x39 + (0.37166328297978196f64 * w2_y + x56);
-        let x58 = 0.9461208518258619f64 * w2_z - 0.0006359167797440023f64 * w2_y
-            - 0.007860955443015991f64 * x39;
-        let x59 = x39 * x58;
-        let x60 = -0.386858376f64 * acc2_x;
-        let x61 = x39 * w2_y;
-        let x62 = x39 * w2_z;
-        let x63 = acc2_x + (-0.12f64 * (w2_y * w2_y) - 0.12f64 * (w2_z * w2_z));
-        let x64 = acc2_y + 0.12f64 * dw2_z - 0.12f64 * x61;
-        let x65 = acc2_z - 0.12f64 * dw2_y - 0.12f64 * x62;
-        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let acc3_x = c3 * x63 + s3 * x65;
-        let acc3_y = c3 * x65 - s3 * x63;
-        let x66 = c3 * x39;
-        let x67 = s3 * w2_z;
-        let x68 = s3 * x39;
-        let x69 = c3 * w2_z;
-        let w3_x = x67 - x66;
-        let w3_y = x68 + x69;
-        let x70 = c3 * dw2_z - s3 * dw2_x;
+        let x41 = -4.340521872f64 * x36 - 3.0241005659999995f64 * w2_y;
+        let x42 = w2_z * w2_z;
+        let x43 = x36 * x41;
+        let x44 = x36 * w2_z;
+        let x45 = -0.517207032879256f64 * dw2_y;
+        let x46 = -0.517207032879256f64 * w2_y;
+        let x47 = 0.007860955443015991f64 * w2_z;
+        let x48 = x46 + x47 - 2.120437371120115f64 * x36;
+        let x49 = -0.0006359167797440023f64 * w2_z;
+        let x50 = 0.517207032879256f64 * x36 + x49;
+        let x51 = 2.8776045800516465f64 * w2_z - 0.0006359167797440023f64 * w2_y
+            - 0.007860955443015991f64 * x36;
+        let x52 = x36 * x51;
+        let x53 = x36 * w2_y;
+        let x54 = acc2_x + (-0.12f64 * (w2_y * w2_y) - 0.12f64 * x42);
+        let x55 = acc2_y + 0.12f64 * dw2_z - 0.12f64 * x53;
+        let x56 = acc2_z - 0.12f64 * dw2_y - 0.12f64 * x44;
+        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let acc3_x = c3 * x54 + s3 * x56;
+        let acc3_y = c3 * x56 - s3 * x54;
+        let x57 = c3 * x36;
+        let x58 = s3 * w2_z;
+        let x59 = s3 * x36;
+        let x60 = c3 * w2_z;
+        let w3_x = x58 - x57;
+        let w3_y = x59 + x60;
+        let x61 = c3 * dw2_z - s3 * dw2_x;
         let w3_z = qd[3] - w2_y;
         let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
-        let dw3_y = x70 - qd[3] * w3_x;
+        let dw3_y = x61 - qd[3] * w3_x;
         let dw3_z = qdd[3] - dw2_y;
-        let x71 = 5.3774f64 * acc3_y;
-        let x72 = 2.564159416f64 * dw3_x;
-        let x73 = 0.03398247929999999f64 * w3_z;
-        let x74 = x73 - 2.564159416f64 * w3_y;
-        let x75 = 0.0001898168426f64 * w3_z;
-        let x76 = 2.564159416f64 * w3_x;
-        let x77 = x75 + x76;
-        let x78 = -0.03398247929999999f64 * w3_x - 0.0001898168426f64 * w3_y;
-        let x79 = w3_y * x78;
-        let x80 = -0.0000020577524631893f64 * w3_y;
-        let x81 = 0.00009588066322538399f64 * w3_z;
-        let x82 = 1.266352528203376f64 * w3_x + (x80 + x81);
-        let x83 = -0.019056105429412f64 * w3_z;
-        let x84 = 1.2620257826257846f64 * w3_y + x83 - 0.0000020577524631893f64 * w3_x;
-        let x85 = 0.00009588066322538399f64 * w3_x
-            + (0.012282758978281077f64 * w3_z - 0.019056105429412f64 * w3_y);
-        let x86 = w3_y * x85;
-        let x87 = -2.564159416f64 * acc3_x;
-        let x88 = w3_y * w3_z;
-        let x89 = acc3_x - 0.62f64 * dw3_y - 0.62f64 * (w3_x * w3_z);
-        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let acc4_z = acc3_y + 0.62f64 * dw3_x - 0.62f64 * x88;
-        let x90 = 0.62f64 * (w3_x * w3_x) + 0.62f64 * (w3_y * w3_y) - x64;
-        let acc4_x = c4 * x89 - s4 * x90;
-        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let acc5_z = s4 * x89 + c4 * x90;
-        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x62 = -0.019746862899999995f64 * w3_x - 0.0001898168426f64 * w3_y;
+        let x63 = w3_y * x62;
+        let x64 = w3_z * w3_z;
+        let x65 = w3_x * w3_z;
+        let x66 = w3_y * w3_z;
+        let x67 = -0.0000020577524631893f64 * w3_y;
+        let x68 = 0.00009588066322538399f64 * w3_z;
+        let x69 = 0.005784484097739906f64 * w3_x + (x67 + x68);
+        let x70 = -0.010230023261412f64 * w3_z;
+        let x71 = x70 - 0.0000020577524631893f64 * w3_x;
+        let x72 = 0.00009588066322538399f64 * w3_x
+            + (0.013740497498429444f64 * w3_z - 0.010230023261412f64 * w3_y);
+        let x73 = w3_y * x72;
+        let x74 = acc3_x - 0.62f64 * dw3_y - 0.62f64 * x65;
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let acc4_z = acc3_y + 0.62f64 * dw3_x - 0.62f64 * x66;
+        let x75 = 0.62f64 * (w3_x * w3_x) + 0.62f64 * (w3_y * w3_y) - x55;
+        let acc4_x = c4 * x74 - s4 * x75;
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let acc5_z = s4 * x74 + c4 * x75;
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let w4_x = c4 * w3_x - s4 * w3_z;
-        let x91 = s4 * w3_x + c4 * w3_z;
+        let x76 = s4 * w3_x + c4 * w3_z;
         let w4_z = qd[4] + w3_y;
-        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x91;
-        let x92 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x76;
+        let x77 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
         let dw4_z = qdd[4] + dw3_y;
-        let x93 = -1.4705f64 * acc5_z;
-        let x94 = -0.0142356164f64 * dw4_x;
-        let x95 = -0.048129465f64 * w4_z;
-        let x96 = x95 - 0.0142356164f64 * x91;
-        let x97 = -0.00019689995f64 * w4_z;
-        let x98 = -0.0142356164f64 * w4_x;
-        let x99 = x97 + x98;
-        let x100 = 0.048129465f64 * w4_x - 0.00019689995f64 * x91;
-        let x101 = x91 * x100;
-        let x102 = w4_x * x100;
-        let x103 = -0.0000004813353634999997f64 * x92;
-        let x104 = -0.0000004813353634999997f64 * x91;
-        let x105 = 0.00000154480903596f64 * w4_z;
-        let x106 = 0.00487908954469512f64 * w4_x + (x104 + x105);
-        let x107 = -0.00010848172477200002f64 * w4_z;
-        let x108 = 0.0000004813353634999997f64 * w4_x
-            + (x107 - 0.0014577385201484249f64 * x91);
-        let x109 = 0.00000154480903596f64 * w4_x
-            + (0.00010848172477200002f64 * x91 + 0.004675303754353304f64 * w4_z);
-        let x110 = x91 * x109;
-        let x111 = w4_x * x109;
-        let x112 = 0.0142356164f64 * acc4_x;
-        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x78 = 0.049697190614000006f64 * w4_x - 0.00019689995f64 * x76;
+        let x79 = x76 * x78;
+        let x80 = w4_z * w4_z;
+        let x81 = w4_x * x78;
+        let x82 = w4_x * w4_z;
+        let x83 = x76 * w4_z;
+        let x84 = -0.0000004813353634999997f64 * x77;
+        let x85 = -0.0000004813353634999997f64 * x76;
+        let x86 = 0.00000154480903596f64 * w4_z;
+        let x87 = 0.003599091721006278f64 * w4_x + (x85 + x86);
+        let x88 = -0.00010848172477200002f64 * w4_z;
+        let x89 = 0.0000004813353634999997f64 * w4_x + x88;
+        let x90 = 0.00000154480903596f64 * w4_x
+            + (0.00010848172477200002f64 * x76 + 0.004853044450812887f64 * w4_z);
+        let x91 = x76 * x90;
+        let x92 = w4_x * x90;
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let acc5_x = c5 * acc4_x + s5 * acc4_z;
         let acc5_y = c5 * acc4_z - s5 * acc4_x;
         let w5_x = c5 * w4_x + s5 * w4_z;
         let w5_y = c5 * w4_z - s5 * w4_x;
-        let w5_z = qd[5] + x91;
+        let w5_z = qd[5] + x76;
         let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
         let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
-        let dw5_z = qdd[5] + x92;
-        let x113 = x10 * acc5_x;
-        let x114 = x10 * acc5_y;
-        let x115 = x11 * dw5_y;
-        let x116 = x11 * dw5_x;
-        let x117 = x11 * w5_y;
-        let x118 = x3 * w5_z;
-        let x119 = x117 + x118;
-        let x120 = x2 * w5_z;
-        let x121 = x11 * w5_x;
-        let x122 = x120 - x121;
-        let x123 = x3 * w5_x + x2 * w5_y;
-        let x124 = w5_y * x123;
-        let x125 = w5_x * x123;
-        let fi5_x = x113 + (x115 + x3 * dw5_z) - (x124 + w5_z * x122);
-        let fi5_y = w5_z * x119 + x125 + (x114 + (x2 * dw5_z - x116));
-        let x126 = x7 * dw5_y;
-        let x127 = x7 * dw5_x;
-        let x128 = x7 * w5_y;
-        let x129 = x8 * w5_z;
-        let x130 = x12 * w5_x + (x128 - x129);
-        let x131 = x7 * w5_x;
-        let x132 = x9 * w5_z;
-        let x133 = x131 + (x13 * w5_y + x132);
-        let x134 = x9 * w5_y + x14 * w5_z - x8 * w5_x;
-        let x135 = w5_y * x134;
-        let x136 = w5_x * x134;
-        let x137 = x11 * acc5_y;
-        let x138 = x11 * acc5_x;
-        let ni5_x = x12 * dw5_x + (x126 - x8 * dw5_z) + (x135 - w5_z * x133)
-            - (x3 * acc5_z + x137);
-        let ni5_y = x138 - x2 * acc5_z
-            + (x127 + (x13 * dw5_y + x9 * dw5_z) + (w5_z * x130 - x136));
+        let dw5_z = qdd[5] + x77;
+        let x93 = payload.mass * acc5_x;
+        let x94 = payload.mass * acc5_y;
+        let x95 = x4 * dw5_y;
+        let x96 = x4 * dw5_x;
+        let x97 = x4 * w5_y;
+        let x98 = x3 * w5_z;
+        let x99 = x97 + x98;
+        let x100 = x2 * w5_z;
+        let x101 = x4 * w5_x;
+        let x102 = x100 - x101;
+        let x103 = x3 * w5_x + x2 * w5_y;
+        let x104 = w5_y * x103;
+        let x105 = w5_x * x103;
+        let fi5_x = x93 + (x95 + x3 * dw5_z) - (x104 + w5_z * x102);
+        let fi5_y = w5_z * x99 + x105 + (x94 + (x2 * dw5_z - x96));
+        let x106 = x9 * dw5_y;
+        let x107 = x9 * dw5_x;
+        let x108 = x9 * w5_y;
+        let x109 = x10 * w5_z;
+        let x110 = x12 * w5_x + (x108 - x109);
+        let x111 = x9 * w5_x;
+        let x112 = x11 * w5_z;
+        let x113 = x111 + (x8 * w5_y + x112);
+        let x114 = x11 * w5_y + x13 * w5_z - x10 * w5_x;
+        let x115 = w5_y * x114;
+        let x116 = w5_x * x114;
+        let x117 = x4 * acc5_y;
+        let x118 = x4 * acc5_x;
+        let ni5_x = x12 * dw5_x + (x106 - x10 * dw5_z) + (x115 - w5_z * x113)
+            - (x3 * acc5_z + x117);
+        let ni5_y = x118 - x2 * acc5_z
+            + (x107 + (x8 * dw5_y + x11 * dw5_z) + (w5_z * x110 - x116));
         let ni5_z = x2 * acc5_y + x3 * acc5_x
-            + (x9 * dw5_y + x14 * dw5_z - x8 * dw5_x + (w5_x * x133 - w5_y * x130));
-        let x139 = c5 * fi5_x;
-        let x140 = s5 * fi5_y;
-        let x141 = s5 * fi5_x;
-        let x142 = c5 * fi5_y;
-        let x143 = c5 * ni5_x;
-        let x144 = s5 * ni5_y;
-        let x145 = s5 * ni5_x;
-        let x146 = c5 * ni5_y;
-        /// joint 4 (a5), inward: force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let f4_x = 1.4705f64 * acc4_x + (-0.0142356164f64 * x92 - 0.048129465f64 * dw4_z)
-            - (x101 + w4_z * x99) + (x139 - x140);
-        let f4_y = w4_z * x96 - x102 + (x93 + (x94 - 0.00019689995f64 * dw4_z))
-            - (w5_x * x122 - w5_y * x119 + (x10 * acc5_z - (x3 * dw5_x + x2 * dw5_y)));
-        let f4_z = w4_x * x99 + x91 * x96
-            + (1.4705f64 * acc4_z + (0.048129465f64 * dw4_x - 0.00019689995f64 * x92))
-            + (x141 + x142);
-        let n4_x = 0.048129465f64 * acc4_z + 0.0142356164f64 * acc5_z
-            + (0.00487908954469512f64 * dw4_x + (x103 + 0.00000154480903596f64 * dw4_z)
-                - (x110 + w4_z * x108)) + (x143 - x144);
-        let n4_y = x112 + 0.00019689995f64 * acc4_z
-            + (0.0000004813353634999997f64 * dw4_x
-                + (-0.0014577385201484249f64 * x92 - 0.00010848172477200002f64 * dw4_z)
-                + (w4_z * x106 - x111)) - ni5_z;
-        let n4_z = 0.00019689995f64 * acc5_z - 0.048129465f64 * acc4_x
+            + (x11 * dw5_y + x13 * dw5_z - x10 * dw5_x + (w5_x * x113 - w5_y * x110));
+        let x119 = c5 * fi5_x;
+        let x120 = s5 * fi5_y;
+        let x121 = s5 * fi5_x;
+        let x122 = c5 * fi5_y;
+        let x123 = c5 * ni5_x;
+        let x124 = s5 * ni5_y;
+        let x125 = s5 * ni5_x;
+        let x126 = c5 * ni5_y;
+        /// joint 4 (a5), inward: force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let f4_x = 0.00019689995f64 * x80 - x79 - 0.049697190614000006f64 * dw4_z
+            + (x119 - x120);
+        let f4_y = -0.049697190614000006f64 * x80 - x81 - 0.00019689995f64 * dw4_z
+            - (w5_x * x102 - w5_y * x99
+                + (payload.mass * acc5_z - (x3 * dw5_x + x2 * dw5_y)));
+        let f4_z = 0.049697190614000006f64 * dw4_x - 0.00019689995f64 * x77
+            + (-0.00019689995f64 * x82 - 0.049697190614000006f64 * x83) + (x121 + x122);
+        let n4_x = 0.049697190614000006f64 * acc4_z
+            + (0.003599091721006278f64 * dw4_x + (x84 + 0.00000154480903596f64 * dw4_z)
+                - (x91 + w4_z * x89)) + (x123 - x124);
+        let n4_y = 0.00019689995f64 * acc4_z
+            + (0.0000004813353634999997f64 * dw4_x - 0.00010848172477200002f64 * dw4_z
+                + (w4_z * x87 - x92)) - ni5_z;
+        let n4_z = 0.00019689995f64 * acc5_z - 0.049697190614000006f64 * acc4_x
             + (0.00000154480903596f64 * dw4_x
-                + (0.00010848172477200002f64 * x92 + 0.004675303754353304f64 * dw4_z)
-                + (w4_x * x108 + x91 * x106)) + (x145 + x146);
-        let x147 = c4 * f4_x;
-        let x148 = s4 * f4_y;
-        let x149 = s4 * f4_x;
-        let x150 = c4 * f4_y;
-        let x151 = x147 - x148;
-        let x152 = c4 * n4_x;
-        let x153 = s4 * n4_y;
-        let x154 = s4 * n4_x;
-        let x155 = c4 * n4_y;
-        /// joint 3 (a4), inward: force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let f3_x = x79 - w3_z * x77
-            + (5.3774f64 * acc3_x
-                + (0.03398247929999999f64 * dw3_z - 2.564159416f64 * dw3_y)) + x151;
-        let f3_y = w3_z * x74 - w3_x * x78 + (x71 + (0.0001898168426f64 * dw3_z + x72))
-            + f4_z;
-        let f3_z = w3_x * x77 - w3_y * x74
-            + (-0.03398247929999999f64 * dw3_x - 0.0001898168426f64 * dw3_y
-                - 5.3774f64 * x64) - (x149 + x150);
-        let n3_z = 0.0001898168426f64 * acc3_y + 0.03398247929999999f64 * acc3_x
+                + (0.00010848172477200002f64 * x77 + 0.004853044450812887f64 * dw4_z)
+                + (w4_x * x89 + x76 * x87)) + (x125 + x126);
+        let x127 = c4 * f4_x;
+        let x128 = s4 * f4_y;
+        let x129 = s4 * f4_x;
+        let x130 = c4 * f4_y;
+        let x131 = x127 - x128;
+        let x132 = c4 * n4_x;
+        let x133 = s4 * n4_y;
+        let x134 = s4 * n4_x;
+        let x135 = c4 * n4_y;
+        /// joint 3 (a4), inward: force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let f3_x = 0.019746862899999995f64 * dw3_z + (x63 - 0.0001898168426f64 * x64)
+            + x131;
+        let f3_y = 0.0001898168426f64 * dw3_z
+            + (0.019746862899999995f64 * x64 - w3_x * x62) + f4_z;
+        let f3_z = -0.019746862899999995f64 * dw3_x - 0.0001898168426f64 * dw3_y
+            + (0.0001898168426f64 * x65 - 0.019746862899999995f64 * x66) - (x129 + x130);
+        let n3_z = 0.0001898168426f64 * acc3_y + 0.019746862899999995f64 * acc3_x
             + (0.00009588066322538399f64 * dw3_x
-                + (0.012282758978281077f64 * dw3_z - 0.019056105429412f64 * dw3_y)
-                + (w3_x * x84 - w3_y * x82)) - (x154 + x155);
+                + (0.013740497498429444f64 * dw3_z - 0.010230023261412f64 * dw3_y)
+                + (w3_x * x71 - w3_y * x69)) - (x134 + x135);
         let n3_x = 0.62f64 * f4_z
-            + (0.03398247929999999f64 * x64 + 2.564159416f64 * acc3_y
-                + (1.266352528203376f64 * dw3_x
+            + (0.019746862899999995f64 * x55
+                + (0.005784484097739906f64 * dw3_x
                     + (0.00009588066322538399f64 * dw3_z
-                        - 0.0000020577524631893f64 * dw3_y) + (x86 - w3_z * x84))
-                + (x152 - x153));
-        let n3_y = x87 + 0.0001898168426f64 * x64
-            + (1.2620257826257846f64 * dw3_y - 0.019056105429412f64 * dw3_z
-                - 0.0000020577524631893f64 * dw3_x + (w3_z * x82 - w3_x * x85)) + n4_z
-            - 0.62f64 * x151;
-        let x156 = c3 * f3_x;
-        let x157 = s3 * f3_y;
-        let x158 = s3 * f3_x;
-        let x159 = c3 * f3_y;
-        let x160 = x158 + x159;
-        let x161 = c3 * n3_x;
-        let x162 = s3 * n3_y;
-        let x163 = s3 * n3_x;
-        let x164 = c3 * n3_y;
-        /// joint 2 (a3), inward: force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let f2_x = w2_y * x50 - w2_z * x49
-            + (22.086f64 * acc2_x + (-0.386858376f64 * dw2_y - 0.855965016f64 * dw2_z))
-            + (x156 - x157);
-        let f2_y = w2_z * x46 + x51
-            + (x44 + (2.2006711259999996f64 * dw2_z + 0.386858376f64 * dw2_x)) - f3_z;
-        let f2_z = 22.086f64 * acc2_z
-            + (0.855965016f64 * dw2_x - 2.2006711259999996f64 * dw2_y)
-            - (x39 * x49 + w2_y * x46) + x160;
-        let n2_x = 0.855965016f64 * acc2_z + 0.386858376f64 * acc2_y
-            + (0.758239991474112f64 * dw2_x + (x52 + 0.007860955443015991f64 * dw2_z)
-                + (w2_y * x58 - w2_z * x57)) + (x161 - x162);
-        let n2_y = x60 - 2.2006711259999996f64 * acc2_z
-            + (0.37166328297978196f64 * dw2_y - 0.0006359167797440023f64 * dw2_z
-                - 0.09906021015925599f64 * dw2_x + (w2_z * x55 + x59)) - n3_z
-            - 0.12f64 * x160;
-        let n2_z = 2.2006711259999996f64 * acc2_y - 0.855965016f64 * acc2_x
+                        - 0.0000020577524631893f64 * dw3_y) + (x73 - w3_z * x71))
+                + (x132 - x133));
+        let n3_y = 0.0001898168426f64 * x55
+            + (-0.0000020577524631893f64 * dw3_x - 0.010230023261412f64 * dw3_z
+                + (w3_z * x69 - w3_x * x72)) + n4_z - 0.62f64 * x131;
+        let x136 = c3 * f3_x;
+        let x137 = s3 * f3_y;
+        let x138 = s3 * f3_x;
+        let x139 = c3 * f3_y;
+        let x140 = x138 + x139;
+        let x141 = c3 * n3_x;
+        let x142 = s3 * n3_y;
+        let x143 = s3 * n3_x;
+        let x144 = c3 * n3_y;
+        /// joint 2 (a3), inward: force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let f2_x = w2_y * x41 - 3.0241005659999995f64 * x42 - 4.340521872f64 * dw2_z
+            + (x136 - x137);
+        let f2_y = 3.0241005659999995f64 * dw2_z + (x43 - 4.340521872f64 * x42) - f3_z;
+        let f2_z = 4.340521872f64 * dw2_x - 3.0241005659999995f64 * dw2_y
+            + (4.340521872f64 * (w2_y * w2_z) - 3.0241005659999995f64 * x44) + x140;
+        let n2_x = 4.340521872f64 * acc2_z
+            + (2.120437371120115f64 * dw2_x + (x45 + 0.007860955443015991f64 * dw2_z)
+                + (w2_y * x51 - w2_z * x50)) + (x141 - x142);
+        let n2_y = -0.517207032879256f64 * dw2_x - 0.0006359167797440023f64 * dw2_z
+            + (w2_z * x48 + x52) - 3.0241005659999995f64 * acc2_z - n3_z
+            - 0.12f64 * x140;
+        let n2_z = 3.0241005659999995f64 * acc2_y - 4.340521872f64 * acc2_x
             + (0.007860955443015991f64 * dw2_x
-                + (0.9461208518258619f64 * dw2_z - 0.0006359167797440023f64 * dw2_y)
-                - (x39 * x57 + w2_y * x55)) + (x163 + x164) - 0.12f64 * f3_z;
-        let x165 = c2 * n2_x;
-        let x166 = s2 * n2_y;
-        let x167 = s2 * n2_x;
-        let x168 = c2 * n2_y;
-        /// joint 1 (a2), inward: force f1 and moment n1 on link 1 from link 0 (frame 1 axes; tau_1 = n1_z)
-        let n1_x = 0.005405092416f64 * qdd[0] + 2.49766992f64 * acc1_y
-            + (0.6194816715071999f64 * qdd[1] - 0.012443686001792001f64 * dw1_y
-                - 0.5340742157125593f64 * x22 - (x31 + qd[1] * x29)) + (x165 - x166);
-        let n1_y = -2.49766992f64 * acc1_x - 1.0696940352000002f64 * qdd[0]
-            + (0.012443686001792001f64 * x22
-                + (3.2075573543840004f64 * dw1_y + 0.0056419187461760004f64 * qdd[1])
-                + (qd[1] * x27 + x32)) + (x167 + x168) - 0.6f64 * f2_z;
+                + (2.8776045800516465f64 * dw2_z - 0.0006359167797440023f64 * dw2_y)
+                - (x36 * x50 + w2_y * x48)) + (x143 + x144) - 0.12f64 * f3_z;
+        let x145 = c2 * n2_x;
+        let x146 = s2 * n2_y;
+        let x147 = s2 * n2_x;
+        let x148 = c2 * n2_y;
+        /// joint 1 (a2), inward: force f1 and moment n1 on link 1 from link 0, regrouped parameters (frame 1 axes; tau_1 = n1_z)
+        let n1_x = 0.005405092416f64 * qdd[0]
+            + (13.09473145867144f64 * x21
+                + (0.8515966971071999f64 * qdd[1] - 0.012443686001792001f64 * dw1_y)
+                - (x28 + qd[1] * x26)) + (x145 - x146);
+        let n1_y = 0.012443686001792001f64 * x21 + 0.0056419187461760004f64 * qdd[1]
+            + (qd[1] * x24 + x29) - 4.1960685312f64 * qdd[0] + (x147 + x148)
+            - 0.6f64 * f2_z;
         /// joint 5 (a6), gravity: mass m5 and first moment h5 of links 5.. about origin 5 (hr5: turned by the joint)
         let hr5_x = c5 * x2 + s5 * x3;
-        let x169 = 0.012443686001792001f64 * c1 - 0.5340742157125593f64 * s1;
-        let x170 = 0.012443686001792001f64 * s1 - 3.2075573543840004f64 * c1;
-        /// joint 1 (a2), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
-        let col0_ni1_z = -0.6194816715071999f64 * s1 - 0.0056419187461760004f64 * c1;
-        let x171 = s1 * c2 + c1 * s2;
-        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let x149 = 13.09473145867144f64 * s1 + 0.012443686001792001f64 * c1;
+        /// joint 1 (a2), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
+        let col0_ni1_z = -0.8515966971071999f64 * s1 - 0.0056419187461760004f64 * c1;
+        let x150 = s1 * c2 + c1 * s2;
+        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
         let col0_dw2_y = s1 * s2 - c1 * c2;
-        let x172 = -0.855965016f64 * x171 - 2.2006711259999996f64 * col0_dw2_y;
-        let x173 = -0.758239991474112f64 * x171 - 0.09906021015925599f64 * col0_dw2_y;
-        let x174 = 0.09906021015925599f64 * x171 + 0.37166328297978196f64 * col0_dw2_y;
-        let col0_ni2_z = -0.007860955443015991f64 * x171
+        let col0_fi2_z = -4.340521872f64 * x150 - 3.0241005659999995f64 * col0_dw2_y;
+        let x151 = -2.120437371120115f64 * x150 - 0.517207032879256f64 * col0_dw2_y;
+        let col0_ni2_z = -0.007860955443015991f64 * x150
             - 0.0006359167797440023f64 * col0_dw2_y;
-        let x175 = c3 * x171;
-        /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let col0_dw3_y = s3 * x171;
-        let x176 = -2.564159416f64 * col0_dw3_y - 0.03398247929999999f64 * col0_dw2_y;
-        let x177 = -0.0001898168426f64 * col0_dw2_y - 2.564159416f64 * x175;
-        let col0_fi3_z = 0.03398247929999999f64 * x175 - 0.0001898168426f64 * col0_dw3_y;
-        let x178 = -0.0000020577524631893f64 * col0_dw3_y
-            - 0.00009588066322538399f64 * col0_dw2_y - 1.266352528203376f64 * x175;
-        let x179 = 0.0000020577524631893f64 * x175
-            + (1.2620257826257846f64 * col0_dw3_y + 0.019056105429412f64 * col0_dw2_y);
-        let x180 = -0.019056105429412f64 * col0_dw3_y
-            - 0.012282758978281077f64 * col0_dw2_y - 0.00009588066322538399f64 * x175;
-        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col0_dw4_x = s4 * col0_dw2_y - c4 * x175;
-        let col0_dw4_y = s4 * x175 + c4 * col0_dw2_y;
-        let x181 = 0.0142356164f64 * col0_dw4_y - 0.048129465f64 * col0_dw3_y;
-        let x182 = -0.00019689995f64 * col0_dw3_y - 0.0142356164f64 * col0_dw4_x;
-        let x183 = 0.048129465f64 * col0_dw4_x + 0.00019689995f64 * col0_dw4_y;
-        let x184 = 0.00487908954469512f64 * col0_dw4_x
+        let x152 = c3 * x150;
+        /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col0_dw3_y = s3 * x150;
+        let col0_fi3_z = 0.019746862899999995f64 * x152
+            - 0.0001898168426f64 * col0_dw3_y;
+        let col0_ni3_x = -0.0000020577524631893f64 * col0_dw3_y
+            - 0.00009588066322538399f64 * col0_dw2_y - 0.005784484097739906f64 * x152;
+        let col0_ni3_y = 0.0000020577524631893f64 * x152
+            + 0.010230023261412f64 * col0_dw2_y;
+        let x153 = -0.010230023261412f64 * col0_dw3_y
+            - 0.013740497498429444f64 * col0_dw2_y - 0.00009588066322538399f64 * x152;
+        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col0_dw4_x = s4 * col0_dw2_y - c4 * x152;
+        let col0_dw4_y = s4 * x152 + c4 * col0_dw2_y;
+        let col0_fi4_z = 0.049697190614000006f64 * col0_dw4_x
+            + 0.00019689995f64 * col0_dw4_y;
+        let x154 = 0.003599091721006278f64 * col0_dw4_x
             + (0.0000004813353634999997f64 * col0_dw4_y
                 + 0.00000154480903596f64 * col0_dw3_y);
-        let x185 = 0.0000004813353634999997f64 * col0_dw4_x
-            + (0.0014577385201484249f64 * col0_dw4_y
-                - 0.00010848172477200002f64 * col0_dw3_y);
-        let x186 = 0.00000154480903596f64 * col0_dw4_x
-            + (0.004675303754353304f64 * col0_dw3_y
+        let x155 = 0.0000004813353634999997f64 * col0_dw4_x
+            - 0.00010848172477200002f64 * col0_dw3_y;
+        let x156 = 0.00000154480903596f64 * col0_dw4_x
+            + (0.004853044450812887f64 * col0_dw3_y
                 - 0.00010848172477200002f64 * col0_dw4_y);
-        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
         let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
-        let x187 = x11 * col0_dw5_y - x3 * col0_dw4_y;
-        let x188 = x2 * col0_dw4_y + x11 * col0_dw5_x;
-        let x189 = x3 * col0_dw5_x + x2 * col0_dw5_y;
-        let x190 = x12 * col0_dw5_x + (x7 * col0_dw5_y + x8 * col0_dw4_y);
-        let x191 = x7 * col0_dw5_x + (x13 * col0_dw5_y - x9 * col0_dw4_y);
-        let x192 = x9 * col0_dw5_y - x14 * col0_dw4_y - x8 * col0_dw5_x;
-        let x193 = -0.03398247929999999f64 * s3 - 0.0001898168426f64 * c3;
-        let x194 = 1.266352528203376f64 * s3 - 0.0000020577524631893f64 * c3;
-        let x195 = 1.2620257826257846f64 * c3 - 0.0000020577524631893f64 * s3;
-        let x196 = 0.00009588066322538399f64 * s3 - 0.019056105429412f64 * c3;
-        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x157 = x4 * col0_dw5_y - x3 * col0_dw4_y;
+        let x158 = x2 * col0_dw4_y + x4 * col0_dw5_x;
+        let x159 = x3 * col0_dw5_x + x2 * col0_dw5_y;
+        let x160 = x12 * col0_dw5_x + (x9 * col0_dw5_y + x10 * col0_dw4_y);
+        let x161 = x9 * col0_dw5_x + (x8 * col0_dw5_y - x11 * col0_dw4_y);
+        let x162 = x11 * col0_dw5_y - x13 * col0_dw4_y - x10 * col0_dw5_x;
+        /// joint 3 (a4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col1_fi3_z = -0.019746862899999995f64 * s3 - 0.0001898168426f64 * c3;
+        let x163 = 0.005784484097739906f64 * s3 - 0.0000020577524631893f64 * c3;
+        let x164 = 0.00009588066322538399f64 * s3 - 0.010230023261412f64 * c3;
+        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col1_dw4_x = s3 * c4;
-        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col1_dw5_z = s3 * s4;
-        let x197 = -0.0142356164f64 * col1_dw5_z - 0.048129465f64 * c3;
-        let x198 = -0.00019689995f64 * c3 - 0.0142356164f64 * col1_dw4_x;
-        let x199 = 0.048129465f64 * col1_dw4_x - 0.00019689995f64 * col1_dw5_z;
-        let x200 = 0.00487908954469512f64 * col1_dw4_x
+        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col1_fi4_z = 0.049697190614000006f64 * col1_dw4_x
+            - 0.00019689995f64 * col1_dw5_z;
+        let x165 = 0.003599091721006278f64 * col1_dw4_x
             + (0.00000154480903596f64 * c3 - 0.0000004813353634999997f64 * col1_dw5_z);
-        let x201 = 0.0000004813353634999997f64 * col1_dw4_x
-            + (-0.0014577385201484249f64 * col1_dw5_z - 0.00010848172477200002f64 * c3);
-        let x202 = 0.00000154480903596f64 * col1_dw4_x
-            + (0.00010848172477200002f64 * col1_dw5_z + 0.004675303754353304f64 * c3);
+        let x166 = 0.0000004813353634999997f64 * col1_dw4_x
+            - 0.00010848172477200002f64 * c3;
+        let x167 = 0.00000154480903596f64 * col1_dw4_x
+            + (0.00010848172477200002f64 * col1_dw5_z + 0.004853044450812887f64 * c3);
+        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col1_dw5_x = c5 * col1_dw4_x + c3 * s5;
         let col1_dw5_y = c3 * c5 - s5 * col1_dw4_x;
-        let x203 = x11 * col1_dw5_y + x3 * col1_dw5_z;
-        let x204 = x2 * col1_dw5_z - x11 * col1_dw5_x;
-        let x205 = x3 * col1_dw5_x + x2 * col1_dw5_y;
-        let x206 = x12 * col1_dw5_x + (x7 * col1_dw5_y - x8 * col1_dw5_z);
-        let x207 = x7 * col1_dw5_x + (x13 * col1_dw5_y + x9 * col1_dw5_z);
-        let x208 = x9 * col1_dw5_y + x14 * col1_dw5_z - x8 * col1_dw5_x;
-        /// joint 4 (a5), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col3_fi4_z = -0.048129465f64 * s4 - 0.00019689995f64 * c4;
-        let col3_ni4_x = -0.00487908954469512f64 * s4 - 0.0000004813353634999997f64 * c4;
-        let col3_ni4_y = -0.0000004813353634999997f64 * s4
-            - 0.0014577385201484249f64 * c4;
+        let x168 = x4 * col1_dw5_y + x3 * col1_dw5_z;
+        let x169 = x2 * col1_dw5_z - x4 * col1_dw5_x;
+        let x170 = x3 * col1_dw5_x + x2 * col1_dw5_y;
+        let x171 = x12 * col1_dw5_x + (x9 * col1_dw5_y - x10 * col1_dw5_z);
+        let x172 = x9 * col1_dw5_x + (x8 * col1_dw5_y + x11 * col1_dw5_z);
+        let x173 = x11 * col1_dw5_y + x13 * col1_dw5_z - x10 * col1_dw5_x;
+        /// joint 4 (a5), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col3_fi4_z = -0.049697190614000006f64 * s4 - 0.00019689995f64 * c4;
+        let col3_ni4_x = -0.003599091721006278f64 * s4
+            - 0.0000004813353634999997f64 * c4;
         let col3_ni4_z = 0.00010848172477200002f64 * c4 - 0.00000154480903596f64 * s4;
-        let x209 = s4 * c5;
-        /// joint 5 (a6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x174 = s4 * c5;
+        /// joint 5 (a6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col3_dw5_y = s4 * s5;
-        let col3_fi5_x = x11 * col3_dw5_y + c4 * x3;
-        let col3_fi5_y = c4 * x2 + x11 * x209;
-        let col3_ni5_x = x7 * col3_dw5_y - c4 * x8 - x12 * x209;
-        let col3_ni5_y = x13 * col3_dw5_y + c4 * x9 - x7 * x209;
-        let col3_ni5_z = x8 * x209 + (x9 * col3_dw5_y + c4 * x14);
-        /// joint 5 (a6), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col4_fi5_x = c5 * x11;
-        let x210 = s5 * x11;
-        let col4_ni5_x = s5 * x12 + c5 * x7;
-        let col4_ni5_y = s5 * x7 + c5 * x13;
-        let col4_ni5_z = c5 * x9 - s5 * x8;
-        let x211 = s2 * qd[1];
-        let x212 = c2 * qd[1];
-        let x213 = -0.5340742157125593f64 * x18 - 0.012443686001792001f64 * x17;
-        let x214 = x25 + 3.2075573543840004f64 * x17;
-        let x215 = 0.0056419187461760004f64 * x17 - 0.6194816715071999f64 * x18;
-        let x216 = x38 - x37;
-        let x217 = -2.2006711259999996f64 * x39;
-        let x218 = x217 - 0.855965016f64 * x216;
-        let x219 = -0.09906021015925599f64 * x39;
-        let x220 = x219 - 0.758239991474112f64 * x216;
-        let x221 = 0.37166328297978196f64 * x39;
-        let x222 = 0.09906021015925599f64 * x216 + x221;
-        let x223 = -0.007860955443015991f64 * x216 - 0.0006359167797440023f64 * x39;
-        let x224 = -0.12f64 * x39;
-        let x225 = c3 * x216;
-        let x226 = s3 * x216;
-        let x227 = -0.03398247929999999f64 * x39;
-        let x228 = x227 - 2.564159416f64 * x226;
-        let x229 = -0.0001898168426f64 * x39;
-        let x230 = x229 - 2.564159416f64 * x225;
-        let x231 = 0.03398247929999999f64 * x225 - 0.0001898168426f64 * x226;
-        let x232 = -0.00009588066322538399f64 * x39;
-        let x233 = x232 - 0.0000020577524631893f64 * x226 - 1.266352528203376f64 * x225;
-        let x234 = 0.019056105429412f64 * x39;
-        let x235 = 0.0000020577524631893f64 * x225
-            + (1.2620257826257846f64 * x226 + x234);
-        let x236 = -0.012282758978281077f64 * x39;
-        let x237 = x236 - 0.019056105429412f64 * x226 - 0.00009588066322538399f64 * x225;
-        let x238 = s4 * x39;
-        let x239 = c4 * x39;
-        let x240 = x238 - c4 * x225;
-        let x241 = s4 * x225 + x239;
-        let x242 = 0.0142356164f64 * x241 - 0.048129465f64 * x226;
-        let x243 = -0.00019689995f64 * x226 - 0.0142356164f64 * x240;
-        let x244 = 0.048129465f64 * x240 + 0.00019689995f64 * x241;
-        let x245 = 0.00487908954469512f64 * x240
-            + (0.0000004813353634999997f64 * x241 + 0.00000154480903596f64 * x226);
-        let x246 = 0.0000004813353634999997f64 * x240
-            + (0.0014577385201484249f64 * x241 - 0.00010848172477200002f64 * x226);
-        let x247 = 0.00000154480903596f64 * x240
-            + (0.004675303754353304f64 * x226 - 0.00010848172477200002f64 * x241);
-        let x248 = c5 * x240 + s5 * x226;
-        let x249 = c5 * x226 - s5 * x240;
-        let x250 = x11 * x249 - x3 * x241;
-        let x251 = x2 * x241 + x11 * x248;
-        let x252 = x3 * x248 + x2 * x249;
-        let x253 = x12 * x248 + (x7 * x249 + x8 * x241);
-        let x254 = x7 * x248 + (x13 * x249 - x9 * x241);
-        let x255 = x9 * x249 - x14 * x241 - x8 * x248;
-        let x256 = x66 - x67;
-        let x257 = -0.03398247929999999f64 * w3_y;
-        let x258 = x257 - 0.0001898168426f64 * x256;
-        let x259 = 1.266352528203376f64 * w3_y;
-        let x260 = x259 - 0.0000020577524631893f64 * x256;
-        let x261 = x80 + 1.2620257826257846f64 * x256;
-        let x262 = 0.00009588066322538399f64 * w3_y;
-        let x263 = x262 - 0.019056105429412f64 * x256;
-        let x264 = c4 * w3_y;
-        let x265 = s4 * w3_y;
-        let x266 = -0.0142356164f64 * x265 - 0.048129465f64 * x256;
-        let x267 = -0.00019689995f64 * x256 - 0.0142356164f64 * x264;
-        let x268 = 0.048129465f64 * x264 - 0.00019689995f64 * x265;
-        let x269 = 0.00487908954469512f64 * x264
-            + (0.00000154480903596f64 * x256 - 0.0000004813353634999997f64 * x265);
-        let x270 = 0.0000004813353634999997f64 * x264
-            + (-0.0014577385201484249f64 * x265 - 0.00010848172477200002f64 * x256);
-        let x271 = 0.00000154480903596f64 * x264
-            + (0.00010848172477200002f64 * x265 + 0.004675303754353304f64 * x256);
-        let x272 = c5 * x264 + s5 * x256;
-        let x273 = c5 * x256 - s5 * x264;
-        let x274 = x11 * x273 + x3 * x265;
-        let x275 = x2 * x265 - x11 * x272;
-        let x276 = x3 * x272 + x2 * x273;
-        let x277 = x12 * x272 + (x7 * x273 - x8 * x265);
-        let x278 = x7 * x272 + (x13 * x273 + x9 * x265);
-        let x279 = x9 * x273 + x14 * x265 - x8 * x272;
-        let x280 = -0.048129465f64 * x91 - 0.00019689995f64 * w4_x;
-        let x281 = -0.00487908954469512f64 * x91 - 0.0000004813353634999997f64 * w4_x;
-        let x282 = x104 - 0.0014577385201484249f64 * w4_x;
-        let x283 = 0.00010848172477200002f64 * w4_x - 0.00000154480903596f64 * x91;
-        let x284 = c5 * x91;
-        let x285 = s5 * x91;
-        let x286 = x3 * w4_x;
-        let x287 = x11 * x285 + x286;
-        let x288 = x2 * w4_x;
-        let x289 = x288 + x11 * x284;
-        let x290 = x2 * x285 - x3 * x284;
-        let x291 = x8 * w4_x;
-        let x292 = x7 * x285 - x291 - x12 * x284;
-        let x293 = x9 * w4_x;
-        let x294 = x13 * x285 + x293 - x7 * x284;
-        let x295 = x14 * w4_x;
-        let x296 = x8 * x284 + (x9 * x285 + x295);
-        let x297 = x3 * w5_y;
-        let x298 = x2 * w5_x;
-        let x299 = x297 - x298;
-        let x300 = x12 * w5_y - x131;
-        let x301 = x128 - x13 * w5_x;
-        let x302 = x8 * w5_y + x9 * w5_x;
-        let x303 = c1 * qd[1];
-        let x304 = s1 * qd[1];
-        let x305 = -0.24f64 * x61;
-        let x306 = w3_x * w3_y;
-        let x307 = w4_x * x91;
-        let x308 = 9.81f64 * s1 + 0.18f64 * x16;
-        let x309 = x19 - x21;
-        let x310 = -2.49766992f64 * x34;
-        let x311 = acc1_y + 1.2f64 * x34;
-        let x312 = x308 + 0.6f64 * (x33 - x17 * x17);
-        let x313 = -0.6f64 * x20 - 0.6f64 * x22;
-        let x314 = c2 * x311 + s2 * x312;
-        let x315 = c2 * x312 - s2 * x311;
-        let x316 = qd[2] * x216;
-        let x317 = x43 + (x42 - c2 * x309);
-        let x318 = x40 + s2 * x309 + x316;
-        let x319 = w2_z * x216;
-        let x320 = x51 + w2_y * x218 + 0.386858376f64 * x319;
-        let x321 = x50 * x216 + x39 * x218 - 0.386858376f64 * x62;
-        let x322 = x49 * x216 - 0.386858376f64 * (x39 * x216)
-            + (x39 * x46 - 0.386858376f64 * x61);
-        let x323 = x59 + w2_y * x223 - w2_z * x222;
-        let x324 = w2_z * x220 + (x58 * x216 + x39 * x223);
-        let x325 = x57 * x216 + x39 * x222 + (x39 * x55 + w2_y * x220);
-        let x326 = -0.12f64 * (x39 * x39 + w2_y * x216);
-        let x327 = -0.12f64 * x319;
-        let x328 = x305 + x314;
-        let x329 = x315 + x326;
-        let x330 = x327 + (x313 - 0.12f64 * x318);
-        let x331 = c3 * x328 + s3 * x330;
-        let x332 = c3 * x330 - s3 * x328;
-        let x333 = qd[3] * x226;
-        let x334 = qd[3] * x225;
-        let x335 = c3 * x317 + x333;
-        let x336 = x334 - s3 * x317;
-        let x337 = x78 * x226 + w3_y * x231 - (w3_z * x230 - x39 * x77);
-        let x338 = w3_z * x228 - x39 * x74 - (w3_x * x231 - x78 * x225);
-        let x339 = w3_x * x230 - x77 * x225 - (x74 * x226 + w3_y * x228);
-        let x340 = x85 * x226 + w3_y * x237 - (w3_z * x235 - x39 * x84);
-        let x341 = w3_z * x233 - x39 * x82 - (w3_x * x237 - x85 * x225);
-        let x342 = w3_x * x235 - x84 * x225 - (x82 * x226 + w3_y * x233);
-        let x343 = 0.62f64 * (w3_z * x225 + x39 * w3_x);
-        let x344 = -0.62f64 * (w3_z * x226 - x39 * w3_y);
-        let x345 = 1.24f64 * (w3_y * x226) - 1.24f64 * (w3_x * x225);
-        let x346 = x343 + (x331 - 0.62f64 * x336);
-        let x347 = x344 + (x332 + 0.62f64 * x335);
-        let x348 = x345 - x329;
-        let x349 = c4 * x346 - s4 * x348;
-        let x350 = s4 * x346 + c4 * x348;
-        let x351 = qd[4] * x241;
-        let x352 = qd[4] * x240;
-        let x353 = c4 * x335 + s4 * x318 + x351;
-        let x354 = s4 * x335 - c4 * x318 + x352;
-        let x355 = x91 * x244 - x100 * x241 + (x99 * x226 + w4_z * x243);
-        let x356 = x96 * x226 + w4_z * x242 - (x100 * x240 + w4_x * x244);
-        let x357 = x99 * x240 + w4_x * x243 + (x91 * x242 - x96 * x241);
-        let x358 = x91 * x247 - x109 * x241 + (x108 * x226 + w4_z * x246);
-        let x359 = x106 * x226 + w4_z * x245 - (x109 * x240 + w4_x * x247);
-        let x360 = x108 * x240 + w4_x * x246 + (x91 * x245 - x106 * x241);
-        let x361 = c5 * x349 + s5 * x347;
-        let x362 = c5 * x347 - s5 * x349;
-        let x363 = qd[5] * x249;
-        let x364 = qd[5] * x248;
-        let x365 = c5 * x353 + s5 * x336 + x363;
-        let x366 = c5 * x336 - s5 * x353 - x364;
-        let x367 = x123 * x249 + w5_y * x252 - (x122 * x241 + w5_z * x251);
-        let x368 = w5_z * x250 - x119 * x241 + (x123 * x248 + w5_x * x252);
-        let x369 = x122 * x248 - w5_x * x251 - (x119 * x249 + w5_y * x250);
-        let x370 = x10 * x361 + (x11 * x366 + x3 * x354) - x367;
-        let x371 = x368 + (x10 * x362 + (x2 * x354 - x11 * x365));
-        let x372 = x134 * x249 + w5_y * x255 - (w5_z * x254 - x133 * x241);
-        let x373 = w5_z * x253 - x130 * x241 - (x134 * x248 + w5_x * x255);
-        let x374 = x133 * x248 + w5_x * x254 - (x130 * x249 + w5_y * x253);
-        let x375 = x12 * x365 + (x7 * x366 - x8 * x354) + x372
-            - (x3 * x350 + x11 * x362);
-        let x376 = x11 * x361 - x2 * x350
-            + (x7 * x365 + (x13 * x366 + x9 * x354) + x373);
-        let x377 = x2 * x362 + x3 * x361 + (x9 * x366 + x14 * x354 - x8 * x365 + x374);
-        let x378 = 1.4705f64 * x349 + (-0.0142356164f64 * x354 - 0.048129465f64 * x336)
-            - x355 + (c5 * x370 - s5 * x371);
-        let x379 = x356
-            + (-0.00019689995f64 * x336 - 0.0142356164f64 * x353 - 1.4705f64 * x350)
-            - (x369 + (x10 * x350 - (x3 * x365 + x2 * x366)));
-        let x380 = x357
-            + (1.4705f64 * x347 + (0.048129465f64 * x353 - 0.00019689995f64 * x354))
-            + (s5 * x370 + c5 * x371);
-        let x381 = 0.048129465f64 * x347 + 0.0142356164f64 * x350
-            + (0.00487908954469512f64 * x353
-                + (0.00000154480903596f64 * x336 - 0.0000004813353634999997f64 * x354)
-                - x358) + (c5 * x375 - s5 * x376);
-        let x382 = 0.0142356164f64 * x349 + 0.00019689995f64 * x347
-            + (0.0000004813353634999997f64 * x353
-                + (-0.0014577385201484249f64 * x354 - 0.00010848172477200002f64 * x336)
-                + x359) - x377;
-        let x383 = 0.00019689995f64 * x350 - 0.048129465f64 * x349
-            + (0.00000154480903596f64 * x353
-                + (0.00010848172477200002f64 * x354 + 0.004675303754353304f64 * x336)
-                + x360) + (s5 * x375 + c5 * x376);
-        let x384 = c4 * x378 - s4 * x379;
-        let x385 = x337
-            + (5.3774f64 * x331
-                + (-2.564159416f64 * x336 - 0.03398247929999999f64 * x318)) + x384;
-        let x386 = x338
-            + (5.3774f64 * x332 + (2.564159416f64 * x335 - 0.0001898168426f64 * x318))
-            + x380;
-        let x387 = x339
-            + (-0.03398247929999999f64 * x335 - 0.0001898168426f64 * x336
-                - 5.3774f64 * x329) - (s4 * x378 + c4 * x379);
-        let x388 = 0.0001898168426f64 * x332 + 0.03398247929999999f64 * x331
-            + (0.00009588066322538399f64 * x335
-                + (-0.019056105429412f64 * x336 - 0.012282758978281077f64 * x318) + x342)
-            - (s4 * x381 + c4 * x382);
-        let x389 = 0.62f64 * x380
-            + (0.03398247929999999f64 * x329 + 2.564159416f64 * x332
-                + (1.266352528203376f64 * x335
-                    + (-0.0000020577524631893f64 * x336
-                        - 0.00009588066322538399f64 * x318) + x340)
-                + (c4 * x381 - s4 * x382));
-        let x390 = 0.0001898168426f64 * x329 - 2.564159416f64 * x331
-            + (1.2620257826257846f64 * x336 + 0.019056105429412f64 * x318
-                - 0.0000020577524631893f64 * x335 + x341) + x383 - 0.62f64 * x384;
-        let x391 = s3 * x385 + c3 * x386;
-        let x392 = 22.086f64 * x313
-            + (0.855965016f64 * x317 - 2.2006711259999996f64 * x318) - x322 + x391;
-        let x393 = 0.855965016f64 * x313 + 0.386858376f64 * x315
-            + (0.758239991474112f64 * x317 - 0.09906021015925599f64 * x318 + x323)
-            + (c3 * x389 - s3 * x390);
-        let x394 = -0.386858376f64 * x314 - 2.2006711259999996f64 * x313
-            + (0.37166328297978196f64 * x318 - 0.09906021015925599f64 * x317 + x324)
-            - x388 - 0.12f64 * x391;
-        let x395 = 2.2006711259999996f64 * x315 - 0.855965016f64 * x314
-            + (0.007860955443015991f64 * x317 - 0.0006359167797440023f64 * x318 - x325)
-            + (s3 * x389 + c3 * x390) - 0.12f64 * x387;
-        let x396 = x316 + (x40 - x41);
-        let x397 = acc2_y + x305;
-        let x398 = x326 - acc2_x;
-        let x399 = x327 - 0.12f64 * x396;
-        let x400 = c3 * x397 + s3 * x399;
-        let x401 = c3 * x399 - s3 * x397;
-        let x402 = x333 + c3 * dw2_y;
-        let x403 = x334 - s3 * dw2_y;
-        let x404 = x343 + (x400 - 0.62f64 * x403);
-        let x405 = x344 + (x401 + 0.62f64 * x402);
-        let x406 = x345 - x398;
-        let x407 = c4 * x404 - s4 * x406;
-        let x408 = s4 * x404 + c4 * x406;
-        let x409 = x351 + (c4 * x402 + s4 * x396);
-        let x410 = x352 + (s4 * x402 - c4 * x396);
-        let x411 = c5 * x407 + s5 * x405;
-        let x412 = c5 * x405 - s5 * x407;
-        let x413 = x363 + (c5 * x409 + s5 * x403);
-        let x414 = c5 * x403 - s5 * x409 - x364;
-        let x415 = x10 * x411 + (x11 * x414 + x3 * x410) - x367;
-        let x416 = x368 + (x10 * x412 + (x2 * x410 - x11 * x413));
-        let x417 = x372 + (x12 * x413 + (x7 * x414 - x8 * x410))
-            - (x3 * x408 + x11 * x412);
-        let x418 = x11 * x411 - x2 * x408
-            + (x373 + (x7 * x413 + (x13 * x414 + x9 * x410)));
-        let x419 = x2 * x412 + x3 * x411 + (x374 + (x9 * x414 + x14 * x410 - x8 * x413));
-        let x420 = 1.4705f64 * x407 + (-0.0142356164f64 * x410 - 0.048129465f64 * x403)
-            - x355 + (c5 * x415 - s5 * x416);
-        let x421 = x356
-            + (-0.00019689995f64 * x403 - 0.0142356164f64 * x409 - 1.4705f64 * x408)
-            - (x369 + (x10 * x408 - (x3 * x413 + x2 * x414)));
-        let x422 = x357
-            + (1.4705f64 * x405 + (0.048129465f64 * x409 - 0.00019689995f64 * x410))
-            + (s5 * x415 + c5 * x416);
-        let x423 = 0.048129465f64 * x405 + 0.0142356164f64 * x408
-            + (0.00487908954469512f64 * x409
-                + (0.00000154480903596f64 * x403 - 0.0000004813353634999997f64 * x410)
-                - x358) + (c5 * x417 - s5 * x418);
-        let x424 = 0.0142356164f64 * x407 + 0.00019689995f64 * x405
-            + (x359
-                + (0.0000004813353634999997f64 * x409
-                    + (-0.0014577385201484249f64 * x410
-                        - 0.00010848172477200002f64 * x403))) - x419;
-        let x425 = 0.00019689995f64 * x408 - 0.048129465f64 * x407
-            + (x360
-                + (0.00000154480903596f64 * x409
-                    + (0.00010848172477200002f64 * x410
-                        + 0.004675303754353304f64 * x403))) + (s5 * x417 + c5 * x418);
-        let x426 = c4 * x420 - s4 * x421;
-        let x427 = x337
-            + (5.3774f64 * x400
-                + (-2.564159416f64 * x403 - 0.03398247929999999f64 * x396)) + x426;
-        let x428 = x338
-            + (5.3774f64 * x401 + (2.564159416f64 * x402 - 0.0001898168426f64 * x396))
-            + x422;
-        let x429 = x339
-            + (-0.03398247929999999f64 * x402 - 0.0001898168426f64 * x403
-                - 5.3774f64 * x398) - (s4 * x420 + c4 * x421);
-        let x430 = 0.0001898168426f64 * x401 + 0.03398247929999999f64 * x400
-            + (x342
-                + (0.00009588066322538399f64 * x402
-                    + (-0.019056105429412f64 * x403 - 0.012282758978281077f64 * x396)))
-            - (s4 * x423 + c4 * x424);
-        let x431 = 0.62f64 * x422
-            + (0.03398247929999999f64 * x398 + 2.564159416f64 * x401
-                + (x340
-                    + (1.266352528203376f64 * x402
-                        + (-0.0000020577524631893f64 * x403
-                            - 0.00009588066322538399f64 * x396)))
-                + (c4 * x423 - s4 * x424));
-        let x432 = 0.0001898168426f64 * x398 - 2.564159416f64 * x400
-            + (x341
-                + (1.2620257826257846f64 * x403 + 0.019056105429412f64 * x396
-                    - 0.0000020577524631893f64 * x402)) + x425 - 0.62f64 * x426;
-        let x433 = s3 * x427 + c3 * x428;
-        let x434 = 0.855965016f64 * dw2_y - 2.2006711259999996f64 * x396 - x322 + x433;
-        let x435 = x60
-            + (x323 + (0.758239991474112f64 * dw2_y - 0.09906021015925599f64 * x396))
-            + (c3 * x431 - s3 * x432);
-        let x436 = x324 + (x52 + 0.37166328297978196f64 * x396) - 0.386858376f64 * acc2_y
-            - x430 - 0.12f64 * x433;
-        let x437 = -2.2006711259999996f64 * acc2_x - 0.855965016f64 * acc2_y
-            + (0.007860955443015991f64 * dw2_y - 0.0006359167797440023f64 * x396 - x325)
-            + (s3 * x431 + c3 * x432) - 0.12f64 * x429;
-        let x438 = x70 + qd[3] * x256;
-        let x439 = w3_z * x256;
-        let x440 = w3_y * x256;
-        let x441 = 1.24f64 * x306 + 1.24f64 * x440;
-        let x442 = 0.62f64 * x438 - acc3_x - 0.62f64 * x439;
-        let x443 = c4 * acc4_z - s4 * x441;
-        let x444 = s4 * acc4_z + c4 * x441;
-        let x445 = c4 * x438 - qd[4] * x265;
-        let x446 = s4 * x438 + qd[4] * x264;
-        let x447 = c5 * x443 + s5 * x442;
-        let x448 = c5 * x442 - s5 * x443;
-        let x449 = c5 * x445 - s5 * dw3_x + qd[5] * x273;
-        let x450 = s5 * x445 + c5 * dw3_x + qd[5] * x272;
-        let x451 = x10 * x447 + (x3 * x446 - x11 * x450)
-            - (x123 * x273 + w5_y * x276 + (x122 * x265 + w5_z * x275));
-        let x452 = x119 * x265 + w5_z * x274 + (x123 * x272 + w5_x * x276)
-            + (x10 * x448 + (x2 * x446 - x11 * x449));
-        let x453 = x12 * x449 - (x7 * x450 + x8 * x446)
-            + (x134 * x273 + w5_y * x279 - (x133 * x265 + w5_z * x278))
-            - (x3 * x444 + x11 * x448);
-        let x454 = x11 * x447 - x2 * x444
-            + (x7 * x449 + (x9 * x446 - x13 * x450)
-                + (x130 * x265 + w5_z * x277 - (x134 * x272 + w5_x * x279)));
-        let x455 = x2 * x448 + x3 * x447
-            + (x14 * x446 - x9 * x450 - x8 * x449
-                + (x133 * x272 + w5_x * x278 - (x130 * x273 + w5_y * x277)));
-        let x456 = 1.4705f64 * x443 + (0.048129465f64 * dw3_x - 0.0142356164f64 * x446)
-            - (x100 * x265 + x91 * x268 + (x99 * x256 + w4_z * x267))
-            + (c5 * x451 - s5 * x452);
-        let x457 = x96 * x256 + w4_z * x266 - (x100 * x264 + w4_x * x268)
-            + (0.00019689995f64 * dw3_x - 0.0142356164f64 * x445 - 1.4705f64 * x444)
-            - (x122 * x272 + w5_x * x275 - (x119 * x273 + w5_y * x274)
-                + (x10 * x444 - (x3 * x449 - x2 * x450)));
-        let x458 = x99 * x264 + w4_x * x267 + (x96 * x265 + x91 * x266)
-            + (1.4705f64 * x442 + (0.048129465f64 * x445 - 0.00019689995f64 * x446))
-            + (s5 * x451 + c5 * x452);
-        let x459 = 0.048129465f64 * x442 + 0.0142356164f64 * x444
-            + (0.00487908954469512f64 * x445
-                + (-0.0000004813353634999997f64 * x446 - 0.00000154480903596f64 * dw3_x)
-                - (x109 * x265 + x91 * x271 + (x108 * x256 + w4_z * x270)))
-            + (c5 * x453 - s5 * x454);
-        let x460 = 0.0142356164f64 * x443 + 0.00019689995f64 * x442
-            + (0.0000004813353634999997f64 * x445
-                + (0.00010848172477200002f64 * dw3_x - 0.0014577385201484249f64 * x446)
-                + (x106 * x256 + w4_z * x269 - (x109 * x264 + w4_x * x271))) - x455;
-        let x461 = 0.00019689995f64 * x444 - 0.048129465f64 * x443
-            + (0.00000154480903596f64 * x445
-                + (0.00010848172477200002f64 * x446 - 0.004675303754353304f64 * dw3_x)
-                + (x108 * x264 + w4_x * x270 + (x106 * x265 + x91 * x269)))
-            + (s5 * x453 + c5 * x454);
-        let x462 = c4 * x456 - s4 * x457;
-        let x463 = x78 * x256 + w3_y * x258 - 2.564159416f64 * x88 + (x71 + x72) + x462;
-        let x464 = -2.564159416f64 * x439 - (x79 + w3_x * x258)
-            + (2.564159416f64 * x438 - 5.3774f64 * acc3_x) + x458;
-        let x465 = 0.0001898168426f64 * dw3_x - 0.03398247929999999f64 * x438
-            + (w3_y * x77 + 2.564159416f64 * x306 - (x74 * x256 - 2.564159416f64 * x440))
-            - (s4 * x456 + c4 * x457);
-        let x466 = 0.03398247929999999f64 * acc3_y - 0.0001898168426f64 * acc3_x
-            + (0.00009588066322538399f64 * x438 + 0.019056105429412f64 * dw3_x
-                + (w3_y * x84 + w3_x * x261 - (x82 * x256 + w3_y * x260)))
-            - (s4 * x459 + c4 * x460);
-        let x467 = 0.62f64 * x458
-            + (x87
-                + (1.266352528203376f64 * x438 + 0.0000020577524631893f64 * dw3_x
-                    + (x85 * x256 + w3_y * x263 - w3_z * x261))
-                + (c4 * x459 - s4 * x460));
-        let x468 = -0.0000020577524631893f64 * x438 - 1.2620257826257846f64 * dw3_x
-            + (w3_z * x260 - (x86 + w3_x * x263)) - 2.564159416f64 * acc3_y + x461
-            - 0.62f64 * x462;
-        let x469 = x156 + s3 * x463 + (c3 * x464 - x157);
-        let x470 = c3 * x467 - x163 - (x164 + s3 * x468);
-        let x471 = -x466 - 0.12f64 * x469;
-        let x472 = x161 + s3 * x467 + (c3 * x468 - x162) - 0.12f64 * x465;
-        let x473 = c5 * acc5_z;
-        let x474 = s5 * acc5_z;
-        let x475 = qd[5] * x285 - c5 * x92;
-        let x476 = s5 * x92 + qd[5] * x284;
-        let x477 = x11 * x476 + x3 * dw4_x - x10 * x473
-            - (x123 * x285 + w5_y * x290 + (w4_x * x122 + w5_z * x289));
-        let x478 = w4_x * x119 + w5_z * x287 + (w5_x * x290 - x123 * x284)
-            + (x10 * x474 + (x2 * dw4_x - x11 * x475));
-        let x479 = x12 * x475 + (x7 * x476 - x8 * dw4_x)
-            + (x134 * x285 + w5_y * x296 - (w4_x * x133 + w5_z * x294))
-            - (x3 * acc4_x + x11 * x474);
-        let x480 = x7 * x475 + (x13 * x476 + x9 * dw4_x)
-            + (w4_x * x130 + w5_z * x292 - (w5_x * x296 - x134 * x284))
-            - (x11 * x473 + x2 * acc4_x);
-        let x481 = x2 * x474 - x3 * x473
-            + (x9 * x476 + x14 * dw4_x - x8 * x475
-                + (w5_x * x294 - x133 * x284 - (x130 * x285 + w5_y * x292)));
-        let x482 = x93 + x94 - (x102 + x91 * x280 + 0.0142356164f64 * (x91 * w4_z))
-            + (c5 * x477 - s5 * x478);
-        let x483 = -0.0142356164f64 * (w4_x * w4_z) - (w4_x * x280 - x101)
-            + (0.0142356164f64 * x92 - 1.4705f64 * acc4_x)
-            - (w5_x * x289 - x122 * x284 - (x119 * x285 + w5_y * x287)
-                + (x10 * acc4_x - (x3 * x475 + x2 * x476)));
-        let x484 = -0.048129465f64 * x92 - 0.00019689995f64 * dw4_x
-            + (0.0142356164f64 * x307 - x91 * x99
-                + (w4_x * x96 - 0.0142356164f64 * x307)) + (s5 * x477 + c5 * x478);
-        let x485 = x112
-            + (-0.00487908954469512f64 * x92 - 0.0000004813353634999997f64 * dw4_x
-                - (x111 + x91 * x283 + w4_z * x282)) + (c5 * x479 - s5 * x480);
-        let x486 = x103 - 0.0014577385201484249f64 * dw4_x
-            + (w4_z * x281 - (w4_x * x283 - x110)) - 0.0142356164f64 * acc5_z - x481;
-        let x487 = 0.00019689995f64 * acc4_x + 0.048129465f64 * acc5_z
-            + (0.00010848172477200002f64 * dw4_x - 0.00000154480903596f64 * x92
-                + (w4_x * x282 - x91 * x108 + (w4_x * x106 + x91 * x281)))
-            + (s5 * x479 + c5 * x480);
-        let x488 = c4 * x482 - x149 - (x150 + s4 * x483);
-        let x489 = x147 + s4 * x482 + (c4 * x483 - x148);
-        let x490 = x152 + s4 * x485 + (c4 * x486 - x153);
-        let x491 = c4 * x485 - x154 - (x155 + s4 * x486) + 0.62f64 * x484;
-        let x492 = x487 - 0.62f64 * x488;
-        let x493 = s3 * x488 + c3 * x484;
-        let x494 = c3 * x491 - s3 * x492;
-        let x495 = x490 - 0.12f64 * x493;
-        let x496 = s3 * x491 + c3 * x492 + 0.12f64 * x489;
-        let x497 = x114 - x116 - (w5_y * x299 - x125 - w5_z * x117);
-        let x498 = x124 + w5_x * x299 - w5_z * x121 - (x113 + x115);
-        let x499 = w5_y * x122 - w5_x * x117 + (w5_x * x119 + w5_y * x121)
+        let col3_fi5_x = x4 * col3_dw5_y + c4 * x3;
+        let col3_fi5_y = c4 * x2 + x4 * x174;
+        let col3_ni5_x = x9 * col3_dw5_y - c4 * x10 - x12 * x174;
+        let col3_ni5_y = x8 * col3_dw5_y + c4 * x11 - x9 * x174;
+        let col3_ni5_z = x10 * x174 + (x11 * col3_dw5_y + c4 * x13);
+        /// joint 5 (a6), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col4_fi5_x = c5 * x4;
+        let x175 = s5 * x4;
+        let col4_ni5_x = s5 * x12 + c5 * x9;
+        let col4_ni5_y = s5 * x9 + c5 * x8;
+        let col4_ni5_z = c5 * x11 - s5 * x10;
+        let x176 = s2 * qd[1];
+        let x177 = c2 * qd[1];
+        let x178 = 13.09473145867144f64 * x17 - 0.012443686001792001f64 * x16;
+        let x179 = 0.0056419187461760004f64 * x16 - 0.8515966971071999f64 * x17;
+        let x180 = x35 - x34;
+        let x181 = -3.0241005659999995f64 * x36;
+        let x182 = x181 - 4.340521872f64 * x180;
+        let x183 = -0.517207032879256f64 * x36;
+        let x184 = x183 - 2.120437371120115f64 * x180;
+        let x185 = -0.007860955443015991f64 * x180 - 0.0006359167797440023f64 * x36;
+        let x186 = -0.12f64 * x36;
+        let x187 = c3 * x180;
+        let x188 = s3 * x180;
+        let x189 = 0.019746862899999995f64 * x187 - 0.0001898168426f64 * x188;
+        let x190 = -0.00009588066322538399f64 * x36;
+        let x191 = x190 - 0.0000020577524631893f64 * x188
+            - 0.005784484097739906f64 * x187;
+        let x192 = 0.010230023261412f64 * x36;
+        let x193 = 0.0000020577524631893f64 * x187 + x192;
+        let x194 = -0.013740497498429444f64 * x36;
+        let x195 = x194 - 0.010230023261412f64 * x188 - 0.00009588066322538399f64 * x187;
+        let x196 = s4 * x36;
+        let x197 = c4 * x36;
+        let x198 = x196 - c4 * x187;
+        let x199 = s4 * x187 + x197;
+        let x200 = 0.049697190614000006f64 * x198 + 0.00019689995f64 * x199;
+        let x201 = 0.003599091721006278f64 * x198
+            + (0.0000004813353634999997f64 * x199 + 0.00000154480903596f64 * x188);
+        let x202 = 0.0000004813353634999997f64 * x198 - 0.00010848172477200002f64 * x188;
+        let x203 = 0.00000154480903596f64 * x198
+            + (0.004853044450812887f64 * x188 - 0.00010848172477200002f64 * x199);
+        let x204 = c5 * x198 + s5 * x188;
+        let x205 = c5 * x188 - s5 * x198;
+        let x206 = x4 * x205 - x3 * x199;
+        let x207 = x2 * x199 + x4 * x204;
+        let x208 = x3 * x204 + x2 * x205;
+        let x209 = x12 * x204 + (x9 * x205 + x10 * x199);
+        let x210 = x9 * x204 + (x8 * x205 - x11 * x199);
+        let x211 = x11 * x205 - x13 * x199 - x10 * x204;
+        let x212 = x57 - x58;
+        let x213 = -0.019746862899999995f64 * w3_y;
+        let x214 = x213 - 0.0001898168426f64 * x212;
+        let x215 = 0.005784484097739906f64 * w3_y;
+        let x216 = x215 - 0.0000020577524631893f64 * x212;
+        let x217 = 0.00009588066322538399f64 * w3_y;
+        let x218 = x217 - 0.010230023261412f64 * x212;
+        let x219 = c4 * w3_y;
+        let x220 = s4 * w3_y;
+        let x221 = 0.049697190614000006f64 * x219 - 0.00019689995f64 * x220;
+        let x222 = 0.003599091721006278f64 * x219
+            + (0.00000154480903596f64 * x212 - 0.0000004813353634999997f64 * x220);
+        let x223 = 0.0000004813353634999997f64 * x219 - 0.00010848172477200002f64 * x212;
+        let x224 = 0.00000154480903596f64 * x219
+            + (0.00010848172477200002f64 * x220 + 0.004853044450812887f64 * x212);
+        let x225 = c5 * x219 + s5 * x212;
+        let x226 = c5 * x212 - s5 * x219;
+        let x227 = x4 * x226 + x3 * x220;
+        let x228 = x2 * x220 - x4 * x225;
+        let x229 = x3 * x225 + x2 * x226;
+        let x230 = x12 * x225 + (x9 * x226 - x10 * x220);
+        let x231 = x9 * x225 + (x8 * x226 + x11 * x220);
+        let x232 = x11 * x226 + x13 * x220 - x10 * x225;
+        let x233 = -0.049697190614000006f64 * x76 - 0.00019689995f64 * w4_x;
+        let x234 = -0.003599091721006278f64 * x76 - 0.0000004813353634999997f64 * w4_x;
+        let x235 = 0.00010848172477200002f64 * w4_x - 0.00000154480903596f64 * x76;
+        let x236 = c5 * x76;
+        let x237 = s5 * x76;
+        let x238 = x3 * w4_x;
+        let x239 = x4 * x237 + x238;
+        let x240 = x2 * w4_x;
+        let x241 = x240 + x4 * x236;
+        let x242 = x2 * x237 - x3 * x236;
+        let x243 = x10 * w4_x;
+        let x244 = x9 * x237 - x243 - x12 * x236;
+        let x245 = x11 * w4_x;
+        let x246 = x8 * x237 + x245 - x9 * x236;
+        let x247 = x13 * w4_x;
+        let x248 = x10 * x236 + (x11 * x237 + x247);
+        let x249 = x3 * w5_y;
+        let x250 = x2 * w5_x;
+        let x251 = x249 - x250;
+        let x252 = x12 * w5_y - x111;
+        let x253 = x108 - x8 * w5_x;
+        let x254 = x10 * w5_y + x11 * w5_x;
+        let x255 = c1 * qd[1];
+        let x256 = s1 * qd[1];
+        let x257 = -0.24f64 * x53;
+        let x258 = w3_x * w3_y;
+        let x259 = 9.81f64 * s1 + 0.18f64 * x15;
+        let x260 = x18 - x20;
+        let x261 = acc1_y + 1.2f64 * x31;
+        let x262 = x259 + 0.6f64 * (x30 - x16 * x16);
+        let x263 = -0.6f64 * x19 - 0.6f64 * x21;
+        let x264 = c2 * x261 + s2 * x262;
+        let x265 = c2 * x262 - s2 * x261;
+        let x266 = qd[2] * x180;
+        let x267 = x40 + (x39 - c2 * x260);
+        let x268 = x37 + s2 * x260 + x266;
+        let x269 = x43 + w2_y * x182;
+        let x270 = x41 * x180 + x36 * x182;
+        let x271 = w2_z * x180;
+        let x272 = 4.340521872f64 * x44 - 3.0241005659999995f64 * x271;
+        let x273 = x52 + w2_y * x185 - 0.517207032879256f64 * x271;
+        let x274 = w2_z * x184 + (x51 * x180 + x36 * x185);
+        let x275 = x50 * x180 + 0.517207032879256f64 * (x36 * x180)
+            + (x36 * x48 + w2_y * x184);
+        let x276 = -0.12f64 * (x36 * x36 + w2_y * x180);
+        let x277 = -0.12f64 * x271;
+        let x278 = x257 + x264;
+        let x279 = x265 + x276;
+        let x280 = x277 + (x263 - 0.12f64 * x268);
+        let x281 = c3 * x278 + s3 * x280;
+        let x282 = c3 * x280 - s3 * x278;
+        let x283 = qd[3] * x188;
+        let x284 = qd[3] * x187;
+        let x285 = c3 * x267 + x283;
+        let x286 = x284 - s3 * x267;
+        let x287 = x36 * w3_z;
+        let x288 = x62 * x188 + w3_y * x189 + 0.0003796336852f64 * x287;
+        let x289 = -0.03949372579999999f64 * x287 - (w3_x * x189 - x62 * x187);
+        let x290 = w3_z * x187 + x36 * w3_x;
+        let x291 = w3_z * x188 - x36 * w3_y;
+        let x292 = -0.0001898168426f64 * x290 - 0.019746862899999995f64 * x291;
+        let x293 = x72 * x188 + w3_y * x195 - (w3_z * x193 - x36 * x71);
+        let x294 = w3_z * x191 - x36 * x69 - (w3_x * x195 - x72 * x187);
+        let x295 = w3_x * x193 - x71 * x187 - (x69 * x188 + w3_y * x191);
+        let x296 = 0.62f64 * x290;
+        let x297 = -0.62f64 * x291;
+        let x298 = 1.24f64 * (w3_y * x188) - 1.24f64 * (w3_x * x187);
+        let x299 = x296 + (x281 - 0.62f64 * x286);
+        let x300 = x297 + (x282 + 0.62f64 * x285);
+        let x301 = x298 - x279;
+        let x302 = c4 * x299 - s4 * x301;
+        let x303 = s4 * x299 + c4 * x301;
+        let x304 = qd[4] * x199;
+        let x305 = qd[4] * x198;
+        let x306 = c4 * x285 + s4 * x268 + x304;
+        let x307 = s4 * x285 - c4 * x268 + x305;
+        let x308 = w4_z * x188;
+        let x309 = 0.0003937999f64 * x308 - (x76 * x200 - x78 * x199);
+        let x310 = -0.09939438122800001f64 * x308 - (x78 * x198 + w4_x * x200);
+        let x311 = -0.00019689995f64 * (w4_z * x198 + w4_x * x188)
+            - 0.049697190614000006f64 * (x76 * x188 - w4_z * x199);
+        let x312 = x76 * x203 - x90 * x199 + (x89 * x188 + w4_z * x202);
+        let x313 = x87 * x188 + w4_z * x201 - (x90 * x198 + w4_x * x203);
+        let x314 = x89 * x198 + w4_x * x202 + (x76 * x201 - x87 * x199);
+        let x315 = c5 * x302 + s5 * x300;
+        let x316 = c5 * x300 - s5 * x302;
+        let x317 = qd[5] * x205;
+        let x318 = qd[5] * x204;
+        let x319 = c5 * x306 + s5 * x286 + x317;
+        let x320 = c5 * x286 - s5 * x306 - x318;
+        let x321 = x103 * x205 + w5_y * x208 - (x102 * x199 + w5_z * x207);
+        let x322 = w5_z * x206 - x99 * x199 + (x103 * x204 + w5_x * x208);
+        let x323 = x102 * x204 - w5_x * x207 - (x99 * x205 + w5_y * x206);
+        let x324 = payload.mass * x315 + (x4 * x320 + x3 * x307) - x321;
+        let x325 = x322 + (payload.mass * x316 + (x2 * x307 - x4 * x319));
+        let x326 = x114 * x205 + w5_y * x211 - (w5_z * x210 - x113 * x199);
+        let x327 = w5_z * x209 - x110 * x199 - (x114 * x204 + w5_x * x211);
+        let x328 = x113 * x204 + w5_x * x210 - (x110 * x205 + w5_y * x209);
+        let x329 = x12 * x319 + (x9 * x320 - x10 * x307) + x326
+            - (x3 * x303 + x4 * x316);
+        let x330 = x4 * x315 - x2 * x303 + (x9 * x319 + (x8 * x320 + x11 * x307) + x327);
+        let x331 = x2 * x316 + x3 * x315 + (x11 * x320 + x13 * x307 - x10 * x319 + x328);
+        let x332 = x309 - 0.049697190614000006f64 * x286 + (c5 * x324 - s5 * x325);
+        let x333 = x310 - 0.00019689995f64 * x286
+            - (x323 + (payload.mass * x303 - (x3 * x319 + x2 * x320)));
+        let x334 = 0.049697190614000006f64 * x306 - 0.00019689995f64 * x307 + x311
+            + (s5 * x324 + c5 * x325);
+        let x335 = 0.049697190614000006f64 * x300
+            + (0.003599091721006278f64 * x306
+                + (0.00000154480903596f64 * x286 - 0.0000004813353634999997f64 * x307)
+                - x312) + (c5 * x329 - s5 * x330);
+        let x336 = 0.00019689995f64 * x300
+            + (0.0000004813353634999997f64 * x306 - 0.00010848172477200002f64 * x286
+                + x313) - x331;
+        let x337 = 0.00019689995f64 * x303 - 0.049697190614000006f64 * x302
+            + (0.00000154480903596f64 * x306
+                + (0.00010848172477200002f64 * x307 + 0.004853044450812887f64 * x286)
+                + x314) + (s5 * x329 + c5 * x330);
+        let x338 = c4 * x332 - s4 * x333;
+        let x339 = x288 - 0.019746862899999995f64 * x268 + x338;
+        let x340 = x289 - 0.0001898168426f64 * x268 + x334;
+        let x341 = -0.019746862899999995f64 * x285 - 0.0001898168426f64 * x286 + x292
+            - (s4 * x332 + c4 * x333);
+        let x342 = 0.0001898168426f64 * x282 + 0.019746862899999995f64 * x281
+            + (0.00009588066322538399f64 * x285
+                + (-0.010230023261412f64 * x286 - 0.013740497498429444f64 * x268) + x295)
+            - (s4 * x335 + c4 * x336);
+        let x343 = 0.62f64 * x334
+            + (0.019746862899999995f64 * x279
+                + (0.005784484097739906f64 * x285
+                    + (-0.0000020577524631893f64 * x286
+                        - 0.00009588066322538399f64 * x268) + x293)
+                + (c4 * x335 - s4 * x336));
+        let x344 = 0.0001898168426f64 * x279
+            + (0.010230023261412f64 * x268 - 0.0000020577524631893f64 * x285 + x294)
+            + x337 - 0.62f64 * x338;
+        let x345 = s3 * x339 + c3 * x340;
+        let x346 = 4.340521872f64 * x267 - 3.0241005659999995f64 * x268 + x272 + x345;
+        let x347 = 4.340521872f64 * x263
+            + (2.120437371120115f64 * x267 - 0.517207032879256f64 * x268 + x273)
+            + (c3 * x343 - s3 * x344);
+        let x348 = x274 - 0.517207032879256f64 * x267 - 3.0241005659999995f64 * x263
+            - x342 - 0.12f64 * x345;
+        let x349 = 3.0241005659999995f64 * x265 - 4.340521872f64 * x264
+            + (0.007860955443015991f64 * x267 - 0.0006359167797440023f64 * x268 - x275)
+            + (s3 * x343 + c3 * x344) - 0.12f64 * x341;
+        let x350 = x266 + (x37 - x38);
+        let x351 = acc2_y + x257;
+        let x352 = x276 - acc2_x;
+        let x353 = x277 - 0.12f64 * x350;
+        let x354 = c3 * x351 + s3 * x353;
+        let x355 = c3 * x353 - s3 * x351;
+        let x356 = x283 + c3 * dw2_y;
+        let x357 = x284 - s3 * dw2_y;
+        let x358 = x296 + (x354 - 0.62f64 * x357);
+        let x359 = x297 + (x355 + 0.62f64 * x356);
+        let x360 = x298 - x352;
+        let x361 = c4 * x358 - s4 * x360;
+        let x362 = s4 * x358 + c4 * x360;
+        let x363 = x304 + (c4 * x356 + s4 * x350);
+        let x364 = x305 + (s4 * x356 - c4 * x350);
+        let x365 = c5 * x361 + s5 * x359;
+        let x366 = c5 * x359 - s5 * x361;
+        let x367 = x317 + (c5 * x363 + s5 * x357);
+        let x368 = c5 * x357 - s5 * x363 - x318;
+        let x369 = payload.mass * x365 + (x4 * x368 + x3 * x364) - x321;
+        let x370 = x322 + (payload.mass * x366 + (x2 * x364 - x4 * x367));
+        let x371 = x326 + (x12 * x367 + (x9 * x368 - x10 * x364))
+            - (x3 * x362 + x4 * x366);
+        let x372 = x4 * x365 - x2 * x362
+            + (x327 + (x9 * x367 + (x8 * x368 + x11 * x364)));
+        let x373 = x2 * x366 + x3 * x365
+            + (x328 + (x11 * x368 + x13 * x364 - x10 * x367));
+        let x374 = x309 - 0.049697190614000006f64 * x357 + (c5 * x369 - s5 * x370);
+        let x375 = x310 - 0.00019689995f64 * x357
+            - (x323 + (payload.mass * x362 - (x3 * x367 + x2 * x368)));
+        let x376 = x311 + (0.049697190614000006f64 * x363 - 0.00019689995f64 * x364)
+            + (s5 * x369 + c5 * x370);
+        let x377 = 0.049697190614000006f64 * x359
+            + (0.003599091721006278f64 * x363
+                + (0.00000154480903596f64 * x357 - 0.0000004813353634999997f64 * x364)
+                - x312) + (c5 * x371 - s5 * x372);
+        let x378 = 0.00019689995f64 * x359
+            + (x313
+                + (0.0000004813353634999997f64 * x363
+                    - 0.00010848172477200002f64 * x357)) - x373;
+        let x379 = 0.00019689995f64 * x362 - 0.049697190614000006f64 * x361
+            + (x314
+                + (0.00000154480903596f64 * x363
+                    + (0.00010848172477200002f64 * x364
+                        + 0.004853044450812887f64 * x357))) + (s5 * x371 + c5 * x372);
+        let x380 = c4 * x374 - s4 * x375;
+        let x381 = x288 - 0.019746862899999995f64 * x350 + x380;
+        let x382 = x289 - 0.0001898168426f64 * x350 + x376;
+        let x383 = x292 + (-0.019746862899999995f64 * x356 - 0.0001898168426f64 * x357)
+            - (s4 * x374 + c4 * x375);
+        let x384 = 0.0001898168426f64 * x355 + 0.019746862899999995f64 * x354
+            + (x295
+                + (0.00009588066322538399f64 * x356
+                    + (-0.010230023261412f64 * x357 - 0.013740497498429444f64 * x350)))
+            - (s4 * x377 + c4 * x378);
+        let x385 = 0.62f64 * x376
+            + (0.019746862899999995f64 * x352
+                + (x293
+                    + (0.005784484097739906f64 * x356
+                        + (-0.0000020577524631893f64 * x357
+                            - 0.00009588066322538399f64 * x350)))
+                + (c4 * x377 - s4 * x378));
+        let x386 = 0.0001898168426f64 * x352
+            + (x294 + (0.010230023261412f64 * x350 - 0.0000020577524631893f64 * x356))
+            + x379 - 0.62f64 * x380;
+        let x387 = s3 * x381 + c3 * x382;
+        let x388 = x272 + (4.340521872f64 * dw2_y - 3.0241005659999995f64 * x350) + x387;
+        let x389 = x273 + (2.120437371120115f64 * dw2_y - 0.517207032879256f64 * x350)
+            + (c3 * x385 - s3 * x386);
+        let x390 = x45 + x274 - x384 - 0.12f64 * x387;
+        let x391 = -3.0241005659999995f64 * acc2_x - 4.340521872f64 * acc2_y
+            + (0.007860955443015991f64 * dw2_y - 0.0006359167797440023f64 * x350 - x275)
+            + (s3 * x385 + c3 * x386) - 0.12f64 * x383;
+        let x392 = x61 + qd[3] * x212;
+        let x393 = w3_z * x212;
+        let x394 = 1.24f64 * x258 + 1.24f64 * (w3_y * x212);
+        let x395 = 0.62f64 * x392 - acc3_x - 0.62f64 * x393;
+        let x396 = c4 * acc4_z - s4 * x394;
+        let x397 = s4 * acc4_z + c4 * x394;
+        let x398 = c4 * x392 - qd[4] * x220;
+        let x399 = s4 * x392 + qd[4] * x219;
+        let x400 = w4_z * x212;
+        let x401 = c5 * x396 + s5 * x395;
+        let x402 = c5 * x395 - s5 * x396;
+        let x403 = c5 * x398 - s5 * dw3_x + qd[5] * x226;
+        let x404 = s5 * x398 + c5 * dw3_x + qd[5] * x225;
+        let x405 = payload.mass * x401 + (x3 * x399 - x4 * x404)
+            - (x103 * x226 + w5_y * x229 + (x102 * x220 + w5_z * x228));
+        let x406 = x99 * x220 + w5_z * x227 + (x103 * x225 + w5_x * x229)
+            + (payload.mass * x402 + (x2 * x399 - x4 * x403));
+        let x407 = x12 * x403 - (x9 * x404 + x10 * x399)
+            + (x114 * x226 + w5_y * x232 - (x113 * x220 + w5_z * x231))
+            - (x3 * x397 + x4 * x402);
+        let x408 = x4 * x401 - x2 * x397
+            + (x9 * x403 + (x11 * x399 - x8 * x404)
+                + (x110 * x220 + w5_z * x230 - (x114 * x225 + w5_x * x232)));
+        let x409 = x2 * x402 + x3 * x401
+            + (x13 * x399 - x11 * x404 - x10 * x403
+                + (x113 * x225 + w5_x * x231 - (x110 * x226 + w5_y * x230)));
+        let x410 = 0.049697190614000006f64 * dw3_x
+            + (0.0003937999f64 * x400 - (x78 * x220 + x76 * x221))
+            + (c5 * x405 - s5 * x406);
+        let x411 = 0.00019689995f64 * dw3_x
+            + (-0.09939438122800001f64 * x400 - (x78 * x219 + w4_x * x221))
+            - (x102 * x225 + w5_x * x228 - (x99 * x226 + w5_y * x227)
+                + (payload.mass * x397 - (x3 * x403 - x2 * x404)));
+        let x412 = 0.049697190614000006f64 * x398 - 0.00019689995f64 * x399
+            + (-0.00019689995f64 * (w4_z * x219 + w4_x * x212)
+                - 0.049697190614000006f64 * (w4_z * x220 + x76 * x212))
+            + (s5 * x405 + c5 * x406);
+        let x413 = 0.049697190614000006f64 * x395
+            + (0.003599091721006278f64 * x398
+                + (-0.0000004813353634999997f64 * x399 - 0.00000154480903596f64 * dw3_x)
+                - (x90 * x220 + x76 * x224 + (x89 * x212 + w4_z * x223)))
+            + (c5 * x407 - s5 * x408);
+        let x414 = 0.00019689995f64 * x395
+            + (0.0000004813353634999997f64 * x398 + 0.00010848172477200002f64 * dw3_x
+                + (x87 * x212 + w4_z * x222 - (x90 * x219 + w4_x * x224))) - x409;
+        let x415 = 0.00019689995f64 * x397 - 0.049697190614000006f64 * x396
+            + (0.00000154480903596f64 * x398
+                + (0.00010848172477200002f64 * x399 - 0.004853044450812887f64 * dw3_x)
+                + (x89 * x219 + w4_x * x223 + (x87 * x220 + x76 * x222)))
+            + (s5 * x407 + c5 * x408);
+        let x416 = c4 * x410 - s4 * x411;
+        let x417 = x62 * x212 + w3_y * x214 + x416;
+        let x418 = x412 - (x63 + w3_x * x214);
+        let x419 = 0.0001898168426f64 * dw3_x - 0.019746862899999995f64 * x392
+            + (0.0001898168426f64 * x66 - 0.019746862899999995f64 * x393)
+            - (s4 * x410 + c4 * x411);
+        let x420 = 0.019746862899999995f64 * acc3_y - 0.0001898168426f64 * acc3_x
+            + (0.00009588066322538399f64 * x392 + 0.010230023261412f64 * dw3_x
+                + (w3_y * x71 - 0.0000020577524631893f64 * x258
+                    - (x69 * x212 + w3_y * x216))) - (s4 * x413 + c4 * x414);
+        let x421 = 0.62f64 * x412
+            + (0.005784484097739906f64 * x392 + 0.0000020577524631893f64 * dw3_x
+                + (x72 * x212 + w3_y * x218 + 0.0000020577524631893f64 * x66)
+                + (c4 * x413 - s4 * x414));
+        let x422 = w3_z * x216 - (x73 + w3_x * x218) - 0.0000020577524631893f64 * x392
+            + x415 - 0.62f64 * x416;
+        let x423 = x136 + s3 * x417 + (c3 * x418 - x137);
+        let x424 = c3 * x421 - x143 - (x144 + s3 * x422);
+        let x425 = -x420 - 0.12f64 * x423;
+        let x426 = x141 + s3 * x421 + (c3 * x422 - x142) - 0.12f64 * x419;
+        let x427 = c5 * acc5_z;
+        let x428 = s5 * acc5_z;
+        let x429 = qd[5] * x237 - c5 * x77;
+        let x430 = s5 * x77 + qd[5] * x236;
+        let x431 = x4 * x430 + x3 * dw4_x - payload.mass * x427
+            - (x103 * x237 + w5_y * x242 + (w4_x * x102 + w5_z * x241));
+        let x432 = w4_x * x99 + w5_z * x239 + (w5_x * x242 - x103 * x236)
+            + (payload.mass * x428 + (x2 * dw4_x - x4 * x429));
+        let x433 = x12 * x429 + (x9 * x430 - x10 * dw4_x)
+            + (x114 * x237 + w5_y * x248 - (w4_x * x113 + w5_z * x246))
+            - (x3 * acc4_x + x4 * x428);
+        let x434 = x9 * x429 + (x8 * x430 + x11 * dw4_x)
+            + (w4_x * x110 + w5_z * x244 - (w5_x * x248 - x114 * x236))
+            - (x4 * x427 + x2 * acc4_x);
+        let x435 = x2 * x428 - x3 * x427
+            + (x11 * x430 + x13 * dw4_x - x10 * x429
+                + (w5_x * x246 - x113 * x236 - (x110 * x237 + w5_y * x244)));
+        let x436 = c5 * x431 - s5 * x432 - (x81 + x76 * x233);
+        let x437 = w4_x * x233 - x79
+            + (w5_x * x241 - x102 * x236 - (x99 * x237 + w5_y * x239)
+                + (payload.mass * acc4_x - (x3 * x429 + x2 * x430)));
+        let x438 = -0.049697190614000006f64 * x77 - 0.00019689995f64 * dw4_x
+            + (0.00019689995f64 * x83 - 0.049697190614000006f64 * x82)
+            + (s5 * x431 + c5 * x432);
+        let x439 = -0.003599091721006278f64 * x77 - 0.0000004813353634999997f64 * dw4_x
+            - (x92 + x76 * x235 - 0.0000004813353634999997f64 * x83)
+            + (c5 * x433 - s5 * x434);
+        let x440 = x84 + (w4_z * x234 - (w4_x * x235 - x91)) - x435;
+        let x441 = 0.00019689995f64 * acc4_x + 0.049697190614000006f64 * acc5_z
+            + (0.00010848172477200002f64 * dw4_x - 0.00000154480903596f64 * x77
+                + (-(x76 * x89) - 0.0000004813353634999997f64 * (w4_x * x76)
+                    + (w4_x * x87 + x76 * x234))) + (s5 * x433 + c5 * x434);
+        let x442 = c4 * x436 - x129 - (x130 - s4 * x437);
+        let x443 = x127 + s4 * x436 - (x128 + c4 * x437);
+        let x444 = x132 + s4 * x439 + (c4 * x440 - x133);
+        let x445 = c4 * x439 - x134 - (x135 + s4 * x440) + 0.62f64 * x438;
+        let x446 = x441 - 0.62f64 * x442;
+        let x447 = s3 * x442 + c3 * x438;
+        let x448 = c3 * x445 - s3 * x446;
+        let x449 = x444 - 0.12f64 * x447;
+        let x450 = s3 * x445 + c3 * x446 + 0.12f64 * x443;
+        let x451 = x94 - x96 - (w5_y * x251 - x105 - w5_z * x97);
+        let x452 = x104 + w5_x * x251 - w5_z * x101 - (x93 + x95);
+        let x453 = w5_y * x102 - w5_x * x97 + (w5_x * x99 + w5_y * x101)
             - (x3 * dw5_y - x2 * dw5_x);
-        let x500 = x138 + (x12 * dw5_y - x127 - (x136 + w5_y * x302 + w5_z * x301));
-        let x501 = x137 + (x126 - x13 * dw5_x + (w5_z * x300 - (x135 - w5_x * x302)));
-        let x502 = x3 * acc5_y - x2 * acc5_x
-            + (w5_y * x133 + w5_x * x301 - (w5_y * x300 - w5_x * x130)
-                - (x8 * dw5_y + x9 * dw5_x));
-        let x503 = c5 * x497 - x141 - (x142 + s5 * x498);
-        let x504 = x139 + s5 * x497 + (c5 * x498 - x140);
-        let x505 = c5 * x500 - x145 - (x146 + s5 * x501);
-        let x506 = x143 + s5 * x500 + (c5 * x501 - x144);
-        let x507 = c4 * x503 + s4 * x499;
-        let x508 = s4 * x503 - c4 * x499;
-        let x509 = s4 * x505 - c4 * x502;
-        let x510 = c4 * x505 + s4 * x502 + 0.62f64 * x504;
-        let x511 = x506 - 0.62f64 * x507;
-        let x512 = s3 * x507 + c3 * x504;
-        let x513 = c3 * x510 - s3 * x511;
-        let x514 = x509 - 0.12f64 * x512;
-        let x515 = s3 * x510 + c3 * x511 + 0.12f64 * x508;
-        let x516 = c1 * x18;
-        let x517 = -0.36f64 * x18 - 1.2f64 * x516;
-        let x518 = 0.36f64 * x17 + 0.6f64 * (s1 * x18 + c1 * x17);
-        let x519 = c2 * x517 + s2 * x518;
-        let x520 = c2 * x518 - s2 * x517;
-        let x521 = s2 * x304 - c2 * x303 + qd[2] * col0_dw2_y;
-        let x522 = s2 * x303 + c2 * x304 + qd[2] * x171;
-        let x523 = w2_z * x171;
-        let x524 = w2_y * col0_dw2_y;
-        let x525 = x519 - 0.24f64 * x524;
-        let x526 = x520 - 0.12f64 * (w2_y * x171 + x39 * col0_dw2_y);
-        let x527 = -1.2f64 * x304 - 0.12f64 * x522 - 0.12f64 * x523;
-        let x528 = c3 * x525 + s3 * x527;
-        let x529 = c3 * x527 - s3 * x525;
-        let x530 = c3 * x521 + qd[3] * col0_dw3_y;
-        let x531 = qd[3] * x175 - s3 * x521;
-        let x532 = 0.62f64 * (w3_z * x175 + w3_x * col0_dw2_y) + (x528 - 0.62f64 * x531);
-        let x533 = x529 + 0.62f64 * x530
-            - 0.62f64 * (w3_z * col0_dw3_y - w3_y * col0_dw2_y);
-        let x534 = 1.24f64 * (w3_y * col0_dw3_y) - 1.24f64 * (w3_x * x175) - x526;
-        let x535 = c4 * x532 - s4 * x534;
-        let x536 = s4 * x532 + c4 * x534;
-        let x537 = c4 * x530 + s4 * x522 + qd[4] * col0_dw4_y;
-        let x538 = s4 * x530 - c4 * x522 + qd[4] * col0_dw4_x;
-        let x539 = c5 * x535 + s5 * x533;
-        let x540 = c5 * x533 - s5 * x535;
-        let x541 = c5 * x537 + s5 * x531 + qd[5] * col0_dw5_y;
-        let x542 = c5 * x531 - s5 * x537 - qd[5] * col0_dw5_x;
-        let x543 = x10 * x539 + (x11 * x542 + x3 * x538)
-            - (x123 * col0_dw5_y + w5_y * x189 - (x122 * col0_dw4_y + w5_z * x188));
-        let x544 = w5_z * x187 - x119 * col0_dw4_y + (x123 * col0_dw5_x + w5_x * x189)
-            + (x10 * x540 + (x2 * x538 - x11 * x541));
-        let x545 = x12 * x541 + (x7 * x542 - x8 * x538)
-            + (x134 * col0_dw5_y + w5_y * x192 - (w5_z * x191 - x133 * col0_dw4_y))
-            - (x3 * x536 + x11 * x540);
-        let x546 = x11 * x539 - x2 * x536
-            + (x7 * x541 + (x13 * x542 + x9 * x538)
-                + (w5_z * x190 - x130 * col0_dw4_y - (x134 * col0_dw5_x + w5_x * x192)));
-        let x547 = x2 * x540 + x3 * x539
-            + (x9 * x542 + x14 * x538 - x8 * x541
-                + (x133 * col0_dw5_x + w5_x * x191 - (x130 * col0_dw5_y + w5_y * x190)));
-        let x548 = 1.4705f64 * x535 + (-0.0142356164f64 * x538 - 0.048129465f64 * x531)
-            - (x91 * x183 - x100 * col0_dw4_y + (x99 * col0_dw3_y + w4_z * x182))
-            + (c5 * x543 - s5 * x544);
-        let x549 = x96 * col0_dw3_y + w4_z * x181 - (x100 * col0_dw4_x + w4_x * x183)
-            + (-0.00019689995f64 * x531 - 0.0142356164f64 * x537 - 1.4705f64 * x536)
-            - (x122 * col0_dw5_x - w5_x * x188 - (x119 * col0_dw5_y + w5_y * x187)
-                + (x10 * x536 - (x3 * x541 + x2 * x542)));
-        let x550 = x99 * col0_dw4_x + w4_x * x182 + (x91 * x181 - x96 * col0_dw4_y)
-            + (1.4705f64 * x533 + (0.048129465f64 * x537 - 0.00019689995f64 * x538))
-            + (s5 * x543 + c5 * x544);
-        let x551 = 0.048129465f64 * x533 + 0.0142356164f64 * x536
-            + (0.00487908954469512f64 * x537
-                + (0.00000154480903596f64 * x531 - 0.0000004813353634999997f64 * x538)
-                - (x91 * x186 - x109 * col0_dw4_y + (x108 * col0_dw3_y + w4_z * x185)))
-            + (c5 * x545 - s5 * x546);
-        let x552 = 0.0142356164f64 * x535 + 0.00019689995f64 * x533
-            + (0.0000004813353634999997f64 * x537
-                + (-0.0014577385201484249f64 * x538 - 0.00010848172477200002f64 * x531)
-                + (x106 * col0_dw3_y + w4_z * x184 - (x109 * col0_dw4_x + w4_x * x186)))
-            - x547;
-        let x553 = 0.00019689995f64 * x536 - 0.048129465f64 * x535
-            + (0.00000154480903596f64 * x537
-                + (0.00010848172477200002f64 * x538 + 0.004675303754353304f64 * x531)
-                + (x108 * col0_dw4_x + w4_x * x185 + (x91 * x184 - x106 * col0_dw4_y)))
-            + (s5 * x545 + c5 * x546);
-        let x554 = c4 * x548 - s4 * x549;
-        let x555 = x78 * col0_dw3_y + w3_y * col0_fi3_z
-            - (w3_z * x177 - x77 * col0_dw2_y)
-            + (5.3774f64 * x528
-                + (-2.564159416f64 * x531 - 0.03398247929999999f64 * x522)) + x554;
-        let x556 = w3_z * x176 - x74 * col0_dw2_y - (w3_x * col0_fi3_z - x78 * x175)
-            + (5.3774f64 * x529 + (2.564159416f64 * x530 - 0.0001898168426f64 * x522))
-            + x550;
-        let x557 = w3_x * x177 - x77 * x175 - (x74 * col0_dw3_y + w3_y * x176)
-            + (-0.03398247929999999f64 * x530 - 0.0001898168426f64 * x531
-                - 5.3774f64 * x526) - (s4 * x548 + c4 * x549);
-        let x558 = 0.0001898168426f64 * x529 + 0.03398247929999999f64 * x528
-            + (0.00009588066322538399f64 * x530
-                + (-0.019056105429412f64 * x531 - 0.012282758978281077f64 * x522)
-                + (w3_x * x179 - x84 * x175 - (x82 * col0_dw3_y + w3_y * x178)))
-            - (s4 * x551 + c4 * x552);
-        let x559 = 0.62f64 * x550
-            + (0.03398247929999999f64 * x526 + 2.564159416f64 * x529
-                + (1.266352528203376f64 * x530
-                    + (-0.0000020577524631893f64 * x531
-                        - 0.00009588066322538399f64 * x522)
-                    + (x85 * col0_dw3_y + w3_y * x180
-                        - (w3_z * x179 - x84 * col0_dw2_y))) + (c4 * x551 - s4 * x552));
-        let x560 = 0.0001898168426f64 * x526 - 2.564159416f64 * x528
-            + (1.2620257826257846f64 * x531 + 0.019056105429412f64 * x522
-                - 0.0000020577524631893f64 * x530
-                + (w3_z * x178 - x82 * col0_dw2_y - (w3_x * x180 - x85 * x175))) + x553
-            - 0.62f64 * x554;
-        let x561 = s3 * x555 + c3 * x556;
-        let x562 = 0.855965016f64 * x521 - 2.2006711259999996f64 * x522
-            - 26.503199999999996f64 * x304
-            - (x49 * x171 - 0.386858376f64 * (x39 * x171)
-                + (x46 * col0_dw2_y - 0.386858376f64 * x524)) + x561;
-        let x563 = 0.386858376f64 * x520 - 1.0271580191999998f64 * x304
-            + (0.758239991474112f64 * x521 - 0.09906021015925599f64 * x522
-                + (x58 * col0_dw2_y + w2_y * col0_ni2_z - w2_z * x174))
-            + (c3 * x559 - s3 * x560);
-        let x564 = 2.6408053511999996f64 * x304 - 0.386858376f64 * x519
-            + (0.37166328297978196f64 * x522 - 0.09906021015925599f64 * x521
-                + (w2_z * x173 + (x58 * x171 + x39 * col0_ni2_z))) - x558
-            - 0.12f64 * x561;
-        let x565 = 2.2006711259999996f64 * x520 - 0.855965016f64 * x519
-            + (0.007860955443015991f64 * x521 - 0.0006359167797440023f64 * x522
-                - (x57 * x171 + x39 * x174 + (x55 * col0_dw2_y + w2_y * x173)))
-            + (s3 * x559 + c3 * x560) - 0.12f64 * x557;
-        let x566 = 0.386858376f64 * w2_y;
-        let x567 = x217 + 0.855965016f64 * w2_y;
-        let x568 = x47 + x49;
-        let x569 = x45 + x46;
-        let x570 = 2.2006711259999996f64 * x39 - 0.855965016f64 * w2_y;
-        let x571 = x219 + 0.758239991474112f64 * w2_y
-            + (0.9461208518258619f64 * w2_y - (x56 + x57));
-        let x572 = x53 + x221 + (x54 + x55 + 0.9461208518258619f64 * x39);
-        let x573 = -1.2f64 * x212 - 0.24f64 * w2_z;
-        let x574 = x224 + (x224 - 1.2f64 * x17);
-        let x575 = c3 * x573 + s3 * x574;
-        let x576 = c3 * x574 - s3 * x573;
-        let x577 = c3 * qd[3] + c3 * w2_y;
-        let x578 = s3 * qd[3] + s3 * w2_y;
-        let x579 = x227 + 2.564159416f64 * x578;
-        let x580 = x229 + 2.564159416f64 * x577;
-        let x581 = 0.0001898168426f64 * x578 - 0.03398247929999999f64 * x577;
-        let x582 = s3 * w3_z;
-        let x583 = c3 * x78 + w3_y * x193 - 2.564159416f64 * x582;
-        let x584 = c3 * w3_z;
-        let x585 = -2.564159416f64 * x584 - (s3 * x78 + w3_x * x193);
-        let x586 = s3 * w3_x;
-        let x587 = c3 * w3_y;
-        let x588 = s3 * x77 + 2.564159416f64 * x586 - (c3 * x74 - 2.564159416f64 * x587);
-        let x589 = 1.266352528203376f64 * x577 + (x232 + 0.0000020577524631893f64 * x578)
-            + (c3 * x85 + w3_y * x196 - w3_z * x195);
-        let x590 = x234 - 1.2620257826257846f64 * x578 - 0.0000020577524631893f64 * x577
-            + (w3_z * x194 - (s3 * x85 + w3_x * x196));
-        let x591 = 0.00009588066322538399f64 * x577
-            + (x236 + 0.019056105429412f64 * x578)
-            + (s3 * x84 + w3_x * x195 - (c3 * x82 + w3_y * x194));
-        let x592 = -0.62f64 * x582;
-        let x593 = -0.62f64 * x584;
-        let x594 = 1.24f64 * x586 + 1.24f64 * x587;
-        let x595 = 0.62f64 * x578;
-        let x596 = 0.62f64 * x577;
-        let x597 = x592 + (x575 + x595);
-        let x598 = x593 + (x576 + x596);
-        let x599 = x594 - 1.2f64 * x211;
-        let x600 = c4 * x597 - s4 * x599;
-        let x601 = s4 * x597 + c4 * x599;
-        let x602 = x238 + c4 * x577 - qd[4] * col1_dw5_z;
-        let x603 = s4 * x577 - x239 + qd[4] * col1_dw4_x;
-        let x604 = 0.048129465f64 * x578 - 0.0142356164f64 * x603;
-        let x605 = 0.00019689995f64 * x578 - 0.0142356164f64 * x602;
-        let x606 = 0.048129465f64 * x602 - 0.00019689995f64 * x603;
-        let x607 = x100 * col1_dw5_z + x91 * x199 + (c3 * x99 + w4_z * x198);
-        let x608 = c3 * x96 + w4_z * x197 - (x100 * col1_dw4_x + w4_x * x199);
-        let x609 = x99 * col1_dw4_x + w4_x * x198 + (x96 * col1_dw5_z + x91 * x197);
-        let x610 = 0.00487908954469512f64 * x602
-            + (-0.0000004813353634999997f64 * x603 - 0.00000154480903596f64 * x578)
-            - (x109 * col1_dw5_z + x91 * x202 + (c3 * x108 + w4_z * x201));
-        let x611 = 0.0000004813353634999997f64 * x602
-            + (0.00010848172477200002f64 * x578 - 0.0014577385201484249f64 * x603)
-            + (c3 * x106 + w4_z * x200 - (x109 * col1_dw4_x + w4_x * x202));
-        let x612 = 0.00000154480903596f64 * x602
-            + (0.00010848172477200002f64 * x603 - 0.004675303754353304f64 * x578)
-            + (x108 * col1_dw4_x + w4_x * x201 + (x106 * col1_dw5_z + x91 * x200));
-        let x613 = c5 * x600 + s5 * x598;
-        let x614 = c5 * x598 - s5 * x600;
-        let x615 = c5 * x602 - s5 * x578 + qd[5] * col1_dw5_y;
-        let x616 = s5 * x602 + c5 * x578 + qd[5] * col1_dw5_x;
-        let x617 = x3 * x603 - x11 * x616;
-        let x618 = x2 * x603 - x11 * x615;
-        let x619 = x3 * x615 - x2 * x616;
-        let x620 = x123 * col1_dw5_y + w5_y * x205 + (x122 * col1_dw5_z + w5_z * x204);
-        let x621 = x119 * col1_dw5_z + w5_z * x203 + (x123 * col1_dw5_x + w5_x * x205);
-        let x622 = x122 * col1_dw5_x + w5_x * x204 - (x119 * col1_dw5_y + w5_y * x203);
-        let x623 = x10 * x613 + x617 - x620;
-        let x624 = x621 + (x10 * x614 + x618);
-        let x625 = x12 * x615 - (x7 * x616 + x8 * x603)
-            + (x134 * col1_dw5_y + w5_y * x208 - (x133 * col1_dw5_z + w5_z * x207));
-        let x626 = x7 * x615 + (x9 * x603 - x13 * x616)
-            + (x130 * col1_dw5_z + w5_z * x206 - (x134 * col1_dw5_x + w5_x * x208));
-        let x627 = x14 * x603 - x9 * x616 - x8 * x615
-            + (x133 * col1_dw5_x + w5_x * x207 - (x130 * col1_dw5_y + w5_y * x206));
-        let x628 = x625 - (x3 * x601 + x11 * x614);
-        let x629 = x11 * x613 - x2 * x601 + x626;
-        let x630 = x2 * x614 + x3 * x613 + x627;
-        let x631 = 1.4705f64 * x600 + x604 - x607 + (c5 * x623 - s5 * x624);
-        let x632 = x608 + (x605 - 1.4705f64 * x601) - (x622 + (x10 * x601 - x619));
-        let x633 = x609 + (1.4705f64 * x598 + x606) + (s5 * x623 + c5 * x624);
-        let x634 = 0.048129465f64 * x598 + 0.0142356164f64 * x601 + x610
-            + (c5 * x628 - s5 * x629);
-        let x635 = 0.0142356164f64 * x600 + 0.00019689995f64 * x598 + x611 - x630;
-        let x636 = 0.00019689995f64 * x601 - 0.048129465f64 * x600 + x612
-            + (s5 * x628 + c5 * x629);
-        let x637 = c4 * x631 - s4 * x632;
-        let x638 = x583 + (5.3774f64 * x575 + x579) + x637;
-        let x639 = x585 + (5.3774f64 * x576 + x580) + x633;
-        let x640 = x588 + (x581 - 6.4528799999999995f64 * x211)
-            - (s4 * x631 + c4 * x632);
-        let x641 = 0.0001898168426f64 * x576 + 0.03398247929999999f64 * x575 + x591
-            - (s4 * x634 + c4 * x635);
-        let x642 = 0.62f64 * x633
-            + (0.04077897515999999f64 * x211 + 2.564159416f64 * x576 + x589
-                + (c4 * x634 - s4 * x635));
-        let x643 = 0.00022778021112f64 * x211 - 2.564159416f64 * x575 + x590 + x636
-            - 0.62f64 * x637;
-        let x644 = s3 * x638 + c3 * x639;
-        let x645 = x567 - 26.503199999999996f64 * x17 - x570 + x644;
-        let x646 = 0.4642300512f64 * x211 - 1.0271580191999998f64 * x17 + x571
-            + (c3 * x642 - s3 * x643);
-        let x647 = 0.4642300512f64 * x212 + 2.6408053511999996f64 * x17 + x572 - x641
-            - 0.12f64 * x644;
-        let x648 = 2.6408053511999996f64 * x211 + 1.0271580191999998f64 * x212
-            + (s3 * x642 + c3 * x643) - 0.12f64 * x640;
-        let x649 = -0.24f64 * x69 - 0.24f64 * x68;
-        let x650 = 0.24f64 * x67 - 0.24f64 * x66;
-        let x651 = x592 + (x595 + x649);
-        let x652 = x593 + (x596 + x650);
-        let x653 = c4 * x651 - s4 * x594;
-        let x654 = s4 * x651 + c4 * x594;
-        let x655 = c5 * x653 + s5 * x652;
-        let x656 = c5 * x652 - s5 * x653;
-        let x657 = x617 + x10 * x655 - x620;
-        let x658 = x621 + (x618 + x10 * x656);
-        let x659 = x625 - (x3 * x654 + x11 * x656);
-        let x660 = x626 + (x11 * x655 - x2 * x654);
-        let x661 = x627 + (x2 * x656 + x3 * x655);
-        let x662 = x604 + 1.4705f64 * x653 - x607 + (c5 * x657 - s5 * x658);
-        let x663 = x608 + (x605 - 1.4705f64 * x654) - (x622 + (x10 * x654 - x619));
-        let x664 = x609 + (x606 + 1.4705f64 * x652) + (s5 * x657 + c5 * x658);
-        let x665 = x610 + (0.048129465f64 * x652 + 0.0142356164f64 * x654)
-            + (c5 * x659 - s5 * x660);
-        let x666 = x611 + (0.0142356164f64 * x653 + 0.00019689995f64 * x652) - x661;
-        let x667 = x612 + (0.00019689995f64 * x654 - 0.048129465f64 * x653)
-            + (s5 * x659 + c5 * x660);
-        let x668 = c4 * x662 - s4 * x663;
-        let x669 = x583 + (x579 + 5.3774f64 * x649) + x668;
-        let x670 = x585 + (x580 + 5.3774f64 * x650) + x664;
-        let x671 = x581 + x588 - (s4 * x662 + c4 * x663);
-        let x672 = x591 + (0.0001898168426f64 * x650 + 0.03398247929999999f64 * x649)
-            - (s4 * x665 + c4 * x666);
-        let x673 = 0.62f64 * x664
-            + (x589 + 2.564159416f64 * x650 + (c4 * x665 - s4 * x666));
-        let x674 = x590 - 2.564159416f64 * x649 + x667 - 0.62f64 * x668;
-        let x675 = s3 * x669 + c3 * x670;
-        let x676 = x567 - x570 + x675;
-        let x677 = x571 + (c3 * x673 - s3 * x674);
-        let x678 = x572 - x672 - 0.12f64 * x675;
-        let x679 = s3 * x673 + c3 * x674 - 0.12f64 * x671;
-        let x680 = x264 - c4 * qd[4];
-        let x681 = x265 - s4 * qd[4];
-        let x682 = c5 * x680 - s5 * w3_x + qd[5] * col3_dw5_y;
-        let x683 = qd[5] * x209 - (s5 * x680 + c5 * w3_x);
-        let x684 = x2 * col3_dw5_y - x3 * x209;
-        let x685 = x11 * x683 + x3 * x681
-            - (x123 * col3_dw5_y + w5_y * x684 + (c4 * x122 + w5_z * col3_fi5_y));
-        let x686 = x2 * x681 - x11 * x682
-            + (c4 * x119 + w5_z * col3_fi5_x + (w5_x * x684 - x123 * x209));
-        let x687 = x12 * x682 + (x7 * x683 - x8 * x681)
-            + (x134 * col3_dw5_y + w5_y * col3_ni5_z - (c4 * x133 + w5_z * col3_ni5_y));
-        let x688 = x7 * x682 + (x13 * x683 + x9 * x681)
-            + (c4 * x130 + w5_z * col3_ni5_x - (w5_x * col3_ni5_z - x134 * x209));
-        let x689 = x9 * x683 + x14 * x681 - x8 * x682
-            + (w5_x * col3_ni5_y - x133 * x209
-                - (x130 * col3_dw5_y + w5_y * col3_ni5_x));
-        let x690 = 0.048129465f64 * w3_x - 0.0142356164f64 * x681
-            - (c4 * x100 + x91 * col3_fi4_z + 0.0142356164f64 * (s4 * w4_z))
-            + (c5 * x685 - s5 * x686);
-        let x691 = 0.00019689995f64 * w3_x - 0.0142356164f64 * x680
-            + (-0.0142356164f64 * (c4 * w4_z) - (w4_x * col3_fi4_z - s4 * x100))
-            - (w5_x * col3_fi5_y - x122 * x209 - (x119 * col3_dw5_y + w5_y * col3_fi5_x)
-                - (x3 * x682 + x2 * x683));
-        let x692 = 0.048129465f64 * x680 - 0.00019689995f64 * x681
-            + (0.0142356164f64 * (s4 * w4_x) - s4 * x99
-                + (c4 * x96 - 0.0142356164f64 * (c4 * x91))) + (s5 * x685 + c5 * x686);
-        let x693 = 0.00487908954469512f64 * x680
-            + (-0.0000004813353634999997f64 * x681 - 0.00000154480903596f64 * w3_x)
-            - (c4 * x109 + x91 * col3_ni4_z + w4_z * col3_ni4_y)
-            + (c5 * x687 - s5 * x688);
-        let x694 = 0.0000004813353634999997f64 * x680
-            + (0.00010848172477200002f64 * w3_x - 0.0014577385201484249f64 * x681)
-            + (w4_z * col3_ni4_x - (w4_x * col3_ni4_z - s4 * x109)) - x689;
-        let x695 = 0.00000154480903596f64 * x680
-            + (0.00010848172477200002f64 * x681 - 0.004675303754353304f64 * w3_x)
-            + (w4_x * col3_ni4_y - s4 * x108 + (c4 * x106 + x91 * col3_ni4_x))
-            + (s5 * x687 + c5 * x688);
-        let x696 = c4 * x690 - s4 * x691;
-        let x697 = x76 - (x75 + x77) + x696;
-        let x698 = 2.564159416f64 * w3_y + (x73 + x74) + x692;
-        let x699 = 2f64 * (x257 + 0.0001898168426f64 * w3_x) - (s4 * x690 + c4 * x691);
-        let x700 = x262 + 0.019056105429412f64 * w3_x
-            + (-0.019056105429412f64 * w3_x - 0.00009588066322538399f64 * w3_y)
-            - (s4 * x693 + c4 * x694);
-        let x701 = 0.62f64 * x692
-            + (x259 + 0.0000020577524631893f64 * w3_x
-                + (0.012282758978281077f64 * w3_y - (x83 + x84))
-                + (c4 * x693 - s4 * x694));
-        let x702 = x80 - 1.2620257826257846f64 * w3_x
-            + (x81 + x82 - 0.012282758978281077f64 * w3_x) + x695 - 0.62f64 * x696;
-        let x703 = s3 * x697 + c3 * x698;
-        let x704 = c3 * x701 - s3 * x702;
-        let x705 = -x700 - 0.12f64 * x703;
-        let x706 = s3 * x701 + c3 * x702 - 0.12f64 * x699;
-        let x707 = c5 * qd[5] - x284;
-        let x708 = x285 - s5 * qd[5];
-        let x709 = x286 + x11 * x708 - (c5 * x123 + w5_y * hr5_x - w5_z * x210);
-        let x710 = x288 - x11 * x707 + (w5_z * col4_fi5_x + (s5 * x123 + w5_x * hr5_x));
-        let x711 = x12 * x707 + (x7 * x708 - x291)
-            + (c5 * x134 + w5_y * col4_ni5_z - w5_z * col4_ni5_y);
-        let x712 = x7 * x707 + (x293 + x13 * x708)
-            + (w5_z * col4_ni5_x - (s5 * x134 + w5_x * col4_ni5_z));
-        let x713 = x295 + x9 * x708 - x8 * x707
-            + (s5 * x133 + w5_x * col4_ni5_y - (c5 * x130 + w5_y * col4_ni5_x));
-        let x714 = x98 - (x97 + x99) + (c5 * x709 - s5 * x710);
-        let x715 = 0.0142356164f64 * x91 + (x95 + x96)
-            - (s5 * x122 - w5_x * x210 - (c5 * x119 + w5_y * col4_fi5_x)
-                - (x3 * x707 + x2 * x708));
-        let x716 = 2f64 * x280 + (s5 * x709 + c5 * x710);
-        let x717 = x281 - (0.004675303754353304f64 * x91 + (x107 + x108))
-            + (c5 * x711 - s5 * x712);
-        let x718 = x282 + (x105 + x106 - 0.004675303754353304f64 * w4_x) - x713;
-        let x719 = x283
-            + (0.00000154480903596f64 * x91 - 0.00010848172477200002f64 * w4_x)
-            + (s5 * x711 + c5 * x712);
-        let x720 = c4 * x714 - s4 * x715;
-        let x721 = s4 * x714 + c4 * x715;
-        let x722 = s4 * x717 + c4 * x718;
-        let x723 = c4 * x717 - s4 * x718 + 0.62f64 * x716;
-        let x724 = x719 - 0.62f64 * x720;
-        let x725 = s3 * x720 + c3 * x716;
-        let x726 = c3 * x723 - s3 * x724;
-        let x727 = x722 - 0.12f64 * x725;
-        let x728 = s3 * x723 + c3 * x724 + 0.12f64 * x721;
-        let x729 = x121 + (x120 + x122);
-        let x730 = x118 + x119 - x117;
-        let x731 = x298 - x297 - x299;
-        let x732 = x300 + (x14 * w5_y - (x132 + x133));
-        let x733 = x301 + (x130 - x129 - x14 * w5_x);
-        let x734 = c5 * x729 + s5 * x730;
-        let x735 = c5 * x730 - s5 * x729;
-        let x736 = c5 * x732 - s5 * x733;
-        let x737 = s5 * x732 + c5 * x733;
-        let x738 = s4 * x731 - c4 * x734;
-        let x739 = s4 * x734 + c4 * x731;
-        let x740 = s4 * x736;
-        let x741 = c4 * x736 + 0.62f64 * x735;
-        let x742 = x737 - 0.62f64 * x738;
-        let x743 = s3 * x738 + c3 * x735;
-        let x744 = c3 * x741 - s3 * x742;
-        let x745 = x740 - 0.12f64 * x743;
-        let x746 = s3 * x741 + c3 * x742 - 0.12f64 * x739;
+        let x454 = x118 + (x12 * dw5_y - x107 - (x116 + w5_y * x254 + w5_z * x253));
+        let x455 = x117 + (x106 - x8 * dw5_x + (w5_z * x252 - (x115 - w5_x * x254)));
+        let x456 = x3 * acc5_y - x2 * acc5_x
+            + (w5_y * x113 + w5_x * x253 - (w5_y * x252 - w5_x * x110)
+                - (x10 * dw5_y + x11 * dw5_x));
+        let x457 = c5 * x451 - x121 - (x122 + s5 * x452);
+        let x458 = x119 + s5 * x451 + (c5 * x452 - x120);
+        let x459 = c5 * x454 - x125 - (x126 + s5 * x455);
+        let x460 = x123 + s5 * x454 + (c5 * x455 - x124);
+        let x461 = c4 * x457 + s4 * x453;
+        let x462 = s4 * x457 - c4 * x453;
+        let x463 = s4 * x459 - c4 * x456;
+        let x464 = c4 * x459 + s4 * x456 + 0.62f64 * x458;
+        let x465 = x460 - 0.62f64 * x461;
+        let x466 = s3 * x461 + c3 * x458;
+        let x467 = c3 * x464 - s3 * x465;
+        let x468 = x463 - 0.12f64 * x466;
+        let x469 = s3 * x464 + c3 * x465 + 0.12f64 * x462;
+        let x470 = -0.36f64 * x17 - 1.2f64 * (c1 * x17);
+        let x471 = 0.36f64 * x16 + 0.6f64 * (s1 * x17 + c1 * x16);
+        let x472 = c2 * x470 + s2 * x471;
+        let x473 = c2 * x471 - s2 * x470;
+        let x474 = s2 * x256 - c2 * x255 + qd[2] * col0_dw2_y;
+        let x475 = s2 * x255 + c2 * x256 + qd[2] * x150;
+        let x476 = w2_z * x150;
+        let x477 = x472 - 0.24f64 * (w2_y * col0_dw2_y);
+        let x478 = x473 - 0.12f64 * (w2_y * x150 + x36 * col0_dw2_y);
+        let x479 = -1.2f64 * x256 - 0.12f64 * x475 - 0.12f64 * x476;
+        let x480 = c3 * x477 + s3 * x479;
+        let x481 = c3 * x479 - s3 * x477;
+        let x482 = c3 * x474 + qd[3] * col0_dw3_y;
+        let x483 = qd[3] * x152 - s3 * x474;
+        let x484 = w3_z * col0_dw2_y;
+        let x485 = w3_z * x152 + w3_x * col0_dw2_y;
+        let x486 = w3_z * col0_dw3_y - w3_y * col0_dw2_y;
+        let x487 = 0.62f64 * x485 + (x480 - 0.62f64 * x483);
+        let x488 = x481 + 0.62f64 * x482 - 0.62f64 * x486;
+        let x489 = 1.24f64 * (w3_y * col0_dw3_y) - 1.24f64 * (w3_x * x152) - x478;
+        let x490 = c4 * x487 - s4 * x489;
+        let x491 = s4 * x487 + c4 * x489;
+        let x492 = c4 * x482 + s4 * x475 + qd[4] * col0_dw4_y;
+        let x493 = s4 * x482 - c4 * x475 + qd[4] * col0_dw4_x;
+        let x494 = w4_z * col0_dw3_y;
+        let x495 = c5 * x490 + s5 * x488;
+        let x496 = c5 * x488 - s5 * x490;
+        let x497 = c5 * x492 + s5 * x483 + qd[5] * col0_dw5_y;
+        let x498 = c5 * x483 - s5 * x492 - qd[5] * col0_dw5_x;
+        let x499 = payload.mass * x495 + (x4 * x498 + x3 * x493)
+            - (x103 * col0_dw5_y + w5_y * x159 - (x102 * col0_dw4_y + w5_z * x158));
+        let x500 = w5_z * x157 - x99 * col0_dw4_y + (x103 * col0_dw5_x + w5_x * x159)
+            + (payload.mass * x496 + (x2 * x493 - x4 * x497));
+        let x501 = x12 * x497 + (x9 * x498 - x10 * x493)
+            + (x114 * col0_dw5_y + w5_y * x162 - (w5_z * x161 - x113 * col0_dw4_y))
+            - (x3 * x491 + x4 * x496);
+        let x502 = x4 * x495 - x2 * x491
+            + (x9 * x497 + (x8 * x498 + x11 * x493)
+                + (w5_z * x160 - x110 * col0_dw4_y - (x114 * col0_dw5_x + w5_x * x162)));
+        let x503 = x2 * x496 + x3 * x495
+            + (x11 * x498 + x13 * x493 - x10 * x497
+                + (x113 * col0_dw5_x + w5_x * x161 - (x110 * col0_dw5_y + w5_y * x160)));
+        let x504 = 0.0003937999f64 * x494 - (x76 * col0_fi4_z - x78 * col0_dw4_y)
+            - 0.049697190614000006f64 * x483 + (c5 * x499 - s5 * x500);
+        let x505 = -0.09939438122800001f64 * x494
+            - (x78 * col0_dw4_x + w4_x * col0_fi4_z) - 0.00019689995f64 * x483
+            - (x102 * col0_dw5_x - w5_x * x158 - (x99 * col0_dw5_y + w5_y * x157)
+                + (payload.mass * x491 - (x3 * x497 + x2 * x498)));
+        let x506 = 0.049697190614000006f64 * x492 - 0.00019689995f64 * x493
+            + (-0.00019689995f64 * (w4_z * col0_dw4_x + w4_x * col0_dw3_y)
+                - 0.049697190614000006f64 * (x76 * col0_dw3_y - w4_z * col0_dw4_y))
+            + (s5 * x499 + c5 * x500);
+        let x507 = 0.049697190614000006f64 * x488
+            + (0.003599091721006278f64 * x492
+                + (0.00000154480903596f64 * x483 - 0.0000004813353634999997f64 * x493)
+                - (x76 * x156 - x90 * col0_dw4_y + (x89 * col0_dw3_y + w4_z * x155)))
+            + (c5 * x501 - s5 * x502);
+        let x508 = 0.00019689995f64 * x488
+            + (0.0000004813353634999997f64 * x492 - 0.00010848172477200002f64 * x483
+                + (x87 * col0_dw3_y + w4_z * x154 - (x90 * col0_dw4_x + w4_x * x156)))
+            - x503;
+        let x509 = 0.00019689995f64 * x491 - 0.049697190614000006f64 * x490
+            + (0.00000154480903596f64 * x492
+                + (0.00010848172477200002f64 * x493 + 0.004853044450812887f64 * x483)
+                + (x89 * col0_dw4_x + w4_x * x155 + (x76 * x154 - x87 * col0_dw4_y)))
+            + (s5 * x501 + c5 * x502);
+        let x510 = c4 * x504 - s4 * x505;
+        let x511 = x62 * col0_dw3_y + w3_y * col0_fi3_z + 0.0003796336852f64 * x484
+            - 0.019746862899999995f64 * x475 + x510;
+        let x512 = -0.03949372579999999f64 * x484 - (w3_x * col0_fi3_z - x62 * x152)
+            - 0.0001898168426f64 * x475 + x506;
+        let x513 = -0.019746862899999995f64 * x482 - 0.0001898168426f64 * x483
+            + (-0.0001898168426f64 * x485 - 0.019746862899999995f64 * x486)
+            - (s4 * x504 + c4 * x505);
+        let x514 = 0.0001898168426f64 * x481 + 0.019746862899999995f64 * x480
+            + (0.00009588066322538399f64 * x482
+                + (-0.010230023261412f64 * x483 - 0.013740497498429444f64 * x475)
+                + (w3_x * col0_ni3_y - x71 * x152
+                    - (x69 * col0_dw3_y + w3_y * col0_ni3_x))) - (s4 * x507 + c4 * x508);
+        let x515 = 0.62f64 * x506
+            + (0.019746862899999995f64 * x478
+                + (0.005784484097739906f64 * x482
+                    + (-0.0000020577524631893f64 * x483
+                        - 0.00009588066322538399f64 * x475)
+                    + (x72 * col0_dw3_y + w3_y * x153
+                        - (w3_z * col0_ni3_y - x71 * col0_dw2_y)))
+                + (c4 * x507 - s4 * x508));
+        let x516 = 0.0001898168426f64 * x478
+            + (0.010230023261412f64 * x475 - 0.0000020577524631893f64 * x482
+                + (w3_z * col0_ni3_x - x69 * col0_dw2_y - (w3_x * x153 - x72 * x152)))
+            + x509 - 0.62f64 * x510;
+        let x517 = s3 * x511 + c3 * x512;
+        let x518 = 4.340521872f64 * x474 - 3.0241005659999995f64 * x475
+            + (4.340521872f64 * (w2_z * col0_dw2_y) - 3.0241005659999995f64 * x476)
+            + x517;
+        let x519 = 2.120437371120115f64 * x474 - 0.517207032879256f64 * x475
+            + (x51 * col0_dw2_y + w2_y * col0_ni2_z - 0.517207032879256f64 * x476)
+            - 5.2086262464f64 * x256 + (c3 * x515 - s3 * x516);
+        let x520 = 3.6289206791999993f64 * x256
+            + (w2_z * x151 + (x51 * x150 + x36 * col0_ni2_z)
+                - 0.517207032879256f64 * x474) - x514 - 0.12f64 * x517;
+        let x521 = 3.0241005659999995f64 * x473 - 4.340521872f64 * x472
+            + (0.007860955443015991f64 * x474 - 0.0006359167797440023f64 * x475
+                - (x50 * x150 + 0.517207032879256f64 * (x36 * x150)
+                    + (x48 * col0_dw2_y + w2_y * x151))) + (s3 * x515 + c3 * x516)
+            - 0.12f64 * x513;
+        let x522 = -6.048201131999999f64 * w2_z;
+        let x523 = -8.681043744f64 * w2_z;
+        let x524 = 2f64 * (x181 + 4.340521872f64 * w2_y);
+        let x525 = x183 + 2.120437371120115f64 * w2_y
+            + (2.8776045800516465f64 * w2_y - (x49 + x50));
+        let x526 = x46 + (x47 + x48 + 2.8776045800516465f64 * x36);
+        let x527 = -1.2f64 * x177 - 0.24f64 * w2_z;
+        let x528 = x186 + (x186 - 1.2f64 * x16);
+        let x529 = c3 * x527 + s3 * x528;
+        let x530 = c3 * x528 - s3 * x527;
+        let x531 = c3 * qd[3] + c3 * w2_y;
+        let x532 = s3 * qd[3] + s3 * w2_y;
+        let x533 = s3 * w3_z;
+        let x534 = c3 * w3_z;
+        let x535 = c3 * x62 + w3_y * col1_fi3_z - 0.019746862899999995f64 * x36;
+        let x536 = -0.0001898168426f64 * x36 - (s3 * x62 + w3_x * col1_fi3_z);
+        let x537 = 0.0001898168426f64 * x532 - 0.019746862899999995f64 * x531
+            + (0.0001898168426f64 * x533 - 0.019746862899999995f64 * x534);
+        let x538 = s3 * w3_x;
+        let x539 = 0.005784484097739906f64 * x531
+            + (x190 + 0.0000020577524631893f64 * x532)
+            + (c3 * x72 + w3_y * x164 + 0.0000020577524631893f64 * x533);
+        let x540 = x192 - 0.0000020577524631893f64 * x531
+            + (w3_z * x163 - (s3 * x72 + w3_x * x164));
+        let x541 = 0.00009588066322538399f64 * x531
+            + (x194 + 0.010230023261412f64 * x532)
+            + (s3 * x71 - 0.0000020577524631893f64 * x538 - (c3 * x69 + w3_y * x163));
+        let x542 = -0.62f64 * x533;
+        let x543 = -0.62f64 * x534;
+        let x544 = 1.24f64 * x538 + 1.24f64 * (c3 * w3_y);
+        let x545 = 0.62f64 * x532;
+        let x546 = 0.62f64 * x531;
+        let x547 = x542 + (x529 + x545);
+        let x548 = x543 + (x530 + x546);
+        let x549 = x544 - 1.2f64 * x176;
+        let x550 = c4 * x547 - s4 * x549;
+        let x551 = s4 * x547 + c4 * x549;
+        let x552 = x196 + c4 * x531 - qd[4] * col1_dw5_z;
+        let x553 = s4 * x531 - x197 + qd[4] * col1_dw4_x;
+        let x554 = c3 * w4_z;
+        let x555 = 0.049697190614000006f64 * x532
+            + (0.0003937999f64 * x554 - (x78 * col1_dw5_z + x76 * col1_fi4_z));
+        let x556 = 0.00019689995f64 * x532
+            + (-0.09939438122800001f64 * x554 - (x78 * col1_dw4_x + w4_x * col1_fi4_z));
+        let x557 = 0.049697190614000006f64 * x552 - 0.00019689995f64 * x553
+            + (-0.00019689995f64 * (w4_z * col1_dw4_x + c3 * w4_x)
+                - 0.049697190614000006f64 * (w4_z * col1_dw5_z + c3 * x76));
+        let x558 = 0.003599091721006278f64 * x552
+            + (-0.0000004813353634999997f64 * x553 - 0.00000154480903596f64 * x532)
+            - (x90 * col1_dw5_z + x76 * x167 + (c3 * x89 + w4_z * x166));
+        let x559 = 0.0000004813353634999997f64 * x552 + 0.00010848172477200002f64 * x532
+            + (c3 * x87 + w4_z * x165 - (x90 * col1_dw4_x + w4_x * x167));
+        let x560 = 0.00000154480903596f64 * x552
+            + (0.00010848172477200002f64 * x553 - 0.004853044450812887f64 * x532)
+            + (x89 * col1_dw4_x + w4_x * x166 + (x87 * col1_dw5_z + x76 * x165));
+        let x561 = c5 * x550 + s5 * x548;
+        let x562 = c5 * x548 - s5 * x550;
+        let x563 = c5 * x552 - s5 * x532 + qd[5] * col1_dw5_y;
+        let x564 = s5 * x552 + c5 * x532 + qd[5] * col1_dw5_x;
+        let x565 = x3 * x553 - x4 * x564;
+        let x566 = x2 * x553 - x4 * x563;
+        let x567 = x3 * x563 - x2 * x564;
+        let x568 = x103 * col1_dw5_y + w5_y * x170 + (x102 * col1_dw5_z + w5_z * x169);
+        let x569 = x99 * col1_dw5_z + w5_z * x168 + (x103 * col1_dw5_x + w5_x * x170);
+        let x570 = x102 * col1_dw5_x + w5_x * x169 - (x99 * col1_dw5_y + w5_y * x168);
+        let x571 = payload.mass * x561 + x565 - x568;
+        let x572 = x569 + (payload.mass * x562 + x566);
+        let x573 = x12 * x563 - (x9 * x564 + x10 * x553)
+            + (x114 * col1_dw5_y + w5_y * x173 - (x113 * col1_dw5_z + w5_z * x172));
+        let x574 = x9 * x563 + (x11 * x553 - x8 * x564)
+            + (x110 * col1_dw5_z + w5_z * x171 - (x114 * col1_dw5_x + w5_x * x173));
+        let x575 = x13 * x553 - x11 * x564 - x10 * x563
+            + (x113 * col1_dw5_x + w5_x * x172 - (x110 * col1_dw5_y + w5_y * x171));
+        let x576 = x573 - (x3 * x551 + x4 * x562);
+        let x577 = x4 * x561 - x2 * x551 + x574;
+        let x578 = x2 * x562 + x3 * x561 + x575;
+        let x579 = x555 + (c5 * x571 - s5 * x572);
+        let x580 = x556 - (x570 + (payload.mass * x551 - x567));
+        let x581 = x557 + (s5 * x571 + c5 * x572);
+        let x582 = 0.049697190614000006f64 * x548 + x558 + (c5 * x576 - s5 * x577);
+        let x583 = 0.00019689995f64 * x548 + x559 - x578;
+        let x584 = 0.00019689995f64 * x551 - 0.049697190614000006f64 * x550 + x560
+            + (s5 * x576 + c5 * x577);
+        let x585 = c4 * x579 - s4 * x580;
+        let x586 = x535 + x585;
+        let x587 = x536 + x581;
+        let x588 = x537 - (s4 * x579 + c4 * x580);
+        let x589 = 0.0001898168426f64 * x530 + 0.019746862899999995f64 * x529 + x541
+            - (s4 * x582 + c4 * x583);
+        let x590 = 0.62f64 * x581
+            + (0.023696235479999994f64 * x176 + x539 + (c4 * x582 - s4 * x583));
+        let x591 = 0.00022778021112f64 * x176 + x540 + x584 - 0.62f64 * x585;
+        let x592 = s3 * x586 + c3 * x587;
+        let x593 = x524 + x592;
+        let x594 = x525 - 5.2086262464f64 * x16 + (c3 * x590 - s3 * x591);
+        let x595 = 3.6289206791999993f64 * x16 + x526 - x589 - 0.12f64 * x592;
+        let x596 = 3.6289206791999993f64 * x176 + 5.2086262464f64 * x177
+            + (s3 * x590 + c3 * x591) - 0.12f64 * x588;
+        let x597 = -0.24f64 * x60 - 0.24f64 * x59;
+        let x598 = 0.24f64 * x58 - 0.24f64 * x57;
+        let x599 = x542 + (x545 + x597);
+        let x600 = x543 + (x546 + x598);
+        let x601 = c4 * x599 - s4 * x544;
+        let x602 = s4 * x599 + c4 * x544;
+        let x603 = c5 * x601 + s5 * x600;
+        let x604 = c5 * x600 - s5 * x601;
+        let x605 = x565 + payload.mass * x603 - x568;
+        let x606 = x569 + (x566 + payload.mass * x604);
+        let x607 = x573 - (x3 * x602 + x4 * x604);
+        let x608 = x574 + (x4 * x603 - x2 * x602);
+        let x609 = x575 + (x2 * x604 + x3 * x603);
+        let x610 = x555 + (c5 * x605 - s5 * x606);
+        let x611 = x556 - (x570 + (payload.mass * x602 - x567));
+        let x612 = x557 + (s5 * x605 + c5 * x606);
+        let x613 = x558 + 0.049697190614000006f64 * x600 + (c5 * x607 - s5 * x608);
+        let x614 = x559 + 0.00019689995f64 * x600 - x609;
+        let x615 = x560 + (0.00019689995f64 * x602 - 0.049697190614000006f64 * x601)
+            + (s5 * x607 + c5 * x608);
+        let x616 = c4 * x610 - s4 * x611;
+        let x617 = x535 + x616;
+        let x618 = x536 + x612;
+        let x619 = x537 - (s4 * x610 + c4 * x611);
+        let x620 = x541 + (0.0001898168426f64 * x598 + 0.019746862899999995f64 * x597)
+            - (s4 * x613 + c4 * x614);
+        let x621 = 0.62f64 * x612 + (x539 + (c4 * x613 - s4 * x614));
+        let x622 = x540 + x615 - 0.62f64 * x616;
+        let x623 = s3 * x617 + c3 * x618;
+        let x624 = x524 + x623;
+        let x625 = x525 + (c3 * x621 - s3 * x622);
+        let x626 = x526 - x620 - 0.12f64 * x623;
+        let x627 = s3 * x621 + c3 * x622 - 0.12f64 * x619;
+        let x628 = x219 - c4 * qd[4];
+        let x629 = x220 - s4 * qd[4];
+        let x630 = s4 * w4_z;
+        let x631 = c5 * x628 - s5 * w3_x + qd[5] * col3_dw5_y;
+        let x632 = qd[5] * x174 - (s5 * x628 + c5 * w3_x);
+        let x633 = x2 * col3_dw5_y - x3 * x174;
+        let x634 = x4 * x632 + x3 * x629
+            - (x103 * col3_dw5_y + w5_y * x633 + (c4 * x102 + w5_z * col3_fi5_y));
+        let x635 = x2 * x629 - x4 * x631
+            + (c4 * x99 + w5_z * col3_fi5_x + (w5_x * x633 - x103 * x174));
+        let x636 = x12 * x631 + (x9 * x632 - x10 * x629)
+            + (x114 * col3_dw5_y + w5_y * col3_ni5_z - (c4 * x113 + w5_z * col3_ni5_y));
+        let x637 = x9 * x631 + (x8 * x632 + x11 * x629)
+            + (c4 * x110 + w5_z * col3_ni5_x - (w5_x * col3_ni5_z - x114 * x174));
+        let x638 = x11 * x632 + x13 * x629 - x10 * x631
+            + (w5_x * col3_ni5_y - x113 * x174
+                - (x110 * col3_dw5_y + w5_y * col3_ni5_x));
+        let x639 = 0.049697190614000006f64 * w3_x - (c4 * x78 + x76 * col3_fi4_z)
+            + (c5 * x634 - s5 * x635);
+        let x640 = 0.00019689995f64 * w3_x - (w4_x * col3_fi4_z - s4 * x78)
+            - (w5_x * col3_fi5_y - x102 * x174 - (x99 * col3_dw5_y + w5_y * col3_fi5_x)
+                - (x3 * x631 + x2 * x632));
+        let x641 = 0.049697190614000006f64 * x628 - 0.00019689995f64 * x629
+            + (0.00019689995f64 * x630 - 0.049697190614000006f64 * (c4 * w4_z))
+            + (s5 * x634 + c5 * x635);
+        let x642 = 0.003599091721006278f64 * x628
+            + (-0.0000004813353634999997f64 * x629 - 0.00000154480903596f64 * w3_x)
+            - (c4 * x90 + x76 * col3_ni4_z - 0.0000004813353634999997f64 * x630)
+            + (c5 * x636 - s5 * x637);
+        let x643 = 0.0000004813353634999997f64 * x628 + 0.00010848172477200002f64 * w3_x
+            + (w4_z * col3_ni4_x - (w4_x * col3_ni4_z - s4 * x90)) - x638;
+        let x644 = 0.00000154480903596f64 * x628
+            + (0.00010848172477200002f64 * x629 - 0.004853044450812887f64 * w3_x)
+            + (-(s4 * x89) - 0.0000004813353634999997f64 * (s4 * w4_x)
+                + (c4 * x87 + x76 * col3_ni4_x)) + (s5 * x636 + c5 * x637);
+        let x645 = c4 * x639 - s4 * x640;
+        let x646 = x645 - 0.0003796336852f64 * w3_z;
+        let x647 = 0.03949372579999999f64 * w3_z + x641;
+        let x648 = 2f64 * (x213 + 0.0001898168426f64 * w3_x) - (s4 * x639 + c4 * x640);
+        let x649 = x217 + 0.010230023261412f64 * w3_x
+            + (-0.010230023261412f64 * w3_x - 0.00009588066322538399f64 * w3_y)
+            - (s4 * x642 + c4 * x643);
+        let x650 = 0.62f64 * x641
+            + (x215 + 0.0000020577524631893f64 * w3_x
+                + (0.013740497498429444f64 * w3_y - (x70 + x71))
+                + (c4 * x642 - s4 * x643));
+        let x651 = x67 + (x68 + x69 - 0.013740497498429444f64 * w3_x) + x644
+            - 0.62f64 * x645;
+        let x652 = s3 * x646 + c3 * x647;
+        let x653 = c3 * x650 - s3 * x651;
+        let x654 = -x649 - 0.12f64 * x652;
+        let x655 = s3 * x650 + c3 * x651 - 0.12f64 * x648;
+        let x656 = c5 * qd[5] - x236;
+        let x657 = x237 - s5 * qd[5];
+        let x658 = x238 + x4 * x657 - (c5 * x103 + w5_y * hr5_x - w5_z * x175);
+        let x659 = x240 - x4 * x656 + (w5_z * col4_fi5_x + (s5 * x103 + w5_x * hr5_x));
+        let x660 = x12 * x656 + (x9 * x657 - x243)
+            + (c5 * x114 + w5_y * col4_ni5_z - w5_z * col4_ni5_y);
+        let x661 = x9 * x656 + (x245 + x8 * x657)
+            + (w5_z * col4_ni5_x - (s5 * x114 + w5_x * col4_ni5_z));
+        let x662 = x247 + x11 * x657 - x10 * x656
+            + (s5 * x113 + w5_x * col4_ni5_y - (c5 * x110 + w5_y * col4_ni5_x));
+        let x663 = 0.0003937999f64 * w4_z + (c5 * x658 - s5 * x659);
+        let x664 = -0.09939438122800001f64 * w4_z
+            - (s5 * x102 - w5_x * x175 - (c5 * x99 + w5_y * col4_fi5_x)
+                - (x3 * x656 + x2 * x657));
+        let x665 = 2f64 * x233 + (s5 * x658 + c5 * x659);
+        let x666 = x234 - (0.004853044450812887f64 * x76 + (x88 + x89))
+            + (c5 * x660 - s5 * x661);
+        let x667 = x85 + (x86 + x87 - 0.004853044450812887f64 * w4_x) - x662;
+        let x668 = x235
+            + (0.00000154480903596f64 * x76 - 0.00010848172477200002f64 * w4_x)
+            + (s5 * x660 + c5 * x661);
+        let x669 = c4 * x663 - s4 * x664;
+        let x670 = s4 * x663 + c4 * x664;
+        let x671 = s4 * x666 + c4 * x667;
+        let x672 = c4 * x666 - s4 * x667 + 0.62f64 * x665;
+        let x673 = x668 - 0.62f64 * x669;
+        let x674 = s3 * x669 + c3 * x665;
+        let x675 = c3 * x672 - s3 * x673;
+        let x676 = x671 - 0.12f64 * x674;
+        let x677 = s3 * x672 + c3 * x673 + 0.12f64 * x670;
+        let x678 = x101 + (x100 + x102);
+        let x679 = x98 + x99 - x97;
+        let x680 = x250 - x249 - x251;
+        let x681 = x252 + (x13 * w5_y - (x112 + x113));
+        let x682 = x253 + (x110 - x109 - x13 * w5_x);
+        let x683 = c5 * x678 + s5 * x679;
+        let x684 = c5 * x679 - s5 * x678;
+        let x685 = c5 * x681 - s5 * x682;
+        let x686 = s5 * x681 + c5 * x682;
+        let x687 = s4 * x680 - c4 * x683;
+        let x688 = s4 * x683 + c4 * x680;
+        let x689 = s4 * x685;
+        let x690 = c4 * x685 + 0.62f64 * x684;
+        let x691 = x686 - 0.62f64 * x687;
+        let x692 = s3 * x687 + c3 * x684;
+        let x693 = c3 * x690 - s3 * x691;
+        let x694 = x689 - 0.12f64 * x692;
+        let x695 = s3 * x690 + c3 * x691 - 0.12f64 * x688;
         (
             [
                 0.18f64
-                    * (x18 * x23 - x17 * x24
-                        + (3.33072f64 * qdd[0]
-                            + (-0.0300282912f64 * x22 - 5.942744640000001f64 * dw1_y))
-                        + f2_z)
-                    + (0.6635813307326017f64 * qdd[0] - (s1 * n1_x + c1 * n1_y)),
+                    * (-0.0300282912f64 * x21 - 23.31149184f64 * dw1_y
+                        + (-23.31149184f64 * x20 - 0.0300282912f64 * x19) + f2_z)
+                    + (16.300303769696384f64 * qdd[0] - (s1 * n1_x + c1 * n1_y)),
                 0.6f64 * (s2 * f2_x + c2 * f2_y)
-                    + (5.942744640000001f64 * acc1_y - 0.0300282912f64 * acc1_x
+                    + (23.31149184f64 * acc1_y - 0.0300282912f64 * acc1_x
                         + (0.0056419187461760004f64 * dw1_y
-                            + 2.7301005984933595f64 * qdd[1]
-                            - 0.6194816715071999f64 * x22 + (x18 * x27 - x17 * x29))
+                            + 13.151348918493358f64 * qdd[1]
+                            - 0.8515966971071999f64 * x21 + (x17 * x24 - x16 * x26))
                         + n2_z),
                 n2_z,
                 n3_z,
@@ -4028,144 +3733,118 @@ impl Kr5Arc {
                 [
                     0f64,
                     0.18f64
-                        * (-0.0300282912f64 * x309 - 5.942744640000001f64 * x22
-                            + (x310 - x17 * x23 - (x18 * x24 + x310)) + x392)
+                        * (-0.0300282912f64 * x260 - 23.31149184f64 * x21
+                            + (0.0300282912f64 * x20 - 23.31149184f64 * x19) + x346)
                         - (c1 * n1_x
                             + s1
-                                * (2.49766992f64 * x308
-                                    + (-0.5340742157125593f64 * x309
-                                        - 0.012443686001792001f64 * x22
-                                        - (x18 * x215 - x32 + qd[1] * x214))
-                                    + (c2 * x393 - s2 * x394))
+                                * (13.09473145867144f64 * x260
+                                    - 0.012443686001792001f64 * x21
+                                    - (x17 * x179 - x29 + 0.012443686001792001f64 * x19)
+                                    + (c2 * x347 - s2 * x348))
                             + (c1
-                                * (0.012443686001792001f64 * x309
-                                    + 3.2075573543840004f64 * x22
-                                    + (qd[1] * x213 + (x31 + x17 * x215))
-                                    - 2.49766992f64 * acc1_y + (s2 * x393 + c2 * x394)
-                                    - 0.6f64 * x392) - s1 * n1_y)),
-                    0.18f64 * x434
-                        - (s1 * (c2 * x435 - x167 - (x168 + s2 * x436))
+                                * (0.012443686001792001f64 * x260
+                                    + (qd[1] * x178 + (x28 + x16 * x179))
+                                    + (s2 * x347 + c2 * x348) - 0.6f64 * x346) - s1 * n1_y)),
+                    0.18f64 * x388
+                        - (s1 * (c2 * x389 - x147 - (x148 + s2 * x390))
                             + c1
-                                * (x165 + s2 * x435 + (c2 * x436 - x166) - 0.6f64 * x434)),
-                    0.18f64 * x469
-                        - (s1 * (c2 * x470 - s2 * x471)
-                            + c1 * (s2 * x470 + c2 * x471 - 0.6f64 * x469)),
-                    0.18f64 * x493
-                        - (s1 * (c2 * x494 - s2 * x495)
-                            + c1 * (s2 * x494 + c2 * x495 - 0.6f64 * x493)),
-                    0.18f64 * x512
-                        - (s1 * (c2 * x513 - s2 * x514)
-                            + c1 * (s2 * x513 + c2 * x514 - 0.6f64 * x512)),
+                                * (x145 + s2 * x389 + (c2 * x390 - x146) - 0.6f64 * x388)),
+                    0.18f64 * x423
+                        - (s1 * (c2 * x424 - s2 * x425)
+                            + c1 * (s2 * x424 + c2 * x425 - 0.6f64 * x423)),
+                    0.18f64 * x447
+                        - (s1 * (c2 * x448 - s2 * x449)
+                            + c1 * (s2 * x448 + c2 * x449 - 0.6f64 * x447)),
+                    0.18f64 * x466
+                        - (s1 * (c2 * x467 - s2 * x468)
+                            + c1 * (s2 * x467 + c2 * x468 - 0.6f64 * x466)),
                 ],
                 [
                     0f64,
-                    0.6f64
-                        * (s2
-                            * (x320 + (22.086f64 * x314 - 0.386858376f64 * x318)
-                                + (c3 * x385 - s3 * x386))
-                            + c2
-                                * (x321 + (22.086f64 * x315 + 0.386858376f64 * x317)
-                                    - x387))
-                        + (5.942744640000001f64 * x308 - 0.0300282912f64 * acc1_y
-                            + (0.0056419187461760004f64 * x22
-                                - 0.6194816715071999f64 * x309
-                                + (x18 * x213 - x17 * x27 - (x18 * x29 + x17 * x214)))
-                            + x395),
-                    x437
+                    0.6f64 * (s2 * (x269 + (c3 * x339 - s3 * x340)) + c2 * (x270 - x341))
+                        + (23.31149184f64 * x259 - 0.0300282912f64 * acc1_y
+                            + (0.0056419187461760004f64 * x21
+                                - 0.8515966971071999f64 * x260
+                                + (x17 * x178 - x16 * x24
+                                    - (x17 * x26 + 0.012443686001792001f64 * x31))) + x349),
+                    x391
                         + 0.6f64
-                            * (c2 * f2_x
-                                + s2
-                                    * (x320 + (x44 - 0.386858376f64 * x396)
-                                        + (c3 * x427 - s3 * x428))
-                                + (c2
-                                    * (x321 + (0.386858376f64 * dw2_y - 22.086f64 * acc2_x)
-                                        - x429) - s2 * f2_y)),
-                    x472
+                            * (c2 * f2_x + s2 * (x269 + (c3 * x381 - s3 * x382))
+                                + (c2 * (x270 - x383) - s2 * f2_y)),
+                    x426
                         + 0.6f64
-                            * (s2 * (c3 * x463 - x158 - (x159 + s3 * x464)) - c2 * x465),
-                    x496 + 0.6f64 * (s2 * (c3 * x488 - s3 * x484) + c2 * x489),
-                    x515 + 0.6f64 * (s2 * (c3 * x507 - s3 * x504) + c2 * x508),
+                            * (s2 * (c3 * x417 - x138 - (x139 + s3 * x418)) - c2 * x419),
+                    x450 + 0.6f64 * (s2 * (c3 * x442 - s3 * x438) + c2 * x443),
+                    x469 + 0.6f64 * (s2 * (c3 * x461 - s3 * x458) + c2 * x462),
                 ],
-                [0f64, x395, x437, x472, x496, x515],
-                [0f64, x388, x430, x466, -x490, -x509],
-                [0f64, x383, x425, x461, x487, x506],
-                [0f64, x377, x419, x455, x481, x502],
+                [0f64, x349, x391, x426, x450, x469],
+                [0f64, x342, x384, x420, -x444, -x463],
+                [0f64, x337, x379, x415, x441, x460],
+                [0f64, x331, x373, x409, x435, x456],
             ],
             [
                 [
                     0.18f64
-                        * (-0.0300282912f64 * x303 - 5.942744640000001f64 * x304
-                            + (c1 * x23 + 2.49766992f64 * x516
-                                - (s1 * x24 - 2.49766992f64 * (s1 * x17))) + x562)
+                        * (2f64 * (-0.0300282912f64 * x255 - 23.31149184f64 * x256)
+                            + x518)
                         - (s1
-                            * (0.8991611711999999f64 * x17
-                                + (-0.5340742157125593f64 * x303
-                                    - 0.012443686001792001f64 * x304
-                                    - (c1 * x30 + x18 * col0_ni1_z + qd[1] * x170))
-                                + (c2 * x563 - s2 * x564))
+                            * (13.09473145867144f64 * x255
+                                - 0.012443686001792001f64 * x256
+                                - (c1 * x27 + x17 * col0_ni1_z
+                                    + 0.012443686001792001f64 * x256) + (c2 * x519 - s2 * x520))
                             + c1
-                                * (0.8991611711999999f64 * x18
-                                    + (0.012443686001792001f64 * x303
-                                        + 3.2075573543840004f64 * x304
-                                        + (qd[1] * x169 + (s1 * x30 + x17 * col0_ni1_z)))
-                                    + (s2 * x563 + c2 * x564) - 0.6f64 * x562)),
+                                * (0.012443686001792001f64 * x255
+                                    + (qd[1] * x149 + (s1 * x27 + x16 * col0_ni1_z))
+                                    + (s2 * x519 + c2 * x520) - 0.6f64 * x518)),
                     0.18f64
-                        * (2f64 * (-0.0300282912f64 * x18 - 5.942744640000001f64 * x17)
-                            + x645)
+                        * (2f64 * (-0.0300282912f64 * x17 - 23.31149184f64 * x16) + x593)
                         - (s1
-                            * (x213 - (2.7301005984933595f64 * x18 + (x28 + x29))
-                                + (c2 * x646 - s2 * x647))
+                            * (x178 - (13.151348918493358f64 * x17 + (x25 + x26))
+                                + (c2 * x594 - s2 * x595))
                             + c1
-                                * (x214 + (x26 + x27 + 2.7301005984933595f64 * x17)
-                                    + (s2 * x646 + c2 * x647) - 0.6f64 * x645)),
-                    0.18f64 * x676
-                        - (s1 * (c2 * x677 - s2 * x678)
-                            + c1 * (s2 * x677 + c2 * x678 - 0.6f64 * x676)),
-                    0.18f64 * x703
-                        - (s1 * (c2 * x704 - s2 * x705)
-                            + c1 * (s2 * x704 + c2 * x705 - 0.6f64 * x703)),
-                    0.18f64 * x725
-                        - (s1 * (c2 * x726 - s2 * x727)
-                            + c1 * (s2 * x726 + c2 * x727 - 0.6f64 * x725)),
-                    0.18f64 * x743
-                        - (s1 * (c2 * x744 - s2 * x745)
-                            + c1 * (s2 * x744 + c2 * x745 - 0.6f64 * x743)),
+                                * (x22 + (x23 + x24 + 13.151348918493358f64 * x16)
+                                    + (s2 * x594 + c2 * x595) - 0.6f64 * x593)),
+                    0.18f64 * x624
+                        - (s1 * (c2 * x625 - s2 * x626)
+                            + c1 * (s2 * x625 + c2 * x626 - 0.6f64 * x624)),
+                    0.18f64 * x652
+                        - (s1 * (c2 * x653 - s2 * x654)
+                            + c1 * (s2 * x653 + c2 * x654 - 0.6f64 * x652)),
+                    0.18f64 * x674
+                        - (s1 * (c2 * x675 - s2 * x676)
+                            + c1 * (s2 * x675 + c2 * x676 - 0.6f64 * x674)),
+                    0.18f64 * x692
+                        - (s1 * (c2 * x693 - s2 * x694)
+                            + c1 * (s2 * x693 + c2 * x694 - 0.6f64 * x692)),
                 ],
                 [
                     0.6f64
                         * (s2
-                            * (x50 * col0_dw2_y + w2_y * x172 + 0.386858376f64 * x523
-                                + (22.086f64 * x519 - 0.386858376f64 * x522)
-                                + (c3 * x555 - s3 * x556))
-                            + c2
-                                * (x50 * x171 + x39 * x172
-                                    - 0.386858376f64 * (w2_z * col0_dw2_y)
-                                    + (22.086f64 * x520 + 0.386858376f64 * x521) - x557))
-                        + (2.1393880704000003f64 * x17 + 0.010810184832f64 * x18
-                            + (0.0056419187461760004f64 * x304
-                                - 0.6194816715071999f64 * x303
-                                + (c1 * x27 + x18 * x169 - (s1 * x29 + x17 * x170)))
-                            + x565),
-                    0.6f64
-                        * (s2
-                            * (x48 - 26.503199999999996f64 * x212 - x568
-                                + (c3 * x638 - s3 * x639))
-                            + c2 * (x569 + (26.503199999999996f64 * x211 + x566) - x640))
-                        + (x215
-                            + (0.6194816715071999f64 * x18
-                                - 0.0056419187461760004f64 * x17) + x648),
-                    x679
+                            * (x41 * col0_dw2_y + w2_y * col0_fi2_z
+                                + (c3 * x511 - s3 * x512))
+                            + c2 * (x41 * x150 + x36 * col0_fi2_z - x513))
+                        + (8.3921370624f64 * x16 + 0.010810184832f64 * x17
+                            + (0.0056419187461760004f64 * x256
+                                - 0.8515966971071999f64 * x255
+                                + (c1 * x24 + x17 * x149
+                                    - (s1 * x26 + 0.012443686001792001f64 * (s1 * x16))))
+                            + x521),
+                    0.6f64 * (s2 * (x522 + (c3 * x586 - s3 * x587)) + c2 * (x523 - x588))
+                        + (x179
+                            + (0.8515966971071999f64 * x17
+                                - 0.0056419187461760004f64 * x16) + x596),
+                    x627
                         + 0.6f64
-                            * (s2 * (x48 - x568 + (c3 * x669 - s3 * x670))
-                                + c2 * (x566 + x569 - x671)),
-                    x706 + 0.6f64 * (s2 * (c3 * x697 - s3 * x698) - c2 * x699),
-                    x728 + 0.6f64 * (s2 * (c3 * x720 - s3 * x716) + c2 * x721),
-                    x746 + 0.6f64 * (s2 * (c3 * x738 - s3 * x735) - c2 * x739),
+                            * (s2 * (x522 + (c3 * x617 - s3 * x618))
+                                + c2 * (x523 - x619)),
+                    x655 + 0.6f64 * (s2 * (c3 * x646 - s3 * x647) - c2 * x648),
+                    x677 + 0.6f64 * (s2 * (c3 * x669 - s3 * x665) + c2 * x670),
+                    x695 + 0.6f64 * (s2 * (c3 * x687 - s3 * x684) - c2 * x688),
                 ],
-                [x565, x648, x679, x706, x728, x746],
-                [x558, x641, x672, x700, -x722, -x740],
-                [x553, x636, x667, x695, x719, x737],
-                [x547, x630, x661, x689, x713, 0f64],
+                [x521, x596, x627, x655, x677, x695],
+                [x514, x589, x620, x649, -x671, -x689],
+                [x509, x584, x615, x644, x668, x686],
+                [x503, x578, x609, x638, x662, 0f64],
             ],
         )
     }
@@ -4346,7 +4025,7 @@ impl Kr5Arc {
         let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
         let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
         let x1 = qd[0] * qd[0];
-        /// joint 1 (a2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        /// joint 1 (a2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
         let acc1_z = 0.18f64 * qdd[0];
         let acc1_x = -0.18f64 * (c1 * x1) - 9.81f64 * s1;
         let acc1_y = 0.18f64 * (s1 * x1) - 9.81f64 * c1;
@@ -4356,15 +4035,15 @@ impl Kr5Arc {
         let x5 = qd[1] * x2;
         let x6 = s1 * qdd[0] + x4;
         let dw1_y = x5 - c1 * qdd[0];
-        let x7 = x3 * x3;
-        let x8 = qd[1] * qd[1];
-        let x9 = -0.6f64 * x8;
+        let x7 = qd[1] * qd[1];
+        let x8 = x3 * x3;
+        let x9 = -0.6f64 * x7;
         let x10 = x2 * x3;
         let x11 = -0.6f64 * x5;
         let x12 = -0.6f64 * dw1_y;
-        let x13 = acc1_x + (x9 - 0.6f64 * x7);
+        let x13 = acc1_x + (x9 - 0.6f64 * x8);
         let x14 = 0.6f64 * x10 + (acc1_y + 0.6f64 * qdd[1]);
-        /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
         let acc2_z = x11 + (acc1_z + x12);
         let acc2_x = c2 * x13 + s2 * x14;
         let acc2_y = c2 * x14 - s2 * x13;
@@ -4374,219 +4053,219 @@ impl Kr5Arc {
         let dw2_x = s2 * dw1_y - c2 * x6 + qd[2] * w2_y;
         let dw2_y = s2 * x6 + c2 * dw1_y + qd[2] * x15;
         let dw2_z = qdd[1] + qdd[2];
-        let x16 = w2_y * w2_y;
-        let x17 = -0.12f64 * x16;
-        let x18 = w2_z * w2_z;
-        let x19 = -0.12f64 * x18;
-        let x20 = x15 * w2_y;
-        let x21 = x15 * w2_z;
-        let x22 = acc2_x + (x17 + x19);
-        let x23 = acc2_y + 0.12f64 * dw2_z - 0.12f64 * x20;
-        let x24 = acc2_z - 0.12f64 * dw2_y - 0.12f64 * x21;
-        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let acc3_x = c3 * x22 + s3 * x24;
-        let acc3_y = c3 * x24 - s3 * x22;
+        let x16 = w2_z * w2_z;
+        let x17 = x15 * w2_z;
+        let x18 = w2_y * w2_z;
+        let x19 = w2_y * w2_y;
+        let x20 = -0.12f64 * x19;
+        let x21 = -0.12f64 * x16;
+        let x22 = x15 * w2_y;
+        let x23 = acc2_x + (x20 + x21);
+        let x24 = acc2_y + 0.12f64 * dw2_z - 0.12f64 * x22;
+        let x25 = acc2_z - 0.12f64 * dw2_y - 0.12f64 * x17;
+        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let acc3_x = c3 * x23 + s3 * x25;
+        let acc3_y = c3 * x25 - s3 * x23;
         let w3_x = s3 * w2_z - c3 * x15;
         let w3_y = s3 * x15 + c3 * w2_z;
         let w3_z = qd[3] - w2_y;
         let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
         let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
         let dw3_z = qdd[3] - dw2_y;
-        let x25 = w3_x * w3_z;
-        let x26 = w3_y * w3_z;
-        let x27 = -0.62f64 * x26;
-        let x28 = w3_x * w3_x;
-        let x29 = w3_y * w3_y;
-        let x30 = 0.62f64 * x29;
-        let x31 = 0.62f64 * dw3_x;
-        let x32 = acc3_x - 0.62f64 * dw3_y - 0.62f64 * x25;
-        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let acc4_z = x27 + (acc3_y + x31);
-        let x33 = 0.62f64 * x28 + x30 - x23;
-        let acc4_x = c4 * x32 - s4 * x33;
-        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let acc5_z = s4 * x32 + c4 * x33;
-        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x26 = w3_z * w3_z;
+        let x27 = w3_x * w3_z;
+        let x28 = w3_y * w3_z;
+        let x29 = -0.62f64 * x28;
+        let x30 = w3_x * w3_x;
+        let x31 = w3_y * w3_y;
+        let x32 = 0.62f64 * x31;
+        let x33 = 0.62f64 * dw3_x;
+        let x34 = acc3_x - 0.62f64 * dw3_y - 0.62f64 * x27;
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let acc4_z = x29 + (acc3_y + x33);
+        let x35 = 0.62f64 * x30 + x32 - x24;
+        let acc4_x = c4 * x34 - s4 * x35;
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let acc5_z = s4 * x34 + c4 * x35;
+        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let w4_x = c4 * w3_x - s4 * w3_z;
-        let x34 = s4 * w3_x + c4 * w3_z;
+        let x36 = s4 * w3_x + c4 * w3_z;
         let w4_z = qd[4] + w3_y;
-        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x34;
-        let x35 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x36;
+        let x37 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
         let dw4_z = qdd[4] + dw3_y;
-        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x38 = w4_z * w4_z;
+        let x39 = w4_x * w4_z;
+        let x40 = x36 * w4_z;
+        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let acc5_x = c5 * acc4_x + s5 * acc4_z;
         let acc5_y = c5 * acc4_z - s5 * acc4_x;
         let w5_x = c5 * w4_x + s5 * w4_z;
         let w5_y = c5 * w4_z - s5 * w4_x;
-        let w5_z = qd[5] + x34;
+        let w5_z = qd[5] + x36;
         let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
         let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
-        let dw5_z = qdd[5] + x35;
-        let x36 = s1 * c2 + c1 * s2;
-        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        let dw5_z = qdd[5] + x37;
+        let x41 = s1 * c2 + c1 * s2;
+        /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
         let col0_dw2_y = s1 * s2 - c1 * c2;
-        let x37 = c3 * x36;
-        /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let col0_dw3_y = s3 * x36;
-        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col0_dw4_x = s4 * col0_dw2_y - c4 * x37;
-        let col0_dw4_y = s4 * x37 + c4 * col0_dw2_y;
-        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x42 = c3 * x41;
+        /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col0_dw3_y = s3 * x41;
+        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col0_dw4_x = s4 * col0_dw2_y - c4 * x42;
+        let col0_dw4_y = s4 * x42 + c4 * col0_dw2_y;
+        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
         let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
-        let x38 = 0.12f64 + 0.6f64 * c2;
-        let x39 = s2 * c3;
-        let x40 = s2 * s3;
-        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x43 = 0.12f64 + 0.6f64 * c2;
+        let x44 = s2 * c3;
+        let x45 = s2 * s3;
+        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col1_dw4_x = s3 * c4;
-        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col1_dw5_z = s3 * s4;
         let col1_dw5_x = c5 * col1_dw4_x + c3 * s5;
         let col1_dw5_y = c3 * c5 - s5 * col1_dw4_x;
-        let x41 = s4 * c5;
-        /// joint 5 (a6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x46 = s4 * c5;
+        /// joint 5 (a6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col3_dw5_y = s4 * s5;
-        let x42 = 0.18f64 * c1 - 0.4f64 * s1;
-        let x43 = -0.4f64 * c1 - 0.18f64 * s1;
-        let x44 = c1 * x42 - s1 * x43;
-        let x45 = x5 + dw1_y;
-        let x46 = x2 * x2;
-        let x47 = x4 + x6;
-        let x48 = 0.6f64 * x6;
-        let x49 = c1 * x5;
-        let x50 = s1 * x4;
-        let x51 = 0.6f64 + x42;
-        let x52 = c2 * x51 + s2 * x43;
-        let x53 = c2 * x43 - s2 * x51;
-        let x54 = w2_y * w2_z;
-        let x55 = 0.12f64 * acc2_y + (0.0144f64 * dw2_z - 0.0144f64 * x20);
-        let x56 = x36 * x53 + col0_dw2_y * x52;
-        let x57 = -x20;
-        let x58 = dw2_z - x20;
-        let x59 = dw2_y + x21;
-        let x60 = acc2_y + (0.24f64 * dw2_z - 0.24f64 * x20);
-        let x61 = x15 * x15;
-        let x62 = 0.12f64 * x61;
-        let x63 = 0.12f64 * x54;
-        let x64 = x63 - 0.12f64 * dw2_x;
-        let x65 = dw2_z + x20;
-        let x66 = dw2_x + x54;
-        let x67 = acc2_x + (x17 + x62);
-        let x68 = x21 * col0_dw2_y;
-        let x69 = dw2_x - x54;
-        let x70 = x16 - x61;
-        let x71 = x36 * x54;
-        let x72 = x21 - dw2_y;
-        let x73 = 0.12f64 + x52;
-        let x74 = c3 * x73;
-        let x75 = s3 * x73;
-        let x76 = c3 * x38;
-        let x77 = s3 * x38;
-        let x78 = w3_x * w3_y;
-        let x79 = 0.62f64 * acc3_y + (0.3844f64 * dw3_x - 0.3844f64 * x26);
-        let x80 = 0.3844f64 * dw3_y + 0.3844f64 * x25 - 0.62f64 * acc3_x;
-        let x81 = col0_dw3_y * x53 + col0_dw2_y * x75;
-        let x82 = col0_dw2_y * x74 + x37 * x53;
-        let x83 = x37 * x75 - col0_dw3_y * x74;
-        let x84 = s3 * x79 + c3 * x80;
-        let x85 = s3 * x77 + c3 * x76;
-        let x86 = w3_z * w3_z;
-        let x87 = x29 + x86;
-        let x88 = dw3_z + x78;
-        let x89 = x25 - dw3_y;
-        let x90 = 0.62f64 * dw3_z;
-        let x91 = x90 + 0.62f64 * x78;
-        let x92 = x23 + (0.62f64 * x86 - 0.62f64 * x28);
-        let x93 = acc3_y + (x27 + x31);
-        let x94 = s3 * x91 + c3 * x92;
-        let x95 = x28 + x29;
-        let x96 = dw3_y + x25;
-        let x97 = dw3_x - x26;
-        let x98 = acc3_y + (1.24f64 * dw3_x - 1.24f64 * x26);
-        let x99 = 1.24f64 * dw3_y + 1.24f64 * x25 - acc3_x;
-        let x100 = s3 * x98 + c3 * x99;
-        let x101 = x28 + x86;
-        let x102 = x78 - dw3_z;
-        let x103 = dw3_x + x26;
-        let x104 = x90 - 0.62f64 * x78;
-        let x105 = x30 - 0.62f64 * x86 - x23;
-        let x106 = 0.62f64 * x25 + 0.62f64 * dw3_y - acc3_x;
-        let x107 = s3 * x105 + c3 * x104;
-        let x108 = x25 * col0_dw3_y;
-        let x109 = col0_dw2_y * x78;
-        let x110 = c3 * x25;
-        let x111 = s3 * dw3_x + x110;
-        let x112 = x28 - x86;
-        let x113 = x26 - dw3_x;
-        let x114 = c3 * x112 - s3 * x88;
-        let x115 = x28 - x29;
-        let x116 = dw3_y - x25;
-        let x117 = s3 * x116 + c3 * x103;
-        let x118 = x26 * x37;
-        let x119 = s3 * x26;
-        let x120 = x119 - x110;
-        let x121 = x86 - x29;
-        let x122 = s3 * x121 + c3 * x102;
-        let x123 = c3 * dw3_y - x119;
-        let x124 = -0.62f64 - x53;
-        let x125 = c4 * x74 - s4 * x124;
-        let x126 = s4 * x74 + c4 * x124;
-        let x127 = 0.6f64 * s2 - 0.62f64;
-        let x128 = c4 * x76 - s4 * x127;
-        let x129 = s4 * x76 + c4 * x127;
-        let x130 = 0.12f64 * (c3 * c4) + 0.62f64 * s4;
-        let x131 = 0.62f64 * c4 - 0.12f64 * (c3 * s4);
-        let x132 = col0_dw3_y * x126 - col0_dw4_y * x75;
-        let x133 = col0_dw3_y * x125 + col0_dw4_x * x75;
-        let x134 = col0_dw4_x * x126 + col0_dw4_y * x125;
-        let x135 = col1_dw5_z * x77 + c3 * x129;
-        let x136 = c3 * x128 + col1_dw4_x * x77;
-        let x137 = col1_dw5_z * x128 - col1_dw4_x * x129;
-        let x138 = 0.12f64 * (s3 * col1_dw5_z) - c3 * x131;
-        let x139 = c3 * x130 + 0.12f64 * (s3 * col1_dw4_x);
-        let x140 = col1_dw4_x * x131 + col1_dw5_z * x130;
-        let x141 = x34 * x34;
-        let x142 = w4_z * w4_z;
-        let x143 = x141 + x142;
-        let x144 = w4_x * x34;
-        let x145 = w4_x * w4_z;
-        let x146 = dw4_z - x144;
-        let x147 = x35 + x145;
-        let x148 = acc4_z * col1_dw5_z - c3 * acc5_z;
-        let x149 = x34 * w4_z;
+        let x47 = 0.18f64 * c1 - 0.4f64 * s1;
+        let x48 = -0.4f64 * c1 - 0.18f64 * s1;
+        let x49 = c1 * x47 - s1 * x48;
+        let x50 = x5 + dw1_y;
+        let x51 = x2 * x2;
+        let x52 = x4 + x6;
+        let x53 = 0.6f64 * x6;
+        let x54 = c1 * x5;
+        let x55 = s1 * x4;
+        let x56 = 0.6f64 + x47;
+        let x57 = c2 * x56 + s2 * x48;
+        let x58 = c2 * x48 - s2 * x56;
+        let x59 = 0.12f64 * acc2_y + (0.0144f64 * dw2_z - 0.0144f64 * x22);
+        let x60 = x41 * x58 + col0_dw2_y * x57;
+        let x61 = -x22;
+        let x62 = dw2_z - x22;
+        let x63 = dw2_y + x17;
+        let x64 = acc2_y + (0.24f64 * dw2_z - 0.24f64 * x22);
+        let x65 = x15 * x15;
+        let x66 = 0.12f64 * x65;
+        let x67 = 0.12f64 * x18;
+        let x68 = x67 - 0.12f64 * dw2_x;
+        let x69 = dw2_z + x22;
+        let x70 = dw2_x + x18;
+        let x71 = acc2_x + (x20 + x66);
+        let x72 = x17 * col0_dw2_y;
+        let x73 = dw2_x - x18;
+        let x74 = x19 - x65;
+        let x75 = x18 * x41;
+        let x76 = x17 - dw2_y;
+        let x77 = 0.12f64 + x57;
+        let x78 = c3 * x77;
+        let x79 = s3 * x77;
+        let x80 = c3 * x43;
+        let x81 = s3 * x43;
+        let x82 = w3_x * w3_y;
+        let x83 = 0.62f64 * acc3_y + (0.3844f64 * dw3_x - 0.3844f64 * x28);
+        let x84 = 0.3844f64 * dw3_y + 0.3844f64 * x27 - 0.62f64 * acc3_x;
+        let x85 = col0_dw3_y * x58 + col0_dw2_y * x79;
+        let x86 = col0_dw2_y * x78 + x42 * x58;
+        let x87 = x42 * x79 - col0_dw3_y * x78;
+        let x88 = s3 * x83 + c3 * x84;
+        let x89 = s3 * x81 + c3 * x80;
+        let x90 = x26 + x31;
+        let x91 = dw3_z + x82;
+        let x92 = x27 - dw3_y;
+        let x93 = 0.62f64 * dw3_z;
+        let x94 = x93 + 0.62f64 * x82;
+        let x95 = x24 + (0.62f64 * x26 - 0.62f64 * x30);
+        let x96 = acc3_y + (x29 + x33);
+        let x97 = s3 * x94 + c3 * x95;
+        let x98 = x30 + x31;
+        let x99 = dw3_y + x27;
+        let x100 = dw3_x - x28;
+        let x101 = acc3_y + (1.24f64 * dw3_x - 1.24f64 * x28);
+        let x102 = 1.24f64 * dw3_y + 1.24f64 * x27 - acc3_x;
+        let x103 = s3 * x101 + c3 * x102;
+        let x104 = x26 + x30;
+        let x105 = x82 - dw3_z;
+        let x106 = dw3_x + x28;
+        let x107 = x93 - 0.62f64 * x82;
+        let x108 = x32 - 0.62f64 * x26 - x24;
+        let x109 = 0.62f64 * x27 + 0.62f64 * dw3_y - acc3_x;
+        let x110 = s3 * x108 + c3 * x107;
+        let x111 = x27 * col0_dw3_y;
+        let x112 = col0_dw2_y * x82;
+        let x113 = c3 * x27;
+        let x114 = s3 * dw3_x + x113;
+        let x115 = x30 - x26;
+        let x116 = x28 - dw3_x;
+        let x117 = c3 * x115 - s3 * x91;
+        let x118 = x30 - x31;
+        let x119 = dw3_y - x27;
+        let x120 = s3 * x119 + c3 * x106;
+        let x121 = x28 * x42;
+        let x122 = s3 * x28;
+        let x123 = x122 - x113;
+        let x124 = x26 - x31;
+        let x125 = s3 * x124 + c3 * x105;
+        let x126 = c3 * dw3_y - x122;
+        let x127 = -0.62f64 - x58;
+        let x128 = c4 * x78 - s4 * x127;
+        let x129 = s4 * x78 + c4 * x127;
+        let x130 = 0.6f64 * s2 - 0.62f64;
+        let x131 = c4 * x80 - s4 * x130;
+        let x132 = s4 * x80 + c4 * x130;
+        let x133 = 0.12f64 * (c3 * c4) + 0.62f64 * s4;
+        let x134 = 0.62f64 * c4 - 0.12f64 * (c3 * s4);
+        let x135 = col0_dw3_y * x129 - col0_dw4_y * x79;
+        let x136 = col0_dw3_y * x128 + col0_dw4_x * x79;
+        let x137 = col0_dw4_x * x129 + col0_dw4_y * x128;
+        let x138 = col1_dw5_z * x81 + c3 * x132;
+        let x139 = c3 * x131 + col1_dw4_x * x81;
+        let x140 = col1_dw5_z * x131 - col1_dw4_x * x132;
+        let x141 = 0.12f64 * (s3 * col1_dw5_z) - c3 * x134;
+        let x142 = c3 * x133 + 0.12f64 * (s3 * col1_dw4_x);
+        let x143 = col1_dw4_x * x134 + col1_dw5_z * x133;
+        let x144 = x36 * x36;
+        let x145 = x38 + x144;
+        let x146 = w4_x * x36;
+        let x147 = dw4_z - x146;
+        let x148 = x37 + x39;
+        let x149 = acc4_z * col1_dw5_z - c3 * acc5_z;
         let x150 = w4_x * w4_x;
-        let x151 = x141 + x150;
-        let x152 = x145 - x35;
-        let x153 = dw4_x + x149;
+        let x151 = x144 + x150;
+        let x152 = x39 - x37;
+        let x153 = dw4_x + x40;
         let x154 = acc5_z * col1_dw4_x - acc4_x * col1_dw5_z;
-        let x155 = x142 + x150;
-        let x156 = dw4_z + x144;
-        let x157 = x149 - dw4_x;
+        let x155 = x38 + x150;
+        let x156 = dw4_z + x146;
+        let x157 = x40 - dw4_x;
         let x158 = c3 * acc4_x - acc4_z * col1_dw4_x;
-        let x159 = col0_dw4_y * x145;
-        let x160 = col0_dw3_y * x144;
-        let x161 = col1_dw5_z * x145;
-        let x162 = c3 * x144;
+        let x159 = x39 * col0_dw4_y;
+        let x160 = col0_dw3_y * x146;
+        let x161 = x39 * col1_dw5_z;
+        let x162 = c3 * x146;
         let x163 = dw4_x * col1_dw4_x + (x162 - x161);
-        let x164 = c4 * x145;
-        let x165 = x142 - x150;
-        let x166 = col1_dw4_x * x146 + (c3 * x153 - col1_dw5_z * x165);
-        let x167 = x141 - x150;
-        let x168 = col1_dw4_x * x147 + (c3 * x167 - col1_dw5_z * x157);
-        let x169 = col0_dw4_x * x149;
-        let x170 = col1_dw4_x * x149;
+        let x164 = c4 * x39;
+        let x165 = x38 - x150;
+        let x166 = col1_dw4_x * x147 + (c3 * x153 - col1_dw5_z * x165);
+        let x167 = x144 - x150;
+        let x168 = col1_dw4_x * x148 + (c3 * x167 - col1_dw5_z * x157);
+        let x169 = x40 * col0_dw4_x;
+        let x170 = x40 * col1_dw4_x;
         let x171 = x161 + c3 * dw4_z - x170;
-        let x172 = s4 * x149;
-        let x173 = x142 - x141;
-        let x174 = x35 - x145;
+        let x172 = s4 * x40;
+        let x173 = x38 - x144;
+        let x174 = x37 - x39;
         let x175 = col1_dw4_x * x173 + (col1_dw5_z * x156 + c3 * x174);
-        let x176 = x170 + (x35 * col1_dw5_z - x162);
-        let x177 = c5 * x125 - s5 * x75;
-        let x178 = s5 * x125 + c5 * x75;
-        let x179 = c5 * x128 - s5 * x77;
-        let x180 = s5 * x128 + c5 * x77;
-        let x181 = c5 * x130 - 0.12f64 * (s3 * s5);
-        let x182 = -0.12f64 * (s3 * c5) - s5 * x130;
+        let x176 = x170 + (x37 * col1_dw5_z - x162);
+        let x177 = c5 * x128 - s5 * x79;
+        let x178 = s5 * x128 + c5 * x79;
+        let x179 = c5 * x131 - s5 * x81;
+        let x180 = s5 * x131 + c5 * x81;
+        let x181 = c5 * x133 - 0.12f64 * (s3 * s5);
+        let x182 = -0.12f64 * (s3 * c5) - s5 * x133;
         let x183 = -0.115f64 * dw5_y;
         let x184 = 0.115f64 * dw5_x;
         let x185 = w5_x * w5_z;
@@ -4601,15 +4280,15 @@ impl Kr5Arc {
         let x194 = w5_x * w5_y;
         let x195 = 0.115f64 * acc5_y + (0.013225f64 * dw5_x - 0.013225f64 * x187);
         let x196 = 0.013225f64 * dw5_y + 0.013225f64 * x185 - 0.115f64 * acc5_x;
-        let x197 = col0_dw5_y * x126 - col0_dw4_y * x178;
-        let x198 = col0_dw4_y * x177 + col0_dw5_x * x126;
+        let x197 = col0_dw5_y * x129 - col0_dw4_y * x178;
+        let x198 = col0_dw4_y * x177 + col0_dw5_x * x129;
         let x199 = col0_dw5_x * x178 + col0_dw5_y * x177;
         let x200 = col1_dw5_x * x195 + col1_dw5_y * x196;
-        let x201 = col1_dw5_y * x129 + col1_dw5_z * x180;
-        let x202 = col1_dw5_z * x179 - col1_dw5_x * x129;
+        let x201 = col1_dw5_y * x132 + col1_dw5_z * x180;
+        let x202 = col1_dw5_z * x179 - col1_dw5_x * x132;
         let x203 = col1_dw5_x * x180 + col1_dw5_y * x179;
-        let x204 = col1_dw5_y * x131 + col1_dw5_z * x182;
-        let x205 = col1_dw5_z * x181 + col1_dw5_x * x131;
+        let x204 = col1_dw5_y * x134 + col1_dw5_z * x182;
+        let x205 = col1_dw5_z * x181 + col1_dw5_x * x134;
         let x206 = col1_dw5_x * x182 - col1_dw5_y * x181;
         let x207 = w5_z * w5_z;
         let x208 = x190 + x207;
@@ -4650,7 +4329,7 @@ impl Kr5Arc {
         let x243 = col0_dw5_x * x187;
         let x244 = col1_dw5_x * x187;
         let x245 = x233 + dw5_y * col1_dw5_y - x244;
-        let x246 = x41 * x187;
+        let x246 = x46 * x187;
         let x247 = s5 * x187;
         let x248 = x190 - x207;
         let x249 = col1_dw5_x * x248 + (col1_dw5_y * x218 + col1_dw5_z * x225);
@@ -4668,65 +4347,66 @@ impl Kr5Arc {
         out[10] = qdd[0];
         out[11] = qd[0];
         out[12] = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
-        out[13] = acc2_z * x44
+        out[13] = acc2_z * x49
             - c1 * (0.36f64 * dw1_y + 0.36f64 * x5 - 0.108f64 * qdd[0]);
-        out[14] = -(c1 * (1.2f64 * dw1_y + 1.2f64 * x5 - 0.18f64 * qdd[0]) + x44 * x45);
-        out[15] = -(s1 * (acc1_z + (x11 + x12)) + c1 * (x48 + 0.6f64 * x4) + x44 * x47);
+        out[14] = -(c1 * (1.2f64 * dw1_y + 1.2f64 * x5 - 0.18f64 * qdd[0]) + x49 * x50);
+        out[15] = -(s1 * (acc1_z + (x11 + x12)) + c1 * (x53 + 0.6f64 * x4) + x49 * x52);
         out[16] = -(s1 * (-0.6f64 * x10 - 0.6f64 * qdd[1] - acc1_y)
-            + c1 * (acc1_x + (x9 + 0.6f64 * x46)) + x44 * (x7 + x46));
-        out[17] = s1 * x6 + x49;
-        out[18] = c1 * x47 - s1 * x45;
-        out[19] = -(s1 * (qdd[1] + x10) + c1 * (x8 - x46));
-        out[20] = -(x50 + c1 * dw1_y);
-        out[21] = -(s1 * (x7 - x8) + c1 * (qdd[1] - x10));
-        out[22] = x50 - x49;
+            + c1 * (acc1_x + (x9 + 0.6f64 * x51)) + x49 * (x8 + x51));
+        out[17] = s1 * x6 + x54;
+        out[18] = c1 * x52 - s1 * x50;
+        out[19] = -(s1 * (qdd[1] + x10) + c1 * (x7 - x51));
+        out[20] = -(x55 + c1 * dw1_y);
+        out[21] = -(s1 * (x8 - x7) + c1 * (qdd[1] - x10));
+        out[22] = x55 - x54;
         out[23] = 0f64;
         out[24] = 0f64;
         out[25] = 0f64;
-        out[26] = col0_dw2_y * (0.0144f64 * dw2_y + 0.0144f64 * x21 - 0.12f64 * acc2_z)
-            - x24 * x56;
-        out[27] = col0_dw2_y * (0.24f64 * dw2_y + 0.24f64 * x21 - acc2_z) + x56 * x59;
-        out[28] = col0_dw2_y * (acc2_x + (x19 + x62))
-            - x36 * (0.12f64 * x20 - 0.12f64 * dw2_z - acc2_y) + x56 * (x16 + x61);
-        out[29] = col0_dw2_y * (x63 + 0.12f64 * dw2_x)
-            - x36 * (0.12f64 * dw2_y + 0.12f64 * x21 - acc2_z) + x56 * x66;
-        out[30] = -(dw2_x * x36 + x68);
-        out[31] = col0_dw2_y * (x18 - x61) - x36 * x58;
-        out[32] = x36 * x59 - col0_dw2_y * x66;
-        out[33] = x68 - x71;
-        out[34] = -(x36 * (x18 - x16) + col0_dw2_y * x65);
-        out[35] = x71 + dw2_y * col0_dw2_y;
+        out[26] = col0_dw2_y * (0.0144f64 * dw2_y + 0.0144f64 * x17 - 0.12f64 * acc2_z)
+            - x25 * x60;
+        out[27] = col0_dw2_y * (0.24f64 * dw2_y + 0.24f64 * x17 - acc2_z) + x60 * x63;
+        out[28] = col0_dw2_y * (acc2_x + (x21 + x66))
+            - x41 * (0.12f64 * x22 - 0.12f64 * dw2_z - acc2_y) + x60 * (x19 + x65);
+        out[29] = col0_dw2_y * (x67 + 0.12f64 * dw2_x)
+            - x41 * (0.12f64 * dw2_y + 0.12f64 * x17 - acc2_z) + x60 * x70;
+        out[30] = -(dw2_x * x41 + x72);
+        out[31] = col0_dw2_y * (x16 - x65) - x41 * x62;
+        out[32] = x41 * x63 - col0_dw2_y * x70;
+        out[33] = x72 - x75;
+        out[34] = -(x41 * (x16 - x19) + col0_dw2_y * x69);
+        out[35] = x75 + dw2_y * col0_dw2_y;
         out[36] = 0f64;
         out[37] = 0f64;
         out[38] = 0f64;
-        out[39] = col0_dw3_y * x80 - x37 * x79 + (x33 * x83 - acc4_z * x82 - x32 * x81);
-        out[40] = col0_dw3_y * x92 - col0_dw2_y * x93 - x37 * x91
-            + (x81 * x87 + (x83 * x89 - x82 * x88));
-        out[41] = col0_dw3_y * x99 - x37 * x98 + (x81 * x96 + (x83 * x95 - x82 * x97));
-        out[42] = col0_dw3_y * x104 - col0_dw2_y * x106 - x37 * x105
-            + (x82 * x101 + x83 * x103 - x81 * x102);
-        out[43] = x108 + x109 - dw3_x * x37;
-        out[44] = x37 * x88 + (col0_dw3_y * x112 - col0_dw2_y * x113);
-        out[45] = col0_dw3_y * x103 - col0_dw2_y * x115 - x37 * x116;
-        out[46] = -(x118 + (x108 + dw3_z * col0_dw2_y));
-        out[47] = col0_dw3_y * x102 + col0_dw2_y * x96 - x37 * x121;
-        out[48] = x118 + (dw3_y * col0_dw3_y - x109);
+        out[39] = col0_dw3_y * x84 - x42 * x83 + (x35 * x87 - acc4_z * x86 - x34 * x85);
+        out[40] = col0_dw3_y * x95 - col0_dw2_y * x96 - x42 * x94
+            + (x85 * x90 + (x87 * x92 - x86 * x91));
+        out[41] = col0_dw3_y * x102 - x42 * x101
+            + (x85 * x99 + (x87 * x98 - x86 * x100));
+        out[42] = col0_dw3_y * x107 - col0_dw2_y * x109 - x42 * x108
+            + (x86 * x104 + x87 * x106 - x85 * x105);
+        out[43] = x111 + x112 - dw3_x * x42;
+        out[44] = x42 * x91 + (col0_dw3_y * x115 - col0_dw2_y * x116);
+        out[45] = col0_dw3_y * x106 - col0_dw2_y * x118 - x42 * x119;
+        out[46] = -(x121 + (x111 + dw3_z * col0_dw2_y));
+        out[47] = col0_dw3_y * x105 + col0_dw2_y * x99 - x42 * x124;
+        out[48] = x121 + (dw3_y * col0_dw3_y - x112);
         out[49] = 0f64;
         out[50] = 0f64;
         out[51] = 0f64;
-        out[52] = acc4_x * x132 - (acc5_z * x133 + acc4_z * x134);
-        out[53] = x133 * x146 - x134 * x147 - x132 * x143
+        out[52] = acc4_x * x135 - (acc5_z * x136 + acc4_z * x137);
+        out[53] = x136 * x147 - x137 * x148 - x135 * x145
             - (acc4_z * col0_dw4_y + acc5_z * col0_dw3_y);
         out[54] = acc5_z * col0_dw4_x + acc4_x * col0_dw4_y
-            + (x132 * x152 + (x134 * x151 - x133 * x153));
+            + (x135 * x152 + (x137 * x151 - x136 * x153));
         out[55] = acc4_x * col0_dw3_y - acc4_z * col0_dw4_x
-            + (x132 * x156 + (x133 * x155 - x134 * x157));
+            + (x135 * x156 + (x136 * x155 - x137 * x157));
         out[56] = dw4_x * col0_dw4_x + (x159 + x160);
-        out[57] = col0_dw4_x * x146 + (col0_dw4_y * x165 + col0_dw3_y * x153);
-        out[58] = col0_dw4_x * x147 + (col0_dw4_y * x157 + col0_dw3_y * x167);
+        out[57] = col0_dw4_x * x147 + (col0_dw4_y * x165 + col0_dw3_y * x153);
+        out[58] = col0_dw4_x * x148 + (col0_dw4_y * x157 + col0_dw3_y * x167);
         out[59] = dw4_z * col0_dw3_y - x159 - x169;
         out[60] = col0_dw4_x * x173 + (col0_dw3_y * x174 - col0_dw4_y * x156);
-        out[61] = x169 - (x160 + x35 * col0_dw4_y);
+        out[61] = x169 - (x160 + x37 * col0_dw4_y);
         out[62] = 0f64;
         out[63] = 0f64;
         out[64] = 0f64;
@@ -4762,10 +4442,10 @@ impl Kr5Arc {
         out[90] = 0f64;
         out[91] = 0.6f64 * acc1_y + (0.36f64 * qdd[1] + 0.36f64 * x10);
         out[92] = acc1_y + (1.2f64 * qdd[1] + 1.2f64 * x10);
-        out[93] = 0.6f64 * x7 - 0.6f64 * x46 - acc1_x;
-        out[94] = x48 - 0.6f64 * x4;
+        out[93] = 0.6f64 * x8 - 0.6f64 * x51 - acc1_x;
+        out[94] = x53 - 0.6f64 * x4;
         out[95] = -x10;
-        out[96] = x46 - x7;
+        out[96] = x51 - x8;
         out[97] = x4 - x6;
         out[98] = x10;
         out[99] = dw1_y - x5;
@@ -4773,36 +4453,36 @@ impl Kr5Arc {
         out[101] = qdd[1];
         out[102] = qd[1];
         out[103] = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
-        out[104] = x55 + (0.6f64 * (s2 * x22) + 0.6f64 * (c2 * x23));
-        out[105] = x60 + (0.6f64 * (c2 * x58) - 0.6f64 * (s2 * (x16 + x18)));
-        out[106] = x64 + (0.6f64 * (s2 * (dw2_y - x21)) + 0.6f64 * (c2 * (x54 - dw2_x)));
-        out[107] = x67 + (0.6f64 * (s2 * x65) + 0.6f64 * (c2 * (x18 + x61)));
-        out[108] = x20;
-        out[109] = x69;
-        out[110] = x70;
+        out[104] = x59 + (0.6f64 * (s2 * x23) + 0.6f64 * (c2 * x24));
+        out[105] = x64 + (0.6f64 * (c2 * x62) - 0.6f64 * (s2 * (x16 + x19)));
+        out[106] = x68 + (0.6f64 * (s2 * (dw2_y - x17)) + 0.6f64 * (c2 * (x18 - dw2_x)));
+        out[107] = x71 + (0.6f64 * (s2 * x69) + 0.6f64 * (c2 * (x16 + x65)));
+        out[108] = x22;
+        out[109] = x73;
+        out[110] = x74;
         out[111] = dw2_z;
-        out[112] = x72;
-        out[113] = x57;
+        out[112] = x76;
+        out[113] = x61;
         out[114] = 0f64;
         out[115] = 0f64;
         out[116] = 0f64;
-        out[117] = x84 + (0.6f64 * (x32 * x39) + (-0.6f64 * (acc4_z * x40) - x33 * x85));
-        out[118] = x94 + (-0.6f64 * (x40 * x88) - x85 * x89 - 0.6f64 * (x39 * x87));
-        out[119] = x100 + (-0.6f64 * (x40 * x97) - x85 * x95 - 0.6f64 * (x39 * x96));
-        out[120] = x107 + (0.6f64 * (x39 * x102) + (0.6f64 * (x40 * x101) - x85 * x103));
-        out[121] = x111;
-        out[122] = x114;
-        out[123] = x117;
-        out[124] = x120;
-        out[125] = x122;
-        out[126] = x123;
+        out[117] = x88 + (0.6f64 * (x34 * x44) + (-0.6f64 * (acc4_z * x45) - x35 * x89));
+        out[118] = x97 + (-0.6f64 * (x45 * x91) - x89 * x92 - 0.6f64 * (x44 * x90));
+        out[119] = x103 + (-0.6f64 * (x45 * x100) - x89 * x98 - 0.6f64 * (x44 * x99));
+        out[120] = x110 + (0.6f64 * (x44 * x105) + (0.6f64 * (x45 * x104) - x89 * x106));
+        out[121] = x114;
+        out[122] = x117;
+        out[123] = x120;
+        out[124] = x123;
+        out[125] = x125;
+        out[126] = x126;
         out[127] = 0f64;
         out[128] = 0f64;
         out[129] = 0f64;
-        out[130] = acc4_x * x135 + (acc4_z * x137 - acc5_z * x136);
-        out[131] = x148 + (x136 * x146 + x137 * x147 - x135 * x143);
-        out[132] = x154 + (x135 * x152 - (x136 * x153 + x137 * x151));
-        out[133] = x158 + (x135 * x156 + (x136 * x155 + x137 * x157));
+        out[130] = acc4_x * x138 + (acc4_z * x140 - acc5_z * x139);
+        out[131] = x149 + (x139 * x147 + x140 * x148 - x138 * x145);
+        out[132] = x154 + (x138 * x152 - (x139 * x153 + x140 * x151));
+        out[133] = x158 + (x138 * x156 + (x139 * x155 + x140 * x157));
         out[134] = x163;
         out[135] = x166;
         out[136] = x168;
@@ -4851,36 +4531,36 @@ impl Kr5Arc {
         out[179] = 0f64;
         out[180] = 0f64;
         out[181] = 0f64;
-        out[182] = x55;
-        out[183] = x60;
-        out[184] = x64;
-        out[185] = x67;
-        out[186] = x20;
-        out[187] = x69;
-        out[188] = x70;
+        out[182] = x59;
+        out[183] = x64;
+        out[184] = x68;
+        out[185] = x71;
+        out[186] = x22;
+        out[187] = x73;
+        out[188] = x74;
         out[189] = dw2_z;
-        out[190] = x72;
-        out[191] = x57;
+        out[190] = x76;
+        out[191] = x61;
         out[192] = qdd[2];
         out[193] = qd[2];
         out[194] = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        out[195] = x84 - 0.12f64 * x33;
-        out[196] = x94 - 0.12f64 * x89;
-        out[197] = x100 - 0.12f64 * x95;
-        out[198] = x107 - 0.12f64 * x103;
-        out[199] = x111;
-        out[200] = x114;
-        out[201] = x117;
-        out[202] = x120;
-        out[203] = x122;
-        out[204] = x123;
+        out[195] = x88 - 0.12f64 * x35;
+        out[196] = x97 - 0.12f64 * x92;
+        out[197] = x103 - 0.12f64 * x98;
+        out[198] = x110 - 0.12f64 * x106;
+        out[199] = x114;
+        out[200] = x117;
+        out[201] = x120;
+        out[202] = x123;
+        out[203] = x125;
+        out[204] = x126;
         out[205] = 0f64;
         out[206] = 0f64;
         out[207] = 0f64;
-        out[208] = acc4_x * x138 + (acc4_z * x140 - acc5_z * x139);
-        out[209] = x148 + (x139 * x146 + x140 * x147 - x138 * x143);
-        out[210] = x154 + (x138 * x152 - (x139 * x153 + x140 * x151));
-        out[211] = x158 + (x138 * x156 + (x139 * x155 + x140 * x157));
+        out[208] = acc4_x * x141 + (acc4_z * x143 - acc5_z * x142);
+        out[209] = x149 + (x142 * x147 + x143 * x148 - x141 * x145);
+        out[210] = x154 + (x141 * x152 - (x142 * x153 + x143 * x151));
+        out[211] = x158 + (x141 * x156 + (x142 * x155 + x143 * x157));
         out[212] = x163;
         out[213] = x166;
         out[214] = x168;
@@ -4943,15 +4623,15 @@ impl Kr5Arc {
         out[271] = 0f64;
         out[272] = 0f64;
         out[273] = 0f64;
-        out[274] = x93;
+        out[274] = x96;
         out[275] = 0f64;
-        out[276] = x106;
-        out[277] = -x78;
-        out[278] = x113;
-        out[279] = x115;
+        out[276] = x109;
+        out[277] = -x82;
+        out[278] = x116;
+        out[279] = x118;
         out[280] = dw3_z;
-        out[281] = -x96;
-        out[282] = x78;
+        out[281] = -x99;
+        out[282] = x82;
         out[283] = qdd[3];
         out[284] = qd[3];
         out[285] = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
@@ -4960,23 +4640,23 @@ impl Kr5Arc {
         out[288] = -(s4 * acc5_z + c4 * acc4_x);
         out[289] = s4 * acc4_z;
         out[290] = -(s4 * dw4_x + x164);
-        out[291] = -(s4 * x146 + c4 * x165);
-        out[292] = -(s4 * x147 + c4 * x157);
+        out[291] = -(s4 * x147 + c4 * x165);
+        out[292] = -(s4 * x148 + c4 * x157);
         out[293] = x164 + x172;
         out[294] = c4 * x156 - s4 * x173;
-        out[295] = c4 * x35 - x172;
+        out[295] = c4 * x37 - x172;
         out[296] = 0f64;
         out[297] = 0f64;
         out[298] = 0f64;
-        out[299] = col3_dw5_y * x196 - x41 * x195;
-        out[300] = col3_dw5_y * x214 + c4 * x215 - x41 * x213;
-        out[301] = col3_dw5_y * x220 + c4 * x222 - x41 * x221;
-        out[302] = col3_dw5_y * x228 - x41 * x227;
-        out[303] = x235 - x236 - dw5_x * x41;
-        out[304] = c4 * x238 - col3_dw5_y * x219 - x41 * x210;
-        out[305] = x41 * x209 + (col3_dw5_y * x240 + c4 * x241);
+        out[299] = col3_dw5_y * x196 - x46 * x195;
+        out[300] = col3_dw5_y * x214 + c4 * x215 - x46 * x213;
+        out[301] = col3_dw5_y * x220 + c4 * x222 - x46 * x221;
+        out[302] = col3_dw5_y * x228 - x46 * x227;
+        out[303] = x235 - x236 - dw5_x * x46;
+        out[304] = c4 * x238 - col3_dw5_y * x219 - x46 * x210;
+        out[305] = x46 * x209 + (col3_dw5_y * x240 + c4 * x241);
         out[306] = x246 + (x236 + dw5_y * col3_dw5_y);
-        out[307] = col3_dw5_y * x218 + c4 * x225 - x41 * x248;
+        out[307] = col3_dw5_y * x218 + c4 * x225 - x46 * x248;
         out[308] = c4 * dw5_z - x235 - x246;
         out[309] = 0f64;
         out[310] = 0f64;
@@ -5037,12 +4717,12 @@ impl Kr5Arc {
         out[365] = -acc5_z;
         out[366] = 0f64;
         out[367] = acc4_x;
-        out[368] = x144;
+        out[368] = x146;
         out[369] = x153;
         out[370] = x167;
         out[371] = dw4_z;
         out[372] = x174;
-        out[373] = -x144;
+        out[373] = -x146;
         out[374] = qdd[4];
         out[375] = qd[4];
         out[376] = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };

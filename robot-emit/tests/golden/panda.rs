@@ -172,418 +172,367 @@ impl Panda {
         let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
         let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
         let (s6, c6) = ::robot_core::__private::sin_cos(q[6]);
-        let x1 = payload.com[0] * payload.com[0];
-        let x2 = payload.com[1] * payload.com[1];
-        let x3 = payload.com[2] * payload.com[2];
-        let x4 = 0.735522f64 + payload.mass;
-        let x5 = 0.007735484874f64 + payload.mass * payload.com[0];
-        let x6 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
-        let x7 = 0.045305948634f64 + payload.mass * payload.com[2];
-        let x8 = 0.015320008390949585f64
-            + (payload.inertia.xx + payload.mass * (x2 + x3));
-        let x9 = 0.012899064612428356f64
-            + (payload.inertia.yy + payload.mass * (x1 + x3));
-        let x10 = 0.004909651967360946f64
-            + (payload.inertia.zz + payload.mass * (x1 + x2));
-        let x11 = payload.inertia.xy - payload.mass * (payload.com[0] * payload.com[1])
+        let x1 = payload.mass * payload.com[2];
+        let x2 = payload.com[0] * payload.com[0];
+        let x3 = payload.com[1] * payload.com[1];
+        let x4 = payload.com[2] * payload.com[2];
+        let x5 = payload.inertia.yy + payload.mass * (x2 + x4);
+        let x6 = 0.007735484874f64 + payload.mass * payload.com[0];
+        let x7 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
+        let x8 = 0.0024209437785212284f64
+            + (payload.inertia.xx + payload.mass * (x3 + x4));
+        let x9 = 0.004909651967360946f64
+            + (payload.inertia.zz + payload.mass * (x2 + x3));
+        let x10 = payload.inertia.xy - payload.mass * (payload.com[0] * payload.com[1])
             - 0.000395108718315752f64;
-        let x12 = payload.inertia.xz - payload.mass * (payload.com[0] * payload.com[2])
+        let x11 = payload.inertia.xz - payload.mass * (payload.com[0] * payload.com[2])
             - 0.001672482661783778f64;
-        let x13 = payload.inertia.yz - payload.mass * (payload.com[1] * payload.com[2])
+        let x12 = payload.inertia.yz - payload.mass * (payload.com[1] * payload.com[2])
             - 0.000548359106408232f64;
-        let x14 = s1 * c2;
-        let x15 = s1 * s2;
-        let x16 = 0.316f64 * x14 + 0.0825f64 * c1;
-        let x17 = c3 * x15;
-        let x18 = s3 * x15;
-        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let col0_acc3_x = 0.316f64 * x17 - 0.0825f64 * x18;
-        let col0_acc3_y = -0.0825f64 * x17 - 0.316f64 * x18;
-        let col0_dw3_x = c1 * s3 - c3 * x14;
-        let col0_dw3_y = s3 * x14 + c1 * c3;
-        let x19 = col0_acc3_x + 0.384f64 * x15;
-        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col0_acc4_z = 0.0825f64 * x15 + col0_acc3_y;
-        let x20 = 0.384f64 * col0_dw3_x + 0.0825f64 * col0_dw3_y - x16;
-        let col0_acc4_x = c4 * x19 - s4 * x20;
-        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col0_acc5_z = s4 * x19 + c4 * x20;
-        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col0_dw4_x = s4 * x15 + c4 * col0_dw3_x;
-        let col0_dw4_y = c4 * x15 - s4 * col0_dw3_x;
-        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x13 = s1 * c2;
+        let x14 = s1 * s2;
+        let x15 = 0.316f64 * x13 + 0.0825f64 * c1;
+        let x16 = c3 * x14;
+        let x17 = s3 * x14;
+        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col0_acc3_x = 0.316f64 * x16 - 0.0825f64 * x17;
+        let col0_acc3_y = -0.0825f64 * x16 - 0.316f64 * x17;
+        let col0_dw3_x = c1 * s3 - c3 * x13;
+        let col0_dw3_y = s3 * x13 + c1 * c3;
+        let x18 = col0_acc3_x + 0.384f64 * x14;
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col0_acc4_z = 0.0825f64 * x14 + col0_acc3_y;
+        let x19 = 0.384f64 * col0_dw3_x + 0.0825f64 * col0_dw3_y - x15;
+        let col0_acc4_x = c4 * x18 - s4 * x19;
+        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col0_acc5_z = s4 * x18 + c4 * x19;
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col0_dw4_x = s4 * x14 + c4 * col0_dw3_x;
+        let col0_dw4_y = c4 * x14 - s4 * col0_dw3_x;
+        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col0_acc5_x = c5 * col0_acc4_x + s5 * col0_acc4_z;
         let col0_acc5_y = c5 * col0_acc4_z - s5 * col0_acc4_x;
         let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
         let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
-        let x21 = col0_acc5_y - 0.088f64 * col0_dw4_y;
-        let x22 = col0_acc5_z - 0.088f64 * col0_dw5_y;
-        /// joint 6 (joint7), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col0_acc6_x = c6 * col0_acc5_x + s6 * x22;
-        let col0_acc6_y = c6 * x22 - s6 * col0_acc5_x;
+        let x20 = col0_acc5_y - 0.088f64 * col0_dw4_y;
+        let x21 = col0_acc5_z - 0.088f64 * col0_dw5_y;
+        /// joint 6 (joint7), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col0_acc6_x = c6 * col0_acc5_x + s6 * x21;
+        let col0_acc6_y = c6 * x21 - s6 * col0_acc5_x;
         let col0_dw6_x = c6 * col0_dw5_x - s6 * col0_dw4_y;
-        let x23 = s6 * col0_dw5_x + c6 * col0_dw4_y;
-        let col0_fi6_x = x4 * col0_acc6_x + (x6 * col0_dw5_y - x7 * x23);
-        let col0_fi6_y = x4 * col0_acc6_y - (x5 * col0_dw5_y + x7 * col0_dw6_x);
-        let col0_fi6_z = x6 * col0_dw6_x + x5 * x23 - x4 * x21;
-        let col0_ni6_x = x8 * col0_dw6_x - (x11 * x23 + x12 * col0_dw5_y)
-            - (x6 * x21 + x7 * col0_acc6_y);
-        let col0_ni6_y = x11 * col0_dw6_x - (x9 * x23 + x13 * col0_dw5_y)
-            + (x7 * col0_acc6_x + x5 * x21);
-        let col0_ni6_z = x12 * col0_dw6_x - (x13 * x23 + x10 * col0_dw5_y)
-            + (x5 * col0_acc6_y - x6 * col0_acc6_x);
-        let x24 = s6 * col0_fi6_x + c6 * col0_fi6_y;
-        /// joint 5 (joint6), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let col0_f5_x = 1.666555f64 * col0_acc5_x
-            + (-0.017527158935000002f64 * col0_dw5_y - 0.023526756935f64 * col0_dw4_y)
-            + (c6 * col0_fi6_x - s6 * col0_fi6_y);
-        let col0_f5_y = 1.666555f64 * col0_acc5_y
-            + (0.017527158935000002f64 * col0_dw5_x
-                - 0.10024161669500001f64 * col0_dw4_y) - col0_fi6_z;
-        let col0_n5_x = 0.00248046035817079f64 * col0_dw5_x
-            + (0.001524110902883315f64 * col0_dw5_y
-                + 0.00010375891721868492f64 * col0_dw4_y)
-            + (0.017527158935000002f64 * col0_acc5_y - 0.023526756935f64 * col0_acc5_z)
+        let x22 = s6 * col0_dw5_x + c6 * col0_dw4_y;
+        let col0_fi6_x = payload.mass * col0_acc6_x + (x7 * col0_dw5_y - x1 * x22);
+        let col0_fi6_y = payload.mass * col0_acc6_y
+            - (x6 * col0_dw5_y + x1 * col0_dw6_x);
+        let col0_fi6_z = x7 * col0_dw6_x + x6 * x22 - payload.mass * x20;
+        let col0_ni6_x = x8 * col0_dw6_x - (x10 * x22 + x11 * col0_dw5_y)
+            - (x7 * x20 + x1 * col0_acc6_y);
+        let col0_ni6_y = x10 * col0_dw6_x - (x5 * x22 + x12 * col0_dw5_y)
+            + (x1 * col0_acc6_x + x6 * x20);
+        let col0_ni6_z = x11 * col0_dw6_x - (x12 * x22 + x9 * col0_dw5_y)
+            + (x6 * col0_acc6_y - x7 * col0_acc6_x);
+        let x23 = s6 * col0_fi6_x + c6 * col0_fi6_y;
+        /// joint 5 (joint6), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let col0_f5_x = c6 * col0_fi6_x - s6 * col0_fi6_y
+            - 0.068832705569f64 * col0_dw4_y;
+        let col0_f5_y = -0.16496755269500002f64 * col0_dw4_y - col0_fi6_z;
+        let col0_n5_x = 0.005511034382675315f64 * col0_dw5_y
+            + 0.00010375891721868492f64 * col0_dw4_y
+            - 0.0008841235305078049f64 * col0_dw5_x - 0.068832705569f64 * col0_acc5_z
             + (c6 * col0_ni6_x - s6 * col0_ni6_y);
-        let col0_n5_y = 0.001524110902883315f64 * col0_dw5_x
-            + (0.010567766133106952f64 * col0_dw5_y
-                - 0.000093569097314605f64 * col0_dw4_y)
-            + (-0.017527158935000002f64 * col0_acc5_x
-                - 0.10024161669500001f64 * col0_acc5_z) - col0_ni6_z - 0.088f64 * x24;
+        let col0_n5_y = 0.005511034382675315f64 * col0_dw5_x
+            - 0.000093569097314605f64 * col0_dw4_y - 0.16496755269500002f64 * col0_acc5_z
+            - col0_ni6_z - 0.088f64 * x23;
         let col0_n5_z = 0.000093569097314605f64 * col0_dw5_y
-            - 0.01179456023023895f64 * col0_dw4_y
+            - 0.030389507210667306f64 * col0_dw4_y
             - 0.00010375891721868492f64 * col0_dw5_x
-            + (0.10024161669500001f64 * col0_acc5_y + 0.023526756935f64 * col0_acc5_x)
+            + (0.16496755269500002f64 * col0_acc5_y + 0.068832705569f64 * col0_acc5_x)
             + (s6 * col0_ni6_x + c6 * col0_ni6_y) - 0.088f64 * col0_fi6_z;
-        /// joint 4 (joint5), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col0_f4_x = 1.225946f64 * col0_acc4_x
-            + (-0.047121686402f64 * col0_dw4_y - 0.05034347249f64 * col0_dw3_y)
-            + (c5 * col0_f5_x - s5 * col0_f5_y);
-        let col0_f4_y = 0.047121686402f64 * col0_dw4_x - 0.014653732538f64 * col0_dw3_y
-            - 1.225946f64 * col0_acc5_z
-            - (1.666555f64 * col0_acc5_z
-                + (-0.023526756935f64 * col0_dw5_x - 0.10024161669500001f64 * col0_dw5_y)
-                + x24);
-        let col0_f4_z = 1.225946f64 * col0_acc4_z
-            + (0.05034347249f64 * col0_dw4_x + 0.014653732538f64 * col0_dw4_y)
+        /// joint 4 (joint5), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col0_f4_x = c5 * col0_f5_x - s5 * col0_f5_y - 0.067870631425f64 * col0_dw3_y;
+        let col0_f4_y = -0.014653732538f64 * col0_dw3_y
+            - (-0.068832705569f64 * col0_dw5_x - 0.16496755269500002f64 * col0_dw5_y
+                + x23);
+        let col0_f4_z = 0.067870631425f64 * col0_dw4_x + 0.014653732538f64 * col0_dw4_y
             + (s5 * col0_f5_x + c5 * col0_f5_y);
-        let col0_n4_x = 0.03942757095803552f64 * col0_dw4_x
+        let col0_n4_x = 0.024230847133882086f64 * col0_dw4_x
             + (-0.0015152444733270301f64 * col0_dw4_y
-                - 0.004600245517563105f64 * col0_dw3_y)
-            + (0.05034347249f64 * col0_acc4_z - 0.047121686402f64 * col0_acc5_z)
+                - 0.004600245517563105f64 * col0_dw3_y) + 0.067870631425f64 * col0_acc4_z
             + (c5 * col0_n5_x - s5 * col0_n5_y);
-        let col0_n4_y = 0.03146037232526039f64 * col0_dw4_y
-            + 0.0021640520520981297f64 * col0_dw3_y
-            - 0.0015152444733270301f64 * col0_dw4_x
-            + (0.014653732538f64 * col0_acc4_z - 0.047121686402f64 * col0_acc4_x)
+        let col0_n4_y = 0.0021640520520981297f64 * col0_dw3_y
+            - 0.0015152444733270301f64 * col0_dw4_x + 0.014653732538f64 * col0_acc4_z
             - col0_n5_z;
         let col0_n4_z = 0.0021640520520981297f64 * col0_dw4_y
-            + 0.010869510762828563f64 * col0_dw3_y - 0.004600245517563105f64 * col0_dw4_x
-            + (0.014653732538f64 * col0_acc5_z - 0.05034347249f64 * col0_acc4_x)
+            + 0.027133159263935513f64 * col0_dw3_y - 0.004600245517563105f64 * col0_dw4_x
+            + (0.014653732538f64 * col0_acc5_z - 0.067870631425f64 * col0_acc4_x)
             + (s5 * col0_n5_x + c5 * col0_n5_y);
-        let x25 = c4 * col0_f4_x - s4 * col0_f4_y;
-        let x26 = s4 * col0_f4_x + c4 * col0_f4_y;
-        /// joint 3 (joint4), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let col0_f3_x = 3.587895f64 * col0_acc3_x
-            + (0.09850206933f64 * col0_dw3_y + 0.374644408005f64 * x15) + x25;
-        let col0_f3_y = 3.587895f64 * col0_acc3_y
-            + (0.19076837715f64 * x15 - 0.09850206933f64 * col0_dw3_x) + col0_f4_z;
-        let col0_f3_z = 0.374644408005f64 * col0_dw3_x + 0.19076837715f64 * col0_dw3_y
-            - 3.587895f64 * x16 - x26;
-        let col0_n3_x = 0.06767727025085991f64 * col0_dw3_x
-            + (0.02771584317362585f64 * col0_dw3_y - 0.0039053550262761003f64 * x15)
-            + (-0.374644408005f64 * x16 - 0.09850206933f64 * col0_acc3_y)
-            + (c4 * col0_n4_x - s4 * col0_n4_y) - 0.384f64 * x26;
-        let col0_n3_y = 0.02771584317362585f64 * col0_dw3_x
-            + (0.03239943042445132f64 * col0_dw3_y + 0.0016444875773692705f64 * x15)
-            + (0.09850206933f64 * col0_acc3_x - 0.19076837715f64 * x16) + col0_n4_z
-            - 0.0825f64 * x26;
-        let col0_n3_z = -0.0825f64 * col0_f4_z - 0.384f64 * x25
+        let x24 = c4 * col0_f4_x - s4 * col0_f4_y;
+        let x25 = s4 * col0_f4_x + c4 * col0_f4_y;
+        /// joint 3 (joint4), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let col0_f3_x = 1.720683553603f64 * x14 + x24;
+        let col0_f3_y = 0.49008027465000004f64 * x14 + col0_f4_z;
+        let col0_f3_z = 1.720683553603f64 * col0_dw3_x
+            + 0.49008027465000004f64 * col0_dw3_y - x25;
+        let col0_n3_x = 0.5408292849391829f64 * col0_dw3_x
+            + (0.13876407268546084f64 * col0_dw3_y - 0.0039053550262761003f64 * x14)
+            - 1.720683553603f64 * x15 + (c4 * col0_n4_x - s4 * col0_n4_y)
+            - 0.384f64 * x25;
+        let col0_n3_y = 0.13876407268546084f64 * col0_dw3_x
+            + 0.0016444875773692705f64 * x14 - 0.49008027465000004f64 * x15 + col0_n4_z
+            - 0.0825f64 * x25;
+        let col0_n3_z = -0.0825f64 * col0_f4_z - 0.384f64 * x24
             + (0.0039053550262761003f64 * col0_dw3_x
-                + (-0.0016444875773692705f64 * col0_dw3_y - 0.0775861490525396f64 * x15)
-                + (-0.19076837715f64 * col0_acc3_y - 0.374644408005f64 * col0_acc3_x)
+                + (-0.0016444875773692705f64 * col0_dw3_y - 0.632524057252814f64 * x14)
+                + (-0.49008027465000004f64 * col0_acc3_y
+                    - 1.720683553603f64 * col0_acc3_x)
                 - (s4 * col0_n4_x + c4 * col0_n4_y));
-        /// joint 2 (joint3), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let col0_f2_x = 1.020238864f64 * x15
-            + (-0.214708623208f64 * x15 - 0.126729164208f64 * c1)
-            + (c3 * col0_f3_x - s3 * col0_f3_y);
-        let col0_f2_y = 1.020238864f64 * x14
-            + (0.088844724872f64 * c1 - 0.214708623208f64 * x14) - col0_f3_z;
-        let col0_n2_x = -0.008248333140675744f64 * x15 - 0.005487648106562256f64 * c1
-            - 0.05649492601407083f64 * x14 + 0.067847924933728f64 * x14
-            + (c3 * col0_n3_x - s3 * col0_n3_y);
-        let col0_n2_y = 0.008248333140675744f64 * x14
-            + (0.05287838199960611f64 * x15 - 0.004377257121839584f64 * c1)
-            - 0.067847924933728f64 * x15 - col0_n3_z
-            - 0.0825f64 * (s3 * col0_f3_x + c3 * col0_f3_y);
-        let col0_n2_z = 0.005487648106562256f64 * x14
-            + (0.01824920229252011f64 * c1 - 0.004377257121839584f64 * x15)
-            + (0.028074933059552f64 * x14 - 0.040046415889728f64 * x15)
+        /// joint 2 (joint3), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let col0_f2_x = c3 * col0_f3_x - s3 * col0_f3_y - 0.028227094878000014f64 * c1;
+        let col0_f2_y = 0.684157959872f64 * c1 - col0_f3_z;
+        let col0_n2_x = -0.00012191242095074308f64 * x14 - 0.005487648106562256f64 * c1
+            - 0.01159586409516608f64 * x13 + (c3 * col0_n3_x - s3 * col0_n3_y);
+        let col0_n2_y = 0.00012191242095074308f64 * x13 - 0.004377257121839584f64 * c1
+            - col0_n3_z - 0.0825f64 * (s3 * col0_f3_x + c3 * col0_f3_y);
+        let col0_n2_z = 0.005487648106562256f64 * x13
+            + (0.12445520614822149f64 * c1 - 0.004377257121839584f64 * x14)
+            + (0.216193915319552f64 * x13 - 0.008919761981448004f64 * x14)
             + (s3 * col0_n3_x + c3 * col0_n3_y) - 0.0825f64 * col0_f3_z;
-        /// joint 1 (joint2), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f1 and moment n1 on link 1 from link 0 (frame 1 axes; tau_1 = n1_z)
+        /// joint 1 (joint2), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f1 and moment n1 on link 1 from link 0, regrouped parameters (frame 1 axes; tau_1 = n1_z)
         let col0_n1_z = 0.316f64 * (c2 * col0_f2_x - s2 * col0_f2_y)
             + (-0.01026110182100817f64 * s1 - 0.0007689361029464f64 * c1
                 + (s2 * col0_n2_x + c2 * col0_n2_y));
-        let x27 = c2 * c3;
-        let x28 = c2 * s3;
-        /// joint 3 (joint4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let col1_acc3_x = 0.316f64 * x27 - 0.0825f64 * x28;
-        let col1_acc3_y = -0.0825f64 * x27 - 0.316f64 * x28;
+        let x26 = c2 * c3;
+        let x27 = c2 * s3;
+        /// joint 3 (joint4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col1_acc3_x = 0.316f64 * x26 - 0.0825f64 * x27;
+        let col1_acc3_y = -0.0825f64 * x26 - 0.316f64 * x27;
         let col1_dw3_x = s2 * c3;
-        let x29 = s2 * s3;
-        let x30 = col1_acc3_x + 0.384f64 * c2;
-        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x28 = s2 * s3;
+        let x29 = col1_acc3_x + 0.384f64 * c2;
+        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col1_acc4_z = 0.0825f64 * c2 + col1_acc3_y;
-        let x31 = 0.316f64 * s2 + (0.384f64 * col1_dw3_x - 0.0825f64 * x29);
-        let col1_acc4_x = c4 * x30 - s4 * x31;
-        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col1_acc5_z = s4 * x30 + c4 * x31;
-        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x30 = 0.316f64 * s2 + (0.384f64 * col1_dw3_x - 0.0825f64 * x28);
+        let col1_acc4_x = c4 * x29 - s4 * x30;
+        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col1_acc5_z = s4 * x29 + c4 * x30;
+        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col1_dw4_x = c4 * col1_dw3_x + c2 * s4;
         let col1_dw4_y = c2 * c4 - s4 * col1_dw3_x;
-        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col1_acc5_x = c5 * col1_acc4_x + s5 * col1_acc4_z;
         let col1_acc5_y = c5 * col1_acc4_z - s5 * col1_acc4_x;
-        let col1_dw5_x = c5 * col1_dw4_x - s5 * x29;
-        /// joint 6 (joint7), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col1_dw6_z = s5 * col1_dw4_x + c5 * x29;
-        let x32 = col1_acc5_y - 0.088f64 * col1_dw4_y;
-        let x33 = col1_acc5_z + 0.088f64 * col1_dw6_z;
-        let col1_acc6_x = c6 * col1_acc5_x + s6 * x33;
-        let col1_acc6_y = c6 * x33 - s6 * col1_acc5_x;
+        let col1_dw5_x = c5 * col1_dw4_x - s5 * x28;
+        /// joint 6 (joint7), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col1_dw6_z = s5 * col1_dw4_x + c5 * x28;
+        let x31 = col1_acc5_y - 0.088f64 * col1_dw4_y;
+        let x32 = col1_acc5_z + 0.088f64 * col1_dw6_z;
+        let col1_acc6_x = c6 * col1_acc5_x + s6 * x32;
+        let col1_acc6_y = c6 * x32 - s6 * col1_acc5_x;
         let col1_dw6_x = c6 * col1_dw5_x - s6 * col1_dw4_y;
-        let x34 = s6 * col1_dw5_x + c6 * col1_dw4_y;
-        let col1_fi6_x = x4 * col1_acc6_x - (x7 * x34 + x6 * col1_dw6_z);
-        let col1_fi6_y = x4 * col1_acc6_y + (x5 * col1_dw6_z - x7 * col1_dw6_x);
-        let col1_fi6_z = x6 * col1_dw6_x + x5 * x34 - x4 * x32;
-        let col1_ni6_x = x8 * col1_dw6_x + (x12 * col1_dw6_z - x11 * x34)
-            - (x6 * x32 + x7 * col1_acc6_y);
-        let col1_ni6_y = x11 * col1_dw6_x + (x13 * col1_dw6_z - x9 * x34)
-            + (x7 * col1_acc6_x + x5 * x32);
-        let col1_ni6_z = x12 * col1_dw6_x + (x10 * col1_dw6_z - x13 * x34)
-            + (x5 * col1_acc6_y - x6 * col1_acc6_x);
-        let x35 = s6 * col1_fi6_x + c6 * col1_fi6_y;
-        /// joint 5 (joint6), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let col1_f5_x = 1.666555f64 * col1_acc5_x
-            + (0.017527158935000002f64 * col1_dw6_z - 0.023526756935f64 * col1_dw4_y)
-            + (c6 * col1_fi6_x - s6 * col1_fi6_y);
-        let col1_f5_y = 1.666555f64 * col1_acc5_y
-            + (0.017527158935000002f64 * col1_dw5_x
-                - 0.10024161669500001f64 * col1_dw4_y) - col1_fi6_z;
-        let col1_n5_x = 0.00248046035817079f64 * col1_dw5_x
-            + (0.00010375891721868492f64 * col1_dw4_y
-                - 0.001524110902883315f64 * col1_dw6_z)
-            + (0.017527158935000002f64 * col1_acc5_y - 0.023526756935f64 * col1_acc5_z)
+        let x33 = s6 * col1_dw5_x + c6 * col1_dw4_y;
+        let col1_fi6_x = payload.mass * col1_acc6_x - (x1 * x33 + x7 * col1_dw6_z);
+        let col1_fi6_y = payload.mass * col1_acc6_y
+            + (x6 * col1_dw6_z - x1 * col1_dw6_x);
+        let col1_fi6_z = x7 * col1_dw6_x + x6 * x33 - payload.mass * x31;
+        let col1_ni6_x = x8 * col1_dw6_x + (x11 * col1_dw6_z - x10 * x33)
+            - (x7 * x31 + x1 * col1_acc6_y);
+        let col1_ni6_y = x10 * col1_dw6_x + (x12 * col1_dw6_z - x5 * x33)
+            + (x1 * col1_acc6_x + x6 * x31);
+        let col1_ni6_z = x11 * col1_dw6_x + (x9 * col1_dw6_z - x12 * x33)
+            + (x6 * col1_acc6_y - x7 * col1_acc6_x);
+        let x34 = s6 * col1_fi6_x + c6 * col1_fi6_y;
+        /// joint 5 (joint6), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let col1_f5_x = c6 * col1_fi6_x - s6 * col1_fi6_y
+            - 0.068832705569f64 * col1_dw4_y;
+        let col1_f5_y = -0.16496755269500002f64 * col1_dw4_y - col1_fi6_z;
+        let col1_n5_x = 0.00010375891721868492f64 * col1_dw4_y
+            - 0.005511034382675315f64 * col1_dw6_z
+            - 0.0008841235305078049f64 * col1_dw5_x - 0.068832705569f64 * col1_acc5_z
             + (c6 * col1_ni6_x - s6 * col1_ni6_y);
-        let col1_n5_y = 0.001524110902883315f64 * col1_dw5_x
-            + (-0.010567766133106952f64 * col1_dw6_z
-                - 0.000093569097314605f64 * col1_dw4_y)
-            + (-0.017527158935000002f64 * col1_acc5_x
-                - 0.10024161669500001f64 * col1_acc5_z) - col1_ni6_z - 0.088f64 * x35;
+        let col1_n5_y = 0.005511034382675315f64 * col1_dw5_x
+            - 0.000093569097314605f64 * col1_dw4_y - 0.16496755269500002f64 * col1_acc5_z
+            - col1_ni6_z - 0.088f64 * x34;
         let col1_n5_z = -0.000093569097314605f64 * col1_dw6_z
-            - 0.01179456023023895f64 * col1_dw4_y
+            - 0.030389507210667306f64 * col1_dw4_y
             - 0.00010375891721868492f64 * col1_dw5_x
-            + (0.10024161669500001f64 * col1_acc5_y + 0.023526756935f64 * col1_acc5_x)
+            + (0.16496755269500002f64 * col1_acc5_y + 0.068832705569f64 * col1_acc5_x)
             + (s6 * col1_ni6_x + c6 * col1_ni6_y) - 0.088f64 * col1_fi6_z;
-        /// joint 4 (joint5), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col1_f4_x = 1.225946f64 * col1_acc4_x
-            + (0.05034347249f64 * x29 - 0.047121686402f64 * col1_dw4_y)
-            + (c5 * col1_f5_x - s5 * col1_f5_y);
-        let col1_f4_y = 0.014653732538f64 * x29 + 0.047121686402f64 * col1_dw4_x
-            - 1.225946f64 * col1_acc5_z
-            - (1.666555f64 * col1_acc5_z
-                + (0.10024161669500001f64 * col1_dw6_z - 0.023526756935f64 * col1_dw5_x)
-                + x35);
-        let col1_f4_z = 1.225946f64 * col1_acc4_z
-            + (0.05034347249f64 * col1_dw4_x + 0.014653732538f64 * col1_dw4_y)
+        /// joint 4 (joint5), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col1_f4_x = 0.067870631425f64 * x28 + (c5 * col1_f5_x - s5 * col1_f5_y);
+        let col1_f4_y = 0.014653732538f64 * x28
+            - (0.16496755269500002f64 * col1_dw6_z - 0.068832705569f64 * col1_dw5_x
+                + x34);
+        let col1_f4_z = 0.067870631425f64 * col1_dw4_x + 0.014653732538f64 * col1_dw4_y
             + (s5 * col1_f5_x + c5 * col1_f5_y);
-        let col1_n4_x = 0.03942757095803552f64 * col1_dw4_x
-            + (0.004600245517563105f64 * x29 - 0.0015152444733270301f64 * col1_dw4_y)
-            + (0.05034347249f64 * col1_acc4_z - 0.047121686402f64 * col1_acc5_z)
-            + (c5 * col1_n5_x - s5 * col1_n5_y);
-        let col1_n4_y = 0.03146037232526039f64 * col1_dw4_y
-            - 0.0021640520520981297f64 * x29 - 0.0015152444733270301f64 * col1_dw4_x
-            + (0.014653732538f64 * col1_acc4_z - 0.047121686402f64 * col1_acc4_x)
+        let col1_n4_x = 0.024230847133882086f64 * col1_dw4_x
+            + (0.004600245517563105f64 * x28 - 0.0015152444733270301f64 * col1_dw4_y)
+            + 0.067870631425f64 * col1_acc4_z + (c5 * col1_n5_x - s5 * col1_n5_y);
+        let col1_n4_y = -0.0015152444733270301f64 * col1_dw4_x
+            - 0.0021640520520981297f64 * x28 + 0.014653732538f64 * col1_acc4_z
             - col1_n5_z;
         let col1_n4_z = 0.0021640520520981297f64 * col1_dw4_y
-            - 0.010869510762828563f64 * x29 - 0.004600245517563105f64 * col1_dw4_x
-            + (0.014653732538f64 * col1_acc5_z - 0.05034347249f64 * col1_acc4_x)
+            - 0.027133159263935513f64 * x28 - 0.004600245517563105f64 * col1_dw4_x
+            + (0.014653732538f64 * col1_acc5_z - 0.067870631425f64 * col1_acc4_x)
             + (s5 * col1_n5_x + c5 * col1_n5_y);
-        let x36 = c4 * col1_f4_x - s4 * col1_f4_y;
-        let x37 = s4 * col1_f4_x + c4 * col1_f4_y;
-        /// joint 3 (joint4), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let col1_f3_x = 3.587895f64 * col1_acc3_x
-            + (0.374644408005f64 * c2 - 0.09850206933f64 * x29) + x36;
-        let col1_f3_y = 3.587895f64 * col1_acc3_y
-            + (0.19076837715f64 * c2 - 0.09850206933f64 * col1_dw3_x) + col1_f4_z;
-        let col1_f3_z = 1.13377482f64 * s2
-            + (0.374644408005f64 * col1_dw3_x - 0.19076837715f64 * x29) - x37;
-        let col1_n3_x = 0.06767727025085991f64 * col1_dw3_x
-            + (-0.02771584317362585f64 * x29 - 0.0039053550262761003f64 * c2)
-            + (0.11838763292958f64 * s2 - 0.09850206933f64 * col1_acc3_y)
-            + (c4 * col1_n4_x - s4 * col1_n4_y) - 0.384f64 * x37;
-        let col1_n3_y = 0.02771584317362585f64 * col1_dw3_x
-            + (0.0016444875773692705f64 * c2 - 0.03239943042445132f64 * x29)
-            + (0.09850206933f64 * col1_acc3_x + 0.0602828071794f64 * s2) + col1_n4_z
-            - 0.0825f64 * x37;
-        let col1_n3_z = -0.0825f64 * col1_f4_z - 0.384f64 * x36
+        let x35 = c4 * col1_f4_x - s4 * col1_f4_y;
+        let x36 = s4 * col1_f4_x + c4 * col1_f4_y;
+        /// joint 3 (joint4), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let col1_f3_x = 1.720683553603f64 * c2 + x35;
+        let col1_f3_y = 0.49008027465000004f64 * c2 + col1_f4_z;
+        let col1_f3_z = 1.720683553603f64 * col1_dw3_x - 0.49008027465000004f64 * x28
+            - x36;
+        let col1_n3_x = 0.5408292849391829f64 * col1_dw3_x
+            + (-0.13876407268546084f64 * x28 - 0.0039053550262761003f64 * c2)
+            + 0.5437360029385481f64 * s2 + (c4 * col1_n4_x - s4 * col1_n4_y)
+            - 0.384f64 * x36;
+        let col1_n3_y = 0.13876407268546084f64 * col1_dw3_x
+            + 0.0016444875773692705f64 * c2 + 0.15486536678940002f64 * s2 + col1_n4_z
+            - 0.0825f64 * x36;
+        let col1_n3_z = -0.0825f64 * col1_f4_z - 0.384f64 * x35
             + (0.0039053550262761003f64 * col1_dw3_x
-                + (0.0016444875773692705f64 * x29 - 0.0775861490525396f64 * c2)
-                + (-0.19076837715f64 * col1_acc3_y - 0.374644408005f64 * col1_acc3_x)
+                + (0.0016444875773692705f64 * x28 - 0.632524057252814f64 * c2)
+                + (-0.49008027465000004f64 * col1_acc3_y
+                    - 1.720683553603f64 * col1_acc3_x)
                 - (s4 * col1_n4_x + c4 * col1_n4_y));
-        /// joint 2 (joint3), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
+        /// joint 2 (joint3), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
         let col1_n2_z = -0.005487648106562256f64 * s2 - 0.004377257121839584f64 * c2
-            + (-0.028074933059552f64 * s2 - 0.040046415889728f64 * c2)
+            + (-0.216193915319552f64 * s2 - 0.008919761981448004f64 * c2)
             + (s3 * col1_n3_x + c3 * col1_n3_y) - 0.0825f64 * col1_f3_z;
-        let x38 = 0.384f64 * s3 + 0.0825f64 * c3 - 0.0825f64;
-        let x39 = s4 * x38;
-        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col2_acc5_z = c4 * x38;
-        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x37 = 0.384f64 * s3 + 0.0825f64 * c3 - 0.0825f64;
+        let x38 = s4 * x37;
+        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col2_acc5_z = c4 * x37;
+        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col2_dw4_x = s3 * c4;
-        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col2_dw5_z = s3 * s4;
-        let x40 = c5 * x39;
-        let col2_acc5_y = s5 * x39;
+        let x39 = c5 * x38;
+        let col2_acc5_y = s5 * x38;
         let col2_dw5_x = c5 * col2_dw4_x + c3 * s5;
         let col2_dw5_y = c3 * c5 - s5 * col2_dw4_x;
-        let x41 = col2_acc5_y + 0.088f64 * col2_dw5_z;
-        let x42 = col2_acc5_z - 0.088f64 * col2_dw5_y;
-        /// joint 6 (joint7), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col2_acc6_x = s6 * x42 - c6 * x40;
-        let col2_acc6_y = s6 * x40 + c6 * x42;
+        let x40 = col2_acc5_y + 0.088f64 * col2_dw5_z;
+        let x41 = col2_acc5_z - 0.088f64 * col2_dw5_y;
+        /// joint 6 (joint7), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col2_acc6_x = s6 * x41 - c6 * x39;
+        let col2_acc6_y = s6 * x39 + c6 * x41;
         let col2_dw6_x = c6 * col2_dw5_x + s6 * col2_dw5_z;
         let col2_dw6_y = c6 * col2_dw5_z - s6 * col2_dw5_x;
-        let col2_fi6_x = x4 * col2_acc6_x + (x7 * col2_dw6_y + x6 * col2_dw5_y);
-        let col2_fi6_y = x4 * col2_acc6_y - (x5 * col2_dw5_y + x7 * col2_dw6_x);
-        let col2_fi6_z = x6 * col2_dw6_x - x5 * col2_dw6_y - x4 * x41;
-        let col2_ni6_x = x8 * col2_dw6_x + (x11 * col2_dw6_y - x12 * col2_dw5_y)
-            - (x6 * x41 + x7 * col2_acc6_y);
-        let col2_ni6_y = x11 * col2_dw6_x + (x9 * col2_dw6_y - x13 * col2_dw5_y)
-            + (x7 * col2_acc6_x + x5 * x41);
-        let col2_ni6_z = x12 * col2_dw6_x + (x13 * col2_dw6_y - x10 * col2_dw5_y)
-            + (x5 * col2_acc6_y - x6 * col2_acc6_x);
-        let x43 = s6 * col2_fi6_x + c6 * col2_fi6_y;
-        /// joint 5 (joint6), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let col2_f5_x = 0.023526756935f64 * col2_dw5_z
-            - 0.017527158935000002f64 * col2_dw5_y - 1.666555f64 * x40
+        let col2_fi6_x = payload.mass * col2_acc6_x
+            + (x1 * col2_dw6_y + x7 * col2_dw5_y);
+        let col2_fi6_y = payload.mass * col2_acc6_y
+            - (x6 * col2_dw5_y + x1 * col2_dw6_x);
+        let col2_fi6_z = x7 * col2_dw6_x - x6 * col2_dw6_y - payload.mass * x40;
+        let col2_ni6_x = x8 * col2_dw6_x + (x10 * col2_dw6_y - x11 * col2_dw5_y)
+            - (x7 * x40 + x1 * col2_acc6_y);
+        let col2_ni6_y = x10 * col2_dw6_x + (x5 * col2_dw6_y - x12 * col2_dw5_y)
+            + (x1 * col2_acc6_x + x6 * x40);
+        let col2_ni6_z = x11 * col2_dw6_x + (x12 * col2_dw6_y - x9 * col2_dw5_y)
+            + (x6 * col2_acc6_y - x7 * col2_acc6_x);
+        let x42 = s6 * col2_fi6_x + c6 * col2_fi6_y;
+        /// joint 5 (joint6), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let col2_f5_x = 0.068832705569f64 * col2_dw5_z
             + (c6 * col2_fi6_x - s6 * col2_fi6_y);
-        let col2_f5_y = 1.666555f64 * col2_acc5_y
-            + (0.10024161669500001f64 * col2_dw5_z
-                + 0.017527158935000002f64 * col2_dw5_x) - col2_fi6_z;
-        let col2_n5_x = 0.00248046035817079f64 * col2_dw5_x
-            + (0.001524110902883315f64 * col2_dw5_y
-                - 0.00010375891721868492f64 * col2_dw5_z)
-            + (0.017527158935000002f64 * col2_acc5_y - 0.023526756935f64 * col2_acc5_z)
+        let col2_f5_y = 0.16496755269500002f64 * col2_dw5_z - col2_fi6_z;
+        let col2_n5_x = 0.005511034382675315f64 * col2_dw5_y
+            - 0.00010375891721868492f64 * col2_dw5_z
+            - 0.0008841235305078049f64 * col2_dw5_x - 0.068832705569f64 * col2_acc5_z
             + (c6 * col2_ni6_x - s6 * col2_ni6_y);
-        let col2_n5_y = 0.001524110902883315f64 * col2_dw5_x
-            + (0.010567766133106952f64 * col2_dw5_y
-                + 0.000093569097314605f64 * col2_dw5_z)
-            + (0.017527158935000002f64 * x40 - 0.10024161669500001f64 * col2_acc5_z)
-            - col2_ni6_z - 0.088f64 * x43;
+        let col2_n5_y = 0.005511034382675315f64 * col2_dw5_x
+            + 0.000093569097314605f64 * col2_dw5_z - 0.16496755269500002f64 * col2_acc5_z
+            - col2_ni6_z - 0.088f64 * x42;
         let col2_n5_z = 0.000093569097314605f64 * col2_dw5_y
-            + 0.01179456023023895f64 * col2_dw5_z
+            + 0.030389507210667306f64 * col2_dw5_z
             - 0.00010375891721868492f64 * col2_dw5_x
-            + (0.10024161669500001f64 * col2_acc5_y - 0.023526756935f64 * x40)
+            + (0.16496755269500002f64 * col2_acc5_y - 0.068832705569f64 * x39)
             + (s6 * col2_ni6_x + c6 * col2_ni6_y) - 0.088f64 * col2_fi6_z;
-        /// joint 4 (joint5), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col2_f4_x = 0.047121686402f64 * col2_dw5_z - 0.05034347249f64 * c3
-            - 1.225946f64 * x39 + (c5 * col2_f5_x - s5 * col2_f5_y);
-        let col2_f4_y = 0.047121686402f64 * col2_dw4_x - 0.014653732538f64 * c3
-            - 1.225946f64 * col2_acc5_z
-            - (1.666555f64 * col2_acc5_z
-                + (-0.023526756935f64 * col2_dw5_x - 0.10024161669500001f64 * col2_dw5_y)
-                + x43);
-        let col2_n4_x = 0.03942757095803552f64 * col2_dw4_x
+        /// joint 4 (joint5), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col2_f4_x = c5 * col2_f5_x - s5 * col2_f5_y - 0.067870631425f64 * c3;
+        let col2_f4_y = -0.014653732538f64 * c3
+            - (-0.068832705569f64 * col2_dw5_x - 0.16496755269500002f64 * col2_dw5_y
+                + x42);
+        let col2_n4_x = 0.024230847133882086f64 * col2_dw4_x
             + (0.0015152444733270301f64 * col2_dw5_z - 0.004600245517563105f64 * c3)
-            - 0.047121686402f64 * col2_acc5_z + (c5 * col2_n5_x - s5 * col2_n5_y);
+            + (c5 * col2_n5_x - s5 * col2_n5_y);
         let col2_n4_y = 0.0021640520520981297f64 * c3
-            - 0.03146037232526039f64 * col2_dw5_z - 0.0015152444733270301f64 * col2_dw4_x
-            + 0.047121686402f64 * x39 - col2_n5_z;
-        let col2_n4_z = 0.010869510762828563f64 * c3
+            - 0.0015152444733270301f64 * col2_dw4_x - col2_n5_z;
+        let col2_n4_z = 0.027133159263935513f64 * c3
             - 0.0021640520520981297f64 * col2_dw5_z
             - 0.004600245517563105f64 * col2_dw4_x
-            + (0.014653732538f64 * col2_acc5_z + 0.05034347249f64 * x39)
+            + (0.014653732538f64 * col2_acc5_z + 0.067870631425f64 * x38)
             + (s5 * col2_n5_x + c5 * col2_n5_y);
-        let x44 = s4 * col2_f4_x + c4 * col2_f4_y;
-        /// joint 3 (joint4), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
+        let x43 = s4 * col2_f4_x + c4 * col2_f4_y;
+        /// joint 3 (joint4), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
         let col2_n3_z = -0.0825f64
-            * (0.05034347249f64 * col2_dw4_x - 0.014653732538f64 * col2_dw5_z
+            * (0.067870631425f64 * col2_dw4_x - 0.014653732538f64 * col2_dw5_z
                 + (s5 * col2_f5_x + c5 * col2_f5_y))
             - 0.384f64 * (c4 * col2_f4_x - s4 * col2_f4_y)
             + (0.0039053550262761003f64 * s3 - 0.0016444875773692705f64 * c3
                 - (s4 * col2_n4_x + c4 * col2_n4_y));
-        /// joint 5 (joint6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col3_acc5_x = -0.384f64 * (c4 * c5) - 0.0825f64 * s5;
         let col3_acc5_y = 0.384f64 * (c4 * s5) - 0.0825f64 * c5;
-        let x45 = s4 * c5;
+        let x44 = s4 * c5;
         let col3_dw5_y = s4 * s5;
-        let x46 = col3_acc5_y + 0.088f64 * c4;
-        let x47 = -0.384f64 * s4 - 0.088f64 * col3_dw5_y;
-        /// joint 6 (joint7), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col3_acc6_x = c6 * col3_acc5_x + s6 * x47;
-        let col3_acc6_y = c6 * x47 - s6 * col3_acc5_x;
-        let col3_dw6_x = c4 * s6 - c6 * x45;
-        let col3_dw6_y = s6 * x45 + c4 * c6;
-        let col3_fi6_x = x4 * col3_acc6_x + (x7 * col3_dw6_y + x6 * col3_dw5_y);
-        let col3_fi6_y = x4 * col3_acc6_y - (x5 * col3_dw5_y + x7 * col3_dw6_x);
-        let col3_fi6_z = x6 * col3_dw6_x - x5 * col3_dw6_y - x4 * x46;
-        let col3_ni6_x = x8 * col3_dw6_x + (x11 * col3_dw6_y - x12 * col3_dw5_y)
-            - (x6 * x46 + x7 * col3_acc6_y);
-        let col3_ni6_y = x11 * col3_dw6_x + (x9 * col3_dw6_y - x13 * col3_dw5_y)
-            + (x7 * col3_acc6_x + x5 * x46);
-        let col3_ni6_z = x12 * col3_dw6_x + (x13 * col3_dw6_y - x10 * col3_dw5_y)
-            + (x5 * col3_acc6_y - x6 * col3_acc6_x);
-        let x48 = s6 * col3_fi6_x + c6 * col3_fi6_y;
-        /// joint 5 (joint6), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let col3_f5_x = 1.666555f64 * col3_acc5_x
-            + (0.023526756935f64 * c4 - 0.017527158935000002f64 * col3_dw5_y)
-            + (c6 * col3_fi6_x - s6 * col3_fi6_y);
-        let col3_f5_y = 1.666555f64 * col3_acc5_y
-            + (0.10024161669500001f64 * c4 - 0.017527158935000002f64 * x45) - col3_fi6_z;
-        let col3_n5_x = 0.001524110902883315f64 * col3_dw5_y
-            - 0.00010375891721868492f64 * c4 - 0.00248046035817079f64 * x45
-            + (0.00903427466304f64 * s4 + 0.017527158935000002f64 * col3_acc5_y)
-            + (c6 * col3_ni6_x - s6 * col3_ni6_y);
-        let col3_n5_y = 0.010567766133106952f64 * col3_dw5_y
-            + 0.000093569097314605f64 * c4 - 0.001524110902883315f64 * x45
-            + (0.038492780810880006f64 * s4 - 0.017527158935000002f64 * col3_acc5_x)
-            - col3_ni6_z - 0.088f64 * x48;
-        let col3_n5_z = 0.00010375891721868492f64 * x45
-            + (0.000093569097314605f64 * col3_dw5_y + 0.01179456023023895f64 * c4)
-            + (0.10024161669500001f64 * col3_acc5_y + 0.023526756935f64 * col3_acc5_x)
+        let x45 = col3_acc5_y + 0.088f64 * c4;
+        let x46 = -0.384f64 * s4 - 0.088f64 * col3_dw5_y;
+        /// joint 6 (joint7), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col3_acc6_x = c6 * col3_acc5_x + s6 * x46;
+        let col3_acc6_y = c6 * x46 - s6 * col3_acc5_x;
+        let col3_dw6_x = c4 * s6 - c6 * x44;
+        let col3_dw6_y = s6 * x44 + c4 * c6;
+        let col3_fi6_x = payload.mass * col3_acc6_x
+            + (x1 * col3_dw6_y + x7 * col3_dw5_y);
+        let col3_fi6_y = payload.mass * col3_acc6_y
+            - (x6 * col3_dw5_y + x1 * col3_dw6_x);
+        let col3_fi6_z = x7 * col3_dw6_x - x6 * col3_dw6_y - payload.mass * x45;
+        let col3_ni6_x = x8 * col3_dw6_x + (x10 * col3_dw6_y - x11 * col3_dw5_y)
+            - (x7 * x45 + x1 * col3_acc6_y);
+        let col3_ni6_y = x10 * col3_dw6_x + (x5 * col3_dw6_y - x12 * col3_dw5_y)
+            + (x1 * col3_acc6_x + x6 * x45);
+        let col3_ni6_z = x11 * col3_dw6_x + (x12 * col3_dw6_y - x9 * col3_dw5_y)
+            + (x6 * col3_acc6_y - x7 * col3_acc6_x);
+        let x47 = s6 * col3_fi6_x + c6 * col3_fi6_y;
+        /// joint 5 (joint6), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let col3_f5_x = 0.068832705569f64 * c4 + (c6 * col3_fi6_x - s6 * col3_fi6_y);
+        let col3_f5_y = 0.16496755269500002f64 * c4 - col3_fi6_z;
+        let col3_n5_x = 0.0008841235305078049f64 * x44
+            + (0.005511034382675315f64 * col3_dw5_y - 0.00010375891721868492f64 * c4)
+            + 0.026431758938496f64 * s4 + (c6 * col3_ni6_x - s6 * col3_ni6_y);
+        let col3_n5_y = 0.000093569097314605f64 * c4 - 0.005511034382675315f64 * x44
+            + 0.06334754023488001f64 * s4 - col3_ni6_z - 0.088f64 * x47;
+        let col3_n5_z = 0.00010375891721868492f64 * x44
+            + (0.000093569097314605f64 * col3_dw5_y + 0.030389507210667306f64 * c4)
+            + (0.16496755269500002f64 * col3_acc5_y + 0.068832705569f64 * col3_acc5_x)
             + (s6 * col3_ni6_x + c6 * col3_ni6_y) - 0.088f64 * col3_fi6_z;
-        /// joint 4 (joint5), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        /// joint 4 (joint5), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
         let col3_n4_z = 0.004600245517563105f64 * s4 - 0.0021640520520981297f64 * c4
-            + (0.01933189343616f64 * c4 - 0.005627033294592f64 * s4)
+            + (0.0260623224672f64 * c4 - 0.005627033294592f64 * s4)
             + (s5 * col3_n5_x + c5 * col3_n5_y);
-        let x49 = c5 * s6;
-        let x50 = c5 * c6;
-        /// joint 6 (joint7), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let x48 = c5 * s6;
+        let x49 = c5 * c6;
+        /// joint 6 (joint7), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
         let col4_dw6_x = s5 * c6;
-        let x51 = s5 * s6;
-        let col4_ni6_x = x8 * col4_dw6_x - (x11 * x51 + c5 * x12)
-            + 0.088f64 * (x7 * x50);
-        let col4_ni6_y = x11 * col4_dw6_x - (x9 * x51 + c5 * x13)
-            - 0.088f64 * (x7 * x49);
-        let col4_ni6_z = x12 * col4_dw6_x - (x13 * x51 + c5 * x10)
-            + (0.088f64 * (x6 * x49) - 0.088f64 * (x5 * x50));
-        /// joint 5 (joint6), inward, column 4 of B (qdd = e_4, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
+        let x50 = s5 * s6;
+        let col4_ni6_x = x8 * col4_dw6_x - (x10 * x50 + c5 * x11)
+            + 0.088f64 * (x1 * x49);
+        let col4_ni6_y = x10 * col4_dw6_x - (x5 * x50 + c5 * x12)
+            - 0.088f64 * (x1 * x48);
+        let col4_ni6_z = x11 * col4_dw6_x - (x12 * x50 + c5 * x9)
+            + (0.088f64 * (x7 * x48) - 0.088f64 * (x6 * x49));
+        /// joint 5 (joint6), inward, column 4 of B (qdd = e_4, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
         let col4_n5_z = 0.000093569097314605f64 * c5 - 0.00010375891721868492f64 * s5
             + (s6 * col4_ni6_x + c6 * col4_ni6_y)
-            - 0.088f64 * (x6 * col4_dw6_x + x5 * x51);
-        /// joint 6 (joint7), outward, column 5 of B (qdd = e_5, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col5_ni6_z = s6 * x12 + c6 * x13;
+            - 0.088f64 * (x7 * col4_dw6_x + x6 * x50);
+        /// joint 6 (joint7), outward, column 5 of B (qdd = e_5, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col5_ni6_z = s6 * x11 + c6 * x12;
         [
             [
-                0.009213163777211224f64
+                0.03733744848940618f64
                     - (s1
-                        * (0.00398335888393552f64 * c1 - 0.00850351162402155f64 * s1
+                        * (0.00398335888393552f64 * c1 - 0.9896232897634767f64 * s1
                             + (c2 * col0_n2_x - s2 * col0_n2_y)
                             - 0.316f64 * (s2 * col0_f2_x + c2 * col0_f2_y))
-                        + c1
-                            * (0.00398335888393552f64 * s1 - 0.028124284712194955f64 * c1
-                                - col0_n2_z)),
+                        + c1 * (0.00398335888393552f64 * s1 - col0_n2_z)),
                 col0_n1_z,
                 col0_n2_z,
                 col0_n3_z,
@@ -593,18 +542,14 @@ impl Panda {
             ],
             [
                 col0_n1_z,
-                0.316f64
-                    * (c2 * (0.805530240792f64 * c2 + (c3 * col1_f3_x - s3 * col1_f3_y))
-                        - s2 * (-0.805530240792f64 * s2 - col1_f3_z))
-                    + (0.026534991901690206f64
+                0.316f64 * (c2 * (c3 * col1_f3_x - s3 * col1_f3_y) + s2 * col1_f3_z)
+                    + (1.0357790547533403f64
                         + (s2
-                            * (0.05649492601407083f64 * s2 - 0.008248333140675744f64 * c2
-                                - 0.067847924933728f64 * s2
+                            * (0.01159586409516608f64 * s2
+                                - 0.00012191242095074308f64 * c2
                                 + (c3 * col1_n3_x - s3 * col1_n3_y))
                             + c2
-                                * (0.05287838199960611f64 * c2
-                                    - 0.008248333140675744f64 * s2 - 0.067847924933728f64 * c2
-                                    - col1_n3_z
+                                * (-0.00012191242095074308f64 * s2 - col1_n3_z
                                     - 0.0825f64 * (s3 * col1_f3_x + c3 * col1_f3_y)))),
                 col1_n2_z,
                 col1_n3_z,
@@ -615,17 +560,16 @@ impl Panda {
             [
                 col0_n2_z,
                 col1_n2_z,
-                0.01824920229252011f64
+                0.12445520614822149f64
                     + (s3
-                        * (0.06767727025085991f64 * s3 + 0.02771584317362585f64 * c3
-                            - 0.0309081636604125f64 + (c4 * col2_n4_x - s4 * col2_n4_y)
-                            - 0.384f64 * x44)
+                        * (0.5408292849391829f64 * s3 + 0.13876407268546084f64 * c3
+                            - 0.1419563931722475f64 + (c4 * col2_n4_x - s4 * col2_n4_y)
+                            - 0.384f64 * x43)
                         + c3
-                            * (0.02771584317362585f64 * s3 + 0.03239943042445132f64 * c3
-                                - 0.015738391114875f64 + col2_n4_z - 0.0825f64 * x44))
+                            * (0.13876407268546084f64 * s3 - 0.040431622658625f64
+                                + col2_n4_z - 0.0825f64 * x43))
                     - 0.0825f64
-                        * (0.374644408005f64 * s3 + 0.19076837715f64 * c3
-                            - 0.2960013375f64 - x44),
+                        * (1.720683553603f64 * s3 + 0.49008027465000004f64 * c3 - x43),
                 col2_n3_z,
                 col2_n4_z,
                 col2_n5_z,
@@ -636,27 +580,20 @@ impl Panda {
                 col1_n3_z,
                 col2_n3_z,
                 -0.0825f64
-                    * (-0.05034347249f64 * s4 - 0.014653732538f64 * c4 - 0.101140545f64
+                    * (-0.067870631425f64 * s4 - 0.014653732538f64 * c4
                         + (s5 * col3_f5_x + c5 * col3_f5_y))
                     - 0.384f64
-                        * (c4
-                            * (c5 * col3_f5_x - s5 * col3_f5_y
-                                - 0.42364157759800003f64 * c4)
-                            - s4
-                                * (0.42364157759800003f64 * s4
-                                    - (0.023526756935f64 * x45
-                                        - 0.10024161669500001f64 * col3_dw5_y - 0.63995712f64 * s4
-                                        + x48)))
-                    + (0.0775861490525396f64
+                        * (c4 * (c5 * col3_f5_x - s5 * col3_f5_y)
+                            + s4
+                                * (0.068832705569f64 * x44
+                                    - 0.16496755269500002f64 * col3_dw5_y + x47))
+                    + (0.632524057252814f64
                         - (s4
                             * (0.0015152444733270301f64 * c4
-                                - 0.03942757095803552f64 * s4
-                                + (0.018094727578368f64 * s4 - 0.004153336480425f64)
+                                - 0.024230847133882086f64 * s4 - 0.0055993270925625f64
                                 + (c5 * col3_n5_x - s5 * col3_n5_y))
                             + c4
-                                * (0.0015152444733270301f64 * s4
-                                    - 0.03146037232526039f64 * c4
-                                    + (0.018094727578368f64 * c4 - 0.001208932934385f64)
+                                * (0.0015152444733270301f64 * s4 - 0.001208932934385f64
                                     - col3_n5_z))),
                 col3_n4_z,
                 col3_n5_z,
@@ -667,17 +604,18 @@ impl Panda {
                 col1_n4_z,
                 col2_n4_z,
                 col3_n4_z,
-                0.010869510762828563f64
+                0.027133159263935513f64
                     + (s5
-                        * (0.00248046035817079f64 * s5 + 0.001524110902883315f64 * c5
+                        * (0.005511034382675315f64 * c5 - 0.0008841235305078049f64 * s5
                             + (c6 * col4_ni6_x - s6 * col4_ni6_y))
                         + c5
-                            * (0.001524110902883315f64 * s5
-                                + 0.010567766133106952f64 * c5 - col4_ni6_z
+                            * (0.005511034382675315f64 * s5 - col4_ni6_z
                                 - 0.088f64
-                                    * (s6 * (c5 * x6 - x7 * x51 - 0.088f64 * (x4 * x49))
+                                    * (s6
+                                        * (c5 * x7 - x1 * x50 - 0.088f64 * (payload.mass * x48))
                                         + c6
-                                            * (-0.088f64 * (x4 * x50) - (c5 * x5 + x7 * col4_dw6_x))))),
+                                            * (-0.088f64 * (payload.mass * x49)
+                                                - (c5 * x6 + x1 * col4_dw6_x))))),
                 col4_n5_z,
                 col4_ni6_z,
             ],
@@ -687,13 +625,13 @@ impl Panda {
                 col2_n5_z,
                 col3_n5_z,
                 col4_n5_z,
-                0.01179456023023895f64
-                    + (s6 * (s6 * x8 + c6 * x11 - 0.088f64 * x6)
-                        + c6 * (s6 * x11 + c6 * x9 + 0.088f64 * x5))
-                    - 0.088f64 * (s6 * x6 - c6 * x5 - 0.088f64 * x4),
+                0.030389507210667306f64
+                    + (s6 * (s6 * x8 + c6 * x10 - 0.088f64 * x7)
+                        + c6 * (s6 * x10 + c6 * x5 + 0.088f64 * x6))
+                    - 0.088f64 * (s6 * x7 - c6 * x6 - 0.088f64 * payload.mass),
                 col5_ni6_z,
             ],
-            [col0_ni6_z, col1_ni6_z, col2_ni6_z, col3_ni6_z, col4_ni6_z, col5_ni6_z, x10],
+            [col0_ni6_z, col1_ni6_z, col2_ni6_z, col3_ni6_z, col4_ni6_z, col5_ni6_z, x9],
         ]
     }
     /// `B(q) + diag(N^2 Jm)`: the inertia seen from the joints with the rotors (see
@@ -729,1509 +667,1306 @@ impl Panda {
         let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
         let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
         let (s6, c6) = ::robot_core::__private::sin_cos(q[6]);
-        let x1 = payload.com[0] * payload.com[0];
-        let x2 = payload.com[1] * payload.com[1];
-        let x3 = payload.com[2] * payload.com[2];
-        let x4 = 0.735522f64 + payload.mass;
-        let x5 = 0.007735484874f64 + payload.mass * payload.com[0];
-        let x6 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
-        let x7 = 0.045305948634f64 + payload.mass * payload.com[2];
-        let x8 = 0.015320008390949585f64
-            + (payload.inertia.xx + payload.mass * (x2 + x3));
-        let x9 = 0.012899064612428356f64
-            + (payload.inertia.yy + payload.mass * (x1 + x3));
-        let x10 = 0.004909651967360946f64
-            + (payload.inertia.zz + payload.mass * (x1 + x2));
-        let x11 = payload.inertia.xy - payload.mass * (payload.com[0] * payload.com[1])
+        let x1 = payload.mass * payload.com[2];
+        let x2 = payload.com[0] * payload.com[0];
+        let x3 = payload.com[1] * payload.com[1];
+        let x4 = payload.com[2] * payload.com[2];
+        let x5 = payload.inertia.yy + payload.mass * (x2 + x4);
+        let x6 = 0.007735484874f64 + payload.mass * payload.com[0];
+        let x7 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
+        let x8 = 0.0024209437785212284f64
+            + (payload.inertia.xx + payload.mass * (x3 + x4));
+        let x9 = 0.004909651967360946f64
+            + (payload.inertia.zz + payload.mass * (x2 + x3));
+        let x10 = payload.inertia.xy - payload.mass * (payload.com[0] * payload.com[1])
             - 0.000395108718315752f64;
-        let x12 = payload.inertia.xz - payload.mass * (payload.com[0] * payload.com[2])
+        let x11 = payload.inertia.xz - payload.mass * (payload.com[0] * payload.com[2])
             - 0.001672482661783778f64;
-        let x13 = payload.inertia.yz - payload.mass * (payload.com[1] * payload.com[2])
+        let x12 = payload.inertia.yz - payload.mass * (payload.com[1] * payload.com[2])
             - 0.000548359106408232f64;
-        let x14 = s1 * qd[0];
-        let x15 = c1 * qd[0];
-        let x16 = 0.00398335888393552f64 * x15;
-        let x17 = c2 * x14;
-        let x18 = s2 * qd[1];
-        let x19 = s2 * x14;
-        let x20 = c2 * qd[1];
-        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
-        let w2_x = x18 - x17;
-        let w2_y = x19 + x20;
-        let w2_z = qd[2] + x15;
-        let x21 = -0.008248333140675744f64 * w2_y;
-        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let x13 = s1 * qd[0];
+        let x14 = c1 * qd[0];
+        let x15 = 0.00398335888393552f64 * x14;
+        let x16 = c2 * x13;
+        let x17 = s2 * qd[1];
+        let x18 = s2 * x13;
+        let x19 = c2 * qd[1];
+        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
+        let w2_x = x17 - x16;
+        let w2_y = x18 + x19;
+        let w2_z = qd[2] + x14;
+        let x20 = -0.00012191242095074308f64 * w2_y;
+        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
         let w3_x = c3 * w2_x + s3 * w2_z;
         let w3_y = c3 * w2_z - s3 * w2_x;
         let w3_z = qd[3] - w2_y;
-        let x22 = -0.09850206933f64 * w3_x;
-        let x23 = 0.02771584317362585f64 * w3_y;
-        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x21 = 0.13876407268546084f64 * w3_y;
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let w4_x = c4 * w3_x - s4 * w3_z;
-        let x24 = s4 * w3_x + c4 * w3_z;
+        let x22 = s4 * w3_x + c4 * w3_z;
         let w4_z = qd[4] + w3_y;
-        let x25 = 0.047121686402f64 * w4_x;
-        let x26 = 0.0015152444733270301f64 * x24;
-        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x23 = 0.0015152444733270301f64 * x22;
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let w5_x = c5 * w4_x + s5 * w4_z;
         let w5_y = c5 * w4_z - s5 * w4_x;
-        let w5_z = qd[5] + x24;
-        let x27 = 0.017527158935000002f64 * w5_x;
-        let x28 = 0.001524110902883315f64 * w5_y;
-        let x29 = c6 * w5_x;
-        let x30 = s6 * w5_x;
-        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let w6_x = x29 + s6 * w5_z;
-        let w6_y = c6 * w5_z - x30;
+        let w5_z = qd[5] + x22;
+        let x24 = 0.005511034382675315f64 * w5_y;
+        let x25 = c6 * w5_x;
+        let x26 = s6 * w5_x;
+        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let w6_x = x25 + s6 * w5_z;
+        let w6_y = c6 * w5_z - x26;
         let w6_z = qd[6] - w5_y;
-        let x31 = x7 * w6_y;
-        let x32 = x7 * w6_x;
-        let x33 = x11 * w6_y;
-        let x34 = x11 * w6_x;
-        let x35 = s1 * c2;
-        let x36 = s1 * s2;
-        let x37 = 0.316f64 * x35 + 0.0825f64 * c1;
-        let x38 = c3 * x36;
-        let x39 = s3 * x36;
-        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let col0_acc3_x = 0.316f64 * x38 - 0.0825f64 * x39;
-        let col0_acc3_y = -0.0825f64 * x38 - 0.316f64 * x39;
-        let col0_dw3_x = c1 * s3 - c3 * x35;
-        let col0_dw3_y = s3 * x35 + c1 * c3;
-        let x40 = col0_acc3_x + 0.384f64 * x36;
-        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col0_acc4_z = 0.0825f64 * x36 + col0_acc3_y;
-        let x41 = 0.384f64 * col0_dw3_x + 0.0825f64 * col0_dw3_y - x37;
-        let col0_acc4_x = c4 * x40 - s4 * x41;
-        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col0_acc5_z = s4 * x40 + c4 * x41;
-        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col0_dw4_x = s4 * x36 + c4 * col0_dw3_x;
-        let col0_dw4_y = c4 * x36 - s4 * col0_dw3_x;
-        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x27 = x1 * w6_y;
+        let x28 = x1 * w6_x;
+        let x29 = x10 * w6_y;
+        let x30 = x10 * w6_x;
+        let x31 = s1 * c2;
+        let x32 = s1 * s2;
+        let x33 = 0.316f64 * x31 + 0.0825f64 * c1;
+        let x34 = c3 * x32;
+        let x35 = s3 * x32;
+        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col0_acc3_x = 0.316f64 * x34 - 0.0825f64 * x35;
+        let col0_acc3_y = -0.0825f64 * x34 - 0.316f64 * x35;
+        let col0_dw3_x = c1 * s3 - c3 * x31;
+        let col0_dw3_y = s3 * x31 + c1 * c3;
+        let x36 = col0_acc3_x + 0.384f64 * x32;
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col0_acc4_z = 0.0825f64 * x32 + col0_acc3_y;
+        let x37 = 0.384f64 * col0_dw3_x + 0.0825f64 * col0_dw3_y - x33;
+        let col0_acc4_x = c4 * x36 - s4 * x37;
+        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col0_acc5_z = s4 * x36 + c4 * x37;
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col0_dw4_x = s4 * x32 + c4 * col0_dw3_x;
+        let col0_dw4_y = c4 * x32 - s4 * col0_dw3_x;
+        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col0_acc5_x = c5 * col0_acc4_x + s5 * col0_acc4_z;
         let col0_acc5_y = c5 * col0_acc4_z - s5 * col0_acc4_x;
         let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
         let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
-        let x42 = col0_acc5_y - 0.088f64 * col0_dw4_y;
-        let x43 = col0_acc5_z - 0.088f64 * col0_dw5_y;
-        /// joint 6 (joint7), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col0_acc6_x = c6 * col0_acc5_x + s6 * x43;
-        let col0_acc6_y = c6 * x43 - s6 * col0_acc5_x;
+        let x38 = col0_acc5_y - 0.088f64 * col0_dw4_y;
+        let x39 = col0_acc5_z - 0.088f64 * col0_dw5_y;
+        /// joint 6 (joint7), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col0_acc6_x = c6 * col0_acc5_x + s6 * x39;
+        let col0_acc6_y = c6 * x39 - s6 * col0_acc5_x;
         let col0_dw6_x = c6 * col0_dw5_x - s6 * col0_dw4_y;
-        let x44 = s6 * col0_dw5_x + c6 * col0_dw4_y;
-        let col0_fi6_x = x4 * col0_acc6_x + (x6 * col0_dw5_y - x7 * x44);
-        let col0_fi6_y = x4 * col0_acc6_y - (x5 * col0_dw5_y + x7 * col0_dw6_x);
-        let col0_fi6_z = x6 * col0_dw6_x + x5 * x44 - x4 * x42;
-        let col0_ni6_x = x8 * col0_dw6_x - (x11 * x44 + x12 * col0_dw5_y)
-            - (x6 * x42 + x7 * col0_acc6_y);
-        let col0_ni6_y = x11 * col0_dw6_x - (x9 * x44 + x13 * col0_dw5_y)
-            + (x7 * col0_acc6_x + x5 * x42);
-        let x45 = s6 * col0_fi6_x + c6 * col0_fi6_y;
-        /// joint 5 (joint6), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let col0_f5_x = 1.666555f64 * col0_acc5_x
-            + (-0.017527158935000002f64 * col0_dw5_y - 0.023526756935f64 * col0_dw4_y)
-            + (c6 * col0_fi6_x - s6 * col0_fi6_y);
-        let col0_f5_y = 1.666555f64 * col0_acc5_y
-            + (0.017527158935000002f64 * col0_dw5_x
-                - 0.10024161669500001f64 * col0_dw4_y) - col0_fi6_z;
-        let col0_n5_x = 0.00248046035817079f64 * col0_dw5_x
-            + (0.001524110902883315f64 * col0_dw5_y
-                + 0.00010375891721868492f64 * col0_dw4_y)
-            + (0.017527158935000002f64 * col0_acc5_y - 0.023526756935f64 * col0_acc5_z)
+        let x40 = s6 * col0_dw5_x + c6 * col0_dw4_y;
+        let col0_fi6_x = payload.mass * col0_acc6_x + (x7 * col0_dw5_y - x1 * x40);
+        let col0_fi6_y = payload.mass * col0_acc6_y
+            - (x6 * col0_dw5_y + x1 * col0_dw6_x);
+        let col0_fi6_z = x7 * col0_dw6_x + x6 * x40 - payload.mass * x38;
+        let col0_ni6_x = x8 * col0_dw6_x - (x10 * x40 + x11 * col0_dw5_y)
+            - (x7 * x38 + x1 * col0_acc6_y);
+        let col0_ni6_y = x10 * col0_dw6_x - (x5 * x40 + x12 * col0_dw5_y)
+            + (x1 * col0_acc6_x + x6 * x38);
+        let x41 = s6 * col0_fi6_x + c6 * col0_fi6_y;
+        /// joint 5 (joint6), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let col0_f5_x = c6 * col0_fi6_x - s6 * col0_fi6_y
+            - 0.068832705569f64 * col0_dw4_y;
+        let col0_f5_y = -0.16496755269500002f64 * col0_dw4_y - col0_fi6_z;
+        let col0_n5_x = 0.005511034382675315f64 * col0_dw5_y
+            + 0.00010375891721868492f64 * col0_dw4_y
+            - 0.0008841235305078049f64 * col0_dw5_x - 0.068832705569f64 * col0_acc5_z
             + (c6 * col0_ni6_x - s6 * col0_ni6_y);
-        let col0_n5_y = 0.001524110902883315f64 * col0_dw5_x
-            + (0.010567766133106952f64 * col0_dw5_y
-                - 0.000093569097314605f64 * col0_dw4_y)
-            + (-0.017527158935000002f64 * col0_acc5_x
-                - 0.10024161669500001f64 * col0_acc5_z)
-            - (x12 * col0_dw6_x - (x13 * x44 + x10 * col0_dw5_y)
-                + (x5 * col0_acc6_y - x6 * col0_acc6_x)) - 0.088f64 * x45;
-        /// joint 4 (joint5), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col0_f4_x = 1.225946f64 * col0_acc4_x
-            + (-0.047121686402f64 * col0_dw4_y - 0.05034347249f64 * col0_dw3_y)
-            + (c5 * col0_f5_x - s5 * col0_f5_y);
-        let col0_f4_y = 0.047121686402f64 * col0_dw4_x - 0.014653732538f64 * col0_dw3_y
-            - 1.225946f64 * col0_acc5_z
-            - (1.666555f64 * col0_acc5_z
-                + (-0.023526756935f64 * col0_dw5_x - 0.10024161669500001f64 * col0_dw5_y)
-                + x45);
-        let col0_f4_z = 1.225946f64 * col0_acc4_z
-            + (0.05034347249f64 * col0_dw4_x + 0.014653732538f64 * col0_dw4_y)
+        let col0_n5_y = 0.005511034382675315f64 * col0_dw5_x
+            - 0.000093569097314605f64 * col0_dw4_y - 0.16496755269500002f64 * col0_acc5_z
+            - (x11 * col0_dw6_x - (x12 * x40 + x9 * col0_dw5_y)
+                + (x6 * col0_acc6_y - x7 * col0_acc6_x)) - 0.088f64 * x41;
+        /// joint 4 (joint5), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col0_f4_x = c5 * col0_f5_x - s5 * col0_f5_y - 0.067870631425f64 * col0_dw3_y;
+        let col0_f4_y = -0.014653732538f64 * col0_dw3_y
+            - (-0.068832705569f64 * col0_dw5_x - 0.16496755269500002f64 * col0_dw5_y
+                + x41);
+        let col0_f4_z = 0.067870631425f64 * col0_dw4_x + 0.014653732538f64 * col0_dw4_y
             + (s5 * col0_f5_x + c5 * col0_f5_y);
-        let col0_n4_x = 0.03942757095803552f64 * col0_dw4_x
+        let col0_n4_x = 0.024230847133882086f64 * col0_dw4_x
             + (-0.0015152444733270301f64 * col0_dw4_y
-                - 0.004600245517563105f64 * col0_dw3_y)
-            + (0.05034347249f64 * col0_acc4_z - 0.047121686402f64 * col0_acc5_z)
+                - 0.004600245517563105f64 * col0_dw3_y) + 0.067870631425f64 * col0_acc4_z
             + (c5 * col0_n5_x - s5 * col0_n5_y);
-        let col0_n4_y = 0.03146037232526039f64 * col0_dw4_y
-            + 0.0021640520520981297f64 * col0_dw3_y
-            - 0.0015152444733270301f64 * col0_dw4_x
-            + (0.014653732538f64 * col0_acc4_z - 0.047121686402f64 * col0_acc4_x)
-            - (0.000093569097314605f64 * col0_dw5_y - 0.01179456023023895f64 * col0_dw4_y
+        let col0_n4_y = 0.0021640520520981297f64 * col0_dw3_y
+            - 0.0015152444733270301f64 * col0_dw4_x + 0.014653732538f64 * col0_acc4_z
+            - (0.000093569097314605f64 * col0_dw5_y
+                - 0.030389507210667306f64 * col0_dw4_y
                 - 0.00010375891721868492f64 * col0_dw5_x
-                + (0.10024161669500001f64 * col0_acc5_y
-                    + 0.023526756935f64 * col0_acc5_x)
+                + (0.16496755269500002f64 * col0_acc5_y
+                    + 0.068832705569f64 * col0_acc5_x)
                 + (s6 * col0_ni6_x + c6 * col0_ni6_y) - 0.088f64 * col0_fi6_z);
-        let x46 = c4 * col0_f4_x - s4 * col0_f4_y;
-        let x47 = s4 * col0_f4_x + c4 * col0_f4_y;
-        /// joint 3 (joint4), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let col0_f3_x = 3.587895f64 * col0_acc3_x
-            + (0.09850206933f64 * col0_dw3_y + 0.374644408005f64 * x36) + x46;
-        let col0_f3_y = 3.587895f64 * col0_acc3_y
-            + (0.19076837715f64 * x36 - 0.09850206933f64 * col0_dw3_x) + col0_f4_z;
-        let col0_f3_z = 0.374644408005f64 * col0_dw3_x + 0.19076837715f64 * col0_dw3_y
-            - 3.587895f64 * x37 - x47;
-        let col0_n3_x = 0.06767727025085991f64 * col0_dw3_x
-            + (0.02771584317362585f64 * col0_dw3_y - 0.0039053550262761003f64 * x36)
-            + (-0.374644408005f64 * x37 - 0.09850206933f64 * col0_acc3_y)
-            + (c4 * col0_n4_x - s4 * col0_n4_y) - 0.384f64 * x47;
-        let col0_n3_y = 0.02771584317362585f64 * col0_dw3_x
-            + (0.03239943042445132f64 * col0_dw3_y + 0.0016444875773692705f64 * x36)
-            + (0.09850206933f64 * col0_acc3_x - 0.19076837715f64 * x37)
+        let x42 = c4 * col0_f4_x - s4 * col0_f4_y;
+        let x43 = s4 * col0_f4_x + c4 * col0_f4_y;
+        /// joint 3 (joint4), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let col0_f3_x = 1.720683553603f64 * x32 + x42;
+        let col0_f3_y = 0.49008027465000004f64 * x32 + col0_f4_z;
+        let col0_f3_z = 1.720683553603f64 * col0_dw3_x
+            + 0.49008027465000004f64 * col0_dw3_y - x43;
+        let col0_n3_x = 0.5408292849391829f64 * col0_dw3_x
+            + (0.13876407268546084f64 * col0_dw3_y - 0.0039053550262761003f64 * x32)
+            - 1.720683553603f64 * x33 + (c4 * col0_n4_x - s4 * col0_n4_y)
+            - 0.384f64 * x43;
+        let col0_n3_y = 0.13876407268546084f64 * col0_dw3_x
+            + 0.0016444875773692705f64 * x32 - 0.49008027465000004f64 * x33
             + (0.0021640520520981297f64 * col0_dw4_y
-                + 0.010869510762828563f64 * col0_dw3_y
+                + 0.027133159263935513f64 * col0_dw3_y
                 - 0.004600245517563105f64 * col0_dw4_x
-                + (0.014653732538f64 * col0_acc5_z - 0.05034347249f64 * col0_acc4_x)
-                + (s5 * col0_n5_x + c5 * col0_n5_y)) - 0.0825f64 * x47;
-        /// joint 2 (joint3), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let col0_f2_x = 1.020238864f64 * x36
-            + (-0.214708623208f64 * x36 - 0.126729164208f64 * c1)
-            + (c3 * col0_f3_x - s3 * col0_f3_y);
-        let col0_f2_y = 1.020238864f64 * x35
-            + (0.088844724872f64 * c1 - 0.214708623208f64 * x35) - col0_f3_z;
-        let col0_n2_x = -0.008248333140675744f64 * x36 - 0.005487648106562256f64 * c1
-            - 0.05649492601407083f64 * x35 + 0.067847924933728f64 * x35
-            + (c3 * col0_n3_x - s3 * col0_n3_y);
-        let col0_n2_y = 0.008248333140675744f64 * x35
-            + (0.05287838199960611f64 * x36 - 0.004377257121839584f64 * c1)
-            - 0.067847924933728f64 * x36
-            - (-0.0825f64 * col0_f4_z - 0.384f64 * x46
+                + (0.014653732538f64 * col0_acc5_z - 0.067870631425f64 * col0_acc4_x)
+                + (s5 * col0_n5_x + c5 * col0_n5_y)) - 0.0825f64 * x43;
+        /// joint 2 (joint3), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let col0_f2_x = c3 * col0_f3_x - s3 * col0_f3_y - 0.028227094878000014f64 * c1;
+        let col0_f2_y = 0.684157959872f64 * c1 - col0_f3_z;
+        let col0_n2_x = -0.00012191242095074308f64 * x32 - 0.005487648106562256f64 * c1
+            - 0.01159586409516608f64 * x31 + (c3 * col0_n3_x - s3 * col0_n3_y);
+        let col0_n2_y = 0.00012191242095074308f64 * x31 - 0.004377257121839584f64 * c1
+            - (-0.0825f64 * col0_f4_z - 0.384f64 * x42
                 + (0.0039053550262761003f64 * col0_dw3_x
                     + (-0.0016444875773692705f64 * col0_dw3_y
-                        - 0.0775861490525396f64 * x36)
-                    + (-0.19076837715f64 * col0_acc3_y - 0.374644408005f64 * col0_acc3_x)
+                        - 0.632524057252814f64 * x32)
+                    + (-0.49008027465000004f64 * col0_acc3_y
+                        - 1.720683553603f64 * col0_acc3_x)
                     - (s4 * col0_n4_x + c4 * col0_n4_y)))
             - 0.0825f64 * (s3 * col0_f3_x + c3 * col0_f3_y);
-        let x48 = c2 * c3;
-        let x49 = c2 * s3;
-        /// joint 3 (joint4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let col1_acc3_x = 0.316f64 * x48 - 0.0825f64 * x49;
-        let col1_acc3_y = -0.0825f64 * x48 - 0.316f64 * x49;
+        let x44 = c2 * c3;
+        let x45 = c2 * s3;
+        /// joint 3 (joint4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col1_acc3_x = 0.316f64 * x44 - 0.0825f64 * x45;
+        let col1_acc3_y = -0.0825f64 * x44 - 0.316f64 * x45;
         let col1_dw3_x = s2 * c3;
-        let x50 = s2 * s3;
-        let x51 = col1_acc3_x + 0.384f64 * c2;
-        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x46 = s2 * s3;
+        let x47 = col1_acc3_x + 0.384f64 * c2;
+        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col1_acc4_z = 0.0825f64 * c2 + col1_acc3_y;
-        let x52 = 0.316f64 * s2 + (0.384f64 * col1_dw3_x - 0.0825f64 * x50);
-        let col1_acc4_x = c4 * x51 - s4 * x52;
-        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col1_acc5_z = s4 * x51 + c4 * x52;
-        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x48 = 0.316f64 * s2 + (0.384f64 * col1_dw3_x - 0.0825f64 * x46);
+        let col1_acc4_x = c4 * x47 - s4 * x48;
+        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col1_acc5_z = s4 * x47 + c4 * x48;
+        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col1_dw4_x = c4 * col1_dw3_x + c2 * s4;
         let col1_dw4_y = c2 * c4 - s4 * col1_dw3_x;
-        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col1_acc5_x = c5 * col1_acc4_x + s5 * col1_acc4_z;
         let col1_acc5_y = c5 * col1_acc4_z - s5 * col1_acc4_x;
-        let col1_dw5_x = c5 * col1_dw4_x - s5 * x50;
-        /// joint 6 (joint7), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col1_dw6_z = s5 * col1_dw4_x + c5 * x50;
-        let x53 = col1_acc5_y - 0.088f64 * col1_dw4_y;
-        let x54 = col1_acc5_z + 0.088f64 * col1_dw6_z;
-        let col1_acc6_x = c6 * col1_acc5_x + s6 * x54;
-        let col1_acc6_y = c6 * x54 - s6 * col1_acc5_x;
+        let col1_dw5_x = c5 * col1_dw4_x - s5 * x46;
+        /// joint 6 (joint7), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col1_dw6_z = s5 * col1_dw4_x + c5 * x46;
+        let x49 = col1_acc5_y - 0.088f64 * col1_dw4_y;
+        let x50 = col1_acc5_z + 0.088f64 * col1_dw6_z;
+        let col1_acc6_x = c6 * col1_acc5_x + s6 * x50;
+        let col1_acc6_y = c6 * x50 - s6 * col1_acc5_x;
         let col1_dw6_x = c6 * col1_dw5_x - s6 * col1_dw4_y;
-        let x55 = s6 * col1_dw5_x + c6 * col1_dw4_y;
-        let col1_fi6_x = x4 * col1_acc6_x - (x7 * x55 + x6 * col1_dw6_z);
-        let col1_fi6_y = x4 * col1_acc6_y + (x5 * col1_dw6_z - x7 * col1_dw6_x);
-        let col1_fi6_z = x6 * col1_dw6_x + x5 * x55 - x4 * x53;
-        let col1_ni6_x = x8 * col1_dw6_x + (x12 * col1_dw6_z - x11 * x55)
-            - (x6 * x53 + x7 * col1_acc6_y);
-        let col1_ni6_y = x11 * col1_dw6_x + (x13 * col1_dw6_z - x9 * x55)
-            + (x7 * col1_acc6_x + x5 * x53);
-        let x56 = s6 * col1_fi6_x + c6 * col1_fi6_y;
-        /// joint 5 (joint6), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let col1_f5_x = 1.666555f64 * col1_acc5_x
-            + (0.017527158935000002f64 * col1_dw6_z - 0.023526756935f64 * col1_dw4_y)
-            + (c6 * col1_fi6_x - s6 * col1_fi6_y);
-        let col1_f5_y = 1.666555f64 * col1_acc5_y
-            + (0.017527158935000002f64 * col1_dw5_x
-                - 0.10024161669500001f64 * col1_dw4_y) - col1_fi6_z;
-        let col1_n5_x = 0.00248046035817079f64 * col1_dw5_x
-            + (0.00010375891721868492f64 * col1_dw4_y
-                - 0.001524110902883315f64 * col1_dw6_z)
-            + (0.017527158935000002f64 * col1_acc5_y - 0.023526756935f64 * col1_acc5_z)
+        let x51 = s6 * col1_dw5_x + c6 * col1_dw4_y;
+        let col1_fi6_x = payload.mass * col1_acc6_x - (x1 * x51 + x7 * col1_dw6_z);
+        let col1_fi6_y = payload.mass * col1_acc6_y
+            + (x6 * col1_dw6_z - x1 * col1_dw6_x);
+        let col1_fi6_z = x7 * col1_dw6_x + x6 * x51 - payload.mass * x49;
+        let col1_ni6_x = x8 * col1_dw6_x + (x11 * col1_dw6_z - x10 * x51)
+            - (x7 * x49 + x1 * col1_acc6_y);
+        let col1_ni6_y = x10 * col1_dw6_x + (x12 * col1_dw6_z - x5 * x51)
+            + (x1 * col1_acc6_x + x6 * x49);
+        let x52 = s6 * col1_fi6_x + c6 * col1_fi6_y;
+        /// joint 5 (joint6), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let col1_f5_x = c6 * col1_fi6_x - s6 * col1_fi6_y
+            - 0.068832705569f64 * col1_dw4_y;
+        let col1_f5_y = -0.16496755269500002f64 * col1_dw4_y - col1_fi6_z;
+        let col1_n5_x = 0.00010375891721868492f64 * col1_dw4_y
+            - 0.005511034382675315f64 * col1_dw6_z
+            - 0.0008841235305078049f64 * col1_dw5_x - 0.068832705569f64 * col1_acc5_z
             + (c6 * col1_ni6_x - s6 * col1_ni6_y);
-        let col1_n5_y = 0.001524110902883315f64 * col1_dw5_x
-            + (-0.010567766133106952f64 * col1_dw6_z
-                - 0.000093569097314605f64 * col1_dw4_y)
-            + (-0.017527158935000002f64 * col1_acc5_x
-                - 0.10024161669500001f64 * col1_acc5_z)
-            - (x12 * col1_dw6_x + (x10 * col1_dw6_z - x13 * x55)
-                + (x5 * col1_acc6_y - x6 * col1_acc6_x)) - 0.088f64 * x56;
-        /// joint 4 (joint5), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col1_f4_x = 1.225946f64 * col1_acc4_x
-            + (0.05034347249f64 * x50 - 0.047121686402f64 * col1_dw4_y)
-            + (c5 * col1_f5_x - s5 * col1_f5_y);
-        let col1_f4_y = 0.014653732538f64 * x50 + 0.047121686402f64 * col1_dw4_x
-            - 1.225946f64 * col1_acc5_z
-            - (1.666555f64 * col1_acc5_z
-                + (0.10024161669500001f64 * col1_dw6_z - 0.023526756935f64 * col1_dw5_x)
-                + x56);
-        let col1_f4_z = 1.225946f64 * col1_acc4_z
-            + (0.05034347249f64 * col1_dw4_x + 0.014653732538f64 * col1_dw4_y)
+        let col1_n5_y = 0.005511034382675315f64 * col1_dw5_x
+            - 0.000093569097314605f64 * col1_dw4_y - 0.16496755269500002f64 * col1_acc5_z
+            - (x11 * col1_dw6_x + (x9 * col1_dw6_z - x12 * x51)
+                + (x6 * col1_acc6_y - x7 * col1_acc6_x)) - 0.088f64 * x52;
+        /// joint 4 (joint5), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col1_f4_x = 0.067870631425f64 * x46 + (c5 * col1_f5_x - s5 * col1_f5_y);
+        let col1_f4_y = 0.014653732538f64 * x46
+            - (0.16496755269500002f64 * col1_dw6_z - 0.068832705569f64 * col1_dw5_x
+                + x52);
+        let col1_f4_z = 0.067870631425f64 * col1_dw4_x + 0.014653732538f64 * col1_dw4_y
             + (s5 * col1_f5_x + c5 * col1_f5_y);
-        let col1_n4_x = 0.03942757095803552f64 * col1_dw4_x
-            + (0.004600245517563105f64 * x50 - 0.0015152444733270301f64 * col1_dw4_y)
-            + (0.05034347249f64 * col1_acc4_z - 0.047121686402f64 * col1_acc5_z)
-            + (c5 * col1_n5_x - s5 * col1_n5_y);
-        let col1_n4_y = 0.03146037232526039f64 * col1_dw4_y
-            - 0.0021640520520981297f64 * x50 - 0.0015152444733270301f64 * col1_dw4_x
-            + (0.014653732538f64 * col1_acc4_z - 0.047121686402f64 * col1_acc4_x)
+        let col1_n4_x = 0.024230847133882086f64 * col1_dw4_x
+            + (0.004600245517563105f64 * x46 - 0.0015152444733270301f64 * col1_dw4_y)
+            + 0.067870631425f64 * col1_acc4_z + (c5 * col1_n5_x - s5 * col1_n5_y);
+        let col1_n4_y = -0.0015152444733270301f64 * col1_dw4_x
+            - 0.0021640520520981297f64 * x46 + 0.014653732538f64 * col1_acc4_z
             - (-0.000093569097314605f64 * col1_dw6_z
-                - 0.01179456023023895f64 * col1_dw4_y
+                - 0.030389507210667306f64 * col1_dw4_y
                 - 0.00010375891721868492f64 * col1_dw5_x
-                + (0.10024161669500001f64 * col1_acc5_y
-                    + 0.023526756935f64 * col1_acc5_x)
+                + (0.16496755269500002f64 * col1_acc5_y
+                    + 0.068832705569f64 * col1_acc5_x)
                 + (s6 * col1_ni6_x + c6 * col1_ni6_y) - 0.088f64 * col1_fi6_z);
-        let x57 = c4 * col1_f4_x - s4 * col1_f4_y;
-        let x58 = s4 * col1_f4_x + c4 * col1_f4_y;
-        /// joint 3 (joint4), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let col1_f3_x = 3.587895f64 * col1_acc3_x
-            + (0.374644408005f64 * c2 - 0.09850206933f64 * x50) + x57;
-        let col1_f3_y = 3.587895f64 * col1_acc3_y
-            + (0.19076837715f64 * c2 - 0.09850206933f64 * col1_dw3_x) + col1_f4_z;
-        let col1_n3_x = 0.06767727025085991f64 * col1_dw3_x
-            + (-0.02771584317362585f64 * x50 - 0.0039053550262761003f64 * c2)
-            + (0.11838763292958f64 * s2 - 0.09850206933f64 * col1_acc3_y)
-            + (c4 * col1_n4_x - s4 * col1_n4_y) - 0.384f64 * x58;
-        let col1_n3_y = 0.02771584317362585f64 * col1_dw3_x
-            + (0.0016444875773692705f64 * c2 - 0.03239943042445132f64 * x50)
-            + (0.09850206933f64 * col1_acc3_x + 0.0602828071794f64 * s2)
-            + (0.0021640520520981297f64 * col1_dw4_y - 0.010869510762828563f64 * x50
+        let x53 = c4 * col1_f4_x - s4 * col1_f4_y;
+        let x54 = s4 * col1_f4_x + c4 * col1_f4_y;
+        /// joint 3 (joint4), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let col1_f3_x = 1.720683553603f64 * c2 + x53;
+        let col1_f3_y = 0.49008027465000004f64 * c2 + col1_f4_z;
+        let col1_n3_x = 0.5408292849391829f64 * col1_dw3_x
+            + (-0.13876407268546084f64 * x46 - 0.0039053550262761003f64 * c2)
+            + 0.5437360029385481f64 * s2 + (c4 * col1_n4_x - s4 * col1_n4_y)
+            - 0.384f64 * x54;
+        let col1_n3_y = 0.13876407268546084f64 * col1_dw3_x
+            + 0.0016444875773692705f64 * c2 + 0.15486536678940002f64 * s2
+            + (0.0021640520520981297f64 * col1_dw4_y - 0.027133159263935513f64 * x46
                 - 0.004600245517563105f64 * col1_dw4_x
-                + (0.014653732538f64 * col1_acc5_z - 0.05034347249f64 * col1_acc4_x)
-                + (s5 * col1_n5_x + c5 * col1_n5_y)) - 0.0825f64 * x58;
-        let x59 = 0.384f64 * s3 + 0.0825f64 * c3 - 0.0825f64;
-        let x60 = s4 * x59;
-        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col2_acc5_z = c4 * x59;
-        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+                + (0.014653732538f64 * col1_acc5_z - 0.067870631425f64 * col1_acc4_x)
+                + (s5 * col1_n5_x + c5 * col1_n5_y)) - 0.0825f64 * x54;
+        let x55 = 0.384f64 * s3 + 0.0825f64 * c3 - 0.0825f64;
+        let x56 = s4 * x55;
+        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col2_acc5_z = c4 * x55;
+        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col2_dw4_x = s3 * c4;
-        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col2_dw5_z = s3 * s4;
-        let x61 = c5 * x60;
-        let col2_acc5_y = s5 * x60;
+        let x57 = c5 * x56;
+        let col2_acc5_y = s5 * x56;
         let col2_dw5_x = c5 * col2_dw4_x + c3 * s5;
         let col2_dw5_y = c3 * c5 - s5 * col2_dw4_x;
-        let x62 = col2_acc5_y + 0.088f64 * col2_dw5_z;
-        let x63 = col2_acc5_z - 0.088f64 * col2_dw5_y;
-        /// joint 6 (joint7), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col2_acc6_x = s6 * x63 - c6 * x61;
-        let col2_acc6_y = s6 * x61 + c6 * x63;
+        let x58 = col2_acc5_y + 0.088f64 * col2_dw5_z;
+        let x59 = col2_acc5_z - 0.088f64 * col2_dw5_y;
+        /// joint 6 (joint7), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col2_acc6_x = s6 * x59 - c6 * x57;
+        let col2_acc6_y = s6 * x57 + c6 * x59;
         let col2_dw6_x = c6 * col2_dw5_x + s6 * col2_dw5_z;
         let col2_dw6_y = c6 * col2_dw5_z - s6 * col2_dw5_x;
-        let col2_fi6_x = x4 * col2_acc6_x + (x7 * col2_dw6_y + x6 * col2_dw5_y);
-        let col2_fi6_y = x4 * col2_acc6_y - (x5 * col2_dw5_y + x7 * col2_dw6_x);
-        let col2_fi6_z = x6 * col2_dw6_x - x5 * col2_dw6_y - x4 * x62;
-        let col2_ni6_x = x8 * col2_dw6_x + (x11 * col2_dw6_y - x12 * col2_dw5_y)
-            - (x6 * x62 + x7 * col2_acc6_y);
-        let col2_ni6_y = x11 * col2_dw6_x + (x9 * col2_dw6_y - x13 * col2_dw5_y)
-            + (x7 * col2_acc6_x + x5 * x62);
-        let x64 = s6 * col2_fi6_x + c6 * col2_fi6_y;
-        /// joint 5 (joint6), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let col2_f5_x = 0.023526756935f64 * col2_dw5_z
-            - 0.017527158935000002f64 * col2_dw5_y - 1.666555f64 * x61
+        let col2_fi6_x = payload.mass * col2_acc6_x
+            + (x1 * col2_dw6_y + x7 * col2_dw5_y);
+        let col2_fi6_y = payload.mass * col2_acc6_y
+            - (x6 * col2_dw5_y + x1 * col2_dw6_x);
+        let col2_fi6_z = x7 * col2_dw6_x - x6 * col2_dw6_y - payload.mass * x58;
+        let col2_ni6_x = x8 * col2_dw6_x + (x10 * col2_dw6_y - x11 * col2_dw5_y)
+            - (x7 * x58 + x1 * col2_acc6_y);
+        let col2_ni6_y = x10 * col2_dw6_x + (x5 * col2_dw6_y - x12 * col2_dw5_y)
+            + (x1 * col2_acc6_x + x6 * x58);
+        let x60 = s6 * col2_fi6_x + c6 * col2_fi6_y;
+        /// joint 5 (joint6), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let col2_f5_x = 0.068832705569f64 * col2_dw5_z
             + (c6 * col2_fi6_x - s6 * col2_fi6_y);
-        let col2_f5_y = 1.666555f64 * col2_acc5_y
-            + (0.10024161669500001f64 * col2_dw5_z
-                + 0.017527158935000002f64 * col2_dw5_x) - col2_fi6_z;
-        let col2_n5_x = 0.00248046035817079f64 * col2_dw5_x
-            + (0.001524110902883315f64 * col2_dw5_y
-                - 0.00010375891721868492f64 * col2_dw5_z)
-            + (0.017527158935000002f64 * col2_acc5_y - 0.023526756935f64 * col2_acc5_z)
+        let col2_f5_y = 0.16496755269500002f64 * col2_dw5_z - col2_fi6_z;
+        let col2_n5_x = 0.005511034382675315f64 * col2_dw5_y
+            - 0.00010375891721868492f64 * col2_dw5_z
+            - 0.0008841235305078049f64 * col2_dw5_x - 0.068832705569f64 * col2_acc5_z
             + (c6 * col2_ni6_x - s6 * col2_ni6_y);
-        let col2_n5_y = 0.001524110902883315f64 * col2_dw5_x
-            + (0.010567766133106952f64 * col2_dw5_y
-                + 0.000093569097314605f64 * col2_dw5_z)
-            + (0.017527158935000002f64 * x61 - 0.10024161669500001f64 * col2_acc5_z)
-            - (x12 * col2_dw6_x + (x13 * col2_dw6_y - x10 * col2_dw5_y)
-                + (x5 * col2_acc6_y - x6 * col2_acc6_x)) - 0.088f64 * x64;
-        /// joint 4 (joint5), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col2_f4_x = 0.047121686402f64 * col2_dw5_z - 0.05034347249f64 * c3
-            - 1.225946f64 * x60 + (c5 * col2_f5_x - s5 * col2_f5_y);
-        let col2_f4_y = 0.047121686402f64 * col2_dw4_x - 0.014653732538f64 * c3
-            - 1.225946f64 * col2_acc5_z
-            - (1.666555f64 * col2_acc5_z
-                + (-0.023526756935f64 * col2_dw5_x - 0.10024161669500001f64 * col2_dw5_y)
-                + x64);
-        let col2_n4_x = 0.03942757095803552f64 * col2_dw4_x
+        let col2_n5_y = 0.005511034382675315f64 * col2_dw5_x
+            + 0.000093569097314605f64 * col2_dw5_z - 0.16496755269500002f64 * col2_acc5_z
+            - (x11 * col2_dw6_x + (x12 * col2_dw6_y - x9 * col2_dw5_y)
+                + (x6 * col2_acc6_y - x7 * col2_acc6_x)) - 0.088f64 * x60;
+        /// joint 4 (joint5), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col2_f4_x = c5 * col2_f5_x - s5 * col2_f5_y - 0.067870631425f64 * c3;
+        let col2_f4_y = -0.014653732538f64 * c3
+            - (-0.068832705569f64 * col2_dw5_x - 0.16496755269500002f64 * col2_dw5_y
+                + x60);
+        let col2_n4_x = 0.024230847133882086f64 * col2_dw4_x
             + (0.0015152444733270301f64 * col2_dw5_z - 0.004600245517563105f64 * c3)
-            - 0.047121686402f64 * col2_acc5_z + (c5 * col2_n5_x - s5 * col2_n5_y);
+            + (c5 * col2_n5_x - s5 * col2_n5_y);
         let col2_n4_y = 0.0021640520520981297f64 * c3
-            - 0.03146037232526039f64 * col2_dw5_z - 0.0015152444733270301f64 * col2_dw4_x
-            + 0.047121686402f64 * x60
-            - (0.000093569097314605f64 * col2_dw5_y + 0.01179456023023895f64 * col2_dw5_z
+            - 0.0015152444733270301f64 * col2_dw4_x
+            - (0.000093569097314605f64 * col2_dw5_y
+                + 0.030389507210667306f64 * col2_dw5_z
                 - 0.00010375891721868492f64 * col2_dw5_x
-                + (0.10024161669500001f64 * col2_acc5_y - 0.023526756935f64 * x61)
+                + (0.16496755269500002f64 * col2_acc5_y - 0.068832705569f64 * x57)
                 + (s6 * col2_ni6_x + c6 * col2_ni6_y) - 0.088f64 * col2_fi6_z);
-        let x65 = s4 * col2_f4_x + c4 * col2_f4_y;
-        /// joint 5 (joint6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x61 = s4 * col2_f4_x + c4 * col2_f4_y;
+        /// joint 5 (joint6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col3_acc5_x = -0.384f64 * (c4 * c5) - 0.0825f64 * s5;
         let col3_acc5_y = 0.384f64 * (c4 * s5) - 0.0825f64 * c5;
-        let x66 = s4 * c5;
+        let x62 = s4 * c5;
         let col3_dw5_y = s4 * s5;
-        let x67 = col3_acc5_y + 0.088f64 * c4;
-        let x68 = -0.384f64 * s4 - 0.088f64 * col3_dw5_y;
-        /// joint 6 (joint7), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col3_acc6_x = c6 * col3_acc5_x + s6 * x68;
-        let col3_acc6_y = c6 * x68 - s6 * col3_acc5_x;
-        let col3_dw6_x = c4 * s6 - c6 * x66;
-        let col3_dw6_y = s6 * x66 + c4 * c6;
-        let col3_fi6_x = x4 * col3_acc6_x + (x7 * col3_dw6_y + x6 * col3_dw5_y);
-        let col3_fi6_y = x4 * col3_acc6_y - (x5 * col3_dw5_y + x7 * col3_dw6_x);
-        let col3_fi6_z = x6 * col3_dw6_x - x5 * col3_dw6_y - x4 * x67;
-        let col3_ni6_x = x8 * col3_dw6_x + (x11 * col3_dw6_y - x12 * col3_dw5_y)
-            - (x6 * x67 + x7 * col3_acc6_y);
-        let col3_ni6_y = x11 * col3_dw6_x + (x9 * col3_dw6_y - x13 * col3_dw5_y)
-            + (x7 * col3_acc6_x + x5 * x67);
-        let x69 = s6 * col3_fi6_x + c6 * col3_fi6_y;
-        /// joint 5 (joint6), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let col3_f5_x = 1.666555f64 * col3_acc5_x
-            + (0.023526756935f64 * c4 - 0.017527158935000002f64 * col3_dw5_y)
-            + (c6 * col3_fi6_x - s6 * col3_fi6_y);
-        let col3_f5_y = 1.666555f64 * col3_acc5_y
-            + (0.10024161669500001f64 * c4 - 0.017527158935000002f64 * x66) - col3_fi6_z;
-        let col3_n5_x = 0.001524110902883315f64 * col3_dw5_y
-            - 0.00010375891721868492f64 * c4 - 0.00248046035817079f64 * x66
-            + (0.00903427466304f64 * s4 + 0.017527158935000002f64 * col3_acc5_y)
-            + (c6 * col3_ni6_x - s6 * col3_ni6_y);
-        let col3_n5_y = 0.010567766133106952f64 * col3_dw5_y
-            + 0.000093569097314605f64 * c4 - 0.001524110902883315f64 * x66
-            + (0.038492780810880006f64 * s4 - 0.017527158935000002f64 * col3_acc5_x)
-            - (x12 * col3_dw6_x + (x13 * col3_dw6_y - x10 * col3_dw5_y)
-                + (x5 * col3_acc6_y - x6 * col3_acc6_x)) - 0.088f64 * x69;
-        let x70 = c5 * s6;
-        let x71 = c5 * c6;
-        /// joint 6 (joint7), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let x63 = col3_acc5_y + 0.088f64 * c4;
+        let x64 = -0.384f64 * s4 - 0.088f64 * col3_dw5_y;
+        /// joint 6 (joint7), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col3_acc6_x = c6 * col3_acc5_x + s6 * x64;
+        let col3_acc6_y = c6 * x64 - s6 * col3_acc5_x;
+        let col3_dw6_x = c4 * s6 - c6 * x62;
+        let col3_dw6_y = s6 * x62 + c4 * c6;
+        let col3_fi6_x = payload.mass * col3_acc6_x
+            + (x1 * col3_dw6_y + x7 * col3_dw5_y);
+        let col3_fi6_y = payload.mass * col3_acc6_y
+            - (x6 * col3_dw5_y + x1 * col3_dw6_x);
+        let col3_fi6_z = x7 * col3_dw6_x - x6 * col3_dw6_y - payload.mass * x63;
+        let col3_ni6_x = x8 * col3_dw6_x + (x10 * col3_dw6_y - x11 * col3_dw5_y)
+            - (x7 * x63 + x1 * col3_acc6_y);
+        let col3_ni6_y = x10 * col3_dw6_x + (x5 * col3_dw6_y - x12 * col3_dw5_y)
+            + (x1 * col3_acc6_x + x6 * x63);
+        let x65 = s6 * col3_fi6_x + c6 * col3_fi6_y;
+        /// joint 5 (joint6), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let col3_f5_x = 0.068832705569f64 * c4 + (c6 * col3_fi6_x - s6 * col3_fi6_y);
+        let col3_f5_y = 0.16496755269500002f64 * c4 - col3_fi6_z;
+        let col3_n5_x = 0.0008841235305078049f64 * x62
+            + (0.005511034382675315f64 * col3_dw5_y - 0.00010375891721868492f64 * c4)
+            + 0.026431758938496f64 * s4 + (c6 * col3_ni6_x - s6 * col3_ni6_y);
+        let col3_n5_y = 0.000093569097314605f64 * c4 - 0.005511034382675315f64 * x62
+            + 0.06334754023488001f64 * s4
+            - (x11 * col3_dw6_x + (x12 * col3_dw6_y - x9 * col3_dw5_y)
+                + (x6 * col3_acc6_y - x7 * col3_acc6_x)) - 0.088f64 * x65;
+        let x66 = c5 * s6;
+        let x67 = c5 * c6;
+        /// joint 6 (joint7), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
         let col4_dw6_x = s5 * c6;
-        let x72 = s5 * s6;
-        let col4_fi6_x = c5 * x6 - x7 * x72 - 0.088f64 * (x4 * x70);
-        let col4_fi6_y = -0.088f64 * (x4 * x71) - (c5 * x5 + x7 * col4_dw6_x);
-        let col4_ni6_x = x8 * col4_dw6_x - (x11 * x72 + c5 * x12)
-            + 0.088f64 * (x7 * x71);
-        let col4_ni6_y = x11 * col4_dw6_x - (x9 * x72 + c5 * x13)
-            - 0.088f64 * (x7 * x70);
-        /// joint 2 (joint3), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
-        let mom_acc2_x = 0.316f64 * x20 + 0.316f64 * x19;
-        let mom_acc2_y = 0.316f64 * x17 - 0.316f64 * x18;
-        let x73 = 3.228604f64 * mom_acc2_y;
-        let x74 = 0.0825f64 * w2_z + mom_acc2_y;
-        let x75 = c3 * mom_acc2_x;
-        let x76 = s3 * w2_y;
-        let x77 = -0.0825f64 * x76;
-        let x78 = c3 * w2_y;
-        /// joint 3 (joint4), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let mom_acc3_x = x75 + x77;
-        let mom_acc3_y = -0.0825f64 * x78 - s3 * mom_acc2_x;
-        let x79 = 3.587895f64 * mom_acc3_y;
-        let x80 = mom_acc3_x - 0.384f64 * w3_z;
-        /// joint 4 (joint5), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x68 = s5 * s6;
+        let col4_fi6_x = c5 * x7 - x1 * x68 - 0.088f64 * (payload.mass * x66);
+        let col4_fi6_y = -0.088f64 * (payload.mass * x67) - (c5 * x6 + x1 * col4_dw6_x);
+        let col4_ni6_x = x8 * col4_dw6_x - (x10 * x68 + c5 * x11)
+            + 0.088f64 * (x1 * x67);
+        let col4_ni6_y = x10 * col4_dw6_x - (x5 * x68 + c5 * x12)
+            - 0.088f64 * (x1 * x66);
+        /// joint 2 (joint3), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
+        let mom_acc2_x = 0.316f64 * x19 + 0.316f64 * x18;
+        let mom_acc2_y = 0.316f64 * x16 - 0.316f64 * x17;
+        let x69 = 0.0825f64 * w2_z + mom_acc2_y;
+        let x70 = c3 * mom_acc2_x;
+        let x71 = s3 * w2_y;
+        let x72 = -0.0825f64 * x71;
+        let x73 = c3 * w2_y;
+        /// joint 3 (joint4), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let mom_acc3_x = x70 + x72;
+        let mom_acc3_y = -0.0825f64 * x73 - s3 * mom_acc2_x;
+        let x74 = mom_acc3_x - 0.384f64 * w3_z;
+        /// joint 4 (joint5), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let mom_acc4_z = mom_acc3_y - 0.0825f64 * w3_z;
-        let x81 = 0.384f64 * w3_x + 0.0825f64 * w3_y - x74;
-        let mom_acc4_x = c4 * x80 - s4 * x81;
-        /// joint 5 (joint6), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let mom_acc5_z = s4 * x80 + c4 * x81;
-        let x82 = -1.225946f64 * mom_acc5_z;
-        let x83 = -0.047121686402f64 * mom_acc4_x;
+        let x75 = 0.384f64 * w3_x + 0.0825f64 * w3_y - x69;
+        let mom_acc4_x = c4 * x74 - s4 * x75;
+        /// joint 5 (joint6), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let mom_acc5_z = s4 * x74 + c4 * x75;
         let mom_acc5_x = c5 * mom_acc4_x + s5 * mom_acc4_z;
         let mom_acc5_y = c5 * mom_acc4_z - s5 * mom_acc4_x;
-        let x84 = 1.666555f64 * mom_acc5_y;
-        let x85 = -0.017527158935000002f64 * mom_acc5_x;
-        let x86 = 0.088f64 * w5_z + mom_acc5_y;
-        let x87 = mom_acc5_z - 0.088f64 * w5_y;
-        /// joint 6 (joint7), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let mom_acc6_x = c6 * mom_acc5_x + s6 * x87;
-        let mom_acc6_y = c6 * x87 - s6 * mom_acc5_x;
-        let x88 = x4 * mom_acc6_x;
-        let x89 = x4 * mom_acc6_y;
-        let mom_fi6_x = x31 - x6 * w6_z + x88;
-        let mom_fi6_y = x5 * w6_z - x32 + x89;
-        let mom_fi6_z = x6 * w6_x - x5 * w6_y - x4 * x86;
-        let x90 = x7 * mom_acc6_y;
-        let x91 = x7 * mom_acc6_x;
-        let mom_ni6_x = x8 * w6_x + (x33 + x12 * w6_z) - (x6 * x86 + x90);
-        let mom_ni6_y = x34 + (x9 * w6_y + x13 * w6_z) + (x91 + x5 * x86);
-        let x92 = c6 * mom_fi6_x;
-        let x93 = s6 * mom_fi6_y;
-        let x94 = s6 * mom_fi6_x;
-        let x95 = c6 * mom_fi6_y;
-        let x96 = x94 + x95;
-        let x97 = c6 * mom_ni6_x;
-        let x98 = s6 * mom_ni6_y;
-        let x99 = s6 * mom_ni6_x;
-        let x100 = c6 * mom_ni6_y;
-        /// joint 5 (joint6), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let mom_f5_x = 0.023526756935f64 * w5_z - 0.017527158935000002f64 * w5_y
-            + 1.666555f64 * mom_acc5_x + (x92 - x93);
-        let mom_f5_y = 0.10024161669500001f64 * w5_z + x27 + x84 - mom_fi6_z;
-        let mom_n5_x = 0.00248046035817079f64 * w5_x
-            + (x28 - 0.00010375891721868492f64 * w5_z)
-            + (0.017527158935000002f64 * mom_acc5_y - 0.023526756935f64 * mom_acc5_z)
-            + (x97 - x98);
-        let mom_n5_y = 0.001524110902883315f64 * w5_x
-            + (0.010567766133106952f64 * w5_y + 0.000093569097314605f64 * w5_z)
-            + (x85 - 0.10024161669500001f64 * mom_acc5_z)
-            - (x12 * w6_x + (x13 * w6_y + x10 * w6_z)
-                + (x5 * mom_acc6_y - x6 * mom_acc6_x)) - 0.088f64 * x96;
-        let x101 = c5 * mom_f5_x;
-        let x102 = s5 * mom_f5_y;
-        let x103 = s5 * mom_f5_x;
-        let x104 = c5 * mom_f5_y;
-        let x105 = c5 * mom_n5_x;
-        let x106 = s5 * mom_n5_y;
-        let x107 = s5 * mom_n5_x;
-        let x108 = c5 * mom_n5_y;
-        /// joint 4 (joint5), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let mom_f4_x = 0.047121686402f64 * x24 - 0.05034347249f64 * w4_z
-            + 1.225946f64 * mom_acc4_x + (x101 - x102);
-        let mom_f4_y = x25 - 0.014653732538f64 * w4_z + x82
-            - (-0.023526756935f64 * w5_x - 0.10024161669500001f64 * w5_y
-                + 1.666555f64 * mom_acc5_z + x96);
-        let mom_f4_z = 0.05034347249f64 * w4_x - 0.014653732538f64 * x24
-            + 1.225946f64 * mom_acc4_z + (x103 + x104);
-        let mom_n4_x = 0.03942757095803552f64 * w4_x
-            + (x26 - 0.004600245517563105f64 * w4_z)
-            + (0.05034347249f64 * mom_acc4_z - 0.047121686402f64 * mom_acc5_z)
-            + (x105 - x106);
-        let mom_n4_y = 0.0021640520520981297f64 * w4_z - 0.03146037232526039f64 * x24
-            - 0.0015152444733270301f64 * w4_x + (x83 + 0.014653732538f64 * mom_acc4_z)
-            - (0.000093569097314605f64 * w5_y + 0.01179456023023895f64 * w5_z
+        let x76 = 0.088f64 * w5_z + mom_acc5_y;
+        let x77 = mom_acc5_z - 0.088f64 * w5_y;
+        /// joint 6 (joint7), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let mom_acc6_x = c6 * mom_acc5_x + s6 * x77;
+        let mom_acc6_y = c6 * x77 - s6 * mom_acc5_x;
+        let x78 = payload.mass * mom_acc6_x;
+        let x79 = payload.mass * mom_acc6_y;
+        let mom_fi6_x = x27 - x7 * w6_z + x78;
+        let mom_fi6_y = x6 * w6_z - x28 + x79;
+        let mom_fi6_z = x7 * w6_x - x6 * w6_y - payload.mass * x76;
+        let x80 = x1 * mom_acc6_y;
+        let x81 = x1 * mom_acc6_x;
+        let mom_ni6_x = x8 * w6_x + (x29 + x11 * w6_z) - (x7 * x76 + x80);
+        let mom_ni6_y = x30 + (x5 * w6_y + x12 * w6_z) + (x81 + x6 * x76);
+        let x82 = c6 * mom_fi6_x;
+        let x83 = s6 * mom_fi6_y;
+        let x84 = s6 * mom_fi6_x;
+        let x85 = c6 * mom_fi6_y;
+        let x86 = x84 + x85;
+        let x87 = c6 * mom_ni6_x;
+        let x88 = s6 * mom_ni6_y;
+        let x89 = s6 * mom_ni6_x;
+        let x90 = c6 * mom_ni6_y;
+        /// joint 5 (joint6), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let mom_f5_x = 0.068832705569f64 * w5_z + (x82 - x83);
+        let mom_f5_y = 0.16496755269500002f64 * w5_z - mom_fi6_z;
+        let mom_n5_x = x24 - 0.00010375891721868492f64 * w5_z
+            - 0.0008841235305078049f64 * w5_x - 0.068832705569f64 * mom_acc5_z
+            + (x87 - x88);
+        let mom_n5_y = 0.005511034382675315f64 * w5_x + 0.000093569097314605f64 * w5_z
+            - 0.16496755269500002f64 * mom_acc5_z
+            - (x11 * w6_x + (x12 * w6_y + x9 * w6_z)
+                + (x6 * mom_acc6_y - x7 * mom_acc6_x)) - 0.088f64 * x86;
+        let x91 = c5 * mom_f5_x;
+        let x92 = s5 * mom_f5_y;
+        let x93 = s5 * mom_f5_x;
+        let x94 = c5 * mom_f5_y;
+        let x95 = c5 * mom_n5_x;
+        let x96 = s5 * mom_n5_y;
+        let x97 = s5 * mom_n5_x;
+        let x98 = c5 * mom_n5_y;
+        /// joint 4 (joint5), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let mom_f4_x = x91 - x92 - 0.067870631425f64 * w4_z;
+        let mom_f4_y = -0.014653732538f64 * w4_z
+            - (-0.068832705569f64 * w5_x - 0.16496755269500002f64 * w5_y + x86);
+        let mom_f4_z = 0.067870631425f64 * w4_x - 0.014653732538f64 * x22 + (x93 + x94);
+        let mom_n4_x = 0.024230847133882086f64 * w4_x
+            + (x23 - 0.004600245517563105f64 * w4_z) + 0.067870631425f64 * mom_acc4_z
+            + (x95 - x96);
+        let mom_n4_y = 0.0021640520520981297f64 * w4_z - 0.0015152444733270301f64 * w4_x
+            + 0.014653732538f64 * mom_acc4_z
+            - (0.000093569097314605f64 * w5_y + 0.030389507210667306f64 * w5_z
                 - 0.00010375891721868492f64 * w5_x
-                + (0.10024161669500001f64 * mom_acc5_y + 0.023526756935f64 * mom_acc5_x)
-                + (x99 + x100) - 0.088f64 * mom_fi6_z);
-        let x109 = c4 * mom_f4_x;
-        let x110 = s4 * mom_f4_y;
-        let x111 = s4 * mom_f4_x;
-        let x112 = c4 * mom_f4_y;
-        let x113 = x109 - x110;
-        let x114 = x111 + x112;
-        let x115 = c4 * mom_n4_x;
-        let x116 = s4 * mom_n4_y;
-        let x117 = s4 * mom_n4_x;
-        let x118 = c4 * mom_n4_y;
-        /// joint 3 (joint4), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let mom_f3_x = 0.09850206933f64 * w3_y - 0.374644408005f64 * w3_z
-            + 3.587895f64 * mom_acc3_x + x113;
-        let mom_f3_y = x22 - 0.19076837715f64 * w3_z + x79 + mom_f4_z;
-        let mom_f3_z = 0.374644408005f64 * w3_x + 0.19076837715f64 * w3_y
-            - 3.587895f64 * x74 - x114;
-        let mom_n3_x = 0.06767727025085991f64 * w3_x
-            + (x23 + 0.0039053550262761003f64 * w3_z)
-            + (-0.374644408005f64 * x74 - 0.09850206933f64 * mom_acc3_y) + (x115 - x116)
-            - 0.384f64 * x114;
-        let mom_n3_y = 0.02771584317362585f64 * w3_x
-            + (0.03239943042445132f64 * w3_y - 0.0016444875773692705f64 * w3_z)
-            + (0.09850206933f64 * mom_acc3_x - 0.19076837715f64 * x74)
-            + (0.010869510762828563f64 * w4_z - 0.0021640520520981297f64 * x24
+                + (0.16496755269500002f64 * mom_acc5_y + 0.068832705569f64 * mom_acc5_x)
+                + (x89 + x90) - 0.088f64 * mom_fi6_z);
+        let x99 = c4 * mom_f4_x;
+        let x100 = s4 * mom_f4_y;
+        let x101 = s4 * mom_f4_x;
+        let x102 = c4 * mom_f4_y;
+        let x103 = x99 - x100;
+        let x104 = x101 + x102;
+        let x105 = c4 * mom_n4_x;
+        let x106 = s4 * mom_n4_y;
+        let x107 = s4 * mom_n4_x;
+        let x108 = c4 * mom_n4_y;
+        /// joint 3 (joint4), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let mom_f3_x = x103 - 1.720683553603f64 * w3_z;
+        let mom_f3_y = mom_f4_z - 0.49008027465000004f64 * w3_z;
+        let mom_f3_z = 1.720683553603f64 * w3_x + 0.49008027465000004f64 * w3_y - x104;
+        let mom_n3_x = 0.5408292849391829f64 * w3_x
+            + (x21 + 0.0039053550262761003f64 * w3_z) - 1.720683553603f64 * x69
+            + (x105 - x106) - 0.384f64 * x104;
+        let mom_n3_y = 0.13876407268546084f64 * w3_x - 0.0016444875773692705f64 * w3_z
+            - 0.49008027465000004f64 * x69
+            + (0.027133159263935513f64 * w4_z - 0.0021640520520981297f64 * x22
                 - 0.004600245517563105f64 * w4_x
-                + (0.014653732538f64 * mom_acc5_z - 0.05034347249f64 * mom_acc4_x)
-                + (x107 + x108)) - 0.0825f64 * x114;
-        let x119 = c3 * mom_f3_x;
-        let x120 = s3 * mom_f3_y;
-        let x121 = s3 * mom_f3_x;
-        let x122 = c3 * mom_f3_y;
-        let x123 = c3 * mom_n3_x;
-        let x124 = s3 * mom_n3_y;
-        let x125 = s3 * mom_n3_x;
-        let x126 = c3 * mom_n3_y;
-        /// joint 2 (joint3), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let mom_f2_x = -0.214708623208f64 * w2_y - 0.126729164208f64 * w2_z
-            + 3.228604f64 * mom_acc2_x + (x119 - x120);
-        let mom_f2_y = 0.088844724872f64 * w2_z + 0.214708623208f64 * w2_x + x73
-            - mom_f3_z;
-        let mom_n2_x = 0.05649492601407083f64 * w2_x
-            + (x21 - 0.005487648106562256f64 * w2_z) + 0.214708623208f64 * mom_acc2_y
-            + (x123 - x124);
-        let mom_n2_y = 0.05287838199960611f64 * w2_y - 0.004377257121839584f64 * w2_z
-            - 0.008248333140675744f64 * w2_x - 0.214708623208f64 * mom_acc2_x
-            - (-0.0825f64 * mom_f4_z - 0.384f64 * x113
+                + (0.014653732538f64 * mom_acc5_z - 0.067870631425f64 * mom_acc4_x)
+                + (x97 + x98)) - 0.0825f64 * x104;
+        let x109 = c3 * mom_f3_x;
+        let x110 = s3 * mom_f3_y;
+        let x111 = s3 * mom_f3_x;
+        let x112 = c3 * mom_f3_y;
+        let x113 = c3 * mom_n3_x;
+        let x114 = s3 * mom_n3_y;
+        let x115 = s3 * mom_n3_x;
+        let x116 = c3 * mom_n3_y;
+        /// joint 2 (joint3), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let mom_f2_x = x109 - x110 - 0.028227094878000014f64 * w2_z;
+        let mom_f2_y = 0.684157959872f64 * w2_z - mom_f3_z;
+        let mom_n2_x = 0.01159586409516608f64 * w2_x
+            + (x20 - 0.005487648106562256f64 * w2_z) + (x113 - x114);
+        let mom_n2_y = -0.00012191242095074308f64 * w2_x - 0.004377257121839584f64 * w2_z
+            - (-0.0825f64 * mom_f4_z - 0.384f64 * x103
                 + (0.0039053550262761003f64 * w3_x
-                    + (0.0775861490525396f64 * w3_z - 0.0016444875773692705f64 * w3_y)
-                    + (-0.19076837715f64 * mom_acc3_y - 0.374644408005f64 * mom_acc3_x)
-                    - (x117 + x118))) - 0.0825f64 * (x121 + x122);
-        let x127 = s2 * mom_f2_x;
-        let x128 = c2 * mom_f2_y;
-        let x129 = c2 * mom_n2_x;
-        let x130 = s2 * mom_n2_y;
-        let x131 = c2 * x15;
-        let x132 = s2 * x15;
-        let x133 = c3 * x131 + s3 * x14;
-        let x134 = s3 * x131 - c3 * x14;
-        let x135 = s4 * x132 - c4 * x133;
-        let x136 = s4 * x133 + c4 * x132;
-        let x137 = c5 * x135 + s5 * x134;
-        let x138 = c5 * x134 - s5 * x135;
-        let x139 = c6 * x137 - s6 * x136;
-        let x140 = s6 * x137 + c6 * x136;
-        let x141 = 0.316f64 * x131 - 0.0825f64 * x14;
-        let x142 = c3 * x132;
-        let x143 = s3 * x132;
-        let x144 = 0.316f64 * x142 - 0.0825f64 * x143;
-        let x145 = -0.0825f64 * x142 - 0.316f64 * x143;
-        let x146 = 0.384f64 * x132 + x144;
-        let x147 = 0.0825f64 * x132 + x145;
-        let x148 = 0.0825f64 * x134 - 0.384f64 * x133 - x141;
-        let x149 = c4 * x146 - s4 * x148;
-        let x150 = s4 * x146 + c4 * x148;
-        let x151 = c5 * x149 + s5 * x147;
-        let x152 = c5 * x147 - s5 * x149;
-        let x153 = x152 - 0.088f64 * x136;
-        let x154 = x150 - 0.088f64 * x138;
-        let x155 = c6 * x151 + s6 * x154;
-        let x156 = c6 * x154 - s6 * x151;
-        let x157 = x6 * x138 - x7 * x140 + x4 * x155;
-        let x158 = x4 * x156 - (x5 * x138 + x7 * x139);
-        let x159 = x6 * x139 + x5 * x140 - x4 * x153;
-        let x160 = x8 * x139 - (x11 * x140 + x12 * x138) - (x6 * x153 + x7 * x156);
-        let x161 = x11 * x139 - (x9 * x140 + x13 * x138) + (x7 * x155 + x5 * x153);
-        let x162 = x12 * x139 - (x13 * x140 + x10 * x138) + (x5 * x156 - x6 * x155);
-        let x163 = s6 * x157 + c6 * x158;
-        let x164 = -0.017527158935000002f64 * x138 - 0.023526756935f64 * x136
-            + 1.666555f64 * x151 + (c6 * x157 - s6 * x158);
-        let x165 = 0.017527158935000002f64 * x137 - 0.10024161669500001f64 * x136
-            + 1.666555f64 * x152 - x159;
-        let x166 = 0.00248046035817079f64 * x137
-            + (0.001524110902883315f64 * x138 + 0.00010375891721868492f64 * x136)
-            + (0.017527158935000002f64 * x152 - 0.023526756935f64 * x150)
-            + (c6 * x160 - s6 * x161);
-        let x167 = 0.001524110902883315f64 * x137
-            + (0.010567766133106952f64 * x138 - 0.000093569097314605f64 * x136)
-            + (-0.017527158935000002f64 * x151 - 0.10024161669500001f64 * x150) - x162
-            - 0.088f64 * x163;
-        let x168 = 0.000093569097314605f64 * x138 - 0.01179456023023895f64 * x136
-            - 0.00010375891721868492f64 * x137
-            + (0.10024161669500001f64 * x152 + 0.023526756935f64 * x151)
-            + (s6 * x160 + c6 * x161) - 0.088f64 * x159;
-        let x169 = -0.047121686402f64 * x136 - 0.05034347249f64 * x134
-            + 1.225946f64 * x149 + (c5 * x164 - s5 * x165);
-        let x170 = 0.047121686402f64 * x135 - 0.014653732538f64 * x134
-            - 1.225946f64 * x150
-            - (-0.023526756935f64 * x137 - 0.10024161669500001f64 * x138
-                + 1.666555f64 * x150 + x163);
-        let x171 = 0.05034347249f64 * x135 + 0.014653732538f64 * x136
-            + 1.225946f64 * x147 + (s5 * x164 + c5 * x165);
-        let x172 = 0.03942757095803552f64 * x135
-            + (-0.0015152444733270301f64 * x136 - 0.004600245517563105f64 * x134)
-            + (0.05034347249f64 * x147 - 0.047121686402f64 * x150)
-            + (c5 * x166 - s5 * x167);
-        let x173 = 0.03146037232526039f64 * x136 + 0.0021640520520981297f64 * x134
-            - 0.0015152444733270301f64 * x135
-            + (0.014653732538f64 * x147 - 0.047121686402f64 * x149) - x168;
-        let x174 = 0.0021640520520981297f64 * x136 + 0.010869510762828563f64 * x134
-            - 0.004600245517563105f64 * x135
-            + (0.014653732538f64 * x150 - 0.05034347249f64 * x149)
-            + (s5 * x166 + c5 * x167);
-        let x175 = c4 * x169 - s4 * x170;
-        let x176 = s4 * x169 + c4 * x170;
-        let x177 = 0.09850206933f64 * x134 + 0.374644408005f64 * x132
-            + 3.587895f64 * x144 + x175;
-        let x178 = 0.19076837715f64 * x132 + 0.09850206933f64 * x133 + 3.587895f64 * x145
-            + x171;
-        let x179 = 0.19076837715f64 * x134 - 0.374644408005f64 * x133
-            - 3.587895f64 * x141 - x176;
-        let x180 = 0.02771584317362585f64 * x134 - 0.0039053550262761003f64 * x132
-            - 0.06767727025085991f64 * x133
-            + (-0.374644408005f64 * x141 - 0.09850206933f64 * x145)
-            + (c4 * x172 - s4 * x173) - 0.384f64 * x176;
-        let x181 = 0.03239943042445132f64 * x134 + 0.0016444875773692705f64 * x132
-            - 0.02771584317362585f64 * x133
-            + (0.09850206933f64 * x144 - 0.19076837715f64 * x141) + x174
-            - 0.0825f64 * x176;
-        let x182 = -0.0825f64 * x171 - 0.384f64 * x175
-            + (-0.0016444875773692705f64 * x134 - 0.0775861490525396f64 * x132
-                - 0.0039053550262761003f64 * x133
-                + (-0.19076837715f64 * x145 - 0.374644408005f64 * x144)
-                - (s4 * x172 + c4 * x173));
-        let x183 = 0.005487648106562256f64 * x131
-            + (-0.004377257121839584f64 * x132 - 0.01824920229252011f64 * x14)
-            + (0.028074933059552f64 * x131 - 0.040046415889728f64 * x132)
-            + (s3 * x180 + c3 * x181) - 0.0825f64 * x179;
-        let x184 = c1
-            * (x16 + 0.01026110182100817f64 * qd[1] - 0.00850351162402155f64 * x14
-                + (x129 - x130) - 0.316f64 * (x127 + x128))
+                    + (0.632524057252814f64 * w3_z - 0.0016444875773692705f64 * w3_y)
+                    + (-0.49008027465000004f64 * mom_acc3_y
+                        - 1.720683553603f64 * mom_acc3_x) - (x107 + x108)))
+            - 0.0825f64 * (x111 + x112);
+        let x117 = s2 * mom_f2_x;
+        let x118 = c2 * mom_f2_y;
+        let x119 = c2 * mom_n2_x;
+        let x120 = s2 * mom_n2_y;
+        let x121 = c2 * x14;
+        let x122 = s2 * x14;
+        let x123 = c3 * x121 + s3 * x13;
+        let x124 = s3 * x121 - c3 * x13;
+        let x125 = s4 * x122 - c4 * x123;
+        let x126 = s4 * x123 + c4 * x122;
+        let x127 = c5 * x125 + s5 * x124;
+        let x128 = c5 * x124 - s5 * x125;
+        let x129 = c6 * x127 - s6 * x126;
+        let x130 = s6 * x127 + c6 * x126;
+        let x131 = 0.316f64 * x121 - 0.0825f64 * x13;
+        let x132 = c3 * x122;
+        let x133 = s3 * x122;
+        let x134 = 0.316f64 * x132 - 0.0825f64 * x133;
+        let x135 = -0.0825f64 * x132 - 0.316f64 * x133;
+        let x136 = 0.384f64 * x122 + x134;
+        let x137 = 0.0825f64 * x122 + x135;
+        let x138 = 0.0825f64 * x124 - 0.384f64 * x123 - x131;
+        let x139 = c4 * x136 - s4 * x138;
+        let x140 = s4 * x136 + c4 * x138;
+        let x141 = c5 * x139 + s5 * x137;
+        let x142 = c5 * x137 - s5 * x139;
+        let x143 = x142 - 0.088f64 * x126;
+        let x144 = x140 - 0.088f64 * x128;
+        let x145 = c6 * x141 + s6 * x144;
+        let x146 = c6 * x144 - s6 * x141;
+        let x147 = x7 * x128 - x1 * x130 + payload.mass * x145;
+        let x148 = payload.mass * x146 - (x6 * x128 + x1 * x129);
+        let x149 = x7 * x129 + x6 * x130 - payload.mass * x143;
+        let x150 = x8 * x129 - (x10 * x130 + x11 * x128) - (x7 * x143 + x1 * x146);
+        let x151 = x10 * x129 - (x5 * x130 + x12 * x128) + (x1 * x145 + x6 * x143);
+        let x152 = x11 * x129 - (x12 * x130 + x9 * x128) + (x6 * x146 - x7 * x145);
+        let x153 = s6 * x147 + c6 * x148;
+        let x154 = c6 * x147 - s6 * x148 - 0.068832705569f64 * x126;
+        let x155 = -0.16496755269500002f64 * x126 - x149;
+        let x156 = 0.005511034382675315f64 * x128 + 0.00010375891721868492f64 * x126
+            - 0.0008841235305078049f64 * x127 - 0.068832705569f64 * x140
+            + (c6 * x150 - s6 * x151);
+        let x157 = 0.005511034382675315f64 * x127 - 0.000093569097314605f64 * x126
+            - 0.16496755269500002f64 * x140 - x152 - 0.088f64 * x153;
+        let x158 = 0.000093569097314605f64 * x128 - 0.030389507210667306f64 * x126
+            - 0.00010375891721868492f64 * x127
+            + (0.16496755269500002f64 * x142 + 0.068832705569f64 * x141)
+            + (s6 * x150 + c6 * x151) - 0.088f64 * x149;
+        let x159 = c5 * x154 - s5 * x155 - 0.067870631425f64 * x124;
+        let x160 = -0.014653732538f64 * x124
+            - (-0.068832705569f64 * x127 - 0.16496755269500002f64 * x128 + x153);
+        let x161 = 0.067870631425f64 * x125 + 0.014653732538f64 * x126
+            + (s5 * x154 + c5 * x155);
+        let x162 = 0.024230847133882086f64 * x125
+            + (-0.0015152444733270301f64 * x126 - 0.004600245517563105f64 * x124)
+            + 0.067870631425f64 * x137 + (c5 * x156 - s5 * x157);
+        let x163 = 0.0021640520520981297f64 * x124 - 0.0015152444733270301f64 * x125
+            + 0.014653732538f64 * x137 - x158;
+        let x164 = 0.0021640520520981297f64 * x126 + 0.027133159263935513f64 * x124
+            - 0.004600245517563105f64 * x125
+            + (0.014653732538f64 * x140 - 0.067870631425f64 * x139)
+            + (s5 * x156 + c5 * x157);
+        let x165 = c4 * x159 - s4 * x160;
+        let x166 = s4 * x159 + c4 * x160;
+        let x167 = 1.720683553603f64 * x122 + x165;
+        let x168 = 0.49008027465000004f64 * x122 + x161;
+        let x169 = 0.49008027465000004f64 * x124 - 1.720683553603f64 * x123 - x166;
+        let x170 = 0.13876407268546084f64 * x124 - 0.0039053550262761003f64 * x122
+            - 0.5408292849391829f64 * x123 - 1.720683553603f64 * x131
+            + (c4 * x162 - s4 * x163) - 0.384f64 * x166;
+        let x171 = 0.0016444875773692705f64 * x122 - 0.13876407268546084f64 * x123
+            - 0.49008027465000004f64 * x131 + x164 - 0.0825f64 * x166;
+        let x172 = -0.0825f64 * x161 - 0.384f64 * x165
+            + (-0.0016444875773692705f64 * x124 - 0.632524057252814f64 * x122
+                - 0.0039053550262761003f64 * x123
+                + (-0.49008027465000004f64 * x135 - 1.720683553603f64 * x134)
+                - (s4 * x162 + c4 * x163));
+        let x173 = 0.005487648106562256f64 * x121
+            + (-0.004377257121839584f64 * x122 - 0.12445520614822149f64 * x13)
+            + (0.216193915319552f64 * x121 - 0.008919761981448004f64 * x122)
+            + (s3 * x170 + c3 * x171) - 0.0825f64 * x169;
+        let x174 = c1
+            * (x15 + 0.01026110182100817f64 * qd[1] - 0.9896232897634767f64 * x13
+                + (x119 - x120) - 0.316f64 * (x117 + x118))
             + s1
-                * (-0.00850351162402155f64 * x15 - 0.00398335888393552f64 * x14
+                * (-0.9896232897634767f64 * x14 - 0.00398335888393552f64 * x13
                     + (c2
-                        * (0.005487648106562256f64 * x14 - 0.008248333140675744f64 * x132
-                            - 0.05649492601407083f64 * x131 + 0.067847924933728f64 * x131
-                            + (c3 * x180 - s3 * x181))
+                        * (0.005487648106562256f64 * x13
+                            - 0.00012191242095074308f64 * x122
+                            - 0.01159586409516608f64 * x121 + (c3 * x170 - s3 * x171))
                         - s2
-                            * (0.008248333140675744f64 * x131
-                                + (0.05287838199960611f64 * x132
-                                    + 0.004377257121839584f64 * x14)
-                                - 0.067847924933728f64 * x132 - x182
-                                - 0.0825f64 * (s3 * x177 + c3 * x178)))
+                            * (0.00012191242095074308f64 * x121
+                                + 0.004377257121839584f64 * x13 - x172
+                                - 0.0825f64 * (s3 * x167 + c3 * x168)))
                     - 0.316f64
-                        * (s2
-                            * (0.126729164208f64 * x14 - 0.214708623208f64 * x132
-                                + 1.020238864f64 * x132 + (c3 * x177 - s3 * x178))
-                            + c2
-                                * (-0.088844724872f64 * x14 - 0.214708623208f64 * x131
-                                    + 1.020238864f64 * x131 - x179)))
-            + (c1 * (x16 + 0.028124284712194955f64 * x14 - x183)
+                        * (s2 * (0.028227094878000014f64 * x13 + (c3 * x167 - s3 * x168))
+                            + c2 * (-0.684157959872f64 * x13 - x169)))
+            + (c1 * (x15 - x173)
                 - s1
-                    * (0.00398335888393552f64 * x14
-                        + (0.0007689361029464f64 * qd[1] - 0.028124284712194955f64 * x15)
-                        - (0.01824920229252011f64 * w2_z - 0.004377257121839584f64 * w2_y
+                    * (0.00398335888393552f64 * x13 + 0.0007689361029464f64 * qd[1]
+                        - (0.12445520614822149f64 * w2_z - 0.004377257121839584f64 * w2_y
                             - 0.005487648106562256f64 * w2_x
-                            + (0.088844724872f64 * mom_acc2_y
-                                - 0.126729164208f64 * mom_acc2_x) + (x125 + x126)
+                            + (0.684157959872f64 * mom_acc2_y
+                                - 0.028227094878000014f64 * mom_acc2_x) + (x115 + x116)
                             - 0.0825f64 * mom_f3_z)));
-        let x185 = x17 - x18;
-        let x186 = c4 * x78 + s4 * x185;
-        let x187 = s4 * x78 - c4 * x185;
-        let x188 = c5 * x186 - s5 * x76;
-        let x189 = s5 * x186 + c5 * x76;
-        let x190 = c6 * x188 + s6 * x187;
-        let x191 = c6 * x187 - s6 * x188;
-        let x192 = -0.316f64 * x19 - 0.316f64 * x20;
-        let x193 = c3 * mom_acc2_y - 0.0825f64 * (s3 * x185);
-        let x194 = -0.0825f64 * (c3 * x185) - s3 * mom_acc2_y;
-        let x195 = 0.384f64 * x185 + x193;
-        let x196 = 0.0825f64 * x185 + x194;
-        let x197 = x77 + 0.384f64 * x78 - x192;
-        let x198 = c4 * x195 - s4 * x197;
-        let x199 = s4 * x195 + c4 * x197;
-        let x200 = c5 * x198 + s5 * x196;
-        let x201 = c5 * x196 - s5 * x198;
-        let x202 = 0.088f64 * x187 + x201;
-        let x203 = 0.088f64 * x189 + x199;
-        let x204 = c6 * x200 + s6 * x203;
-        let x205 = c6 * x203 - s6 * x200;
-        let x206 = x7 * x191 - x6 * x189 + x4 * x204;
-        let x207 = x5 * x189 - x7 * x190 + x4 * x205;
-        let x208 = x6 * x190 - x5 * x191 - x4 * x202;
-        let x209 = x8 * x190 + (x11 * x191 + x12 * x189) - (x6 * x202 + x7 * x205);
-        let x210 = x11 * x190 + (x9 * x191 + x13 * x189) + (x7 * x204 + x5 * x202);
-        let x211 = x12 * x190 + (x13 * x191 + x10 * x189) + (x5 * x205 - x6 * x204);
-        let x212 = s6 * x206 + c6 * x207;
-        let x213 = 0.017527158935000002f64 * x189 + 0.023526756935f64 * x187
-            + 1.666555f64 * x200 + (c6 * x206 - s6 * x207);
-        let x214 = 0.10024161669500001f64 * x187 + 0.017527158935000002f64 * x188
-            + 1.666555f64 * x201 - x208;
-        let x215 = 0.00248046035817079f64 * x188
-            + (-0.001524110902883315f64 * x189 - 0.00010375891721868492f64 * x187)
-            + (0.017527158935000002f64 * x201 - 0.023526756935f64 * x199)
-            + (c6 * x209 - s6 * x210);
-        let x216 = 0.001524110902883315f64 * x188
-            + (0.000093569097314605f64 * x187 - 0.010567766133106952f64 * x189)
-            + (-0.017527158935000002f64 * x200 - 0.10024161669500001f64 * x199) - x211
-            - 0.088f64 * x212;
-        let x217 = 0.01179456023023895f64 * x187 - 0.000093569097314605f64 * x189
-            - 0.00010375891721868492f64 * x188
-            + (0.10024161669500001f64 * x201 + 0.023526756935f64 * x200)
-            + (s6 * x209 + c6 * x210) - 0.088f64 * x208;
-        let x218 = 0.047121686402f64 * x187 + 0.05034347249f64 * x76 + 1.225946f64 * x198
-            + (c5 * x213 - s5 * x214);
-        let x219 = 0.014653732538f64 * x76 + 0.047121686402f64 * x186
-            - 1.225946f64 * x199
-            - (0.10024161669500001f64 * x189 - 0.023526756935f64 * x188
-                + 1.666555f64 * x199 + x212);
-        let x220 = 0.05034347249f64 * x186 - 0.014653732538f64 * x187
-            + 1.225946f64 * x196 + (s5 * x213 + c5 * x214);
-        let x221 = 0.03942757095803552f64 * x186
-            + (0.0015152444733270301f64 * x187 + 0.004600245517563105f64 * x76)
-            + (0.05034347249f64 * x196 - 0.047121686402f64 * x199)
-            + (c5 * x215 - s5 * x216);
-        let x222 = -0.03146037232526039f64 * x187 - 0.0021640520520981297f64 * x76
-            - 0.0015152444733270301f64 * x186
-            + (0.014653732538f64 * x196 - 0.047121686402f64 * x198) - x217;
-        let x223 = -0.0021640520520981297f64 * x187 - 0.010869510762828563f64 * x76
-            - 0.004600245517563105f64 * x186
-            + (0.014653732538f64 * x199 - 0.05034347249f64 * x198)
-            + (s5 * x215 + c5 * x216);
-        let x224 = c4 * x218 - s4 * x219;
-        let x225 = s4 * x218 + c4 * x219;
-        let x226 = 0.374644408005f64 * x185 - 0.09850206933f64 * x76 + 3.587895f64 * x193
-            + x224;
-        let x227 = 0.19076837715f64 * x185 - 0.09850206933f64 * x78 + 3.587895f64 * x194
-            + x220;
-        let x228 = 0.374644408005f64 * x78 - 0.19076837715f64 * x76 - 3.587895f64 * x192
-            - x225;
-        let x229 = 0.06767727025085991f64 * x78
-            + (-0.02771584317362585f64 * x76 - 0.0039053550262761003f64 * x185)
-            + (-0.374644408005f64 * x192 - 0.09850206933f64 * x194)
-            + (c4 * x221 - s4 * x222) - 0.384f64 * x225;
-        let x230 = 0.02771584317362585f64 * x78
-            + (0.0016444875773692705f64 * x185 - 0.03239943042445132f64 * x76)
-            + (0.09850206933f64 * x193 - 0.19076837715f64 * x192) + x223
-            - 0.0825f64 * x225;
-        let x231 = -0.0825f64 * x220 - 0.384f64 * x224
-            + (0.0039053550262761003f64 * x78
-                + (0.0016444875773692705f64 * x76 - 0.0775861490525396f64 * x185)
-                + (-0.19076837715f64 * x194 - 0.374644408005f64 * x193)
-                - (s4 * x221 + c4 * x222));
-        let x232 = x73 - 0.214708623208f64 * x185 + (c3 * x226 - s3 * x227);
-        let x233 = 0.214708623208f64 * w2_y + 3.228604f64 * x192 - x228;
-        let x234 = 0.05649492601407083f64 * w2_y - 0.008248333140675744f64 * x185
-            + 0.214708623208f64 * x192 + (c3 * x229 - s3 * x230);
-        let x235 = x21 + 0.05287838199960611f64 * x185 - 0.214708623208f64 * mom_acc2_y
-            - x231 - 0.0825f64 * (s3 * x226 + c3 * x227);
-        let x236 = x129 + s2 * x234 + (c2 * x235 - x130)
-            + 0.316f64 * (c2 * x232 - x127 - (x128 + s2 * x233));
-        let x237 = s1
-            * (c2 * x234 - s2 * mom_n2_x - (c2 * mom_n2_y + s2 * x235)
-                - 0.316f64 * (c2 * mom_f2_x + s2 * x232 + (c2 * x233 - s2 * mom_f2_y)))
+        let x175 = x16 - x17;
+        let x176 = c4 * x73 + s4 * x175;
+        let x177 = s4 * x73 - c4 * x175;
+        let x178 = c5 * x176 - s5 * x71;
+        let x179 = s5 * x176 + c5 * x71;
+        let x180 = c6 * x178 + s6 * x177;
+        let x181 = c6 * x177 - s6 * x178;
+        let x182 = -0.316f64 * x18 - 0.316f64 * x19;
+        let x183 = c3 * mom_acc2_y - 0.0825f64 * (s3 * x175);
+        let x184 = -0.0825f64 * (c3 * x175) - s3 * mom_acc2_y;
+        let x185 = 0.384f64 * x175 + x183;
+        let x186 = 0.0825f64 * x175 + x184;
+        let x187 = x72 + 0.384f64 * x73 - x182;
+        let x188 = c4 * x185 - s4 * x187;
+        let x189 = s4 * x185 + c4 * x187;
+        let x190 = c5 * x188 + s5 * x186;
+        let x191 = c5 * x186 - s5 * x188;
+        let x192 = 0.088f64 * x177 + x191;
+        let x193 = 0.088f64 * x179 + x189;
+        let x194 = c6 * x190 + s6 * x193;
+        let x195 = c6 * x193 - s6 * x190;
+        let x196 = x1 * x181 - x7 * x179 + payload.mass * x194;
+        let x197 = x6 * x179 - x1 * x180 + payload.mass * x195;
+        let x198 = x7 * x180 - x6 * x181 - payload.mass * x192;
+        let x199 = x8 * x180 + (x10 * x181 + x11 * x179) - (x7 * x192 + x1 * x195);
+        let x200 = x10 * x180 + (x5 * x181 + x12 * x179) + (x1 * x194 + x6 * x192);
+        let x201 = x11 * x180 + (x12 * x181 + x9 * x179) + (x6 * x195 - x7 * x194);
+        let x202 = s6 * x196 + c6 * x197;
+        let x203 = 0.068832705569f64 * x177 + (c6 * x196 - s6 * x197);
+        let x204 = 0.16496755269500002f64 * x177 - x198;
+        let x205 = -0.005511034382675315f64 * x179 - 0.00010375891721868492f64 * x177
+            - 0.0008841235305078049f64 * x178 - 0.068832705569f64 * x189
+            + (c6 * x199 - s6 * x200);
+        let x206 = 0.005511034382675315f64 * x178 + 0.000093569097314605f64 * x177
+            - 0.16496755269500002f64 * x189 - x201 - 0.088f64 * x202;
+        let x207 = 0.030389507210667306f64 * x177 - 0.000093569097314605f64 * x179
+            - 0.00010375891721868492f64 * x178
+            + (0.16496755269500002f64 * x191 + 0.068832705569f64 * x190)
+            + (s6 * x199 + c6 * x200) - 0.088f64 * x198;
+        let x208 = 0.067870631425f64 * x71 + (c5 * x203 - s5 * x204);
+        let x209 = 0.014653732538f64 * x71
+            - (0.16496755269500002f64 * x179 - 0.068832705569f64 * x178 + x202);
+        let x210 = 0.067870631425f64 * x176 - 0.014653732538f64 * x177
+            + (s5 * x203 + c5 * x204);
+        let x211 = 0.024230847133882086f64 * x176
+            + (0.0015152444733270301f64 * x177 + 0.004600245517563105f64 * x71)
+            + 0.067870631425f64 * x186 + (c5 * x205 - s5 * x206);
+        let x212 = -0.0015152444733270301f64 * x176 - 0.0021640520520981297f64 * x71
+            + 0.014653732538f64 * x186 - x207;
+        let x213 = -0.0021640520520981297f64 * x177 - 0.027133159263935513f64 * x71
+            - 0.004600245517563105f64 * x176
+            + (0.014653732538f64 * x189 - 0.067870631425f64 * x188)
+            + (s5 * x205 + c5 * x206);
+        let x214 = c4 * x208 - s4 * x209;
+        let x215 = s4 * x208 + c4 * x209;
+        let x216 = 1.720683553603f64 * x175 + x214;
+        let x217 = 0.49008027465000004f64 * x175 + x210;
+        let x218 = 1.720683553603f64 * x73 - 0.49008027465000004f64 * x71 - x215;
+        let x219 = 0.5408292849391829f64 * x73
+            + (-0.13876407268546084f64 * x71 - 0.0039053550262761003f64 * x175)
+            - 1.720683553603f64 * x182 + (c4 * x211 - s4 * x212) - 0.384f64 * x215;
+        let x220 = 0.13876407268546084f64 * x73 + 0.0016444875773692705f64 * x175
+            - 0.49008027465000004f64 * x182 + x213 - 0.0825f64 * x215;
+        let x221 = -0.0825f64 * x210 - 0.384f64 * x214
+            + (0.0039053550262761003f64 * x73
+                + (0.0016444875773692705f64 * x71 - 0.632524057252814f64 * x175)
+                + (-0.49008027465000004f64 * x184 - 1.720683553603f64 * x183)
+                - (s4 * x211 + c4 * x212));
+        let x222 = c3 * x216 - s3 * x217;
+        let x223 = 0.01159586409516608f64 * w2_y - 0.00012191242095074308f64 * x175
+            + (c3 * x219 - s3 * x220);
+        let x224 = x20 - x221 - 0.0825f64 * (s3 * x216 + c3 * x217);
+        let x225 = x119 + s2 * x223 + (c2 * x224 - x120)
+            + 0.316f64 * (c2 * x222 - x117 - (x118 - s2 * x218));
+        let x226 = s1
+            * (c2 * x223 - s2 * mom_n2_x - (c2 * mom_n2_y + s2 * x224)
+                - 0.316f64 * (c2 * mom_f2_x + s2 * x222 - (s2 * mom_f2_y + c2 * x218)))
             - c1
-                * (-0.005487648106562256f64 * w2_y - 0.004377257121839584f64 * x185
-                    + (0.088844724872f64 * x192 - 0.126729164208f64 * mom_acc2_y)
-                    + (s3 * x229 + c3 * x230) - 0.0825f64 * x228);
-        let x238 = 0.384f64 * w3_y - 0.0825f64 * w3_x;
-        let x239 = c4 * w3_y;
-        let x240 = s4 * w3_y;
-        let x241 = c5 * x239 - s5 * w3_x;
-        let x242 = s5 * x239 + c5 * w3_x;
-        let x243 = c6 * x241 + s6 * x240;
-        let x244 = c6 * x240 - s6 * x241;
-        let x245 = 0.0825f64 * x76 - x75;
-        let x246 = c4 * mom_acc3_y - s4 * x238;
-        let x247 = s4 * mom_acc3_y + c4 * x238;
-        let x248 = c5 * x246 + s5 * x245;
-        let x249 = c5 * x245 - s5 * x246;
-        let x250 = 0.088f64 * x240 + x249;
-        let x251 = 0.088f64 * x242 + x247;
-        let x252 = c6 * x248 + s6 * x251;
-        let x253 = c6 * x251 - s6 * x248;
-        let x254 = x7 * x244 - x6 * x242 + x4 * x252;
-        let x255 = x5 * x242 - x7 * x243 + x4 * x253;
-        let x256 = x6 * x243 - x5 * x244 - x4 * x250;
-        let x257 = x8 * x243 + (x11 * x244 + x12 * x242) - (x6 * x250 + x7 * x253);
-        let x258 = x11 * x243 + (x9 * x244 + x13 * x242) + (x7 * x252 + x5 * x250);
-        let x259 = x12 * x243 + (x13 * x244 + x10 * x242) + (x5 * x253 - x6 * x252);
-        let x260 = s6 * x254 + c6 * x255;
-        let x261 = 0.017527158935000002f64 * x242 + 0.023526756935f64 * x240
-            + 1.666555f64 * x248 + (c6 * x254 - s6 * x255);
-        let x262 = 0.10024161669500001f64 * x240 + 0.017527158935000002f64 * x241
-            + 1.666555f64 * x249 - x256;
-        let x263 = 0.00248046035817079f64 * x241
-            + (-0.001524110902883315f64 * x242 - 0.00010375891721868492f64 * x240)
-            + (0.017527158935000002f64 * x249 - 0.023526756935f64 * x247)
-            + (c6 * x257 - s6 * x258);
-        let x264 = 0.001524110902883315f64 * x241
-            + (0.000093569097314605f64 * x240 - 0.010567766133106952f64 * x242)
-            + (-0.017527158935000002f64 * x248 - 0.10024161669500001f64 * x247) - x259
-            - 0.088f64 * x260;
-        let x265 = 0.01179456023023895f64 * x240 - 0.000093569097314605f64 * x242
-            - 0.00010375891721868492f64 * x241
-            + (0.10024161669500001f64 * x249 + 0.023526756935f64 * x248)
-            + (s6 * x257 + c6 * x258) - 0.088f64 * x256;
-        let x266 = 0.047121686402f64 * x240 + 0.05034347249f64 * w3_x
-            + 1.225946f64 * x246 + (c5 * x261 - s5 * x262);
-        let x267 = 0.014653732538f64 * w3_x + 0.047121686402f64 * x239
-            - 1.225946f64 * x247
-            - (0.10024161669500001f64 * x242 - 0.023526756935f64 * x241
-                + 1.666555f64 * x247 + x260);
-        let x268 = 0.05034347249f64 * x239 - 0.014653732538f64 * x240
-            + 1.225946f64 * x245 + (s5 * x261 + c5 * x262);
-        let x269 = 0.03942757095803552f64 * x239
-            + (0.0015152444733270301f64 * x240 + 0.004600245517563105f64 * w3_x)
-            + (0.05034347249f64 * x245 - 0.047121686402f64 * x247)
-            + (c5 * x263 - s5 * x264);
-        let x270 = -0.03146037232526039f64 * x240 - 0.0021640520520981297f64 * w3_x
-            - 0.0015152444733270301f64 * x239
-            + (0.014653732538f64 * x245 - 0.047121686402f64 * x246) - x265;
-        let x271 = -0.0021640520520981297f64 * x240 - 0.010869510762828563f64 * w3_x
-            - 0.004600245517563105f64 * x239
-            + (0.014653732538f64 * x247 - 0.05034347249f64 * x246)
-            + (s5 * x263 + c5 * x264);
-        let x272 = c4 * x266 - s4 * x267;
-        let x273 = s4 * x266 + c4 * x267;
-        let x274 = x22 + x79 + x272;
-        let x275 = 3.587895f64 * x245 - 0.09850206933f64 * w3_y + x268;
-        let x276 = 0.374644408005f64 * w3_y - 0.19076837715f64 * w3_x - x273;
-        let x277 = 0.06767727025085991f64 * w3_y - 0.02771584317362585f64 * w3_x
-            - 0.09850206933f64 * x245 + (c4 * x269 - s4 * x270) - 0.384f64 * x273;
-        let x278 = 0.09850206933f64 * mom_acc3_y + (x23 - 0.03239943042445132f64 * w3_x)
-            + x271 - 0.0825f64 * x273;
-        let x279 = c3 * x274 - x121 - (x122 + s3 * x275);
-        let x280 = c3 * x277 - x125 - (x126 + s3 * x278);
-        let x281 = -(-0.0825f64 * x268 - 0.384f64 * x272
+                * (-0.005487648106562256f64 * w2_y - 0.004377257121839584f64 * x175
+                    + (0.684157959872f64 * x182 - 0.028227094878000014f64 * mom_acc2_y)
+                    + (s3 * x219 + c3 * x220) - 0.0825f64 * x218);
+        let x227 = 0.384f64 * w3_y - 0.0825f64 * w3_x;
+        let x228 = c4 * w3_y;
+        let x229 = s4 * w3_y;
+        let x230 = c5 * x228 - s5 * w3_x;
+        let x231 = s5 * x228 + c5 * w3_x;
+        let x232 = c6 * x230 + s6 * x229;
+        let x233 = c6 * x229 - s6 * x230;
+        let x234 = 0.0825f64 * x71 - x70;
+        let x235 = c4 * mom_acc3_y - s4 * x227;
+        let x236 = s4 * mom_acc3_y + c4 * x227;
+        let x237 = c5 * x235 + s5 * x234;
+        let x238 = c5 * x234 - s5 * x235;
+        let x239 = 0.088f64 * x229 + x238;
+        let x240 = 0.088f64 * x231 + x236;
+        let x241 = c6 * x237 + s6 * x240;
+        let x242 = c6 * x240 - s6 * x237;
+        let x243 = x1 * x233 - x7 * x231 + payload.mass * x241;
+        let x244 = x6 * x231 - x1 * x232 + payload.mass * x242;
+        let x245 = x7 * x232 - x6 * x233 - payload.mass * x239;
+        let x246 = x8 * x232 + (x10 * x233 + x11 * x231) - (x7 * x239 + x1 * x242);
+        let x247 = x10 * x232 + (x5 * x233 + x12 * x231) + (x1 * x241 + x6 * x239);
+        let x248 = x11 * x232 + (x12 * x233 + x9 * x231) + (x6 * x242 - x7 * x241);
+        let x249 = s6 * x243 + c6 * x244;
+        let x250 = 0.068832705569f64 * x229 + (c6 * x243 - s6 * x244);
+        let x251 = 0.16496755269500002f64 * x229 - x245;
+        let x252 = -0.005511034382675315f64 * x231 - 0.00010375891721868492f64 * x229
+            - 0.0008841235305078049f64 * x230 - 0.068832705569f64 * x236
+            + (c6 * x246 - s6 * x247);
+        let x253 = 0.005511034382675315f64 * x230 + 0.000093569097314605f64 * x229
+            - 0.16496755269500002f64 * x236 - x248 - 0.088f64 * x249;
+        let x254 = 0.030389507210667306f64 * x229 - 0.000093569097314605f64 * x231
+            - 0.00010375891721868492f64 * x230
+            + (0.16496755269500002f64 * x238 + 0.068832705569f64 * x237)
+            + (s6 * x246 + c6 * x247) - 0.088f64 * x245;
+        let x255 = 0.067870631425f64 * w3_x + (c5 * x250 - s5 * x251);
+        let x256 = 0.014653732538f64 * w3_x
+            - (0.16496755269500002f64 * x231 - 0.068832705569f64 * x230 + x249);
+        let x257 = 0.067870631425f64 * x228 - 0.014653732538f64 * x229
+            + (s5 * x250 + c5 * x251);
+        let x258 = 0.024230847133882086f64 * x228
+            + (0.0015152444733270301f64 * x229 + 0.004600245517563105f64 * w3_x)
+            + 0.067870631425f64 * x234 + (c5 * x252 - s5 * x253);
+        let x259 = -0.0015152444733270301f64 * x228 - 0.0021640520520981297f64 * w3_x
+            + 0.014653732538f64 * x234 - x254;
+        let x260 = -0.0021640520520981297f64 * x229 - 0.027133159263935513f64 * w3_x
+            - 0.004600245517563105f64 * x228
+            + (0.014653732538f64 * x236 - 0.067870631425f64 * x235)
+            + (s5 * x252 + c5 * x253);
+        let x261 = c4 * x255 - s4 * x256;
+        let x262 = s4 * x255 + c4 * x256;
+        let x263 = 1.720683553603f64 * w3_y - 0.49008027465000004f64 * w3_x - x262;
+        let x264 = 0.5408292849391829f64 * w3_y - 0.13876407268546084f64 * w3_x
+            + (c4 * x258 - s4 * x259) - 0.384f64 * x262;
+        let x265 = x21 + x260 - 0.0825f64 * x262;
+        let x266 = c3 * x261 - x111 - (x112 + s3 * x257);
+        let x267 = c3 * x264 - x115 - (x116 + s3 * x265);
+        let x268 = -(-0.0825f64 * x257 - 0.384f64 * x261
             + (0.0039053550262761003f64 * w3_y + 0.0016444875773692705f64 * w3_x
-                + (-0.19076837715f64 * x245 - 0.374644408005f64 * mom_acc3_y)
-                - (s4 * x269 + c4 * x270)))
-            - 0.0825f64 * (x119 + s3 * x274 + (c3 * x275 - x120));
-        let x282 = x123 + s3 * x277 + (c3 * x278 - x124) - 0.0825f64 * x276;
-        let x283 = s2 * x280 + c2 * x281 + 0.316f64 * (c2 * x279 + s2 * x276);
-        let x284 = s1 * (c2 * x280 - s2 * x281 - 0.316f64 * (s2 * x279 - c2 * x276))
-            - c1 * x282;
-        let x285 = c5 * x24;
-        let x286 = s5 * x24;
-        let x287 = s6 * w4_x - c6 * x285;
-        let x288 = s6 * x285 + c6 * w4_x;
-        let x289 = c5 * mom_acc5_z;
-        let x290 = s5 * mom_acc5_z;
-        let x291 = 0.088f64 * w4_x + x290;
-        let x292 = mom_acc4_x - 0.088f64 * x286;
-        let x293 = s6 * x292 - c6 * x289;
-        let x294 = s6 * x289 + c6 * x292;
-        let x295 = x7 * x288 + x6 * x286 + x4 * x293;
-        let x296 = x4 * x294 - (x5 * x286 + x7 * x287);
-        let x297 = x6 * x287 - x5 * x288 - x4 * x291;
-        let x298 = x8 * x287 + (x11 * x288 - x12 * x286) - (x6 * x291 + x7 * x294);
-        let x299 = x11 * x287 + (x9 * x288 - x13 * x286) + (x7 * x293 + x5 * x291);
-        let x300 = x12 * x287 + (x13 * x288 - x10 * x286) + (x5 * x294 - x6 * x293);
-        let x301 = s6 * x295 + c6 * x296;
-        let x302 = 0.023526756935f64 * w4_x - 0.017527158935000002f64 * x286
-            - 1.666555f64 * x289 + (c6 * x295 - s6 * x296);
-        let x303 = 0.10024161669500001f64 * w4_x - 0.017527158935000002f64 * x285
-            + 1.666555f64 * x290 - x297;
-        let x304 = 0.001524110902883315f64 * x286 - 0.00010375891721868492f64 * w4_x
-            - 0.00248046035817079f64 * x285
-            + (0.017527158935000002f64 * x290 - 0.023526756935f64 * mom_acc4_x)
-            + (c6 * x298 - s6 * x299);
-        let x305 = 0.010567766133106952f64 * x286 + 0.000093569097314605f64 * w4_x
-            - 0.001524110902883315f64 * x285
-            + (0.017527158935000002f64 * x289 - 0.10024161669500001f64 * mom_acc4_x)
-            - x300 - 0.088f64 * x301;
-        let x306 = 0.00010375891721868492f64 * x285
-            + (0.000093569097314605f64 * x286 + 0.01179456023023895f64 * w4_x)
-            + (0.10024161669500001f64 * x290 - 0.023526756935f64 * x289)
-            + (s6 * x298 + c6 * x299) - 0.088f64 * x297;
-        let x307 = x25 + x82 + (c5 * x302 - s5 * x303);
-        let x308 = -0.047121686402f64 * x24 - 1.225946f64 * mom_acc4_x
-            - (0.023526756935f64 * x285 - 0.10024161669500001f64 * x286
-                + 1.666555f64 * mom_acc4_x + x301);
-        let x309 = -0.05034347249f64 * x24 - 0.014653732538f64 * w4_x
-            + (s5 * x302 + c5 * x303);
-        let x310 = x83 + (0.0015152444733270301f64 * w4_x - 0.03942757095803552f64 * x24)
-            + (c5 * x304 - s5 * x305);
-        let x311 = 0.047121686402f64 * mom_acc5_z + (x26 - 0.03146037232526039f64 * w4_x)
-            - x306;
-        let x312 = c4 * x307 - x111 - (x112 + s4 * x308);
-        let x313 = x109 + s4 * x307 + (c4 * x308 - x110);
-        let x314 = c4 * x310 - x117 - (x118 + s4 * x311) - 0.384f64 * x313;
-        let x315 = 0.004600245517563105f64 * x24 - 0.0021640520520981297f64 * w4_x
-            + (0.014653732538f64 * mom_acc4_x + 0.05034347249f64 * mom_acc5_z)
-            + (s5 * x304 + c5 * x305) - 0.0825f64 * x313;
-        let x316 = -0.0825f64 * x309 - 0.384f64 * x312
-            - (x115 + s4 * x310 + (c4 * x311 - x116));
-        let x317 = c3 * x312 - s3 * x309;
-        let x318 = c3 * x314 - s3 * x315;
-        let x319 = -x316 - 0.0825f64 * (s3 * x312 + c3 * x309);
-        let x320 = s3 * x314 + c3 * x315 + 0.0825f64 * x313;
-        let x321 = s2 * x318 + c2 * x319 + 0.316f64 * (c2 * x317 - s2 * x313);
-        let x322 = s1 * (c2 * x318 - s2 * x319 - 0.316f64 * (s2 * x317 + c2 * x313))
-            - c1 * x320;
-        let x323 = c6 * w5_y;
-        let x324 = s6 * w5_y;
-        let x325 = c6 * mom_acc5_y + 0.088f64 * x30;
-        let x326 = 0.088f64 * x29 - s6 * mom_acc5_y;
-        let x327 = x4 * x325 - (x7 * x324 + x6 * w5_x);
-        let x328 = x5 * w5_x - x7 * x323 + x4 * x326;
-        let x329 = x6 * x323 + x5 * x324 + x4 * mom_acc5_x;
-        let x330 = x8 * x323 + (x12 * w5_x - x11 * x324) - (x7 * x326 - x6 * mom_acc5_x);
-        let x331 = x11 * x323 + (x13 * w5_x - x9 * x324) + (x7 * x325 - x5 * mom_acc5_x);
-        let x332 = x12 * x323 + (x10 * w5_x - x13 * x324) + (x5 * x326 - x6 * x325);
-        let x333 = s6 * x327 + c6 * x328;
-        let x334 = x27 + x84 + (c6 * x327 - s6 * x328);
-        let x335 = 0.017527158935000002f64 * w5_y - 1.666555f64 * mom_acc5_x - x329;
-        let x336 = 0.10024161669500001f64 * w5_x - 0.023526756935f64 * w5_y + x333;
-        let x337 = x85 + (0.00248046035817079f64 * w5_y - 0.001524110902883315f64 * w5_x)
-            + (c6 * x330 - s6 * x331);
-        let x338 = x28 - 0.010567766133106952f64 * w5_x
-            - 0.017527158935000002f64 * mom_acc5_y - x332 - 0.088f64 * x333;
-        let x339 = -0.00010375891721868492f64 * w5_y - 0.000093569097314605f64 * w5_x
-            + (0.023526756935f64 * mom_acc5_y - 0.10024161669500001f64 * mom_acc5_x)
-            + (s6 * x330 + c6 * x331) - 0.088f64 * x329;
-        let x340 = c5 * x334 - x103 - (x104 + s5 * x335);
-        let x341 = x101 + s5 * x334 + (c5 * x335 - x102);
-        let x342 = c5 * x337 - x107 - (x108 + s5 * x338);
-        let x343 = x105 + s5 * x337 + (c5 * x338 - x106);
-        let x344 = c4 * x340 + s4 * x336;
-        let x345 = s4 * x340 - c4 * x336;
-        let x346 = c4 * x342 + s4 * x339 - 0.384f64 * x345;
-        let x347 = x343 - 0.0825f64 * x345;
-        let x348 = -0.0825f64 * x341 - 0.384f64 * x344 - (s4 * x342 - c4 * x339);
-        let x349 = c3 * x344 - s3 * x341;
-        let x350 = c3 * x346 - s3 * x347;
-        let x351 = -x348 - 0.0825f64 * (s3 * x344 + c3 * x341);
-        let x352 = s3 * x346 + c3 * x347 + 0.0825f64 * x345;
-        let x353 = s2 * x350 + c2 * x351 + 0.316f64 * (c2 * x349 - s2 * x345);
-        let x354 = s1 * (c2 * x350 - s2 * x351 - 0.316f64 * (s2 * x349 + c2 * x345))
-            - c1 * x352;
-        let x355 = x6 * w6_y + x5 * w6_x;
-        let x356 = x89 - x32;
-        let x357 = x31 + x88;
-        let x358 = x91 + (x8 * w6_y - x34);
-        let x359 = x90 + (x33 - x9 * w6_x);
-        let x360 = c6 * x356 - x94 - (x95 - s6 * x357);
-        let x361 = x92 + s6 * x356 - (x93 + c6 * x357);
-        let x362 = c6 * x358 - x99 - (x100 + s6 * x359);
-        let x363 = -(x12 * w6_y - x13 * w6_x - (x5 * mom_acc6_x + x6 * mom_acc6_y))
-            - 0.088f64 * x361;
-        let x364 = x97 + s6 * x358 + (c6 * x359 - x98) - 0.088f64 * x355;
-        let x365 = c5 * x360 + s5 * x355;
-        let x366 = s5 * x360 - c5 * x355;
-        let x367 = c5 * x362 - s5 * x363;
-        let x368 = s5 * x362 + c5 * x363;
-        let x369 = c4 * x365 + s4 * x361;
-        let x370 = s4 * x365 - c4 * x361;
-        let x371 = c4 * x367 + s4 * x364 - 0.384f64 * x370;
-        let x372 = x368 - 0.0825f64 * x370;
-        let x373 = -0.0825f64 * x366 - 0.384f64 * x369 - (s4 * x367 - c4 * x364);
-        let x374 = c3 * x369 - s3 * x366;
-        let x375 = c3 * x371 - s3 * x372;
-        let x376 = -x373 - 0.0825f64 * (s3 * x369 + c3 * x366);
-        let x377 = s3 * x371 + c3 * x372 + 0.0825f64 * x370;
-        let x378 = s2 * x375 + c2 * x376 + 0.316f64 * (c2 * x374 - s2 * x370);
-        let x379 = s1 * (c2 * x375 - s2 * x376 - 0.316f64 * (s2 * x374 + c2 * x370))
-            - c1 * x377;
-        let x380 = c1 * qd[1];
-        let x381 = s1 * qd[1];
-        let x382 = c2 * qd[2];
-        let x383 = s2 * qd[2];
-        let x384 = c3 * qd[3];
-        let x385 = s3 * qd[3];
-        let x386 = c4 * qd[4];
-        let x387 = s4 * qd[4];
-        let x388 = c5 * qd[5];
-        let x389 = s5 * qd[5];
-        let x390 = c6 * qd[6];
-        let x391 = s6 * qd[6];
-        let x392 = c2 * x380 - s1 * x383;
-        let x393 = s2 * x380 + s1 * x382;
-        let x394 = 0.316f64 * x392 - 0.0825f64 * x381;
-        let x395 = c3 * x393 - x36 * x385;
-        let x396 = x36 * x384 + s3 * x393;
-        let x397 = 0.316f64 * x395 - 0.0825f64 * x396;
-        let x398 = -0.0825f64 * x395 - 0.316f64 * x396;
-        let x399 = c1 * x384 - s3 * x381 - (c3 * x392 - x35 * x385);
-        let x400 = x35 * x384 + s3 * x392 - (c3 * x381 + c1 * x385);
-        let x401 = x397 + 0.384f64 * x393;
-        let x402 = 0.0825f64 * x393 + x398;
-        let x403 = 0.384f64 * x399 + 0.0825f64 * x400 - x394;
-        let x404 = c4 * x401 - x40 * x387 - (x41 * x386 + s4 * x403);
-        let x405 = x40 * x386 + s4 * x401 + (c4 * x403 - x41 * x387);
-        let x406 = x36 * x386 + s4 * x393 + (c4 * x399 - col0_dw3_x * x387);
-        let x407 = c4 * x393 - x36 * x387 - (col0_dw3_x * x386 + s4 * x399);
-        let x408 = c5 * x404 - col0_acc4_x * x389 + (col0_acc4_z * x388 + s5 * x402);
-        let x409 = c5 * x402 - col0_acc4_z * x389 - (col0_acc4_x * x388 + s5 * x404);
-        let x410 = c5 * x406 - col0_dw4_x * x389 + (col0_dw3_y * x388 + s5 * x400);
-        let x411 = c5 * x400 - col0_dw3_y * x389 - (col0_dw4_x * x388 + s5 * x406);
-        let x412 = x409 - 0.088f64 * x407;
-        let x413 = x405 - 0.088f64 * x411;
-        let x414 = c6 * x408 - col0_acc5_x * x391 + (x43 * x390 + s6 * x413);
-        let x415 = c6 * x413 - x43 * x391 - (col0_acc5_x * x390 + s6 * x408);
-        let x416 = c6 * x410 - col0_dw5_x * x391 - (col0_dw4_y * x390 + s6 * x407);
-        let x417 = col0_dw5_x * x390 + s6 * x410 + (c6 * x407 - col0_dw4_y * x391);
-        let x418 = x4 * x414 + (x6 * x411 - x7 * x417);
-        let x419 = x4 * x415 - (x5 * x411 + x7 * x416);
-        let x420 = x6 * x416 + x5 * x417 - x4 * x412;
-        let x421 = x8 * x416 - (x11 * x417 + x12 * x411) - (x6 * x412 + x7 * x415);
-        let x422 = x11 * x416 - (x9 * x417 + x13 * x411) + (x7 * x414 + x5 * x412);
-        let x423 = x12 * x416 - (x13 * x417 + x10 * x411) + (x5 * x415 - x6 * x414);
-        let x424 = col0_fi6_x * x390 + s6 * x418 + (c6 * x419 - col0_fi6_y * x391);
-        let x425 = 1.666555f64 * x408
-            + (-0.017527158935000002f64 * x411 - 0.023526756935f64 * x407)
-            + (c6 * x418 - col0_fi6_x * x391 - (col0_fi6_y * x390 + s6 * x419));
-        let x426 = 1.666555f64 * x409
-            + (0.017527158935000002f64 * x410 - 0.10024161669500001f64 * x407) - x420;
-        let x427 = 0.00248046035817079f64 * x410
-            + (0.001524110902883315f64 * x411 + 0.00010375891721868492f64 * x407)
-            + (0.017527158935000002f64 * x409 - 0.023526756935f64 * x405)
-            + (c6 * x421 - col0_ni6_x * x391 - (col0_ni6_y * x390 + s6 * x422));
-        let x428 = 0.001524110902883315f64 * x410
-            + (0.010567766133106952f64 * x411 - 0.000093569097314605f64 * x407)
-            + (-0.017527158935000002f64 * x408 - 0.10024161669500001f64 * x405) - x423
-            - 0.088f64 * x424;
-        let x429 = 0.000093569097314605f64 * x411 - 0.01179456023023895f64 * x407
-            - 0.00010375891721868492f64 * x410
-            + (0.10024161669500001f64 * x409 + 0.023526756935f64 * x408)
-            + (col0_ni6_x * x390 + s6 * x421 + (c6 * x422 - col0_ni6_y * x391))
-            - 0.088f64 * x420;
-        let x430 = 1.225946f64 * x404
-            + (-0.047121686402f64 * x407 - 0.05034347249f64 * x400)
-            + (c5 * x425 - col0_f5_x * x389 - (col0_f5_y * x388 + s5 * x426));
-        let x431 = 0.047121686402f64 * x406 - 0.014653732538f64 * x400
-            - 1.225946f64 * x405
-            - (1.666555f64 * x405
-                + (-0.023526756935f64 * x410 - 0.10024161669500001f64 * x411) + x424);
-        let x432 = 1.225946f64 * x402
-            + (0.05034347249f64 * x406 + 0.014653732538f64 * x407)
-            + (col0_f5_x * x388 + s5 * x425 + (c5 * x426 - col0_f5_y * x389));
-        let x433 = 0.03942757095803552f64 * x406
-            + (-0.0015152444733270301f64 * x407 - 0.004600245517563105f64 * x400)
-            + (0.05034347249f64 * x402 - 0.047121686402f64 * x405)
-            + (c5 * x427 - col0_n5_x * x389 - (col0_n5_y * x388 + s5 * x428));
-        let x434 = 0.03146037232526039f64 * x407 + 0.0021640520520981297f64 * x400
-            - 0.0015152444733270301f64 * x406
-            + (0.014653732538f64 * x402 - 0.047121686402f64 * x404) - x429;
-        let x435 = 0.0021640520520981297f64 * x407 + 0.010869510762828563f64 * x400
-            - 0.004600245517563105f64 * x406
-            + (0.014653732538f64 * x405 - 0.05034347249f64 * x404)
-            + (col0_n5_x * x388 + s5 * x427 + (c5 * x428 - col0_n5_y * x389));
-        let x436 = c4 * x430 - col0_f4_x * x387 - (col0_f4_y * x386 + s4 * x431);
-        let x437 = col0_f4_x * x386 + s4 * x430 + (c4 * x431 - col0_f4_y * x387);
-        let x438 = 3.587895f64 * x397
-            + (0.09850206933f64 * x400 + 0.374644408005f64 * x393) + x436;
-        let x439 = 3.587895f64 * x398
-            + (0.19076837715f64 * x393 - 0.09850206933f64 * x399) + x432;
-        let x440 = 0.374644408005f64 * x399 + 0.19076837715f64 * x400
-            - 3.587895f64 * x394 - x437;
-        let x441 = 0.06767727025085991f64 * x399
-            + (0.02771584317362585f64 * x400 - 0.0039053550262761003f64 * x393)
-            + (-0.374644408005f64 * x394 - 0.09850206933f64 * x398)
-            + (c4 * x433 - col0_n4_x * x387 - (col0_n4_y * x386 + s4 * x434))
-            - 0.384f64 * x437;
-        let x442 = 0.02771584317362585f64 * x399
-            + (0.03239943042445132f64 * x400 + 0.0016444875773692705f64 * x393)
-            + (0.09850206933f64 * x397 - 0.19076837715f64 * x394) + x435
-            - 0.0825f64 * x437;
-        let x443 = -0.0825f64 * x432 - 0.384f64 * x436
-            + (0.0039053550262761003f64 * x399
-                + (-0.0016444875773692705f64 * x400 - 0.0775861490525396f64 * x393)
-                + (-0.19076837715f64 * x398 - 0.374644408005f64 * x397)
-                - (col0_n4_x * x386 + s4 * x433 + (c4 * x434 - col0_n4_y * x387)));
-        let x444 = 1.020238864f64 * x393
-            + (0.126729164208f64 * x381 - 0.214708623208f64 * x393)
-            + (c3 * x438 - col0_f3_x * x385 - (col0_f3_y * x384 + s3 * x439));
-        let x445 = 1.020238864f64 * x392
-            + (-0.088844724872f64 * x381 - 0.214708623208f64 * x392) - x440;
-        let x446 = 0.005487648106562256f64 * x381 - 0.008248333140675744f64 * x393
-            - 0.05649492601407083f64 * x392 + 0.067847924933728f64 * x392
-            + (c3 * x441 - col0_n3_x * x385 - (col0_n3_y * x384 + s3 * x442));
-        let x447 = 0.008248333140675744f64 * x392
-            + (0.05287838199960611f64 * x393 + 0.004377257121839584f64 * x381)
-            - 0.067847924933728f64 * x393 - x443
+                + (-0.49008027465000004f64 * x234 - 1.720683553603f64 * mom_acc3_y)
+                - (s4 * x258 + c4 * x259)))
+            - 0.0825f64 * (x109 + s3 * x261 + (c3 * x257 - x110));
+        let x269 = x113 + s3 * x264 + (c3 * x265 - x114) - 0.0825f64 * x263;
+        let x270 = s2 * x267 + c2 * x268 + 0.316f64 * (c2 * x266 + s2 * x263);
+        let x271 = s1 * (c2 * x267 - s2 * x268 - 0.316f64 * (s2 * x266 - c2 * x263))
+            - c1 * x269;
+        let x272 = c5 * x22;
+        let x273 = s5 * x22;
+        let x274 = s6 * w4_x - c6 * x272;
+        let x275 = s6 * x272 + c6 * w4_x;
+        let x276 = c5 * mom_acc5_z;
+        let x277 = s5 * mom_acc5_z;
+        let x278 = 0.088f64 * w4_x + x277;
+        let x279 = mom_acc4_x - 0.088f64 * x273;
+        let x280 = s6 * x279 - c6 * x276;
+        let x281 = s6 * x276 + c6 * x279;
+        let x282 = x1 * x275 + x7 * x273 + payload.mass * x280;
+        let x283 = payload.mass * x281 - (x6 * x273 + x1 * x274);
+        let x284 = x7 * x274 - x6 * x275 - payload.mass * x278;
+        let x285 = x8 * x274 + (x10 * x275 - x11 * x273) - (x7 * x278 + x1 * x281);
+        let x286 = x10 * x274 + (x5 * x275 - x12 * x273) + (x1 * x280 + x6 * x278);
+        let x287 = x11 * x274 + (x12 * x275 - x9 * x273) + (x6 * x281 - x7 * x280);
+        let x288 = s6 * x282 + c6 * x283;
+        let x289 = 0.068832705569f64 * w4_x + (c6 * x282 - s6 * x283);
+        let x290 = 0.16496755269500002f64 * w4_x - x284;
+        let x291 = 0.068832705569f64 * x272 - 0.16496755269500002f64 * x273 + x288;
+        let x292 = 0.0008841235305078049f64 * x272
+            + (0.005511034382675315f64 * x273 - 0.00010375891721868492f64 * w4_x)
+            - 0.068832705569f64 * mom_acc4_x + (c6 * x285 - s6 * x286);
+        let x293 = 0.000093569097314605f64 * w4_x - 0.005511034382675315f64 * x272
+            - 0.16496755269500002f64 * mom_acc4_x - x287 - 0.088f64 * x288;
+        let x294 = 0.00010375891721868492f64 * x272
+            + (0.000093569097314605f64 * x273 + 0.030389507210667306f64 * w4_x)
+            + (0.16496755269500002f64 * x277 - 0.068832705569f64 * x276)
+            + (s6 * x285 + c6 * x286) - 0.088f64 * x284;
+        let x295 = c5 * x289 - s5 * x290;
+        let x296 = -0.067870631425f64 * x22 - 0.014653732538f64 * w4_x
+            + (s5 * x289 + c5 * x290);
+        let x297 = 0.0015152444733270301f64 * w4_x - 0.024230847133882086f64 * x22
+            + (c5 * x292 - s5 * x293);
+        let x298 = x23 - x294;
+        let x299 = c4 * x295 - x101 - (x102 - s4 * x291);
+        let x300 = x99 + s4 * x295 - (x100 + c4 * x291);
+        let x301 = c4 * x297 - x107 - (x108 + s4 * x298) - 0.384f64 * x300;
+        let x302 = 0.004600245517563105f64 * x22 - 0.0021640520520981297f64 * w4_x
+            + (0.014653732538f64 * mom_acc4_x + 0.067870631425f64 * mom_acc5_z)
+            + (s5 * x292 + c5 * x293) - 0.0825f64 * x300;
+        let x303 = -0.0825f64 * x296 - 0.384f64 * x299
+            - (x105 + s4 * x297 + (c4 * x298 - x106));
+        let x304 = c3 * x299 - s3 * x296;
+        let x305 = c3 * x301 - s3 * x302;
+        let x306 = -x303 - 0.0825f64 * (s3 * x299 + c3 * x296);
+        let x307 = s3 * x301 + c3 * x302 + 0.0825f64 * x300;
+        let x308 = s2 * x305 + c2 * x306 + 0.316f64 * (c2 * x304 - s2 * x300);
+        let x309 = s1 * (c2 * x305 - s2 * x306 - 0.316f64 * (s2 * x304 + c2 * x300))
+            - c1 * x307;
+        let x310 = c6 * w5_y;
+        let x311 = s6 * w5_y;
+        let x312 = c6 * mom_acc5_y + 0.088f64 * x26;
+        let x313 = 0.088f64 * x25 - s6 * mom_acc5_y;
+        let x314 = payload.mass * x312 - (x1 * x311 + x7 * w5_x);
+        let x315 = x6 * w5_x - x1 * x310 + payload.mass * x313;
+        let x316 = x7 * x310 + x6 * x311 + payload.mass * mom_acc5_x;
+        let x317 = x8 * x310 + (x11 * w5_x - x10 * x311) - (x1 * x313 - x7 * mom_acc5_x);
+        let x318 = x10 * x310 + (x12 * w5_x - x5 * x311) + (x1 * x312 - x6 * mom_acc5_x);
+        let x319 = x11 * x310 + (x9 * w5_x - x12 * x311) + (x6 * x313 - x7 * x312);
+        let x320 = c6 * x314 - s6 * x315;
+        let x321 = s6 * x314 + c6 * x315;
+        let x322 = 0.16496755269500002f64 * w5_x - 0.068832705569f64 * w5_y + x321;
+        let x323 = -0.0008841235305078049f64 * w5_y - 0.005511034382675315f64 * w5_x
+            + (c6 * x317 - s6 * x318);
+        let x324 = x24 - x319 - 0.088f64 * x321;
+        let x325 = -0.00010375891721868492f64 * w5_y - 0.000093569097314605f64 * w5_x
+            + (0.068832705569f64 * mom_acc5_y - 0.16496755269500002f64 * mom_acc5_x)
+            + (s6 * x317 + c6 * x318) - 0.088f64 * x316;
+        let x326 = c5 * x320 - x93 - (x94 - s5 * x316);
+        let x327 = x91 + s5 * x320 - (x92 + c5 * x316);
+        let x328 = c5 * x323 - x97 - (x98 + s5 * x324);
+        let x329 = x95 + s5 * x323 + (c5 * x324 - x96);
+        let x330 = c4 * x326 + s4 * x322;
+        let x331 = s4 * x326 - c4 * x322;
+        let x332 = c4 * x328 + s4 * x325 - 0.384f64 * x331;
+        let x333 = x329 - 0.0825f64 * x331;
+        let x334 = -0.0825f64 * x327 - 0.384f64 * x330 - (s4 * x328 - c4 * x325);
+        let x335 = c3 * x330 - s3 * x327;
+        let x336 = c3 * x332 - s3 * x333;
+        let x337 = -x334 - 0.0825f64 * (s3 * x330 + c3 * x327);
+        let x338 = s3 * x332 + c3 * x333 + 0.0825f64 * x331;
+        let x339 = s2 * x336 + c2 * x337 + 0.316f64 * (c2 * x335 - s2 * x331);
+        let x340 = s1 * (c2 * x336 - s2 * x337 - 0.316f64 * (s2 * x335 + c2 * x331))
+            - c1 * x338;
+        let x341 = x7 * w6_y + x6 * w6_x;
+        let x342 = x79 - x28;
+        let x343 = x27 + x78;
+        let x344 = x81 + (x8 * w6_y - x30);
+        let x345 = x80 + (x29 - x5 * w6_x);
+        let x346 = c6 * x342 - x84 - (x85 - s6 * x343);
+        let x347 = x82 + s6 * x342 - (x83 + c6 * x343);
+        let x348 = c6 * x344 - x89 - (x90 + s6 * x345);
+        let x349 = -(x11 * w6_y - x12 * w6_x - (x6 * mom_acc6_x + x7 * mom_acc6_y))
+            - 0.088f64 * x347;
+        let x350 = x87 + s6 * x344 + (c6 * x345 - x88) - 0.088f64 * x341;
+        let x351 = c5 * x346 + s5 * x341;
+        let x352 = s5 * x346 - c5 * x341;
+        let x353 = c5 * x348 - s5 * x349;
+        let x354 = s5 * x348 + c5 * x349;
+        let x355 = c4 * x351 + s4 * x347;
+        let x356 = s4 * x351 - c4 * x347;
+        let x357 = c4 * x353 + s4 * x350 - 0.384f64 * x356;
+        let x358 = x354 - 0.0825f64 * x356;
+        let x359 = -0.0825f64 * x352 - 0.384f64 * x355 - (s4 * x353 - c4 * x350);
+        let x360 = c3 * x355 - s3 * x352;
+        let x361 = c3 * x357 - s3 * x358;
+        let x362 = -x359 - 0.0825f64 * (s3 * x355 + c3 * x352);
+        let x363 = s3 * x357 + c3 * x358 + 0.0825f64 * x356;
+        let x364 = s2 * x361 + c2 * x362 + 0.316f64 * (c2 * x360 - s2 * x356);
+        let x365 = s1 * (c2 * x361 - s2 * x362 - 0.316f64 * (s2 * x360 + c2 * x356))
+            - c1 * x363;
+        let x366 = c1 * qd[1];
+        let x367 = s1 * qd[1];
+        let x368 = c2 * qd[2];
+        let x369 = s2 * qd[2];
+        let x370 = c3 * qd[3];
+        let x371 = s3 * qd[3];
+        let x372 = c4 * qd[4];
+        let x373 = s4 * qd[4];
+        let x374 = c5 * qd[5];
+        let x375 = s5 * qd[5];
+        let x376 = c6 * qd[6];
+        let x377 = s6 * qd[6];
+        let x378 = c2 * x366 - s1 * x369;
+        let x379 = s2 * x366 + s1 * x368;
+        let x380 = 0.316f64 * x378 - 0.0825f64 * x367;
+        let x381 = c3 * x379 - x32 * x371;
+        let x382 = x32 * x370 + s3 * x379;
+        let x383 = 0.316f64 * x381 - 0.0825f64 * x382;
+        let x384 = -0.0825f64 * x381 - 0.316f64 * x382;
+        let x385 = c1 * x370 - s3 * x367 - (c3 * x378 - x31 * x371);
+        let x386 = x31 * x370 + s3 * x378 - (c3 * x367 + c1 * x371);
+        let x387 = x383 + 0.384f64 * x379;
+        let x388 = 0.0825f64 * x379 + x384;
+        let x389 = 0.384f64 * x385 + 0.0825f64 * x386 - x380;
+        let x390 = c4 * x387 - x36 * x373 - (x37 * x372 + s4 * x389);
+        let x391 = x36 * x372 + s4 * x387 + (c4 * x389 - x37 * x373);
+        let x392 = x32 * x372 + s4 * x379 + (c4 * x385 - col0_dw3_x * x373);
+        let x393 = c4 * x379 - x32 * x373 - (col0_dw3_x * x372 + s4 * x385);
+        let x394 = c5 * x390 - col0_acc4_x * x375 + (col0_acc4_z * x374 + s5 * x388);
+        let x395 = c5 * x388 - col0_acc4_z * x375 - (col0_acc4_x * x374 + s5 * x390);
+        let x396 = c5 * x392 - col0_dw4_x * x375 + (col0_dw3_y * x374 + s5 * x386);
+        let x397 = c5 * x386 - col0_dw3_y * x375 - (col0_dw4_x * x374 + s5 * x392);
+        let x398 = x395 - 0.088f64 * x393;
+        let x399 = x391 - 0.088f64 * x397;
+        let x400 = c6 * x394 - col0_acc5_x * x377 + (x39 * x376 + s6 * x399);
+        let x401 = c6 * x399 - x39 * x377 - (col0_acc5_x * x376 + s6 * x394);
+        let x402 = c6 * x396 - col0_dw5_x * x377 - (col0_dw4_y * x376 + s6 * x393);
+        let x403 = col0_dw5_x * x376 + s6 * x396 + (c6 * x393 - col0_dw4_y * x377);
+        let x404 = payload.mass * x400 + (x7 * x397 - x1 * x403);
+        let x405 = payload.mass * x401 - (x6 * x397 + x1 * x402);
+        let x406 = x7 * x402 + x6 * x403 - payload.mass * x398;
+        let x407 = x8 * x402 - (x10 * x403 + x11 * x397) - (x7 * x398 + x1 * x401);
+        let x408 = x10 * x402 - (x5 * x403 + x12 * x397) + (x1 * x400 + x6 * x398);
+        let x409 = x11 * x402 - (x12 * x403 + x9 * x397) + (x6 * x401 - x7 * x400);
+        let x410 = col0_fi6_x * x376 + s6 * x404 + (c6 * x405 - col0_fi6_y * x377);
+        let x411 = c6 * x404 - col0_fi6_x * x377 - (col0_fi6_y * x376 + s6 * x405)
+            - 0.068832705569f64 * x393;
+        let x412 = -0.16496755269500002f64 * x393 - x406;
+        let x413 = 0.005511034382675315f64 * x397 + 0.00010375891721868492f64 * x393
+            - 0.0008841235305078049f64 * x396 - 0.068832705569f64 * x391
+            + (c6 * x407 - col0_ni6_x * x377 - (col0_ni6_y * x376 + s6 * x408));
+        let x414 = 0.005511034382675315f64 * x396 - 0.000093569097314605f64 * x393
+            - 0.16496755269500002f64 * x391 - x409 - 0.088f64 * x410;
+        let x415 = 0.000093569097314605f64 * x397 - 0.030389507210667306f64 * x393
+            - 0.00010375891721868492f64 * x396
+            + (0.16496755269500002f64 * x395 + 0.068832705569f64 * x394)
+            + (col0_ni6_x * x376 + s6 * x407 + (c6 * x408 - col0_ni6_y * x377))
+            - 0.088f64 * x406;
+        let x416 = c5 * x411 - col0_f5_x * x375 - (col0_f5_y * x374 + s5 * x412)
+            - 0.067870631425f64 * x386;
+        let x417 = -0.014653732538f64 * x386
+            - (-0.068832705569f64 * x396 - 0.16496755269500002f64 * x397 + x410);
+        let x418 = 0.067870631425f64 * x392 + 0.014653732538f64 * x393
+            + (col0_f5_x * x374 + s5 * x411 + (c5 * x412 - col0_f5_y * x375));
+        let x419 = 0.024230847133882086f64 * x392
+            + (-0.0015152444733270301f64 * x393 - 0.004600245517563105f64 * x386)
+            + 0.067870631425f64 * x388
+            + (c5 * x413 - col0_n5_x * x375 - (col0_n5_y * x374 + s5 * x414));
+        let x420 = 0.0021640520520981297f64 * x386 - 0.0015152444733270301f64 * x392
+            + 0.014653732538f64 * x388 - x415;
+        let x421 = 0.0021640520520981297f64 * x393 + 0.027133159263935513f64 * x386
+            - 0.004600245517563105f64 * x392
+            + (0.014653732538f64 * x391 - 0.067870631425f64 * x390)
+            + (col0_n5_x * x374 + s5 * x413 + (c5 * x414 - col0_n5_y * x375));
+        let x422 = c4 * x416 - col0_f4_x * x373 - (col0_f4_y * x372 + s4 * x417);
+        let x423 = col0_f4_x * x372 + s4 * x416 + (c4 * x417 - col0_f4_y * x373);
+        let x424 = 1.720683553603f64 * x379 + x422;
+        let x425 = 0.49008027465000004f64 * x379 + x418;
+        let x426 = 1.720683553603f64 * x385 + 0.49008027465000004f64 * x386 - x423;
+        let x427 = 0.5408292849391829f64 * x385
+            + (0.13876407268546084f64 * x386 - 0.0039053550262761003f64 * x379)
+            - 1.720683553603f64 * x380
+            + (c4 * x419 - col0_n4_x * x373 - (col0_n4_y * x372 + s4 * x420))
+            - 0.384f64 * x423;
+        let x428 = 0.13876407268546084f64 * x385 + 0.0016444875773692705f64 * x379
+            - 0.49008027465000004f64 * x380 + x421 - 0.0825f64 * x423;
+        let x429 = -0.0825f64 * x418 - 0.384f64 * x422
+            + (0.0039053550262761003f64 * x385
+                + (-0.0016444875773692705f64 * x386 - 0.632524057252814f64 * x379)
+                + (-0.49008027465000004f64 * x384 - 1.720683553603f64 * x383)
+                - (col0_n4_x * x372 + s4 * x419 + (c4 * x420 - col0_n4_y * x373)));
+        let x430 = 0.028227094878000014f64 * x367
+            + (c3 * x424 - col0_f3_x * x371 - (col0_f3_y * x370 + s3 * x425));
+        let x431 = -0.684157959872f64 * x367 - x426;
+        let x432 = 0.005487648106562256f64 * x367 - 0.00012191242095074308f64 * x379
+            - 0.01159586409516608f64 * x378
+            + (c3 * x427 - col0_n3_x * x371 - (col0_n3_y * x370 + s3 * x428));
+        let x433 = 0.00012191242095074308f64 * x378 + 0.004377257121839584f64 * x367
+            - x429
             - 0.0825f64
-                * (col0_f3_x * x384 + s3 * x438 + (c3 * x439 - col0_f3_y * x385));
-        let x448 = 0.005487648106562256f64 * x392
-            + (-0.004377257121839584f64 * x393 - 0.01824920229252011f64 * x381)
-            + (0.028074933059552f64 * x392 - 0.040046415889728f64 * x393)
-            + (col0_n3_x * x384 + s3 * x441 + (c3 * x442 - col0_n3_y * x385))
-            - 0.0825f64 * x440;
-        let x449 = 0.316f64
-            * (c2 * x444 - col0_f2_x * x383 - (col0_f2_y * x382 + s2 * x445))
-            + (0.0007689361029464f64 * x381 - 0.01026110182100817f64 * x380
-                + (col0_n2_x * x382 + s2 * x446 + (c2 * x447 - col0_n2_y * x383)));
-        let x450 = c3 * x383 + c2 * x385;
-        let x451 = c2 * x384 - s3 * x383;
-        let x452 = -0.316f64 * x450 - 0.0825f64 * x451;
-        let x453 = 0.0825f64 * x450 - 0.316f64 * x451;
-        let x454 = c3 * x382 - s2 * x385;
-        let x455 = s3 * x382 + s2 * x384;
-        let x456 = x452 - 0.384f64 * x383;
-        let x457 = x453 - 0.0825f64 * x383;
-        let x458 = 0.316f64 * x382 + (0.384f64 * x454 - 0.0825f64 * x455);
-        let x459 = c4 * x456 - x51 * x387 - (x52 * x386 + s4 * x458);
-        let x460 = x51 * x386 + s4 * x456 + (c4 * x458 - x52 * x387);
-        let x461 = c4 * x454 - col1_dw3_x * x387 + (c2 * x386 - s4 * x383);
-        let x462 = col1_dw3_x * x386 + s4 * x454 + (c4 * x383 + c2 * x387);
-        let x463 = c5 * x459 - col1_acc4_x * x389 + (col1_acc4_z * x388 + s5 * x457);
-        let x464 = c5 * x457 - col1_acc4_z * x389 - (col1_acc4_x * x388 + s5 * x459);
-        let x465 = c5 * x461 - col1_dw4_x * x389 - (x50 * x388 + s5 * x455);
-        let x466 = col1_dw4_x * x388 + s5 * x461 + (c5 * x455 - x50 * x389);
-        let x467 = x464 + 0.088f64 * x462;
-        let x468 = x460 + 0.088f64 * x466;
-        let x469 = c6 * x463 - col1_acc5_x * x391 + (x54 * x390 + s6 * x468);
-        let x470 = c6 * x468 - x54 * x391 - (col1_acc5_x * x390 + s6 * x463);
-        let x471 = c6 * x465 - col1_dw5_x * x391 - (col1_dw4_y * x390 - s6 * x462);
-        let x472 = col1_dw5_x * x390 + s6 * x465 - (col1_dw4_y * x391 + c6 * x462);
-        let x473 = x4 * x469 - (x7 * x472 + x6 * x466);
-        let x474 = x4 * x470 + (x5 * x466 - x7 * x471);
-        let x475 = x6 * x471 + x5 * x472 - x4 * x467;
-        let x476 = x8 * x471 + (x12 * x466 - x11 * x472) - (x6 * x467 + x7 * x470);
-        let x477 = x11 * x471 + (x13 * x466 - x9 * x472) + (x7 * x469 + x5 * x467);
-        let x478 = x12 * x471 + (x10 * x466 - x13 * x472) + (x5 * x470 - x6 * x469);
-        let x479 = col1_fi6_x * x390 + s6 * x473 + (c6 * x474 - col1_fi6_y * x391);
-        let x480 = 1.666555f64 * x463
-            + (0.017527158935000002f64 * x466 + 0.023526756935f64 * x462)
-            + (c6 * x473 - col1_fi6_x * x391 - (col1_fi6_y * x390 + s6 * x474));
-        let x481 = 1.666555f64 * x464
-            + (0.10024161669500001f64 * x462 + 0.017527158935000002f64 * x465) - x475;
-        let x482 = 0.00248046035817079f64 * x465
-            + (-0.001524110902883315f64 * x466 - 0.00010375891721868492f64 * x462)
-            + (0.017527158935000002f64 * x464 - 0.023526756935f64 * x460)
-            + (c6 * x476 - col1_ni6_x * x391 - (col1_ni6_y * x390 + s6 * x477));
-        let x483 = 0.001524110902883315f64 * x465
-            + (0.000093569097314605f64 * x462 - 0.010567766133106952f64 * x466)
-            + (-0.017527158935000002f64 * x463 - 0.10024161669500001f64 * x460) - x478
-            - 0.088f64 * x479;
-        let x484 = 0.01179456023023895f64 * x462 - 0.000093569097314605f64 * x466
-            - 0.00010375891721868492f64 * x465
-            + (0.10024161669500001f64 * x464 + 0.023526756935f64 * x463)
-            + (col1_ni6_x * x390 + s6 * x476 + (c6 * x477 - col1_ni6_y * x391))
-            - 0.088f64 * x475;
-        let x485 = 1.225946f64 * x459
-            + (0.047121686402f64 * x462 + 0.05034347249f64 * x455)
-            + (c5 * x480 - col1_f5_x * x389 - (col1_f5_y * x388 + s5 * x481));
-        let x486 = 0.014653732538f64 * x455 + 0.047121686402f64 * x461
-            - 1.225946f64 * x460
-            - (1.666555f64 * x460
-                + (0.10024161669500001f64 * x466 - 0.023526756935f64 * x465) + x479);
-        let x487 = 1.225946f64 * x457
-            + (0.05034347249f64 * x461 - 0.014653732538f64 * x462)
-            + (col1_f5_x * x388 + s5 * x480 + (c5 * x481 - col1_f5_y * x389));
-        let x488 = 0.03942757095803552f64 * x461
-            + (0.0015152444733270301f64 * x462 + 0.004600245517563105f64 * x455)
-            + (0.05034347249f64 * x457 - 0.047121686402f64 * x460)
-            + (c5 * x482 - col1_n5_x * x389 - (col1_n5_y * x388 + s5 * x483));
-        let x489 = -0.03146037232526039f64 * x462 - 0.0021640520520981297f64 * x455
-            - 0.0015152444733270301f64 * x461
-            + (0.014653732538f64 * x457 - 0.047121686402f64 * x459) - x484;
-        let x490 = -0.0021640520520981297f64 * x462 - 0.010869510762828563f64 * x455
-            - 0.004600245517563105f64 * x461
-            + (0.014653732538f64 * x460 - 0.05034347249f64 * x459)
-            + (col1_n5_x * x388 + s5 * x482 + (c5 * x483 - col1_n5_y * x389));
-        let x491 = c4 * x485 - col1_f4_x * x387 - (col1_f4_y * x386 + s4 * x486);
-        let x492 = col1_f4_x * x386 + s4 * x485 + (c4 * x486 - col1_f4_y * x387);
-        let x493 = 3.587895f64 * x452
-            + (-0.09850206933f64 * x455 - 0.374644408005f64 * x383) + x491;
-        let x494 = 3.587895f64 * x453
-            + (-0.19076837715f64 * x383 - 0.09850206933f64 * x454) + x487;
-        let x495 = 1.13377482f64 * x382
-            + (0.374644408005f64 * x454 - 0.19076837715f64 * x455) - x492;
-        let x496 = 0.06767727025085991f64 * x454
-            + (0.0039053550262761003f64 * x383 - 0.02771584317362585f64 * x455)
-            + (0.11838763292958f64 * x382 - 0.09850206933f64 * x453)
-            + (c4 * x488 - col1_n4_x * x387 - (col1_n4_y * x386 + s4 * x489))
-            - 0.384f64 * x492;
-        let x497 = 0.02771584317362585f64 * x454
-            + (-0.03239943042445132f64 * x455 - 0.0016444875773692705f64 * x383)
-            + (0.09850206933f64 * x452 + 0.0602828071794f64 * x382) + x490
-            - 0.0825f64 * x492;
-        let x498 = -0.0825f64 * x487 - 0.384f64 * x491
-            + (0.0039053550262761003f64 * x454
-                + (0.0016444875773692705f64 * x455 + 0.0775861490525396f64 * x383)
-                + (-0.19076837715f64 * x453 - 0.374644408005f64 * x452)
-                - (col1_n4_x * x386 + s4 * x488 + (c4 * x489 - col1_n4_y * x387)));
-        let x499 = 0.004377257121839584f64 * x383 - 0.005487648106562256f64 * x382
-            + (0.040046415889728f64 * x383 - 0.028074933059552f64 * x382)
-            + (col1_n3_x * x384 + s3 * x496 + (c3 * x497 - col1_n3_y * x385))
-            - 0.0825f64 * x495;
-        let x500 = 0.384f64 * x384 - 0.0825f64 * x385;
-        let x501 = x59 * x386 + s4 * x500;
-        let x502 = c4 * x500 - x59 * x387;
-        let x503 = c4 * x384 - s3 * x387;
-        let x504 = s4 * x384 + s3 * x386;
-        let x505 = c5 * x501 - x60 * x389;
-        let x506 = x60 * x388 + s5 * x501;
-        let x507 = c5 * x503 - col2_dw4_x * x389 + (c3 * x388 - s5 * x385);
-        let x508 = col2_dw4_x * x388 + s5 * x503 + (c5 * x385 + c3 * x389);
-        let x509 = x506 + 0.088f64 * x504;
-        let x510 = x502 + 0.088f64 * x508;
-        let x511 = x63 * x390 + s6 * x510 - (c6 * x505 - x61 * x391);
-        let x512 = x61 * x390 + s6 * x505 + (c6 * x510 - x63 * x391);
-        let x513 = c6 * x507 - col2_dw5_x * x391 + (col2_dw5_z * x390 + s6 * x504);
-        let x514 = c6 * x504 - col2_dw5_z * x391 - (col2_dw5_x * x390 + s6 * x507);
-        let x515 = x4 * x511 + (x7 * x514 - x6 * x508);
-        let x516 = x4 * x512 - (x7 * x513 - x5 * x508);
-        let x517 = x6 * x513 - x5 * x514 - x4 * x509;
-        let x518 = x8 * x513 + (x11 * x514 + x12 * x508) - (x6 * x509 + x7 * x512);
-        let x519 = x11 * x513 + (x9 * x514 + x13 * x508) + (x7 * x511 + x5 * x509);
-        let x520 = x12 * x513 + (x13 * x514 + x10 * x508) + (x5 * x512 - x6 * x511);
-        let x521 = col2_fi6_x * x390 + s6 * x515 + (c6 * x516 - col2_fi6_y * x391);
-        let x522 = 0.017527158935000002f64 * x508 + 0.023526756935f64 * x504
-            - 1.666555f64 * x505
-            + (c6 * x515 - col2_fi6_x * x391 - (col2_fi6_y * x390 + s6 * x516));
-        let x523 = 1.666555f64 * x506
-            + (0.10024161669500001f64 * x504 + 0.017527158935000002f64 * x507) - x517;
-        let x524 = 0.00248046035817079f64 * x507
-            + (-0.001524110902883315f64 * x508 - 0.00010375891721868492f64 * x504)
-            + (0.017527158935000002f64 * x506 - 0.023526756935f64 * x502)
-            + (c6 * x518 - col2_ni6_x * x391 - (col2_ni6_y * x390 + s6 * x519));
-        let x525 = 0.001524110902883315f64 * x507
-            + (0.000093569097314605f64 * x504 - 0.010567766133106952f64 * x508)
-            + (0.017527158935000002f64 * x505 - 0.10024161669500001f64 * x502) - x520
-            - 0.088f64 * x521;
-        let x526 = 0.01179456023023895f64 * x504 - 0.000093569097314605f64 * x508
-            - 0.00010375891721868492f64 * x507
-            + (0.10024161669500001f64 * x506 - 0.023526756935f64 * x505)
-            + (col2_ni6_x * x390 + s6 * x518 + (c6 * x519 - col2_ni6_y * x391))
-            - 0.088f64 * x517;
-        let x527 = 0.047121686402f64 * x504 + 0.05034347249f64 * x385
-            - 1.225946f64 * x501
-            + (c5 * x522 - col2_f5_x * x389 - (col2_f5_y * x388 + s5 * x523));
-        let x528 = 0.014653732538f64 * x385 + 0.047121686402f64 * x503
-            - 1.225946f64 * x502
-            - (1.666555f64 * x502
-                + (0.10024161669500001f64 * x508 - 0.023526756935f64 * x507) + x521);
-        let x529 = 0.03942757095803552f64 * x503
-            + (0.0015152444733270301f64 * x504 + 0.004600245517563105f64 * x385)
-            - 0.047121686402f64 * x502
-            + (c5 * x524 - col2_n5_x * x389 - (col2_n5_y * x388 + s5 * x525));
-        let x530 = -0.03146037232526039f64 * x504 - 0.0021640520520981297f64 * x385
-            - 0.0015152444733270301f64 * x503 + 0.047121686402f64 * x501 - x526;
-        let x531 = -0.0021640520520981297f64 * x504 - 0.010869510762828563f64 * x385
-            - 0.004600245517563105f64 * x503
-            + (0.014653732538f64 * x502 + 0.05034347249f64 * x501)
-            + (col2_n5_x * x388 + s5 * x524 + (c5 * x525 - col2_n5_y * x389));
-        let x532 = col2_f4_x * x386 + s4 * x527 + (c4 * x528 - col2_f4_y * x387);
-        let x533 = -0.0825f64
-            * (0.05034347249f64 * x503 - 0.014653732538f64 * x504
-                + (col2_f5_x * x388 + s5 * x522 + (c5 * x523 - col2_f5_y * x389)))
-            - 0.384f64 * (c4 * x527 - col2_f4_x * x387 - (col2_f4_y * x386 + s4 * x528))
-            + (0.0039053550262761003f64 * x384 + 0.0016444875773692705f64 * x385
-                - (col2_n4_x * x386 + s4 * x529 + (c4 * x530 - col2_n4_y * x387)));
-        let x534 = 0.384f64 * (c5 * x387 + c4 * x389) - 0.0825f64 * x388;
-        let x535 = 0.0825f64 * x389 + 0.384f64 * (c4 * x388 - s5 * x387);
-        let x536 = c5 * x386 - s4 * x389;
-        let x537 = s5 * x386 + s4 * x388;
-        let x538 = x535 - 0.088f64 * x387;
-        let x539 = -0.384f64 * x386 - 0.088f64 * x537;
-        let x540 = c6 * x534 - col3_acc5_x * x391 + (x68 * x390 + s6 * x539);
-        let x541 = c6 * x539 - x68 * x391 - (col3_acc5_x * x390 + s6 * x534);
-        let x542 = c4 * x390 - s6 * x387 - (c6 * x536 - x66 * x391);
-        let x543 = x66 * x390 + s6 * x536 - (c6 * x387 + c4 * x391);
-        let x544 = x4 * x540 + (x7 * x543 + x6 * x537);
-        let x545 = x4 * x541 - (x5 * x537 + x7 * x542);
-        let x546 = x6 * x542 - x5 * x543 - x4 * x538;
-        let x547 = x8 * x542 + (x11 * x543 - x12 * x537) - (x6 * x538 + x7 * x541);
-        let x548 = x11 * x542 + (x9 * x543 - x13 * x537) + (x7 * x540 + x5 * x538);
-        let x549 = x12 * x542 + (x13 * x543 - x10 * x537) + (x5 * x541 - x6 * x540);
-        let x550 = col3_fi6_x * x390 + s6 * x544 + (c6 * x545 - col3_fi6_y * x391);
-        let x551 = 1.666555f64 * x534
-            + (-0.017527158935000002f64 * x537 - 0.023526756935f64 * x387)
-            + (c6 * x544 - col3_fi6_x * x391 - (col3_fi6_y * x390 + s6 * x545));
-        let x552 = 1.666555f64 * x535
-            + (-0.10024161669500001f64 * x387 - 0.017527158935000002f64 * x536) - x546;
-        let x553 = 0.001524110902883315f64 * x537 + 0.00010375891721868492f64 * x387
-            - 0.00248046035817079f64 * x536
-            + (0.00903427466304f64 * x386 + 0.017527158935000002f64 * x535)
-            + (c6 * x547 - col3_ni6_x * x391 - (col3_ni6_y * x390 + s6 * x548));
-        let x554 = 0.010567766133106952f64 * x537 - 0.000093569097314605f64 * x387
-            - 0.001524110902883315f64 * x536
-            + (0.038492780810880006f64 * x386 - 0.017527158935000002f64 * x534) - x549
-            - 0.088f64 * x550;
-        let x555 = 0.00010375891721868492f64 * x536
-            + (0.000093569097314605f64 * x537 - 0.01179456023023895f64 * x387)
-            + (0.10024161669500001f64 * x535 + 0.023526756935f64 * x534)
-            + (col3_ni6_x * x390 + s6 * x547 + (c6 * x548 - col3_ni6_y * x391))
-            - 0.088f64 * x546;
-        let x556 = 0.004600245517563105f64 * x386 + 0.0021640520520981297f64 * x387
-            + (-0.005627033294592f64 * x386 - 0.01933189343616f64 * x387)
-            + (col3_n5_x * x388 + s5 * x553 + (c5 * x554 - col3_n5_y * x389));
-        let x557 = c5 * x390 - s6 * x389;
-        let x558 = c6 * x389 + c5 * x391;
-        let x559 = c6 * x388 - s5 * x391;
-        let x560 = s6 * x388 + s5 * x390;
-        let x561 = x8 * x559 - (x11 * x560 - x12 * x389) - 0.088f64 * (x7 * x558);
-        let x562 = x11 * x559 - (x9 * x560 - x13 * x389) - 0.088f64 * (x7 * x557);
-        let x563 = x12 * x559 - (x13 * x560 - x10 * x389)
-            + (0.088f64 * (x5 * x558) + 0.088f64 * (x6 * x557));
-        let x564 = -0.00010375891721868492f64 * x388 - 0.000093569097314605f64 * x389
-            + (col4_ni6_x * x390 + s6 * x561 + (c6 * x562 - col4_ni6_y * x391))
-            - 0.088f64 * (x6 * x559 + x5 * x560);
-        let x565 = x12 * x390 - x13 * x391;
+                * (col0_f3_x * x370 + s3 * x424 + (c3 * x425 - col0_f3_y * x371));
+        let x434 = 0.005487648106562256f64 * x378
+            + (-0.004377257121839584f64 * x379 - 0.12445520614822149f64 * x367)
+            + (0.216193915319552f64 * x378 - 0.008919761981448004f64 * x379)
+            + (col0_n3_x * x370 + s3 * x427 + (c3 * x428 - col0_n3_y * x371))
+            - 0.0825f64 * x426;
+        let x435 = 0.316f64
+            * (c2 * x430 - col0_f2_x * x369 - (col0_f2_y * x368 + s2 * x431))
+            + (0.0007689361029464f64 * x367 - 0.01026110182100817f64 * x366
+                + (col0_n2_x * x368 + s2 * x432 + (c2 * x433 - col0_n2_y * x369)));
+        let x436 = c3 * x369 + c2 * x371;
+        let x437 = c2 * x370 - s3 * x369;
+        let x438 = -0.316f64 * x436 - 0.0825f64 * x437;
+        let x439 = 0.0825f64 * x436 - 0.316f64 * x437;
+        let x440 = c3 * x368 - s2 * x371;
+        let x441 = s3 * x368 + s2 * x370;
+        let x442 = x438 - 0.384f64 * x369;
+        let x443 = x439 - 0.0825f64 * x369;
+        let x444 = 0.316f64 * x368 + (0.384f64 * x440 - 0.0825f64 * x441);
+        let x445 = c4 * x442 - x47 * x373 - (x48 * x372 + s4 * x444);
+        let x446 = x47 * x372 + s4 * x442 + (c4 * x444 - x48 * x373);
+        let x447 = c4 * x440 - col1_dw3_x * x373 + (c2 * x372 - s4 * x369);
+        let x448 = col1_dw3_x * x372 + s4 * x440 + (c4 * x369 + c2 * x373);
+        let x449 = c5 * x445 - col1_acc4_x * x375 + (col1_acc4_z * x374 + s5 * x443);
+        let x450 = c5 * x443 - col1_acc4_z * x375 - (col1_acc4_x * x374 + s5 * x445);
+        let x451 = c5 * x447 - col1_dw4_x * x375 - (x46 * x374 + s5 * x441);
+        let x452 = col1_dw4_x * x374 + s5 * x447 + (c5 * x441 - x46 * x375);
+        let x453 = x450 + 0.088f64 * x448;
+        let x454 = x446 + 0.088f64 * x452;
+        let x455 = c6 * x449 - col1_acc5_x * x377 + (x50 * x376 + s6 * x454);
+        let x456 = c6 * x454 - x50 * x377 - (col1_acc5_x * x376 + s6 * x449);
+        let x457 = c6 * x451 - col1_dw5_x * x377 - (col1_dw4_y * x376 - s6 * x448);
+        let x458 = col1_dw5_x * x376 + s6 * x451 - (col1_dw4_y * x377 + c6 * x448);
+        let x459 = payload.mass * x455 - (x1 * x458 + x7 * x452);
+        let x460 = payload.mass * x456 + (x6 * x452 - x1 * x457);
+        let x461 = x7 * x457 + x6 * x458 - payload.mass * x453;
+        let x462 = x8 * x457 + (x11 * x452 - x10 * x458) - (x7 * x453 + x1 * x456);
+        let x463 = x10 * x457 + (x12 * x452 - x5 * x458) + (x1 * x455 + x6 * x453);
+        let x464 = x11 * x457 + (x9 * x452 - x12 * x458) + (x6 * x456 - x7 * x455);
+        let x465 = col1_fi6_x * x376 + s6 * x459 + (c6 * x460 - col1_fi6_y * x377);
+        let x466 = 0.068832705569f64 * x448
+            + (c6 * x459 - col1_fi6_x * x377 - (col1_fi6_y * x376 + s6 * x460));
+        let x467 = 0.16496755269500002f64 * x448 - x461;
+        let x468 = -0.005511034382675315f64 * x452 - 0.00010375891721868492f64 * x448
+            - 0.0008841235305078049f64 * x451 - 0.068832705569f64 * x446
+            + (c6 * x462 - col1_ni6_x * x377 - (col1_ni6_y * x376 + s6 * x463));
+        let x469 = 0.005511034382675315f64 * x451 + 0.000093569097314605f64 * x448
+            - 0.16496755269500002f64 * x446 - x464 - 0.088f64 * x465;
+        let x470 = 0.030389507210667306f64 * x448 - 0.000093569097314605f64 * x452
+            - 0.00010375891721868492f64 * x451
+            + (0.16496755269500002f64 * x450 + 0.068832705569f64 * x449)
+            + (col1_ni6_x * x376 + s6 * x462 + (c6 * x463 - col1_ni6_y * x377))
+            - 0.088f64 * x461;
+        let x471 = 0.067870631425f64 * x441
+            + (c5 * x466 - col1_f5_x * x375 - (col1_f5_y * x374 + s5 * x467));
+        let x472 = 0.014653732538f64 * x441
+            - (0.16496755269500002f64 * x452 - 0.068832705569f64 * x451 + x465);
+        let x473 = 0.067870631425f64 * x447 - 0.014653732538f64 * x448
+            + (col1_f5_x * x374 + s5 * x466 + (c5 * x467 - col1_f5_y * x375));
+        let x474 = 0.024230847133882086f64 * x447
+            + (0.0015152444733270301f64 * x448 + 0.004600245517563105f64 * x441)
+            + 0.067870631425f64 * x443
+            + (c5 * x468 - col1_n5_x * x375 - (col1_n5_y * x374 + s5 * x469));
+        let x475 = -0.0015152444733270301f64 * x447 - 0.0021640520520981297f64 * x441
+            + 0.014653732538f64 * x443 - x470;
+        let x476 = -0.0021640520520981297f64 * x448 - 0.027133159263935513f64 * x441
+            - 0.004600245517563105f64 * x447
+            + (0.014653732538f64 * x446 - 0.067870631425f64 * x445)
+            + (col1_n5_x * x374 + s5 * x468 + (c5 * x469 - col1_n5_y * x375));
+        let x477 = c4 * x471 - col1_f4_x * x373 - (col1_f4_y * x372 + s4 * x472);
+        let x478 = col1_f4_x * x372 + s4 * x471 + (c4 * x472 - col1_f4_y * x373);
+        let x479 = x477 - 1.720683553603f64 * x369;
+        let x480 = x473 - 0.49008027465000004f64 * x369;
+        let x481 = 1.720683553603f64 * x440 - 0.49008027465000004f64 * x441 - x478;
+        let x482 = 0.5408292849391829f64 * x440
+            + (0.0039053550262761003f64 * x369 - 0.13876407268546084f64 * x441)
+            + 0.5437360029385481f64 * x368
+            + (c4 * x474 - col1_n4_x * x373 - (col1_n4_y * x372 + s4 * x475))
+            - 0.384f64 * x478;
+        let x483 = 0.13876407268546084f64 * x440 - 0.0016444875773692705f64 * x369
+            + 0.15486536678940002f64 * x368 + x476 - 0.0825f64 * x478;
+        let x484 = -0.0825f64 * x473 - 0.384f64 * x477
+            + (0.0039053550262761003f64 * x440
+                + (0.0016444875773692705f64 * x441 + 0.632524057252814f64 * x369)
+                + (-0.49008027465000004f64 * x439 - 1.720683553603f64 * x438)
+                - (col1_n4_x * x372 + s4 * x474 + (c4 * x475 - col1_n4_y * x373)));
+        let x485 = 0.004377257121839584f64 * x369 - 0.005487648106562256f64 * x368
+            + (0.008919761981448004f64 * x369 - 0.216193915319552f64 * x368)
+            + (col1_n3_x * x370 + s3 * x482 + (c3 * x483 - col1_n3_y * x371))
+            - 0.0825f64 * x481;
+        let x486 = 0.384f64 * x370 - 0.0825f64 * x371;
+        let x487 = x55 * x372 + s4 * x486;
+        let x488 = c4 * x486 - x55 * x373;
+        let x489 = c4 * x370 - s3 * x373;
+        let x490 = s4 * x370 + s3 * x372;
+        let x491 = c5 * x487 - x56 * x375;
+        let x492 = x56 * x374 + s5 * x487;
+        let x493 = c5 * x489 - col2_dw4_x * x375 + (c3 * x374 - s5 * x371);
+        let x494 = col2_dw4_x * x374 + s5 * x489 + (c5 * x371 + c3 * x375);
+        let x495 = x492 + 0.088f64 * x490;
+        let x496 = x488 + 0.088f64 * x494;
+        let x497 = x59 * x376 + s6 * x496 - (c6 * x491 - x57 * x377);
+        let x498 = x57 * x376 + s6 * x491 + (c6 * x496 - x59 * x377);
+        let x499 = c6 * x493 - col2_dw5_x * x377 + (col2_dw5_z * x376 + s6 * x490);
+        let x500 = c6 * x490 - col2_dw5_z * x377 - (col2_dw5_x * x376 + s6 * x493);
+        let x501 = payload.mass * x497 + (x1 * x500 - x7 * x494);
+        let x502 = payload.mass * x498 - (x1 * x499 - x6 * x494);
+        let x503 = x7 * x499 - x6 * x500 - payload.mass * x495;
+        let x504 = x8 * x499 + (x10 * x500 + x11 * x494) - (x7 * x495 + x1 * x498);
+        let x505 = x10 * x499 + (x5 * x500 + x12 * x494) + (x1 * x497 + x6 * x495);
+        let x506 = x11 * x499 + (x12 * x500 + x9 * x494) + (x6 * x498 - x7 * x497);
+        let x507 = col2_fi6_x * x376 + s6 * x501 + (c6 * x502 - col2_fi6_y * x377);
+        let x508 = 0.068832705569f64 * x490
+            + (c6 * x501 - col2_fi6_x * x377 - (col2_fi6_y * x376 + s6 * x502));
+        let x509 = 0.16496755269500002f64 * x490 - x503;
+        let x510 = -0.005511034382675315f64 * x494 - 0.00010375891721868492f64 * x490
+            - 0.0008841235305078049f64 * x493 - 0.068832705569f64 * x488
+            + (c6 * x504 - col2_ni6_x * x377 - (col2_ni6_y * x376 + s6 * x505));
+        let x511 = 0.005511034382675315f64 * x493 + 0.000093569097314605f64 * x490
+            - 0.16496755269500002f64 * x488 - x506 - 0.088f64 * x507;
+        let x512 = 0.030389507210667306f64 * x490 - 0.000093569097314605f64 * x494
+            - 0.00010375891721868492f64 * x493
+            + (0.16496755269500002f64 * x492 - 0.068832705569f64 * x491)
+            + (col2_ni6_x * x376 + s6 * x504 + (c6 * x505 - col2_ni6_y * x377))
+            - 0.088f64 * x503;
+        let x513 = 0.067870631425f64 * x371
+            + (c5 * x508 - col2_f5_x * x375 - (col2_f5_y * x374 + s5 * x509));
+        let x514 = 0.014653732538f64 * x371
+            - (0.16496755269500002f64 * x494 - 0.068832705569f64 * x493 + x507);
+        let x515 = 0.024230847133882086f64 * x489
+            + (0.0015152444733270301f64 * x490 + 0.004600245517563105f64 * x371)
+            + (c5 * x510 - col2_n5_x * x375 - (col2_n5_y * x374 + s5 * x511));
+        let x516 = -0.0015152444733270301f64 * x489 - 0.0021640520520981297f64 * x371
+            - x512;
+        let x517 = -0.0021640520520981297f64 * x490 - 0.027133159263935513f64 * x371
+            - 0.004600245517563105f64 * x489
+            + (0.014653732538f64 * x488 + 0.067870631425f64 * x487)
+            + (col2_n5_x * x374 + s5 * x510 + (c5 * x511 - col2_n5_y * x375));
+        let x518 = col2_f4_x * x372 + s4 * x513 + (c4 * x514 - col2_f4_y * x373);
+        let x519 = -0.0825f64
+            * (0.067870631425f64 * x489 - 0.014653732538f64 * x490
+                + (col2_f5_x * x374 + s5 * x508 + (c5 * x509 - col2_f5_y * x375)))
+            - 0.384f64 * (c4 * x513 - col2_f4_x * x373 - (col2_f4_y * x372 + s4 * x514))
+            + (0.0039053550262761003f64 * x370 + 0.0016444875773692705f64 * x371
+                - (col2_n4_x * x372 + s4 * x515 + (c4 * x516 - col2_n4_y * x373)));
+        let x520 = 0.384f64 * (c5 * x373 + c4 * x375) - 0.0825f64 * x374;
+        let x521 = 0.0825f64 * x375 + 0.384f64 * (c4 * x374 - s5 * x373);
+        let x522 = c5 * x372 - s4 * x375;
+        let x523 = s5 * x372 + s4 * x374;
+        let x524 = x521 - 0.088f64 * x373;
+        let x525 = -0.384f64 * x372 - 0.088f64 * x523;
+        let x526 = c6 * x520 - col3_acc5_x * x377 + (x64 * x376 + s6 * x525);
+        let x527 = c6 * x525 - x64 * x377 - (col3_acc5_x * x376 + s6 * x520);
+        let x528 = c4 * x376 - s6 * x373 - (c6 * x522 - x62 * x377);
+        let x529 = x62 * x376 + s6 * x522 - (c6 * x373 + c4 * x377);
+        let x530 = payload.mass * x526 + (x1 * x529 + x7 * x523);
+        let x531 = payload.mass * x527 - (x6 * x523 + x1 * x528);
+        let x532 = x7 * x528 - x6 * x529 - payload.mass * x524;
+        let x533 = x8 * x528 + (x10 * x529 - x11 * x523) - (x7 * x524 + x1 * x527);
+        let x534 = x10 * x528 + (x5 * x529 - x12 * x523) + (x1 * x526 + x6 * x524);
+        let x535 = x11 * x528 + (x12 * x529 - x9 * x523) + (x6 * x527 - x7 * x526);
+        let x536 = col3_fi6_x * x376 + s6 * x530 + (c6 * x531 - col3_fi6_y * x377);
+        let x537 = c6 * x530 - col3_fi6_x * x377 - (col3_fi6_y * x376 + s6 * x531)
+            - 0.068832705569f64 * x373;
+        let x538 = -0.16496755269500002f64 * x373 - x532;
+        let x539 = 0.0008841235305078049f64 * x522
+            + (0.005511034382675315f64 * x523 + 0.00010375891721868492f64 * x373)
+            + 0.026431758938496f64 * x372
+            + (c6 * x533 - col3_ni6_x * x377 - (col3_ni6_y * x376 + s6 * x534));
+        let x540 = -0.005511034382675315f64 * x522 - 0.000093569097314605f64 * x373
+            + 0.06334754023488001f64 * x372 - x535 - 0.088f64 * x536;
+        let x541 = 0.00010375891721868492f64 * x522
+            + (0.000093569097314605f64 * x523 - 0.030389507210667306f64 * x373)
+            + (0.16496755269500002f64 * x521 + 0.068832705569f64 * x520)
+            + (col3_ni6_x * x376 + s6 * x533 + (c6 * x534 - col3_ni6_y * x377))
+            - 0.088f64 * x532;
+        let x542 = 0.004600245517563105f64 * x372 + 0.0021640520520981297f64 * x373
+            + (-0.005627033294592f64 * x372 - 0.0260623224672f64 * x373)
+            + (col3_n5_x * x374 + s5 * x539 + (c5 * x540 - col3_n5_y * x375));
+        let x543 = c5 * x376 - s6 * x375;
+        let x544 = c6 * x375 + c5 * x377;
+        let x545 = c6 * x374 - s5 * x377;
+        let x546 = s6 * x374 + s5 * x376;
+        let x547 = x8 * x545 - (x10 * x546 - x11 * x375) - 0.088f64 * (x1 * x544);
+        let x548 = x10 * x545 - (x5 * x546 - x12 * x375) - 0.088f64 * (x1 * x543);
+        let x549 = x11 * x545 - (x12 * x546 - x9 * x375)
+            + (0.088f64 * (x6 * x544) + 0.088f64 * (x7 * x543));
+        let x550 = -0.00010375891721868492f64 * x374 - 0.000093569097314605f64 * x375
+            + (col4_ni6_x * x376 + s6 * x547 + (c6 * x548 - col4_ni6_y * x377))
+            - 0.088f64 * (x7 * x545 + x6 * x546);
+        let x551 = x11 * x376 - x12 * x377;
         [
             [
                 -0.5f64
-                    * ((0.00398335888393552f64 * c1 - 0.00850351162402155f64 * s1
+                    * ((0.00398335888393552f64 * c1 - 0.9896232897634767f64 * s1
                         + (c2 * col0_n2_x - s2 * col0_n2_y)
-                        - 0.316f64 * (s2 * col0_f2_x + c2 * col0_f2_y)) * x380
+                        - 0.316f64 * (s2 * col0_f2_x + c2 * col0_f2_y)) * x366
                         + s1
-                            * (-0.00850351162402155f64 * x380
-                                - 0.00398335888393552f64 * x381
-                                + (c2 * x446 - col0_n2_x * x383
-                                    - (col0_n2_y * x382 + s2 * x447))
+                            * (-0.9896232897634767f64 * x366
+                                - 0.00398335888393552f64 * x367
+                                + (c2 * x432 - col0_n2_x * x369
+                                    - (col0_n2_y * x368 + s2 * x433))
                                 - 0.316f64
-                                    * (col0_f2_x * x382 + s2 * x444
-                                        + (c2 * x445 - col0_f2_y * x383)))
-                        + (c1
-                            * (0.00398335888393552f64 * x380
-                                + 0.028124284712194955f64 * x381 - x448)
-                            - (0.00398335888393552f64 * s1 - 0.028124284712194955f64 * c1
-                                - (0.005487648106562256f64 * x35
-                                    + (0.01824920229252011f64 * c1
-                                        - 0.004377257121839584f64 * x36)
-                                    + (0.028074933059552f64 * x35 - 0.040046415889728f64 * x36)
+                                    * (col0_f2_x * x368 + s2 * x430
+                                        + (c2 * x431 - col0_f2_y * x369)))
+                        + (c1 * (0.00398335888393552f64 * x366 - x434)
+                            - (0.00398335888393552f64 * s1
+                                - (0.005487648106562256f64 * x31
+                                    + (0.12445520614822149f64 * c1
+                                        - 0.004377257121839584f64 * x32)
+                                    + (0.216193915319552f64 * x31
+                                        - 0.008919761981448004f64 * x32)
                                     + (s3 * col0_n3_x + c3 * col0_n3_y)
-                                    - 0.0825f64 * col0_f3_z)) * x381)),
-                0.5f64 * (x449 - x184),
-                0.5f64 * (x448 - x237),
-                0.5f64 * (x443 - x284),
-                0.5f64 * (x435 - x322),
-                0.5f64 * (x429 - x354),
-                0.5f64 * (x423 - x379),
+                                    - 0.0825f64 * col0_f3_z)) * x367)),
+                0.5f64 * (x435 - x174),
+                0.5f64 * (x434 - x226),
+                0.5f64 * (x429 - x271),
+                0.5f64 * (x421 - x309),
+                0.5f64 * (x415 - x340),
+                0.5f64 * (x409 - x365),
             ],
             [
-                0.5f64 * (x184 + x449),
+                0.5f64 * (x174 + x435),
                 0.5f64
-                    * ((0.05649492601407083f64 * s2 - 0.008248333140675744f64 * c2
-                        - 0.067847924933728f64 * s2 + (c3 * col1_n3_x - s3 * col1_n3_y))
-                        * x382
+                    * ((0.01159586409516608f64 * s2 - 0.00012191242095074308f64 * c2
+                        + (c3 * col1_n3_x - s3 * col1_n3_y)) * x368
                         + s2
-                            * (0.05649492601407083f64 * x382
-                                + 0.008248333140675744f64 * x383
-                                - 0.067847924933728f64 * x382
-                                + (c3 * x496 - col1_n3_x * x385
-                                    - (col1_n3_y * x384 + s3 * x497)))
+                            * (0.01159586409516608f64 * x368
+                                + 0.00012191242095074308f64 * x369
+                                + (c3 * x482 - col1_n3_x * x371
+                                    - (col1_n3_y * x370 + s3 * x483)))
                         + (c2
-                            * (-0.008248333140675744f64 * x382
-                                - 0.05287838199960611f64 * x383
-                                + 0.067847924933728f64 * x383 - x498
+                            * (-0.00012191242095074308f64 * x368 - x484
                                 - 0.0825f64
-                                    * (col1_f3_x * x384 + s3 * x493
-                                        + (c3 * x494 - col1_f3_y * x385)))
-                            - (0.05287838199960611f64 * c2 - 0.008248333140675744f64 * s2
-                                - 0.067847924933728f64 * c2
-                                - (-0.0825f64 * col1_f4_z - 0.384f64 * x57
+                                    * (col1_f3_x * x370 + s3 * x479
+                                        + (c3 * x480 - col1_f3_y * x371)))
+                            - (-0.00012191242095074308f64 * s2
+                                - (-0.0825f64 * col1_f4_z - 0.384f64 * x53
                                     + (0.0039053550262761003f64 * col1_dw3_x
-                                        + (0.0016444875773692705f64 * x50
-                                            - 0.0775861490525396f64 * c2)
-                                        + (-0.19076837715f64 * col1_acc3_y
-                                            - 0.374644408005f64 * col1_acc3_x)
+                                        + (0.0016444875773692705f64 * x46
+                                            - 0.632524057252814f64 * c2)
+                                        + (-0.49008027465000004f64 * col1_acc3_y
+                                            - 1.720683553603f64 * col1_acc3_x)
                                         - (s4 * col1_n4_x + c4 * col1_n4_y)))
-                                - 0.0825f64 * (s3 * col1_f3_x + c3 * col1_f3_y)) * x383)
+                                - 0.0825f64 * (s3 * col1_f3_x + c3 * col1_f3_y)) * x369)
                         + 0.316f64
                             * (c2
-                                * (c3 * x493 - col1_f3_x * x385
-                                    - (col1_f3_y * x384 + s3 * x494) - 0.805530240792f64 * x383)
-                                - (0.805530240792f64 * c2
-                                    + (c3 * col1_f3_x - s3 * col1_f3_y)) * x383
-                                - ((-0.805530240792f64 * s2
-                                    - (1.13377482f64 * s2
-                                        + (0.374644408005f64 * col1_dw3_x - 0.19076837715f64 * x50)
-                                        - x58)) * x382 + s2 * (-0.805530240792f64 * x382 - x495)))),
-                0.5f64 * (x499 + (x236 - x183)),
-                0.5f64 * (x498 + (x283 - x182)),
-                0.5f64 * (x490 + (x321 - x174)),
-                0.5f64 * (x484 + (x353 - x168)),
-                0.5f64 * (x478 + (x378 - x162)),
+                                * (c3 * x479 - col1_f3_x * x371
+                                    - (col1_f3_y * x370 + s3 * x480))
+                                - (c3 * col1_f3_x - s3 * col1_f3_y) * x369
+                                + ((1.720683553603f64 * col1_dw3_x
+                                    - 0.49008027465000004f64 * x46 - x54) * x368 + s2 * x481))),
+                0.5f64 * (x485 + (x225 - x173)),
+                0.5f64 * (x484 + (x270 - x172)),
+                0.5f64 * (x476 + (x308 - x164)),
+                0.5f64 * (x470 + (x339 - x158)),
+                0.5f64 * (x464 + (x364 - x152)),
             ],
             [
-                0.5f64 * (x237 + x448),
-                0.5f64 * (x499 + (x183 - x236)),
+                0.5f64 * (x226 + x434),
+                0.5f64 * (x485 + (x173 - x225)),
                 0.5f64
-                    * ((0.06767727025085991f64 * s3 + 0.02771584317362585f64 * c3
-                        - 0.0309081636604125f64 + (c4 * col2_n4_x - s4 * col2_n4_y)
-                        - 0.384f64 * x65) * x384
+                    * ((0.5408292849391829f64 * s3 + 0.13876407268546084f64 * c3
+                        - 0.1419563931722475f64 + (c4 * col2_n4_x - s4 * col2_n4_y)
+                        - 0.384f64 * x61) * x370
                         + s3
-                            * (0.06767727025085991f64 * x384
-                                - 0.02771584317362585f64 * x385
-                                + (c4 * x529 - col2_n4_x * x387
-                                    - (col2_n4_y * x386 + s4 * x530)) - 0.384f64 * x532)
-                        + (c3
-                            * (0.02771584317362585f64 * x384
-                                - 0.03239943042445132f64 * x385 + x531 - 0.0825f64 * x532)
-                            - (0.02771584317362585f64 * s3 + 0.03239943042445132f64 * c3
-                                - 0.015738391114875f64
-                                + (0.010869510762828563f64 * c3
+                            * (0.5408292849391829f64 * x370
+                                - 0.13876407268546084f64 * x371
+                                + (c4 * x515 - col2_n4_x * x373
+                                    - (col2_n4_y * x372 + s4 * x516)) - 0.384f64 * x518)
+                        + (c3 * (0.13876407268546084f64 * x370 + x517 - 0.0825f64 * x518)
+                            - (0.13876407268546084f64 * s3 - 0.040431622658625f64
+                                + (0.027133159263935513f64 * c3
                                     - 0.0021640520520981297f64 * col2_dw5_z
                                     - 0.004600245517563105f64 * col2_dw4_x
-                                    + (0.014653732538f64 * col2_acc5_z + 0.05034347249f64 * x60)
-                                    + (s5 * col2_n5_x + c5 * col2_n5_y)) - 0.0825f64 * x65)
-                                * x385)
+                                    + (0.014653732538f64 * col2_acc5_z
+                                        + 0.067870631425f64 * x56)
+                                    + (s5 * col2_n5_x + c5 * col2_n5_y)) - 0.0825f64 * x61)
+                                * x371)
                         - 0.0825f64
-                            * (0.374644408005f64 * x384 - 0.19076837715f64 * x385
-                                - x532)),
-                0.5f64 * (x533 + (x282 - x231)),
-                0.5f64 * (x531 + (x320 - x223)),
-                0.5f64 * (x526 + (x352 - x217)),
-                0.5f64 * (x520 + (x377 - x211)),
+                            * (1.720683553603f64 * x370 - 0.49008027465000004f64 * x371
+                                - x518)),
+                0.5f64 * (x519 + (x269 - x221)),
+                0.5f64 * (x517 + (x307 - x213)),
+                0.5f64 * (x512 + (x338 - x207)),
+                0.5f64 * (x506 + (x363 - x201)),
             ],
             [
-                0.5f64 * (x284 + x443),
-                0.5f64 * (x498 + (x182 - x283)),
-                0.5f64 * (x533 + (x231 - x282)),
+                0.5f64 * (x271 + x429),
+                0.5f64 * (x484 + (x172 - x270)),
+                0.5f64 * (x519 + (x221 - x269)),
                 0.5f64
                     * (-0.0825f64
-                        * (0.014653732538f64 * x387 - 0.05034347249f64 * x386
-                            + (col3_f5_x * x388 + s5 * x551
-                                + (c5 * x552 - col3_f5_y * x389)))
+                        * (0.014653732538f64 * x373 - 0.067870631425f64 * x372
+                            + (col3_f5_x * x374 + s5 * x537
+                                + (c5 * x538 - col3_f5_y * x375)))
                         - 0.384f64
                             * (c4
-                                * (0.42364157759800003f64 * x387
-                                    + (c5 * x551 - col3_f5_x * x389
-                                        - (col3_f5_y * x388 + s5 * x552)))
-                                - (c5 * col3_f5_x - s5 * col3_f5_y
-                                    - 0.42364157759800003f64 * c4) * x387
-                                - ((0.42364157759800003f64 * s4
-                                    - (0.023526756935f64 * x66
-                                        - 0.10024161669500001f64 * col3_dw5_y - 0.63995712f64 * s4
-                                        + x69)) * x386
+                                * (c5 * x537 - col3_f5_x * x375
+                                    - (col3_f5_y * x374 + s5 * x538))
+                                - (c5 * col3_f5_x - s5 * col3_f5_y) * x373
+                                + ((0.068832705569f64 * x62
+                                    - 0.16496755269500002f64 * col3_dw5_y + x65) * x372
                                     + s4
-                                        * (0.42364157759800003f64 * x386
-                                            - (0.023526756935f64 * x536 - 0.10024161669500001f64 * x537
-                                                - 0.63995712f64 * x386 + x550))))
-                        - ((0.0015152444733270301f64 * c4 - 0.03942757095803552f64 * s4
-                            + (0.018094727578368f64 * s4 - 0.004153336480425f64)
-                            + (c5 * col3_n5_x - s5 * col3_n5_y)) * x386
+                                        * (0.068832705569f64 * x522 - 0.16496755269500002f64 * x523
+                                            + x536)))
+                        - ((0.0015152444733270301f64 * c4 - 0.024230847133882086f64 * s4
+                            - 0.0055993270925625f64 + (c5 * col3_n5_x - s5 * col3_n5_y))
+                            * x372
                             + s4
-                                * (-0.03942757095803552f64 * x386
-                                    - 0.0015152444733270301f64 * x387
-                                    + 0.018094727578368f64 * x386
-                                    + (c5 * x553 - col3_n5_x * x389
-                                        - (col3_n5_y * x388 + s5 * x554)))
-                            + (c4
-                                * (0.0015152444733270301f64 * x386
-                                    + 0.03146037232526039f64 * x387
-                                    - 0.018094727578368f64 * x387 - x555)
-                                - (0.0015152444733270301f64 * s4
-                                    - 0.03146037232526039f64 * c4
-                                    + (0.018094727578368f64 * c4 - 0.001208932934385f64)
-                                    - (0.00010375891721868492f64 * x66
+                                * (-0.024230847133882086f64 * x372
+                                    - 0.0015152444733270301f64 * x373
+                                    + (c5 * x539 - col3_n5_x * x375
+                                        - (col3_n5_y * x374 + s5 * x540)))
+                            + (c4 * (0.0015152444733270301f64 * x372 - x541)
+                                - (0.0015152444733270301f64 * s4 - 0.001208932934385f64
+                                    - (0.00010375891721868492f64 * x62
                                         + (0.000093569097314605f64 * col3_dw5_y
-                                            + 0.01179456023023895f64 * c4)
-                                        + (0.10024161669500001f64 * col3_acc5_y
-                                            + 0.023526756935f64 * col3_acc5_x)
+                                            + 0.030389507210667306f64 * c4)
+                                        + (0.16496755269500002f64 * col3_acc5_y
+                                            + 0.068832705569f64 * col3_acc5_x)
                                         + (s6 * col3_ni6_x + c6 * col3_ni6_y)
-                                        - 0.088f64 * col3_fi6_z)) * x387))),
-                0.5f64 * (x556 + (x316 - x271)),
-                0.5f64 * (x555 + (x348 - x265)),
-                0.5f64 * (x549 + (x373 - x259)),
+                                        - 0.088f64 * col3_fi6_z)) * x373))),
+                0.5f64 * (x542 + (x303 - x260)),
+                0.5f64 * (x541 + (x334 - x254)),
+                0.5f64 * (x535 + (x359 - x248)),
             ],
             [
-                0.5f64 * (x322 + x435),
-                0.5f64 * (x490 + (x174 - x321)),
-                0.5f64 * (x531 + (x223 - x320)),
-                0.5f64 * (x556 + (x271 - x316)),
+                0.5f64 * (x309 + x421),
+                0.5f64 * (x476 + (x164 - x308)),
+                0.5f64 * (x517 + (x213 - x307)),
+                0.5f64 * (x542 + (x260 - x303)),
                 0.5f64
-                    * ((0.00248046035817079f64 * s5 + 0.001524110902883315f64 * c5
-                        + (c6 * col4_ni6_x - s6 * col4_ni6_y)) * x388
+                    * ((0.005511034382675315f64 * c5 - 0.0008841235305078049f64 * s5
+                        + (c6 * col4_ni6_x - s6 * col4_ni6_y)) * x374
                         + s5
-                            * (0.00248046035817079f64 * x388
-                                - 0.001524110902883315f64 * x389
-                                + (c6 * x561 - col4_ni6_x * x391
-                                    - (col4_ni6_y * x390 + s6 * x562)))
+                            * (-0.0008841235305078049f64 * x374
+                                - 0.005511034382675315f64 * x375
+                                + (c6 * x547 - col4_ni6_x * x377
+                                    - (col4_ni6_y * x376 + s6 * x548)))
                         + (c5
-                            * (0.001524110902883315f64 * x388
-                                - 0.010567766133106952f64 * x389 - x563
+                            * (0.005511034382675315f64 * x374 - x549
                                 - 0.088f64
-                                    * (col4_fi6_x * x390
-                                        + s6 * (-0.088f64 * (x4 * x557) - (x7 * x560 + x6 * x389))
-                                        + (c6 * (0.088f64 * (x4 * x558) - (x7 * x559 - x5 * x389))
-                                            - col4_fi6_y * x391)))
-                            - (0.001524110902883315f64 * s5
-                                + 0.010567766133106952f64 * c5
-                                - (x12 * col4_dw6_x - (x13 * x72 + c5 * x10)
-                                    + (0.088f64 * (x6 * x70) - 0.088f64 * (x5 * x71)))
-                                - 0.088f64 * (s6 * col4_fi6_x + c6 * col4_fi6_y)) * x389)),
-                0.5f64 * (x564 + (x343 - x306)),
-                0.5f64 * (x563 + (x368 - x300)),
+                                    * (col4_fi6_x * x376
+                                        + s6
+                                            * (-0.088f64 * (payload.mass * x543)
+                                                - (x1 * x546 + x7 * x375))
+                                        + (c6
+                                            * (0.088f64 * (payload.mass * x544)
+                                                - (x1 * x545 - x6 * x375)) - col4_fi6_y * x377)))
+                            - (0.005511034382675315f64 * s5
+                                - (x11 * col4_dw6_x - (x12 * x68 + c5 * x9)
+                                    + (0.088f64 * (x7 * x66) - 0.088f64 * (x6 * x67)))
+                                - 0.088f64 * (s6 * col4_fi6_x + c6 * col4_fi6_y)) * x375)),
+                0.5f64 * (x550 + (x329 - x294)),
+                0.5f64 * (x549 + (x354 - x287)),
             ],
             [
-                0.5f64 * (x354 + x429),
-                0.5f64 * (x484 + (x168 - x353)),
-                0.5f64 * (x526 + (x217 - x352)),
-                0.5f64 * (x555 + (x265 - x348)),
-                0.5f64 * (x564 + (x306 - x343)),
+                0.5f64 * (x340 + x415),
+                0.5f64 * (x470 + (x158 - x339)),
+                0.5f64 * (x512 + (x207 - x338)),
+                0.5f64 * (x541 + (x254 - x334)),
+                0.5f64 * (x550 + (x294 - x329)),
                 0.5f64
-                    * ((s6 * x8 + c6 * x11 - 0.088f64 * x6) * x390
-                        + s6 * (x8 * x390 - x11 * x391)
-                        + (c6 * (x11 * x390 - x9 * x391)
-                            - (s6 * x11 + c6 * x9 + 0.088f64 * x5) * x391)
-                        - 0.088f64 * (x5 * x391 + x6 * x390)),
-                0.5f64 * (x565 + (x364 - x332)),
+                    * ((s6 * x8 + c6 * x10 - 0.088f64 * x7) * x376
+                        + s6 * (x8 * x376 - x10 * x377)
+                        + (c6 * (x10 * x376 - x5 * x377)
+                            - (s6 * x10 + c6 * x5 + 0.088f64 * x6) * x377)
+                        - 0.088f64 * (x6 * x377 + x7 * x376)),
+                0.5f64 * (x551 + (x350 - x319)),
             ],
             [
-                0.5f64 * (x379 + x423),
-                0.5f64 * (x478 + (x162 - x378)),
-                0.5f64 * (x520 + (x211 - x377)),
-                0.5f64 * (x549 + (x259 - x373)),
-                0.5f64 * (x563 + (x300 - x368)),
-                0.5f64 * (x565 + (x332 - x364)),
+                0.5f64 * (x365 + x409),
+                0.5f64 * (x464 + (x152 - x364)),
+                0.5f64 * (x506 + (x201 - x363)),
+                0.5f64 * (x535 + (x248 - x359)),
+                0.5f64 * (x549 + (x287 - x354)),
+                0.5f64 * (x551 + (x319 - x350)),
                 0f64,
             ],
         ]
@@ -2245,52 +1980,46 @@ impl Panda {
         let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
         let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
         let (s6, c6) = ::robot_core::__private::sin_cos(q[6]);
-        let x1 = 0.735522f64 + payload.mass;
-        let x2 = 0.007735484874f64 + payload.mass * payload.com[0];
-        let x3 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
-        let x4 = s1 * c2;
-        let x5 = s1 * s2;
+        let x1 = 0.007735484874f64 + payload.mass * payload.com[0];
+        let x2 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
+        let x3 = s1 * c2;
+        let x4 = s1 * s2;
         /// joint 4 (joint5), gravity: g4 in frame 4 before the joint turns
-        let g4_x = 9.81f64 * (c3 * x4) - 9.81f64 * (c1 * s3);
-        let g4_z = -9.81f64 * (c1 * c3) - 9.81f64 * (s3 * x4);
+        let g4_x = 9.81f64 * (c3 * x3) - 9.81f64 * (c1 * s3);
+        let g4_z = -9.81f64 * (c1 * c3) - 9.81f64 * (s3 * x3);
         /// joint 5 (joint6), gravity: g5 in frame 5 before the joint turns
-        let g5_x = c4 * g4_x - 9.81f64 * (s4 * x5);
+        let g5_x = c4 * g4_x - 9.81f64 * (s4 * x4);
         /// joint 6 (joint7), gravity: mass m6 and first moment h6 of links 6.. about origin 6 (hr6: turned by the joint)
-        let hr6_x = c6 * x2 - s6 * x3;
-        let hr6_y = s6 * x2 + c6 * x3;
+        let hr6_x = c6 * x1 - s6 * x2;
+        let hr6_y = s6 * x1 + c6 * x2;
         /// joint 5 (joint6), gravity: mass m5 and first moment h5 of links 5.. about origin 5 (hr5: turned by the joint)
-        let h5_y = -0.023526756935f64
-            - (0.045305948634f64 + payload.mass * payload.com[2]);
-        let h5_x = 0.088f64 * x1 + (0.10024161669500001f64 + hr6_x);
+        let h5_y = -0.068832705569f64 - payload.mass * payload.com[2];
+        let h5_x = 0.088f64 * payload.mass + (0.16496755269500002f64 + hr6_x);
         let hr5_x = c5 * h5_x - s5 * h5_y;
         let hr5_y = s5 * h5_x + c5 * h5_y;
         /// joint 4 (joint5), gravity: mass m4 and first moment h4 of links 4.. about origin 4 (hr4: turned by the joint)
         let h4_x = hr5_x - 0.014653732538f64;
-        let h4_y = 0.05034347249f64 - (hr6_y - 0.017527158935000002f64);
-        let m4 = 1.225946f64 + (1.666555f64 + x1);
+        let h4_y = 0.067870631425f64 - hr6_y;
         let hr4_x = c4 * h4_x - s4 * h4_y;
         let hr4_y = s4 * h4_x + c4 * h4_y;
         /// joint 3 (joint4), gravity: mass m3 and first moment h3 of links 3.. about origin 3 (hr3: turned by the joint)
-        let h3_x = hr4_x - 0.19076837715f64 - 0.0825f64 * m4;
-        let h3_y = 0.384f64 * m4 + (0.374644408005f64 + (hr5_y - 0.047121686402f64));
-        let m3 = 3.587895f64 + m4;
+        let h3_x = hr4_x - 0.49008027465000004f64 - 0.0825f64 * payload.mass;
+        let h3_y = 0.384f64 * payload.mass + (1.720683553603f64 + hr5_y);
         let hr3_x = c3 * h3_x - s3 * h3_y;
         let hr3_y = s3 * h3_x + c3 * h3_y;
         /// joint 2 (joint3), gravity: mass m2 and first moment h2 of links 2.. about origin 2 (hr2: turned by the joint)
-        let h2_y = 0.126729164208f64 - (0.09850206933f64 - hr4_y);
-        let h2_x = 0.0825f64 * m3 + (0.088844724872f64 + hr3_x);
+        let h2_y = 0.028227094878000014f64 + hr4_y;
+        let h2_x = 0.0825f64 * payload.mass + (0.684157959872f64 + hr3_x);
         [
             0f64,
             -9.81f64
                 * (c1 * (c2 * h2_x - s2 * h2_y - 0.002031994566f64)
-                    - s1
-                        * (-0.018579714719999998f64 - (hr3_y - 0.214708623208f64)
-                            - 0.316f64 * (3.228604f64 + m3))),
+                    - s1 * (-3.1043400435119994f64 - hr3_y - 0.316f64 * payload.mass)),
             9.81f64 * (s1 * (s2 * h2_x + c2 * h2_y)),
-            9.81f64 * (x4 * hr3_y) + 9.81f64 * (c1 * hr3_x),
-            g4_x * hr4_y + 9.81f64 * (x5 * hr4_x),
+            9.81f64 * (x3 * hr3_y) + 9.81f64 * (c1 * hr3_x),
+            g4_x * hr4_y + 9.81f64 * (x4 * hr4_x),
             g5_x * hr5_y - g4_z * hr5_x,
-            (-9.81f64 * (c4 * x5) - s4 * g4_x) * hr6_x + (c5 * g5_x + s5 * g4_z) * hr6_y,
+            (-9.81f64 * (c4 * x4) - s4 * g4_x) * hr6_x + (c5 * g5_x + s5 * g4_z) * hr6_y,
         ]
     }
     /// Inverse dynamics `tau = B(q) qdd + C(q, qd) qd + g(q)` of the arm, N m
@@ -2309,60 +2038,57 @@ impl Panda {
         let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
         let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
         let (s6, c6) = ::robot_core::__private::sin_cos(q[6]);
-        let x1 = payload.com[0] * payload.com[0];
-        let x2 = payload.com[1] * payload.com[1];
-        let x3 = payload.com[2] * payload.com[2];
-        let x4 = 0.735522f64 + payload.mass;
-        let x5 = 0.007735484874f64 + payload.mass * payload.com[0];
-        let x6 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
-        let x7 = 0.045305948634f64 + payload.mass * payload.com[2];
-        let x8 = 0.015320008390949585f64
-            + (payload.inertia.xx + payload.mass * (x2 + x3));
-        let x9 = 0.012899064612428356f64
-            + (payload.inertia.yy + payload.mass * (x1 + x3));
-        let x10 = 0.004909651967360946f64
-            + (payload.inertia.zz + payload.mass * (x1 + x2));
-        let x11 = payload.inertia.xy - payload.mass * (payload.com[0] * payload.com[1])
+        let x1 = payload.mass * payload.com[2];
+        let x2 = payload.com[0] * payload.com[0];
+        let x3 = payload.com[1] * payload.com[1];
+        let x4 = payload.com[2] * payload.com[2];
+        let x5 = payload.inertia.yy + payload.mass * (x2 + x4);
+        let x6 = 0.007735484874f64 + payload.mass * payload.com[0];
+        let x7 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
+        let x8 = 0.0024209437785212284f64
+            + (payload.inertia.xx + payload.mass * (x3 + x4));
+        let x9 = 0.004909651967360946f64
+            + (payload.inertia.zz + payload.mass * (x2 + x3));
+        let x10 = payload.inertia.xy - payload.mass * (payload.com[0] * payload.com[1])
             - 0.000395108718315752f64;
-        let x12 = payload.inertia.xz - payload.mass * (payload.com[0] * payload.com[2])
+        let x11 = payload.inertia.xz - payload.mass * (payload.com[0] * payload.com[2])
             - 0.001672482661783778f64;
-        let x13 = payload.inertia.yz - payload.mass * (payload.com[1] * payload.com[2])
+        let x12 = payload.inertia.yz - payload.mass * (payload.com[1] * payload.com[2])
             - 0.000548359106408232f64;
-        let x14 = s1 * qd[0];
-        let x15 = c1 * qd[0];
-        let x16 = qd[1] * x15;
-        let x17 = s1 * qdd[0] + x16;
-        /// joint 1 (joint2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
-        let dw1_y = qd[1] * x14 - c1 * qdd[0];
-        let x18 = 0.00398335888393552f64 * x15 + 0.01026110182100817f64 * qd[1]
-            - 0.00850351162402155f64 * x14;
-        let x19 = 0.00398335888393552f64 * x14
-            + (0.0007689361029464f64 * qd[1] - 0.028124284712194955f64 * x15);
-        let x20 = 0.026534991901690206f64 * qd[1] - 0.0007689361029464f64 * x15
-            - 0.01026110182100817f64 * x14;
-        let x21 = 0.316f64 * qdd[1] - 9.81f64 * s1 - 0.316f64 * (x14 * x15);
-        let x22 = 0.316f64 * (qd[1] * qd[1]) + 0.316f64 * (x14 * x14) - 9.81f64 * c1;
-        let x23 = 0.316f64 * x16 + 0.316f64 * x17;
-        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
-        let acc2_x = c2 * x21 + s2 * x23;
-        let acc2_y = c2 * x23 - s2 * x21;
-        let w2_x = s2 * qd[1] - c2 * x14;
-        let w2_y = s2 * x14 + c2 * qd[1];
-        let w2_z = qd[2] + x15;
-        let dw2_x = s2 * qdd[1] - c2 * x17 + qd[2] * w2_y;
-        let dw2_y = s2 * x17 + c2 * qdd[1] - qd[2] * w2_x;
+        let x13 = s1 * qd[0];
+        let x14 = c1 * qd[0];
+        let x15 = qd[1] * x14;
+        let x16 = s1 * qdd[0] + x15;
+        /// joint 1 (joint2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
+        let dw1_y = qd[1] * x13 - c1 * qdd[0];
+        let x17 = 0.00398335888393552f64 * x14 + 0.01026110182100817f64 * qd[1]
+            - 0.9896232897634767f64 * x13;
+        let x18 = 0.00398335888393552f64 * x13 + 0.0007689361029464f64 * qd[1];
+        let x19 = 1.0357790547533403f64 * qd[1] - 0.0007689361029464f64 * x14
+            - 0.01026110182100817f64 * x13;
+        let x20 = 0.316f64 * qdd[1] - 9.81f64 * s1 - 0.316f64 * (x13 * x14);
+        let x21 = 0.316f64 * (qd[1] * qd[1]) + 0.316f64 * (x13 * x13) - 9.81f64 * c1;
+        let x22 = 0.316f64 * x15 + 0.316f64 * x16;
+        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
+        let acc2_x = c2 * x20 + s2 * x22;
+        let acc2_y = c2 * x22 - s2 * x20;
+        let w2_x = s2 * qd[1] - c2 * x13;
+        let w2_y = s2 * x13 + c2 * qd[1];
+        let w2_z = qd[2] + x14;
+        let dw2_x = s2 * qdd[1] - c2 * x16 + qd[2] * w2_y;
+        let dw2_y = s2 * x16 + c2 * qdd[1] - qd[2] * w2_x;
         let dw2_z = qdd[2] - dw1_y;
-        let x24 = 0.126729164208f64 * w2_x - 0.088844724872f64 * w2_y;
-        let x25 = 0.05649492601407083f64 * w2_x
-            + (-0.008248333140675744f64 * w2_y - 0.005487648106562256f64 * w2_z);
-        let x26 = 0.05287838199960611f64 * w2_y - 0.004377257121839584f64 * w2_z
-            - 0.008248333140675744f64 * w2_x;
-        let x27 = 0.01824920229252011f64 * w2_z - 0.004377257121839584f64 * w2_y
+        let x23 = 0.028227094878000014f64 * w2_x - 0.684157959872f64 * w2_y;
+        let x24 = w2_z * w2_z;
+        let x25 = 0.01159586409516608f64 * w2_x
+            + (-0.00012191242095074308f64 * w2_y - 0.005487648106562256f64 * w2_z);
+        let x26 = -0.00012191242095074308f64 * w2_x - 0.004377257121839584f64 * w2_z;
+        let x27 = 0.12445520614822149f64 * w2_z - 0.004377257121839584f64 * w2_y
             - 0.005487648106562256f64 * w2_x;
-        let x28 = acc2_x + (-0.0825f64 * (w2_y * w2_y) - 0.0825f64 * (w2_z * w2_z));
+        let x28 = acc2_x + (-0.0825f64 * (w2_y * w2_y) - 0.0825f64 * x24);
         let x29 = 0.0825f64 * (w2_x * w2_y) + (acc2_y + 0.0825f64 * dw2_z);
-        let x30 = 0.0825f64 * (w2_x * w2_z) + (-x22 - 0.0825f64 * dw2_y);
-        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let x30 = 0.0825f64 * (w2_x * w2_z) + (-x21 - 0.0825f64 * dw2_y);
+        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
         let acc3_x = c3 * x28 + s3 * x30;
         let acc3_y = c3 * x30 - s3 * x28;
         let w3_x = c3 * w2_x + s3 * w2_z;
@@ -2371,42 +2097,39 @@ impl Panda {
         let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
         let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
         let dw3_z = qdd[3] - dw2_y;
-        let x31 = 0.09850206933f64 * w3_y - 0.374644408005f64 * w3_z;
-        let x32 = -0.19076837715f64 * w3_z - 0.09850206933f64 * w3_x;
-        let x33 = 0.374644408005f64 * w3_x + 0.19076837715f64 * w3_y;
-        let x34 = 0.06767727025085991f64 * w3_x
-            + (0.02771584317362585f64 * w3_y + 0.0039053550262761003f64 * w3_z);
-        let x35 = 0.02771584317362585f64 * w3_x
-            + (0.03239943042445132f64 * w3_y - 0.0016444875773692705f64 * w3_z);
-        let x36 = 0.0039053550262761003f64 * w3_x
-            + (0.0775861490525396f64 * w3_z - 0.0016444875773692705f64 * w3_y);
-        let x37 = 0.384f64 * w3_x + 0.0825f64 * w3_y;
-        let x38 = w3_z * w3_z;
-        let x39 = w3_y * x37 + 0.0825f64 * x38 + (acc3_x - 0.384f64 * dw3_z);
-        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let acc4_z = -0.384f64 * x38 - w3_x * x37 + (acc3_y - 0.0825f64 * dw3_z);
-        let x40 = 0.384f64 * (w3_y * w3_z) - 0.0825f64 * (w3_x * w3_z)
+        let x31 = 1.720683553603f64 * w3_x + 0.49008027465000004f64 * w3_y;
+        let x32 = w3_z * w3_z;
+        let x33 = w3_x * w3_z;
+        let x34 = w3_y * w3_z;
+        let x35 = 0.5408292849391829f64 * w3_x
+            + (0.13876407268546084f64 * w3_y + 0.0039053550262761003f64 * w3_z);
+        let x36 = 0.13876407268546084f64 * w3_x - 0.0016444875773692705f64 * w3_z;
+        let x37 = 0.0039053550262761003f64 * w3_x
+            + (0.632524057252814f64 * w3_z - 0.0016444875773692705f64 * w3_y);
+        let x38 = 0.384f64 * w3_x + 0.0825f64 * w3_y;
+        let x39 = w3_y * x38 + 0.0825f64 * x32 + (acc3_x - 0.384f64 * dw3_z);
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let acc4_z = -0.384f64 * x32 - w3_x * x38 + (acc3_y - 0.0825f64 * dw3_z);
+        let x40 = 0.384f64 * x34 - 0.0825f64 * x33
             + (0.384f64 * dw3_x + 0.0825f64 * dw3_y - x29);
         let acc4_x = c4 * x39 - s4 * x40;
-        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let acc5_z = s4 * x39 + c4 * x40;
-        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let w4_x = c4 * w3_x - s4 * w3_z;
         let x41 = s4 * w3_x + c4 * w3_z;
         let w4_z = qd[4] + w3_y;
         let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x41;
         let x42 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
         let dw4_z = qdd[4] + dw3_y;
-        let x43 = 0.047121686402f64 * x41 - 0.05034347249f64 * w4_z;
-        let x44 = 0.047121686402f64 * w4_x - 0.014653732538f64 * w4_z;
-        let x45 = 0.05034347249f64 * w4_x - 0.014653732538f64 * x41;
-        let x46 = 0.03942757095803552f64 * w4_x
+        let x43 = 0.067870631425f64 * w4_x - 0.014653732538f64 * x41;
+        let x44 = w4_z * w4_z;
+        let x45 = 0.024230847133882086f64 * w4_x
             + (0.0015152444733270301f64 * x41 - 0.004600245517563105f64 * w4_z);
-        let x47 = 0.0021640520520981297f64 * w4_z - 0.03146037232526039f64 * x41
-            - 0.0015152444733270301f64 * w4_x;
-        let x48 = 0.010869510762828563f64 * w4_z - 0.0021640520520981297f64 * x41
+        let x46 = 0.0021640520520981297f64 * w4_z - 0.0015152444733270301f64 * w4_x;
+        let x47 = 0.027133159263935513f64 * w4_z - 0.0021640520520981297f64 * x41
             - 0.004600245517563105f64 * w4_x;
-        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let acc5_x = c5 * acc4_x + s5 * acc4_z;
         let acc5_y = c5 * acc4_z - s5 * acc4_x;
         let w5_x = c5 * w4_x + s5 * w4_z;
@@ -2415,155 +2138,132 @@ impl Panda {
         let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
         let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
         let dw5_z = qdd[5] + x42;
-        let x49 = 0.023526756935f64 * w5_z - 0.017527158935000002f64 * w5_y;
-        let x50 = 0.10024161669500001f64 * w5_z + 0.017527158935000002f64 * w5_x;
-        let x51 = -0.023526756935f64 * w5_x - 0.10024161669500001f64 * w5_y;
-        let x52 = 0.00248046035817079f64 * w5_x
-            + (0.001524110902883315f64 * w5_y - 0.00010375891721868492f64 * w5_z);
-        let x53 = 0.001524110902883315f64 * w5_x
-            + (0.010567766133106952f64 * w5_y + 0.000093569097314605f64 * w5_z);
-        let x54 = 0.000093569097314605f64 * w5_y + 0.01179456023023895f64 * w5_z
+        let x48 = -0.068832705569f64 * w5_x - 0.16496755269500002f64 * w5_y;
+        let x49 = w5_z * w5_z;
+        let x50 = w5_x * w5_z;
+        let x51 = 0.005511034382675315f64 * w5_y - 0.00010375891721868492f64 * w5_z
+            - 0.0008841235305078049f64 * w5_x;
+        let x52 = 0.005511034382675315f64 * w5_x + 0.000093569097314605f64 * w5_z;
+        let x53 = 0.000093569097314605f64 * w5_y + 0.030389507210667306f64 * w5_z
             - 0.00010375891721868492f64 * w5_x;
-        let x55 = acc5_x + (-0.088f64 * (w5_y * w5_y) - 0.088f64 * (w5_z * w5_z));
-        let x56 = 0.088f64 * (w5_x * w5_y) + (acc5_y + 0.088f64 * dw5_z);
-        let x57 = 0.088f64 * (w5_x * w5_z) + (acc5_z - 0.088f64 * dw5_y);
-        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let acc6_x = c6 * x55 + s6 * x57;
-        let acc6_y = c6 * x57 - s6 * x55;
+        let x54 = acc5_x + (-0.088f64 * (w5_y * w5_y) - 0.088f64 * x49);
+        let x55 = 0.088f64 * (w5_x * w5_y) + (acc5_y + 0.088f64 * dw5_z);
+        let x56 = 0.088f64 * x50 + (acc5_z - 0.088f64 * dw5_y);
+        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let acc6_x = c6 * x54 + s6 * x56;
+        let acc6_y = c6 * x56 - s6 * x54;
         let w6_x = c6 * w5_x + s6 * w5_z;
         let w6_y = c6 * w5_z - s6 * w5_x;
         let w6_z = qd[6] - w5_y;
         let dw6_x = c6 * dw5_x + s6 * dw5_z + qd[6] * w6_y;
         let dw6_y = c6 * dw5_z - s6 * dw5_x - qd[6] * w6_x;
         let dw6_z = qdd[6] - dw5_y;
-        let x58 = x7 * w6_y - x6 * w6_z;
-        let x59 = x5 * w6_z - x7 * w6_x;
-        let x60 = x6 * w6_x - x5 * w6_y;
-        let fi6_x = w6_y * x60 - w6_z * x59 + (x4 * acc6_x + (x7 * dw6_y - x6 * dw6_z));
-        let fi6_y = w6_z * x58 - w6_x * x60 + (x4 * acc6_y + (x5 * dw6_z - x7 * dw6_x));
-        let fi6_z = w6_x * x59 - w6_y * x58 + (x6 * dw6_x - x5 * dw6_y - x4 * x56);
-        let x61 = x8 * w6_x + (x11 * w6_y + x12 * w6_z);
-        let x62 = x11 * w6_x + (x9 * w6_y + x13 * w6_z);
-        let x63 = x12 * w6_x + (x13 * w6_y + x10 * w6_z);
-        let ni6_x = x8 * dw6_x + (x11 * dw6_y + x12 * dw6_z) + (w6_y * x63 - w6_z * x62)
-            - (x6 * x56 + x7 * acc6_y);
-        let ni6_y = x7 * acc6_x + x5 * x56
-            + (x11 * dw6_x + (x9 * dw6_y + x13 * dw6_z) + (w6_z * x61 - w6_x * x63));
-        let ni6_z = x5 * acc6_y - x6 * acc6_x
-            + (x12 * dw6_x + (x13 * dw6_y + x10 * dw6_z) + (w6_x * x62 - w6_y * x61));
-        let x64 = s6 * fi6_x + c6 * fi6_y;
-        /// joint 5 (joint6), inward: force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let f5_x = w5_y * x51 - w5_z * x50
-            + (1.666555f64 * acc5_x
-                + (0.023526756935f64 * dw5_z - 0.017527158935000002f64 * dw5_y))
-            + (c6 * fi6_x - s6 * fi6_y);
-        let f5_y = w5_z * x49 - w5_x * x51
-            + (1.666555f64 * acc5_y
-                + (0.10024161669500001f64 * dw5_z + 0.017527158935000002f64 * dw5_x))
-            - fi6_z;
-        let n5_x = 0.017527158935000002f64 * acc5_y - 0.023526756935f64 * acc5_z
-            + (0.00248046035817079f64 * dw5_x
-                + (0.001524110902883315f64 * dw5_y - 0.00010375891721868492f64 * dw5_z)
-                + (w5_y * x54 - w5_z * x53)) + (c6 * ni6_x - s6 * ni6_y);
-        let n5_y = -0.017527158935000002f64 * acc5_x - 0.10024161669500001f64 * acc5_z
-            + (0.001524110902883315f64 * dw5_x
-                + (0.010567766133106952f64 * dw5_y + 0.000093569097314605f64 * dw5_z)
-                + (w5_z * x52 - w5_x * x54)) - ni6_z - 0.088f64 * x64;
-        let n5_z = 0.10024161669500001f64 * acc5_y + 0.023526756935f64 * acc5_x
-            + (0.000093569097314605f64 * dw5_y + 0.01179456023023895f64 * dw5_z
-                - 0.00010375891721868492f64 * dw5_x + (w5_x * x53 - w5_y * x52))
+        let x57 = x1 * w6_y - x7 * w6_z;
+        let x58 = x6 * w6_z - x1 * w6_x;
+        let x59 = x7 * w6_x - x6 * w6_y;
+        let fi6_x = w6_y * x59 - w6_z * x58
+            + (payload.mass * acc6_x + (x1 * dw6_y - x7 * dw6_z));
+        let fi6_y = w6_z * x57 - w6_x * x59
+            + (payload.mass * acc6_y + (x6 * dw6_z - x1 * dw6_x));
+        let fi6_z = w6_x * x58 - w6_y * x57
+            + (x7 * dw6_x - x6 * dw6_y - payload.mass * x55);
+        let x60 = x8 * w6_x + (x10 * w6_y + x11 * w6_z);
+        let x61 = x10 * w6_x + (x5 * w6_y + x12 * w6_z);
+        let x62 = x11 * w6_x + (x12 * w6_y + x9 * w6_z);
+        let ni6_x = x8 * dw6_x + (x10 * dw6_y + x11 * dw6_z) + (w6_y * x62 - w6_z * x61)
+            - (x7 * x55 + x1 * acc6_y);
+        let ni6_y = x1 * acc6_x + x6 * x55
+            + (x10 * dw6_x + (x5 * dw6_y + x12 * dw6_z) + (w6_z * x60 - w6_x * x62));
+        let ni6_z = x6 * acc6_y - x7 * acc6_x
+            + (x11 * dw6_x + (x12 * dw6_y + x9 * dw6_z) + (w6_x * x61 - w6_y * x60));
+        let x63 = s6 * fi6_x + c6 * fi6_y;
+        /// joint 5 (joint6), inward: force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let f5_x = 0.068832705569f64 * dw5_z
+            + (w5_y * x48 - 0.16496755269500002f64 * x49) + (c6 * fi6_x - s6 * fi6_y);
+        let f5_y = 0.16496755269500002f64 * dw5_z
+            + (0.068832705569f64 * x49 - w5_x * x48) - fi6_z;
+        let n5_x = 0.005511034382675315f64 * dw5_y - 0.00010375891721868492f64 * dw5_z
+            - 0.0008841235305078049f64 * dw5_x + (w5_y * x53 - w5_z * x52)
+            - 0.068832705569f64 * acc5_z + (c6 * ni6_x - s6 * ni6_y);
+        let n5_y = 0.005511034382675315f64 * dw5_x + 0.000093569097314605f64 * dw5_z
+            + (w5_z * x51 - w5_x * x53) - 0.16496755269500002f64 * acc5_z - ni6_z
+            - 0.088f64 * x63;
+        let n5_z = 0.16496755269500002f64 * acc5_y + 0.068832705569f64 * acc5_x
+            + (0.000093569097314605f64 * dw5_y + 0.030389507210667306f64 * dw5_z
+                - 0.00010375891721868492f64 * dw5_x + (w5_x * x52 - w5_y * x51))
             + (s6 * ni6_x + c6 * ni6_y) - 0.088f64 * fi6_z;
-        /// joint 4 (joint5), inward: force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let f4_x = 1.225946f64 * acc4_x
-            + (0.047121686402f64 * x42 - 0.05034347249f64 * dw4_z)
-            - (x41 * x45 + w4_z * x44) + (c5 * f5_x - s5 * f5_y);
-        let f4_y = w4_z * x43 - w4_x * x45
-            + (0.047121686402f64 * dw4_x - 0.014653732538f64 * dw4_z
-                - 1.225946f64 * acc5_z)
-            - (w5_x * x50 - w5_y * x49
-                + (1.666555f64 * acc5_z
-                    + (-0.023526756935f64 * dw5_x - 0.10024161669500001f64 * dw5_y))
-                + x64);
-        let f4_z = w4_x * x44 + x41 * x43
-            + (1.225946f64 * acc4_z
-                + (0.05034347249f64 * dw4_x - 0.014653732538f64 * x42))
+        /// joint 4 (joint5), inward: force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let f4_x = 0.014653732538f64 * x44 - x41 * x43 - 0.067870631425f64 * dw4_z
+            + (c5 * f5_x - s5 * f5_y);
+        let f4_y = -0.067870631425f64 * x44 - w4_x * x43 - 0.014653732538f64 * dw4_z
+            - (-0.068832705569f64 * dw5_x - 0.16496755269500002f64 * dw5_y
+                + (0.16496755269500002f64 * x50 - 0.068832705569f64 * (w5_y * w5_z))
+                + x63);
+        let f4_z = 0.067870631425f64 * dw4_x - 0.014653732538f64 * x42
+            + (-0.014653732538f64 * (w4_x * w4_z) - 0.067870631425f64 * (x41 * w4_z))
             + (s5 * f5_x + c5 * f5_y);
-        let n4_x = 0.05034347249f64 * acc4_z - 0.047121686402f64 * acc5_z
-            + (0.03942757095803552f64 * dw4_x
+        let n4_x = 0.067870631425f64 * acc4_z
+            + (0.024230847133882086f64 * dw4_x
                 + (0.0015152444733270301f64 * x42 - 0.004600245517563105f64 * dw4_z)
-                - (x41 * x48 + w4_z * x47)) + (c5 * n5_x - s5 * n5_y);
-        let n4_y = 0.014653732538f64 * acc4_z - 0.047121686402f64 * acc4_x
-            + (0.0021640520520981297f64 * dw4_z - 0.03146037232526039f64 * x42
-                - 0.0015152444733270301f64 * dw4_x + (w4_z * x46 - w4_x * x48)) - n5_z;
-        let n4_z = 0.014653732538f64 * acc5_z - 0.05034347249f64 * acc4_x
-            + (0.010869510762828563f64 * dw4_z - 0.0021640520520981297f64 * x42
-                - 0.004600245517563105f64 * dw4_x + (w4_x * x47 + x41 * x46))
+                - (x41 * x47 + w4_z * x46)) + (c5 * n5_x - s5 * n5_y);
+        let n4_y = 0.014653732538f64 * acc4_z
+            + (0.0021640520520981297f64 * dw4_z - 0.0015152444733270301f64 * dw4_x
+                + (w4_z * x45 - w4_x * x47)) - n5_z;
+        let n4_z = 0.014653732538f64 * acc5_z - 0.067870631425f64 * acc4_x
+            + (0.027133159263935513f64 * dw4_z - 0.0021640520520981297f64 * x42
+                - 0.004600245517563105f64 * dw4_x + (w4_x * x46 + x41 * x45))
             + (s5 * n5_x + c5 * n5_y);
-        let x65 = c4 * f4_x - s4 * f4_y;
-        let x66 = s4 * f4_x + c4 * f4_y;
-        /// joint 3 (joint4), inward: force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let f3_x = w3_y * x33 - w3_z * x32
-            + (3.587895f64 * acc3_x
-                + (0.09850206933f64 * dw3_y - 0.374644408005f64 * dw3_z)) + x65;
-        let f3_y = w3_z * x31 - w3_x * x33
-            + (3.587895f64 * acc3_y
-                + (-0.19076837715f64 * dw3_z - 0.09850206933f64 * dw3_x)) + f4_z;
-        let f3_z = w3_x * x32 - w3_y * x31
-            + (0.374644408005f64 * dw3_x + 0.19076837715f64 * dw3_y - 3.587895f64 * x29)
-            - x66;
-        let n3_x = -0.374644408005f64 * x29 - 0.09850206933f64 * acc3_y
-            + (0.06767727025085991f64 * dw3_x
-                + (0.02771584317362585f64 * dw3_y + 0.0039053550262761003f64 * dw3_z)
-                + (w3_y * x36 - w3_z * x35)) + (c4 * n4_x - s4 * n4_y) - 0.384f64 * x66;
-        let n3_y = 0.09850206933f64 * acc3_x - 0.19076837715f64 * x29
-            + (0.02771584317362585f64 * dw3_x
-                + (0.03239943042445132f64 * dw3_y - 0.0016444875773692705f64 * dw3_z)
-                + (w3_z * x34 - w3_x * x36)) + n4_z - 0.0825f64 * x66;
-        let n3_z = -0.0825f64 * f4_z - 0.384f64 * x65
-            + (-0.19076837715f64 * acc3_y - 0.374644408005f64 * acc3_x
+        let x64 = c4 * f4_x - s4 * f4_y;
+        let x65 = s4 * f4_x + c4 * f4_y;
+        /// joint 3 (joint4), inward: force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let f3_x = w3_y * x31 + 0.49008027465000004f64 * x32 - 1.720683553603f64 * dw3_z
+            + x64;
+        let f3_y = -1.720683553603f64 * x32 - w3_x * x31 - 0.49008027465000004f64 * dw3_z
+            + f4_z;
+        let f3_z = 1.720683553603f64 * dw3_x + 0.49008027465000004f64 * dw3_y
+            + (1.720683553603f64 * x34 - 0.49008027465000004f64 * x33) - x65;
+        let n3_x = 0.5408292849391829f64 * dw3_x
+            + (0.13876407268546084f64 * dw3_y + 0.0039053550262761003f64 * dw3_z)
+            + (w3_y * x37 - w3_z * x36) - 1.720683553603f64 * x29
+            + (c4 * n4_x - s4 * n4_y) - 0.384f64 * x65;
+        let n3_y = 0.13876407268546084f64 * dw3_x - 0.0016444875773692705f64 * dw3_z
+            + (w3_z * x35 - w3_x * x37) - 0.49008027465000004f64 * x29 + n4_z
+            - 0.0825f64 * x65;
+        let n3_z = -0.0825f64 * f4_z - 0.384f64 * x64
+            + (-0.49008027465000004f64 * acc3_y - 1.720683553603f64 * acc3_x
                 + (0.0039053550262761003f64 * dw3_x
-                    + (0.0775861490525396f64 * dw3_z - 0.0016444875773692705f64 * dw3_y)
-                    + (w3_x * x35 - w3_y * x34)) - (s4 * n4_x + c4 * n4_y));
-        /// joint 2 (joint3), inward: force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let f2_x = w2_y * x24
-            - w2_z * (0.088844724872f64 * w2_z + 0.214708623208f64 * w2_x)
-            + (3.228604f64 * acc2_x
-                + (-0.214708623208f64 * dw2_y - 0.126729164208f64 * dw2_z))
+                    + (0.632524057252814f64 * dw3_z - 0.0016444875773692705f64 * dw3_y)
+                    + (w3_x * x36 - w3_y * x35)) - (s4 * n4_x + c4 * n4_y));
+        /// joint 2 (joint3), inward: force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let f2_x = w2_y * x23 - 0.684157959872f64 * x24 - 0.028227094878000014f64 * dw2_z
             + (c3 * f3_x - s3 * f3_y);
-        let f2_y = w2_z * (-0.214708623208f64 * w2_y - 0.126729164208f64 * w2_z)
-            - w2_x * x24
-            + (3.228604f64 * acc2_y
-                + (0.088844724872f64 * dw2_z + 0.214708623208f64 * dw2_x)) - f3_z;
-        let n2_x = 0.214708623208f64 * acc2_y - 0.126729164208f64 * x22
-            + (0.05649492601407083f64 * dw2_x
-                + (-0.008248333140675744f64 * dw2_y - 0.005487648106562256f64 * dw2_z)
-                + (w2_y * x27 - w2_z * x26)) + (c3 * n3_x - s3 * n3_y);
-        let n2_y = 0.088844724872f64 * x22 - 0.214708623208f64 * acc2_x
-            + (0.05287838199960611f64 * dw2_y - 0.004377257121839584f64 * dw2_z
-                - 0.008248333140675744f64 * dw2_x + (w2_z * x25 - w2_x * x27)) - n3_z
+        let f2_y = 0.684157959872f64 * dw2_z
+            + (-0.028227094878000014f64 * x24 - w2_x * x23) - f3_z;
+        let n2_x = 0.01159586409516608f64 * dw2_x
+            + (-0.00012191242095074308f64 * dw2_y - 0.005487648106562256f64 * dw2_z)
+            + (w2_y * x27 - w2_z * x26) - 0.028227094878000014f64 * x21
+            + (c3 * n3_x - s3 * n3_y);
+        let n2_y = 0.684157959872f64 * x21
+            + (-0.00012191242095074308f64 * dw2_x - 0.004377257121839584f64 * dw2_z
+                + (w2_z * x25 - w2_x * x27)) - n3_z
             - 0.0825f64 * (s3 * f3_x + c3 * f3_y);
-        let n2_z = 0.088844724872f64 * acc2_y - 0.126729164208f64 * acc2_x
-            + (0.01824920229252011f64 * dw2_z - 0.004377257121839584f64 * dw2_y
+        let n2_z = 0.684157959872f64 * acc2_y - 0.028227094878000014f64 * acc2_x
+            + (0.12445520614822149f64 * dw2_z - 0.004377257121839584f64 * dw2_y
                 - 0.005487648106562256f64 * dw2_x + (w2_x * x26 - w2_y * x25))
             + (s3 * n3_x + c3 * n3_y) - 0.0825f64 * f3_z;
         [
-            0.009213163777211224f64 * qdd[0]
+            0.03733744848940618f64 * qdd[0]
                 - (s1
-                    * (0.0221804724897f64 * c1
-                        + (0.01026110182100817f64 * qdd[1]
-                            - 0.00398335888393552f64 * dw1_y
-                            - 0.00850351162402155f64 * x17 - (x15 * x20 + qd[1] * x19))
+                    * (0.01026110182100817f64 * qdd[1] - 0.00398335888393552f64 * dw1_y
+                        - 0.9896232897634767f64 * x16 - (x14 * x19 + qd[1] * x18)
                         + (c2 * n2_x - s2 * n2_y) - 0.316f64 * (s2 * f2_x + c2 * f2_y))
                     + c1
-                        * (0.00398335888393552f64 * x17
-                            + (0.028124284712194955f64 * dw1_y
-                                + 0.0007689361029464f64 * qdd[1])
-                            + (qd[1] * x18 + x14 * x20) - 0.0221804724897f64 * s1
-                            - n2_z)),
+                        * (0.00398335888393552f64 * x16 + 0.0007689361029464f64 * qdd[1]
+                            + (qd[1] * x17 + x13 * x19) - n2_z)),
             0.316f64 * (c2 * f2_x - s2 * f2_y)
-                + (0.01993386669246f64 * c1 - 0.18226700140319999f64 * s1
-                    + (0.0007689361029464f64 * dw1_y + 0.026534991901690206f64 * qdd[1]
-                        - 0.01026110182100817f64 * x17 + (x15 * x18 - x14 * x19))
+                + (0.01993386669246f64 * c1 - 30.453575826852717f64 * s1
+                    + (0.0007689361029464f64 * dw1_y + 1.0357790547533403f64 * qdd[1]
+                        - 0.01026110182100817f64 * x16 + (x14 * x17 - x13 * x18))
                     + (s2 * n2_x + c2 * n2_y)),
             n2_z,
             n3_z,
@@ -2584,13 +2284,13 @@ impl Panda {
         let (s6, c6) = ::robot_core::__private::sin_cos(q[6]);
         let x1 = s1 * c2;
         let x2 = s1 * s2;
-        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
         let col0_dw3_x = c1 * s3 - c3 * x1;
         let col0_dw3_y = s3 * x1 + c1 * c3;
-        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col0_dw4_x = s4 * x2 + c4 * col0_dw3_x;
         let col0_dw4_y = c4 * x2 - s4 * col0_dw3_x;
-        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
         /// joint 1 (joint2), pose: rotation r1 and origin p1 of frame 1 in the base frame
         let r1_00 = c0 * c1;
@@ -2657,10 +2357,10 @@ impl Panda {
         let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
         let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
         let x1 = s1 * c2;
-        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
         let col0_dw3_x = c1 * s3 - c3 * x1;
         let col0_dw3_y = s3 * x1 + c1 * c3;
-        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col0_dw4_x = s4 * (s1 * s2) + c4 * col0_dw3_x;
         /// joint 1 (joint2), pose: rotation r1 and origin p1 of frame 1 in the base frame
         let r1_00 = c0 * c1;
@@ -2704,10 +2404,10 @@ impl Panda {
         let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
         let x1 = s1 * c2;
         let x2 = s1 * s2;
-        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
         let col0_dw3_x = c1 * s3 - c3 * x1;
         let col0_dw3_y = s3 * x1 + c1 * c3;
-        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col0_dw4_x = s4 * x2 + c4 * col0_dw3_x;
         let x3 = c1 * qd[1];
         let x4 = s1 * qd[1];
@@ -2792,60 +2492,57 @@ impl Panda {
         let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
         let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
         let (s6, c6) = ::robot_core::__private::sin_cos(q[6]);
-        let x1 = payload.com[0] * payload.com[0];
-        let x2 = payload.com[1] * payload.com[1];
-        let x3 = payload.com[2] * payload.com[2];
-        let x4 = 0.735522f64 + payload.mass;
-        let x5 = 0.007735484874f64 + payload.mass * payload.com[0];
-        let x6 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
-        let x7 = 0.045305948634f64 + payload.mass * payload.com[2];
-        let x8 = 0.015320008390949585f64
-            + (payload.inertia.xx + payload.mass * (x2 + x3));
-        let x9 = 0.012899064612428356f64
-            + (payload.inertia.yy + payload.mass * (x1 + x3));
-        let x10 = 0.004909651967360946f64
-            + (payload.inertia.zz + payload.mass * (x1 + x2));
-        let x11 = payload.inertia.xy - payload.mass * (payload.com[0] * payload.com[1])
+        let x1 = payload.mass * payload.com[2];
+        let x2 = payload.com[0] * payload.com[0];
+        let x3 = payload.com[1] * payload.com[1];
+        let x4 = payload.com[2] * payload.com[2];
+        let x5 = payload.inertia.yy + payload.mass * (x2 + x4);
+        let x6 = 0.007735484874f64 + payload.mass * payload.com[0];
+        let x7 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
+        let x8 = 0.0024209437785212284f64
+            + (payload.inertia.xx + payload.mass * (x3 + x4));
+        let x9 = 0.004909651967360946f64
+            + (payload.inertia.zz + payload.mass * (x2 + x3));
+        let x10 = payload.inertia.xy - payload.mass * (payload.com[0] * payload.com[1])
             - 0.000395108718315752f64;
-        let x12 = payload.inertia.xz - payload.mass * (payload.com[0] * payload.com[2])
+        let x11 = payload.inertia.xz - payload.mass * (payload.com[0] * payload.com[2])
             - 0.001672482661783778f64;
-        let x13 = payload.inertia.yz - payload.mass * (payload.com[1] * payload.com[2])
+        let x12 = payload.inertia.yz - payload.mass * (payload.com[1] * payload.com[2])
             - 0.000548359106408232f64;
-        let x14 = s1 * qd[0];
-        let x15 = c1 * qd[0];
-        let x16 = qd[1] * x15;
-        let x17 = s1 * qdd[0] + x16;
-        /// joint 1 (joint2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
-        let dw1_y = qd[1] * x14 - c1 * qdd[0];
-        let x18 = 0.00398335888393552f64 * x15 + 0.01026110182100817f64 * qd[1]
-            - 0.00850351162402155f64 * x14;
-        let x19 = 0.00398335888393552f64 * x14
-            + (0.0007689361029464f64 * qd[1] - 0.028124284712194955f64 * x15);
-        let x20 = 0.026534991901690206f64 * qd[1] - 0.0007689361029464f64 * x15
-            - 0.01026110182100817f64 * x14;
-        let x21 = 0.316f64 * qdd[1] - 9.81f64 * s1 - 0.316f64 * (x14 * x15);
-        let x22 = 0.316f64 * (qd[1] * qd[1]) + 0.316f64 * (x14 * x14) - 9.81f64 * c1;
-        let x23 = 0.316f64 * x16 + 0.316f64 * x17;
-        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
-        let acc2_x = c2 * x21 + s2 * x23;
-        let acc2_y = c2 * x23 - s2 * x21;
-        let w2_x = s2 * qd[1] - c2 * x14;
-        let w2_y = s2 * x14 + c2 * qd[1];
-        let w2_z = qd[2] + x15;
-        let dw2_x = s2 * qdd[1] - c2 * x17 + qd[2] * w2_y;
-        let dw2_y = s2 * x17 + c2 * qdd[1] - qd[2] * w2_x;
+        let x13 = s1 * qd[0];
+        let x14 = c1 * qd[0];
+        let x15 = qd[1] * x14;
+        let x16 = s1 * qdd[0] + x15;
+        /// joint 1 (joint2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
+        let dw1_y = qd[1] * x13 - c1 * qdd[0];
+        let x17 = 0.00398335888393552f64 * x14 + 0.01026110182100817f64 * qd[1]
+            - 0.9896232897634767f64 * x13;
+        let x18 = 0.00398335888393552f64 * x13 + 0.0007689361029464f64 * qd[1];
+        let x19 = 1.0357790547533403f64 * qd[1] - 0.0007689361029464f64 * x14
+            - 0.01026110182100817f64 * x13;
+        let x20 = 0.316f64 * qdd[1] - 9.81f64 * s1 - 0.316f64 * (x13 * x14);
+        let x21 = 0.316f64 * (qd[1] * qd[1]) + 0.316f64 * (x13 * x13) - 9.81f64 * c1;
+        let x22 = 0.316f64 * x15 + 0.316f64 * x16;
+        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
+        let acc2_x = c2 * x20 + s2 * x22;
+        let acc2_y = c2 * x22 - s2 * x20;
+        let w2_x = s2 * qd[1] - c2 * x13;
+        let w2_y = s2 * x13 + c2 * qd[1];
+        let w2_z = qd[2] + x14;
+        let dw2_x = s2 * qdd[1] - c2 * x16 + qd[2] * w2_y;
+        let dw2_y = s2 * x16 + c2 * qdd[1] - qd[2] * w2_x;
         let dw2_z = qdd[2] - dw1_y;
-        let x24 = 0.126729164208f64 * w2_x - 0.088844724872f64 * w2_y;
-        let x25 = 0.05649492601407083f64 * w2_x
-            + (-0.008248333140675744f64 * w2_y - 0.005487648106562256f64 * w2_z);
-        let x26 = 0.05287838199960611f64 * w2_y - 0.004377257121839584f64 * w2_z
-            - 0.008248333140675744f64 * w2_x;
-        let x27 = 0.01824920229252011f64 * w2_z - 0.004377257121839584f64 * w2_y
+        let x23 = 0.028227094878000014f64 * w2_x - 0.684157959872f64 * w2_y;
+        let x24 = w2_z * w2_z;
+        let x25 = 0.01159586409516608f64 * w2_x
+            + (-0.00012191242095074308f64 * w2_y - 0.005487648106562256f64 * w2_z);
+        let x26 = -0.00012191242095074308f64 * w2_x - 0.004377257121839584f64 * w2_z;
+        let x27 = 0.12445520614822149f64 * w2_z - 0.004377257121839584f64 * w2_y
             - 0.005487648106562256f64 * w2_x;
-        let x28 = acc2_x + (-0.0825f64 * (w2_y * w2_y) - 0.0825f64 * (w2_z * w2_z));
+        let x28 = acc2_x + (-0.0825f64 * (w2_y * w2_y) - 0.0825f64 * x24);
         let x29 = 0.0825f64 * (w2_x * w2_y) + (acc2_y + 0.0825f64 * dw2_z);
-        let x30 = 0.0825f64 * (w2_x * w2_z) + (-x22 - 0.0825f64 * dw2_y);
-        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let x30 = 0.0825f64 * (w2_x * w2_z) + (-x21 - 0.0825f64 * dw2_y);
+        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
         let acc3_x = c3 * x28 + s3 * x30;
         let acc3_y = c3 * x30 - s3 * x28;
         let w3_x = c3 * w2_x + s3 * w2_z;
@@ -2854,42 +2551,39 @@ impl Panda {
         let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
         let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
         let dw3_z = qdd[3] - dw2_y;
-        let x31 = 0.09850206933f64 * w3_y - 0.374644408005f64 * w3_z;
-        let x32 = -0.19076837715f64 * w3_z - 0.09850206933f64 * w3_x;
-        let x33 = 0.374644408005f64 * w3_x + 0.19076837715f64 * w3_y;
-        let x34 = 0.06767727025085991f64 * w3_x
-            + (0.02771584317362585f64 * w3_y + 0.0039053550262761003f64 * w3_z);
-        let x35 = 0.02771584317362585f64 * w3_x
-            + (0.03239943042445132f64 * w3_y - 0.0016444875773692705f64 * w3_z);
-        let x36 = 0.0039053550262761003f64 * w3_x
-            + (0.0775861490525396f64 * w3_z - 0.0016444875773692705f64 * w3_y);
-        let x37 = 0.384f64 * w3_x + 0.0825f64 * w3_y;
-        let x38 = w3_z * w3_z;
-        let x39 = w3_y * x37 + 0.0825f64 * x38 + (acc3_x - 0.384f64 * dw3_z);
-        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let acc4_z = -0.384f64 * x38 - w3_x * x37 + (acc3_y - 0.0825f64 * dw3_z);
-        let x40 = 0.384f64 * (w3_y * w3_z) - 0.0825f64 * (w3_x * w3_z)
+        let x31 = 1.720683553603f64 * w3_x + 0.49008027465000004f64 * w3_y;
+        let x32 = w3_z * w3_z;
+        let x33 = w3_x * w3_z;
+        let x34 = w3_y * w3_z;
+        let x35 = 0.5408292849391829f64 * w3_x
+            + (0.13876407268546084f64 * w3_y + 0.0039053550262761003f64 * w3_z);
+        let x36 = 0.13876407268546084f64 * w3_x - 0.0016444875773692705f64 * w3_z;
+        let x37 = 0.0039053550262761003f64 * w3_x
+            + (0.632524057252814f64 * w3_z - 0.0016444875773692705f64 * w3_y);
+        let x38 = 0.384f64 * w3_x + 0.0825f64 * w3_y;
+        let x39 = w3_y * x38 + 0.0825f64 * x32 + (acc3_x - 0.384f64 * dw3_z);
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let acc4_z = -0.384f64 * x32 - w3_x * x38 + (acc3_y - 0.0825f64 * dw3_z);
+        let x40 = 0.384f64 * x34 - 0.0825f64 * x33
             + (0.384f64 * dw3_x + 0.0825f64 * dw3_y - x29);
         let acc4_x = c4 * x39 - s4 * x40;
-        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let acc5_z = s4 * x39 + c4 * x40;
-        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let w4_x = c4 * w3_x - s4 * w3_z;
         let x41 = s4 * w3_x + c4 * w3_z;
         let w4_z = qd[4] + w3_y;
         let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x41;
         let x42 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
         let dw4_z = qdd[4] + dw3_y;
-        let x43 = 0.047121686402f64 * x41 - 0.05034347249f64 * w4_z;
-        let x44 = 0.047121686402f64 * w4_x - 0.014653732538f64 * w4_z;
-        let x45 = 0.05034347249f64 * w4_x - 0.014653732538f64 * x41;
-        let x46 = 0.03942757095803552f64 * w4_x
+        let x43 = 0.067870631425f64 * w4_x - 0.014653732538f64 * x41;
+        let x44 = w4_z * w4_z;
+        let x45 = 0.024230847133882086f64 * w4_x
             + (0.0015152444733270301f64 * x41 - 0.004600245517563105f64 * w4_z);
-        let x47 = 0.0021640520520981297f64 * w4_z - 0.03146037232526039f64 * x41
-            - 0.0015152444733270301f64 * w4_x;
-        let x48 = 0.010869510762828563f64 * w4_z - 0.0021640520520981297f64 * x41
+        let x46 = 0.0021640520520981297f64 * w4_z - 0.0015152444733270301f64 * w4_x;
+        let x47 = 0.027133159263935513f64 * w4_z - 0.0021640520520981297f64 * x41
             - 0.004600245517563105f64 * w4_x;
-        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let acc5_x = c5 * acc4_x + s5 * acc4_z;
         let acc5_y = c5 * acc4_z - s5 * acc4_x;
         let w5_x = c5 * w4_x + s5 * w4_z;
@@ -2898,158 +2592,140 @@ impl Panda {
         let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
         let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
         let dw5_z = qdd[5] + x42;
-        let x49 = 0.023526756935f64 * w5_z - 0.017527158935000002f64 * w5_y;
-        let x50 = 0.10024161669500001f64 * w5_z + 0.017527158935000002f64 * w5_x;
-        let x51 = -0.023526756935f64 * w5_x - 0.10024161669500001f64 * w5_y;
-        let x52 = 0.00248046035817079f64 * w5_x
-            + (0.001524110902883315f64 * w5_y - 0.00010375891721868492f64 * w5_z);
-        let x53 = 0.001524110902883315f64 * w5_x
-            + (0.010567766133106952f64 * w5_y + 0.000093569097314605f64 * w5_z);
-        let x54 = 0.000093569097314605f64 * w5_y + 0.01179456023023895f64 * w5_z
+        let x48 = -0.068832705569f64 * w5_x - 0.16496755269500002f64 * w5_y;
+        let x49 = w5_z * w5_z;
+        let x50 = w5_x * w5_z;
+        let x51 = 0.005511034382675315f64 * w5_y - 0.00010375891721868492f64 * w5_z
+            - 0.0008841235305078049f64 * w5_x;
+        let x52 = 0.005511034382675315f64 * w5_x + 0.000093569097314605f64 * w5_z;
+        let x53 = 0.000093569097314605f64 * w5_y + 0.030389507210667306f64 * w5_z
             - 0.00010375891721868492f64 * w5_x;
-        let x55 = acc5_x + (-0.088f64 * (w5_y * w5_y) - 0.088f64 * (w5_z * w5_z));
-        let x56 = 0.088f64 * (w5_x * w5_y) + (acc5_y + 0.088f64 * dw5_z);
-        let x57 = 0.088f64 * (w5_x * w5_z) + (acc5_z - 0.088f64 * dw5_y);
-        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let acc6_x = c6 * x55 + s6 * x57;
-        let acc6_y = c6 * x57 - s6 * x55;
+        let x54 = acc5_x + (-0.088f64 * (w5_y * w5_y) - 0.088f64 * x49);
+        let x55 = 0.088f64 * (w5_x * w5_y) + (acc5_y + 0.088f64 * dw5_z);
+        let x56 = 0.088f64 * x50 + (acc5_z - 0.088f64 * dw5_y);
+        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let acc6_x = c6 * x54 + s6 * x56;
+        let acc6_y = c6 * x56 - s6 * x54;
         let w6_x = c6 * w5_x + s6 * w5_z;
         let w6_y = c6 * w5_z - s6 * w5_x;
         let w6_z = qd[6] - w5_y;
         let dw6_x = c6 * dw5_x + s6 * dw5_z + qd[6] * w6_y;
         let dw6_y = c6 * dw5_z - s6 * dw5_x - qd[6] * w6_x;
         let dw6_z = qdd[6] - dw5_y;
-        let x58 = x7 * w6_y - x6 * w6_z;
-        let x59 = x5 * w6_z - x7 * w6_x;
-        let x60 = x6 * w6_x - x5 * w6_y;
-        let fi6_x = w6_y * x60 - w6_z * x59 + (x4 * acc6_x + (x7 * dw6_y - x6 * dw6_z));
-        let fi6_y = w6_z * x58 - w6_x * x60 + (x4 * acc6_y + (x5 * dw6_z - x7 * dw6_x));
-        let fi6_z = w6_x * x59 - w6_y * x58 + (x6 * dw6_x - x5 * dw6_y - x4 * x56);
-        let x61 = x8 * w6_x + (x11 * w6_y + x12 * w6_z);
-        let x62 = x11 * w6_x + (x9 * w6_y + x13 * w6_z);
-        let x63 = x12 * w6_x + (x13 * w6_y + x10 * w6_z);
-        let ni6_x = x8 * dw6_x + (x11 * dw6_y + x12 * dw6_z) + (w6_y * x63 - w6_z * x62)
-            - (x6 * x56 + x7 * acc6_y);
-        let ni6_y = x7 * acc6_x + x5 * x56
-            + (x11 * dw6_x + (x9 * dw6_y + x13 * dw6_z) + (w6_z * x61 - w6_x * x63));
-        let ni6_z = x5 * acc6_y - x6 * acc6_x
-            + (x12 * dw6_x + (x13 * dw6_y + x10 * dw6_z) + (w6_x * x62 - w6_y * x61));
-        let x64 = s6 * fi6_x + c6 * fi6_y;
-        /// joint 5 (joint6), inward: force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let f5_x = w5_y * x51 - w5_z * x50
-            + (1.666555f64 * acc5_x
-                + (0.023526756935f64 * dw5_z - 0.017527158935000002f64 * dw5_y))
-            + (c6 * fi6_x - s6 * fi6_y);
-        let f5_y = w5_z * x49 - w5_x * x51
-            + (1.666555f64 * acc5_y
-                + (0.10024161669500001f64 * dw5_z + 0.017527158935000002f64 * dw5_x))
-            - fi6_z;
-        let n5_x = 0.017527158935000002f64 * acc5_y - 0.023526756935f64 * acc5_z
-            + (0.00248046035817079f64 * dw5_x
-                + (0.001524110902883315f64 * dw5_y - 0.00010375891721868492f64 * dw5_z)
-                + (w5_y * x54 - w5_z * x53)) + (c6 * ni6_x - s6 * ni6_y);
-        let n5_y = -0.017527158935000002f64 * acc5_x - 0.10024161669500001f64 * acc5_z
-            + (0.001524110902883315f64 * dw5_x
-                + (0.010567766133106952f64 * dw5_y + 0.000093569097314605f64 * dw5_z)
-                + (w5_z * x52 - w5_x * x54)) - ni6_z - 0.088f64 * x64;
-        let n5_z = 0.10024161669500001f64 * acc5_y + 0.023526756935f64 * acc5_x
-            + (0.000093569097314605f64 * dw5_y + 0.01179456023023895f64 * dw5_z
-                - 0.00010375891721868492f64 * dw5_x + (w5_x * x53 - w5_y * x52))
+        let x57 = x1 * w6_y - x7 * w6_z;
+        let x58 = x6 * w6_z - x1 * w6_x;
+        let x59 = x7 * w6_x - x6 * w6_y;
+        let fi6_x = w6_y * x59 - w6_z * x58
+            + (payload.mass * acc6_x + (x1 * dw6_y - x7 * dw6_z));
+        let fi6_y = w6_z * x57 - w6_x * x59
+            + (payload.mass * acc6_y + (x6 * dw6_z - x1 * dw6_x));
+        let fi6_z = w6_x * x58 - w6_y * x57
+            + (x7 * dw6_x - x6 * dw6_y - payload.mass * x55);
+        let x60 = x8 * w6_x + (x10 * w6_y + x11 * w6_z);
+        let x61 = x10 * w6_x + (x5 * w6_y + x12 * w6_z);
+        let x62 = x11 * w6_x + (x12 * w6_y + x9 * w6_z);
+        let ni6_x = x8 * dw6_x + (x10 * dw6_y + x11 * dw6_z) + (w6_y * x62 - w6_z * x61)
+            - (x7 * x55 + x1 * acc6_y);
+        let ni6_y = x1 * acc6_x + x6 * x55
+            + (x10 * dw6_x + (x5 * dw6_y + x12 * dw6_z) + (w6_z * x60 - w6_x * x62));
+        let ni6_z = x6 * acc6_y - x7 * acc6_x
+            + (x11 * dw6_x + (x12 * dw6_y + x9 * dw6_z) + (w6_x * x61 - w6_y * x60));
+        let x63 = s6 * fi6_x + c6 * fi6_y;
+        /// joint 5 (joint6), inward: force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let f5_x = 0.068832705569f64 * dw5_z
+            + (w5_y * x48 - 0.16496755269500002f64 * x49) + (c6 * fi6_x - s6 * fi6_y);
+        let f5_y = 0.16496755269500002f64 * dw5_z
+            + (0.068832705569f64 * x49 - w5_x * x48) - fi6_z;
+        let n5_x = 0.005511034382675315f64 * dw5_y - 0.00010375891721868492f64 * dw5_z
+            - 0.0008841235305078049f64 * dw5_x + (w5_y * x53 - w5_z * x52)
+            - 0.068832705569f64 * acc5_z + (c6 * ni6_x - s6 * ni6_y);
+        let n5_y = 0.005511034382675315f64 * dw5_x + 0.000093569097314605f64 * dw5_z
+            + (w5_z * x51 - w5_x * x53) - 0.16496755269500002f64 * acc5_z - ni6_z
+            - 0.088f64 * x63;
+        let n5_z = 0.16496755269500002f64 * acc5_y + 0.068832705569f64 * acc5_x
+            + (0.000093569097314605f64 * dw5_y + 0.030389507210667306f64 * dw5_z
+                - 0.00010375891721868492f64 * dw5_x + (w5_x * x52 - w5_y * x51))
             + (s6 * ni6_x + c6 * ni6_y) - 0.088f64 * fi6_z;
-        /// joint 4 (joint5), inward: force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let f4_x = 1.225946f64 * acc4_x
-            + (0.047121686402f64 * x42 - 0.05034347249f64 * dw4_z)
-            - (x41 * x45 + w4_z * x44) + (c5 * f5_x - s5 * f5_y);
-        let f4_y = w4_z * x43 - w4_x * x45
-            + (0.047121686402f64 * dw4_x - 0.014653732538f64 * dw4_z
-                - 1.225946f64 * acc5_z)
-            - (w5_x * x50 - w5_y * x49
-                + (1.666555f64 * acc5_z
-                    + (-0.023526756935f64 * dw5_x - 0.10024161669500001f64 * dw5_y))
-                + x64);
-        let f4_z = w4_x * x44 + x41 * x43
-            + (1.225946f64 * acc4_z
-                + (0.05034347249f64 * dw4_x - 0.014653732538f64 * x42))
+        /// joint 4 (joint5), inward: force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let f4_x = 0.014653732538f64 * x44 - x41 * x43 - 0.067870631425f64 * dw4_z
+            + (c5 * f5_x - s5 * f5_y);
+        let f4_y = -0.067870631425f64 * x44 - w4_x * x43 - 0.014653732538f64 * dw4_z
+            - (-0.068832705569f64 * dw5_x - 0.16496755269500002f64 * dw5_y
+                + (0.16496755269500002f64 * x50 - 0.068832705569f64 * (w5_y * w5_z))
+                + x63);
+        let f4_z = 0.067870631425f64 * dw4_x - 0.014653732538f64 * x42
+            + (-0.014653732538f64 * (w4_x * w4_z) - 0.067870631425f64 * (x41 * w4_z))
             + (s5 * f5_x + c5 * f5_y);
-        let n4_x = 0.05034347249f64 * acc4_z - 0.047121686402f64 * acc5_z
-            + (0.03942757095803552f64 * dw4_x
+        let n4_x = 0.067870631425f64 * acc4_z
+            + (0.024230847133882086f64 * dw4_x
                 + (0.0015152444733270301f64 * x42 - 0.004600245517563105f64 * dw4_z)
-                - (x41 * x48 + w4_z * x47)) + (c5 * n5_x - s5 * n5_y);
-        let n4_y = 0.014653732538f64 * acc4_z - 0.047121686402f64 * acc4_x
-            + (0.0021640520520981297f64 * dw4_z - 0.03146037232526039f64 * x42
-                - 0.0015152444733270301f64 * dw4_x + (w4_z * x46 - w4_x * x48)) - n5_z;
-        let n4_z = 0.014653732538f64 * acc5_z - 0.05034347249f64 * acc4_x
-            + (0.010869510762828563f64 * dw4_z - 0.0021640520520981297f64 * x42
-                - 0.004600245517563105f64 * dw4_x + (w4_x * x47 + x41 * x46))
+                - (x41 * x47 + w4_z * x46)) + (c5 * n5_x - s5 * n5_y);
+        let n4_y = 0.014653732538f64 * acc4_z
+            + (0.0021640520520981297f64 * dw4_z - 0.0015152444733270301f64 * dw4_x
+                + (w4_z * x45 - w4_x * x47)) - n5_z;
+        let n4_z = 0.014653732538f64 * acc5_z - 0.067870631425f64 * acc4_x
+            + (0.027133159263935513f64 * dw4_z - 0.0021640520520981297f64 * x42
+                - 0.004600245517563105f64 * dw4_x + (w4_x * x46 + x41 * x45))
             + (s5 * n5_x + c5 * n5_y);
-        let x65 = c4 * f4_x - s4 * f4_y;
-        let x66 = s4 * f4_x + c4 * f4_y;
-        /// joint 3 (joint4), inward: force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let f3_x = w3_y * x33 - w3_z * x32
-            + (3.587895f64 * acc3_x
-                + (0.09850206933f64 * dw3_y - 0.374644408005f64 * dw3_z)) + x65;
-        let f3_y = w3_z * x31 - w3_x * x33
-            + (3.587895f64 * acc3_y
-                + (-0.19076837715f64 * dw3_z - 0.09850206933f64 * dw3_x)) + f4_z;
-        let f3_z = w3_x * x32 - w3_y * x31
-            + (0.374644408005f64 * dw3_x + 0.19076837715f64 * dw3_y - 3.587895f64 * x29)
-            - x66;
-        let n3_x = -0.374644408005f64 * x29 - 0.09850206933f64 * acc3_y
-            + (0.06767727025085991f64 * dw3_x
-                + (0.02771584317362585f64 * dw3_y + 0.0039053550262761003f64 * dw3_z)
-                + (w3_y * x36 - w3_z * x35)) + (c4 * n4_x - s4 * n4_y) - 0.384f64 * x66;
-        let n3_y = 0.09850206933f64 * acc3_x - 0.19076837715f64 * x29
-            + (0.02771584317362585f64 * dw3_x
-                + (0.03239943042445132f64 * dw3_y - 0.0016444875773692705f64 * dw3_z)
-                + (w3_z * x34 - w3_x * x36)) + n4_z - 0.0825f64 * x66;
-        let n3_z = -0.0825f64 * f4_z - 0.384f64 * x65
-            + (-0.19076837715f64 * acc3_y - 0.374644408005f64 * acc3_x
+        let x64 = c4 * f4_x - s4 * f4_y;
+        let x65 = s4 * f4_x + c4 * f4_y;
+        /// joint 3 (joint4), inward: force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let f3_x = w3_y * x31 + 0.49008027465000004f64 * x32 - 1.720683553603f64 * dw3_z
+            + x64;
+        let f3_y = -1.720683553603f64 * x32 - w3_x * x31 - 0.49008027465000004f64 * dw3_z
+            + f4_z;
+        let f3_z = 1.720683553603f64 * dw3_x + 0.49008027465000004f64 * dw3_y
+            + (1.720683553603f64 * x34 - 0.49008027465000004f64 * x33) - x65;
+        let n3_x = 0.5408292849391829f64 * dw3_x
+            + (0.13876407268546084f64 * dw3_y + 0.0039053550262761003f64 * dw3_z)
+            + (w3_y * x37 - w3_z * x36) - 1.720683553603f64 * x29
+            + (c4 * n4_x - s4 * n4_y) - 0.384f64 * x65;
+        let n3_y = 0.13876407268546084f64 * dw3_x - 0.0016444875773692705f64 * dw3_z
+            + (w3_z * x35 - w3_x * x37) - 0.49008027465000004f64 * x29 + n4_z
+            - 0.0825f64 * x65;
+        let n3_z = -0.0825f64 * f4_z - 0.384f64 * x64
+            + (-0.49008027465000004f64 * acc3_y - 1.720683553603f64 * acc3_x
                 + (0.0039053550262761003f64 * dw3_x
-                    + (0.0775861490525396f64 * dw3_z - 0.0016444875773692705f64 * dw3_y)
-                    + (w3_x * x35 - w3_y * x34)) - (s4 * n4_x + c4 * n4_y));
-        /// joint 2 (joint3), inward: force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let f2_x = w2_y * x24
-            - w2_z * (0.088844724872f64 * w2_z + 0.214708623208f64 * w2_x)
-            + (3.228604f64 * acc2_x
-                + (-0.214708623208f64 * dw2_y - 0.126729164208f64 * dw2_z))
+                    + (0.632524057252814f64 * dw3_z - 0.0016444875773692705f64 * dw3_y)
+                    + (w3_x * x36 - w3_y * x35)) - (s4 * n4_x + c4 * n4_y));
+        /// joint 2 (joint3), inward: force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let f2_x = w2_y * x23 - 0.684157959872f64 * x24 - 0.028227094878000014f64 * dw2_z
             + (c3 * f3_x - s3 * f3_y);
-        let f2_y = w2_z * (-0.214708623208f64 * w2_y - 0.126729164208f64 * w2_z)
-            - w2_x * x24
-            + (3.228604f64 * acc2_y
-                + (0.088844724872f64 * dw2_z + 0.214708623208f64 * dw2_x)) - f3_z;
-        let n2_x = 0.214708623208f64 * acc2_y - 0.126729164208f64 * x22
-            + (0.05649492601407083f64 * dw2_x
-                + (-0.008248333140675744f64 * dw2_y - 0.005487648106562256f64 * dw2_z)
-                + (w2_y * x27 - w2_z * x26)) + (c3 * n3_x - s3 * n3_y);
-        let n2_y = 0.088844724872f64 * x22 - 0.214708623208f64 * acc2_x
-            + (0.05287838199960611f64 * dw2_y - 0.004377257121839584f64 * dw2_z
-                - 0.008248333140675744f64 * dw2_x + (w2_z * x25 - w2_x * x27)) - n3_z
+        let f2_y = 0.684157959872f64 * dw2_z
+            + (-0.028227094878000014f64 * x24 - w2_x * x23) - f3_z;
+        let n2_x = 0.01159586409516608f64 * dw2_x
+            + (-0.00012191242095074308f64 * dw2_y - 0.005487648106562256f64 * dw2_z)
+            + (w2_y * x27 - w2_z * x26) - 0.028227094878000014f64 * x21
+            + (c3 * n3_x - s3 * n3_y);
+        let n2_y = 0.684157959872f64 * x21
+            + (-0.00012191242095074308f64 * dw2_x - 0.004377257121839584f64 * dw2_z
+                + (w2_z * x25 - w2_x * x27)) - n3_z
             - 0.0825f64 * (s3 * f3_x + c3 * f3_y);
-        let n2_z = 0.088844724872f64 * acc2_y - 0.126729164208f64 * acc2_x
-            + (0.01824920229252011f64 * dw2_z - 0.004377257121839584f64 * dw2_y
+        let n2_z = 0.684157959872f64 * acc2_y - 0.028227094878000014f64 * acc2_x
+            + (0.12445520614822149f64 * dw2_z - 0.004377257121839584f64 * dw2_y
                 - 0.005487648106562256f64 * dw2_x + (w2_x * x26 - w2_y * x25))
             + (s3 * n3_x + c3 * n3_y) - 0.0825f64 * f3_z;
-        let x67 = s1 * c2;
-        let x68 = s1 * s2;
-        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let col0_dw3_x = c1 * s3 - c3 * x67;
-        let col0_dw3_y = s3 * x67 + c1 * c3;
-        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col0_dw4_x = s4 * x68 + c4 * col0_dw3_x;
-        let x69 = c1 * qd[1];
-        let x70 = s1 * qd[1];
-        let x71 = c2 * qd[2];
-        let x72 = s2 * qd[2];
-        let x73 = c3 * qd[3];
-        let x74 = s3 * qd[3];
-        let x75 = c4 * qd[4];
-        let x76 = s4 * qd[4];
-        let x77 = c5 * qd[5];
-        let x78 = s5 * qd[5];
-        let x79 = c2 * x69 - s1 * x72;
-        let x80 = c1 * x73 - s3 * x70 - (c3 * x79 - x67 * x74);
-        let x81 = x67 * x73 + s3 * x79 - (c3 * x70 + c1 * x74);
-        let x82 = x68 * x75 + s4 * (s2 * x69 + s1 * x71) + (c4 * x80 - col0_dw3_x * x76);
+        let x66 = s1 * c2;
+        let x67 = s1 * s2;
+        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col0_dw3_x = c1 * s3 - c3 * x66;
+        let col0_dw3_y = s3 * x66 + c1 * c3;
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col0_dw4_x = s4 * x67 + c4 * col0_dw3_x;
+        let x68 = c1 * qd[1];
+        let x69 = s1 * qd[1];
+        let x70 = c2 * qd[2];
+        let x71 = s2 * qd[2];
+        let x72 = c3 * qd[3];
+        let x73 = s3 * qd[3];
+        let x74 = c4 * qd[4];
+        let x75 = s4 * qd[4];
+        let x76 = c5 * qd[5];
+        let x77 = s5 * qd[5];
+        let x78 = c2 * x68 - s1 * x71;
+        let x79 = c1 * x72 - s3 * x69 - (c3 * x78 - x66 * x73);
+        let x80 = x66 * x72 + s3 * x78 - (c3 * x69 + c1 * x73);
+        let x81 = x67 * x74 + s4 * (s2 * x68 + s1 * x70) + (c4 * x79 - col0_dw3_x * x75);
         /// joint 1 (joint2), pose: rotation r1 and origin p1 of frame 1 in the base frame
         let r1_00 = c0 * c1;
         /// joint 2 (joint3), pose: rotation r2 and origin p2 of frame 2 in the base frame
@@ -3072,43 +2748,39 @@ impl Panda {
         /// joint 4 (joint5), pose: rotation r4 and origin p4 of frame 4 in the base frame
         let r4_00 = c4 * r3_00 - s4 * r3_02;
         let r4_10 = c4 * r3_10 + s4 * r2_11;
-        let x83 = c0 * qd[0];
-        let x84 = s0 * qd[0];
-        let x85 = c1 * x84 + c0 * x70;
-        let x86 = c0 * x69 - s1 * x84;
-        let x87 = c1 * x83 - s0 * x70;
-        let x88 = s1 * x83 + s0 * x69;
-        let x89 = x72 * r1_00 + c2 * x85 + (s2 * x83 + s0 * x71);
-        let x90 = c2 * x87 - x72 * r1_10 + (c0 * x71 - s2 * x84);
-        let x91 = x73 * r2_02 + s3 * x86 - (x74 * r2_00 + c3 * x89);
-        let x92 = c3 * x86 - x74 * r2_02 - (x73 * r2_00 - s3 * x89);
-        let x93 = c3 * x90 - x74 * r2_10 + (x73 * r2_12 + s3 * x88);
-        let x94 = c3 * x88 - x74 * r2_12 - (x73 * r2_10 + s3 * x90);
-        let x95 = c4 * x91 - x76 * r3_00
-            - (x75 * r3_02 + s4 * (x71 * r1_00 - s2 * x85 + (c2 * x83 - s0 * x72)));
-        let x96 = c4 * x93 - x76 * r3_10
-            + (x75 * r2_11 - s4 * (x71 * r1_10 + s2 * x87 + (c2 * x84 + c0 * x72)));
+        let x82 = c0 * qd[0];
+        let x83 = s0 * qd[0];
+        let x84 = c1 * x83 + c0 * x69;
+        let x85 = c0 * x68 - s1 * x83;
+        let x86 = c1 * x82 - s0 * x69;
+        let x87 = s1 * x82 + s0 * x68;
+        let x88 = x71 * r1_00 + c2 * x84 + (s2 * x82 + s0 * x70);
+        let x89 = c2 * x86 - x71 * r1_10 + (c0 * x70 - s2 * x83);
+        let x90 = x72 * r2_02 + s3 * x85 - (x73 * r2_00 + c3 * x88);
+        let x91 = c3 * x85 - x73 * r2_02 - (x72 * r2_00 - s3 * x88);
+        let x92 = c3 * x89 - x73 * r2_10 + (x72 * r2_12 + s3 * x87);
+        let x93 = c3 * x87 - x73 * r2_12 - (x72 * r2_10 + s3 * x89);
+        let x94 = c4 * x90 - x75 * r3_00
+            - (x74 * r3_02 + s4 * (x70 * r1_00 - s2 * x84 + (c2 * x82 - s0 * x71)));
+        let x95 = c4 * x92 - x75 * r3_10
+            + (x74 * r2_11 - s4 * (x70 * r1_10 + s2 * x86 + (c2 * x83 + c0 * x71)));
         (
             [
-                0.009213163777211224f64 * qdd[0]
+                0.03733744848940618f64 * qdd[0]
                     - (s1
-                        * (0.0221804724897f64 * c1
-                            + (0.01026110182100817f64 * qdd[1]
-                                - 0.00398335888393552f64 * dw1_y
-                                - 0.00850351162402155f64 * x17 - (x15 * x20 + qd[1] * x19))
+                        * (0.01026110182100817f64 * qdd[1]
+                            - 0.00398335888393552f64 * dw1_y
+                            - 0.9896232897634767f64 * x16 - (x14 * x19 + qd[1] * x18)
                             + (c2 * n2_x - s2 * n2_y)
                             - 0.316f64 * (s2 * f2_x + c2 * f2_y))
                         + c1
-                            * (0.00398335888393552f64 * x17
-                                + (0.028124284712194955f64 * dw1_y
-                                    + 0.0007689361029464f64 * qdd[1])
-                                + (qd[1] * x18 + x14 * x20) - 0.0221804724897f64 * s1
+                            * (0.00398335888393552f64 * x16
+                                + 0.0007689361029464f64 * qdd[1] + (qd[1] * x17 + x13 * x19)
                                 - n2_z)),
                 0.316f64 * (c2 * f2_x - s2 * f2_y)
-                    + (0.01993386669246f64 * c1 - 0.18226700140319999f64 * s1
-                        + (0.0007689361029464f64 * dw1_y
-                            + 0.026534991901690206f64 * qdd[1]
-                            - 0.01026110182100817f64 * x17 + (x15 * x18 - x14 * x19))
+                    + (0.01993386669246f64 * c1 - 30.453575826852717f64 * s1
+                        + (0.0007689361029464f64 * dw1_y + 1.0357790547533403f64 * qdd[1]
+                            - 0.01026110182100817f64 * x16 + (x14 * x17 - x13 * x18))
                         + (s2 * n2_x + c2 * n2_y)),
                 n2_z,
                 n3_z,
@@ -3117,17 +2789,17 @@ impl Panda {
                 ni6_z,
             ],
             [
-                0.316f64 * x86 - 0.0825f64 * x89 + (0.384f64 * x92 - 0.0825f64 * x91)
-                    + 0.088f64 * (c5 * x95 - x78 * r4_00 + (x77 * r3_01 + s5 * x92))
-                    - 0.107f64 * (c5 * x92 - x78 * r3_01 - (x77 * r4_00 + s5 * x95)),
-                0.316f64 * x88 + 0.0825f64 * x90 + (0.384f64 * x94 - 0.0825f64 * x93)
-                    + 0.088f64 * (c5 * x96 - x78 * r4_10 + (x77 * r3_11 + s5 * x94))
-                    - 0.107f64 * (c5 * x94 - x78 * r3_11 - (x77 * r4_10 + s5 * x96)),
-                -0.316f64 * x70 - 0.0825f64 * x79 + (0.384f64 * x81 - 0.0825f64 * x80)
+                0.316f64 * x85 - 0.0825f64 * x88 + (0.384f64 * x91 - 0.0825f64 * x90)
+                    + 0.088f64 * (c5 * x94 - x77 * r4_00 + (x76 * r3_01 + s5 * x91))
+                    - 0.107f64 * (c5 * x91 - x77 * r3_01 - (x76 * r4_00 + s5 * x94)),
+                0.316f64 * x87 + 0.0825f64 * x89 + (0.384f64 * x93 - 0.0825f64 * x92)
+                    + 0.088f64 * (c5 * x95 - x77 * r4_10 + (x76 * r3_11 + s5 * x93))
+                    - 0.107f64 * (c5 * x93 - x77 * r3_11 - (x76 * r4_10 + s5 * x95)),
+                -0.316f64 * x69 - 0.0825f64 * x78 + (0.384f64 * x80 - 0.0825f64 * x79)
                     + 0.088f64
-                        * (c5 * x82 - col0_dw4_x * x78 + (col0_dw3_y * x77 + s5 * x81))
+                        * (c5 * x81 - col0_dw4_x * x77 + (col0_dw3_y * x76 + s5 * x80))
                     - 0.107f64
-                        * (c5 * x81 - col0_dw3_y * x78 - (col0_dw4_x * x77 + s5 * x82)),
+                        * (c5 * x80 - col0_dw3_y * x77 - (col0_dw4_x * x76 + s5 * x81)),
             ],
         )
     }
@@ -3147,60 +2819,57 @@ impl Panda {
         let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
         let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
         let (s6, c6) = ::robot_core::__private::sin_cos(q[6]);
-        let x1 = payload.com[0] * payload.com[0];
-        let x2 = payload.com[1] * payload.com[1];
-        let x3 = payload.com[2] * payload.com[2];
-        let x4 = 0.735522f64 + payload.mass;
-        let x5 = 0.007735484874f64 + payload.mass * payload.com[0];
-        let x6 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
-        let x7 = 0.045305948634f64 + payload.mass * payload.com[2];
-        let x8 = 0.015320008390949585f64
-            + (payload.inertia.xx + payload.mass * (x2 + x3));
-        let x9 = 0.012899064612428356f64
-            + (payload.inertia.yy + payload.mass * (x1 + x3));
-        let x10 = 0.004909651967360946f64
-            + (payload.inertia.zz + payload.mass * (x1 + x2));
-        let x11 = payload.inertia.xy - payload.mass * (payload.com[0] * payload.com[1])
+        let x1 = payload.mass * payload.com[2];
+        let x2 = payload.com[0] * payload.com[0];
+        let x3 = payload.com[1] * payload.com[1];
+        let x4 = payload.com[2] * payload.com[2];
+        let x5 = payload.inertia.yy + payload.mass * (x2 + x4);
+        let x6 = 0.007735484874f64 + payload.mass * payload.com[0];
+        let x7 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
+        let x8 = 0.0024209437785212284f64
+            + (payload.inertia.xx + payload.mass * (x3 + x4));
+        let x9 = 0.004909651967360946f64
+            + (payload.inertia.zz + payload.mass * (x2 + x3));
+        let x10 = payload.inertia.xy - payload.mass * (payload.com[0] * payload.com[1])
             - 0.000395108718315752f64;
-        let x12 = payload.inertia.xz - payload.mass * (payload.com[0] * payload.com[2])
+        let x11 = payload.inertia.xz - payload.mass * (payload.com[0] * payload.com[2])
             - 0.001672482661783778f64;
-        let x13 = payload.inertia.yz - payload.mass * (payload.com[1] * payload.com[2])
+        let x12 = payload.inertia.yz - payload.mass * (payload.com[1] * payload.com[2])
             - 0.000548359106408232f64;
-        let x14 = s1 * qd[0];
-        let x15 = c1 * qd[0];
-        let x16 = qd[1] * x15;
-        let x17 = s1 * qdd[0] + x16;
-        /// joint 1 (joint2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
-        let dw1_y = qd[1] * x14 - c1 * qdd[0];
-        let x18 = 0.00398335888393552f64 * x15 + 0.01026110182100817f64 * qd[1]
-            - 0.00850351162402155f64 * x14;
-        let x19 = 0.00398335888393552f64 * x14
-            + (0.0007689361029464f64 * qd[1] - 0.028124284712194955f64 * x15);
-        let x20 = 0.026534991901690206f64 * qd[1] - 0.0007689361029464f64 * x15
-            - 0.01026110182100817f64 * x14;
-        let x21 = 0.316f64 * qdd[1] - 9.81f64 * s1 - 0.316f64 * (x14 * x15);
-        let x22 = 0.316f64 * (qd[1] * qd[1]) + 0.316f64 * (x14 * x14) - 9.81f64 * c1;
-        let x23 = 0.316f64 * x16 + 0.316f64 * x17;
-        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
-        let acc2_x = c2 * x21 + s2 * x23;
-        let acc2_y = c2 * x23 - s2 * x21;
-        let w2_x = s2 * qd[1] - c2 * x14;
-        let w2_y = s2 * x14 + c2 * qd[1];
-        let w2_z = qd[2] + x15;
-        let dw2_x = s2 * qdd[1] - c2 * x17 + qd[2] * w2_y;
-        let dw2_y = s2 * x17 + c2 * qdd[1] - qd[2] * w2_x;
+        let x13 = s1 * qd[0];
+        let x14 = c1 * qd[0];
+        let x15 = qd[1] * x14;
+        let x16 = s1 * qdd[0] + x15;
+        /// joint 1 (joint2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
+        let dw1_y = qd[1] * x13 - c1 * qdd[0];
+        let x17 = 0.00398335888393552f64 * x14 + 0.01026110182100817f64 * qd[1]
+            - 0.9896232897634767f64 * x13;
+        let x18 = 0.00398335888393552f64 * x13 + 0.0007689361029464f64 * qd[1];
+        let x19 = 1.0357790547533403f64 * qd[1] - 0.0007689361029464f64 * x14
+            - 0.01026110182100817f64 * x13;
+        let x20 = 0.316f64 * qdd[1] - 9.81f64 * s1 - 0.316f64 * (x13 * x14);
+        let x21 = 0.316f64 * (qd[1] * qd[1]) + 0.316f64 * (x13 * x13) - 9.81f64 * c1;
+        let x22 = 0.316f64 * x15 + 0.316f64 * x16;
+        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
+        let acc2_x = c2 * x20 + s2 * x22;
+        let acc2_y = c2 * x22 - s2 * x20;
+        let w2_x = s2 * qd[1] - c2 * x13;
+        let w2_y = s2 * x13 + c2 * qd[1];
+        let w2_z = qd[2] + x14;
+        let dw2_x = s2 * qdd[1] - c2 * x16 + qd[2] * w2_y;
+        let dw2_y = s2 * x16 + c2 * qdd[1] - qd[2] * w2_x;
         let dw2_z = qdd[2] - dw1_y;
-        let x24 = 0.126729164208f64 * w2_x - 0.088844724872f64 * w2_y;
-        let x25 = 0.05649492601407083f64 * w2_x
-            + (-0.008248333140675744f64 * w2_y - 0.005487648106562256f64 * w2_z);
-        let x26 = 0.05287838199960611f64 * w2_y - 0.004377257121839584f64 * w2_z
-            - 0.008248333140675744f64 * w2_x;
-        let x27 = 0.01824920229252011f64 * w2_z - 0.004377257121839584f64 * w2_y
+        let x23 = 0.028227094878000014f64 * w2_x - 0.684157959872f64 * w2_y;
+        let x24 = w2_z * w2_z;
+        let x25 = 0.01159586409516608f64 * w2_x
+            + (-0.00012191242095074308f64 * w2_y - 0.005487648106562256f64 * w2_z);
+        let x26 = -0.00012191242095074308f64 * w2_x - 0.004377257121839584f64 * w2_z;
+        let x27 = 0.12445520614822149f64 * w2_z - 0.004377257121839584f64 * w2_y
             - 0.005487648106562256f64 * w2_x;
-        let x28 = acc2_x + (-0.0825f64 * (w2_y * w2_y) - 0.0825f64 * (w2_z * w2_z));
+        let x28 = acc2_x + (-0.0825f64 * (w2_y * w2_y) - 0.0825f64 * x24);
         let x29 = 0.0825f64 * (w2_x * w2_y) + (acc2_y + 0.0825f64 * dw2_z);
-        let x30 = 0.0825f64 * (w2_x * w2_z) + (-x22 - 0.0825f64 * dw2_y);
-        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let x30 = 0.0825f64 * (w2_x * w2_z) + (-x21 - 0.0825f64 * dw2_y);
+        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
         let acc3_x = c3 * x28 + s3 * x30;
         let acc3_y = c3 * x30 - s3 * x28;
         let w3_x = c3 * w2_x + s3 * w2_z;
@@ -3209,42 +2878,39 @@ impl Panda {
         let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
         let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
         let dw3_z = qdd[3] - dw2_y;
-        let x31 = 0.09850206933f64 * w3_y - 0.374644408005f64 * w3_z;
-        let x32 = -0.19076837715f64 * w3_z - 0.09850206933f64 * w3_x;
-        let x33 = 0.374644408005f64 * w3_x + 0.19076837715f64 * w3_y;
-        let x34 = 0.06767727025085991f64 * w3_x
-            + (0.02771584317362585f64 * w3_y + 0.0039053550262761003f64 * w3_z);
-        let x35 = 0.02771584317362585f64 * w3_x
-            + (0.03239943042445132f64 * w3_y - 0.0016444875773692705f64 * w3_z);
-        let x36 = 0.0039053550262761003f64 * w3_x
-            + (0.0775861490525396f64 * w3_z - 0.0016444875773692705f64 * w3_y);
-        let x37 = 0.384f64 * w3_x + 0.0825f64 * w3_y;
-        let x38 = w3_z * w3_z;
-        let x39 = w3_y * x37 + 0.0825f64 * x38 + (acc3_x - 0.384f64 * dw3_z);
-        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let acc4_z = -0.384f64 * x38 - w3_x * x37 + (acc3_y - 0.0825f64 * dw3_z);
-        let x40 = 0.384f64 * (w3_y * w3_z) - 0.0825f64 * (w3_x * w3_z)
+        let x31 = 1.720683553603f64 * w3_x + 0.49008027465000004f64 * w3_y;
+        let x32 = w3_z * w3_z;
+        let x33 = w3_x * w3_z;
+        let x34 = w3_y * w3_z;
+        let x35 = 0.5408292849391829f64 * w3_x
+            + (0.13876407268546084f64 * w3_y + 0.0039053550262761003f64 * w3_z);
+        let x36 = 0.13876407268546084f64 * w3_x - 0.0016444875773692705f64 * w3_z;
+        let x37 = 0.0039053550262761003f64 * w3_x
+            + (0.632524057252814f64 * w3_z - 0.0016444875773692705f64 * w3_y);
+        let x38 = 0.384f64 * w3_x + 0.0825f64 * w3_y;
+        let x39 = w3_y * x38 + 0.0825f64 * x32 + (acc3_x - 0.384f64 * dw3_z);
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let acc4_z = -0.384f64 * x32 - w3_x * x38 + (acc3_y - 0.0825f64 * dw3_z);
+        let x40 = 0.384f64 * x34 - 0.0825f64 * x33
             + (0.384f64 * dw3_x + 0.0825f64 * dw3_y - x29);
         let acc4_x = c4 * x39 - s4 * x40;
-        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let acc5_z = s4 * x39 + c4 * x40;
-        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let w4_x = c4 * w3_x - s4 * w3_z;
         let x41 = s4 * w3_x + c4 * w3_z;
         let w4_z = qd[4] + w3_y;
         let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x41;
         let x42 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
         let dw4_z = qdd[4] + dw3_y;
-        let x43 = 0.047121686402f64 * x41 - 0.05034347249f64 * w4_z;
-        let x44 = 0.047121686402f64 * w4_x - 0.014653732538f64 * w4_z;
-        let x45 = 0.05034347249f64 * w4_x - 0.014653732538f64 * x41;
-        let x46 = 0.03942757095803552f64 * w4_x
+        let x43 = 0.067870631425f64 * w4_x - 0.014653732538f64 * x41;
+        let x44 = w4_z * w4_z;
+        let x45 = 0.024230847133882086f64 * w4_x
             + (0.0015152444733270301f64 * x41 - 0.004600245517563105f64 * w4_z);
-        let x47 = 0.0021640520520981297f64 * w4_z - 0.03146037232526039f64 * x41
-            - 0.0015152444733270301f64 * w4_x;
-        let x48 = 0.010869510762828563f64 * w4_z - 0.0021640520520981297f64 * x41
+        let x46 = 0.0021640520520981297f64 * w4_z - 0.0015152444733270301f64 * w4_x;
+        let x47 = 0.027133159263935513f64 * w4_z - 0.0021640520520981297f64 * x41
             - 0.004600245517563105f64 * w4_x;
-        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let acc5_x = c5 * acc4_x + s5 * acc4_z;
         let acc5_y = c5 * acc4_z - s5 * acc4_x;
         let w5_x = c5 * w4_x + s5 * w4_z;
@@ -3253,531 +2919,464 @@ impl Panda {
         let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
         let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
         let dw5_z = qdd[5] + x42;
-        let x49 = 0.023526756935f64 * w5_z - 0.017527158935000002f64 * w5_y;
-        let x50 = 0.10024161669500001f64 * w5_z + 0.017527158935000002f64 * w5_x;
-        let x51 = -0.023526756935f64 * w5_x - 0.10024161669500001f64 * w5_y;
-        let x52 = 0.00248046035817079f64 * w5_x
-            + (0.001524110902883315f64 * w5_y - 0.00010375891721868492f64 * w5_z);
-        let x53 = 0.001524110902883315f64 * w5_x
-            + (0.010567766133106952f64 * w5_y + 0.000093569097314605f64 * w5_z);
-        let x54 = 0.000093569097314605f64 * w5_y + 0.01179456023023895f64 * w5_z
+        let x48 = -0.068832705569f64 * w5_x - 0.16496755269500002f64 * w5_y;
+        let x49 = w5_z * w5_z;
+        let x50 = w5_x * w5_z;
+        let x51 = 0.005511034382675315f64 * w5_y - 0.00010375891721868492f64 * w5_z
+            - 0.0008841235305078049f64 * w5_x;
+        let x52 = 0.005511034382675315f64 * w5_x + 0.000093569097314605f64 * w5_z;
+        let x53 = 0.000093569097314605f64 * w5_y + 0.030389507210667306f64 * w5_z
             - 0.00010375891721868492f64 * w5_x;
-        let x55 = acc5_x + (-0.088f64 * (w5_y * w5_y) - 0.088f64 * (w5_z * w5_z));
-        let x56 = 0.088f64 * (w5_x * w5_y) + (acc5_y + 0.088f64 * dw5_z);
-        let x57 = 0.088f64 * (w5_x * w5_z) + (acc5_z - 0.088f64 * dw5_y);
-        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let acc6_x = c6 * x55 + s6 * x57;
-        let acc6_y = c6 * x57 - s6 * x55;
+        let x54 = acc5_x + (-0.088f64 * (w5_y * w5_y) - 0.088f64 * x49);
+        let x55 = 0.088f64 * (w5_x * w5_y) + (acc5_y + 0.088f64 * dw5_z);
+        let x56 = 0.088f64 * x50 + (acc5_z - 0.088f64 * dw5_y);
+        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let acc6_x = c6 * x54 + s6 * x56;
+        let acc6_y = c6 * x56 - s6 * x54;
         let w6_x = c6 * w5_x + s6 * w5_z;
         let w6_y = c6 * w5_z - s6 * w5_x;
         let w6_z = qd[6] - w5_y;
         let dw6_x = c6 * dw5_x + s6 * dw5_z + qd[6] * w6_y;
         let dw6_y = c6 * dw5_z - s6 * dw5_x - qd[6] * w6_x;
         let dw6_z = qdd[6] - dw5_y;
-        let x58 = x7 * w6_y - x6 * w6_z;
-        let x59 = x5 * w6_z - x7 * w6_x;
-        let x60 = x6 * w6_x - x5 * w6_y;
-        let fi6_x = w6_y * x60 - w6_z * x59 + (x4 * acc6_x + (x7 * dw6_y - x6 * dw6_z));
-        let fi6_y = w6_z * x58 - w6_x * x60 + (x4 * acc6_y + (x5 * dw6_z - x7 * dw6_x));
-        let fi6_z = w6_x * x59 - w6_y * x58 + (x6 * dw6_x - x5 * dw6_y - x4 * x56);
-        let x61 = x8 * w6_x + (x11 * w6_y + x12 * w6_z);
-        let x62 = x11 * w6_x + (x9 * w6_y + x13 * w6_z);
-        let x63 = x12 * w6_x + (x13 * w6_y + x10 * w6_z);
-        let ni6_x = x8 * dw6_x + (x11 * dw6_y + x12 * dw6_z) + (w6_y * x63 - w6_z * x62)
-            - (x6 * x56 + x7 * acc6_y);
-        let ni6_y = x7 * acc6_x + x5 * x56
-            + (x11 * dw6_x + (x9 * dw6_y + x13 * dw6_z) + (w6_z * x61 - w6_x * x63));
-        let ni6_z = x5 * acc6_y - x6 * acc6_x
-            + (x12 * dw6_x + (x13 * dw6_y + x10 * dw6_z) + (w6_x * x62 - w6_y * x61));
-        let x64 = s6 * fi6_x + c6 * fi6_y;
-        /// joint 5 (joint6), inward: force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let f5_x = w5_y * x51 - w5_z * x50
-            + (1.666555f64 * acc5_x
-                + (0.023526756935f64 * dw5_z - 0.017527158935000002f64 * dw5_y))
-            + (c6 * fi6_x - s6 * fi6_y);
-        let f5_y = w5_z * x49 - w5_x * x51
-            + (1.666555f64 * acc5_y
-                + (0.10024161669500001f64 * dw5_z + 0.017527158935000002f64 * dw5_x))
-            - fi6_z;
-        let n5_x = 0.017527158935000002f64 * acc5_y - 0.023526756935f64 * acc5_z
-            + (0.00248046035817079f64 * dw5_x
-                + (0.001524110902883315f64 * dw5_y - 0.00010375891721868492f64 * dw5_z)
-                + (w5_y * x54 - w5_z * x53)) + (c6 * ni6_x - s6 * ni6_y);
-        let n5_y = -0.017527158935000002f64 * acc5_x - 0.10024161669500001f64 * acc5_z
-            + (0.001524110902883315f64 * dw5_x
-                + (0.010567766133106952f64 * dw5_y + 0.000093569097314605f64 * dw5_z)
-                + (w5_z * x52 - w5_x * x54)) - ni6_z - 0.088f64 * x64;
-        let n5_z = 0.10024161669500001f64 * acc5_y + 0.023526756935f64 * acc5_x
-            + (0.000093569097314605f64 * dw5_y + 0.01179456023023895f64 * dw5_z
-                - 0.00010375891721868492f64 * dw5_x + (w5_x * x53 - w5_y * x52))
+        let x57 = x1 * w6_y - x7 * w6_z;
+        let x58 = x6 * w6_z - x1 * w6_x;
+        let x59 = x7 * w6_x - x6 * w6_y;
+        let fi6_x = w6_y * x59 - w6_z * x58
+            + (payload.mass * acc6_x + (x1 * dw6_y - x7 * dw6_z));
+        let fi6_y = w6_z * x57 - w6_x * x59
+            + (payload.mass * acc6_y + (x6 * dw6_z - x1 * dw6_x));
+        let fi6_z = w6_x * x58 - w6_y * x57
+            + (x7 * dw6_x - x6 * dw6_y - payload.mass * x55);
+        let x60 = x8 * w6_x + (x10 * w6_y + x11 * w6_z);
+        let x61 = x10 * w6_x + (x5 * w6_y + x12 * w6_z);
+        let x62 = x11 * w6_x + (x12 * w6_y + x9 * w6_z);
+        let ni6_x = x8 * dw6_x + (x10 * dw6_y + x11 * dw6_z) + (w6_y * x62 - w6_z * x61)
+            - (x7 * x55 + x1 * acc6_y);
+        let ni6_y = x1 * acc6_x + x6 * x55
+            + (x10 * dw6_x + (x5 * dw6_y + x12 * dw6_z) + (w6_z * x60 - w6_x * x62));
+        let ni6_z = x6 * acc6_y - x7 * acc6_x
+            + (x11 * dw6_x + (x12 * dw6_y + x9 * dw6_z) + (w6_x * x61 - w6_y * x60));
+        let x63 = s6 * fi6_x + c6 * fi6_y;
+        /// joint 5 (joint6), inward: force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let f5_x = 0.068832705569f64 * dw5_z
+            + (w5_y * x48 - 0.16496755269500002f64 * x49) + (c6 * fi6_x - s6 * fi6_y);
+        let f5_y = 0.16496755269500002f64 * dw5_z
+            + (0.068832705569f64 * x49 - w5_x * x48) - fi6_z;
+        let n5_x = 0.005511034382675315f64 * dw5_y - 0.00010375891721868492f64 * dw5_z
+            - 0.0008841235305078049f64 * dw5_x + (w5_y * x53 - w5_z * x52)
+            - 0.068832705569f64 * acc5_z + (c6 * ni6_x - s6 * ni6_y);
+        let n5_y = 0.005511034382675315f64 * dw5_x + 0.000093569097314605f64 * dw5_z
+            + (w5_z * x51 - w5_x * x53) - 0.16496755269500002f64 * acc5_z - ni6_z
+            - 0.088f64 * x63;
+        let n5_z = 0.16496755269500002f64 * acc5_y + 0.068832705569f64 * acc5_x
+            + (0.000093569097314605f64 * dw5_y + 0.030389507210667306f64 * dw5_z
+                - 0.00010375891721868492f64 * dw5_x + (w5_x * x52 - w5_y * x51))
             + (s6 * ni6_x + c6 * ni6_y) - 0.088f64 * fi6_z;
-        /// joint 4 (joint5), inward: force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let f4_x = 1.225946f64 * acc4_x
-            + (0.047121686402f64 * x42 - 0.05034347249f64 * dw4_z)
-            - (x41 * x45 + w4_z * x44) + (c5 * f5_x - s5 * f5_y);
-        let f4_y = w4_z * x43 - w4_x * x45
-            + (0.047121686402f64 * dw4_x - 0.014653732538f64 * dw4_z
-                - 1.225946f64 * acc5_z)
-            - (w5_x * x50 - w5_y * x49
-                + (1.666555f64 * acc5_z
-                    + (-0.023526756935f64 * dw5_x - 0.10024161669500001f64 * dw5_y))
-                + x64);
-        let f4_z = w4_x * x44 + x41 * x43
-            + (1.225946f64 * acc4_z
-                + (0.05034347249f64 * dw4_x - 0.014653732538f64 * x42))
+        /// joint 4 (joint5), inward: force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let f4_x = 0.014653732538f64 * x44 - x41 * x43 - 0.067870631425f64 * dw4_z
+            + (c5 * f5_x - s5 * f5_y);
+        let f4_y = -0.067870631425f64 * x44 - w4_x * x43 - 0.014653732538f64 * dw4_z
+            - (-0.068832705569f64 * dw5_x - 0.16496755269500002f64 * dw5_y
+                + (0.16496755269500002f64 * x50 - 0.068832705569f64 * (w5_y * w5_z))
+                + x63);
+        let f4_z = 0.067870631425f64 * dw4_x - 0.014653732538f64 * x42
+            + (-0.014653732538f64 * (w4_x * w4_z) - 0.067870631425f64 * (x41 * w4_z))
             + (s5 * f5_x + c5 * f5_y);
-        let n4_x = 0.05034347249f64 * acc4_z - 0.047121686402f64 * acc5_z
-            + (0.03942757095803552f64 * dw4_x
+        let n4_x = 0.067870631425f64 * acc4_z
+            + (0.024230847133882086f64 * dw4_x
                 + (0.0015152444733270301f64 * x42 - 0.004600245517563105f64 * dw4_z)
-                - (x41 * x48 + w4_z * x47)) + (c5 * n5_x - s5 * n5_y);
-        let n4_y = 0.014653732538f64 * acc4_z - 0.047121686402f64 * acc4_x
-            + (0.0021640520520981297f64 * dw4_z - 0.03146037232526039f64 * x42
-                - 0.0015152444733270301f64 * dw4_x + (w4_z * x46 - w4_x * x48)) - n5_z;
-        let n4_z = 0.014653732538f64 * acc5_z - 0.05034347249f64 * acc4_x
-            + (0.010869510762828563f64 * dw4_z - 0.0021640520520981297f64 * x42
-                - 0.004600245517563105f64 * dw4_x + (w4_x * x47 + x41 * x46))
+                - (x41 * x47 + w4_z * x46)) + (c5 * n5_x - s5 * n5_y);
+        let n4_y = 0.014653732538f64 * acc4_z
+            + (0.0021640520520981297f64 * dw4_z - 0.0015152444733270301f64 * dw4_x
+                + (w4_z * x45 - w4_x * x47)) - n5_z;
+        let n4_z = 0.014653732538f64 * acc5_z - 0.067870631425f64 * acc4_x
+            + (0.027133159263935513f64 * dw4_z - 0.0021640520520981297f64 * x42
+                - 0.004600245517563105f64 * dw4_x + (w4_x * x46 + x41 * x45))
             + (s5 * n5_x + c5 * n5_y);
-        let x65 = c4 * f4_x - s4 * f4_y;
-        let x66 = s4 * f4_x + c4 * f4_y;
-        /// joint 3 (joint4), inward: force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let f3_x = w3_y * x33 - w3_z * x32
-            + (3.587895f64 * acc3_x
-                + (0.09850206933f64 * dw3_y - 0.374644408005f64 * dw3_z)) + x65;
-        let f3_y = w3_z * x31 - w3_x * x33
-            + (3.587895f64 * acc3_y
-                + (-0.19076837715f64 * dw3_z - 0.09850206933f64 * dw3_x)) + f4_z;
-        let f3_z = w3_x * x32 - w3_y * x31
-            + (0.374644408005f64 * dw3_x + 0.19076837715f64 * dw3_y - 3.587895f64 * x29)
-            - x66;
-        let n3_x = -0.374644408005f64 * x29 - 0.09850206933f64 * acc3_y
-            + (0.06767727025085991f64 * dw3_x
-                + (0.02771584317362585f64 * dw3_y + 0.0039053550262761003f64 * dw3_z)
-                + (w3_y * x36 - w3_z * x35)) + (c4 * n4_x - s4 * n4_y) - 0.384f64 * x66;
-        let n3_y = 0.09850206933f64 * acc3_x - 0.19076837715f64 * x29
-            + (0.02771584317362585f64 * dw3_x
-                + (0.03239943042445132f64 * dw3_y - 0.0016444875773692705f64 * dw3_z)
-                + (w3_z * x34 - w3_x * x36)) + n4_z - 0.0825f64 * x66;
-        let n3_z = -0.0825f64 * f4_z - 0.384f64 * x65
-            + (-0.19076837715f64 * acc3_y - 0.374644408005f64 * acc3_x
+        let x64 = c4 * f4_x - s4 * f4_y;
+        let x65 = s4 * f4_x + c4 * f4_y;
+        /// joint 3 (joint4), inward: force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let f3_x = w3_y * x31 + 0.49008027465000004f64 * x32 - 1.720683553603f64 * dw3_z
+            + x64;
+        let f3_y = -1.720683553603f64 * x32 - w3_x * x31 - 0.49008027465000004f64 * dw3_z
+            + f4_z;
+        let f3_z = 1.720683553603f64 * dw3_x + 0.49008027465000004f64 * dw3_y
+            + (1.720683553603f64 * x34 - 0.49008027465000004f64 * x33) - x65;
+        let n3_x = 0.5408292849391829f64 * dw3_x
+            + (0.13876407268546084f64 * dw3_y + 0.0039053550262761003f64 * dw3_z)
+            + (w3_y * x37 - w3_z * x36) - 1.720683553603f64 * x29
+            + (c4 * n4_x - s4 * n4_y) - 0.384f64 * x65;
+        let n3_y = 0.13876407268546084f64 * dw3_x - 0.0016444875773692705f64 * dw3_z
+            + (w3_z * x35 - w3_x * x37) - 0.49008027465000004f64 * x29 + n4_z
+            - 0.0825f64 * x65;
+        let n3_z = -0.0825f64 * f4_z - 0.384f64 * x64
+            + (-0.49008027465000004f64 * acc3_y - 1.720683553603f64 * acc3_x
                 + (0.0039053550262761003f64 * dw3_x
-                    + (0.0775861490525396f64 * dw3_z - 0.0016444875773692705f64 * dw3_y)
-                    + (w3_x * x35 - w3_y * x34)) - (s4 * n4_x + c4 * n4_y));
-        /// joint 2 (joint3), inward: force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let f2_x = w2_y * x24
-            - w2_z * (0.088844724872f64 * w2_z + 0.214708623208f64 * w2_x)
-            + (3.228604f64 * acc2_x
-                + (-0.214708623208f64 * dw2_y - 0.126729164208f64 * dw2_z))
+                    + (0.632524057252814f64 * dw3_z - 0.0016444875773692705f64 * dw3_y)
+                    + (w3_x * x36 - w3_y * x35)) - (s4 * n4_x + c4 * n4_y));
+        /// joint 2 (joint3), inward: force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let f2_x = w2_y * x23 - 0.684157959872f64 * x24 - 0.028227094878000014f64 * dw2_z
             + (c3 * f3_x - s3 * f3_y);
-        let f2_y = w2_z * (-0.214708623208f64 * w2_y - 0.126729164208f64 * w2_z)
-            - w2_x * x24
-            + (3.228604f64 * acc2_y
-                + (0.088844724872f64 * dw2_z + 0.214708623208f64 * dw2_x)) - f3_z;
-        let n2_x = 0.214708623208f64 * acc2_y - 0.126729164208f64 * x22
-            + (0.05649492601407083f64 * dw2_x
-                + (-0.008248333140675744f64 * dw2_y - 0.005487648106562256f64 * dw2_z)
-                + (w2_y * x27 - w2_z * x26)) + (c3 * n3_x - s3 * n3_y);
-        let n2_y = 0.088844724872f64 * x22 - 0.214708623208f64 * acc2_x
-            + (0.05287838199960611f64 * dw2_y - 0.004377257121839584f64 * dw2_z
-                - 0.008248333140675744f64 * dw2_x + (w2_z * x25 - w2_x * x27)) - n3_z
+        let f2_y = 0.684157959872f64 * dw2_z
+            + (-0.028227094878000014f64 * x24 - w2_x * x23) - f3_z;
+        let n2_x = 0.01159586409516608f64 * dw2_x
+            + (-0.00012191242095074308f64 * dw2_y - 0.005487648106562256f64 * dw2_z)
+            + (w2_y * x27 - w2_z * x26) - 0.028227094878000014f64 * x21
+            + (c3 * n3_x - s3 * n3_y);
+        let n2_y = 0.684157959872f64 * x21
+            + (-0.00012191242095074308f64 * dw2_x - 0.004377257121839584f64 * dw2_z
+                + (w2_z * x25 - w2_x * x27)) - n3_z
             - 0.0825f64 * (s3 * f3_x + c3 * f3_y);
-        let n2_z = 0.088844724872f64 * acc2_y - 0.126729164208f64 * acc2_x
-            + (0.01824920229252011f64 * dw2_z - 0.004377257121839584f64 * dw2_y
+        let n2_z = 0.684157959872f64 * acc2_y - 0.028227094878000014f64 * acc2_x
+            + (0.12445520614822149f64 * dw2_z - 0.004377257121839584f64 * dw2_y
                 - 0.005487648106562256f64 * dw2_x + (w2_x * x26 - w2_y * x25))
             + (s3 * n3_x + c3 * n3_y) - 0.0825f64 * f3_z;
-        let x67 = s1 * c2;
-        let x68 = s1 * s2;
-        let x69 = 0.316f64 * x67 + 0.0825f64 * c1;
-        let x70 = c3 * x68;
-        let x71 = s3 * x68;
-        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let col0_acc3_x = 0.316f64 * x70 - 0.0825f64 * x71;
-        let col0_acc3_y = -0.0825f64 * x70 - 0.316f64 * x71;
-        let col0_dw3_x = c1 * s3 - c3 * x67;
-        let col0_dw3_y = s3 * x67 + c1 * c3;
-        let x72 = col0_acc3_x + 0.384f64 * x68;
-        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col0_acc4_z = 0.0825f64 * x68 + col0_acc3_y;
-        let x73 = 0.384f64 * col0_dw3_x + 0.0825f64 * col0_dw3_y - x69;
-        let col0_acc4_x = c4 * x72 - s4 * x73;
-        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col0_acc5_z = s4 * x72 + c4 * x73;
-        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col0_dw4_x = s4 * x68 + c4 * col0_dw3_x;
-        let col0_dw4_y = c4 * x68 - s4 * col0_dw3_x;
-        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x66 = s1 * c2;
+        let x67 = s1 * s2;
+        let x68 = 0.316f64 * x66 + 0.0825f64 * c1;
+        let x69 = c3 * x67;
+        let x70 = s3 * x67;
+        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col0_acc3_x = 0.316f64 * x69 - 0.0825f64 * x70;
+        let col0_acc3_y = -0.0825f64 * x69 - 0.316f64 * x70;
+        let col0_dw3_x = c1 * s3 - c3 * x66;
+        let col0_dw3_y = s3 * x66 + c1 * c3;
+        let x71 = col0_acc3_x + 0.384f64 * x67;
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col0_acc4_z = 0.0825f64 * x67 + col0_acc3_y;
+        let x72 = 0.384f64 * col0_dw3_x + 0.0825f64 * col0_dw3_y - x68;
+        let col0_acc4_x = c4 * x71 - s4 * x72;
+        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col0_acc5_z = s4 * x71 + c4 * x72;
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col0_dw4_x = s4 * x67 + c4 * col0_dw3_x;
+        let col0_dw4_y = c4 * x67 - s4 * col0_dw3_x;
+        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col0_acc5_x = c5 * col0_acc4_x + s5 * col0_acc4_z;
         let col0_acc5_y = c5 * col0_acc4_z - s5 * col0_acc4_x;
         let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
         let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
-        let x74 = col0_acc5_y - 0.088f64 * col0_dw4_y;
-        let x75 = col0_acc5_z - 0.088f64 * col0_dw5_y;
-        /// joint 6 (joint7), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col0_acc6_x = c6 * col0_acc5_x + s6 * x75;
-        let col0_acc6_y = c6 * x75 - s6 * col0_acc5_x;
+        let x73 = col0_acc5_y - 0.088f64 * col0_dw4_y;
+        let x74 = col0_acc5_z - 0.088f64 * col0_dw5_y;
+        /// joint 6 (joint7), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col0_acc6_x = c6 * col0_acc5_x + s6 * x74;
+        let col0_acc6_y = c6 * x74 - s6 * col0_acc5_x;
         let col0_dw6_x = c6 * col0_dw5_x - s6 * col0_dw4_y;
-        let x76 = s6 * col0_dw5_x + c6 * col0_dw4_y;
-        let col0_fi6_x = x4 * col0_acc6_x + (x6 * col0_dw5_y - x7 * x76);
-        let col0_fi6_y = x4 * col0_acc6_y - (x5 * col0_dw5_y + x7 * col0_dw6_x);
-        let col0_fi6_z = x6 * col0_dw6_x + x5 * x76 - x4 * x74;
-        let col0_ni6_x = x8 * col0_dw6_x - (x11 * x76 + x12 * col0_dw5_y)
-            - (x6 * x74 + x7 * col0_acc6_y);
-        let col0_ni6_y = x11 * col0_dw6_x - (x9 * x76 + x13 * col0_dw5_y)
-            + (x7 * col0_acc6_x + x5 * x74);
-        let col0_ni6_z = x12 * col0_dw6_x - (x13 * x76 + x10 * col0_dw5_y)
-            + (x5 * col0_acc6_y - x6 * col0_acc6_x);
-        let x77 = s6 * col0_fi6_x + c6 * col0_fi6_y;
-        /// joint 5 (joint6), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let col0_f5_x = 1.666555f64 * col0_acc5_x
-            + (-0.017527158935000002f64 * col0_dw5_y - 0.023526756935f64 * col0_dw4_y)
-            + (c6 * col0_fi6_x - s6 * col0_fi6_y);
-        let col0_f5_y = 1.666555f64 * col0_acc5_y
-            + (0.017527158935000002f64 * col0_dw5_x
-                - 0.10024161669500001f64 * col0_dw4_y) - col0_fi6_z;
-        let col0_n5_x = 0.00248046035817079f64 * col0_dw5_x
-            + (0.001524110902883315f64 * col0_dw5_y
-                + 0.00010375891721868492f64 * col0_dw4_y)
-            + (0.017527158935000002f64 * col0_acc5_y - 0.023526756935f64 * col0_acc5_z)
+        let x75 = s6 * col0_dw5_x + c6 * col0_dw4_y;
+        let col0_fi6_x = payload.mass * col0_acc6_x + (x7 * col0_dw5_y - x1 * x75);
+        let col0_fi6_y = payload.mass * col0_acc6_y
+            - (x6 * col0_dw5_y + x1 * col0_dw6_x);
+        let col0_fi6_z = x7 * col0_dw6_x + x6 * x75 - payload.mass * x73;
+        let col0_ni6_x = x8 * col0_dw6_x - (x10 * x75 + x11 * col0_dw5_y)
+            - (x7 * x73 + x1 * col0_acc6_y);
+        let col0_ni6_y = x10 * col0_dw6_x - (x5 * x75 + x12 * col0_dw5_y)
+            + (x1 * col0_acc6_x + x6 * x73);
+        let col0_ni6_z = x11 * col0_dw6_x - (x12 * x75 + x9 * col0_dw5_y)
+            + (x6 * col0_acc6_y - x7 * col0_acc6_x);
+        let x76 = s6 * col0_fi6_x + c6 * col0_fi6_y;
+        /// joint 5 (joint6), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let col0_f5_x = c6 * col0_fi6_x - s6 * col0_fi6_y
+            - 0.068832705569f64 * col0_dw4_y;
+        let col0_f5_y = -0.16496755269500002f64 * col0_dw4_y - col0_fi6_z;
+        let col0_n5_x = 0.005511034382675315f64 * col0_dw5_y
+            + 0.00010375891721868492f64 * col0_dw4_y
+            - 0.0008841235305078049f64 * col0_dw5_x - 0.068832705569f64 * col0_acc5_z
             + (c6 * col0_ni6_x - s6 * col0_ni6_y);
-        let col0_n5_y = 0.001524110902883315f64 * col0_dw5_x
-            + (0.010567766133106952f64 * col0_dw5_y
-                - 0.000093569097314605f64 * col0_dw4_y)
-            + (-0.017527158935000002f64 * col0_acc5_x
-                - 0.10024161669500001f64 * col0_acc5_z) - col0_ni6_z - 0.088f64 * x77;
+        let col0_n5_y = 0.005511034382675315f64 * col0_dw5_x
+            - 0.000093569097314605f64 * col0_dw4_y - 0.16496755269500002f64 * col0_acc5_z
+            - col0_ni6_z - 0.088f64 * x76;
         let col0_n5_z = 0.000093569097314605f64 * col0_dw5_y
-            - 0.01179456023023895f64 * col0_dw4_y
+            - 0.030389507210667306f64 * col0_dw4_y
             - 0.00010375891721868492f64 * col0_dw5_x
-            + (0.10024161669500001f64 * col0_acc5_y + 0.023526756935f64 * col0_acc5_x)
+            + (0.16496755269500002f64 * col0_acc5_y + 0.068832705569f64 * col0_acc5_x)
             + (s6 * col0_ni6_x + c6 * col0_ni6_y) - 0.088f64 * col0_fi6_z;
-        /// joint 4 (joint5), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col0_f4_x = 1.225946f64 * col0_acc4_x
-            + (-0.047121686402f64 * col0_dw4_y - 0.05034347249f64 * col0_dw3_y)
-            + (c5 * col0_f5_x - s5 * col0_f5_y);
-        let col0_f4_y = 0.047121686402f64 * col0_dw4_x - 0.014653732538f64 * col0_dw3_y
-            - 1.225946f64 * col0_acc5_z
-            - (1.666555f64 * col0_acc5_z
-                + (-0.023526756935f64 * col0_dw5_x - 0.10024161669500001f64 * col0_dw5_y)
-                + x77);
-        let col0_f4_z = 1.225946f64 * col0_acc4_z
-            + (0.05034347249f64 * col0_dw4_x + 0.014653732538f64 * col0_dw4_y)
+        /// joint 4 (joint5), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col0_f4_x = c5 * col0_f5_x - s5 * col0_f5_y - 0.067870631425f64 * col0_dw3_y;
+        let col0_f4_y = -0.014653732538f64 * col0_dw3_y
+            - (-0.068832705569f64 * col0_dw5_x - 0.16496755269500002f64 * col0_dw5_y
+                + x76);
+        let col0_f4_z = 0.067870631425f64 * col0_dw4_x + 0.014653732538f64 * col0_dw4_y
             + (s5 * col0_f5_x + c5 * col0_f5_y);
-        let col0_n4_x = 0.03942757095803552f64 * col0_dw4_x
+        let col0_n4_x = 0.024230847133882086f64 * col0_dw4_x
             + (-0.0015152444733270301f64 * col0_dw4_y
-                - 0.004600245517563105f64 * col0_dw3_y)
-            + (0.05034347249f64 * col0_acc4_z - 0.047121686402f64 * col0_acc5_z)
+                - 0.004600245517563105f64 * col0_dw3_y) + 0.067870631425f64 * col0_acc4_z
             + (c5 * col0_n5_x - s5 * col0_n5_y);
-        let col0_n4_y = 0.03146037232526039f64 * col0_dw4_y
-            + 0.0021640520520981297f64 * col0_dw3_y
-            - 0.0015152444733270301f64 * col0_dw4_x
-            + (0.014653732538f64 * col0_acc4_z - 0.047121686402f64 * col0_acc4_x)
+        let col0_n4_y = 0.0021640520520981297f64 * col0_dw3_y
+            - 0.0015152444733270301f64 * col0_dw4_x + 0.014653732538f64 * col0_acc4_z
             - col0_n5_z;
         let col0_n4_z = 0.0021640520520981297f64 * col0_dw4_y
-            + 0.010869510762828563f64 * col0_dw3_y - 0.004600245517563105f64 * col0_dw4_x
-            + (0.014653732538f64 * col0_acc5_z - 0.05034347249f64 * col0_acc4_x)
+            + 0.027133159263935513f64 * col0_dw3_y - 0.004600245517563105f64 * col0_dw4_x
+            + (0.014653732538f64 * col0_acc5_z - 0.067870631425f64 * col0_acc4_x)
             + (s5 * col0_n5_x + c5 * col0_n5_y);
-        let x78 = c4 * col0_f4_x - s4 * col0_f4_y;
-        let x79 = s4 * col0_f4_x + c4 * col0_f4_y;
-        /// joint 3 (joint4), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let col0_f3_x = 3.587895f64 * col0_acc3_x
-            + (0.09850206933f64 * col0_dw3_y + 0.374644408005f64 * x68) + x78;
-        let col0_f3_y = 3.587895f64 * col0_acc3_y
-            + (0.19076837715f64 * x68 - 0.09850206933f64 * col0_dw3_x) + col0_f4_z;
-        let col0_f3_z = 0.374644408005f64 * col0_dw3_x + 0.19076837715f64 * col0_dw3_y
-            - 3.587895f64 * x69 - x79;
-        let col0_n3_x = 0.06767727025085991f64 * col0_dw3_x
-            + (0.02771584317362585f64 * col0_dw3_y - 0.0039053550262761003f64 * x68)
-            + (-0.374644408005f64 * x69 - 0.09850206933f64 * col0_acc3_y)
-            + (c4 * col0_n4_x - s4 * col0_n4_y) - 0.384f64 * x79;
-        let col0_n3_y = 0.02771584317362585f64 * col0_dw3_x
-            + (0.03239943042445132f64 * col0_dw3_y + 0.0016444875773692705f64 * x68)
-            + (0.09850206933f64 * col0_acc3_x - 0.19076837715f64 * x69) + col0_n4_z
-            - 0.0825f64 * x79;
-        let col0_n3_z = -0.0825f64 * col0_f4_z - 0.384f64 * x78
+        let x77 = c4 * col0_f4_x - s4 * col0_f4_y;
+        let x78 = s4 * col0_f4_x + c4 * col0_f4_y;
+        /// joint 3 (joint4), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let col0_f3_x = 1.720683553603f64 * x67 + x77;
+        let col0_f3_y = 0.49008027465000004f64 * x67 + col0_f4_z;
+        let col0_f3_z = 1.720683553603f64 * col0_dw3_x
+            + 0.49008027465000004f64 * col0_dw3_y - x78;
+        let col0_n3_x = 0.5408292849391829f64 * col0_dw3_x
+            + (0.13876407268546084f64 * col0_dw3_y - 0.0039053550262761003f64 * x67)
+            - 1.720683553603f64 * x68 + (c4 * col0_n4_x - s4 * col0_n4_y)
+            - 0.384f64 * x78;
+        let col0_n3_y = 0.13876407268546084f64 * col0_dw3_x
+            + 0.0016444875773692705f64 * x67 - 0.49008027465000004f64 * x68 + col0_n4_z
+            - 0.0825f64 * x78;
+        let col0_n3_z = -0.0825f64 * col0_f4_z - 0.384f64 * x77
             + (0.0039053550262761003f64 * col0_dw3_x
-                + (-0.0016444875773692705f64 * col0_dw3_y - 0.0775861490525396f64 * x68)
-                + (-0.19076837715f64 * col0_acc3_y - 0.374644408005f64 * col0_acc3_x)
+                + (-0.0016444875773692705f64 * col0_dw3_y - 0.632524057252814f64 * x67)
+                + (-0.49008027465000004f64 * col0_acc3_y
+                    - 1.720683553603f64 * col0_acc3_x)
                 - (s4 * col0_n4_x + c4 * col0_n4_y));
-        /// joint 2 (joint3), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let col0_f2_x = 1.020238864f64 * x68
-            + (-0.214708623208f64 * x68 - 0.126729164208f64 * c1)
-            + (c3 * col0_f3_x - s3 * col0_f3_y);
-        let col0_f2_y = 1.020238864f64 * x67
-            + (0.088844724872f64 * c1 - 0.214708623208f64 * x67) - col0_f3_z;
-        let col0_n2_x = -0.008248333140675744f64 * x68 - 0.005487648106562256f64 * c1
-            - 0.05649492601407083f64 * x67 + 0.067847924933728f64 * x67
-            + (c3 * col0_n3_x - s3 * col0_n3_y);
-        let col0_n2_y = 0.008248333140675744f64 * x67
-            + (0.05287838199960611f64 * x68 - 0.004377257121839584f64 * c1)
-            - 0.067847924933728f64 * x68 - col0_n3_z
-            - 0.0825f64 * (s3 * col0_f3_x + c3 * col0_f3_y);
-        let col0_n2_z = 0.005487648106562256f64 * x67
-            + (0.01824920229252011f64 * c1 - 0.004377257121839584f64 * x68)
-            + (0.028074933059552f64 * x67 - 0.040046415889728f64 * x68)
+        /// joint 2 (joint3), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let col0_f2_x = c3 * col0_f3_x - s3 * col0_f3_y - 0.028227094878000014f64 * c1;
+        let col0_f2_y = 0.684157959872f64 * c1 - col0_f3_z;
+        let col0_n2_x = -0.00012191242095074308f64 * x67 - 0.005487648106562256f64 * c1
+            - 0.01159586409516608f64 * x66 + (c3 * col0_n3_x - s3 * col0_n3_y);
+        let col0_n2_y = 0.00012191242095074308f64 * x66 - 0.004377257121839584f64 * c1
+            - col0_n3_z - 0.0825f64 * (s3 * col0_f3_x + c3 * col0_f3_y);
+        let col0_n2_z = 0.005487648106562256f64 * x66
+            + (0.12445520614822149f64 * c1 - 0.004377257121839584f64 * x67)
+            + (0.216193915319552f64 * x66 - 0.008919761981448004f64 * x67)
             + (s3 * col0_n3_x + c3 * col0_n3_y) - 0.0825f64 * col0_f3_z;
-        /// joint 1 (joint2), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f1 and moment n1 on link 1 from link 0 (frame 1 axes; tau_1 = n1_z)
+        /// joint 1 (joint2), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f1 and moment n1 on link 1 from link 0, regrouped parameters (frame 1 axes; tau_1 = n1_z)
         let col0_n1_z = 0.316f64 * (c2 * col0_f2_x - s2 * col0_f2_y)
             + (-0.01026110182100817f64 * s1 - 0.0007689361029464f64 * c1
                 + (s2 * col0_n2_x + c2 * col0_n2_y));
-        let x80 = c2 * c3;
-        let x81 = c2 * s3;
-        /// joint 3 (joint4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let col1_acc3_x = 0.316f64 * x80 - 0.0825f64 * x81;
-        let col1_acc3_y = -0.0825f64 * x80 - 0.316f64 * x81;
+        let x79 = c2 * c3;
+        let x80 = c2 * s3;
+        /// joint 3 (joint4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col1_acc3_x = 0.316f64 * x79 - 0.0825f64 * x80;
+        let col1_acc3_y = -0.0825f64 * x79 - 0.316f64 * x80;
         let col1_dw3_x = s2 * c3;
-        let x82 = s2 * s3;
-        let x83 = col1_acc3_x + 0.384f64 * c2;
-        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x81 = s2 * s3;
+        let x82 = col1_acc3_x + 0.384f64 * c2;
+        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col1_acc4_z = 0.0825f64 * c2 + col1_acc3_y;
-        let x84 = 0.316f64 * s2 + (0.384f64 * col1_dw3_x - 0.0825f64 * x82);
-        let col1_acc4_x = c4 * x83 - s4 * x84;
-        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col1_acc5_z = s4 * x83 + c4 * x84;
-        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x83 = 0.316f64 * s2 + (0.384f64 * col1_dw3_x - 0.0825f64 * x81);
+        let col1_acc4_x = c4 * x82 - s4 * x83;
+        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col1_acc5_z = s4 * x82 + c4 * x83;
+        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col1_dw4_x = c4 * col1_dw3_x + c2 * s4;
         let col1_dw4_y = c2 * c4 - s4 * col1_dw3_x;
-        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col1_acc5_x = c5 * col1_acc4_x + s5 * col1_acc4_z;
         let col1_acc5_y = c5 * col1_acc4_z - s5 * col1_acc4_x;
-        let col1_dw5_x = c5 * col1_dw4_x - s5 * x82;
-        /// joint 6 (joint7), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col1_dw6_z = s5 * col1_dw4_x + c5 * x82;
-        let x85 = col1_acc5_y - 0.088f64 * col1_dw4_y;
-        let x86 = col1_acc5_z + 0.088f64 * col1_dw6_z;
-        let col1_acc6_x = c6 * col1_acc5_x + s6 * x86;
-        let col1_acc6_y = c6 * x86 - s6 * col1_acc5_x;
+        let col1_dw5_x = c5 * col1_dw4_x - s5 * x81;
+        /// joint 6 (joint7), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col1_dw6_z = s5 * col1_dw4_x + c5 * x81;
+        let x84 = col1_acc5_y - 0.088f64 * col1_dw4_y;
+        let x85 = col1_acc5_z + 0.088f64 * col1_dw6_z;
+        let col1_acc6_x = c6 * col1_acc5_x + s6 * x85;
+        let col1_acc6_y = c6 * x85 - s6 * col1_acc5_x;
         let col1_dw6_x = c6 * col1_dw5_x - s6 * col1_dw4_y;
-        let x87 = s6 * col1_dw5_x + c6 * col1_dw4_y;
-        let col1_fi6_x = x4 * col1_acc6_x - (x7 * x87 + x6 * col1_dw6_z);
-        let col1_fi6_y = x4 * col1_acc6_y + (x5 * col1_dw6_z - x7 * col1_dw6_x);
-        let col1_fi6_z = x6 * col1_dw6_x + x5 * x87 - x4 * x85;
-        let col1_ni6_x = x8 * col1_dw6_x + (x12 * col1_dw6_z - x11 * x87)
-            - (x6 * x85 + x7 * col1_acc6_y);
-        let col1_ni6_y = x11 * col1_dw6_x + (x13 * col1_dw6_z - x9 * x87)
-            + (x7 * col1_acc6_x + x5 * x85);
-        let col1_ni6_z = x12 * col1_dw6_x + (x10 * col1_dw6_z - x13 * x87)
-            + (x5 * col1_acc6_y - x6 * col1_acc6_x);
-        let x88 = s6 * col1_fi6_x + c6 * col1_fi6_y;
-        /// joint 5 (joint6), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let col1_f5_x = 1.666555f64 * col1_acc5_x
-            + (0.017527158935000002f64 * col1_dw6_z - 0.023526756935f64 * col1_dw4_y)
-            + (c6 * col1_fi6_x - s6 * col1_fi6_y);
-        let col1_f5_y = 1.666555f64 * col1_acc5_y
-            + (0.017527158935000002f64 * col1_dw5_x
-                - 0.10024161669500001f64 * col1_dw4_y) - col1_fi6_z;
-        let col1_n5_x = 0.00248046035817079f64 * col1_dw5_x
-            + (0.00010375891721868492f64 * col1_dw4_y
-                - 0.001524110902883315f64 * col1_dw6_z)
-            + (0.017527158935000002f64 * col1_acc5_y - 0.023526756935f64 * col1_acc5_z)
+        let x86 = s6 * col1_dw5_x + c6 * col1_dw4_y;
+        let col1_fi6_x = payload.mass * col1_acc6_x - (x1 * x86 + x7 * col1_dw6_z);
+        let col1_fi6_y = payload.mass * col1_acc6_y
+            + (x6 * col1_dw6_z - x1 * col1_dw6_x);
+        let col1_fi6_z = x7 * col1_dw6_x + x6 * x86 - payload.mass * x84;
+        let col1_ni6_x = x8 * col1_dw6_x + (x11 * col1_dw6_z - x10 * x86)
+            - (x7 * x84 + x1 * col1_acc6_y);
+        let col1_ni6_y = x10 * col1_dw6_x + (x12 * col1_dw6_z - x5 * x86)
+            + (x1 * col1_acc6_x + x6 * x84);
+        let col1_ni6_z = x11 * col1_dw6_x + (x9 * col1_dw6_z - x12 * x86)
+            + (x6 * col1_acc6_y - x7 * col1_acc6_x);
+        let x87 = s6 * col1_fi6_x + c6 * col1_fi6_y;
+        /// joint 5 (joint6), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let col1_f5_x = c6 * col1_fi6_x - s6 * col1_fi6_y
+            - 0.068832705569f64 * col1_dw4_y;
+        let col1_f5_y = -0.16496755269500002f64 * col1_dw4_y - col1_fi6_z;
+        let col1_n5_x = 0.00010375891721868492f64 * col1_dw4_y
+            - 0.005511034382675315f64 * col1_dw6_z
+            - 0.0008841235305078049f64 * col1_dw5_x - 0.068832705569f64 * col1_acc5_z
             + (c6 * col1_ni6_x - s6 * col1_ni6_y);
-        let col1_n5_y = 0.001524110902883315f64 * col1_dw5_x
-            + (-0.010567766133106952f64 * col1_dw6_z
-                - 0.000093569097314605f64 * col1_dw4_y)
-            + (-0.017527158935000002f64 * col1_acc5_x
-                - 0.10024161669500001f64 * col1_acc5_z) - col1_ni6_z - 0.088f64 * x88;
+        let col1_n5_y = 0.005511034382675315f64 * col1_dw5_x
+            - 0.000093569097314605f64 * col1_dw4_y - 0.16496755269500002f64 * col1_acc5_z
+            - col1_ni6_z - 0.088f64 * x87;
         let col1_n5_z = -0.000093569097314605f64 * col1_dw6_z
-            - 0.01179456023023895f64 * col1_dw4_y
+            - 0.030389507210667306f64 * col1_dw4_y
             - 0.00010375891721868492f64 * col1_dw5_x
-            + (0.10024161669500001f64 * col1_acc5_y + 0.023526756935f64 * col1_acc5_x)
+            + (0.16496755269500002f64 * col1_acc5_y + 0.068832705569f64 * col1_acc5_x)
             + (s6 * col1_ni6_x + c6 * col1_ni6_y) - 0.088f64 * col1_fi6_z;
-        /// joint 4 (joint5), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col1_f4_x = 1.225946f64 * col1_acc4_x
-            + (0.05034347249f64 * x82 - 0.047121686402f64 * col1_dw4_y)
-            + (c5 * col1_f5_x - s5 * col1_f5_y);
-        let col1_f4_y = 0.014653732538f64 * x82 + 0.047121686402f64 * col1_dw4_x
-            - 1.225946f64 * col1_acc5_z
-            - (1.666555f64 * col1_acc5_z
-                + (0.10024161669500001f64 * col1_dw6_z - 0.023526756935f64 * col1_dw5_x)
-                + x88);
-        let col1_f4_z = 1.225946f64 * col1_acc4_z
-            + (0.05034347249f64 * col1_dw4_x + 0.014653732538f64 * col1_dw4_y)
+        /// joint 4 (joint5), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col1_f4_x = 0.067870631425f64 * x81 + (c5 * col1_f5_x - s5 * col1_f5_y);
+        let col1_f4_y = 0.014653732538f64 * x81
+            - (0.16496755269500002f64 * col1_dw6_z - 0.068832705569f64 * col1_dw5_x
+                + x87);
+        let col1_f4_z = 0.067870631425f64 * col1_dw4_x + 0.014653732538f64 * col1_dw4_y
             + (s5 * col1_f5_x + c5 * col1_f5_y);
-        let col1_n4_x = 0.03942757095803552f64 * col1_dw4_x
-            + (0.004600245517563105f64 * x82 - 0.0015152444733270301f64 * col1_dw4_y)
-            + (0.05034347249f64 * col1_acc4_z - 0.047121686402f64 * col1_acc5_z)
-            + (c5 * col1_n5_x - s5 * col1_n5_y);
-        let col1_n4_y = 0.03146037232526039f64 * col1_dw4_y
-            - 0.0021640520520981297f64 * x82 - 0.0015152444733270301f64 * col1_dw4_x
-            + (0.014653732538f64 * col1_acc4_z - 0.047121686402f64 * col1_acc4_x)
+        let col1_n4_x = 0.024230847133882086f64 * col1_dw4_x
+            + (0.004600245517563105f64 * x81 - 0.0015152444733270301f64 * col1_dw4_y)
+            + 0.067870631425f64 * col1_acc4_z + (c5 * col1_n5_x - s5 * col1_n5_y);
+        let col1_n4_y = -0.0015152444733270301f64 * col1_dw4_x
+            - 0.0021640520520981297f64 * x81 + 0.014653732538f64 * col1_acc4_z
             - col1_n5_z;
         let col1_n4_z = 0.0021640520520981297f64 * col1_dw4_y
-            - 0.010869510762828563f64 * x82 - 0.004600245517563105f64 * col1_dw4_x
-            + (0.014653732538f64 * col1_acc5_z - 0.05034347249f64 * col1_acc4_x)
+            - 0.027133159263935513f64 * x81 - 0.004600245517563105f64 * col1_dw4_x
+            + (0.014653732538f64 * col1_acc5_z - 0.067870631425f64 * col1_acc4_x)
             + (s5 * col1_n5_x + c5 * col1_n5_y);
-        let x89 = c4 * col1_f4_x - s4 * col1_f4_y;
-        let x90 = s4 * col1_f4_x + c4 * col1_f4_y;
-        /// joint 3 (joint4), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let col1_f3_x = 3.587895f64 * col1_acc3_x
-            + (0.374644408005f64 * c2 - 0.09850206933f64 * x82) + x89;
-        let col1_f3_y = 3.587895f64 * col1_acc3_y
-            + (0.19076837715f64 * c2 - 0.09850206933f64 * col1_dw3_x) + col1_f4_z;
-        let col1_f3_z = 1.13377482f64 * s2
-            + (0.374644408005f64 * col1_dw3_x - 0.19076837715f64 * x82) - x90;
-        let col1_n3_x = 0.06767727025085991f64 * col1_dw3_x
-            + (-0.02771584317362585f64 * x82 - 0.0039053550262761003f64 * c2)
-            + (0.11838763292958f64 * s2 - 0.09850206933f64 * col1_acc3_y)
-            + (c4 * col1_n4_x - s4 * col1_n4_y) - 0.384f64 * x90;
-        let col1_n3_y = 0.02771584317362585f64 * col1_dw3_x
-            + (0.0016444875773692705f64 * c2 - 0.03239943042445132f64 * x82)
-            + (0.09850206933f64 * col1_acc3_x + 0.0602828071794f64 * s2) + col1_n4_z
-            - 0.0825f64 * x90;
-        let col1_n3_z = -0.0825f64 * col1_f4_z - 0.384f64 * x89
+        let x88 = c4 * col1_f4_x - s4 * col1_f4_y;
+        let x89 = s4 * col1_f4_x + c4 * col1_f4_y;
+        /// joint 3 (joint4), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let col1_f3_x = 1.720683553603f64 * c2 + x88;
+        let col1_f3_y = 0.49008027465000004f64 * c2 + col1_f4_z;
+        let col1_f3_z = 1.720683553603f64 * col1_dw3_x - 0.49008027465000004f64 * x81
+            - x89;
+        let col1_n3_x = 0.5408292849391829f64 * col1_dw3_x
+            + (-0.13876407268546084f64 * x81 - 0.0039053550262761003f64 * c2)
+            + 0.5437360029385481f64 * s2 + (c4 * col1_n4_x - s4 * col1_n4_y)
+            - 0.384f64 * x89;
+        let col1_n3_y = 0.13876407268546084f64 * col1_dw3_x
+            + 0.0016444875773692705f64 * c2 + 0.15486536678940002f64 * s2 + col1_n4_z
+            - 0.0825f64 * x89;
+        let col1_n3_z = -0.0825f64 * col1_f4_z - 0.384f64 * x88
             + (0.0039053550262761003f64 * col1_dw3_x
-                + (0.0016444875773692705f64 * x82 - 0.0775861490525396f64 * c2)
-                + (-0.19076837715f64 * col1_acc3_y - 0.374644408005f64 * col1_acc3_x)
+                + (0.0016444875773692705f64 * x81 - 0.632524057252814f64 * c2)
+                + (-0.49008027465000004f64 * col1_acc3_y
+                    - 1.720683553603f64 * col1_acc3_x)
                 - (s4 * col1_n4_x + c4 * col1_n4_y));
-        /// joint 2 (joint3), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
+        /// joint 2 (joint3), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
         let col1_n2_z = -0.005487648106562256f64 * s2 - 0.004377257121839584f64 * c2
-            + (-0.028074933059552f64 * s2 - 0.040046415889728f64 * c2)
+            + (-0.216193915319552f64 * s2 - 0.008919761981448004f64 * c2)
             + (s3 * col1_n3_x + c3 * col1_n3_y) - 0.0825f64 * col1_f3_z;
-        let x91 = 0.384f64 * s3 + 0.0825f64 * c3 - 0.0825f64;
-        let x92 = s4 * x91;
-        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col2_acc5_z = c4 * x91;
-        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x90 = 0.384f64 * s3 + 0.0825f64 * c3 - 0.0825f64;
+        let x91 = s4 * x90;
+        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col2_acc5_z = c4 * x90;
+        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col2_dw4_x = s3 * c4;
-        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col2_dw5_z = s3 * s4;
-        let x93 = c5 * x92;
-        let col2_acc5_y = s5 * x92;
+        let x92 = c5 * x91;
+        let col2_acc5_y = s5 * x91;
         let col2_dw5_x = c5 * col2_dw4_x + c3 * s5;
         let col2_dw5_y = c3 * c5 - s5 * col2_dw4_x;
-        let x94 = col2_acc5_y + 0.088f64 * col2_dw5_z;
-        let x95 = col2_acc5_z - 0.088f64 * col2_dw5_y;
-        /// joint 6 (joint7), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col2_acc6_x = s6 * x95 - c6 * x93;
-        let col2_acc6_y = s6 * x93 + c6 * x95;
+        let x93 = col2_acc5_y + 0.088f64 * col2_dw5_z;
+        let x94 = col2_acc5_z - 0.088f64 * col2_dw5_y;
+        /// joint 6 (joint7), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col2_acc6_x = s6 * x94 - c6 * x92;
+        let col2_acc6_y = s6 * x92 + c6 * x94;
         let col2_dw6_x = c6 * col2_dw5_x + s6 * col2_dw5_z;
         let col2_dw6_y = c6 * col2_dw5_z - s6 * col2_dw5_x;
-        let col2_fi6_x = x4 * col2_acc6_x + (x7 * col2_dw6_y + x6 * col2_dw5_y);
-        let col2_fi6_y = x4 * col2_acc6_y - (x5 * col2_dw5_y + x7 * col2_dw6_x);
-        let col2_fi6_z = x6 * col2_dw6_x - x5 * col2_dw6_y - x4 * x94;
-        let col2_ni6_x = x8 * col2_dw6_x + (x11 * col2_dw6_y - x12 * col2_dw5_y)
-            - (x6 * x94 + x7 * col2_acc6_y);
-        let col2_ni6_y = x11 * col2_dw6_x + (x9 * col2_dw6_y - x13 * col2_dw5_y)
-            + (x7 * col2_acc6_x + x5 * x94);
-        let col2_ni6_z = x12 * col2_dw6_x + (x13 * col2_dw6_y - x10 * col2_dw5_y)
-            + (x5 * col2_acc6_y - x6 * col2_acc6_x);
-        let x96 = s6 * col2_fi6_x + c6 * col2_fi6_y;
-        /// joint 5 (joint6), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let col2_f5_x = 0.023526756935f64 * col2_dw5_z
-            - 0.017527158935000002f64 * col2_dw5_y - 1.666555f64 * x93
+        let col2_fi6_x = payload.mass * col2_acc6_x
+            + (x1 * col2_dw6_y + x7 * col2_dw5_y);
+        let col2_fi6_y = payload.mass * col2_acc6_y
+            - (x6 * col2_dw5_y + x1 * col2_dw6_x);
+        let col2_fi6_z = x7 * col2_dw6_x - x6 * col2_dw6_y - payload.mass * x93;
+        let col2_ni6_x = x8 * col2_dw6_x + (x10 * col2_dw6_y - x11 * col2_dw5_y)
+            - (x7 * x93 + x1 * col2_acc6_y);
+        let col2_ni6_y = x10 * col2_dw6_x + (x5 * col2_dw6_y - x12 * col2_dw5_y)
+            + (x1 * col2_acc6_x + x6 * x93);
+        let col2_ni6_z = x11 * col2_dw6_x + (x12 * col2_dw6_y - x9 * col2_dw5_y)
+            + (x6 * col2_acc6_y - x7 * col2_acc6_x);
+        let x95 = s6 * col2_fi6_x + c6 * col2_fi6_y;
+        /// joint 5 (joint6), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let col2_f5_x = 0.068832705569f64 * col2_dw5_z
             + (c6 * col2_fi6_x - s6 * col2_fi6_y);
-        let col2_f5_y = 1.666555f64 * col2_acc5_y
-            + (0.10024161669500001f64 * col2_dw5_z
-                + 0.017527158935000002f64 * col2_dw5_x) - col2_fi6_z;
-        let col2_n5_x = 0.00248046035817079f64 * col2_dw5_x
-            + (0.001524110902883315f64 * col2_dw5_y
-                - 0.00010375891721868492f64 * col2_dw5_z)
-            + (0.017527158935000002f64 * col2_acc5_y - 0.023526756935f64 * col2_acc5_z)
+        let col2_f5_y = 0.16496755269500002f64 * col2_dw5_z - col2_fi6_z;
+        let col2_n5_x = 0.005511034382675315f64 * col2_dw5_y
+            - 0.00010375891721868492f64 * col2_dw5_z
+            - 0.0008841235305078049f64 * col2_dw5_x - 0.068832705569f64 * col2_acc5_z
             + (c6 * col2_ni6_x - s6 * col2_ni6_y);
-        let col2_n5_y = 0.001524110902883315f64 * col2_dw5_x
-            + (0.010567766133106952f64 * col2_dw5_y
-                + 0.000093569097314605f64 * col2_dw5_z)
-            + (0.017527158935000002f64 * x93 - 0.10024161669500001f64 * col2_acc5_z)
-            - col2_ni6_z - 0.088f64 * x96;
+        let col2_n5_y = 0.005511034382675315f64 * col2_dw5_x
+            + 0.000093569097314605f64 * col2_dw5_z - 0.16496755269500002f64 * col2_acc5_z
+            - col2_ni6_z - 0.088f64 * x95;
         let col2_n5_z = 0.000093569097314605f64 * col2_dw5_y
-            + 0.01179456023023895f64 * col2_dw5_z
+            + 0.030389507210667306f64 * col2_dw5_z
             - 0.00010375891721868492f64 * col2_dw5_x
-            + (0.10024161669500001f64 * col2_acc5_y - 0.023526756935f64 * x93)
+            + (0.16496755269500002f64 * col2_acc5_y - 0.068832705569f64 * x92)
             + (s6 * col2_ni6_x + c6 * col2_ni6_y) - 0.088f64 * col2_fi6_z;
-        /// joint 4 (joint5), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let col2_f4_x = 0.047121686402f64 * col2_dw5_z - 0.05034347249f64 * c3
-            - 1.225946f64 * x92 + (c5 * col2_f5_x - s5 * col2_f5_y);
-        let col2_f4_y = 0.047121686402f64 * col2_dw4_x - 0.014653732538f64 * c3
-            - 1.225946f64 * col2_acc5_z
-            - (1.666555f64 * col2_acc5_z
-                + (-0.023526756935f64 * col2_dw5_x - 0.10024161669500001f64 * col2_dw5_y)
-                + x96);
-        let col2_n4_x = 0.03942757095803552f64 * col2_dw4_x
+        /// joint 4 (joint5), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let col2_f4_x = c5 * col2_f5_x - s5 * col2_f5_y - 0.067870631425f64 * c3;
+        let col2_f4_y = -0.014653732538f64 * c3
+            - (-0.068832705569f64 * col2_dw5_x - 0.16496755269500002f64 * col2_dw5_y
+                + x95);
+        let col2_n4_x = 0.024230847133882086f64 * col2_dw4_x
             + (0.0015152444733270301f64 * col2_dw5_z - 0.004600245517563105f64 * c3)
-            - 0.047121686402f64 * col2_acc5_z + (c5 * col2_n5_x - s5 * col2_n5_y);
+            + (c5 * col2_n5_x - s5 * col2_n5_y);
         let col2_n4_y = 0.0021640520520981297f64 * c3
-            - 0.03146037232526039f64 * col2_dw5_z - 0.0015152444733270301f64 * col2_dw4_x
-            + 0.047121686402f64 * x92 - col2_n5_z;
-        let col2_n4_z = 0.010869510762828563f64 * c3
+            - 0.0015152444733270301f64 * col2_dw4_x - col2_n5_z;
+        let col2_n4_z = 0.027133159263935513f64 * c3
             - 0.0021640520520981297f64 * col2_dw5_z
             - 0.004600245517563105f64 * col2_dw4_x
-            + (0.014653732538f64 * col2_acc5_z + 0.05034347249f64 * x92)
+            + (0.014653732538f64 * col2_acc5_z + 0.067870631425f64 * x91)
             + (s5 * col2_n5_x + c5 * col2_n5_y);
-        let x97 = s4 * col2_f4_x + c4 * col2_f4_y;
-        /// joint 3 (joint4), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
+        let x96 = s4 * col2_f4_x + c4 * col2_f4_y;
+        /// joint 3 (joint4), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
         let col2_n3_z = -0.0825f64
-            * (0.05034347249f64 * col2_dw4_x - 0.014653732538f64 * col2_dw5_z
+            * (0.067870631425f64 * col2_dw4_x - 0.014653732538f64 * col2_dw5_z
                 + (s5 * col2_f5_x + c5 * col2_f5_y))
             - 0.384f64 * (c4 * col2_f4_x - s4 * col2_f4_y)
             + (0.0039053550262761003f64 * s3 - 0.0016444875773692705f64 * c3
                 - (s4 * col2_n4_x + c4 * col2_n4_y));
-        /// joint 5 (joint6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col3_acc5_x = -0.384f64 * (c4 * c5) - 0.0825f64 * s5;
         let col3_acc5_y = 0.384f64 * (c4 * s5) - 0.0825f64 * c5;
-        let x98 = s4 * c5;
+        let x97 = s4 * c5;
         let col3_dw5_y = s4 * s5;
-        let x99 = col3_acc5_y + 0.088f64 * c4;
-        let x100 = -0.384f64 * s4 - 0.088f64 * col3_dw5_y;
-        /// joint 6 (joint7), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col3_acc6_x = c6 * col3_acc5_x + s6 * x100;
-        let col3_acc6_y = c6 * x100 - s6 * col3_acc5_x;
-        let col3_dw6_x = c4 * s6 - c6 * x98;
-        let col3_dw6_y = s6 * x98 + c4 * c6;
-        let col3_fi6_x = x4 * col3_acc6_x + (x7 * col3_dw6_y + x6 * col3_dw5_y);
-        let col3_fi6_y = x4 * col3_acc6_y - (x5 * col3_dw5_y + x7 * col3_dw6_x);
-        let col3_fi6_z = x6 * col3_dw6_x - x5 * col3_dw6_y - x4 * x99;
-        let col3_ni6_x = x8 * col3_dw6_x + (x11 * col3_dw6_y - x12 * col3_dw5_y)
-            - (x6 * x99 + x7 * col3_acc6_y);
-        let col3_ni6_y = x11 * col3_dw6_x + (x9 * col3_dw6_y - x13 * col3_dw5_y)
-            + (x7 * col3_acc6_x + x5 * x99);
-        let col3_ni6_z = x12 * col3_dw6_x + (x13 * col3_dw6_y - x10 * col3_dw5_y)
-            + (x5 * col3_acc6_y - x6 * col3_acc6_x);
-        let x101 = s6 * col3_fi6_x + c6 * col3_fi6_y;
-        /// joint 5 (joint6), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let col3_f5_x = 1.666555f64 * col3_acc5_x
-            + (0.023526756935f64 * c4 - 0.017527158935000002f64 * col3_dw5_y)
-            + (c6 * col3_fi6_x - s6 * col3_fi6_y);
-        let col3_f5_y = 1.666555f64 * col3_acc5_y
-            + (0.10024161669500001f64 * c4 - 0.017527158935000002f64 * x98) - col3_fi6_z;
-        let col3_n5_x = 0.001524110902883315f64 * col3_dw5_y
-            - 0.00010375891721868492f64 * c4 - 0.00248046035817079f64 * x98
-            + (0.00903427466304f64 * s4 + 0.017527158935000002f64 * col3_acc5_y)
-            + (c6 * col3_ni6_x - s6 * col3_ni6_y);
-        let col3_n5_y = 0.010567766133106952f64 * col3_dw5_y
-            + 0.000093569097314605f64 * c4 - 0.001524110902883315f64 * x98
-            + (0.038492780810880006f64 * s4 - 0.017527158935000002f64 * col3_acc5_x)
-            - col3_ni6_z - 0.088f64 * x101;
-        let col3_n5_z = 0.00010375891721868492f64 * x98
-            + (0.000093569097314605f64 * col3_dw5_y + 0.01179456023023895f64 * c4)
-            + (0.10024161669500001f64 * col3_acc5_y + 0.023526756935f64 * col3_acc5_x)
+        let x98 = col3_acc5_y + 0.088f64 * c4;
+        let x99 = -0.384f64 * s4 - 0.088f64 * col3_dw5_y;
+        /// joint 6 (joint7), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col3_acc6_x = c6 * col3_acc5_x + s6 * x99;
+        let col3_acc6_y = c6 * x99 - s6 * col3_acc5_x;
+        let col3_dw6_x = c4 * s6 - c6 * x97;
+        let col3_dw6_y = s6 * x97 + c4 * c6;
+        let col3_fi6_x = payload.mass * col3_acc6_x
+            + (x1 * col3_dw6_y + x7 * col3_dw5_y);
+        let col3_fi6_y = payload.mass * col3_acc6_y
+            - (x6 * col3_dw5_y + x1 * col3_dw6_x);
+        let col3_fi6_z = x7 * col3_dw6_x - x6 * col3_dw6_y - payload.mass * x98;
+        let col3_ni6_x = x8 * col3_dw6_x + (x10 * col3_dw6_y - x11 * col3_dw5_y)
+            - (x7 * x98 + x1 * col3_acc6_y);
+        let col3_ni6_y = x10 * col3_dw6_x + (x5 * col3_dw6_y - x12 * col3_dw5_y)
+            + (x1 * col3_acc6_x + x6 * x98);
+        let col3_ni6_z = x11 * col3_dw6_x + (x12 * col3_dw6_y - x9 * col3_dw5_y)
+            + (x6 * col3_acc6_y - x7 * col3_acc6_x);
+        let x100 = s6 * col3_fi6_x + c6 * col3_fi6_y;
+        /// joint 5 (joint6), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let col3_f5_x = 0.068832705569f64 * c4 + (c6 * col3_fi6_x - s6 * col3_fi6_y);
+        let col3_f5_y = 0.16496755269500002f64 * c4 - col3_fi6_z;
+        let col3_n5_x = 0.0008841235305078049f64 * x97
+            + (0.005511034382675315f64 * col3_dw5_y - 0.00010375891721868492f64 * c4)
+            + 0.026431758938496f64 * s4 + (c6 * col3_ni6_x - s6 * col3_ni6_y);
+        let col3_n5_y = 0.000093569097314605f64 * c4 - 0.005511034382675315f64 * x97
+            + 0.06334754023488001f64 * s4 - col3_ni6_z - 0.088f64 * x100;
+        let col3_n5_z = 0.00010375891721868492f64 * x97
+            + (0.000093569097314605f64 * col3_dw5_y + 0.030389507210667306f64 * c4)
+            + (0.16496755269500002f64 * col3_acc5_y + 0.068832705569f64 * col3_acc5_x)
             + (s6 * col3_ni6_x + c6 * col3_ni6_y) - 0.088f64 * col3_fi6_z;
-        /// joint 4 (joint5), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
+        /// joint 4 (joint5), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
         let col3_n4_z = 0.004600245517563105f64 * s4 - 0.0021640520520981297f64 * c4
-            + (0.01933189343616f64 * c4 - 0.005627033294592f64 * s4)
+            + (0.0260623224672f64 * c4 - 0.005627033294592f64 * s4)
             + (s5 * col3_n5_x + c5 * col3_n5_y);
-        let x102 = c5 * s6;
-        let x103 = c5 * c6;
-        /// joint 6 (joint7), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        let x101 = c5 * s6;
+        let x102 = c5 * c6;
+        /// joint 6 (joint7), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
         let col4_dw6_x = s5 * c6;
-        let x104 = s5 * s6;
-        let col4_ni6_x = x8 * col4_dw6_x - (x11 * x104 + c5 * x12)
-            + 0.088f64 * (x7 * x103);
-        let col4_ni6_y = x11 * col4_dw6_x - (x9 * x104 + c5 * x13)
-            - 0.088f64 * (x7 * x102);
-        let col4_ni6_z = x12 * col4_dw6_x - (x13 * x104 + c5 * x10)
-            + (0.088f64 * (x6 * x102) - 0.088f64 * (x5 * x103));
-        /// joint 5 (joint6), inward, column 4 of B (qdd = e_4, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
+        let x103 = s5 * s6;
+        let col4_ni6_x = x8 * col4_dw6_x - (x10 * x103 + c5 * x11)
+            + 0.088f64 * (x1 * x102);
+        let col4_ni6_y = x10 * col4_dw6_x - (x5 * x103 + c5 * x12)
+            - 0.088f64 * (x1 * x101);
+        let col4_ni6_z = x11 * col4_dw6_x - (x12 * x103 + c5 * x9)
+            + (0.088f64 * (x7 * x101) - 0.088f64 * (x6 * x102));
+        /// joint 5 (joint6), inward, column 4 of B (qdd = e_4, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
         let col4_n5_z = 0.000093569097314605f64 * c5 - 0.00010375891721868492f64 * s5
             + (s6 * col4_ni6_x + c6 * col4_ni6_y)
-            - 0.088f64 * (x6 * col4_dw6_x + x5 * x104);
-        /// joint 6 (joint7), outward, column 5 of B (qdd = e_5, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col5_ni6_z = s6 * x12 + c6 * x13;
+            - 0.088f64 * (x7 * col4_dw6_x + x6 * x103);
+        /// joint 6 (joint7), outward, column 5 of B (qdd = e_5, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col5_ni6_z = s6 * x11 + c6 * x12;
         (
             [
                 [
-                    0.009213163777211224f64
+                    0.03733744848940618f64
                         - (s1
-                            * (0.00398335888393552f64 * c1 - 0.00850351162402155f64 * s1
+                            * (0.00398335888393552f64 * c1 - 0.9896232897634767f64 * s1
                                 + (c2 * col0_n2_x - s2 * col0_n2_y)
                                 - 0.316f64 * (s2 * col0_f2_x + c2 * col0_f2_y))
-                            + c1
-                                * (0.00398335888393552f64 * s1
-                                    - 0.028124284712194955f64 * c1 - col0_n2_z)),
+                            + c1 * (0.00398335888393552f64 * s1 - col0_n2_z)),
                     col0_n1_z,
                     col0_n2_z,
                     col0_n3_z,
@@ -3787,20 +3386,14 @@ impl Panda {
                 ],
                 [
                     col0_n1_z,
-                    0.316f64
-                        * (c2
-                            * (0.805530240792f64 * c2
-                                + (c3 * col1_f3_x - s3 * col1_f3_y))
-                            - s2 * (-0.805530240792f64 * s2 - col1_f3_z))
-                        + (0.026534991901690206f64
+                    0.316f64 * (c2 * (c3 * col1_f3_x - s3 * col1_f3_y) + s2 * col1_f3_z)
+                        + (1.0357790547533403f64
                             + (s2
-                                * (0.05649492601407083f64 * s2
-                                    - 0.008248333140675744f64 * c2 - 0.067847924933728f64 * s2
+                                * (0.01159586409516608f64 * s2
+                                    - 0.00012191242095074308f64 * c2
                                     + (c3 * col1_n3_x - s3 * col1_n3_y))
                                 + c2
-                                    * (0.05287838199960611f64 * c2
-                                        - 0.008248333140675744f64 * s2 - 0.067847924933728f64 * c2
-                                        - col1_n3_z
+                                    * (-0.00012191242095074308f64 * s2 - col1_n3_z
                                         - 0.0825f64 * (s3 * col1_f3_x + c3 * col1_f3_y)))),
                     col1_n2_z,
                     col1_n3_z,
@@ -3811,17 +3404,17 @@ impl Panda {
                 [
                     col0_n2_z,
                     col1_n2_z,
-                    0.01824920229252011f64
+                    0.12445520614822149f64
                         + (s3
-                            * (0.06767727025085991f64 * s3 + 0.02771584317362585f64 * c3
-                                - 0.0309081636604125f64 + (c4 * col2_n4_x - s4 * col2_n4_y)
-                                - 0.384f64 * x97)
+                            * (0.5408292849391829f64 * s3 + 0.13876407268546084f64 * c3
+                                - 0.1419563931722475f64 + (c4 * col2_n4_x - s4 * col2_n4_y)
+                                - 0.384f64 * x96)
                             + c3
-                                * (0.02771584317362585f64 * s3 + 0.03239943042445132f64 * c3
-                                    - 0.015738391114875f64 + col2_n4_z - 0.0825f64 * x97))
+                                * (0.13876407268546084f64 * s3 - 0.040431622658625f64
+                                    + col2_n4_z - 0.0825f64 * x96))
                         - 0.0825f64
-                            * (0.374644408005f64 * s3 + 0.19076837715f64 * c3
-                                - 0.2960013375f64 - x97),
+                            * (1.720683553603f64 * s3 + 0.49008027465000004f64 * c3
+                                - x96),
                     col2_n3_z,
                     col2_n4_z,
                     col2_n5_z,
@@ -3832,27 +3425,20 @@ impl Panda {
                     col1_n3_z,
                     col2_n3_z,
                     -0.0825f64
-                        * (-0.05034347249f64 * s4 - 0.014653732538f64 * c4
-                            - 0.101140545f64 + (s5 * col3_f5_x + c5 * col3_f5_y))
+                        * (-0.067870631425f64 * s4 - 0.014653732538f64 * c4
+                            + (s5 * col3_f5_x + c5 * col3_f5_y))
                         - 0.384f64
-                            * (c4
-                                * (c5 * col3_f5_x - s5 * col3_f5_y
-                                    - 0.42364157759800003f64 * c4)
-                                - s4
-                                    * (0.42364157759800003f64 * s4
-                                        - (0.023526756935f64 * x98
-                                            - 0.10024161669500001f64 * col3_dw5_y - 0.63995712f64 * s4
-                                            + x101)))
-                        + (0.0775861490525396f64
+                            * (c4 * (c5 * col3_f5_x - s5 * col3_f5_y)
+                                + s4
+                                    * (0.068832705569f64 * x97
+                                        - 0.16496755269500002f64 * col3_dw5_y + x100))
+                        + (0.632524057252814f64
                             - (s4
                                 * (0.0015152444733270301f64 * c4
-                                    - 0.03942757095803552f64 * s4
-                                    + (0.018094727578368f64 * s4 - 0.004153336480425f64)
+                                    - 0.024230847133882086f64 * s4 - 0.0055993270925625f64
                                     + (c5 * col3_n5_x - s5 * col3_n5_y))
                                 + c4
-                                    * (0.0015152444733270301f64 * s4
-                                        - 0.03146037232526039f64 * c4
-                                        + (0.018094727578368f64 * c4 - 0.001208932934385f64)
+                                    * (0.0015152444733270301f64 * s4 - 0.001208932934385f64
                                         - col3_n5_z))),
                     col3_n4_z,
                     col3_n5_z,
@@ -3863,18 +3449,19 @@ impl Panda {
                     col1_n4_z,
                     col2_n4_z,
                     col3_n4_z,
-                    0.010869510762828563f64
+                    0.027133159263935513f64
                         + (s5
-                            * (0.00248046035817079f64 * s5 + 0.001524110902883315f64 * c5
+                            * (0.005511034382675315f64 * c5
+                                - 0.0008841235305078049f64 * s5
                                 + (c6 * col4_ni6_x - s6 * col4_ni6_y))
                             + c5
-                                * (0.001524110902883315f64 * s5
-                                    + 0.010567766133106952f64 * c5 - col4_ni6_z
+                                * (0.005511034382675315f64 * s5 - col4_ni6_z
                                     - 0.088f64
-                                        * (s6 * (c5 * x6 - x7 * x104 - 0.088f64 * (x4 * x102))
+                                        * (s6
+                                            * (c5 * x7 - x1 * x103 - 0.088f64 * (payload.mass * x101))
                                             + c6
-                                                * (-0.088f64 * (x4 * x103)
-                                                    - (c5 * x5 + x7 * col4_dw6_x))))),
+                                                * (-0.088f64 * (payload.mass * x102)
+                                                    - (c5 * x6 + x1 * col4_dw6_x))))),
                     col4_n5_z,
                     col4_ni6_z,
                 ],
@@ -3884,10 +3471,10 @@ impl Panda {
                     col2_n5_z,
                     col3_n5_z,
                     col4_n5_z,
-                    0.01179456023023895f64
-                        + (s6 * (s6 * x8 + c6 * x11 - 0.088f64 * x6)
-                            + c6 * (s6 * x11 + c6 * x9 + 0.088f64 * x5))
-                        - 0.088f64 * (s6 * x6 - c6 * x5 - 0.088f64 * x4),
+                    0.030389507210667306f64
+                        + (s6 * (s6 * x8 + c6 * x10 - 0.088f64 * x7)
+                            + c6 * (s6 * x10 + c6 * x5 + 0.088f64 * x6))
+                        - 0.088f64 * (s6 * x7 - c6 * x6 - 0.088f64 * payload.mass),
                     col5_ni6_z,
                 ],
                 [
@@ -3897,29 +3484,25 @@ impl Panda {
                     col3_ni6_z,
                     col4_ni6_z,
                     col5_ni6_z,
-                    x10,
+                    x9,
                 ],
             ],
             [
-                0.009213163777211224f64 * qdd[0]
+                0.03733744848940618f64 * qdd[0]
                     - (s1
-                        * (0.0221804724897f64 * c1
-                            + (0.01026110182100817f64 * qdd[1]
-                                - 0.00398335888393552f64 * dw1_y
-                                - 0.00850351162402155f64 * x17 - (x15 * x20 + qd[1] * x19))
+                        * (0.01026110182100817f64 * qdd[1]
+                            - 0.00398335888393552f64 * dw1_y
+                            - 0.9896232897634767f64 * x16 - (x14 * x19 + qd[1] * x18)
                             + (c2 * n2_x - s2 * n2_y)
                             - 0.316f64 * (s2 * f2_x + c2 * f2_y))
                         + c1
-                            * (0.00398335888393552f64 * x17
-                                + (0.028124284712194955f64 * dw1_y
-                                    + 0.0007689361029464f64 * qdd[1])
-                                + (qd[1] * x18 + x14 * x20) - 0.0221804724897f64 * s1
+                            * (0.00398335888393552f64 * x16
+                                + 0.0007689361029464f64 * qdd[1] + (qd[1] * x17 + x13 * x19)
                                 - n2_z)),
                 0.316f64 * (c2 * f2_x - s2 * f2_y)
-                    + (0.01993386669246f64 * c1 - 0.18226700140319999f64 * s1
-                        + (0.0007689361029464f64 * dw1_y
-                            + 0.026534991901690206f64 * qdd[1]
-                            - 0.01026110182100817f64 * x17 + (x15 * x18 - x14 * x19))
+                    + (0.01993386669246f64 * c1 - 30.453575826852717f64 * s1
+                        + (0.0007689361029464f64 * dw1_y + 1.0357790547533403f64 * qdd[1]
+                            - 0.01026110182100817f64 * x16 + (x14 * x17 - x13 * x18))
                         + (s2 * n2_x + c2 * n2_y)),
                 n2_z,
                 n3_z,
@@ -3947,2016 +3530,1808 @@ impl Panda {
         let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
         let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
         let (s6, c6) = ::robot_core::__private::sin_cos(q[6]);
-        let x1 = payload.com[0] * payload.com[0];
-        let x2 = payload.com[1] * payload.com[1];
-        let x3 = payload.com[2] * payload.com[2];
-        let x4 = 0.735522f64 + payload.mass;
-        let x5 = 0.007735484874f64 + payload.mass * payload.com[0];
-        let x6 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
-        let x7 = 0.045305948634f64 + payload.mass * payload.com[2];
-        let x8 = 0.015320008390949585f64
-            + (payload.inertia.xx + payload.mass * (x2 + x3));
-        let x9 = 0.012899064612428356f64
-            + (payload.inertia.yy + payload.mass * (x1 + x3));
-        let x10 = 0.004909651967360946f64
-            + (payload.inertia.zz + payload.mass * (x1 + x2));
-        let x11 = payload.inertia.xy - payload.mass * (payload.com[0] * payload.com[1])
+        let x1 = payload.mass * payload.com[2];
+        let x2 = payload.com[0] * payload.com[0];
+        let x3 = payload.com[1] * payload.com[1];
+        let x4 = payload.com[2] * payload.com[2];
+        let x5 = payload.inertia.yy + payload.mass * (x2 + x4);
+        let x6 = 0.007735484874f64 + payload.mass * payload.com[0];
+        let x7 = payload.mass * payload.com[1] - 0.0031274395439999996f64;
+        let x8 = 0.0024209437785212284f64
+            + (payload.inertia.xx + payload.mass * (x3 + x4));
+        let x9 = 0.004909651967360946f64
+            + (payload.inertia.zz + payload.mass * (x2 + x3));
+        let x10 = payload.inertia.xy - payload.mass * (payload.com[0] * payload.com[1])
             - 0.000395108718315752f64;
-        let x12 = payload.inertia.xz - payload.mass * (payload.com[0] * payload.com[2])
+        let x11 = payload.inertia.xz - payload.mass * (payload.com[0] * payload.com[2])
             - 0.001672482661783778f64;
-        let x13 = payload.inertia.yz - payload.mass * (payload.com[1] * payload.com[2])
+        let x12 = payload.inertia.yz - payload.mass * (payload.com[1] * payload.com[2])
             - 0.000548359106408232f64;
-        /// joint 1 (joint2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        /// joint 1 (joint2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
         let acc1_y = -9.81f64 * c1;
-        let x14 = s1 * qd[0];
-        let x15 = c1 * qd[0];
-        let x16 = c1 * qdd[0];
-        let x17 = qd[1] * x15;
-        let x18 = qd[1] * x14;
-        let x19 = s1 * qdd[0] + x17;
-        let dw1_y = x18 - x16;
-        let x20 = 0.00398335888393552f64 * x15;
-        let x21 = 0.01026110182100817f64 * qd[1];
-        let x22 = x20 + x21 - 0.00850351162402155f64 * x14;
-        let x23 = 0.0007689361029464f64 * qd[1];
-        let x24 = 0.00398335888393552f64 * x14 + (x23 - 0.028124284712194955f64 * x15);
-        let x25 = 0.026534991901690206f64 * qd[1] - 0.0007689361029464f64 * x15
-            - 0.01026110182100817f64 * x14;
-        let x26 = x15 * x25;
-        let x27 = x14 * x25;
-        let x28 = -0.0221804724897f64 * s1;
-        let x29 = x14 * x15;
-        let x30 = x14 * x14;
-        let x31 = 0.316f64 * qdd[1] - 9.81f64 * s1 - 0.316f64 * x29;
-        let x32 = acc1_y + (0.316f64 * (qd[1] * qd[1]) + 0.316f64 * x30);
-        let x33 = 0.316f64 * x17 + 0.316f64 * x19;
-        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
-        let acc2_x = c2 * x31 + s2 * x33;
-        let acc2_y = c2 * x33 - s2 * x31;
-        let x34 = c2 * x14;
-        let x35 = s2 * qd[1];
-        let w2_x = x35 - x34;
-        let w2_y = s2 * x14 + c2 * qd[1];
-        let x36 = c2 * x19;
-        let x37 = s2 * qdd[1];
-        let x38 = s2 * x19 + c2 * qdd[1];
-        let w2_z = qd[2] + x15;
-        let x39 = qd[2] * w2_y;
-        let dw2_x = x37 - x36 + x39;
-        let dw2_y = x38 - qd[2] * w2_x;
+        let x13 = s1 * qd[0];
+        let x14 = c1 * qd[0];
+        let x15 = c1 * qdd[0];
+        let x16 = qd[1] * x14;
+        let x17 = qd[1] * x13;
+        let x18 = s1 * qdd[0] + x16;
+        let dw1_y = x17 - x15;
+        let x19 = 0.00398335888393552f64 * x14;
+        let x20 = 0.01026110182100817f64 * qd[1];
+        let x21 = x19 + x20 - 0.9896232897634767f64 * x13;
+        let x22 = 0.0007689361029464f64 * qd[1];
+        let x23 = 0.00398335888393552f64 * x13 + x22;
+        let x24 = 1.0357790547533403f64 * qd[1] - 0.0007689361029464f64 * x14
+            - 0.01026110182100817f64 * x13;
+        let x25 = x14 * x24;
+        let x26 = x13 * x24;
+        let x27 = x13 * x14;
+        let x28 = x13 * x13;
+        let x29 = 0.316f64 * qdd[1] - 9.81f64 * s1 - 0.316f64 * x27;
+        let x30 = acc1_y + (0.316f64 * (qd[1] * qd[1]) + 0.316f64 * x28);
+        let x31 = 0.316f64 * x16 + 0.316f64 * x18;
+        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
+        let acc2_x = c2 * x29 + s2 * x31;
+        let acc2_y = c2 * x31 - s2 * x29;
+        let x32 = c2 * x13;
+        let x33 = s2 * qd[1];
+        let w2_x = x33 - x32;
+        let w2_y = s2 * x13 + c2 * qd[1];
+        let x34 = c2 * x18;
+        let x35 = s2 * qdd[1];
+        let x36 = s2 * x18 + c2 * qdd[1];
+        let w2_z = qd[2] + x14;
+        let x37 = qd[2] * w2_y;
+        let dw2_x = x35 - x34 + x37;
+        let dw2_y = x36 - qd[2] * w2_x;
         let dw2_z = qdd[2] - dw1_y;
-        let x40 = 3.228604f64 * acc2_y;
-        let x41 = -0.126729164208f64 * w2_z;
-        let x42 = x41 - 0.214708623208f64 * w2_y;
-        let x43 = 0.088844724872f64 * w2_z;
-        let x44 = 0.214708623208f64 * w2_x;
-        let x45 = x43 + x44;
-        let x46 = 0.126729164208f64 * w2_x - 0.088844724872f64 * w2_y;
-        let x47 = w2_y * x46;
-        let x48 = -0.008248333140675744f64 * w2_y;
-        let x49 = -0.005487648106562256f64 * w2_z;
-        let x50 = 0.05649492601407083f64 * w2_x + (x48 + x49);
-        let x51 = -0.004377257121839584f64 * w2_z;
-        let x52 = 0.05287838199960611f64 * w2_y + x51 - 0.008248333140675744f64 * w2_x;
-        let x53 = 0.01824920229252011f64 * w2_z - 0.004377257121839584f64 * w2_y
+        let x38 = 0.028227094878000014f64 * w2_x - 0.684157959872f64 * w2_y;
+        let x39 = w2_y * x38;
+        let x40 = w2_z * w2_z;
+        let x41 = w2_y * w2_z;
+        let x42 = -0.00012191242095074308f64 * w2_y;
+        let x43 = -0.005487648106562256f64 * w2_z;
+        let x44 = 0.01159586409516608f64 * w2_x + (x42 + x43);
+        let x45 = -0.004377257121839584f64 * w2_z;
+        let x46 = x45 - 0.00012191242095074308f64 * w2_x;
+        let x47 = 0.12445520614822149f64 * w2_z - 0.004377257121839584f64 * w2_y
             - 0.005487648106562256f64 * w2_x;
-        let x54 = w2_y * x53;
-        let x55 = -0.214708623208f64 * acc2_x;
-        let x56 = w2_y * w2_y;
-        let x57 = acc2_x + (-0.0825f64 * x56 - 0.0825f64 * (w2_z * w2_z));
-        let x58 = 0.0825f64 * (w2_x * w2_y) + (acc2_y + 0.0825f64 * dw2_z);
-        let x59 = 0.0825f64 * (w2_x * w2_z) + (-x32 - 0.0825f64 * dw2_y);
-        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let acc3_x = c3 * x57 + s3 * x59;
-        let acc3_y = c3 * x59 - s3 * x57;
-        let x60 = c3 * w2_x;
-        let x61 = s3 * w2_z;
-        let x62 = s3 * w2_x;
-        let x63 = c3 * w2_z;
-        let w3_x = x60 + x61;
-        let w3_y = x63 - x62;
+        let x48 = w2_y * x47;
+        let x49 = w2_y * w2_y;
+        let x50 = w2_x * w2_y;
+        let x51 = acc2_x + (-0.0825f64 * x49 - 0.0825f64 * x40);
+        let x52 = 0.0825f64 * x50 + (acc2_y + 0.0825f64 * dw2_z);
+        let x53 = 0.0825f64 * (w2_x * w2_z) + (-x30 - 0.0825f64 * dw2_y);
+        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let acc3_x = c3 * x51 + s3 * x53;
+        let acc3_y = c3 * x53 - s3 * x51;
+        let x54 = c3 * w2_x;
+        let x55 = s3 * w2_z;
+        let x56 = s3 * w2_x;
+        let x57 = c3 * w2_z;
+        let w3_x = x54 + x55;
+        let w3_y = x57 - x56;
         let w3_z = qd[3] - w2_y;
         let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
         let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
         let dw3_z = qdd[3] - dw2_y;
-        let x64 = 3.587895f64 * acc3_y;
-        let x65 = -0.09850206933f64 * dw3_x;
-        let x66 = -0.374644408005f64 * w3_z;
-        let x67 = 0.09850206933f64 * w3_y + x66;
-        let x68 = -0.19076837715f64 * w3_z;
-        let x69 = -0.09850206933f64 * w3_x;
-        let x70 = x68 + x69;
-        let x71 = 0.374644408005f64 * w3_x + 0.19076837715f64 * w3_y;
-        let x72 = w3_y * x71;
-        let x73 = w3_x * x71;
-        let x74 = 0.02771584317362585f64 * dw3_y;
-        let x75 = 0.02771584317362585f64 * w3_y;
-        let x76 = 0.0039053550262761003f64 * w3_z;
-        let x77 = 0.06767727025085991f64 * w3_x + (x75 + x76);
-        let x78 = -0.0016444875773692705f64 * w3_z;
-        let x79 = 0.02771584317362585f64 * w3_x + (0.03239943042445132f64 * w3_y + x78);
-        let x80 = 0.0039053550262761003f64 * w3_x
-            + (0.0775861490525396f64 * w3_z - 0.0016444875773692705f64 * w3_y);
-        let x81 = w3_y * x80;
-        let x82 = w3_x * x80;
-        let x83 = 0.09850206933f64 * acc3_x;
-        let x84 = 0.384f64 * w3_x + 0.0825f64 * w3_y;
-        let x85 = w3_y * x84;
-        let x86 = w3_z * w3_z;
-        let x87 = w3_x * x84;
-        let x88 = w3_x * w3_z;
-        let x89 = w3_y * w3_z;
-        let x90 = x85 + 0.0825f64 * x86 + (acc3_x - 0.384f64 * dw3_z);
-        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let acc4_z = -0.384f64 * x86 - x87 + (acc3_y - 0.0825f64 * dw3_z);
-        let x91 = 0.384f64 * x89 - 0.0825f64 * x88
-            + (0.384f64 * dw3_x + 0.0825f64 * dw3_y - x58);
-        let acc4_x = c4 * x90 - s4 * x91;
-        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let acc5_z = s4 * x90 + c4 * x91;
-        let x92 = s4 * w3_z;
-        let x93 = c4 * w3_z;
-        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let w4_x = c4 * w3_x - x92;
-        let x94 = s4 * w3_x + x93;
+        let x58 = 1.720683553603f64 * w3_x + 0.49008027465000004f64 * w3_y;
+        let x59 = w3_y * x58;
+        let x60 = w3_z * w3_z;
+        let x61 = w3_x * x58;
+        let x62 = w3_x * w3_z;
+        let x63 = w3_y * w3_z;
+        let x64 = 0.13876407268546084f64 * dw3_y;
+        let x65 = 0.13876407268546084f64 * w3_y;
+        let x66 = 0.0039053550262761003f64 * w3_z;
+        let x67 = 0.5408292849391829f64 * w3_x + (x65 + x66);
+        let x68 = -0.0016444875773692705f64 * w3_z;
+        let x69 = 0.13876407268546084f64 * w3_x + x68;
+        let x70 = 0.0039053550262761003f64 * w3_x
+            + (0.632524057252814f64 * w3_z - 0.0016444875773692705f64 * w3_y);
+        let x71 = w3_y * x70;
+        let x72 = w3_x * x70;
+        let x73 = 0.384f64 * w3_x + 0.0825f64 * w3_y;
+        let x74 = w3_y * x73;
+        let x75 = w3_x * x73;
+        let x76 = x74 + 0.0825f64 * x60 + (acc3_x - 0.384f64 * dw3_z);
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let acc4_z = -0.384f64 * x60 - x75 + (acc3_y - 0.0825f64 * dw3_z);
+        let x77 = 0.384f64 * x63 - 0.0825f64 * x62
+            + (0.384f64 * dw3_x + 0.0825f64 * dw3_y - x52);
+        let acc4_x = c4 * x76 - s4 * x77;
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let acc5_z = s4 * x76 + c4 * x77;
+        let x78 = s4 * w3_z;
+        let x79 = c4 * w3_z;
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let w4_x = c4 * w3_x - x78;
+        let x80 = s4 * w3_x + x79;
         let w4_z = qd[4] + w3_y;
-        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x94;
-        let x95 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x80;
+        let x81 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
         let dw4_z = qdd[4] + dw3_y;
-        let x96 = -1.225946f64 * acc5_z;
-        let x97 = 0.047121686402f64 * dw4_x;
-        let x98 = -0.05034347249f64 * w4_z;
-        let x99 = 0.047121686402f64 * x94 + x98;
-        let x100 = -0.014653732538f64 * w4_z;
-        let x101 = 0.047121686402f64 * w4_x;
-        let x102 = x100 + x101;
-        let x103 = 0.05034347249f64 * w4_x - 0.014653732538f64 * x94;
-        let x104 = x94 * x103;
-        let x105 = w4_x * x103;
-        let x106 = 0.0015152444733270301f64 * x95;
-        let x107 = 0.0015152444733270301f64 * x94;
-        let x108 = -0.004600245517563105f64 * w4_z;
-        let x109 = 0.03942757095803552f64 * w4_x + (x107 + x108);
-        let x110 = 0.0021640520520981297f64 * w4_z;
-        let x111 = x110 - 0.03146037232526039f64 * x94 - 0.0015152444733270301f64 * w4_x;
-        let x112 = 0.010869510762828563f64 * w4_z - 0.0021640520520981297f64 * x94
+        let x82 = 0.067870631425f64 * w4_x - 0.014653732538f64 * x80;
+        let x83 = x80 * x82;
+        let x84 = w4_z * w4_z;
+        let x85 = w4_x * x82;
+        let x86 = w4_x * w4_z;
+        let x87 = x80 * w4_z;
+        let x88 = 0.0015152444733270301f64 * x81;
+        let x89 = 0.0015152444733270301f64 * x80;
+        let x90 = -0.004600245517563105f64 * w4_z;
+        let x91 = 0.024230847133882086f64 * w4_x + (x89 + x90);
+        let x92 = 0.0021640520520981297f64 * w4_z;
+        let x93 = x92 - 0.0015152444733270301f64 * w4_x;
+        let x94 = 0.027133159263935513f64 * w4_z - 0.0021640520520981297f64 * x80
             - 0.004600245517563105f64 * w4_x;
-        let x113 = x94 * x112;
-        let x114 = w4_x * x112;
-        let x115 = -0.047121686402f64 * acc4_x;
-        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x95 = x80 * x94;
+        let x96 = w4_x * x94;
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let acc5_x = c5 * acc4_x + s5 * acc4_z;
         let acc5_y = c5 * acc4_z - s5 * acc4_x;
         let w5_x = c5 * w4_x + s5 * w4_z;
         let w5_y = c5 * w4_z - s5 * w4_x;
-        let w5_z = qd[5] + x94;
+        let w5_z = qd[5] + x80;
         let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
         let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
-        let dw5_z = qdd[5] + x95;
-        let x116 = 1.666555f64 * acc5_y;
-        let x117 = 0.017527158935000002f64 * dw5_x;
-        let x118 = 0.023526756935f64 * w5_z;
-        let x119 = x118 - 0.017527158935000002f64 * w5_y;
-        let x120 = 0.10024161669500001f64 * w5_z;
-        let x121 = 0.017527158935000002f64 * w5_x;
-        let x122 = x120 + x121;
-        let x123 = -0.023526756935f64 * w5_x - 0.10024161669500001f64 * w5_y;
-        let x124 = w5_y * x123;
-        let x125 = w5_x * x123;
-        let x126 = 0.001524110902883315f64 * dw5_y;
-        let x127 = 0.001524110902883315f64 * w5_y;
-        let x128 = -0.00010375891721868492f64 * w5_z;
-        let x129 = 0.00248046035817079f64 * w5_x + (x127 + x128);
-        let x130 = 0.000093569097314605f64 * w5_z;
-        let x131 = 0.001524110902883315f64 * w5_x
-            + (0.010567766133106952f64 * w5_y + x130);
-        let x132 = 0.000093569097314605f64 * w5_y + 0.01179456023023895f64 * w5_z
+        let dw5_z = qdd[5] + x81;
+        let x97 = -0.068832705569f64 * w5_x - 0.16496755269500002f64 * w5_y;
+        let x98 = w5_y * x97;
+        let x99 = w5_z * w5_z;
+        let x100 = w5_x * x97;
+        let x101 = w5_x * w5_z;
+        let x102 = w5_y * w5_z;
+        let x103 = 0.005511034382675315f64 * dw5_y;
+        let x104 = 0.005511034382675315f64 * w5_y;
+        let x105 = -0.00010375891721868492f64 * w5_z;
+        let x106 = x104 + x105 - 0.0008841235305078049f64 * w5_x;
+        let x107 = 0.000093569097314605f64 * w5_z;
+        let x108 = 0.005511034382675315f64 * w5_x + x107;
+        let x109 = 0.000093569097314605f64 * w5_y + 0.030389507210667306f64 * w5_z
             - 0.00010375891721868492f64 * w5_x;
-        let x133 = w5_y * x132;
-        let x134 = w5_x * x132;
-        let x135 = -0.017527158935000002f64 * acc5_x;
-        let x136 = w5_y * w5_y;
-        let x137 = w5_x * w5_y;
-        let x138 = w5_x * w5_z;
-        let x139 = acc5_x + (-0.088f64 * x136 - 0.088f64 * (w5_z * w5_z));
-        let x140 = 0.088f64 * x137 + (acc5_y + 0.088f64 * dw5_z);
-        let x141 = 0.088f64 * x138 + (acc5_z - 0.088f64 * dw5_y);
-        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let acc6_x = c6 * x139 + s6 * x141;
-        let acc6_y = c6 * x141 - s6 * x139;
-        let x142 = c6 * w5_x;
-        let x143 = s6 * w5_z;
-        let x144 = s6 * w5_x;
-        let x145 = c6 * w5_z;
-        let w6_x = x142 + x143;
-        let w6_y = x145 - x144;
+        let x110 = w5_y * x109;
+        let x111 = w5_x * x109;
+        let x112 = w5_y * w5_y;
+        let x113 = w5_x * w5_y;
+        let x114 = acc5_x + (-0.088f64 * x112 - 0.088f64 * x99);
+        let x115 = 0.088f64 * x113 + (acc5_y + 0.088f64 * dw5_z);
+        let x116 = 0.088f64 * x101 + (acc5_z - 0.088f64 * dw5_y);
+        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let acc6_x = c6 * x114 + s6 * x116;
+        let acc6_y = c6 * x116 - s6 * x114;
+        let x117 = c6 * w5_x;
+        let x118 = s6 * w5_z;
+        let x119 = s6 * w5_x;
+        let x120 = c6 * w5_z;
+        let w6_x = x117 + x118;
+        let w6_y = x120 - x119;
         let w6_z = qd[6] - w5_y;
         let dw6_x = c6 * dw5_x + s6 * dw5_z + qd[6] * w6_y;
         let dw6_y = c6 * dw5_z - s6 * dw5_x - qd[6] * w6_x;
         let dw6_z = qdd[6] - dw5_y;
-        let x146 = x4 * acc6_x;
-        let x147 = x4 * acc6_y;
-        let x148 = x7 * dw6_y;
-        let x149 = x7 * dw6_x;
-        let x150 = x7 * w6_y;
-        let x151 = x6 * w6_z;
-        let x152 = x150 - x151;
-        let x153 = x5 * w6_z;
-        let x154 = x7 * w6_x;
-        let x155 = x153 - x154;
-        let x156 = x6 * w6_x - x5 * w6_y;
-        let x157 = w6_y * x156;
-        let x158 = w6_x * x156;
-        let fi6_x = x157 - w6_z * x155 + (x146 + (x148 - x6 * dw6_z));
-        let fi6_y = w6_z * x152 - x158 + (x147 + (x5 * dw6_z - x149));
-        let fi6_z = w6_x * x155 - w6_y * x152 + (x6 * dw6_x - x5 * dw6_y - x4 * x140);
-        let x159 = x11 * dw6_y;
-        let x160 = x11 * dw6_x;
-        let x161 = x11 * w6_y;
-        let x162 = x12 * w6_z;
-        let x163 = x8 * w6_x + (x161 + x162);
-        let x164 = x11 * w6_x;
-        let x165 = x13 * w6_z;
-        let x166 = x164 + (x9 * w6_y + x165);
-        let x167 = x12 * w6_x + (x13 * w6_y + x10 * w6_z);
-        let x168 = w6_y * x167;
-        let x169 = w6_x * x167;
-        let x170 = x7 * acc6_y;
-        let x171 = x7 * acc6_x;
-        let ni6_x = x8 * dw6_x + (x159 + x12 * dw6_z) + (x168 - w6_z * x166)
-            - (x6 * x140 + x170);
-        let ni6_y = x171 + x5 * x140
-            + (x160 + (x9 * dw6_y + x13 * dw6_z) + (w6_z * x163 - x169));
-        let ni6_z = x5 * acc6_y - x6 * acc6_x
-            + (x12 * dw6_x + (x13 * dw6_y + x10 * dw6_z) + (w6_x * x166 - w6_y * x163));
-        let x172 = c6 * fi6_x;
-        let x173 = s6 * fi6_y;
-        let x174 = s6 * fi6_x;
-        let x175 = c6 * fi6_y;
-        let x176 = x174 + x175;
-        let x177 = c6 * ni6_x;
-        let x178 = s6 * ni6_y;
-        let x179 = s6 * ni6_x;
-        let x180 = c6 * ni6_y;
-        /// joint 5 (joint6), inward: force f5 and moment n5 on link 5 from link 4 (frame 5 axes; tau_5 = n5_z)
-        let f5_x = x124 - w5_z * x122
-            + (1.666555f64 * acc5_x
-                + (0.023526756935f64 * dw5_z - 0.017527158935000002f64 * dw5_y))
-            + (x172 - x173);
-        let f5_y = w5_z * x119 - x125 + (x116 + (0.10024161669500001f64 * dw5_z + x117))
+        let x121 = payload.mass * acc6_x;
+        let x122 = payload.mass * acc6_y;
+        let x123 = x1 * dw6_y;
+        let x124 = x1 * dw6_x;
+        let x125 = x1 * w6_y;
+        let x126 = x7 * w6_z;
+        let x127 = x125 - x126;
+        let x128 = x6 * w6_z;
+        let x129 = x1 * w6_x;
+        let x130 = x128 - x129;
+        let x131 = x7 * w6_x - x6 * w6_y;
+        let x132 = w6_y * x131;
+        let x133 = w6_x * x131;
+        let fi6_x = x132 - w6_z * x130 + (x121 + (x123 - x7 * dw6_z));
+        let fi6_y = w6_z * x127 - x133 + (x122 + (x6 * dw6_z - x124));
+        let fi6_z = w6_x * x130 - w6_y * x127
+            + (x7 * dw6_x - x6 * dw6_y - payload.mass * x115);
+        let x134 = x10 * dw6_y;
+        let x135 = x10 * dw6_x;
+        let x136 = x10 * w6_y;
+        let x137 = x11 * w6_z;
+        let x138 = x8 * w6_x + (x136 + x137);
+        let x139 = x10 * w6_x;
+        let x140 = x12 * w6_z;
+        let x141 = x139 + (x5 * w6_y + x140);
+        let x142 = x11 * w6_x + (x12 * w6_y + x9 * w6_z);
+        let x143 = w6_y * x142;
+        let x144 = w6_x * x142;
+        let x145 = x1 * acc6_y;
+        let x146 = x1 * acc6_x;
+        let ni6_x = x8 * dw6_x + (x134 + x11 * dw6_z) + (x143 - w6_z * x141)
+            - (x7 * x115 + x145);
+        let ni6_y = x146 + x6 * x115
+            + (x135 + (x5 * dw6_y + x12 * dw6_z) + (w6_z * x138 - x144));
+        let ni6_z = x6 * acc6_y - x7 * acc6_x
+            + (x11 * dw6_x + (x12 * dw6_y + x9 * dw6_z) + (w6_x * x141 - w6_y * x138));
+        let x147 = c6 * fi6_x;
+        let x148 = s6 * fi6_y;
+        let x149 = s6 * fi6_x;
+        let x150 = c6 * fi6_y;
+        let x151 = x149 + x150;
+        let x152 = c6 * ni6_x;
+        let x153 = s6 * ni6_y;
+        let x154 = s6 * ni6_x;
+        let x155 = c6 * ni6_y;
+        /// joint 5 (joint6), inward: force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
+        let f5_x = 0.068832705569f64 * dw5_z + (x98 - 0.16496755269500002f64 * x99)
+            + (x147 - x148);
+        let f5_y = 0.16496755269500002f64 * dw5_z + (0.068832705569f64 * x99 - x100)
             - fi6_z;
-        let n5_x = 0.017527158935000002f64 * acc5_y - 0.023526756935f64 * acc5_z
-            + (0.00248046035817079f64 * dw5_x
-                + (x126 - 0.00010375891721868492f64 * dw5_z) + (x133 - w5_z * x131))
-            + (x177 - x178);
-        let n5_y = x135 - 0.10024161669500001f64 * acc5_z
-            + (0.001524110902883315f64 * dw5_x
-                + (0.010567766133106952f64 * dw5_y + 0.000093569097314605f64 * dw5_z)
-                + (w5_z * x129 - x134)) - ni6_z - 0.088f64 * x176;
-        let n5_z = 0.10024161669500001f64 * acc5_y + 0.023526756935f64 * acc5_x
-            + (0.000093569097314605f64 * dw5_y + 0.01179456023023895f64 * dw5_z
-                - 0.00010375891721868492f64 * dw5_x + (w5_x * x131 - w5_y * x129))
-            + (x179 + x180) - 0.088f64 * fi6_z;
-        let x181 = c5 * f5_x;
-        let x182 = s5 * f5_y;
-        let x183 = s5 * f5_x;
-        let x184 = c5 * f5_y;
-        let x185 = c5 * n5_x;
-        let x186 = s5 * n5_y;
-        let x187 = s5 * n5_x;
-        let x188 = c5 * n5_y;
-        /// joint 4 (joint5), inward: force f4 and moment n4 on link 4 from link 3 (frame 4 axes; tau_4 = n4_z)
-        let f4_x = 1.225946f64 * acc4_x
-            + (0.047121686402f64 * x95 - 0.05034347249f64 * dw4_z) - (x104 + w4_z * x102)
-            + (x181 - x182);
-        let f4_y = w4_z * x99 - x105 + (x96 + (x97 - 0.014653732538f64 * dw4_z))
-            - (w5_x * x122 - w5_y * x119
-                + (1.666555f64 * acc5_z
-                    + (-0.023526756935f64 * dw5_x - 0.10024161669500001f64 * dw5_y))
-                + x176);
-        let f4_z = w4_x * x102 + x94 * x99
-            + (1.225946f64 * acc4_z
-                + (0.05034347249f64 * dw4_x - 0.014653732538f64 * x95)) + (x183 + x184);
-        let n4_x = 0.05034347249f64 * acc4_z - 0.047121686402f64 * acc5_z
-            + (0.03942757095803552f64 * dw4_x + (x106 - 0.004600245517563105f64 * dw4_z)
-                - (x113 + w4_z * x111)) + (x185 - x186);
-        let n4_y = x115 + 0.014653732538f64 * acc4_z
-            + (0.0021640520520981297f64 * dw4_z - 0.03146037232526039f64 * x95
-                - 0.0015152444733270301f64 * dw4_x + (w4_z * x109 - x114)) - n5_z;
-        let n4_z = 0.014653732538f64 * acc5_z - 0.05034347249f64 * acc4_x
-            + (0.010869510762828563f64 * dw4_z - 0.0021640520520981297f64 * x95
-                - 0.004600245517563105f64 * dw4_x + (w4_x * x111 + x94 * x109))
-            + (x187 + x188);
-        let x189 = c4 * f4_x;
-        let x190 = s4 * f4_y;
-        let x191 = s4 * f4_x;
-        let x192 = c4 * f4_y;
-        let x193 = x189 - x190;
-        let x194 = x191 + x192;
-        let x195 = c4 * n4_x;
-        let x196 = s4 * n4_y;
-        let x197 = s4 * n4_x;
-        let x198 = c4 * n4_y;
-        /// joint 3 (joint4), inward: force f3 and moment n3 on link 3 from link 2 (frame 3 axes; tau_3 = n3_z)
-        let f3_x = x72 - w3_z * x70
-            + (3.587895f64 * acc3_x
-                + (0.09850206933f64 * dw3_y - 0.374644408005f64 * dw3_z)) + x193;
-        let f3_y = w3_z * x67 - x73 + (x64 + (x65 - 0.19076837715f64 * dw3_z)) + f4_z;
-        let f3_z = w3_x * x70 - w3_y * x67
-            + (0.374644408005f64 * dw3_x + 0.19076837715f64 * dw3_y - 3.587895f64 * x58)
-            - x194;
-        let n3_x = -0.374644408005f64 * x58 - 0.09850206933f64 * acc3_y
-            + (0.06767727025085991f64 * dw3_x + (x74 + 0.0039053550262761003f64 * dw3_z)
-                + (x81 - w3_z * x79)) + (x195 - x196) - 0.384f64 * x194;
-        let n3_y = x83 - 0.19076837715f64 * x58
-            + (0.02771584317362585f64 * dw3_x
-                + (0.03239943042445132f64 * dw3_y - 0.0016444875773692705f64 * dw3_z)
-                + (w3_z * x77 - x82)) + n4_z - 0.0825f64 * x194;
-        let n3_z = -0.0825f64 * f4_z - 0.384f64 * x193
-            + (-0.19076837715f64 * acc3_y - 0.374644408005f64 * acc3_x
+        let n5_x = x103 - 0.00010375891721868492f64 * dw5_z
+            - 0.0008841235305078049f64 * dw5_x + (x110 - w5_z * x108)
+            - 0.068832705569f64 * acc5_z + (x152 - x153);
+        let n5_y = 0.005511034382675315f64 * dw5_x + 0.000093569097314605f64 * dw5_z
+            + (w5_z * x106 - x111) - 0.16496755269500002f64 * acc5_z - ni6_z
+            - 0.088f64 * x151;
+        let n5_z = 0.16496755269500002f64 * acc5_y + 0.068832705569f64 * acc5_x
+            + (0.000093569097314605f64 * dw5_y + 0.030389507210667306f64 * dw5_z
+                - 0.00010375891721868492f64 * dw5_x + (w5_x * x108 - w5_y * x106))
+            + (x154 + x155) - 0.088f64 * fi6_z;
+        let x156 = c5 * f5_x;
+        let x157 = s5 * f5_y;
+        let x158 = s5 * f5_x;
+        let x159 = c5 * f5_y;
+        let x160 = c5 * n5_x;
+        let x161 = s5 * n5_y;
+        let x162 = s5 * n5_x;
+        let x163 = c5 * n5_y;
+        /// joint 4 (joint5), inward: force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
+        let f4_x = 0.014653732538f64 * x84 - x83 - 0.067870631425f64 * dw4_z
+            + (x156 - x157);
+        let f4_y = -0.067870631425f64 * x84 - x85 - 0.014653732538f64 * dw4_z
+            - (-0.068832705569f64 * dw5_x - 0.16496755269500002f64 * dw5_y
+                + (0.16496755269500002f64 * x101 - 0.068832705569f64 * x102) + x151);
+        let f4_z = 0.067870631425f64 * dw4_x - 0.014653732538f64 * x81
+            + (-0.014653732538f64 * x86 - 0.067870631425f64 * x87) + (x158 + x159);
+        let n4_x = 0.067870631425f64 * acc4_z
+            + (0.024230847133882086f64 * dw4_x + (x88 - 0.004600245517563105f64 * dw4_z)
+                - (x95 + w4_z * x93)) + (x160 - x161);
+        let n4_y = 0.014653732538f64 * acc4_z
+            + (0.0021640520520981297f64 * dw4_z - 0.0015152444733270301f64 * dw4_x
+                + (w4_z * x91 - x96)) - n5_z;
+        let n4_z = 0.014653732538f64 * acc5_z - 0.067870631425f64 * acc4_x
+            + (0.027133159263935513f64 * dw4_z - 0.0021640520520981297f64 * x81
+                - 0.004600245517563105f64 * dw4_x + (w4_x * x93 + x80 * x91))
+            + (x162 + x163);
+        let x164 = c4 * f4_x;
+        let x165 = s4 * f4_y;
+        let x166 = s4 * f4_x;
+        let x167 = c4 * f4_y;
+        let x168 = x164 - x165;
+        let x169 = x166 + x167;
+        let x170 = c4 * n4_x;
+        let x171 = s4 * n4_y;
+        let x172 = s4 * n4_x;
+        let x173 = c4 * n4_y;
+        /// joint 3 (joint4), inward: force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
+        let f3_x = x59 + 0.49008027465000004f64 * x60 - 1.720683553603f64 * dw3_z + x168;
+        let f3_y = -1.720683553603f64 * x60 - x61 - 0.49008027465000004f64 * dw3_z
+            + f4_z;
+        let f3_z = 1.720683553603f64 * dw3_x + 0.49008027465000004f64 * dw3_y
+            + (1.720683553603f64 * x63 - 0.49008027465000004f64 * x62) - x169;
+        let n3_x = 0.5408292849391829f64 * dw3_x
+            + (x64 + 0.0039053550262761003f64 * dw3_z) + (x71 - w3_z * x69)
+            - 1.720683553603f64 * x52 + (x170 - x171) - 0.384f64 * x169;
+        let n3_y = 0.13876407268546084f64 * dw3_x - 0.0016444875773692705f64 * dw3_z
+            + (w3_z * x67 - x72) - 0.49008027465000004f64 * x52 + n4_z
+            - 0.0825f64 * x169;
+        let n3_z = -0.0825f64 * f4_z - 0.384f64 * x168
+            + (-0.49008027465000004f64 * acc3_y - 1.720683553603f64 * acc3_x
                 + (0.0039053550262761003f64 * dw3_x
-                    + (0.0775861490525396f64 * dw3_z - 0.0016444875773692705f64 * dw3_y)
-                    + (w3_x * x79 - w3_y * x77)) - (x197 + x198));
-        let x199 = c3 * f3_x;
-        let x200 = s3 * f3_y;
-        let x201 = s3 * f3_x;
-        let x202 = c3 * f3_y;
-        let x203 = c3 * n3_x;
-        let x204 = s3 * n3_y;
-        let x205 = s3 * n3_x;
-        let x206 = c3 * n3_y;
-        /// joint 2 (joint3), inward: force f2 and moment n2 on link 2 from link 1 (frame 2 axes; tau_2 = n2_z)
-        let f2_x = x47 - w2_z * x45
-            + (3.228604f64 * acc2_x
-                + (-0.214708623208f64 * dw2_y - 0.126729164208f64 * dw2_z))
-            + (x199 - x200);
-        let f2_y = w2_z * x42 - w2_x * x46
-            + (x40 + (0.088844724872f64 * dw2_z + 0.214708623208f64 * dw2_x)) - f3_z;
-        let n2_x = 0.214708623208f64 * acc2_y - 0.126729164208f64 * x32
-            + (0.05649492601407083f64 * dw2_x
-                + (-0.008248333140675744f64 * dw2_y - 0.005487648106562256f64 * dw2_z)
-                + (x54 - w2_z * x52)) + (x203 - x204);
-        let n2_y = x55 + 0.088844724872f64 * x32
-            + (0.05287838199960611f64 * dw2_y - 0.004377257121839584f64 * dw2_z
-                - 0.008248333140675744f64 * dw2_x + (w2_z * x50 - w2_x * x53)) - n3_z
-            - 0.0825f64 * (x201 + x202);
-        let n2_z = 0.088844724872f64 * acc2_y - 0.126729164208f64 * acc2_x
-            + (0.01824920229252011f64 * dw2_z - 0.004377257121839584f64 * dw2_y
-                - 0.005487648106562256f64 * dw2_x + (w2_x * x52 - w2_y * x50))
-            + (x205 + x206) - 0.0825f64 * f3_z;
-        let x207 = c2 * f2_x;
-        let x208 = s2 * f2_y;
-        let x209 = s2 * f2_x;
-        let x210 = c2 * f2_y;
-        let x211 = c2 * n2_x;
-        let x212 = s2 * n2_y;
-        let x213 = s2 * n2_x;
-        let x214 = c2 * n2_y;
-        /// joint 1 (joint2), inward: force f1 and moment n1 on link 1 from link 0 (frame 1 axes; tau_1 = n1_z)
-        let n1_y = x28
-            + (0.00398335888393552f64 * x19
-                + (0.028124284712194955f64 * dw1_y + 0.0007689361029464f64 * qdd[1])
-                + (qd[1] * x22 + x27)) - n2_z;
-        let n1_x = 0.0221804724897f64 * c1
-            + (0.01026110182100817f64 * qdd[1] - 0.00398335888393552f64 * dw1_y
-                - 0.00850351162402155f64 * x19 - (x26 + qd[1] * x24)) + (x211 - x212)
-            - 0.316f64 * (x209 + x210);
-        let x215 = s1 * c2;
-        let x216 = s1 * s2;
-        /// joint 1 (joint2), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
-        let col0_ni1_x = 0.00398335888393552f64 * c1 - 0.00850351162402155f64 * s1;
-        let col0_ni1_y = 0.00398335888393552f64 * s1 - 0.028124284712194955f64 * c1;
+                    + (0.632524057252814f64 * dw3_z - 0.0016444875773692705f64 * dw3_y)
+                    + (w3_x * x69 - w3_y * x67)) - (x172 + x173));
+        let x174 = c3 * f3_x;
+        let x175 = s3 * f3_y;
+        let x176 = s3 * f3_x;
+        let x177 = c3 * f3_y;
+        let x178 = c3 * n3_x;
+        let x179 = s3 * n3_y;
+        let x180 = s3 * n3_x;
+        let x181 = c3 * n3_y;
+        /// joint 2 (joint3), inward: force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
+        let f2_x = x39 - 0.684157959872f64 * x40 - 0.028227094878000014f64 * dw2_z
+            + (x174 - x175);
+        let f2_y = 0.684157959872f64 * dw2_z
+            + (-0.028227094878000014f64 * x40 - w2_x * x38) - f3_z;
+        let n2_x = 0.01159586409516608f64 * dw2_x
+            + (-0.00012191242095074308f64 * dw2_y - 0.005487648106562256f64 * dw2_z)
+            + (x48 - w2_z * x46) - 0.028227094878000014f64 * x30 + (x178 - x179);
+        let n2_y = 0.684157959872f64 * x30
+            + (-0.00012191242095074308f64 * dw2_x - 0.004377257121839584f64 * dw2_z
+                + (w2_z * x44 - w2_x * x47)) - n3_z - 0.0825f64 * (x176 + x177);
+        let n2_z = 0.684157959872f64 * acc2_y - 0.028227094878000014f64 * acc2_x
+            + (0.12445520614822149f64 * dw2_z - 0.004377257121839584f64 * dw2_y
+                - 0.005487648106562256f64 * dw2_x + (w2_x * x46 - w2_y * x44))
+            + (x180 + x181) - 0.0825f64 * f3_z;
+        let x182 = c2 * f2_x;
+        let x183 = s2 * f2_y;
+        let x184 = s2 * f2_x;
+        let x185 = c2 * f2_y;
+        let x186 = c2 * n2_x;
+        let x187 = s2 * n2_y;
+        let x188 = s2 * n2_x;
+        let x189 = c2 * n2_y;
+        /// joint 1 (joint2), inward: force f1 and moment n1 on link 1 from link 0, regrouped parameters (frame 1 axes; tau_1 = n1_z)
+        let n1_y = 0.00398335888393552f64 * x18 + 0.0007689361029464f64 * qdd[1]
+            + (qd[1] * x21 + x26) - n2_z;
+        let n1_x = 0.01026110182100817f64 * qdd[1] - 0.00398335888393552f64 * dw1_y
+            - 0.9896232897634767f64 * x18 - (x25 + qd[1] * x23) + (x186 - x187)
+            - 0.316f64 * (x184 + x185);
+        let x190 = s1 * c2;
+        let x191 = s1 * s2;
+        /// joint 1 (joint2), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
+        let col0_ni1_x = 0.00398335888393552f64 * c1 - 0.9896232897634767f64 * s1;
         let col0_ni1_z = -0.01026110182100817f64 * s1 - 0.0007689361029464f64 * c1;
-        /// joint 2 (joint3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
-        let col0_fi2_z = -0.126729164208f64 * x215 - 0.088844724872f64 * x216;
-        let x217 = -0.008248333140675744f64 * x216 - 0.005487648106562256f64 * c1
-            - 0.05649492601407083f64 * x215;
-        let x218 = 0.008248333140675744f64 * x215
-            + (0.05287838199960611f64 * x216 - 0.004377257121839584f64 * c1);
-        let x219 = 0.005487648106562256f64 * x215
-            + (0.01824920229252011f64 * c1 - 0.004377257121839584f64 * x216);
-        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let col0_dw3_x = c1 * s3 - c3 * x215;
-        let col0_dw3_y = s3 * x215 + c1 * c3;
-        let x220 = 0.09850206933f64 * col0_dw3_y + 0.374644408005f64 * x216;
-        let x221 = 0.19076837715f64 * x216 - 0.09850206933f64 * col0_dw3_x;
-        let x222 = 0.374644408005f64 * col0_dw3_x + 0.19076837715f64 * col0_dw3_y;
-        let x223 = 0.06767727025085991f64 * col0_dw3_x
-            + (0.02771584317362585f64 * col0_dw3_y - 0.0039053550262761003f64 * x216);
-        let x224 = 0.02771584317362585f64 * col0_dw3_x
-            + (0.03239943042445132f64 * col0_dw3_y + 0.0016444875773692705f64 * x216);
-        let x225 = 0.0039053550262761003f64 * col0_dw3_x
-            + (-0.0016444875773692705f64 * col0_dw3_y - 0.0775861490525396f64 * x216);
-        let x226 = 0.384f64 * col0_dw3_x + 0.0825f64 * col0_dw3_y;
-        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col0_dw4_x = s4 * x216 + c4 * col0_dw3_x;
-        let x227 = 0.047121686402f64 * col0_dw4_x - 0.014653732538f64 * col0_dw3_y;
-        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 2 (joint3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
+        let col0_fi2_z = -0.028227094878000014f64 * x190 - 0.684157959872f64 * x191;
+        let col0_ni2_x = -0.00012191242095074308f64 * x191 - 0.005487648106562256f64 * c1
+            - 0.01159586409516608f64 * x190;
+        let col0_ni2_y = 0.00012191242095074308f64 * x190 - 0.004377257121839584f64 * c1;
+        let x192 = 0.005487648106562256f64 * x190
+            + (0.12445520614822149f64 * c1 - 0.004377257121839584f64 * x191);
+        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col0_dw3_x = c1 * s3 - c3 * x190;
+        let col0_dw3_y = s3 * x190 + c1 * c3;
+        let col0_fi3_z = 1.720683553603f64 * col0_dw3_x
+            + 0.49008027465000004f64 * col0_dw3_y;
+        let x193 = 0.5408292849391829f64 * col0_dw3_x
+            + (0.13876407268546084f64 * col0_dw3_y - 0.0039053550262761003f64 * x191);
+        let x194 = 0.13876407268546084f64 * col0_dw3_x + 0.0016444875773692705f64 * x191;
+        let x195 = 0.0039053550262761003f64 * col0_dw3_x
+            + (-0.0016444875773692705f64 * col0_dw3_y - 0.632524057252814f64 * x191);
+        let x196 = 0.384f64 * col0_dw3_x + 0.0825f64 * col0_dw3_y;
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col0_dw4_x = s4 * x191 + c4 * col0_dw3_x;
+        let x197 = 0.0021640520520981297f64 * col0_dw3_y
+            - 0.0015152444733270301f64 * col0_dw4_x;
+        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
         let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
-        let x228 = -0.023526756935f64 * col0_dw5_x - 0.10024161669500001f64 * col0_dw5_y;
-        /// joint 2 (joint3), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
-        let col1_fi2_z = 0.126729164208f64 * s2 - 0.088844724872f64 * c2;
-        let x229 = 0.05649492601407083f64 * s2 - 0.008248333140675744f64 * c2;
-        let x230 = 0.05287838199960611f64 * c2 - 0.008248333140675744f64 * s2;
-        let x231 = -0.005487648106562256f64 * s2 - 0.004377257121839584f64 * c2;
-        /// joint 3 (joint4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let col0_fi5_z = -0.068832705569f64 * col0_dw5_x
+            - 0.16496755269500002f64 * col0_dw5_y;
+        /// joint 2 (joint3), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
+        let col1_fi2_z = 0.028227094878000014f64 * s2 - 0.684157959872f64 * c2;
+        let col1_ni2_x = 0.01159586409516608f64 * s2 - 0.00012191242095074308f64 * c2;
+        let x198 = -0.005487648106562256f64 * s2 - 0.004377257121839584f64 * c2;
+        /// joint 3 (joint4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
         let col1_dw3_x = s2 * c3;
-        let x232 = s2 * s3;
-        let x233 = 0.374644408005f64 * c2 - 0.09850206933f64 * x232;
-        let x234 = 0.19076837715f64 * c2 - 0.09850206933f64 * col1_dw3_x;
-        let x235 = 0.374644408005f64 * col1_dw3_x - 0.19076837715f64 * x232;
-        let x236 = 0.06767727025085991f64 * col1_dw3_x
-            + (-0.02771584317362585f64 * x232 - 0.0039053550262761003f64 * c2);
-        let x237 = 0.02771584317362585f64 * col1_dw3_x
-            + (0.0016444875773692705f64 * c2 - 0.03239943042445132f64 * x232);
-        let x238 = 0.0039053550262761003f64 * col1_dw3_x
-            + (0.0016444875773692705f64 * x232 - 0.0775861490525396f64 * c2);
-        let x239 = 0.384f64 * col1_dw3_x - 0.0825f64 * x232;
-        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x199 = s2 * s3;
+        let col1_fi3_z = 1.720683553603f64 * col1_dw3_x - 0.49008027465000004f64 * x199;
+        let x200 = 0.5408292849391829f64 * col1_dw3_x
+            + (-0.13876407268546084f64 * x199 - 0.0039053550262761003f64 * c2);
+        let x201 = 0.13876407268546084f64 * col1_dw3_x + 0.0016444875773692705f64 * c2;
+        let x202 = 0.0039053550262761003f64 * col1_dw3_x
+            + (0.0016444875773692705f64 * x199 - 0.632524057252814f64 * c2);
+        let x203 = 0.384f64 * col1_dw3_x - 0.0825f64 * x199;
+        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col1_dw4_x = c4 * col1_dw3_x + c2 * s4;
-        let x240 = 0.014653732538f64 * x232 + 0.047121686402f64 * col1_dw4_x;
-        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col1_dw5_x = c5 * col1_dw4_x - s5 * x232;
-        /// joint 6 (joint7), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col1_dw6_z = s5 * col1_dw4_x + c5 * x232;
-        let x241 = 0.10024161669500001f64 * col1_dw6_z - 0.023526756935f64 * col1_dw5_x;
-        let x242 = 0.374644408005f64 * s3 + 0.19076837715f64 * c3;
-        let x243 = 0.06767727025085991f64 * s3 + 0.02771584317362585f64 * c3;
-        let x244 = 0.02771584317362585f64 * s3 + 0.03239943042445132f64 * c3;
-        /// joint 3 (joint4), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let x204 = -0.0015152444733270301f64 * col1_dw4_x
+            - 0.0021640520520981297f64 * x199;
+        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col1_dw5_x = c5 * col1_dw4_x - s5 * x199;
+        /// joint 6 (joint7), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col1_dw6_z = s5 * col1_dw4_x + c5 * x199;
+        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col1_fi5_z = 0.16496755269500002f64 * col1_dw6_z
+            - 0.068832705569f64 * col1_dw5_x;
+        /// joint 3 (joint4), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col2_fi3_z = 1.720683553603f64 * s3 + 0.49008027465000004f64 * c3;
+        let x205 = 0.5408292849391829f64 * s3 + 0.13876407268546084f64 * c3;
         let col2_ni3_z = 0.0039053550262761003f64 * s3 - 0.0016444875773692705f64 * c3;
-        let x245 = 0.384f64 * s3 + 0.0825f64 * c3;
-        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x206 = 0.384f64 * s3 + 0.0825f64 * c3;
+        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col2_dw4_x = s3 * c4;
-        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col2_dw5_z = s3 * s4;
-        let x246 = 0.047121686402f64 * col2_dw5_z - 0.05034347249f64 * c3;
-        let x247 = 0.047121686402f64 * col2_dw4_x - 0.014653732538f64 * c3;
-        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col2_fi4_z = 0.05034347249f64 * col2_dw4_x - 0.014653732538f64 * col2_dw5_z;
-        let x248 = 0.03942757095803552f64 * col2_dw4_x
+        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col2_fi4_z = 0.067870631425f64 * col2_dw4_x - 0.014653732538f64 * col2_dw5_z;
+        let col2_ni4_x = 0.024230847133882086f64 * col2_dw4_x
             + (0.0015152444733270301f64 * col2_dw5_z - 0.004600245517563105f64 * c3);
-        let x249 = 0.0021640520520981297f64 * c3 - 0.03146037232526039f64 * col2_dw5_z
+        let col2_ni4_y = 0.0021640520520981297f64 * c3
             - 0.0015152444733270301f64 * col2_dw4_x;
-        let x250 = 0.010869510762828563f64 * c3 - 0.0021640520520981297f64 * col2_dw5_z
+        let x207 = 0.027133159263935513f64 * c3 - 0.0021640520520981297f64 * col2_dw5_z
             - 0.004600245517563105f64 * col2_dw4_x;
-        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col2_dw5_x = c5 * col2_dw4_x + c3 * s5;
         let col2_dw5_y = c3 * c5 - s5 * col2_dw4_x;
-        let x251 = 0.023526756935f64 * col2_dw5_z - 0.017527158935000002f64 * col2_dw5_y;
-        let x252 = 0.10024161669500001f64 * col2_dw5_z
-            + 0.017527158935000002f64 * col2_dw5_x;
-        let x253 = -0.023526756935f64 * col2_dw5_x - 0.10024161669500001f64 * col2_dw5_y;
-        let x254 = 0.00248046035817079f64 * col2_dw5_x
-            + (0.001524110902883315f64 * col2_dw5_y
-                - 0.00010375891721868492f64 * col2_dw5_z);
-        let x255 = 0.001524110902883315f64 * col2_dw5_x
-            + (0.010567766133106952f64 * col2_dw5_y
-                + 0.000093569097314605f64 * col2_dw5_z);
-        let x256 = 0.000093569097314605f64 * col2_dw5_y
-            + 0.01179456023023895f64 * col2_dw5_z
+        let col2_fi5_z = -0.068832705569f64 * col2_dw5_x
+            - 0.16496755269500002f64 * col2_dw5_y;
+        let x208 = 0.005511034382675315f64 * col2_dw5_y
+            - 0.00010375891721868492f64 * col2_dw5_z
+            - 0.0008841235305078049f64 * col2_dw5_x;
+        let x209 = 0.005511034382675315f64 * col2_dw5_x
+            + 0.000093569097314605f64 * col2_dw5_z;
+        let x210 = 0.000093569097314605f64 * col2_dw5_y
+            + 0.030389507210667306f64 * col2_dw5_z
             - 0.00010375891721868492f64 * col2_dw5_x;
-        /// joint 6 (joint7), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        /// joint 6 (joint7), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
         let col2_dw6_x = c6 * col2_dw5_x + s6 * col2_dw5_z;
         let col2_dw6_y = c6 * col2_dw5_z - s6 * col2_dw5_x;
-        let x257 = x7 * col2_dw6_y + x6 * col2_dw5_y;
-        let x258 = x5 * col2_dw5_y + x7 * col2_dw6_x;
-        let x259 = x6 * col2_dw6_x - x5 * col2_dw6_y;
-        let x260 = x8 * col2_dw6_x + (x11 * col2_dw6_y - x12 * col2_dw5_y);
-        let x261 = x11 * col2_dw6_x + (x9 * col2_dw6_y - x13 * col2_dw5_y);
-        let x262 = x12 * col2_dw6_x + (x13 * col2_dw6_y - x10 * col2_dw5_y);
-        let x263 = -0.05034347249f64 * s4 - 0.014653732538f64 * c4;
-        let x264 = 0.0015152444733270301f64 * c4 - 0.03942757095803552f64 * s4;
-        let x265 = 0.0015152444733270301f64 * s4 - 0.03146037232526039f64 * c4;
-        let x266 = 0.004600245517563105f64 * s4 - 0.0021640520520981297f64 * c4;
-        let x267 = s4 * c5;
-        /// joint 5 (joint6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x211 = x1 * col2_dw6_y + x7 * col2_dw5_y;
+        let x212 = x6 * col2_dw5_y + x1 * col2_dw6_x;
+        let x213 = x7 * col2_dw6_x - x6 * col2_dw6_y;
+        let x214 = x8 * col2_dw6_x + (x10 * col2_dw6_y - x11 * col2_dw5_y);
+        let x215 = x10 * col2_dw6_x + (x5 * col2_dw6_y - x12 * col2_dw5_y);
+        let x216 = x11 * col2_dw6_x + (x12 * col2_dw6_y - x9 * col2_dw5_y);
+        /// joint 4 (joint5), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col3_fi4_z = -0.067870631425f64 * s4 - 0.014653732538f64 * c4;
+        let x217 = 0.0015152444733270301f64 * c4 - 0.024230847133882086f64 * s4;
+        let x218 = 0.004600245517563105f64 * s4 - 0.0021640520520981297f64 * c4;
+        let x219 = s4 * c5;
+        /// joint 5 (joint6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col3_dw5_y = s4 * s5;
-        let x268 = 0.023526756935f64 * c4 - 0.017527158935000002f64 * col3_dw5_y;
-        let x269 = 0.10024161669500001f64 * c4 - 0.017527158935000002f64 * x267;
-        let x270 = 0.023526756935f64 * x267 - 0.10024161669500001f64 * col3_dw5_y;
-        let x271 = 0.001524110902883315f64 * col3_dw5_y - 0.00010375891721868492f64 * c4
-            - 0.00248046035817079f64 * x267;
-        let x272 = 0.010567766133106952f64 * col3_dw5_y + 0.000093569097314605f64 * c4
-            - 0.001524110902883315f64 * x267;
-        let x273 = 0.00010375891721868492f64 * x267
-            + (0.000093569097314605f64 * col3_dw5_y + 0.01179456023023895f64 * c4);
-        /// joint 6 (joint7), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col3_dw6_x = c4 * s6 - c6 * x267;
-        let col3_dw6_y = s6 * x267 + c4 * c6;
-        let x274 = x7 * col3_dw6_y + x6 * col3_dw5_y;
-        let x275 = x5 * col3_dw5_y + x7 * col3_dw6_x;
-        let x276 = x6 * col3_dw6_x - x5 * col3_dw6_y;
-        let x277 = x8 * col3_dw6_x + (x11 * col3_dw6_y - x12 * col3_dw5_y);
-        let x278 = x11 * col3_dw6_x + (x9 * col3_dw6_y - x13 * col3_dw5_y);
-        let x279 = x12 * col3_dw6_x + (x13 * col3_dw6_y - x10 * col3_dw5_y);
-        /// joint 5 (joint6), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col4_fi5_z = -0.023526756935f64 * s5 - 0.10024161669500001f64 * c5;
-        let col4_ni5_x = 0.00248046035817079f64 * s5 + 0.001524110902883315f64 * c5;
-        let col4_ni5_y = 0.001524110902883315f64 * s5 + 0.010567766133106952f64 * c5;
+        let col3_fi5_z = 0.068832705569f64 * x219 - 0.16496755269500002f64 * col3_dw5_y;
+        let x220 = 0.0008841235305078049f64 * x219
+            + (0.005511034382675315f64 * col3_dw5_y - 0.00010375891721868492f64 * c4);
+        let x221 = 0.000093569097314605f64 * c4 - 0.005511034382675315f64 * x219;
+        let x222 = 0.00010375891721868492f64 * x219
+            + (0.000093569097314605f64 * col3_dw5_y + 0.030389507210667306f64 * c4);
+        /// joint 6 (joint7), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col3_dw6_x = c4 * s6 - c6 * x219;
+        let col3_dw6_y = s6 * x219 + c4 * c6;
+        let x223 = x1 * col3_dw6_y + x7 * col3_dw5_y;
+        let x224 = x6 * col3_dw5_y + x1 * col3_dw6_x;
+        let x225 = x7 * col3_dw6_x - x6 * col3_dw6_y;
+        let x226 = x8 * col3_dw6_x + (x10 * col3_dw6_y - x11 * col3_dw5_y);
+        let x227 = x10 * col3_dw6_x + (x5 * col3_dw6_y - x12 * col3_dw5_y);
+        let x228 = x11 * col3_dw6_x + (x12 * col3_dw6_y - x9 * col3_dw5_y);
+        /// joint 5 (joint6), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col4_fi5_z = -0.068832705569f64 * s5 - 0.16496755269500002f64 * c5;
+        let col4_ni5_x = 0.005511034382675315f64 * c5 - 0.0008841235305078049f64 * s5;
         let col4_ni5_z = 0.000093569097314605f64 * c5 - 0.00010375891721868492f64 * s5;
-        /// joint 6 (joint7), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        /// joint 6 (joint7), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
         let col4_dw6_x = s5 * c6;
-        let x280 = s5 * s6;
-        let x281 = c5 * x6 - x7 * x280;
-        let x282 = c5 * x5 + x7 * col4_dw6_x;
-        let col4_fi6_z = x6 * col4_dw6_x + x5 * x280;
-        let x283 = x8 * col4_dw6_x - (x11 * x280 + c5 * x12);
-        let x284 = x11 * col4_dw6_x - (x9 * x280 + c5 * x13);
-        let x285 = x12 * col4_dw6_x - (x13 * x280 + c5 * x10);
-        /// joint 6 (joint7), outward, column 5 of B (qdd = e_5, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col5_fi6_x = c6 * x7;
-        let x286 = s6 * x7;
-        let x287 = s6 * x6 - c6 * x5;
-        let x288 = s6 * x8 + c6 * x11;
-        let x289 = s6 * x11 + c6 * x9;
-        let col5_ni6_z = s6 * x12 + c6 * x13;
-        let x290 = s3 * w2_y;
-        let x291 = c3 * w2_y;
-        let x292 = -0.00850351162402155f64 * x15 - 0.00398335888393552f64 * x14;
-        let x293 = x20 + 0.028124284712194955f64 * x14;
-        let x294 = 0.0007689361029464f64 * x14 - 0.01026110182100817f64 * x15;
-        let x295 = c2 * x15;
-        let x296 = s2 * x15;
-        let x297 = 0.126729164208f64 * x14;
-        let x298 = -0.088844724872f64 * x14;
-        let x299 = 0.005487648106562256f64 * x14;
-        let x300 = x299 - 0.008248333140675744f64 * x296 - 0.05649492601407083f64 * x295;
-        let x301 = 0.004377257121839584f64 * x14;
-        let x302 = 0.008248333140675744f64 * x295
-            + (0.05287838199960611f64 * x296 + x301);
-        let x303 = -0.01824920229252011f64 * x14;
-        let x304 = 0.005487648106562256f64 * x295
-            + (x303 - 0.004377257121839584f64 * x296);
-        let x305 = s3 * x14;
-        let x306 = c3 * x14;
-        let x307 = c3 * x295 + x305;
-        let x308 = s3 * x295 - x306;
-        let x309 = 0.09850206933f64 * x308 + 0.374644408005f64 * x296;
-        let x310 = 0.19076837715f64 * x296 + 0.09850206933f64 * x307;
-        let x311 = 0.19076837715f64 * x308 - 0.374644408005f64 * x307;
-        let x312 = 0.02771584317362585f64 * x308 - 0.0039053550262761003f64 * x296
-            - 0.06767727025085991f64 * x307;
-        let x313 = 0.03239943042445132f64 * x308 + 0.0016444875773692705f64 * x296
-            - 0.02771584317362585f64 * x307;
-        let x314 = -0.0016444875773692705f64 * x308 - 0.0775861490525396f64 * x296
-            - 0.0039053550262761003f64 * x307;
-        let x315 = 0.0825f64 * x308 - 0.384f64 * x307;
-        let x316 = s4 * x296 - c4 * x307;
-        let x317 = s4 * x307 + c4 * x296;
-        let x318 = -0.047121686402f64 * x317 - 0.05034347249f64 * x308;
-        let x319 = 0.047121686402f64 * x316 - 0.014653732538f64 * x308;
-        let x320 = 0.05034347249f64 * x316 + 0.014653732538f64 * x317;
-        let x321 = 0.03942757095803552f64 * x316
-            + (-0.0015152444733270301f64 * x317 - 0.004600245517563105f64 * x308);
-        let x322 = 0.03146037232526039f64 * x317 + 0.0021640520520981297f64 * x308
-            - 0.0015152444733270301f64 * x316;
-        let x323 = 0.0021640520520981297f64 * x317 + 0.010869510762828563f64 * x308
-            - 0.004600245517563105f64 * x316;
-        let x324 = c5 * x316 + s5 * x308;
-        let x325 = c5 * x308 - s5 * x316;
-        let x326 = -0.017527158935000002f64 * x325 - 0.023526756935f64 * x317;
-        let x327 = 0.017527158935000002f64 * x324 - 0.10024161669500001f64 * x317;
-        let x328 = -0.023526756935f64 * x324 - 0.10024161669500001f64 * x325;
-        let x329 = 0.00248046035817079f64 * x324
-            + (0.001524110902883315f64 * x325 + 0.00010375891721868492f64 * x317);
-        let x330 = 0.001524110902883315f64 * x324
-            + (0.010567766133106952f64 * x325 - 0.000093569097314605f64 * x317);
-        let x331 = 0.000093569097314605f64 * x325 - 0.01179456023023895f64 * x317
-            - 0.00010375891721868492f64 * x324;
-        let x332 = c6 * x324 - s6 * x317;
-        let x333 = s6 * x324 + c6 * x317;
-        let x334 = x6 * x325 - x7 * x333;
-        let x335 = x5 * x325 + x7 * x332;
-        let x336 = x6 * x332 + x5 * x333;
-        let x337 = x8 * x332 - (x11 * x333 + x12 * x325);
-        let x338 = x11 * x332 - (x9 * x333 + x13 * x325);
-        let x339 = x12 * x332 - (x13 * x333 + x10 * x325);
-        let x340 = x34 - x35;
-        let x341 = 0.05649492601407083f64 * w2_y;
-        let x342 = x341 - 0.008248333140675744f64 * x340;
-        let x343 = x48 + 0.05287838199960611f64 * x340;
-        let x344 = -0.005487648106562256f64 * w2_y;
-        let x345 = x344 - 0.004377257121839584f64 * x340;
-        let x346 = 0.374644408005f64 * x340 - 0.09850206933f64 * x290;
-        let x347 = 0.19076837715f64 * x340 - 0.09850206933f64 * x291;
-        let x348 = 0.374644408005f64 * x291 - 0.19076837715f64 * x290;
-        let x349 = 0.06767727025085991f64 * x291
-            + (-0.02771584317362585f64 * x290 - 0.0039053550262761003f64 * x340);
-        let x350 = 0.02771584317362585f64 * x291
-            + (0.0016444875773692705f64 * x340 - 0.03239943042445132f64 * x290);
-        let x351 = 0.0039053550262761003f64 * x291
-            + (0.0016444875773692705f64 * x290 - 0.0775861490525396f64 * x340);
-        let x352 = 0.384f64 * x291 - 0.0825f64 * x290;
-        let x353 = c4 * x291 + s4 * x340;
-        let x354 = s4 * x291 - c4 * x340;
-        let x355 = 0.047121686402f64 * x354 + 0.05034347249f64 * x290;
-        let x356 = 0.014653732538f64 * x290 + 0.047121686402f64 * x353;
-        let x357 = 0.05034347249f64 * x353 - 0.014653732538f64 * x354;
-        let x358 = 0.03942757095803552f64 * x353
-            + (0.0015152444733270301f64 * x354 + 0.004600245517563105f64 * x290);
-        let x359 = -0.03146037232526039f64 * x354 - 0.0021640520520981297f64 * x290
-            - 0.0015152444733270301f64 * x353;
-        let x360 = -0.0021640520520981297f64 * x354 - 0.010869510762828563f64 * x290
-            - 0.004600245517563105f64 * x353;
-        let x361 = c5 * x353 - s5 * x290;
-        let x362 = s5 * x353 + c5 * x290;
-        let x363 = 0.017527158935000002f64 * x362 + 0.023526756935f64 * x354;
-        let x364 = 0.10024161669500001f64 * x354 + 0.017527158935000002f64 * x361;
-        let x365 = 0.10024161669500001f64 * x362 - 0.023526756935f64 * x361;
-        let x366 = 0.00248046035817079f64 * x361
-            + (-0.001524110902883315f64 * x362 - 0.00010375891721868492f64 * x354);
-        let x367 = 0.001524110902883315f64 * x361
-            + (0.000093569097314605f64 * x354 - 0.010567766133106952f64 * x362);
-        let x368 = 0.01179456023023895f64 * x354 - 0.000093569097314605f64 * x362
-            - 0.00010375891721868492f64 * x361;
-        let x369 = c6 * x361 + s6 * x354;
-        let x370 = c6 * x354 - s6 * x361;
-        let x371 = x7 * x370 - x6 * x362;
-        let x372 = x5 * x362 - x7 * x369;
-        let x373 = x6 * x369 - x5 * x370;
-        let x374 = x8 * x369 + (x11 * x370 + x12 * x362);
-        let x375 = x11 * x369 + (x9 * x370 + x13 * x362);
-        let x376 = x12 * x369 + (x13 * x370 + x10 * x362);
-        let x377 = 0.374644408005f64 * w3_y - 0.19076837715f64 * w3_x;
-        let x378 = 0.06767727025085991f64 * w3_y - 0.02771584317362585f64 * w3_x;
-        let x379 = x75 - 0.03239943042445132f64 * w3_x;
-        let x380 = 0.0039053550262761003f64 * w3_y + 0.0016444875773692705f64 * w3_x;
-        let x381 = 0.384f64 * w3_y - 0.0825f64 * w3_x;
-        let x382 = c4 * w3_y;
-        let x383 = s4 * w3_y;
-        let x384 = 0.05034347249f64 * w3_x;
-        let x385 = 0.047121686402f64 * x383 + x384;
-        let x386 = 0.014653732538f64 * w3_x;
-        let x387 = x386 + 0.047121686402f64 * x382;
-        let x388 = 0.05034347249f64 * x382 - 0.014653732538f64 * x383;
-        let x389 = 0.004600245517563105f64 * w3_x;
-        let x390 = 0.03942757095803552f64 * x382
-            + (0.0015152444733270301f64 * x383 + x389);
-        let x391 = -0.0021640520520981297f64 * w3_x;
-        let x392 = x391 - 0.03146037232526039f64 * x383
-            - 0.0015152444733270301f64 * x382;
-        let x393 = -0.010869510762828563f64 * w3_x;
-        let x394 = x393 - 0.0021640520520981297f64 * x383
-            - 0.004600245517563105f64 * x382;
-        let x395 = s5 * w3_x;
-        let x396 = c5 * w3_x;
-        let x397 = c5 * x382 - x395;
-        let x398 = s5 * x382 + x396;
-        let x399 = 0.017527158935000002f64 * x398 + 0.023526756935f64 * x383;
-        let x400 = 0.10024161669500001f64 * x383 + 0.017527158935000002f64 * x397;
-        let x401 = 0.10024161669500001f64 * x398 - 0.023526756935f64 * x397;
-        let x402 = 0.00248046035817079f64 * x397
-            + (-0.001524110902883315f64 * x398 - 0.00010375891721868492f64 * x383);
-        let x403 = 0.001524110902883315f64 * x397
-            + (0.000093569097314605f64 * x383 - 0.010567766133106952f64 * x398);
-        let x404 = 0.01179456023023895f64 * x383 - 0.000093569097314605f64 * x398
-            - 0.00010375891721868492f64 * x397;
-        let x405 = c6 * x397 + s6 * x383;
-        let x406 = c6 * x383 - s6 * x397;
-        let x407 = x7 * x406 - x6 * x398;
-        let x408 = x5 * x398 - x7 * x405;
-        let x409 = x6 * x405 - x5 * x406;
-        let x410 = x8 * x405 + (x11 * x406 + x12 * x398);
-        let x411 = x11 * x405 + (x9 * x406 + x13 * x398);
-        let x412 = x12 * x405 + (x13 * x406 + x10 * x398);
-        let x413 = -0.05034347249f64 * x94 - 0.014653732538f64 * w4_x;
-        let x414 = 0.0015152444733270301f64 * w4_x - 0.03942757095803552f64 * x94;
-        let x415 = x107 - 0.03146037232526039f64 * w4_x;
-        let x416 = 0.004600245517563105f64 * x94 - 0.0021640520520981297f64 * w4_x;
-        let x417 = c5 * x94;
-        let x418 = s5 * x94;
-        let x419 = 0.023526756935f64 * w4_x;
-        let x420 = x419 - 0.017527158935000002f64 * x418;
-        let x421 = 0.10024161669500001f64 * w4_x;
-        let x422 = x421 - 0.017527158935000002f64 * x417;
-        let x423 = 0.023526756935f64 * x417 - 0.10024161669500001f64 * x418;
-        let x424 = -0.00010375891721868492f64 * w4_x;
-        let x425 = 0.001524110902883315f64 * x418 + x424 - 0.00248046035817079f64 * x417;
-        let x426 = 0.000093569097314605f64 * w4_x;
-        let x427 = 0.010567766133106952f64 * x418 + x426
-            - 0.001524110902883315f64 * x417;
-        let x428 = 0.01179456023023895f64 * w4_x;
-        let x429 = 0.00010375891721868492f64 * x417
-            + (0.000093569097314605f64 * x418 + x428);
-        let x430 = s6 * w4_x;
-        let x431 = c6 * w4_x;
-        let x432 = x430 - c6 * x417;
-        let x433 = s6 * x417 + x431;
-        let x434 = x7 * x433 + x6 * x418;
-        let x435 = x5 * x418 + x7 * x432;
-        let x436 = x6 * x432 - x5 * x433;
-        let x437 = x8 * x432 + (x11 * x433 - x12 * x418);
-        let x438 = x11 * x432 + (x9 * x433 - x13 * x418);
-        let x439 = x12 * x432 + (x13 * x433 - x10 * x418);
-        let x440 = 0.10024161669500001f64 * w5_x - 0.023526756935f64 * w5_y;
-        let x441 = 0.00248046035817079f64 * w5_y - 0.001524110902883315f64 * w5_x;
-        let x442 = x127 - 0.010567766133106952f64 * w5_x;
-        let x443 = -0.00010375891721868492f64 * w5_y - 0.000093569097314605f64 * w5_x;
-        let x444 = c6 * w5_y;
-        let x445 = s6 * w5_y;
-        let x446 = x6 * w5_x;
-        let x447 = x7 * x445 + x446;
-        let x448 = x5 * w5_x;
-        let x449 = x448 - x7 * x444;
-        let x450 = x6 * x444 + x5 * x445;
-        let x451 = x12 * w5_x;
-        let x452 = x8 * x444 + (x451 - x11 * x445);
-        let x453 = x13 * w5_x;
-        let x454 = x11 * x444 + (x453 - x9 * x445);
-        let x455 = x10 * w5_x;
-        let x456 = x12 * x444 + (x455 - x13 * x445);
-        let x457 = x6 * w6_y + x5 * w6_x;
-        let x458 = x8 * w6_y - x164;
-        let x459 = x161 - x9 * w6_x;
-        let x460 = x12 * w6_y;
-        let x461 = x13 * w6_x;
-        let x462 = x460 - x461;
-        let x463 = c1 * qd[1];
-        let x464 = s1 * qd[1];
-        let x465 = c2 * x463;
-        let x466 = s2 * x463;
-        let x467 = w2_y * w2_z;
-        let x468 = w4_x * x94;
-        let x469 = c5 * acc5_z;
-        let x470 = w5_y * w5_z;
-        let x471 = s5 * acc5_z;
-        let x472 = x16 - x18;
-        let x473 = acc1_y - 0.316f64 * (x15 * x15 - x30);
-        let x474 = 9.81f64 * s1 + 0.632f64 * x29;
-        let x475 = 0.316f64 * x472 - 0.316f64 * x18;
-        let x476 = c2 * x473 + s2 * x475;
-        let x477 = c2 * x475 - s2 * x473;
-        let x478 = qd[2] * x296 - c2 * x472;
-        let x479 = s2 * x472 + qd[2] * x295;
-        let x480 = -0.126729164208f64 * x295 - 0.088844724872f64 * x296;
-        let x481 = x476 + (0.165f64 * (x14 * w2_z) - 0.165f64 * (w2_y * x296));
-        let x482 = 0.0825f64 * (w2_x * x296 - w2_y * x295) + (x477 - 0.0825f64 * x19);
-        let x483 = -x474 - 0.0825f64 * x479 - 0.0825f64 * (w2_z * x295 + x14 * w2_x);
-        let x484 = c3 * x481 + s3 * x483;
-        let x485 = c3 * x483 - s3 * x481;
-        let x486 = c3 * x478 - s3 * x19 + qd[3] * x308;
-        let x487 = qd[3] * x307 - (s3 * x478 + c3 * x19);
-        let x488 = w3_z * x296;
-        let x489 = x84 * x308 + w3_y * x315 - 0.165f64 * x488 + (x484 + 0.384f64 * x479);
-        let x490 = 0.768f64 * x488 - (w3_x * x315 - x84 * x307)
-            + (x485 + 0.0825f64 * x479);
-        let x491 = 0.0825f64 * (w3_z * x307 + w3_x * x296)
-            + 0.384f64 * (w3_z * x308 - w3_y * x296)
-            + (0.384f64 * x486 + 0.0825f64 * x487 - x482);
-        let x492 = c4 * x489 - s4 * x491;
-        let x493 = s4 * x489 + c4 * x491;
-        let x494 = c4 * x486 + s4 * x479 + qd[4] * x317;
-        let x495 = s4 * x486 - c4 * x479 + qd[4] * x316;
-        let x496 = c5 * x492 + s5 * x490;
-        let x497 = c5 * x490 - s5 * x492;
-        let x498 = c5 * x494 + s5 * x487 + qd[5] * x325;
-        let x499 = c5 * x487 - s5 * x494 - qd[5] * x324;
-        let x500 = x496 + (0.176f64 * (w5_z * x317) - 0.176f64 * (w5_y * x325));
-        let x501 = 0.088f64 * (w5_y * x324 + w5_x * x325) + (x497 + 0.088f64 * x495);
-        let x502 = 0.088f64 * (w5_z * x324 - w5_x * x317) + (x493 - 0.088f64 * x499);
-        let x503 = c6 * x500 + s6 * x502;
-        let x504 = c6 * x502 - s6 * x500;
-        let x505 = c6 * x498 + s6 * x495 - qd[6] * x333;
-        let x506 = c6 * x495 - s6 * x498 - qd[6] * x332;
-        let x507 = w6_y * x336 - x156 * x333 + (x155 * x325 + w6_z * x335)
-            + (x4 * x503 + (x7 * x506 + x6 * x499));
-        let x508 = w6_z * x334 - x152 * x325 - (x156 * x332 + w6_x * x336)
-            + (x4 * x504 - (x5 * x499 + x7 * x505));
-        let x509 = x155 * x332 - w6_x * x335 - (w6_y * x334 - x152 * x333)
-            + (x6 * x505 - x5 * x506 - x4 * x501);
-        let x510 = x8 * x505 + (x11 * x506 - x12 * x499)
-            + (w6_y * x339 - x167 * x333 - (w6_z * x338 - x166 * x325))
-            - (x6 * x501 + x7 * x504);
-        let x511 = x7 * x503 + x5 * x501
-            + (x11 * x505 + (x9 * x506 - x13 * x499)
-                + (w6_z * x337 - x163 * x325 - (x167 * x332 + w6_x * x339)));
-        let x512 = x5 * x504 - x6 * x503
-            + (x12 * x505 + (x13 * x506 - x10 * x499)
-                + (x166 * x332 + w6_x * x338 - (w6_y * x337 - x163 * x333)));
-        let x513 = s6 * x507 + c6 * x508;
-        let x514 = x123 * x325 + w5_y * x328 - (w5_z * x327 - x122 * x317)
-            + (1.666555f64 * x496
-                + (0.023526756935f64 * x495 - 0.017527158935000002f64 * x499))
-            + (c6 * x507 - s6 * x508);
-        let x515 = w5_z * x326 - x119 * x317 - (x123 * x324 + w5_x * x328)
-            + (1.666555f64 * x497
-                + (0.10024161669500001f64 * x495 + 0.017527158935000002f64 * x498))
-            - x509;
-        let x516 = 0.017527158935000002f64 * x497 - 0.023526756935f64 * x493
-            + (0.00248046035817079f64 * x498
-                + (0.001524110902883315f64 * x499 - 0.00010375891721868492f64 * x495)
-                + (x132 * x325 + w5_y * x331 - (w5_z * x330 - x131 * x317)))
-            + (c6 * x510 - s6 * x511);
-        let x517 = -0.017527158935000002f64 * x496 - 0.10024161669500001f64 * x493
-            + (0.001524110902883315f64 * x498
-                + (0.010567766133106952f64 * x499 + 0.000093569097314605f64 * x495)
-                + (w5_z * x329 - x129 * x317 - (x132 * x324 + w5_x * x331))) - x512
-            - 0.088f64 * x513;
-        let x518 = 0.10024161669500001f64 * x497 + 0.023526756935f64 * x496
-            + (0.000093569097314605f64 * x499 + 0.01179456023023895f64 * x495
-                - 0.00010375891721868492f64 * x498
-                + (x131 * x324 + w5_x * x330 - (x129 * x325 + w5_y * x329)))
-            + (s6 * x510 + c6 * x511) - 0.088f64 * x509;
-        let x519 = 1.225946f64 * x492
-            + (0.047121686402f64 * x495 - 0.05034347249f64 * x487)
-            - (x94 * x320 - x103 * x317 + (x102 * x308 + w4_z * x319))
-            + (c5 * x514 - s5 * x515);
-        let x520 = x99 * x308 + w4_z * x318 - (x103 * x316 + w4_x * x320)
-            + (0.047121686402f64 * x494 - 0.014653732538f64 * x487 - 1.225946f64 * x493)
-            - (x122 * x324 + w5_x * x327 - (x119 * x325 + w5_y * x326)
-                + (1.666555f64 * x493
-                    + (-0.023526756935f64 * x498 - 0.10024161669500001f64 * x499))
-                + x513);
-        let x521 = x102 * x316 + w4_x * x319 + (x94 * x318 - x99 * x317)
-            + (1.225946f64 * x490 + (0.05034347249f64 * x494 - 0.014653732538f64 * x495))
-            + (s5 * x514 + c5 * x515);
-        let x522 = 0.05034347249f64 * x490 - 0.047121686402f64 * x493
-            + (0.03942757095803552f64 * x494
-                + (0.0015152444733270301f64 * x495 - 0.004600245517563105f64 * x487)
-                - (x94 * x323 - x112 * x317 + (x111 * x308 + w4_z * x322)))
-            + (c5 * x516 - s5 * x517);
-        let x523 = 0.014653732538f64 * x490 - 0.047121686402f64 * x492
-            + (0.0021640520520981297f64 * x487 - 0.03146037232526039f64 * x495
-                - 0.0015152444733270301f64 * x494
-                + (x109 * x308 + w4_z * x321 - (x112 * x316 + w4_x * x323))) - x518;
-        let x524 = 0.014653732538f64 * x493 - 0.05034347249f64 * x492
-            + (0.010869510762828563f64 * x487 - 0.0021640520520981297f64 * x495
-                - 0.004600245517563105f64 * x494
-                + (x111 * x316 + w4_x * x322 + (x94 * x321 - x109 * x317)))
-            + (s5 * x516 + c5 * x517);
-        let x525 = c4 * x519 - s4 * x520;
-        let x526 = s4 * x519 + c4 * x520;
-        let x527 = x71 * x308 + w3_y * x311 - (w3_z * x310 - x70 * x296)
-            + (3.587895f64 * x484 + (0.09850206933f64 * x487 + 0.374644408005f64 * x479))
-            + x525;
-        let x528 = w3_z * x309 - x67 * x296 - (w3_x * x311 - x71 * x307)
-            + (3.587895f64 * x485 + (0.19076837715f64 * x479 - 0.09850206933f64 * x486))
-            + x521;
-        let x529 = w3_x * x310 - x70 * x307 - (x67 * x308 + w3_y * x309)
-            + (0.374644408005f64 * x486 + 0.19076837715f64 * x487 - 3.587895f64 * x482)
-            - x526;
-        let x530 = -0.374644408005f64 * x482 - 0.09850206933f64 * x485
-            + (0.06767727025085991f64 * x486
-                + (0.02771584317362585f64 * x487 - 0.0039053550262761003f64 * x479)
-                + (x80 * x308 + w3_y * x314 - (w3_z * x313 - x79 * x296)))
-            + (c4 * x522 - s4 * x523) - 0.384f64 * x526;
-        let x531 = 0.09850206933f64 * x484 - 0.19076837715f64 * x482
-            + (0.02771584317362585f64 * x486
-                + (0.03239943042445132f64 * x487 + 0.0016444875773692705f64 * x479)
-                + (w3_z * x312 - x77 * x296 - (w3_x * x314 - x80 * x307))) + x524
-            - 0.0825f64 * x526;
-        let x532 = -0.0825f64 * x521 - 0.384f64 * x525
-            + (-0.19076837715f64 * x485 - 0.374644408005f64 * x484
-                + (0.0039053550262761003f64 * x486
-                    + (-0.0016444875773692705f64 * x487 - 0.0775861490525396f64 * x479)
-                    + (w3_x * x313 - x79 * x307 - (x77 * x308 + w3_y * x312)))
-                - (s4 * x522 + c4 * x523));
-        let x533 = x46 * x296 + w2_y * x480
-            - (w2_z * (x298 - 0.214708623208f64 * x295) - x14 * x45)
-            + (3.228604f64 * x476 + (0.126729164208f64 * x19 - 0.214708623208f64 * x479))
-            + (c3 * x527 - s3 * x528);
-        let x534 = w2_z * (x297 - 0.214708623208f64 * x296) - x14 * x42
-            - (w2_x * x480 - x46 * x295)
-            + (3.228604f64 * x477 + (0.214708623208f64 * x478 - 0.088844724872f64 * x19))
-            - x529;
-        let x535 = 0.214708623208f64 * x477 - 0.126729164208f64 * x474
-            + (0.05649492601407083f64 * x478
-                + (0.005487648106562256f64 * x19 - 0.008248333140675744f64 * x479)
-                + (x53 * x296 + w2_y * x304 - (w2_z * x302 - x14 * x52)))
-            + (c3 * x530 - s3 * x531);
-        let x536 = 0.088844724872f64 * x474 - 0.214708623208f64 * x476
-            + (0.05287838199960611f64 * x479 + 0.004377257121839584f64 * x19
-                - 0.008248333140675744f64 * x478
-                + (w2_z * x300 - x14 * x50 - (w2_x * x304 - x53 * x295))) - x532
-            - 0.0825f64 * (s3 * x527 + c3 * x528);
-        let x537 = 0.088844724872f64 * x477 - 0.126729164208f64 * x476
-            + (-0.004377257121839584f64 * x479 - 0.01824920229252011f64 * x19
-                - 0.005487648106562256f64 * x478
-                + (w2_x * x302 - x52 * x295 - (x50 * x296 + w2_y * x300)))
-            + (s3 * x530 + c3 * x531) - 0.0825f64 * x529;
-        let x538 = x38 + qd[2] * x340;
-        let x539 = x36 - x37 - x39;
-        let x540 = 0.126729164208f64 * w2_y - 0.088844724872f64 * x340;
-        let x541 = acc2_y - 0.165f64 * (w2_y * x340);
-        let x542 = 0.0825f64 * (x56 + w2_x * x340) - acc2_x;
-        let x543 = 0.0825f64 * x467 - 0.0825f64 * x539;
-        let x544 = c3 * x541 + s3 * x543;
-        let x545 = c3 * x543 - s3 * x541;
-        let x546 = c3 * x538 - qd[3] * x290;
-        let x547 = s3 * x538 + qd[3] * x291;
-        let x548 = w3_z * x340;
-        let x549 = w3_y * x352 - x84 * x290 - 0.165f64 * x548 + (x544 + 0.384f64 * x539);
-        let x550 = 0.768f64 * x548 - (x84 * x291 + w3_x * x352)
-            + (x545 + 0.0825f64 * x539);
-        let x551 = -0.0825f64 * (w3_z * x291 - w3_x * x340)
-            - 0.384f64 * (w3_z * x290 + w3_y * x340)
-            + (0.384f64 * x546 - 0.0825f64 * x547 - x542);
-        let x552 = c4 * x549 - s4 * x551;
-        let x553 = s4 * x549 + c4 * x551;
-        let x554 = c4 * x546 + s4 * x539 - qd[4] * x354;
-        let x555 = s4 * x546 - c4 * x539 + qd[4] * x353;
-        let x556 = c5 * x552 + s5 * x550;
-        let x557 = c5 * x550 - s5 * x552;
-        let x558 = c5 * x554 - s5 * x547 - qd[5] * x362;
-        let x559 = s5 * x554 + c5 * x547 + qd[5] * x361;
-        let x560 = x556 + (0.176f64 * (w5_y * x362) - 0.176f64 * (w5_z * x354));
-        let x561 = 0.088f64 * (w5_y * x361 - w5_x * x362) + (x557 + 0.088f64 * x555);
-        let x562 = 0.088f64 * (w5_z * x361 + w5_x * x354) + (x553 + 0.088f64 * x559);
-        let x563 = c6 * x560 + s6 * x562;
-        let x564 = c6 * x562 - s6 * x560;
-        let x565 = c6 * x558 + s6 * x555 + qd[6] * x370;
-        let x566 = c6 * x555 - s6 * x558 - qd[6] * x369;
-        let x567 = x156 * x370 + w6_y * x373 - (x155 * x362 + w6_z * x372)
-            + (x4 * x563 + (x7 * x566 - x6 * x559));
-        let x568 = x152 * x362 + w6_z * x371 - (x156 * x369 + w6_x * x373)
-            + (x4 * x564 + (x5 * x559 - x7 * x565));
-        let x569 = x155 * x369 + w6_x * x372 - (x152 * x370 + w6_y * x371)
-            + (x6 * x565 - x5 * x566 - x4 * x561);
-        let x570 = x8 * x565 + (x11 * x566 + x12 * x559)
-            + (x167 * x370 + w6_y * x376 - (x166 * x362 + w6_z * x375))
-            - (x6 * x561 + x7 * x564);
-        let x571 = x7 * x563 + x5 * x561
-            + (x11 * x565 + (x9 * x566 + x13 * x559)
-                + (x163 * x362 + w6_z * x374 - (x167 * x369 + w6_x * x376)));
-        let x572 = x5 * x564 - x6 * x563
-            + (x12 * x565 + (x13 * x566 + x10 * x559)
-                + (x166 * x369 + w6_x * x375 - (x163 * x370 + w6_y * x374)));
-        let x573 = s6 * x567 + c6 * x568;
-        let x574 = w5_y * x365 - x123 * x362 - (x122 * x354 + w5_z * x364)
-            + (1.666555f64 * x556
-                + (0.017527158935000002f64 * x559 + 0.023526756935f64 * x555))
-            + (c6 * x567 - s6 * x568);
-        let x575 = x119 * x354 + w5_z * x363 - (x123 * x361 + w5_x * x365)
-            + (1.666555f64 * x557
-                + (0.10024161669500001f64 * x555 + 0.017527158935000002f64 * x558))
-            - x569;
-        let x576 = 0.017527158935000002f64 * x557 - 0.023526756935f64 * x553
-            + (0.00248046035817079f64 * x558
-                + (-0.001524110902883315f64 * x559 - 0.00010375891721868492f64 * x555)
-                + (w5_y * x368 - x132 * x362 - (x131 * x354 + w5_z * x367)))
-            + (c6 * x570 - s6 * x571);
-        let x577 = -0.017527158935000002f64 * x556 - 0.10024161669500001f64 * x553
-            + (0.001524110902883315f64 * x558
-                + (0.000093569097314605f64 * x555 - 0.010567766133106952f64 * x559)
-                + (x129 * x354 + w5_z * x366 - (x132 * x361 + w5_x * x368))) - x572
-            - 0.088f64 * x573;
-        let x578 = 0.10024161669500001f64 * x557 + 0.023526756935f64 * x556
-            + (0.01179456023023895f64 * x555 - 0.000093569097314605f64 * x559
-                - 0.00010375891721868492f64 * x558
-                + (x131 * x361 + w5_x * x367 - (w5_y * x366 - x129 * x362)))
-            + (s6 * x570 + c6 * x571) - 0.088f64 * x569;
-        let x579 = 1.225946f64 * x552
-            + (0.047121686402f64 * x555 + 0.05034347249f64 * x547)
-            - (x103 * x354 + x94 * x357 + (w4_z * x356 - x102 * x290))
-            + (c5 * x574 - s5 * x575);
-        let x580 = w4_z * x355 - x99 * x290 - (x103 * x353 + w4_x * x357)
-            + (0.014653732538f64 * x547 + 0.047121686402f64 * x554 - 1.225946f64 * x553)
-            - (x122 * x361 + w5_x * x364 - (w5_y * x363 - x119 * x362)
-                + (1.666555f64 * x553
-                    + (0.10024161669500001f64 * x559 - 0.023526756935f64 * x558))
-                + x573);
-        let x581 = x102 * x353 + w4_x * x356 + (x99 * x354 + x94 * x355)
-            + (1.225946f64 * x550 + (0.05034347249f64 * x554 - 0.014653732538f64 * x555))
-            + (s5 * x574 + c5 * x575);
-        let x582 = 0.05034347249f64 * x550 - 0.047121686402f64 * x553
-            + (0.03942757095803552f64 * x554
-                + (0.0015152444733270301f64 * x555 + 0.004600245517563105f64 * x547)
-                - (x112 * x354 + x94 * x360 + (w4_z * x359 - x111 * x290)))
-            + (c5 * x576 - s5 * x577);
-        let x583 = 0.014653732538f64 * x550 - 0.047121686402f64 * x552
-            + (-0.03146037232526039f64 * x555 - 0.0021640520520981297f64 * x547
-                - 0.0015152444733270301f64 * x554
-                + (w4_z * x358 - x109 * x290 - (x112 * x353 + w4_x * x360))) - x578;
-        let x584 = 0.014653732538f64 * x553 - 0.05034347249f64 * x552
-            + (-0.0021640520520981297f64 * x555 - 0.010869510762828563f64 * x547
-                - 0.004600245517563105f64 * x554
-                + (x111 * x353 + w4_x * x359 + (x109 * x354 + x94 * x358)))
-            + (s5 * x576 + c5 * x577);
-        let x585 = c4 * x579 - s4 * x580;
-        let x586 = s4 * x579 + c4 * x580;
-        let x587 = w3_y * x348 - x71 * x290 - (w3_z * x347 - x70 * x340)
-            + (3.587895f64 * x544 + (0.374644408005f64 * x539 - 0.09850206933f64 * x547))
-            + x585;
-        let x588 = w3_z * x346 - x67 * x340 - (x71 * x291 + w3_x * x348)
-            + (3.587895f64 * x545 + (0.19076837715f64 * x539 - 0.09850206933f64 * x546))
-            + x581;
-        let x589 = x70 * x291 + w3_x * x347 - (w3_y * x346 - x67 * x290)
-            + (0.374644408005f64 * x546 - 0.19076837715f64 * x547 - 3.587895f64 * x542)
-            - x586;
-        let x590 = -0.374644408005f64 * x542 - 0.09850206933f64 * x545
-            + (0.06767727025085991f64 * x546
-                + (-0.02771584317362585f64 * x547 - 0.0039053550262761003f64 * x539)
-                + (w3_y * x351 - x80 * x290 - (w3_z * x350 - x79 * x340)))
-            + (c4 * x582 - s4 * x583) - 0.384f64 * x586;
-        let x591 = 0.09850206933f64 * x544 - 0.19076837715f64 * x542
-            + (0.02771584317362585f64 * x546
-                + (0.0016444875773692705f64 * x539 - 0.03239943042445132f64 * x547)
-                + (w3_z * x349 - x77 * x340 - (x80 * x291 + w3_x * x351))) + x584
-            - 0.0825f64 * x586;
-        let x592 = -0.0825f64 * x581 - 0.384f64 * x585
-            + (-0.19076837715f64 * x545 - 0.374644408005f64 * x544
-                + (0.0039053550262761003f64 * x546
-                    + (0.0016444875773692705f64 * x547 - 0.0775861490525396f64 * x539)
-                    + (x79 * x291 + w3_x * x350 - (w3_y * x349 - x77 * x290)))
-                - (s4 * x582 + c4 * x583));
-        let x593 = x46 * x340 + w2_y * x540 - 0.214708623208f64 * x467
-            + (x40 - 0.214708623208f64 * x539) + (c3 * x587 - s3 * x588);
-        let x594 = -0.214708623208f64 * (w2_z * x340) - (x47 + w2_x * x540)
-            + (0.214708623208f64 * x538 - 3.228604f64 * acc2_x) - x589;
-        let x595 = x55
-            + (0.05649492601407083f64 * x538 - 0.008248333140675744f64 * x539
-                + (x53 * x340 + w2_y * x345 - w2_z * x343)) + (c3 * x590 - s3 * x591);
-        let x596 = 0.05287838199960611f64 * x539 - 0.008248333140675744f64 * x538
-            + (w2_z * x342 - (x54 + w2_x * x345)) - 0.214708623208f64 * acc2_y - x592
-            - 0.0825f64 * (s3 * x587 + c3 * x588);
-        let x597 = -0.088844724872f64 * acc2_x - 0.126729164208f64 * acc2_y
-            + (-0.005487648106562256f64 * x538 - 0.004377257121839584f64 * x539
-                + (w2_y * x52 + w2_x * x343 - (x50 * x340 + w2_y * x342)))
-            + (s3 * x590 + c3 * x591) - 0.0825f64 * x589;
-        let x598 = -0.09850206933f64 * (w3_x * w3_y);
-        let x599 = acc3_y + (w3_y * x381 - x87);
-        let x600 = acc3_x + (x85 + w3_x * x381);
-        let x601 = -0.0825f64 * x89 - 0.384f64 * x88
+        let x229 = s5 * s6;
+        let x230 = c5 * x7 - x1 * x229;
+        let x231 = c5 * x6 + x1 * col4_dw6_x;
+        let col4_fi6_z = x7 * col4_dw6_x + x6 * x229;
+        let x232 = x8 * col4_dw6_x - (x10 * x229 + c5 * x11);
+        let x233 = x10 * col4_dw6_x - (x5 * x229 + c5 * x12);
+        let x234 = x11 * col4_dw6_x - (x12 * x229 + c5 * x9);
+        /// joint 6 (joint7), outward, column 5 of B (qdd = e_5, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col5_fi6_x = c6 * x1;
+        let x235 = s6 * x1;
+        let x236 = s6 * x7 - c6 * x6;
+        let x237 = s6 * x8 + c6 * x10;
+        let x238 = s6 * x10 + c6 * x5;
+        let col5_ni6_z = s6 * x11 + c6 * x12;
+        let x239 = s3 * w2_y;
+        let x240 = c3 * w2_y;
+        let x241 = -0.9896232897634767f64 * x14 - 0.00398335888393552f64 * x13;
+        let x242 = 0.0007689361029464f64 * x13 - 0.01026110182100817f64 * x14;
+        let x243 = c2 * x14;
+        let x244 = s2 * x14;
+        let x245 = 0.005487648106562256f64 * x13;
+        let x246 = x245 - 0.00012191242095074308f64 * x244
+            - 0.01159586409516608f64 * x243;
+        let x247 = 0.004377257121839584f64 * x13;
+        let x248 = 0.00012191242095074308f64 * x243 + x247;
+        let x249 = -0.12445520614822149f64 * x13;
+        let x250 = 0.005487648106562256f64 * x243
+            + (x249 - 0.004377257121839584f64 * x244);
+        let x251 = s3 * x13;
+        let x252 = c3 * x13;
+        let x253 = c3 * x243 + x251;
+        let x254 = s3 * x243 - x252;
+        let x255 = 0.49008027465000004f64 * x254 - 1.720683553603f64 * x253;
+        let x256 = 0.13876407268546084f64 * x254 - 0.0039053550262761003f64 * x244
+            - 0.5408292849391829f64 * x253;
+        let x257 = 0.0016444875773692705f64 * x244 - 0.13876407268546084f64 * x253;
+        let x258 = -0.0016444875773692705f64 * x254 - 0.632524057252814f64 * x244
+            - 0.0039053550262761003f64 * x253;
+        let x259 = 0.0825f64 * x254 - 0.384f64 * x253;
+        let x260 = s4 * x244 - c4 * x253;
+        let x261 = s4 * x253 + c4 * x244;
+        let x262 = 0.067870631425f64 * x260 + 0.014653732538f64 * x261;
+        let x263 = 0.024230847133882086f64 * x260
+            + (-0.0015152444733270301f64 * x261 - 0.004600245517563105f64 * x254);
+        let x264 = 0.0021640520520981297f64 * x254 - 0.0015152444733270301f64 * x260;
+        let x265 = 0.0021640520520981297f64 * x261 + 0.027133159263935513f64 * x254
+            - 0.004600245517563105f64 * x260;
+        let x266 = c5 * x260 + s5 * x254;
+        let x267 = c5 * x254 - s5 * x260;
+        let x268 = -0.068832705569f64 * x266 - 0.16496755269500002f64 * x267;
+        let x269 = 0.005511034382675315f64 * x267 + 0.00010375891721868492f64 * x261
+            - 0.0008841235305078049f64 * x266;
+        let x270 = 0.005511034382675315f64 * x266 - 0.000093569097314605f64 * x261;
+        let x271 = 0.000093569097314605f64 * x267 - 0.030389507210667306f64 * x261
+            - 0.00010375891721868492f64 * x266;
+        let x272 = c6 * x266 - s6 * x261;
+        let x273 = s6 * x266 + c6 * x261;
+        let x274 = x7 * x267 - x1 * x273;
+        let x275 = x6 * x267 + x1 * x272;
+        let x276 = x7 * x272 + x6 * x273;
+        let x277 = x8 * x272 - (x10 * x273 + x11 * x267);
+        let x278 = x10 * x272 - (x5 * x273 + x12 * x267);
+        let x279 = x11 * x272 - (x12 * x273 + x9 * x267);
+        let x280 = x32 - x33;
+        let x281 = 0.01159586409516608f64 * w2_y;
+        let x282 = x281 - 0.00012191242095074308f64 * x280;
+        let x283 = -0.005487648106562256f64 * w2_y;
+        let x284 = x283 - 0.004377257121839584f64 * x280;
+        let x285 = 1.720683553603f64 * x240 - 0.49008027465000004f64 * x239;
+        let x286 = 0.5408292849391829f64 * x240
+            + (-0.13876407268546084f64 * x239 - 0.0039053550262761003f64 * x280);
+        let x287 = 0.13876407268546084f64 * x240 + 0.0016444875773692705f64 * x280;
+        let x288 = 0.0039053550262761003f64 * x240
+            + (0.0016444875773692705f64 * x239 - 0.632524057252814f64 * x280);
+        let x289 = 0.384f64 * x240 - 0.0825f64 * x239;
+        let x290 = c4 * x240 + s4 * x280;
+        let x291 = s4 * x240 - c4 * x280;
+        let x292 = 0.067870631425f64 * x290 - 0.014653732538f64 * x291;
+        let x293 = 0.024230847133882086f64 * x290
+            + (0.0015152444733270301f64 * x291 + 0.004600245517563105f64 * x239);
+        let x294 = -0.0015152444733270301f64 * x290 - 0.0021640520520981297f64 * x239;
+        let x295 = -0.0021640520520981297f64 * x291 - 0.027133159263935513f64 * x239
+            - 0.004600245517563105f64 * x290;
+        let x296 = c5 * x290 - s5 * x239;
+        let x297 = s5 * x290 + c5 * x239;
+        let x298 = 0.16496755269500002f64 * x297 - 0.068832705569f64 * x296;
+        let x299 = -0.005511034382675315f64 * x297 - 0.00010375891721868492f64 * x291
+            - 0.0008841235305078049f64 * x296;
+        let x300 = 0.005511034382675315f64 * x296 + 0.000093569097314605f64 * x291;
+        let x301 = 0.030389507210667306f64 * x291 - 0.000093569097314605f64 * x297
+            - 0.00010375891721868492f64 * x296;
+        let x302 = c6 * x296 + s6 * x291;
+        let x303 = c6 * x291 - s6 * x296;
+        let x304 = x1 * x303 - x7 * x297;
+        let x305 = x6 * x297 - x1 * x302;
+        let x306 = x7 * x302 - x6 * x303;
+        let x307 = x8 * x302 + (x10 * x303 + x11 * x297);
+        let x308 = x10 * x302 + (x5 * x303 + x12 * x297);
+        let x309 = x11 * x302 + (x12 * x303 + x9 * x297);
+        let x310 = 1.720683553603f64 * w3_y - 0.49008027465000004f64 * w3_x;
+        let x311 = 0.5408292849391829f64 * w3_y - 0.13876407268546084f64 * w3_x;
+        let x312 = 0.0039053550262761003f64 * w3_y + 0.0016444875773692705f64 * w3_x;
+        let x313 = 0.384f64 * w3_y - 0.0825f64 * w3_x;
+        let x314 = c4 * w3_y;
+        let x315 = s4 * w3_y;
+        let x316 = 0.067870631425f64 * x314 - 0.014653732538f64 * x315;
+        let x317 = 0.004600245517563105f64 * w3_x;
+        let x318 = 0.024230847133882086f64 * x314
+            + (0.0015152444733270301f64 * x315 + x317);
+        let x319 = -0.0021640520520981297f64 * w3_x;
+        let x320 = x319 - 0.0015152444733270301f64 * x314;
+        let x321 = -0.027133159263935513f64 * w3_x;
+        let x322 = x321 - 0.0021640520520981297f64 * x315
+            - 0.004600245517563105f64 * x314;
+        let x323 = s5 * w3_x;
+        let x324 = c5 * w3_x;
+        let x325 = c5 * x314 - x323;
+        let x326 = s5 * x314 + x324;
+        let x327 = 0.16496755269500002f64 * x326 - 0.068832705569f64 * x325;
+        let x328 = -0.005511034382675315f64 * x326 - 0.00010375891721868492f64 * x315
+            - 0.0008841235305078049f64 * x325;
+        let x329 = 0.005511034382675315f64 * x325 + 0.000093569097314605f64 * x315;
+        let x330 = 0.030389507210667306f64 * x315 - 0.000093569097314605f64 * x326
+            - 0.00010375891721868492f64 * x325;
+        let x331 = c6 * x325 + s6 * x315;
+        let x332 = c6 * x315 - s6 * x325;
+        let x333 = x1 * x332 - x7 * x326;
+        let x334 = x6 * x326 - x1 * x331;
+        let x335 = x7 * x331 - x6 * x332;
+        let x336 = x8 * x331 + (x10 * x332 + x11 * x326);
+        let x337 = x10 * x331 + (x5 * x332 + x12 * x326);
+        let x338 = x11 * x331 + (x12 * x332 + x9 * x326);
+        let x339 = -0.067870631425f64 * x80 - 0.014653732538f64 * w4_x;
+        let x340 = 0.0015152444733270301f64 * w4_x - 0.024230847133882086f64 * x80;
+        let x341 = 0.004600245517563105f64 * x80 - 0.0021640520520981297f64 * w4_x;
+        let x342 = c5 * x80;
+        let x343 = s5 * x80;
+        let x344 = 0.068832705569f64 * x342 - 0.16496755269500002f64 * x343;
+        let x345 = -0.00010375891721868492f64 * w4_x;
+        let x346 = 0.0008841235305078049f64 * x342
+            + (0.005511034382675315f64 * x343 + x345);
+        let x347 = 0.000093569097314605f64 * w4_x;
+        let x348 = x347 - 0.005511034382675315f64 * x342;
+        let x349 = 0.030389507210667306f64 * w4_x;
+        let x350 = 0.00010375891721868492f64 * x342
+            + (0.000093569097314605f64 * x343 + x349);
+        let x351 = s6 * w4_x;
+        let x352 = c6 * w4_x;
+        let x353 = x351 - c6 * x342;
+        let x354 = s6 * x342 + x352;
+        let x355 = x1 * x354 + x7 * x343;
+        let x356 = x6 * x343 + x1 * x353;
+        let x357 = x7 * x353 - x6 * x354;
+        let x358 = x8 * x353 + (x10 * x354 - x11 * x343);
+        let x359 = x10 * x353 + (x5 * x354 - x12 * x343);
+        let x360 = x11 * x353 + (x12 * x354 - x9 * x343);
+        let x361 = 0.16496755269500002f64 * w5_x - 0.068832705569f64 * w5_y;
+        let x362 = -0.0008841235305078049f64 * w5_y - 0.005511034382675315f64 * w5_x;
+        let x363 = -0.00010375891721868492f64 * w5_y - 0.000093569097314605f64 * w5_x;
+        let x364 = c6 * w5_y;
+        let x365 = s6 * w5_y;
+        let x366 = x7 * w5_x;
+        let x367 = x1 * x365 + x366;
+        let x368 = x6 * w5_x;
+        let x369 = x368 - x1 * x364;
+        let x370 = x7 * x364 + x6 * x365;
+        let x371 = x11 * w5_x;
+        let x372 = x8 * x364 + (x371 - x10 * x365);
+        let x373 = x12 * w5_x;
+        let x374 = x10 * x364 + (x373 - x5 * x365);
+        let x375 = x9 * w5_x;
+        let x376 = x11 * x364 + (x375 - x12 * x365);
+        let x377 = x7 * w6_y + x6 * w6_x;
+        let x378 = x8 * w6_y - x139;
+        let x379 = x136 - x5 * w6_x;
+        let x380 = x11 * w6_y;
+        let x381 = x12 * w6_x;
+        let x382 = x380 - x381;
+        let x383 = c1 * qd[1];
+        let x384 = s1 * qd[1];
+        let x385 = c2 * x383;
+        let x386 = s2 * x383;
+        let x387 = c5 * acc5_z;
+        let x388 = s5 * acc5_z;
+        let x389 = x15 - x17;
+        let x390 = acc1_y - 0.316f64 * (x14 * x14 - x28);
+        let x391 = 9.81f64 * s1 + 0.632f64 * x27;
+        let x392 = 0.316f64 * x389 - 0.316f64 * x17;
+        let x393 = c2 * x390 + s2 * x392;
+        let x394 = c2 * x392 - s2 * x390;
+        let x395 = qd[2] * x244 - c2 * x389;
+        let x396 = s2 * x389 + qd[2] * x243;
+        let x397 = -0.028227094878000014f64 * x243 - 0.684157959872f64 * x244;
+        let x398 = x13 * w2_z;
+        let x399 = x393 + (0.165f64 * x398 - 0.165f64 * (w2_y * x244));
+        let x400 = 0.0825f64 * (w2_x * x244 - w2_y * x243) + (x394 - 0.0825f64 * x18);
+        let x401 = -x391 - 0.0825f64 * x396 - 0.0825f64 * (w2_z * x243 + x13 * w2_x);
+        let x402 = c3 * x399 + s3 * x401;
+        let x403 = c3 * x401 - s3 * x399;
+        let x404 = c3 * x395 - s3 * x18 + qd[3] * x254;
+        let x405 = qd[3] * x253 - (s3 * x395 + c3 * x18);
+        let x406 = w3_z * x244;
+        let x407 = w3_z * x253 + w3_x * x244;
+        let x408 = w3_z * x254 - w3_y * x244;
+        let x409 = x73 * x254 + w3_y * x259 - 0.165f64 * x406 + (x402 + 0.384f64 * x396);
+        let x410 = 0.768f64 * x406 - (w3_x * x259 - x73 * x253)
+            + (x403 + 0.0825f64 * x396);
+        let x411 = 0.0825f64 * x407 + 0.384f64 * x408
+            + (0.384f64 * x404 + 0.0825f64 * x405 - x400);
+        let x412 = c4 * x409 - s4 * x411;
+        let x413 = s4 * x409 + c4 * x411;
+        let x414 = c4 * x404 + s4 * x396 + qd[4] * x261;
+        let x415 = s4 * x404 - c4 * x396 + qd[4] * x260;
+        let x416 = w4_z * x254;
+        let x417 = c5 * x412 + s5 * x410;
+        let x418 = c5 * x410 - s5 * x412;
+        let x419 = c5 * x414 + s5 * x405 + qd[5] * x267;
+        let x420 = c5 * x405 - s5 * x414 - qd[5] * x266;
+        let x421 = w5_z * x261;
+        let x422 = w5_z * x266 - w5_x * x261;
+        let x423 = x417 + (0.176f64 * x421 - 0.176f64 * (w5_y * x267));
+        let x424 = 0.088f64 * (w5_y * x266 + w5_x * x267) + (x418 + 0.088f64 * x415);
+        let x425 = 0.088f64 * x422 + (x413 - 0.088f64 * x420);
+        let x426 = c6 * x423 + s6 * x425;
+        let x427 = c6 * x425 - s6 * x423;
+        let x428 = c6 * x419 + s6 * x415 - qd[6] * x273;
+        let x429 = c6 * x415 - s6 * x419 - qd[6] * x272;
+        let x430 = w6_y * x276 - x131 * x273 + (x130 * x267 + w6_z * x275)
+            + (payload.mass * x426 + (x1 * x429 + x7 * x420));
+        let x431 = w6_z * x274 - x127 * x267 - (x131 * x272 + w6_x * x276)
+            + (payload.mass * x427 - (x6 * x420 + x1 * x428));
+        let x432 = x130 * x272 - w6_x * x275 - (w6_y * x274 - x127 * x273)
+            + (x7 * x428 - x6 * x429 - payload.mass * x424);
+        let x433 = x8 * x428 + (x10 * x429 - x11 * x420)
+            + (w6_y * x279 - x142 * x273 - (w6_z * x278 - x141 * x267))
+            - (x7 * x424 + x1 * x427);
+        let x434 = x1 * x426 + x6 * x424
+            + (x10 * x428 + (x5 * x429 - x12 * x420)
+                + (w6_z * x277 - x138 * x267 - (x142 * x272 + w6_x * x279)));
+        let x435 = x6 * x427 - x7 * x426
+            + (x11 * x428 + (x12 * x429 - x9 * x420)
+                + (x141 * x272 + w6_x * x278 - (w6_y * x277 - x138 * x273)));
+        let x436 = s6 * x430 + c6 * x431;
+        let x437 = 0.068832705569f64 * x415
+            + (x97 * x267 + w5_y * x268 + 0.32993510539000004f64 * x421)
+            + (c6 * x430 - s6 * x431);
+        let x438 = 0.16496755269500002f64 * x415
+            + (-0.137665411138f64 * x421 - (x97 * x266 + w5_x * x268)) - x432;
+        let x439 = 0.005511034382675315f64 * x420 - 0.00010375891721868492f64 * x415
+            - 0.0008841235305078049f64 * x419
+            + (x109 * x267 + w5_y * x271 - (w5_z * x270 - x108 * x261))
+            - 0.068832705569f64 * x413 + (c6 * x433 - s6 * x434);
+        let x440 = 0.005511034382675315f64 * x419 + 0.000093569097314605f64 * x415
+            + (w5_z * x269 - x106 * x261 - (x109 * x266 + w5_x * x271))
+            - 0.16496755269500002f64 * x413 - x435 - 0.088f64 * x436;
+        let x441 = 0.16496755269500002f64 * x418 + 0.068832705569f64 * x417
+            + (0.000093569097314605f64 * x420 + 0.030389507210667306f64 * x415
+                - 0.00010375891721868492f64 * x419
+                + (x108 * x266 + w5_x * x270 - (x106 * x267 + w5_y * x269)))
+            + (s6 * x433 + c6 * x434) - 0.088f64 * x432;
+        let x442 = 0.029307465076f64 * x416 - (x80 * x262 - x82 * x261)
+            - 0.067870631425f64 * x405 + (c5 * x437 - s5 * x438);
+        let x443 = -0.13574126285f64 * x416 - (x82 * x260 + w4_x * x262)
+            - 0.014653732538f64 * x405
+            - (-0.068832705569f64 * x419 - 0.16496755269500002f64 * x420
+                + (0.16496755269500002f64 * x422
+                    - 0.068832705569f64 * (w5_z * x267 - w5_y * x261)) + x436);
+        let x444 = 0.067870631425f64 * x414 - 0.014653732538f64 * x415
+            + (-0.014653732538f64 * (w4_z * x260 + w4_x * x254)
+                - 0.067870631425f64 * (x80 * x254 - w4_z * x261))
+            + (s5 * x437 + c5 * x438);
+        let x445 = 0.067870631425f64 * x410
+            + (0.024230847133882086f64 * x414
+                + (0.0015152444733270301f64 * x415 - 0.004600245517563105f64 * x405)
+                - (x80 * x265 - x94 * x261 + (x93 * x254 + w4_z * x264)))
+            + (c5 * x439 - s5 * x440);
+        let x446 = 0.014653732538f64 * x410
+            + (0.0021640520520981297f64 * x405 - 0.0015152444733270301f64 * x414
+                + (x91 * x254 + w4_z * x263 - (x94 * x260 + w4_x * x265))) - x441;
+        let x447 = 0.014653732538f64 * x413 - 0.067870631425f64 * x412
+            + (0.027133159263935513f64 * x405 - 0.0021640520520981297f64 * x415
+                - 0.004600245517563105f64 * x414
+                + (x93 * x260 + w4_x * x264 + (x80 * x263 - x91 * x261)))
+            + (s5 * x439 + c5 * x440);
+        let x448 = c4 * x442 - s4 * x443;
+        let x449 = s4 * x442 + c4 * x443;
+        let x450 = 1.720683553603f64 * x396
+            + (x58 * x254 + w3_y * x255 - 0.9801605493000001f64 * x406) + x448;
+        let x451 = 0.49008027465000004f64 * x396
+            + (3.441367107206f64 * x406 - (w3_x * x255 - x58 * x253)) + x444;
+        let x452 = 1.720683553603f64 * x404 + 0.49008027465000004f64 * x405
+            + (0.49008027465000004f64 * x407 + 1.720683553603f64 * x408) - x449;
+        let x453 = 0.5408292849391829f64 * x404
+            + (0.13876407268546084f64 * x405 - 0.0039053550262761003f64 * x396)
+            + (x70 * x254 + w3_y * x258 - (w3_z * x257 - x69 * x244))
+            - 1.720683553603f64 * x400 + (c4 * x445 - s4 * x446) - 0.384f64 * x449;
+        let x454 = 0.13876407268546084f64 * x404 + 0.0016444875773692705f64 * x396
+            + (w3_z * x256 - x67 * x244 - (w3_x * x258 - x70 * x253))
+            - 0.49008027465000004f64 * x400 + x447 - 0.0825f64 * x449;
+        let x455 = -0.0825f64 * x444 - 0.384f64 * x448
+            + (-0.49008027465000004f64 * x403 - 1.720683553603f64 * x402
+                + (0.0039053550262761003f64 * x404
+                    + (-0.0016444875773692705f64 * x405 - 0.632524057252814f64 * x396)
+                    + (w3_x * x257 - x69 * x253 - (x67 * x254 + w3_y * x256)))
+                - (s4 * x445 + c4 * x446));
+        let x456 = 0.028227094878000014f64 * x18
+            + (x38 * x244 + w2_y * x397 + 1.368315919744f64 * x398)
+            + (c3 * x450 - s3 * x451);
+        let x457 = 0.05645418975600003f64 * x398 - (w2_x * x397 - x38 * x243)
+            - 0.684157959872f64 * x18 - x452;
+        let x458 = 0.01159586409516608f64 * x395
+            + (0.005487648106562256f64 * x18 - 0.00012191242095074308f64 * x396)
+            + (x47 * x244 + w2_y * x250 - (w2_z * x248 - x13 * x46))
+            - 0.028227094878000014f64 * x391 + (c3 * x453 - s3 * x454);
+        let x459 = 0.684157959872f64 * x391
+            + (0.004377257121839584f64 * x18 - 0.00012191242095074308f64 * x395
+                + (w2_z * x246 - x13 * x44 - (w2_x * x250 - x47 * x243))) - x455
+            - 0.0825f64 * (s3 * x450 + c3 * x451);
+        let x460 = 0.684157959872f64 * x394 - 0.028227094878000014f64 * x393
+            + (-0.004377257121839584f64 * x396 - 0.12445520614822149f64 * x18
+                - 0.005487648106562256f64 * x395
+                + (w2_x * x248 - x46 * x243 - (x44 * x244 + w2_y * x246)))
+            + (s3 * x453 + c3 * x454) - 0.0825f64 * x452;
+        let x461 = x36 + qd[2] * x280;
+        let x462 = x34 - x35 - x37;
+        let x463 = 0.028227094878000014f64 * w2_y - 0.684157959872f64 * x280;
+        let x464 = acc2_y - 0.165f64 * (w2_y * x280);
+        let x465 = 0.0825f64 * (x49 + w2_x * x280) - acc2_x;
+        let x466 = 0.0825f64 * x41 - 0.0825f64 * x462;
+        let x467 = c3 * x464 + s3 * x466;
+        let x468 = c3 * x466 - s3 * x464;
+        let x469 = c3 * x461 - qd[3] * x239;
+        let x470 = s3 * x461 + qd[3] * x240;
+        let x471 = w3_z * x280;
+        let x472 = w3_z * x240 - w3_x * x280;
+        let x473 = w3_z * x239 + w3_y * x280;
+        let x474 = w3_y * x289 - x73 * x239 - 0.165f64 * x471 + (x467 + 0.384f64 * x462);
+        let x475 = 0.768f64 * x471 - (x73 * x240 + w3_x * x289)
+            + (x468 + 0.0825f64 * x462);
+        let x476 = -0.0825f64 * x472 - 0.384f64 * x473
+            + (0.384f64 * x469 - 0.0825f64 * x470 - x465);
+        let x477 = c4 * x474 - s4 * x476;
+        let x478 = s4 * x474 + c4 * x476;
+        let x479 = c4 * x469 + s4 * x462 - qd[4] * x291;
+        let x480 = s4 * x469 - c4 * x462 + qd[4] * x290;
+        let x481 = w4_z * x239;
+        let x482 = c5 * x477 + s5 * x475;
+        let x483 = c5 * x475 - s5 * x477;
+        let x484 = c5 * x479 - s5 * x470 - qd[5] * x297;
+        let x485 = s5 * x479 + c5 * x470 + qd[5] * x296;
+        let x486 = w5_z * x291;
+        let x487 = w5_z * x296 + w5_x * x291;
+        let x488 = x482 + (0.176f64 * (w5_y * x297) - 0.176f64 * x486);
+        let x489 = 0.088f64 * (w5_y * x296 - w5_x * x297) + (x483 + 0.088f64 * x480);
+        let x490 = 0.088f64 * x487 + (x478 + 0.088f64 * x485);
+        let x491 = c6 * x488 + s6 * x490;
+        let x492 = c6 * x490 - s6 * x488;
+        let x493 = c6 * x484 + s6 * x480 + qd[6] * x303;
+        let x494 = c6 * x480 - s6 * x484 - qd[6] * x302;
+        let x495 = x131 * x303 + w6_y * x306 - (x130 * x297 + w6_z * x305)
+            + (payload.mass * x491 + (x1 * x494 - x7 * x485));
+        let x496 = x127 * x297 + w6_z * x304 - (x131 * x302 + w6_x * x306)
+            + (payload.mass * x492 + (x6 * x485 - x1 * x493));
+        let x497 = x130 * x302 + w6_x * x305 - (x127 * x303 + w6_y * x304)
+            + (x7 * x493 - x6 * x494 - payload.mass * x489);
+        let x498 = x8 * x493 + (x10 * x494 + x11 * x485)
+            + (x142 * x303 + w6_y * x309 - (x141 * x297 + w6_z * x308))
+            - (x7 * x489 + x1 * x492);
+        let x499 = x1 * x491 + x6 * x489
+            + (x10 * x493 + (x5 * x494 + x12 * x485)
+                + (x138 * x297 + w6_z * x307 - (x142 * x302 + w6_x * x309)));
+        let x500 = x6 * x492 - x7 * x491
+            + (x11 * x493 + (x12 * x494 + x9 * x485)
+                + (x141 * x302 + w6_x * x308 - (x138 * x303 + w6_y * x307)));
+        let x501 = s6 * x495 + c6 * x496;
+        let x502 = 0.068832705569f64 * x480
+            + (w5_y * x298 - x97 * x297 - 0.32993510539000004f64 * x486)
+            + (c6 * x495 - s6 * x496);
+        let x503 = 0.16496755269500002f64 * x480
+            + (0.137665411138f64 * x486 - (x97 * x296 + w5_x * x298)) - x497;
+        let x504 = -0.005511034382675315f64 * x485 - 0.00010375891721868492f64 * x480
+            - 0.0008841235305078049f64 * x484
+            + (w5_y * x301 - x109 * x297 - (x108 * x291 + w5_z * x300))
+            - 0.068832705569f64 * x478 + (c6 * x498 - s6 * x499);
+        let x505 = 0.005511034382675315f64 * x484 + 0.000093569097314605f64 * x480
+            + (x106 * x291 + w5_z * x299 - (x109 * x296 + w5_x * x301))
+            - 0.16496755269500002f64 * x478 - x500 - 0.088f64 * x501;
+        let x506 = 0.16496755269500002f64 * x483 + 0.068832705569f64 * x482
+            + (0.030389507210667306f64 * x480 - 0.000093569097314605f64 * x485
+                - 0.00010375891721868492f64 * x484
+                + (x108 * x296 + w5_x * x300 - (w5_y * x299 - x106 * x297)))
+            + (s6 * x498 + c6 * x499) - 0.088f64 * x497;
+        let x507 = 0.067870631425f64 * x470
+            + (-(x82 * x291 + x80 * x292) - 0.029307465076f64 * x481)
+            + (c5 * x502 - s5 * x503);
+        let x508 = 0.014653732538f64 * x470
+            + (0.13574126285f64 * x481 - (x82 * x290 + w4_x * x292))
+            - (0.16496755269500002f64 * x485 - 0.068832705569f64 * x484
+                + (0.16496755269500002f64 * x487
+                    - 0.068832705569f64 * (w5_y * x291 - w5_z * x297)) + x501);
+        let x509 = 0.067870631425f64 * x479 - 0.014653732538f64 * x480
+            + (-0.014653732538f64 * (w4_z * x290 - w4_x * x239)
+                - 0.067870631425f64 * (w4_z * x291 - x80 * x239))
+            + (s5 * x502 + c5 * x503);
+        let x510 = 0.067870631425f64 * x475
+            + (0.024230847133882086f64 * x479
+                + (0.0015152444733270301f64 * x480 + 0.004600245517563105f64 * x470)
+                - (x94 * x291 + x80 * x295 + (w4_z * x294 - x93 * x239)))
+            + (c5 * x504 - s5 * x505);
+        let x511 = 0.014653732538f64 * x475
+            + (-0.0015152444733270301f64 * x479 - 0.0021640520520981297f64 * x470
+                + (w4_z * x293 - x91 * x239 - (x94 * x290 + w4_x * x295))) - x506;
+        let x512 = 0.014653732538f64 * x478 - 0.067870631425f64 * x477
+            + (-0.0021640520520981297f64 * x480 - 0.027133159263935513f64 * x470
+                - 0.004600245517563105f64 * x479
+                + (x93 * x290 + w4_x * x294 + (x91 * x291 + x80 * x293)))
+            + (s5 * x504 + c5 * x505);
+        let x513 = c4 * x507 - s4 * x508;
+        let x514 = s4 * x507 + c4 * x508;
+        let x515 = 1.720683553603f64 * x462
+            + (w3_y * x285 - x58 * x239 - 0.9801605493000001f64 * x471) + x513;
+        let x516 = 0.49008027465000004f64 * x462
+            + (3.441367107206f64 * x471 - (x58 * x240 + w3_x * x285)) + x509;
+        let x517 = 1.720683553603f64 * x469 - 0.49008027465000004f64 * x470
+            + (-0.49008027465000004f64 * x472 - 1.720683553603f64 * x473) - x514;
+        let x518 = 0.5408292849391829f64 * x469
+            + (-0.13876407268546084f64 * x470 - 0.0039053550262761003f64 * x462)
+            + (w3_y * x288 - x70 * x239 - (w3_z * x287 - x69 * x280))
+            - 1.720683553603f64 * x465 + (c4 * x510 - s4 * x511) - 0.384f64 * x514;
+        let x519 = 0.13876407268546084f64 * x469 + 0.0016444875773692705f64 * x462
+            + (w3_z * x286 - x67 * x280 - (x70 * x240 + w3_x * x288))
+            - 0.49008027465000004f64 * x465 + x512 - 0.0825f64 * x514;
+        let x520 = -0.0825f64 * x509 - 0.384f64 * x513
+            + (-0.49008027465000004f64 * x468 - 1.720683553603f64 * x467
+                + (0.0039053550262761003f64 * x469
+                    + (0.0016444875773692705f64 * x470 - 0.632524057252814f64 * x462)
+                    + (x69 * x240 + w3_x * x287 - (w3_y * x286 - x67 * x239)))
+                - (s4 * x510 + c4 * x511));
+        let x521 = x38 * x280 + w2_y * x463 + (c3 * x515 - s3 * x516);
+        let x522 = x39 + w2_x * x463 + x517;
+        let x523 = 0.01159586409516608f64 * x461 - 0.00012191242095074308f64 * x462
+            + (x47 * x280 + w2_y * x284 + 0.00012191242095074308f64 * x41)
+            + (c3 * x518 - s3 * x519);
+        let x524 = w2_z * x282 - (x48 + w2_x * x284) - 0.00012191242095074308f64 * x461
+            - x520 - 0.0825f64 * (s3 * x515 + c3 * x516);
+        let x525 = -0.684157959872f64 * acc2_x - 0.028227094878000014f64 * acc2_y
+            + (-0.005487648106562256f64 * x461 - 0.004377257121839584f64 * x462
+                + (w2_y * x46 - 0.00012191242095074308f64 * x50
+                    - (x44 * x280 + w2_y * x282))) + (s3 * x518 + c3 * x519)
+            - 0.0825f64 * x517;
+        let x526 = acc3_y + (w3_y * x313 - x75);
+        let x527 = acc3_x + (x74 + w3_x * x313);
+        let x528 = -0.0825f64 * x63 - 0.384f64 * x62
             + (0.384f64 * dw3_y - 0.0825f64 * dw3_x);
-        let x602 = c4 * x599 - s4 * x601;
-        let x603 = s4 * x599 + c4 * x601;
-        let x604 = c4 * dw3_y - qd[4] * x383;
-        let x605 = s4 * dw3_y + qd[4] * x382;
-        let x606 = c5 * x602 - s5 * x600;
-        let x607 = s5 * x602 + c5 * x600;
-        let x608 = c5 * x604 - s5 * dw3_x - qd[5] * x398;
-        let x609 = s5 * x604 + c5 * dw3_x + qd[5] * x397;
-        let x610 = x606 + (0.176f64 * (w5_y * x398) - 0.176f64 * (w5_z * x383));
-        let x611 = 0.088f64 * (w5_y * x397 - w5_x * x398) + (0.088f64 * x605 - x607);
-        let x612 = 0.088f64 * (w5_z * x397 + w5_x * x383) + (x603 + 0.088f64 * x609);
-        let x613 = c6 * x610 + s6 * x612;
-        let x614 = c6 * x612 - s6 * x610;
-        let x615 = c6 * x608 + s6 * x605 + qd[6] * x406;
-        let x616 = c6 * x605 - s6 * x608 - qd[6] * x405;
-        let x617 = x156 * x406 + w6_y * x409 - (x155 * x398 + w6_z * x408)
-            + (x4 * x613 + (x7 * x616 - x6 * x609));
-        let x618 = x152 * x398 + w6_z * x407 - (x156 * x405 + w6_x * x409)
-            + (x4 * x614 + (x5 * x609 - x7 * x615));
-        let x619 = x155 * x405 + w6_x * x408 - (x152 * x406 + w6_y * x407)
-            + (x6 * x615 - x5 * x616 - x4 * x611);
-        let x620 = x8 * x615 + (x11 * x616 + x12 * x609)
-            + (x167 * x406 + w6_y * x412 - (x166 * x398 + w6_z * x411))
-            - (x6 * x611 + x7 * x614);
-        let x621 = x7 * x613 + x5 * x611
-            + (x11 * x615 + (x9 * x616 + x13 * x609)
-                + (x163 * x398 + w6_z * x410 - (x167 * x405 + w6_x * x412)));
-        let x622 = x5 * x614 - x6 * x613
-            + (x12 * x615 + (x13 * x616 + x10 * x609)
-                + (x166 * x405 + w6_x * x411 - (x163 * x406 + w6_y * x410)));
-        let x623 = s6 * x617 + c6 * x618;
-        let x624 = w5_y * x401 - x123 * x398 - (x122 * x383 + w5_z * x400)
-            + (1.666555f64 * x606
-                + (0.017527158935000002f64 * x609 + 0.023526756935f64 * x605))
-            + (c6 * x617 - s6 * x618);
-        let x625 = x119 * x383 + w5_z * x399 - (x123 * x397 + w5_x * x401)
-            + (0.10024161669500001f64 * x605 + 0.017527158935000002f64 * x608
-                - 1.666555f64 * x607) - x619;
-        let x626 = -0.023526756935f64 * x603 - 0.017527158935000002f64 * x607
-            + (0.00248046035817079f64 * x608
-                + (-0.001524110902883315f64 * x609 - 0.00010375891721868492f64 * x605)
-                + (w5_y * x404 - x132 * x398 - (x131 * x383 + w5_z * x403)))
-            + (c6 * x620 - s6 * x621);
-        let x627 = -0.017527158935000002f64 * x606 - 0.10024161669500001f64 * x603
-            + (0.001524110902883315f64 * x608
-                + (0.000093569097314605f64 * x605 - 0.010567766133106952f64 * x609)
-                + (x129 * x383 + w5_z * x402 - (x132 * x397 + w5_x * x404))) - x622
-            - 0.088f64 * x623;
-        let x628 = 0.023526756935f64 * x606 - 0.10024161669500001f64 * x607
-            + (0.01179456023023895f64 * x605 - 0.000093569097314605f64 * x609
-                - 0.00010375891721868492f64 * x608
-                + (x131 * x397 + w5_x * x403 - (w5_y * x402 - x129 * x398)))
-            + (s6 * x620 + c6 * x621) - 0.088f64 * x619;
-        let x629 = 1.225946f64 * x602
-            + (0.047121686402f64 * x605 + 0.05034347249f64 * dw3_x)
-            - (x103 * x383 + x94 * x388 + (w4_z * x387 - w3_x * x102))
-            + (c5 * x624 - s5 * x625);
-        let x630 = w4_z * x385 - w3_x * x99 - (x103 * x382 + w4_x * x388)
-            + (0.014653732538f64 * dw3_x + 0.047121686402f64 * x604 - 1.225946f64 * x603)
-            - (x122 * x397 + w5_x * x400 - (w5_y * x399 - x119 * x398)
-                + (1.666555f64 * x603
-                    + (0.10024161669500001f64 * x609 - 0.023526756935f64 * x608))
-                + x623);
-        let x631 = x102 * x382 + w4_x * x387 + (x99 * x383 + x94 * x385)
-            + (0.05034347249f64 * x604 - 0.014653732538f64 * x605 - 1.225946f64 * x600)
-            + (s5 * x624 + c5 * x625);
-        let x632 = -0.05034347249f64 * x600 - 0.047121686402f64 * x603
-            + (0.03942757095803552f64 * x604
-                + (0.0015152444733270301f64 * x605 + 0.004600245517563105f64 * dw3_x)
-                - (x112 * x383 + x94 * x394 + (w4_z * x392 - w3_x * x111)))
-            + (c5 * x626 - s5 * x627);
-        let x633 = -0.047121686402f64 * x602 - 0.014653732538f64 * x600
-            + (-0.03146037232526039f64 * x605 - 0.0021640520520981297f64 * dw3_x
-                - 0.0015152444733270301f64 * x604
-                + (w4_z * x390 - w3_x * x109 - (x112 * x382 + w4_x * x394))) - x628;
-        let x634 = 0.014653732538f64 * x603 - 0.05034347249f64 * x602
-            + (-0.0021640520520981297f64 * x605 - 0.010869510762828563f64 * dw3_x
-                - 0.004600245517563105f64 * x604
-                + (x111 * x382 + w4_x * x392 + (x109 * x383 + x94 * x390)))
-            + (s5 * x626 + c5 * x627);
-        let x635 = c4 * x629 - s4 * x630;
-        let x636 = s4 * x629 + c4 * x630;
-        let x637 = w3_y * x377 - x73 + 0.09850206933f64 * x89 + (x64 + x65) + x635;
-        let x638 = -0.09850206933f64 * x88 - (x72 + w3_x * x377)
-            + (-3.587895f64 * acc3_x - 0.09850206933f64 * dw3_y) + x631;
-        let x639 = 0.374644408005f64 * dw3_y - 0.19076837715f64 * dw3_x
-            + (w3_y * x70 + x598 - (x598 - w3_x * x67)) - x636;
-        let x640 = x83
-            + (0.06767727025085991f64 * dw3_y - 0.02771584317362585f64 * dw3_x
-                + (w3_y * x380 - x82 - w3_z * x379)) + (c4 * x632 - s4 * x633)
-            - 0.384f64 * x636;
-        let x641 = 0.09850206933f64 * acc3_y
-            + (x74 - 0.03239943042445132f64 * dw3_x
-                + (w3_z * x378 - (x81 + w3_x * x380))) + x634 - 0.0825f64 * x636;
-        let x642 = -0.0825f64 * x631 - 0.384f64 * x635
-            + (0.19076837715f64 * acc3_x - 0.374644408005f64 * acc3_y
+        let x529 = c4 * x526 - s4 * x528;
+        let x530 = s4 * x526 + c4 * x528;
+        let x531 = c4 * dw3_y - qd[4] * x315;
+        let x532 = s4 * dw3_y + qd[4] * x314;
+        let x533 = w3_x * w4_z;
+        let x534 = c5 * x529 - s5 * x527;
+        let x535 = s5 * x529 + c5 * x527;
+        let x536 = c5 * x531 - s5 * dw3_x - qd[5] * x326;
+        let x537 = s5 * x531 + c5 * dw3_x + qd[5] * x325;
+        let x538 = w5_z * x315;
+        let x539 = w5_z * x325 + w5_x * x315;
+        let x540 = x534 + (0.176f64 * (w5_y * x326) - 0.176f64 * x538);
+        let x541 = 0.088f64 * (w5_y * x325 - w5_x * x326) + (0.088f64 * x532 - x535);
+        let x542 = 0.088f64 * x539 + (x530 + 0.088f64 * x537);
+        let x543 = c6 * x540 + s6 * x542;
+        let x544 = c6 * x542 - s6 * x540;
+        let x545 = c6 * x536 + s6 * x532 + qd[6] * x332;
+        let x546 = c6 * x532 - s6 * x536 - qd[6] * x331;
+        let x547 = x131 * x332 + w6_y * x335 - (x130 * x326 + w6_z * x334)
+            + (payload.mass * x543 + (x1 * x546 - x7 * x537));
+        let x548 = x127 * x326 + w6_z * x333 - (x131 * x331 + w6_x * x335)
+            + (payload.mass * x544 + (x6 * x537 - x1 * x545));
+        let x549 = x130 * x331 + w6_x * x334 - (x127 * x332 + w6_y * x333)
+            + (x7 * x545 - x6 * x546 - payload.mass * x541);
+        let x550 = x8 * x545 + (x10 * x546 + x11 * x537)
+            + (x142 * x332 + w6_y * x338 - (x141 * x326 + w6_z * x337))
+            - (x7 * x541 + x1 * x544);
+        let x551 = x1 * x543 + x6 * x541
+            + (x10 * x545 + (x5 * x546 + x12 * x537)
+                + (x138 * x326 + w6_z * x336 - (x142 * x331 + w6_x * x338)));
+        let x552 = x6 * x544 - x7 * x543
+            + (x11 * x545 + (x12 * x546 + x9 * x537)
+                + (x141 * x331 + w6_x * x337 - (x138 * x332 + w6_y * x336)));
+        let x553 = s6 * x547 + c6 * x548;
+        let x554 = 0.068832705569f64 * x532
+            + (w5_y * x327 - x97 * x326 - 0.32993510539000004f64 * x538)
+            + (c6 * x547 - s6 * x548);
+        let x555 = 0.16496755269500002f64 * x532
+            + (0.137665411138f64 * x538 - (x97 * x325 + w5_x * x327)) - x549;
+        let x556 = -0.005511034382675315f64 * x537 - 0.00010375891721868492f64 * x532
+            - 0.0008841235305078049f64 * x536
+            + (w5_y * x330 - x109 * x326 - (x108 * x315 + w5_z * x329))
+            - 0.068832705569f64 * x530 + (c6 * x550 - s6 * x551);
+        let x557 = 0.005511034382675315f64 * x536 + 0.000093569097314605f64 * x532
+            + (x106 * x315 + w5_z * x328 - (x109 * x325 + w5_x * x330))
+            - 0.16496755269500002f64 * x530 - x552 - 0.088f64 * x553;
+        let x558 = 0.068832705569f64 * x534 - 0.16496755269500002f64 * x535
+            + (0.030389507210667306f64 * x532 - 0.000093569097314605f64 * x537
+                - 0.00010375891721868492f64 * x536
+                + (x108 * x325 + w5_x * x329 - (w5_y * x328 - x106 * x326)))
+            + (s6 * x550 + c6 * x551) - 0.088f64 * x549;
+        let x559 = 0.067870631425f64 * dw3_x
+            + (-(x82 * x315 + x80 * x316) - 0.029307465076f64 * x533)
+            + (c5 * x554 - s5 * x555);
+        let x560 = 0.014653732538f64 * dw3_x
+            + (0.13574126285f64 * x533 - (x82 * x314 + w4_x * x316))
+            - (0.16496755269500002f64 * x537 - 0.068832705569f64 * x536
+                + (0.16496755269500002f64 * x539
+                    - 0.068832705569f64 * (w5_y * x315 - w5_z * x326)) + x553);
+        let x561 = 0.067870631425f64 * x531 - 0.014653732538f64 * x532
+            + (-0.014653732538f64 * (w4_z * x314 - w3_x * w4_x)
+                - 0.067870631425f64 * (w4_z * x315 - w3_x * x80))
+            + (s5 * x554 + c5 * x555);
+        let x562 = 0.024230847133882086f64 * x531
+            + (0.0015152444733270301f64 * x532 + 0.004600245517563105f64 * dw3_x)
+            - (x94 * x315 + x80 * x322 + (w4_z * x320 - w3_x * x93))
+            - 0.067870631425f64 * x527 + (c5 * x556 - s5 * x557);
+        let x563 = -0.0015152444733270301f64 * x531 - 0.0021640520520981297f64 * dw3_x
+            + (w4_z * x318 - w3_x * x91 - (x94 * x314 + w4_x * x322))
+            - 0.014653732538f64 * x527 - x558;
+        let x564 = 0.014653732538f64 * x530 - 0.067870631425f64 * x529
+            + (-0.0021640520520981297f64 * x532 - 0.027133159263935513f64 * dw3_x
+                - 0.004600245517563105f64 * x531
+                + (x93 * x314 + w4_x * x320 + (x91 * x315 + x80 * x318)))
+            + (s5 * x556 + c5 * x557);
+        let x565 = c4 * x559 - s4 * x560;
+        let x566 = s4 * x559 + c4 * x560;
+        let x567 = w3_y * x310 - x61 + x565;
+        let x568 = x561 - (x59 + w3_x * x310);
+        let x569 = 1.720683553603f64 * dw3_y - 0.49008027465000004f64 * dw3_x
+            + (-0.49008027465000004f64 * x63 - 1.720683553603f64 * x62) - x566;
+        let x570 = 0.5408292849391829f64 * dw3_y - 0.13876407268546084f64 * dw3_x
+            + (w3_y * x312 - x72 - 0.13876407268546084f64 * x63)
+            + (c4 * x562 - s4 * x563) - 0.384f64 * x566;
+        let x571 = x64 + (w3_z * x311 - (x71 + w3_x * x312)) + x564 - 0.0825f64 * x566;
+        let x572 = -0.0825f64 * x561 - 0.384f64 * x565
+            + (0.49008027465000004f64 * acc3_x - 1.720683553603f64 * acc3_y
                 + (0.0039053550262761003f64 * dw3_y + 0.0016444875773692705f64 * dw3_x
-                    + (w3_y * x79 + w3_x * x379 - (w3_y * x378 - w3_x * x77)))
-                - (s4 * x632 + c4 * x633));
-        let x643 = c3 * x637 - x201 - (x202 + s3 * x638);
-        let x644 = c3 * x640 - x205 - (x206 + s3 * x641);
-        let x645 = -x642 - 0.0825f64 * (x199 + s3 * x637 + (c3 * x638 - x200));
-        let x646 = x203 + s3 * x640 + (c3 * x641 - x204) - 0.0825f64 * x639;
-        let x647 = qd[5] * x418 - c5 * x95;
-        let x648 = s5 * x95 + qd[5] * x417;
-        let x649 = -0.176f64 * (w5_y * x418) - 0.176f64 * (w4_x * w5_z) - x469;
-        let x650 = 0.088f64 * (w5_x * x418 - w5_y * x417) + (x471 + 0.088f64 * dw4_x);
-        let x651 = 0.088f64 * (w4_x * w5_x - w5_z * x417) + (acc4_x - 0.088f64 * x648);
-        let x652 = c6 * x649 + s6 * x651;
-        let x653 = c6 * x651 - s6 * x649;
-        let x654 = c6 * x647 + s6 * dw4_x + qd[6] * x433;
-        let x655 = c6 * dw4_x - s6 * x647 - qd[6] * x432;
-        let x656 = x156 * x433 + w6_y * x436 + (x155 * x418 + w6_z * x435)
-            + (x4 * x652 + (x7 * x655 + x6 * x648));
-        let x657 = w6_z * x434 - x152 * x418 - (x156 * x432 + w6_x * x436)
-            + (x4 * x653 - (x5 * x648 + x7 * x654));
-        let x658 = x155 * x432 - w6_x * x435 - (x152 * x433 + w6_y * x434)
-            + (x6 * x654 - x5 * x655 - x4 * x650);
-        let x659 = x8 * x654 + (x11 * x655 - x12 * x648)
-            + (x167 * x433 + w6_y * x439 - (w6_z * x438 - x166 * x418))
-            - (x6 * x650 + x7 * x653);
-        let x660 = x7 * x652 + x5 * x650
-            + (x11 * x654 + (x9 * x655 - x13 * x648)
-                + (w6_z * x437 - x163 * x418 - (x167 * x432 + w6_x * x439)));
-        let x661 = x5 * x653 - x6 * x652
-            + (x12 * x654 + (x13 * x655 - x10 * x648)
-                + (x166 * x432 + w6_x * x438 - (x163 * x433 + w6_y * x437)));
-        let x662 = s6 * x656 + c6 * x657;
-        let x663 = x123 * x418 + w5_y * x423 - (w4_x * x122 + w5_z * x422)
-            + (0.023526756935f64 * dw4_x - 0.017527158935000002f64 * x648
-                - 1.666555f64 * x469) + (c6 * x656 - s6 * x657);
-        let x664 = w4_x * x119 + w5_z * x420 - (w5_x * x423 - x123 * x417)
-            + (1.666555f64 * x471
-                + (0.10024161669500001f64 * dw4_x + 0.017527158935000002f64 * x647))
-            - x658;
-        let x665 = 0.017527158935000002f64 * x471 - 0.023526756935f64 * acc4_x
-            + (0.00248046035817079f64 * x647
-                + (0.001524110902883315f64 * x648 - 0.00010375891721868492f64 * dw4_x)
-                + (x132 * x418 + w5_y * x429 - (w4_x * x131 + w5_z * x427)))
-            + (c6 * x659 - s6 * x660);
-        let x666 = 0.017527158935000002f64 * x469 - 0.10024161669500001f64 * acc4_x
-            + (0.001524110902883315f64 * x647
-                + (0.010567766133106952f64 * x648 + 0.000093569097314605f64 * dw4_x)
-                + (w4_x * x129 + w5_z * x425 - (w5_x * x429 - x132 * x417))) - x661
-            - 0.088f64 * x662;
-        let x667 = 0.10024161669500001f64 * x471 - 0.023526756935f64 * x469
-            + (0.000093569097314605f64 * x648 + 0.01179456023023895f64 * dw4_x
-                - 0.00010375891721868492f64 * x647
-                + (w5_x * x427 - x131 * x417 - (x129 * x418 + w5_y * x425)))
-            + (s6 * x659 + c6 * x660) - 0.088f64 * x658;
-        let x668 = x96 + x97 - (x105 + x94 * x413 - 0.047121686402f64 * (x94 * w4_z))
-            + (c5 * x663 - s5 * x664);
-        let x669 = 0.047121686402f64 * (w4_x * w4_z) - (w4_x * x413 - x104)
-            + (-1.225946f64 * acc4_x - 0.047121686402f64 * x95)
-            - (w5_x * x422 - x122 * x417 - (x119 * x418 + w5_y * x420)
-                + (1.666555f64 * acc4_x
-                    + (-0.023526756935f64 * x647 - 0.10024161669500001f64 * x648))
-                + x662);
-        let x670 = -0.05034347249f64 * x95 - 0.014653732538f64 * dw4_x
-            + (-(x94 * x102) - 0.047121686402f64 * x468
-                + (w4_x * x99 + 0.047121686402f64 * x468)) + (s5 * x663 + c5 * x664);
-        let x671 = x115
-            + (0.0015152444733270301f64 * dw4_x - 0.03942757095803552f64 * x95
-                - (x114 + x94 * x416 + w4_z * x415)) + (c5 * x665 - s5 * x666);
-        let x672 = 0.047121686402f64 * acc5_z
-            + (x106 - 0.03146037232526039f64 * dw4_x
-                + (w4_z * x414 - (w4_x * x416 - x113))) - x667;
-        let x673 = 0.014653732538f64 * acc4_x + 0.05034347249f64 * acc5_z
-            + (0.004600245517563105f64 * x95 - 0.0021640520520981297f64 * dw4_x
-                + (w4_x * x415 - x94 * x111 + (w4_x * x109 + x94 * x414)))
-            + (s5 * x665 + c5 * x666);
-        let x674 = c4 * x668 - x191 - (x192 + s4 * x669);
-        let x675 = x189 + s4 * x668 + (c4 * x669 - x190);
-        let x676 = c4 * x671 - x197 - (x198 + s4 * x672) - 0.384f64 * x675;
-        let x677 = x673 - 0.0825f64 * x675;
-        let x678 = -0.0825f64 * x670 - 0.384f64 * x674
-            - (x195 + s4 * x671 + (c4 * x672 - x196));
-        let x679 = c3 * x674 - s3 * x670;
-        let x680 = c3 * x676 - s3 * x677;
-        let x681 = -x678 - 0.0825f64 * (s3 * x674 + c3 * x670);
-        let x682 = s3 * x676 + c3 * x677 + 0.0825f64 * x675;
-        let x683 = 0.017527158935000002f64 * x137;
-        let x684 = acc5_y + 0.176f64 * x137;
-        let x685 = 0.088f64 * (x136 - w5_x * w5_x) - acc5_x;
-        let x686 = 0.088f64 * x470 + 0.088f64 * dw5_x;
-        let x687 = c6 * x684 + s6 * x686;
-        let x688 = c6 * x686 - s6 * x684;
-        let x689 = c6 * dw5_y - qd[6] * x445;
-        let x690 = s6 * dw5_y + qd[6] * x444;
-        let x691 = w6_y * x450 - x156 * x445 - (w5_x * x155 + w6_z * x449)
-            + (x4 * x687 - (x7 * x690 + x6 * dw5_x));
-        let x692 = w5_x * x152 - w6_z * x447 - (x156 * x444 + w6_x * x450)
-            + (x4 * x688 + (x5 * dw5_x - x7 * x689));
-        let x693 = x155 * x444 + w6_x * x449 + (x152 * x445 + w6_y * x447)
-            + (x6 * x689 + x5 * x690 - x4 * x685);
-        let x694 = x8 * x689 + (x12 * dw5_x - x11 * x690)
-            + (w6_y * x456 - x167 * x445 - (w5_x * x166 + w6_z * x454))
-            - (x6 * x685 + x7 * x688);
-        let x695 = x7 * x687 + x5 * x685
-            + (x11 * x689 + (x13 * dw5_x - x9 * x690)
-                + (w5_x * x163 + w6_z * x452 - (x167 * x444 + w6_x * x456)));
-        let x696 = x5 * x688 - x6 * x687
-            + (x12 * x689 + (x10 * dw5_x - x13 * x690)
-                + (x166 * x444 + w6_x * x454 - (w6_y * x452 - x163 * x445)));
-        let x697 = s6 * x691 + c6 * x692;
-        let x698 = w5_y * x440 - x125 - 0.017527158935000002f64 * x470 + (x116 + x117)
-            + (c6 * x691 - s6 * x692);
-        let x699 = 0.017527158935000002f64 * x138 - (x124 + w5_x * x440)
-            + (0.017527158935000002f64 * dw5_y - 1.666555f64 * acc5_x) - x693;
-        let x700 = 0.10024161669500001f64 * dw5_x - 0.023526756935f64 * dw5_y
-            + (w5_y * x122 + x683 - (x683 - w5_x * x119)) + x697;
-        let x701 = x135
-            + (0.00248046035817079f64 * dw5_y - 0.001524110902883315f64 * dw5_x
-                + (w5_y * x443 - x134 - w5_z * x442)) + (c6 * x694 - s6 * x695);
-        let x702 = x126 - 0.010567766133106952f64 * dw5_x
-            + (w5_z * x441 - (x133 + w5_x * x443)) - 0.017527158935000002f64 * acc5_y
-            - x696 - 0.088f64 * x697;
-        let x703 = 0.023526756935f64 * acc5_y - 0.10024161669500001f64 * acc5_x
+                    + (w3_y * x69 + 0.13876407268546084f64 * (w3_x * w3_y)
+                        - (w3_y * x311 - w3_x * x67))) - (s4 * x562 + c4 * x563));
+        let x573 = c3 * x567 - x176 - (x177 + s3 * x568);
+        let x574 = c3 * x570 - x180 - (x181 + s3 * x571);
+        let x575 = -x572 - 0.0825f64 * (x174 + s3 * x567 + (c3 * x568 - x175));
+        let x576 = x178 + s3 * x570 + (c3 * x571 - x179) - 0.0825f64 * x569;
+        let x577 = qd[5] * x343 - c5 * x81;
+        let x578 = s5 * x81 + qd[5] * x342;
+        let x579 = w4_x * w5_z;
+        let x580 = w4_x * w5_x - w5_z * x342;
+        let x581 = -0.176f64 * (w5_y * x343) - 0.176f64 * x579 - x387;
+        let x582 = 0.088f64 * (w5_x * x343 - w5_y * x342) + (x388 + 0.088f64 * dw4_x);
+        let x583 = 0.088f64 * x580 + (acc4_x - 0.088f64 * x578);
+        let x584 = c6 * x581 + s6 * x583;
+        let x585 = c6 * x583 - s6 * x581;
+        let x586 = c6 * x577 + s6 * dw4_x + qd[6] * x354;
+        let x587 = c6 * dw4_x - s6 * x577 - qd[6] * x353;
+        let x588 = x131 * x354 + w6_y * x357 + (x130 * x343 + w6_z * x356)
+            + (payload.mass * x584 + (x1 * x587 + x7 * x578));
+        let x589 = w6_z * x355 - x127 * x343 - (x131 * x353 + w6_x * x357)
+            + (payload.mass * x585 - (x6 * x578 + x1 * x586));
+        let x590 = x130 * x353 - w6_x * x356 - (x127 * x354 + w6_y * x355)
+            + (x7 * x586 - x6 * x587 - payload.mass * x582);
+        let x591 = x8 * x586 + (x10 * x587 - x11 * x578)
+            + (x142 * x354 + w6_y * x360 - (w6_z * x359 - x141 * x343))
+            - (x7 * x582 + x1 * x585);
+        let x592 = x1 * x584 + x6 * x582
+            + (x10 * x586 + (x5 * x587 - x12 * x578)
+                + (w6_z * x358 - x138 * x343 - (x142 * x353 + w6_x * x360)));
+        let x593 = x6 * x585 - x7 * x584
+            + (x11 * x586 + (x12 * x587 - x9 * x578)
+                + (x141 * x353 + w6_x * x359 - (x138 * x354 + w6_y * x358)));
+        let x594 = s6 * x588 + c6 * x589;
+        let x595 = 0.068832705569f64 * dw4_x
+            + (x97 * x343 + w5_y * x344 - 0.32993510539000004f64 * x579)
+            + (c6 * x588 - s6 * x589);
+        let x596 = 0.16496755269500002f64 * dw4_x
+            + (0.137665411138f64 * x579 - (w5_x * x344 - x97 * x342)) - x590;
+        let x597 = 0.005511034382675315f64 * x578 - 0.00010375891721868492f64 * dw4_x
+            - 0.0008841235305078049f64 * x577
+            + (x109 * x343 + w5_y * x350 - (w4_x * x108 + w5_z * x348))
+            - 0.068832705569f64 * acc4_x + (c6 * x591 - s6 * x592);
+        let x598 = 0.005511034382675315f64 * x577 + 0.000093569097314605f64 * dw4_x
+            + (w4_x * x106 + w5_z * x346 - (w5_x * x350 - x109 * x342))
+            - 0.16496755269500002f64 * acc4_x - x593 - 0.088f64 * x594;
+        let x599 = 0.16496755269500002f64 * x388 - 0.068832705569f64 * x387
+            + (0.000093569097314605f64 * x578 + 0.030389507210667306f64 * dw4_x
+                - 0.00010375891721868492f64 * x577
+                + (w5_x * x348 - x108 * x342 - (x106 * x343 + w5_y * x346)))
+            + (s6 * x591 + c6 * x592) - 0.088f64 * x590;
+        let x600 = c5 * x595 - s5 * x596 - (x85 + x80 * x339);
+        let x601 = w4_x * x339 - x83
+            + (-0.068832705569f64 * x577 - 0.16496755269500002f64 * x578
+                + (0.16496755269500002f64 * x580
+                    - 0.068832705569f64 * (w5_z * x343 + w4_x * w5_y)) + x594);
+        let x602 = -0.067870631425f64 * x81 - 0.014653732538f64 * dw4_x
+            + (0.014653732538f64 * x87 - 0.067870631425f64 * x86)
+            + (s5 * x595 + c5 * x596);
+        let x603 = 0.0015152444733270301f64 * dw4_x - 0.024230847133882086f64 * x81
+            - (x96 + x80 * x341 + 0.0015152444733270301f64 * x87)
+            + (c5 * x597 - s5 * x598);
+        let x604 = x88 + (w4_z * x340 - (w4_x * x341 - x95)) - x599;
+        let x605 = 0.014653732538f64 * acc4_x + 0.067870631425f64 * acc5_z
+            + (0.004600245517563105f64 * x81 - 0.0021640520520981297f64 * dw4_x
+                + (0.0015152444733270301f64 * (w4_x * x80) - x80 * x93
+                    + (w4_x * x91 + x80 * x340))) + (s5 * x597 + c5 * x598);
+        let x606 = c4 * x600 - x166 - (x167 - s4 * x601);
+        let x607 = x164 + s4 * x600 - (x165 + c4 * x601);
+        let x608 = c4 * x603 - x172 - (x173 + s4 * x604) - 0.384f64 * x607;
+        let x609 = x605 - 0.0825f64 * x607;
+        let x610 = -0.0825f64 * x602 - 0.384f64 * x606
+            - (x170 + s4 * x603 + (c4 * x604 - x171));
+        let x611 = c3 * x606 - s3 * x602;
+        let x612 = c3 * x608 - s3 * x609;
+        let x613 = -x610 - 0.0825f64 * (s3 * x606 + c3 * x602);
+        let x614 = s3 * x608 + c3 * x609 + 0.0825f64 * x607;
+        let x615 = acc5_y + 0.176f64 * x113;
+        let x616 = 0.088f64 * (x112 - w5_x * w5_x) - acc5_x;
+        let x617 = 0.088f64 * x102 + 0.088f64 * dw5_x;
+        let x618 = c6 * x615 + s6 * x617;
+        let x619 = c6 * x617 - s6 * x615;
+        let x620 = c6 * dw5_y - qd[6] * x365;
+        let x621 = s6 * dw5_y + qd[6] * x364;
+        let x622 = w6_y * x370 - x131 * x365 - (w5_x * x130 + w6_z * x369)
+            + (payload.mass * x618 - (x1 * x621 + x7 * dw5_x));
+        let x623 = w5_x * x127 - w6_z * x367 - (x131 * x364 + w6_x * x370)
+            + (payload.mass * x619 + (x6 * dw5_x - x1 * x620));
+        let x624 = x130 * x364 + w6_x * x369 + (x127 * x365 + w6_y * x367)
+            + (x7 * x620 + x6 * x621 - payload.mass * x616);
+        let x625 = x8 * x620 + (x11 * dw5_x - x10 * x621)
+            + (w6_y * x376 - x142 * x365 - (w5_x * x141 + w6_z * x374))
+            - (x7 * x616 + x1 * x619);
+        let x626 = x1 * x618 + x6 * x616
+            + (x10 * x620 + (x12 * dw5_x - x5 * x621)
+                + (w5_x * x138 + w6_z * x372 - (x142 * x364 + w6_x * x376)));
+        let x627 = x6 * x619 - x7 * x618
+            + (x11 * x620 + (x9 * dw5_x - x12 * x621)
+                + (x141 * x364 + w6_x * x374 - (w6_y * x372 - x138 * x365)));
+        let x628 = s6 * x622 + c6 * x623;
+        let x629 = w5_y * x361 - x100 + (c6 * x622 - s6 * x623);
+        let x630 = x98 + w5_x * x361 + x624;
+        let x631 = 0.16496755269500002f64 * dw5_x - 0.068832705569f64 * dw5_y
+            + (0.16496755269500002f64 * x102 + 0.068832705569f64 * x101) + x628;
+        let x632 = -0.0008841235305078049f64 * dw5_y - 0.005511034382675315f64 * dw5_x
+            + (w5_y * x363 - x111 - 0.005511034382675315f64 * x102)
+            + (c6 * x625 - s6 * x626);
+        let x633 = x103 + (w5_z * x362 - (x110 + w5_x * x363)) - x627 - 0.088f64 * x628;
+        let x634 = 0.068832705569f64 * acc5_y - 0.16496755269500002f64 * acc5_x
             + (-0.00010375891721868492f64 * dw5_y - 0.000093569097314605f64 * dw5_x
-                + (w5_y * x131 + w5_x * x442 - (w5_y * x441 - w5_x * x129)))
-            + (s6 * x694 + c6 * x695) - 0.088f64 * x693;
-        let x704 = c5 * x698 - x183 - (x184 + s5 * x699);
-        let x705 = x181 + s5 * x698 + (c5 * x699 - x182);
-        let x706 = c5 * x701 - x187 - (x188 + s5 * x702);
-        let x707 = x185 + s5 * x701 + (c5 * x702 - x186);
-        let x708 = c4 * x704 + s4 * x700;
-        let x709 = s4 * x704 - c4 * x700;
-        let x710 = c4 * x706 + s4 * x703 - 0.384f64 * x709;
-        let x711 = x707 - 0.0825f64 * x709;
-        let x712 = -0.0825f64 * x705 - 0.384f64 * x708 - (s4 * x706 - c4 * x703);
-        let x713 = c3 * x708 - s3 * x705;
-        let x714 = c3 * x710 - s3 * x711;
-        let x715 = -x712 - 0.0825f64 * (s3 * x708 + c3 * x705);
-        let x716 = s3 * x710 + c3 * x711 + 0.0825f64 * x709;
-        let x717 = w6_y * x457 - x158 + w6_z * x150 + (x147 - x149);
-        let x718 = w6_z * x154 + (x157 + w6_x * x457) + (x146 + x148);
-        let x719 = x6 * dw6_y + x5 * dw6_x
-            + (w6_y * x155 - w6_x * x150 + (w6_x * x152 + w6_y * x154));
-        let x720 = x171 + (x8 * dw6_y - x160 + (w6_y * x462 - x169 - w6_z * x459));
-        let x721 = x170 + (x159 - x9 * dw6_x + (w6_z * x458 - (x168 + w6_x * x462)));
-        let x722 = x12 * dw6_y - x13 * dw6_x
-            + (w6_y * x166 + w6_x * x459 - (w6_y * x458 - w6_x * x163))
-            - (x5 * acc6_x + x6 * acc6_y);
-        let x723 = c6 * x717 - x174 - (x175 - s6 * x718);
-        let x724 = x172 + s6 * x717 - (x173 + c6 * x718);
-        let x725 = c6 * x720 - x179 - (x180 + s6 * x721);
-        let x726 = -x722 - 0.088f64 * x724;
-        let x727 = x177 + s6 * x720 + (c6 * x721 - x178) - 0.088f64 * x719;
-        let x728 = c5 * x723 + s5 * x719;
-        let x729 = s5 * x723 - c5 * x719;
-        let x730 = c5 * x725 - s5 * x726;
-        let x731 = s5 * x725 + c5 * x726;
-        let x732 = c4 * x728 + s4 * x724;
-        let x733 = s4 * x728 - c4 * x724;
-        let x734 = c4 * x730 + s4 * x727 - 0.384f64 * x733;
-        let x735 = x731 - 0.0825f64 * x733;
-        let x736 = -0.0825f64 * x729 - 0.384f64 * x732 - (s4 * x730 - c4 * x727);
-        let x737 = c3 * x732 - s3 * x729;
-        let x738 = c3 * x734 - s3 * x735;
-        let x739 = -x736 - 0.0825f64 * (s3 * x732 + c3 * x729);
-        let x740 = s3 * x734 + c3 * x735 + 0.0825f64 * x733;
-        let x741 = s1 * x15 + c1 * x14;
-        let x742 = s1 * x14;
-        let x743 = 0.632f64 * x466 - 0.316f64 * (c2 * x741);
-        let x744 = 0.632f64 * x465 + 0.316f64 * (s2 * x741);
-        let x745 = qd[2] * x216 - x465;
-        let x746 = x466 + qd[2] * x215;
-        let x747 = x743 + (-0.165f64 * (w2_y * x216) - 0.165f64 * (c1 * w2_z));
-        let x748 = 0.0825f64 * (w2_x * x216 - w2_y * x215) + (x744 - 0.0825f64 * x464);
-        let x749 = 0.0825f64 * (c1 * w2_x - w2_z * x215)
-            + (-0.632f64 * x742 - 0.0825f64 * x746);
-        let x750 = c3 * x747 + s3 * x749;
-        let x751 = c3 * x749 - s3 * x747;
-        let x752 = c3 * x745 - s3 * x464 + qd[3] * col0_dw3_y;
-        let x753 = c3 * x464 + s3 * x745 + qd[3] * col0_dw3_x;
-        let x754 = w3_z * x216;
-        let x755 = x84 * col0_dw3_y + w3_y * x226 - 0.165f64 * x754
-            + (x750 + 0.384f64 * x746);
-        let x756 = 0.768f64 * x754 - (x84 * col0_dw3_x + w3_x * x226)
-            + (x751 + 0.0825f64 * x746);
-        let x757 = 0.384f64 * (w3_z * col0_dw3_y - w3_y * x216)
-            - 0.0825f64 * (w3_z * col0_dw3_x - w3_x * x216)
-            + (0.384f64 * x752 - 0.0825f64 * x753 - x748);
-        let x758 = c4 * x755 - s4 * x757;
-        let x759 = s4 * x755 + c4 * x757;
-        let x760 = s4 * col0_dw3_x - c4 * x216;
-        let x761 = c4 * x752 + s4 * x746 - qd[4] * x760;
-        let x762 = s4 * x752 - c4 * x746 + qd[4] * col0_dw4_x;
-        let x763 = 0.047121686402f64 * x760 - 0.05034347249f64 * col0_dw3_y;
-        let x764 = 0.05034347249f64 * col0_dw4_x - 0.014653732538f64 * x760;
-        let x765 = 0.03942757095803552f64 * col0_dw4_x
-            + (0.0015152444733270301f64 * x760 - 0.004600245517563105f64 * col0_dw3_y);
-        let x766 = 0.0021640520520981297f64 * col0_dw3_y - 0.03146037232526039f64 * x760
-            - 0.0015152444733270301f64 * col0_dw4_x;
-        let x767 = 0.010869510762828563f64 * col0_dw3_y - 0.0021640520520981297f64 * x760
+                + (w5_y * x108 + 0.005511034382675315f64 * x113
+                    - (w5_y * x362 - w5_x * x106))) + (s6 * x625 + c6 * x626)
+            - 0.088f64 * x624;
+        let x635 = c5 * x629 - x158 - (x159 - s5 * x630);
+        let x636 = x156 + s5 * x629 - (x157 + c5 * x630);
+        let x637 = c5 * x632 - x162 - (x163 + s5 * x633);
+        let x638 = x160 + s5 * x632 + (c5 * x633 - x161);
+        let x639 = c4 * x635 + s4 * x631;
+        let x640 = s4 * x635 - c4 * x631;
+        let x641 = c4 * x637 + s4 * x634 - 0.384f64 * x640;
+        let x642 = x638 - 0.0825f64 * x640;
+        let x643 = -0.0825f64 * x636 - 0.384f64 * x639 - (s4 * x637 - c4 * x634);
+        let x644 = c3 * x639 - s3 * x636;
+        let x645 = c3 * x641 - s3 * x642;
+        let x646 = -x643 - 0.0825f64 * (s3 * x639 + c3 * x636);
+        let x647 = s3 * x641 + c3 * x642 + 0.0825f64 * x640;
+        let x648 = w6_y * x377 - x133 + w6_z * x125 + (x122 - x124);
+        let x649 = w6_z * x129 + (x132 + w6_x * x377) + (x121 + x123);
+        let x650 = x7 * dw6_y + x6 * dw6_x
+            + (w6_y * x130 - w6_x * x125 + (w6_x * x127 + w6_y * x129));
+        let x651 = x146 + (x8 * dw6_y - x135 + (w6_y * x382 - x144 - w6_z * x379));
+        let x652 = x145 + (x134 - x5 * dw6_x + (w6_z * x378 - (x143 + w6_x * x382)));
+        let x653 = x11 * dw6_y - x12 * dw6_x
+            + (w6_y * x141 + w6_x * x379 - (w6_y * x378 - w6_x * x138))
+            - (x6 * acc6_x + x7 * acc6_y);
+        let x654 = c6 * x648 - x149 - (x150 - s6 * x649);
+        let x655 = x147 + s6 * x648 - (x148 + c6 * x649);
+        let x656 = c6 * x651 - x154 - (x155 + s6 * x652);
+        let x657 = -x653 - 0.088f64 * x655;
+        let x658 = x152 + s6 * x651 + (c6 * x652 - x153) - 0.088f64 * x650;
+        let x659 = c5 * x654 + s5 * x650;
+        let x660 = s5 * x654 - c5 * x650;
+        let x661 = c5 * x656 - s5 * x657;
+        let x662 = s5 * x656 + c5 * x657;
+        let x663 = c4 * x659 + s4 * x655;
+        let x664 = s4 * x659 - c4 * x655;
+        let x665 = c4 * x661 + s4 * x658 - 0.384f64 * x664;
+        let x666 = x662 - 0.0825f64 * x664;
+        let x667 = -0.0825f64 * x660 - 0.384f64 * x663 - (s4 * x661 - c4 * x658);
+        let x668 = c3 * x663 - s3 * x660;
+        let x669 = c3 * x665 - s3 * x666;
+        let x670 = -x667 - 0.0825f64 * (s3 * x663 + c3 * x660);
+        let x671 = s3 * x665 + c3 * x666 + 0.0825f64 * x664;
+        let x672 = s1 * x13;
+        let x673 = s1 * x14 + c1 * x13;
+        let x674 = 0.632f64 * x386 - 0.316f64 * (c2 * x673);
+        let x675 = 0.632f64 * x385 + 0.316f64 * (s2 * x673);
+        let x676 = qd[2] * x191 - x385;
+        let x677 = x386 + qd[2] * x190;
+        let x678 = c1 * w2_z;
+        let x679 = x674 + (-0.165f64 * (w2_y * x191) - 0.165f64 * x678);
+        let x680 = 0.0825f64 * (w2_x * x191 - w2_y * x190) + (x675 - 0.0825f64 * x384);
+        let x681 = 0.0825f64 * (c1 * w2_x - w2_z * x190)
+            + (-0.632f64 * x672 - 0.0825f64 * x677);
+        let x682 = c3 * x679 + s3 * x681;
+        let x683 = c3 * x681 - s3 * x679;
+        let x684 = c3 * x676 - s3 * x384 + qd[3] * col0_dw3_y;
+        let x685 = c3 * x384 + s3 * x676 + qd[3] * col0_dw3_x;
+        let x686 = w3_z * x191;
+        let x687 = w3_z * col0_dw3_x - w3_x * x191;
+        let x688 = w3_z * col0_dw3_y - w3_y * x191;
+        let x689 = x73 * col0_dw3_y + w3_y * x196 - 0.165f64 * x686
+            + (x682 + 0.384f64 * x677);
+        let x690 = 0.768f64 * x686 - (x73 * col0_dw3_x + w3_x * x196)
+            + (x683 + 0.0825f64 * x677);
+        let x691 = 0.384f64 * x688 - 0.0825f64 * x687
+            + (0.384f64 * x684 - 0.0825f64 * x685 - x680);
+        let x692 = c4 * x689 - s4 * x691;
+        let x693 = s4 * x689 + c4 * x691;
+        let x694 = s4 * col0_dw3_x - c4 * x191;
+        let x695 = c4 * x684 + s4 * x677 - qd[4] * x694;
+        let x696 = s4 * x684 - c4 * x677 + qd[4] * col0_dw4_x;
+        let x697 = 0.067870631425f64 * col0_dw4_x - 0.014653732538f64 * x694;
+        let x698 = w4_z * col0_dw3_y;
+        let x699 = 0.024230847133882086f64 * col0_dw4_x
+            + (0.0015152444733270301f64 * x694 - 0.004600245517563105f64 * col0_dw3_y);
+        let x700 = 0.027133159263935513f64 * col0_dw3_y - 0.0021640520520981297f64 * x694
             - 0.004600245517563105f64 * col0_dw4_x;
-        let x768 = c5 * x758 + s5 * x756;
-        let x769 = c5 * x756 - s5 * x758;
-        let x770 = c5 * x761 - s5 * x753 + qd[5] * col0_dw5_y;
-        let x771 = s5 * x761 + c5 * x753 + qd[5] * col0_dw5_x;
-        let x772 = 0.023526756935f64 * x760 - 0.017527158935000002f64 * col0_dw5_y;
-        let x773 = 0.017527158935000002f64 * col0_dw5_x + 0.10024161669500001f64 * x760;
-        let x774 = 0.00248046035817079f64 * col0_dw5_x
-            + (0.001524110902883315f64 * col0_dw5_y - 0.00010375891721868492f64 * x760);
-        let x775 = 0.001524110902883315f64 * col0_dw5_x
-            + (0.010567766133106952f64 * col0_dw5_y + 0.000093569097314605f64 * x760);
-        let x776 = 0.000093569097314605f64 * col0_dw5_y + 0.01179456023023895f64 * x760
+        let x701 = c5 * x692 + s5 * x690;
+        let x702 = c5 * x690 - s5 * x692;
+        let x703 = c5 * x695 - s5 * x685 + qd[5] * col0_dw5_y;
+        let x704 = s5 * x695 + c5 * x685 + qd[5] * col0_dw5_x;
+        let x705 = w5_z * x694;
+        let x706 = w5_z * col0_dw5_x + w5_x * x694;
+        let x707 = 0.005511034382675315f64 * col0_dw5_y
+            - 0.00010375891721868492f64 * x694 - 0.0008841235305078049f64 * col0_dw5_x;
+        let x708 = 0.005511034382675315f64 * col0_dw5_x + 0.000093569097314605f64 * x694;
+        let x709 = 0.000093569097314605f64 * col0_dw5_y + 0.030389507210667306f64 * x694
             - 0.00010375891721868492f64 * col0_dw5_x;
-        let x777 = x768 + (-0.176f64 * (w5_y * col0_dw5_y) - 0.176f64 * (w5_z * x760));
-        let x778 = 0.088f64 * (w5_y * col0_dw5_x + w5_x * col0_dw5_y)
-            + (x769 + 0.088f64 * x762);
-        let x779 = 0.088f64 * (w5_z * col0_dw5_x + w5_x * x760)
-            + (x759 + 0.088f64 * x771);
-        let x780 = c6 * x777 + s6 * x779;
-        let x781 = c6 * x779 - s6 * x777;
-        let x782 = c6 * col0_dw5_x + s6 * x760;
-        let x783 = c6 * x760 - s6 * col0_dw5_x;
-        let x784 = c6 * x770 + s6 * x762 + qd[6] * x783;
-        let x785 = c6 * x762 - s6 * x770 - qd[6] * x782;
-        let x786 = x6 * col0_dw5_y + x7 * x783;
-        let x787 = x5 * col0_dw5_y + x7 * x782;
-        let x788 = x6 * x782 - x5 * x783;
-        let x789 = x156 * x783 + w6_y * x788 + (x155 * col0_dw5_y + w6_z * x787)
-            + (x4 * x780 + (x7 * x785 - x6 * x771));
-        let x790 = w6_z * x786 - x152 * col0_dw5_y - (x156 * x782 + w6_x * x788)
-            + (x4 * x781 + (x5 * x771 - x7 * x784));
-        let x791 = x155 * x782 - w6_x * x787 - (x152 * x783 + w6_y * x786)
-            + (x6 * x784 - x5 * x785 - x4 * x778);
-        let x792 = x8 * x782 + (x11 * x783 - x12 * col0_dw5_y);
-        let x793 = x11 * x782 + (x9 * x783 - x13 * col0_dw5_y);
-        let x794 = x12 * x782 + (x13 * x783 - x10 * col0_dw5_y);
-        let x795 = x8 * x784 + (x11 * x785 + x12 * x771)
-            + (x167 * x783 + w6_y * x794 - (w6_z * x793 - x166 * col0_dw5_y))
-            - (x6 * x778 + x7 * x781);
-        let x796 = x7 * x780 + x5 * x778
-            + (x11 * x784 + (x9 * x785 + x13 * x771)
-                + (w6_z * x792 - x163 * col0_dw5_y - (x167 * x782 + w6_x * x794)));
-        let x797 = x5 * x781 - x6 * x780
-            + (x12 * x784 + (x13 * x785 + x10 * x771)
-                + (x166 * x782 + w6_x * x793 - (x163 * x783 + w6_y * x792)));
-        let x798 = s6 * x789 + c6 * x790;
-        let x799 = x123 * col0_dw5_y + w5_y * x228 - (x122 * x760 + w5_z * x773)
-            + (1.666555f64 * x768
-                + (0.017527158935000002f64 * x771 + 0.023526756935f64 * x762))
-            + (c6 * x789 - s6 * x790);
-        let x800 = x119 * x760 + w5_z * x772 - (x123 * col0_dw5_x + w5_x * x228)
-            + (1.666555f64 * x769
-                + (0.10024161669500001f64 * x762 + 0.017527158935000002f64 * x770))
-            - x791;
-        let x801 = 0.017527158935000002f64 * x769 - 0.023526756935f64 * x759
-            + (0.00248046035817079f64 * x770
-                + (-0.001524110902883315f64 * x771 - 0.00010375891721868492f64 * x762)
-                + (x132 * col0_dw5_y + w5_y * x776 - (x131 * x760 + w5_z * x775)))
-            + (c6 * x795 - s6 * x796);
-        let x802 = -0.017527158935000002f64 * x768 - 0.10024161669500001f64 * x759
-            + (0.001524110902883315f64 * x770
-                + (0.000093569097314605f64 * x762 - 0.010567766133106952f64 * x771)
-                + (x129 * x760 + w5_z * x774 - (x132 * col0_dw5_x + w5_x * x776))) - x797
-            - 0.088f64 * x798;
-        let x803 = 0.10024161669500001f64 * x769 + 0.023526756935f64 * x768
-            + (0.01179456023023895f64 * x762 - 0.000093569097314605f64 * x771
-                - 0.00010375891721868492f64 * x770
-                + (x131 * col0_dw5_x + w5_x * x775 - (x129 * col0_dw5_y + w5_y * x774)))
-            + (s6 * x795 + c6 * x796) - 0.088f64 * x791;
-        let x804 = 1.225946f64 * x758
-            + (0.047121686402f64 * x762 + 0.05034347249f64 * x753)
-            - (x103 * x760 + x94 * x764 + (x102 * col0_dw3_y + w4_z * x227))
-            + (c5 * x799 - s5 * x800);
-        let x805 = x99 * col0_dw3_y + w4_z * x763 - (x103 * col0_dw4_x + w4_x * x764)
-            + (0.014653732538f64 * x753 + 0.047121686402f64 * x761 - 1.225946f64 * x759)
-            - (x122 * col0_dw5_x + w5_x * x773 - (x119 * col0_dw5_y + w5_y * x772)
-                + (1.666555f64 * x759
-                    + (0.10024161669500001f64 * x771 - 0.023526756935f64 * x770))
-                + x798);
-        let x806 = x102 * col0_dw4_x + w4_x * x227 + (x99 * x760 + x94 * x763)
-            + (1.225946f64 * x756 + (0.05034347249f64 * x761 - 0.014653732538f64 * x762))
-            + (s5 * x799 + c5 * x800);
-        let x807 = 0.05034347249f64 * x756 - 0.047121686402f64 * x759
-            + (0.03942757095803552f64 * x761
-                + (0.0015152444733270301f64 * x762 + 0.004600245517563105f64 * x753)
-                - (x112 * x760 + x94 * x767 + (x111 * col0_dw3_y + w4_z * x766)))
-            + (c5 * x801 - s5 * x802);
-        let x808 = 0.014653732538f64 * x756 - 0.047121686402f64 * x758
-            + (-0.03146037232526039f64 * x762 - 0.0021640520520981297f64 * x753
-                - 0.0015152444733270301f64 * x761
-                + (x109 * col0_dw3_y + w4_z * x765 - (x112 * col0_dw4_x + w4_x * x767)))
-            - x803;
-        let x809 = 0.014653732538f64 * x759 - 0.05034347249f64 * x758
-            + (-0.0021640520520981297f64 * x762 - 0.010869510762828563f64 * x753
-                - 0.004600245517563105f64 * x761
-                + (x111 * col0_dw4_x + w4_x * x766 + (x109 * x760 + x94 * x765)))
-            + (s5 * x801 + c5 * x802);
-        let x810 = c4 * x804 - s4 * x805;
-        let x811 = s4 * x804 + c4 * x805;
-        let x812 = x71 * col0_dw3_y + w3_y * x222 - (w3_z * x221 - x70 * x216)
-            + (3.587895f64 * x750 + (0.374644408005f64 * x746 - 0.09850206933f64 * x753))
-            + x810;
-        let x813 = w3_z * x220 - x67 * x216 - (x71 * col0_dw3_x + w3_x * x222)
-            + (3.587895f64 * x751 + (0.19076837715f64 * x746 - 0.09850206933f64 * x752))
-            + x806;
-        let x814 = x70 * col0_dw3_x + w3_x * x221 - (x67 * col0_dw3_y + w3_y * x220)
-            + (0.374644408005f64 * x752 - 0.19076837715f64 * x753 - 3.587895f64 * x748)
-            - x811;
-        let x815 = -0.374644408005f64 * x748 - 0.09850206933f64 * x751
-            + (0.06767727025085991f64 * x752
-                + (-0.02771584317362585f64 * x753 - 0.0039053550262761003f64 * x746)
-                + (x80 * col0_dw3_y + w3_y * x225 - (w3_z * x224 - x79 * x216)))
-            + (c4 * x807 - s4 * x808) - 0.384f64 * x811;
-        let x816 = 0.09850206933f64 * x750 - 0.19076837715f64 * x748
-            + (0.02771584317362585f64 * x752
-                + (0.0016444875773692705f64 * x746 - 0.03239943042445132f64 * x753)
-                + (w3_z * x223 - x77 * x216 - (x80 * col0_dw3_x + w3_x * x225))) + x809
-            - 0.0825f64 * x811;
-        let x817 = -0.0825f64 * x806 - 0.384f64 * x810
-            + (-0.19076837715f64 * x751 - 0.374644408005f64 * x750
-                + (0.0039053550262761003f64 * x752
-                    + (0.0016444875773692705f64 * x753 - 0.0775861490525396f64 * x746)
-                    + (x79 * col0_dw3_x + w3_x * x224
-                        - (x77 * col0_dw3_y + w3_y * x223))) - (s4 * x807 + c4 * x808));
-        let x818 = x46 * x216 + w2_y * col0_fi2_z
-            - (c1 * x45 + w2_z * (0.088844724872f64 * c1 - 0.214708623208f64 * x215))
-            + (3.228604f64 * x743
-                + (0.126729164208f64 * x464 - 0.214708623208f64 * x746))
-            + (c3 * x812 - s3 * x813);
-        let x819 = c1 * x42 + w2_z * (-0.214708623208f64 * x216 - 0.126729164208f64 * c1)
-            - (w2_x * col0_fi2_z - x46 * x215)
-            + (3.228604f64 * x744
-                + (0.214708623208f64 * x745 - 0.088844724872f64 * x464)) - x814;
-        let x820 = 0.214708623208f64 * x744 - 0.080092831779456f64 * x742
-            + (0.05649492601407083f64 * x745
-                + (0.005487648106562256f64 * x464 - 0.008248333140675744f64 * x746)
-                + (x53 * x216 + w2_y * x219 - (c1 * x52 + w2_z * x218)))
-            + (c3 * x815 - s3 * x816);
-        let x821 = 0.056149866119104f64 * x742 - 0.214708623208f64 * x743
-            + (0.004377257121839584f64 * x464 + 0.05287838199960611f64 * x746
-                - 0.008248333140675744f64 * x745
-                + (c1 * x50 + w2_z * x217 - (w2_x * x219 - x53 * x215))) - x817
-            - 0.0825f64 * (s3 * x812 + c3 * x813);
-        let x822 = 0.088844724872f64 * x744 - 0.126729164208f64 * x743
-            + (-0.01824920229252011f64 * x464 - 0.004377257121839584f64 * x746
-                - 0.005487648106562256f64 * x745
-                + (w2_x * x218 - x52 * x215 - (x50 * x216 + w2_y * x217)))
-            + (s3 * x815 + c3 * x816) - 0.0825f64 * x814;
-        let x823 = c2 * qd[2] - x295;
-        let x824 = x296 - s2 * qd[2];
-        let x825 = s2 * w2_z;
-        let x826 = 0.632f64 * x296 - 0.165f64 * (c2 * w2_y);
-        let x827 = 0.0825f64 * (s2 * w2_y + c2 * w2_x)
-            + (0.632f64 * x295 - 0.0825f64 * x14);
-        let x828 = 0.0825f64 * x825 + (-0.632f64 * qd[1] - 0.0825f64 * x824);
-        let x829 = c3 * x826 + s3 * x828;
-        let x830 = c3 * x828 - s3 * x826;
-        let x831 = c3 * x823 - x305 - qd[3] * x232;
-        let x832 = x306 + s3 * x823 + qd[3] * col1_dw3_x;
-        let x833 = c2 * w3_z;
-        let x834 = w3_y * x239 - x84 * x232 - 0.165f64 * x833 + (x829 + 0.384f64 * x824);
-        let x835 = 0.768f64 * x833 - (x84 * col1_dw3_x + w3_x * x239)
-            + (x830 + 0.0825f64 * x824);
-        let x836 = -0.0825f64 * (w3_z * col1_dw3_x - c2 * w3_x)
-            - 0.384f64 * (w3_z * x232 + c2 * w3_y)
-            + (0.384f64 * x831 - 0.0825f64 * x832 - x827);
-        let x837 = c4 * x834 - s4 * x836;
-        let x838 = s4 * x834 + c4 * x836;
-        let x839 = s4 * col1_dw3_x - c2 * c4;
-        let x840 = c4 * x831 + s4 * x824 - qd[4] * x839;
-        let x841 = s4 * x831 - c4 * x824 + qd[4] * col1_dw4_x;
-        let x842 = 0.05034347249f64 * x232 + 0.047121686402f64 * x839;
-        let x843 = 0.05034347249f64 * col1_dw4_x - 0.014653732538f64 * x839;
-        let x844 = 0.03942757095803552f64 * col1_dw4_x
-            + (0.004600245517563105f64 * x232 + 0.0015152444733270301f64 * x839);
-        let x845 = -0.0021640520520981297f64 * x232 - 0.03146037232526039f64 * x839
-            - 0.0015152444733270301f64 * col1_dw4_x;
-        let x846 = -0.010869510762828563f64 * x232 - 0.0021640520520981297f64 * x839
+        let x710 = x701 + (-0.176f64 * (w5_y * col0_dw5_y) - 0.176f64 * x705);
+        let x711 = 0.088f64 * (w5_y * col0_dw5_x + w5_x * col0_dw5_y)
+            + (x702 + 0.088f64 * x696);
+        let x712 = 0.088f64 * x706 + (x693 + 0.088f64 * x704);
+        let x713 = c6 * x710 + s6 * x712;
+        let x714 = c6 * x712 - s6 * x710;
+        let x715 = c6 * col0_dw5_x + s6 * x694;
+        let x716 = c6 * x694 - s6 * col0_dw5_x;
+        let x717 = c6 * x703 + s6 * x696 + qd[6] * x716;
+        let x718 = c6 * x696 - s6 * x703 - qd[6] * x715;
+        let x719 = x7 * col0_dw5_y + x1 * x716;
+        let x720 = x6 * col0_dw5_y + x1 * x715;
+        let x721 = x7 * x715 - x6 * x716;
+        let x722 = x131 * x716 + w6_y * x721 + (x130 * col0_dw5_y + w6_z * x720)
+            + (payload.mass * x713 + (x1 * x718 - x7 * x704));
+        let x723 = w6_z * x719 - x127 * col0_dw5_y - (x131 * x715 + w6_x * x721)
+            + (payload.mass * x714 + (x6 * x704 - x1 * x717));
+        let x724 = x130 * x715 - w6_x * x720 - (x127 * x716 + w6_y * x719)
+            + (x7 * x717 - x6 * x718 - payload.mass * x711);
+        let x725 = x8 * x715 + (x10 * x716 - x11 * col0_dw5_y);
+        let x726 = x10 * x715 + (x5 * x716 - x12 * col0_dw5_y);
+        let x727 = x11 * x715 + (x12 * x716 - x9 * col0_dw5_y);
+        let x728 = x8 * x717 + (x10 * x718 + x11 * x704)
+            + (x142 * x716 + w6_y * x727 - (w6_z * x726 - x141 * col0_dw5_y))
+            - (x7 * x711 + x1 * x714);
+        let x729 = x1 * x713 + x6 * x711
+            + (x10 * x717 + (x5 * x718 + x12 * x704)
+                + (w6_z * x725 - x138 * col0_dw5_y - (x142 * x715 + w6_x * x727)));
+        let x730 = x6 * x714 - x7 * x713
+            + (x11 * x717 + (x12 * x718 + x9 * x704)
+                + (x141 * x715 + w6_x * x726 - (x138 * x716 + w6_y * x725)));
+        let x731 = s6 * x722 + c6 * x723;
+        let x732 = 0.068832705569f64 * x696
+            + (x97 * col0_dw5_y + w5_y * col0_fi5_z - 0.32993510539000004f64 * x705)
+            + (c6 * x722 - s6 * x723);
+        let x733 = 0.16496755269500002f64 * x696
+            + (0.137665411138f64 * x705 - (x97 * col0_dw5_x + w5_x * col0_fi5_z)) - x724;
+        let x734 = -0.005511034382675315f64 * x704 - 0.00010375891721868492f64 * x696
+            - 0.0008841235305078049f64 * x703
+            + (x109 * col0_dw5_y + w5_y * x709 - (x108 * x694 + w5_z * x708))
+            - 0.068832705569f64 * x693 + (c6 * x728 - s6 * x729);
+        let x735 = 0.005511034382675315f64 * x703 + 0.000093569097314605f64 * x696
+            + (x106 * x694 + w5_z * x707 - (x109 * col0_dw5_x + w5_x * x709))
+            - 0.16496755269500002f64 * x693 - x730 - 0.088f64 * x731;
+        let x736 = 0.16496755269500002f64 * x702 + 0.068832705569f64 * x701
+            + (0.030389507210667306f64 * x696 - 0.000093569097314605f64 * x704
+                - 0.00010375891721868492f64 * x703
+                + (x108 * col0_dw5_x + w5_x * x708 - (x106 * col0_dw5_y + w5_y * x707)))
+            + (s6 * x728 + c6 * x729) - 0.088f64 * x724;
+        let x737 = 0.067870631425f64 * x685
+            + (0.029307465076f64 * x698 - (x82 * x694 + x80 * x697))
+            + (c5 * x732 - s5 * x733);
+        let x738 = 0.014653732538f64 * x685
+            + (-0.13574126285f64 * x698 - (x82 * col0_dw4_x + w4_x * x697))
+            - (0.16496755269500002f64 * x704 - 0.068832705569f64 * x703
+                + (0.16496755269500002f64 * x706
+                    - 0.068832705569f64 * (w5_z * col0_dw5_y + w5_y * x694)) + x731);
+        let x739 = 0.067870631425f64 * x695 - 0.014653732538f64 * x696
+            + (-0.014653732538f64 * (w4_z * col0_dw4_x + w4_x * col0_dw3_y)
+                - 0.067870631425f64 * (w4_z * x694 + x80 * col0_dw3_y))
+            + (s5 * x732 + c5 * x733);
+        let x740 = 0.067870631425f64 * x690
+            + (0.024230847133882086f64 * x695
+                + (0.0015152444733270301f64 * x696 + 0.004600245517563105f64 * x685)
+                - (x94 * x694 + x80 * x700 + (x93 * col0_dw3_y + w4_z * x197)))
+            + (c5 * x734 - s5 * x735);
+        let x741 = 0.014653732538f64 * x690
+            + (-0.0015152444733270301f64 * x695 - 0.0021640520520981297f64 * x685
+                + (x91 * col0_dw3_y + w4_z * x699 - (x94 * col0_dw4_x + w4_x * x700)))
+            - x736;
+        let x742 = 0.014653732538f64 * x693 - 0.067870631425f64 * x692
+            + (-0.0021640520520981297f64 * x696 - 0.027133159263935513f64 * x685
+                - 0.004600245517563105f64 * x695
+                + (x93 * col0_dw4_x + w4_x * x197 + (x91 * x694 + x80 * x699)))
+            + (s5 * x734 + c5 * x735);
+        let x743 = c4 * x737 - s4 * x738;
+        let x744 = s4 * x737 + c4 * x738;
+        let x745 = 1.720683553603f64 * x677
+            + (x58 * col0_dw3_y + w3_y * col0_fi3_z - 0.9801605493000001f64 * x686)
+            + x743;
+        let x746 = 0.49008027465000004f64 * x677
+            + (3.441367107206f64 * x686 - (x58 * col0_dw3_x + w3_x * col0_fi3_z)) + x739;
+        let x747 = 1.720683553603f64 * x684 - 0.49008027465000004f64 * x685
+            + (1.720683553603f64 * x688 - 0.49008027465000004f64 * x687) - x744;
+        let x748 = 0.5408292849391829f64 * x684
+            + (-0.13876407268546084f64 * x685 - 0.0039053550262761003f64 * x677)
+            + (x70 * col0_dw3_y + w3_y * x195 - (w3_z * x194 - x69 * x191))
+            - 1.720683553603f64 * x680 + (c4 * x740 - s4 * x741) - 0.384f64 * x744;
+        let x749 = 0.13876407268546084f64 * x684 + 0.0016444875773692705f64 * x677
+            + (w3_z * x193 - x67 * x191 - (x70 * col0_dw3_x + w3_x * x195))
+            - 0.49008027465000004f64 * x680 + x742 - 0.0825f64 * x744;
+        let x750 = -0.0825f64 * x739 - 0.384f64 * x743
+            + (-0.49008027465000004f64 * x683 - 1.720683553603f64 * x682
+                + (0.0039053550262761003f64 * x684
+                    + (0.0016444875773692705f64 * x685 - 0.632524057252814f64 * x677)
+                    + (x69 * col0_dw3_x + w3_x * x194
+                        - (x67 * col0_dw3_y + w3_y * x193))) - (s4 * x740 + c4 * x741));
+        let x751 = 0.028227094878000014f64 * x384
+            + (x38 * x191 + w2_y * col0_fi2_z - 1.368315919744f64 * x678)
+            + (c3 * x745 - s3 * x746);
+        let x752 = -0.05645418975600003f64 * x678 - (w2_x * col0_fi2_z - x38 * x190)
+            - 0.684157959872f64 * x384 - x747;
+        let x753 = 0.01159586409516608f64 * x676
+            + (0.005487648106562256f64 * x384 - 0.00012191242095074308f64 * x677)
+            + (x47 * x191 + w2_y * x192 - (c1 * x46 + w2_z * col0_ni2_y))
+            - 0.01783952396289601f64 * x672 + (c3 * x748 - s3 * x749);
+        let x754 = 0.432387830639104f64 * x672
+            + (0.004377257121839584f64 * x384 - 0.00012191242095074308f64 * x676
+                + (c1 * x44 + w2_z * col0_ni2_x - (w2_x * x192 - x47 * x190))) - x750
+            - 0.0825f64 * (s3 * x745 + c3 * x746);
+        let x755 = 0.684157959872f64 * x675 - 0.028227094878000014f64 * x674
+            + (-0.12445520614822149f64 * x384 - 0.004377257121839584f64 * x677
+                - 0.005487648106562256f64 * x676
+                + (w2_x * col0_ni2_y - x46 * x190 - (x44 * x191 + w2_y * col0_ni2_x)))
+            + (s3 * x748 + c3 * x749) - 0.0825f64 * x747;
+        let x756 = c2 * qd[2] - x243;
+        let x757 = x244 - s2 * qd[2];
+        let x758 = s2 * w2_z;
+        let x759 = 0.632f64 * x244 - 0.165f64 * (c2 * w2_y);
+        let x760 = 0.0825f64 * (s2 * w2_y + c2 * w2_x)
+            + (0.632f64 * x243 - 0.0825f64 * x13);
+        let x761 = 0.0825f64 * x758 + (-0.632f64 * qd[1] - 0.0825f64 * x757);
+        let x762 = c3 * x759 + s3 * x761;
+        let x763 = c3 * x761 - s3 * x759;
+        let x764 = c3 * x756 - x251 - qd[3] * x199;
+        let x765 = x252 + s3 * x756 + qd[3] * col1_dw3_x;
+        let x766 = c2 * w3_z;
+        let x767 = w3_z * col1_dw3_x - c2 * w3_x;
+        let x768 = w3_z * x199 + c2 * w3_y;
+        let x769 = w3_y * x203 - x73 * x199 - 0.165f64 * x766 + (x762 + 0.384f64 * x757);
+        let x770 = 0.768f64 * x766 - (x73 * col1_dw3_x + w3_x * x203)
+            + (x763 + 0.0825f64 * x757);
+        let x771 = -0.0825f64 * x767 - 0.384f64 * x768
+            + (0.384f64 * x764 - 0.0825f64 * x765 - x760);
+        let x772 = c4 * x769 - s4 * x771;
+        let x773 = s4 * x769 + c4 * x771;
+        let x774 = s4 * col1_dw3_x - c2 * c4;
+        let x775 = c4 * x764 + s4 * x757 - qd[4] * x774;
+        let x776 = s4 * x764 - c4 * x757 + qd[4] * col1_dw4_x;
+        let x777 = 0.067870631425f64 * col1_dw4_x - 0.014653732538f64 * x774;
+        let x778 = w4_z * x199;
+        let x779 = 0.024230847133882086f64 * col1_dw4_x
+            + (0.004600245517563105f64 * x199 + 0.0015152444733270301f64 * x774);
+        let x780 = -0.027133159263935513f64 * x199 - 0.0021640520520981297f64 * x774
             - 0.004600245517563105f64 * col1_dw4_x;
-        let x847 = c5 * x837 + s5 * x835;
-        let x848 = c5 * x835 - s5 * x837;
-        let x849 = c5 * x840 - s5 * x832 - qd[5] * col1_dw6_z;
-        let x850 = s5 * x840 + c5 * x832 + qd[5] * col1_dw5_x;
-        let x851 = 0.017527158935000002f64 * col1_dw6_z + 0.023526756935f64 * x839;
-        let x852 = 0.017527158935000002f64 * col1_dw5_x + 0.10024161669500001f64 * x839;
-        let x853 = 0.00248046035817079f64 * col1_dw5_x
-            + (-0.001524110902883315f64 * col1_dw6_z - 0.00010375891721868492f64 * x839);
-        let x854 = 0.001524110902883315f64 * col1_dw5_x
-            + (0.000093569097314605f64 * x839 - 0.010567766133106952f64 * col1_dw6_z);
-        let x855 = 0.01179456023023895f64 * x839 - 0.000093569097314605f64 * col1_dw6_z
+        let x781 = c5 * x772 + s5 * x770;
+        let x782 = c5 * x770 - s5 * x772;
+        let x783 = c5 * x775 - s5 * x765 - qd[5] * col1_dw6_z;
+        let x784 = s5 * x775 + c5 * x765 + qd[5] * col1_dw5_x;
+        let x785 = w5_z * x774;
+        let x786 = w5_z * col1_dw5_x + w5_x * x774;
+        let x787 = -0.005511034382675315f64 * col1_dw6_z
+            - 0.00010375891721868492f64 * x774 - 0.0008841235305078049f64 * col1_dw5_x;
+        let x788 = 0.005511034382675315f64 * col1_dw5_x + 0.000093569097314605f64 * x774;
+        let x789 = 0.030389507210667306f64 * x774 - 0.000093569097314605f64 * col1_dw6_z
             - 0.00010375891721868492f64 * col1_dw5_x;
-        let x856 = x847 + (0.176f64 * (w5_y * col1_dw6_z) - 0.176f64 * (w5_z * x839));
-        let x857 = 0.088f64 * (w5_y * col1_dw5_x - w5_x * col1_dw6_z)
-            + (x848 + 0.088f64 * x841);
-        let x858 = 0.088f64 * (w5_z * col1_dw5_x + w5_x * x839)
-            + (x838 + 0.088f64 * x850);
+        let x790 = x781 + (0.176f64 * (w5_y * col1_dw6_z) - 0.176f64 * x785);
+        let x791 = 0.088f64 * (w5_y * col1_dw5_x - w5_x * col1_dw6_z)
+            + (x782 + 0.088f64 * x776);
+        let x792 = 0.088f64 * x786 + (x773 + 0.088f64 * x784);
+        let x793 = c6 * x790 + s6 * x792;
+        let x794 = c6 * x792 - s6 * x790;
+        let x795 = c6 * col1_dw5_x + s6 * x774;
+        let x796 = c6 * x774 - s6 * col1_dw5_x;
+        let x797 = c6 * x783 + s6 * x776 + qd[6] * x796;
+        let x798 = c6 * x776 - s6 * x783 - qd[6] * x795;
+        let x799 = x1 * x796 - x7 * col1_dw6_z;
+        let x800 = x6 * col1_dw6_z - x1 * x795;
+        let x801 = x7 * x795 - x6 * x796;
+        let x802 = x131 * x796 + w6_y * x801 - (x130 * col1_dw6_z + w6_z * x800)
+            + (payload.mass * x793 + (x1 * x798 - x7 * x784));
+        let x803 = x127 * col1_dw6_z + w6_z * x799 - (x131 * x795 + w6_x * x801)
+            + (payload.mass * x794 + (x6 * x784 - x1 * x797));
+        let x804 = x130 * x795 + w6_x * x800 - (x127 * x796 + w6_y * x799)
+            + (x7 * x797 - x6 * x798 - payload.mass * x791);
+        let x805 = x8 * x795 + (x11 * col1_dw6_z + x10 * x796);
+        let x806 = x10 * x795 + (x12 * col1_dw6_z + x5 * x796);
+        let x807 = x11 * x795 + (x9 * col1_dw6_z + x12 * x796);
+        let x808 = x8 * x797 + (x10 * x798 + x11 * x784)
+            + (x142 * x796 + w6_y * x807 - (x141 * col1_dw6_z + w6_z * x806))
+            - (x7 * x791 + x1 * x794);
+        let x809 = x1 * x793 + x6 * x791
+            + (x10 * x797 + (x5 * x798 + x12 * x784)
+                + (x138 * col1_dw6_z + w6_z * x805 - (x142 * x795 + w6_x * x807)));
+        let x810 = x6 * x794 - x7 * x793
+            + (x11 * x797 + (x12 * x798 + x9 * x784)
+                + (x141 * x795 + w6_x * x806 - (x138 * x796 + w6_y * x805)));
+        let x811 = s6 * x802 + c6 * x803;
+        let x812 = 0.068832705569f64 * x776
+            + (w5_y * col1_fi5_z - x97 * col1_dw6_z - 0.32993510539000004f64 * x785)
+            + (c6 * x802 - s6 * x803);
+        let x813 = 0.16496755269500002f64 * x776
+            + (0.137665411138f64 * x785 - (x97 * col1_dw5_x + w5_x * col1_fi5_z)) - x804;
+        let x814 = -0.005511034382675315f64 * x784 - 0.00010375891721868492f64 * x776
+            - 0.0008841235305078049f64 * x783
+            + (w5_y * x789 - x109 * col1_dw6_z - (x108 * x774 + w5_z * x788))
+            - 0.068832705569f64 * x773 + (c6 * x808 - s6 * x809);
+        let x815 = 0.005511034382675315f64 * x783 + 0.000093569097314605f64 * x776
+            + (x106 * x774 + w5_z * x787 - (x109 * col1_dw5_x + w5_x * x789))
+            - 0.16496755269500002f64 * x773 - x810 - 0.088f64 * x811;
+        let x816 = 0.16496755269500002f64 * x782 + 0.068832705569f64 * x781
+            + (0.030389507210667306f64 * x776 - 0.000093569097314605f64 * x784
+                - 0.00010375891721868492f64 * x783
+                + (x108 * col1_dw5_x + w5_x * x788 - (w5_y * x787 - x106 * col1_dw6_z)))
+            + (s6 * x808 + c6 * x809) - 0.088f64 * x804;
+        let x817 = 0.067870631425f64 * x765
+            + (-(x82 * x774 + x80 * x777) - 0.029307465076f64 * x778)
+            + (c5 * x812 - s5 * x813);
+        let x818 = 0.014653732538f64 * x765
+            + (0.13574126285f64 * x778 - (x82 * col1_dw4_x + w4_x * x777))
+            - (0.16496755269500002f64 * x784 - 0.068832705569f64 * x783
+                + (0.16496755269500002f64 * x786
+                    - 0.068832705569f64 * (w5_y * x774 - w5_z * col1_dw6_z)) + x811);
+        let x819 = 0.067870631425f64 * x775 - 0.014653732538f64 * x776
+            + (-0.014653732538f64 * (w4_z * col1_dw4_x - w4_x * x199)
+                - 0.067870631425f64 * (w4_z * x774 - x80 * x199))
+            + (s5 * x812 + c5 * x813);
+        let x820 = 0.067870631425f64 * x770
+            + (0.024230847133882086f64 * x775
+                + (0.0015152444733270301f64 * x776 + 0.004600245517563105f64 * x765)
+                - (x94 * x774 + x80 * x780 + (w4_z * x204 - x93 * x199)))
+            + (c5 * x814 - s5 * x815);
+        let x821 = 0.014653732538f64 * x770
+            + (-0.0015152444733270301f64 * x775 - 0.0021640520520981297f64 * x765
+                + (w4_z * x779 - x91 * x199 - (x94 * col1_dw4_x + w4_x * x780))) - x816;
+        let x822 = 0.014653732538f64 * x773 - 0.067870631425f64 * x772
+            + (-0.0021640520520981297f64 * x776 - 0.027133159263935513f64 * x765
+                - 0.004600245517563105f64 * x775
+                + (x93 * col1_dw4_x + w4_x * x204 + (x91 * x774 + x80 * x779)))
+            + (s5 * x814 + c5 * x815);
+        let x823 = c4 * x817 - s4 * x818;
+        let x824 = s4 * x817 + c4 * x818;
+        let x825 = 1.720683553603f64 * x757
+            + (w3_y * col1_fi3_z - x58 * x199 - 0.9801605493000001f64 * x766) + x823;
+        let x826 = 0.49008027465000004f64 * x757
+            + (3.441367107206f64 * x766 - (x58 * col1_dw3_x + w3_x * col1_fi3_z)) + x819;
+        let x827 = 1.720683553603f64 * x764 - 0.49008027465000004f64 * x765
+            + (-0.49008027465000004f64 * x767 - 1.720683553603f64 * x768) - x824;
+        let x828 = 0.5408292849391829f64 * x764
+            + (-0.13876407268546084f64 * x765 - 0.0039053550262761003f64 * x757)
+            + (w3_y * x202 - x70 * x199 - (w3_z * x201 - c2 * x69))
+            - 1.720683553603f64 * x760 + (c4 * x820 - s4 * x821) - 0.384f64 * x824;
+        let x829 = 0.13876407268546084f64 * x764 + 0.0016444875773692705f64 * x757
+            + (w3_z * x200 - c2 * x67 - (x70 * col1_dw3_x + w3_x * x202))
+            - 0.49008027465000004f64 * x760 + x822 - 0.0825f64 * x824;
+        let x830 = -0.0825f64 * x819 - 0.384f64 * x823
+            + (-0.49008027465000004f64 * x763 - 1.720683553603f64 * x762
+                + (0.0039053550262761003f64 * x764
+                    + (0.0016444875773692705f64 * x765 - 0.632524057252814f64 * x757)
+                    + (x69 * col1_dw3_x + w3_x * x201 - (w3_y * x200 - x67 * x199)))
+                - (s4 * x820 + c4 * x821));
+        let x831 = 0.028227094878000014f64 * x13 + (c2 * x38 + w2_y * col1_fi2_z)
+            + (c3 * x825 - s3 * x826);
+        let x832 = -0.684157959872f64 * x13 - (s2 * x38 + w2_x * col1_fi2_z) - x827;
+        let x833 = 0.01159586409516608f64 * x756
+            + (x245 - 0.00012191242095074308f64 * x757)
+            + (c2 * x47 + w2_y * x198 + 0.00012191242095074308f64 * x758)
+            - 0.01783952396289601f64 * qd[1] + (c3 * x828 - s3 * x829);
+        let x834 = 0.432387830639104f64 * qd[1]
+            + (x247 - 0.00012191242095074308f64 * x756
+                + (w2_z * col1_ni2_x - (s2 * x47 + w2_x * x198))) - x830
+            - 0.0825f64 * (s3 * x825 + c3 * x826);
+        let x835 = 0.432387830639104f64 * x243 - 0.01783952396289601f64 * x244
+            + (x249 - 0.004377257121839584f64 * x757 - 0.005487648106562256f64 * x756
+                + (s2 * x46 - 0.00012191242095074308f64 * (s2 * w2_x)
+                    - (c2 * x44 + w2_y * col1_ni2_x))) + (s3 * x828 + c3 * x829)
+            - 0.0825f64 * x827;
+        let x836 = 0.165f64 * x56 - 0.165f64 * x57;
+        let x837 = 0.165f64 * x54 + 0.165f64 * x55;
+        let x838 = x240 + c3 * qd[3];
+        let x839 = x239 + s3 * qd[3];
+        let x840 = s3 * w3_z;
+        let x841 = c3 * w3_z;
+        let x842 = c3 * x73 + w3_y * x206 + (x836 - 0.384f64 * w2_x);
+        let x843 = x837 - 0.0825f64 * w2_x - (s3 * x73 + w3_x * x206);
+        let x844 = 0.384f64 * x841 - 0.0825f64 * x840
+            + (0.384f64 * x838 - 0.0825f64 * x839);
+        let x845 = c4 * x842 - s4 * x844;
+        let x846 = s4 * x842 + c4 * x844;
+        let x847 = c4 * x838 - s4 * w2_x - qd[4] * col2_dw5_z;
+        let x848 = s4 * x838 + c4 * w2_x + qd[4] * col2_dw4_x;
+        let x849 = c3 * w4_z;
+        let x850 = c5 * x845 + s5 * x843;
+        let x851 = c5 * x843 - s5 * x845;
+        let x852 = c5 * x847 - s5 * x839 + qd[5] * col2_dw5_y;
+        let x853 = s5 * x847 + c5 * x839 + qd[5] * col2_dw5_x;
+        let x854 = w5_z * col2_dw5_z;
+        let x855 = w5_z * col2_dw5_x + w5_x * col2_dw5_z;
+        let x856 = x850 + (-0.176f64 * (w5_y * col2_dw5_y) - 0.176f64 * x854);
+        let x857 = 0.088f64 * (w5_y * col2_dw5_x + w5_x * col2_dw5_y)
+            + (x851 + 0.088f64 * x848);
+        let x858 = 0.088f64 * x855 + (x846 + 0.088f64 * x853);
         let x859 = c6 * x856 + s6 * x858;
         let x860 = c6 * x858 - s6 * x856;
-        let x861 = c6 * col1_dw5_x + s6 * x839;
-        let x862 = c6 * x839 - s6 * col1_dw5_x;
-        let x863 = c6 * x849 + s6 * x841 + qd[6] * x862;
-        let x864 = c6 * x841 - s6 * x849 - qd[6] * x861;
-        let x865 = x7 * x862 - x6 * col1_dw6_z;
-        let x866 = x5 * col1_dw6_z - x7 * x861;
-        let x867 = x6 * x861 - x5 * x862;
-        let x868 = x156 * x862 + w6_y * x867 - (x155 * col1_dw6_z + w6_z * x866)
-            + (x4 * x859 + (x7 * x864 - x6 * x850));
-        let x869 = x152 * col1_dw6_z + w6_z * x865 - (x156 * x861 + w6_x * x867)
-            + (x4 * x860 + (x5 * x850 - x7 * x863));
-        let x870 = x155 * x861 + w6_x * x866 - (x152 * x862 + w6_y * x865)
-            + (x6 * x863 - x5 * x864 - x4 * x857);
-        let x871 = x8 * x861 + (x12 * col1_dw6_z + x11 * x862);
-        let x872 = x11 * x861 + (x13 * col1_dw6_z + x9 * x862);
-        let x873 = x12 * x861 + (x10 * col1_dw6_z + x13 * x862);
-        let x874 = x8 * x863 + (x11 * x864 + x12 * x850)
-            + (x167 * x862 + w6_y * x873 - (x166 * col1_dw6_z + w6_z * x872))
-            - (x6 * x857 + x7 * x860);
-        let x875 = x7 * x859 + x5 * x857
-            + (x11 * x863 + (x9 * x864 + x13 * x850)
-                + (x163 * col1_dw6_z + w6_z * x871 - (x167 * x861 + w6_x * x873)));
-        let x876 = x5 * x860 - x6 * x859
-            + (x12 * x863 + (x13 * x864 + x10 * x850)
-                + (x166 * x861 + w6_x * x872 - (x163 * x862 + w6_y * x871)));
-        let x877 = s6 * x868 + c6 * x869;
-        let x878 = w5_y * x241 - x123 * col1_dw6_z - (x122 * x839 + w5_z * x852)
-            + (1.666555f64 * x847
-                + (0.017527158935000002f64 * x850 + 0.023526756935f64 * x841))
-            + (c6 * x868 - s6 * x869);
-        let x879 = x119 * x839 + w5_z * x851 - (x123 * col1_dw5_x + w5_x * x241)
-            + (1.666555f64 * x848
-                + (0.10024161669500001f64 * x841 + 0.017527158935000002f64 * x849))
-            - x870;
-        let x880 = 0.017527158935000002f64 * x848 - 0.023526756935f64 * x838
-            + (0.00248046035817079f64 * x849
-                + (-0.001524110902883315f64 * x850 - 0.00010375891721868492f64 * x841)
-                + (w5_y * x855 - x132 * col1_dw6_z - (x131 * x839 + w5_z * x854)))
-            + (c6 * x874 - s6 * x875);
-        let x881 = -0.017527158935000002f64 * x847 - 0.10024161669500001f64 * x838
-            + (0.001524110902883315f64 * x849
-                + (0.000093569097314605f64 * x841 - 0.010567766133106952f64 * x850)
-                + (x129 * x839 + w5_z * x853 - (x132 * col1_dw5_x + w5_x * x855))) - x876
-            - 0.088f64 * x877;
-        let x882 = 0.10024161669500001f64 * x848 + 0.023526756935f64 * x847
-            + (0.01179456023023895f64 * x841 - 0.000093569097314605f64 * x850
-                - 0.00010375891721868492f64 * x849
-                + (x131 * col1_dw5_x + w5_x * x854 - (w5_y * x853 - x129 * col1_dw6_z)))
-            + (s6 * x874 + c6 * x875) - 0.088f64 * x870;
-        let x883 = 1.225946f64 * x837
-            + (0.047121686402f64 * x841 + 0.05034347249f64 * x832)
-            - (x103 * x839 + x94 * x843 + (w4_z * x240 - x102 * x232))
-            + (c5 * x878 - s5 * x879);
-        let x884 = w4_z * x842 - x99 * x232 - (x103 * col1_dw4_x + w4_x * x843)
-            + (0.014653732538f64 * x832 + 0.047121686402f64 * x840 - 1.225946f64 * x838)
-            - (x122 * col1_dw5_x + w5_x * x852 - (w5_y * x851 - x119 * col1_dw6_z)
-                + (1.666555f64 * x838
-                    + (0.10024161669500001f64 * x850 - 0.023526756935f64 * x849))
-                + x877);
-        let x885 = x102 * col1_dw4_x + w4_x * x240 + (x99 * x839 + x94 * x842)
-            + (1.225946f64 * x835 + (0.05034347249f64 * x840 - 0.014653732538f64 * x841))
-            + (s5 * x878 + c5 * x879);
-        let x886 = 0.05034347249f64 * x835 - 0.047121686402f64 * x838
-            + (0.03942757095803552f64 * x840
-                + (0.0015152444733270301f64 * x841 + 0.004600245517563105f64 * x832)
-                - (x112 * x839 + x94 * x846 + (w4_z * x845 - x111 * x232)))
-            + (c5 * x880 - s5 * x881);
-        let x887 = 0.014653732538f64 * x835 - 0.047121686402f64 * x837
-            + (-0.03146037232526039f64 * x841 - 0.0021640520520981297f64 * x832
-                - 0.0015152444733270301f64 * x840
-                + (w4_z * x844 - x109 * x232 - (x112 * col1_dw4_x + w4_x * x846)))
-            - x882;
-        let x888 = 0.014653732538f64 * x838 - 0.05034347249f64 * x837
-            + (-0.0021640520520981297f64 * x841 - 0.010869510762828563f64 * x832
-                - 0.004600245517563105f64 * x840
-                + (x111 * col1_dw4_x + w4_x * x845 + (x109 * x839 + x94 * x844)))
-            + (s5 * x880 + c5 * x881);
-        let x889 = c4 * x883 - s4 * x884;
-        let x890 = s4 * x883 + c4 * x884;
-        let x891 = w3_y * x235 - x71 * x232 - (w3_z * x234 - c2 * x70)
-            + (3.587895f64 * x829 + (0.374644408005f64 * x824 - 0.09850206933f64 * x832))
-            + x889;
-        let x892 = w3_z * x233 - c2 * x67 - (x71 * col1_dw3_x + w3_x * x235)
-            + (3.587895f64 * x830 + (0.19076837715f64 * x824 - 0.09850206933f64 * x831))
-            + x885;
-        let x893 = x70 * col1_dw3_x + w3_x * x234 - (w3_y * x233 - x67 * x232)
-            + (0.374644408005f64 * x831 - 0.19076837715f64 * x832 - 3.587895f64 * x827)
-            - x890;
-        let x894 = -0.374644408005f64 * x827 - 0.09850206933f64 * x830
-            + (0.06767727025085991f64 * x831
-                + (-0.02771584317362585f64 * x832 - 0.0039053550262761003f64 * x824)
-                + (w3_y * x238 - x80 * x232 - (w3_z * x237 - c2 * x79)))
-            + (c4 * x886 - s4 * x887) - 0.384f64 * x890;
-        let x895 = 0.09850206933f64 * x829 - 0.19076837715f64 * x827
-            + (0.02771584317362585f64 * x831
-                + (0.0016444875773692705f64 * x824 - 0.03239943042445132f64 * x832)
-                + (w3_z * x236 - c2 * x77 - (x80 * col1_dw3_x + w3_x * x238))) + x888
-            - 0.0825f64 * x890;
-        let x896 = -0.0825f64 * x885 - 0.384f64 * x889
-            + (-0.19076837715f64 * x830 - 0.374644408005f64 * x829
-                + (0.0039053550262761003f64 * x831
-                    + (0.0016444875773692705f64 * x832 - 0.0775861490525396f64 * x824)
-                    + (x79 * col1_dw3_x + w3_x * x237 - (w3_y * x236 - x77 * x232)))
-                - (s4 * x886 + c4 * x887));
-        let x897 = c2 * x46 + w2_y * col1_fi2_z - 0.214708623208f64 * x825
-            + (2.040477728f64 * x296 + (x297 - 0.214708623208f64 * x824))
-            + (c3 * x891 - s3 * x892);
-        let x898 = -0.214708623208f64 * (c2 * w2_z) - (s2 * x46 + w2_x * col1_fi2_z)
-            + (2.040477728f64 * x295 + (x298 + 0.214708623208f64 * x823)) - x893;
-        let x899 = 0.135695849867456f64 * x295 - 0.080092831779456f64 * qd[1]
-            + (0.05649492601407083f64 * x823 + (x299 - 0.008248333140675744f64 * x824)
-                + (c2 * x53 + w2_y * x231 - w2_z * x230)) + (c3 * x894 - s3 * x895);
-        let x900 = 0.056149866119104f64 * qd[1] - 0.135695849867456f64 * x296
-            + (x301 + 0.05287838199960611f64 * x824 - 0.008248333140675744f64 * x823
-                + (w2_z * x229 - (s2 * x53 + w2_x * x231))) - x896
-            - 0.0825f64 * (s3 * x891 + c3 * x892);
-        let x901 = 0.056149866119104f64 * x295 - 0.080092831779456f64 * x296
-            + (x303 - 0.004377257121839584f64 * x824 - 0.005487648106562256f64 * x823
-                + (s2 * x52 + w2_x * x230 - (c2 * x50 + w2_y * x229)))
-            + (s3 * x894 + c3 * x895) - 0.0825f64 * x893;
-        let x902 = 0.165f64 * x62 - 0.165f64 * x63;
-        let x903 = 0.165f64 * x60 + 0.165f64 * x61;
-        let x904 = x291 + c3 * qd[3];
-        let x905 = x290 + s3 * qd[3];
-        let x906 = s3 * w3_z;
-        let x907 = c3 * w3_z;
-        let x908 = c3 * x84 + w3_y * x245 + (x902 - 0.384f64 * w2_x);
-        let x909 = x903 - 0.0825f64 * w2_x - (s3 * x84 + w3_x * x245);
-        let x910 = 0.384f64 * x907 - 0.0825f64 * x906
-            + (0.384f64 * x904 - 0.0825f64 * x905);
-        let x911 = c4 * x908 - s4 * x910;
-        let x912 = s4 * x908 + c4 * x910;
-        let x913 = c4 * x904 - s4 * w2_x - qd[4] * col2_dw5_z;
-        let x914 = s4 * x904 + c4 * w2_x + qd[4] * col2_dw4_x;
-        let x915 = c5 * x911 + s5 * x909;
-        let x916 = c5 * x909 - s5 * x911;
-        let x917 = c5 * x913 - s5 * x905 + qd[5] * col2_dw5_y;
-        let x918 = s5 * x913 + c5 * x905 + qd[5] * col2_dw5_x;
-        let x919 = x915
-            + (-0.176f64 * (w5_y * col2_dw5_y) - 0.176f64 * (w5_z * col2_dw5_z));
-        let x920 = 0.088f64 * (w5_y * col2_dw5_x + w5_x * col2_dw5_y)
-            + (x916 + 0.088f64 * x914);
-        let x921 = 0.088f64 * (w5_z * col2_dw5_x + w5_x * col2_dw5_z)
-            + (x912 + 0.088f64 * x918);
-        let x922 = c6 * x919 + s6 * x921;
-        let x923 = c6 * x921 - s6 * x919;
-        let x924 = c6 * x917 + s6 * x914 + qd[6] * col2_dw6_y;
-        let x925 = c6 * x914 - s6 * x917 - qd[6] * col2_dw6_x;
-        let x926 = x156 * col2_dw6_y + w6_y * x259 + (x155 * col2_dw5_y + w6_z * x258)
-            + (x4 * x922 + (x7 * x925 - x6 * x918));
-        let x927 = w6_z * x257 - x152 * col2_dw5_y - (x156 * col2_dw6_x + w6_x * x259)
-            + (x4 * x923 + (x5 * x918 - x7 * x924));
-        let x928 = x155 * col2_dw6_x - w6_x * x258 - (x152 * col2_dw6_y + w6_y * x257)
-            + (x6 * x924 - x5 * x925 - x4 * x920);
-        let x929 = x8 * x924 + (x11 * x925 + x12 * x918)
-            + (x167 * col2_dw6_y + w6_y * x262 - (w6_z * x261 - x166 * col2_dw5_y))
-            - (x6 * x920 + x7 * x923);
-        let x930 = x7 * x922 + x5 * x920
-            + (x11 * x924 + (x9 * x925 + x13 * x918)
-                + (w6_z * x260 - x163 * col2_dw5_y - (x167 * col2_dw6_x + w6_x * x262)));
-        let x931 = x5 * x923 - x6 * x922
-            + (x12 * x924 + (x13 * x925 + x10 * x918)
-                + (x166 * col2_dw6_x + w6_x * x261 - (x163 * col2_dw6_y + w6_y * x260)));
-        let x932 = s6 * x926 + c6 * x927;
-        let x933 = x123 * col2_dw5_y + w5_y * x253 - (x122 * col2_dw5_z + w5_z * x252)
-            + (1.666555f64 * x915
-                + (0.017527158935000002f64 * x918 + 0.023526756935f64 * x914))
-            + (c6 * x926 - s6 * x927);
-        let x934 = x119 * col2_dw5_z + w5_z * x251 - (x123 * col2_dw5_x + w5_x * x253)
-            + (1.666555f64 * x916
-                + (0.10024161669500001f64 * x914 + 0.017527158935000002f64 * x917))
-            - x928;
-        let x935 = 0.017527158935000002f64 * x916 - 0.023526756935f64 * x912
-            + (0.00248046035817079f64 * x917
-                + (-0.001524110902883315f64 * x918 - 0.00010375891721868492f64 * x914)
-                + (x132 * col2_dw5_y + w5_y * x256 - (x131 * col2_dw5_z + w5_z * x255)))
-            + (c6 * x929 - s6 * x930);
-        let x936 = -0.017527158935000002f64 * x915 - 0.10024161669500001f64 * x912
-            + (0.001524110902883315f64 * x917
-                + (0.000093569097314605f64 * x914 - 0.010567766133106952f64 * x918)
-                + (x129 * col2_dw5_z + w5_z * x254 - (x132 * col2_dw5_x + w5_x * x256)))
-            - x931 - 0.088f64 * x932;
-        let x937 = 0.10024161669500001f64 * x916 + 0.023526756935f64 * x915
-            + (0.01179456023023895f64 * x914 - 0.000093569097314605f64 * x918
-                - 0.00010375891721868492f64 * x917
-                + (x131 * col2_dw5_x + w5_x * x255 - (x129 * col2_dw5_y + w5_y * x254)))
-            + (s6 * x929 + c6 * x930) - 0.088f64 * x928;
-        let x938 = 1.225946f64 * x911
-            + (0.047121686402f64 * x914 + 0.05034347249f64 * x905)
-            - (x103 * col2_dw5_z + x94 * col2_fi4_z + (c3 * x102 + w4_z * x247))
-            + (c5 * x933 - s5 * x934);
-        let x939 = c3 * x99 + w4_z * x246 - (x103 * col2_dw4_x + w4_x * col2_fi4_z)
-            + (0.014653732538f64 * x905 + 0.047121686402f64 * x913 - 1.225946f64 * x912)
-            - (x122 * col2_dw5_x + w5_x * x252 - (x119 * col2_dw5_y + w5_y * x251)
-                + (1.666555f64 * x912
-                    + (0.10024161669500001f64 * x918 - 0.023526756935f64 * x917))
-                + x932);
-        let x940 = x102 * col2_dw4_x + w4_x * x247 + (x99 * col2_dw5_z + x94 * x246)
-            + (1.225946f64 * x909 + (0.05034347249f64 * x913 - 0.014653732538f64 * x914))
-            + (s5 * x933 + c5 * x934);
-        let x941 = 0.05034347249f64 * x909 - 0.047121686402f64 * x912
-            + (0.03942757095803552f64 * x913
-                + (0.0015152444733270301f64 * x914 + 0.004600245517563105f64 * x905)
-                - (x112 * col2_dw5_z + x94 * x250 + (c3 * x111 + w4_z * x249)))
-            + (c5 * x935 - s5 * x936);
-        let x942 = 0.014653732538f64 * x909 - 0.047121686402f64 * x911
-            + (-0.03146037232526039f64 * x914 - 0.0021640520520981297f64 * x905
-                - 0.0015152444733270301f64 * x913
-                + (c3 * x109 + w4_z * x248 - (x112 * col2_dw4_x + w4_x * x250))) - x937;
-        let x943 = 0.014653732538f64 * x912 - 0.05034347249f64 * x911
-            + (-0.0021640520520981297f64 * x914 - 0.010869510762828563f64 * x905
-                - 0.004600245517563105f64 * x913
-                + (x111 * col2_dw4_x + w4_x * x249 + (x109 * col2_dw5_z + x94 * x248)))
-            + (s5 * x935 + c5 * x936);
-        let x944 = c4 * x938 - s4 * x939;
-        let x945 = s4 * x938 + c4 * x939;
-        let x946 = c3 * x71 + w3_y * x242 + 0.09850206933f64 * x906
-            + (3.587895f64 * x902
-                + (-0.09850206933f64 * x905 - 0.374644408005f64 * w2_x)) + x944;
-        let x947 = 0.09850206933f64 * x907 - (s3 * x71 + w3_x * x242)
-            + (3.587895f64 * x903 + (-0.19076837715f64 * w2_x - 0.09850206933f64 * x904))
-            + x940;
-        let x948 = 0.374644408005f64 * x904 - 0.19076837715f64 * x905
-            + (s3 * x70 - 0.09850206933f64 * (s3 * w3_x)
-                - (c3 * x67 + 0.09850206933f64 * (c3 * w3_y))) - x945;
-        let x949 = 0.06767727025085991f64 * x904
-            + (0.0039053550262761003f64 * w2_x - 0.02771584317362585f64 * x905)
-            + (c3 * x80 + w3_y * col2_ni3_z - w3_z * x244) - 0.09850206933f64 * x903
-            + (c4 * x941 - s4 * x942) - 0.384f64 * x945;
-        let x950 = 0.09850206933f64 * x902
-            + (0.02771584317362585f64 * x904
-                + (-0.03239943042445132f64 * x905 - 0.0016444875773692705f64 * w2_x)
-                + (w3_z * x243 - (s3 * x80 + w3_x * col2_ni3_z))) + x943
-            - 0.0825f64 * x945;
-        let x951 = -0.0825f64 * x940 - 0.384f64 * x944
-            + (-0.19076837715f64 * x903 - 0.374644408005f64 * x902
-                + (0.0039053550262761003f64 * x904
-                    + (0.0016444875773692705f64 * x905 + 0.0775861490525396f64 * w2_x)
-                    + (s3 * x79 + w3_x * x244 - (c3 * x77 + w3_y * x243)))
-                - (s4 * x941 + c4 * x942));
-        let x952 = x44 - (x43 + x45) + (c3 * x946 - s3 * x947);
-        let x953 = 0.214708623208f64 * w2_y + (x41 + x42) - x948;
-        let x954 = x341 + 0.008248333140675744f64 * w2_x
-            + (0.01824920229252011f64 * w2_y - (x51 + x52)) + (c3 * x949 - s3 * x950);
-        let x955 = x48 - 0.05287838199960611f64 * w2_x
-            + (x49 + x50 - 0.01824920229252011f64 * w2_x) - x951
-            - 0.0825f64 * (s3 * x946 + c3 * x947);
-        let x956 = x344 + 0.004377257121839584f64 * w2_x
+        let x861 = c6 * x852 + s6 * x848 + qd[6] * col2_dw6_y;
+        let x862 = c6 * x848 - s6 * x852 - qd[6] * col2_dw6_x;
+        let x863 = x131 * col2_dw6_y + w6_y * x213 + (x130 * col2_dw5_y + w6_z * x212)
+            + (payload.mass * x859 + (x1 * x862 - x7 * x853));
+        let x864 = w6_z * x211 - x127 * col2_dw5_y - (x131 * col2_dw6_x + w6_x * x213)
+            + (payload.mass * x860 + (x6 * x853 - x1 * x861));
+        let x865 = x130 * col2_dw6_x - w6_x * x212 - (x127 * col2_dw6_y + w6_y * x211)
+            + (x7 * x861 - x6 * x862 - payload.mass * x857);
+        let x866 = x8 * x861 + (x10 * x862 + x11 * x853)
+            + (x142 * col2_dw6_y + w6_y * x216 - (w6_z * x215 - x141 * col2_dw5_y))
+            - (x7 * x857 + x1 * x860);
+        let x867 = x1 * x859 + x6 * x857
+            + (x10 * x861 + (x5 * x862 + x12 * x853)
+                + (w6_z * x214 - x138 * col2_dw5_y - (x142 * col2_dw6_x + w6_x * x216)));
+        let x868 = x6 * x860 - x7 * x859
+            + (x11 * x861 + (x12 * x862 + x9 * x853)
+                + (x141 * col2_dw6_x + w6_x * x215 - (x138 * col2_dw6_y + w6_y * x214)));
+        let x869 = s6 * x863 + c6 * x864;
+        let x870 = 0.068832705569f64 * x848
+            + (x97 * col2_dw5_y + w5_y * col2_fi5_z - 0.32993510539000004f64 * x854)
+            + (c6 * x863 - s6 * x864);
+        let x871 = 0.16496755269500002f64 * x848
+            + (0.137665411138f64 * x854 - (x97 * col2_dw5_x + w5_x * col2_fi5_z)) - x865;
+        let x872 = -0.005511034382675315f64 * x853 - 0.00010375891721868492f64 * x848
+            - 0.0008841235305078049f64 * x852
+            + (x109 * col2_dw5_y + w5_y * x210 - (x108 * col2_dw5_z + w5_z * x209))
+            - 0.068832705569f64 * x846 + (c6 * x866 - s6 * x867);
+        let x873 = 0.005511034382675315f64 * x852 + 0.000093569097314605f64 * x848
+            + (x106 * col2_dw5_z + w5_z * x208 - (x109 * col2_dw5_x + w5_x * x210))
+            - 0.16496755269500002f64 * x846 - x868 - 0.088f64 * x869;
+        let x874 = 0.16496755269500002f64 * x851 + 0.068832705569f64 * x850
+            + (0.030389507210667306f64 * x848 - 0.000093569097314605f64 * x853
+                - 0.00010375891721868492f64 * x852
+                + (x108 * col2_dw5_x + w5_x * x209 - (x106 * col2_dw5_y + w5_y * x208)))
+            + (s6 * x866 + c6 * x867) - 0.088f64 * x865;
+        let x875 = 0.067870631425f64 * x839
+            + (0.029307465076f64 * x849 - (x82 * col2_dw5_z + x80 * col2_fi4_z))
+            + (c5 * x870 - s5 * x871);
+        let x876 = 0.014653732538f64 * x839
+            + (-0.13574126285f64 * x849 - (x82 * col2_dw4_x + w4_x * col2_fi4_z))
+            - (0.16496755269500002f64 * x853 - 0.068832705569f64 * x852
+                + (0.16496755269500002f64 * x855
+                    - 0.068832705569f64 * (w5_z * col2_dw5_y + w5_y * col2_dw5_z))
+                + x869);
+        let x877 = 0.067870631425f64 * x847 - 0.014653732538f64 * x848
+            + (-0.014653732538f64 * (w4_z * col2_dw4_x + c3 * w4_x)
+                - 0.067870631425f64 * (w4_z * col2_dw5_z + c3 * x80))
+            + (s5 * x870 + c5 * x871);
+        let x878 = 0.067870631425f64 * x843
+            + (0.024230847133882086f64 * x847
+                + (0.0015152444733270301f64 * x848 + 0.004600245517563105f64 * x839)
+                - (x94 * col2_dw5_z + x80 * x207 + (c3 * x93 + w4_z * col2_ni4_y)))
+            + (c5 * x872 - s5 * x873);
+        let x879 = 0.014653732538f64 * x843
+            + (-0.0015152444733270301f64 * x847 - 0.0021640520520981297f64 * x839
+                + (c3 * x91 + w4_z * col2_ni4_x - (x94 * col2_dw4_x + w4_x * x207)))
+            - x874;
+        let x880 = 0.014653732538f64 * x846 - 0.067870631425f64 * x845
+            + (-0.0021640520520981297f64 * x848 - 0.027133159263935513f64 * x839
+                - 0.004600245517563105f64 * x847
+                + (x93 * col2_dw4_x + w4_x * col2_ni4_y
+                    + (x91 * col2_dw5_z + x80 * col2_ni4_x))) + (s5 * x872 + c5 * x873);
+        let x881 = c4 * x875 - s4 * x876;
+        let x882 = s4 * x875 + c4 * x876;
+        let x883 = c3 * x58 + w3_y * col2_fi3_z - 1.720683553603f64 * w2_x + x881;
+        let x884 = -0.49008027465000004f64 * w2_x - (s3 * x58 + w3_x * col2_fi3_z)
+            + x877;
+        let x885 = 1.720683553603f64 * x838 - 0.49008027465000004f64 * x839
+            + (1.720683553603f64 * x841 - 0.49008027465000004f64 * x840) - x882;
+        let x886 = 0.5408292849391829f64 * x838
+            + (0.0039053550262761003f64 * w2_x - 0.13876407268546084f64 * x839)
+            + (c3 * x70 + w3_y * col2_ni3_z - 0.13876407268546084f64 * x840)
+            + (c4 * x878 - s4 * x879) - 0.384f64 * x882;
+        let x887 = 0.13876407268546084f64 * x838 - 0.0016444875773692705f64 * w2_x
+            + (w3_z * x205 - (s3 * x70 + w3_x * col2_ni3_z)) + x880 - 0.0825f64 * x882;
+        let x888 = -0.0825f64 * x877 - 0.384f64 * x881
+            + (-0.49008027465000004f64 * x837 - 1.720683553603f64 * x836
+                + (0.0039053550262761003f64 * x838
+                    + (0.0016444875773692705f64 * x839 + 0.632524057252814f64 * w2_x)
+                    + (s3 * x69 + 0.13876407268546084f64 * (s3 * w3_x)
+                        - (c3 * x67 + w3_y * x205))) - (s4 * x878 + c4 * x879));
+        let x889 = c3 * x883 - s3 * x884 - 1.368315919744f64 * w2_z;
+        let x890 = -0.05645418975600003f64 * w2_z - x885;
+        let x891 = x281 + 0.00012191242095074308f64 * w2_x
+            + (0.12445520614822149f64 * w2_y - (x45 + x46)) + (c3 * x886 - s3 * x887);
+        let x892 = x42 + (x43 + x44 - 0.12445520614822149f64 * w2_x) - x888
+            - 0.0825f64 * (s3 * x883 + c3 * x884);
+        let x893 = x283 + 0.004377257121839584f64 * w2_x
             + (0.005487648106562256f64 * w2_y - 0.004377257121839584f64 * w2_x)
-            + (s3 * x949 + c3 * x950) - 0.0825f64 * x948;
-        let x957 = 0.165f64 * x93 - 2f64 * (s4 * x381);
-        let x958 = 0.165f64 * x92 + 2f64 * (c4 * x381);
-        let x959 = x382 - c4 * qd[4];
-        let x960 = x383 - s4 * qd[4];
-        let x961 = c5 * x957 - 0.768f64 * (s5 * w3_z);
-        let x962 = -0.768f64 * (c5 * w3_z) - s5 * x957;
-        let x963 = c5 * x959 - x395 + qd[5] * col3_dw5_y;
-        let x964 = qd[5] * x267 - (x396 + s5 * x959);
-        let x965 = x961 + (-0.176f64 * (w5_y * col3_dw5_y) - 0.176f64 * (c4 * w5_z));
-        let x966 = 0.088f64 * (w5_x * col3_dw5_y - w5_y * x267)
-            + (x962 + 0.088f64 * x960);
-        let x967 = 0.088f64 * (c4 * w5_x - w5_z * x267) + (x958 - 0.088f64 * x964);
-        let x968 = c6 * x965 + s6 * x967;
-        let x969 = c6 * x967 - s6 * x965;
-        let x970 = c6 * x963 + s6 * x960 + qd[6] * col3_dw6_y;
-        let x971 = c6 * x960 - s6 * x963 - qd[6] * col3_dw6_x;
-        let x972 = x156 * col3_dw6_y + w6_y * x276 + (x155 * col3_dw5_y + w6_z * x275)
-            + (x4 * x968 + (x7 * x971 + x6 * x964));
-        let x973 = w6_z * x274 - x152 * col3_dw5_y - (x156 * col3_dw6_x + w6_x * x276)
-            + (x4 * x969 - (x5 * x964 + x7 * x970));
-        let x974 = x155 * col3_dw6_x - w6_x * x275 - (x152 * col3_dw6_y + w6_y * x274)
-            + (x6 * x970 - x5 * x971 - x4 * x966);
-        let x975 = x8 * x970 + (x11 * x971 - x12 * x964)
-            + (x167 * col3_dw6_y + w6_y * x279 - (w6_z * x278 - x166 * col3_dw5_y))
-            - (x6 * x966 + x7 * x969);
-        let x976 = x7 * x968 + x5 * x966
-            + (x11 * x970 + (x9 * x971 - x13 * x964)
-                + (w6_z * x277 - x163 * col3_dw5_y - (x167 * col3_dw6_x + w6_x * x279)));
-        let x977 = x5 * x969 - x6 * x968
-            + (x12 * x970 + (x13 * x971 - x10 * x964)
-                + (x166 * col3_dw6_x + w6_x * x278 - (x163 * col3_dw6_y + w6_y * x277)));
-        let x978 = s6 * x972 + c6 * x973;
-        let x979 = x123 * col3_dw5_y + w5_y * x270 - (c4 * x122 + w5_z * x269)
-            + (1.666555f64 * x961
-                + (0.023526756935f64 * x960 - 0.017527158935000002f64 * x964))
-            + (c6 * x972 - s6 * x973);
-        let x980 = c4 * x119 + w5_z * x268 - (w5_x * x270 - x123 * x267)
-            + (1.666555f64 * x962
-                + (0.10024161669500001f64 * x960 + 0.017527158935000002f64 * x963))
-            - x974;
-        let x981 = 0.017527158935000002f64 * x962 - 0.023526756935f64 * x958
-            + (0.00248046035817079f64 * x963
-                + (0.001524110902883315f64 * x964 - 0.00010375891721868492f64 * x960)
-                + (x132 * col3_dw5_y + w5_y * x273 - (c4 * x131 + w5_z * x272)))
-            + (c6 * x975 - s6 * x976);
-        let x982 = -0.017527158935000002f64 * x961 - 0.10024161669500001f64 * x958
-            + (0.001524110902883315f64 * x963
-                + (0.010567766133106952f64 * x964 + 0.000093569097314605f64 * x960)
-                + (c4 * x129 + w5_z * x271 - (w5_x * x273 - x132 * x267))) - x977
-            - 0.088f64 * x978;
-        let x983 = 0.10024161669500001f64 * x962 + 0.023526756935f64 * x961
-            + (0.000093569097314605f64 * x964 + 0.01179456023023895f64 * x960
-                - 0.00010375891721868492f64 * x963
-                + (w5_x * x272 - x131 * x267 - (x129 * col3_dw5_y + w5_y * x271)))
-            + (s6 * x975 + c6 * x976) - 0.088f64 * x974;
-        let x984 = 1.225946f64 * x957 + (x384 + 0.047121686402f64 * x960)
-            - (c4 * x103 + x94 * x263 - 0.047121686402f64 * (s4 * w4_z))
-            + (c5 * x979 - s5 * x980);
-        let x985 = 0.047121686402f64 * (c4 * w4_z) - (w4_x * x263 - s4 * x103)
-            + (x386 + 0.047121686402f64 * x959 - 1.225946f64 * x958)
-            - (w5_x * x269 - x122 * x267 - (x119 * col3_dw5_y + w5_y * x268)
-                + (1.666555f64 * x958
-                    + (-0.023526756935f64 * x963 - 0.10024161669500001f64 * x964))
-                + x978);
-        let x986 = -(s4 * x102) - 0.047121686402f64 * (s4 * w4_x)
-            + (c4 * x99 + 0.047121686402f64 * (c4 * x94))
-            + (0.05034347249f64 * x959 - 0.014653732538f64 * x960
-                - 0.941526528f64 * w3_z) + (s5 * x979 + c5 * x980);
-        let x987 = -0.03866378687232f64 * w3_z - 0.047121686402f64 * x958
-            + (0.03942757095803552f64 * x959 + (x389 + 0.0015152444733270301f64 * x960)
-                - (c4 * x112 + x94 * x266 + w4_z * x265)) + (c5 * x981 - s5 * x982);
-        let x988 = -0.047121686402f64 * x957 - 0.011254066589184f64 * w3_z
-            + (x391 - 0.03146037232526039f64 * x960 - 0.0015152444733270301f64 * x959
-                + (w4_z * x264 - (w4_x * x266 - s4 * x112))) - x983;
-        let x989 = 0.014653732538f64 * x958 - 0.05034347249f64 * x957
-            + (x393 - 0.0021640520520981297f64 * x960 - 0.004600245517563105f64 * x959
-                + (w4_x * x265 - s4 * x111 + (c4 * x109 + x94 * x264)))
-            + (s5 * x981 + c5 * x982);
-        let x990 = c4 * x984 - s4 * x985;
-        let x991 = s4 * x984 + c4 * x985;
-        let x992 = x69 - (x68 + x70) + x990;
-        let x993 = x66 + x67 - 0.09850206933f64 * w3_y + x986;
-        let x994 = 2f64 * x377 - x991;
-        let x995 = x378 + (0.0775861490525396f64 * w3_y - (x78 + x79))
-            + (c4 * x987 - s4 * x988) - 0.384f64 * x991;
-        let x996 = x379 + (x76 + x77 - 0.0775861490525396f64 * w3_x) + x989
-            - 0.0825f64 * x991;
-        let x997 = -0.0825f64 * x986 - 0.384f64 * x990
-            + (x380
+            + (s3 * x886 + c3 * x887) - 0.0825f64 * x885;
+        let x894 = 0.165f64 * x79 - 2f64 * (s4 * x313);
+        let x895 = 0.165f64 * x78 + 2f64 * (c4 * x313);
+        let x896 = x314 - c4 * qd[4];
+        let x897 = x315 - s4 * qd[4];
+        let x898 = s4 * w4_z;
+        let x899 = c5 * x894 - 0.768f64 * (s5 * w3_z);
+        let x900 = -0.768f64 * (c5 * w3_z) - s5 * x894;
+        let x901 = c5 * x896 - x323 + qd[5] * col3_dw5_y;
+        let x902 = qd[5] * x219 - (x324 + s5 * x896);
+        let x903 = c4 * w5_z;
+        let x904 = c4 * w5_x - w5_z * x219;
+        let x905 = x899 + (-0.176f64 * (w5_y * col3_dw5_y) - 0.176f64 * x903);
+        let x906 = 0.088f64 * (w5_x * col3_dw5_y - w5_y * x219)
+            + (x900 + 0.088f64 * x897);
+        let x907 = 0.088f64 * x904 + (x895 - 0.088f64 * x902);
+        let x908 = c6 * x905 + s6 * x907;
+        let x909 = c6 * x907 - s6 * x905;
+        let x910 = c6 * x901 + s6 * x897 + qd[6] * col3_dw6_y;
+        let x911 = c6 * x897 - s6 * x901 - qd[6] * col3_dw6_x;
+        let x912 = x131 * col3_dw6_y + w6_y * x225 + (x130 * col3_dw5_y + w6_z * x224)
+            + (payload.mass * x908 + (x1 * x911 + x7 * x902));
+        let x913 = w6_z * x223 - x127 * col3_dw5_y - (x131 * col3_dw6_x + w6_x * x225)
+            + (payload.mass * x909 - (x6 * x902 + x1 * x910));
+        let x914 = x130 * col3_dw6_x - w6_x * x224 - (x127 * col3_dw6_y + w6_y * x223)
+            + (x7 * x910 - x6 * x911 - payload.mass * x906);
+        let x915 = x8 * x910 + (x10 * x911 - x11 * x902)
+            + (x142 * col3_dw6_y + w6_y * x228 - (w6_z * x227 - x141 * col3_dw5_y))
+            - (x7 * x906 + x1 * x909);
+        let x916 = x1 * x908 + x6 * x906
+            + (x10 * x910 + (x5 * x911 - x12 * x902)
+                + (w6_z * x226 - x138 * col3_dw5_y - (x142 * col3_dw6_x + w6_x * x228)));
+        let x917 = x6 * x909 - x7 * x908
+            + (x11 * x910 + (x12 * x911 - x9 * x902)
+                + (x141 * col3_dw6_x + w6_x * x227 - (x138 * col3_dw6_y + w6_y * x226)));
+        let x918 = s6 * x912 + c6 * x913;
+        let x919 = 0.068832705569f64 * x897
+            + (x97 * col3_dw5_y + w5_y * col3_fi5_z - 0.32993510539000004f64 * x903)
+            + (c6 * x912 - s6 * x913);
+        let x920 = 0.16496755269500002f64 * x897
+            + (0.137665411138f64 * x903 - (w5_x * col3_fi5_z - x97 * x219)) - x914;
+        let x921 = 0.005511034382675315f64 * x902 - 0.00010375891721868492f64 * x897
+            - 0.0008841235305078049f64 * x901
+            + (x109 * col3_dw5_y + w5_y * x222 - (c4 * x108 + w5_z * x221))
+            - 0.068832705569f64 * x895 + (c6 * x915 - s6 * x916);
+        let x922 = 0.005511034382675315f64 * x901 + 0.000093569097314605f64 * x897
+            + (c4 * x106 + w5_z * x220 - (w5_x * x222 - x109 * x219))
+            - 0.16496755269500002f64 * x895 - x917 - 0.088f64 * x918;
+        let x923 = 0.16496755269500002f64 * x900 + 0.068832705569f64 * x899
+            + (0.000093569097314605f64 * x902 + 0.030389507210667306f64 * x897
+                - 0.00010375891721868492f64 * x901
+                + (w5_x * x221 - x108 * x219 - (x106 * col3_dw5_y + w5_y * x220)))
+            + (s6 * x915 + c6 * x916) - 0.088f64 * x914;
+        let x924 = 0.067870631425f64 * w3_x - (c4 * x82 + x80 * col3_fi4_z)
+            + (c5 * x919 - s5 * x920);
+        let x925 = 0.014653732538f64 * w3_x - (w4_x * col3_fi4_z - s4 * x82)
+            - (-0.068832705569f64 * x901 - 0.16496755269500002f64 * x902
+                + (0.16496755269500002f64 * x904
+                    - 0.068832705569f64 * (w5_z * col3_dw5_y + c4 * w5_y)) + x918);
+        let x926 = 0.067870631425f64 * x896 - 0.014653732538f64 * x897
+            + (0.014653732538f64 * x898 - 0.067870631425f64 * (c4 * w4_z))
+            + (s5 * x919 + c5 * x920);
+        let x927 = 0.024230847133882086f64 * x896
+            + (x317 + 0.0015152444733270301f64 * x897)
+            - (c4 * x94 + x80 * x218 + 0.0015152444733270301f64 * x898)
+            - 0.0521246449344f64 * w3_z + (c5 * x921 - s5 * x922);
+        let x928 = x319 - 0.0015152444733270301f64 * x896
+            + (w4_z * x217 - (w4_x * x218 - s4 * x94)) - 0.011254066589184f64 * w3_z
+            - x923;
+        let x929 = 0.014653732538f64 * x895 - 0.067870631425f64 * x894
+            + (x321 - 0.0021640520520981297f64 * x897 - 0.004600245517563105f64 * x896
+                + (0.0015152444733270301f64 * (s4 * w4_x) - s4 * x93
+                    + (c4 * x91 + x80 * x217))) + (s5 * x921 + c5 * x922);
+        let x930 = c4 * x924 - s4 * x925;
+        let x931 = s4 * x924 + c4 * x925;
+        let x932 = 0.9801605493000001f64 * w3_z + x930;
+        let x933 = x926 - 3.441367107206f64 * w3_z;
+        let x934 = 2f64 * x310 - x931;
+        let x935 = x311 + (0.632524057252814f64 * w3_y - (x68 + x69))
+            + (c4 * x927 - s4 * x928) - 0.384f64 * x931;
+        let x936 = x65 + (x66 + x67 - 0.632524057252814f64 * w3_x) + x929
+            - 0.0825f64 * x931;
+        let x937 = -0.0825f64 * x926 - 0.384f64 * x930
+            + (x312
                 + (-0.0016444875773692705f64 * w3_x - 0.0039053550262761003f64 * w3_y)
-                - (s4 * x987 + c4 * x988));
-        let x998 = c3 * x992 - s3 * x993;
-        let x999 = c3 * x995 - s3 * x996;
-        let x1000 = -x997 - 0.0825f64 * (s3 * x992 + c3 * x993);
-        let x1001 = s3 * x995 + c3 * x996 - 0.0825f64 * x994;
-        let x1002 = c5 * qd[5] - x417;
-        let x1003 = x418 - s5 * qd[5];
-        let x1004 = s5 * w5_z;
-        let x1005 = c5 * w5_y;
-        let x1006 = 0.088f64 * w4_x + 0.088f64 * (s5 * w5_y + c5 * w5_x);
-        let x1007 = 0.088f64 * x1004 - 0.088f64 * x1003;
-        let x1008 = s6 * x1007 - 0.176f64 * (c6 * x1005);
-        let x1009 = c6 * x1007 + 0.176f64 * (s6 * x1005);
-        let x1010 = x430 + c6 * x1002 - qd[6] * x280;
-        let x1011 = x431 - s6 * x1002 - qd[6] * col4_dw6_x;
-        let x1012 = w6_y * col4_fi6_z - x156 * x280 + (c5 * x155 + w6_z * x282)
-            + (x4 * x1008 + (x7 * x1011 + x6 * x1003));
-        let x1013 = w6_z * x281 - c5 * x152 - (x156 * col4_dw6_x + w6_x * col4_fi6_z)
-            + (x4 * x1009 - (x5 * x1003 + x7 * x1010));
-        let x1014 = x155 * col4_dw6_x - w6_x * x282 - (w6_y * x281 - x152 * x280)
-            + (x6 * x1010 - x5 * x1011 - x4 * x1006);
-        let x1015 = x8 * x1010 + (x11 * x1011 - x12 * x1003)
-            + (w6_y * x285 - x167 * x280 - (w6_z * x284 - c5 * x166))
-            - (x6 * x1006 + x7 * x1009);
-        let x1016 = x7 * x1008 + x5 * x1006
-            + (x11 * x1010 + (x9 * x1011 - x13 * x1003)
-                + (w6_z * x283 - c5 * x163 - (x167 * col4_dw6_x + w6_x * x285)));
-        let x1017 = x5 * x1009 - x6 * x1008
-            + (x12 * x1010 + (x13 * x1011 - x10 * x1003)
-                + (x166 * col4_dw6_x + w6_x * x284 - (w6_y * x283 - x163 * x280)));
-        let x1018 = s6 * x1012 + c6 * x1013;
-        let x1019 = x419 - 0.017527158935000002f64 * x1003
-            + (c5 * x123 + w5_y * col4_fi5_z - 0.017527158935000002f64 * x1004)
-            + (c6 * x1012 - s6 * x1013);
-        let x1020 = x421 + 0.017527158935000002f64 * x1002
-            + (-0.017527158935000002f64 * (c5 * w5_z) - (s5 * x123 + w5_x * col4_fi5_z))
-            - x1014;
-        let x1021 = 0.00248046035817079f64 * x1002
-            + (x424 + 0.001524110902883315f64 * x1003)
-            + (c5 * x132 + w5_y * col4_ni5_z - w5_z * col4_ni5_y)
-            + (c6 * x1015 - s6 * x1016);
-        let x1022 = 0.001524110902883315f64 * x1002
-            + (x426 + 0.010567766133106952f64 * x1003)
-            + (w5_z * col4_ni5_x - (s5 * x132 + w5_x * col4_ni5_z)) - x1017
-            - 0.088f64 * x1018;
-        let x1023 = x428 + 0.000093569097314605f64 * x1003
-            - 0.00010375891721868492f64 * x1002
-            + (s5 * x131 + w5_x * col4_ni5_y - (c5 * x129 + w5_y * col4_ni5_x))
-            + (s6 * x1015 + c6 * x1016) - 0.088f64 * x1014;
-        let x1024 = x101 - (x100 + x102) + (c5 * x1019 - s5 * x1020);
-        let x1025 = x98 + x99 - 0.047121686402f64 * x94
-            - (-0.023526756935f64 * x1002 - 0.10024161669500001f64 * x1003
-                + (s5 * x122 + 0.017527158935000002f64 * (s5 * w5_x)
-                    - (c5 * x119 - 0.017527158935000002f64 * x1005)) + x1018);
-        let x1026 = 2f64 * x413 + (s5 * x1019 + c5 * x1020);
-        let x1027 = x414 - (0.010869510762828563f64 * x94 + (x110 + x111))
-            + (c5 * x1021 - s5 * x1022);
-        let x1028 = x415 + (x108 + x109 - 0.010869510762828563f64 * w4_x) - x1023;
-        let x1029 = x416
-            + (0.0021640520520981297f64 * w4_x - 0.004600245517563105f64 * x94)
-            + (s5 * x1021 + c5 * x1022);
-        let x1030 = c4 * x1024 - s4 * x1025;
-        let x1031 = s4 * x1024 + c4 * x1025;
-        let x1032 = c4 * x1027 - s4 * x1028 - 0.384f64 * x1031;
-        let x1033 = x1029 - 0.0825f64 * x1031;
-        let x1034 = -0.0825f64 * x1026 - 0.384f64 * x1030 - (s4 * x1027 + c4 * x1028);
-        let x1035 = c3 * x1030 - s3 * x1026;
-        let x1036 = c3 * x1032 - s3 * x1033;
-        let x1037 = -x1034 - 0.0825f64 * (s3 * x1030 + c3 * x1026);
-        let x1038 = s3 * x1032 + c3 * x1033 + 0.0825f64 * x1031;
-        let x1039 = 0.176f64 * x144 - 0.176f64 * x145;
-        let x1040 = 0.176f64 * x142 + 0.176f64 * x143;
-        let x1041 = x444 + c6 * qd[6];
-        let x1042 = x445 + s6 * qd[6];
-        let x1043 = c6 * x156 + w6_y * x287 + w6_z * x286
-            + (x4 * x1039 - (x446 + x7 * x1042));
-        let x1044 = w6_z * col5_fi6_x - (s6 * x156 + w6_x * x287)
-            + (x4 * x1040 + (x448 - x7 * x1041));
-        let x1045 = x6 * x1041 + x5 * x1042
-            + (s6 * x155 - w6_x * x286 - (c6 * x152 + w6_y * col5_fi6_x));
-        let x1046 = x8 * x1041 + (x451 - x11 * x1042)
-            + (c6 * x167 + w6_y * col5_ni6_z - w6_z * x289) - x7 * x1040;
-        let x1047 = x7 * x1039
-            + (x11 * x1041 + (x453 - x9 * x1042)
-                + (w6_z * x288 - (s6 * x167 + w6_x * col5_ni6_z)));
-        let x1048 = x5 * x1040 - x6 * x1039
-            + (x12 * x1041 + (x455 - x13 * x1042)
-                + (s6 * x166 + w6_x * x289 - (c6 * x163 + w6_y * x288)));
-        let x1049 = s6 * x1043 + c6 * x1044;
-        let x1050 = x121 - (x120 + x122) + (c6 * x1043 - s6 * x1044);
-        let x1051 = 0.017527158935000002f64 * w5_y + (x118 + x119) - x1045;
-        let x1052 = 2f64 * x440 + x1049;
-        let x1053 = x441 + (0.01179456023023895f64 * w5_y - (x130 + x131))
-            + (c6 * x1046 - s6 * x1047);
-        let x1054 = x442 + (x128 + x129 - 0.01179456023023895f64 * w5_x) - x1048
-            - 0.088f64 * x1049;
-        let x1055 = x443
+                - (s4 * x927 + c4 * x928));
+        let x938 = c3 * x932 - s3 * x933;
+        let x939 = c3 * x935 - s3 * x936;
+        let x940 = -x937 - 0.0825f64 * (s3 * x932 + c3 * x933);
+        let x941 = s3 * x935 + c3 * x936 - 0.0825f64 * x934;
+        let x942 = c5 * qd[5] - x342;
+        let x943 = x343 - s5 * qd[5];
+        let x944 = s5 * w5_z;
+        let x945 = c5 * w5_y;
+        let x946 = 0.088f64 * w4_x + 0.088f64 * (s5 * w5_y + c5 * w5_x);
+        let x947 = 0.088f64 * x944 - 0.088f64 * x943;
+        let x948 = s6 * x947 - 0.176f64 * (c6 * x945);
+        let x949 = c6 * x947 + 0.176f64 * (s6 * x945);
+        let x950 = x351 + c6 * x942 - qd[6] * x229;
+        let x951 = x352 - s6 * x942 - qd[6] * col4_dw6_x;
+        let x952 = w6_y * col4_fi6_z - x131 * x229 + (c5 * x130 + w6_z * x231)
+            + (payload.mass * x948 + (x1 * x951 + x7 * x943));
+        let x953 = w6_z * x230 - c5 * x127 - (x131 * col4_dw6_x + w6_x * col4_fi6_z)
+            + (payload.mass * x949 - (x6 * x943 + x1 * x950));
+        let x954 = x130 * col4_dw6_x - w6_x * x231 - (w6_y * x230 - x127 * x229)
+            + (x7 * x950 - x6 * x951 - payload.mass * x946);
+        let x955 = x8 * x950 + (x10 * x951 - x11 * x943)
+            + (w6_y * x234 - x142 * x229 - (w6_z * x233 - c5 * x141))
+            - (x7 * x946 + x1 * x949);
+        let x956 = x1 * x948 + x6 * x946
+            + (x10 * x950 + (x5 * x951 - x12 * x943)
+                + (w6_z * x232 - c5 * x138 - (x142 * col4_dw6_x + w6_x * x234)));
+        let x957 = x6 * x949 - x7 * x948
+            + (x11 * x950 + (x12 * x951 - x9 * x943)
+                + (x141 * col4_dw6_x + w6_x * x233 - (w6_y * x232 - x138 * x229)));
+        let x958 = s6 * x952 + c6 * x953;
+        let x959 = 0.068832705569f64 * w4_x + (c5 * x97 + w5_y * col4_fi5_z)
+            + (c6 * x952 - s6 * x953);
+        let x960 = 0.16496755269500002f64 * w4_x - (s5 * x97 + w5_x * col4_fi5_z) - x954;
+        let x961 = x345 + 0.005511034382675315f64 * x943
+            - 0.0008841235305078049f64 * x942
+            + (c5 * x109 + w5_y * col4_ni5_z - 0.005511034382675315f64 * x944)
+            + (c6 * x955 - s6 * x956);
+        let x962 = x347 + 0.005511034382675315f64 * x942
+            + (w5_z * col4_ni5_x - (s5 * x109 + w5_x * col4_ni5_z)) - x957
+            - 0.088f64 * x958;
+        let x963 = x349 + 0.000093569097314605f64 * x943
+            - 0.00010375891721868492f64 * x942
+            + (s5 * x108 + 0.005511034382675315f64 * (s5 * w5_x)
+                - (c5 * x106 + w5_y * col4_ni5_x)) + (s6 * x955 + c6 * x956)
+            - 0.088f64 * x954;
+        let x964 = 0.029307465076f64 * w4_z + (c5 * x959 - s5 * x960);
+        let x965 = -0.13574126285f64 * w4_z
+            - (-0.068832705569f64 * x942 - 0.16496755269500002f64 * x943
+                + (0.16496755269500002f64 * x944 - 0.068832705569f64 * (c5 * w5_z))
+                + x958);
+        let x966 = 2f64 * x339 + (s5 * x959 + c5 * x960);
+        let x967 = x340 - (0.027133159263935513f64 * x80 + (x92 + x93))
+            + (c5 * x961 - s5 * x962);
+        let x968 = x89 + (x90 + x91 - 0.027133159263935513f64 * w4_x) - x963;
+        let x969 = x341
+            + (0.0021640520520981297f64 * w4_x - 0.004600245517563105f64 * x80)
+            + (s5 * x961 + c5 * x962);
+        let x970 = c4 * x964 - s4 * x965;
+        let x971 = s4 * x964 + c4 * x965;
+        let x972 = c4 * x967 - s4 * x968 - 0.384f64 * x971;
+        let x973 = x969 - 0.0825f64 * x971;
+        let x974 = -0.0825f64 * x966 - 0.384f64 * x970 - (s4 * x967 + c4 * x968);
+        let x975 = c3 * x970 - s3 * x966;
+        let x976 = c3 * x972 - s3 * x973;
+        let x977 = -x974 - 0.0825f64 * (s3 * x970 + c3 * x966);
+        let x978 = s3 * x972 + c3 * x973 + 0.0825f64 * x971;
+        let x979 = 0.176f64 * x119 - 0.176f64 * x120;
+        let x980 = 0.176f64 * x117 + 0.176f64 * x118;
+        let x981 = x364 + c6 * qd[6];
+        let x982 = x365 + s6 * qd[6];
+        let x983 = c6 * x131 + w6_y * x236 + w6_z * x235
+            + (payload.mass * x979 - (x366 + x1 * x982));
+        let x984 = w6_z * col5_fi6_x - (s6 * x131 + w6_x * x236)
+            + (payload.mass * x980 + (x368 - x1 * x981));
+        let x985 = x7 * x981 + x6 * x982
+            + (s6 * x130 - w6_x * x235 - (c6 * x127 + w6_y * col5_fi6_x));
+        let x986 = x8 * x981 + (x371 - x10 * x982)
+            + (c6 * x142 + w6_y * col5_ni6_z - w6_z * x238) - x1 * x980;
+        let x987 = x1 * x979
+            + (x10 * x981 + (x373 - x5 * x982)
+                + (w6_z * x237 - (s6 * x142 + w6_x * col5_ni6_z)));
+        let x988 = x6 * x980 - x7 * x979
+            + (x11 * x981 + (x375 - x12 * x982)
+                + (s6 * x141 + w6_x * x238 - (c6 * x138 + w6_y * x237)));
+        let x989 = s6 * x983 + c6 * x984;
+        let x990 = c6 * x983 - s6 * x984 - 0.32993510539000004f64 * w5_z;
+        let x991 = 0.137665411138f64 * w5_z - x985;
+        let x992 = 2f64 * x361 + x989;
+        let x993 = x362 + (0.030389507210667306f64 * w5_y - (x107 + x108))
+            + (c6 * x986 - s6 * x987);
+        let x994 = x104 + (x105 + x106 - 0.030389507210667306f64 * w5_x) - x988
+            - 0.088f64 * x989;
+        let x995 = x363
             + (0.000093569097314605f64 * w5_x + 0.00010375891721868492f64 * w5_y)
-            + (s6 * x1046 + c6 * x1047) - 0.088f64 * x1045;
-        let x1056 = c5 * x1050 - s5 * x1051;
-        let x1057 = s5 * x1050 + c5 * x1051;
-        let x1058 = c5 * x1053 - s5 * x1054;
-        let x1059 = s5 * x1053 + c5 * x1054;
-        let x1060 = c4 * x1056 + s4 * x1052;
-        let x1061 = s4 * x1056 - c4 * x1052;
-        let x1062 = c4 * x1058 + s4 * x1055 - 0.384f64 * x1061;
-        let x1063 = x1059 - 0.0825f64 * x1061;
-        let x1064 = -0.0825f64 * x1057 - 0.384f64 * x1060 - (s4 * x1058 - c4 * x1055);
-        let x1065 = c3 * x1060 - s3 * x1057;
-        let x1066 = c3 * x1062 - s3 * x1063;
-        let x1067 = -x1064 - 0.0825f64 * (s3 * x1060 + c3 * x1057);
-        let x1068 = s3 * x1062 + c3 * x1063 + 0.0825f64 * x1061;
-        let x1069 = x154 + (x153 + x155);
-        let x1070 = x152 - x151 - x150;
-        let x1071 = x458 + (x10 * w6_y - (x165 + x166));
-        let x1072 = x459 + (x162 + x163 - x10 * w6_x);
-        let x1073 = x462 + (x461 - x460);
-        let x1074 = c6 * x1069 + s6 * x1070;
-        let x1075 = c6 * x1070 - s6 * x1069;
-        let x1076 = c6 * x1071 - s6 * x1072;
-        let x1077 = -x1073 - 0.088f64 * x1075;
-        let x1078 = s6 * x1071 + c6 * x1072 - 0.176f64 * x457;
-        let x1079 = 2f64 * (s5 * x457) - c5 * x1074;
-        let x1080 = -(s5 * x1074) - 2f64 * (c5 * x457);
-        let x1081 = c5 * x1076 - s5 * x1077;
-        let x1082 = s5 * x1076 + c5 * x1077;
-        let x1083 = c4 * x1079 + s4 * x1075;
-        let x1084 = s4 * x1079 - c4 * x1075;
-        let x1085 = c4 * x1081 + s4 * x1078 - 0.384f64 * x1084;
-        let x1086 = x1082 - 0.0825f64 * x1084;
-        let x1087 = -0.0825f64 * x1080 - 0.384f64 * x1083 - (s4 * x1081 - c4 * x1078);
-        let x1088 = c3 * x1083 - s3 * x1080;
-        let x1089 = c3 * x1085 - s3 * x1086;
-        let x1090 = -x1087 - 0.0825f64 * (s3 * x1083 + c3 * x1080);
-        let x1091 = s3 * x1085 + c3 * x1086 + 0.0825f64 * x1084;
+            + (s6 * x986 + c6 * x987) - 0.088f64 * x985;
+        let x996 = c5 * x990 - s5 * x991;
+        let x997 = s5 * x990 + c5 * x991;
+        let x998 = c5 * x993 - s5 * x994;
+        let x999 = s5 * x993 + c5 * x994;
+        let x1000 = c4 * x996 + s4 * x992;
+        let x1001 = s4 * x996 - c4 * x992;
+        let x1002 = c4 * x998 + s4 * x995 - 0.384f64 * x1001;
+        let x1003 = x999 - 0.0825f64 * x1001;
+        let x1004 = -0.0825f64 * x997 - 0.384f64 * x1000 - (s4 * x998 - c4 * x995);
+        let x1005 = c3 * x1000 - s3 * x997;
+        let x1006 = c3 * x1002 - s3 * x1003;
+        let x1007 = -x1004 - 0.0825f64 * (s3 * x1000 + c3 * x997);
+        let x1008 = s3 * x1002 + c3 * x1003 + 0.0825f64 * x1001;
+        let x1009 = x129 + (x128 + x130);
+        let x1010 = x127 - x126 - x125;
+        let x1011 = x378 + (x9 * w6_y - (x140 + x141));
+        let x1012 = x379 + (x137 + x138 - x9 * w6_x);
+        let x1013 = x382 + (x381 - x380);
+        let x1014 = c6 * x1009 + s6 * x1010;
+        let x1015 = c6 * x1010 - s6 * x1009;
+        let x1016 = c6 * x1011 - s6 * x1012;
+        let x1017 = -x1013 - 0.088f64 * x1015;
+        let x1018 = s6 * x1011 + c6 * x1012 - 0.176f64 * x377;
+        let x1019 = 2f64 * (s5 * x377) - c5 * x1014;
+        let x1020 = -(s5 * x1014) - 2f64 * (c5 * x377);
+        let x1021 = c5 * x1016 - s5 * x1017;
+        let x1022 = s5 * x1016 + c5 * x1017;
+        let x1023 = c4 * x1019 + s4 * x1015;
+        let x1024 = s4 * x1019 - c4 * x1015;
+        let x1025 = c4 * x1021 + s4 * x1018 - 0.384f64 * x1024;
+        let x1026 = x1022 - 0.0825f64 * x1024;
+        let x1027 = -0.0825f64 * x1020 - 0.384f64 * x1023 - (s4 * x1021 - c4 * x1018);
+        let x1028 = c3 * x1023 - s3 * x1020;
+        let x1029 = c3 * x1025 - s3 * x1026;
+        let x1030 = -x1027 - 0.0825f64 * (s3 * x1023 + c3 * x1020);
+        let x1031 = s3 * x1025 + c3 * x1026 + 0.0825f64 * x1024;
         (
             [
-                0.009213163777211224f64 * qdd[0] - (s1 * n1_x + c1 * n1_y),
-                0.316f64 * (x207 - x208)
-                    + (0.01993386669246f64 * c1 - 0.18226700140319999f64 * s1
-                        + (0.0007689361029464f64 * dw1_y
-                            + 0.026534991901690206f64 * qdd[1]
-                            - 0.01026110182100817f64 * x19 + (x15 * x22 - x14 * x24))
-                        + (x213 + x214)),
+                0.03733744848940618f64 * qdd[0] - (s1 * n1_x + c1 * n1_y),
+                0.316f64 * (x182 - x183)
+                    + (0.01993386669246f64 * c1 - 30.453575826852717f64 * s1
+                        + (0.0007689361029464f64 * dw1_y + 1.0357790547533403f64 * qdd[1]
+                            - 0.01026110182100817f64 * x18 + (x14 * x21 - x13 * x23))
+                        + (x188 + x189)),
                 n2_z,
                 n3_z,
                 n4_z,
@@ -5968,104 +5343,99 @@ impl Panda {
                     0f64,
                     -(c1 * n1_x
                         + s1
-                            * (x28
-                                + (-0.00850351162402155f64 * x472
-                                    - 0.00398335888393552f64 * x19
-                                    - (x15 * x294 - x27 + qd[1] * x293))
-                                + (c2 * x535 - s2 * x536)
-                                - 0.316f64 * (s2 * x533 + c2 * x534))
+                            * (-0.9896232897634767f64 * x389
+                                - 0.00398335888393552f64 * x18
+                                - (x14 * x242 - x26 + 0.00398335888393552f64 * x16)
+                                + (c2 * x458 - s2 * x459)
+                                - 0.316f64 * (s2 * x456 + c2 * x457))
                         + (c1
-                            * (0.00398335888393552f64 * x472
-                                + 0.028124284712194955f64 * x19
-                                + (qd[1] * x292 + (x26 + x14 * x294))
-                                - 0.0221804724897f64 * c1 - x537) - s1 * n1_y)),
+                            * (0.00398335888393552f64 * x389
+                                + (qd[1] * x241 + (x25 + x13 * x242)) - x460) - s1 * n1_y)),
                     -(s1
-                        * (c2 * x595 - x213 - (x214 + s2 * x596)
-                            - 0.316f64 * (x207 + s2 * x593 + (c2 * x594 - x208)))
-                        - c1 * x597),
-                    -(s1 * (c2 * x644 - s2 * x645 - 0.316f64 * (s2 * x643 - c2 * x639))
-                        - c1 * x646),
-                    -(s1 * (c2 * x680 - s2 * x681 - 0.316f64 * (s2 * x679 + c2 * x675))
-                        - c1 * x682),
-                    -(s1 * (c2 * x714 - s2 * x715 - 0.316f64 * (s2 * x713 + c2 * x709))
-                        - c1 * x716),
-                    -(s1 * (c2 * x738 - s2 * x739 - 0.316f64 * (s2 * x737 + c2 * x733))
-                        - c1 * x740),
+                        * (c2 * x523 - x188 - (x189 + s2 * x524)
+                            - 0.316f64 * (x182 + s2 * x521 - (x183 + c2 * x522)))
+                        - c1 * x525),
+                    -(s1 * (c2 * x574 - s2 * x575 - 0.316f64 * (s2 * x573 - c2 * x569))
+                        - c1 * x576),
+                    -(s1 * (c2 * x612 - s2 * x613 - 0.316f64 * (s2 * x611 + c2 * x607))
+                        - c1 * x614),
+                    -(s1 * (c2 * x645 - s2 * x646 - 0.316f64 * (s2 * x644 + c2 * x640))
+                        - c1 * x647),
+                    -(s1 * (c2 * x669 - s2 * x670 - 0.316f64 * (s2 * x668 + c2 * x664))
+                        - c1 * x671),
                 ],
                 [
                     0f64,
-                    0.316f64 * (c2 * x533 - s2 * x534)
-                        + (-0.01993386669246f64 * s1 - 0.18226700140319999f64 * c1
-                            + (0.0007689361029464f64 * x19
-                                - 0.01026110182100817f64 * x472
-                                + (x15 * x292 - x14 * x22 - (x15 * x24 + x14 * x293)))
-                            + (s2 * x535 + c2 * x536)),
-                    x211 + s2 * x595 + (c2 * x596 - x212)
-                        + 0.316f64 * (c2 * x593 - x209 - (x210 + s2 * x594)),
-                    s2 * x644 + c2 * x645 + 0.316f64 * (c2 * x643 + s2 * x639),
-                    s2 * x680 + c2 * x681 + 0.316f64 * (c2 * x679 - s2 * x675),
-                    s2 * x714 + c2 * x715 + 0.316f64 * (c2 * x713 - s2 * x709),
-                    s2 * x738 + c2 * x739 + 0.316f64 * (c2 * x737 - s2 * x733),
+                    0.316f64 * (c2 * x456 - s2 * x457)
+                        + (-0.01993386669246f64 * s1 - 30.453575826852717f64 * c1
+                            + (0.0007689361029464f64 * x18
+                                - 0.01026110182100817f64 * x389
+                                + (x14 * x241 - x13 * x21
+                                    - (x14 * x23 + 0.00398335888393552f64 * x27)))
+                            + (s2 * x458 + c2 * x459)),
+                    x186 + s2 * x523 + (c2 * x524 - x187)
+                        + 0.316f64 * (c2 * x521 - x184 - (x185 - s2 * x522)),
+                    s2 * x574 + c2 * x575 + 0.316f64 * (c2 * x573 + s2 * x569),
+                    s2 * x612 + c2 * x613 + 0.316f64 * (c2 * x611 - s2 * x607),
+                    s2 * x645 + c2 * x646 + 0.316f64 * (c2 * x644 - s2 * x640),
+                    s2 * x669 + c2 * x670 + 0.316f64 * (c2 * x668 - s2 * x664),
                 ],
-                [0f64, x537, x597, x646, x682, x716, x740],
-                [0f64, x532, x592, x642, x678, x712, x736],
-                [0f64, x524, x584, x634, x673, x707, x731],
-                [0f64, x518, x578, x628, x667, x703, x727],
-                [0f64, x512, x572, x622, x661, x696, x722],
+                [0f64, x460, x525, x576, x614, x647, x671],
+                [0f64, x455, x520, x572, x610, x643, x667],
+                [0f64, x447, x512, x564, x605, x638, x662],
+                [0f64, x441, x506, x558, x599, x634, x658],
+                [0f64, x435, x500, x552, x593, x627, x653],
             ],
             [
                 [
                     -(s1
-                        * (-0.00850351162402155f64 * x463 - 0.00398335888393552f64 * x464
-                            - (c1 * x25 + x15 * col0_ni1_z + qd[1] * col0_ni1_y)
-                            + (c2 * x820 - s2 * x821)
-                            - 0.316f64 * (s2 * x818 + c2 * x819))
+                        * (-0.9896232897634767f64 * x383 - 0.00398335888393552f64 * x384
+                            - (c1 * x24 + x14 * col0_ni1_z
+                                + 0.00398335888393552f64 * x384) + (c2 * x753 - s2 * x754)
+                            - 0.316f64 * (s2 * x751 + c2 * x752))
                         + c1
-                            * (0.00398335888393552f64 * x463
-                                + 0.028124284712194955f64 * x464
-                                + (qd[1] * col0_ni1_x + (s1 * x25 + x14 * col0_ni1_z))
-                                - x822)),
+                            * (0.00398335888393552f64 * x383
+                                + (qd[1] * col0_ni1_x + (s1 * x24 + x13 * col0_ni1_z))
+                                - x755)),
                     -(s1
-                        * (x292 - (0.026534991901690206f64 * x15 + (x23 + x24))
-                            + (c2 * x899 - s2 * x900)
-                            - 0.316f64 * (s2 * x897 + c2 * x898))
-                        + c1
-                            * (x293 + (x21 + x22 + 0.026534991901690206f64 * x14)
-                                - x901)),
-                    -(s1 * (c2 * x954 - s2 * x955 - 0.316f64 * (s2 * x952 + c2 * x953))
-                        - c1 * x956),
-                    -(s1 * (c2 * x999 - s2 * x1000 - 0.316f64 * (s2 * x998 - c2 * x994))
-                        - c1 * x1001),
+                        * (x241 - (1.0357790547533403f64 * x14 + (x22 + x23))
+                            + (c2 * x833 - s2 * x834)
+                            - 0.316f64 * (s2 * x831 + c2 * x832))
+                        + c1 * (x19 + (x20 + x21 + 1.0357790547533403f64 * x13) - x835)),
+                    -(s1 * (c2 * x891 - s2 * x892 - 0.316f64 * (s2 * x889 + c2 * x890))
+                        - c1 * x893),
+                    -(s1 * (c2 * x939 - s2 * x940 - 0.316f64 * (s2 * x938 - c2 * x934))
+                        - c1 * x941),
+                    -(s1 * (c2 * x976 - s2 * x977 - 0.316f64 * (s2 * x975 + c2 * x971))
+                        - c1 * x978),
                     -(s1
-                        * (c2 * x1036 - s2 * x1037
-                            - 0.316f64 * (s2 * x1035 + c2 * x1031)) - c1 * x1038),
+                        * (c2 * x1006 - s2 * x1007
+                            - 0.316f64 * (s2 * x1005 + c2 * x1001)) - c1 * x1008),
                     -(s1
-                        * (c2 * x1066 - s2 * x1067
-                            - 0.316f64 * (s2 * x1065 + c2 * x1061)) - c1 * x1068),
-                    -(s1
-                        * (c2 * x1089 - s2 * x1090
-                            - 0.316f64 * (s2 * x1088 + c2 * x1084)) - c1 * x1091),
+                        * (c2 * x1029 - s2 * x1030
+                            - 0.316f64 * (s2 * x1028 + c2 * x1024)) - c1 * x1031),
                 ],
                 [
-                    0.316f64 * (c2 * x818 - s2 * x819)
-                        + (0.0007689361029464f64 * x464 - 0.01026110182100817f64 * x463
-                            + (c1 * x22 + x15 * col0_ni1_x
-                                - (s1 * x24 + x14 * col0_ni1_y)) + (s2 * x820 + c2 * x821)),
-                    0.316f64 * (c2 * x897 - s2 * x898)
-                        + (x294
-                            + (0.01026110182100817f64 * x15
-                                - 0.0007689361029464f64 * x14) + (s2 * x899 + c2 * x900)),
-                    s2 * x954 + c2 * x955 + 0.316f64 * (c2 * x952 - s2 * x953),
-                    s2 * x999 + c2 * x1000 + 0.316f64 * (c2 * x998 + s2 * x994),
-                    s2 * x1036 + c2 * x1037 + 0.316f64 * (c2 * x1035 - s2 * x1031),
-                    s2 * x1066 + c2 * x1067 + 0.316f64 * (c2 * x1065 - s2 * x1061),
-                    s2 * x1089 + c2 * x1090 + 0.316f64 * (c2 * x1088 - s2 * x1084),
+                    0.316f64 * (c2 * x751 - s2 * x752)
+                        + (0.0007689361029464f64 * x384 - 0.01026110182100817f64 * x383
+                            + (c1 * x21 + x14 * col0_ni1_x
+                                - (s1 * x23 + 0.00398335888393552f64 * x672))
+                            + (s2 * x753 + c2 * x754)),
+                    0.316f64 * (c2 * x831 - s2 * x832)
+                        + (x242
+                            + (0.01026110182100817f64 * x14
+                                - 0.0007689361029464f64 * x13) + (s2 * x833 + c2 * x834)),
+                    s2 * x891 + c2 * x892 + 0.316f64 * (c2 * x889 - s2 * x890),
+                    s2 * x939 + c2 * x940 + 0.316f64 * (c2 * x938 + s2 * x934),
+                    s2 * x976 + c2 * x977 + 0.316f64 * (c2 * x975 - s2 * x971),
+                    s2 * x1006 + c2 * x1007 + 0.316f64 * (c2 * x1005 - s2 * x1001),
+                    s2 * x1029 + c2 * x1030 + 0.316f64 * (c2 * x1028 - s2 * x1024),
                 ],
-                [x822, x901, x956, x1001, x1038, x1068, x1091],
-                [x817, x896, x951, x997, x1034, x1064, x1087],
-                [x809, x888, x943, x989, x1029, x1059, x1082],
-                [x803, x882, x937, x983, x1023, x1055, x1078],
-                [x797, x876, x931, x977, x1017, x1048, x1073],
+                [x755, x835, x893, x941, x978, x1008, x1031],
+                [x750, x830, x888, x937, x974, x1004, x1027],
+                [x742, x822, x880, x929, x969, x999, x1022],
+                [x736, x816, x874, x923, x963, x995, x1018],
+                [x730, x810, x868, x917, x957, x988, x1013],
             ],
         )
     }
@@ -6132,7 +5502,7 @@ impl Panda {
         let (s4, c4) = ::robot_core::__private::sin_cos(q[4]);
         let (s5, c5) = ::robot_core::__private::sin_cos(q[5]);
         let (s6, c6) = ::robot_core::__private::sin_cos(q[6]);
-        /// joint 1 (joint2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        /// joint 1 (joint2), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
         let acc1_y = -9.81f64 * c1;
         let x1 = s1 * qd[0];
         let x2 = c1 * qd[0];
@@ -6140,13 +5510,13 @@ impl Panda {
         let x4 = qd[1] * x1;
         let x5 = s1 * qdd[0] + x3;
         let dw1_y = x4 - c1 * qdd[0];
-        let x6 = x1 * x2;
-        let x7 = qd[1] * qd[1];
+        let x6 = qd[1] * qd[1];
+        let x7 = x1 * x2;
         let x8 = x1 * x1;
-        let x9 = 0.316f64 * qdd[1] - 9.81f64 * s1 - 0.316f64 * x6;
-        let x10 = acc1_y + (0.316f64 * x7 + 0.316f64 * x8);
+        let x9 = 0.316f64 * qdd[1] - 9.81f64 * s1 - 0.316f64 * x7;
+        let x10 = acc1_y + (0.316f64 * x6 + 0.316f64 * x8);
         let x11 = 0.316f64 * x3 + 0.316f64 * x5;
-        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2 (frame 2 axes)
+        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
         let acc2_x = c2 * x9 + s2 * x11;
         let acc2_y = c2 * x11 - s2 * x9;
         let w2_x = s2 * qd[1] - c2 * x1;
@@ -6155,298 +5525,298 @@ impl Panda {
         let dw2_x = s2 * qdd[1] - c2 * x5 + qd[2] * w2_y;
         let dw2_y = s2 * x5 + c2 * qdd[1] - qd[2] * w2_x;
         let dw2_z = qdd[2] - dw1_y;
-        let x12 = w2_y * w2_y;
-        let x13 = w2_z * w2_z;
-        let x14 = w2_x * w2_y;
-        let x15 = w2_x * w2_z;
-        let x16 = acc2_x + (-0.0825f64 * x12 - 0.0825f64 * x13);
-        let x17 = 0.0825f64 * x14 + (acc2_y + 0.0825f64 * dw2_z);
-        let x18 = 0.0825f64 * x15 + (-x10 - 0.0825f64 * dw2_y);
-        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let acc3_x = c3 * x16 + s3 * x18;
-        let acc3_y = c3 * x18 - s3 * x16;
+        let x12 = w2_z * w2_z;
+        let x13 = w2_x * w2_z;
+        let x14 = w2_y * w2_z;
+        let x15 = w2_y * w2_y;
+        let x16 = w2_x * w2_y;
+        let x17 = acc2_x + (-0.0825f64 * x15 - 0.0825f64 * x12);
+        let x18 = 0.0825f64 * x16 + (acc2_y + 0.0825f64 * dw2_z);
+        let x19 = 0.0825f64 * x13 + (-x10 - 0.0825f64 * dw2_y);
+        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let acc3_x = c3 * x17 + s3 * x19;
+        let acc3_y = c3 * x19 - s3 * x17;
         let w3_x = c3 * w2_x + s3 * w2_z;
         let w3_y = c3 * w2_z - s3 * w2_x;
         let w3_z = qd[3] - w2_y;
         let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
         let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
         let dw3_z = qdd[3] - dw2_y;
-        let x19 = 0.384f64 * w3_x + 0.0825f64 * w3_y;
         let x20 = w3_z * w3_z;
         let x21 = w3_x * w3_z;
         let x22 = w3_y * w3_z;
-        let x23 = w3_y * x19 + 0.0825f64 * x20 + (acc3_x - 0.384f64 * dw3_z);
-        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let acc4_z = -0.384f64 * x20 - w3_x * x19 + (acc3_y - 0.0825f64 * dw3_z);
-        let x24 = 0.384f64 * x22 - 0.0825f64 * x21
-            + (0.384f64 * dw3_x + 0.0825f64 * dw3_y - x17);
-        let acc4_x = c4 * x23 - s4 * x24;
-        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let acc5_z = s4 * x23 + c4 * x24;
-        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x23 = 0.384f64 * w3_x + 0.0825f64 * w3_y;
+        let x24 = w3_y * x23 + 0.0825f64 * x20 + (acc3_x - 0.384f64 * dw3_z);
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let acc4_z = -0.384f64 * x20 - w3_x * x23 + (acc3_y - 0.0825f64 * dw3_z);
+        let x25 = 0.384f64 * x22 - 0.0825f64 * x21
+            + (0.384f64 * dw3_x + 0.0825f64 * dw3_y - x18);
+        let acc4_x = c4 * x24 - s4 * x25;
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let acc5_z = s4 * x24 + c4 * x25;
+        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let w4_x = c4 * w3_x - s4 * w3_z;
-        let x25 = s4 * w3_x + c4 * w3_z;
+        let x26 = s4 * w3_x + c4 * w3_z;
         let w4_z = qd[4] + w3_y;
-        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x25;
-        let x26 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x26;
+        let x27 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
         let dw4_z = qdd[4] + dw3_y;
-        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x28 = w4_z * w4_z;
+        let x29 = w4_x * w4_z;
+        let x30 = x26 * w4_z;
+        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let acc5_x = c5 * acc4_x + s5 * acc4_z;
         let acc5_y = c5 * acc4_z - s5 * acc4_x;
         let w5_x = c5 * w4_x + s5 * w4_z;
         let w5_y = c5 * w4_z - s5 * w4_x;
-        let w5_z = qd[5] + x25;
+        let w5_z = qd[5] + x26;
         let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
         let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
-        let dw5_z = qdd[5] + x26;
-        let x27 = w5_y * w5_y;
-        let x28 = w5_z * w5_z;
-        let x29 = w5_x * w5_y;
-        let x30 = w5_x * w5_z;
-        let x31 = acc5_x + (-0.088f64 * x27 - 0.088f64 * x28);
-        let x32 = 0.088f64 * x29 + (acc5_y + 0.088f64 * dw5_z);
-        let x33 = 0.088f64 * x30 + (acc5_z - 0.088f64 * dw5_y);
-        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let acc6_x = c6 * x31 + s6 * x33;
-        let acc6_y = c6 * x33 - s6 * x31;
+        let dw5_z = qdd[5] + x27;
+        let x31 = w5_z * w5_z;
+        let x32 = w5_x * w5_z;
+        let x33 = w5_y * w5_z;
+        let x34 = w5_y * w5_y;
+        let x35 = w5_x * w5_y;
+        let x36 = acc5_x + (-0.088f64 * x34 - 0.088f64 * x31);
+        let x37 = 0.088f64 * x35 + (acc5_y + 0.088f64 * dw5_z);
+        let x38 = 0.088f64 * x32 + (acc5_z - 0.088f64 * dw5_y);
+        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let acc6_x = c6 * x36 + s6 * x38;
+        let acc6_y = c6 * x38 - s6 * x36;
         let w6_x = c6 * w5_x + s6 * w5_z;
         let w6_y = c6 * w5_z - s6 * w5_x;
         let w6_z = qd[6] - w5_y;
         let dw6_x = c6 * dw5_x + s6 * dw5_z + qd[6] * w6_y;
         let dw6_y = c6 * dw5_z - s6 * dw5_x - qd[6] * w6_x;
         let dw6_z = qdd[6] - dw5_y;
-        let x34 = s1 * c2;
-        let x35 = s1 * s2;
-        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
-        let col0_dw3_x = c1 * s3 - c3 * x34;
-        let col0_dw3_y = s3 * x34 + c1 * c3;
-        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
-        let col0_dw4_x = s4 * x35 + c4 * col0_dw3_x;
-        let col0_dw4_y = c4 * x35 - s4 * col0_dw3_x;
-        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x39 = s1 * c2;
+        let x40 = s1 * s2;
+        /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
+        let col0_dw3_x = c1 * s3 - c3 * x39;
+        let col0_dw3_y = s3 * x39 + c1 * c3;
+        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
+        let col0_dw4_x = s4 * x40 + c4 * col0_dw3_x;
+        let col0_dw4_y = c4 * x40 - s4 * col0_dw3_x;
+        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
         let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
-        /// joint 6 (joint7), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        /// joint 6 (joint7), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
         let col0_dw6_x = c6 * col0_dw5_x - s6 * col0_dw4_y;
-        let x36 = s6 * col0_dw5_x + c6 * col0_dw4_y;
-        /// joint 3 (joint4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3 (frame 3 axes)
+        let x41 = s6 * col0_dw5_x + c6 * col0_dw4_y;
+        /// joint 3 (joint4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
         let col1_dw3_x = s2 * c3;
-        let x37 = s2 * s3;
-        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x42 = s2 * s3;
+        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col1_dw4_x = c4 * col1_dw3_x + c2 * s4;
         let col1_dw4_y = c2 * c4 - s4 * col1_dw3_x;
-        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
-        let col1_dw5_x = c5 * col1_dw4_x - s5 * x37;
-        /// joint 6 (joint7), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col1_dw6_z = s5 * col1_dw4_x + c5 * x37;
+        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
+        let col1_dw5_x = c5 * col1_dw4_x - s5 * x42;
+        /// joint 6 (joint7), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col1_dw6_z = s5 * col1_dw4_x + c5 * x42;
         let col1_dw6_x = c6 * col1_dw5_x - s6 * col1_dw4_y;
-        let x38 = s6 * col1_dw5_x + c6 * col1_dw4_y;
-        let x39 = 0.0825f64 * c3;
-        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4 (frame 4 axes)
+        let x43 = s6 * col1_dw5_x + c6 * col1_dw4_y;
+        let x44 = 0.0825f64 * c3;
+        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col2_dw4_x = s3 * c4;
-        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col2_dw5_z = s3 * s4;
         let col2_dw5_x = c5 * col2_dw4_x + c3 * s5;
         let col2_dw5_y = c3 * c5 - s5 * col2_dw4_x;
-        /// joint 6 (joint7), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        /// joint 6 (joint7), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
         let col2_dw6_x = c6 * col2_dw5_x + s6 * col2_dw5_z;
         let col2_dw6_y = c6 * col2_dw5_z - s6 * col2_dw5_x;
-        let x40 = s4 * c5;
-        /// joint 5 (joint6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5 (frame 5 axes)
+        let x45 = s4 * c5;
+        /// joint 5 (joint6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col3_dw5_y = s4 * s5;
-        /// joint 6 (joint7), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
-        let col3_dw6_x = c4 * s6 - c6 * x40;
-        let col3_dw6_y = s6 * x40 + c4 * c6;
-        let x41 = c5 * s6;
-        let x42 = c5 * c6;
-        /// joint 6 (joint7), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6 (frame 6 axes)
+        /// joint 6 (joint7), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col3_dw6_x = c4 * s6 - c6 * x45;
+        let col3_dw6_y = s6 * x45 + c4 * c6;
+        let x46 = c5 * s6;
+        let x47 = c5 * c6;
+        /// joint 6 (joint7), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
         let col4_dw6_x = s5 * c6;
-        let x43 = s5 * s6;
-        let x44 = x2 * x2;
-        let x45 = c1 * x4;
-        let x46 = s1 * x3;
-        let x47 = acc2_x * x35;
-        let x48 = acc2_y * x34;
-        let x49 = c2 * acc2_x;
-        let x50 = s2 * acc2_y;
-        let x51 = x12 + x13;
-        let x52 = dw2_z + x14;
-        let x53 = x34 * x52;
-        let x54 = s2 * x52;
-        let x55 = w2_x * w2_x;
-        let x56 = x13 + x55;
-        let x57 = w2_y * w2_z;
-        let x58 = x14 - dw2_z;
-        let x59 = dw2_x + x57;
-        let x60 = dw2_y + x15;
-        let x61 = x57 - dw2_x;
-        let x62 = x15 * x35;
-        let x63 = c1 * x14;
-        let x64 = c2 * x15;
-        let x65 = x55 - x12;
-        let x66 = dw2_y - x15;
-        let x67 = x13 - x55;
-        let x68 = dw2_x - x57;
-        let x69 = x34 * x57;
-        let x70 = s2 * x57;
-        let x71 = x12 - x13;
-        let x72 = dw2_z - x14;
-        let x73 = x39 + 0.316f64 * s3;
-        let x74 = -0.0825f64 * s3;
-        let x75 = 0.316f64 * c3 + x74;
-        let x76 = x35 * x75;
-        let x77 = x35 * x73;
-        let x78 = col0_dw3_x * x75 - col0_dw3_y * x73;
-        let x79 = c2 * x75;
-        let x80 = c2 * x73;
-        let x81 = col1_dw3_x * x75 + x37 * x73;
-        let x82 = w3_y * w3_y;
-        let x83 = x20 + x82;
-        let x84 = w3_x * w3_y;
-        let x85 = dw3_z + x84;
-        let x86 = x21 - dw3_y;
-        let x87 = w3_x * w3_x;
-        let x88 = x20 + x87;
-        let x89 = x84 - dw3_z;
-        let x90 = dw3_x + x22;
-        let x91 = x82 + x87;
-        let x92 = dw3_y + x21;
-        let x93 = x22 - dw3_x;
-        let x94 = x21 * col0_dw3_y;
-        let x95 = x35 * x84;
-        let x96 = x21 * x37;
-        let x97 = c2 * x84;
-        let x98 = c3 * x21;
-        let x99 = x87 - x82;
-        let x100 = dw3_y - x21;
-        let x101 = x20 - x87;
-        let x102 = dw3_x - x22;
-        let x103 = x22 * col0_dw3_x;
-        let x104 = x22 * col1_dw3_x;
-        let x105 = s3 * x22;
-        let x106 = x82 - x20;
-        let x107 = dw3_z - x84;
-        let x108 = x73 - 0.0825f64;
-        let x109 = 0.384f64 + x75;
-        let x110 = c4 * x108;
-        let x111 = s4 * x108;
-        let x112 = x39 - 0.0825f64;
-        let x113 = 0.384f64 + x74;
+        let x48 = s5 * s6;
+        let x49 = x2 * x2;
+        let x50 = c1 * x4;
+        let x51 = s1 * x3;
+        let x52 = acc2_x * x40;
+        let x53 = acc2_y * x39;
+        let x54 = c2 * acc2_x;
+        let x55 = s2 * acc2_y;
+        let x56 = x12 + x15;
+        let x57 = dw2_z + x16;
+        let x58 = x39 * x57;
+        let x59 = s2 * x57;
+        let x60 = w2_x * w2_x;
+        let x61 = x12 + x60;
+        let x62 = x16 - dw2_z;
+        let x63 = dw2_x + x14;
+        let x64 = dw2_y + x13;
+        let x65 = x14 - dw2_x;
+        let x66 = x13 * x40;
+        let x67 = c1 * x16;
+        let x68 = c2 * x13;
+        let x69 = x60 - x15;
+        let x70 = dw2_y - x13;
+        let x71 = x12 - x60;
+        let x72 = dw2_x - x14;
+        let x73 = x14 * x39;
+        let x74 = s2 * x14;
+        let x75 = x15 - x12;
+        let x76 = dw2_z - x16;
+        let x77 = x44 + 0.316f64 * s3;
+        let x78 = -0.0825f64 * s3;
+        let x79 = 0.316f64 * c3 + x78;
+        let x80 = x40 * x79;
+        let x81 = x40 * x77;
+        let x82 = col0_dw3_x * x79 - col0_dw3_y * x77;
+        let x83 = c2 * x79;
+        let x84 = c2 * x77;
+        let x85 = col1_dw3_x * x79 + x42 * x77;
+        let x86 = w3_y * w3_y;
+        let x87 = x20 + x86;
+        let x88 = w3_x * w3_y;
+        let x89 = dw3_z + x88;
+        let x90 = x21 - dw3_y;
+        let x91 = w3_x * w3_x;
+        let x92 = x20 + x91;
+        let x93 = x88 - dw3_z;
+        let x94 = dw3_x + x22;
+        let x95 = x86 + x91;
+        let x96 = dw3_y + x21;
+        let x97 = x22 - dw3_x;
+        let x98 = x21 * col0_dw3_y;
+        let x99 = x40 * x88;
+        let x100 = x21 * x42;
+        let x101 = c2 * x88;
+        let x102 = c3 * x21;
+        let x103 = x91 - x86;
+        let x104 = dw3_y - x21;
+        let x105 = x20 - x91;
+        let x106 = dw3_x - x22;
+        let x107 = x22 * col0_dw3_x;
+        let x108 = x22 * col1_dw3_x;
+        let x109 = s3 * x22;
+        let x110 = x86 - x20;
+        let x111 = dw3_z - x88;
+        let x112 = x77 - 0.0825f64;
+        let x113 = 0.384f64 + x79;
         let x114 = c4 * x112;
         let x115 = s4 * x112;
-        let x116 = col0_dw4_y * x109 + col0_dw3_y * x111;
-        let x117 = col0_dw3_y * x110 - col0_dw4_x * x109;
-        let x118 = col0_dw4_x * x111 + col0_dw4_y * x110;
-        let x119 = col1_dw4_y * x109 - x37 * x111;
-        let x120 = x37 * x110 + col1_dw4_x * x109;
-        let x121 = col1_dw4_x * x111 + col1_dw4_y * x110;
-        let x122 = c3 * x115 - col2_dw5_z * x113;
-        let x123 = c3 * x114 - col2_dw4_x * x113;
-        let x124 = col2_dw5_z * x114 - col2_dw4_x * x115;
-        let x125 = c4 * acc4_x;
-        let x126 = s4 * acc5_z;
-        let x127 = x25 * x25;
-        let x128 = w4_z * w4_z;
-        let x129 = x127 + x128;
-        let x130 = w4_x * x25;
-        let x131 = w4_x * w4_z;
-        let x132 = dw4_z - x130;
-        let x133 = x26 + x131;
-        let x134 = s4 * x132;
-        let x135 = w4_x * w4_x;
-        let x136 = x128 + x135;
-        let x137 = x25 * w4_z;
-        let x138 = dw4_z + x130;
-        let x139 = dw4_x - x137;
-        let x140 = c4 * x138;
-        let x141 = x127 + x135;
-        let x142 = x131 - x26;
-        let x143 = dw4_x + x137;
-        let x144 = col0_dw4_y * x131;
-        let x145 = col0_dw3_y * x130;
-        let x146 = col1_dw4_y * x131;
-        let x147 = x37 * x130;
-        let x148 = col2_dw5_z * x131;
-        let x149 = c3 * x130;
-        let x150 = c4 * x131;
-        let x151 = x135 - x127;
-        let x152 = x128 - x135;
-        let x153 = col0_dw4_x * x137;
-        let x154 = col1_dw4_x * x137;
-        let x155 = col2_dw4_x * x137;
-        let x156 = s4 * x137;
-        let x157 = x127 - x128;
-        let x158 = c5 * x110 + s5 * x109;
-        let x159 = c5 * x109 - s5 * x110;
-        let x160 = c5 * x114 + s5 * x113;
-        let x161 = c5 * x113 - s5 * x114;
-        let x162 = 0.384f64 * s5 - 0.0825f64 * (c4 * c5);
-        let x163 = 0.384f64 * c5 + 0.0825f64 * (c4 * s5);
-        let x164 = col0_dw5_y * x111 + col0_dw4_y * x159;
-        let x165 = col0_dw4_y * x158 + col0_dw5_x * x111;
-        let x166 = col0_dw5_x * x159 - col0_dw5_y * x158;
-        let x167 = col1_dw4_y * x159 - col1_dw6_z * x111;
-        let x168 = col1_dw4_y * x158 + col1_dw5_x * x111;
-        let x169 = col1_dw5_x * x159 + col1_dw6_z * x158;
-        let x170 = col2_dw5_y * x115 - col2_dw5_z * x161;
-        let x171 = col2_dw5_z * x160 - col2_dw5_x * x115;
-        let x172 = col2_dw5_x * x161 - col2_dw5_y * x160;
-        let x173 = -0.0825f64 * (s4 * col3_dw5_y) - c4 * x163;
-        let x174 = c4 * x162 - 0.0825f64 * (s4 * x40);
-        let x175 = x40 * x163 + col3_dw5_y * x162;
-        let x176 = x27 + x28;
-        let x177 = dw5_z + x29;
-        let x178 = x30 - dw5_y;
-        let x179 = w5_x * w5_x;
-        let x180 = x28 + x179;
-        let x181 = w5_y * w5_z;
-        let x182 = x29 - dw5_z;
-        let x183 = dw5_x + x181;
-        let x184 = x27 + x179;
-        let x185 = dw5_y + x30;
-        let x186 = x181 - dw5_x;
-        let x187 = x30 * col0_dw5_y;
-        let x188 = x29 * col0_dw4_y;
-        let x189 = x30 * col1_dw6_z;
-        let x190 = x29 * col1_dw4_y;
-        let x191 = x30 * col2_dw5_y;
-        let x192 = x29 * col2_dw5_z;
-        let x193 = x30 * col3_dw5_y;
-        let x194 = c4 * x29;
-        let x195 = c5 * x30;
-        let x196 = x179 - x27;
-        let x197 = dw5_y - x30;
-        let x198 = x28 - x179;
-        let x199 = dw5_x - x181;
-        let x200 = col0_dw5_x * x181;
-        let x201 = col1_dw5_x * x181;
-        let x202 = col2_dw5_x * x181;
-        let x203 = x40 * x181;
-        let x204 = s5 * x181;
-        let x205 = x27 - x28;
-        let x206 = dw5_z - x29;
-        let x207 = 0.088f64 + x158;
-        let x208 = c6 * x207 + s6 * x111;
-        let x209 = c6 * x111 - s6 * x207;
-        let x210 = 0.088f64 + x160;
-        let x211 = c6 * x210 + s6 * x115;
-        let x212 = c6 * x115 - s6 * x210;
-        let x213 = 0.088f64 + x162;
+        let x116 = x44 - 0.0825f64;
+        let x117 = 0.384f64 + x78;
+        let x118 = c4 * x116;
+        let x119 = s4 * x116;
+        let x120 = col0_dw4_y * x113 + col0_dw3_y * x115;
+        let x121 = col0_dw3_y * x114 - col0_dw4_x * x113;
+        let x122 = col0_dw4_x * x115 + col0_dw4_y * x114;
+        let x123 = col1_dw4_y * x113 - x42 * x115;
+        let x124 = x42 * x114 + col1_dw4_x * x113;
+        let x125 = col1_dw4_x * x115 + col1_dw4_y * x114;
+        let x126 = c3 * x119 - col2_dw5_z * x117;
+        let x127 = c3 * x118 - col2_dw4_x * x117;
+        let x128 = col2_dw5_z * x118 - col2_dw4_x * x119;
+        let x129 = c4 * acc4_x;
+        let x130 = s4 * acc5_z;
+        let x131 = x26 * x26;
+        let x132 = x28 + x131;
+        let x133 = w4_x * x26;
+        let x134 = dw4_z - x133;
+        let x135 = x27 + x29;
+        let x136 = s4 * x134;
+        let x137 = w4_x * w4_x;
+        let x138 = x28 + x137;
+        let x139 = dw4_z + x133;
+        let x140 = dw4_x - x30;
+        let x141 = c4 * x139;
+        let x142 = x131 + x137;
+        let x143 = x29 - x27;
+        let x144 = dw4_x + x30;
+        let x145 = x29 * col0_dw4_y;
+        let x146 = col0_dw3_y * x133;
+        let x147 = x29 * col1_dw4_y;
+        let x148 = x42 * x133;
+        let x149 = x29 * col2_dw5_z;
+        let x150 = c3 * x133;
+        let x151 = c4 * x29;
+        let x152 = x137 - x131;
+        let x153 = x28 - x137;
+        let x154 = x30 * col0_dw4_x;
+        let x155 = x30 * col1_dw4_x;
+        let x156 = x30 * col2_dw4_x;
+        let x157 = s4 * x30;
+        let x158 = x131 - x28;
+        let x159 = c5 * x114 + s5 * x113;
+        let x160 = c5 * x113 - s5 * x114;
+        let x161 = c5 * x118 + s5 * x117;
+        let x162 = c5 * x117 - s5 * x118;
+        let x163 = 0.384f64 * s5 - 0.0825f64 * (c4 * c5);
+        let x164 = 0.384f64 * c5 + 0.0825f64 * (c4 * s5);
+        let x165 = col0_dw5_y * x115 + col0_dw4_y * x160;
+        let x166 = col0_dw4_y * x159 + col0_dw5_x * x115;
+        let x167 = col0_dw5_x * x160 - col0_dw5_y * x159;
+        let x168 = col1_dw4_y * x160 - col1_dw6_z * x115;
+        let x169 = col1_dw4_y * x159 + col1_dw5_x * x115;
+        let x170 = col1_dw5_x * x160 + col1_dw6_z * x159;
+        let x171 = col2_dw5_y * x119 - col2_dw5_z * x162;
+        let x172 = col2_dw5_z * x161 - col2_dw5_x * x119;
+        let x173 = col2_dw5_x * x162 - col2_dw5_y * x161;
+        let x174 = -0.0825f64 * (s4 * col3_dw5_y) - c4 * x164;
+        let x175 = c4 * x163 - 0.0825f64 * (s4 * x45);
+        let x176 = x45 * x164 + col3_dw5_y * x163;
+        let x177 = x31 + x34;
+        let x178 = dw5_z + x35;
+        let x179 = x32 - dw5_y;
+        let x180 = w5_x * w5_x;
+        let x181 = x31 + x180;
+        let x182 = x35 - dw5_z;
+        let x183 = dw5_x + x33;
+        let x184 = x34 + x180;
+        let x185 = dw5_y + x32;
+        let x186 = x33 - dw5_x;
+        let x187 = x32 * col0_dw5_y;
+        let x188 = x35 * col0_dw4_y;
+        let x189 = x32 * col1_dw6_z;
+        let x190 = x35 * col1_dw4_y;
+        let x191 = x32 * col2_dw5_y;
+        let x192 = x35 * col2_dw5_z;
+        let x193 = x32 * col3_dw5_y;
+        let x194 = c4 * x35;
+        let x195 = c5 * x32;
+        let x196 = x180 - x34;
+        let x197 = dw5_y - x32;
+        let x198 = x31 - x180;
+        let x199 = dw5_x - x33;
+        let x200 = x33 * col0_dw5_x;
+        let x201 = x33 * col1_dw5_x;
+        let x202 = x33 * col2_dw5_x;
+        let x203 = x33 * x45;
+        let x204 = s5 * x33;
+        let x205 = x34 - x31;
+        let x206 = dw5_z - x35;
+        let x207 = 0.088f64 + x159;
+        let x208 = c6 * x207 + s6 * x115;
+        let x209 = c6 * x115 - s6 * x207;
+        let x210 = 0.088f64 + x161;
+        let x211 = c6 * x210 + s6 * x119;
+        let x212 = c6 * x119 - s6 * x210;
+        let x213 = 0.088f64 + x163;
         let x214 = c6 * x213 - 0.0825f64 * (s4 * s6);
         let x215 = -0.0825f64 * (s4 * c6) - s6 * x213;
-        let x216 = x36 * x159 + col0_dw5_y * x209;
-        let x217 = col0_dw6_x * x159 - col0_dw5_y * x208;
-        let x218 = col0_dw6_x * x209 + x36 * x208;
-        let x219 = x38 * x159 - col1_dw6_z * x209;
-        let x220 = col1_dw6_z * x208 + col1_dw6_x * x159;
-        let x221 = col1_dw6_x * x209 + x38 * x208;
-        let x222 = col2_dw5_y * x212 - col2_dw6_y * x161;
-        let x223 = col2_dw6_x * x161 - col2_dw5_y * x211;
+        let x216 = x41 * x160 + col0_dw5_y * x209;
+        let x217 = col0_dw6_x * x160 - col0_dw5_y * x208;
+        let x218 = col0_dw6_x * x209 + x41 * x208;
+        let x219 = x43 * x160 - col1_dw6_z * x209;
+        let x220 = col1_dw6_z * x208 + col1_dw6_x * x160;
+        let x221 = col1_dw6_x * x209 + x43 * x208;
+        let x222 = col2_dw5_y * x212 - col2_dw6_y * x162;
+        let x223 = col2_dw6_x * x162 - col2_dw5_y * x211;
         let x224 = col2_dw6_x * x212 - col2_dw6_y * x211;
-        let x225 = col3_dw5_y * x215 - col3_dw6_y * x163;
-        let x226 = col3_dw6_x * x163 - col3_dw5_y * x214;
+        let x225 = col3_dw5_y * x215 - col3_dw6_y * x164;
+        let x226 = col3_dw6_x * x164 - col3_dw5_y * x214;
         let x227 = col3_dw6_x * x215 - col3_dw6_y * x214;
-        let x228 = 0.088f64 * (c6 * x43) - 0.088f64 * (s6 * col4_dw6_x);
+        let x228 = 0.088f64 * (c6 * x48) - 0.088f64 * (s6 * col4_dw6_x);
         let x229 = w6_y * w6_y;
         let x230 = w6_z * w6_z;
         let x231 = x229 + x230;
@@ -6462,15 +5832,15 @@ impl Panda {
         let x241 = x229 + x236;
         let x242 = dw6_y + x233;
         let x243 = x238 - dw6_x;
-        let x244 = x36 * x233;
+        let x244 = x41 * x233;
         let x245 = col0_dw5_y * x232;
-        let x246 = x38 * x233;
+        let x246 = x43 * x233;
         let x247 = col1_dw6_z * x232;
         let x248 = col2_dw6_y * x233;
         let x249 = col2_dw5_y * x232;
         let x250 = col3_dw6_y * x233;
         let x251 = col3_dw5_y * x232;
-        let x252 = x43 * x233;
+        let x252 = x48 * x233;
         let x253 = c5 * x232;
         let x254 = c6 * x233;
         let x255 = x236 - x229;
@@ -6502,88 +5872,88 @@ impl Panda {
         out[14] = 0f64;
         out[15] = 0f64;
         out[16] = 0f64;
-        out[17] = s1 * x5 + x45;
+        out[17] = s1 * x5 + x50;
         out[18] = c1 * (x3 + x5) - s1 * (x4 + dw1_y);
-        out[19] = -(s1 * (qdd[1] + x6) + c1 * (x7 - x8));
-        out[20] = -(x46 + c1 * dw1_y);
-        out[21] = -(s1 * (x44 - x7) + c1 * (qdd[1] - x6));
-        out[22] = x46 - x45;
+        out[19] = -(s1 * (qdd[1] + x7) + c1 * (x6 - x8));
+        out[20] = -(x51 + c1 * dw1_y);
+        out[21] = -(s1 * (x49 - x6) + c1 * (qdd[1] - x7));
+        out[22] = x51 - x50;
         out[23] = 0f64;
         out[24] = 0f64;
         out[25] = 0f64;
-        out[26] = 0.316f64 * x47 + 0.316f64 * x48;
-        out[27] = x10 * x35 + c1 * acc2_y + (0.316f64 * x53 - 0.316f64 * (x35 * x51));
-        out[28] = x10 * x34 - c1 * acc2_x
-            + (0.316f64 * (x35 * x58) - 0.316f64 * (x34 * x56));
-        out[29] = x47 + x48 + (0.316f64 * (x35 * x60) + 0.316f64 * (x34 * x61));
-        out[30] = x62 - x63 - dw2_x * x34;
-        out[31] = x35 * x59 + c1 * x65 - x34 * x66;
-        out[32] = x35 * x67 + c1 * x68 - x53;
-        out[33] = x69 + (x63 + dw2_y * x35);
-        out[34] = x35 * x72 + c1 * x60 - x34 * x71;
-        out[35] = c1 * dw2_z - x62 - x69;
+        out[26] = 0.316f64 * x52 + 0.316f64 * x53;
+        out[27] = x10 * x40 + c1 * acc2_y + (0.316f64 * x58 - 0.316f64 * (x40 * x56));
+        out[28] = x10 * x39 - c1 * acc2_x
+            + (0.316f64 * (x40 * x62) - 0.316f64 * (x39 * x61));
+        out[29] = x52 + x53 + (0.316f64 * (x40 * x64) + 0.316f64 * (x39 * x65));
+        out[30] = x66 - x67 - dw2_x * x39;
+        out[31] = x40 * x63 + c1 * x69 - x39 * x70;
+        out[32] = x40 * x71 + c1 * x72 - x58;
+        out[33] = x73 + (x67 + dw2_y * x40);
+        out[34] = x40 * x76 + c1 * x64 - x39 * x75;
+        out[35] = c1 * dw2_z - x66 - x73;
         out[36] = 0f64;
         out[37] = 0f64;
         out[38] = 0f64;
-        out[39] = acc3_x * x76 - (acc3_y * x77 + x17 * x78);
-        out[40] = x17 * col0_dw3_y - acc3_y * x35 + (x78 * x86 - x77 * x85 - x76 * x83);
-        out[41] = acc3_x * x35 - x17 * col0_dw3_x
-            + (x76 * x89 + (x77 * x88 + x78 * x90));
+        out[39] = acc3_x * x80 - (acc3_y * x81 + x18 * x82);
+        out[40] = x18 * col0_dw3_y - acc3_y * x40 + (x82 * x90 - x81 * x89 - x80 * x87);
+        out[41] = acc3_x * x40 - x18 * col0_dw3_x
+            + (x80 * x93 + (x81 * x92 + x82 * x94));
         out[42] = acc3_x * col0_dw3_y - acc3_y * col0_dw3_x
-            + (x76 * x92 - (x77 * x93 + x78 * x91));
-        out[43] = dw3_x * col0_dw3_x + (x94 + x95);
-        out[44] = col0_dw3_x * x100 + (col0_dw3_y * x90 - x35 * x99);
-        out[45] = col0_dw3_x * x85 + (col0_dw3_y * x101 - x35 * x102);
-        out[46] = dw3_y * col0_dw3_y - x95 - x103;
-        out[47] = col0_dw3_x * x106 + (col0_dw3_y * x107 - x35 * x92);
-        out[48] = x103 - (x94 + dw3_z * x35);
+            + (x80 * x96 - (x81 * x97 + x82 * x95));
+        out[43] = dw3_x * col0_dw3_x + (x98 + x99);
+        out[44] = col0_dw3_x * x104 + (col0_dw3_y * x94 - x40 * x103);
+        out[45] = col0_dw3_x * x89 + (col0_dw3_y * x105 - x40 * x106);
+        out[46] = dw3_y * col0_dw3_y - x99 - x107;
+        out[47] = col0_dw3_x * x110 + (col0_dw3_y * x111 - x40 * x96);
+        out[48] = x107 - (x98 + dw3_z * x40);
         out[49] = 0f64;
         out[50] = 0f64;
         out[51] = 0f64;
-        out[52] = acc4_x * x116 - (acc5_z * x117 + acc4_z * x118);
-        out[53] = x117 * x132 - x118 * x133 - x116 * x129
+        out[52] = acc4_x * x120 - (acc5_z * x121 + acc4_z * x122);
+        out[53] = x121 * x134 - x122 * x135 - x120 * x132
             - (acc4_z * col0_dw4_y + acc5_z * col0_dw3_y);
         out[54] = acc4_z * col0_dw4_x - acc4_x * col0_dw3_y
-            - (x116 * x138 + (x117 * x136 + x118 * x139));
+            - (x120 * x139 + (x121 * x138 + x122 * x140));
         out[55] = acc5_z * col0_dw4_x + acc4_x * col0_dw4_y
-            + (x116 * x142 + (x118 * x141 - x117 * x143));
-        out[56] = dw4_x * col0_dw4_x + (x144 + x145);
-        out[57] = col0_dw4_y * x139 + col0_dw3_y * x151 - col0_dw4_x * x133;
-        out[58] = col0_dw4_x * x132 + (col0_dw4_y * x152 + col0_dw3_y * x143);
-        out[59] = x153 - (x145 + x26 * col0_dw4_y);
-        out[60] = col0_dw4_x * x157 + (col0_dw4_y * x138 + col0_dw3_y * x142);
-        out[61] = dw4_z * col0_dw3_y - x144 - x153;
+            + (x120 * x143 + (x122 * x142 - x121 * x144));
+        out[56] = dw4_x * col0_dw4_x + (x145 + x146);
+        out[57] = col0_dw4_y * x140 + col0_dw3_y * x152 - col0_dw4_x * x135;
+        out[58] = col0_dw4_x * x134 + (col0_dw4_y * x153 + col0_dw3_y * x144);
+        out[59] = x154 - (x146 + x27 * col0_dw4_y);
+        out[60] = col0_dw4_x * x158 + (col0_dw4_y * x139 + col0_dw3_y * x143);
+        out[61] = dw4_z * col0_dw3_y - x145 - x154;
         out[62] = 0f64;
         out[63] = 0f64;
         out[64] = 0f64;
-        out[65] = acc5_x * x164 + (acc5_z * x166 - acc5_y * x165);
-        out[66] = x166 * x178 - x165 * x177 - x164 * x176
+        out[65] = acc5_x * x165 + (acc5_z * x167 - acc5_y * x166);
+        out[66] = x167 * x179 - x166 * x178 - x165 * x177
             - (acc5_z * col0_dw5_y + acc5_y * col0_dw4_y);
         out[67] = acc5_z * col0_dw5_x + acc5_x * col0_dw4_y
-            + (x164 * x182 + (x165 * x180 + x166 * x183));
+            + (x165 * x182 + (x166 * x181 + x167 * x183));
         out[68] = acc5_x * col0_dw5_y - acc5_y * col0_dw5_x
-            + (x164 * x185 - (x165 * x186 + x166 * x184));
+            + (x165 * x185 - (x166 * x186 + x167 * x184));
         out[69] = dw5_x * col0_dw5_x + (x187 + x188);
         out[70] = col0_dw5_x * x197 + (col0_dw5_y * x183 - col0_dw4_y * x196);
-        out[71] = col0_dw5_x * x177 + (col0_dw5_y * x198 - col0_dw4_y * x199);
+        out[71] = col0_dw5_x * x178 + (col0_dw5_y * x198 - col0_dw4_y * x199);
         out[72] = dw5_y * col0_dw5_y - x188 - x200;
         out[73] = col0_dw5_x * x205 + (col0_dw5_y * x206 - col0_dw4_y * x185);
         out[74] = x200 - (x187 + dw5_z * col0_dw4_y);
         out[75] = 0f64;
         out[76] = 0f64;
         out[77] = 0f64;
-        out[78] = acc6_x * x216 + (acc6_y * x217 - x32 * x218);
+        out[78] = acc6_x * x216 + (acc6_y * x217 - x37 * x218);
         out[79] = x217 * x234 + x218 * x235 - x216 * x231
-            - (x32 * x36 + acc6_y * col0_dw5_y);
-        out[80] = acc6_x * col0_dw5_y - x32 * col0_dw6_x
+            - (x37 * x41 + acc6_y * col0_dw5_y);
+        out[80] = acc6_x * col0_dw5_y - x37 * col0_dw6_x
             + (x216 * x239 + (x218 * x240 - x217 * x237));
         out[81] = x216 * x242 + (x217 * x243 - x218 * x241)
-            - (acc6_y * col0_dw6_x + acc6_x * x36);
+            - (acc6_y * col0_dw6_x + acc6_x * x41);
         out[82] = dw6_x * col0_dw6_x + (x245 - x244);
-        out[83] = col0_dw6_x * x256 - (x36 * x240 + col0_dw5_y * x255);
-        out[84] = col0_dw6_x * x234 - (x36 * x257 + col0_dw5_y * x258);
-        out[85] = -(x259 + (x245 + dw6_y * x36));
-        out[86] = col0_dw6_x * x265 - (x36 * x266 + col0_dw5_y * x242);
+        out[83] = col0_dw6_x * x256 - (x41 * x240 + col0_dw5_y * x255);
+        out[84] = col0_dw6_x * x234 - (x41 * x257 + col0_dw5_y * x258);
+        out[85] = -(x259 + (x245 + dw6_y * x41));
+        out[86] = col0_dw6_x * x265 - (x41 * x266 + col0_dw5_y * x242);
         out[87] = x259 + (x244 - dw6_z * col0_dw5_y);
         out[88] = 0f64;
         out[89] = 0f64;
@@ -6605,87 +5975,87 @@ impl Panda {
         out[105] = acc1_y;
         out[106] = 9.81f64 * s1;
         out[107] = 0f64;
-        out[108] = -x6;
-        out[109] = x8 - x44;
+        out[108] = -x7;
+        out[109] = x8 - x49;
         out[110] = x3 - x5;
-        out[111] = x6;
+        out[111] = x7;
         out[112] = dw1_y - x4;
         out[113] = qdd[1];
         out[114] = qdd[1];
         out[115] = qd[1];
         out[116] = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
-        out[117] = 0.316f64 * x49 - 0.316f64 * x50;
-        out[118] = c2 * x10 + (-0.316f64 * (c2 * x51) - 0.316f64 * x54);
-        out[119] = 0.316f64 * (c2 * x58) + 0.316f64 * (s2 * x56) - s2 * x10;
-        out[120] = x49 - x50 + (0.316f64 * (c2 * x60) - 0.316f64 * (s2 * x61));
-        out[121] = s2 * dw2_x + x64;
-        out[122] = s2 * x66 + c2 * x59;
-        out[123] = x54 + c2 * x67;
-        out[124] = c2 * dw2_y - x70;
-        out[125] = s2 * x71 + c2 * x72;
-        out[126] = x70 - x64;
+        out[117] = 0.316f64 * x54 - 0.316f64 * x55;
+        out[118] = c2 * x10 + (-0.316f64 * (c2 * x56) - 0.316f64 * x59);
+        out[119] = 0.316f64 * (c2 * x62) + 0.316f64 * (s2 * x61) - s2 * x10;
+        out[120] = x54 - x55 + (0.316f64 * (c2 * x64) - 0.316f64 * (s2 * x65));
+        out[121] = s2 * dw2_x + x68;
+        out[122] = s2 * x70 + c2 * x63;
+        out[123] = x59 + c2 * x71;
+        out[124] = c2 * dw2_y - x74;
+        out[125] = s2 * x75 + c2 * x76;
+        out[126] = x74 - x68;
         out[127] = 0f64;
         out[128] = 0f64;
         out[129] = 0f64;
-        out[130] = acc3_x * x79 - (acc3_y * x80 + x17 * x81);
-        out[131] = x81 * x86 - x80 * x85 - x79 * x83 - (x17 * x37 + c2 * acc3_y);
-        out[132] = c2 * acc3_x - x17 * col1_dw3_x
-            + (x79 * x89 + (x80 * x88 + x81 * x90));
-        out[133] = x79 * x92 - (x80 * x93 + x81 * x91)
-            - (acc3_y * col1_dw3_x + acc3_x * x37);
-        out[134] = dw3_x * col1_dw3_x + (x97 - x96);
-        out[135] = col1_dw3_x * x100 - (x37 * x90 + c2 * x99);
-        out[136] = col1_dw3_x * x85 - (x37 * x101 + c2 * x102);
-        out[137] = -(x104 + (x97 + dw3_y * x37));
-        out[138] = col1_dw3_x * x106 - (x37 * x107 + c2 * x92);
-        out[139] = x104 + (x96 - c2 * dw3_z);
+        out[130] = acc3_x * x83 - (acc3_y * x84 + x18 * x85);
+        out[131] = x85 * x90 - x84 * x89 - x83 * x87 - (x18 * x42 + c2 * acc3_y);
+        out[132] = c2 * acc3_x - x18 * col1_dw3_x
+            + (x83 * x93 + (x84 * x92 + x85 * x94));
+        out[133] = x83 * x96 - (x84 * x97 + x85 * x95)
+            - (acc3_y * col1_dw3_x + acc3_x * x42);
+        out[134] = dw3_x * col1_dw3_x + (x101 - x100);
+        out[135] = col1_dw3_x * x104 - (x42 * x94 + c2 * x103);
+        out[136] = col1_dw3_x * x89 - (x42 * x105 + c2 * x106);
+        out[137] = -(x108 + (x101 + dw3_y * x42));
+        out[138] = col1_dw3_x * x110 - (x42 * x111 + c2 * x96);
+        out[139] = x108 + (x100 - c2 * dw3_z);
         out[140] = 0f64;
         out[141] = 0f64;
         out[142] = 0f64;
-        out[143] = acc4_x * x119 + (acc5_z * x120 - acc4_z * x121);
-        out[144] = acc5_z * x37 - acc4_z * col1_dw4_y
-            - (x119 * x129 + (x120 * x132 + x121 * x133));
-        out[145] = acc4_z * col1_dw4_x + acc4_x * x37
-            + (x120 * x136 - x121 * x139 - x119 * x138);
+        out[143] = acc4_x * x123 + (acc5_z * x124 - acc4_z * x125);
+        out[144] = acc5_z * x42 - acc4_z * col1_dw4_y
+            - (x123 * x132 + (x124 * x134 + x125 * x135));
+        out[145] = acc4_z * col1_dw4_x + acc4_x * x42
+            + (x124 * x138 - x125 * x140 - x123 * x139);
         out[146] = acc5_z * col1_dw4_x + acc4_x * col1_dw4_y
-            + (x119 * x142 + (x120 * x143 + x121 * x141));
-        out[147] = dw4_x * col1_dw4_x + (x146 - x147);
-        out[148] = col1_dw4_y * x139 - x37 * x151 - col1_dw4_x * x133;
-        out[149] = col1_dw4_x * x132 + (col1_dw4_y * x152 - x37 * x143);
-        out[150] = x154 + (x147 - x26 * col1_dw4_y);
-        out[151] = col1_dw4_x * x157 + (col1_dw4_y * x138 - x37 * x142);
-        out[152] = -(x154 + (x146 + dw4_z * x37));
+            + (x123 * x143 + (x124 * x144 + x125 * x142));
+        out[147] = dw4_x * col1_dw4_x + (x147 - x148);
+        out[148] = col1_dw4_y * x140 - x42 * x152 - col1_dw4_x * x135;
+        out[149] = col1_dw4_x * x134 + (col1_dw4_y * x153 - x42 * x144);
+        out[150] = x155 + (x148 - x27 * col1_dw4_y);
+        out[151] = col1_dw4_x * x158 + (col1_dw4_y * x139 - x42 * x143);
+        out[152] = -(x155 + (x147 + dw4_z * x42));
         out[153] = 0f64;
         out[154] = 0f64;
         out[155] = 0f64;
-        out[156] = acc5_x * x167 + (acc5_z * x169 - acc5_y * x168);
+        out[156] = acc5_x * x168 + (acc5_z * x170 - acc5_y * x169);
         out[157] = acc5_z * col1_dw6_z - acc5_y * col1_dw4_y
-            + (x169 * x178 - x168 * x177 - x167 * x176);
+            + (x170 * x179 - x169 * x178 - x168 * x177);
         out[158] = acc5_z * col1_dw5_x + acc5_x * col1_dw4_y
-            + (x167 * x182 + (x168 * x180 + x169 * x183));
-        out[159] = x167 * x185 - (x168 * x186 + x169 * x184)
+            + (x168 * x182 + (x169 * x181 + x170 * x183));
+        out[159] = x168 * x185 - (x169 * x186 + x170 * x184)
             - (acc5_y * col1_dw5_x + acc5_x * col1_dw6_z);
         out[160] = dw5_x * col1_dw5_x + (x190 - x189);
         out[161] = col1_dw5_x * x197 - (col1_dw6_z * x183 + col1_dw4_y * x196);
-        out[162] = col1_dw5_x * x177 - (col1_dw6_z * x198 + col1_dw4_y * x199);
+        out[162] = col1_dw5_x * x178 - (col1_dw6_z * x198 + col1_dw4_y * x199);
         out[163] = -(x201 + (x190 + dw5_y * col1_dw6_z));
         out[164] = col1_dw5_x * x205 - (col1_dw6_z * x206 + col1_dw4_y * x185);
         out[165] = x201 + (x189 - dw5_z * col1_dw4_y);
         out[166] = 0f64;
         out[167] = 0f64;
         out[168] = 0f64;
-        out[169] = acc6_x * x219 + (acc6_y * x220 - x32 * x221);
-        out[170] = acc6_y * col1_dw6_z - x32 * x38
+        out[169] = acc6_x * x219 + (acc6_y * x220 - x37 * x221);
+        out[170] = acc6_y * col1_dw6_z - x37 * x43
             + (x220 * x234 + x221 * x235 - x219 * x231);
         out[171] = x219 * x239 + (x221 * x240 - x220 * x237)
-            - (x32 * col1_dw6_x + acc6_x * col1_dw6_z);
+            - (x37 * col1_dw6_x + acc6_x * col1_dw6_z);
         out[172] = x219 * x242 + (x220 * x243 - x221 * x241)
-            - (acc6_y * col1_dw6_x + acc6_x * x38);
+            - (acc6_y * col1_dw6_x + acc6_x * x43);
         out[173] = dw6_x * col1_dw6_x - (x246 + x247);
-        out[174] = col1_dw6_x * x256 + (col1_dw6_z * x255 - x38 * x240);
-        out[175] = col1_dw6_x * x234 + (col1_dw6_z * x258 - x38 * x257);
-        out[176] = x247 - dw6_y * x38 - x260;
-        out[177] = col1_dw6_x * x265 + (col1_dw6_z * x242 - x38 * x266);
+        out[174] = col1_dw6_x * x256 + (col1_dw6_z * x255 - x43 * x240);
+        out[175] = col1_dw6_x * x234 + (col1_dw6_z * x258 - x43 * x257);
+        out[176] = x247 - dw6_y * x43 - x260;
+        out[177] = col1_dw6_x * x265 + (col1_dw6_z * x242 - x43 * x266);
         out[178] = x260 + (x246 + dw6_z * col1_dw6_z);
         out[179] = 0f64;
         out[180] = 0f64;
@@ -6720,64 +6090,64 @@ impl Panda {
         out[209] = acc2_y;
         out[210] = -acc2_x;
         out[211] = 0f64;
-        out[212] = -x14;
-        out[213] = x65;
-        out[214] = x68;
-        out[215] = x14;
-        out[216] = x60;
+        out[212] = -x16;
+        out[213] = x69;
+        out[214] = x72;
+        out[215] = x16;
+        out[216] = x64;
         out[217] = dw2_z;
         out[218] = qdd[2];
         out[219] = qd[2];
         out[220] = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        out[221] = 0.0825f64 * x17;
-        out[222] = c3 * x17 - 0.0825f64 * x86;
-        out[223] = -(s3 * x17) - 0.0825f64 * x90;
-        out[224] = c3 * acc3_x - s3 * acc3_y + 0.0825f64 * x91;
-        out[225] = s3 * dw3_x + x98;
-        out[226] = s3 * x100 + c3 * x90;
-        out[227] = s3 * x85 + c3 * x101;
-        out[228] = c3 * dw3_y - x105;
-        out[229] = s3 * x106 + c3 * x107;
-        out[230] = x105 - x98;
+        out[221] = 0.0825f64 * x18;
+        out[222] = c3 * x18 - 0.0825f64 * x90;
+        out[223] = -(s3 * x18) - 0.0825f64 * x94;
+        out[224] = c3 * acc3_x - s3 * acc3_y + 0.0825f64 * x95;
+        out[225] = s3 * dw3_x + x102;
+        out[226] = s3 * x104 + c3 * x94;
+        out[227] = s3 * x89 + c3 * x105;
+        out[228] = c3 * dw3_y - x109;
+        out[229] = s3 * x110 + c3 * x111;
+        out[230] = x109 - x102;
         out[231] = 0f64;
         out[232] = 0f64;
         out[233] = 0f64;
-        out[234] = acc4_x * x122 + (acc4_z * x124 - acc5_z * x123);
+        out[234] = acc4_x * x126 + (acc4_z * x128 - acc5_z * x127);
         out[235] = acc4_z * col2_dw5_z - c3 * acc5_z
-            + (x123 * x132 + x124 * x133 - x122 * x129);
+            + (x127 * x134 + x128 * x135 - x126 * x132);
         out[236] = acc4_z * col2_dw4_x - c3 * acc4_x
-            + (x124 * x139 - x123 * x136 - x122 * x138);
+            + (x128 * x140 - x127 * x138 - x126 * x139);
         out[237] = acc5_z * col2_dw4_x - acc4_x * col2_dw5_z
-            + (x122 * x142 - (x123 * x143 + x124 * x141));
-        out[238] = dw4_x * col2_dw4_x + (x149 - x148);
-        out[239] = c3 * x151 - col2_dw5_z * x139 - col2_dw4_x * x133;
-        out[240] = col2_dw4_x * x132 + (c3 * x143 - col2_dw5_z * x152);
-        out[241] = x155 + (x26 * col2_dw5_z - x149);
-        out[242] = col2_dw4_x * x157 + (c3 * x142 - col2_dw5_z * x138);
-        out[243] = x148 + c3 * dw4_z - x155;
+            + (x126 * x143 - (x127 * x144 + x128 * x142));
+        out[238] = dw4_x * col2_dw4_x + (x150 - x149);
+        out[239] = c3 * x152 - col2_dw5_z * x140 - col2_dw4_x * x135;
+        out[240] = col2_dw4_x * x134 + (c3 * x144 - col2_dw5_z * x153);
+        out[241] = x156 + (x27 * col2_dw5_z - x150);
+        out[242] = col2_dw4_x * x158 + (c3 * x143 - col2_dw5_z * x139);
+        out[243] = x149 + c3 * dw4_z - x156;
         out[244] = 0f64;
         out[245] = 0f64;
         out[246] = 0f64;
-        out[247] = acc5_x * x170 + (acc5_y * x171 + acc5_z * x172);
+        out[247] = acc5_x * x171 + (acc5_y * x172 + acc5_z * x173);
         out[248] = acc5_y * col2_dw5_z - acc5_z * col2_dw5_y
-            + (x171 * x177 + x172 * x178 - x170 * x176);
+            + (x172 * x178 + x173 * x179 - x171 * x177);
         out[249] = acc5_z * col2_dw5_x - acc5_x * col2_dw5_z
-            + (x170 * x182 + (x172 * x183 - x171 * x180));
+            + (x171 * x182 + (x173 * x183 - x172 * x181));
         out[250] = acc5_x * col2_dw5_y - acc5_y * col2_dw5_x
-            + (x170 * x185 + (x171 * x186 - x172 * x184));
+            + (x171 * x185 + (x172 * x186 - x173 * x184));
         out[251] = dw5_x * col2_dw5_x + (x191 - x192);
         out[252] = col2_dw5_x * x197 + (col2_dw5_y * x183 + col2_dw5_z * x196);
-        out[253] = col2_dw5_x * x177 + (col2_dw5_y * x198 + col2_dw5_z * x199);
+        out[253] = col2_dw5_x * x178 + (col2_dw5_y * x198 + col2_dw5_z * x199);
         out[254] = x192 + dw5_y * col2_dw5_y - x202;
         out[255] = col2_dw5_x * x205 + (col2_dw5_y * x206 + col2_dw5_z * x185);
         out[256] = x202 + (dw5_z * col2_dw5_z - x191);
         out[257] = 0f64;
         out[258] = 0f64;
         out[259] = 0f64;
-        out[260] = acc6_x * x222 + (acc6_y * x223 - x32 * x224);
-        out[261] = x32 * col2_dw6_y - acc6_y * col2_dw5_y
+        out[260] = acc6_x * x222 + (acc6_y * x223 - x37 * x224);
+        out[261] = x37 * col2_dw6_y - acc6_y * col2_dw5_y
             + (x223 * x234 + x224 * x235 - x222 * x231);
-        out[262] = acc6_x * col2_dw5_y - x32 * col2_dw6_x
+        out[262] = acc6_x * col2_dw5_y - x37 * col2_dw6_x
             + (x222 * x239 + (x224 * x240 - x223 * x237));
         out[263] = acc6_x * col2_dw6_y - acc6_y * col2_dw6_x
             + (x222 * x242 + (x223 * x243 - x224 * x241));
@@ -6833,51 +6203,51 @@ impl Panda {
         out[313] = acc3_y;
         out[314] = -acc3_x;
         out[315] = 0f64;
-        out[316] = -x84;
-        out[317] = x99;
-        out[318] = x102;
-        out[319] = x84;
-        out[320] = x92;
+        out[316] = -x88;
+        out[317] = x103;
+        out[318] = x106;
+        out[319] = x88;
+        out[320] = x96;
         out[321] = dw3_z;
         out[322] = qdd[3];
         out[323] = qd[3];
         out[324] = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        out[325] = -0.384f64 * x126 - 0.0825f64 * acc4_z - 0.384f64 * x125;
+        out[325] = -0.384f64 * x130 - 0.0825f64 * acc4_z - 0.384f64 * x129;
         out[326] = c4 * acc4_z
-            + (0.384f64 * (c4 * x129) + (0.384f64 * x134 - 0.0825f64 * x133));
-        out[327] = 0.384f64 * x140 + (-0.384f64 * (s4 * x136) - 0.0825f64 * x139)
+            + (0.384f64 * (c4 * x132) + (0.384f64 * x136 - 0.0825f64 * x135));
+        out[327] = 0.384f64 * x141 + (-0.384f64 * (s4 * x138) - 0.0825f64 * x140)
             - s4 * acc4_z;
-        out[328] = 0.0825f64 * x141 - 0.384f64 * (s4 * x143) - 0.384f64 * (c4 * x142)
-            - (x125 + x126);
-        out[329] = -(s4 * dw4_x + x150);
-        out[330] = s4 * x133 - c4 * x139;
-        out[331] = -(x134 + c4 * x152);
-        out[332] = c4 * x26 - x156;
-        out[333] = -(x140 + s4 * x157);
-        out[334] = x150 + x156;
+        out[328] = 0.0825f64 * x142 - 0.384f64 * (s4 * x144) - 0.384f64 * (c4 * x143)
+            - (x129 + x130);
+        out[329] = -(s4 * dw4_x + x151);
+        out[330] = s4 * x135 - c4 * x140;
+        out[331] = -(x136 + c4 * x153);
+        out[332] = c4 * x27 - x157;
+        out[333] = -(x141 + s4 * x158);
+        out[334] = x151 + x157;
         out[335] = 0f64;
         out[336] = 0f64;
         out[337] = 0f64;
-        out[338] = acc5_x * x173 + (acc5_y * x174 - acc5_z * x175);
+        out[338] = acc5_x * x174 + (acc5_y * x175 - acc5_z * x176);
         out[339] = c4 * acc5_y - acc5_z * col3_dw5_y
-            + (x174 * x177 - x175 * x178 - x173 * x176);
-        out[340] = x173 * x182 - (x174 * x180 + x175 * x183)
-            - (acc5_z * x40 + c4 * acc5_x);
-        out[341] = acc5_y * x40 + acc5_x * col3_dw5_y
-            + (x173 * x185 + (x174 * x186 + x175 * x184));
-        out[342] = x193 - x194 - dw5_x * x40;
-        out[343] = col3_dw5_y * x183 + c4 * x196 - x40 * x197;
-        out[344] = col3_dw5_y * x198 + c4 * x199 - x40 * x177;
+            + (x175 * x178 - x176 * x179 - x174 * x177);
+        out[340] = x174 * x182 - (x175 * x181 + x176 * x183)
+            - (acc5_z * x45 + c4 * acc5_x);
+        out[341] = acc5_y * x45 + acc5_x * col3_dw5_y
+            + (x174 * x185 + (x175 * x186 + x176 * x184));
+        out[342] = x193 - x194 - dw5_x * x45;
+        out[343] = col3_dw5_y * x183 + c4 * x196 - x45 * x197;
+        out[344] = col3_dw5_y * x198 + c4 * x199 - x45 * x178;
         out[345] = x203 + (x194 + dw5_y * col3_dw5_y);
-        out[346] = col3_dw5_y * x206 + c4 * x185 - x40 * x205;
+        out[346] = col3_dw5_y * x206 + c4 * x185 - x45 * x205;
         out[347] = c4 * dw5_z - x193 - x203;
         out[348] = 0f64;
         out[349] = 0f64;
         out[350] = 0f64;
-        out[351] = acc6_x * x225 + (acc6_y * x226 - x32 * x227);
-        out[352] = x32 * col3_dw6_y - acc6_y * col3_dw5_y
+        out[351] = acc6_x * x225 + (acc6_y * x226 - x37 * x227);
+        out[352] = x37 * col3_dw6_y - acc6_y * col3_dw5_y
             + (x226 * x234 + x227 * x235 - x225 * x231);
-        out[353] = acc6_x * col3_dw5_y - x32 * col3_dw6_x
+        out[353] = acc6_x * col3_dw5_y - x37 * col3_dw6_x
             + (x225 * x239 + (x227 * x240 - x226 * x237));
         out[354] = acc6_x * col3_dw6_y - acc6_y * col3_dw6_x
             + (x225 * x242 + (x226 * x243 - x227 * x241));
@@ -6946,11 +6316,11 @@ impl Panda {
         out[417] = -acc5_z;
         out[418] = -acc4_x;
         out[419] = 0f64;
-        out[420] = x130;
-        out[421] = x151;
-        out[422] = x143;
-        out[423] = -x130;
-        out[424] = x142;
+        out[420] = x133;
+        out[421] = x152;
+        out[422] = x144;
+        out[423] = -x133;
+        out[424] = x143;
         out[425] = dw4_z;
         out[426] = qdd[4];
         out[427] = qd[4];
@@ -6961,25 +6331,25 @@ impl Panda {
         out[432] = c5 * acc5_x - s5 * acc5_y;
         out[433] = s5 * dw5_x + x195;
         out[434] = s5 * x197 + c5 * x183;
-        out[435] = s5 * x177 + c5 * x198;
+        out[435] = s5 * x178 + c5 * x198;
         out[436] = c5 * dw5_y - x204;
         out[437] = s5 * x205 + c5 * x206;
         out[438] = x204 - x195;
         out[439] = 0f64;
         out[440] = 0f64;
         out[441] = 0f64;
-        out[442] = -0.088f64 * (acc6_y * x42) - x32 * x228 - 0.088f64 * (acc6_x * x41);
-        out[443] = 0.088f64 * (x41 * x231) + (x228 * x235 - 0.088f64 * (x42 * x234))
-            - (x32 * x43 + c5 * acc6_y);
-        out[444] = c5 * acc6_x - x32 * col4_dw6_x
-            + (0.088f64 * (x42 * x237) + x228 * x240 - 0.088f64 * (x41 * x239));
-        out[445] = -0.088f64 * (x42 * x243) - x228 * x241 - 0.088f64 * (x41 * x242)
-            - (acc6_y * col4_dw6_x + acc6_x * x43);
+        out[442] = -0.088f64 * (acc6_y * x47) - x37 * x228 - 0.088f64 * (acc6_x * x46);
+        out[443] = 0.088f64 * (x46 * x231) + (x228 * x235 - 0.088f64 * (x47 * x234))
+            - (x37 * x48 + c5 * acc6_y);
+        out[444] = c5 * acc6_x - x37 * col4_dw6_x
+            + (0.088f64 * (x47 * x237) + x228 * x240 - 0.088f64 * (x46 * x239));
+        out[445] = -0.088f64 * (x47 * x243) - x228 * x241 - 0.088f64 * (x46 * x242)
+            - (acc6_y * col4_dw6_x + acc6_x * x48);
         out[446] = dw6_x * col4_dw6_x + (x253 - x252);
-        out[447] = col4_dw6_x * x256 - (x43 * x240 + c5 * x255);
-        out[448] = col4_dw6_x * x234 - (x43 * x257 + c5 * x258);
-        out[449] = -(x263 + (x253 + dw6_y * x43));
-        out[450] = col4_dw6_x * x265 - (x43 * x266 + c5 * x242);
+        out[447] = col4_dw6_x * x256 - (x48 * x240 + c5 * x255);
+        out[448] = col4_dw6_x * x234 - (x48 * x257 + c5 * x258);
+        out[449] = -(x263 + (x253 + dw6_y * x48));
+        out[450] = col4_dw6_x * x265 - (x48 * x266 + c5 * x242);
         out[451] = x263 + (x252 - c5 * dw6_z);
         out[452] = 0f64;
         out[453] = 0f64;
@@ -7053,18 +6423,18 @@ impl Panda {
         out[521] = acc5_y;
         out[522] = -acc5_x;
         out[523] = 0f64;
-        out[524] = -x29;
+        out[524] = -x35;
         out[525] = x196;
         out[526] = x199;
-        out[527] = x29;
+        out[527] = x35;
         out[528] = x185;
         out[529] = dw5_z;
         out[530] = qdd[5];
         out[531] = qd[5];
         out[532] = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
-        out[533] = 0.088f64 * x32;
-        out[534] = c6 * x32 - 0.088f64 * x235;
-        out[535] = -(s6 * x32) - 0.088f64 * x240;
+        out[533] = 0.088f64 * x37;
+        out[534] = c6 * x37 - 0.088f64 * x235;
+        out[535] = -(s6 * x37) - 0.088f64 * x240;
         out[536] = c6 * acc6_x - s6 * acc6_y + 0.088f64 * x241;
         out[537] = s6 * dw6_x + x254;
         out[538] = s6 * x256 + c6 * x240;

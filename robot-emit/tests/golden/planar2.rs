@@ -144,19 +144,19 @@ impl Planar2 {
         let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
         let x1 = 0.8f64 + payload.com[0];
         let x2 = payload.mass * payload.com[1];
-        let x3 = 1f64 + payload.mass;
-        let x4 = 0.4f64 + payload.mass * x1;
-        let x5 = 0.21000000000000002f64
+        let x3 = 0.4f64 + payload.mass * x1;
+        let x4 = 0.21000000000000002f64
             + (payload.inertia.zz
                 + payload.mass * (x1 * x1 + payload.com[1] * payload.com[1]));
-        /// joint 1 (elbow), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
-        let col0_ni1_z = x5 + (c1 * x4 - s1 * x2);
+        /// joint 1 (elbow), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
+        let col0_ni1_z = x4 + (c1 * x3 - s1 * x2);
         [
             [
-                s1 * (s1 * x3 - x2) + c1 * (x4 + c1 * x3) + (0.67f64 + col0_ni1_z),
+                s1 * (s1 * payload.mass - x2) + c1 * (x3 + c1 * payload.mass)
+                    + (1.67f64 + col0_ni1_z),
                 col0_ni1_z,
             ],
-            [col0_ni1_z, x5],
+            [col0_ni1_z, x4],
         ]
     }
     /// `B(q) + diag(N^2 Jm)`: the inertia seen from the joints with the rotors (see
@@ -183,28 +183,28 @@ impl Planar2 {
     ) -> [[f64; 2]; 2] {
         let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
         let x1 = payload.mass * payload.com[1];
-        let x2 = 1f64 + payload.mass;
-        let x3 = 0.4f64 + payload.mass * (0.8f64 + payload.com[0]);
-        /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        let x2 = 0.4f64 + payload.mass * (0.8f64 + payload.com[0]);
+        /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
         let w1_z = qd[0] + qd[1];
-        /// joint 1 (elbow), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        /// joint 1 (elbow), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
         let mom_acc1_x = s1 * qd[0];
         let mom_acc1_y = c1 * qd[0];
-        let x4 = x2 * mom_acc1_x;
-        let x5 = x2 * mom_acc1_y;
-        let x6 = c1 * (x4 - x1 * w1_z) + s1 * x5 - (s1 * (x3 * w1_z + x5) + c1 * x4)
-            - (x3 * mom_acc1_x + x1 * mom_acc1_y);
-        let x7 = c1 * qd[1];
-        let x8 = s1 * qd[1];
-        let x9 = x3 * x8 + x1 * x7;
+        let x3 = payload.mass * mom_acc1_x;
+        let x4 = payload.mass * mom_acc1_y;
+        let x5 = c1 * (x3 - x1 * w1_z) + s1 * x4 - (s1 * (x2 * w1_z + x4) + c1 * x3)
+            - (x2 * mom_acc1_x + x1 * mom_acc1_y);
+        let x6 = c1 * qd[1];
+        let x7 = s1 * qd[1];
+        let x8 = x2 * x7 + x1 * x6;
         [
             [
                 0.5f64
-                    * ((s1 * x2 - x1) * x7 + s1 * (x2 * x7)
-                        - ((x3 + c1 * x2) * x8 + c1 * (x2 * x8)) - x9),
-                0.5f64 * (x6 - x9),
+                    * ((s1 * payload.mass - x1) * x6 + s1 * (payload.mass * x6)
+                        - ((x2 + c1 * payload.mass) * x7 + c1 * (payload.mass * x7))
+                        - x8),
+                0.5f64 * (x5 - x8),
             ],
-            [-0.5f64 * (x6 + x9), 0f64],
+            [-0.5f64 * (x5 + x8), 0f64],
         ]
     }
     /// Gravity torques `g(q) = dE_p/dq`, N m.
@@ -218,7 +218,7 @@ impl Planar2 {
         let hr1_x = c1 * x2 - s1 * x1;
         let x3 = s0 * (s1 * x2 + c1 * x1);
         [
-            9.81f64 * (c0 * (1f64 + payload.mass + (1f64 + hr1_x)) - x3),
+            9.81f64 * (c0 * (payload.mass + (2f64 + hr1_x)) - x3),
             9.81f64 * (c0 * hr1_x) - 9.81f64 * x3,
         ]
     }
@@ -236,25 +236,22 @@ impl Planar2 {
         let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
         let x1 = 0.8f64 + payload.com[0];
         let x2 = payload.mass * payload.com[1];
-        let x3 = 1f64 + payload.mass;
-        let x4 = 0.4f64 + payload.mass * x1;
-        /// joint 0 (shoulder), outward: angular velocity w0, acceleration dw0, origin acceleration acc0, inertial force fi0 and moment ni0 of link 0 (frame 0 axes)
-        let acc0_y = 9.81f64 * c0;
-        let x5 = qdd[0] + acc0_y;
-        let x6 = 9.81f64 * s0 - qd[0] * qd[0];
-        /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
-        let acc1_x = c1 * x6 + s1 * x5;
-        let acc1_y = c1 * x5 - s1 * x6;
+        let x3 = 0.4f64 + payload.mass * x1;
+        let x4 = qdd[0] + 9.81f64 * c0;
+        let x5 = 9.81f64 * s0 - qd[0] * qd[0];
+        /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
+        let acc1_x = c1 * x5 + s1 * x4;
+        let acc1_y = c1 * x4 - s1 * x5;
         let w1_z = qd[0] + qd[1];
         let dw1_z = qdd[0] + qdd[1];
         let ni1_z = (0.21000000000000002f64
             + (payload.inertia.zz
                 + payload.mass * (x1 * x1 + payload.com[1] * payload.com[1]))) * dw1_z
-            + (x4 * acc1_y - x2 * acc1_x);
+            + (x3 * acc1_y - x2 * acc1_x);
         [
-            s1 * (x3 * acc1_x - x2 * dw1_z - w1_z * (x4 * w1_z))
-                + c1 * (x3 * acc1_y + x4 * dw1_z - w1_z * (x2 * w1_z))
-                + (acc0_y + 0.67f64 * qdd[0] + ni1_z),
+            s1 * (payload.mass * acc1_x - x2 * dw1_z - w1_z * (x3 * w1_z))
+                + c1 * (payload.mass * acc1_y + x3 * dw1_z - w1_z * (x2 * w1_z))
+                + (1.67f64 * qdd[0] + 19.62f64 * c0 + ni1_z),
             ni1_z,
         ]
     }
@@ -309,35 +306,32 @@ impl Planar2 {
         let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
         let x1 = 0.8f64 + payload.com[0];
         let x2 = payload.mass * payload.com[1];
-        let x3 = 1f64 + payload.mass;
-        let x4 = 0.4f64 + payload.mass * x1;
-        /// joint 0 (shoulder), outward: angular velocity w0, acceleration dw0, origin acceleration acc0, inertial force fi0 and moment ni0 of link 0 (frame 0 axes)
-        let acc0_y = 9.81f64 * c0;
-        let x5 = qdd[0] + acc0_y;
-        let x6 = 9.81f64 * s0 - qd[0] * qd[0];
-        /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
-        let acc1_x = c1 * x6 + s1 * x5;
-        let acc1_y = c1 * x5 - s1 * x6;
+        let x3 = 0.4f64 + payload.mass * x1;
+        let x4 = qdd[0] + 9.81f64 * c0;
+        let x5 = 9.81f64 * s0 - qd[0] * qd[0];
+        /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
+        let acc1_x = c1 * x5 + s1 * x4;
+        let acc1_y = c1 * x4 - s1 * x5;
         let w1_z = qd[0] + qd[1];
         let dw1_z = qdd[0] + qdd[1];
         let ni1_z = (0.21000000000000002f64
             + (payload.inertia.zz
                 + payload.mass * (x1 * x1 + payload.com[1] * payload.com[1]))) * dw1_z
-            + (x4 * acc1_y - x2 * acc1_x);
-        let x7 = c1 * qd[1];
-        let x8 = s1 * qd[1];
-        let x9 = c0 * qd[0];
-        let x10 = s0 * qd[0];
+            + (x3 * acc1_y - x2 * acc1_x);
+        let x6 = c1 * qd[1];
+        let x7 = s1 * qd[1];
+        let x8 = c0 * qd[0];
+        let x9 = s0 * qd[0];
         (
             [
-                s1 * (x3 * acc1_x - x2 * dw1_z - w1_z * (x4 * w1_z))
-                    + c1 * (x3 * acc1_y + x4 * dw1_z - w1_z * (x2 * w1_z))
-                    + (acc0_y + 0.67f64 * qdd[0] + ni1_z),
+                s1 * (payload.mass * acc1_x - x2 * dw1_z - w1_z * (x3 * w1_z))
+                    + c1 * (payload.mass * acc1_y + x3 * dw1_z - w1_z * (x2 * w1_z))
+                    + (1.67f64 * qdd[0] + 19.62f64 * c0 + ni1_z),
                 ni1_z,
             ],
             [
-                -x10 - 0.8f64 * (s1 * x9 + s0 * x7 + (c1 * x10 + c0 * x8)),
-                x9 + 0.8f64 * (c1 * x9 - s0 * x8 + (c0 * x7 - s1 * x10)),
+                -x9 - 0.8f64 * (s1 * x8 + s0 * x6 + (c1 * x9 + c0 * x7)),
+                x8 + 0.8f64 * (c1 * x8 - s0 * x7 + (c0 * x6 - s1 * x9)),
                 0f64,
             ],
         )
@@ -356,35 +350,33 @@ impl Planar2 {
         let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
         let x1 = 0.8f64 + payload.com[0];
         let x2 = payload.mass * payload.com[1];
-        let x3 = 1f64 + payload.mass;
-        let x4 = 0.4f64 + payload.mass * x1;
-        let x5 = 0.21000000000000002f64
+        let x3 = 0.4f64 + payload.mass * x1;
+        let x4 = 0.21000000000000002f64
             + (payload.inertia.zz
                 + payload.mass * (x1 * x1 + payload.com[1] * payload.com[1]));
-        /// joint 0 (shoulder), outward: angular velocity w0, acceleration dw0, origin acceleration acc0, inertial force fi0 and moment ni0 of link 0 (frame 0 axes)
-        let acc0_y = 9.81f64 * c0;
-        let x6 = qdd[0] + acc0_y;
-        let x7 = 9.81f64 * s0 - qd[0] * qd[0];
-        /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
-        let acc1_x = c1 * x7 + s1 * x6;
-        let acc1_y = c1 * x6 - s1 * x7;
+        let x5 = qdd[0] + 9.81f64 * c0;
+        let x6 = 9.81f64 * s0 - qd[0] * qd[0];
+        /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
+        let acc1_x = c1 * x6 + s1 * x5;
+        let acc1_y = c1 * x5 - s1 * x6;
         let w1_z = qd[0] + qd[1];
         let dw1_z = qdd[0] + qdd[1];
-        let ni1_z = x5 * dw1_z + (x4 * acc1_y - x2 * acc1_x);
-        /// joint 1 (elbow), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
-        let col0_ni1_z = x5 + (c1 * x4 - s1 * x2);
+        let ni1_z = x4 * dw1_z + (x3 * acc1_y - x2 * acc1_x);
+        /// joint 1 (elbow), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
+        let col0_ni1_z = x4 + (c1 * x3 - s1 * x2);
         (
             [
                 [
-                    s1 * (s1 * x3 - x2) + c1 * (x4 + c1 * x3) + (0.67f64 + col0_ni1_z),
+                    s1 * (s1 * payload.mass - x2) + c1 * (x3 + c1 * payload.mass)
+                        + (1.67f64 + col0_ni1_z),
                     col0_ni1_z,
                 ],
-                [col0_ni1_z, x5],
+                [col0_ni1_z, x4],
             ],
             [
-                s1 * (x3 * acc1_x - x2 * dw1_z - w1_z * (x4 * w1_z))
-                    + c1 * (x3 * acc1_y + x4 * dw1_z - w1_z * (x2 * w1_z))
-                    + (acc0_y + 0.67f64 * qdd[0] + ni1_z),
+                s1 * (payload.mass * acc1_x - x2 * dw1_z - w1_z * (x3 * w1_z))
+                    + c1 * (payload.mass * acc1_y + x3 * dw1_z - w1_z * (x2 * w1_z))
+                    + (1.67f64 * qdd[0] + 19.62f64 * c0 + ni1_z),
                 ni1_z,
             ],
         )
@@ -405,52 +397,53 @@ impl Planar2 {
         let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
         let x1 = 0.8f64 + payload.com[0];
         let x2 = payload.mass * payload.com[1];
-        let x3 = 1f64 + payload.mass;
-        let x4 = 0.4f64 + payload.mass * x1;
-        /// joint 0 (shoulder), outward: angular velocity w0, acceleration dw0, origin acceleration acc0, inertial force fi0 and moment ni0 of link 0 (frame 0 axes)
-        let acc0_y = 9.81f64 * c0;
-        let x5 = qdd[0] + acc0_y;
-        let x6 = 9.81f64 * s0 - qd[0] * qd[0];
-        /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
-        let acc1_x = c1 * x6 + s1 * x5;
-        let acc1_y = c1 * x5 - s1 * x6;
+        let x3 = 0.4f64 + payload.mass * x1;
+        let x4 = qdd[0] + 9.81f64 * c0;
+        let x5 = 9.81f64 * s0 - qd[0] * qd[0];
+        /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
+        let acc1_x = c1 * x5 + s1 * x4;
+        let acc1_y = c1 * x4 - s1 * x5;
         let w1_z = qd[0] + qd[1];
         let dw1_z = qdd[0] + qdd[1];
-        let x7 = x3 * acc1_x;
-        let x8 = x3 * acc1_y;
-        let x9 = x2 * w1_z;
-        let x10 = x4 * w1_z;
-        let fi1_x = x7 - x2 * dw1_z - w1_z * x10;
-        let fi1_y = x8 + x4 * dw1_z - w1_z * x9;
+        let x6 = payload.mass * acc1_x;
+        let x7 = payload.mass * acc1_y;
+        let x8 = x2 * w1_z;
+        let x9 = x3 * w1_z;
+        let fi1_x = x6 - x2 * dw1_z - w1_z * x9;
+        let fi1_y = x7 + x3 * dw1_z - w1_z * x8;
         let ni1_z = (0.21000000000000002f64
             + (payload.inertia.zz
                 + payload.mass * (x1 * x1 + payload.com[1] * payload.com[1]))) * dw1_z
-            + (x4 * acc1_y - x2 * acc1_x);
-        let x11 = -9.81f64 * (s0 * c1) - 9.81f64 * (c0 * s1);
-        /// joint 1 (elbow), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+            + (x3 * acc1_y - x2 * acc1_x);
+        let x10 = -9.81f64 * (s0 * c1) - 9.81f64 * (c0 * s1);
+        /// joint 1 (elbow), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
         let mom_acc1_x = s1 * qd[0];
         let mom_acc1_y = c1 * qd[0];
-        let x12 = 9.81f64 * (c0 * c1) - 9.81f64 * (s0 * s1);
-        let x13 = x4 * x11 - x2 * x12;
-        let x14 = x4 * acc1_x + x2 * acc1_y;
-        let x15 = 2f64 * (x4 * mom_acc1_x) + 2f64 * (x2 * mom_acc1_y);
+        let x11 = 9.81f64 * (c0 * c1) - 9.81f64 * (s0 * s1);
+        let x12 = x3 * x10 - x2 * x11;
+        let x13 = x3 * acc1_x + x2 * acc1_y;
+        let x14 = 2f64 * (x3 * mom_acc1_x) + 2f64 * (x2 * mom_acc1_y);
         (
-            [s1 * fi1_x + c1 * fi1_y + (acc0_y + 0.67f64 * qdd[0] + ni1_z), ni1_z],
             [
-                [
-                    s1 * (x3 * x12) + c1 * (x3 * x11) + (x13 - 9.81f64 * s0),
-                    c1 * fi1_x + s1 * x8 - (s1 * fi1_y + c1 * x7) - x14,
-                ],
-                [x13, -x14],
+                s1 * fi1_x + c1 * fi1_y + (1.67f64 * qdd[0] + 19.62f64 * c0 + ni1_z),
+                ni1_z,
             ],
             [
                 [
-                    x15
-                        + (s1 * (-2f64 * (x3 * mom_acc1_y) - 2f64 * x10)
-                            + c1 * (2f64 * (x3 * mom_acc1_x) - 2f64 * x9)),
-                    -2f64 * (s1 * x10) - 2f64 * (c1 * x9),
+                    s1 * (payload.mass * x11) + c1 * (payload.mass * x10)
+                        + (x12 - 19.62f64 * s0),
+                    c1 * fi1_x + s1 * x7 - (s1 * fi1_y + c1 * x6) - x13,
                 ],
-                [x15, 0f64],
+                [x12, -x13],
+            ],
+            [
+                [
+                    x14
+                        + (s1 * (-2f64 * (payload.mass * mom_acc1_y) - 2f64 * x9)
+                            + c1 * (2f64 * (payload.mass * mom_acc1_x) - 2f64 * x8)),
+                    -2f64 * (s1 * x9) - 2f64 * (c1 * x8),
+                ],
+                [x14, 0f64],
             ],
         )
     }
@@ -545,11 +538,11 @@ impl Planar2 {
         };
         let (s0, c0) = ::robot_core::__private::sin_cos(q[0]);
         let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
-        /// joint 0 (shoulder), outward: angular velocity w0, acceleration dw0, origin acceleration acc0, inertial force fi0 and moment ni0 of link 0 (frame 0 axes)
+        /// joint 0 (shoulder), outward: angular velocity w0, acceleration dw0, origin acceleration acc0, inertial force fi0 and moment ni0 of link 0's regrouped parameters (frame 0 axes)
         let acc0_y = 9.81f64 * c0;
         let x1 = qdd[0] + acc0_y;
         let x2 = 9.81f64 * s0 - qd[0] * qd[0];
-        /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1 (frame 1 axes)
+        /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
         let acc1_x = c1 * x2 + s1 * x1;
         let acc1_y = c1 * x1 - s1 * x2;
         let w1_z = qd[0] + qd[1];

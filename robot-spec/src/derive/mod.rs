@@ -22,9 +22,14 @@
 //!   qd_k` reads exactly `C = 1/2 (Bdot + J - J^T)`, because
 //!   `sum_k dB_ik/dq_j qd_k = d(B qd)_i/dq_j` (`qd` does not depend on `q`);
 //! - the PMSM update of each drive (paper Eqs. 7-8, 10-12) with its motor constants folded.
+//!
+//! The dynamics use the links' regrouped (base) parameters ([`regroup`]): the same torques
+//! with fewer non-zero constants, so the per-link forces of the recursions are those of the
+//! regrouped links and only their joint-axis components are physical.
 
 pub mod frames;
 pub mod regressor;
+mod regroup;
 
 use crate::model::Robot;
 use std::sync::Arc;
@@ -618,7 +623,8 @@ impl Model {
                 i,
                 &format!(
                     "outward{}: angular velocity w{i}, acceleration dw{i}, origin acceleration \
-                     acc{i}, inertial force fi{i} and moment ni{i} of link {i} (frame {i} axes)",
+                     acc{i}, inertial force fi{i} and moment ni{i} of link {i}'s regrouped parameters \
+                     (frame {i} axes)",
                     pass.what
                 ),
             );
@@ -660,8 +666,8 @@ impl Model {
             let note = self.note(
                 i,
                 &format!(
-                    "inward{}: force f{i} and moment n{i} on link {i} from {from} \
-                     (frame {i} axes; tau_{i} = {}{i}_z)",
+                    "inward{}: force f{i} and moment n{i} on link {i} from {from}, regrouped \
+                     parameters (frame {i} axes; tau_{i} = {}{i}_z)",
                     pass.what,
                     if self.travel[i].is_some() { "f" } else { "n" },
                 ),
@@ -688,19 +694,35 @@ pub fn derive(robot: &Robot) -> Dynamics {
     let qdd: Vec<Id> = (0..n).map(|i| a.var(Input::Qdd(i).var(n))).collect();
     let zero = a.constant(0.0);
 
+    // Each link's mass properties about its joint-frame origin, numerically, then regrouped
+    // into base parameters (see [`regroup`]).
+    let links: Vec<regroup::Params> = robot
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| {
+            let frame = chain.body_frame[i];
+            let l = &j.link;
+            let at_com = regroup::Params {
+                m: l.mass,
+                h: [0.0; 3],
+                io: l.inertia.to_array(),
+            };
+            at_com.moved_by(&frame.rot, frame.apply(l.com))
+        })
+        .collect();
+    let links = regroup::regroup(&chain, &links);
     let mut bodies = Vec::with_capacity(n);
-    for (i, j) in robot.joints.iter().enumerate() {
-        let frame = chain.body_frame[i];
-        let l = &j.link;
-        let com = frame.apply(l.com);
-        let i6 = l.inertia.to_array().map(|x| a.constant(x));
-        let ic = rotate_inertia(&mut a, &frame.rot, i6);
-        let m = a.constant(l.mass);
-        let c = const3(&mut a, com);
-        let mut b = body(&mut a, m, c, ic);
+    for (i, l) in links.iter().enumerate() {
+        let mut b = OriginInertia {
+            m: a.constant(l.m),
+            h: const3(&mut a, l.h),
+            io: l.io.map(|x| a.constant(x)),
+        };
         if i + 1 == n {
             // The payload: a rigid body on the last DH frame, its mass properties run-time
             // inputs, so it is added symbolically.
+            let frame = chain.body_frame[i];
             let pm = a.var(Input::PayloadMass.var(n));
             let pc = [0, 1, 2].map(|k| a.var(Input::PayloadCom(k).var(n)));
             let pi = [0, 1, 2, 3, 4, 5].map(|k| a.var(Input::PayloadInertia(k).var(n)));
