@@ -683,6 +683,11 @@ impl Model {
 
 /// Derives every function of `robot` (see the module documentation).
 pub fn derive(robot: &Robot) -> Dynamics {
+    derive_from(robot, true)
+}
+
+/// [`derive`], from the regrouped parameters or (for the tests) from the links' own.
+fn derive_from(robot: &Robot, regrouped: bool) -> Dynamics {
     let n = robot.joints.len();
     let mut a = Arena::new();
     let chain = JointFrames::new(robot);
@@ -711,7 +716,11 @@ pub fn derive(robot: &Robot) -> Dynamics {
             at_com.moved_by(&frame.rot, frame.apply(l.com))
         })
         .collect();
-    let links = regroup::regroup(&chain, &links);
+    let links = if regrouped {
+        regroup::regroup(&chain, &links)
+    } else {
+        links
+    };
     let mut bodies = Vec::with_capacity(n);
     for (i, l) in links.iter().enumerate() {
         let mut b = OriginInertia {

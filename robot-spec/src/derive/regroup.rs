@@ -173,7 +173,7 @@ mod tests {
         let rot = [[1.0, 0.0, 0.0], [0.0, ca, -sa], [0.0, sa, ca]];
         let p = [0.5, 0.25, -1.0];
         let moved = point(m, s).moved_by(&rot, p);
-        let c = mat_vec(&rot, s).map(|x| x);
+        let c = mat_vec(&rot, s);
         let expect = point(m, [c[0] + p[0], c[1] + p[1], c[2] + p[2]]);
         assert!(close(&moved, &expect), "{moved:?} against {expect:?}");
     }

@@ -369,15 +369,54 @@ fn pmsm_matches_robot_core() {
     }
 }
 
+/// The URDF test arm with prismatic joints (one on a skewed axis).
+fn prismatic_arm() -> Robot {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../tests/fixtures/urdf/prismatic_arm.urdf");
+    crate::load(&path).unwrap()
+}
+
+/// The regrouped parameters give the torques, B, C and g of the links' own parameters, with
+/// fewer operations in every dynamics function.
 #[test]
-fn op_counts_stay_small() {
-    let dy = derive(&six_axis());
-    for (name, out) in dy.functions() {
-        let c = dy.arena.op_count(out);
-        eprintln!(
-            "{name}: {c:?} tree {:?}",
-            dy.arena.op_count_tree(out).arithmetic()
-        );
+fn regrouped_parameters_give_the_same_dynamics_with_fewer_operations() {
+    let mut rng = Rng::new(11);
+    for robot in [six_axis(), seven_axis(), prismatic_arm()] {
+        let (dy, own) = (derive(&robot), super::derive_from(&robot, false));
+        let n = dy.dof;
+        let pl = payload();
+        for _ in 0..5 {
+            let q = rng.vec(n, -2.5, 2.5);
+            let qd = rng.vec(n, -2.0, 2.0);
+            let qdd = rng.vec(n, -3.0, 3.0);
+            for ((name, a), (_, b)) in dy.functions().into_iter().zip(own.functions()) {
+                let va = dy.eval(a, &q, &qd, &qdd, &pl, &[0.0; 7]);
+                let vb = own.eval(b, &q, &qd, &qdd, &pl, &[0.0; 7]);
+                let scale = vb.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                for (x, y) in va.iter().zip(&vb) {
+                    assert!((x - y).abs() <= 1e-12 * scale, "{name}: {x} against {y}");
+                }
+            }
+        }
+        for ((name, a), (_, b)) in dy.functions().into_iter().zip(own.functions()) {
+            let (ca, cb) = (
+                dy.arena.op_count(a).arithmetic(),
+                own.arena.op_count(b).arithmetic(),
+            );
+            eprintln!("{name}: {cb} -> {ca} operations");
+            if [
+                "mass_matrix",
+                "coriolis_matrix",
+                "gravity",
+                "inverse_dynamics",
+            ]
+            .contains(&name)
+            {
+                assert!(ca < cb, "{name}: {ca} operations regrouped, {cb} without");
+            } else {
+                assert_eq!(ca, cb, "{name} does not use the inertial parameters");
+            }
+        }
     }
 }
 
@@ -448,12 +487,7 @@ fn inverse_dynamics_derivatives_are_the_derivatives_of_tau() {
     // d tau / d qd: the rigid-body torque is a quadratic polynomial in qd, so a central
     // difference with a unit step is exact up to rounding. d tau / d q: Richardson-extrapolated
     // central differences (error O(h^4)).
-    let prismatic = crate::load(
-        &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../tests/fixtures/urdf/prismatic_arm.urdf"),
-    )
-    .unwrap();
-    for r in [six_axis(), seven_axis(), prismatic] {
+    for r in [six_axis(), seven_axis(), prismatic_arm()] {
         let dy = derive(&r);
         let n = dy.dof;
         let mut rng = Rng::new(7);
