@@ -5,10 +5,13 @@
 //!   feasible durations, holding powers, then the cutting-plane LP);
 //! - the 20-point Pareto front, from the program.
 //!
+//! Each on 1 thread and on 2 (the cell's independent moves evaluated in parallel; the results
+//! are the same).
+//!
 //! Run: `cargo bench --bench program`. Instruction counts (noise-free on a shared machine):
 //! `valgrind --tool=callgrind --callgrind-out-file=/dev/null <bench binary> --instructions
-//! PART K` runs PART (`evaluate`, `optimize` or `pareto`) K times after the setup; the
-//! difference between K = 1 and K = 0 is one call.
+//! PART K` runs PART (`evaluate`, `optimize` or `pareto`) K times after the setup, on one
+//! thread; the difference between K = 1 and K = 0 is one call.
 mod common;
 
 use std::hint::black_box;
@@ -65,14 +68,14 @@ sync:
 fn main() {
     let mut p: Program = load_str(PROGRAM, "bench.yaml", Path::new(".")).expect("program");
     let handles = p.models();
-    let models: Vec<&dyn RobotDynamics> = handles.iter().map(|h| h.get()).collect();
+    let models: Vec<&(dyn RobotDynamics + Sync)> = handles.iter().map(|h| h.get()).collect();
     let fastest = {
         let cell = Cell::new(&p, &models).expect("cell");
         cell.fastest_timing(None).expect("fastest").cycle_time
     };
     let cycle = 1.3 * fastest;
     p.cycle_time = Some(cycle);
-    let mut cell = Cell::new(&p, &models).expect("cell");
+    let mut cell = Cell::with_threads(&p, &models, 1).expect("cell");
     let timing = cell.fastest_timing(Some(cycle)).expect("timing");
     let moves = p
         .robots
@@ -99,12 +102,12 @@ fn main() {
                     black_box(cell.evaluate(black_box(&timing)).unwrap().total_j);
                 }
                 "optimize" => {
-                    let mut cell = Cell::new(&p, &models).unwrap();
+                    let mut cell = Cell::with_threads(&p, &models, 1).unwrap();
                     let mut opt = Optimizer::new(&mut cell).unwrap();
                     black_box(opt.optimize(cycle).unwrap().report.total_j);
                 }
                 "pareto" => {
-                    let mut cell = Cell::new(&p, &models).unwrap();
+                    let mut cell = Cell::with_threads(&p, &models, 1).unwrap();
                     let mut opt = Optimizer::new(&mut cell).unwrap();
                     black_box(opt.pareto(20, 3.0 * fastest).unwrap().len());
                 }
@@ -116,9 +119,12 @@ fn main() {
     let mut c = common::criterion();
     let mut g = c.benchmark_group("program/evaluate");
     g.sample_size(20);
-    g.bench_function("kr5+panda 20 moves", |b| {
-        b.iter(|| black_box(cell.evaluate(black_box(&timing)).unwrap().total_j))
-    });
+    for threads in [1, 2] {
+        let mut cell = Cell::with_threads(&p, &models, threads).expect("cell");
+        g.bench_function(format!("kr5+panda 20 moves, {threads} threads"), |b| {
+            b.iter(|| black_box(cell.evaluate(black_box(&timing)).unwrap().total_j))
+        });
+    }
     g.finish();
 
     {
@@ -142,25 +148,29 @@ fn main() {
     g.sample_size(10)
         .warm_up_time(Duration::from_millis(200))
         .measurement_time(Duration::from_secs(3));
-    g.bench_function("kr5+panda 20 moves", |b| {
-        b.iter(|| {
-            let mut cell = Cell::new(&p, &models).unwrap();
-            let mut opt = Optimizer::new(&mut cell).unwrap();
-            black_box(opt.optimize(cycle).unwrap().report.total_j)
-        })
-    });
+    for threads in [1, 2] {
+        g.bench_function(format!("kr5+panda 20 moves, {threads} threads"), |b| {
+            b.iter(|| {
+                let mut cell = Cell::with_threads(&p, &models, threads).unwrap();
+                let mut opt = Optimizer::new(&mut cell).unwrap();
+                black_box(opt.optimize(cycle).unwrap().report.total_j)
+            })
+        });
+    }
     g.finish();
     let mut g = c.benchmark_group("program/pareto_20");
     g.sample_size(10)
         .warm_up_time(Duration::from_millis(200))
         .measurement_time(Duration::from_secs(5));
-    g.bench_function("kr5+panda 20 moves", |b| {
-        b.iter(|| {
-            let mut cell = Cell::new(&p, &models).unwrap();
-            let mut opt = Optimizer::new(&mut cell).unwrap();
-            black_box(opt.pareto(20, 3.0 * fastest).unwrap().len())
-        })
-    });
+    for threads in [1, 2] {
+        g.bench_function(format!("kr5+panda 20 moves, {threads} threads"), |b| {
+            b.iter(|| {
+                let mut cell = Cell::with_threads(&p, &models, threads).unwrap();
+                let mut opt = Optimizer::new(&mut cell).unwrap();
+                black_box(opt.pareto(20, 3.0 * fastest).unwrap().len())
+            })
+        });
+    }
     g.finish();
     c.final_summary();
 }

@@ -15,7 +15,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/cell/pick_and_place.yaml");
     let program = load(&file)?;
     let handles = program.models();
-    let models: Vec<&dyn RobotDynamics> = handles.iter().map(|h| h.get()).collect();
+    let models: Vec<&(dyn RobotDynamics + Sync)> = handles.iter().map(|h| h.get()).collect();
     let mut cell = Cell::new(&program, &models)?;
     let cycle = program.cycle_time.expect("the example has a cycle time");
     let fastest = cell.evaluate(&cell.fastest_timing(Some(cycle))?)?;

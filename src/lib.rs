@@ -35,6 +35,7 @@ pub mod energy;
 pub mod finite;
 pub mod identify;
 pub mod optimize;
+pub(crate) mod parallel;
 pub mod program;
 pub mod quadrature;
 pub mod recorded;

@@ -45,7 +45,7 @@ robots:
 fn optimum_is_no_worse_than_a_fine_grid_search() {
     let p0 = program(&OUT_AND_BACK.replace("CYCLE", "10"));
     let h = models(&p0);
-    let ms: Vec<&dyn RobotDynamics> = h.iter().map(|m| m.get()).collect();
+    let ms: Vec<&(dyn RobotDynamics + Sync)> = h.iter().map(|m| m.get()).collect();
     let cell = Cell::new(&p0, &ms).unwrap();
     let fast = cell.fastest_timing(None).unwrap().cycle_time;
     let c = 1.6 * fast;
@@ -127,11 +127,35 @@ sync:
   - {after: a.2, before: b.0}
 ";
 
+/// The moves are evaluated in parallel; every number is the same for any thread count.
+#[test]
+fn the_timing_and_the_pareto_front_do_not_depend_on_the_thread_count() {
+    let p = program(CELL);
+    let h = models(&p);
+    let ms: Vec<&(dyn RobotDynamics + Sync)> = h.iter().map(|m| m.get()).collect();
+    let run = |threads: usize| {
+        let mut cell = Cell::with_threads(&p, &ms, threads).unwrap();
+        let t_min: Vec<f64> = (0..4).map(|e| cell.min_duration(0, e)).collect();
+        let fastest = cell
+            .evaluate(&cell.fastest_timing(Some(7.0)).unwrap())
+            .unwrap();
+        let mut opt = Optimizer::new(&mut cell).unwrap();
+        let o = opt.optimize(7.0).unwrap();
+        let front = opt.pareto(4, 9.0).unwrap();
+        let calls = opt.cell().evaluations();
+        (t_min, fastest, o, front, calls)
+    };
+    let one = run(1);
+    for threads in [2, 3] {
+        assert!(run(threads) == one, "{threads} threads differ from one");
+    }
+}
+
 #[test]
 fn two_robots_meet_cycle_time_and_interlock_and_pareto_is_monotone() {
     let p = program(CELL);
     let h = models(&p);
-    let ms: Vec<&dyn RobotDynamics> = h.iter().map(|m| m.get()).collect();
+    let ms: Vec<&(dyn RobotDynamics + Sync)> = h.iter().map(|m| m.get()).collect();
     let mut cell = Cell::new(&p, &ms).unwrap();
     let fastest = cell
         .evaluate(&cell.fastest_timing(Some(7.0)).unwrap())
@@ -395,7 +419,7 @@ fn an_optimised_acceleration_fraction_spends_no_more_than_the_fixed_one() {
     );
     let run = |p: &Program| {
         let h = models(p);
-        let ms: Vec<&dyn RobotDynamics> = h.iter().map(|m| m.get()).collect();
+        let ms: Vec<&(dyn RobotDynamics + Sync)> = h.iter().map(|m| m.get()).collect();
         let mut cell = Cell::new(p, &ms).unwrap();
         let mut opt = Optimizer::new(&mut cell).unwrap();
         opt.optimize(7.0).unwrap()

@@ -9,7 +9,7 @@ use serde_json::Value;
 
 use robot_energy::output::OutputSet;
 use robot_energy::program::cell::CellReport;
-use robot_energy::program::study::{PARETO_POINTS, Study, study};
+use robot_energy::program::study::{PARETO_POINTS, Study, study_on};
 use robot_energy::program::{CellError, Program};
 
 use super::CliError;
@@ -34,6 +34,10 @@ pub struct Args {
     /// Points of the Pareto front (2 to 200).
     #[arg(long, default_value_t = 20)]
     pub pareto_points: usize,
+    /// Threads the moves are evaluated on [default: the machine's cores]; every number is the
+    /// same for any number.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub threads: Option<u16>,
 }
 
 fn cell_error(e: CellError) -> CliError {
@@ -52,7 +56,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
         )));
     }
     let program = robot_energy::program::load(&args.file)?;
-    let study = study(&program, args.pareto_points).map_err(cell_error)?;
+    let threads = args.threads.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        usize::from,
+    );
+    let study = study_on(&program, args.pareto_points, threads).map_err(cell_error)?;
     let out = Outcome {
         program: &program,
         study,

@@ -120,7 +120,7 @@ pub struct CellReport {
 pub(crate) struct MoveFn<'a> {
     motion: Motion,
     limits: Vec<JointLimits>,
-    eval: EnergyEvaluator<'a, dyn RobotDynamics + 'a>,
+    eval: EnergyEvaluator<'a, dyn RobotDynamics + Sync + 'a>,
     /// Shortest feasible duration (the fixed one for a fixed move), s.
     pub t_min: f64,
     /// The program's fixed duration.
@@ -170,6 +170,27 @@ impl<'a> MoveFn<'a> {
             }),
             Err(e) => Err(CellError::Energy(e.to_string())),
         }
+    }
+
+    /// The shortest feasible duration: the fixed one (an error when it is infeasible), or the
+    /// shortest of any.
+    fn find_t_min(&mut self, what: &str) -> Result<f64, CellError> {
+        let Some(t) = self.fixed else {
+            return self.shortest_any(what);
+        };
+        let ok = if self.optimize_accel {
+            self.energy(t).is_ok()
+        } else {
+            self.point(t)?.feasible
+        };
+        if !ok {
+            let p = self.point(t)?;
+            return Err(CellError::Infeasible(format!(
+                "{what} is infeasible at its fixed duration {t} s ({})",
+                p.reason
+            )));
+        }
+        Ok(t)
     }
 
     fn set_fraction(&mut self, f: f64) {
@@ -377,6 +398,8 @@ pub struct Cell<'a> {
     /// The program.
     pub program: &'a Program,
     pub(crate) robots: Vec<RobotCell<'a>>,
+    /// Threads the moves are evaluated on.
+    pub(crate) threads: usize,
 }
 
 /// The payload `robot-energy energy --payload-mass m` uses: the description's payload with its
@@ -412,8 +435,23 @@ impl<'a> Cell<'a> {
     /// The cell of `program` with `models[r]` for robot `r` (any [`RobotDynamics`] with the
     /// robot's joint count). Finds every free move's shortest feasible duration and every
     /// resting state's holding power; errors when a move is infeasible at every duration, a
-    /// fixed duration is infeasible, or a pose cannot be held.
-    pub fn new(program: &'a Program, models: &[&'a dyn RobotDynamics]) -> Result<Self, CellError> {
+    /// fixed duration is infeasible, or a pose cannot be held. The moves are evaluated on all
+    /// the machine's threads ([`Cell::with_threads`] to choose).
+    pub fn new(
+        program: &'a Program,
+        models: &[&'a (dyn RobotDynamics + Sync)],
+    ) -> Result<Self, CellError> {
+        Self::with_threads(program, models, crate::parallel::default_threads())
+    }
+
+    /// [`Cell::new`] evaluating independent moves on up to `threads` threads (the calling
+    /// one included; at least one). Every result is the same for any thread count: each
+    /// move keeps its own evaluator, called in the same order.
+    pub fn with_threads(
+        program: &'a Program,
+        models: &[&'a (dyn RobotDynamics + Sync)],
+        threads: usize,
+    ) -> Result<Self, CellError> {
         if models.len() != program.robots.len() {
             return Err(CellError::BadTiming(format!(
                 "{} models for {} robots",
@@ -422,16 +460,54 @@ impl<'a> Cell<'a> {
             )));
         }
         let mut robots = Vec::with_capacity(models.len());
+        let mut failed = None;
         for (rp, &model) in program.robots.iter().zip(models) {
-            robots.push(Self::robot(program, rp, model)?);
+            match Self::robot(program, rp, model) {
+                Ok(r) => robots.push(r),
+                Err(e) => {
+                    failed = Some(e);
+                    break;
+                }
+            }
         }
-        Ok(Cell { program, robots })
+        // The shortest feasible durations, the moves in parallel; the first error in program
+        // order is the one reported.
+        let jobs: Vec<(String, &mut MoveFn<'a>)> = robots
+            .iter_mut()
+            .zip(&program.robots)
+            .flat_map(|(rc, rp)| {
+                rc.moves.iter_mut().enumerate().filter_map(move |(e, m)| {
+                    m.as_mut().map(|f| (format!("move {}.{e}", rp.name), f))
+                })
+            })
+            .collect();
+        let threads = threads.max(1);
+        let found = crate::parallel::map(jobs, threads, |(what, f)| {
+            f.t_min = f.find_t_min(&what)?;
+            Ok::<(), CellError>(())
+        });
+        for r in found {
+            r?;
+        }
+        if let Some(e) = failed {
+            return Err(e);
+        }
+        Ok(Cell {
+            program,
+            robots,
+            threads,
+        })
+    }
+
+    /// Sets the threads independent moves are evaluated on (at least one).
+    pub fn set_threads(&mut self, threads: usize) {
+        self.threads = threads.max(1);
     }
 
     fn robot(
         program: &Program,
         rp: &RobotProgram,
-        model: &'a dyn RobotDynamics,
+        model: &'a (dyn RobotDynamics + Sync),
     ) -> Result<RobotCell<'a>, CellError> {
         if model.dof() != rp.robot.dof() {
             return Err(CellError::BadTiming(format!(
@@ -493,35 +569,16 @@ impl<'a> Cell<'a> {
                         } => Some(f),
                         _ => None,
                     };
-                    let mut f = MoveFn {
+                    let f = MoveFn {
                         motion,
                         limits: limits.clone(),
                         eval,
-                        t_min: 0.0,
+                        t_min: 0.0, // found by `Cell::with_threads`, all moves together
                         fixed: m.duration,
                         accel_fraction,
                         optimize_accel: m.optimize_accel && accel_fraction.is_some(),
                         f_tmin: accel_fraction.unwrap_or(0.25),
                         calls: 0,
-                    };
-                    let what = format!("move {}.{e}", rp.name);
-                    f.t_min = match m.duration {
-                        Some(t) => {
-                            let ok = if f.optimize_accel {
-                                f.energy(t).is_ok()
-                            } else {
-                                f.point(t)?.feasible
-                            };
-                            if !ok {
-                                let p = f.point(t)?;
-                                return Err(CellError::Infeasible(format!(
-                                    "{what} is infeasible at its fixed duration {t} s ({})",
-                                    p.reason
-                                )));
-                            }
-                            t
-                        }
-                        None => f.shortest_any(&what)?,
                     };
                     moves.push(Some(f));
                     dwell.push(0.0);
@@ -687,11 +744,10 @@ impl<'a> Cell<'a> {
                 )));
             }
         }
-        let mut moves = Vec::new();
-        let mut waits = Vec::new();
-        let mut energy = 0.0;
+        // The whole timing is checked first, then the moves are evaluated (in parallel), then
+        // the energies are summed in program order.
         for (r, rp) in p.robots.iter().enumerate() {
-            let cell = &mut self.robots[r];
+            let cell = &self.robots[r];
             let n = rp.entries.len();
             let (d, s) = (&timing.durations[r], &timing.starts[r]);
             for e in 0..n {
@@ -705,8 +761,7 @@ impl<'a> Cell<'a> {
                         rp.name, d[e], s[e]
                     )));
                 }
-                let hold_before = cell.hold_before(e);
-                let (ej, min, fixed, af, dwell) = match &mut cell.moves[e] {
+                match &cell.moves[e] {
                     Some(f) => {
                         if d[e] < f.t_min * (1.0 - 1e-12) {
                             return Err(CellError::BadTiming(format!(
@@ -723,8 +778,6 @@ impl<'a> Cell<'a> {
                                 rp.name, d[e]
                             )));
                         }
-                        let (ej, af) = f.energy(d[e])?;
-                        (ej, f.t_min, f.fixed.is_some(), af, false)
                     }
                     None => {
                         let dw = cell.dwell[e];
@@ -734,7 +787,42 @@ impl<'a> Cell<'a> {
                                 rp.name, d[e]
                             )));
                         }
-                        (hold_before * dw, dw, true, None, true)
+                    }
+                }
+            }
+        }
+        let jobs: Vec<(&mut MoveFn<'a>, f64)> = self
+            .robots
+            .iter_mut()
+            .zip(&timing.durations)
+            .flat_map(|(rc, d)| {
+                rc.moves
+                    .iter_mut()
+                    .zip(d)
+                    .filter_map(|(m, &d)| m.as_mut().map(|f| (f, d)))
+            })
+            .collect();
+        let mut energies =
+            crate::parallel::map(jobs, self.threads, |(f, d)| f.energy(d)).into_iter();
+        let mut moves = Vec::new();
+        let mut waits = Vec::new();
+        let mut energy = 0.0;
+        for (r, rp) in p.robots.iter().enumerate() {
+            let cell = &self.robots[r];
+            let n = rp.entries.len();
+            let (d, s) = (&timing.durations[r], &timing.starts[r]);
+            for e in 0..n {
+                let end = s[e] + d[e];
+                let next = if e + 1 < n { s[e + 1] } else { c + s[0] };
+                let wait = next - end;
+                let (ej, min, fixed, af, dwell) = match &cell.moves[e] {
+                    Some(f) => {
+                        let (ej, af) = energies.next().expect("one energy per move")?;
+                        (ej, f.t_min, f.fixed.is_some(), af, false)
+                    }
+                    None => {
+                        let dw = cell.dwell[e];
+                        (cell.hold_before(e) * dw, dw, true, None, true)
                     }
                 };
                 energy += ej;

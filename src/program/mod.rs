@@ -125,7 +125,7 @@ pub enum ModelHandle {
 
 impl ModelHandle {
     /// The model.
-    pub fn get(&self) -> &dyn crate::RobotDynamics {
+    pub fn get(&self) -> &(dyn crate::RobotDynamics + Sync) {
         match self {
             ModelHandle::Generated(m) => *m,
             ModelHandle::Numeric(m) => m.as_ref(),

@@ -39,7 +39,7 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
 
-use super::cell::{Cell, CellError, CellReport, Timing};
+use super::cell::{Cell, CellError, CellReport, MoveFn, Timing};
 
 /// The relative optimality gap the cutting-plane loop stops at.
 pub const GAP_RTOL: f64 = 1e-6;
@@ -226,87 +226,38 @@ impl<'c, 'a> Optimizer<'c, 'a> {
             .sum()
     }
 
-    /// Adds a cut at `t` to free move `k` (and checks convexity against it).
-    fn add_cut(&mut self, k: usize, t: f64) -> Result<f64, CellError> {
-        let (r, e) = (self.free[k].r, self.free[k].e);
-        let f = self.cell.move_fn(r, e).expect("free move");
-        let t = t.max(f.t_min);
-        let (ev, frac) = f.energy(t)?;
-        if !self.free[k].convex {
-            self.free[k].points.push((t, ev));
-            return Ok(ev);
-        }
-        let h = SECANT_STEP * t;
-        // With an optimised fraction, the slope at the optimal fraction (the envelope's).
-        let e2 = f.energy_at_fraction(t + h, frac)?;
-        let cut = Cut {
-            t,
-            e: ev,
-            g: (e2 - ev) / h,
-        };
-        let fm = &mut self.free[k];
-        fm.points.push((t, ev));
-        fm.points.push((t + h, e2));
-        fm.cuts.push(cut);
-        let tol = |a: f64, b: f64| 1e-6 * (a.abs() + b.abs()) + 1e-9;
-        let violated = fm.points.iter().any(|&(tp, ep)| {
-            fm.cuts.iter().any(|c| {
-                (tp < c.t || tp > c.t * (1.0 + SECANT_STEP)) && ep < c.at(tp) - tol(ep, c.e)
-            })
-        });
-        if violated {
-            self.convexify(k)?;
-        }
-        Ok(ev)
-    }
-
-    /// Replaces move `k`'s cuts by the lower convex hull of a grid of its energy plus every
-    /// point seen.
-    fn convexify(&mut self, k: usize) -> Result<(), CellError> {
-        let (r, e) = (self.free[k].r, self.free[k].e);
-        let hi = self.duration_cap(r, e);
-        let f = self.cell.move_fn(r, e).expect("free move");
-        let lo = f.t_min;
-        let mut pts = std::mem::take(&mut self.free[k].points);
-        for i in 0..HULL_GRID {
-            let t = lo + (hi - lo) * i as f64 / (HULL_GRID - 1) as f64;
-            pts.push((t, f.energy(t)?.0));
-        }
-        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-        pts.dedup_by(|a, b| (a.0 - b.0).abs() <= 1e-12 * a.0.abs());
-        // Andrew's monotone chain, lower half.
-        let mut hull: Vec<(f64, f64)> = Vec::new();
-        for &p in &pts {
-            while hull.len() >= 2 {
-                let (a, b) = (hull[hull.len() - 2], hull[hull.len() - 1]);
-                let cross = (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0);
-                if cross <= 0.0 {
-                    hull.pop();
-                } else {
-                    break;
-                }
-            }
-            hull.push(p);
-        }
-        let fm = &mut self.free[k];
-        fm.convex = false;
-        fm.points = pts;
-        fm.cuts = hull
-            .windows(2)
-            .map(|w| Cut {
-                t: w[0].0,
-                e: w[0].1,
-                g: (w[1].1 - w[0].1) / (w[1].0 - w[0].0),
+    /// Adds the cuts `wanted` (free move `k`, the durations to cut it at, in order; each move
+    /// at most once), the moves in parallel on the cell's threads; returns each cut's energy.
+    /// Each move's cuts are added, and its convexity checked, in the given order, so the
+    /// model is the same for any thread count; the first error in `wanted`'s order is the one
+    /// returned.
+    fn add_cuts(&mut self, wanted: Vec<(usize, Vec<f64>)>) -> Result<Vec<Vec<f64>>, CellError> {
+        let caps: Vec<f64> = wanted
+            .iter()
+            .map(|&(k, _)| self.duration_cap(self.free[k].r, self.free[k].e))
+            .collect();
+        let threads = self.cell.threads;
+        let mut models: Vec<Option<&mut FreeMove>> = self.free.iter_mut().map(Some).collect();
+        let mut fns: Vec<Vec<Option<&mut MoveFn<'a>>>> = self
+            .cell
+            .robots
+            .iter_mut()
+            .map(|rc| rc.moves.iter_mut().map(|m| m.as_mut()).collect())
+            .collect();
+        let jobs: Vec<_> = wanted
+            .into_iter()
+            .zip(caps)
+            .map(|((k, ts), cap)| {
+                let fm = models[k].take().expect("each free move at most once");
+                let f = fns[fm.r][fm.e].take().expect("a free move has a function");
+                (fm, f, cap, ts)
             })
             .collect();
-        if fm.cuts.is_empty() {
-            fm.cuts.push(Cut {
-                t: hull[0].0,
-                e: hull[0].1,
-                g: 0.0,
-            });
-        }
-        Ok(())
+        crate::parallel::map(jobs, threads, |(fm, f, cap, ts)| {
+            ts.into_iter().map(|t| add_cut(fm, f, cap, t)).collect()
+        })
+        .into_iter()
+        .collect()
     }
 
     /// Longest duration entry `(r, e)` can have within the horizon.
@@ -316,6 +267,7 @@ impl<'c, 'a> Optimizer<'c, 'a> {
     }
 
     fn ensure_initial_cuts(&mut self) -> Result<(), CellError> {
+        let mut wanted = Vec::new();
         for k in 0..self.free.len() {
             if !self.free[k].cuts.is_empty() {
                 continue;
@@ -323,12 +275,13 @@ impl<'c, 'a> Optimizer<'c, 'a> {
             let (r, e) = (self.free[k].r, self.free[k].e);
             let t_min = self.cell.min_duration(r, e);
             let cap = self.duration_cap(r, e);
-            self.add_cut(k, t_min)?;
+            let mut ts = vec![t_min];
             if cap > t_min * (1.0 + 1e-6) {
-                self.add_cut(k, 0.5 * (t_min + cap))?;
-                self.add_cut(k, cap)?;
+                ts.extend([0.5 * (t_min + cap), cap]);
             }
+            wanted.push((k, ts));
         }
+        self.add_cuts(wanted)?;
         Ok(())
     }
 
@@ -557,7 +510,7 @@ impl<'c, 'a> Optimizer<'c, 'a> {
             // New cuts where the model is below the true energy.
             let ns = self.n_starts;
             let nf = self.free.len();
-            let mut added = false;
+            let mut wanted = Vec::new();
             for k in 0..nf {
                 let t = timing.durations[self.free[k].r][self.free[k].e];
                 let z = x[ns + nf + k];
@@ -570,13 +523,13 @@ impl<'c, 'a> Optimizer<'c, 'a> {
                     .is_some_and(|&(_, ep)| ep - z > 1e-12 * ep.abs().max(1.0));
                 let new = fm.cuts.iter().all(|c| (c.t - t).abs() > 1e-9 * t);
                 if model_low && new && fm.convex {
-                    self.add_cut(k, t)?;
-                    added = true;
+                    wanted.push((k, vec![t]));
                 }
             }
-            if !added {
+            if wanted.is_empty() {
                 break;
             }
+            self.add_cuts(wanted)?;
         }
         let lp = last.expect("at least one round");
         let report = self.cell.evaluate(&best)?;
@@ -617,23 +570,25 @@ impl<'c, 'a> Optimizer<'c, 'a> {
         for _ in 0..MAX_ROUNDS {
             let lp = self.solve_lp(Cycle::Free(c_max))?;
             c = lp.x[ns + 2 * nf];
-            let mut added = false;
+            let mut wanted = Vec::new();
+            let mut lp_z = Vec::new();
             for k in 0..nf {
                 let (r, e) = (self.free[k].r, self.free[k].e);
                 let t = lp.x[ns + k].max(self.cell.min_duration(r, e));
-                let z = lp.x[ns + nf + k];
                 let new = self.free[k]
                     .cuts
                     .iter()
                     .all(|cu| (cu.t - t).abs() > 1e-9 * t);
-                if !(new && self.free[k].convex) {
-                    continue;
-                }
-                let ev = self.add_cut(k, t)?;
-                if ev - z > GAP_RTOL * ev.abs().max(1.0) {
-                    added = true;
+                if new && self.free[k].convex {
+                    wanted.push((k, vec![t]));
+                    lp_z.push(lp.x[ns + nf + k]);
                 }
             }
+            let evs = self.add_cuts(wanted)?;
+            let added = evs
+                .iter()
+                .zip(lp_z)
+                .any(|(ev, z)| ev[0] - z > GAP_RTOL * ev[0].abs().max(1.0));
             if !added {
                 break;
             }
@@ -675,4 +630,81 @@ impl<'c, 'a> Optimizer<'c, 'a> {
         }
         Ok(out)
     }
+}
+
+/// Adds a cut at `t` to the free move `fm` of function `f` (and checks convexity against it);
+/// `cap` is the move's longest duration within the horizon.
+fn add_cut(fm: &mut FreeMove, f: &mut MoveFn, cap: f64, t: f64) -> Result<f64, CellError> {
+    let t = t.max(f.t_min);
+    let (ev, frac) = f.energy(t)?;
+    if !fm.convex {
+        fm.points.push((t, ev));
+        return Ok(ev);
+    }
+    let h = SECANT_STEP * t;
+    // With an optimised fraction, the slope at the optimal fraction (the envelope's).
+    let e2 = f.energy_at_fraction(t + h, frac)?;
+    let cut = Cut {
+        t,
+        e: ev,
+        g: (e2 - ev) / h,
+    };
+    fm.points.push((t, ev));
+    fm.points.push((t + h, e2));
+    fm.cuts.push(cut);
+    let tol = |a: f64, b: f64| 1e-6 * (a.abs() + b.abs()) + 1e-9;
+    let violated = fm.points.iter().any(|&(tp, ep)| {
+        fm.cuts
+            .iter()
+            .any(|c| (tp < c.t || tp > c.t * (1.0 + SECANT_STEP)) && ep < c.at(tp) - tol(ep, c.e))
+    });
+    if violated {
+        convexify(fm, f, cap)?;
+    }
+    Ok(ev)
+}
+
+/// Replaces the cuts of `fm` (function `f`, longest duration `hi`) by the lower convex hull
+/// of a grid of its energy plus every point seen.
+fn convexify(fm: &mut FreeMove, f: &mut MoveFn, hi: f64) -> Result<(), CellError> {
+    let lo = f.t_min;
+    let mut pts = std::mem::take(&mut fm.points);
+    for i in 0..HULL_GRID {
+        let t = lo + (hi - lo) * i as f64 / (HULL_GRID - 1) as f64;
+        pts.push((t, f.energy(t)?.0));
+    }
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    pts.dedup_by(|a, b| (a.0 - b.0).abs() <= 1e-12 * a.0.abs());
+    // Andrew's monotone chain, lower half.
+    let mut hull: Vec<(f64, f64)> = Vec::new();
+    for &p in &pts {
+        while hull.len() >= 2 {
+            let (a, b) = (hull[hull.len() - 2], hull[hull.len() - 1]);
+            let cross = (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0);
+            if cross <= 0.0 {
+                hull.pop();
+            } else {
+                break;
+            }
+        }
+        hull.push(p);
+    }
+    fm.convex = false;
+    fm.points = pts;
+    fm.cuts = hull
+        .windows(2)
+        .map(|w| Cut {
+            t: w[0].0,
+            e: w[0].1,
+            g: (w[1].1 - w[0].1) / (w[1].0 - w[0].0),
+        })
+        .collect();
+    if fm.cuts.is_empty() {
+        fm.cuts.push(Cut {
+            t: hull[0].0,
+            e: hull[0].1,
+            g: 0.0,
+        });
+    }
+    Ok(())
 }

@@ -46,6 +46,16 @@ impl Study {
 /// [`PARETO_POINTS`]). A cycle time shorter than the fastest cycle is
 /// [`CellError::Infeasible`], with the shortfall in the message.
 pub fn study(program: &Program, pareto_points: usize) -> Result<Study, CellError> {
+    study_on(program, pareto_points, crate::parallel::default_threads())
+}
+
+/// [`study`] with the moves evaluated on up to `threads` threads (the same numbers for any
+/// count, see [`Cell::with_threads`]).
+pub fn study_on(
+    program: &Program,
+    pareto_points: usize,
+    threads: usize,
+) -> Result<Study, CellError> {
     if !PARETO_POINTS.contains(&pareto_points) {
         return Err(CellError::BadTiming(format!(
             "the Pareto front needs {} to {} points, got {pareto_points}",
@@ -54,8 +64,8 @@ pub fn study(program: &Program, pareto_points: usize) -> Result<Study, CellError
         )));
     }
     let handles = program.models();
-    let models: Vec<&dyn crate::RobotDynamics> = handles.iter().map(|h| h.get()).collect();
-    let mut cell = Cell::new(program, &models)?;
+    let models: Vec<&(dyn crate::RobotDynamics + Sync)> = handles.iter().map(|h| h.get()).collect();
+    let mut cell = Cell::with_threads(program, &models, threads)?;
     let fastest_cycle = cell.fastest_timing(None)?.cycle_time;
     if let Some(c) = program.cycle_time
         && c < fastest_cycle
