@@ -641,786 +641,595 @@ impl Kr5Arc {
         let x12 = 0.0000002445000000000008f64
             + (payload.inertia.xx + payload.mass * (x6 + x7));
         let x13 = 0.0000048285f64 + (payload.inertia.zz + payload.mass * (x5 + x6));
-        let x14 = s1 * qd[0];
-        let x15 = c1 * qd[0];
-        let x16 = 0.012443686001792001f64 * x15;
-        let x17 = s2 * x14;
-        let x18 = c2 * x15;
-        let x19 = c2 * x14 + s2 * x15;
         /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
-        let w2_y = x17 - x18;
         let w2_z = qd[1] + qd[2];
-        let x20 = c3 * x19;
-        let x21 = s3 * w2_z;
-        let x22 = s3 * x19;
-        /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
-        let w3_x = x21 - x20;
-        let w3_y = x22 + c3 * w2_z;
-        let w3_z = qd[3] - w2_y;
-        let x23 = -0.0000020577524631893f64 * w3_y;
-        /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let w4_x = c4 * w3_x - s4 * w3_z;
-        let x24 = s4 * w3_x + c4 * w3_z;
-        let w4_z = qd[4] + w3_y;
-        let x25 = -0.0000004813353634999997f64 * x24;
-        /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let w5_x = c5 * w4_x + s5 * w4_z;
-        let w5_y = c5 * w4_z - s5 * w4_x;
-        let w5_z = qd[5] + x24;
-        let x26 = x4 * w5_y;
-        let x27 = x4 * w5_x;
-        let x28 = x9 * w5_y;
-        let x29 = x9 * w5_x;
+        let x14 = s1 * s2;
+        let x15 = c1 * c2;
+        /// joint 1 (a2), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
+        let col0_fi1_z = 23.31149184f64 * c1 - 0.0300282912f64 * s1;
         /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
         let col0_acc2_z = 0.18f64 + 0.6f64 * c1;
-        let x30 = s1 * c2 + c1 * s2;
-        let col0_dw2_y = s1 * s2 - c1 * c2;
-        let x31 = col0_acc2_z - 0.12f64 * col0_dw2_y;
+        let x16 = s1 * c2 + c1 * s2;
+        let col0_dw2_y = x14 - x15;
+        let x17 = c3 * x16;
         /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
-        let col0_acc3_x = s3 * x31;
-        let col0_acc3_y = c3 * x31;
-        let x32 = c3 * x30;
-        let col0_dw3_y = s3 * x30;
-        let x33 = col0_acc3_x - 0.62f64 * col0_dw3_y;
+        let col0_dw3_y = s3 * x16;
         /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let col0_acc4_z = col0_acc3_y - 0.62f64 * x32;
-        let col0_acc4_x = c4 * x33;
+        let col0_dw4_x = s4 * col0_dw2_y - c4 * x17;
+        let col0_dw4_y = s4 * x17 + c4 * col0_dw2_y;
         /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col0_acc5_z = s4 * x33;
-        /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let col0_dw4_x = s4 * col0_dw2_y - c4 * x32;
-        let col0_dw4_y = s4 * x32 + c4 * col0_dw2_y;
-        /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col0_acc5_x = c5 * col0_acc4_x + s5 * col0_acc4_z;
-        let col0_acc5_y = c5 * col0_acc4_z - s5 * col0_acc4_x;
         let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
         let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
-        let col0_fi5_x = payload.mass * col0_acc5_x
-            + (x4 * col0_dw5_y - x3 * col0_dw4_y);
-        let col0_fi5_y = payload.mass * col0_acc5_y
-            - (x2 * col0_dw4_y + x4 * col0_dw5_x);
-        let col0_ni5_x = x12 * col0_dw5_x + (x9 * col0_dw5_y + x10 * col0_dw4_y)
-            - (x3 * col0_acc5_z + x4 * col0_acc5_y);
-        let col0_ni5_y = x9 * col0_dw5_x + (x8 * col0_dw5_y - x11 * col0_dw4_y)
-            + (x4 * col0_acc5_x - x2 * col0_acc5_z);
-        /// joint 4 (a5), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
-        let col0_f4_x = c5 * col0_fi5_x - s5 * col0_fi5_y
-            - 0.049697190614000006f64 * col0_dw3_y;
-        let col0_f4_y = -0.00019689995f64 * col0_dw3_y
-            - (payload.mass * col0_acc5_z - (x3 * col0_dw5_x + x2 * col0_dw5_y));
-        let col0_f4_z = 0.049697190614000006f64 * col0_dw4_x
-            + 0.00019689995f64 * col0_dw4_y + (s5 * col0_fi5_x + c5 * col0_fi5_y);
-        let col0_n4_x = 0.003599091721006278f64 * col0_dw4_x
-            + (0.0000004813353634999997f64 * col0_dw4_y
-                + 0.00000154480903596f64 * col0_dw3_y)
-            + 0.049697190614000006f64 * col0_acc4_z
-            + (c5 * col0_ni5_x - s5 * col0_ni5_y);
-        let col0_n4_y = 0.0000004813353634999997f64 * col0_dw4_x
-            - 0.00010848172477200002f64 * col0_dw3_y + 0.00019689995f64 * col0_acc4_z
-            - (x11 * col0_dw5_y - x13 * col0_dw4_y - x10 * col0_dw5_x
-                + (x2 * col0_acc5_y + x3 * col0_acc5_x));
-        let x34 = c4 * col0_f4_x - s4 * col0_f4_y;
-        /// joint 3 (a4), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
-        let col0_f3_x = x34 - 0.019746862899999995f64 * col0_dw2_y;
-        let col0_f3_y = col0_f4_z - 0.0001898168426f64 * col0_dw2_y;
-        let col0_n3_x = 0.62f64 * col0_f4_z
-            + (-0.0000020577524631893f64 * col0_dw3_y
-                - 0.00009588066322538399f64 * col0_dw2_y - 0.005784484097739906f64 * x32
-                + (c4 * col0_n4_x - s4 * col0_n4_y));
-        let col0_n3_y = 0.0000020577524631893f64 * x32
-            + 0.010230023261412f64 * col0_dw2_y
-            + (0.00000154480903596f64 * col0_dw4_x
-                + (0.004853044450812887f64 * col0_dw3_y
-                    - 0.00010848172477200002f64 * col0_dw4_y)
-                + (0.00019689995f64 * col0_acc5_z
-                    - 0.049697190614000006f64 * col0_acc4_x)
-                + (s5 * col0_ni5_x + c5 * col0_ni5_y)) - 0.62f64 * x34;
-        let x35 = s3 * col0_f3_x + c3 * col0_f3_y;
-        /// joint 2 (a3), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
-        let col0_n2_x = -2.120437371120115f64 * x30 - 0.517207032879256f64 * col0_dw2_y
-            + 4.340521872f64 * col0_acc2_z + (c3 * col0_n3_x - s3 * col0_n3_y);
-        let col0_n2_y = 0.517207032879256f64 * x30 - 3.0241005659999995f64 * col0_acc2_z
-            - (-0.010230023261412f64 * col0_dw3_y - 0.013740497498429444f64 * col0_dw2_y
-                - 0.00009588066322538399f64 * x32
-                + (0.0001898168426f64 * col0_acc3_y
-                    + 0.019746862899999995f64 * col0_acc3_x)
-                - (s4 * col0_n4_x + c4 * col0_n4_y)) - 0.12f64 * x35;
-        let x36 = 0.12f64 + 0.6f64 * c2;
-        let x37 = 0.005784484097739906f64 * s3 - 0.0000020577524631893f64 * c3;
-        let x38 = -0.0000020577524631893f64 * s3;
-        let x39 = 0.6f64 * (s2 * c3) - 0.62f64 * c3;
+        let x18 = 0.005784484097739906f64 * s3 - 0.0000020577524631893f64 * c3;
         /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let col1_acc4_z = 0.62f64 * s3 - 0.6f64 * (s2 * s3);
-        let col1_acc4_x = c4 * x39 + s4 * x36;
-        let col1_acc4_y = c4 * x36 - s4 * x39;
         let col1_dw4_x = s3 * c4;
         /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col1_dw5_z = s3 * s4;
-        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let col1_fi4_x = -0.049697190614000006f64 * c3;
-        let col1_fi4_y = -0.00019689995f64 * c3;
-        let col1_fi4_z = 0.049697190614000006f64 * col1_dw4_x
-            - 0.00019689995f64 * col1_dw5_z;
-        let x40 = 0.003599091721006278f64 * col1_dw4_x
+        let x19 = 0.003599091721006278f64 * col1_dw4_x
             + (0.00000154480903596f64 * c3 - 0.0000004813353634999997f64 * col1_dw5_z);
-        let x41 = 0.0000004813353634999997f64 * col1_dw4_x
+        let x20 = 0.0000004813353634999997f64 * col1_dw4_x
             - 0.00010848172477200002f64 * c3;
-        let x42 = 0.00000154480903596f64 * col1_dw4_x
+        let x21 = 0.00000154480903596f64 * col1_dw4_x
             + (0.00010848172477200002f64 * col1_dw5_z + 0.004853044450812887f64 * c3);
-        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col1_acc5_x = c5 * col1_acc4_x + s5 * col1_acc4_z;
-        let col1_acc5_y = c5 * col1_acc4_z - s5 * col1_acc4_x;
         let col1_dw5_x = c5 * col1_dw4_x + c3 * s5;
         let col1_dw5_y = c3 * c5 - s5 * col1_dw4_x;
-        let x43 = x4 * col1_dw5_y + x3 * col1_dw5_z;
-        let x44 = x2 * col1_dw5_z - x4 * col1_dw5_x;
-        let x45 = x3 * col1_dw5_x + x2 * col1_dw5_y;
-        let col1_fi5_x = payload.mass * col1_acc5_x + x43;
-        let col1_fi5_y = payload.mass * col1_acc5_y + x44;
-        let x46 = x12 * col1_dw5_x + (x9 * col1_dw5_y - x10 * col1_dw5_z);
-        let x47 = x9 * col1_dw5_x + (x8 * col1_dw5_y + x11 * col1_dw5_z);
-        let x48 = x11 * col1_dw5_y + x13 * col1_dw5_z - x10 * col1_dw5_x;
-        let col1_ni5_x = x46 + (x3 * col1_acc4_y - x4 * col1_acc5_y);
-        let col1_ni5_y = x47 + (x4 * col1_acc5_x + x2 * col1_acc4_y);
-        /// joint 4 (a5), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
-        let col1_f4_x = col1_fi4_x + (c5 * col1_fi5_x - s5 * col1_fi5_y);
-        let col1_f4_y = col1_fi4_y + (payload.mass * col1_acc4_y + x45);
-        let col1_f4_z = col1_fi4_z + (s5 * col1_fi5_x + c5 * col1_fi5_y);
-        let col1_n4_x = x40 + 0.049697190614000006f64 * col1_acc4_z
-            + (c5 * col1_ni5_x - s5 * col1_ni5_y);
-        let col1_n4_y = x41 + 0.00019689995f64 * col1_acc4_z
-            - (x48 + (x2 * col1_acc5_y + x3 * col1_acc5_x));
-        /// joint 3 (a4), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
-        let col1_f3_x = c4 * col1_f4_x - s4 * col1_f4_y;
-        /// joint 4 (a5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let col2_acc4_x = 0.12f64 * s4 - 0.62f64 * (c3 * c4);
-        let col2_acc4_y = 0.12f64 * c4 + 0.62f64 * (c3 * s4);
-        /// joint 5 (a6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col2_acc5_x = c5 * col2_acc4_x + 0.62f64 * (s3 * s5);
-        let col2_acc5_y = 0.62f64 * (s3 * c5) - s5 * col2_acc4_x;
-        let col2_fi5_x = x43 + payload.mass * col2_acc5_x;
-        let col2_fi5_y = x44 + payload.mass * col2_acc5_y;
-        let col2_ni5_x = x46 + (x3 * col2_acc4_y - x4 * col2_acc5_y);
-        let col2_ni5_y = x47 + (x4 * col2_acc5_x + x2 * col2_acc4_y);
-        /// joint 4 (a5), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
-        let col2_f4_x = col1_fi4_x + (c5 * col2_fi5_x - s5 * col2_fi5_y);
-        let col2_f4_y = col1_fi4_y + (x45 + payload.mass * col2_acc4_y);
-        let col2_n4_x = x40 + 0.030812258180680004f64 * s3
-            + (c5 * col2_ni5_x - s5 * col2_ni5_y);
-        let col2_n4_y = x41 + 0.000122077969f64 * s3
-            - (x48 + (x2 * col2_acc5_y + x3 * col2_acc5_x));
-        let x49 = s4 * c5;
-        /// joint 5 (a6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col3_dw5_y = s4 * s5;
-        let col3_ni5_x = x9 * col3_dw5_y - c4 * x10 - x12 * x49;
-        let col3_ni5_y = x8 * col3_dw5_y + c4 * x11 - x9 * x49;
-        /// joint 2 (a3), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
-        let mom_acc2_z = 0.18f64 * qd[0] + 0.6f64 * x15;
-        let x50 = s2 * qd[1];
-        let x51 = c2 * qd[1];
-        let x52 = 0.12f64 * w2_z + 0.6f64 * x51;
-        let x53 = mom_acc2_z - 0.12f64 * w2_y;
-        let x54 = c3 * x50;
-        let x55 = s3 * x53;
-        /// joint 3 (a4), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
-        let mom_acc3_x = 0.6f64 * x54 + x55;
-        let mom_acc3_y = c3 * x53 - 0.6f64 * (s3 * x50);
-        let x56 = mom_acc3_x - 0.62f64 * w3_y;
-        /// joint 4 (a5), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let mom_acc4_z = 0.62f64 * w3_x + mom_acc3_y;
-        let mom_acc4_x = c4 * x56 + s4 * x52;
-        let mom_acc4_y = c4 * x52 - s4 * x56;
-        /// joint 5 (a6), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let mom_acc5_x = c5 * mom_acc4_x + s5 * mom_acc4_z;
-        let mom_acc5_y = c5 * mom_acc4_z - s5 * mom_acc4_x;
-        let x57 = payload.mass * mom_acc5_x;
-        let x58 = payload.mass * mom_acc5_y;
-        let mom_fi5_x = x26 + x3 * w5_z + x57;
-        let mom_fi5_y = x2 * w5_z - x27 + x58;
-        let x59 = x4 * mom_acc5_y;
-        let x60 = x4 * mom_acc5_x;
-        let mom_ni5_x = x12 * w5_x + (x28 - x10 * w5_z) + (x3 * mom_acc4_y - x59);
-        let mom_ni5_y = x29 + (x8 * w5_y + x11 * w5_z) + (x60 + x2 * mom_acc4_y);
-        let x61 = c5 * mom_fi5_x;
-        let x62 = s5 * mom_fi5_y;
-        let x63 = s5 * mom_fi5_x;
-        let x64 = c5 * mom_fi5_y;
-        let x65 = c5 * mom_ni5_x;
-        let x66 = s5 * mom_ni5_y;
-        let x67 = s5 * mom_ni5_x;
-        let x68 = c5 * mom_ni5_y;
-        /// joint 4 (a5), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
-        let mom_f4_x = x61 - x62 - 0.049697190614000006f64 * w4_z;
-        let mom_f4_y = x3 * w5_x + x2 * w5_y + payload.mass * mom_acc4_y
-            - 0.00019689995f64 * w4_z;
-        let mom_f4_z = 0.049697190614000006f64 * w4_x - 0.00019689995f64 * x24
-            + (x63 + x64);
-        let mom_n4_x = 0.003599091721006278f64 * w4_x
-            + (x25 + 0.00000154480903596f64 * w4_z)
-            + 0.049697190614000006f64 * mom_acc4_z + (x65 - x66);
-        let mom_n4_y = 0.0000004813353634999997f64 * w4_x
-            - 0.00010848172477200002f64 * w4_z + 0.00019689995f64 * mom_acc4_z
-            - (x11 * w5_y + x13 * w5_z - x10 * w5_x
-                + (x2 * mom_acc5_y + x3 * mom_acc5_x));
-        let x69 = c4 * mom_f4_x;
-        let x70 = s4 * mom_f4_y;
-        let x71 = s4 * mom_f4_x;
-        let x72 = c4 * mom_f4_y;
-        let x73 = x69 - x70;
-        let x74 = c4 * mom_n4_x;
-        let x75 = s4 * mom_n4_y;
-        let x76 = s4 * mom_n4_x;
-        let x77 = c4 * mom_n4_y;
-        /// joint 3 (a4), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
-        let mom_f3_x = 0.019746862899999995f64 * w3_z + x73;
-        let mom_f3_y = 0.0001898168426f64 * w3_z + mom_f4_z;
-        let mom_n3_x = 0.62f64 * mom_f4_z
-            + (0.005784484097739906f64 * w3_x + (x23 + 0.00009588066322538399f64 * w3_z)
-                + 0.019746862899999995f64 * x52 + (x74 - x75));
-        let mom_n3_y = -0.0000020577524631893f64 * w3_x - 0.010230023261412f64 * w3_z
-            + 0.0001898168426f64 * x52
-            + (0.00000154480903596f64 * w4_x
-                + (0.00010848172477200002f64 * x24 + 0.004853044450812887f64 * w4_z)
-                + (-0.00019689995f64 * mom_acc4_y - 0.049697190614000006f64 * mom_acc4_x)
-                + (x67 + x68)) - 0.62f64 * x73;
-        let x78 = c3 * mom_f3_x;
-        let x79 = s3 * mom_f3_y;
-        let x80 = s3 * mom_f3_x;
-        let x81 = c3 * mom_f3_y;
-        let x82 = x80 + x81;
-        let x83 = c3 * mom_n3_x;
-        let x84 = s3 * mom_n3_y;
-        /// joint 2 (a3), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
-        let mom_n2_x = 0.007860955443015991f64 * w2_z - 0.517207032879256f64 * w2_y
-            - 2.120437371120115f64 * x19 + 4.340521872f64 * mom_acc2_z + (x83 - x84);
-        let mom_n2_y = 0.517207032879256f64 * x19 - 0.0006359167797440023f64 * w2_z
-            - 3.0241005659999995f64 * mom_acc2_z
-            - (0.00009588066322538399f64 * w3_x
-                + (0.013740497498429444f64 * w3_z - 0.010230023261412f64 * w3_y)
-                + (0.0001898168426f64 * mom_acc3_y
-                    + 0.019746862899999995f64 * mom_acc3_x) - (x76 + x77))
-            - 0.12f64 * x82;
-        let x85 = c2 * mom_n2_x;
-        let x86 = s2 * mom_n2_y;
-        let x87 = s2 * mom_n2_x;
-        let x88 = c2 * mom_n2_y;
-        let x89 = x18 - x17;
-        let x90 = -4.340521872f64 * x89 - 3.0241005659999995f64 * x19;
-        let x91 = -2.120437371120115f64 * x89 - 0.517207032879256f64 * x19;
-        let x92 = 0.517207032879256f64 * x89;
-        let x93 = -0.007860955443015991f64 * x89 - 0.0006359167797440023f64 * x19;
-        let x94 = c3 * x89;
-        let x95 = s3 * x89;
-        let x96 = -0.019746862899999995f64 * x19;
-        let x97 = -0.0001898168426f64 * x19;
-        let x98 = 0.019746862899999995f64 * x94 - 0.0001898168426f64 * x95;
-        let x99 = -0.0000020577524631893f64 * x95 - 0.00009588066322538399f64 * x19
-            - 0.005784484097739906f64 * x94;
-        let x100 = 0.0000020577524631893f64 * x94 + 0.010230023261412f64 * x19;
-        let x101 = -0.010230023261412f64 * x95 - 0.013740497498429444f64 * x19
-            - 0.00009588066322538399f64 * x94;
-        let x102 = -0.62f64 * x95;
-        let x103 = -0.62f64 * x94;
-        let x104 = s4 * x19 - c4 * x94;
-        let x105 = s4 * x94 + c4 * x19;
-        let x106 = -0.049697190614000006f64 * x95;
-        let x107 = -0.00019689995f64 * x95;
-        let x108 = 0.049697190614000006f64 * x104 + 0.00019689995f64 * x105;
-        let x109 = 0.003599091721006278f64 * x104
-            + (0.0000004813353634999997f64 * x105 + 0.00000154480903596f64 * x95);
-        let x110 = 0.0000004813353634999997f64 * x104 - 0.00010848172477200002f64 * x95;
-        let x111 = 0.00000154480903596f64 * x104
-            + (0.004853044450812887f64 * x95 - 0.00010848172477200002f64 * x105);
-        let x112 = c5 * x104 + s5 * x95;
-        let x113 = c5 * x95 - s5 * x104;
-        let x114 = x4 * x113 - x3 * x105;
-        let x115 = x2 * x105 + x4 * x112;
-        let x116 = x3 * x112 + x2 * x113;
-        let x117 = x12 * x112 + (x9 * x113 + x10 * x105);
-        let x118 = x9 * x112 + (x8 * x113 - x11 * x105);
-        let x119 = x11 * x113 - x13 * x105 - x10 * x112;
-        let x120 = -0.6f64 * x14 - 0.12f64 * x19;
-        let x121 = s3 * x120;
-        let x122 = c3 * x120;
-        let x123 = x102 + x121;
-        let x124 = x103 + x122;
-        let x125 = c4 * x123;
-        let x126 = s4 * x123;
-        let x127 = c5 * x125 + s5 * x124;
-        let x128 = c5 * x124 - s5 * x125;
-        let x129 = x114 + payload.mass * x127;
-        let x130 = payload.mass * x128 - x115;
-        let x131 = x117 - (x3 * x126 + x4 * x128);
-        let x132 = x118 + (x4 * x127 - x2 * x126);
-        let x133 = x119 + (x2 * x128 + x3 * x127);
-        let x134 = x106 + (c5 * x129 - s5 * x130);
-        let x135 = x107 + (x116 - payload.mass * x126);
-        let x136 = x108 + (s5 * x129 + c5 * x130);
-        let x137 = x109 + 0.049697190614000006f64 * x124 + (c5 * x131 - s5 * x132);
-        let x138 = x110 + 0.00019689995f64 * x124 - x133;
-        let x139 = x111 + (0.00019689995f64 * x126 - 0.049697190614000006f64 * x125)
-            + (s5 * x131 + c5 * x132);
-        let x140 = c4 * x134 - s4 * x135;
-        let x141 = x101 + (0.0001898168426f64 * x122 + 0.019746862899999995f64 * x121)
-            - (s4 * x137 + c4 * x138);
-        let x142 = 0.62f64 * x136 + (x99 + (c4 * x137 - s4 * x138));
-        let x143 = x100 + x139 - 0.62f64 * x140;
-        let x144 = s3 * (x96 + x140) + c3 * (x97 + x136);
-        let x145 = x90 + x144;
-        let x146 = x91 - 2.6043131232f64 * x14 + (c3 * x142 - s3 * x143);
-        let x147 = x92 + 1.8144603395999996f64 * x14 - x141 - 0.12f64 * x144;
-        let x148 = x93 + (s3 * x142 + c3 * x143)
-            - 0.12f64 * (x98 - (s4 * x134 + c4 * x135));
-        let x149 = 0.18f64 * (-0.0300282912f64 * x15 - 23.31149184f64 * x14 + x145)
-            - (c1
-                * (13.09473145867144f64 * x14 + (x16 + 0.8515966971071999f64 * qd[1])
-                    + 0.005405092416f64 * qd[0] + (x85 - x86))
-                + s1
-                    * (13.09473145867144f64 * x15 - 0.012443686001792001f64 * x14
-                        + (c2 * x146 - s2 * x147))
-                + (c1 * (x16 + (s2 * x146 + c2 * x147) - 0.6f64 * x145)
-                    - s1
-                        * (0.012443686001792001f64 * x14
-                            + 0.0056419187461760004f64 * qd[1] - 4.1960685312f64 * qd[0]
-                            + (x87 + x88)
-                            - 0.6f64
-                                * (-4.340521872f64 * x19 - 3.0241005659999995f64 * w2_y
-                                    + x82))));
-        let x150 = 0.6f64 * (c3 * x51) - 0.12f64 * x22;
-        let x151 = -0.12f64 * x20 - 0.6f64 * (s3 * x51);
-        let x152 = x102 + x150;
-        let x153 = x103 + x151;
-        let x154 = c4 * x152 - 0.6f64 * (s4 * x50);
-        let x155 = -0.6f64 * (c4 * x50) - s4 * x152;
-        let x156 = c5 * x154 + s5 * x153;
-        let x157 = c5 * x153 - s5 * x154;
-        let x158 = x114 + payload.mass * x156;
-        let x159 = payload.mass * x157 - x115;
-        let x160 = x117 + (x3 * x155 - x4 * x157);
-        let x161 = x118 + (x4 * x156 + x2 * x155);
-        let x162 = x119 + (x2 * x157 + x3 * x156);
-        let x163 = x106 + (c5 * x158 - s5 * x159);
-        let x164 = x107 + (x116 + payload.mass * x155);
-        let x165 = x108 + (s5 * x158 + c5 * x159);
-        let x166 = x109 + 0.049697190614000006f64 * x153 + (c5 * x160 - s5 * x161);
-        let x167 = x110 + 0.00019689995f64 * x153 - x162;
-        let x168 = x111 + (-0.00019689995f64 * x155 - 0.049697190614000006f64 * x154)
-            + (s5 * x160 + c5 * x161);
-        let x169 = c4 * x163 - s4 * x164;
-        let x170 = x96 + x169;
-        let x171 = x97 + x165;
-        let x172 = x98 - (s4 * x163 + c4 * x164);
-        let x173 = x101 + (0.0001898168426f64 * x151 + 0.019746862899999995f64 * x150)
-            - (s4 * x166 + c4 * x167);
-        let x174 = 0.62f64 * x165
-            + (x99 - 0.011848117739999997f64 * x50 + (c4 * x166 - s4 * x167));
-        let x175 = x100 - 0.00011389010556f64 * x50 + x168 - 0.62f64 * x169;
-        let x176 = s3 * x170 + c3 * x171;
-        let x177 = x90 + x176;
-        let x178 = x91 + (c3 * x174 - s3 * x175);
-        let x179 = x92 - x173 - 0.12f64 * x176;
-        let x180 = x93 + (-1.8144603395999996f64 * x50 - 2.6043131232f64 * x51)
-            + (s3 * x174 + c3 * x175) - 0.12f64 * x172
-            + 0.6f64
-                * (c2 * (x78 - x79 - 4.340521872f64 * w2_z)
-                    + s2 * (c3 * x170 - s3 * x171)
-                    - (s2
-                        * (3.0241005659999995f64 * w2_z
-                            - (-0.019746862899999995f64 * w3_x
-                                - 0.0001898168426f64 * w3_y - (x71 + x72))) + c2 * x172));
-        let x181 = 0.18f64 * x177
-            - (s1 * (c2 * x178 - x87 - (x88 + s2 * x179))
-                + c1 * (x85 + s2 * x178 + (c2 * x179 - x86) - 0.6f64 * x177));
-        let x182 = x20 - x21;
-        let x183 = c4 * w3_y;
-        let x184 = s4 * w3_y;
-        let x185 = c5 * x183 + s5 * x182;
-        let x186 = c5 * x182 - s5 * x183;
-        let x187 = -x55 - 0.6f64 * x54;
-        let x188 = mom_acc3_y - 0.62f64 * x182;
-        let x189 = 0.62f64 * w3_y + x187;
-        let x190 = c4 * x188;
-        let x191 = s4 * x188;
-        let x192 = c5 * x190 + s5 * x189;
-        let x193 = c5 * x189 - s5 * x190;
-        let x194 = x4 * x186 + x3 * x184 + payload.mass * x192;
-        let x195 = x2 * x184 - x4 * x185 + payload.mass * x193;
-        let x196 = x12 * x185 + (x9 * x186 - x10 * x184) - (x3 * x191 + x4 * x193);
-        let x197 = x9 * x185 + (x8 * x186 + x11 * x184) + (x4 * x192 - x2 * x191);
-        let x198 = x11 * x186 + x13 * x184 - x10 * x185 + (x2 * x193 + x3 * x192);
-        let x199 = c5 * x194 - s5 * x195 - 0.049697190614000006f64 * x182;
-        let x200 = x3 * x185 + x2 * x186 - payload.mass * x191 - 0.00019689995f64 * x182;
-        let x201 = 0.049697190614000006f64 * x183 - 0.00019689995f64 * x184
-            + (s5 * x194 + c5 * x195);
-        let x202 = 0.003599091721006278f64 * x183
-            + (0.00000154480903596f64 * x182 - 0.0000004813353634999997f64 * x184)
-            + 0.049697190614000006f64 * x189 + (c5 * x196 - s5 * x197);
-        let x203 = 0.0000004813353634999997f64 * x183 - 0.00010848172477200002f64 * x182
-            + 0.00019689995f64 * x189 - x198;
-        let x204 = 0.00000154480903596f64 * x183
-            + (0.00010848172477200002f64 * x184 + 0.004853044450812887f64 * x182)
-            + (0.00019689995f64 * x191 - 0.049697190614000006f64 * x190)
-            + (s5 * x196 + c5 * x197);
-        let x205 = c4 * x199 - s4 * x200;
-        let x206 = -0.019746862899999995f64 * w3_y - 0.0001898168426f64 * x182
-            - (s4 * x199 + c4 * x200);
-        let x207 = 0.62f64 * x201
-            + (0.005784484097739906f64 * w3_y - 0.0000020577524631893f64 * x182
-                + (c4 * x202 - s4 * x203));
-        let x208 = x23 + x204 - 0.62f64 * x205;
-        let x209 = x78 + s3 * x205 + (c3 * x201 - x79);
-        let x210 = c3 * x207 - s3 * mom_n3_x - (c3 * mom_n3_y + s3 * x208);
-        let x211 = -(0.00009588066322538399f64 * w3_y - 0.010230023261412f64 * x182
-            + (0.0001898168426f64 * x187 + 0.019746862899999995f64 * mom_acc3_y)
-            - (s4 * x202 + c4 * x203)) - 0.12f64 * x209;
-        let x212 = x83 + s3 * x207 + (c3 * x208 - x84) - 0.12f64 * x206;
-        let x213 = x212
-            + 0.6f64 * (s2 * (c3 * x205 - x80 - (x81 + s3 * x201)) - c2 * x206);
-        let x214 = 0.18f64 * x209
-            - (s1 * (c2 * x210 - s2 * x211)
-                + c1 * (s2 * x210 + c2 * x211 - 0.6f64 * x209));
-        let x215 = c5 * x24;
-        let x216 = s5 * x24;
-        let x217 = c5 * mom_acc4_y;
-        let x218 = s5 * mom_acc4_y;
-        let x219 = x4 * x216 + x3 * w4_x + payload.mass * x217;
-        let x220 = x2 * w4_x + x4 * x215 - payload.mass * x218;
-        let x221 = x2 * x216 - x3 * x215 - payload.mass * mom_acc4_x;
-        let x222 = x9 * x216 - x10 * w4_x - x12 * x215 + (x4 * x218 - x3 * mom_acc4_x);
-        let x223 = x8 * x216 + x11 * w4_x - x9 * x215 + (x4 * x217 - x2 * mom_acc4_x);
-        let x224 = x10 * x215 + (x11 * x216 + x13 * w4_x) + (x3 * x217 - x2 * x218);
-        let x225 = c5 * x219 - s5 * x220;
-        let x226 = -0.049697190614000006f64 * x24 - 0.00019689995f64 * w4_x
-            + (s5 * x219 + c5 * x220);
-        let x227 = -0.003599091721006278f64 * x24 - 0.0000004813353634999997f64 * w4_x
-            + (c5 * x222 - s5 * x223);
-        let x228 = x25 - x224;
-        let x229 = c4 * x225 - x71 - (x72 + s4 * x221);
-        let x230 = x69 + s4 * x225 + (c4 * x221 - x70);
-        let x231 = x74 + s4 * x227 + (c4 * x228 - x75);
-        let x232 = c4 * x227 - x76 - (x77 + s4 * x228) + 0.62f64 * x226;
-        let x233 = 0.00010848172477200002f64 * w4_x - 0.00000154480903596f64 * x24
-            + (0.00019689995f64 * mom_acc4_x - 0.049697190614000006f64 * mom_acc4_y)
-            + (s5 * x222 + c5 * x223) - 0.62f64 * x229;
-        let x234 = s3 * x229 + c3 * x226;
-        let x235 = c3 * x232 - s3 * x233;
-        let x236 = x231 - 0.12f64 * x234;
-        let x237 = s3 * x232 + c3 * x233 + 0.12f64 * x230;
-        let x238 = x237 + 0.6f64 * (s2 * (c3 * x229 - s3 * x226) + c2 * x230);
-        let x239 = 0.18f64 * x234
-            - (s1 * (c2 * x235 - s2 * x236)
-                + c1 * (s2 * x235 + c2 * x236 - 0.6f64 * x234));
-        let x240 = x3 * w5_y - x2 * w5_x;
-        let x241 = x58 - x27;
-        let x242 = x26 + x57;
-        let x243 = x60 + (x12 * w5_y - x29);
-        let x244 = x59 + (x28 - x8 * w5_x);
-        let x245 = x3 * mom_acc5_y - x2 * mom_acc5_x - (x10 * w5_y + x11 * w5_x);
-        let x246 = c5 * x241 - x63 - (x64 - s5 * x242);
-        let x247 = x61 + s5 * x241 - (x62 + c5 * x242);
-        let x248 = c5 * x243 - x67 - (x68 + s5 * x244);
-        let x249 = x65 + s5 * x243 + (c5 * x244 - x66);
-        let x250 = c4 * x246 - s4 * x240;
-        let x251 = s4 * x246 + c4 * x240;
-        let x252 = s4 * x248 - c4 * x245;
-        let x253 = c4 * x248 + s4 * x245 + 0.62f64 * x247;
-        let x254 = x249 - 0.62f64 * x250;
-        let x255 = s3 * x250 + c3 * x247;
-        let x256 = c3 * x253 - s3 * x254;
-        let x257 = x252 - 0.12f64 * x255;
-        let x258 = s3 * x253 + c3 * x254 + 0.12f64 * x251;
-        let x259 = x258 + 0.6f64 * (s2 * (c3 * x250 - s3 * x247) + c2 * x251);
-        let x260 = 0.18f64 * x255
-            - (s1 * (c2 * x256 - s2 * x257)
-                + c1 * (s2 * x256 + c2 * x257 - 0.6f64 * x255));
-        let x261 = c1 * qd[1];
-        let x262 = s1 * qd[1];
-        let x263 = c2 * qd[2];
-        let x264 = s2 * qd[2];
-        let x265 = c3 * qd[3];
-        let x266 = s3 * qd[3];
-        let x267 = c4 * qd[4];
-        let x268 = s4 * qd[4];
-        let x269 = c5 * qd[5];
-        let x270 = s5 * qd[5];
-        let x271 = c2 * x261 - s1 * x264 + (c1 * x263 - s2 * x262);
-        let x272 = s2 * x261 + s1 * x263 + (c2 * x262 + c1 * x264);
-        let x273 = -0.6f64 * x262 - 0.12f64 * x272;
-        let x274 = x31 * x265 + s3 * x273;
-        let x275 = c3 * x273 - x31 * x266;
-        let x276 = c3 * x271 - x30 * x266;
-        let x277 = x30 * x265 + s3 * x271;
-        let x278 = x274 - 0.62f64 * x277;
-        let x279 = x275 - 0.62f64 * x276;
-        let x280 = c4 * x278 - x33 * x268;
-        let x281 = x33 * x267 + s4 * x278;
-        let x282 = col0_dw2_y * x267 + s4 * x272 - (c4 * x276 - x32 * x268);
-        let x283 = x32 * x267 + s4 * x276 + (c4 * x272 - col0_dw2_y * x268);
-        let x284 = c5 * x280 - col0_acc4_x * x270 + (col0_acc4_z * x269 + s5 * x279);
-        let x285 = c5 * x279 - col0_acc4_z * x270 - (col0_acc4_x * x269 + s5 * x280);
-        let x286 = c5 * x282 - col0_dw4_x * x270 + (col0_dw3_y * x269 + s5 * x277);
-        let x287 = c5 * x277 - col0_dw3_y * x270 - (col0_dw4_x * x269 + s5 * x282);
-        let x288 = payload.mass * x284 + (x4 * x287 - x3 * x283);
-        let x289 = payload.mass * x285 - (x2 * x283 + x4 * x286);
-        let x290 = x12 * x286 + (x9 * x287 + x10 * x283) - (x3 * x281 + x4 * x285);
-        let x291 = x9 * x286 + (x8 * x287 - x11 * x283) + (x4 * x284 - x2 * x281);
-        let x292 = x11 * x287 - x13 * x283 - x10 * x286 + (x2 * x285 + x3 * x284);
-        let x293 = c5 * x288 - col0_fi5_x * x270 - (col0_fi5_y * x269 + s5 * x289)
-            - 0.049697190614000006f64 * x277;
-        let x294 = -0.00019689995f64 * x277
-            - (payload.mass * x281 - (x3 * x286 + x2 * x287));
-        let x295 = 0.049697190614000006f64 * x282 + 0.00019689995f64 * x283
-            + (col0_fi5_x * x269 + s5 * x288 + (c5 * x289 - col0_fi5_y * x270));
-        let x296 = 0.003599091721006278f64 * x282
-            + (0.0000004813353634999997f64 * x283 + 0.00000154480903596f64 * x277)
-            + 0.049697190614000006f64 * x279
-            + (c5 * x290 - col0_ni5_x * x270 - (col0_ni5_y * x269 + s5 * x291));
-        let x297 = 0.0000004813353634999997f64 * x282 - 0.00010848172477200002f64 * x277
-            + 0.00019689995f64 * x279 - x292;
-        let x298 = 0.00000154480903596f64 * x282
-            + (0.004853044450812887f64 * x277 - 0.00010848172477200002f64 * x283)
-            + (0.00019689995f64 * x281 - 0.049697190614000006f64 * x280)
-            + (col0_ni5_x * x269 + s5 * x290 + (c5 * x291 - col0_ni5_y * x270));
-        let x299 = c4 * x293 - col0_f4_x * x268 - (col0_f4_y * x267 + s4 * x294);
-        let x300 = x299 - 0.019746862899999995f64 * x272;
-        let x301 = x295 - 0.0001898168426f64 * x272;
-        let x302 = 0.019746862899999995f64 * x276 - 0.0001898168426f64 * x277
-            - (col0_f4_x * x267 + s4 * x293 + (c4 * x294 - col0_f4_y * x268));
-        let x303 = -0.010230023261412f64 * x277 - 0.013740497498429444f64 * x272
-            - 0.00009588066322538399f64 * x276
-            + (0.0001898168426f64 * x275 + 0.019746862899999995f64 * x274)
-            - (col0_n4_x * x267 + s4 * x296 + (c4 * x297 - col0_n4_y * x268));
-        let x304 = 0.62f64 * x295
-            + (-0.0000020577524631893f64 * x277 - 0.00009588066322538399f64 * x272
-                - 0.005784484097739906f64 * x276
-                + (c4 * x296 - col0_n4_x * x268 - (col0_n4_y * x267 + s4 * x297)));
-        let x305 = 0.0000020577524631893f64 * x276 + 0.010230023261412f64 * x272 + x298
-            - 0.62f64 * x299;
-        let x306 = col0_f3_x * x265 + s3 * x300 + (c3 * x301 - col0_f3_y * x266);
-        let x307 = -4.340521872f64 * x271 - 3.0241005659999995f64 * x272 + x306;
-        let x308 = -2.120437371120115f64 * x271 - 0.517207032879256f64 * x272
-            - 2.6043131232f64 * x262
-            + (c3 * x304 - col0_n3_x * x266 - (col0_n3_y * x265 + s3 * x305));
-        let x309 = 0.517207032879256f64 * x271 + 1.8144603395999996f64 * x262 - x303
-            - 0.12f64 * x306;
-        let x310 = -0.007860955443015991f64 * x271 - 0.0006359167797440023f64 * x272
-            + (col0_n3_x * x265 + s3 * x304 + (c3 * x305 - col0_n3_y * x266))
-            - 0.12f64 * x302;
-        let x311 = 0.6f64
-            * ((c3 * col0_f3_x - s3 * col0_f3_y) * x263
-                + s2 * (c3 * x300 - col0_f3_x * x266 - (col0_f3_y * x265 + s3 * x301))
-                - (c2 * x302
-                    - (0.019746862899999995f64 * x32 - 0.0001898168426f64 * col0_dw3_y
-                        - (s4 * col0_f4_x + c4 * col0_f4_y)) * x264))
-            + (0.0056419187461760004f64 * x262 - 0.8515966971071999f64 * x261 + x310);
-        let x312 = c3 * x263 - s2 * x266;
-        let x313 = s3 * x263 + s2 * x265;
-        let x314 = 0.0001898168426f64 * x266 - 0.019746862899999995f64 * x265;
-        let x315 = 0.005784484097739906f64 * x265 + 0.0000020577524631893f64 * x266;
-        let x316 = -0.0000020577524631893f64 * x265;
-        let x317 = 0.00009588066322538399f64 * x265 + 0.010230023261412f64 * x266;
-        let x318 = 0.6f64 * x312 + 0.62f64 * x266;
-        let x319 = 0.62f64 * x265 - 0.6f64 * x313;
-        let x320 = c4 * x318 - x39 * x268 + (x36 * x267 - 0.6f64 * (s4 * x264));
-        let x321 = -(x36 * x268) - 0.6f64 * (c4 * x264) - (x39 * x267 + s4 * x318);
-        let x322 = c4 * x265 - s3 * x268;
-        let x323 = s4 * x265 + s3 * x267;
-        let x324 = 0.049697190614000006f64 * x266;
-        let x325 = 0.00019689995f64 * x266;
-        let x326 = 0.049697190614000006f64 * x322 - 0.00019689995f64 * x323;
-        let x327 = 0.003599091721006278f64 * x322
-            + (-0.0000004813353634999997f64 * x323 - 0.00000154480903596f64 * x266);
-        let x328 = 0.0000004813353634999997f64 * x322 + 0.00010848172477200002f64 * x266;
-        let x329 = 0.00000154480903596f64 * x322
-            + (0.00010848172477200002f64 * x323 - 0.004853044450812887f64 * x266);
-        let x330 = c5 * x320 - col1_acc4_x * x270 + (col1_acc4_z * x269 + s5 * x319);
-        let x331 = c5 * x319 - col1_acc4_z * x270 - (col1_acc4_x * x269 + s5 * x320);
-        let x332 = c5 * x322 - col1_dw4_x * x270 + (c3 * x269 - s5 * x266);
-        let x333 = col1_dw4_x * x269 + s5 * x322 + (c5 * x266 + c3 * x270);
-        let x334 = x3 * x323 - x4 * x333;
-        let x335 = x2 * x323 - x4 * x332;
-        let x336 = x3 * x332 - x2 * x333;
-        let x337 = payload.mass * x330 + x334;
-        let x338 = payload.mass * x331 + x335;
-        let x339 = x12 * x332 - (x9 * x333 + x10 * x323);
-        let x340 = x9 * x332 + (x11 * x323 - x8 * x333);
-        let x341 = x13 * x323 - x11 * x333 - x10 * x332;
-        let x342 = x339 + (x3 * x321 - x4 * x331);
-        let x343 = x340 + (x4 * x330 + x2 * x321);
-        let x344 = x341 + (x2 * x331 + x3 * x330);
-        let x345 = x324
-            + (c5 * x337 - col1_fi5_x * x270 - (col1_fi5_y * x269 + s5 * x338));
-        let x346 = x325 + (payload.mass * x321 + x336);
-        let x347 = x326
-            + (col1_fi5_x * x269 + s5 * x337 + (c5 * x338 - col1_fi5_y * x270));
-        let x348 = x327 + 0.049697190614000006f64 * x319
-            + (c5 * x342 - col1_ni5_x * x270 - (col1_ni5_y * x269 + s5 * x343));
-        let x349 = x328 + 0.00019689995f64 * x319 - x344;
-        let x350 = x329 + (-0.00019689995f64 * x321 - 0.049697190614000006f64 * x320)
-            + (col1_ni5_x * x269 + s5 * x342 + (c5 * x343 - col1_ni5_y * x270));
-        let x351 = c4 * x345 - col1_f4_x * x268 - (col1_f4_y * x267 + s4 * x346);
-        let x352 = x314
-            - (col1_f4_x * x267 + s4 * x345 + (c4 * x346 - col1_f4_y * x268));
-        let x353 = x317 + (0.011848117739999997f64 * x312 - 0.00011389010556f64 * x313)
-            - (col1_n4_x * x267 + s4 * x348 + (c4 * x349 - col1_n4_y * x268));
-        let x354 = -1.8144603395999996f64 * x264 - 2.6043131232f64 * x263
-            + ((0.62f64 * col1_f4_z
-                + (x37 + 0.019746862899999995f64 * x36
-                    + (c4 * col1_n4_x - s4 * col1_n4_y))) * x265
-                + s3
-                    * (0.62f64 * x347
-                        + (x315 - 0.011848117739999997f64 * x264
-                            + (c4 * x348 - col1_n4_x * x268
-                                - (col1_n4_y * x267 + s4 * x349))))
-                + (c3 * (x316 - 0.00011389010556f64 * x264 + x350 - 0.62f64 * x351)
-                    - (x38 + 0.0001898168426f64 * x36
-                        + (x42
-                            + (-0.00019689995f64 * col1_acc4_y
-                                - 0.049697190614000006f64 * col1_acc4_x)
-                            + (s5 * col1_ni5_x + c5 * col1_ni5_y)) - 0.62f64 * col1_f3_x)
-                        * x266)) - 0.12f64 * x352;
-        let x355 = 0.62f64 * (c4 * x266 + c3 * x268) + 0.12f64 * x267;
-        let x356 = 0.62f64 * (c3 * x267 - s4 * x266) - 0.12f64 * x268;
-        let x357 = c5 * x355 - col2_acc4_x * x270 + 0.62f64 * (s5 * x265 + s3 * x269);
-        let x358 = 0.62f64 * (c5 * x265 - s3 * x270) - (col2_acc4_x * x269 + s5 * x355);
-        let x359 = x334 + payload.mass * x357;
-        let x360 = x335 + payload.mass * x358;
-        let x361 = x339 + (x3 * x356 - x4 * x358);
-        let x362 = x340 + (x4 * x357 + x2 * x356);
-        let x363 = x341 + (x2 * x358 + x3 * x357);
-        let x364 = x324
-            + (c5 * x359 - col2_fi5_x * x270 - (col2_fi5_y * x269 + s5 * x360));
-        let x365 = x325 + (x336 + payload.mass * x356);
-        let x366 = x327 + 0.030812258180680004f64 * x265
-            + (c5 * x361 - col2_ni5_x * x270 - (col2_ni5_y * x269 + s5 * x362));
-        let x367 = x328 + 0.000122077969f64 * x265 - x363;
-        let x368 = x329 + (-0.00019689995f64 * x356 - 0.049697190614000006f64 * x355)
-            + (col2_ni5_x * x269 + s5 * x361 + (c5 * x362 - col2_ni5_y * x270));
-        let x369 = x317
-            - (col2_n4_x * x267 + s4 * x366 + (c4 * x367 - col2_n4_y * x268));
-        let x370 = c5 * x267 - s4 * x270;
-        let x371 = s5 * x267 + s4 * x269;
-        let x372 = x9 * x371 + x10 * x268 - x12 * x370;
-        let x373 = x8 * x371 - x11 * x268 - x9 * x370;
-        let x374 = x10 * x370 + (x11 * x371 - x13 * x268);
-        let x375 = -0.00000154480903596f64 * x267 - 0.00010848172477200002f64 * x268
-            + (col3_ni5_x * x269 + s5 * x372 + (c5 * x373 - col3_ni5_y * x270));
-        let x376 = x10 * x269 + x11 * x270;
-        let x377 = x204 + x231;
-        let x378 = x198 + x252;
+        let x22 = x12 * col1_dw5_x + (x9 * col1_dw5_y - x10 * col1_dw5_z);
+        let x23 = x9 * col1_dw5_x + (x8 * col1_dw5_y + x11 * col1_dw5_z);
+        let x24 = x11 * col1_dw5_y + x13 * col1_dw5_z - x10 * col1_dw5_x;
+        /// joint 2 (a3), pose: rotation r2 and origin p2 of frame 2 in the base frame
+        let p2_z = 0.4f64 - 0.6f64 * s1;
+        /// joint 3 (a4), pose: rotation r3 and origin p3 of frame 3 in the base frame
+        let p3_z = p2_z - 0.12f64 * x16;
+        /// joint 4 (a5), pose: rotation r4 and origin p4 of frame 4 in the base frame
+        let p4_z = p3_z + 0.62f64 * col0_dw2_y;
+        let x25 = w2_z * x16;
+        let x26 = w2_z * col0_dw2_y;
+        let x27 = -23.31149184f64 * s1 - 0.0300282912f64 * c1;
+        let x28 = 0.8515966971071999f64 * c1 - 0.0056419187461760004f64 * s1;
+        let x29 = 0.012443686001792001f64 * (c1 * c1)
+            - s1 * (0.012443686001792001f64 * s1 - 13.09473145867144f64 * c1)
+            - 0.18f64 * x27 - 0.4f64 * col0_fi1_z;
+        let x30 = qd[1] * x28;
+        let x31 = qd[0] * x29;
+        let x32 = qd[1] * x27;
+        let x33 = qd[1] * col0_fi1_z;
+        let x34 = qd[0] * col0_fi1_z;
+        let x35 = 2f64 * (0.18f64 * x32 - 0.4f64 * x33);
+        let x36 = -0.18f64 * x32;
+        let x37 = x15 - x14;
+        /// joint 2 (a3), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cv2_v_x = -0.4f64 * qd[1] - qd[2] * p2_z;
+        let cv2_v_z = 0.18f64 * qd[1] + qd[2] * col0_acc2_z;
+        let x38 = qd[0] * p2_z;
+        let csd2_v_x = w2_z * col0_acc2_z - cv2_v_z;
+        let csd2_v_z = cv2_v_x + w2_z * p2_z;
+        let x39 = 3.0241005659999995f64 * x37 - 4.340521872f64 * x16;
+        let x40 = 4.340521872f64 * col0_dw2_y - 3.0241005659999995f64 * x16;
+        let x41 = 0.007860955443015991f64 * x37 + 0.0006359167797440023f64 * x16;
+        let x42 = -(x16 * (0.517207032879256f64 * x16 + 2.120437371120115f64 * x37))
+            - 0.517207032879256f64 * (col0_dw2_y * x37) - col0_acc2_z * x40 - p2_z * x39;
+        let x43 = w2_z * x41;
+        let x44 = qd[0] * x42;
+        let x45 = w2_z * x40;
+        let x46 = qd[0] * x39;
+        let x47 = w2_z * x39;
+        let x48 = cv2_v_z * x40;
+        let x49 = 2f64 * (cv2_v_x * x39 + x48);
+        let x50 = col0_acc2_z + 0.12f64 * x37;
+        let x51 = c3 * x37;
+        let x52 = s3 * x37;
+        /// joint 3 (a4), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs3_v_y = x16 * p3_z + col0_dw2_y * x50;
+        let cv3_w_x = qd[3] * x16;
+        let cv3_v_y = qd[3] * cs3_v_y;
+        let cv3_w_z = qd[0] - qd[3] * col0_dw2_y;
+        let csd3_w_y = x16 * cv3_w_z + col0_dw2_y * cv3_w_x;
+        let csd3_v_y = x16 * cv2_v_z + col0_dw2_y * cv2_v_x;
+        let x53 = cs3_v_y * cv3_w_z + col0_dw2_y * cv3_v_y;
+        let csd3_v_z = cs3_v_y * cv3_w_x - x16 * cv3_v_y;
+        let x54 = 0.0001898168426f64 * x51 + 0.019746862899999995f64 * x52;
+        let x55 = 0.0001898168426f64 * s3 - 0.019746862899999995f64 * c3;
+        let x56 = -0.0001898168426f64 * x17 - 0.019746862899999995f64 * col0_dw3_y;
+        let x57 = 0.005784484097739906f64 * x51
+            + (0.0000020577524631893f64 * x52 + 0.00009588066322538399f64 * x16);
+        let x58 = -0.0000020577524631893f64 * x51 - 0.010230023261412f64 * x16;
+        let x59 = 0.00009588066322538399f64 * x51
+            + (0.010230023261412f64 * x52 + 0.013740497498429444f64 * x16);
+        let x60 = x50 * x54;
+        let x61 = p3_z * x56;
+        let x62 = 2f64 * (x60 + x61);
+        let x63 = x62 + (x51 * x57 + (x16 * x59 - x52 * x58) - x60 - x60);
+        let x64 = x62 + (s3 * x18 - 0.0000020577524631893f64 * (s3 * c3));
+        let x65 = x62
+            + (col0_dw3_y
+                * (0.0000020577524631893f64 * x17 + 0.010230023261412f64 * col0_dw2_y)
+                - col0_dw2_y
+                    * (-0.010230023261412f64 * col0_dw3_y
+                        - 0.013740497498429444f64 * col0_dw2_y
+                        - 0.00009588066322538399f64 * x17)
+                - x17
+                    * (-0.0000020577524631893f64 * col0_dw3_y
+                        - 0.00009588066322538399f64 * col0_dw2_y
+                        - 0.005784484097739906f64 * x17) - x61 - x61);
+        let x66 = s3 * x57 + c3 * x58 - x50 * x55;
+        let x67 = col0_dw3_y * x58 - col0_dw2_y * x59 - x17 * x57 - x50 * x56
+            - p3_z * x54;
+        let x68 = -0.0000020577524631893f64 * (s3 * col0_dw3_y)
+            - col0_dw2_y * (0.00009588066322538399f64 * s3 - 0.010230023261412f64 * c3)
+            - x17 * x18 - p3_z * x55;
+        let x69 = w2_z * x66;
+        let x70 = cv3_w_z * x67;
+        let x71 = cv3_w_x * x66;
+        let x72 = cv3_w_z * x68;
+        let x73 = cv3_w_x * x67;
+        let x74 = w2_z * x68;
+        let x75 = cv2_v_z * x55;
+        let x76 = cv3_v_y * x56;
+        let x77 = cv2_v_x * x56;
+        let x78 = cv2_v_z * x54;
+        let x79 = cv3_v_y * x54;
+        let x80 = cv2_v_x * x55;
+        let x81 = cv3_w_z * x55;
+        let x82 = w2_z * x56;
+        let x83 = cv3_w_x * x56;
+        let x84 = cv3_w_z * x54;
+        let x85 = w2_z * x54;
+        let x86 = cv3_w_x * x55;
+        let x87 = cv2_v_x * x54;
+        let x88 = cv3_v_y * x55;
+        let x89 = cv2_v_z * x56;
+        let x90 = 2f64 * (x87 + (x88 + x89));
+        let x91 = w2_z * x67;
+        let x92 = cv3_w_z * x66;
+        let x93 = cv3_w_x * x68;
+        let x94 = x50 - 0.62f64 * x16;
+        let x95 = c4 * x51 - s4 * x16;
+        /// joint 5 (a6), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs5_w_x = s4 * x51 + c4 * x16;
+        let x96 = c3 * p4_z;
+        let x97 = p4_z * x52 + col0_dw3_y * x94;
+        /// joint 4 (a5), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs4_v_z = c3 * x94;
+        let cv4_w_x = cv3_w_x - qd[4] * x52;
+        let cv4_w_y = w2_z + c3 * qd[4];
+        let cv4_w_z = cv3_w_z + qd[4] * col0_dw3_y;
+        let cv4_v_x = cv2_v_x - qd[4] * x96;
+        let cv4_v_y = cv3_v_y - qd[4] * x97;
+        let cv4_v_z = cv2_v_z + qd[4] * cs4_v_z;
+        let csd4_w_x = col0_dw3_y * cv4_w_y - c3 * cv4_w_z;
+        let x98 = x52 * cv4_w_z + col0_dw3_y * cv4_w_x;
+        let csd4_w_z = c3 * cv4_w_x + x52 * cv4_w_y;
+        let csd4_v_x = cs4_v_z * cv4_w_y + x97 * cv4_w_z
+            + (col0_dw3_y * cv4_v_y - c3 * cv4_v_z);
+        let x99 = x96 * cv4_w_z + cs4_v_z * cv4_w_x
+            + (x52 * cv4_v_z + col0_dw3_y * cv4_v_x);
+        let csd4_v_z = x96 * cv4_w_y - x97 * cv4_w_x + (c3 * cv4_v_x + x52 * cv4_v_y);
+        let x100 = -0.00019689995f64 * x95 - 0.049697190614000006f64 * cs5_w_x;
+        let x101 = -0.00019689995f64 * col1_dw4_x - 0.049697190614000006f64 * col1_dw5_z;
+        let x102 = 0.049697190614000006f64 * col0_dw4_y - 0.00019689995f64 * col0_dw4_x;
+        let x103 = 0.003599091721006278f64 * x95
+            + (-0.0000004813353634999997f64 * cs5_w_x - 0.00000154480903596f64 * x52);
+        let x104 = 0.0000004813353634999997f64 * x95 + 0.00010848172477200002f64 * x52;
+        let x105 = 0.00000154480903596f64 * x95
+            + (0.00010848172477200002f64 * cs5_w_x - 0.004853044450812887f64 * x52);
+        let x106 = x94 * x94;
+        let x107 = p4_z * p4_z;
+        let x108 = x94 * x100;
+        let x109 = p4_z * x102;
+        let x110 = 2f64 * (x108 + x109);
+        let x111 = x110 + (x95 * x103 - (cs5_w_x * x104 + x52 * x105) - x108 - x108);
+        let x112 = x110 + (col1_dw4_x * x19 + (c3 * x21 - col1_dw5_z * x20));
+        let x113 = x110
+            + (col0_dw4_x
+                * (0.003599091721006278f64 * col0_dw4_x
+                    + (0.0000004813353634999997f64 * col0_dw4_y
+                        + 0.00000154480903596f64 * col0_dw3_y))
+                + (col0_dw4_y
+                    * (0.0000004813353634999997f64 * col0_dw4_x
+                        - 0.00010848172477200002f64 * col0_dw3_y)
+                    + col0_dw3_y
+                        * (0.00000154480903596f64 * col0_dw4_x
+                            + (0.004853044450812887f64 * col0_dw3_y
+                                - 0.00010848172477200002f64 * col0_dw4_y))) - x109 - x109);
+        let x114 = col1_dw4_x * x103 + (c3 * x105 - col1_dw5_z * x104) - x94 * x101;
+        let x115 = col0_dw4_x * x103 + (col0_dw4_y * x104 + col0_dw3_y * x105)
+            - x94 * x102 - p4_z * x100;
+        let x116 = col0_dw4_x * x19 + (col0_dw4_y * x20 + col0_dw3_y * x21)
+            - p4_z * x101;
+        let x117 = cv4_w_y * x114;
+        let x118 = cv4_w_z * x115;
+        let x119 = cv4_w_x * x114;
+        let x120 = cv4_w_z * x116;
+        let x121 = cv4_w_x * x115;
+        let x122 = cv4_w_y * x116;
+        let x123 = cv4_v_z * x101;
+        let x124 = cv4_v_y * x102;
+        let x125 = cv4_v_x * x102;
+        let x126 = cv4_v_z * x100;
+        let x127 = cv4_v_y * x100;
+        let x128 = cv4_v_x * x101;
+        let x129 = cv4_w_z * x101;
+        let x130 = cv4_w_y * x102;
+        let x131 = cv4_w_x * x102;
+        let x132 = cv4_w_z * x100;
+        let x133 = cv4_w_y * x100;
+        let x134 = cv4_w_x * x101;
+        let x135 = cv4_v_x * x100;
+        let x136 = cv4_v_y * x101;
+        let x137 = cv4_v_z * x102;
+        let x138 = 2f64 * (x135 + (x136 + x137));
+        let x139 = cv4_w_y * x115;
+        let x140 = cv4_w_z * x114;
+        let x141 = cv4_w_x * x116;
+        let x142 = c5 * x95 - s5 * x52;
+        let x143 = s5 * x95 + c5 * x52;
+        let x144 = col1_dw5_z * p4_z;
+        /// joint 5 (a6), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs5_v_y = p4_z * cs5_w_x + col0_dw4_y * x94;
+        let cs5_v_z = col1_dw5_z * x94;
+        let cv5_w_x = cv4_w_x + qd[5] * cs5_w_x;
+        let cv5_w_y = cv4_w_y + qd[5] * col1_dw5_z;
+        let cv5_w_z = cv4_w_z - qd[5] * col0_dw4_y;
+        let cv5_v_x = cv4_v_x - qd[5] * x144;
+        let cv5_v_y = cv4_v_y + qd[5] * cs5_v_y;
+        let cv5_v_z = cv4_v_z + qd[5] * cs5_v_z;
+        let x145 = col0_dw4_y * cv5_w_y + col1_dw5_z * cv5_w_z;
+        let csd5_w_y = cs5_w_x * cv5_w_z + col0_dw4_y * cv5_w_x;
+        let csd5_w_z = col1_dw5_z * cv5_w_x - cs5_w_x * cv5_w_y;
+        let csd5_v_x = cs5_v_z * cv5_w_y - cs5_v_y * cv5_w_z
+            - (col0_dw4_y * cv5_v_y + col1_dw5_z * cv5_v_z);
+        let csd5_v_y = cs5_w_x * cv5_v_z + col0_dw4_y * cv5_v_x
+            - (x144 * cv5_w_z + cs5_v_z * cv5_w_x);
+        let csd5_v_z = cs5_v_y * cv5_w_x + x144 * cv5_w_y
+            + (col1_dw5_z * cv5_v_x - cs5_w_x * cv5_v_y);
+        let x146 = x2 * x142 + (x3 * x143 + x4 * cs5_w_x);
+        let x147 = x2 * col1_dw5_x + (x4 * col1_dw5_z - x3 * col1_dw5_y);
+        let x148 = x2 * col0_dw5_x - (x3 * col0_dw5_y + x4 * col0_dw4_y);
+        let x149 = x146 + payload.mass * x94;
+        let x150 = x148 + payload.mass * p4_z;
+        let x151 = x12 * x142 - (x9 * x143 + x10 * cs5_w_x);
+        let x152 = x9 * x142 + (x11 * cs5_w_x - x8 * x143);
+        let x153 = x13 * cs5_w_x - x11 * x143 - x10 * x142;
+        let x154 = x94 * x146;
+        let x155 = p4_z * x148;
+        let x156 = payload.mass * (x106 + x107) + 2f64 * (x154 + x155);
+        let x157 = x156
+            + (x142 * x151 + (cs5_w_x * x153 - x143 * x152) - payload.mass * x106 - x154
+                - x154);
+        let x158 = x156 + (col1_dw5_x * x22 + (col1_dw5_y * x23 + col1_dw5_z * x24));
+        let x159 = x156
+            + (col0_dw5_x * (x12 * col0_dw5_x + (x9 * col0_dw5_y + x10 * col0_dw4_y))
+                + (col0_dw5_y * (x9 * col0_dw5_x + (x8 * col0_dw5_y - x11 * col0_dw4_y))
+                    - col0_dw4_y
+                        * (x11 * col0_dw5_y - x13 * col0_dw4_y - x10 * col0_dw5_x))
+                - payload.mass * x107 - x155 - x155);
+        let x160 = col1_dw5_x * x151 + (col1_dw5_y * x152 + col1_dw5_z * x153)
+            - x94 * x147;
+        let x161 = col0_dw5_x * x151 + (col0_dw5_y * x152 - col0_dw4_y * x153)
+            - payload.mass * (p4_z * x94) - x94 * x148 - p4_z * x146;
+        let x162 = col0_dw5_x * x22 + (col0_dw5_y * x23 - col0_dw4_y * x24)
+            - p4_z * x147;
+        let x163 = cv5_w_y * x160;
+        let x164 = cv5_w_z * x161;
+        let x165 = cv5_w_x * x160;
+        let x166 = cv5_w_z * x162;
+        let x167 = cv5_w_x * x161;
+        let x168 = cv5_w_y * x162;
+        let x169 = cv5_v_z * x147;
+        let x170 = cv5_v_y * x150;
+        let x171 = cv5_v_x * x150;
+        let x172 = cv5_v_z * x149;
+        let x173 = cv5_v_y * x149;
+        let x174 = cv5_v_x * x147;
+        let x175 = payload.mass * cv5_v_x;
+        let x176 = payload.mass * cv5_v_y;
+        let x177 = payload.mass * cv5_v_z;
+        let x178 = cv5_w_z * x147;
+        let x179 = cv5_w_y * x150;
+        let x180 = cv5_w_x * x150;
+        let x181 = cv5_w_z * x149;
+        let x182 = cv5_w_y * x149;
+        let x183 = cv5_w_x * x147;
+        let x184 = cv5_w_x * x157 + (x163 + x164) + (x169 - x170);
+        let x185 = x165 + (cv5_w_y * x158 + x166) + (x171 - x172);
+        let x186 = x167 + (x168 + cv5_w_z * x159) + (x173 - x174);
+        let x187 = x175 - (x178 - x179);
+        let x188 = x176 - (x180 - x181);
+        let x189 = x177 - (x182 - x183);
+        let x190 = x175 + (x179 - x178);
+        let x191 = x176 + (x181 - x180);
+        let x192 = x177 + (x183 - x182);
+        let x193 = cv5_v_x * x149;
+        let x194 = cv5_v_y * x147;
+        let x195 = cv5_v_z * x150;
+        let x196 = 2f64 * (x193 + (x194 + x195));
+        let x197 = cv5_w_y * x161;
+        let x198 = cv5_w_z * x160;
+        let x199 = cv5_w_x * x162;
+        let x200 = x196 + (2f64 * (x197 - x198) - x193 - x193);
+        let x201 = x196 + (2f64 * (x198 - x199) - x194 - x194);
+        let x202 = x196 + (2f64 * (x199 - x197) - x195 - x195);
+        let x203 = cv5_w_z * x157 - x167 + (x168 - cv5_w_z * x158) - x174 - x173;
+        let x204 = x165 - cv5_w_y * x157 + (cv5_w_y * x159 - x166) - x171 - x172;
+        let x205 = cv5_w_x * x158 - x163 + (x164 - cv5_w_x * x159) - x170 - x169;
+        /// joint 5 (a6), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 5..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cy5_n_x = cs5_w_x * x157 + (col1_dw5_z * x160 - col0_dw4_y * x161)
+            + (cs5_v_z * x147 - cs5_v_y * x150);
+        let cy5_n_y = cs5_w_x * x160 + (col1_dw5_z * x158 - col0_dw4_y * x162)
+            - (x144 * x150 + cs5_v_z * x149);
+        let cy5_n_z = cs5_w_x * x161 + (col1_dw5_z * x162 - col0_dw4_y * x159)
+            + (cs5_v_y * x149 + x144 * x147);
+        let cy5_f_x = col0_dw4_y * x147 + col1_dw5_z * x150 - payload.mass * x144;
+        let cy5_f_y = payload.mass * cs5_v_y - (cs5_w_x * x150 + col0_dw4_y * x149);
+        let cy5_f_z = payload.mass * cs5_v_z - (col1_dw5_z * x149 - cs5_w_x * x147);
+        let x206 = col0_dw4_y * x191 + col1_dw5_z * x192;
+        let x207 = cs5_w_x * x192 + col0_dw4_y * x190;
+        let x208 = col1_dw5_z * x190 - cs5_w_x * x191;
+        let x209 = cs5_w_x * x200 + (col1_dw5_z * x203 - col0_dw4_y * x204)
+            + (cs5_v_z * x191 - cs5_v_y * x192);
+        let x210 = cs5_w_x * x203 + (col1_dw5_z * x201 - col0_dw4_y * x205)
+            - (x144 * x192 + cs5_v_z * x190);
+        let x211 = cs5_w_x * x204 + (col1_dw5_z * x205 - col0_dw4_y * x202)
+            + (cs5_v_y * x190 + x144 * x191);
+        let x212 = col1_dw5_z * x189 + col0_dw4_y * x188;
+        let x213 = col0_dw4_y * x187 + cs5_w_x * x189;
+        let x214 = cs5_w_x * x188 - col1_dw5_z * x187;
+        let x215 = col1_dw5_z * x186 + col0_dw4_y * x185
+            + (cs5_v_y * x189 - cs5_v_z * x188);
+        let x216 = cs5_v_z * x187 + x144 * x189 - (col0_dw4_y * x184 + cs5_w_x * x186);
+        let x217 = cs5_w_x * x185 - col1_dw5_z * x184 - (x144 * x188 + cs5_v_y * x187);
+        let x218 = x209 - x215;
+        let x219 = x210 - x216;
+        let x220 = x211 - x217;
+        let x221 = x206 - x212;
+        let x222 = x213 - x207;
+        let x223 = x208 + x214;
+        let cf5_n_x = csd5_w_y * x160 + csd5_w_z * x161 - x145 * x157
+            + (csd5_v_z * x147 - csd5_v_y * x150) + 0.5f64 * (x209 + x215);
+        let cf5_n_y = csd5_w_y * x158 + csd5_w_z * x162 - x145 * x160
+            + (csd5_v_x * x150 - csd5_v_z * x149) + 0.5f64 * (x210 + x216);
+        let cf5_n_z = csd5_w_y * x162 + csd5_w_z * x159 - x145 * x161
+            + (csd5_v_y * x149 - csd5_v_x * x147) + 0.5f64 * (x211 + x217);
+        let cf5_f_x = payload.mass * csd5_v_x - (csd5_w_z * x147 - csd5_w_y * x150)
+            + 0.5f64 * (x206 + x212);
+        let cf5_f_y = payload.mass * csd5_v_y + (x145 * x150 + csd5_w_z * x149)
+            - 0.5f64 * (x207 + x213);
+        let cf5_f_z = payload.mass * csd5_v_z - (csd5_w_y * x149 + x145 * x147)
+            + 0.5f64 * (x214 - x208);
+        let cg5_n_y = 0.5f64 * x219;
+        let x224 = qd[0] * cy5_n_x;
+        let x225 = x100 + x149;
+        let x226 = x101 + x147;
+        let x227 = x102 + x150;
+        let x228 = x111 + x157;
+        let x229 = x112 + x158;
+        let x230 = x113 + x159;
+        let x231 = x114 + x160;
+        let x232 = x115 + x161;
+        let x233 = x116 + x162;
+        let x234 = x130 - x129 + x190;
+        let x235 = x132 - x131 + x191;
+        let x236 = x134 - x133 + x192;
+        let x237 = x138 + (2f64 * (x139 - x140) - x135 - x135) + x200;
+        let x238 = x138 + (2f64 * (x140 - x141) - x136 - x136) + x201;
+        let x239 = x138 + (2f64 * (x141 - x139) - x137 - x137) + x202;
+        let x240 = cv4_w_z * x111 - x121 + (x122 - cv4_w_z * x112) - x128 - x127 + x203;
+        let x241 = x119 - cv4_w_y * x111 + (cv4_w_y * x113 - x120) - x125 - x126 + x204;
+        let x242 = cv4_w_x * x112 - x117 + (x118 - cv4_w_x * x113) - x124 - x123 + x205;
+        let x243 = cv4_w_x * x111 + (x117 + x118) + (x123 - x124) + x184;
+        let x244 = x119 + (cv4_w_y * x112 + x120) + (x125 - x126) + x185;
+        let x245 = x121 + (x122 + cv4_w_z * x113) + (x127 - x128) + x186;
+        let x246 = x187 - (x129 - x130);
+        let x247 = x188 - (x131 - x132);
+        let x248 = x189 - (x133 - x134);
+        /// joint 4 (a5), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 4..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cy4_n_x = c3 * x231 + col0_dw3_y * x232 - x52 * x228
+            + (cs4_v_z * x226 + x97 * x227);
+        let x249 = payload.mass * x96 + (col0_dw3_y * x226 - c3 * x227);
+        let cy4_f_y = x52 * x227 + col0_dw3_y * x225 - payload.mass * x97;
+        let cy4_f_z = payload.mass * cs4_v_z - (c3 * x225 + x52 * x226);
+        let x250 = col0_dw3_y * x235 - c3 * x236;
+        let x251 = x52 * x236 + col0_dw3_y * x234;
+        let x252 = c3 * x234 + x52 * x235;
+        let x253 = c3 * x240 + col0_dw3_y * x241 - x52 * x237
+            + (cs4_v_z * x235 + x97 * x236);
+        let x254 = c3 * x238 + col0_dw3_y * x242 - x52 * x240
+            - (x96 * x236 + cs4_v_z * x234);
+        let x255 = c3 * x242 + col0_dw3_y * x239 - x52 * x241
+            + (x96 * x235 - x97 * x234);
+        let x256 = c3 * x248 - col0_dw3_y * x247;
+        let x257 = col0_dw3_y * x246 + x52 * x248;
+        let x258 = x52 * x247 + c3 * x246;
+        let x259 = c3 * x245 - col0_dw3_y * x244 - (x97 * x248 + cs4_v_z * x247);
+        let x260 = col0_dw3_y * x243 + x52 * x245 + (cs4_v_z * x246 + x96 * x248);
+        let x261 = x97 * x246 - x96 * x247 - (x52 * x244 + c3 * x243);
+        let x262 = x255 - x261;
+        let x263 = x250 + x256;
+        let x264 = x258 - x252;
+        let cf4_n_x = csd4_w_x * x228 + (csd4_w_z * x232 - x98 * x231)
+            + (csd4_v_z * x226 + x99 * x227) + 0.5f64 * (x253 + x259);
+        let cf4_n_y = csd4_w_x * x231 + (csd4_w_z * x233 - x98 * x229)
+            + (csd4_v_x * x227 - csd4_v_z * x225) + 0.5f64 * (x254 + x260);
+        let cf4_n_z = csd4_w_x * x232 + (csd4_w_z * x230 - x98 * x233)
+            - (x99 * x225 + csd4_v_x * x226) + 0.5f64 * (x255 + x261);
+        let cf4_f_x = payload.mass * csd4_v_x - (csd4_w_z * x226 + x98 * x227)
+            + 0.5f64 * (x256 - x250);
+        let cf4_f_y = 0.5f64 * (x251 + x257)
+            - (payload.mass * x99 + (csd4_w_x * x227 - csd4_w_z * x225));
+        let cf4_f_z = payload.mass * csd4_v_z + (x98 * x225 + csd4_w_x * x226)
+            - 0.5f64 * (x252 + x258);
+        let cg4_n_y = 0.5f64 * (x254 - x260);
+        let x265 = qd[0] * cy4_n_x;
+        let x266 = x54 + x225;
+        let x267 = x55 + x226;
+        let x268 = x56 + x227;
+        let x269 = x63 + x228;
+        let x270 = x66 + x231;
+        let x271 = x67 + x232;
+        let x272 = x68 + x233;
+        let x273 = x82 - x81 + x234;
+        let x274 = x84 - x83 + x235;
+        let x275 = x86 - x85 + x236;
+        let x276 = x90 + (2f64 * (x93 - x91) - x89 - x89) + x239;
+        let x277 = x71 - w2_z * x63 + (w2_z * x65 - x72) - x77 - x78 + x241;
+        let x278 = cv3_w_x * x64 - x69 + (x70 - cv3_w_x * x65) - x76 - x75 + x242;
+        let x279 = cv3_w_x * x63 + (x69 + x70) + (x75 - x76) + x243;
+        let x280 = x71 + (w2_z * x64 + x72) + (x77 - x78) + x244;
+        let x281 = x246 - (x81 - x82);
+        let x282 = x247 - (x83 - x84);
+        let x283 = x248 - (x85 - x86);
+        /// joint 3 (a4), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 3..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cy3_f_y = payload.mass * cs3_v_y - (x16 * x268 + col0_dw2_y * x266);
+        let x284 = x16 * (cv3_w_z * x63 - x73 + (x74 - cv3_w_z * x64) - x80 - x79 + x240)
+            - col0_dw2_y * x278;
+        let x285 = col0_dw2_y * x274;
+        let x286 = x16 * x274;
+        let x287 = x16 * x277 - col0_dw2_y * x276 + cs3_v_y * x273;
+        let x288 = col0_dw2_y * x279
+            + x16 * (x73 + (x74 + cv3_w_z * x65) + (x79 - x80) + x245);
+        let x289 = col0_dw2_y * x282;
+        let x290 = x16 * x282;
+        let x291 = x16 * x280 - cs3_v_y * x281;
+        let x292 = x285 - x289;
+        let x293 = x286 - x290;
+        let cf3_n_y = csd3_w_y * (x64 + x229) - x25 * x272 - x26 * x270
+            - (x53 * x268 + csd3_v_z * x266) + 0.5f64 * (x284 - x288);
+        let cf3_n_z = csd3_w_y * x272 - x25 * (x65 + x230) - x26 * x271
+            + (csd3_v_y * x266 + x53 * x267) + 0.5f64 * (x287 + x291);
+        let cf3_f_x = x25 * x267 + csd3_w_y * x268 - payload.mass * x53
+            + 0.5f64 * (x285 + x289);
+        let cf3_f_z = payload.mass * csd3_v_z - (csd3_w_y * x266 + x26 * x267)
+            + 0.5f64 * (x286 + x290);
+        let cg3_n_y = 0.5f64 * (x284 + x288);
+        let x294 = qd[0] * (x16 * x269 - col0_dw2_y * x271 - cs3_v_y * x268);
+        let x295 = x39 + x266;
+        let x296 = x41 + x270;
+        let x297 = x42 + x271;
+        let x298 = x45 + x273;
+        let x299 = x46 + x274;
+        let x300 = x275 - x47;
+        let x301 = x49 + 2f64 * (qd[0] * x41)
+            + (x90 + (2f64 * (x92 - x93) - x88 - x88) + x238);
+        let x302 = x44 - x43 + x278;
+        let x303 = x43 + x44 + x279;
+        let x304 = x45 + x281;
+        let x305 = x46 + x282;
+        let x306 = x283 - x47;
+        let x307 = qd[0] * x267;
+        let x308 = x301 - (p2_z * x300 + col0_acc2_z * x298);
+        let x309 = x302 + p2_z * x299;
+        let x310 = col0_acc2_z * x304 + p2_z * x306;
+        let x311 = x303 + p2_z * x305;
+        /// joint 2 (a3), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 2..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cf2_n_y = csd2_v_x * (x40 + x268) - csd2_v_z * x295 - qd[0] * x296
+            + 0.5f64 * (x308 + x310);
+        let cf2_f_x = payload.mass * csd2_v_x + 0.5f64 * (x300 + x306);
+        let cf2_f_z = payload.mass * csd2_v_z - x307 - 0.5f64 * (x298 + x304);
+        let x312 = x32 + x298;
+        let x313 = x300 - x33;
+        let x314 = x32 + x304;
+        let x315 = x306 - x33;
+        let x316 = x31 - x30 + x302 + 0.4f64 * (x34 + x299);
+        let x317 = -(x30 + x31 + x303) - 0.4f64 * (x34 + x305);
         [
             [
                 0.5f64
-                    * (0.18f64 * (-0.0300282912f64 * x261 - 23.31149184f64 * x262 + x307)
-                        - ((0.005405092416f64
-                            + (13.09473145867144f64 * s1 + 0.012443686001792001f64 * c1)
-                            + (c2 * col0_n2_x - s2 * col0_n2_y)) * x261
-                            + s1
-                                * (13.09473145867144f64 * x261
-                                    - 0.012443686001792001f64 * x262
-                                    + (c2 * x308 - col0_n2_x * x264
-                                        - (col0_n2_y * x263 + s2 * x309)))
-                            + (c1
-                                * (0.012443686001792001f64 * x261
-                                    + (col0_n2_x * x263 + s2 * x308
-                                        + (c2 * x309 - col0_n2_y * x264)) - 0.6f64 * x307)
-                                - (0.012443686001792001f64 * s1 - 4.1960685312f64
-                                    + (s2 * col0_n2_x + c2 * col0_n2_y)
-                                    - 0.6f64
-                                        * (-4.340521872f64 * x30
-                                            - 3.0241005659999995f64 * col0_dw2_y + x35)) * x262))),
-                0.5f64 * (x149 + x311),
-                0.5f64 * (x181 + x310),
-                0.5f64 * (x214 + x303),
-                0.5f64 * (x239 + x298),
-                0.5f64 * (x260 + x292),
+                    * (x35 + (x36 + (x36 - 2f64 * (qd[1] * x29)))
+                        + (x49 + (-2f64 * (w2_z * x42) - x48 - x48) + x276)),
+                -(qd[0] * (x29 + x297)) - 0.4f64 * (qd[0] * (col0_fi1_z + x295))
+                    + 0.5f64 * (x316 + x317),
+                0.5f64 * (x309 - x311) - (qd[0] * x297 + (x38 * x295 + csd2_v_x * x267)),
+                cf3_n_z,
+                cf4_n_z,
+                cf5_n_z,
             ],
             [
-                0.5f64 * (x311 - x149),
+                0.5f64 * (x316 - x317),
                 0.5f64
-                    * (x354
-                        + 0.6f64
-                            * ((c3 * col1_f3_x - s3 * col1_f4_z - 4.340521872f64) * x263
-                                + s2
-                                    * (c3 * x351 - col1_f3_x * x266
-                                        - (col1_f4_z * x265 + s3 * x347))
-                                - ((3.0241005659999995f64
-                                    - (-0.019746862899999995f64 * s3 - 0.0001898168426f64 * c3
-                                        - (s4 * col1_f4_x + c4 * col1_f4_y))) * x264 + c2 * x352))),
-                0.5f64 * (x354 + (x180 - x148)),
-                0.5f64 * (x353 + (x213 - x141)),
-                0.5f64 * (x350 + (x238 - x139)),
-                0.5f64 * (x344 + (x259 - x133)),
+                    * (x35 + 2f64 * (qd[0] * x28) + x301
+                        + (-0.4f64 * x313 - 0.18f64 * x312)
+                        + (0.18f64 * x314 + 0.4f64 * x315)) - qd[0] * (x28 + x296)
+                    + (0.18f64 * (-x307 - 0.5f64 * (x312 + x314))
+                        - 0.2f64 * (x313 + x315)),
+                cf2_n_y + (0.18f64 * cf2_f_z - 0.4f64 * cf2_f_x),
+                cf3_n_y + (0.18f64 * cf3_f_z - 0.4f64 * cf3_f_x),
+                cf4_n_y + (0.18f64 * cf4_f_z - 0.4f64 * cf4_f_x),
+                cf5_n_y + (0.18f64 * cf5_f_z - 0.4f64 * cf5_f_x),
             ],
             [
-                0.5f64 * (x310 - x181),
-                0.5f64 * (x354 + (x148 - x180)),
-                0.5f64
-                    * ((0.62f64 * (col1_fi4_z + (s5 * col2_fi5_x + c5 * col2_fi5_y))
-                        + (0.0023696235479999995f64 + x37
-                            + (c4 * col2_n4_x - s4 * col2_n4_y))) * x265
-                        + s3
-                            * (0.62f64
-                                * (x326
-                                    + (col2_fi5_x * x269 + s5 * x359
-                                        + (c5 * x360 - col2_fi5_y * x270)))
-                                + (x315
-                                    + (c4 * x366 - col2_n4_x * x268
-                                        - (col2_n4_y * x267 + s4 * x367))))
-                        + (c3
-                            * (x316 + x368
-                                - 0.62f64
-                                    * (c4 * x364 - col2_f4_x * x268
-                                        - (col2_f4_y * x267 + s4 * x365)))
-                            - (0.000022778021112f64 + x38
-                                + (x42
-                                    + (-0.00019689995f64 * col2_acc4_y
-                                        - 0.049697190614000006f64 * col2_acc4_x)
-                                    + (s5 * col2_ni5_x + c5 * col2_ni5_y))
-                                - 0.62f64 * (c4 * col2_f4_x - s4 * col2_f4_y)) * x266)
-                        - 0.12f64
-                            * (x314
-                                - (col2_f4_x * x267 + s4 * x364
-                                    + (c4 * x365 - col2_f4_y * x268)))),
-                0.5f64 * (x369 + (x212 - x173)),
-                0.5f64 * (x368 + (x237 - x168)),
-                0.5f64 * (x363 + (x258 - x162)),
+                0.5f64 * (x309 + x311),
+                0.5f64 * (x308 - x310)
+                    + (0.09f64 * (x304 - x298) - 0.2f64 * (x300 - x306))
+                    - qd[0] * (x296 + col0_acc2_z * x267),
+                cf2_n_y + (col0_acc2_z * cf2_f_z - p2_z * cf2_f_x),
+                cf3_n_y + (col0_acc2_z * cf3_f_z - p2_z * cf3_f_x),
+                cf4_n_y + (col0_acc2_z * cf4_f_z - p2_z * cf4_f_x),
+                cf5_n_y + (col0_acc2_z * cf5_f_z - p2_z * cf5_f_x),
             ],
             [
-                0.5f64 * (x303 - x214),
-                0.5f64 * (x353 + (x141 - x213)),
-                0.5f64 * (x369 + (x173 - x212)),
-                -0.5f64
-                    * ((-0.003599091721006278f64 * s4 - 0.0000004813353634999997f64 * c4
-                        + (c5 * col3_ni5_x - s5 * col3_ni5_y)) * x267
-                        + s4
-                            * (0.0000004813353634999997f64 * x268
-                                - 0.003599091721006278f64 * x267
-                                + (c5 * x372 - col3_ni5_x * x270
-                                    - (col3_ni5_y * x269 + s5 * x373)))
-                        + (c4 * (-0.0000004813353634999997f64 * x267 - x374)
-                            - (-0.0000004813353634999997f64 * s4
-                                - (x10 * x49 + (x11 * col3_dw5_y + c4 * x13))) * x268)),
-                0.5f64 * (x375 - x377),
-                0.5f64 * (x374 - x378),
+                0.5f64 * (x287 - x291),
+                -x294 - 0.4f64 * (qd[0] * cy3_f_y)
+                    + (cg3_n_y + (0.09f64 * x293 - 0.2f64 * x292)),
+                csd2_v_x * (col0_dw2_y * x267)
+                    + (csd2_v_z * (x16 * x267) - x38 * cy3_f_y) - x294
+                    + (cg3_n_y
+                        + (0.5f64 * (col0_acc2_z * x293) - 0.5f64 * (p2_z * x292))),
+                x16
+                    * (csd3_w_y * x270 - x25 * x271 - x26 * x269
+                        + (csd3_v_z * x267 - csd3_v_y * x268)
+                        + 0.5f64
+                            * (x16 * (x90 + (2f64 * (x91 - x92) - x87 - x87) + x237)
+                                - col0_dw2_y * x277 - cs3_v_y * x275
+                                + (col0_dw2_y * x280 + cs3_v_y * x283)))
+                    - col0_dw2_y * cf3_n_z
+                    + cs3_v_y
+                        * (payload.mass * csd3_v_y - (x25 * x266 - x26 * x268)
+                            - 0.5f64
+                                * (x16 * x275 + col0_dw2_y * x273
+                                    + (col0_dw2_y * x281 + x16 * x283))),
+                x16 * cf4_n_x - col0_dw2_y * cf4_n_z + cs3_v_y * cf4_f_y,
+                x16 * cf5_n_x - col0_dw2_y * cf5_n_z + cs3_v_y * cf5_f_y,
             ],
             [
-                0.5f64 * (x298 - x239),
-                0.5f64 * (x350 + (x139 - x238)),
-                0.5f64 * (x368 + (x168 - x237)),
-                0.5f64 * (x375 + x377),
-                0.5f64
-                    * ((s5 * x12 + c5 * x9) * x269 + s5 * (x12 * x269 - x9 * x270)
-                        + (c5 * (x9 * x269 - x8 * x270) - (s5 * x9 + c5 * x8) * x270)),
-                0.5f64 * (x249 - x224 - x376),
+                0.5f64 * x262,
+                -x265 - 0.4f64 * (qd[0] * cy4_f_y)
+                    + (cg4_n_y + (0.2f64 * x263 + 0.09f64 * x264)),
+                csd2_v_z * cy4_f_z - x38 * cy4_f_y - csd2_v_x * x249 - x265
+                    + (cg4_n_y
+                        + (0.5f64 * (p2_z * x263) + 0.5f64 * (col0_acc2_z * x264))),
+                csd3_w_y
+                    * (c3 * x229 + col0_dw3_y * x233 - x52 * x231
+                        - (x96 * x227 + cs4_v_z * x225))
+                    - x25
+                        * (c3 * x233 + col0_dw3_y * x230 - x52 * x232
+                            + (x96 * x226 - x97 * x225)) - x26 * cy4_n_x
+                    + (x53 * x249 + (csd3_v_y * cy4_f_y + csd3_v_z * cy4_f_z))
+                    + (0.5f64 * (x16 * (x253 - x259)) - 0.5f64 * (col0_dw2_y * x262)
+                        + 0.5f64 * (cs3_v_y * (x251 - x257))),
+                c3 * cf4_n_y + col0_dw3_y * cf4_n_z - x52 * cf4_n_x
+                    + (cs4_v_z * cf4_f_z - x97 * cf4_f_y - x96 * cf4_f_x),
+                c3 * cf5_n_y + col0_dw3_y * cf5_n_z - x52 * cf5_n_x
+                    + (cs4_v_z * cf5_f_z - x97 * cf5_f_y - x96 * cf5_f_x),
             ],
             [
-                0.5f64 * (x292 - x260),
-                0.5f64 * (x344 + (x133 - x259)),
-                0.5f64 * (x363 + (x162 - x258)),
-                0.5f64 * (x374 + x378),
-                0.5f64 * (x224 - x249 - x376),
-                0f64,
+                0.5f64 * x220,
+                -x224 - 0.4f64 * (qd[0] * cy5_f_y)
+                    + (cg5_n_y + (-0.2f64 * x221 - 0.09f64 * x223)),
+                csd2_v_x * cy5_f_x + (csd2_v_z * cy5_f_z - x38 * cy5_f_y) - x224
+                    + (cg5_n_y
+                        + (-0.5f64 * (p2_z * x221) - 0.5f64 * (col0_acc2_z * x223))),
+                csd3_w_y * cy5_n_y - x25 * cy5_n_z - x26 * cy5_n_x
+                    + (csd3_v_y * cy5_f_y + csd3_v_z * cy5_f_z - x53 * cy5_f_x)
+                    + (0.5f64 * (x16 * x218) - 0.5f64 * (col0_dw2_y * x220)
+                        + 0.5f64 * (cs3_v_y * x222)),
+                csd4_w_x * cy5_n_x + (csd4_w_z * cy5_n_z - x98 * cy5_n_y)
+                    + (csd4_v_x * cy5_f_x + (csd4_v_z * cy5_f_z - x99 * cy5_f_y))
+                    + (0.5f64 * (c3 * x219) + 0.5f64 * (col0_dw3_y * x220)
+                        - 0.5f64 * (x52 * x218)
+                        + (-0.5f64 * (x97 * x222) - 0.5f64 * (cs4_v_z * x223)
+                            - 0.5f64 * (x96 * x221))),
+                cs5_w_x * cf5_n_x + (col1_dw5_z * cf5_n_y - col0_dw4_y * cf5_n_z)
+                    + (cs5_v_y * cf5_f_y + cs5_v_z * cf5_f_z - x144 * cf5_f_x),
             ],
         ]
     }

@@ -684,1290 +684,831 @@ impl Panda {
             - 0.001672482661783778f64;
         let x12 = payload.inertia.yz - payload.mass * (payload.com[1] * payload.com[2])
             - 0.000548359106408232f64;
-        let x13 = s1 * qd[0];
-        let x14 = c1 * qd[0];
-        let x15 = 0.00398335888393552f64 * x14;
-        let x16 = c2 * x13;
-        let x17 = s2 * qd[1];
-        let x18 = s2 * x13;
-        let x19 = c2 * qd[1];
-        /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
-        let w2_x = x17 - x16;
-        let w2_y = x18 + x19;
-        let w2_z = qd[2] + x14;
-        let x20 = -0.00012191242095074308f64 * w2_y;
-        /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
-        let w3_x = c3 * w2_x + s3 * w2_z;
-        let w3_y = c3 * w2_z - s3 * w2_x;
-        let w3_z = qd[3] - w2_y;
-        let x21 = 0.13876407268546084f64 * w3_y;
-        /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let w4_x = c4 * w3_x - s4 * w3_z;
-        let x22 = s4 * w3_x + c4 * w3_z;
-        let w4_z = qd[4] + w3_y;
-        let x23 = 0.0015152444733270301f64 * x22;
-        /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let w5_x = c5 * w4_x + s5 * w4_z;
-        let w5_y = c5 * w4_z - s5 * w4_x;
-        let w5_z = qd[5] + x22;
-        let x24 = 0.005511034382675315f64 * w5_y;
-        let x25 = c6 * w5_x;
-        let x26 = s6 * w5_x;
-        /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
-        let w6_x = x25 + s6 * w5_z;
-        let w6_y = c6 * w5_z - x26;
-        let w6_z = qd[6] - w5_y;
-        let x27 = x1 * w6_y;
-        let x28 = x1 * w6_x;
-        let x29 = x10 * w6_y;
-        let x30 = x10 * w6_x;
-        let x31 = s1 * c2;
-        let x32 = s1 * s2;
-        let x33 = 0.316f64 * x31 + 0.0825f64 * c1;
-        let x34 = c3 * x32;
-        let x35 = s3 * x32;
+        let x13 = s1 * c2;
+        let x14 = s1 * s2;
         /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
-        let col0_acc3_x = 0.316f64 * x34 - 0.0825f64 * x35;
-        let col0_acc3_y = -0.0825f64 * x34 - 0.316f64 * x35;
-        let col0_dw3_x = c1 * s3 - c3 * x31;
-        let col0_dw3_y = s3 * x31 + c1 * c3;
-        let x36 = col0_acc3_x + 0.384f64 * x32;
+        let col0_dw3_x = c1 * s3 - c3 * x13;
+        let col0_dw3_y = s3 * x13 + c1 * c3;
         /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let col0_acc4_z = 0.0825f64 * x32 + col0_acc3_y;
-        let x37 = 0.384f64 * col0_dw3_x + 0.0825f64 * col0_dw3_y - x33;
-        let col0_acc4_x = c4 * x36 - s4 * x37;
+        let col0_dw4_x = s4 * x14 + c4 * col0_dw3_x;
+        let col0_dw4_y = c4 * x14 - s4 * col0_dw3_x;
         /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col0_acc5_z = s4 * x36 + c4 * x37;
-        /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let col0_dw4_x = s4 * x32 + c4 * col0_dw3_x;
-        let col0_dw4_y = c4 * x32 - s4 * col0_dw3_x;
-        /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col0_acc5_x = c5 * col0_acc4_x + s5 * col0_acc4_z;
-        let col0_acc5_y = c5 * col0_acc4_z - s5 * col0_acc4_x;
         let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
         let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
-        let x38 = col0_acc5_y - 0.088f64 * col0_dw4_y;
-        let x39 = col0_acc5_z - 0.088f64 * col0_dw5_y;
         /// joint 6 (joint7), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
-        let col0_acc6_x = c6 * col0_acc5_x + s6 * x39;
-        let col0_acc6_y = c6 * x39 - s6 * col0_acc5_x;
         let col0_dw6_x = c6 * col0_dw5_x - s6 * col0_dw4_y;
-        let x40 = s6 * col0_dw5_x + c6 * col0_dw4_y;
-        let col0_fi6_x = payload.mass * col0_acc6_x + (x7 * col0_dw5_y - x1 * x40);
-        let col0_fi6_y = payload.mass * col0_acc6_y
-            - (x6 * col0_dw5_y + x1 * col0_dw6_x);
-        let col0_fi6_z = x7 * col0_dw6_x + x6 * x40 - payload.mass * x38;
-        let col0_ni6_x = x8 * col0_dw6_x - (x10 * x40 + x11 * col0_dw5_y)
-            - (x7 * x38 + x1 * col0_acc6_y);
-        let col0_ni6_y = x10 * col0_dw6_x - (x5 * x40 + x12 * col0_dw5_y)
-            + (x1 * col0_acc6_x + x6 * x38);
-        let x41 = s6 * col0_fi6_x + c6 * col0_fi6_y;
-        /// joint 5 (joint6), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
-        let col0_f5_x = c6 * col0_fi6_x - s6 * col0_fi6_y
-            - 0.068832705569f64 * col0_dw4_y;
-        let col0_f5_y = -0.16496755269500002f64 * col0_dw4_y - col0_fi6_z;
-        let col0_n5_x = 0.005511034382675315f64 * col0_dw5_y
-            + 0.00010375891721868492f64 * col0_dw4_y
-            - 0.0008841235305078049f64 * col0_dw5_x - 0.068832705569f64 * col0_acc5_z
-            + (c6 * col0_ni6_x - s6 * col0_ni6_y);
-        let col0_n5_y = 0.005511034382675315f64 * col0_dw5_x
-            - 0.000093569097314605f64 * col0_dw4_y - 0.16496755269500002f64 * col0_acc5_z
-            - (x11 * col0_dw6_x - (x12 * x40 + x9 * col0_dw5_y)
-                + (x6 * col0_acc6_y - x7 * col0_acc6_x)) - 0.088f64 * x41;
-        /// joint 4 (joint5), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
-        let col0_f4_x = c5 * col0_f5_x - s5 * col0_f5_y - 0.067870631425f64 * col0_dw3_y;
-        let col0_f4_y = -0.014653732538f64 * col0_dw3_y
-            - (-0.068832705569f64 * col0_dw5_x - 0.16496755269500002f64 * col0_dw5_y
-                + x41);
-        let col0_f4_z = 0.067870631425f64 * col0_dw4_x + 0.014653732538f64 * col0_dw4_y
-            + (s5 * col0_f5_x + c5 * col0_f5_y);
-        let col0_n4_x = 0.024230847133882086f64 * col0_dw4_x
-            + (-0.0015152444733270301f64 * col0_dw4_y
-                - 0.004600245517563105f64 * col0_dw3_y) + 0.067870631425f64 * col0_acc4_z
-            + (c5 * col0_n5_x - s5 * col0_n5_y);
-        let col0_n4_y = 0.0021640520520981297f64 * col0_dw3_y
-            - 0.0015152444733270301f64 * col0_dw4_x + 0.014653732538f64 * col0_acc4_z
-            - (0.000093569097314605f64 * col0_dw5_y
-                - 0.030389507210667306f64 * col0_dw4_y
-                - 0.00010375891721868492f64 * col0_dw5_x
-                + (0.16496755269500002f64 * col0_acc5_y
-                    + 0.068832705569f64 * col0_acc5_x)
-                + (s6 * col0_ni6_x + c6 * col0_ni6_y) - 0.088f64 * col0_fi6_z);
-        let x42 = c4 * col0_f4_x - s4 * col0_f4_y;
-        let x43 = s4 * col0_f4_x + c4 * col0_f4_y;
-        /// joint 3 (joint4), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
-        let col0_f3_x = 1.720683553603f64 * x32 + x42;
-        let col0_f3_y = 0.49008027465000004f64 * x32 + col0_f4_z;
-        let col0_f3_z = 1.720683553603f64 * col0_dw3_x
-            + 0.49008027465000004f64 * col0_dw3_y - x43;
-        let col0_n3_x = 0.5408292849391829f64 * col0_dw3_x
-            + (0.13876407268546084f64 * col0_dw3_y - 0.0039053550262761003f64 * x32)
-            - 1.720683553603f64 * x33 + (c4 * col0_n4_x - s4 * col0_n4_y)
-            - 0.384f64 * x43;
-        let col0_n3_y = 0.13876407268546084f64 * col0_dw3_x
-            + 0.0016444875773692705f64 * x32 - 0.49008027465000004f64 * x33
-            + (0.0021640520520981297f64 * col0_dw4_y
-                + 0.027133159263935513f64 * col0_dw3_y
-                - 0.004600245517563105f64 * col0_dw4_x
-                + (0.014653732538f64 * col0_acc5_z - 0.067870631425f64 * col0_acc4_x)
-                + (s5 * col0_n5_x + c5 * col0_n5_y)) - 0.0825f64 * x43;
-        /// joint 2 (joint3), inward, column 0 of B (qdd = e_0, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
-        let col0_f2_x = c3 * col0_f3_x - s3 * col0_f3_y - 0.028227094878000014f64 * c1;
-        let col0_f2_y = 0.684157959872f64 * c1 - col0_f3_z;
-        let col0_n2_x = -0.00012191242095074308f64 * x32 - 0.005487648106562256f64 * c1
-            - 0.01159586409516608f64 * x31 + (c3 * col0_n3_x - s3 * col0_n3_y);
-        let col0_n2_y = 0.00012191242095074308f64 * x31 - 0.004377257121839584f64 * c1
-            - (-0.0825f64 * col0_f4_z - 0.384f64 * x42
-                + (0.0039053550262761003f64 * col0_dw3_x
-                    + (-0.0016444875773692705f64 * col0_dw3_y
-                        - 0.632524057252814f64 * x32)
-                    + (-0.49008027465000004f64 * col0_acc3_y
-                        - 1.720683553603f64 * col0_acc3_x)
-                    - (s4 * col0_n4_x + c4 * col0_n4_y)))
-            - 0.0825f64 * (s3 * col0_f3_x + c3 * col0_f3_y);
-        let x44 = c2 * c3;
-        let x45 = c2 * s3;
+        let x15 = s6 * col0_dw5_x + c6 * col0_dw4_y;
+        /// joint 2 (joint3), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
+        let col1_ni2_x = 0.01159586409516608f64 * s2 - 0.00012191242095074308f64 * c2;
         /// joint 3 (joint4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
-        let col1_acc3_x = 0.316f64 * x44 - 0.0825f64 * x45;
-        let col1_acc3_y = -0.0825f64 * x44 - 0.316f64 * x45;
         let col1_dw3_x = s2 * c3;
-        let x46 = s2 * s3;
-        let x47 = col1_acc3_x + 0.384f64 * c2;
-        /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let col1_acc4_z = 0.0825f64 * c2 + col1_acc3_y;
-        let x48 = 0.316f64 * s2 + (0.384f64 * col1_dw3_x - 0.0825f64 * x46);
-        let col1_acc4_x = c4 * x47 - s4 * x48;
-        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col1_acc5_z = s4 * x47 + c4 * x48;
+        let x16 = s2 * s3;
+        let x17 = 0.5408292849391829f64 * col1_dw3_x
+            + (-0.13876407268546084f64 * x16 - 0.0039053550262761003f64 * c2);
+        let x18 = 0.13876407268546084f64 * col1_dw3_x + 0.0016444875773692705f64 * c2;
+        let x19 = 0.0039053550262761003f64 * col1_dw3_x
+            + (0.0016444875773692705f64 * x16 - 0.632524057252814f64 * c2);
         /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col1_dw4_x = c4 * col1_dw3_x + c2 * s4;
         let col1_dw4_y = c2 * c4 - s4 * col1_dw3_x;
+        let x20 = 0.024230847133882086f64 * col1_dw4_x
+            + (0.004600245517563105f64 * x16 - 0.0015152444733270301f64 * col1_dw4_y);
+        let x21 = -0.0015152444733270301f64 * col1_dw4_x
+            - 0.0021640520520981297f64 * x16;
+        let x22 = 0.0021640520520981297f64 * col1_dw4_y - 0.027133159263935513f64 * x16
+            - 0.004600245517563105f64 * col1_dw4_x;
         /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col1_acc5_x = c5 * col1_acc4_x + s5 * col1_acc4_z;
-        let col1_acc5_y = c5 * col1_acc4_z - s5 * col1_acc4_x;
-        let col1_dw5_x = c5 * col1_dw4_x - s5 * x46;
+        let col1_dw5_x = c5 * col1_dw4_x - s5 * x16;
         /// joint 6 (joint7), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
-        let col1_dw6_z = s5 * col1_dw4_x + c5 * x46;
-        let x49 = col1_acc5_y - 0.088f64 * col1_dw4_y;
-        let x50 = col1_acc5_z + 0.088f64 * col1_dw6_z;
-        let col1_acc6_x = c6 * col1_acc5_x + s6 * x50;
-        let col1_acc6_y = c6 * x50 - s6 * col1_acc5_x;
-        let col1_dw6_x = c6 * col1_dw5_x - s6 * col1_dw4_y;
-        let x51 = s6 * col1_dw5_x + c6 * col1_dw4_y;
-        let col1_fi6_x = payload.mass * col1_acc6_x - (x1 * x51 + x7 * col1_dw6_z);
-        let col1_fi6_y = payload.mass * col1_acc6_y
-            + (x6 * col1_dw6_z - x1 * col1_dw6_x);
-        let col1_fi6_z = x7 * col1_dw6_x + x6 * x51 - payload.mass * x49;
-        let col1_ni6_x = x8 * col1_dw6_x + (x11 * col1_dw6_z - x10 * x51)
-            - (x7 * x49 + x1 * col1_acc6_y);
-        let col1_ni6_y = x10 * col1_dw6_x + (x12 * col1_dw6_z - x5 * x51)
-            + (x1 * col1_acc6_x + x6 * x49);
-        let x52 = s6 * col1_fi6_x + c6 * col1_fi6_y;
-        /// joint 5 (joint6), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
-        let col1_f5_x = c6 * col1_fi6_x - s6 * col1_fi6_y
-            - 0.068832705569f64 * col1_dw4_y;
-        let col1_f5_y = -0.16496755269500002f64 * col1_dw4_y - col1_fi6_z;
-        let col1_n5_x = 0.00010375891721868492f64 * col1_dw4_y
+        let col1_dw6_z = s5 * col1_dw4_x + c5 * x16;
+        let x23 = 0.00010375891721868492f64 * col1_dw4_y
             - 0.005511034382675315f64 * col1_dw6_z
-            - 0.0008841235305078049f64 * col1_dw5_x - 0.068832705569f64 * col1_acc5_z
-            + (c6 * col1_ni6_x - s6 * col1_ni6_y);
-        let col1_n5_y = 0.005511034382675315f64 * col1_dw5_x
-            - 0.000093569097314605f64 * col1_dw4_y - 0.16496755269500002f64 * col1_acc5_z
-            - (x11 * col1_dw6_x + (x9 * col1_dw6_z - x12 * x51)
-                + (x6 * col1_acc6_y - x7 * col1_acc6_x)) - 0.088f64 * x52;
-        /// joint 4 (joint5), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
-        let col1_f4_x = 0.067870631425f64 * x46 + (c5 * col1_f5_x - s5 * col1_f5_y);
-        let col1_f4_y = 0.014653732538f64 * x46
-            - (0.16496755269500002f64 * col1_dw6_z - 0.068832705569f64 * col1_dw5_x
-                + x52);
-        let col1_f4_z = 0.067870631425f64 * col1_dw4_x + 0.014653732538f64 * col1_dw4_y
-            + (s5 * col1_f5_x + c5 * col1_f5_y);
-        let col1_n4_x = 0.024230847133882086f64 * col1_dw4_x
-            + (0.004600245517563105f64 * x46 - 0.0015152444733270301f64 * col1_dw4_y)
-            + 0.067870631425f64 * col1_acc4_z + (c5 * col1_n5_x - s5 * col1_n5_y);
-        let col1_n4_y = -0.0015152444733270301f64 * col1_dw4_x
-            - 0.0021640520520981297f64 * x46 + 0.014653732538f64 * col1_acc4_z
-            - (-0.000093569097314605f64 * col1_dw6_z
-                - 0.030389507210667306f64 * col1_dw4_y
-                - 0.00010375891721868492f64 * col1_dw5_x
-                + (0.16496755269500002f64 * col1_acc5_y
-                    + 0.068832705569f64 * col1_acc5_x)
-                + (s6 * col1_ni6_x + c6 * col1_ni6_y) - 0.088f64 * col1_fi6_z);
-        let x53 = c4 * col1_f4_x - s4 * col1_f4_y;
-        let x54 = s4 * col1_f4_x + c4 * col1_f4_y;
-        /// joint 3 (joint4), inward, column 1 of B (qdd = e_1, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
-        let col1_f3_x = 1.720683553603f64 * c2 + x53;
-        let col1_f3_y = 0.49008027465000004f64 * c2 + col1_f4_z;
-        let col1_n3_x = 0.5408292849391829f64 * col1_dw3_x
-            + (-0.13876407268546084f64 * x46 - 0.0039053550262761003f64 * c2)
-            + 0.5437360029385481f64 * s2 + (c4 * col1_n4_x - s4 * col1_n4_y)
-            - 0.384f64 * x54;
-        let col1_n3_y = 0.13876407268546084f64 * col1_dw3_x
-            + 0.0016444875773692705f64 * c2 + 0.15486536678940002f64 * s2
-            + (0.0021640520520981297f64 * col1_dw4_y - 0.027133159263935513f64 * x46
-                - 0.004600245517563105f64 * col1_dw4_x
-                + (0.014653732538f64 * col1_acc5_z - 0.067870631425f64 * col1_acc4_x)
-                + (s5 * col1_n5_x + c5 * col1_n5_y)) - 0.0825f64 * x54;
-        let x55 = 0.384f64 * s3 + 0.0825f64 * c3 - 0.0825f64;
-        let x56 = s4 * x55;
-        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col2_acc5_z = c4 * x55;
-        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let col2_dw4_x = s3 * c4;
-        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col2_dw5_z = s3 * s4;
-        let x57 = c5 * x56;
-        let col2_acc5_y = s5 * x56;
-        let col2_dw5_x = c5 * col2_dw4_x + c3 * s5;
-        let col2_dw5_y = c3 * c5 - s5 * col2_dw4_x;
-        let x58 = col2_acc5_y + 0.088f64 * col2_dw5_z;
-        let x59 = col2_acc5_z - 0.088f64 * col2_dw5_y;
-        /// joint 6 (joint7), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
-        let col2_acc6_x = s6 * x59 - c6 * x57;
-        let col2_acc6_y = s6 * x57 + c6 * x59;
-        let col2_dw6_x = c6 * col2_dw5_x + s6 * col2_dw5_z;
-        let col2_dw6_y = c6 * col2_dw5_z - s6 * col2_dw5_x;
-        let col2_fi6_x = payload.mass * col2_acc6_x
-            + (x1 * col2_dw6_y + x7 * col2_dw5_y);
-        let col2_fi6_y = payload.mass * col2_acc6_y
-            - (x6 * col2_dw5_y + x1 * col2_dw6_x);
-        let col2_fi6_z = x7 * col2_dw6_x - x6 * col2_dw6_y - payload.mass * x58;
-        let col2_ni6_x = x8 * col2_dw6_x + (x10 * col2_dw6_y - x11 * col2_dw5_y)
-            - (x7 * x58 + x1 * col2_acc6_y);
-        let col2_ni6_y = x10 * col2_dw6_x + (x5 * col2_dw6_y - x12 * col2_dw5_y)
-            + (x1 * col2_acc6_x + x6 * x58);
-        let x60 = s6 * col2_fi6_x + c6 * col2_fi6_y;
-        /// joint 5 (joint6), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
-        let col2_f5_x = 0.068832705569f64 * col2_dw5_z
-            + (c6 * col2_fi6_x - s6 * col2_fi6_y);
-        let col2_f5_y = 0.16496755269500002f64 * col2_dw5_z - col2_fi6_z;
-        let col2_n5_x = 0.005511034382675315f64 * col2_dw5_y
-            - 0.00010375891721868492f64 * col2_dw5_z
-            - 0.0008841235305078049f64 * col2_dw5_x - 0.068832705569f64 * col2_acc5_z
-            + (c6 * col2_ni6_x - s6 * col2_ni6_y);
-        let col2_n5_y = 0.005511034382675315f64 * col2_dw5_x
-            + 0.000093569097314605f64 * col2_dw5_z - 0.16496755269500002f64 * col2_acc5_z
-            - (x11 * col2_dw6_x + (x12 * col2_dw6_y - x9 * col2_dw5_y)
-                + (x6 * col2_acc6_y - x7 * col2_acc6_x)) - 0.088f64 * x60;
-        /// joint 4 (joint5), inward, column 2 of B (qdd = e_2, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
-        let col2_f4_x = c5 * col2_f5_x - s5 * col2_f5_y - 0.067870631425f64 * c3;
-        let col2_f4_y = -0.014653732538f64 * c3
-            - (-0.068832705569f64 * col2_dw5_x - 0.16496755269500002f64 * col2_dw5_y
-                + x60);
-        let col2_n4_x = 0.024230847133882086f64 * col2_dw4_x
-            + (0.0015152444733270301f64 * col2_dw5_z - 0.004600245517563105f64 * c3)
-            + (c5 * col2_n5_x - s5 * col2_n5_y);
-        let col2_n4_y = 0.0021640520520981297f64 * c3
-            - 0.0015152444733270301f64 * col2_dw4_x
-            - (0.000093569097314605f64 * col2_dw5_y
-                + 0.030389507210667306f64 * col2_dw5_z
-                - 0.00010375891721868492f64 * col2_dw5_x
-                + (0.16496755269500002f64 * col2_acc5_y - 0.068832705569f64 * x57)
-                + (s6 * col2_ni6_x + c6 * col2_ni6_y) - 0.088f64 * col2_fi6_z);
-        let x61 = s4 * col2_f4_x + c4 * col2_f4_y;
-        /// joint 5 (joint6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col3_acc5_x = -0.384f64 * (c4 * c5) - 0.0825f64 * s5;
-        let col3_acc5_y = 0.384f64 * (c4 * s5) - 0.0825f64 * c5;
-        let x62 = s4 * c5;
-        let col3_dw5_y = s4 * s5;
-        let x63 = col3_acc5_y + 0.088f64 * c4;
-        let x64 = -0.384f64 * s4 - 0.088f64 * col3_dw5_y;
-        /// joint 6 (joint7), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
-        let col3_acc6_x = c6 * col3_acc5_x + s6 * x64;
-        let col3_acc6_y = c6 * x64 - s6 * col3_acc5_x;
-        let col3_dw6_x = c4 * s6 - c6 * x62;
-        let col3_dw6_y = s6 * x62 + c4 * c6;
-        let col3_fi6_x = payload.mass * col3_acc6_x
-            + (x1 * col3_dw6_y + x7 * col3_dw5_y);
-        let col3_fi6_y = payload.mass * col3_acc6_y
-            - (x6 * col3_dw5_y + x1 * col3_dw6_x);
-        let col3_fi6_z = x7 * col3_dw6_x - x6 * col3_dw6_y - payload.mass * x63;
-        let col3_ni6_x = x8 * col3_dw6_x + (x10 * col3_dw6_y - x11 * col3_dw5_y)
-            - (x7 * x63 + x1 * col3_acc6_y);
-        let col3_ni6_y = x10 * col3_dw6_x + (x5 * col3_dw6_y - x12 * col3_dw5_y)
-            + (x1 * col3_acc6_x + x6 * x63);
-        let x65 = s6 * col3_fi6_x + c6 * col3_fi6_y;
-        /// joint 5 (joint6), inward, column 3 of B (qdd = e_3, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
-        let col3_f5_x = 0.068832705569f64 * c4 + (c6 * col3_fi6_x - s6 * col3_fi6_y);
-        let col3_f5_y = 0.16496755269500002f64 * c4 - col3_fi6_z;
-        let col3_n5_x = 0.0008841235305078049f64 * x62
-            + (0.005511034382675315f64 * col3_dw5_y - 0.00010375891721868492f64 * c4)
-            + 0.026431758938496f64 * s4 + (c6 * col3_ni6_x - s6 * col3_ni6_y);
-        let col3_n5_y = 0.000093569097314605f64 * c4 - 0.005511034382675315f64 * x62
-            + 0.06334754023488001f64 * s4
-            - (x11 * col3_dw6_x + (x12 * col3_dw6_y - x9 * col3_dw5_y)
-                + (x6 * col3_acc6_y - x7 * col3_acc6_x)) - 0.088f64 * x65;
-        let x66 = c5 * s6;
-        let x67 = c5 * c6;
-        /// joint 6 (joint7), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
-        let col4_dw6_x = s5 * c6;
-        let x68 = s5 * s6;
-        let col4_fi6_x = c5 * x7 - x1 * x68 - 0.088f64 * (payload.mass * x66);
-        let col4_fi6_y = -0.088f64 * (payload.mass * x67) - (c5 * x6 + x1 * col4_dw6_x);
-        let col4_ni6_x = x8 * col4_dw6_x - (x10 * x68 + c5 * x11)
-            + 0.088f64 * (x1 * x67);
-        let col4_ni6_y = x10 * col4_dw6_x - (x5 * x68 + c5 * x12)
-            - 0.088f64 * (x1 * x66);
-        /// joint 2 (joint3), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
-        let mom_acc2_x = 0.316f64 * x19 + 0.316f64 * x18;
-        let mom_acc2_y = 0.316f64 * x16 - 0.316f64 * x17;
-        let x69 = 0.0825f64 * w2_z + mom_acc2_y;
-        let x70 = c3 * mom_acc2_x;
-        let x71 = s3 * w2_y;
-        let x72 = -0.0825f64 * x71;
-        let x73 = c3 * w2_y;
-        /// joint 3 (joint4), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
-        let mom_acc3_x = x70 + x72;
-        let mom_acc3_y = -0.0825f64 * x73 - s3 * mom_acc2_x;
-        let x74 = mom_acc3_x - 0.384f64 * w3_z;
-        /// joint 4 (joint5), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let mom_acc4_z = mom_acc3_y - 0.0825f64 * w3_z;
-        let x75 = 0.384f64 * w3_x + 0.0825f64 * w3_y - x69;
-        let mom_acc4_x = c4 * x74 - s4 * x75;
-        /// joint 5 (joint6), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let mom_acc5_z = s4 * x74 + c4 * x75;
-        let mom_acc5_x = c5 * mom_acc4_x + s5 * mom_acc4_z;
-        let mom_acc5_y = c5 * mom_acc4_z - s5 * mom_acc4_x;
-        let x76 = 0.088f64 * w5_z + mom_acc5_y;
-        let x77 = mom_acc5_z - 0.088f64 * w5_y;
-        /// joint 6 (joint7), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
-        let mom_acc6_x = c6 * mom_acc5_x + s6 * x77;
-        let mom_acc6_y = c6 * x77 - s6 * mom_acc5_x;
-        let x78 = payload.mass * mom_acc6_x;
-        let x79 = payload.mass * mom_acc6_y;
-        let mom_fi6_x = x27 - x7 * w6_z + x78;
-        let mom_fi6_y = x6 * w6_z - x28 + x79;
-        let mom_fi6_z = x7 * w6_x - x6 * w6_y - payload.mass * x76;
-        let x80 = x1 * mom_acc6_y;
-        let x81 = x1 * mom_acc6_x;
-        let mom_ni6_x = x8 * w6_x + (x29 + x11 * w6_z) - (x7 * x76 + x80);
-        let mom_ni6_y = x30 + (x5 * w6_y + x12 * w6_z) + (x81 + x6 * x76);
-        let x82 = c6 * mom_fi6_x;
-        let x83 = s6 * mom_fi6_y;
-        let x84 = s6 * mom_fi6_x;
-        let x85 = c6 * mom_fi6_y;
-        let x86 = x84 + x85;
-        let x87 = c6 * mom_ni6_x;
-        let x88 = s6 * mom_ni6_y;
-        let x89 = s6 * mom_ni6_x;
-        let x90 = c6 * mom_ni6_y;
-        /// joint 5 (joint6), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
-        let mom_f5_x = 0.068832705569f64 * w5_z + (x82 - x83);
-        let mom_f5_y = 0.16496755269500002f64 * w5_z - mom_fi6_z;
-        let mom_n5_x = x24 - 0.00010375891721868492f64 * w5_z
-            - 0.0008841235305078049f64 * w5_x - 0.068832705569f64 * mom_acc5_z
-            + (x87 - x88);
-        let mom_n5_y = 0.005511034382675315f64 * w5_x + 0.000093569097314605f64 * w5_z
-            - 0.16496755269500002f64 * mom_acc5_z
-            - (x11 * w6_x + (x12 * w6_y + x9 * w6_z)
-                + (x6 * mom_acc6_y - x7 * mom_acc6_x)) - 0.088f64 * x86;
-        let x91 = c5 * mom_f5_x;
-        let x92 = s5 * mom_f5_y;
-        let x93 = s5 * mom_f5_x;
-        let x94 = c5 * mom_f5_y;
-        let x95 = c5 * mom_n5_x;
-        let x96 = s5 * mom_n5_y;
-        let x97 = s5 * mom_n5_x;
-        let x98 = c5 * mom_n5_y;
-        /// joint 4 (joint5), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
-        let mom_f4_x = x91 - x92 - 0.067870631425f64 * w4_z;
-        let mom_f4_y = -0.014653732538f64 * w4_z
-            - (-0.068832705569f64 * w5_x - 0.16496755269500002f64 * w5_y + x86);
-        let mom_f4_z = 0.067870631425f64 * w4_x - 0.014653732538f64 * x22 + (x93 + x94);
-        let mom_n4_x = 0.024230847133882086f64 * w4_x
-            + (x23 - 0.004600245517563105f64 * w4_z) + 0.067870631425f64 * mom_acc4_z
-            + (x95 - x96);
-        let mom_n4_y = 0.0021640520520981297f64 * w4_z - 0.0015152444733270301f64 * w4_x
-            + 0.014653732538f64 * mom_acc4_z
-            - (0.000093569097314605f64 * w5_y + 0.030389507210667306f64 * w5_z
-                - 0.00010375891721868492f64 * w5_x
-                + (0.16496755269500002f64 * mom_acc5_y + 0.068832705569f64 * mom_acc5_x)
-                + (x89 + x90) - 0.088f64 * mom_fi6_z);
-        let x99 = c4 * mom_f4_x;
-        let x100 = s4 * mom_f4_y;
-        let x101 = s4 * mom_f4_x;
-        let x102 = c4 * mom_f4_y;
-        let x103 = x99 - x100;
-        let x104 = x101 + x102;
-        let x105 = c4 * mom_n4_x;
-        let x106 = s4 * mom_n4_y;
-        let x107 = s4 * mom_n4_x;
-        let x108 = c4 * mom_n4_y;
-        /// joint 3 (joint4), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
-        let mom_f3_x = x103 - 1.720683553603f64 * w3_z;
-        let mom_f3_y = mom_f4_z - 0.49008027465000004f64 * w3_z;
-        let mom_f3_z = 1.720683553603f64 * w3_x + 0.49008027465000004f64 * w3_y - x104;
-        let mom_n3_x = 0.5408292849391829f64 * w3_x
-            + (x21 + 0.0039053550262761003f64 * w3_z) - 1.720683553603f64 * x69
-            + (x105 - x106) - 0.384f64 * x104;
-        let mom_n3_y = 0.13876407268546084f64 * w3_x - 0.0016444875773692705f64 * w3_z
-            - 0.49008027465000004f64 * x69
-            + (0.027133159263935513f64 * w4_z - 0.0021640520520981297f64 * x22
-                - 0.004600245517563105f64 * w4_x
-                + (0.014653732538f64 * mom_acc5_z - 0.067870631425f64 * mom_acc4_x)
-                + (x97 + x98)) - 0.0825f64 * x104;
-        let x109 = c3 * mom_f3_x;
-        let x110 = s3 * mom_f3_y;
-        let x111 = s3 * mom_f3_x;
-        let x112 = c3 * mom_f3_y;
-        let x113 = c3 * mom_n3_x;
-        let x114 = s3 * mom_n3_y;
-        let x115 = s3 * mom_n3_x;
-        let x116 = c3 * mom_n3_y;
-        /// joint 2 (joint3), inward, momentum B qd (qdd = qd, no velocity, no gravity): force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
-        let mom_f2_x = x109 - x110 - 0.028227094878000014f64 * w2_z;
-        let mom_f2_y = 0.684157959872f64 * w2_z - mom_f3_z;
-        let mom_n2_x = 0.01159586409516608f64 * w2_x
-            + (x20 - 0.005487648106562256f64 * w2_z) + (x113 - x114);
-        let mom_n2_y = -0.00012191242095074308f64 * w2_x - 0.004377257121839584f64 * w2_z
-            - (-0.0825f64 * mom_f4_z - 0.384f64 * x103
-                + (0.0039053550262761003f64 * w3_x
-                    + (0.632524057252814f64 * w3_z - 0.0016444875773692705f64 * w3_y)
-                    + (-0.49008027465000004f64 * mom_acc3_y
-                        - 1.720683553603f64 * mom_acc3_x) - (x107 + x108)))
-            - 0.0825f64 * (x111 + x112);
-        let x117 = s2 * mom_f2_x;
-        let x118 = c2 * mom_f2_y;
-        let x119 = c2 * mom_n2_x;
-        let x120 = s2 * mom_n2_y;
-        let x121 = c2 * x14;
-        let x122 = s2 * x14;
-        let x123 = c3 * x121 + s3 * x13;
-        let x124 = s3 * x121 - c3 * x13;
-        let x125 = s4 * x122 - c4 * x123;
-        let x126 = s4 * x123 + c4 * x122;
-        let x127 = c5 * x125 + s5 * x124;
-        let x128 = c5 * x124 - s5 * x125;
-        let x129 = c6 * x127 - s6 * x126;
-        let x130 = s6 * x127 + c6 * x126;
-        let x131 = 0.316f64 * x121 - 0.0825f64 * x13;
-        let x132 = c3 * x122;
-        let x133 = s3 * x122;
-        let x134 = 0.316f64 * x132 - 0.0825f64 * x133;
-        let x135 = -0.0825f64 * x132 - 0.316f64 * x133;
-        let x136 = 0.384f64 * x122 + x134;
-        let x137 = 0.0825f64 * x122 + x135;
-        let x138 = 0.0825f64 * x124 - 0.384f64 * x123 - x131;
-        let x139 = c4 * x136 - s4 * x138;
-        let x140 = s4 * x136 + c4 * x138;
-        let x141 = c5 * x139 + s5 * x137;
-        let x142 = c5 * x137 - s5 * x139;
-        let x143 = x142 - 0.088f64 * x126;
-        let x144 = x140 - 0.088f64 * x128;
-        let x145 = c6 * x141 + s6 * x144;
-        let x146 = c6 * x144 - s6 * x141;
-        let x147 = x7 * x128 - x1 * x130 + payload.mass * x145;
-        let x148 = payload.mass * x146 - (x6 * x128 + x1 * x129);
-        let x149 = x7 * x129 + x6 * x130 - payload.mass * x143;
-        let x150 = x8 * x129 - (x10 * x130 + x11 * x128) - (x7 * x143 + x1 * x146);
-        let x151 = x10 * x129 - (x5 * x130 + x12 * x128) + (x1 * x145 + x6 * x143);
-        let x152 = x11 * x129 - (x12 * x130 + x9 * x128) + (x6 * x146 - x7 * x145);
-        let x153 = s6 * x147 + c6 * x148;
-        let x154 = c6 * x147 - s6 * x148 - 0.068832705569f64 * x126;
-        let x155 = -0.16496755269500002f64 * x126 - x149;
-        let x156 = 0.005511034382675315f64 * x128 + 0.00010375891721868492f64 * x126
-            - 0.0008841235305078049f64 * x127 - 0.068832705569f64 * x140
-            + (c6 * x150 - s6 * x151);
-        let x157 = 0.005511034382675315f64 * x127 - 0.000093569097314605f64 * x126
-            - 0.16496755269500002f64 * x140 - x152 - 0.088f64 * x153;
-        let x158 = 0.000093569097314605f64 * x128 - 0.030389507210667306f64 * x126
-            - 0.00010375891721868492f64 * x127
-            + (0.16496755269500002f64 * x142 + 0.068832705569f64 * x141)
-            + (s6 * x150 + c6 * x151) - 0.088f64 * x149;
-        let x159 = c5 * x154 - s5 * x155 - 0.067870631425f64 * x124;
-        let x160 = -0.014653732538f64 * x124
-            - (-0.068832705569f64 * x127 - 0.16496755269500002f64 * x128 + x153);
-        let x161 = 0.067870631425f64 * x125 + 0.014653732538f64 * x126
-            + (s5 * x154 + c5 * x155);
-        let x162 = 0.024230847133882086f64 * x125
-            + (-0.0015152444733270301f64 * x126 - 0.004600245517563105f64 * x124)
-            + 0.067870631425f64 * x137 + (c5 * x156 - s5 * x157);
-        let x163 = 0.0021640520520981297f64 * x124 - 0.0015152444733270301f64 * x125
-            + 0.014653732538f64 * x137 - x158;
-        let x164 = 0.0021640520520981297f64 * x126 + 0.027133159263935513f64 * x124
-            - 0.004600245517563105f64 * x125
-            + (0.014653732538f64 * x140 - 0.067870631425f64 * x139)
-            + (s5 * x156 + c5 * x157);
-        let x165 = c4 * x159 - s4 * x160;
-        let x166 = s4 * x159 + c4 * x160;
-        let x167 = 1.720683553603f64 * x122 + x165;
-        let x168 = 0.49008027465000004f64 * x122 + x161;
-        let x169 = 0.49008027465000004f64 * x124 - 1.720683553603f64 * x123 - x166;
-        let x170 = 0.13876407268546084f64 * x124 - 0.0039053550262761003f64 * x122
-            - 0.5408292849391829f64 * x123 - 1.720683553603f64 * x131
-            + (c4 * x162 - s4 * x163) - 0.384f64 * x166;
-        let x171 = 0.0016444875773692705f64 * x122 - 0.13876407268546084f64 * x123
-            - 0.49008027465000004f64 * x131 + x164 - 0.0825f64 * x166;
-        let x172 = -0.0825f64 * x161 - 0.384f64 * x165
-            + (-0.0016444875773692705f64 * x124 - 0.632524057252814f64 * x122
-                - 0.0039053550262761003f64 * x123
-                + (-0.49008027465000004f64 * x135 - 1.720683553603f64 * x134)
-                - (s4 * x162 + c4 * x163));
-        let x173 = 0.005487648106562256f64 * x121
-            + (-0.004377257121839584f64 * x122 - 0.12445520614822149f64 * x13)
-            + (0.216193915319552f64 * x121 - 0.008919761981448004f64 * x122)
-            + (s3 * x170 + c3 * x171) - 0.0825f64 * x169;
-        let x174 = c1
-            * (x15 + 0.01026110182100817f64 * qd[1] - 0.9896232897634767f64 * x13
-                + (x119 - x120) - 0.316f64 * (x117 + x118))
-            + s1
-                * (-0.9896232897634767f64 * x14 - 0.00398335888393552f64 * x13
-                    + (c2
+            - 0.0008841235305078049f64 * col1_dw5_x;
+        let x24 = 0.005511034382675315f64 * col1_dw5_x
+            - 0.000093569097314605f64 * col1_dw4_y;
+        let x25 = -0.000093569097314605f64 * col1_dw6_z
+            - 0.030389507210667306f64 * col1_dw4_y
+            - 0.00010375891721868492f64 * col1_dw5_x;
+        let col1_dw6_x = c6 * col1_dw5_x - s6 * col1_dw4_y;
+        let x26 = s6 * col1_dw5_x + c6 * col1_dw4_y;
+        let x27 = x8 * col1_dw6_x + (x11 * col1_dw6_z - x10 * x26);
+        let x28 = x10 * col1_dw6_x + (x12 * col1_dw6_z - x5 * x26);
+        let x29 = x11 * col1_dw6_x + (x9 * col1_dw6_z - x12 * x26);
+        let x30 = c1 * qd[1];
+        let x31 = s1 * qd[1];
+        let x32 = 0.01026110182100817f64 * c1 - 0.0007689361029464f64 * s1;
+        let x33 = 0.00398335888393552f64 * (c1 * c1)
+            - s1 * (0.00398335888393552f64 * s1 + 0.9896232897634767f64 * c1);
+        let x34 = qd[1] * x32;
+        let x35 = qd[0] * x33;
+        let x36 = c1 * c2;
+        /// joint 3 (joint4), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs3_w_x = c1 * s2;
+        /// joint 2 (joint3), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cv2_w_x = s1 * qd[2];
+        let cv2_w_z = qd[0] + c1 * qd[2];
+        let csd2_w_y = s1 * cv2_w_z - c1 * cv2_w_x;
+        let x37 = 0.684157959872f64 * x36 - 0.028227094878000014f64 * cs3_w_x;
+        let x38 = 0.684157959872f64 * s2 + 0.028227094878000014f64 * c2;
+        let x39 = 0.028227094878000014f64 * x14 - 0.684157959872f64 * x13;
+        let x40 = 0.01159586409516608f64 * x36
+            + (0.00012191242095074308f64 * cs3_w_x - 0.005487648106562256f64 * s1);
+        let x41 = -0.00012191242095074308f64 * x36 - 0.004377257121839584f64 * s1;
+        let x42 = 0.004377257121839584f64 * cs3_w_x + 0.12445520614822149f64 * s1
+            - 0.005487648106562256f64 * x36;
+        let x43 = s1 * x37;
+        let x44 = c1 * x39;
+        let x45 = 2f64 * (0.316f64 * x43 + 0.316f64 * x44);
+        let x46 = -0.316f64 * x43;
+        let x47 = x45 + (x46 + (x36 * x40 + (s1 * x42 - cs3_w_x * x41) + x46));
+        let x48 = x45 + (s2 * col1_ni2_x - 0.00012191242095074308f64 * (s2 * c2));
+        let x49 = -0.316f64 * x44;
+        let x50 = x45
+            + (x49
+                + (x14 * (0.00012191242095074308f64 * x13 - 0.004377257121839584f64 * c1)
+                    + c1
                         * (0.005487648106562256f64 * x13
-                            - 0.00012191242095074308f64 * x122
-                            - 0.01159586409516608f64 * x121 + (c3 * x170 - s3 * x171))
-                        - s2
-                            * (0.00012191242095074308f64 * x121
-                                + 0.004377257121839584f64 * x13 - x172
-                                - 0.0825f64 * (s3 * x167 + c3 * x168)))
-                    - 0.316f64
-                        * (s2 * (0.028227094878000014f64 * x13 + (c3 * x167 - s3 * x168))
-                            + c2 * (-0.684157959872f64 * x13 - x169)))
-            + (c1 * (x15 - x173)
-                - s1
-                    * (0.00398335888393552f64 * x13 + 0.0007689361029464f64 * qd[1]
-                        - (0.12445520614822149f64 * w2_z - 0.004377257121839584f64 * w2_y
-                            - 0.005487648106562256f64 * w2_x
-                            + (0.684157959872f64 * mom_acc2_y
-                                - 0.028227094878000014f64 * mom_acc2_x) + (x115 + x116)
-                            - 0.0825f64 * mom_f3_z)));
-        let x175 = x16 - x17;
-        let x176 = c4 * x73 + s4 * x175;
-        let x177 = s4 * x73 - c4 * x175;
-        let x178 = c5 * x176 - s5 * x71;
-        let x179 = s5 * x176 + c5 * x71;
-        let x180 = c6 * x178 + s6 * x177;
-        let x181 = c6 * x177 - s6 * x178;
-        let x182 = -0.316f64 * x18 - 0.316f64 * x19;
-        let x183 = c3 * mom_acc2_y - 0.0825f64 * (s3 * x175);
-        let x184 = -0.0825f64 * (c3 * x175) - s3 * mom_acc2_y;
-        let x185 = 0.384f64 * x175 + x183;
-        let x186 = 0.0825f64 * x175 + x184;
-        let x187 = x72 + 0.384f64 * x73 - x182;
-        let x188 = c4 * x185 - s4 * x187;
-        let x189 = s4 * x185 + c4 * x187;
-        let x190 = c5 * x188 + s5 * x186;
-        let x191 = c5 * x186 - s5 * x188;
-        let x192 = 0.088f64 * x177 + x191;
-        let x193 = 0.088f64 * x179 + x189;
-        let x194 = c6 * x190 + s6 * x193;
-        let x195 = c6 * x193 - s6 * x190;
-        let x196 = x1 * x181 - x7 * x179 + payload.mass * x194;
-        let x197 = x6 * x179 - x1 * x180 + payload.mass * x195;
-        let x198 = x7 * x180 - x6 * x181 - payload.mass * x192;
-        let x199 = x8 * x180 + (x10 * x181 + x11 * x179) - (x7 * x192 + x1 * x195);
-        let x200 = x10 * x180 + (x5 * x181 + x12 * x179) + (x1 * x194 + x6 * x192);
-        let x201 = x11 * x180 + (x12 * x181 + x9 * x179) + (x6 * x195 - x7 * x194);
-        let x202 = s6 * x196 + c6 * x197;
-        let x203 = 0.068832705569f64 * x177 + (c6 * x196 - s6 * x197);
-        let x204 = 0.16496755269500002f64 * x177 - x198;
-        let x205 = -0.005511034382675315f64 * x179 - 0.00010375891721868492f64 * x177
-            - 0.0008841235305078049f64 * x178 - 0.068832705569f64 * x189
-            + (c6 * x199 - s6 * x200);
-        let x206 = 0.005511034382675315f64 * x178 + 0.000093569097314605f64 * x177
-            - 0.16496755269500002f64 * x189 - x201 - 0.088f64 * x202;
-        let x207 = 0.030389507210667306f64 * x177 - 0.000093569097314605f64 * x179
-            - 0.00010375891721868492f64 * x178
-            + (0.16496755269500002f64 * x191 + 0.068832705569f64 * x190)
-            + (s6 * x199 + c6 * x200) - 0.088f64 * x198;
-        let x208 = 0.067870631425f64 * x71 + (c5 * x203 - s5 * x204);
-        let x209 = 0.014653732538f64 * x71
-            - (0.16496755269500002f64 * x179 - 0.068832705569f64 * x178 + x202);
-        let x210 = 0.067870631425f64 * x176 - 0.014653732538f64 * x177
-            + (s5 * x203 + c5 * x204);
-        let x211 = 0.024230847133882086f64 * x176
-            + (0.0015152444733270301f64 * x177 + 0.004600245517563105f64 * x71)
-            + 0.067870631425f64 * x186 + (c5 * x205 - s5 * x206);
-        let x212 = -0.0015152444733270301f64 * x176 - 0.0021640520520981297f64 * x71
-            + 0.014653732538f64 * x186 - x207;
-        let x213 = -0.0021640520520981297f64 * x177 - 0.027133159263935513f64 * x71
-            - 0.004600245517563105f64 * x176
-            + (0.014653732538f64 * x189 - 0.067870631425f64 * x188)
-            + (s5 * x205 + c5 * x206);
-        let x214 = c4 * x208 - s4 * x209;
-        let x215 = s4 * x208 + c4 * x209;
-        let x216 = 1.720683553603f64 * x175 + x214;
-        let x217 = 0.49008027465000004f64 * x175 + x210;
-        let x218 = 1.720683553603f64 * x73 - 0.49008027465000004f64 * x71 - x215;
-        let x219 = 0.5408292849391829f64 * x73
-            + (-0.13876407268546084f64 * x71 - 0.0039053550262761003f64 * x175)
-            - 1.720683553603f64 * x182 + (c4 * x211 - s4 * x212) - 0.384f64 * x215;
-        let x220 = 0.13876407268546084f64 * x73 + 0.0016444875773692705f64 * x175
-            - 0.49008027465000004f64 * x182 + x213 - 0.0825f64 * x215;
-        let x221 = -0.0825f64 * x210 - 0.384f64 * x214
-            + (0.0039053550262761003f64 * x73
-                + (0.0016444875773692705f64 * x71 - 0.632524057252814f64 * x175)
-                + (-0.49008027465000004f64 * x184 - 1.720683553603f64 * x183)
-                - (s4 * x211 + c4 * x212));
-        let x222 = c3 * x216 - s3 * x217;
-        let x223 = 0.01159586409516608f64 * w2_y - 0.00012191242095074308f64 * x175
-            + (c3 * x219 - s3 * x220);
-        let x224 = x20 - x221 - 0.0825f64 * (s3 * x216 + c3 * x217);
-        let x225 = x119 + s2 * x223 + (c2 * x224 - x120)
-            + 0.316f64 * (c2 * x222 - x117 - (x118 - s2 * x218));
-        let x226 = s1
-            * (c2 * x223 - s2 * mom_n2_x - (c2 * mom_n2_y + s2 * x224)
-                - 0.316f64 * (c2 * mom_f2_x + s2 * x222 - (s2 * mom_f2_y + c2 * x218)))
-            - c1
-                * (-0.005487648106562256f64 * w2_y - 0.004377257121839584f64 * x175
-                    + (0.684157959872f64 * x182 - 0.028227094878000014f64 * mom_acc2_y)
-                    + (s3 * x219 + c3 * x220) - 0.0825f64 * x218);
-        let x227 = 0.384f64 * w3_y - 0.0825f64 * w3_x;
-        let x228 = c4 * w3_y;
-        let x229 = s4 * w3_y;
-        let x230 = c5 * x228 - s5 * w3_x;
-        let x231 = s5 * x228 + c5 * w3_x;
-        let x232 = c6 * x230 + s6 * x229;
-        let x233 = c6 * x229 - s6 * x230;
-        let x234 = 0.0825f64 * x71 - x70;
-        let x235 = c4 * mom_acc3_y - s4 * x227;
-        let x236 = s4 * mom_acc3_y + c4 * x227;
-        let x237 = c5 * x235 + s5 * x234;
-        let x238 = c5 * x234 - s5 * x235;
-        let x239 = 0.088f64 * x229 + x238;
-        let x240 = 0.088f64 * x231 + x236;
-        let x241 = c6 * x237 + s6 * x240;
-        let x242 = c6 * x240 - s6 * x237;
-        let x243 = x1 * x233 - x7 * x231 + payload.mass * x241;
-        let x244 = x6 * x231 - x1 * x232 + payload.mass * x242;
-        let x245 = x7 * x232 - x6 * x233 - payload.mass * x239;
-        let x246 = x8 * x232 + (x10 * x233 + x11 * x231) - (x7 * x239 + x1 * x242);
-        let x247 = x10 * x232 + (x5 * x233 + x12 * x231) + (x1 * x241 + x6 * x239);
-        let x248 = x11 * x232 + (x12 * x233 + x9 * x231) + (x6 * x242 - x7 * x241);
-        let x249 = s6 * x243 + c6 * x244;
-        let x250 = 0.068832705569f64 * x229 + (c6 * x243 - s6 * x244);
-        let x251 = 0.16496755269500002f64 * x229 - x245;
-        let x252 = -0.005511034382675315f64 * x231 - 0.00010375891721868492f64 * x229
-            - 0.0008841235305078049f64 * x230 - 0.068832705569f64 * x236
-            + (c6 * x246 - s6 * x247);
-        let x253 = 0.005511034382675315f64 * x230 + 0.000093569097314605f64 * x229
-            - 0.16496755269500002f64 * x236 - x248 - 0.088f64 * x249;
-        let x254 = 0.030389507210667306f64 * x229 - 0.000093569097314605f64 * x231
-            - 0.00010375891721868492f64 * x230
-            + (0.16496755269500002f64 * x238 + 0.068832705569f64 * x237)
-            + (s6 * x246 + c6 * x247) - 0.088f64 * x245;
-        let x255 = 0.067870631425f64 * w3_x + (c5 * x250 - s5 * x251);
-        let x256 = 0.014653732538f64 * w3_x
-            - (0.16496755269500002f64 * x231 - 0.068832705569f64 * x230 + x249);
-        let x257 = 0.067870631425f64 * x228 - 0.014653732538f64 * x229
-            + (s5 * x250 + c5 * x251);
-        let x258 = 0.024230847133882086f64 * x228
-            + (0.0015152444733270301f64 * x229 + 0.004600245517563105f64 * w3_x)
-            + 0.067870631425f64 * x234 + (c5 * x252 - s5 * x253);
-        let x259 = -0.0015152444733270301f64 * x228 - 0.0021640520520981297f64 * w3_x
-            + 0.014653732538f64 * x234 - x254;
-        let x260 = -0.0021640520520981297f64 * x229 - 0.027133159263935513f64 * w3_x
-            - 0.004600245517563105f64 * x228
-            + (0.014653732538f64 * x236 - 0.067870631425f64 * x235)
-            + (s5 * x252 + c5 * x253);
-        let x261 = c4 * x255 - s4 * x256;
-        let x262 = s4 * x255 + c4 * x256;
-        let x263 = 1.720683553603f64 * w3_y - 0.49008027465000004f64 * w3_x - x262;
-        let x264 = 0.5408292849391829f64 * w3_y - 0.13876407268546084f64 * w3_x
-            + (c4 * x258 - s4 * x259) - 0.384f64 * x262;
-        let x265 = x21 + x260 - 0.0825f64 * x262;
-        let x266 = c3 * x261 - x111 - (x112 + s3 * x257);
-        let x267 = c3 * x264 - x115 - (x116 + s3 * x265);
-        let x268 = -(-0.0825f64 * x257 - 0.384f64 * x261
-            + (0.0039053550262761003f64 * w3_y + 0.0016444875773692705f64 * w3_x
-                + (-0.49008027465000004f64 * x234 - 1.720683553603f64 * mom_acc3_y)
-                - (s4 * x258 + c4 * x259)))
-            - 0.0825f64 * (x109 + s3 * x261 + (c3 * x257 - x110));
-        let x269 = x113 + s3 * x264 + (c3 * x265 - x114) - 0.0825f64 * x263;
-        let x270 = s2 * x267 + c2 * x268 + 0.316f64 * (c2 * x266 + s2 * x263);
-        let x271 = s1 * (c2 * x267 - s2 * x268 - 0.316f64 * (s2 * x266 - c2 * x263))
-            - c1 * x269;
-        let x272 = c5 * x22;
-        let x273 = s5 * x22;
-        let x274 = s6 * w4_x - c6 * x272;
-        let x275 = s6 * x272 + c6 * w4_x;
-        let x276 = c5 * mom_acc5_z;
-        let x277 = s5 * mom_acc5_z;
-        let x278 = 0.088f64 * w4_x + x277;
-        let x279 = mom_acc4_x - 0.088f64 * x273;
-        let x280 = s6 * x279 - c6 * x276;
-        let x281 = s6 * x276 + c6 * x279;
-        let x282 = x1 * x275 + x7 * x273 + payload.mass * x280;
-        let x283 = payload.mass * x281 - (x6 * x273 + x1 * x274);
-        let x284 = x7 * x274 - x6 * x275 - payload.mass * x278;
-        let x285 = x8 * x274 + (x10 * x275 - x11 * x273) - (x7 * x278 + x1 * x281);
-        let x286 = x10 * x274 + (x5 * x275 - x12 * x273) + (x1 * x280 + x6 * x278);
-        let x287 = x11 * x274 + (x12 * x275 - x9 * x273) + (x6 * x281 - x7 * x280);
-        let x288 = s6 * x282 + c6 * x283;
-        let x289 = 0.068832705569f64 * w4_x + (c6 * x282 - s6 * x283);
-        let x290 = 0.16496755269500002f64 * w4_x - x284;
-        let x291 = 0.068832705569f64 * x272 - 0.16496755269500002f64 * x273 + x288;
-        let x292 = 0.0008841235305078049f64 * x272
-            + (0.005511034382675315f64 * x273 - 0.00010375891721868492f64 * w4_x)
-            - 0.068832705569f64 * mom_acc4_x + (c6 * x285 - s6 * x286);
-        let x293 = 0.000093569097314605f64 * w4_x - 0.005511034382675315f64 * x272
-            - 0.16496755269500002f64 * mom_acc4_x - x287 - 0.088f64 * x288;
-        let x294 = 0.00010375891721868492f64 * x272
-            + (0.000093569097314605f64 * x273 + 0.030389507210667306f64 * w4_x)
-            + (0.16496755269500002f64 * x277 - 0.068832705569f64 * x276)
-            + (s6 * x285 + c6 * x286) - 0.088f64 * x284;
-        let x295 = c5 * x289 - s5 * x290;
-        let x296 = -0.067870631425f64 * x22 - 0.014653732538f64 * w4_x
-            + (s5 * x289 + c5 * x290);
-        let x297 = 0.0015152444733270301f64 * w4_x - 0.024230847133882086f64 * x22
-            + (c5 * x292 - s5 * x293);
-        let x298 = x23 - x294;
-        let x299 = c4 * x295 - x101 - (x102 - s4 * x291);
-        let x300 = x99 + s4 * x295 - (x100 + c4 * x291);
-        let x301 = c4 * x297 - x107 - (x108 + s4 * x298) - 0.384f64 * x300;
-        let x302 = 0.004600245517563105f64 * x22 - 0.0021640520520981297f64 * w4_x
-            + (0.014653732538f64 * mom_acc4_x + 0.067870631425f64 * mom_acc5_z)
-            + (s5 * x292 + c5 * x293) - 0.0825f64 * x300;
-        let x303 = -0.0825f64 * x296 - 0.384f64 * x299
-            - (x105 + s4 * x297 + (c4 * x298 - x106));
-        let x304 = c3 * x299 - s3 * x296;
-        let x305 = c3 * x301 - s3 * x302;
-        let x306 = -x303 - 0.0825f64 * (s3 * x299 + c3 * x296);
-        let x307 = s3 * x301 + c3 * x302 + 0.0825f64 * x300;
-        let x308 = s2 * x305 + c2 * x306 + 0.316f64 * (c2 * x304 - s2 * x300);
-        let x309 = s1 * (c2 * x305 - s2 * x306 - 0.316f64 * (s2 * x304 + c2 * x300))
-            - c1 * x307;
-        let x310 = c6 * w5_y;
-        let x311 = s6 * w5_y;
-        let x312 = c6 * mom_acc5_y + 0.088f64 * x26;
-        let x313 = 0.088f64 * x25 - s6 * mom_acc5_y;
-        let x314 = payload.mass * x312 - (x1 * x311 + x7 * w5_x);
-        let x315 = x6 * w5_x - x1 * x310 + payload.mass * x313;
-        let x316 = x7 * x310 + x6 * x311 + payload.mass * mom_acc5_x;
-        let x317 = x8 * x310 + (x11 * w5_x - x10 * x311) - (x1 * x313 - x7 * mom_acc5_x);
-        let x318 = x10 * x310 + (x12 * w5_x - x5 * x311) + (x1 * x312 - x6 * mom_acc5_x);
-        let x319 = x11 * x310 + (x9 * w5_x - x12 * x311) + (x6 * x313 - x7 * x312);
-        let x320 = c6 * x314 - s6 * x315;
-        let x321 = s6 * x314 + c6 * x315;
-        let x322 = 0.16496755269500002f64 * w5_x - 0.068832705569f64 * w5_y + x321;
-        let x323 = -0.0008841235305078049f64 * w5_y - 0.005511034382675315f64 * w5_x
-            + (c6 * x317 - s6 * x318);
-        let x324 = x24 - x319 - 0.088f64 * x321;
-        let x325 = -0.00010375891721868492f64 * w5_y - 0.000093569097314605f64 * w5_x
-            + (0.068832705569f64 * mom_acc5_y - 0.16496755269500002f64 * mom_acc5_x)
-            + (s6 * x317 + c6 * x318) - 0.088f64 * x316;
-        let x326 = c5 * x320 - x93 - (x94 - s5 * x316);
-        let x327 = x91 + s5 * x320 - (x92 + c5 * x316);
-        let x328 = c5 * x323 - x97 - (x98 + s5 * x324);
-        let x329 = x95 + s5 * x323 + (c5 * x324 - x96);
-        let x330 = c4 * x326 + s4 * x322;
-        let x331 = s4 * x326 - c4 * x322;
-        let x332 = c4 * x328 + s4 * x325 - 0.384f64 * x331;
-        let x333 = x329 - 0.0825f64 * x331;
-        let x334 = -0.0825f64 * x327 - 0.384f64 * x330 - (s4 * x328 - c4 * x325);
-        let x335 = c3 * x330 - s3 * x327;
-        let x336 = c3 * x332 - s3 * x333;
-        let x337 = -x334 - 0.0825f64 * (s3 * x330 + c3 * x327);
-        let x338 = s3 * x332 + c3 * x333 + 0.0825f64 * x331;
-        let x339 = s2 * x336 + c2 * x337 + 0.316f64 * (c2 * x335 - s2 * x331);
-        let x340 = s1 * (c2 * x336 - s2 * x337 - 0.316f64 * (s2 * x335 + c2 * x331))
-            - c1 * x338;
-        let x341 = x7 * w6_y + x6 * w6_x;
-        let x342 = x79 - x28;
-        let x343 = x27 + x78;
-        let x344 = x81 + (x8 * w6_y - x30);
-        let x345 = x80 + (x29 - x5 * w6_x);
-        let x346 = c6 * x342 - x84 - (x85 - s6 * x343);
-        let x347 = x82 + s6 * x342 - (x83 + c6 * x343);
-        let x348 = c6 * x344 - x89 - (x90 + s6 * x345);
-        let x349 = -(x11 * w6_y - x12 * w6_x - (x6 * mom_acc6_x + x7 * mom_acc6_y))
-            - 0.088f64 * x347;
-        let x350 = x87 + s6 * x344 + (c6 * x345 - x88) - 0.088f64 * x341;
-        let x351 = c5 * x346 + s5 * x341;
-        let x352 = s5 * x346 - c5 * x341;
-        let x353 = c5 * x348 - s5 * x349;
-        let x354 = s5 * x348 + c5 * x349;
-        let x355 = c4 * x351 + s4 * x347;
-        let x356 = s4 * x351 - c4 * x347;
-        let x357 = c4 * x353 + s4 * x350 - 0.384f64 * x356;
-        let x358 = x354 - 0.0825f64 * x356;
-        let x359 = -0.0825f64 * x352 - 0.384f64 * x355 - (s4 * x353 - c4 * x350);
-        let x360 = c3 * x355 - s3 * x352;
-        let x361 = c3 * x357 - s3 * x358;
-        let x362 = -x359 - 0.0825f64 * (s3 * x355 + c3 * x352);
-        let x363 = s3 * x357 + c3 * x358 + 0.0825f64 * x356;
-        let x364 = s2 * x361 + c2 * x362 + 0.316f64 * (c2 * x360 - s2 * x356);
-        let x365 = s1 * (c2 * x361 - s2 * x362 - 0.316f64 * (s2 * x360 + c2 * x356))
-            - c1 * x363;
-        let x366 = c1 * qd[1];
-        let x367 = s1 * qd[1];
-        let x368 = c2 * qd[2];
-        let x369 = s2 * qd[2];
-        let x370 = c3 * qd[3];
-        let x371 = s3 * qd[3];
-        let x372 = c4 * qd[4];
-        let x373 = s4 * qd[4];
-        let x374 = c5 * qd[5];
-        let x375 = s5 * qd[5];
-        let x376 = c6 * qd[6];
-        let x377 = s6 * qd[6];
-        let x378 = c2 * x366 - s1 * x369;
-        let x379 = s2 * x366 + s1 * x368;
-        let x380 = 0.316f64 * x378 - 0.0825f64 * x367;
-        let x381 = c3 * x379 - x32 * x371;
-        let x382 = x32 * x370 + s3 * x379;
-        let x383 = 0.316f64 * x381 - 0.0825f64 * x382;
-        let x384 = -0.0825f64 * x381 - 0.316f64 * x382;
-        let x385 = c1 * x370 - s3 * x367 - (c3 * x378 - x31 * x371);
-        let x386 = x31 * x370 + s3 * x378 - (c3 * x367 + c1 * x371);
-        let x387 = x383 + 0.384f64 * x379;
-        let x388 = 0.0825f64 * x379 + x384;
-        let x389 = 0.384f64 * x385 + 0.0825f64 * x386 - x380;
-        let x390 = c4 * x387 - x36 * x373 - (x37 * x372 + s4 * x389);
-        let x391 = x36 * x372 + s4 * x387 + (c4 * x389 - x37 * x373);
-        let x392 = x32 * x372 + s4 * x379 + (c4 * x385 - col0_dw3_x * x373);
-        let x393 = c4 * x379 - x32 * x373 - (col0_dw3_x * x372 + s4 * x385);
-        let x394 = c5 * x390 - col0_acc4_x * x375 + (col0_acc4_z * x374 + s5 * x388);
-        let x395 = c5 * x388 - col0_acc4_z * x375 - (col0_acc4_x * x374 + s5 * x390);
-        let x396 = c5 * x392 - col0_dw4_x * x375 + (col0_dw3_y * x374 + s5 * x386);
-        let x397 = c5 * x386 - col0_dw3_y * x375 - (col0_dw4_x * x374 + s5 * x392);
-        let x398 = x395 - 0.088f64 * x393;
-        let x399 = x391 - 0.088f64 * x397;
-        let x400 = c6 * x394 - col0_acc5_x * x377 + (x39 * x376 + s6 * x399);
-        let x401 = c6 * x399 - x39 * x377 - (col0_acc5_x * x376 + s6 * x394);
-        let x402 = c6 * x396 - col0_dw5_x * x377 - (col0_dw4_y * x376 + s6 * x393);
-        let x403 = col0_dw5_x * x376 + s6 * x396 + (c6 * x393 - col0_dw4_y * x377);
-        let x404 = payload.mass * x400 + (x7 * x397 - x1 * x403);
-        let x405 = payload.mass * x401 - (x6 * x397 + x1 * x402);
-        let x406 = x7 * x402 + x6 * x403 - payload.mass * x398;
-        let x407 = x8 * x402 - (x10 * x403 + x11 * x397) - (x7 * x398 + x1 * x401);
-        let x408 = x10 * x402 - (x5 * x403 + x12 * x397) + (x1 * x400 + x6 * x398);
-        let x409 = x11 * x402 - (x12 * x403 + x9 * x397) + (x6 * x401 - x7 * x400);
-        let x410 = col0_fi6_x * x376 + s6 * x404 + (c6 * x405 - col0_fi6_y * x377);
-        let x411 = c6 * x404 - col0_fi6_x * x377 - (col0_fi6_y * x376 + s6 * x405)
-            - 0.068832705569f64 * x393;
-        let x412 = -0.16496755269500002f64 * x393 - x406;
-        let x413 = 0.005511034382675315f64 * x397 + 0.00010375891721868492f64 * x393
-            - 0.0008841235305078049f64 * x396 - 0.068832705569f64 * x391
-            + (c6 * x407 - col0_ni6_x * x377 - (col0_ni6_y * x376 + s6 * x408));
-        let x414 = 0.005511034382675315f64 * x396 - 0.000093569097314605f64 * x393
-            - 0.16496755269500002f64 * x391 - x409 - 0.088f64 * x410;
-        let x415 = 0.000093569097314605f64 * x397 - 0.030389507210667306f64 * x393
-            - 0.00010375891721868492f64 * x396
-            + (0.16496755269500002f64 * x395 + 0.068832705569f64 * x394)
-            + (col0_ni6_x * x376 + s6 * x407 + (c6 * x408 - col0_ni6_y * x377))
-            - 0.088f64 * x406;
-        let x416 = c5 * x411 - col0_f5_x * x375 - (col0_f5_y * x374 + s5 * x412)
-            - 0.067870631425f64 * x386;
-        let x417 = -0.014653732538f64 * x386
-            - (-0.068832705569f64 * x396 - 0.16496755269500002f64 * x397 + x410);
-        let x418 = 0.067870631425f64 * x392 + 0.014653732538f64 * x393
-            + (col0_f5_x * x374 + s5 * x411 + (c5 * x412 - col0_f5_y * x375));
-        let x419 = 0.024230847133882086f64 * x392
-            + (-0.0015152444733270301f64 * x393 - 0.004600245517563105f64 * x386)
-            + 0.067870631425f64 * x388
-            + (c5 * x413 - col0_n5_x * x375 - (col0_n5_y * x374 + s5 * x414));
-        let x420 = 0.0021640520520981297f64 * x386 - 0.0015152444733270301f64 * x392
-            + 0.014653732538f64 * x388 - x415;
-        let x421 = 0.0021640520520981297f64 * x393 + 0.027133159263935513f64 * x386
-            - 0.004600245517563105f64 * x392
-            + (0.014653732538f64 * x391 - 0.067870631425f64 * x390)
-            + (col0_n5_x * x374 + s5 * x413 + (c5 * x414 - col0_n5_y * x375));
-        let x422 = c4 * x416 - col0_f4_x * x373 - (col0_f4_y * x372 + s4 * x417);
-        let x423 = col0_f4_x * x372 + s4 * x416 + (c4 * x417 - col0_f4_y * x373);
-        let x424 = 1.720683553603f64 * x379 + x422;
-        let x425 = 0.49008027465000004f64 * x379 + x418;
-        let x426 = 1.720683553603f64 * x385 + 0.49008027465000004f64 * x386 - x423;
-        let x427 = 0.5408292849391829f64 * x385
-            + (0.13876407268546084f64 * x386 - 0.0039053550262761003f64 * x379)
-            - 1.720683553603f64 * x380
-            + (c4 * x419 - col0_n4_x * x373 - (col0_n4_y * x372 + s4 * x420))
-            - 0.384f64 * x423;
-        let x428 = 0.13876407268546084f64 * x385 + 0.0016444875773692705f64 * x379
-            - 0.49008027465000004f64 * x380 + x421 - 0.0825f64 * x423;
-        let x429 = -0.0825f64 * x418 - 0.384f64 * x422
-            + (0.0039053550262761003f64 * x385
-                + (-0.0016444875773692705f64 * x386 - 0.632524057252814f64 * x379)
-                + (-0.49008027465000004f64 * x384 - 1.720683553603f64 * x383)
-                - (col0_n4_x * x372 + s4 * x419 + (c4 * x420 - col0_n4_y * x373)));
-        let x430 = 0.028227094878000014f64 * x367
-            + (c3 * x424 - col0_f3_x * x371 - (col0_f3_y * x370 + s3 * x425));
-        let x431 = -0.684157959872f64 * x367 - x426;
-        let x432 = 0.005487648106562256f64 * x367 - 0.00012191242095074308f64 * x379
-            - 0.01159586409516608f64 * x378
-            + (c3 * x427 - col0_n3_x * x371 - (col0_n3_y * x370 + s3 * x428));
-        let x433 = 0.00012191242095074308f64 * x378 + 0.004377257121839584f64 * x367
-            - x429
-            - 0.0825f64
-                * (col0_f3_x * x370 + s3 * x424 + (c3 * x425 - col0_f3_y * x371));
-        let x434 = 0.005487648106562256f64 * x378
-            + (-0.004377257121839584f64 * x379 - 0.12445520614822149f64 * x367)
-            + (0.216193915319552f64 * x378 - 0.008919761981448004f64 * x379)
-            + (col0_n3_x * x370 + s3 * x427 + (c3 * x428 - col0_n3_y * x371))
-            - 0.0825f64 * x426;
-        let x435 = 0.316f64
-            * (c2 * x430 - col0_f2_x * x369 - (col0_f2_y * x368 + s2 * x431))
-            + (0.0007689361029464f64 * x367 - 0.01026110182100817f64 * x366
-                + (col0_n2_x * x368 + s2 * x432 + (c2 * x433 - col0_n2_y * x369)));
-        let x436 = c3 * x369 + c2 * x371;
-        let x437 = c2 * x370 - s3 * x369;
-        let x438 = -0.316f64 * x436 - 0.0825f64 * x437;
-        let x439 = 0.0825f64 * x436 - 0.316f64 * x437;
-        let x440 = c3 * x368 - s2 * x371;
-        let x441 = s3 * x368 + s2 * x370;
-        let x442 = x438 - 0.384f64 * x369;
-        let x443 = x439 - 0.0825f64 * x369;
-        let x444 = 0.316f64 * x368 + (0.384f64 * x440 - 0.0825f64 * x441);
-        let x445 = c4 * x442 - x47 * x373 - (x48 * x372 + s4 * x444);
-        let x446 = x47 * x372 + s4 * x442 + (c4 * x444 - x48 * x373);
-        let x447 = c4 * x440 - col1_dw3_x * x373 + (c2 * x372 - s4 * x369);
-        let x448 = col1_dw3_x * x372 + s4 * x440 + (c4 * x369 + c2 * x373);
-        let x449 = c5 * x445 - col1_acc4_x * x375 + (col1_acc4_z * x374 + s5 * x443);
-        let x450 = c5 * x443 - col1_acc4_z * x375 - (col1_acc4_x * x374 + s5 * x445);
-        let x451 = c5 * x447 - col1_dw4_x * x375 - (x46 * x374 + s5 * x441);
-        let x452 = col1_dw4_x * x374 + s5 * x447 + (c5 * x441 - x46 * x375);
-        let x453 = x450 + 0.088f64 * x448;
-        let x454 = x446 + 0.088f64 * x452;
-        let x455 = c6 * x449 - col1_acc5_x * x377 + (x50 * x376 + s6 * x454);
-        let x456 = c6 * x454 - x50 * x377 - (col1_acc5_x * x376 + s6 * x449);
-        let x457 = c6 * x451 - col1_dw5_x * x377 - (col1_dw4_y * x376 - s6 * x448);
-        let x458 = col1_dw5_x * x376 + s6 * x451 - (col1_dw4_y * x377 + c6 * x448);
-        let x459 = payload.mass * x455 - (x1 * x458 + x7 * x452);
-        let x460 = payload.mass * x456 + (x6 * x452 - x1 * x457);
-        let x461 = x7 * x457 + x6 * x458 - payload.mass * x453;
-        let x462 = x8 * x457 + (x11 * x452 - x10 * x458) - (x7 * x453 + x1 * x456);
-        let x463 = x10 * x457 + (x12 * x452 - x5 * x458) + (x1 * x455 + x6 * x453);
-        let x464 = x11 * x457 + (x9 * x452 - x12 * x458) + (x6 * x456 - x7 * x455);
-        let x465 = col1_fi6_x * x376 + s6 * x459 + (c6 * x460 - col1_fi6_y * x377);
-        let x466 = 0.068832705569f64 * x448
-            + (c6 * x459 - col1_fi6_x * x377 - (col1_fi6_y * x376 + s6 * x460));
-        let x467 = 0.16496755269500002f64 * x448 - x461;
-        let x468 = -0.005511034382675315f64 * x452 - 0.00010375891721868492f64 * x448
-            - 0.0008841235305078049f64 * x451 - 0.068832705569f64 * x446
-            + (c6 * x462 - col1_ni6_x * x377 - (col1_ni6_y * x376 + s6 * x463));
-        let x469 = 0.005511034382675315f64 * x451 + 0.000093569097314605f64 * x448
-            - 0.16496755269500002f64 * x446 - x464 - 0.088f64 * x465;
-        let x470 = 0.030389507210667306f64 * x448 - 0.000093569097314605f64 * x452
-            - 0.00010375891721868492f64 * x451
-            + (0.16496755269500002f64 * x450 + 0.068832705569f64 * x449)
-            + (col1_ni6_x * x376 + s6 * x462 + (c6 * x463 - col1_ni6_y * x377))
-            - 0.088f64 * x461;
-        let x471 = 0.067870631425f64 * x441
-            + (c5 * x466 - col1_f5_x * x375 - (col1_f5_y * x374 + s5 * x467));
-        let x472 = 0.014653732538f64 * x441
-            - (0.16496755269500002f64 * x452 - 0.068832705569f64 * x451 + x465);
-        let x473 = 0.067870631425f64 * x447 - 0.014653732538f64 * x448
-            + (col1_f5_x * x374 + s5 * x466 + (c5 * x467 - col1_f5_y * x375));
-        let x474 = 0.024230847133882086f64 * x447
-            + (0.0015152444733270301f64 * x448 + 0.004600245517563105f64 * x441)
-            + 0.067870631425f64 * x443
-            + (c5 * x468 - col1_n5_x * x375 - (col1_n5_y * x374 + s5 * x469));
-        let x475 = -0.0015152444733270301f64 * x447 - 0.0021640520520981297f64 * x441
-            + 0.014653732538f64 * x443 - x470;
-        let x476 = -0.0021640520520981297f64 * x448 - 0.027133159263935513f64 * x441
-            - 0.004600245517563105f64 * x447
-            + (0.014653732538f64 * x446 - 0.067870631425f64 * x445)
-            + (col1_n5_x * x374 + s5 * x468 + (c5 * x469 - col1_n5_y * x375));
-        let x477 = c4 * x471 - col1_f4_x * x373 - (col1_f4_y * x372 + s4 * x472);
-        let x478 = col1_f4_x * x372 + s4 * x471 + (c4 * x472 - col1_f4_y * x373);
-        let x479 = x477 - 1.720683553603f64 * x369;
-        let x480 = x473 - 0.49008027465000004f64 * x369;
-        let x481 = 1.720683553603f64 * x440 - 0.49008027465000004f64 * x441 - x478;
-        let x482 = 0.5408292849391829f64 * x440
-            + (0.0039053550262761003f64 * x369 - 0.13876407268546084f64 * x441)
-            + 0.5437360029385481f64 * x368
-            + (c4 * x474 - col1_n4_x * x373 - (col1_n4_y * x372 + s4 * x475))
-            - 0.384f64 * x478;
-        let x483 = 0.13876407268546084f64 * x440 - 0.0016444875773692705f64 * x369
-            + 0.15486536678940002f64 * x368 + x476 - 0.0825f64 * x478;
-        let x484 = -0.0825f64 * x473 - 0.384f64 * x477
-            + (0.0039053550262761003f64 * x440
-                + (0.0016444875773692705f64 * x441 + 0.632524057252814f64 * x369)
-                + (-0.49008027465000004f64 * x439 - 1.720683553603f64 * x438)
-                - (col1_n4_x * x372 + s4 * x474 + (c4 * x475 - col1_n4_y * x373)));
-        let x485 = 0.004377257121839584f64 * x369 - 0.005487648106562256f64 * x368
-            + (0.008919761981448004f64 * x369 - 0.216193915319552f64 * x368)
-            + (col1_n3_x * x370 + s3 * x482 + (c3 * x483 - col1_n3_y * x371))
-            - 0.0825f64 * x481;
-        let x486 = 0.384f64 * x370 - 0.0825f64 * x371;
-        let x487 = x55 * x372 + s4 * x486;
-        let x488 = c4 * x486 - x55 * x373;
-        let x489 = c4 * x370 - s3 * x373;
-        let x490 = s4 * x370 + s3 * x372;
-        let x491 = c5 * x487 - x56 * x375;
-        let x492 = x56 * x374 + s5 * x487;
-        let x493 = c5 * x489 - col2_dw4_x * x375 + (c3 * x374 - s5 * x371);
-        let x494 = col2_dw4_x * x374 + s5 * x489 + (c5 * x371 + c3 * x375);
-        let x495 = x492 + 0.088f64 * x490;
-        let x496 = x488 + 0.088f64 * x494;
-        let x497 = x59 * x376 + s6 * x496 - (c6 * x491 - x57 * x377);
-        let x498 = x57 * x376 + s6 * x491 + (c6 * x496 - x59 * x377);
-        let x499 = c6 * x493 - col2_dw5_x * x377 + (col2_dw5_z * x376 + s6 * x490);
-        let x500 = c6 * x490 - col2_dw5_z * x377 - (col2_dw5_x * x376 + s6 * x493);
-        let x501 = payload.mass * x497 + (x1 * x500 - x7 * x494);
-        let x502 = payload.mass * x498 - (x1 * x499 - x6 * x494);
-        let x503 = x7 * x499 - x6 * x500 - payload.mass * x495;
-        let x504 = x8 * x499 + (x10 * x500 + x11 * x494) - (x7 * x495 + x1 * x498);
-        let x505 = x10 * x499 + (x5 * x500 + x12 * x494) + (x1 * x497 + x6 * x495);
-        let x506 = x11 * x499 + (x12 * x500 + x9 * x494) + (x6 * x498 - x7 * x497);
-        let x507 = col2_fi6_x * x376 + s6 * x501 + (c6 * x502 - col2_fi6_y * x377);
-        let x508 = 0.068832705569f64 * x490
-            + (c6 * x501 - col2_fi6_x * x377 - (col2_fi6_y * x376 + s6 * x502));
-        let x509 = 0.16496755269500002f64 * x490 - x503;
-        let x510 = -0.005511034382675315f64 * x494 - 0.00010375891721868492f64 * x490
-            - 0.0008841235305078049f64 * x493 - 0.068832705569f64 * x488
-            + (c6 * x504 - col2_ni6_x * x377 - (col2_ni6_y * x376 + s6 * x505));
-        let x511 = 0.005511034382675315f64 * x493 + 0.000093569097314605f64 * x490
-            - 0.16496755269500002f64 * x488 - x506 - 0.088f64 * x507;
-        let x512 = 0.030389507210667306f64 * x490 - 0.000093569097314605f64 * x494
-            - 0.00010375891721868492f64 * x493
-            + (0.16496755269500002f64 * x492 - 0.068832705569f64 * x491)
-            + (col2_ni6_x * x376 + s6 * x504 + (c6 * x505 - col2_ni6_y * x377))
-            - 0.088f64 * x503;
-        let x513 = 0.067870631425f64 * x371
-            + (c5 * x508 - col2_f5_x * x375 - (col2_f5_y * x374 + s5 * x509));
-        let x514 = 0.014653732538f64 * x371
-            - (0.16496755269500002f64 * x494 - 0.068832705569f64 * x493 + x507);
-        let x515 = 0.024230847133882086f64 * x489
-            + (0.0015152444733270301f64 * x490 + 0.004600245517563105f64 * x371)
-            + (c5 * x510 - col2_n5_x * x375 - (col2_n5_y * x374 + s5 * x511));
-        let x516 = -0.0015152444733270301f64 * x489 - 0.0021640520520981297f64 * x371
-            - x512;
-        let x517 = -0.0021640520520981297f64 * x490 - 0.027133159263935513f64 * x371
-            - 0.004600245517563105f64 * x489
-            + (0.014653732538f64 * x488 + 0.067870631425f64 * x487)
-            + (col2_n5_x * x374 + s5 * x510 + (c5 * x511 - col2_n5_y * x375));
-        let x518 = col2_f4_x * x372 + s4 * x513 + (c4 * x514 - col2_f4_y * x373);
-        let x519 = -0.0825f64
-            * (0.067870631425f64 * x489 - 0.014653732538f64 * x490
-                + (col2_f5_x * x374 + s5 * x508 + (c5 * x509 - col2_f5_y * x375)))
-            - 0.384f64 * (c4 * x513 - col2_f4_x * x373 - (col2_f4_y * x372 + s4 * x514))
-            + (0.0039053550262761003f64 * x370 + 0.0016444875773692705f64 * x371
-                - (col2_n4_x * x372 + s4 * x515 + (c4 * x516 - col2_n4_y * x373)));
-        let x520 = 0.384f64 * (c5 * x373 + c4 * x375) - 0.0825f64 * x374;
-        let x521 = 0.0825f64 * x375 + 0.384f64 * (c4 * x374 - s5 * x373);
-        let x522 = c5 * x372 - s4 * x375;
-        let x523 = s5 * x372 + s4 * x374;
-        let x524 = x521 - 0.088f64 * x373;
-        let x525 = -0.384f64 * x372 - 0.088f64 * x523;
-        let x526 = c6 * x520 - col3_acc5_x * x377 + (x64 * x376 + s6 * x525);
-        let x527 = c6 * x525 - x64 * x377 - (col3_acc5_x * x376 + s6 * x520);
-        let x528 = c4 * x376 - s6 * x373 - (c6 * x522 - x62 * x377);
-        let x529 = x62 * x376 + s6 * x522 - (c6 * x373 + c4 * x377);
-        let x530 = payload.mass * x526 + (x1 * x529 + x7 * x523);
-        let x531 = payload.mass * x527 - (x6 * x523 + x1 * x528);
-        let x532 = x7 * x528 - x6 * x529 - payload.mass * x524;
-        let x533 = x8 * x528 + (x10 * x529 - x11 * x523) - (x7 * x524 + x1 * x527);
-        let x534 = x10 * x528 + (x5 * x529 - x12 * x523) + (x1 * x526 + x6 * x524);
-        let x535 = x11 * x528 + (x12 * x529 - x9 * x523) + (x6 * x527 - x7 * x526);
-        let x536 = col3_fi6_x * x376 + s6 * x530 + (c6 * x531 - col3_fi6_y * x377);
-        let x537 = c6 * x530 - col3_fi6_x * x377 - (col3_fi6_y * x376 + s6 * x531)
-            - 0.068832705569f64 * x373;
-        let x538 = -0.16496755269500002f64 * x373 - x532;
-        let x539 = 0.0008841235305078049f64 * x522
-            + (0.005511034382675315f64 * x523 + 0.00010375891721868492f64 * x373)
-            + 0.026431758938496f64 * x372
-            + (c6 * x533 - col3_ni6_x * x377 - (col3_ni6_y * x376 + s6 * x534));
-        let x540 = -0.005511034382675315f64 * x522 - 0.000093569097314605f64 * x373
-            + 0.06334754023488001f64 * x372 - x535 - 0.088f64 * x536;
-        let x541 = 0.00010375891721868492f64 * x522
-            + (0.000093569097314605f64 * x523 - 0.030389507210667306f64 * x373)
-            + (0.16496755269500002f64 * x521 + 0.068832705569f64 * x520)
-            + (col3_ni6_x * x376 + s6 * x533 + (c6 * x534 - col3_ni6_y * x377))
-            - 0.088f64 * x532;
-        let x542 = 0.004600245517563105f64 * x372 + 0.0021640520520981297f64 * x373
-            + (-0.005627033294592f64 * x372 - 0.0260623224672f64 * x373)
-            + (col3_n5_x * x374 + s5 * x539 + (c5 * x540 - col3_n5_y * x375));
-        let x543 = c5 * x376 - s6 * x375;
-        let x544 = c6 * x375 + c5 * x377;
-        let x545 = c6 * x374 - s5 * x377;
-        let x546 = s6 * x374 + s5 * x376;
-        let x547 = x8 * x545 - (x10 * x546 - x11 * x375) - 0.088f64 * (x1 * x544);
-        let x548 = x10 * x545 - (x5 * x546 - x12 * x375) - 0.088f64 * (x1 * x543);
-        let x549 = x11 * x545 - (x12 * x546 - x9 * x375)
-            + (0.088f64 * (x6 * x544) + 0.088f64 * (x7 * x543));
-        let x550 = -0.00010375891721868492f64 * x374 - 0.000093569097314605f64 * x375
-            + (col4_ni6_x * x376 + s6 * x547 + (c6 * x548 - col4_ni6_y * x377))
-            - 0.088f64 * (x7 * x545 + x6 * x546);
-        let x551 = x11 * x376 - x12 * x377;
+                            + (0.12445520614822149f64 * c1
+                                - 0.004377257121839584f64 * x14))
+                    - x13
+                        * (-0.00012191242095074308f64 * x14
+                            - 0.005487648106562256f64 * c1
+                            - 0.01159586409516608f64 * x13) + x49));
+        let x51 = s2 * x40 + c2 * x41 - 0.316f64 * (s1 * x38);
+        let x52 = x14 * x41 + c1 * x42 - x13 * x40 - 0.316f64 * (s1 * x39)
+            - 0.316f64 * (c1 * x37);
+        let x53 = s2 * x14;
+        let x54 = c1 * (-0.005487648106562256f64 * s2 - 0.004377257121839584f64 * c2)
+            - 0.00012191242095074308f64 * x53 - x13 * col1_ni2_x - 0.316f64 * (c1 * x38);
+        let x55 = qd[1] * x51;
+        let x56 = cv2_w_z * x52;
+        let x57 = cv2_w_x * x51;
+        let x58 = cv2_w_z * x54;
+        let x59 = cv2_w_x * x52;
+        let x60 = qd[1] * x54;
+        let x61 = qd[1] * x52;
+        let x62 = cv2_w_z * x51;
+        let x63 = cv2_w_x * x54;
+        let x64 = 0.316f64 * s1 + 0.0825f64 * x36;
+        let x65 = 0.316f64 * c1 - 0.0825f64 * x13;
+        let x66 = c3 * x36 + s1 * s3;
+        /// joint 4 (joint5), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs4_w_x = s1 * c3 - s3 * x36;
+        /// joint 3 (joint4), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs3_v_x = c2 * x65 - 0.0825f64 * x53;
+        let cs3_v_y = cs3_w_x * x65 + x14 * x64;
+        let cs3_v_z = -(c2 * x64) - 0.0825f64 * (s2 * cs3_w_x);
+        let cv3_v_x = qd[3] * cs3_v_x;
+        let cv3_v_y = qd[3] * cs3_v_y;
+        let cv3_v_z = qd[3] * cs3_v_z;
+        let cv3_w_x = cv2_w_x + qd[3] * cs3_w_x;
+        let cv3_w_y = qd[1] - c2 * qd[3];
+        let cv3_w_z = cv2_w_z - qd[3] * x14;
+        let csd3_w_x = c2 * cv3_w_z - x14 * cv3_w_y;
+        let csd3_w_y = cs3_w_x * cv3_w_z + x14 * cv3_w_x;
+        let x67 = c2 * cv3_w_x + cs3_w_x * cv3_w_y;
+        let csd3_v_x = cs3_v_z * cv3_w_y - cs3_v_y * cv3_w_z
+            + (c2 * cv3_v_z - x14 * cv3_v_y);
+        let csd3_v_y = cs3_v_x * cv3_w_z - cs3_v_z * cv3_w_x
+            + (cs3_w_x * cv3_v_z + x14 * cv3_v_x);
+        let csd3_v_z = cs3_v_y * cv3_w_x - cs3_v_x * cv3_w_y
+            - (c2 * cv3_v_x + cs3_w_x * cv3_v_y);
+        let x68 = 1.720683553603f64 * cs4_w_x - 0.49008027465000004f64 * x66;
+        let x69 = -0.49008027465000004f64 * col1_dw3_x - 1.720683553603f64 * x16;
+        let x70 = 1.720683553603f64 * col0_dw3_y - 0.49008027465000004f64 * col0_dw3_x;
+        let x71 = 0.5408292849391829f64 * x66
+            + (0.13876407268546084f64 * cs4_w_x + 0.0039053550262761003f64 * cs3_w_x);
+        let x72 = 0.13876407268546084f64 * x66 - 0.0016444875773692705f64 * cs3_w_x;
+        let x73 = 0.0039053550262761003f64 * x66
+            + (0.632524057252814f64 * cs3_w_x - 0.0016444875773692705f64 * cs4_w_x);
+        let x74 = x64 * x68;
+        let x75 = s2 * x69;
+        let x76 = x65 * x70;
+        let x77 = 2f64 * (x74 + (0.0825f64 * x75 + x76));
+        let x78 = x77 + (x66 * x71 + (cs4_w_x * x72 + cs3_w_x * x73) - x74 - x74);
+        let x79 = -0.0825f64 * x75;
+        let x80 = x77 + (x79 + (col1_dw3_x * x17 - (x16 * x18 + c2 * x19) + x79));
+        let x81 = x77
+            + (col0_dw3_x
+                * (0.5408292849391829f64 * col0_dw3_x
+                    + (0.13876407268546084f64 * col0_dw3_y
+                        - 0.0039053550262761003f64 * x14))
+                + (col0_dw3_y
+                    * (0.13876407268546084f64 * col0_dw3_x
+                        + 0.0016444875773692705f64 * x14)
+                    - x14
+                        * (0.0039053550262761003f64 * col0_dw3_x
+                            + (-0.0016444875773692705f64 * col0_dw3_y
+                                - 0.632524057252814f64 * x14))) - x76 - x76);
+        let x82 = col1_dw3_x * x71 - (x16 * x72 + c2 * x73) - x64 * x69
+            - 0.0825f64 * (s2 * x68);
+        let x83 = col0_dw3_x * x71 + (col0_dw3_y * x72 - x14 * x73) - x64 * x70
+            - x65 * x68;
+        let x84 = col0_dw3_x * x17 + (col0_dw3_y * x18 - x14 * x19)
+            - 0.0825f64 * (s2 * x70) - x65 * x69;
+        let x85 = cv3_w_y * x82;
+        let x86 = cv3_w_z * x83;
+        let x87 = cv3_w_x * x82;
+        let x88 = cv3_w_z * x84;
+        let x89 = cv3_w_x * x83;
+        let x90 = cv3_w_y * x84;
+        let x91 = cv3_v_z * x69;
+        let x92 = cv3_v_y * x70;
+        let x93 = cv3_v_x * x70;
+        let x94 = cv3_v_z * x68;
+        let x95 = cv3_v_y * x68;
+        let x96 = cv3_v_x * x69;
+        let x97 = cv3_w_z * x69;
+        let x98 = cv3_w_y * x70;
+        let x99 = cv3_w_x * x70;
+        let x100 = cv3_w_z * x68;
+        let x101 = cv3_w_y * x68;
+        let x102 = cv3_w_x * x69;
+        let x103 = cv3_v_x * x68;
+        let x104 = cv3_v_y * x69;
+        let x105 = cv3_v_z * x70;
+        let x106 = 2f64 * (x103 + (x104 + x105));
+        let x107 = cv3_w_y * x83;
+        let x108 = cv3_w_z * x82;
+        let x109 = cv3_w_x * x84;
+        let x110 = x64 + (0.384f64 * cs4_w_x - 0.0825f64 * x66);
+        let x111 = 0.0825f64 * s2 + (-0.0825f64 * col1_dw3_x - 0.384f64 * x16);
+        let x112 = 0.384f64 * col0_dw3_y - 0.0825f64 * col0_dw3_x + x65;
+        let x113 = c4 * x66 - s4 * cs3_w_x;
+        /// joint 5 (joint6), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs5_w_x = s4 * x66 + c4 * cs3_w_x;
+        /// joint 4 (joint5), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs4_v_x = col0_dw3_y * x111 + x16 * x112;
+        let cs4_v_y = cs4_w_x * x112 - col0_dw3_y * x110;
+        let x114 = x16 * x110 + cs4_w_x * x111;
+        let cv4_w_x = cv3_w_x + qd[4] * cs4_w_x;
+        let cv4_w_y = cv3_w_y - qd[4] * x16;
+        let cv4_w_z = cv3_w_z + qd[4] * col0_dw3_y;
+        let cv4_v_x = cv3_v_x + qd[4] * cs4_v_x;
+        let cv4_v_y = cv3_v_y + qd[4] * cs4_v_y;
+        let cv4_v_z = cv3_v_z - qd[4] * x114;
+        let csd4_w_x = col0_dw3_y * cv4_w_y + x16 * cv4_w_z;
+        let csd4_w_y = cs4_w_x * cv4_w_z - col0_dw3_y * cv4_w_x;
+        let x115 = x16 * cv4_w_x + cs4_w_x * cv4_w_y;
+        let csd4_v_x = col0_dw3_y * cv4_v_y + x16 * cv4_v_z
+            - (x114 * cv4_w_y + cs4_v_y * cv4_w_z);
+        let csd4_v_y = cs4_v_x * cv4_w_z + x114 * cv4_w_x
+            + (cs4_w_x * cv4_v_z - col0_dw3_y * cv4_v_x);
+        let csd4_v_z = cs4_v_y * cv4_w_x - cs4_v_x * cv4_w_y
+            - (x16 * cv4_v_x + cs4_w_x * cv4_v_y);
+        let x116 = -0.014653732538f64 * x113 - 0.067870631425f64 * cs5_w_x;
+        let x117 = 0.067870631425f64 * col1_dw4_y - 0.014653732538f64 * col1_dw4_x;
+        let x118 = 0.067870631425f64 * col0_dw4_y - 0.014653732538f64 * col0_dw4_x;
+        let x119 = 0.024230847133882086f64 * x113
+            + (0.0015152444733270301f64 * cs5_w_x - 0.004600245517563105f64 * cs4_w_x);
+        let x120 = 0.0021640520520981297f64 * cs4_w_x - 0.0015152444733270301f64 * x113;
+        let x121 = 0.027133159263935513f64 * cs4_w_x - 0.0021640520520981297f64 * cs5_w_x
+            - 0.004600245517563105f64 * x113;
+        let x122 = x110 * x116;
+        let x123 = x111 * x117;
+        let x124 = x112 * x118;
+        let x125 = 2f64 * (x122 + (x123 + x124));
+        let x126 = x125
+            + (x113 * x119 + (cs4_w_x * x121 - cs5_w_x * x120) - x122 - x122);
+        let x127 = x125
+            + (col1_dw4_x * x20 + (col1_dw4_y * x21 - x16 * x22) - x123 - x123);
+        let x128 = x125
+            + (col0_dw4_x
+                * (0.024230847133882086f64 * col0_dw4_x
+                    + (-0.0015152444733270301f64 * col0_dw4_y
+                        - 0.004600245517563105f64 * col0_dw3_y))
+                + (col0_dw4_y
+                    * (0.0021640520520981297f64 * col0_dw3_y
+                        - 0.0015152444733270301f64 * col0_dw4_x)
+                    + col0_dw3_y
+                        * (0.0021640520520981297f64 * col0_dw4_y
+                            + 0.027133159263935513f64 * col0_dw3_y
+                            - 0.004600245517563105f64 * col0_dw4_x)) - x124 - x124);
+        let x129 = col1_dw4_x * x119 + (col1_dw4_y * x120 - x16 * x121) - x110 * x117
+            - x111 * x116;
+        let x130 = col0_dw4_x * x119 + (col0_dw4_y * x120 + col0_dw3_y * x121)
+            - x110 * x118 - x112 * x116;
+        let x131 = col0_dw4_x * x20 + (col0_dw4_y * x21 + col0_dw3_y * x22) - x111 * x118
+            - x112 * x117;
+        let x132 = cv4_w_y * x129;
+        let x133 = cv4_w_z * x130;
+        let x134 = cv4_w_x * x129;
+        let x135 = cv4_w_z * x131;
+        let x136 = cv4_w_x * x130;
+        let x137 = cv4_w_y * x131;
+        let x138 = cv4_v_z * x117;
+        let x139 = cv4_v_y * x118;
+        let x140 = cv4_v_x * x118;
+        let x141 = cv4_v_z * x116;
+        let x142 = cv4_v_y * x116;
+        let x143 = cv4_v_x * x117;
+        let x144 = cv4_w_z * x117;
+        let x145 = cv4_w_y * x118;
+        let x146 = cv4_w_x * x118;
+        let x147 = cv4_w_z * x116;
+        let x148 = cv4_w_y * x116;
+        let x149 = cv4_w_x * x117;
+        let x150 = cv4_v_x * x116;
+        let x151 = cv4_v_y * x117;
+        let x152 = cv4_v_z * x118;
+        let x153 = 2f64 * (x150 + (x151 + x152));
+        let x154 = cv4_w_y * x130;
+        let x155 = cv4_w_z * x129;
+        let x156 = cv4_w_x * x131;
+        let x157 = c5 * x113 + s5 * cs4_w_x;
+        let x158 = c5 * cs4_w_x - s5 * x113;
+        /// joint 5 (joint6), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs5_v_x = col1_dw4_y * x112 - col0_dw4_y * x111;
+        let cs5_v_y = x112 * cs5_w_x + col0_dw4_y * x110;
+        let x159 = col1_dw4_y * x110 + x111 * cs5_w_x;
+        let cv5_w_x = cv4_w_x + qd[5] * cs5_w_x;
+        let cv5_w_y = cv4_w_y - qd[5] * col1_dw4_y;
+        let cv5_w_z = cv4_w_z - qd[5] * col0_dw4_y;
+        let cv5_v_x = cv4_v_x + qd[5] * cs5_v_x;
+        let cv5_v_y = cv4_v_y + qd[5] * cs5_v_y;
+        let cv5_v_z = cv4_v_z - qd[5] * x159;
+        let csd5_w_x = col1_dw4_y * cv5_w_z - col0_dw4_y * cv5_w_y;
+        let csd5_w_y = cs5_w_x * cv5_w_z + col0_dw4_y * cv5_w_x;
+        let x160 = col1_dw4_y * cv5_w_x + cs5_w_x * cv5_w_y;
+        let csd5_v_x = col1_dw4_y * cv5_v_z - col0_dw4_y * cv5_v_y
+            - (x159 * cv5_w_y + cs5_v_y * cv5_w_z);
+        let csd5_v_y = cs5_v_x * cv5_w_z + x159 * cv5_w_x
+            + (cs5_w_x * cv5_v_z + col0_dw4_y * cv5_v_x);
+        let csd5_v_z = cs5_v_y * cv5_w_x - cs5_v_x * cv5_w_y
+            - (col1_dw4_y * cv5_v_x + cs5_w_x * cv5_v_y);
+        let x161 = 0.16496755269500002f64 * x157 - 0.068832705569f64 * x158;
+        let x162 = 0.16496755269500002f64 * col1_dw5_x + 0.068832705569f64 * col1_dw6_z;
+        let x163 = 0.16496755269500002f64 * col0_dw5_x - 0.068832705569f64 * col0_dw5_y;
+        let x164 = 0.005511034382675315f64 * x158 - 0.00010375891721868492f64 * cs5_w_x
+            - 0.0008841235305078049f64 * x157;
+        let x165 = 0.005511034382675315f64 * x157 + 0.000093569097314605f64 * cs5_w_x;
+        let x166 = 0.000093569097314605f64 * x158 + 0.030389507210667306f64 * cs5_w_x
+            - 0.00010375891721868492f64 * x157;
+        let x167 = x110 * x161;
+        let x168 = x111 * x162;
+        let x169 = x112 * x163;
+        let x170 = 2f64 * (x167 + (x168 + x169));
+        let x171 = x170 + (x157 * x164 + (x158 * x165 + cs5_w_x * x166) - x167 - x167);
+        let x172 = x170
+            + (col1_dw5_x * x23 - (col1_dw6_z * x24 + col1_dw4_y * x25) - x168 - x168);
+        let x173 = x170
+            + (col0_dw5_x
+                * (0.005511034382675315f64 * col0_dw5_y
+                    + 0.00010375891721868492f64 * col0_dw4_y
+                    - 0.0008841235305078049f64 * col0_dw5_x)
+                + (col0_dw5_y
+                    * (0.005511034382675315f64 * col0_dw5_x
+                        - 0.000093569097314605f64 * col0_dw4_y)
+                    - col0_dw4_y
+                        * (0.000093569097314605f64 * col0_dw5_y
+                            - 0.030389507210667306f64 * col0_dw4_y
+                            - 0.00010375891721868492f64 * col0_dw5_x)) - x169 - x169);
+        let x174 = col1_dw5_x * x164 - (col1_dw6_z * x165 + col1_dw4_y * x166)
+            - x110 * x162 - x111 * x161;
+        let x175 = col0_dw5_x * x164 + (col0_dw5_y * x165 - col0_dw4_y * x166)
+            - x110 * x163 - x112 * x161;
+        let x176 = col0_dw5_x * x23 + (col0_dw5_y * x24 - col0_dw4_y * x25) - x111 * x163
+            - x112 * x162;
+        let x177 = cv5_w_y * x174;
+        let x178 = cv5_w_z * x175;
+        let x179 = cv5_w_x * x174;
+        let x180 = cv5_w_z * x176;
+        let x181 = cv5_w_x * x175;
+        let x182 = cv5_w_y * x176;
+        let x183 = cv5_v_z * x162;
+        let x184 = cv5_v_y * x163;
+        let x185 = cv5_v_x * x163;
+        let x186 = cv5_v_z * x161;
+        let x187 = cv5_v_y * x161;
+        let x188 = cv5_v_x * x162;
+        let x189 = cv5_w_z * x162;
+        let x190 = cv5_w_y * x163;
+        let x191 = cv5_w_x * x163;
+        let x192 = cv5_w_z * x161;
+        let x193 = cv5_w_y * x161;
+        let x194 = cv5_w_x * x162;
+        let x195 = cv5_v_x * x161;
+        let x196 = cv5_v_y * x162;
+        let x197 = cv5_v_z * x163;
+        let x198 = 2f64 * (x195 + (x196 + x197));
+        let x199 = cv5_w_y * x175;
+        let x200 = cv5_w_z * x174;
+        let x201 = cv5_w_x * x176;
+        let x202 = x110 + 0.088f64 * x157;
+        let x203 = x111 + 0.088f64 * col1_dw5_x;
+        let x204 = 0.088f64 * col0_dw5_x + x112;
+        let x205 = c6 * x157 + s6 * cs5_w_x;
+        let x206 = c6 * cs5_w_x - s6 * x157;
+        let x207 = col0_dw5_y * x203 + col1_dw6_z * x204;
+        /// joint 6 (joint7), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs6_v_y = col0_dw5_y * x202 - x158 * x204;
+        let cs6_v_z = col1_dw6_z * x202 + x158 * x203;
+        let cv6_w_x = cv5_w_x - qd[6] * x158;
+        let cv6_w_y = cv5_w_y + qd[6] * col1_dw6_z;
+        let cv6_w_z = cv5_w_z - qd[6] * col0_dw5_y;
+        let cv6_v_x = cv5_v_x - qd[6] * x207;
+        let cv6_v_y = cv5_v_y + qd[6] * cs6_v_y;
+        let cv6_v_z = cv5_v_z + qd[6] * cs6_v_z;
+        let x208 = col0_dw5_y * cv6_w_y + col1_dw6_z * cv6_w_z;
+        let csd6_w_y = col0_dw5_y * cv6_w_x - x158 * cv6_w_z;
+        let csd6_w_z = col1_dw6_z * cv6_w_x + x158 * cv6_w_y;
+        let csd6_v_x = cs6_v_z * cv6_w_y - cs6_v_y * cv6_w_z
+            - (col0_dw5_y * cv6_v_y + col1_dw6_z * cv6_v_z);
+        let csd6_v_y = col0_dw5_y * cv6_v_x - x158 * cv6_v_z
+            - (x207 * cv6_w_z + cs6_v_z * cv6_w_x);
+        let csd6_v_z = cs6_v_y * cv6_w_x + x207 * cv6_w_y
+            + (col1_dw6_z * cv6_v_x + x158 * cv6_v_y);
+        let x209 = x6 * x205 + (x7 * x206 - x1 * x158);
+        let x210 = x6 * col1_dw6_x + (x1 * col1_dw6_z - x7 * x26);
+        let x211 = x6 * col0_dw6_x - (x7 * x15 + x1 * col0_dw5_y);
+        let x212 = x209 + payload.mass * x202;
+        let x213 = x210 + payload.mass * x203;
+        let x214 = x211 + payload.mass * x204;
+        let x215 = x8 * x205 + (x10 * x206 - x11 * x158);
+        let x216 = x10 * x205 + (x5 * x206 - x12 * x158);
+        let x217 = x11 * x205 + (x12 * x206 - x9 * x158);
+        let x218 = x202 * x202;
+        let x219 = x203 * x203;
+        let x220 = x204 * x204;
+        let x221 = x202 * x209;
+        let x222 = x203 * x210;
+        let x223 = x204 * x211;
+        let x224 = payload.mass * (x218 + (x219 + x220)) + 2f64 * (x221 + (x222 + x223));
+        let x225 = x224
+            + (x205 * x215 + (x206 * x216 - x158 * x217) - payload.mass * x218 - x221
+                - x221);
+        let x226 = x224
+            + (col1_dw6_x * x27 + (col1_dw6_z * x29 - x26 * x28) - payload.mass * x219
+                - x222 - x222);
+        let x227 = x224
+            + (col0_dw6_x * (x8 * col0_dw6_x - (x10 * x15 + x11 * col0_dw5_y))
+                - (x15 * (x10 * col0_dw6_x - (x5 * x15 + x12 * col0_dw5_y))
+                    + col0_dw5_y * (x11 * col0_dw6_x - (x12 * x15 + x9 * col0_dw5_y)))
+                - payload.mass * x220 - x223 - x223);
+        let x228 = col1_dw6_x * x215 + (col1_dw6_z * x217 - x26 * x216)
+            - payload.mass * (x202 * x203) - x202 * x210 - x203 * x209;
+        let x229 = col0_dw6_x * x215 - (x15 * x216 + col0_dw5_y * x217)
+            - payload.mass * (x202 * x204) - x202 * x211 - x204 * x209;
+        let x230 = col0_dw6_x * x27 - (x15 * x28 + col0_dw5_y * x29)
+            - payload.mass * (x203 * x204) - x203 * x211 - x204 * x210;
+        let x231 = cv6_w_y * x228;
+        let x232 = cv6_w_z * x229;
+        let x233 = cv6_w_x * x228;
+        let x234 = cv6_w_z * x230;
+        let x235 = cv6_w_x * x229;
+        let x236 = cv6_w_y * x230;
+        let x237 = cv6_v_z * x213;
+        let x238 = cv6_v_y * x214;
+        let x239 = cv6_v_x * x214;
+        let x240 = cv6_v_z * x212;
+        let x241 = cv6_v_y * x212;
+        let x242 = cv6_v_x * x213;
+        let x243 = payload.mass * cv6_v_x;
+        let x244 = payload.mass * cv6_v_y;
+        let x245 = payload.mass * cv6_v_z;
+        let x246 = cv6_w_z * x213;
+        let x247 = cv6_w_y * x214;
+        let x248 = cv6_w_x * x214;
+        let x249 = cv6_w_z * x212;
+        let x250 = cv6_w_y * x212;
+        let x251 = cv6_w_x * x213;
+        let x252 = cv6_w_x * x225 + (x231 + x232) + (x237 - x238);
+        let x253 = x233 + (cv6_w_y * x226 + x234) + (x239 - x240);
+        let x254 = x235 + (x236 + cv6_w_z * x227) + (x241 - x242);
+        let x255 = x243 - (x246 - x247);
+        let x256 = x244 - (x248 - x249);
+        let x257 = x245 - (x250 - x251);
+        let x258 = x243 + (x247 - x246);
+        let x259 = x244 + (x249 - x248);
+        let x260 = x245 + (x251 - x250);
+        let x261 = cv6_v_x * x212;
+        let x262 = cv6_v_y * x213;
+        let x263 = cv6_v_z * x214;
+        let x264 = 2f64 * (x261 + (x262 + x263));
+        let x265 = cv6_w_y * x229;
+        let x266 = cv6_w_z * x228;
+        let x267 = cv6_w_x * x230;
+        let x268 = x264 + (2f64 * (x265 - x266) - x261 - x261);
+        let x269 = x264 + (2f64 * (x266 - x267) - x262 - x262);
+        let x270 = x264 + (2f64 * (x267 - x265) - x263 - x263);
+        let x271 = cv6_w_z * x225 - x235 + (x236 - cv6_w_z * x226) - x242 - x241;
+        let x272 = x233 - cv6_w_y * x225 + (cv6_w_y * x227 - x234) - x239 - x240;
+        let x273 = cv6_w_x * x226 - x231 + (x232 - cv6_w_x * x227) - x238 - x237;
+        /// joint 6 (joint7), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 6..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cy6_n_x = col1_dw6_z * x228 - col0_dw5_y * x229 - x158 * x225
+            + (cs6_v_z * x213 - cs6_v_y * x214);
+        let cy6_n_y = col1_dw6_z * x226 - col0_dw5_y * x230 - x158 * x228
+            - (x207 * x214 + cs6_v_z * x212);
+        let cy6_n_z = col1_dw6_z * x230 - col0_dw5_y * x227 - x158 * x229
+            + (cs6_v_y * x212 + x207 * x213);
+        let cy6_f_x = col0_dw5_y * x213 + col1_dw6_z * x214 - payload.mass * x207;
+        let cy6_f_y = payload.mass * cs6_v_y - (col0_dw5_y * x212 - x158 * x214);
+        let cy6_f_z = payload.mass * cs6_v_z - (col1_dw6_z * x212 + x158 * x213);
+        let x274 = col0_dw5_y * x259 + col1_dw6_z * x260;
+        let x275 = col0_dw5_y * x258 - x158 * x260;
+        let x276 = col1_dw6_z * x258 + x158 * x259;
+        let x277 = col1_dw6_z * x271 - col0_dw5_y * x272 - x158 * x268
+            + (cs6_v_z * x259 - cs6_v_y * x260);
+        let x278 = col1_dw6_z * x269 - col0_dw5_y * x273 - x158 * x271
+            - (x207 * x260 + cs6_v_z * x258);
+        let x279 = col1_dw6_z * x273 - col0_dw5_y * x270 - x158 * x272
+            + (cs6_v_y * x258 + x207 * x259);
+        let x280 = col1_dw6_z * x257 + col0_dw5_y * x256;
+        let x281 = x158 * x257 - col0_dw5_y * x255;
+        let x282 = x158 * x256 + col1_dw6_z * x255;
+        let x283 = col1_dw6_z * x254 + col0_dw5_y * x253
+            + (cs6_v_y * x257 - cs6_v_z * x256);
+        let x284 = x158 * x254 - col0_dw5_y * x252 + (cs6_v_z * x255 + x207 * x257);
+        let x285 = x158 * x253 + col1_dw6_z * x252 + (x207 * x256 + cs6_v_y * x255);
+        let x286 = x277 - x283;
+        let x287 = x278 - x284;
+        let x288 = x279 + x285;
+        let x289 = x274 - x280;
+        let x290 = x275 + x281;
+        let x291 = x282 - x276;
+        let cf6_n_x = csd6_w_y * x228 + csd6_w_z * x229 - x208 * x225
+            + (csd6_v_z * x213 - csd6_v_y * x214) + 0.5f64 * (x277 + x283);
+        let cf6_n_y = csd6_w_y * x226 + csd6_w_z * x230 - x208 * x228
+            + (csd6_v_x * x214 - csd6_v_z * x212) + 0.5f64 * (x278 + x284);
+        let cf6_n_z = csd6_w_y * x230 + csd6_w_z * x227 - x208 * x229
+            + (csd6_v_y * x212 - csd6_v_x * x213) + 0.5f64 * (x279 - x285);
+        let cf6_f_x = payload.mass * csd6_v_x - (csd6_w_z * x213 - csd6_w_y * x214)
+            + 0.5f64 * (x274 + x280);
+        let cf6_f_y = payload.mass * csd6_v_y + (x208 * x214 + csd6_w_z * x212)
+            + 0.5f64 * (x281 - x275);
+        let cf6_f_z = payload.mass * csd6_v_z - (csd6_w_y * x212 + x208 * x213)
+            - 0.5f64 * (x276 + x282);
+        let x292 = x161 + x212;
+        let x293 = x162 + x213;
+        let x294 = x163 + x214;
+        let x295 = x171 + x225;
+        let x296 = x172 + x226;
+        let x297 = x173 + x227;
+        let x298 = x174 + x228;
+        let x299 = x175 + x229;
+        let x300 = x176 + x230;
+        let x301 = x190 - x189 + x258;
+        let x302 = x192 - x191 + x259;
+        let x303 = x194 - x193 + x260;
+        let x304 = x198 + (2f64 * (x199 - x200) - x195 - x195) + x268;
+        let x305 = x198 + (2f64 * (x200 - x201) - x196 - x196) + x269;
+        let x306 = x198 + (2f64 * (x201 - x199) - x197 - x197) + x270;
+        let x307 = cv5_w_z * x171 - x181 + (x182 - cv5_w_z * x172) - x188 - x187 + x271;
+        let x308 = x179 - cv5_w_y * x171 + (cv5_w_y * x173 - x180) - x185 - x186 + x272;
+        let x309 = cv5_w_x * x172 - x177 + (x178 - cv5_w_x * x173) - x184 - x183 + x273;
+        let x310 = cv5_w_x * x171 + (x177 + x178) + (x183 - x184) + x252;
+        let x311 = x179 + (cv5_w_y * x172 + x180) + (x185 - x186) + x253;
+        let x312 = x181 + (x182 + cv5_w_z * x173) + (x187 - x188) + x254;
+        let x313 = x255 - (x189 - x190);
+        let x314 = x256 - (x191 - x192);
+        let x315 = x257 - (x193 - x194);
+        /// joint 5 (joint6), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 5..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cy5_n_x = cs5_w_x * x295 - (col1_dw4_y * x298 + col0_dw4_y * x299)
+            - (x159 * x293 + cs5_v_y * x294);
+        let cy5_n_y = cs5_w_x * x298 - (col1_dw4_y * x296 + col0_dw4_y * x300)
+            + (cs5_v_x * x294 + x159 * x292);
+        let cy5_n_z = cs5_w_x * x299 - (col1_dw4_y * x300 + col0_dw4_y * x297)
+            + (cs5_v_y * x292 - cs5_v_x * x293);
+        let cy5_f_x = payload.mass * cs5_v_x - (col1_dw4_y * x294 - col0_dw4_y * x293);
+        let cy5_f_y = payload.mass * cs5_v_y - (cs5_w_x * x294 + col0_dw4_y * x292);
+        let cy5_f_z = col1_dw4_y * x292 + cs5_w_x * x293 - payload.mass * x159;
+        let x316 = col1_dw4_y * x303 - col0_dw4_y * x302;
+        let x317 = cs5_w_x * x303 + col0_dw4_y * x301;
+        let x318 = col1_dw4_y * x301 + cs5_w_x * x302;
+        let x319 = cs5_w_x * x304 - (col1_dw4_y * x307 + col0_dw4_y * x308)
+            - (x159 * x302 + cs5_v_y * x303);
+        let x320 = cs5_w_x * x307 - (col1_dw4_y * x305 + col0_dw4_y * x309)
+            + (cs5_v_x * x303 + x159 * x301);
+        let x321 = cs5_w_x * x308 - (col1_dw4_y * x309 + col0_dw4_y * x306)
+            + (cs5_v_y * x301 - cs5_v_x * x302);
+        let x322 = col0_dw4_y * x314 - col1_dw4_y * x315;
+        let x323 = col0_dw4_y * x313 + cs5_w_x * x315;
+        let x324 = cs5_w_x * x314 + col1_dw4_y * x313;
+        let x325 = col0_dw4_y * x311 - col1_dw4_y * x312
+            + (cs5_v_y * x315 + x159 * x314);
+        let x326 = col0_dw4_y * x310 + cs5_w_x * x312 + (x159 * x313 + cs5_v_x * x315);
+        let x327 = cs5_w_x * x311 + col1_dw4_y * x310
+            + (cs5_v_x * x314 - cs5_v_y * x313);
+        let x328 = x319 - x325;
+        let x329 = x320 + x326;
+        let x330 = x321 - x327;
+        let x331 = x316 + x322;
+        let x332 = x323 - x317;
+        let x333 = x318 - x324;
+        let cf5_n_x = csd5_w_x * x295 + (csd5_w_y * x298 - x160 * x299)
+            + (csd5_v_z * x293 - csd5_v_y * x294) + 0.5f64 * (x319 + x325);
+        let cf5_n_y = csd5_w_x * x298 + (csd5_w_y * x296 - x160 * x300)
+            + (csd5_v_x * x294 - csd5_v_z * x292) + 0.5f64 * (x320 - x326);
+        let cf5_n_z = csd5_w_x * x299 + (csd5_w_y * x300 - x160 * x297)
+            + (csd5_v_y * x292 - csd5_v_x * x293) + 0.5f64 * (x321 + x327);
+        let cf5_f_x = payload.mass * csd5_v_x + (x160 * x293 + csd5_w_y * x294)
+            + 0.5f64 * (x322 - x316);
+        let cf5_f_y = payload.mass * csd5_v_y - (csd5_w_x * x294 + x160 * x292)
+            - 0.5f64 * (x317 + x323);
+        let cf5_f_z = payload.mass * csd5_v_z - (csd5_w_y * x292 - csd5_w_x * x293)
+            + 0.5f64 * (x318 + x324);
+        let x334 = x116 + x292;
+        let x335 = x117 + x293;
+        let x336 = x118 + x294;
+        let x337 = x126 + x295;
+        let x338 = x127 + x296;
+        let x339 = x128 + x297;
+        let x340 = x129 + x298;
+        let x341 = x130 + x299;
+        let x342 = x131 + x300;
+        let x343 = x145 - x144 + x301;
+        let x344 = x147 - x146 + x302;
+        let x345 = x149 - x148 + x303;
+        let x346 = x153 + (2f64 * (x154 - x155) - x150 - x150) + x304;
+        let x347 = x153 + (2f64 * (x155 - x156) - x151 - x151) + x305;
+        let x348 = x153 + (2f64 * (x156 - x154) - x152 - x152) + x306;
+        let x349 = cv4_w_z * x126 - x136 + (x137 - cv4_w_z * x127) - x143 - x142 + x307;
+        let x350 = x134 - cv4_w_y * x126 + (cv4_w_y * x128 - x135) - x140 - x141 + x308;
+        let x351 = cv4_w_x * x127 - x132 + (x133 - cv4_w_x * x128) - x139 - x138 + x309;
+        let x352 = cv4_w_x * x126 + (x132 + x133) + (x138 - x139) + x310;
+        let x353 = x134 + (cv4_w_y * x127 + x135) + (x140 - x141) + x311;
+        let x354 = x136 + (x137 + cv4_w_z * x128) + (x142 - x143) + x312;
+        let x355 = x313 - (x144 - x145);
+        let x356 = x314 - (x146 - x147);
+        let x357 = x315 - (x148 - x149);
+        /// joint 4 (joint5), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 4..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cy4_n_x = cs4_w_x * x337 + (col0_dw3_y * x341 - x16 * x340)
+            - (x114 * x335 + cs4_v_y * x336);
+        let cy4_n_y = cs4_w_x * x340 + (col0_dw3_y * x342 - x16 * x338)
+            + (cs4_v_x * x336 + x114 * x334);
+        let cy4_n_z = cs4_w_x * x341 + (col0_dw3_y * x339 - x16 * x342)
+            + (cs4_v_y * x334 - cs4_v_x * x335);
+        let x358 = col0_dw3_y * x344 + x16 * x345;
+        let x359 = cs4_w_x * x345 - col0_dw3_y * x343;
+        let x360 = x16 * x343 + cs4_w_x * x344;
+        let x361 = cs4_w_x * x346 + (col0_dw3_y * x350 - x16 * x349)
+            - (x114 * x344 + cs4_v_y * x345);
+        let x362 = cs4_w_x * x349 + (col0_dw3_y * x351 - x16 * x347)
+            + (cs4_v_x * x345 + x114 * x343);
+        let x363 = cs4_w_x * x350 + (col0_dw3_y * x348 - x16 * x351)
+            + (cs4_v_y * x343 - cs4_v_x * x344);
+        let x364 = x16 * x357 + col0_dw3_y * x356;
+        let x365 = col0_dw3_y * x355 - cs4_w_x * x357;
+        let x366 = cs4_w_x * x356 + x16 * x355;
+        let x367 = cs4_v_y * x357 + x114 * x356 - (x16 * x354 + col0_dw3_y * x353);
+        let x368 = col0_dw3_y * x352 - cs4_w_x * x354 - (x114 * x355 + cs4_v_x * x357);
+        let x369 = cs4_w_x * x353 + x16 * x352 + (cs4_v_x * x356 - cs4_v_y * x355);
+        let x370 = x361 - x367;
+        let x371 = x362 - x368;
+        let x372 = x363 - x369;
+        let cf4_n_x = csd4_w_x * x337 + (csd4_w_y * x340 - x115 * x341)
+            + (csd4_v_z * x335 - csd4_v_y * x336) + 0.5f64 * (x361 + x367);
+        let cf4_n_y = csd4_w_x * x340 + (csd4_w_y * x338 - x115 * x342)
+            + (csd4_v_x * x336 - csd4_v_z * x334) + 0.5f64 * (x362 + x368);
+        let cf4_n_z = csd4_w_x * x341 + (csd4_w_y * x342 - x115 * x339)
+            + (csd4_v_y * x334 - csd4_v_x * x335) + 0.5f64 * (x363 + x369);
+        let cf4_f_x = payload.mass * csd4_v_x + (x115 * x335 + csd4_w_y * x336)
+            - 0.5f64 * (x358 + x364);
+        let cf4_f_y = payload.mass * csd4_v_y - (csd4_w_x * x336 + x115 * x334)
+            + 0.5f64 * (x365 - x359);
+        let cf4_f_z = payload.mass * csd4_v_z - (csd4_w_y * x334 - csd4_w_x * x335)
+            + 0.5f64 * (x360 + x366);
+        let x373 = x68 + x334;
+        let x374 = x69 + x335;
+        let x375 = x70 + x336;
+        let x376 = x78 + x337;
+        let x377 = x80 + x338;
+        let x378 = x81 + x339;
+        let x379 = x82 + x340;
+        let x380 = x83 + x341;
+        let x381 = x84 + x342;
+        let x382 = x98 - x97 + x343;
+        let x383 = x100 - x99 + x344;
+        let x384 = x102 - x101 + x345;
+        let x385 = x106 + (2f64 * (x107 - x108) - x103 - x103) + x346;
+        let x386 = x106 + (2f64 * (x108 - x109) - x104 - x104) + x347;
+        let x387 = x106 + (2f64 * (x109 - x107) - x105 - x105) + x348;
+        let x388 = cv3_w_z * x78 - x89 + (x90 - cv3_w_z * x80) - x96 - x95 + x349;
+        let x389 = x87 - cv3_w_y * x78 + (cv3_w_y * x81 - x88) - x93 - x94 + x350;
+        let x390 = cv3_w_x * x80 - x85 + (x86 - cv3_w_x * x81) - x92 - x91 + x351;
+        let x391 = cv3_w_x * x78 + (x85 + x86) + (x91 - x92) + x352;
+        let x392 = x87 + (cv3_w_y * x80 + x88) + (x93 - x94) + x353;
+        let x393 = x89 + (x90 + cv3_w_z * x81) + (x95 - x96) + x354;
+        let x394 = x355 - (x97 - x98);
+        let x395 = x356 - (x99 - x100);
+        let x396 = x357 - (x101 - x102);
+        /// joint 3 (joint4), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 3..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cy3_n_x = cs3_w_x * x376 - (c2 * x379 + x14 * x380)
+            + (cs3_v_z * x374 - cs3_v_y * x375);
+        let x397 = cs3_w_x * x385 - (c2 * x388 + x14 * x389)
+            + (cs3_v_z * x383 - cs3_v_y * x384);
+        let x398 = cs3_w_x * x388 - (c2 * x386 + x14 * x390)
+            + (cs3_v_x * x384 - cs3_v_z * x382);
+        let x399 = cs3_w_x * x389 - (c2 * x390 + x14 * x387)
+            + (cs3_v_y * x382 - cs3_v_x * x383);
+        let x400 = x14 * x392 - c2 * x393 + (cs3_v_y * x396 - cs3_v_z * x395);
+        let x401 = cs3_v_z * x394 - cs3_v_x * x396 - (x14 * x391 + cs3_w_x * x393);
+        let x402 = cs3_w_x * x392 + c2 * x391 + (cs3_v_x * x395 - cs3_v_y * x394);
+        let x403 = x399 - x402;
+        let cf3_n_x = csd3_w_x * x376 + (csd3_w_y * x379 - x67 * x380)
+            + (csd3_v_z * x374 - csd3_v_y * x375) + 0.5f64 * (x397 + x400);
+        let cf3_n_y = csd3_w_x * x379 + (csd3_w_y * x377 - x67 * x381)
+            + (csd3_v_x * x375 - csd3_v_z * x373) + 0.5f64 * (x398 + x401);
+        let cf3_n_z = csd3_w_x * x380 + (csd3_w_y * x381 - x67 * x378)
+            + (csd3_v_y * x373 - csd3_v_x * x374) + 0.5f64 * (x399 + x402);
+        let x404 = x47 + x376;
+        let x405 = x51 + x379;
+        let x406 = x52 + x380;
+        let x407 = x54 + x381;
+        let x408 = 2f64 * (x63 - x61) + x387;
+        let x409 = x57 - qd[1] * x47 + (qd[1] * x50 - x58) + x389;
+        let x410 = cv2_w_x * x48 - x55 + (x56 - cv2_w_x * x50) + x390;
+        let x411 = cv2_w_x * x47 + (x55 + x56) + x391;
+        let x412 = x57 + (qd[1] * x48 + x58) + x392;
+        let x413 = s1 * (cv2_w_z * x47 - x59 + (x60 - cv2_w_z * x48) + x388) + c1 * x410;
+        let x414 = s1 * x409 + c1 * x408;
+        let x415 = c1 * x411 - s1 * (x59 + (x60 + cv2_w_z * x50) + x393);
+        let x416 = s1 * x412;
+        /// joint 2 (joint3), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 2..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cf2_n_z = x30 * x406 + (csd2_w_y * x407 - x31 * (x50 + x378))
+            + 0.5f64 * (x414 + x416);
+        let x417 = x35 - x34 + x410;
+        let x418 = x34 + x35 + x411;
         [
             [
-                -0.5f64
-                    * ((0.00398335888393552f64 * c1 - 0.9896232897634767f64 * s1
-                        + (c2 * col0_n2_x - s2 * col0_n2_y)
-                        - 0.316f64 * (s2 * col0_f2_x + c2 * col0_f2_y)) * x366
-                        + s1
-                            * (-0.9896232897634767f64 * x366
-                                - 0.00398335888393552f64 * x367
-                                + (c2 * x432 - col0_n2_x * x369
-                                    - (col0_n2_y * x368 + s2 * x433))
-                                - 0.316f64
-                                    * (col0_f2_x * x368 + s2 * x430
-                                        + (c2 * x431 - col0_f2_y * x369)))
-                        + (c1 * (0.00398335888393552f64 * x366 - x434)
-                            - (0.00398335888393552f64 * s1
-                                - (0.005487648106562256f64 * x31
-                                    + (0.12445520614822149f64 * c1
-                                        - 0.004377257121839584f64 * x32)
-                                    + (0.216193915319552f64 * x31
-                                        - 0.008919761981448004f64 * x32)
-                                    + (s3 * col0_n3_x + c3 * col0_n3_y)
-                                    - 0.0825f64 * col0_f3_z)) * x367)),
-                0.5f64 * (x435 - x174),
-                0.5f64 * (x434 - x226),
-                0.5f64 * (x429 - x271),
-                0.5f64 * (x421 - x309),
-                0.5f64 * (x415 - x340),
-                0.5f64 * (x409 - x365),
+                0.5f64 * (x408 - 2f64 * (qd[1] * x33)),
+                0.5f64 * (x417 - x418) - qd[0] * (x33 + x406),
+                cf2_n_z,
+                cf3_n_z,
+                cf4_n_z,
+                cf5_n_z,
+                cf6_n_z,
             ],
             [
-                0.5f64 * (x174 + x435),
-                0.5f64
-                    * ((0.01159586409516608f64 * s2 - 0.00012191242095074308f64 * c2
-                        + (c3 * col1_n3_x - s3 * col1_n3_y)) * x368
-                        + s2
-                            * (0.01159586409516608f64 * x368
-                                + 0.00012191242095074308f64 * x369
-                                + (c3 * x482 - col1_n3_x * x371
-                                    - (col1_n3_y * x370 + s3 * x483)))
-                        + (c2
-                            * (-0.00012191242095074308f64 * x368 - x484
-                                - 0.0825f64
-                                    * (col1_f3_x * x370 + s3 * x479
-                                        + (c3 * x480 - col1_f3_y * x371)))
-                            - (-0.00012191242095074308f64 * s2
-                                - (-0.0825f64 * col1_f4_z - 0.384f64 * x53
-                                    + (0.0039053550262761003f64 * col1_dw3_x
-                                        + (0.0016444875773692705f64 * x46
-                                            - 0.632524057252814f64 * c2)
-                                        + (-0.49008027465000004f64 * col1_acc3_y
-                                            - 1.720683553603f64 * col1_acc3_x)
-                                        - (s4 * col1_n4_x + c4 * col1_n4_y)))
-                                - 0.0825f64 * (s3 * col1_f3_x + c3 * col1_f3_y)) * x369)
-                        + 0.316f64
-                            * (c2
-                                * (c3 * x479 - col1_f3_x * x371
-                                    - (col1_f3_y * x370 + s3 * x480))
-                                - (c3 * col1_f3_x - s3 * col1_f3_y) * x369
-                                + ((1.720683553603f64 * col1_dw3_x
-                                    - 0.49008027465000004f64 * x46 - x54) * x368 + s2 * x481))),
-                0.5f64 * (x485 + (x225 - x173)),
-                0.5f64 * (x484 + (x270 - x172)),
-                0.5f64 * (x476 + (x308 - x164)),
-                0.5f64 * (x470 + (x339 - x158)),
-                0.5f64 * (x464 + (x364 - x152)),
+                0.5f64 * (x417 + x418),
+                0.5f64 * (2f64 * (qd[0] * x32) + (2f64 * (x62 - x63) + x386))
+                    - qd[0] * (x32 + x405),
+                x30 * x405 + (csd2_w_y * (x48 + x377) - x31 * x407)
+                    + 0.5f64 * (x413 + x415),
+                cf3_n_y,
+                cf4_n_y,
+                cf5_n_y,
+                cf6_n_y,
             ],
             [
-                0.5f64 * (x226 + x434),
-                0.5f64 * (x485 + (x173 - x225)),
-                0.5f64
-                    * ((0.5408292849391829f64 * s3 + 0.13876407268546084f64 * c3
-                        - 0.1419563931722475f64 + (c4 * col2_n4_x - s4 * col2_n4_y)
-                        - 0.384f64 * x61) * x370
-                        + s3
-                            * (0.5408292849391829f64 * x370
-                                - 0.13876407268546084f64 * x371
-                                + (c4 * x515 - col2_n4_x * x373
-                                    - (col2_n4_y * x372 + s4 * x516)) - 0.384f64 * x518)
-                        + (c3 * (0.13876407268546084f64 * x370 + x517 - 0.0825f64 * x518)
-                            - (0.13876407268546084f64 * s3 - 0.040431622658625f64
-                                + (0.027133159263935513f64 * c3
-                                    - 0.0021640520520981297f64 * col2_dw5_z
-                                    - 0.004600245517563105f64 * col2_dw4_x
-                                    + (0.014653732538f64 * col2_acc5_z
-                                        + 0.067870631425f64 * x56)
-                                    + (s5 * col2_n5_x + c5 * col2_n5_y)) - 0.0825f64 * x61)
-                                * x371)
-                        - 0.0825f64
-                            * (1.720683553603f64 * x370 - 0.49008027465000004f64 * x371
-                                - x518)),
-                0.5f64 * (x519 + (x269 - x221)),
-                0.5f64 * (x517 + (x307 - x213)),
-                0.5f64 * (x512 + (x338 - x207)),
-                0.5f64 * (x506 + (x363 - x201)),
+                0.5f64 * (x414 - x416),
+                0.5f64 * (x413 - x415) - qd[0] * (s1 * x404 + c1 * x406),
+                s1
+                    * (x30 * x404 + (csd2_w_y * x405 - x31 * x406)
+                        + 0.5f64
+                            * (s1 * (2f64 * (x61 - x62) + x385) + c1 * x409 - c1 * x412))
+                    + c1 * cf2_n_z,
+                s1 * cf3_n_x + c1 * cf3_n_z,
+                s1 * cf4_n_x + c1 * cf4_n_z,
+                s1 * cf5_n_x + c1 * cf5_n_z,
+                s1 * cf6_n_x + c1 * cf6_n_z,
             ],
             [
-                0.5f64 * (x271 + x429),
-                0.5f64 * (x484 + (x172 - x270)),
-                0.5f64 * (x519 + (x221 - x269)),
-                0.5f64
-                    * (-0.0825f64
-                        * (0.014653732538f64 * x373 - 0.067870631425f64 * x372
-                            + (col3_f5_x * x374 + s5 * x537
-                                + (c5 * x538 - col3_f5_y * x375)))
-                        - 0.384f64
-                            * (c4
-                                * (c5 * x537 - col3_f5_x * x375
-                                    - (col3_f5_y * x374 + s5 * x538))
-                                - (c5 * col3_f5_x - s5 * col3_f5_y) * x373
-                                + ((0.068832705569f64 * x62
-                                    - 0.16496755269500002f64 * col3_dw5_y + x65) * x372
-                                    + s4
-                                        * (0.068832705569f64 * x522 - 0.16496755269500002f64 * x523
-                                            + x536)))
-                        - ((0.0015152444733270301f64 * c4 - 0.024230847133882086f64 * s4
-                            - 0.0055993270925625f64 + (c5 * col3_n5_x - s5 * col3_n5_y))
-                            * x372
-                            + s4
-                                * (-0.024230847133882086f64 * x372
-                                    - 0.0015152444733270301f64 * x373
-                                    + (c5 * x539 - col3_n5_x * x375
-                                        - (col3_n5_y * x374 + s5 * x540)))
-                            + (c4 * (0.0015152444733270301f64 * x372 - x541)
-                                - (0.0015152444733270301f64 * s4 - 0.001208932934385f64
-                                    - (0.00010375891721868492f64 * x62
-                                        + (0.000093569097314605f64 * col3_dw5_y
-                                            + 0.030389507210667306f64 * c4)
-                                        + (0.16496755269500002f64 * col3_acc5_y
-                                            + 0.068832705569f64 * col3_acc5_x)
-                                        + (s6 * col3_ni6_x + c6 * col3_ni6_y)
-                                        - 0.088f64 * col3_fi6_z)) * x373))),
-                0.5f64 * (x542 + (x303 - x260)),
-                0.5f64 * (x541 + (x334 - x254)),
-                0.5f64 * (x535 + (x359 - x248)),
+                0.5f64 * x403,
+                0.5f64 * (x398 - x401) - qd[0] * cy3_n_x,
+                x30 * cy3_n_x
+                    + (csd2_w_y
+                        * (cs3_w_x * x379 - (c2 * x377 + x14 * x381)
+                            + (cs3_v_x * x375 - cs3_v_z * x373))
+                        - x31
+                            * (cs3_w_x * x380 - (c2 * x381 + x14 * x378)
+                                + (cs3_v_y * x373 - cs3_v_x * x374)))
+                    + (0.5f64 * (s1 * (x397 - x400)) + 0.5f64 * (c1 * x403)),
+                cs3_w_x * cf3_n_x - (c2 * cf3_n_y + x14 * cf3_n_z)
+                    + (cs3_v_x
+                        * (payload.mass * csd3_v_x + (x67 * x374 + csd3_w_y * x375)
+                            + 0.5f64
+                                * (x14 * x395 - c2 * x396 - (c2 * x384 - x14 * x383)))
+                        + (cs3_v_y
+                            * (payload.mass * csd3_v_y - (csd3_w_x * x375 + x67 * x373)
+                                - 0.5f64
+                                    * (cs3_w_x * x384 + x14 * x382
+                                        + (x14 * x394 + cs3_w_x * x396)))
+                            + cs3_v_z
+                                * (payload.mass * csd3_v_z
+                                    - (csd3_w_y * x373 - csd3_w_x * x374)
+                                    + 0.5f64
+                                        * (c2 * x382 + cs3_w_x * x383
+                                            + (cs3_w_x * x395 + c2 * x394))))),
+                cs3_w_x * cf4_n_x - (c2 * cf4_n_y + x14 * cf4_n_z)
+                    + (cs3_v_x * cf4_f_x + (cs3_v_y * cf4_f_y + cs3_v_z * cf4_f_z)),
+                cs3_w_x * cf5_n_x - (c2 * cf5_n_y + x14 * cf5_n_z)
+                    + (cs3_v_x * cf5_f_x + (cs3_v_y * cf5_f_y + cs3_v_z * cf5_f_z)),
+                cs3_w_x * cf6_n_x - (c2 * cf6_n_y + x14 * cf6_n_z)
+                    + (cs3_v_x * cf6_f_x + (cs3_v_y * cf6_f_y + cs3_v_z * cf6_f_z)),
             ],
             [
-                0.5f64 * (x309 + x421),
-                0.5f64 * (x476 + (x164 - x308)),
-                0.5f64 * (x517 + (x213 - x307)),
-                0.5f64 * (x542 + (x260 - x303)),
-                0.5f64
-                    * ((0.005511034382675315f64 * c5 - 0.0008841235305078049f64 * s5
-                        + (c6 * col4_ni6_x - s6 * col4_ni6_y)) * x374
-                        + s5
-                            * (-0.0008841235305078049f64 * x374
-                                - 0.005511034382675315f64 * x375
-                                + (c6 * x547 - col4_ni6_x * x377
-                                    - (col4_ni6_y * x376 + s6 * x548)))
-                        + (c5
-                            * (0.005511034382675315f64 * x374 - x549
-                                - 0.088f64
-                                    * (col4_fi6_x * x376
-                                        + s6
-                                            * (-0.088f64 * (payload.mass * x543)
-                                                - (x1 * x546 + x7 * x375))
-                                        + (c6
-                                            * (0.088f64 * (payload.mass * x544)
-                                                - (x1 * x545 - x6 * x375)) - col4_fi6_y * x377)))
-                            - (0.005511034382675315f64 * s5
-                                - (x11 * col4_dw6_x - (x12 * x68 + c5 * x9)
-                                    + (0.088f64 * (x7 * x66) - 0.088f64 * (x6 * x67)))
-                                - 0.088f64 * (s6 * col4_fi6_x + c6 * col4_fi6_y)) * x375)),
-                0.5f64 * (x550 + (x329 - x294)),
-                0.5f64 * (x549 + (x354 - x287)),
+                0.5f64 * x372,
+                0.5f64 * x371 - qd[0] * cy4_n_x,
+                x30 * cy4_n_x + (csd2_w_y * cy4_n_y - x31 * cy4_n_z)
+                    + (0.5f64 * (s1 * x370) + 0.5f64 * (c1 * x372)),
+                csd3_w_x * cy4_n_x + (csd3_w_y * cy4_n_y - x67 * cy4_n_z)
+                    + (csd3_v_x
+                        * (payload.mass * cs4_v_x - (col0_dw3_y * x335 + x16 * x336))
+                        + (csd3_v_y
+                            * (payload.mass * cs4_v_y
+                                - (cs4_w_x * x336 - col0_dw3_y * x334))
+                            + csd3_v_z
+                                * (x16 * x334 + cs4_w_x * x335 - payload.mass * x114)))
+                    + (0.5f64 * (cs3_w_x * x370)
+                        + (-0.5f64 * (c2 * x371) - 0.5f64 * (x14 * x372))
+                        + (0.5f64 * (cs3_v_x * (x364 - x358))
+                            + (0.5f64 * (cs3_v_z * (x360 - x366))
+                                - 0.5f64 * (cs3_v_y * (x359 + x365))))),
+                cs4_w_x * cf4_n_x + (col0_dw3_y * cf4_n_z - x16 * cf4_n_y)
+                    + (cs4_v_x * cf4_f_x + (cs4_v_y * cf4_f_y - x114 * cf4_f_z)),
+                cs4_w_x * cf5_n_x + (col0_dw3_y * cf5_n_z - x16 * cf5_n_y)
+                    + (cs4_v_x * cf5_f_x + (cs4_v_y * cf5_f_y - x114 * cf5_f_z)),
+                cs4_w_x * cf6_n_x + (col0_dw3_y * cf6_n_z - x16 * cf6_n_y)
+                    + (cs4_v_x * cf6_f_x + (cs4_v_y * cf6_f_y - x114 * cf6_f_z)),
             ],
             [
-                0.5f64 * (x340 + x415),
-                0.5f64 * (x470 + (x158 - x339)),
-                0.5f64 * (x512 + (x207 - x338)),
-                0.5f64 * (x541 + (x254 - x334)),
-                0.5f64 * (x550 + (x294 - x329)),
-                0.5f64
-                    * ((s6 * x8 + c6 * x10 - 0.088f64 * x7) * x376
-                        + s6 * (x8 * x376 - x10 * x377)
-                        + (c6 * (x10 * x376 - x5 * x377)
-                            - (s6 * x10 + c6 * x5 + 0.088f64 * x6) * x377)
-                        - 0.088f64 * (x6 * x377 + x7 * x376)),
-                0.5f64 * (x551 + (x350 - x319)),
+                0.5f64 * x330,
+                0.5f64 * x329 - qd[0] * cy5_n_x,
+                x30 * cy5_n_x + (csd2_w_y * cy5_n_y - x31 * cy5_n_z)
+                    + (0.5f64 * (s1 * x328) + 0.5f64 * (c1 * x330)),
+                csd3_w_x * cy5_n_x + (csd3_w_y * cy5_n_y - x67 * cy5_n_z)
+                    + (csd3_v_x * cy5_f_x + (csd3_v_y * cy5_f_y + csd3_v_z * cy5_f_z))
+                    + (0.5f64 * (cs3_w_x * x328)
+                        + (-0.5f64 * (c2 * x329) - 0.5f64 * (x14 * x330))
+                        + (0.5f64 * (cs3_v_y * x332) + 0.5f64 * (cs3_v_z * x333)
+                            - 0.5f64 * (cs3_v_x * x331))),
+                csd4_w_x * cy5_n_x + (csd4_w_y * cy5_n_y - x115 * cy5_n_z)
+                    + (csd4_v_x * cy5_f_x + (csd4_v_y * cy5_f_y + csd4_v_z * cy5_f_z))
+                    + (0.5f64 * (cs4_w_x * x328)
+                        + (0.5f64 * (col0_dw3_y * x330) - 0.5f64 * (x16 * x329))
+                        + (0.5f64 * (cs4_v_y * x332) - 0.5f64 * (x114 * x333)
+                            - 0.5f64 * (cs4_v_x * x331))),
+                cs5_w_x * cf5_n_x - (col1_dw4_y * cf5_n_y + col0_dw4_y * cf5_n_z)
+                    + (cs5_v_x * cf5_f_x + (cs5_v_y * cf5_f_y - x159 * cf5_f_z)),
+                cs5_w_x * cf6_n_x - (col1_dw4_y * cf6_n_y + col0_dw4_y * cf6_n_z)
+                    + (cs5_v_x * cf6_f_x + (cs5_v_y * cf6_f_y - x159 * cf6_f_z)),
             ],
             [
-                0.5f64 * (x365 + x409),
-                0.5f64 * (x464 + (x152 - x364)),
-                0.5f64 * (x506 + (x201 - x363)),
-                0.5f64 * (x535 + (x248 - x359)),
-                0.5f64 * (x549 + (x287 - x354)),
-                0.5f64 * (x551 + (x319 - x350)),
-                0f64,
+                0.5f64 * x288,
+                0.5f64 * x287 - qd[0] * cy6_n_x,
+                x30 * cy6_n_x + (csd2_w_y * cy6_n_y - x31 * cy6_n_z)
+                    + (0.5f64 * (s1 * x286) + 0.5f64 * (c1 * x288)),
+                csd3_w_x * cy6_n_x + (csd3_w_y * cy6_n_y - x67 * cy6_n_z)
+                    + (csd3_v_x * cy6_f_x + (csd3_v_y * cy6_f_y + csd3_v_z * cy6_f_z))
+                    + (0.5f64 * (cs3_w_x * x286)
+                        + (-0.5f64 * (c2 * x287) - 0.5f64 * (x14 * x288))
+                        + (0.5f64 * (cs3_v_x * x289)
+                            + (0.5f64 * (cs3_v_z * x291) - 0.5f64 * (cs3_v_y * x290)))),
+                csd4_w_x * cy6_n_x + (csd4_w_y * cy6_n_y - x115 * cy6_n_z)
+                    + (csd4_v_x * cy6_f_x + (csd4_v_y * cy6_f_y + csd4_v_z * cy6_f_z))
+                    + (0.5f64 * (cs4_w_x * x286)
+                        + (0.5f64 * (col0_dw3_y * x288) - 0.5f64 * (x16 * x287))
+                        + (0.5f64 * (cs4_v_x * x289)
+                            + (-0.5f64 * (cs4_v_y * x290) - 0.5f64 * (x114 * x291)))),
+                csd5_w_x * cy6_n_x + (csd5_w_y * cy6_n_y - x160 * cy6_n_z)
+                    + (csd5_v_x * cy6_f_x + (csd5_v_y * cy6_f_y + csd5_v_z * cy6_f_z))
+                    + (0.5f64 * (cs5_w_x * x286)
+                        + (-0.5f64 * (col1_dw4_y * x287) - 0.5f64 * (col0_dw4_y * x288))
+                        + (0.5f64 * (cs5_v_x * x289)
+                            + (-0.5f64 * (cs5_v_y * x290) - 0.5f64 * (x159 * x291)))),
+                col1_dw6_z * cf6_n_y - col0_dw5_y * cf6_n_z - x158 * cf6_n_x
+                    + (cs6_v_y * cf6_f_y + cs6_v_z * cf6_f_z - x207 * cf6_f_x),
             ],
         ]
     }

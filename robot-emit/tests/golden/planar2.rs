@@ -182,30 +182,17 @@ impl Planar2 {
         payload: &::robot_core::Payload,
     ) -> [[f64; 2]; 2] {
         let (s1, c1) = ::robot_core::__private::sin_cos(q[1]);
-        let x1 = payload.mass * payload.com[1];
-        let x2 = 0.4f64 + payload.mass * (0.8f64 + payload.com[0]);
         /// joint 1 (elbow), outward: angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
         let w1_z = qd[0] + qd[1];
-        /// joint 1 (elbow), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
-        let mom_acc1_x = s1 * qd[0];
-        let mom_acc1_y = c1 * qd[0];
-        let x3 = payload.mass * mom_acc1_x;
-        let x4 = payload.mass * mom_acc1_y;
-        let x5 = c1 * (x3 - x1 * w1_z) + s1 * x4 - (s1 * (x2 * w1_z + x4) + c1 * x3)
-            - (x2 * mom_acc1_x + x1 * mom_acc1_y);
-        let x6 = c1 * qd[1];
-        let x7 = s1 * qd[1];
-        let x8 = x2 * x7 + x1 * x6;
-        [
-            [
-                0.5f64
-                    * ((s1 * payload.mass - x1) * x6 + s1 * (payload.mass * x6)
-                        - ((x2 + c1 * payload.mass) * x7 + c1 * (payload.mass * x7))
-                        - x8),
-                0.5f64 * (x5 - x8),
-            ],
-            [-0.5f64 * (x5 + x8), 0f64],
-        ]
+        /// joint 1 (elbow), gravity: mass m1 and first moment h1 of links 1.. about origin 1 (hr1: turned by the joint)
+        let hr1_y = s1 * (0.4f64 + payload.mass * (0.8f64 + payload.com[0]))
+            + c1 * (payload.mass * payload.com[1]);
+        let x1 = w1_z * hr1_y;
+        let x2 = qd[1] * hr1_y;
+        let x3 = x1 - 2f64 * x2;
+        /// joint 1 (elbow), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 1..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cf1_n_z = 0.5f64 * (x3 - x1) - hr1_y * (w1_z - qd[1]);
+        [[-x2, cf1_n_z], [0.5f64 * (x1 + x3), x1 + cf1_n_z]]
     }
     /// Gravity torques `g(q) = dE_p/dq`, N m.
     #[inline]

@@ -20,13 +20,17 @@
 //!   (the recursion with `qdd = qd`, O(n) operations), `J = dp/dq` and `Bdot = sum_k
 //!   dB/dq_k qd_k`, the definition `C_ij = 1/2 sum_k (dB_ij/dq_k + dB_ik/dq_j - dB_jk/dq_i)
 //!   qd_k` reads exactly `C = 1/2 (Bdot + J - J^T)`, because
-//!   `sum_k dB_ik/dq_j qd_k = d(B qd)_i/dq_j` (`qd` does not depend on `q`);
+//!   `sum_k dB_ik/dq_j qd_k = d(B qd)_i/dq_j` (`qd` does not depend on `q`); and the same `C`
+//!   from composite-body quantities in the base frame ([`coriolis`]), whichever of the two
+//!   has fewer operations (the composite form on the shipped arms: KR 5 arc 1695 against
+//!   2399, Panda 2487 against 4279);
 //! - the PMSM update of each drive (paper Eqs. 7-8, 10-12) with its motor constants folded.
 //!
 //! The dynamics use the links' regrouped (base) parameters ([`regroup`]): the same torques
 //! with fewer non-zero constants, so the per-link forces of the recursions are those of the
 //! regrouped links and only their joint-axis components are physical.
 
+mod coriolis;
 pub mod frames;
 pub mod regressor;
 mod regroup;
@@ -135,7 +139,8 @@ pub struct Dynamics {
     pub dof: usize,
     /// `B(q)`, `n * n` row-major (symmetric: `B_ij` and `B_ji` are one node).
     pub mass_matrix: Vec<Id>,
-    /// Christoffel `C(q, qd)`, `n * n` row-major.
+    /// Christoffel `C(q, qd)`, `n * n` row-major: of its two forms (module documentation),
+    /// the one with fewer operations.
     pub coriolis_matrix: Vec<Id>,
     /// `g(q)`, `n`.
     pub gravity: Vec<Id>,
@@ -149,6 +154,8 @@ pub struct Dynamics {
     pub tcp_velocity: Vec<Id>,
     /// Generalised momentum `p = B(q) qd`, `n` (an intermediate of `C`, exposed for tests).
     pub momentum: Vec<Id>,
+    /// The form of `C` that is not [`Dynamics::coriolis_matrix`] (same values; for the tests).
+    pub coriolis_other: Vec<Id>,
     /// The regressor `Y(q, qd, qdd)`, `n x 13 n` row-major ([`regressor`]; its Coulomb
     /// columns, `sign(qd_i)`, are the constant 0 here and written by the code generator).
     pub regressor: Vec<Id>,
@@ -793,6 +800,7 @@ fn derive_from(robot: &Robot, regrouped: bool) -> Dynamics {
     let rates: Vec<Option<Id>> = qd.iter().map(|&x| Some(x)).collect();
     let b_dot = a.diff_dir(&mass_matrix, &rates);
     let half = a.constant(0.5);
+    // The momentum form of C; the composite-body form is built below.
     let mut coriolis_matrix = vec![zero; n * n];
     for i in 0..n {
         for j in 0..n {
@@ -817,6 +825,15 @@ fn derive_from(robot: &Robot, regrouped: bool) -> Dynamics {
     // Last, so that the functions above keep their node numbers (and their emitted code).
     let (inverse_dynamics_dq, inverse_dynamics_dqd) =
         inverse_dynamics_derivatives(&mut a, &inverse_dynamics, n);
+    // The composite-body C, built last so that the functions above keep their node numbers
+    // and names; whichever form has fewer operations is emitted.
+    let composite = coriolis::coriolis(&mut a, &model, &qd);
+    let (coriolis_matrix, coriolis_other) =
+        if a.op_count(&composite).arithmetic() < a.op_count(&coriolis_matrix).arithmetic() {
+            (composite, coriolis_matrix)
+        } else {
+            (coriolis_matrix, composite)
+        };
 
     Dynamics {
         arena: a,
@@ -829,6 +846,7 @@ fn derive_from(robot: &Robot, regrouped: bool) -> Dynamics {
         tcp_position,
         tcp_velocity,
         momentum,
+        coriolis_other,
         regressor,
         pmsm,
         inverse_dynamics_dq,

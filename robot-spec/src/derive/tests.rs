@@ -545,3 +545,31 @@ fn inverse_dynamics_derivatives_are_the_derivatives_of_tau() {
         }
     }
 }
+
+/// The two forms of C (momentum and composite-body) agree, whichever is emitted.
+#[test]
+fn both_forms_of_the_coriolis_matrix_agree() {
+    let mut rng = Rng::new(5);
+    for robot in [six_axis(), seven_axis(), prismatic_arm()] {
+        let dy = derive(&robot);
+        let n = dy.dof;
+        for _ in 0..5 {
+            let q = rng.vec(n, -2.5, 2.5);
+            let qd = rng.vec(n, -2.0, 2.0);
+            let a = dy.eval(&dy.coriolis_matrix, &q, &qd, &[], &payload(), &[0.0; 7]);
+            let b = dy.eval(&dy.coriolis_other, &q, &qd, &[], &payload(), &[0.0; 7]);
+            let scale = a.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+                assert!((x - y).abs() <= 1e-12 * scale, "entry {k}: {x} against {y}");
+            }
+        }
+        let (c, other) = (
+            dy.arena.op_count(&dy.coriolis_matrix).arithmetic(),
+            dy.arena.op_count(&dy.coriolis_other).arithmetic(),
+        );
+        assert!(
+            c <= other,
+            "the emitted C has {c} operations, the other form {other}"
+        );
+    }
+}
