@@ -2442,1085 +2442,1113 @@ impl Kr5Arc {
         let x20 = qd[1] * x16;
         let x21 = s1 * qdd[0] + x19;
         let dw1_y = x20 - x18;
-        let x22 = 0.012443686001792001f64 * x17;
-        let x23 = 0.8515966971071999f64 * qd[1];
-        let x24 = 13.09473145867144f64 * x16 + (x22 + x23);
-        let x25 = 0.0056419187461760004f64 * qd[1];
-        let x26 = 0.012443686001792001f64 * x16 + x25;
-        let x27 = 13.151348918493358f64 * qd[1] - 0.0056419187461760004f64 * x17
+        let x22 = 13.09473145867144f64 * x16
+            + (0.012443686001792001f64 * x17 + 0.8515966971071999f64 * qd[1]);
+        let x23 = 0.012443686001792001f64 * x16 + 0.0056419187461760004f64 * qd[1];
+        let x24 = 13.151348918493358f64 * qd[1] - 0.0056419187461760004f64 * x17
             - 0.8515966971071999f64 * x16;
-        let x28 = x17 * x27;
-        let x29 = x16 * x27;
-        let x30 = x17 * x17;
-        let x31 = x16 * x17;
-        let x32 = acc1_x + (-0.6f64 * x30 - 0.6f64 * (qd[1] * qd[1]));
-        let x33 = 0.6f64 * x31 + (acc1_y + 0.6f64 * qdd[1]);
+        let x25 = x17 * x24;
+        let x26 = x16 * x24;
+        let x27 = x17 * x17;
+        let x28 = x16 * x17;
+        let x29 = acc1_x + (-0.6f64 * x27 - 0.6f64 * (qd[1] * qd[1]));
+        let x30 = 0.6f64 * x28 + (acc1_y + 0.6f64 * qdd[1]);
         /// joint 2 (a3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
         let acc2_z = 0.18f64 * qdd[0] - 0.6f64 * dw1_y - 0.6f64 * x20;
-        let acc2_x = c2 * x32 + s2 * x33;
-        let acc2_y = c2 * x33 - s2 * x32;
-        let x34 = s2 * x16;
-        let x35 = c2 * x17;
-        let x36 = c2 * x16 + s2 * x17;
-        let w2_y = x34 - x35;
-        let x37 = c2 * x21;
-        let x38 = s2 * dw1_y;
-        let x39 = s2 * x21;
+        let acc2_x = c2 * x29 + s2 * x30;
+        let acc2_y = c2 * x30 - s2 * x29;
+        let x31 = s2 * x16;
+        let x32 = c2 * x17;
+        let x33 = c2 * x16 + s2 * x17;
+        let w2_y = x31 - x32;
+        let x34 = c2 * x21;
+        let x35 = s2 * dw1_y;
+        let x36 = s2 * x21;
         let w2_z = qd[1] + qd[2];
-        let x40 = qd[2] * x36;
-        let dw2_x = x38 - x37 + qd[2] * w2_y;
-        let dw2_y = x39 + c2 * dw1_y + x40;
+        let x37 = qd[2] * x33;
+        let dw2_x = x35 - x34 + qd[2] * w2_y;
+        let dw2_y = x36 + c2 * dw1_y + x37;
         let dw2_z = qdd[1] + qdd[2];
-        let x41 = -4.340521872f64 * x36 - 3.0241005659999995f64 * w2_y;
-        let x42 = w2_z * w2_z;
-        let x43 = x36 * x41;
-        let x44 = x36 * w2_z;
-        let x45 = -0.517207032879256f64 * dw2_y;
-        let x46 = -0.517207032879256f64 * w2_y;
-        let x47 = 0.007860955443015991f64 * w2_z;
-        let x48 = x46 + x47 - 2.120437371120115f64 * x36;
-        let x49 = -0.0006359167797440023f64 * w2_z;
-        let x50 = 0.517207032879256f64 * x36 + x49;
-        let x51 = 2.8776045800516465f64 * w2_z - 0.0006359167797440023f64 * w2_y
-            - 0.007860955443015991f64 * x36;
-        let x52 = x36 * x51;
-        let x53 = x36 * w2_y;
-        let x54 = acc2_x + (-0.12f64 * (w2_y * w2_y) - 0.12f64 * x42);
-        let x55 = acc2_y + 0.12f64 * dw2_z - 0.12f64 * x53;
-        let x56 = acc2_z - 0.12f64 * dw2_y - 0.12f64 * x44;
+        let x38 = -4.340521872f64 * x33 - 3.0241005659999995f64 * w2_y;
+        let x39 = w2_z * w2_z;
+        let x40 = x33 * x38;
+        let x41 = x33 * w2_z;
+        let x42 = -0.517207032879256f64 * dw2_y;
+        let x43 = 0.007860955443015991f64 * w2_z - 0.517207032879256f64 * w2_y
+            - 2.120437371120115f64 * x33;
+        let x44 = 0.517207032879256f64 * x33 - 0.0006359167797440023f64 * w2_z;
+        let x45 = 2.8776045800516465f64 * w2_z - 0.0006359167797440023f64 * w2_y
+            - 0.007860955443015991f64 * x33;
+        let x46 = x33 * x45;
+        let x47 = x33 * w2_y;
+        let x48 = acc2_x + (-0.12f64 * (w2_y * w2_y) - 0.12f64 * x39);
+        let x49 = acc2_y + 0.12f64 * dw2_z - 0.12f64 * x47;
+        let x50 = acc2_z - 0.12f64 * dw2_y - 0.12f64 * x41;
         /// joint 3 (a4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
-        let acc3_x = c3 * x54 + s3 * x56;
-        let acc3_y = c3 * x56 - s3 * x54;
-        let x57 = c3 * x36;
-        let x58 = s3 * w2_z;
-        let x59 = s3 * x36;
-        let x60 = c3 * w2_z;
-        let w3_x = x58 - x57;
-        let w3_y = x59 + x60;
-        let x61 = c3 * dw2_z - s3 * dw2_x;
+        let acc3_x = c3 * x48 + s3 * x50;
+        let acc3_y = c3 * x50 - s3 * x48;
+        let x51 = c3 * x33;
+        let x52 = s3 * w2_z;
+        let w3_x = x52 - x51;
+        let w3_y = s3 * x33 + c3 * w2_z;
+        let x53 = c3 * dw2_z - s3 * dw2_x;
         let w3_z = qd[3] - w2_y;
         let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
-        let dw3_y = x61 - qd[3] * w3_x;
+        let dw3_y = x53 - qd[3] * w3_x;
         let dw3_z = qdd[3] - dw2_y;
-        let x62 = -0.019746862899999995f64 * w3_x - 0.0001898168426f64 * w3_y;
-        let x63 = w3_y * x62;
-        let x64 = w3_z * w3_z;
-        let x65 = w3_x * w3_z;
-        let x66 = w3_y * w3_z;
-        let x67 = -0.0000020577524631893f64 * w3_y;
-        let x68 = 0.00009588066322538399f64 * w3_z;
-        let x69 = 0.005784484097739906f64 * w3_x + (x67 + x68);
-        let x70 = -0.010230023261412f64 * w3_z;
-        let x71 = x70 - 0.0000020577524631893f64 * w3_x;
-        let x72 = 0.00009588066322538399f64 * w3_x
+        let x54 = -0.019746862899999995f64 * w3_x - 0.0001898168426f64 * w3_y;
+        let x55 = w3_y * x54;
+        let x56 = w3_z * w3_z;
+        let x57 = w3_x * w3_z;
+        let x58 = w3_y * w3_z;
+        let x59 = 0.005784484097739906f64 * w3_x
+            + (0.00009588066322538399f64 * w3_z - 0.0000020577524631893f64 * w3_y);
+        let x60 = -0.0000020577524631893f64 * w3_x - 0.010230023261412f64 * w3_z;
+        let x61 = 0.00009588066322538399f64 * w3_x
             + (0.013740497498429444f64 * w3_z - 0.010230023261412f64 * w3_y);
-        let x73 = w3_y * x72;
-        let x74 = acc3_x - 0.62f64 * dw3_y - 0.62f64 * x65;
+        let x62 = w3_y * x61;
+        let x63 = acc3_x - 0.62f64 * dw3_y - 0.62f64 * x57;
         /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let acc4_z = acc3_y + 0.62f64 * dw3_x - 0.62f64 * x66;
-        let x75 = 0.62f64 * (w3_x * w3_x) + 0.62f64 * (w3_y * w3_y) - x55;
-        let acc4_x = c4 * x74 - s4 * x75;
+        let acc4_z = acc3_y + 0.62f64 * dw3_x - 0.62f64 * x58;
+        let x64 = 0.62f64 * (w3_x * w3_x) + 0.62f64 * (w3_y * w3_y) - x49;
+        let acc4_x = c4 * x63 - s4 * x64;
         /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let acc5_z = s4 * x74 + c4 * x75;
+        let acc5_z = s4 * x63 + c4 * x64;
         /// joint 4 (a5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let w4_x = c4 * w3_x - s4 * w3_z;
-        let x76 = s4 * w3_x + c4 * w3_z;
+        let x65 = s4 * w3_x + c4 * w3_z;
         let w4_z = qd[4] + w3_y;
-        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x76;
-        let x77 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x65;
+        let x66 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
         let dw4_z = qdd[4] + dw3_y;
-        let x78 = 0.049697190614000006f64 * w4_x - 0.00019689995f64 * x76;
-        let x79 = x76 * x78;
-        let x80 = w4_z * w4_z;
-        let x81 = w4_x * x78;
-        let x82 = w4_x * w4_z;
-        let x83 = x76 * w4_z;
-        let x84 = -0.0000004813353634999997f64 * x77;
-        let x85 = -0.0000004813353634999997f64 * x76;
-        let x86 = 0.00000154480903596f64 * w4_z;
-        let x87 = 0.003599091721006278f64 * w4_x + (x85 + x86);
-        let x88 = -0.00010848172477200002f64 * w4_z;
-        let x89 = 0.0000004813353634999997f64 * w4_x + x88;
-        let x90 = 0.00000154480903596f64 * w4_x
-            + (0.00010848172477200002f64 * x76 + 0.004853044450812887f64 * w4_z);
-        let x91 = x76 * x90;
-        let x92 = w4_x * x90;
+        let x67 = 0.049697190614000006f64 * w4_x - 0.00019689995f64 * x65;
+        let x68 = x65 * x67;
+        let x69 = w4_z * w4_z;
+        let x70 = w4_x * x67;
+        let x71 = w4_x * w4_z;
+        let x72 = x65 * w4_z;
+        let x73 = -0.0000004813353634999997f64 * x66;
+        let x74 = 0.003599091721006278f64 * w4_x
+            + (0.00000154480903596f64 * w4_z - 0.0000004813353634999997f64 * x65);
+        let x75 = 0.0000004813353634999997f64 * w4_x - 0.00010848172477200002f64 * w4_z;
+        let x76 = 0.00000154480903596f64 * w4_x
+            + (0.00010848172477200002f64 * x65 + 0.004853044450812887f64 * w4_z);
+        let x77 = x65 * x76;
+        let x78 = w4_x * x76;
         /// joint 5 (a6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let acc5_x = c5 * acc4_x + s5 * acc4_z;
         let acc5_y = c5 * acc4_z - s5 * acc4_x;
         let w5_x = c5 * w4_x + s5 * w4_z;
         let w5_y = c5 * w4_z - s5 * w4_x;
-        let w5_z = qd[5] + x76;
+        let w5_z = qd[5] + x65;
         let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
         let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
-        let dw5_z = qdd[5] + x77;
-        let x93 = payload.mass * acc5_x;
-        let x94 = payload.mass * acc5_y;
-        let x95 = x4 * dw5_y;
-        let x96 = x4 * dw5_x;
-        let x97 = x4 * w5_y;
-        let x98 = x3 * w5_z;
-        let x99 = x97 + x98;
-        let x100 = x2 * w5_z;
-        let x101 = x4 * w5_x;
-        let x102 = x100 - x101;
-        let x103 = x3 * w5_x + x2 * w5_y;
-        let x104 = w5_y * x103;
-        let x105 = w5_x * x103;
-        let fi5_x = x93 + (x95 + x3 * dw5_z) - (x104 + w5_z * x102);
-        let fi5_y = w5_z * x99 + x105 + (x94 + (x2 * dw5_z - x96));
-        let x106 = x9 * dw5_y;
-        let x107 = x9 * dw5_x;
-        let x108 = x9 * w5_y;
-        let x109 = x10 * w5_z;
-        let x110 = x12 * w5_x + (x108 - x109);
-        let x111 = x9 * w5_x;
-        let x112 = x11 * w5_z;
-        let x113 = x111 + (x8 * w5_y + x112);
-        let x114 = x11 * w5_y + x13 * w5_z - x10 * w5_x;
-        let x115 = w5_y * x114;
-        let x116 = w5_x * x114;
-        let x117 = x4 * acc5_y;
-        let x118 = x4 * acc5_x;
-        let ni5_x = x12 * dw5_x + (x106 - x10 * dw5_z) + (x115 - w5_z * x113)
-            - (x3 * acc5_z + x117);
-        let ni5_y = x118 - x2 * acc5_z
-            + (x107 + (x8 * dw5_y + x11 * dw5_z) + (w5_z * x110 - x116));
+        let dw5_z = qdd[5] + x66;
+        let x79 = payload.mass * acc5_x;
+        let x80 = payload.mass * acc5_y;
+        let x81 = x4 * dw5_y;
+        let x82 = x4 * dw5_x;
+        let x83 = x4 * w5_y;
+        let x84 = x83 + x3 * w5_z;
+        let x85 = x4 * w5_x;
+        let x86 = x2 * w5_z - x85;
+        let x87 = x3 * w5_x + x2 * w5_y;
+        let x88 = w5_y * x87;
+        let x89 = w5_x * x87;
+        let fi5_x = x79 + (x81 + x3 * dw5_z) - (x88 + w5_z * x86);
+        let fi5_y = w5_z * x84 + x89 + (x80 + (x2 * dw5_z - x82));
+        let x90 = x9 * dw5_y;
+        let x91 = x9 * dw5_x;
+        let x92 = x9 * w5_y;
+        let x93 = x12 * w5_x + (x92 - x10 * w5_z);
+        let x94 = x9 * w5_x;
+        let x95 = x94 + (x8 * w5_y + x11 * w5_z);
+        let x96 = x11 * w5_y + x13 * w5_z - x10 * w5_x;
+        let x97 = w5_y * x96;
+        let x98 = w5_x * x96;
+        let x99 = x4 * acc5_y;
+        let x100 = x4 * acc5_x;
+        let ni5_x = x12 * dw5_x + (x90 - x10 * dw5_z) + (x97 - w5_z * x95)
+            - (x3 * acc5_z + x99);
+        let ni5_y = x100 - x2 * acc5_z
+            + (x91 + (x8 * dw5_y + x11 * dw5_z) + (w5_z * x93 - x98));
         let ni5_z = x2 * acc5_y + x3 * acc5_x
-            + (x11 * dw5_y + x13 * dw5_z - x10 * dw5_x + (w5_x * x113 - w5_y * x110));
-        let x119 = c5 * fi5_x;
-        let x120 = s5 * fi5_y;
-        let x121 = s5 * fi5_x;
-        let x122 = c5 * fi5_y;
-        let x123 = c5 * ni5_x;
-        let x124 = s5 * ni5_y;
-        let x125 = s5 * ni5_x;
-        let x126 = c5 * ni5_y;
+            + (x11 * dw5_y + x13 * dw5_z - x10 * dw5_x + (w5_x * x95 - w5_y * x93));
+        let x101 = c5 * fi5_x;
+        let x102 = s5 * fi5_y;
+        let x103 = s5 * fi5_x;
+        let x104 = c5 * fi5_y;
+        let x105 = c5 * ni5_x;
+        let x106 = s5 * ni5_y;
+        let x107 = s5 * ni5_x;
+        let x108 = c5 * ni5_y;
         /// joint 4 (a5), inward: force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
-        let f4_x = 0.00019689995f64 * x80 - x79 - 0.049697190614000006f64 * dw4_z
-            + (x119 - x120);
-        let f4_y = -0.049697190614000006f64 * x80 - x81 - 0.00019689995f64 * dw4_z
-            - (w5_x * x102 - w5_y * x99
+        let f4_x = 0.00019689995f64 * x69 - x68 - 0.049697190614000006f64 * dw4_z
+            + (x101 - x102);
+        let f4_y = -0.049697190614000006f64 * x69 - x70 - 0.00019689995f64 * dw4_z
+            - (w5_x * x86 - w5_y * x84
                 + (payload.mass * acc5_z - (x3 * dw5_x + x2 * dw5_y)));
-        let f4_z = 0.049697190614000006f64 * dw4_x - 0.00019689995f64 * x77
-            + (-0.00019689995f64 * x82 - 0.049697190614000006f64 * x83) + (x121 + x122);
+        let f4_z = 0.049697190614000006f64 * dw4_x - 0.00019689995f64 * x66
+            + (-0.00019689995f64 * x71 - 0.049697190614000006f64 * x72) + (x103 + x104);
         let n4_x = 0.049697190614000006f64 * acc4_z
-            + (0.003599091721006278f64 * dw4_x + (x84 + 0.00000154480903596f64 * dw4_z)
-                - (x91 + w4_z * x89)) + (x123 - x124);
+            + (0.003599091721006278f64 * dw4_x + (x73 + 0.00000154480903596f64 * dw4_z)
+                - (x77 + w4_z * x75)) + (x105 - x106);
         let n4_y = 0.00019689995f64 * acc4_z
             + (0.0000004813353634999997f64 * dw4_x - 0.00010848172477200002f64 * dw4_z
-                + (w4_z * x87 - x92)) - ni5_z;
+                + (w4_z * x74 - x78)) - ni5_z;
         let n4_z = 0.00019689995f64 * acc5_z - 0.049697190614000006f64 * acc4_x
             + (0.00000154480903596f64 * dw4_x
-                + (0.00010848172477200002f64 * x77 + 0.004853044450812887f64 * dw4_z)
-                + (w4_x * x89 + x76 * x87)) + (x125 + x126);
-        let x127 = c4 * f4_x;
-        let x128 = s4 * f4_y;
-        let x129 = s4 * f4_x;
-        let x130 = c4 * f4_y;
-        let x131 = x127 - x128;
-        let x132 = c4 * n4_x;
-        let x133 = s4 * n4_y;
-        let x134 = s4 * n4_x;
-        let x135 = c4 * n4_y;
+                + (0.00010848172477200002f64 * x66 + 0.004853044450812887f64 * dw4_z)
+                + (w4_x * x75 + x65 * x74)) + (x107 + x108);
+        let x109 = c4 * f4_x;
+        let x110 = s4 * f4_y;
+        let x111 = s4 * f4_x;
+        let x112 = c4 * f4_y;
+        let x113 = x109 - x110;
+        let x114 = c4 * n4_x;
+        let x115 = s4 * n4_y;
+        let x116 = s4 * n4_x;
+        let x117 = c4 * n4_y;
         /// joint 3 (a4), inward: force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
-        let f3_x = 0.019746862899999995f64 * dw3_z + (x63 - 0.0001898168426f64 * x64)
-            + x131;
+        let f3_x = 0.019746862899999995f64 * dw3_z + (x55 - 0.0001898168426f64 * x56)
+            + x113;
         let f3_y = 0.0001898168426f64 * dw3_z
-            + (0.019746862899999995f64 * x64 - w3_x * x62) + f4_z;
+            + (0.019746862899999995f64 * x56 - w3_x * x54) + f4_z;
         let f3_z = -0.019746862899999995f64 * dw3_x - 0.0001898168426f64 * dw3_y
-            + (0.0001898168426f64 * x65 - 0.019746862899999995f64 * x66) - (x129 + x130);
+            + (0.0001898168426f64 * x57 - 0.019746862899999995f64 * x58) - (x111 + x112);
         let n3_z = 0.0001898168426f64 * acc3_y + 0.019746862899999995f64 * acc3_x
             + (0.00009588066322538399f64 * dw3_x
                 + (0.013740497498429444f64 * dw3_z - 0.010230023261412f64 * dw3_y)
-                + (w3_x * x71 - w3_y * x69)) - (x134 + x135);
+                + (w3_x * x60 - w3_y * x59)) - (x116 + x117);
         let n3_x = 0.62f64 * f4_z
-            + (0.019746862899999995f64 * x55
+            + (0.019746862899999995f64 * x49
                 + (0.005784484097739906f64 * dw3_x
                     + (0.00009588066322538399f64 * dw3_z
-                        - 0.0000020577524631893f64 * dw3_y) + (x73 - w3_z * x71))
-                + (x132 - x133));
-        let n3_y = 0.0001898168426f64 * x55
+                        - 0.0000020577524631893f64 * dw3_y) + (x62 - w3_z * x60))
+                + (x114 - x115));
+        let n3_y = 0.0001898168426f64 * x49
             + (-0.0000020577524631893f64 * dw3_x - 0.010230023261412f64 * dw3_z
-                + (w3_z * x69 - w3_x * x72)) + n4_z - 0.62f64 * x131;
-        let x136 = c3 * f3_x;
-        let x137 = s3 * f3_y;
-        let x138 = s3 * f3_x;
-        let x139 = c3 * f3_y;
-        let x140 = x138 + x139;
-        let x141 = c3 * n3_x;
-        let x142 = s3 * n3_y;
-        let x143 = s3 * n3_x;
-        let x144 = c3 * n3_y;
+                + (w3_z * x59 - w3_x * x61)) + n4_z - 0.62f64 * x113;
+        let x118 = c3 * f3_x;
+        let x119 = s3 * f3_y;
+        let x120 = s3 * f3_x;
+        let x121 = c3 * f3_y;
+        let x122 = x120 + x121;
+        let x123 = c3 * n3_x;
+        let x124 = s3 * n3_y;
+        let x125 = s3 * n3_x;
+        let x126 = c3 * n3_y;
         /// joint 2 (a3), inward: force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
-        let f2_x = w2_y * x41 - 3.0241005659999995f64 * x42 - 4.340521872f64 * dw2_z
-            + (x136 - x137);
-        let f2_y = 3.0241005659999995f64 * dw2_z + (x43 - 4.340521872f64 * x42) - f3_z;
+        let f2_x = w2_y * x38 - 3.0241005659999995f64 * x39 - 4.340521872f64 * dw2_z
+            + (x118 - x119);
+        let f2_y = 3.0241005659999995f64 * dw2_z + (x40 - 4.340521872f64 * x39) - f3_z;
         let f2_z = 4.340521872f64 * dw2_x - 3.0241005659999995f64 * dw2_y
-            + (4.340521872f64 * (w2_y * w2_z) - 3.0241005659999995f64 * x44) + x140;
+            + (4.340521872f64 * (w2_y * w2_z) - 3.0241005659999995f64 * x41) + x122;
         let n2_x = 4.340521872f64 * acc2_z
-            + (2.120437371120115f64 * dw2_x + (x45 + 0.007860955443015991f64 * dw2_z)
-                + (w2_y * x51 - w2_z * x50)) + (x141 - x142);
+            + (2.120437371120115f64 * dw2_x + (x42 + 0.007860955443015991f64 * dw2_z)
+                + (w2_y * x45 - w2_z * x44)) + (x123 - x124);
         let n2_y = -0.517207032879256f64 * dw2_x - 0.0006359167797440023f64 * dw2_z
-            + (w2_z * x48 + x52) - 3.0241005659999995f64 * acc2_z - n3_z
-            - 0.12f64 * x140;
+            + (w2_z * x43 + x46) - 3.0241005659999995f64 * acc2_z - n3_z
+            - 0.12f64 * x122;
         let n2_z = 3.0241005659999995f64 * acc2_y - 4.340521872f64 * acc2_x
             + (0.007860955443015991f64 * dw2_x
                 + (2.8776045800516465f64 * dw2_z - 0.0006359167797440023f64 * dw2_y)
-                - (x36 * x50 + w2_y * x48)) + (x143 + x144) - 0.12f64 * f3_z;
-        let x145 = c2 * n2_x;
-        let x146 = s2 * n2_y;
-        let x147 = s2 * n2_x;
-        let x148 = c2 * n2_y;
+                - (x33 * x44 + w2_y * x43)) + (x125 + x126) - 0.12f64 * f3_z;
+        let x127 = c2 * n2_x;
+        let x128 = s2 * n2_y;
+        let x129 = s2 * n2_x;
+        let x130 = c2 * n2_y;
         /// joint 1 (a2), inward: force f1 and moment n1 on link 1 from link 0, regrouped parameters (frame 1 axes; tau_1 = n1_z)
         let n1_x = 0.005405092416f64 * qdd[0]
             + (13.09473145867144f64 * x21
                 + (0.8515966971071999f64 * qdd[1] - 0.012443686001792001f64 * dw1_y)
-                - (x28 + qd[1] * x26)) + (x145 - x146);
+                - (x25 + qd[1] * x23)) + (x127 - x128);
         let n1_y = 0.012443686001792001f64 * x21 + 0.0056419187461760004f64 * qdd[1]
-            + (qd[1] * x24 + x29) - 4.1960685312f64 * qdd[0] + (x147 + x148)
+            + (qd[1] * x22 + x26) - 4.1960685312f64 * qdd[0] + (x129 + x130)
             - 0.6f64 * f2_z;
-        /// joint 5 (a6), gravity: mass m5 and first moment h5 of links 5.. about origin 5 (hr5: turned by the joint)
-        let hr5_x = c5 * x2 + s5 * x3;
-        let x149 = 13.09473145867144f64 * s1 + 0.012443686001792001f64 * c1;
+        let x131 = s1 * s2;
+        let x132 = c1 * c2;
         /// joint 1 (a2), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
-        let col0_ni1_z = -0.8515966971071999f64 * s1 - 0.0056419187461760004f64 * c1;
-        let x150 = s1 * c2 + c1 * s2;
+        let col0_fi1_z = 23.31149184f64 * c1 - 0.0300282912f64 * s1;
         /// joint 2 (a3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
-        let col0_dw2_y = s1 * s2 - c1 * c2;
-        let col0_fi2_z = -4.340521872f64 * x150 - 3.0241005659999995f64 * col0_dw2_y;
-        let x151 = -2.120437371120115f64 * x150 - 0.517207032879256f64 * col0_dw2_y;
-        let col0_ni2_z = -0.007860955443015991f64 * x150
-            - 0.0006359167797440023f64 * col0_dw2_y;
-        let x152 = c3 * x150;
+        let col0_acc2_z = 0.18f64 + 0.6f64 * c1;
+        let x133 = s1 * c2 + c1 * s2;
+        let col0_dw2_y = x131 - x132;
+        let x134 = c3 * x133;
         /// joint 3 (a4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
-        let col0_dw3_y = s3 * x150;
-        let col0_fi3_z = 0.019746862899999995f64 * x152
-            - 0.0001898168426f64 * col0_dw3_y;
-        let col0_ni3_x = -0.0000020577524631893f64 * col0_dw3_y
-            - 0.00009588066322538399f64 * col0_dw2_y - 0.005784484097739906f64 * x152;
-        let col0_ni3_y = 0.0000020577524631893f64 * x152
-            + 0.010230023261412f64 * col0_dw2_y;
-        let x153 = -0.010230023261412f64 * col0_dw3_y
-            - 0.013740497498429444f64 * col0_dw2_y - 0.00009588066322538399f64 * x152;
+        let col0_dw3_y = s3 * x133;
         /// joint 4 (a5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let col0_dw4_x = s4 * col0_dw2_y - c4 * x152;
-        let col0_dw4_y = s4 * x152 + c4 * col0_dw2_y;
-        let col0_fi4_z = 0.049697190614000006f64 * col0_dw4_x
-            + 0.00019689995f64 * col0_dw4_y;
-        let x154 = 0.003599091721006278f64 * col0_dw4_x
-            + (0.0000004813353634999997f64 * col0_dw4_y
-                + 0.00000154480903596f64 * col0_dw3_y);
-        let x155 = 0.0000004813353634999997f64 * col0_dw4_x
-            - 0.00010848172477200002f64 * col0_dw3_y;
-        let x156 = 0.00000154480903596f64 * col0_dw4_x
-            + (0.004853044450812887f64 * col0_dw3_y
-                - 0.00010848172477200002f64 * col0_dw4_y);
+        let col0_dw4_x = s4 * col0_dw2_y - c4 * x134;
+        let col0_dw4_y = s4 * x134 + c4 * col0_dw2_y;
         /// joint 5 (a6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
         let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
-        let x157 = x4 * col0_dw5_y - x3 * col0_dw4_y;
-        let x158 = x2 * col0_dw4_y + x4 * col0_dw5_x;
-        let x159 = x3 * col0_dw5_x + x2 * col0_dw5_y;
-        let x160 = x12 * col0_dw5_x + (x9 * col0_dw5_y + x10 * col0_dw4_y);
-        let x161 = x9 * col0_dw5_x + (x8 * col0_dw5_y - x11 * col0_dw4_y);
-        let x162 = x11 * col0_dw5_y - x13 * col0_dw4_y - x10 * col0_dw5_x;
-        /// joint 3 (a4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
-        let col1_fi3_z = -0.019746862899999995f64 * s3 - 0.0001898168426f64 * c3;
-        let x163 = 0.005784484097739906f64 * s3 - 0.0000020577524631893f64 * c3;
-        let x164 = 0.00009588066322538399f64 * s3 - 0.010230023261412f64 * c3;
+        let x135 = 0.005784484097739906f64 * s3 - 0.0000020577524631893f64 * c3;
         /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col1_dw4_x = s3 * c4;
         /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col1_dw5_z = s3 * s4;
-        /// joint 4 (a5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let col1_fi4_z = 0.049697190614000006f64 * col1_dw4_x
-            - 0.00019689995f64 * col1_dw5_z;
-        let x165 = 0.003599091721006278f64 * col1_dw4_x
+        let x136 = 0.003599091721006278f64 * col1_dw4_x
             + (0.00000154480903596f64 * c3 - 0.0000004813353634999997f64 * col1_dw5_z);
-        let x166 = 0.0000004813353634999997f64 * col1_dw4_x
+        let x137 = 0.0000004813353634999997f64 * col1_dw4_x
             - 0.00010848172477200002f64 * c3;
-        let x167 = 0.00000154480903596f64 * col1_dw4_x
+        let x138 = 0.00000154480903596f64 * col1_dw4_x
             + (0.00010848172477200002f64 * col1_dw5_z + 0.004853044450812887f64 * c3);
-        /// joint 5 (a6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col1_dw5_x = c5 * col1_dw4_x + c3 * s5;
         let col1_dw5_y = c3 * c5 - s5 * col1_dw4_x;
-        let x168 = x4 * col1_dw5_y + x3 * col1_dw5_z;
-        let x169 = x2 * col1_dw5_z - x4 * col1_dw5_x;
-        let x170 = x3 * col1_dw5_x + x2 * col1_dw5_y;
-        let x171 = x12 * col1_dw5_x + (x9 * col1_dw5_y - x10 * col1_dw5_z);
-        let x172 = x9 * col1_dw5_x + (x8 * col1_dw5_y + x11 * col1_dw5_z);
-        let x173 = x11 * col1_dw5_y + x13 * col1_dw5_z - x10 * col1_dw5_x;
-        /// joint 4 (a5), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let col3_fi4_z = -0.049697190614000006f64 * s4 - 0.00019689995f64 * c4;
-        let col3_ni4_x = -0.003599091721006278f64 * s4
-            - 0.0000004813353634999997f64 * c4;
-        let col3_ni4_z = 0.00010848172477200002f64 * c4 - 0.00000154480903596f64 * s4;
-        let x174 = s4 * c5;
-        /// joint 5 (a6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col3_dw5_y = s4 * s5;
-        let col3_fi5_x = x4 * col3_dw5_y + c4 * x3;
-        let col3_fi5_y = c4 * x2 + x4 * x174;
-        let col3_ni5_x = x9 * col3_dw5_y - c4 * x10 - x12 * x174;
-        let col3_ni5_y = x8 * col3_dw5_y + c4 * x11 - x9 * x174;
-        let col3_ni5_z = x10 * x174 + (x11 * col3_dw5_y + c4 * x13);
-        /// joint 5 (a6), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col4_fi5_x = c5 * x4;
-        let x175 = s5 * x4;
-        let col4_ni5_x = s5 * x12 + c5 * x9;
-        let col4_ni5_y = s5 * x9 + c5 * x8;
-        let col4_ni5_z = c5 * x11 - s5 * x10;
-        let x176 = s2 * qd[1];
-        let x177 = c2 * qd[1];
-        let x178 = 13.09473145867144f64 * x17 - 0.012443686001792001f64 * x16;
-        let x179 = 0.0056419187461760004f64 * x16 - 0.8515966971071999f64 * x17;
-        let x180 = x35 - x34;
-        let x181 = -3.0241005659999995f64 * x36;
-        let x182 = x181 - 4.340521872f64 * x180;
-        let x183 = -0.517207032879256f64 * x36;
-        let x184 = x183 - 2.120437371120115f64 * x180;
-        let x185 = -0.007860955443015991f64 * x180 - 0.0006359167797440023f64 * x36;
-        let x186 = -0.12f64 * x36;
-        let x187 = c3 * x180;
-        let x188 = s3 * x180;
-        let x189 = 0.019746862899999995f64 * x187 - 0.0001898168426f64 * x188;
-        let x190 = -0.00009588066322538399f64 * x36;
-        let x191 = x190 - 0.0000020577524631893f64 * x188
-            - 0.005784484097739906f64 * x187;
-        let x192 = 0.010230023261412f64 * x36;
-        let x193 = 0.0000020577524631893f64 * x187 + x192;
-        let x194 = -0.013740497498429444f64 * x36;
-        let x195 = x194 - 0.010230023261412f64 * x188 - 0.00009588066322538399f64 * x187;
-        let x196 = s4 * x36;
-        let x197 = c4 * x36;
-        let x198 = x196 - c4 * x187;
-        let x199 = s4 * x187 + x197;
-        let x200 = 0.049697190614000006f64 * x198 + 0.00019689995f64 * x199;
-        let x201 = 0.003599091721006278f64 * x198
-            + (0.0000004813353634999997f64 * x199 + 0.00000154480903596f64 * x188);
-        let x202 = 0.0000004813353634999997f64 * x198 - 0.00010848172477200002f64 * x188;
-        let x203 = 0.00000154480903596f64 * x198
-            + (0.004853044450812887f64 * x188 - 0.00010848172477200002f64 * x199);
-        let x204 = c5 * x198 + s5 * x188;
-        let x205 = c5 * x188 - s5 * x198;
-        let x206 = x4 * x205 - x3 * x199;
-        let x207 = x2 * x199 + x4 * x204;
-        let x208 = x3 * x204 + x2 * x205;
-        let x209 = x12 * x204 + (x9 * x205 + x10 * x199);
-        let x210 = x9 * x204 + (x8 * x205 - x11 * x199);
-        let x211 = x11 * x205 - x13 * x199 - x10 * x204;
-        let x212 = x57 - x58;
-        let x213 = -0.019746862899999995f64 * w3_y;
-        let x214 = x213 - 0.0001898168426f64 * x212;
-        let x215 = 0.005784484097739906f64 * w3_y;
-        let x216 = x215 - 0.0000020577524631893f64 * x212;
-        let x217 = 0.00009588066322538399f64 * w3_y;
-        let x218 = x217 - 0.010230023261412f64 * x212;
-        let x219 = c4 * w3_y;
-        let x220 = s4 * w3_y;
-        let x221 = 0.049697190614000006f64 * x219 - 0.00019689995f64 * x220;
-        let x222 = 0.003599091721006278f64 * x219
-            + (0.00000154480903596f64 * x212 - 0.0000004813353634999997f64 * x220);
-        let x223 = 0.0000004813353634999997f64 * x219 - 0.00010848172477200002f64 * x212;
-        let x224 = 0.00000154480903596f64 * x219
-            + (0.00010848172477200002f64 * x220 + 0.004853044450812887f64 * x212);
-        let x225 = c5 * x219 + s5 * x212;
-        let x226 = c5 * x212 - s5 * x219;
-        let x227 = x4 * x226 + x3 * x220;
-        let x228 = x2 * x220 - x4 * x225;
-        let x229 = x3 * x225 + x2 * x226;
-        let x230 = x12 * x225 + (x9 * x226 - x10 * x220);
-        let x231 = x9 * x225 + (x8 * x226 + x11 * x220);
-        let x232 = x11 * x226 + x13 * x220 - x10 * x225;
-        let x233 = -0.049697190614000006f64 * x76 - 0.00019689995f64 * w4_x;
-        let x234 = -0.003599091721006278f64 * x76 - 0.0000004813353634999997f64 * w4_x;
-        let x235 = 0.00010848172477200002f64 * w4_x - 0.00000154480903596f64 * x76;
-        let x236 = c5 * x76;
-        let x237 = s5 * x76;
-        let x238 = x3 * w4_x;
-        let x239 = x4 * x237 + x238;
-        let x240 = x2 * w4_x;
-        let x241 = x240 + x4 * x236;
-        let x242 = x2 * x237 - x3 * x236;
-        let x243 = x10 * w4_x;
-        let x244 = x9 * x237 - x243 - x12 * x236;
-        let x245 = x11 * w4_x;
-        let x246 = x8 * x237 + x245 - x9 * x236;
-        let x247 = x13 * w4_x;
-        let x248 = x10 * x236 + (x11 * x237 + x247);
-        let x249 = x3 * w5_y;
-        let x250 = x2 * w5_x;
-        let x251 = x249 - x250;
-        let x252 = x12 * w5_y - x111;
-        let x253 = x108 - x8 * w5_x;
-        let x254 = x10 * w5_y + x11 * w5_x;
-        let x255 = c1 * qd[1];
-        let x256 = s1 * qd[1];
-        let x257 = -0.24f64 * x53;
-        let x258 = w3_x * w3_y;
-        let x259 = 9.81f64 * s1 + 0.18f64 * x15;
-        let x260 = x18 - x20;
-        let x261 = acc1_y + 1.2f64 * x31;
-        let x262 = x259 + 0.6f64 * (x30 - x16 * x16);
-        let x263 = -0.6f64 * x19 - 0.6f64 * x21;
-        let x264 = c2 * x261 + s2 * x262;
-        let x265 = c2 * x262 - s2 * x261;
-        let x266 = qd[2] * x180;
-        let x267 = x40 + (x39 - c2 * x260);
-        let x268 = x37 + s2 * x260 + x266;
-        let x269 = x43 + w2_y * x182;
-        let x270 = x41 * x180 + x36 * x182;
-        let x271 = w2_z * x180;
-        let x272 = 4.340521872f64 * x44 - 3.0241005659999995f64 * x271;
-        let x273 = x52 + w2_y * x185 - 0.517207032879256f64 * x271;
-        let x274 = w2_z * x184 + (x51 * x180 + x36 * x185);
-        let x275 = x50 * x180 + 0.517207032879256f64 * (x36 * x180)
-            + (x36 * x48 + w2_y * x184);
-        let x276 = -0.12f64 * (x36 * x36 + w2_y * x180);
-        let x277 = -0.12f64 * x271;
-        let x278 = x257 + x264;
-        let x279 = x265 + x276;
-        let x280 = x277 + (x263 - 0.12f64 * x268);
-        let x281 = c3 * x278 + s3 * x280;
-        let x282 = c3 * x280 - s3 * x278;
-        let x283 = qd[3] * x188;
-        let x284 = qd[3] * x187;
-        let x285 = c3 * x267 + x283;
-        let x286 = x284 - s3 * x267;
-        let x287 = x36 * w3_z;
-        let x288 = x62 * x188 + w3_y * x189 + 0.0003796336852f64 * x287;
-        let x289 = -0.03949372579999999f64 * x287 - (w3_x * x189 - x62 * x187);
-        let x290 = w3_z * x187 + x36 * w3_x;
-        let x291 = w3_z * x188 - x36 * w3_y;
-        let x292 = -0.0001898168426f64 * x290 - 0.019746862899999995f64 * x291;
-        let x293 = x72 * x188 + w3_y * x195 - (w3_z * x193 - x36 * x71);
-        let x294 = w3_z * x191 - x36 * x69 - (w3_x * x195 - x72 * x187);
-        let x295 = w3_x * x193 - x71 * x187 - (x69 * x188 + w3_y * x191);
-        let x296 = 0.62f64 * x290;
-        let x297 = -0.62f64 * x291;
-        let x298 = 1.24f64 * (w3_y * x188) - 1.24f64 * (w3_x * x187);
-        let x299 = x296 + (x281 - 0.62f64 * x286);
-        let x300 = x297 + (x282 + 0.62f64 * x285);
-        let x301 = x298 - x279;
-        let x302 = c4 * x299 - s4 * x301;
-        let x303 = s4 * x299 + c4 * x301;
-        let x304 = qd[4] * x199;
-        let x305 = qd[4] * x198;
-        let x306 = c4 * x285 + s4 * x268 + x304;
-        let x307 = s4 * x285 - c4 * x268 + x305;
-        let x308 = w4_z * x188;
-        let x309 = 0.0003937999f64 * x308 - (x76 * x200 - x78 * x199);
-        let x310 = -0.09939438122800001f64 * x308 - (x78 * x198 + w4_x * x200);
-        let x311 = -0.00019689995f64 * (w4_z * x198 + w4_x * x188)
-            - 0.049697190614000006f64 * (x76 * x188 - w4_z * x199);
-        let x312 = x76 * x203 - x90 * x199 + (x89 * x188 + w4_z * x202);
-        let x313 = x87 * x188 + w4_z * x201 - (x90 * x198 + w4_x * x203);
-        let x314 = x89 * x198 + w4_x * x202 + (x76 * x201 - x87 * x199);
-        let x315 = c5 * x302 + s5 * x300;
-        let x316 = c5 * x300 - s5 * x302;
-        let x317 = qd[5] * x205;
-        let x318 = qd[5] * x204;
-        let x319 = c5 * x306 + s5 * x286 + x317;
-        let x320 = c5 * x286 - s5 * x306 - x318;
-        let x321 = x103 * x205 + w5_y * x208 - (x102 * x199 + w5_z * x207);
-        let x322 = w5_z * x206 - x99 * x199 + (x103 * x204 + w5_x * x208);
-        let x323 = x102 * x204 - w5_x * x207 - (x99 * x205 + w5_y * x206);
-        let x324 = payload.mass * x315 + (x4 * x320 + x3 * x307) - x321;
-        let x325 = x322 + (payload.mass * x316 + (x2 * x307 - x4 * x319));
-        let x326 = x114 * x205 + w5_y * x211 - (w5_z * x210 - x113 * x199);
-        let x327 = w5_z * x209 - x110 * x199 - (x114 * x204 + w5_x * x211);
-        let x328 = x113 * x204 + w5_x * x210 - (x110 * x205 + w5_y * x209);
-        let x329 = x12 * x319 + (x9 * x320 - x10 * x307) + x326
-            - (x3 * x303 + x4 * x316);
-        let x330 = x4 * x315 - x2 * x303 + (x9 * x319 + (x8 * x320 + x11 * x307) + x327);
-        let x331 = x2 * x316 + x3 * x315 + (x11 * x320 + x13 * x307 - x10 * x319 + x328);
-        let x332 = x309 - 0.049697190614000006f64 * x286 + (c5 * x324 - s5 * x325);
-        let x333 = x310 - 0.00019689995f64 * x286
-            - (x323 + (payload.mass * x303 - (x3 * x319 + x2 * x320)));
-        let x334 = 0.049697190614000006f64 * x306 - 0.00019689995f64 * x307 + x311
-            + (s5 * x324 + c5 * x325);
-        let x335 = 0.049697190614000006f64 * x300
-            + (0.003599091721006278f64 * x306
-                + (0.00000154480903596f64 * x286 - 0.0000004813353634999997f64 * x307)
-                - x312) + (c5 * x329 - s5 * x330);
-        let x336 = 0.00019689995f64 * x300
-            + (0.0000004813353634999997f64 * x306 - 0.00010848172477200002f64 * x286
-                + x313) - x331;
-        let x337 = 0.00019689995f64 * x303 - 0.049697190614000006f64 * x302
-            + (0.00000154480903596f64 * x306
-                + (0.00010848172477200002f64 * x307 + 0.004853044450812887f64 * x286)
-                + x314) + (s5 * x329 + c5 * x330);
-        let x338 = c4 * x332 - s4 * x333;
-        let x339 = x288 - 0.019746862899999995f64 * x268 + x338;
-        let x340 = x289 - 0.0001898168426f64 * x268 + x334;
-        let x341 = -0.019746862899999995f64 * x285 - 0.0001898168426f64 * x286 + x292
-            - (s4 * x332 + c4 * x333);
-        let x342 = 0.0001898168426f64 * x282 + 0.019746862899999995f64 * x281
-            + (0.00009588066322538399f64 * x285
-                + (-0.010230023261412f64 * x286 - 0.013740497498429444f64 * x268) + x295)
-            - (s4 * x335 + c4 * x336);
-        let x343 = 0.62f64 * x334
-            + (0.019746862899999995f64 * x279
-                + (0.005784484097739906f64 * x285
-                    + (-0.0000020577524631893f64 * x286
-                        - 0.00009588066322538399f64 * x268) + x293)
-                + (c4 * x335 - s4 * x336));
-        let x344 = 0.0001898168426f64 * x279
-            + (0.010230023261412f64 * x268 - 0.0000020577524631893f64 * x285 + x294)
-            + x337 - 0.62f64 * x338;
-        let x345 = s3 * x339 + c3 * x340;
-        let x346 = 4.340521872f64 * x267 - 3.0241005659999995f64 * x268 + x272 + x345;
-        let x347 = 4.340521872f64 * x263
-            + (2.120437371120115f64 * x267 - 0.517207032879256f64 * x268 + x273)
-            + (c3 * x343 - s3 * x344);
-        let x348 = x274 - 0.517207032879256f64 * x267 - 3.0241005659999995f64 * x263
-            - x342 - 0.12f64 * x345;
-        let x349 = 3.0241005659999995f64 * x265 - 4.340521872f64 * x264
-            + (0.007860955443015991f64 * x267 - 0.0006359167797440023f64 * x268 - x275)
-            + (s3 * x343 + c3 * x344) - 0.12f64 * x341;
-        let x350 = x266 + (x37 - x38);
-        let x351 = acc2_y + x257;
-        let x352 = x276 - acc2_x;
-        let x353 = x277 - 0.12f64 * x350;
-        let x354 = c3 * x351 + s3 * x353;
-        let x355 = c3 * x353 - s3 * x351;
-        let x356 = x283 + c3 * dw2_y;
-        let x357 = x284 - s3 * dw2_y;
-        let x358 = x296 + (x354 - 0.62f64 * x357);
-        let x359 = x297 + (x355 + 0.62f64 * x356);
-        let x360 = x298 - x352;
-        let x361 = c4 * x358 - s4 * x360;
-        let x362 = s4 * x358 + c4 * x360;
-        let x363 = x304 + (c4 * x356 + s4 * x350);
-        let x364 = x305 + (s4 * x356 - c4 * x350);
-        let x365 = c5 * x361 + s5 * x359;
-        let x366 = c5 * x359 - s5 * x361;
-        let x367 = x317 + (c5 * x363 + s5 * x357);
-        let x368 = c5 * x357 - s5 * x363 - x318;
-        let x369 = payload.mass * x365 + (x4 * x368 + x3 * x364) - x321;
-        let x370 = x322 + (payload.mass * x366 + (x2 * x364 - x4 * x367));
-        let x371 = x326 + (x12 * x367 + (x9 * x368 - x10 * x364))
-            - (x3 * x362 + x4 * x366);
-        let x372 = x4 * x365 - x2 * x362
-            + (x327 + (x9 * x367 + (x8 * x368 + x11 * x364)));
-        let x373 = x2 * x366 + x3 * x365
-            + (x328 + (x11 * x368 + x13 * x364 - x10 * x367));
-        let x374 = x309 - 0.049697190614000006f64 * x357 + (c5 * x369 - s5 * x370);
-        let x375 = x310 - 0.00019689995f64 * x357
-            - (x323 + (payload.mass * x362 - (x3 * x367 + x2 * x368)));
-        let x376 = x311 + (0.049697190614000006f64 * x363 - 0.00019689995f64 * x364)
-            + (s5 * x369 + c5 * x370);
-        let x377 = 0.049697190614000006f64 * x359
-            + (0.003599091721006278f64 * x363
-                + (0.00000154480903596f64 * x357 - 0.0000004813353634999997f64 * x364)
-                - x312) + (c5 * x371 - s5 * x372);
-        let x378 = 0.00019689995f64 * x359
-            + (x313
-                + (0.0000004813353634999997f64 * x363
-                    - 0.00010848172477200002f64 * x357)) - x373;
-        let x379 = 0.00019689995f64 * x362 - 0.049697190614000006f64 * x361
-            + (x314
-                + (0.00000154480903596f64 * x363
-                    + (0.00010848172477200002f64 * x364
-                        + 0.004853044450812887f64 * x357))) + (s5 * x371 + c5 * x372);
-        let x380 = c4 * x374 - s4 * x375;
-        let x381 = x288 - 0.019746862899999995f64 * x350 + x380;
-        let x382 = x289 - 0.0001898168426f64 * x350 + x376;
-        let x383 = x292 + (-0.019746862899999995f64 * x356 - 0.0001898168426f64 * x357)
-            - (s4 * x374 + c4 * x375);
-        let x384 = 0.0001898168426f64 * x355 + 0.019746862899999995f64 * x354
-            + (x295
-                + (0.00009588066322538399f64 * x356
-                    + (-0.010230023261412f64 * x357 - 0.013740497498429444f64 * x350)))
-            - (s4 * x377 + c4 * x378);
-        let x385 = 0.62f64 * x376
-            + (0.019746862899999995f64 * x352
-                + (x293
-                    + (0.005784484097739906f64 * x356
-                        + (-0.0000020577524631893f64 * x357
-                            - 0.00009588066322538399f64 * x350)))
-                + (c4 * x377 - s4 * x378));
-        let x386 = 0.0001898168426f64 * x352
-            + (x294 + (0.010230023261412f64 * x350 - 0.0000020577524631893f64 * x356))
-            + x379 - 0.62f64 * x380;
-        let x387 = s3 * x381 + c3 * x382;
-        let x388 = x272 + (4.340521872f64 * dw2_y - 3.0241005659999995f64 * x350) + x387;
-        let x389 = x273 + (2.120437371120115f64 * dw2_y - 0.517207032879256f64 * x350)
-            + (c3 * x385 - s3 * x386);
-        let x390 = x45 + x274 - x384 - 0.12f64 * x387;
-        let x391 = -3.0241005659999995f64 * acc2_x - 4.340521872f64 * acc2_y
-            + (0.007860955443015991f64 * dw2_y - 0.0006359167797440023f64 * x350 - x275)
-            + (s3 * x385 + c3 * x386) - 0.12f64 * x383;
-        let x392 = x61 + qd[3] * x212;
-        let x393 = w3_z * x212;
-        let x394 = 1.24f64 * x258 + 1.24f64 * (w3_y * x212);
-        let x395 = 0.62f64 * x392 - acc3_x - 0.62f64 * x393;
-        let x396 = c4 * acc4_z - s4 * x394;
-        let x397 = s4 * acc4_z + c4 * x394;
-        let x398 = c4 * x392 - qd[4] * x220;
-        let x399 = s4 * x392 + qd[4] * x219;
-        let x400 = w4_z * x212;
-        let x401 = c5 * x396 + s5 * x395;
-        let x402 = c5 * x395 - s5 * x396;
-        let x403 = c5 * x398 - s5 * dw3_x + qd[5] * x226;
-        let x404 = s5 * x398 + c5 * dw3_x + qd[5] * x225;
-        let x405 = payload.mass * x401 + (x3 * x399 - x4 * x404)
-            - (x103 * x226 + w5_y * x229 + (x102 * x220 + w5_z * x228));
-        let x406 = x99 * x220 + w5_z * x227 + (x103 * x225 + w5_x * x229)
-            + (payload.mass * x402 + (x2 * x399 - x4 * x403));
-        let x407 = x12 * x403 - (x9 * x404 + x10 * x399)
-            + (x114 * x226 + w5_y * x232 - (x113 * x220 + w5_z * x231))
-            - (x3 * x397 + x4 * x402);
-        let x408 = x4 * x401 - x2 * x397
-            + (x9 * x403 + (x11 * x399 - x8 * x404)
-                + (x110 * x220 + w5_z * x230 - (x114 * x225 + w5_x * x232)));
-        let x409 = x2 * x402 + x3 * x401
-            + (x13 * x399 - x11 * x404 - x10 * x403
-                + (x113 * x225 + w5_x * x231 - (x110 * x226 + w5_y * x230)));
-        let x410 = 0.049697190614000006f64 * dw3_x
-            + (0.0003937999f64 * x400 - (x78 * x220 + x76 * x221))
-            + (c5 * x405 - s5 * x406);
-        let x411 = 0.00019689995f64 * dw3_x
-            + (-0.09939438122800001f64 * x400 - (x78 * x219 + w4_x * x221))
-            - (x102 * x225 + w5_x * x228 - (x99 * x226 + w5_y * x227)
-                + (payload.mass * x397 - (x3 * x403 - x2 * x404)));
-        let x412 = 0.049697190614000006f64 * x398 - 0.00019689995f64 * x399
-            + (-0.00019689995f64 * (w4_z * x219 + w4_x * x212)
-                - 0.049697190614000006f64 * (w4_z * x220 + x76 * x212))
-            + (s5 * x405 + c5 * x406);
-        let x413 = 0.049697190614000006f64 * x395
-            + (0.003599091721006278f64 * x398
-                + (-0.0000004813353634999997f64 * x399 - 0.00000154480903596f64 * dw3_x)
-                - (x90 * x220 + x76 * x224 + (x89 * x212 + w4_z * x223)))
-            + (c5 * x407 - s5 * x408);
-        let x414 = 0.00019689995f64 * x395
-            + (0.0000004813353634999997f64 * x398 + 0.00010848172477200002f64 * dw3_x
-                + (x87 * x212 + w4_z * x222 - (x90 * x219 + w4_x * x224))) - x409;
-        let x415 = 0.00019689995f64 * x397 - 0.049697190614000006f64 * x396
-            + (0.00000154480903596f64 * x398
-                + (0.00010848172477200002f64 * x399 - 0.004853044450812887f64 * dw3_x)
-                + (x89 * x219 + w4_x * x223 + (x87 * x220 + x76 * x222)))
-            + (s5 * x407 + c5 * x408);
-        let x416 = c4 * x410 - s4 * x411;
-        let x417 = x62 * x212 + w3_y * x214 + x416;
-        let x418 = x412 - (x63 + w3_x * x214);
-        let x419 = 0.0001898168426f64 * dw3_x - 0.019746862899999995f64 * x392
-            + (0.0001898168426f64 * x66 - 0.019746862899999995f64 * x393)
-            - (s4 * x410 + c4 * x411);
-        let x420 = 0.019746862899999995f64 * acc3_y - 0.0001898168426f64 * acc3_x
-            + (0.00009588066322538399f64 * x392 + 0.010230023261412f64 * dw3_x
-                + (w3_y * x71 - 0.0000020577524631893f64 * x258
-                    - (x69 * x212 + w3_y * x216))) - (s4 * x413 + c4 * x414);
-        let x421 = 0.62f64 * x412
-            + (0.005784484097739906f64 * x392 + 0.0000020577524631893f64 * dw3_x
-                + (x72 * x212 + w3_y * x218 + 0.0000020577524631893f64 * x66)
-                + (c4 * x413 - s4 * x414));
-        let x422 = w3_z * x216 - (x73 + w3_x * x218) - 0.0000020577524631893f64 * x392
-            + x415 - 0.62f64 * x416;
-        let x423 = x136 + s3 * x417 + (c3 * x418 - x137);
-        let x424 = c3 * x421 - x143 - (x144 + s3 * x422);
-        let x425 = -x420 - 0.12f64 * x423;
-        let x426 = x141 + s3 * x421 + (c3 * x422 - x142) - 0.12f64 * x419;
-        let x427 = c5 * acc5_z;
-        let x428 = s5 * acc5_z;
-        let x429 = qd[5] * x237 - c5 * x77;
-        let x430 = s5 * x77 + qd[5] * x236;
-        let x431 = x4 * x430 + x3 * dw4_x - payload.mass * x427
-            - (x103 * x237 + w5_y * x242 + (w4_x * x102 + w5_z * x241));
-        let x432 = w4_x * x99 + w5_z * x239 + (w5_x * x242 - x103 * x236)
-            + (payload.mass * x428 + (x2 * dw4_x - x4 * x429));
-        let x433 = x12 * x429 + (x9 * x430 - x10 * dw4_x)
-            + (x114 * x237 + w5_y * x248 - (w4_x * x113 + w5_z * x246))
-            - (x3 * acc4_x + x4 * x428);
-        let x434 = x9 * x429 + (x8 * x430 + x11 * dw4_x)
-            + (w4_x * x110 + w5_z * x244 - (w5_x * x248 - x114 * x236))
-            - (x4 * x427 + x2 * acc4_x);
-        let x435 = x2 * x428 - x3 * x427
-            + (x11 * x430 + x13 * dw4_x - x10 * x429
-                + (w5_x * x246 - x113 * x236 - (x110 * x237 + w5_y * x244)));
-        let x436 = c5 * x431 - s5 * x432 - (x81 + x76 * x233);
-        let x437 = w4_x * x233 - x79
-            + (w5_x * x241 - x102 * x236 - (x99 * x237 + w5_y * x239)
-                + (payload.mass * acc4_x - (x3 * x429 + x2 * x430)));
-        let x438 = -0.049697190614000006f64 * x77 - 0.00019689995f64 * dw4_x
-            + (0.00019689995f64 * x83 - 0.049697190614000006f64 * x82)
-            + (s5 * x431 + c5 * x432);
-        let x439 = -0.003599091721006278f64 * x77 - 0.0000004813353634999997f64 * dw4_x
-            - (x92 + x76 * x235 - 0.0000004813353634999997f64 * x83)
-            + (c5 * x433 - s5 * x434);
-        let x440 = x84 + (w4_z * x234 - (w4_x * x235 - x91)) - x435;
-        let x441 = 0.00019689995f64 * acc4_x + 0.049697190614000006f64 * acc5_z
-            + (0.00010848172477200002f64 * dw4_x - 0.00000154480903596f64 * x77
-                + (-(x76 * x89) - 0.0000004813353634999997f64 * (w4_x * x76)
-                    + (w4_x * x87 + x76 * x234))) + (s5 * x433 + c5 * x434);
-        let x442 = c4 * x436 - x129 - (x130 - s4 * x437);
-        let x443 = x127 + s4 * x436 - (x128 + c4 * x437);
-        let x444 = x132 + s4 * x439 + (c4 * x440 - x133);
-        let x445 = c4 * x439 - x134 - (x135 + s4 * x440) + 0.62f64 * x438;
-        let x446 = x441 - 0.62f64 * x442;
-        let x447 = s3 * x442 + c3 * x438;
-        let x448 = c3 * x445 - s3 * x446;
-        let x449 = x444 - 0.12f64 * x447;
-        let x450 = s3 * x445 + c3 * x446 + 0.12f64 * x443;
-        let x451 = x94 - x96 - (w5_y * x251 - x105 - w5_z * x97);
-        let x452 = x104 + w5_x * x251 - w5_z * x101 - (x93 + x95);
-        let x453 = w5_y * x102 - w5_x * x97 + (w5_x * x99 + w5_y * x101)
+        let x139 = x12 * col1_dw5_x + (x9 * col1_dw5_y - x10 * col1_dw5_z);
+        let x140 = x9 * col1_dw5_x + (x8 * col1_dw5_y + x11 * col1_dw5_z);
+        let x141 = x11 * col1_dw5_y + x13 * col1_dw5_z - x10 * col1_dw5_x;
+        let x142 = 13.09473145867144f64 * x17 - 0.012443686001792001f64 * x16;
+        let x143 = 0.0056419187461760004f64 * x16 - 0.8515966971071999f64 * x17;
+        let x144 = x32 - x31;
+        let x145 = -4.340521872f64 * x144 - 3.0241005659999995f64 * x33;
+        let x146 = -2.120437371120115f64 * x144 - 0.517207032879256f64 * x33;
+        let x147 = -0.007860955443015991f64 * x144 - 0.0006359167797440023f64 * x33;
+        let x148 = c3 * x144;
+        let x149 = s3 * x144;
+        let x150 = 0.019746862899999995f64 * x148 - 0.0001898168426f64 * x149;
+        let x151 = -0.0000020577524631893f64 * x149 - 0.00009588066322538399f64 * x33
+            - 0.005784484097739906f64 * x148;
+        let x152 = 0.0000020577524631893f64 * x148 + 0.010230023261412f64 * x33;
+        let x153 = -0.010230023261412f64 * x149 - 0.013740497498429444f64 * x33
+            - 0.00009588066322538399f64 * x148;
+        let x154 = s4 * x33 - c4 * x148;
+        let x155 = s4 * x148 + c4 * x33;
+        let x156 = 0.049697190614000006f64 * x154 + 0.00019689995f64 * x155;
+        let x157 = 0.003599091721006278f64 * x154
+            + (0.0000004813353634999997f64 * x155 + 0.00000154480903596f64 * x149);
+        let x158 = 0.0000004813353634999997f64 * x154 - 0.00010848172477200002f64 * x149;
+        let x159 = 0.00000154480903596f64 * x154
+            + (0.004853044450812887f64 * x149 - 0.00010848172477200002f64 * x155);
+        let x160 = c5 * x154 + s5 * x149;
+        let x161 = c5 * x149 - s5 * x154;
+        let x162 = x4 * x161 - x3 * x155;
+        let x163 = x2 * x155 + x4 * x160;
+        let x164 = x3 * x160 + x2 * x161;
+        let x165 = x12 * x160 + (x9 * x161 + x10 * x155);
+        let x166 = x9 * x160 + (x8 * x161 - x11 * x155);
+        let x167 = x11 * x161 - x13 * x155 - x10 * x160;
+        let x168 = x51 - x52;
+        let x169 = -0.019746862899999995f64 * w3_y - 0.0001898168426f64 * x168;
+        let x170 = 0.005784484097739906f64 * w3_y - 0.0000020577524631893f64 * x168;
+        let x171 = 0.00009588066322538399f64 * w3_y - 0.010230023261412f64 * x168;
+        let x172 = c4 * w3_y;
+        let x173 = s4 * w3_y;
+        let x174 = 0.049697190614000006f64 * x172 - 0.00019689995f64 * x173;
+        let x175 = 0.003599091721006278f64 * x172
+            + (0.00000154480903596f64 * x168 - 0.0000004813353634999997f64 * x173);
+        let x176 = 0.0000004813353634999997f64 * x172 - 0.00010848172477200002f64 * x168;
+        let x177 = 0.00000154480903596f64 * x172
+            + (0.00010848172477200002f64 * x173 + 0.004853044450812887f64 * x168);
+        let x178 = c5 * x172 + s5 * x168;
+        let x179 = c5 * x168 - s5 * x172;
+        let x180 = x4 * x179 + x3 * x173;
+        let x181 = x2 * x173 - x4 * x178;
+        let x182 = x3 * x178 + x2 * x179;
+        let x183 = x12 * x178 + (x9 * x179 - x10 * x173);
+        let x184 = x9 * x178 + (x8 * x179 + x11 * x173);
+        let x185 = x11 * x179 + x13 * x173 - x10 * x178;
+        let x186 = -0.049697190614000006f64 * x65 - 0.00019689995f64 * w4_x;
+        let x187 = -0.003599091721006278f64 * x65 - 0.0000004813353634999997f64 * w4_x;
+        let x188 = 0.00010848172477200002f64 * w4_x - 0.00000154480903596f64 * x65;
+        let x189 = c5 * x65;
+        let x190 = s5 * x65;
+        let x191 = x4 * x190 + x3 * w4_x;
+        let x192 = x2 * w4_x + x4 * x189;
+        let x193 = x2 * x190 - x3 * x189;
+        let x194 = x9 * x190 - x10 * w4_x - x12 * x189;
+        let x195 = x8 * x190 + x11 * w4_x - x9 * x189;
+        let x196 = x10 * x189 + (x11 * x190 + x13 * w4_x);
+        let x197 = x3 * w5_y - x2 * w5_x;
+        let x198 = x12 * w5_y - x94;
+        let x199 = x92 - x8 * w5_x;
+        let x200 = x10 * w5_y + x11 * w5_x;
+        /// joint 2 (a3), pose: rotation r2 and origin p2 of frame 2 in the base frame
+        let p2_z = 0.4f64 - 0.6f64 * s1;
+        /// joint 3 (a4), pose: rotation r3 and origin p3 of frame 3 in the base frame
+        let p3_z = p2_z - 0.12f64 * x133;
+        /// joint 4 (a5), pose: rotation r4 and origin p4 of frame 4 in the base frame
+        let p4_z = p3_z + 0.62f64 * col0_dw2_y;
+        let x201 = -0.24f64 * x47;
+        let x202 = w3_x * w3_y;
+        let x203 = 9.81f64 * s1 + 0.18f64 * x15;
+        let x204 = x18 - x20;
+        let x205 = acc1_y + 1.2f64 * x28;
+        let x206 = x203 + 0.6f64 * (x27 - x16 * x16);
+        let x207 = -0.6f64 * x19 - 0.6f64 * x21;
+        let x208 = c2 * x205 + s2 * x206;
+        let x209 = c2 * x206 - s2 * x205;
+        let x210 = qd[2] * x144;
+        let x211 = x37 + (x36 - c2 * x204);
+        let x212 = x34 + s2 * x204 + x210;
+        let x213 = x40 + w2_y * x145;
+        let x214 = x38 * x144 + x33 * x145;
+        let x215 = w2_z * x144;
+        let x216 = 4.340521872f64 * x41 - 3.0241005659999995f64 * x215;
+        let x217 = x46 + w2_y * x147 - 0.517207032879256f64 * x215;
+        let x218 = w2_z * x146 + (x45 * x144 + x33 * x147);
+        let x219 = x44 * x144 + 0.517207032879256f64 * (x33 * x144)
+            + (x33 * x43 + w2_y * x146);
+        let x220 = -0.12f64 * (x33 * x33 + w2_y * x144);
+        let x221 = -0.12f64 * x215;
+        let x222 = x201 + x208;
+        let x223 = x209 + x220;
+        let x224 = x221 + (x207 - 0.12f64 * x212);
+        let x225 = c3 * x222 + s3 * x224;
+        let x226 = c3 * x224 - s3 * x222;
+        let x227 = qd[3] * x149;
+        let x228 = qd[3] * x148;
+        let x229 = c3 * x211 + x227;
+        let x230 = x228 - s3 * x211;
+        let x231 = x33 * w3_z;
+        let x232 = x54 * x149 + w3_y * x150 + 0.0003796336852f64 * x231;
+        let x233 = -0.03949372579999999f64 * x231 - (w3_x * x150 - x54 * x148);
+        let x234 = w3_z * x148 + x33 * w3_x;
+        let x235 = w3_z * x149 - x33 * w3_y;
+        let x236 = -0.0001898168426f64 * x234 - 0.019746862899999995f64 * x235;
+        let x237 = x61 * x149 + w3_y * x153 - (w3_z * x152 - x33 * x60);
+        let x238 = w3_z * x151 - x33 * x59 - (w3_x * x153 - x61 * x148);
+        let x239 = w3_x * x152 - x60 * x148 - (x59 * x149 + w3_y * x151);
+        let x240 = 0.62f64 * x234;
+        let x241 = -0.62f64 * x235;
+        let x242 = 1.24f64 * (w3_y * x149) - 1.24f64 * (w3_x * x148);
+        let x243 = x240 + (x225 - 0.62f64 * x230);
+        let x244 = x241 + (x226 + 0.62f64 * x229);
+        let x245 = x242 - x223;
+        let x246 = c4 * x243 - s4 * x245;
+        let x247 = s4 * x243 + c4 * x245;
+        let x248 = qd[4] * x155;
+        let x249 = qd[4] * x154;
+        let x250 = c4 * x229 + s4 * x212 + x248;
+        let x251 = s4 * x229 - c4 * x212 + x249;
+        let x252 = w4_z * x149;
+        let x253 = 0.0003937999f64 * x252 - (x65 * x156 - x67 * x155);
+        let x254 = -0.09939438122800001f64 * x252 - (x67 * x154 + w4_x * x156);
+        let x255 = -0.00019689995f64 * (w4_z * x154 + w4_x * x149)
+            - 0.049697190614000006f64 * (x65 * x149 - w4_z * x155);
+        let x256 = x65 * x159 - x76 * x155 + (x75 * x149 + w4_z * x158);
+        let x257 = x74 * x149 + w4_z * x157 - (x76 * x154 + w4_x * x159);
+        let x258 = x75 * x154 + w4_x * x158 + (x65 * x157 - x74 * x155);
+        let x259 = c5 * x246 + s5 * x244;
+        let x260 = c5 * x244 - s5 * x246;
+        let x261 = qd[5] * x161;
+        let x262 = qd[5] * x160;
+        let x263 = c5 * x250 + s5 * x230 + x261;
+        let x264 = c5 * x230 - s5 * x250 - x262;
+        let x265 = x87 * x161 + w5_y * x164 - (x86 * x155 + w5_z * x163);
+        let x266 = w5_z * x162 - x84 * x155 + (x87 * x160 + w5_x * x164);
+        let x267 = x86 * x160 - w5_x * x163 - (x84 * x161 + w5_y * x162);
+        let x268 = payload.mass * x259 + (x4 * x264 + x3 * x251) - x265;
+        let x269 = x266 + (payload.mass * x260 + (x2 * x251 - x4 * x263));
+        let x270 = x96 * x161 + w5_y * x167 - (w5_z * x166 - x95 * x155);
+        let x271 = w5_z * x165 - x93 * x155 - (x96 * x160 + w5_x * x167);
+        let x272 = x95 * x160 + w5_x * x166 - (x93 * x161 + w5_y * x165);
+        let x273 = x12 * x263 + (x9 * x264 - x10 * x251) + x270
+            - (x3 * x247 + x4 * x260);
+        let x274 = x4 * x259 - x2 * x247 + (x9 * x263 + (x8 * x264 + x11 * x251) + x271);
+        let x275 = x2 * x260 + x3 * x259 + (x11 * x264 + x13 * x251 - x10 * x263 + x272);
+        let x276 = x253 - 0.049697190614000006f64 * x230 + (c5 * x268 - s5 * x269);
+        let x277 = x254 - 0.00019689995f64 * x230
+            - (x267 + (payload.mass * x247 - (x3 * x263 + x2 * x264)));
+        let x278 = 0.049697190614000006f64 * x250 - 0.00019689995f64 * x251 + x255
+            + (s5 * x268 + c5 * x269);
+        let x279 = 0.049697190614000006f64 * x244
+            + (0.003599091721006278f64 * x250
+                + (0.00000154480903596f64 * x230 - 0.0000004813353634999997f64 * x251)
+                - x256) + (c5 * x273 - s5 * x274);
+        let x280 = 0.00019689995f64 * x244
+            + (0.0000004813353634999997f64 * x250 - 0.00010848172477200002f64 * x230
+                + x257) - x275;
+        let x281 = 0.00019689995f64 * x247 - 0.049697190614000006f64 * x246
+            + (0.00000154480903596f64 * x250
+                + (0.00010848172477200002f64 * x251 + 0.004853044450812887f64 * x230)
+                + x258) + (s5 * x273 + c5 * x274);
+        let x282 = c4 * x276 - s4 * x277;
+        let x283 = x232 - 0.019746862899999995f64 * x212 + x282;
+        let x284 = x233 - 0.0001898168426f64 * x212 + x278;
+        let x285 = -0.019746862899999995f64 * x229 - 0.0001898168426f64 * x230 + x236
+            - (s4 * x276 + c4 * x277);
+        let x286 = 0.0001898168426f64 * x226 + 0.019746862899999995f64 * x225
+            + (0.00009588066322538399f64 * x229
+                + (-0.010230023261412f64 * x230 - 0.013740497498429444f64 * x212) + x239)
+            - (s4 * x279 + c4 * x280);
+        let x287 = 0.62f64 * x278
+            + (0.019746862899999995f64 * x223
+                + (0.005784484097739906f64 * x229
+                    + (-0.0000020577524631893f64 * x230
+                        - 0.00009588066322538399f64 * x212) + x237)
+                + (c4 * x279 - s4 * x280));
+        let x288 = 0.0001898168426f64 * x223
+            + (0.010230023261412f64 * x212 - 0.0000020577524631893f64 * x229 + x238)
+            + x281 - 0.62f64 * x282;
+        let x289 = s3 * x283 + c3 * x284;
+        let x290 = 4.340521872f64 * x211 - 3.0241005659999995f64 * x212 + x216 + x289;
+        let x291 = 4.340521872f64 * x207
+            + (2.120437371120115f64 * x211 - 0.517207032879256f64 * x212 + x217)
+            + (c3 * x287 - s3 * x288);
+        let x292 = x218 - 0.517207032879256f64 * x211 - 3.0241005659999995f64 * x207
+            - x286 - 0.12f64 * x289;
+        let x293 = 3.0241005659999995f64 * x209 - 4.340521872f64 * x208
+            + (0.007860955443015991f64 * x211 - 0.0006359167797440023f64 * x212 - x219)
+            + (s3 * x287 + c3 * x288) - 0.12f64 * x285;
+        let x294 = x210 + (x34 - x35);
+        let x295 = acc2_y + x201;
+        let x296 = x220 - acc2_x;
+        let x297 = x221 - 0.12f64 * x294;
+        let x298 = c3 * x295 + s3 * x297;
+        let x299 = c3 * x297 - s3 * x295;
+        let x300 = x227 + c3 * dw2_y;
+        let x301 = x228 - s3 * dw2_y;
+        let x302 = x240 + (x298 - 0.62f64 * x301);
+        let x303 = x241 + (x299 + 0.62f64 * x300);
+        let x304 = x242 - x296;
+        let x305 = c4 * x302 - s4 * x304;
+        let x306 = s4 * x302 + c4 * x304;
+        let x307 = x248 + (c4 * x300 + s4 * x294);
+        let x308 = x249 + (s4 * x300 - c4 * x294);
+        let x309 = c5 * x305 + s5 * x303;
+        let x310 = c5 * x303 - s5 * x305;
+        let x311 = x261 + (c5 * x307 + s5 * x301);
+        let x312 = c5 * x301 - s5 * x307 - x262;
+        let x313 = payload.mass * x309 + (x4 * x312 + x3 * x308) - x265;
+        let x314 = x266 + (payload.mass * x310 + (x2 * x308 - x4 * x311));
+        let x315 = x270 + (x12 * x311 + (x9 * x312 - x10 * x308))
+            - (x3 * x306 + x4 * x310);
+        let x316 = x4 * x309 - x2 * x306
+            + (x271 + (x9 * x311 + (x8 * x312 + x11 * x308)));
+        let x317 = x2 * x310 + x3 * x309
+            + (x272 + (x11 * x312 + x13 * x308 - x10 * x311));
+        let x318 = x253 - 0.049697190614000006f64 * x301 + (c5 * x313 - s5 * x314);
+        let x319 = x254 - 0.00019689995f64 * x301
+            - (x267 + (payload.mass * x306 - (x3 * x311 + x2 * x312)));
+        let x320 = x255 + (0.049697190614000006f64 * x307 - 0.00019689995f64 * x308)
+            + (s5 * x313 + c5 * x314);
+        let x321 = 0.049697190614000006f64 * x303
+            + (0.003599091721006278f64 * x307
+                + (0.00000154480903596f64 * x301 - 0.0000004813353634999997f64 * x308)
+                - x256) + (c5 * x315 - s5 * x316);
+        let x322 = 0.00019689995f64 * x303
+            + (x257
+                + (0.0000004813353634999997f64 * x307
+                    - 0.00010848172477200002f64 * x301)) - x317;
+        let x323 = 0.00019689995f64 * x306 - 0.049697190614000006f64 * x305
+            + (x258
+                + (0.00000154480903596f64 * x307
+                    + (0.00010848172477200002f64 * x308
+                        + 0.004853044450812887f64 * x301))) + (s5 * x315 + c5 * x316);
+        let x324 = c4 * x318 - s4 * x319;
+        let x325 = x232 - 0.019746862899999995f64 * x294 + x324;
+        let x326 = x233 - 0.0001898168426f64 * x294 + x320;
+        let x327 = x236 + (-0.019746862899999995f64 * x300 - 0.0001898168426f64 * x301)
+            - (s4 * x318 + c4 * x319);
+        let x328 = 0.0001898168426f64 * x299 + 0.019746862899999995f64 * x298
+            + (x239
+                + (0.00009588066322538399f64 * x300
+                    + (-0.010230023261412f64 * x301 - 0.013740497498429444f64 * x294)))
+            - (s4 * x321 + c4 * x322);
+        let x329 = 0.62f64 * x320
+            + (0.019746862899999995f64 * x296
+                + (x237
+                    + (0.005784484097739906f64 * x300
+                        + (-0.0000020577524631893f64 * x301
+                            - 0.00009588066322538399f64 * x294)))
+                + (c4 * x321 - s4 * x322));
+        let x330 = 0.0001898168426f64 * x296
+            + (x238 + (0.010230023261412f64 * x294 - 0.0000020577524631893f64 * x300))
+            + x323 - 0.62f64 * x324;
+        let x331 = s3 * x325 + c3 * x326;
+        let x332 = x216 + (4.340521872f64 * dw2_y - 3.0241005659999995f64 * x294) + x331;
+        let x333 = x217 + (2.120437371120115f64 * dw2_y - 0.517207032879256f64 * x294)
+            + (c3 * x329 - s3 * x330);
+        let x334 = x42 + x218 - x328 - 0.12f64 * x331;
+        let x335 = -3.0241005659999995f64 * acc2_x - 4.340521872f64 * acc2_y
+            + (0.007860955443015991f64 * dw2_y - 0.0006359167797440023f64 * x294 - x219)
+            + (s3 * x329 + c3 * x330) - 0.12f64 * x327;
+        let x336 = x53 + qd[3] * x168;
+        let x337 = w3_z * x168;
+        let x338 = 1.24f64 * x202 + 1.24f64 * (w3_y * x168);
+        let x339 = 0.62f64 * x336 - acc3_x - 0.62f64 * x337;
+        let x340 = c4 * acc4_z - s4 * x338;
+        let x341 = s4 * acc4_z + c4 * x338;
+        let x342 = c4 * x336 - qd[4] * x173;
+        let x343 = s4 * x336 + qd[4] * x172;
+        let x344 = w4_z * x168;
+        let x345 = c5 * x340 + s5 * x339;
+        let x346 = c5 * x339 - s5 * x340;
+        let x347 = c5 * x342 - s5 * dw3_x + qd[5] * x179;
+        let x348 = s5 * x342 + c5 * dw3_x + qd[5] * x178;
+        let x349 = payload.mass * x345 + (x3 * x343 - x4 * x348)
+            - (x87 * x179 + w5_y * x182 + (x86 * x173 + w5_z * x181));
+        let x350 = x84 * x173 + w5_z * x180 + (x87 * x178 + w5_x * x182)
+            + (payload.mass * x346 + (x2 * x343 - x4 * x347));
+        let x351 = x12 * x347 - (x9 * x348 + x10 * x343)
+            + (x96 * x179 + w5_y * x185 - (x95 * x173 + w5_z * x184))
+            - (x3 * x341 + x4 * x346);
+        let x352 = x4 * x345 - x2 * x341
+            + (x9 * x347 + (x11 * x343 - x8 * x348)
+                + (x93 * x173 + w5_z * x183 - (x96 * x178 + w5_x * x185)));
+        let x353 = x2 * x346 + x3 * x345
+            + (x13 * x343 - x11 * x348 - x10 * x347
+                + (x95 * x178 + w5_x * x184 - (x93 * x179 + w5_y * x183)));
+        let x354 = 0.049697190614000006f64 * dw3_x
+            + (0.0003937999f64 * x344 - (x67 * x173 + x65 * x174))
+            + (c5 * x349 - s5 * x350);
+        let x355 = 0.00019689995f64 * dw3_x
+            + (-0.09939438122800001f64 * x344 - (x67 * x172 + w4_x * x174))
+            - (x86 * x178 + w5_x * x181 - (x84 * x179 + w5_y * x180)
+                + (payload.mass * x341 - (x3 * x347 - x2 * x348)));
+        let x356 = 0.049697190614000006f64 * x342 - 0.00019689995f64 * x343
+            + (-0.00019689995f64 * (w4_z * x172 + w4_x * x168)
+                - 0.049697190614000006f64 * (w4_z * x173 + x65 * x168))
+            + (s5 * x349 + c5 * x350);
+        let x357 = 0.049697190614000006f64 * x339
+            + (0.003599091721006278f64 * x342
+                + (-0.0000004813353634999997f64 * x343 - 0.00000154480903596f64 * dw3_x)
+                - (x76 * x173 + x65 * x177 + (x75 * x168 + w4_z * x176)))
+            + (c5 * x351 - s5 * x352);
+        let x358 = 0.00019689995f64 * x339
+            + (0.0000004813353634999997f64 * x342 + 0.00010848172477200002f64 * dw3_x
+                + (x74 * x168 + w4_z * x175 - (x76 * x172 + w4_x * x177))) - x353;
+        let x359 = 0.00019689995f64 * x341 - 0.049697190614000006f64 * x340
+            + (0.00000154480903596f64 * x342
+                + (0.00010848172477200002f64 * x343 - 0.004853044450812887f64 * dw3_x)
+                + (x75 * x172 + w4_x * x176 + (x74 * x173 + x65 * x175)))
+            + (s5 * x351 + c5 * x352);
+        let x360 = c4 * x354 - s4 * x355;
+        let x361 = x54 * x168 + w3_y * x169 + x360;
+        let x362 = x356 - (x55 + w3_x * x169);
+        let x363 = 0.0001898168426f64 * dw3_x - 0.019746862899999995f64 * x336
+            + (0.0001898168426f64 * x58 - 0.019746862899999995f64 * x337)
+            - (s4 * x354 + c4 * x355);
+        let x364 = 0.019746862899999995f64 * acc3_y - 0.0001898168426f64 * acc3_x
+            + (0.00009588066322538399f64 * x336 + 0.010230023261412f64 * dw3_x
+                + (w3_y * x60 - 0.0000020577524631893f64 * x202
+                    - (x59 * x168 + w3_y * x170))) - (s4 * x357 + c4 * x358);
+        let x365 = 0.62f64 * x356
+            + (0.005784484097739906f64 * x336 + 0.0000020577524631893f64 * dw3_x
+                + (x61 * x168 + w3_y * x171 + 0.0000020577524631893f64 * x58)
+                + (c4 * x357 - s4 * x358));
+        let x366 = w3_z * x170 - (x62 + w3_x * x171) - 0.0000020577524631893f64 * x336
+            + x359 - 0.62f64 * x360;
+        let x367 = x118 + s3 * x361 + (c3 * x362 - x119);
+        let x368 = c3 * x365 - x125 - (x126 + s3 * x366);
+        let x369 = -x364 - 0.12f64 * x367;
+        let x370 = x123 + s3 * x365 + (c3 * x366 - x124) - 0.12f64 * x363;
+        let x371 = c5 * acc5_z;
+        let x372 = s5 * acc5_z;
+        let x373 = qd[5] * x190 - c5 * x66;
+        let x374 = s5 * x66 + qd[5] * x189;
+        let x375 = x4 * x374 + x3 * dw4_x - payload.mass * x371
+            - (x87 * x190 + w5_y * x193 + (w4_x * x86 + w5_z * x192));
+        let x376 = w4_x * x84 + w5_z * x191 + (w5_x * x193 - x87 * x189)
+            + (payload.mass * x372 + (x2 * dw4_x - x4 * x373));
+        let x377 = x12 * x373 + (x9 * x374 - x10 * dw4_x)
+            + (x96 * x190 + w5_y * x196 - (w4_x * x95 + w5_z * x195))
+            - (x3 * acc4_x + x4 * x372);
+        let x378 = x9 * x373 + (x8 * x374 + x11 * dw4_x)
+            + (w4_x * x93 + w5_z * x194 - (w5_x * x196 - x96 * x189))
+            - (x4 * x371 + x2 * acc4_x);
+        let x379 = x2 * x372 - x3 * x371
+            + (x11 * x374 + x13 * dw4_x - x10 * x373
+                + (w5_x * x195 - x95 * x189 - (x93 * x190 + w5_y * x194)));
+        let x380 = c5 * x375 - s5 * x376 - (x70 + x65 * x186);
+        let x381 = w4_x * x186 - x68
+            + (w5_x * x192 - x86 * x189 - (x84 * x190 + w5_y * x191)
+                + (payload.mass * acc4_x - (x3 * x373 + x2 * x374)));
+        let x382 = -0.049697190614000006f64 * x66 - 0.00019689995f64 * dw4_x
+            + (0.00019689995f64 * x72 - 0.049697190614000006f64 * x71)
+            + (s5 * x375 + c5 * x376);
+        let x383 = -0.003599091721006278f64 * x66 - 0.0000004813353634999997f64 * dw4_x
+            - (x78 + x65 * x188 - 0.0000004813353634999997f64 * x72)
+            + (c5 * x377 - s5 * x378);
+        let x384 = x73 + (w4_z * x187 - (w4_x * x188 - x77)) - x379;
+        let x385 = 0.00019689995f64 * acc4_x + 0.049697190614000006f64 * acc5_z
+            + (0.00010848172477200002f64 * dw4_x - 0.00000154480903596f64 * x66
+                + (-(x65 * x75) - 0.0000004813353634999997f64 * (w4_x * x65)
+                    + (w4_x * x74 + x65 * x187))) + (s5 * x377 + c5 * x378);
+        let x386 = c4 * x380 - x111 - (x112 - s4 * x381);
+        let x387 = x109 + s4 * x380 - (x110 + c4 * x381);
+        let x388 = x114 + s4 * x383 + (c4 * x384 - x115);
+        let x389 = c4 * x383 - x116 - (x117 + s4 * x384) + 0.62f64 * x382;
+        let x390 = x385 - 0.62f64 * x386;
+        let x391 = s3 * x386 + c3 * x382;
+        let x392 = c3 * x389 - s3 * x390;
+        let x393 = x388 - 0.12f64 * x391;
+        let x394 = s3 * x389 + c3 * x390 + 0.12f64 * x387;
+        let x395 = x80 - x82 - (w5_y * x197 - x89 - w5_z * x83);
+        let x396 = x88 + w5_x * x197 - w5_z * x85 - (x79 + x81);
+        let x397 = w5_y * x86 - w5_x * x83 + (w5_x * x84 + w5_y * x85)
             - (x3 * dw5_y - x2 * dw5_x);
-        let x454 = x118 + (x12 * dw5_y - x107 - (x116 + w5_y * x254 + w5_z * x253));
-        let x455 = x117 + (x106 - x8 * dw5_x + (w5_z * x252 - (x115 - w5_x * x254)));
-        let x456 = x3 * acc5_y - x2 * acc5_x
-            + (w5_y * x113 + w5_x * x253 - (w5_y * x252 - w5_x * x110)
+        let x398 = x100 + (x12 * dw5_y - x91 - (x98 + w5_y * x200 + w5_z * x199));
+        let x399 = x99 + (x90 - x8 * dw5_x + (w5_z * x198 - (x97 - w5_x * x200)));
+        let x400 = x3 * acc5_y - x2 * acc5_x
+            + (w5_y * x95 + w5_x * x199 - (w5_y * x198 - w5_x * x93)
                 - (x10 * dw5_y + x11 * dw5_x));
-        let x457 = c5 * x451 - x121 - (x122 + s5 * x452);
-        let x458 = x119 + s5 * x451 + (c5 * x452 - x120);
-        let x459 = c5 * x454 - x125 - (x126 + s5 * x455);
-        let x460 = x123 + s5 * x454 + (c5 * x455 - x124);
-        let x461 = c4 * x457 + s4 * x453;
-        let x462 = s4 * x457 - c4 * x453;
-        let x463 = s4 * x459 - c4 * x456;
-        let x464 = c4 * x459 + s4 * x456 + 0.62f64 * x458;
-        let x465 = x460 - 0.62f64 * x461;
-        let x466 = s3 * x461 + c3 * x458;
-        let x467 = c3 * x464 - s3 * x465;
-        let x468 = x463 - 0.12f64 * x466;
-        let x469 = s3 * x464 + c3 * x465 + 0.12f64 * x462;
-        let x470 = -0.36f64 * x17 - 1.2f64 * (c1 * x17);
-        let x471 = 0.36f64 * x16 + 0.6f64 * (s1 * x17 + c1 * x16);
-        let x472 = c2 * x470 + s2 * x471;
-        let x473 = c2 * x471 - s2 * x470;
-        let x474 = s2 * x256 - c2 * x255 + qd[2] * col0_dw2_y;
-        let x475 = s2 * x255 + c2 * x256 + qd[2] * x150;
-        let x476 = w2_z * x150;
-        let x477 = x472 - 0.24f64 * (w2_y * col0_dw2_y);
-        let x478 = x473 - 0.12f64 * (w2_y * x150 + x36 * col0_dw2_y);
-        let x479 = -1.2f64 * x256 - 0.12f64 * x475 - 0.12f64 * x476;
-        let x480 = c3 * x477 + s3 * x479;
-        let x481 = c3 * x479 - s3 * x477;
-        let x482 = c3 * x474 + qd[3] * col0_dw3_y;
-        let x483 = qd[3] * x152 - s3 * x474;
-        let x484 = w3_z * col0_dw2_y;
-        let x485 = w3_z * x152 + w3_x * col0_dw2_y;
-        let x486 = w3_z * col0_dw3_y - w3_y * col0_dw2_y;
-        let x487 = 0.62f64 * x485 + (x480 - 0.62f64 * x483);
-        let x488 = x481 + 0.62f64 * x482 - 0.62f64 * x486;
-        let x489 = 1.24f64 * (w3_y * col0_dw3_y) - 1.24f64 * (w3_x * x152) - x478;
-        let x490 = c4 * x487 - s4 * x489;
-        let x491 = s4 * x487 + c4 * x489;
-        let x492 = c4 * x482 + s4 * x475 + qd[4] * col0_dw4_y;
-        let x493 = s4 * x482 - c4 * x475 + qd[4] * col0_dw4_x;
-        let x494 = w4_z * col0_dw3_y;
-        let x495 = c5 * x490 + s5 * x488;
-        let x496 = c5 * x488 - s5 * x490;
-        let x497 = c5 * x492 + s5 * x483 + qd[5] * col0_dw5_y;
-        let x498 = c5 * x483 - s5 * x492 - qd[5] * col0_dw5_x;
-        let x499 = payload.mass * x495 + (x4 * x498 + x3 * x493)
-            - (x103 * col0_dw5_y + w5_y * x159 - (x102 * col0_dw4_y + w5_z * x158));
-        let x500 = w5_z * x157 - x99 * col0_dw4_y + (x103 * col0_dw5_x + w5_x * x159)
-            + (payload.mass * x496 + (x2 * x493 - x4 * x497));
-        let x501 = x12 * x497 + (x9 * x498 - x10 * x493)
-            + (x114 * col0_dw5_y + w5_y * x162 - (w5_z * x161 - x113 * col0_dw4_y))
-            - (x3 * x491 + x4 * x496);
-        let x502 = x4 * x495 - x2 * x491
-            + (x9 * x497 + (x8 * x498 + x11 * x493)
-                + (w5_z * x160 - x110 * col0_dw4_y - (x114 * col0_dw5_x + w5_x * x162)));
-        let x503 = x2 * x496 + x3 * x495
-            + (x11 * x498 + x13 * x493 - x10 * x497
-                + (x113 * col0_dw5_x + w5_x * x161 - (x110 * col0_dw5_y + w5_y * x160)));
-        let x504 = 0.0003937999f64 * x494 - (x76 * col0_fi4_z - x78 * col0_dw4_y)
-            - 0.049697190614000006f64 * x483 + (c5 * x499 - s5 * x500);
-        let x505 = -0.09939438122800001f64 * x494
-            - (x78 * col0_dw4_x + w4_x * col0_fi4_z) - 0.00019689995f64 * x483
-            - (x102 * col0_dw5_x - w5_x * x158 - (x99 * col0_dw5_y + w5_y * x157)
-                + (payload.mass * x491 - (x3 * x497 + x2 * x498)));
-        let x506 = 0.049697190614000006f64 * x492 - 0.00019689995f64 * x493
-            + (-0.00019689995f64 * (w4_z * col0_dw4_x + w4_x * col0_dw3_y)
-                - 0.049697190614000006f64 * (x76 * col0_dw3_y - w4_z * col0_dw4_y))
-            + (s5 * x499 + c5 * x500);
-        let x507 = 0.049697190614000006f64 * x488
-            + (0.003599091721006278f64 * x492
-                + (0.00000154480903596f64 * x483 - 0.0000004813353634999997f64 * x493)
-                - (x76 * x156 - x90 * col0_dw4_y + (x89 * col0_dw3_y + w4_z * x155)))
-            + (c5 * x501 - s5 * x502);
-        let x508 = 0.00019689995f64 * x488
-            + (0.0000004813353634999997f64 * x492 - 0.00010848172477200002f64 * x483
-                + (x87 * col0_dw3_y + w4_z * x154 - (x90 * col0_dw4_x + w4_x * x156)))
-            - x503;
-        let x509 = 0.00019689995f64 * x491 - 0.049697190614000006f64 * x490
-            + (0.00000154480903596f64 * x492
-                + (0.00010848172477200002f64 * x493 + 0.004853044450812887f64 * x483)
-                + (x89 * col0_dw4_x + w4_x * x155 + (x76 * x154 - x87 * col0_dw4_y)))
-            + (s5 * x501 + c5 * x502);
-        let x510 = c4 * x504 - s4 * x505;
-        let x511 = x62 * col0_dw3_y + w3_y * col0_fi3_z + 0.0003796336852f64 * x484
-            - 0.019746862899999995f64 * x475 + x510;
-        let x512 = -0.03949372579999999f64 * x484 - (w3_x * col0_fi3_z - x62 * x152)
-            - 0.0001898168426f64 * x475 + x506;
-        let x513 = -0.019746862899999995f64 * x482 - 0.0001898168426f64 * x483
-            + (-0.0001898168426f64 * x485 - 0.019746862899999995f64 * x486)
-            - (s4 * x504 + c4 * x505);
-        let x514 = 0.0001898168426f64 * x481 + 0.019746862899999995f64 * x480
-            + (0.00009588066322538399f64 * x482
-                + (-0.010230023261412f64 * x483 - 0.013740497498429444f64 * x475)
-                + (w3_x * col0_ni3_y - x71 * x152
-                    - (x69 * col0_dw3_y + w3_y * col0_ni3_x))) - (s4 * x507 + c4 * x508);
-        let x515 = 0.62f64 * x506
-            + (0.019746862899999995f64 * x478
-                + (0.005784484097739906f64 * x482
-                    + (-0.0000020577524631893f64 * x483
-                        - 0.00009588066322538399f64 * x475)
-                    + (x72 * col0_dw3_y + w3_y * x153
-                        - (w3_z * col0_ni3_y - x71 * col0_dw2_y)))
-                + (c4 * x507 - s4 * x508));
-        let x516 = 0.0001898168426f64 * x478
-            + (0.010230023261412f64 * x475 - 0.0000020577524631893f64 * x482
-                + (w3_z * col0_ni3_x - x69 * col0_dw2_y - (w3_x * x153 - x72 * x152)))
-            + x509 - 0.62f64 * x510;
-        let x517 = s3 * x511 + c3 * x512;
-        let x518 = 4.340521872f64 * x474 - 3.0241005659999995f64 * x475
-            + (4.340521872f64 * (w2_z * col0_dw2_y) - 3.0241005659999995f64 * x476)
-            + x517;
-        let x519 = 2.120437371120115f64 * x474 - 0.517207032879256f64 * x475
-            + (x51 * col0_dw2_y + w2_y * col0_ni2_z - 0.517207032879256f64 * x476)
-            - 5.2086262464f64 * x256 + (c3 * x515 - s3 * x516);
-        let x520 = 3.6289206791999993f64 * x256
-            + (w2_z * x151 + (x51 * x150 + x36 * col0_ni2_z)
-                - 0.517207032879256f64 * x474) - x514 - 0.12f64 * x517;
-        let x521 = 3.0241005659999995f64 * x473 - 4.340521872f64 * x472
-            + (0.007860955443015991f64 * x474 - 0.0006359167797440023f64 * x475
-                - (x50 * x150 + 0.517207032879256f64 * (x36 * x150)
-                    + (x48 * col0_dw2_y + w2_y * x151))) + (s3 * x515 + c3 * x516)
-            - 0.12f64 * x513;
-        let x522 = -6.048201131999999f64 * w2_z;
-        let x523 = -8.681043744f64 * w2_z;
-        let x524 = 2f64 * (x181 + 4.340521872f64 * w2_y);
-        let x525 = x183 + 2.120437371120115f64 * w2_y
-            + (2.8776045800516465f64 * w2_y - (x49 + x50));
-        let x526 = x46 + (x47 + x48 + 2.8776045800516465f64 * x36);
-        let x527 = -1.2f64 * x177 - 0.24f64 * w2_z;
-        let x528 = x186 + (x186 - 1.2f64 * x16);
-        let x529 = c3 * x527 + s3 * x528;
-        let x530 = c3 * x528 - s3 * x527;
-        let x531 = c3 * qd[3] + c3 * w2_y;
-        let x532 = s3 * qd[3] + s3 * w2_y;
-        let x533 = s3 * w3_z;
-        let x534 = c3 * w3_z;
-        let x535 = c3 * x62 + w3_y * col1_fi3_z - 0.019746862899999995f64 * x36;
-        let x536 = -0.0001898168426f64 * x36 - (s3 * x62 + w3_x * col1_fi3_z);
-        let x537 = 0.0001898168426f64 * x532 - 0.019746862899999995f64 * x531
-            + (0.0001898168426f64 * x533 - 0.019746862899999995f64 * x534);
-        let x538 = s3 * w3_x;
-        let x539 = 0.005784484097739906f64 * x531
-            + (x190 + 0.0000020577524631893f64 * x532)
-            + (c3 * x72 + w3_y * x164 + 0.0000020577524631893f64 * x533);
-        let x540 = x192 - 0.0000020577524631893f64 * x531
-            + (w3_z * x163 - (s3 * x72 + w3_x * x164));
-        let x541 = 0.00009588066322538399f64 * x531
-            + (x194 + 0.010230023261412f64 * x532)
-            + (s3 * x71 - 0.0000020577524631893f64 * x538 - (c3 * x69 + w3_y * x163));
-        let x542 = -0.62f64 * x533;
-        let x543 = -0.62f64 * x534;
-        let x544 = 1.24f64 * x538 + 1.24f64 * (c3 * w3_y);
-        let x545 = 0.62f64 * x532;
-        let x546 = 0.62f64 * x531;
-        let x547 = x542 + (x529 + x545);
-        let x548 = x543 + (x530 + x546);
-        let x549 = x544 - 1.2f64 * x176;
-        let x550 = c4 * x547 - s4 * x549;
-        let x551 = s4 * x547 + c4 * x549;
-        let x552 = x196 + c4 * x531 - qd[4] * col1_dw5_z;
-        let x553 = s4 * x531 - x197 + qd[4] * col1_dw4_x;
-        let x554 = c3 * w4_z;
-        let x555 = 0.049697190614000006f64 * x532
-            + (0.0003937999f64 * x554 - (x78 * col1_dw5_z + x76 * col1_fi4_z));
-        let x556 = 0.00019689995f64 * x532
-            + (-0.09939438122800001f64 * x554 - (x78 * col1_dw4_x + w4_x * col1_fi4_z));
-        let x557 = 0.049697190614000006f64 * x552 - 0.00019689995f64 * x553
-            + (-0.00019689995f64 * (w4_z * col1_dw4_x + c3 * w4_x)
-                - 0.049697190614000006f64 * (w4_z * col1_dw5_z + c3 * x76));
-        let x558 = 0.003599091721006278f64 * x552
-            + (-0.0000004813353634999997f64 * x553 - 0.00000154480903596f64 * x532)
-            - (x90 * col1_dw5_z + x76 * x167 + (c3 * x89 + w4_z * x166));
-        let x559 = 0.0000004813353634999997f64 * x552 + 0.00010848172477200002f64 * x532
-            + (c3 * x87 + w4_z * x165 - (x90 * col1_dw4_x + w4_x * x167));
-        let x560 = 0.00000154480903596f64 * x552
-            + (0.00010848172477200002f64 * x553 - 0.004853044450812887f64 * x532)
-            + (x89 * col1_dw4_x + w4_x * x166 + (x87 * col1_dw5_z + x76 * x165));
-        let x561 = c5 * x550 + s5 * x548;
-        let x562 = c5 * x548 - s5 * x550;
-        let x563 = c5 * x552 - s5 * x532 + qd[5] * col1_dw5_y;
-        let x564 = s5 * x552 + c5 * x532 + qd[5] * col1_dw5_x;
-        let x565 = x3 * x553 - x4 * x564;
-        let x566 = x2 * x553 - x4 * x563;
-        let x567 = x3 * x563 - x2 * x564;
-        let x568 = x103 * col1_dw5_y + w5_y * x170 + (x102 * col1_dw5_z + w5_z * x169);
-        let x569 = x99 * col1_dw5_z + w5_z * x168 + (x103 * col1_dw5_x + w5_x * x170);
-        let x570 = x102 * col1_dw5_x + w5_x * x169 - (x99 * col1_dw5_y + w5_y * x168);
-        let x571 = payload.mass * x561 + x565 - x568;
-        let x572 = x569 + (payload.mass * x562 + x566);
-        let x573 = x12 * x563 - (x9 * x564 + x10 * x553)
-            + (x114 * col1_dw5_y + w5_y * x173 - (x113 * col1_dw5_z + w5_z * x172));
-        let x574 = x9 * x563 + (x11 * x553 - x8 * x564)
-            + (x110 * col1_dw5_z + w5_z * x171 - (x114 * col1_dw5_x + w5_x * x173));
-        let x575 = x13 * x553 - x11 * x564 - x10 * x563
-            + (x113 * col1_dw5_x + w5_x * x172 - (x110 * col1_dw5_y + w5_y * x171));
-        let x576 = x573 - (x3 * x551 + x4 * x562);
-        let x577 = x4 * x561 - x2 * x551 + x574;
-        let x578 = x2 * x562 + x3 * x561 + x575;
-        let x579 = x555 + (c5 * x571 - s5 * x572);
-        let x580 = x556 - (x570 + (payload.mass * x551 - x567));
-        let x581 = x557 + (s5 * x571 + c5 * x572);
-        let x582 = 0.049697190614000006f64 * x548 + x558 + (c5 * x576 - s5 * x577);
-        let x583 = 0.00019689995f64 * x548 + x559 - x578;
-        let x584 = 0.00019689995f64 * x551 - 0.049697190614000006f64 * x550 + x560
-            + (s5 * x576 + c5 * x577);
-        let x585 = c4 * x579 - s4 * x580;
-        let x586 = x535 + x585;
-        let x587 = x536 + x581;
-        let x588 = x537 - (s4 * x579 + c4 * x580);
-        let x589 = 0.0001898168426f64 * x530 + 0.019746862899999995f64 * x529 + x541
-            - (s4 * x582 + c4 * x583);
-        let x590 = 0.62f64 * x581
-            + (0.023696235479999994f64 * x176 + x539 + (c4 * x582 - s4 * x583));
-        let x591 = 0.00022778021112f64 * x176 + x540 + x584 - 0.62f64 * x585;
-        let x592 = s3 * x586 + c3 * x587;
-        let x593 = x524 + x592;
-        let x594 = x525 - 5.2086262464f64 * x16 + (c3 * x590 - s3 * x591);
-        let x595 = 3.6289206791999993f64 * x16 + x526 - x589 - 0.12f64 * x592;
-        let x596 = 3.6289206791999993f64 * x176 + 5.2086262464f64 * x177
-            + (s3 * x590 + c3 * x591) - 0.12f64 * x588;
-        let x597 = -0.24f64 * x60 - 0.24f64 * x59;
-        let x598 = 0.24f64 * x58 - 0.24f64 * x57;
-        let x599 = x542 + (x545 + x597);
-        let x600 = x543 + (x546 + x598);
-        let x601 = c4 * x599 - s4 * x544;
-        let x602 = s4 * x599 + c4 * x544;
-        let x603 = c5 * x601 + s5 * x600;
-        let x604 = c5 * x600 - s5 * x601;
-        let x605 = x565 + payload.mass * x603 - x568;
-        let x606 = x569 + (x566 + payload.mass * x604);
-        let x607 = x573 - (x3 * x602 + x4 * x604);
-        let x608 = x574 + (x4 * x603 - x2 * x602);
-        let x609 = x575 + (x2 * x604 + x3 * x603);
-        let x610 = x555 + (c5 * x605 - s5 * x606);
-        let x611 = x556 - (x570 + (payload.mass * x602 - x567));
-        let x612 = x557 + (s5 * x605 + c5 * x606);
-        let x613 = x558 + 0.049697190614000006f64 * x600 + (c5 * x607 - s5 * x608);
-        let x614 = x559 + 0.00019689995f64 * x600 - x609;
-        let x615 = x560 + (0.00019689995f64 * x602 - 0.049697190614000006f64 * x601)
-            + (s5 * x607 + c5 * x608);
-        let x616 = c4 * x610 - s4 * x611;
-        let x617 = x535 + x616;
-        let x618 = x536 + x612;
-        let x619 = x537 - (s4 * x610 + c4 * x611);
-        let x620 = x541 + (0.0001898168426f64 * x598 + 0.019746862899999995f64 * x597)
-            - (s4 * x613 + c4 * x614);
-        let x621 = 0.62f64 * x612 + (x539 + (c4 * x613 - s4 * x614));
-        let x622 = x540 + x615 - 0.62f64 * x616;
-        let x623 = s3 * x617 + c3 * x618;
-        let x624 = x524 + x623;
-        let x625 = x525 + (c3 * x621 - s3 * x622);
-        let x626 = x526 - x620 - 0.12f64 * x623;
-        let x627 = s3 * x621 + c3 * x622 - 0.12f64 * x619;
-        let x628 = x219 - c4 * qd[4];
-        let x629 = x220 - s4 * qd[4];
-        let x630 = s4 * w4_z;
-        let x631 = c5 * x628 - s5 * w3_x + qd[5] * col3_dw5_y;
-        let x632 = qd[5] * x174 - (s5 * x628 + c5 * w3_x);
-        let x633 = x2 * col3_dw5_y - x3 * x174;
-        let x634 = x4 * x632 + x3 * x629
-            - (x103 * col3_dw5_y + w5_y * x633 + (c4 * x102 + w5_z * col3_fi5_y));
-        let x635 = x2 * x629 - x4 * x631
-            + (c4 * x99 + w5_z * col3_fi5_x + (w5_x * x633 - x103 * x174));
-        let x636 = x12 * x631 + (x9 * x632 - x10 * x629)
-            + (x114 * col3_dw5_y + w5_y * col3_ni5_z - (c4 * x113 + w5_z * col3_ni5_y));
-        let x637 = x9 * x631 + (x8 * x632 + x11 * x629)
-            + (c4 * x110 + w5_z * col3_ni5_x - (w5_x * col3_ni5_z - x114 * x174));
-        let x638 = x11 * x632 + x13 * x629 - x10 * x631
-            + (w5_x * col3_ni5_y - x113 * x174
-                - (x110 * col3_dw5_y + w5_y * col3_ni5_x));
-        let x639 = 0.049697190614000006f64 * w3_x - (c4 * x78 + x76 * col3_fi4_z)
-            + (c5 * x634 - s5 * x635);
-        let x640 = 0.00019689995f64 * w3_x - (w4_x * col3_fi4_z - s4 * x78)
-            - (w5_x * col3_fi5_y - x102 * x174 - (x99 * col3_dw5_y + w5_y * col3_fi5_x)
-                - (x3 * x631 + x2 * x632));
-        let x641 = 0.049697190614000006f64 * x628 - 0.00019689995f64 * x629
-            + (0.00019689995f64 * x630 - 0.049697190614000006f64 * (c4 * w4_z))
-            + (s5 * x634 + c5 * x635);
-        let x642 = 0.003599091721006278f64 * x628
-            + (-0.0000004813353634999997f64 * x629 - 0.00000154480903596f64 * w3_x)
-            - (c4 * x90 + x76 * col3_ni4_z - 0.0000004813353634999997f64 * x630)
-            + (c5 * x636 - s5 * x637);
-        let x643 = 0.0000004813353634999997f64 * x628 + 0.00010848172477200002f64 * w3_x
-            + (w4_z * col3_ni4_x - (w4_x * col3_ni4_z - s4 * x90)) - x638;
-        let x644 = 0.00000154480903596f64 * x628
-            + (0.00010848172477200002f64 * x629 - 0.004853044450812887f64 * w3_x)
-            + (-(s4 * x89) - 0.0000004813353634999997f64 * (s4 * w4_x)
-                + (c4 * x87 + x76 * col3_ni4_x)) + (s5 * x636 + c5 * x637);
-        let x645 = c4 * x639 - s4 * x640;
-        let x646 = x645 - 0.0003796336852f64 * w3_z;
-        let x647 = 0.03949372579999999f64 * w3_z + x641;
-        let x648 = 2f64 * (x213 + 0.0001898168426f64 * w3_x) - (s4 * x639 + c4 * x640);
-        let x649 = x217 + 0.010230023261412f64 * w3_x
-            + (-0.010230023261412f64 * w3_x - 0.00009588066322538399f64 * w3_y)
-            - (s4 * x642 + c4 * x643);
-        let x650 = 0.62f64 * x641
-            + (x215 + 0.0000020577524631893f64 * w3_x
-                + (0.013740497498429444f64 * w3_y - (x70 + x71))
-                + (c4 * x642 - s4 * x643));
-        let x651 = x67 + (x68 + x69 - 0.013740497498429444f64 * w3_x) + x644
-            - 0.62f64 * x645;
-        let x652 = s3 * x646 + c3 * x647;
-        let x653 = c3 * x650 - s3 * x651;
-        let x654 = -x649 - 0.12f64 * x652;
-        let x655 = s3 * x650 + c3 * x651 - 0.12f64 * x648;
-        let x656 = c5 * qd[5] - x236;
-        let x657 = x237 - s5 * qd[5];
-        let x658 = x238 + x4 * x657 - (c5 * x103 + w5_y * hr5_x - w5_z * x175);
-        let x659 = x240 - x4 * x656 + (w5_z * col4_fi5_x + (s5 * x103 + w5_x * hr5_x));
-        let x660 = x12 * x656 + (x9 * x657 - x243)
-            + (c5 * x114 + w5_y * col4_ni5_z - w5_z * col4_ni5_y);
-        let x661 = x9 * x656 + (x245 + x8 * x657)
-            + (w5_z * col4_ni5_x - (s5 * x114 + w5_x * col4_ni5_z));
-        let x662 = x247 + x11 * x657 - x10 * x656
-            + (s5 * x113 + w5_x * col4_ni5_y - (c5 * x110 + w5_y * col4_ni5_x));
-        let x663 = 0.0003937999f64 * w4_z + (c5 * x658 - s5 * x659);
-        let x664 = -0.09939438122800001f64 * w4_z
-            - (s5 * x102 - w5_x * x175 - (c5 * x99 + w5_y * col4_fi5_x)
-                - (x3 * x656 + x2 * x657));
-        let x665 = 2f64 * x233 + (s5 * x658 + c5 * x659);
-        let x666 = x234 - (0.004853044450812887f64 * x76 + (x88 + x89))
-            + (c5 * x660 - s5 * x661);
-        let x667 = x85 + (x86 + x87 - 0.004853044450812887f64 * w4_x) - x662;
-        let x668 = x235
-            + (0.00000154480903596f64 * x76 - 0.00010848172477200002f64 * w4_x)
-            + (s5 * x660 + c5 * x661);
-        let x669 = c4 * x663 - s4 * x664;
-        let x670 = s4 * x663 + c4 * x664;
-        let x671 = s4 * x666 + c4 * x667;
-        let x672 = c4 * x666 - s4 * x667 + 0.62f64 * x665;
-        let x673 = x668 - 0.62f64 * x669;
-        let x674 = s3 * x669 + c3 * x665;
-        let x675 = c3 * x672 - s3 * x673;
-        let x676 = x671 - 0.12f64 * x674;
-        let x677 = s3 * x672 + c3 * x673 + 0.12f64 * x670;
-        let x678 = x101 + (x100 + x102);
-        let x679 = x98 + x99 - x97;
-        let x680 = x250 - x249 - x251;
-        let x681 = x252 + (x13 * w5_y - (x112 + x113));
-        let x682 = x253 + (x110 - x109 - x13 * w5_x);
-        let x683 = c5 * x678 + s5 * x679;
-        let x684 = c5 * x679 - s5 * x678;
-        let x685 = c5 * x681 - s5 * x682;
-        let x686 = s5 * x681 + c5 * x682;
-        let x687 = s4 * x680 - c4 * x683;
-        let x688 = s4 * x683 + c4 * x680;
-        let x689 = s4 * x685;
-        let x690 = c4 * x685 + 0.62f64 * x684;
-        let x691 = x686 - 0.62f64 * x687;
-        let x692 = s3 * x687 + c3 * x684;
-        let x693 = c3 * x690 - s3 * x691;
-        let x694 = x689 - 0.12f64 * x692;
-        let x695 = s3 * x690 + c3 * x691 - 0.12f64 * x688;
+        let x401 = c5 * x395 - x103 - (x104 + s5 * x396);
+        let x402 = x101 + s5 * x395 + (c5 * x396 - x102);
+        let x403 = c5 * x398 - x107 - (x108 + s5 * x399);
+        let x404 = x105 + s5 * x398 + (c5 * x399 - x106);
+        let x405 = c4 * x401 + s4 * x397;
+        let x406 = s4 * x401 - c4 * x397;
+        let x407 = s4 * x403 - c4 * x400;
+        let x408 = c4 * x403 + s4 * x400 + 0.62f64 * x402;
+        let x409 = x404 - 0.62f64 * x405;
+        let x410 = s3 * x405 + c3 * x402;
+        let x411 = c3 * x408 - s3 * x409;
+        let x412 = x407 - 0.12f64 * x410;
+        let x413 = s3 * x408 + c3 * x409 + 0.12f64 * x406;
+        let x414 = w2_z * x133;
+        let x415 = w2_z * col0_dw2_y;
+        let x416 = -23.31149184f64 * s1 - 0.0300282912f64 * c1;
+        let x417 = 0.8515966971071999f64 * c1 - 0.0056419187461760004f64 * s1;
+        let x418 = 0.012443686001792001f64 * (c1 * c1)
+            - s1 * (0.012443686001792001f64 * s1 - 13.09473145867144f64 * c1)
+            - 0.18f64 * x416 - 0.4f64 * col0_fi1_z;
+        let x419 = qd[1] * x417;
+        let x420 = qd[0] * x418;
+        let x421 = qd[1] * x416;
+        let x422 = qd[1] * col0_fi1_z;
+        let x423 = qd[0] * col0_fi1_z;
+        let x424 = 2f64 * (0.18f64 * x421 - 0.4f64 * x422);
+        let x425 = -0.18f64 * x421;
+        let x426 = x132 - x131;
+        /// joint 2 (a3), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cv2_v_x = -0.4f64 * qd[1] - qd[2] * p2_z;
+        let cv2_v_z = 0.18f64 * qd[1] + qd[2] * col0_acc2_z;
+        let x427 = qd[0] * p2_z;
+        let csd2_v_x = w2_z * col0_acc2_z - cv2_v_z;
+        let csd2_v_z = cv2_v_x + w2_z * p2_z;
+        let x428 = 3.0241005659999995f64 * x426 - 4.340521872f64 * x133;
+        let x429 = 4.340521872f64 * col0_dw2_y - 3.0241005659999995f64 * x133;
+        let x430 = 0.007860955443015991f64 * x426 + 0.0006359167797440023f64 * x133;
+        let x431 = -(x133 * (0.517207032879256f64 * x133 + 2.120437371120115f64 * x426))
+            - 0.517207032879256f64 * (col0_dw2_y * x426) - col0_acc2_z * x429
+            - p2_z * x428;
+        let x432 = w2_z * x430;
+        let x433 = qd[0] * x431;
+        let x434 = w2_z * x429;
+        let x435 = qd[0] * x428;
+        let x436 = w2_z * x428;
+        let x437 = cv2_v_z * x429;
+        let x438 = 2f64 * (cv2_v_x * x428 + x437);
+        let x439 = col0_acc2_z + 0.12f64 * x426;
+        let x440 = c3 * x426;
+        let x441 = s3 * x426;
+        /// joint 3 (a4), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs3_v_y = x133 * p3_z + col0_dw2_y * x439;
+        let cv3_w_x = qd[3] * x133;
+        let cv3_v_y = qd[3] * cs3_v_y;
+        let cv3_w_z = qd[0] - qd[3] * col0_dw2_y;
+        let csd3_w_y = x133 * cv3_w_z + col0_dw2_y * cv3_w_x;
+        let csd3_v_y = x133 * cv2_v_z + col0_dw2_y * cv2_v_x;
+        let x442 = cs3_v_y * cv3_w_z + col0_dw2_y * cv3_v_y;
+        let csd3_v_z = cs3_v_y * cv3_w_x - x133 * cv3_v_y;
+        let x443 = 0.0001898168426f64 * x440 + 0.019746862899999995f64 * x441;
+        let x444 = 0.0001898168426f64 * s3 - 0.019746862899999995f64 * c3;
+        let x445 = -0.0001898168426f64 * x134 - 0.019746862899999995f64 * col0_dw3_y;
+        let x446 = 0.005784484097739906f64 * x440
+            + (0.0000020577524631893f64 * x441 + 0.00009588066322538399f64 * x133);
+        let x447 = -0.0000020577524631893f64 * x440 - 0.010230023261412f64 * x133;
+        let x448 = 0.00009588066322538399f64 * x440
+            + (0.010230023261412f64 * x441 + 0.013740497498429444f64 * x133);
+        let x449 = x439 * x443;
+        let x450 = p3_z * x445;
+        let x451 = 2f64 * (x449 + x450);
+        let x452 = x451 + (x440 * x446 + (x133 * x448 - x441 * x447) - x449 - x449);
+        let x453 = x451 + (s3 * x135 - 0.0000020577524631893f64 * (s3 * c3));
+        let x454 = x451
+            + (col0_dw3_y
+                * (0.0000020577524631893f64 * x134 + 0.010230023261412f64 * col0_dw2_y)
+                - col0_dw2_y
+                    * (-0.010230023261412f64 * col0_dw3_y
+                        - 0.013740497498429444f64 * col0_dw2_y
+                        - 0.00009588066322538399f64 * x134)
+                - x134
+                    * (-0.0000020577524631893f64 * col0_dw3_y
+                        - 0.00009588066322538399f64 * col0_dw2_y
+                        - 0.005784484097739906f64 * x134) - x450 - x450);
+        let x455 = s3 * x446 + c3 * x447 - x439 * x444;
+        let x456 = col0_dw3_y * x447 - col0_dw2_y * x448 - x134 * x446 - x439 * x445
+            - p3_z * x443;
+        let x457 = -0.0000020577524631893f64 * (s3 * col0_dw3_y)
+            - col0_dw2_y * (0.00009588066322538399f64 * s3 - 0.010230023261412f64 * c3)
+            - x134 * x135 - p3_z * x444;
+        let x458 = w2_z * x455;
+        let x459 = cv3_w_z * x456;
+        let x460 = cv3_w_x * x455;
+        let x461 = cv3_w_z * x457;
+        let x462 = cv3_w_x * x456;
+        let x463 = w2_z * x457;
+        let x464 = cv2_v_z * x444;
+        let x465 = cv3_v_y * x445;
+        let x466 = cv2_v_x * x445;
+        let x467 = cv2_v_z * x443;
+        let x468 = cv3_v_y * x443;
+        let x469 = cv2_v_x * x444;
+        let x470 = cv3_w_z * x444;
+        let x471 = w2_z * x445;
+        let x472 = cv3_w_x * x445;
+        let x473 = cv3_w_z * x443;
+        let x474 = w2_z * x443;
+        let x475 = cv3_w_x * x444;
+        let x476 = cv2_v_x * x443;
+        let x477 = cv3_v_y * x444;
+        let x478 = cv2_v_z * x445;
+        let x479 = 2f64 * (x476 + (x477 + x478));
+        let x480 = w2_z * x456;
+        let x481 = cv3_w_z * x455;
+        let x482 = cv3_w_x * x457;
+        let x483 = x439 - 0.62f64 * x133;
+        let x484 = c4 * x440 - s4 * x133;
+        /// joint 5 (a6), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs5_w_x = s4 * x440 + c4 * x133;
+        let x485 = c3 * p4_z;
+        let x486 = p4_z * x441 + col0_dw3_y * x483;
+        /// joint 4 (a5), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs4_v_z = c3 * x483;
+        let cv4_w_x = cv3_w_x - qd[4] * x441;
+        let cv4_w_y = w2_z + c3 * qd[4];
+        let cv4_w_z = cv3_w_z + qd[4] * col0_dw3_y;
+        let cv4_v_x = cv2_v_x - qd[4] * x485;
+        let cv4_v_y = cv3_v_y - qd[4] * x486;
+        let cv4_v_z = cv2_v_z + qd[4] * cs4_v_z;
+        let csd4_w_x = col0_dw3_y * cv4_w_y - c3 * cv4_w_z;
+        let x487 = x441 * cv4_w_z + col0_dw3_y * cv4_w_x;
+        let csd4_w_z = c3 * cv4_w_x + x441 * cv4_w_y;
+        let csd4_v_x = cs4_v_z * cv4_w_y + x486 * cv4_w_z
+            + (col0_dw3_y * cv4_v_y - c3 * cv4_v_z);
+        let x488 = x485 * cv4_w_z + cs4_v_z * cv4_w_x
+            + (x441 * cv4_v_z + col0_dw3_y * cv4_v_x);
+        let csd4_v_z = x485 * cv4_w_y - x486 * cv4_w_x + (c3 * cv4_v_x + x441 * cv4_v_y);
+        let x489 = -0.00019689995f64 * x484 - 0.049697190614000006f64 * cs5_w_x;
+        let x490 = -0.00019689995f64 * col1_dw4_x - 0.049697190614000006f64 * col1_dw5_z;
+        let x491 = 0.049697190614000006f64 * col0_dw4_y - 0.00019689995f64 * col0_dw4_x;
+        let x492 = 0.003599091721006278f64 * x484
+            + (-0.0000004813353634999997f64 * cs5_w_x - 0.00000154480903596f64 * x441);
+        let x493 = 0.0000004813353634999997f64 * x484 + 0.00010848172477200002f64 * x441;
+        let x494 = 0.00000154480903596f64 * x484
+            + (0.00010848172477200002f64 * cs5_w_x - 0.004853044450812887f64 * x441);
+        let x495 = x483 * x483;
+        let x496 = p4_z * p4_z;
+        let x497 = x483 * x489;
+        let x498 = p4_z * x491;
+        let x499 = 2f64 * (x497 + x498);
+        let x500 = x499 + (x484 * x492 - (cs5_w_x * x493 + x441 * x494) - x497 - x497);
+        let x501 = x499 + (col1_dw4_x * x136 + (c3 * x138 - col1_dw5_z * x137));
+        let x502 = x499
+            + (col0_dw4_x
+                * (0.003599091721006278f64 * col0_dw4_x
+                    + (0.0000004813353634999997f64 * col0_dw4_y
+                        + 0.00000154480903596f64 * col0_dw3_y))
+                + (col0_dw4_y
+                    * (0.0000004813353634999997f64 * col0_dw4_x
+                        - 0.00010848172477200002f64 * col0_dw3_y)
+                    + col0_dw3_y
+                        * (0.00000154480903596f64 * col0_dw4_x
+                            + (0.004853044450812887f64 * col0_dw3_y
+                                - 0.00010848172477200002f64 * col0_dw4_y))) - x498 - x498);
+        let x503 = col1_dw4_x * x492 + (c3 * x494 - col1_dw5_z * x493) - x483 * x490;
+        let x504 = col0_dw4_x * x492 + (col0_dw4_y * x493 + col0_dw3_y * x494)
+            - x483 * x491 - p4_z * x489;
+        let x505 = col0_dw4_x * x136 + (col0_dw4_y * x137 + col0_dw3_y * x138)
+            - p4_z * x490;
+        let x506 = cv4_w_y * x503;
+        let x507 = cv4_w_z * x504;
+        let x508 = cv4_w_x * x503;
+        let x509 = cv4_w_z * x505;
+        let x510 = cv4_w_x * x504;
+        let x511 = cv4_w_y * x505;
+        let x512 = cv4_v_z * x490;
+        let x513 = cv4_v_y * x491;
+        let x514 = cv4_v_x * x491;
+        let x515 = cv4_v_z * x489;
+        let x516 = cv4_v_y * x489;
+        let x517 = cv4_v_x * x490;
+        let x518 = cv4_w_z * x490;
+        let x519 = cv4_w_y * x491;
+        let x520 = cv4_w_x * x491;
+        let x521 = cv4_w_z * x489;
+        let x522 = cv4_w_y * x489;
+        let x523 = cv4_w_x * x490;
+        let x524 = cv4_v_x * x489;
+        let x525 = cv4_v_y * x490;
+        let x526 = cv4_v_z * x491;
+        let x527 = 2f64 * (x524 + (x525 + x526));
+        let x528 = cv4_w_y * x504;
+        let x529 = cv4_w_z * x503;
+        let x530 = cv4_w_x * x505;
+        let x531 = c5 * x484 - s5 * x441;
+        let x532 = s5 * x484 + c5 * x441;
+        let x533 = col1_dw5_z * p4_z;
+        /// joint 5 (a6), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs5_v_y = p4_z * cs5_w_x + col0_dw4_y * x483;
+        let cs5_v_z = col1_dw5_z * x483;
+        let cv5_w_x = cv4_w_x + qd[5] * cs5_w_x;
+        let cv5_w_y = cv4_w_y + qd[5] * col1_dw5_z;
+        let cv5_w_z = cv4_w_z - qd[5] * col0_dw4_y;
+        let cv5_v_x = cv4_v_x - qd[5] * x533;
+        let cv5_v_y = cv4_v_y + qd[5] * cs5_v_y;
+        let cv5_v_z = cv4_v_z + qd[5] * cs5_v_z;
+        let x534 = col0_dw4_y * cv5_w_y + col1_dw5_z * cv5_w_z;
+        let csd5_w_y = cs5_w_x * cv5_w_z + col0_dw4_y * cv5_w_x;
+        let csd5_w_z = col1_dw5_z * cv5_w_x - cs5_w_x * cv5_w_y;
+        let csd5_v_x = cs5_v_z * cv5_w_y - cs5_v_y * cv5_w_z
+            - (col0_dw4_y * cv5_v_y + col1_dw5_z * cv5_v_z);
+        let csd5_v_y = cs5_w_x * cv5_v_z + col0_dw4_y * cv5_v_x
+            - (x533 * cv5_w_z + cs5_v_z * cv5_w_x);
+        let csd5_v_z = cs5_v_y * cv5_w_x + x533 * cv5_w_y
+            + (col1_dw5_z * cv5_v_x - cs5_w_x * cv5_v_y);
+        let x535 = x2 * x531 + (x3 * x532 + x4 * cs5_w_x);
+        let x536 = x2 * col1_dw5_x + (x4 * col1_dw5_z - x3 * col1_dw5_y);
+        let x537 = x2 * col0_dw5_x - (x3 * col0_dw5_y + x4 * col0_dw4_y);
+        let x538 = x535 + payload.mass * x483;
+        let x539 = x537 + payload.mass * p4_z;
+        let x540 = x12 * x531 - (x9 * x532 + x10 * cs5_w_x);
+        let x541 = x9 * x531 + (x11 * cs5_w_x - x8 * x532);
+        let x542 = x13 * cs5_w_x - x11 * x532 - x10 * x531;
+        let x543 = x483 * x535;
+        let x544 = p4_z * x537;
+        let x545 = payload.mass * (x495 + x496) + 2f64 * (x543 + x544);
+        let x546 = x545
+            + (x531 * x540 + (cs5_w_x * x542 - x532 * x541) - payload.mass * x495 - x543
+                - x543);
+        let x547 = x545 + (col1_dw5_x * x139 + (col1_dw5_y * x140 + col1_dw5_z * x141));
+        let x548 = x545
+            + (col0_dw5_x * (x12 * col0_dw5_x + (x9 * col0_dw5_y + x10 * col0_dw4_y))
+                + (col0_dw5_y * (x9 * col0_dw5_x + (x8 * col0_dw5_y - x11 * col0_dw4_y))
+                    - col0_dw4_y
+                        * (x11 * col0_dw5_y - x13 * col0_dw4_y - x10 * col0_dw5_x))
+                - payload.mass * x496 - x544 - x544);
+        let x549 = col1_dw5_x * x540 + (col1_dw5_y * x541 + col1_dw5_z * x542)
+            - x483 * x536;
+        let x550 = col0_dw5_x * x540 + (col0_dw5_y * x541 - col0_dw4_y * x542)
+            - payload.mass * (p4_z * x483) - x483 * x537 - p4_z * x535;
+        let x551 = col0_dw5_x * x139 + (col0_dw5_y * x140 - col0_dw4_y * x141)
+            - p4_z * x536;
+        let x552 = cv5_w_y * x549;
+        let x553 = cv5_w_z * x550;
+        let x554 = cv5_w_x * x549;
+        let x555 = cv5_w_z * x551;
+        let x556 = cv5_w_x * x550;
+        let x557 = cv5_w_y * x551;
+        let x558 = cv5_v_z * x536;
+        let x559 = cv5_v_y * x539;
+        let x560 = cv5_v_x * x539;
+        let x561 = cv5_v_z * x538;
+        let x562 = cv5_v_y * x538;
+        let x563 = cv5_v_x * x536;
+        let x564 = payload.mass * cv5_v_x;
+        let x565 = payload.mass * cv5_v_y;
+        let x566 = payload.mass * cv5_v_z;
+        let x567 = cv5_w_z * x536;
+        let x568 = cv5_w_y * x539;
+        let x569 = cv5_w_x * x539;
+        let x570 = cv5_w_z * x538;
+        let x571 = cv5_w_y * x538;
+        let x572 = cv5_w_x * x536;
+        let x573 = cv5_w_x * x546 + (x552 + x553) + (x558 - x559);
+        let x574 = x554 + (cv5_w_y * x547 + x555) + (x560 - x561);
+        let x575 = x556 + (x557 + cv5_w_z * x548) + (x562 - x563);
+        let x576 = x564 - (x567 - x568);
+        let x577 = x565 - (x569 - x570);
+        let x578 = x566 - (x571 - x572);
+        let x579 = x564 + (x568 - x567);
+        let x580 = x565 + (x570 - x569);
+        let x581 = x566 + (x572 - x571);
+        let x582 = cv5_v_x * x538;
+        let x583 = cv5_v_y * x536;
+        let x584 = cv5_v_z * x539;
+        let x585 = 2f64 * (x582 + (x583 + x584));
+        let x586 = cv5_w_y * x550;
+        let x587 = cv5_w_z * x549;
+        let x588 = cv5_w_x * x551;
+        let x589 = x585 + (2f64 * (x586 - x587) - x582 - x582);
+        let x590 = x585 + (2f64 * (x587 - x588) - x583 - x583);
+        let x591 = x585 + (2f64 * (x588 - x586) - x584 - x584);
+        let x592 = cv5_w_z * x546 - x556 + (x557 - cv5_w_z * x547) - x563 - x562;
+        let x593 = x554 - cv5_w_y * x546 + (cv5_w_y * x548 - x555) - x560 - x561;
+        let x594 = cv5_w_x * x547 - x552 + (x553 - cv5_w_x * x548) - x559 - x558;
+        /// joint 5 (a6), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 5..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cy5_n_x = cs5_w_x * x546 + (col1_dw5_z * x549 - col0_dw4_y * x550)
+            + (cs5_v_z * x536 - cs5_v_y * x539);
+        let cy5_n_y = cs5_w_x * x549 + (col1_dw5_z * x547 - col0_dw4_y * x551)
+            - (x533 * x539 + cs5_v_z * x538);
+        let cy5_n_z = cs5_w_x * x550 + (col1_dw5_z * x551 - col0_dw4_y * x548)
+            + (cs5_v_y * x538 + x533 * x536);
+        let cy5_f_x = col0_dw4_y * x536 + col1_dw5_z * x539 - payload.mass * x533;
+        let cy5_f_y = payload.mass * cs5_v_y - (cs5_w_x * x539 + col0_dw4_y * x538);
+        let cy5_f_z = payload.mass * cs5_v_z - (col1_dw5_z * x538 - cs5_w_x * x536);
+        let x595 = col0_dw4_y * x580 + col1_dw5_z * x581;
+        let x596 = cs5_w_x * x581 + col0_dw4_y * x579;
+        let x597 = col1_dw5_z * x579 - cs5_w_x * x580;
+        let x598 = cs5_w_x * x589 + (col1_dw5_z * x592 - col0_dw4_y * x593)
+            + (cs5_v_z * x580 - cs5_v_y * x581);
+        let x599 = cs5_w_x * x592 + (col1_dw5_z * x590 - col0_dw4_y * x594)
+            - (x533 * x581 + cs5_v_z * x579);
+        let x600 = cs5_w_x * x593 + (col1_dw5_z * x594 - col0_dw4_y * x591)
+            + (cs5_v_y * x579 + x533 * x580);
+        let x601 = col1_dw5_z * x578 + col0_dw4_y * x577;
+        let x602 = col0_dw4_y * x576 + cs5_w_x * x578;
+        let x603 = cs5_w_x * x577 - col1_dw5_z * x576;
+        let x604 = col1_dw5_z * x575 + col0_dw4_y * x574
+            + (cs5_v_y * x578 - cs5_v_z * x577);
+        let x605 = cs5_v_z * x576 + x533 * x578 - (col0_dw4_y * x573 + cs5_w_x * x575);
+        let x606 = cs5_w_x * x574 - col1_dw5_z * x573 - (x533 * x577 + cs5_v_y * x576);
+        let x607 = x598 - x604;
+        let x608 = x599 - x605;
+        let x609 = x600 - x606;
+        let x610 = x595 - x601;
+        let x611 = x602 - x596;
+        let x612 = x597 + x603;
+        let cf5_n_x = csd5_w_y * x549 + csd5_w_z * x550 - x534 * x546
+            + (csd5_v_z * x536 - csd5_v_y * x539) + 0.5f64 * (x598 + x604);
+        let cf5_n_y = csd5_w_y * x547 + csd5_w_z * x551 - x534 * x549
+            + (csd5_v_x * x539 - csd5_v_z * x538) + 0.5f64 * (x599 + x605);
+        let cf5_n_z = csd5_w_y * x551 + csd5_w_z * x548 - x534 * x550
+            + (csd5_v_y * x538 - csd5_v_x * x536) + 0.5f64 * (x600 + x606);
+        let cf5_f_x = payload.mass * csd5_v_x - (csd5_w_z * x536 - csd5_w_y * x539)
+            + 0.5f64 * (x595 + x601);
+        let cf5_f_y = payload.mass * csd5_v_y + (x534 * x539 + csd5_w_z * x538)
+            - 0.5f64 * (x596 + x602);
+        let cf5_f_z = payload.mass * csd5_v_z - (csd5_w_y * x538 + x534 * x536)
+            + 0.5f64 * (x603 - x597);
+        let cg5_n_y = 0.5f64 * x608;
+        let x613 = qd[0] * cy5_n_x;
+        let x614 = x489 + x538;
+        let x615 = x490 + x536;
+        let x616 = x491 + x539;
+        let x617 = x500 + x546;
+        let x618 = x501 + x547;
+        let x619 = x502 + x548;
+        let x620 = x503 + x549;
+        let x621 = x504 + x550;
+        let x622 = x505 + x551;
+        let x623 = x519 - x518 + x579;
+        let x624 = x521 - x520 + x580;
+        let x625 = x523 - x522 + x581;
+        let x626 = x527 + (2f64 * (x528 - x529) - x524 - x524) + x589;
+        let x627 = x527 + (2f64 * (x529 - x530) - x525 - x525) + x590;
+        let x628 = x527 + (2f64 * (x530 - x528) - x526 - x526) + x591;
+        let x629 = cv4_w_z * x500 - x510 + (x511 - cv4_w_z * x501) - x517 - x516 + x592;
+        let x630 = x508 - cv4_w_y * x500 + (cv4_w_y * x502 - x509) - x514 - x515 + x593;
+        let x631 = cv4_w_x * x501 - x506 + (x507 - cv4_w_x * x502) - x513 - x512 + x594;
+        let x632 = cv4_w_x * x500 + (x506 + x507) + (x512 - x513) + x573;
+        let x633 = x508 + (cv4_w_y * x501 + x509) + (x514 - x515) + x574;
+        let x634 = x510 + (x511 + cv4_w_z * x502) + (x516 - x517) + x575;
+        let x635 = x576 - (x518 - x519);
+        let x636 = x577 - (x520 - x521);
+        let x637 = x578 - (x522 - x523);
+        /// joint 4 (a5), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 4..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cy4_n_x = c3 * x620 + col0_dw3_y * x621 - x441 * x617
+            + (cs4_v_z * x615 + x486 * x616);
+        let x638 = payload.mass * x485 + (col0_dw3_y * x615 - c3 * x616);
+        let cy4_f_y = x441 * x616 + col0_dw3_y * x614 - payload.mass * x486;
+        let cy4_f_z = payload.mass * cs4_v_z - (c3 * x614 + x441 * x615);
+        let x639 = col0_dw3_y * x624 - c3 * x625;
+        let x640 = x441 * x625 + col0_dw3_y * x623;
+        let x641 = c3 * x623 + x441 * x624;
+        let x642 = c3 * x629 + col0_dw3_y * x630 - x441 * x626
+            + (cs4_v_z * x624 + x486 * x625);
+        let x643 = c3 * x627 + col0_dw3_y * x631 - x441 * x629
+            - (x485 * x625 + cs4_v_z * x623);
+        let x644 = c3 * x631 + col0_dw3_y * x628 - x441 * x630
+            + (x485 * x624 - x486 * x623);
+        let x645 = c3 * x637 - col0_dw3_y * x636;
+        let x646 = col0_dw3_y * x635 + x441 * x637;
+        let x647 = x441 * x636 + c3 * x635;
+        let x648 = c3 * x634 - col0_dw3_y * x633 - (x486 * x637 + cs4_v_z * x636);
+        let x649 = col0_dw3_y * x632 + x441 * x634 + (cs4_v_z * x635 + x485 * x637);
+        let x650 = x486 * x635 - x485 * x636 - (x441 * x633 + c3 * x632);
+        let x651 = x644 - x650;
+        let x652 = x639 + x645;
+        let x653 = x647 - x641;
+        let cf4_n_x = csd4_w_x * x617 + (csd4_w_z * x621 - x487 * x620)
+            + (csd4_v_z * x615 + x488 * x616) + 0.5f64 * (x642 + x648);
+        let cf4_n_y = csd4_w_x * x620 + (csd4_w_z * x622 - x487 * x618)
+            + (csd4_v_x * x616 - csd4_v_z * x614) + 0.5f64 * (x643 + x649);
+        let cf4_n_z = csd4_w_x * x621 + (csd4_w_z * x619 - x487 * x622)
+            - (x488 * x614 + csd4_v_x * x615) + 0.5f64 * (x644 + x650);
+        let cf4_f_x = payload.mass * csd4_v_x - (csd4_w_z * x615 + x487 * x616)
+            + 0.5f64 * (x645 - x639);
+        let cf4_f_y = 0.5f64 * (x640 + x646)
+            - (payload.mass * x488 + (csd4_w_x * x616 - csd4_w_z * x614));
+        let cf4_f_z = payload.mass * csd4_v_z + (x487 * x614 + csd4_w_x * x615)
+            - 0.5f64 * (x641 + x647);
+        let cg4_n_y = 0.5f64 * (x643 - x649);
+        let x654 = qd[0] * cy4_n_x;
+        let x655 = x443 + x614;
+        let x656 = x444 + x615;
+        let x657 = x445 + x616;
+        let x658 = x452 + x617;
+        let x659 = x455 + x620;
+        let x660 = x456 + x621;
+        let x661 = x457 + x622;
+        let x662 = x471 - x470 + x623;
+        let x663 = x473 - x472 + x624;
+        let x664 = x475 - x474 + x625;
+        let x665 = x479 + (2f64 * (x482 - x480) - x478 - x478) + x628;
+        let x666 = x460 - w2_z * x452 + (w2_z * x454 - x461) - x466 - x467 + x630;
+        let x667 = cv3_w_x * x453 - x458 + (x459 - cv3_w_x * x454) - x465 - x464 + x631;
+        let x668 = cv3_w_x * x452 + (x458 + x459) + (x464 - x465) + x632;
+        let x669 = x460 + (w2_z * x453 + x461) + (x466 - x467) + x633;
+        let x670 = x635 - (x470 - x471);
+        let x671 = x636 - (x472 - x473);
+        let x672 = x637 - (x474 - x475);
+        /// joint 3 (a4), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 3..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cy3_f_y = payload.mass * cs3_v_y - (x133 * x657 + col0_dw2_y * x655);
+        let x673 = x133
+            * (cv3_w_z * x452 - x462 + (x463 - cv3_w_z * x453) - x469 - x468 + x629)
+            - col0_dw2_y * x667;
+        let x674 = col0_dw2_y * x663;
+        let x675 = x133 * x663;
+        let x676 = x133 * x666 - col0_dw2_y * x665 + cs3_v_y * x662;
+        let x677 = col0_dw2_y * x668
+            + x133 * (x462 + (x463 + cv3_w_z * x454) + (x468 - x469) + x634);
+        let x678 = col0_dw2_y * x671;
+        let x679 = x133 * x671;
+        let x680 = x133 * x669 - cs3_v_y * x670;
+        let x681 = x674 - x678;
+        let x682 = x675 - x679;
+        let cf3_n_y = csd3_w_y * (x453 + x618) - x414 * x661 - x415 * x659
+            - (x442 * x657 + csd3_v_z * x655) + 0.5f64 * (x673 - x677);
+        let cf3_n_z = csd3_w_y * x661 - x414 * (x454 + x619) - x415 * x660
+            + (csd3_v_y * x655 + x442 * x656) + 0.5f64 * (x676 + x680);
+        let cf3_f_x = x414 * x656 + csd3_w_y * x657 - payload.mass * x442
+            + 0.5f64 * (x674 + x678);
+        let cf3_f_z = payload.mass * csd3_v_z - (csd3_w_y * x655 + x415 * x656)
+            + 0.5f64 * (x675 + x679);
+        let cg3_n_y = 0.5f64 * (x673 + x677);
+        let x683 = qd[0] * (x133 * x658 - col0_dw2_y * x660 - cs3_v_y * x657);
+        let x684 = x428 + x655;
+        let x685 = x430 + x659;
+        let x686 = x431 + x660;
+        let x687 = x434 + x662;
+        let x688 = x435 + x663;
+        let x689 = x664 - x436;
+        let x690 = x438 + 2f64 * (qd[0] * x430)
+            + (x479 + (2f64 * (x481 - x482) - x477 - x477) + x627);
+        let x691 = x433 - x432 + x667;
+        let x692 = x432 + x433 + x668;
+        let x693 = x434 + x670;
+        let x694 = x435 + x671;
+        let x695 = x672 - x436;
+        let x696 = qd[0] * x656;
+        let x697 = x690 - (p2_z * x689 + col0_acc2_z * x687);
+        let x698 = x691 + p2_z * x688;
+        let x699 = col0_acc2_z * x693 + p2_z * x695;
+        let x700 = x692 + p2_z * x694;
+        /// joint 2 (a3), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 2..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cf2_n_y = csd2_v_x * (x429 + x657) - csd2_v_z * x684 - qd[0] * x685
+            + 0.5f64 * (x697 + x699);
+        let cf2_f_x = payload.mass * csd2_v_x + 0.5f64 * (x689 + x695);
+        let cf2_f_z = payload.mass * csd2_v_z - x696 - 0.5f64 * (x687 + x693);
+        let x701 = x421 + x687;
+        let x702 = x689 - x422;
+        let x703 = x421 + x693;
+        let x704 = x695 - x422;
+        let x705 = x420 - x419 + x691 + 0.4f64 * (x423 + x688);
+        let x706 = -(x419 + x420 + x692) - 0.4f64 * (x423 + x694);
         (
             [
                 0.18f64
@@ -3531,7 +3559,7 @@ impl Kr5Arc {
                     + (23.31149184f64 * acc1_y - 0.0300282912f64 * acc1_x
                         + (0.0056419187461760004f64 * dw1_y
                             + 13.151348918493358f64 * qdd[1]
-                            - 0.8515966971071999f64 * x21 + (x17 * x24 - x16 * x26))
+                            - 0.8515966971071999f64 * x21 + (x17 * x22 - x16 * x23))
                         + n2_z),
                 n2_z,
                 n3_z,
@@ -3542,118 +3570,181 @@ impl Kr5Arc {
                 [
                     0f64,
                     0.18f64
-                        * (-0.0300282912f64 * x260 - 23.31149184f64 * x21
-                            + (0.0300282912f64 * x20 - 23.31149184f64 * x19) + x346)
+                        * (-0.0300282912f64 * x204 - 23.31149184f64 * x21
+                            + (0.0300282912f64 * x20 - 23.31149184f64 * x19) + x290)
                         - (c1 * n1_x
                             + s1
-                                * (13.09473145867144f64 * x260
+                                * (13.09473145867144f64 * x204
                                     - 0.012443686001792001f64 * x21
-                                    - (x17 * x179 - x29 + 0.012443686001792001f64 * x19)
-                                    + (c2 * x347 - s2 * x348))
+                                    - (x17 * x143 - x26 + 0.012443686001792001f64 * x19)
+                                    + (c2 * x291 - s2 * x292))
                             + (c1
-                                * (0.012443686001792001f64 * x260
-                                    + (qd[1] * x178 + (x28 + x16 * x179))
-                                    + (s2 * x347 + c2 * x348) - 0.6f64 * x346) - s1 * n1_y)),
-                    0.18f64 * x388
-                        - (s1 * (c2 * x389 - x147 - (x148 + s2 * x390))
+                                * (0.012443686001792001f64 * x204
+                                    + (qd[1] * x142 + (x25 + x16 * x143))
+                                    + (s2 * x291 + c2 * x292) - 0.6f64 * x290) - s1 * n1_y)),
+                    0.18f64 * x332
+                        - (s1 * (c2 * x333 - x129 - (x130 + s2 * x334))
                             + c1
-                                * (x145 + s2 * x389 + (c2 * x390 - x146) - 0.6f64 * x388)),
-                    0.18f64 * x423
-                        - (s1 * (c2 * x424 - s2 * x425)
-                            + c1 * (s2 * x424 + c2 * x425 - 0.6f64 * x423)),
-                    0.18f64 * x447
-                        - (s1 * (c2 * x448 - s2 * x449)
-                            + c1 * (s2 * x448 + c2 * x449 - 0.6f64 * x447)),
-                    0.18f64 * x466
-                        - (s1 * (c2 * x467 - s2 * x468)
-                            + c1 * (s2 * x467 + c2 * x468 - 0.6f64 * x466)),
+                                * (x127 + s2 * x333 + (c2 * x334 - x128) - 0.6f64 * x332)),
+                    0.18f64 * x367
+                        - (s1 * (c2 * x368 - s2 * x369)
+                            + c1 * (s2 * x368 + c2 * x369 - 0.6f64 * x367)),
+                    0.18f64 * x391
+                        - (s1 * (c2 * x392 - s2 * x393)
+                            + c1 * (s2 * x392 + c2 * x393 - 0.6f64 * x391)),
+                    0.18f64 * x410
+                        - (s1 * (c2 * x411 - s2 * x412)
+                            + c1 * (s2 * x411 + c2 * x412 - 0.6f64 * x410)),
                 ],
                 [
                     0f64,
-                    0.6f64 * (s2 * (x269 + (c3 * x339 - s3 * x340)) + c2 * (x270 - x341))
-                        + (23.31149184f64 * x259 - 0.0300282912f64 * acc1_y
+                    0.6f64 * (s2 * (x213 + (c3 * x283 - s3 * x284)) + c2 * (x214 - x285))
+                        + (23.31149184f64 * x203 - 0.0300282912f64 * acc1_y
                             + (0.0056419187461760004f64 * x21
-                                - 0.8515966971071999f64 * x260
-                                + (x17 * x178 - x16 * x24
-                                    - (x17 * x26 + 0.012443686001792001f64 * x31))) + x349),
-                    x391
+                                - 0.8515966971071999f64 * x204
+                                + (x17 * x142 - x16 * x22
+                                    - (x17 * x23 + 0.012443686001792001f64 * x28))) + x293),
+                    x335
                         + 0.6f64
-                            * (c2 * f2_x + s2 * (x269 + (c3 * x381 - s3 * x382))
-                                + (c2 * (x270 - x383) - s2 * f2_y)),
-                    x426
+                            * (c2 * f2_x + s2 * (x213 + (c3 * x325 - s3 * x326))
+                                + (c2 * (x214 - x327) - s2 * f2_y)),
+                    x370
                         + 0.6f64
-                            * (s2 * (c3 * x417 - x138 - (x139 + s3 * x418)) - c2 * x419),
-                    x450 + 0.6f64 * (s2 * (c3 * x442 - s3 * x438) + c2 * x443),
-                    x469 + 0.6f64 * (s2 * (c3 * x461 - s3 * x458) + c2 * x462),
+                            * (s2 * (c3 * x361 - x120 - (x121 + s3 * x362)) - c2 * x363),
+                    x394 + 0.6f64 * (s2 * (c3 * x386 - s3 * x382) + c2 * x387),
+                    x413 + 0.6f64 * (s2 * (c3 * x405 - s3 * x402) + c2 * x406),
                 ],
-                [0f64, x349, x391, x426, x450, x469],
-                [0f64, x342, x384, x420, -x444, -x463],
-                [0f64, x337, x379, x415, x441, x460],
-                [0f64, x331, x373, x409, x435, x456],
+                [0f64, x293, x335, x370, x394, x413],
+                [0f64, x286, x328, x364, -x388, -x407],
+                [0f64, x281, x323, x359, x385, x404],
+                [0f64, x275, x317, x353, x379, x400],
             ],
             [
                 [
-                    0.18f64
-                        * (2f64 * (-0.0300282912f64 * x255 - 23.31149184f64 * x256)
-                            + x518)
-                        - (s1
-                            * (13.09473145867144f64 * x255
-                                - 0.012443686001792001f64 * x256
-                                - (c1 * x27 + x17 * col0_ni1_z
-                                    + 0.012443686001792001f64 * x256) + (c2 * x519 - s2 * x520))
-                            + c1
-                                * (0.012443686001792001f64 * x255
-                                    + (qd[1] * x149 + (s1 * x27 + x16 * col0_ni1_z))
-                                    + (s2 * x519 + c2 * x520) - 0.6f64 * x518)),
-                    0.18f64
-                        * (2f64 * (-0.0300282912f64 * x17 - 23.31149184f64 * x16) + x593)
-                        - (s1
-                            * (x178 - (13.151348918493358f64 * x17 + (x25 + x26))
-                                + (c2 * x594 - s2 * x595))
-                            + c1
-                                * (x22 + (x23 + x24 + 13.151348918493358f64 * x16)
-                                    + (s2 * x594 + c2 * x595) - 0.6f64 * x593)),
-                    0.18f64 * x624
-                        - (s1 * (c2 * x625 - s2 * x626)
-                            + c1 * (s2 * x625 + c2 * x626 - 0.6f64 * x624)),
-                    0.18f64 * x652
-                        - (s1 * (c2 * x653 - s2 * x654)
-                            + c1 * (s2 * x653 + c2 * x654 - 0.6f64 * x652)),
-                    0.18f64 * x674
-                        - (s1 * (c2 * x675 - s2 * x676)
-                            + c1 * (s2 * x675 + c2 * x676 - 0.6f64 * x674)),
-                    0.18f64 * x692
-                        - (s1 * (c2 * x693 - s2 * x694)
-                            + c1 * (s2 * x693 + c2 * x694 - 0.6f64 * x692)),
+                    x424 + (x425 + (x425 - 2f64 * (qd[1] * x418)))
+                        + (x438 + (-2f64 * (w2_z * x431) - x437 - x437) + x665),
+                    2f64
+                        * (-(qd[0] * (x418 + x686))
+                            - 0.4f64 * (qd[0] * (col0_fi1_z + x684))
+                            + 0.5f64 * (x705 + x706)),
+                    2f64
+                        * (0.5f64 * (x698 - x700)
+                            - (qd[0] * x686 + (x427 * x684 + csd2_v_x * x656))),
+                    2f64 * cf3_n_z,
+                    2f64 * cf4_n_z,
+                    2f64 * cf5_n_z,
                 ],
                 [
-                    0.6f64
-                        * (s2
-                            * (x41 * col0_dw2_y + w2_y * col0_fi2_z
-                                + (c3 * x511 - s3 * x512))
-                            + c2 * (x41 * x150 + x36 * col0_fi2_z - x513))
-                        + (8.3921370624f64 * x16 + 0.010810184832f64 * x17
-                            + (0.0056419187461760004f64 * x256
-                                - 0.8515966971071999f64 * x255
-                                + (c1 * x24 + x17 * x149
-                                    - (s1 * x26 + 0.012443686001792001f64 * (s1 * x16))))
-                            + x521),
-                    0.6f64 * (s2 * (x522 + (c3 * x586 - s3 * x587)) + c2 * (x523 - x588))
-                        + (x179
-                            + (0.8515966971071999f64 * x17
-                                - 0.0056419187461760004f64 * x16) + x596),
-                    x627
-                        + 0.6f64
-                            * (s2 * (x522 + (c3 * x617 - s3 * x618))
-                                + c2 * (x523 - x619)),
-                    x655 + 0.6f64 * (s2 * (c3 * x646 - s3 * x647) - c2 * x648),
-                    x677 + 0.6f64 * (s2 * (c3 * x669 - s3 * x665) + c2 * x670),
-                    x695 + 0.6f64 * (s2 * (c3 * x687 - s3 * x684) - c2 * x688),
+                    x705 - x706,
+                    2f64
+                        * (0.5f64
+                            * (x424 + 2f64 * (qd[0] * x417) + x690
+                                + (-0.4f64 * x702 - 0.18f64 * x701)
+                                + (0.18f64 * x703 + 0.4f64 * x704)) - qd[0] * (x417 + x685)
+                            + (0.18f64 * (-x696 - 0.5f64 * (x701 + x703))
+                                - 0.2f64 * (x702 + x704))),
+                    2f64 * (cf2_n_y + (0.18f64 * cf2_f_z - 0.4f64 * cf2_f_x)),
+                    2f64 * (cf3_n_y + (0.18f64 * cf3_f_z - 0.4f64 * cf3_f_x)),
+                    2f64 * (cf4_n_y + (0.18f64 * cf4_f_z - 0.4f64 * cf4_f_x)),
+                    2f64 * (cf5_n_y + (0.18f64 * cf5_f_z - 0.4f64 * cf5_f_x)),
                 ],
-                [x521, x596, x627, x655, x677, x695],
-                [x514, x589, x620, x649, -x671, -x689],
-                [x509, x584, x615, x644, x668, x686],
-                [x503, x578, x609, x638, x662, 0f64],
+                [
+                    x698 + x700,
+                    2f64
+                        * (0.5f64 * (x697 - x699)
+                            + (0.09f64 * (x693 - x687) - 0.2f64 * (x689 - x695))
+                            - qd[0] * (x685 + col0_acc2_z * x656)),
+                    2f64 * (cf2_n_y + (col0_acc2_z * cf2_f_z - p2_z * cf2_f_x)),
+                    2f64 * (cf3_n_y + (col0_acc2_z * cf3_f_z - p2_z * cf3_f_x)),
+                    2f64 * (cf4_n_y + (col0_acc2_z * cf4_f_z - p2_z * cf4_f_x)),
+                    2f64 * (cf5_n_y + (col0_acc2_z * cf5_f_z - p2_z * cf5_f_x)),
+                ],
+                [
+                    x676 - x680,
+                    2f64
+                        * (-x683 - 0.4f64 * (qd[0] * cy3_f_y)
+                            + (cg3_n_y + (0.09f64 * x682 - 0.2f64 * x681))),
+                    2f64
+                        * (csd2_v_x * (col0_dw2_y * x656)
+                            + (csd2_v_z * (x133 * x656) - x427 * cy3_f_y) - x683
+                            + (cg3_n_y
+                                + (0.5f64 * (col0_acc2_z * x682)
+                                    - 0.5f64 * (p2_z * x681)))),
+                    2f64
+                        * (x133
+                            * (csd3_w_y * x659 - x414 * x660 - x415 * x658
+                                + (csd3_v_z * x656 - csd3_v_y * x657)
+                                + 0.5f64
+                                    * (x133
+                                        * (x479 + (2f64 * (x480 - x481) - x476 - x476) + x626)
+                                        - col0_dw2_y * x666 - cs3_v_y * x664
+                                        + (col0_dw2_y * x669 + cs3_v_y * x672)))
+                            - col0_dw2_y * cf3_n_z
+                            + cs3_v_y
+                                * (payload.mass * csd3_v_y - (x414 * x655 - x415 * x657)
+                                    - 0.5f64
+                                        * (x133 * x664 + col0_dw2_y * x662
+                                            + (col0_dw2_y * x670 + x133 * x672)))),
+                    2f64 * (x133 * cf4_n_x - col0_dw2_y * cf4_n_z + cs3_v_y * cf4_f_y),
+                    2f64 * (x133 * cf5_n_x - col0_dw2_y * cf5_n_z + cs3_v_y * cf5_f_y),
+                ],
+                [
+                    x651,
+                    2f64
+                        * (-x654 - 0.4f64 * (qd[0] * cy4_f_y)
+                            + (cg4_n_y + (0.2f64 * x652 + 0.09f64 * x653))),
+                    2f64
+                        * (csd2_v_z * cy4_f_z - x427 * cy4_f_y - csd2_v_x * x638 - x654
+                            + (cg4_n_y
+                                + (0.5f64 * (p2_z * x652)
+                                    + 0.5f64 * (col0_acc2_z * x653)))),
+                    2f64
+                        * (csd3_w_y
+                            * (c3 * x618 + col0_dw3_y * x622 - x441 * x620
+                                - (x485 * x616 + cs4_v_z * x614))
+                            - x414
+                                * (c3 * x622 + col0_dw3_y * x619 - x441 * x621
+                                    + (x485 * x615 - x486 * x614)) - x415 * cy4_n_x
+                            + (x442 * x638 + (csd3_v_y * cy4_f_y + csd3_v_z * cy4_f_z))
+                            + (0.5f64 * (x133 * (x642 - x648))
+                                - 0.5f64 * (col0_dw2_y * x651)
+                                + 0.5f64 * (cs3_v_y * (x640 - x646)))),
+                    2f64
+                        * (c3 * cf4_n_y + col0_dw3_y * cf4_n_z - x441 * cf4_n_x
+                            + (cs4_v_z * cf4_f_z - x486 * cf4_f_y - x485 * cf4_f_x)),
+                    2f64
+                        * (c3 * cf5_n_y + col0_dw3_y * cf5_n_z - x441 * cf5_n_x
+                            + (cs4_v_z * cf5_f_z - x486 * cf5_f_y - x485 * cf5_f_x)),
+                ],
+                [
+                    x609,
+                    2f64
+                        * (-x613 - 0.4f64 * (qd[0] * cy5_f_y)
+                            + (cg5_n_y + (-0.2f64 * x610 - 0.09f64 * x612))),
+                    2f64
+                        * (csd2_v_x * cy5_f_x + (csd2_v_z * cy5_f_z - x427 * cy5_f_y)
+                            - x613
+                            + (cg5_n_y
+                                + (-0.5f64 * (p2_z * x610)
+                                    - 0.5f64 * (col0_acc2_z * x612)))),
+                    2f64
+                        * (csd3_w_y * cy5_n_y - x414 * cy5_n_z - x415 * cy5_n_x
+                            + (csd3_v_y * cy5_f_y + csd3_v_z * cy5_f_z - x442 * cy5_f_x)
+                            + (0.5f64 * (x133 * x607) - 0.5f64 * (col0_dw2_y * x609)
+                                + 0.5f64 * (cs3_v_y * x611))),
+                    2f64
+                        * (csd4_w_x * cy5_n_x + (csd4_w_z * cy5_n_z - x487 * cy5_n_y)
+                            + (csd4_v_x * cy5_f_x
+                                + (csd4_v_z * cy5_f_z - x488 * cy5_f_y))
+                            + (0.5f64 * (c3 * x608) + 0.5f64 * (col0_dw3_y * x609)
+                                - 0.5f64 * (x441 * x607)
+                                + (-0.5f64 * (x486 * x611) - 0.5f64 * (cs4_v_z * x612)
+                                    - 0.5f64 * (x485 * x610)))),
+                    2f64
+                        * (cs5_w_x * cf5_n_x
+                            + (col1_dw5_z * cf5_n_y - col0_dw4_y * cf5_n_z)
+                            + (cs5_v_y * cf5_f_y + cs5_v_z * cf5_f_z - x533 * cf5_f_x)),
+                ],
             ],
         )
     }

@@ -3097,1782 +3097,1637 @@ impl Panda {
         let x17 = qd[1] * x13;
         let x18 = s1 * qdd[0] + x16;
         let dw1_y = x17 - x15;
-        let x19 = 0.00398335888393552f64 * x14;
-        let x20 = 0.01026110182100817f64 * qd[1];
-        let x21 = x19 + x20 - 0.9896232897634767f64 * x13;
-        let x22 = 0.0007689361029464f64 * qd[1];
-        let x23 = 0.00398335888393552f64 * x13 + x22;
-        let x24 = 1.0357790547533403f64 * qd[1] - 0.0007689361029464f64 * x14
+        let x19 = 0.00398335888393552f64 * x14 + 0.01026110182100817f64 * qd[1]
+            - 0.9896232897634767f64 * x13;
+        let x20 = 0.00398335888393552f64 * x13 + 0.0007689361029464f64 * qd[1];
+        let x21 = 1.0357790547533403f64 * qd[1] - 0.0007689361029464f64 * x14
             - 0.01026110182100817f64 * x13;
-        let x25 = x14 * x24;
-        let x26 = x13 * x24;
-        let x27 = x13 * x14;
-        let x28 = x13 * x13;
-        let x29 = 0.316f64 * qdd[1] - 9.81f64 * s1 - 0.316f64 * x27;
-        let x30 = acc1_y + (0.316f64 * (qd[1] * qd[1]) + 0.316f64 * x28);
-        let x31 = 0.316f64 * x16 + 0.316f64 * x18;
+        let x22 = x14 * x21;
+        let x23 = x13 * x21;
+        let x24 = x13 * x14;
+        let x25 = x13 * x13;
+        let x26 = 0.316f64 * qdd[1] - 9.81f64 * s1 - 0.316f64 * x24;
+        let x27 = acc1_y + (0.316f64 * (qd[1] * qd[1]) + 0.316f64 * x25);
+        let x28 = 0.316f64 * x16 + 0.316f64 * x18;
         /// joint 2 (joint3), outward: angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
-        let acc2_x = c2 * x29 + s2 * x31;
-        let acc2_y = c2 * x31 - s2 * x29;
-        let x32 = c2 * x13;
-        let x33 = s2 * qd[1];
-        let w2_x = x33 - x32;
+        let acc2_x = c2 * x26 + s2 * x28;
+        let acc2_y = c2 * x28 - s2 * x26;
+        let x29 = c2 * x13;
+        let x30 = s2 * qd[1];
+        let w2_x = x30 - x29;
         let w2_y = s2 * x13 + c2 * qd[1];
-        let x34 = c2 * x18;
-        let x35 = s2 * qdd[1];
-        let x36 = s2 * x18 + c2 * qdd[1];
+        let x31 = c2 * x18;
+        let x32 = s2 * qdd[1];
+        let x33 = s2 * x18 + c2 * qdd[1];
         let w2_z = qd[2] + x14;
-        let x37 = qd[2] * w2_y;
-        let dw2_x = x35 - x34 + x37;
-        let dw2_y = x36 - qd[2] * w2_x;
+        let x34 = qd[2] * w2_y;
+        let dw2_x = x32 - x31 + x34;
+        let dw2_y = x33 - qd[2] * w2_x;
         let dw2_z = qdd[2] - dw1_y;
-        let x38 = 0.028227094878000014f64 * w2_x - 0.684157959872f64 * w2_y;
-        let x39 = w2_y * x38;
-        let x40 = w2_z * w2_z;
-        let x41 = w2_y * w2_z;
-        let x42 = -0.00012191242095074308f64 * w2_y;
-        let x43 = -0.005487648106562256f64 * w2_z;
-        let x44 = 0.01159586409516608f64 * w2_x + (x42 + x43);
-        let x45 = -0.004377257121839584f64 * w2_z;
-        let x46 = x45 - 0.00012191242095074308f64 * w2_x;
-        let x47 = 0.12445520614822149f64 * w2_z - 0.004377257121839584f64 * w2_y
+        let x35 = 0.028227094878000014f64 * w2_x - 0.684157959872f64 * w2_y;
+        let x36 = w2_y * x35;
+        let x37 = w2_z * w2_z;
+        let x38 = w2_y * w2_z;
+        let x39 = 0.01159586409516608f64 * w2_x
+            + (-0.00012191242095074308f64 * w2_y - 0.005487648106562256f64 * w2_z);
+        let x40 = -0.00012191242095074308f64 * w2_x - 0.004377257121839584f64 * w2_z;
+        let x41 = 0.12445520614822149f64 * w2_z - 0.004377257121839584f64 * w2_y
             - 0.005487648106562256f64 * w2_x;
-        let x48 = w2_y * x47;
-        let x49 = w2_y * w2_y;
-        let x50 = w2_x * w2_y;
-        let x51 = acc2_x + (-0.0825f64 * x49 - 0.0825f64 * x40);
-        let x52 = 0.0825f64 * x50 + (acc2_y + 0.0825f64 * dw2_z);
-        let x53 = 0.0825f64 * (w2_x * w2_z) + (-x30 - 0.0825f64 * dw2_y);
+        let x42 = w2_y * x41;
+        let x43 = w2_y * w2_y;
+        let x44 = w2_x * w2_y;
+        let x45 = acc2_x + (-0.0825f64 * x43 - 0.0825f64 * x37);
+        let x46 = 0.0825f64 * x44 + (acc2_y + 0.0825f64 * dw2_z);
+        let x47 = 0.0825f64 * (w2_x * w2_z) + (-x27 - 0.0825f64 * dw2_y);
         /// joint 3 (joint4), outward: angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
-        let acc3_x = c3 * x51 + s3 * x53;
-        let acc3_y = c3 * x53 - s3 * x51;
-        let x54 = c3 * w2_x;
-        let x55 = s3 * w2_z;
-        let x56 = s3 * w2_x;
-        let x57 = c3 * w2_z;
-        let w3_x = x54 + x55;
-        let w3_y = x57 - x56;
+        let acc3_x = c3 * x45 + s3 * x47;
+        let acc3_y = c3 * x47 - s3 * x45;
+        let w3_x = c3 * w2_x + s3 * w2_z;
+        let w3_y = c3 * w2_z - s3 * w2_x;
         let w3_z = qd[3] - w2_y;
         let dw3_x = c3 * dw2_x + s3 * dw2_z + qd[3] * w3_y;
         let dw3_y = c3 * dw2_z - s3 * dw2_x - qd[3] * w3_x;
         let dw3_z = qdd[3] - dw2_y;
-        let x58 = 1.720683553603f64 * w3_x + 0.49008027465000004f64 * w3_y;
-        let x59 = w3_y * x58;
-        let x60 = w3_z * w3_z;
-        let x61 = w3_x * x58;
-        let x62 = w3_x * w3_z;
-        let x63 = w3_y * w3_z;
-        let x64 = 0.13876407268546084f64 * dw3_y;
-        let x65 = 0.13876407268546084f64 * w3_y;
-        let x66 = 0.0039053550262761003f64 * w3_z;
-        let x67 = 0.5408292849391829f64 * w3_x + (x65 + x66);
-        let x68 = -0.0016444875773692705f64 * w3_z;
-        let x69 = 0.13876407268546084f64 * w3_x + x68;
-        let x70 = 0.0039053550262761003f64 * w3_x
+        let x48 = 1.720683553603f64 * w3_x + 0.49008027465000004f64 * w3_y;
+        let x49 = w3_y * x48;
+        let x50 = w3_z * w3_z;
+        let x51 = w3_x * x48;
+        let x52 = w3_x * w3_z;
+        let x53 = w3_y * w3_z;
+        let x54 = 0.13876407268546084f64 * dw3_y;
+        let x55 = 0.5408292849391829f64 * w3_x
+            + (0.13876407268546084f64 * w3_y + 0.0039053550262761003f64 * w3_z);
+        let x56 = 0.13876407268546084f64 * w3_x - 0.0016444875773692705f64 * w3_z;
+        let x57 = 0.0039053550262761003f64 * w3_x
             + (0.632524057252814f64 * w3_z - 0.0016444875773692705f64 * w3_y);
-        let x71 = w3_y * x70;
-        let x72 = w3_x * x70;
-        let x73 = 0.384f64 * w3_x + 0.0825f64 * w3_y;
-        let x74 = w3_y * x73;
-        let x75 = w3_x * x73;
-        let x76 = x74 + 0.0825f64 * x60 + (acc3_x - 0.384f64 * dw3_z);
+        let x58 = w3_y * x57;
+        let x59 = w3_x * x57;
+        let x60 = 0.384f64 * w3_x + 0.0825f64 * w3_y;
+        let x61 = w3_y * x60;
+        let x62 = w3_x * x60;
+        let x63 = x61 + 0.0825f64 * x50 + (acc3_x - 0.384f64 * dw3_z);
         /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let acc4_z = -0.384f64 * x60 - x75 + (acc3_y - 0.0825f64 * dw3_z);
-        let x77 = 0.384f64 * x63 - 0.0825f64 * x62
-            + (0.384f64 * dw3_x + 0.0825f64 * dw3_y - x52);
-        let acc4_x = c4 * x76 - s4 * x77;
+        let acc4_z = -0.384f64 * x50 - x62 + (acc3_y - 0.0825f64 * dw3_z);
+        let x64 = 0.384f64 * x53 - 0.0825f64 * x52
+            + (0.384f64 * dw3_x + 0.0825f64 * dw3_y - x46);
+        let acc4_x = c4 * x63 - s4 * x64;
         /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let acc5_z = s4 * x76 + c4 * x77;
-        let x78 = s4 * w3_z;
-        let x79 = c4 * w3_z;
+        let acc5_z = s4 * x63 + c4 * x64;
         /// joint 4 (joint5), outward: angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let w4_x = c4 * w3_x - x78;
-        let x80 = s4 * w3_x + x79;
+        let w4_x = c4 * w3_x - s4 * w3_z;
+        let x65 = s4 * w3_x + c4 * w3_z;
         let w4_z = qd[4] + w3_y;
-        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x80;
-        let x81 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
+        let dw4_x = c4 * dw3_x - s4 * dw3_z - qd[4] * x65;
+        let x66 = s4 * dw3_x + c4 * dw3_z + qd[4] * w4_x;
         let dw4_z = qdd[4] + dw3_y;
-        let x82 = 0.067870631425f64 * w4_x - 0.014653732538f64 * x80;
-        let x83 = x80 * x82;
-        let x84 = w4_z * w4_z;
-        let x85 = w4_x * x82;
-        let x86 = w4_x * w4_z;
-        let x87 = x80 * w4_z;
-        let x88 = 0.0015152444733270301f64 * x81;
-        let x89 = 0.0015152444733270301f64 * x80;
-        let x90 = -0.004600245517563105f64 * w4_z;
-        let x91 = 0.024230847133882086f64 * w4_x + (x89 + x90);
-        let x92 = 0.0021640520520981297f64 * w4_z;
-        let x93 = x92 - 0.0015152444733270301f64 * w4_x;
-        let x94 = 0.027133159263935513f64 * w4_z - 0.0021640520520981297f64 * x80
+        let x67 = 0.067870631425f64 * w4_x - 0.014653732538f64 * x65;
+        let x68 = x65 * x67;
+        let x69 = w4_z * w4_z;
+        let x70 = w4_x * x67;
+        let x71 = w4_x * w4_z;
+        let x72 = x65 * w4_z;
+        let x73 = 0.0015152444733270301f64 * x66;
+        let x74 = 0.024230847133882086f64 * w4_x
+            + (0.0015152444733270301f64 * x65 - 0.004600245517563105f64 * w4_z);
+        let x75 = 0.0021640520520981297f64 * w4_z - 0.0015152444733270301f64 * w4_x;
+        let x76 = 0.027133159263935513f64 * w4_z - 0.0021640520520981297f64 * x65
             - 0.004600245517563105f64 * w4_x;
-        let x95 = x80 * x94;
-        let x96 = w4_x * x94;
+        let x77 = x65 * x76;
+        let x78 = w4_x * x76;
         /// joint 5 (joint6), outward: angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let acc5_x = c5 * acc4_x + s5 * acc4_z;
         let acc5_y = c5 * acc4_z - s5 * acc4_x;
         let w5_x = c5 * w4_x + s5 * w4_z;
         let w5_y = c5 * w4_z - s5 * w4_x;
-        let w5_z = qd[5] + x80;
+        let w5_z = qd[5] + x65;
         let dw5_x = c5 * dw4_x + s5 * dw4_z + qd[5] * w5_y;
         let dw5_y = c5 * dw4_z - s5 * dw4_x - qd[5] * w5_x;
-        let dw5_z = qdd[5] + x81;
-        let x97 = -0.068832705569f64 * w5_x - 0.16496755269500002f64 * w5_y;
-        let x98 = w5_y * x97;
-        let x99 = w5_z * w5_z;
-        let x100 = w5_x * x97;
-        let x101 = w5_x * w5_z;
-        let x102 = w5_y * w5_z;
-        let x103 = 0.005511034382675315f64 * dw5_y;
-        let x104 = 0.005511034382675315f64 * w5_y;
-        let x105 = -0.00010375891721868492f64 * w5_z;
-        let x106 = x104 + x105 - 0.0008841235305078049f64 * w5_x;
-        let x107 = 0.000093569097314605f64 * w5_z;
-        let x108 = 0.005511034382675315f64 * w5_x + x107;
-        let x109 = 0.000093569097314605f64 * w5_y + 0.030389507210667306f64 * w5_z
+        let dw5_z = qdd[5] + x66;
+        let x79 = -0.068832705569f64 * w5_x - 0.16496755269500002f64 * w5_y;
+        let x80 = w5_y * x79;
+        let x81 = w5_z * w5_z;
+        let x82 = w5_x * x79;
+        let x83 = w5_x * w5_z;
+        let x84 = w5_y * w5_z;
+        let x85 = 0.005511034382675315f64 * dw5_y;
+        let x86 = 0.005511034382675315f64 * w5_y - 0.00010375891721868492f64 * w5_z
+            - 0.0008841235305078049f64 * w5_x;
+        let x87 = 0.005511034382675315f64 * w5_x + 0.000093569097314605f64 * w5_z;
+        let x88 = 0.000093569097314605f64 * w5_y + 0.030389507210667306f64 * w5_z
             - 0.00010375891721868492f64 * w5_x;
-        let x110 = w5_y * x109;
-        let x111 = w5_x * x109;
-        let x112 = w5_y * w5_y;
-        let x113 = w5_x * w5_y;
-        let x114 = acc5_x + (-0.088f64 * x112 - 0.088f64 * x99);
-        let x115 = 0.088f64 * x113 + (acc5_y + 0.088f64 * dw5_z);
-        let x116 = 0.088f64 * x101 + (acc5_z - 0.088f64 * dw5_y);
+        let x89 = w5_y * x88;
+        let x90 = w5_x * x88;
+        let x91 = w5_y * w5_y;
+        let x92 = w5_x * w5_y;
+        let x93 = acc5_x + (-0.088f64 * x91 - 0.088f64 * x81);
+        let x94 = 0.088f64 * x92 + (acc5_y + 0.088f64 * dw5_z);
+        let x95 = 0.088f64 * x83 + (acc5_z - 0.088f64 * dw5_y);
         /// joint 6 (joint7), outward: angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
-        let acc6_x = c6 * x114 + s6 * x116;
-        let acc6_y = c6 * x116 - s6 * x114;
-        let x117 = c6 * w5_x;
-        let x118 = s6 * w5_z;
-        let x119 = s6 * w5_x;
-        let x120 = c6 * w5_z;
-        let w6_x = x117 + x118;
-        let w6_y = x120 - x119;
+        let acc6_x = c6 * x93 + s6 * x95;
+        let acc6_y = c6 * x95 - s6 * x93;
+        let w6_x = c6 * w5_x + s6 * w5_z;
+        let w6_y = c6 * w5_z - s6 * w5_x;
         let w6_z = qd[6] - w5_y;
         let dw6_x = c6 * dw5_x + s6 * dw5_z + qd[6] * w6_y;
         let dw6_y = c6 * dw5_z - s6 * dw5_x - qd[6] * w6_x;
         let dw6_z = qdd[6] - dw5_y;
-        let x121 = payload.mass * acc6_x;
-        let x122 = payload.mass * acc6_y;
-        let x123 = x1 * dw6_y;
-        let x124 = x1 * dw6_x;
-        let x125 = x1 * w6_y;
-        let x126 = x7 * w6_z;
-        let x127 = x125 - x126;
-        let x128 = x6 * w6_z;
-        let x129 = x1 * w6_x;
-        let x130 = x128 - x129;
-        let x131 = x7 * w6_x - x6 * w6_y;
-        let x132 = w6_y * x131;
-        let x133 = w6_x * x131;
-        let fi6_x = x132 - w6_z * x130 + (x121 + (x123 - x7 * dw6_z));
-        let fi6_y = w6_z * x127 - x133 + (x122 + (x6 * dw6_z - x124));
-        let fi6_z = w6_x * x130 - w6_y * x127
-            + (x7 * dw6_x - x6 * dw6_y - payload.mass * x115);
-        let x134 = x10 * dw6_y;
-        let x135 = x10 * dw6_x;
-        let x136 = x10 * w6_y;
-        let x137 = x11 * w6_z;
-        let x138 = x8 * w6_x + (x136 + x137);
-        let x139 = x10 * w6_x;
-        let x140 = x12 * w6_z;
-        let x141 = x139 + (x5 * w6_y + x140);
-        let x142 = x11 * w6_x + (x12 * w6_y + x9 * w6_z);
-        let x143 = w6_y * x142;
-        let x144 = w6_x * x142;
-        let x145 = x1 * acc6_y;
-        let x146 = x1 * acc6_x;
-        let ni6_x = x8 * dw6_x + (x134 + x11 * dw6_z) + (x143 - w6_z * x141)
-            - (x7 * x115 + x145);
-        let ni6_y = x146 + x6 * x115
-            + (x135 + (x5 * dw6_y + x12 * dw6_z) + (w6_z * x138 - x144));
+        let x96 = payload.mass * acc6_x;
+        let x97 = payload.mass * acc6_y;
+        let x98 = x1 * dw6_y;
+        let x99 = x1 * dw6_x;
+        let x100 = x1 * w6_y;
+        let x101 = x100 - x7 * w6_z;
+        let x102 = x1 * w6_x;
+        let x103 = x6 * w6_z - x102;
+        let x104 = x7 * w6_x - x6 * w6_y;
+        let x105 = w6_y * x104;
+        let x106 = w6_x * x104;
+        let fi6_x = x105 - w6_z * x103 + (x96 + (x98 - x7 * dw6_z));
+        let fi6_y = w6_z * x101 - x106 + (x97 + (x6 * dw6_z - x99));
+        let fi6_z = w6_x * x103 - w6_y * x101
+            + (x7 * dw6_x - x6 * dw6_y - payload.mass * x94);
+        let x107 = x10 * dw6_y;
+        let x108 = x10 * dw6_x;
+        let x109 = x10 * w6_y;
+        let x110 = x8 * w6_x + (x109 + x11 * w6_z);
+        let x111 = x10 * w6_x;
+        let x112 = x111 + (x5 * w6_y + x12 * w6_z);
+        let x113 = x11 * w6_x + (x12 * w6_y + x9 * w6_z);
+        let x114 = w6_y * x113;
+        let x115 = w6_x * x113;
+        let x116 = x1 * acc6_y;
+        let x117 = x1 * acc6_x;
+        let ni6_x = x8 * dw6_x + (x107 + x11 * dw6_z) + (x114 - w6_z * x112)
+            - (x7 * x94 + x116);
+        let ni6_y = x117 + x6 * x94
+            + (x108 + (x5 * dw6_y + x12 * dw6_z) + (w6_z * x110 - x115));
         let ni6_z = x6 * acc6_y - x7 * acc6_x
-            + (x11 * dw6_x + (x12 * dw6_y + x9 * dw6_z) + (w6_x * x141 - w6_y * x138));
-        let x147 = c6 * fi6_x;
-        let x148 = s6 * fi6_y;
-        let x149 = s6 * fi6_x;
-        let x150 = c6 * fi6_y;
-        let x151 = x149 + x150;
-        let x152 = c6 * ni6_x;
-        let x153 = s6 * ni6_y;
-        let x154 = s6 * ni6_x;
-        let x155 = c6 * ni6_y;
+            + (x11 * dw6_x + (x12 * dw6_y + x9 * dw6_z) + (w6_x * x112 - w6_y * x110));
+        let x118 = c6 * fi6_x;
+        let x119 = s6 * fi6_y;
+        let x120 = s6 * fi6_x;
+        let x121 = c6 * fi6_y;
+        let x122 = x120 + x121;
+        let x123 = c6 * ni6_x;
+        let x124 = s6 * ni6_y;
+        let x125 = s6 * ni6_x;
+        let x126 = c6 * ni6_y;
         /// joint 5 (joint6), inward: force f5 and moment n5 on link 5 from link 4, regrouped parameters (frame 5 axes; tau_5 = n5_z)
-        let f5_x = 0.068832705569f64 * dw5_z + (x98 - 0.16496755269500002f64 * x99)
-            + (x147 - x148);
-        let f5_y = 0.16496755269500002f64 * dw5_z + (0.068832705569f64 * x99 - x100)
+        let f5_x = 0.068832705569f64 * dw5_z + (x80 - 0.16496755269500002f64 * x81)
+            + (x118 - x119);
+        let f5_y = 0.16496755269500002f64 * dw5_z + (0.068832705569f64 * x81 - x82)
             - fi6_z;
-        let n5_x = x103 - 0.00010375891721868492f64 * dw5_z
-            - 0.0008841235305078049f64 * dw5_x + (x110 - w5_z * x108)
-            - 0.068832705569f64 * acc5_z + (x152 - x153);
+        let n5_x = x85 - 0.00010375891721868492f64 * dw5_z
+            - 0.0008841235305078049f64 * dw5_x + (x89 - w5_z * x87)
+            - 0.068832705569f64 * acc5_z + (x123 - x124);
         let n5_y = 0.005511034382675315f64 * dw5_x + 0.000093569097314605f64 * dw5_z
-            + (w5_z * x106 - x111) - 0.16496755269500002f64 * acc5_z - ni6_z
-            - 0.088f64 * x151;
+            + (w5_z * x86 - x90) - 0.16496755269500002f64 * acc5_z - ni6_z
+            - 0.088f64 * x122;
         let n5_z = 0.16496755269500002f64 * acc5_y + 0.068832705569f64 * acc5_x
             + (0.000093569097314605f64 * dw5_y + 0.030389507210667306f64 * dw5_z
-                - 0.00010375891721868492f64 * dw5_x + (w5_x * x108 - w5_y * x106))
-            + (x154 + x155) - 0.088f64 * fi6_z;
-        let x156 = c5 * f5_x;
-        let x157 = s5 * f5_y;
-        let x158 = s5 * f5_x;
-        let x159 = c5 * f5_y;
-        let x160 = c5 * n5_x;
-        let x161 = s5 * n5_y;
-        let x162 = s5 * n5_x;
-        let x163 = c5 * n5_y;
+                - 0.00010375891721868492f64 * dw5_x + (w5_x * x87 - w5_y * x86))
+            + (x125 + x126) - 0.088f64 * fi6_z;
+        let x127 = c5 * f5_x;
+        let x128 = s5 * f5_y;
+        let x129 = s5 * f5_x;
+        let x130 = c5 * f5_y;
+        let x131 = c5 * n5_x;
+        let x132 = s5 * n5_y;
+        let x133 = s5 * n5_x;
+        let x134 = c5 * n5_y;
         /// joint 4 (joint5), inward: force f4 and moment n4 on link 4 from link 3, regrouped parameters (frame 4 axes; tau_4 = n4_z)
-        let f4_x = 0.014653732538f64 * x84 - x83 - 0.067870631425f64 * dw4_z
-            + (x156 - x157);
-        let f4_y = -0.067870631425f64 * x84 - x85 - 0.014653732538f64 * dw4_z
+        let f4_x = 0.014653732538f64 * x69 - x68 - 0.067870631425f64 * dw4_z
+            + (x127 - x128);
+        let f4_y = -0.067870631425f64 * x69 - x70 - 0.014653732538f64 * dw4_z
             - (-0.068832705569f64 * dw5_x - 0.16496755269500002f64 * dw5_y
-                + (0.16496755269500002f64 * x101 - 0.068832705569f64 * x102) + x151);
-        let f4_z = 0.067870631425f64 * dw4_x - 0.014653732538f64 * x81
-            + (-0.014653732538f64 * x86 - 0.067870631425f64 * x87) + (x158 + x159);
+                + (0.16496755269500002f64 * x83 - 0.068832705569f64 * x84) + x122);
+        let f4_z = 0.067870631425f64 * dw4_x - 0.014653732538f64 * x66
+            + (-0.014653732538f64 * x71 - 0.067870631425f64 * x72) + (x129 + x130);
         let n4_x = 0.067870631425f64 * acc4_z
-            + (0.024230847133882086f64 * dw4_x + (x88 - 0.004600245517563105f64 * dw4_z)
-                - (x95 + w4_z * x93)) + (x160 - x161);
+            + (0.024230847133882086f64 * dw4_x + (x73 - 0.004600245517563105f64 * dw4_z)
+                - (x77 + w4_z * x75)) + (x131 - x132);
         let n4_y = 0.014653732538f64 * acc4_z
             + (0.0021640520520981297f64 * dw4_z - 0.0015152444733270301f64 * dw4_x
-                + (w4_z * x91 - x96)) - n5_z;
+                + (w4_z * x74 - x78)) - n5_z;
         let n4_z = 0.014653732538f64 * acc5_z - 0.067870631425f64 * acc4_x
-            + (0.027133159263935513f64 * dw4_z - 0.0021640520520981297f64 * x81
-                - 0.004600245517563105f64 * dw4_x + (w4_x * x93 + x80 * x91))
-            + (x162 + x163);
-        let x164 = c4 * f4_x;
-        let x165 = s4 * f4_y;
-        let x166 = s4 * f4_x;
-        let x167 = c4 * f4_y;
-        let x168 = x164 - x165;
-        let x169 = x166 + x167;
-        let x170 = c4 * n4_x;
-        let x171 = s4 * n4_y;
-        let x172 = s4 * n4_x;
-        let x173 = c4 * n4_y;
+            + (0.027133159263935513f64 * dw4_z - 0.0021640520520981297f64 * x66
+                - 0.004600245517563105f64 * dw4_x + (w4_x * x75 + x65 * x74))
+            + (x133 + x134);
+        let x135 = c4 * f4_x;
+        let x136 = s4 * f4_y;
+        let x137 = s4 * f4_x;
+        let x138 = c4 * f4_y;
+        let x139 = x135 - x136;
+        let x140 = x137 + x138;
+        let x141 = c4 * n4_x;
+        let x142 = s4 * n4_y;
+        let x143 = s4 * n4_x;
+        let x144 = c4 * n4_y;
         /// joint 3 (joint4), inward: force f3 and moment n3 on link 3 from link 2, regrouped parameters (frame 3 axes; tau_3 = n3_z)
-        let f3_x = x59 + 0.49008027465000004f64 * x60 - 1.720683553603f64 * dw3_z + x168;
-        let f3_y = -1.720683553603f64 * x60 - x61 - 0.49008027465000004f64 * dw3_z
+        let f3_x = x49 + 0.49008027465000004f64 * x50 - 1.720683553603f64 * dw3_z + x139;
+        let f3_y = -1.720683553603f64 * x50 - x51 - 0.49008027465000004f64 * dw3_z
             + f4_z;
         let f3_z = 1.720683553603f64 * dw3_x + 0.49008027465000004f64 * dw3_y
-            + (1.720683553603f64 * x63 - 0.49008027465000004f64 * x62) - x169;
+            + (1.720683553603f64 * x53 - 0.49008027465000004f64 * x52) - x140;
         let n3_x = 0.5408292849391829f64 * dw3_x
-            + (x64 + 0.0039053550262761003f64 * dw3_z) + (x71 - w3_z * x69)
-            - 1.720683553603f64 * x52 + (x170 - x171) - 0.384f64 * x169;
+            + (x54 + 0.0039053550262761003f64 * dw3_z) + (x58 - w3_z * x56)
+            - 1.720683553603f64 * x46 + (x141 - x142) - 0.384f64 * x140;
         let n3_y = 0.13876407268546084f64 * dw3_x - 0.0016444875773692705f64 * dw3_z
-            + (w3_z * x67 - x72) - 0.49008027465000004f64 * x52 + n4_z
-            - 0.0825f64 * x169;
-        let n3_z = -0.0825f64 * f4_z - 0.384f64 * x168
+            + (w3_z * x55 - x59) - 0.49008027465000004f64 * x46 + n4_z
+            - 0.0825f64 * x140;
+        let n3_z = -0.0825f64 * f4_z - 0.384f64 * x139
             + (-0.49008027465000004f64 * acc3_y - 1.720683553603f64 * acc3_x
                 + (0.0039053550262761003f64 * dw3_x
                     + (0.632524057252814f64 * dw3_z - 0.0016444875773692705f64 * dw3_y)
-                    + (w3_x * x69 - w3_y * x67)) - (x172 + x173));
-        let x174 = c3 * f3_x;
-        let x175 = s3 * f3_y;
-        let x176 = s3 * f3_x;
-        let x177 = c3 * f3_y;
-        let x178 = c3 * n3_x;
-        let x179 = s3 * n3_y;
-        let x180 = s3 * n3_x;
-        let x181 = c3 * n3_y;
+                    + (w3_x * x56 - w3_y * x55)) - (x143 + x144));
+        let x145 = c3 * f3_x;
+        let x146 = s3 * f3_y;
+        let x147 = s3 * f3_x;
+        let x148 = c3 * f3_y;
+        let x149 = c3 * n3_x;
+        let x150 = s3 * n3_y;
+        let x151 = s3 * n3_x;
+        let x152 = c3 * n3_y;
         /// joint 2 (joint3), inward: force f2 and moment n2 on link 2 from link 1, regrouped parameters (frame 2 axes; tau_2 = n2_z)
-        let f2_x = x39 - 0.684157959872f64 * x40 - 0.028227094878000014f64 * dw2_z
-            + (x174 - x175);
+        let f2_x = x36 - 0.684157959872f64 * x37 - 0.028227094878000014f64 * dw2_z
+            + (x145 - x146);
         let f2_y = 0.684157959872f64 * dw2_z
-            + (-0.028227094878000014f64 * x40 - w2_x * x38) - f3_z;
+            + (-0.028227094878000014f64 * x37 - w2_x * x35) - f3_z;
         let n2_x = 0.01159586409516608f64 * dw2_x
             + (-0.00012191242095074308f64 * dw2_y - 0.005487648106562256f64 * dw2_z)
-            + (x48 - w2_z * x46) - 0.028227094878000014f64 * x30 + (x178 - x179);
-        let n2_y = 0.684157959872f64 * x30
+            + (x42 - w2_z * x40) - 0.028227094878000014f64 * x27 + (x149 - x150);
+        let n2_y = 0.684157959872f64 * x27
             + (-0.00012191242095074308f64 * dw2_x - 0.004377257121839584f64 * dw2_z
-                + (w2_z * x44 - w2_x * x47)) - n3_z - 0.0825f64 * (x176 + x177);
+                + (w2_z * x39 - w2_x * x41)) - n3_z - 0.0825f64 * (x147 + x148);
         let n2_z = 0.684157959872f64 * acc2_y - 0.028227094878000014f64 * acc2_x
             + (0.12445520614822149f64 * dw2_z - 0.004377257121839584f64 * dw2_y
-                - 0.005487648106562256f64 * dw2_x + (w2_x * x46 - w2_y * x44))
-            + (x180 + x181) - 0.0825f64 * f3_z;
-        let x182 = c2 * f2_x;
-        let x183 = s2 * f2_y;
-        let x184 = s2 * f2_x;
-        let x185 = c2 * f2_y;
-        let x186 = c2 * n2_x;
-        let x187 = s2 * n2_y;
-        let x188 = s2 * n2_x;
-        let x189 = c2 * n2_y;
+                - 0.005487648106562256f64 * dw2_x + (w2_x * x40 - w2_y * x39))
+            + (x151 + x152) - 0.0825f64 * f3_z;
+        let x153 = c2 * f2_x;
+        let x154 = s2 * f2_y;
+        let x155 = s2 * f2_x;
+        let x156 = c2 * f2_y;
+        let x157 = c2 * n2_x;
+        let x158 = s2 * n2_y;
+        let x159 = s2 * n2_x;
+        let x160 = c2 * n2_y;
         /// joint 1 (joint2), inward: force f1 and moment n1 on link 1 from link 0, regrouped parameters (frame 1 axes; tau_1 = n1_z)
         let n1_y = 0.00398335888393552f64 * x18 + 0.0007689361029464f64 * qdd[1]
-            + (qd[1] * x21 + x26) - n2_z;
+            + (qd[1] * x19 + x23) - n2_z;
         let n1_x = 0.01026110182100817f64 * qdd[1] - 0.00398335888393552f64 * dw1_y
-            - 0.9896232897634767f64 * x18 - (x25 + qd[1] * x23) + (x186 - x187)
-            - 0.316f64 * (x184 + x185);
-        let x190 = s1 * c2;
-        let x191 = s1 * s2;
-        /// joint 1 (joint2), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
-        let col0_ni1_x = 0.00398335888393552f64 * c1 - 0.9896232897634767f64 * s1;
-        let col0_ni1_z = -0.01026110182100817f64 * s1 - 0.0007689361029464f64 * c1;
-        /// joint 2 (joint3), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
-        let col0_fi2_z = -0.028227094878000014f64 * x190 - 0.684157959872f64 * x191;
-        let col0_ni2_x = -0.00012191242095074308f64 * x191 - 0.005487648106562256f64 * c1
-            - 0.01159586409516608f64 * x190;
-        let col0_ni2_y = 0.00012191242095074308f64 * x190 - 0.004377257121839584f64 * c1;
-        let x192 = 0.005487648106562256f64 * x190
-            + (0.12445520614822149f64 * c1 - 0.004377257121839584f64 * x191);
+            - 0.9896232897634767f64 * x18 - (x22 + qd[1] * x20) + (x157 - x158)
+            - 0.316f64 * (x155 + x156);
+        let x161 = s1 * c2;
+        let x162 = s1 * s2;
         /// joint 3 (joint4), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
-        let col0_dw3_x = c1 * s3 - c3 * x190;
-        let col0_dw3_y = s3 * x190 + c1 * c3;
-        let col0_fi3_z = 1.720683553603f64 * col0_dw3_x
-            + 0.49008027465000004f64 * col0_dw3_y;
-        let x193 = 0.5408292849391829f64 * col0_dw3_x
-            + (0.13876407268546084f64 * col0_dw3_y - 0.0039053550262761003f64 * x191);
-        let x194 = 0.13876407268546084f64 * col0_dw3_x + 0.0016444875773692705f64 * x191;
-        let x195 = 0.0039053550262761003f64 * col0_dw3_x
-            + (-0.0016444875773692705f64 * col0_dw3_y - 0.632524057252814f64 * x191);
-        let x196 = 0.384f64 * col0_dw3_x + 0.0825f64 * col0_dw3_y;
+        let col0_dw3_x = c1 * s3 - c3 * x161;
+        let col0_dw3_y = s3 * x161 + c1 * c3;
         /// joint 4 (joint5), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let col0_dw4_x = s4 * x191 + c4 * col0_dw3_x;
-        let x197 = 0.0021640520520981297f64 * col0_dw3_y
-            - 0.0015152444733270301f64 * col0_dw4_x;
+        let col0_dw4_x = s4 * x162 + c4 * col0_dw3_x;
+        let col0_dw4_y = c4 * x162 - s4 * col0_dw3_x;
         /// joint 5 (joint6), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
         let col0_dw5_x = c5 * col0_dw4_x + s5 * col0_dw3_y;
         let col0_dw5_y = c5 * col0_dw3_y - s5 * col0_dw4_x;
-        let col0_fi5_z = -0.068832705569f64 * col0_dw5_x
-            - 0.16496755269500002f64 * col0_dw5_y;
+        /// joint 6 (joint7), outward, column 0 of B (qdd = e_0, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
+        let col0_dw6_x = c6 * col0_dw5_x - s6 * col0_dw4_y;
+        let x163 = s6 * col0_dw5_x + c6 * col0_dw4_y;
         /// joint 2 (joint3), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w2, acceleration dw2, origin acceleration acc2, inertial force fi2 and moment ni2 of link 2's regrouped parameters (frame 2 axes)
-        let col1_fi2_z = 0.028227094878000014f64 * s2 - 0.684157959872f64 * c2;
         let col1_ni2_x = 0.01159586409516608f64 * s2 - 0.00012191242095074308f64 * c2;
-        let x198 = -0.005487648106562256f64 * s2 - 0.004377257121839584f64 * c2;
         /// joint 3 (joint4), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
         let col1_dw3_x = s2 * c3;
-        let x199 = s2 * s3;
-        let col1_fi3_z = 1.720683553603f64 * col1_dw3_x - 0.49008027465000004f64 * x199;
-        let x200 = 0.5408292849391829f64 * col1_dw3_x
-            + (-0.13876407268546084f64 * x199 - 0.0039053550262761003f64 * c2);
-        let x201 = 0.13876407268546084f64 * col1_dw3_x + 0.0016444875773692705f64 * c2;
-        let x202 = 0.0039053550262761003f64 * col1_dw3_x
-            + (0.0016444875773692705f64 * x199 - 0.632524057252814f64 * c2);
-        let x203 = 0.384f64 * col1_dw3_x - 0.0825f64 * x199;
+        let x164 = s2 * s3;
+        let x165 = 0.5408292849391829f64 * col1_dw3_x
+            + (-0.13876407268546084f64 * x164 - 0.0039053550262761003f64 * c2);
+        let x166 = 0.13876407268546084f64 * col1_dw3_x + 0.0016444875773692705f64 * c2;
+        let x167 = 0.0039053550262761003f64 * col1_dw3_x
+            + (0.0016444875773692705f64 * x164 - 0.632524057252814f64 * c2);
         /// joint 4 (joint5), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
         let col1_dw4_x = c4 * col1_dw3_x + c2 * s4;
-        let x204 = -0.0015152444733270301f64 * col1_dw4_x
-            - 0.0021640520520981297f64 * x199;
+        let col1_dw4_y = c2 * c4 - s4 * col1_dw3_x;
+        let x168 = 0.024230847133882086f64 * col1_dw4_x
+            + (0.004600245517563105f64 * x164 - 0.0015152444733270301f64 * col1_dw4_y);
+        let x169 = -0.0015152444733270301f64 * col1_dw4_x
+            - 0.0021640520520981297f64 * x164;
+        let x170 = 0.0021640520520981297f64 * col1_dw4_y - 0.027133159263935513f64 * x164
+            - 0.004600245517563105f64 * col1_dw4_x;
         /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col1_dw5_x = c5 * col1_dw4_x - s5 * x199;
+        let col1_dw5_x = c5 * col1_dw4_x - s5 * x164;
         /// joint 6 (joint7), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
-        let col1_dw6_z = s5 * col1_dw4_x + c5 * x199;
-        /// joint 5 (joint6), outward, column 1 of B (qdd = e_1, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col1_fi5_z = 0.16496755269500002f64 * col1_dw6_z
-            - 0.068832705569f64 * col1_dw5_x;
-        /// joint 3 (joint4), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w3, acceleration dw3, origin acceleration acc3, inertial force fi3 and moment ni3 of link 3's regrouped parameters (frame 3 axes)
-        let col2_fi3_z = 1.720683553603f64 * s3 + 0.49008027465000004f64 * c3;
-        let x205 = 0.5408292849391829f64 * s3 + 0.13876407268546084f64 * c3;
-        let col2_ni3_z = 0.0039053550262761003f64 * s3 - 0.0016444875773692705f64 * c3;
-        let x206 = 0.384f64 * s3 + 0.0825f64 * c3;
-        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let col2_dw4_x = s3 * c4;
-        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col2_dw5_z = s3 * s4;
-        /// joint 4 (joint5), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let col2_fi4_z = 0.067870631425f64 * col2_dw4_x - 0.014653732538f64 * col2_dw5_z;
-        let col2_ni4_x = 0.024230847133882086f64 * col2_dw4_x
-            + (0.0015152444733270301f64 * col2_dw5_z - 0.004600245517563105f64 * c3);
-        let col2_ni4_y = 0.0021640520520981297f64 * c3
-            - 0.0015152444733270301f64 * col2_dw4_x;
-        let x207 = 0.027133159263935513f64 * c3 - 0.0021640520520981297f64 * col2_dw5_z
-            - 0.004600245517563105f64 * col2_dw4_x;
-        /// joint 5 (joint6), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col2_dw5_x = c5 * col2_dw4_x + c3 * s5;
-        let col2_dw5_y = c3 * c5 - s5 * col2_dw4_x;
-        let col2_fi5_z = -0.068832705569f64 * col2_dw5_x
-            - 0.16496755269500002f64 * col2_dw5_y;
-        let x208 = 0.005511034382675315f64 * col2_dw5_y
-            - 0.00010375891721868492f64 * col2_dw5_z
-            - 0.0008841235305078049f64 * col2_dw5_x;
-        let x209 = 0.005511034382675315f64 * col2_dw5_x
-            + 0.000093569097314605f64 * col2_dw5_z;
-        let x210 = 0.000093569097314605f64 * col2_dw5_y
-            + 0.030389507210667306f64 * col2_dw5_z
-            - 0.00010375891721868492f64 * col2_dw5_x;
-        /// joint 6 (joint7), outward, column 2 of B (qdd = e_2, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
-        let col2_dw6_x = c6 * col2_dw5_x + s6 * col2_dw5_z;
-        let col2_dw6_y = c6 * col2_dw5_z - s6 * col2_dw5_x;
-        let x211 = x1 * col2_dw6_y + x7 * col2_dw5_y;
-        let x212 = x6 * col2_dw5_y + x1 * col2_dw6_x;
-        let x213 = x7 * col2_dw6_x - x6 * col2_dw6_y;
-        let x214 = x8 * col2_dw6_x + (x10 * col2_dw6_y - x11 * col2_dw5_y);
-        let x215 = x10 * col2_dw6_x + (x5 * col2_dw6_y - x12 * col2_dw5_y);
-        let x216 = x11 * col2_dw6_x + (x12 * col2_dw6_y - x9 * col2_dw5_y);
-        /// joint 4 (joint5), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w4, acceleration dw4, origin acceleration acc4, inertial force fi4 and moment ni4 of link 4's regrouped parameters (frame 4 axes)
-        let col3_fi4_z = -0.067870631425f64 * s4 - 0.014653732538f64 * c4;
-        let x217 = 0.0015152444733270301f64 * c4 - 0.024230847133882086f64 * s4;
-        let x218 = 0.004600245517563105f64 * s4 - 0.0021640520520981297f64 * c4;
-        let x219 = s4 * c5;
-        /// joint 5 (joint6), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col3_dw5_y = s4 * s5;
-        let col3_fi5_z = 0.068832705569f64 * x219 - 0.16496755269500002f64 * col3_dw5_y;
-        let x220 = 0.0008841235305078049f64 * x219
-            + (0.005511034382675315f64 * col3_dw5_y - 0.00010375891721868492f64 * c4);
-        let x221 = 0.000093569097314605f64 * c4 - 0.005511034382675315f64 * x219;
-        let x222 = 0.00010375891721868492f64 * x219
-            + (0.000093569097314605f64 * col3_dw5_y + 0.030389507210667306f64 * c4);
-        /// joint 6 (joint7), outward, column 3 of B (qdd = e_3, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
-        let col3_dw6_x = c4 * s6 - c6 * x219;
-        let col3_dw6_y = s6 * x219 + c4 * c6;
-        let x223 = x1 * col3_dw6_y + x7 * col3_dw5_y;
-        let x224 = x6 * col3_dw5_y + x1 * col3_dw6_x;
-        let x225 = x7 * col3_dw6_x - x6 * col3_dw6_y;
-        let x226 = x8 * col3_dw6_x + (x10 * col3_dw6_y - x11 * col3_dw5_y);
-        let x227 = x10 * col3_dw6_x + (x5 * col3_dw6_y - x12 * col3_dw5_y);
-        let x228 = x11 * col3_dw6_x + (x12 * col3_dw6_y - x9 * col3_dw5_y);
-        /// joint 5 (joint6), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w5, acceleration dw5, origin acceleration acc5, inertial force fi5 and moment ni5 of link 5's regrouped parameters (frame 5 axes)
-        let col4_fi5_z = -0.068832705569f64 * s5 - 0.16496755269500002f64 * c5;
-        let col4_ni5_x = 0.005511034382675315f64 * c5 - 0.0008841235305078049f64 * s5;
-        let col4_ni5_z = 0.000093569097314605f64 * c5 - 0.00010375891721868492f64 * s5;
-        /// joint 6 (joint7), outward, column 4 of B (qdd = e_4, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
-        let col4_dw6_x = s5 * c6;
-        let x229 = s5 * s6;
-        let x230 = c5 * x7 - x1 * x229;
-        let x231 = c5 * x6 + x1 * col4_dw6_x;
-        let col4_fi6_z = x7 * col4_dw6_x + x6 * x229;
-        let x232 = x8 * col4_dw6_x - (x10 * x229 + c5 * x11);
-        let x233 = x10 * col4_dw6_x - (x5 * x229 + c5 * x12);
-        let x234 = x11 * col4_dw6_x - (x12 * x229 + c5 * x9);
-        /// joint 6 (joint7), outward, column 5 of B (qdd = e_5, no velocity, no gravity): angular velocity w6, acceleration dw6, origin acceleration acc6, inertial force fi6 and moment ni6 of link 6's regrouped parameters (frame 6 axes)
-        let col5_fi6_x = c6 * x1;
-        let x235 = s6 * x1;
-        let x236 = s6 * x7 - c6 * x6;
-        let x237 = s6 * x8 + c6 * x10;
-        let x238 = s6 * x10 + c6 * x5;
-        let col5_ni6_z = s6 * x11 + c6 * x12;
-        let x239 = s3 * w2_y;
-        let x240 = c3 * w2_y;
-        let x241 = -0.9896232897634767f64 * x14 - 0.00398335888393552f64 * x13;
-        let x242 = 0.0007689361029464f64 * x13 - 0.01026110182100817f64 * x14;
-        let x243 = c2 * x14;
-        let x244 = s2 * x14;
-        let x245 = 0.005487648106562256f64 * x13;
-        let x246 = x245 - 0.00012191242095074308f64 * x244
-            - 0.01159586409516608f64 * x243;
-        let x247 = 0.004377257121839584f64 * x13;
-        let x248 = 0.00012191242095074308f64 * x243 + x247;
-        let x249 = -0.12445520614822149f64 * x13;
-        let x250 = 0.005487648106562256f64 * x243
-            + (x249 - 0.004377257121839584f64 * x244);
-        let x251 = s3 * x13;
-        let x252 = c3 * x13;
-        let x253 = c3 * x243 + x251;
-        let x254 = s3 * x243 - x252;
-        let x255 = 0.49008027465000004f64 * x254 - 1.720683553603f64 * x253;
-        let x256 = 0.13876407268546084f64 * x254 - 0.0039053550262761003f64 * x244
-            - 0.5408292849391829f64 * x253;
-        let x257 = 0.0016444875773692705f64 * x244 - 0.13876407268546084f64 * x253;
-        let x258 = -0.0016444875773692705f64 * x254 - 0.632524057252814f64 * x244
-            - 0.0039053550262761003f64 * x253;
-        let x259 = 0.0825f64 * x254 - 0.384f64 * x253;
-        let x260 = s4 * x244 - c4 * x253;
-        let x261 = s4 * x253 + c4 * x244;
-        let x262 = 0.067870631425f64 * x260 + 0.014653732538f64 * x261;
-        let x263 = 0.024230847133882086f64 * x260
-            + (-0.0015152444733270301f64 * x261 - 0.004600245517563105f64 * x254);
-        let x264 = 0.0021640520520981297f64 * x254 - 0.0015152444733270301f64 * x260;
-        let x265 = 0.0021640520520981297f64 * x261 + 0.027133159263935513f64 * x254
-            - 0.004600245517563105f64 * x260;
-        let x266 = c5 * x260 + s5 * x254;
-        let x267 = c5 * x254 - s5 * x260;
-        let x268 = -0.068832705569f64 * x266 - 0.16496755269500002f64 * x267;
-        let x269 = 0.005511034382675315f64 * x267 + 0.00010375891721868492f64 * x261
-            - 0.0008841235305078049f64 * x266;
-        let x270 = 0.005511034382675315f64 * x266 - 0.000093569097314605f64 * x261;
-        let x271 = 0.000093569097314605f64 * x267 - 0.030389507210667306f64 * x261
-            - 0.00010375891721868492f64 * x266;
-        let x272 = c6 * x266 - s6 * x261;
-        let x273 = s6 * x266 + c6 * x261;
-        let x274 = x7 * x267 - x1 * x273;
-        let x275 = x6 * x267 + x1 * x272;
-        let x276 = x7 * x272 + x6 * x273;
-        let x277 = x8 * x272 - (x10 * x273 + x11 * x267);
-        let x278 = x10 * x272 - (x5 * x273 + x12 * x267);
-        let x279 = x11 * x272 - (x12 * x273 + x9 * x267);
-        let x280 = x32 - x33;
-        let x281 = 0.01159586409516608f64 * w2_y;
-        let x282 = x281 - 0.00012191242095074308f64 * x280;
-        let x283 = -0.005487648106562256f64 * w2_y;
-        let x284 = x283 - 0.004377257121839584f64 * x280;
-        let x285 = 1.720683553603f64 * x240 - 0.49008027465000004f64 * x239;
-        let x286 = 0.5408292849391829f64 * x240
-            + (-0.13876407268546084f64 * x239 - 0.0039053550262761003f64 * x280);
-        let x287 = 0.13876407268546084f64 * x240 + 0.0016444875773692705f64 * x280;
-        let x288 = 0.0039053550262761003f64 * x240
-            + (0.0016444875773692705f64 * x239 - 0.632524057252814f64 * x280);
-        let x289 = 0.384f64 * x240 - 0.0825f64 * x239;
-        let x290 = c4 * x240 + s4 * x280;
-        let x291 = s4 * x240 - c4 * x280;
-        let x292 = 0.067870631425f64 * x290 - 0.014653732538f64 * x291;
-        let x293 = 0.024230847133882086f64 * x290
-            + (0.0015152444733270301f64 * x291 + 0.004600245517563105f64 * x239);
-        let x294 = -0.0015152444733270301f64 * x290 - 0.0021640520520981297f64 * x239;
-        let x295 = -0.0021640520520981297f64 * x291 - 0.027133159263935513f64 * x239
-            - 0.004600245517563105f64 * x290;
-        let x296 = c5 * x290 - s5 * x239;
-        let x297 = s5 * x290 + c5 * x239;
-        let x298 = 0.16496755269500002f64 * x297 - 0.068832705569f64 * x296;
-        let x299 = -0.005511034382675315f64 * x297 - 0.00010375891721868492f64 * x291
-            - 0.0008841235305078049f64 * x296;
-        let x300 = 0.005511034382675315f64 * x296 + 0.000093569097314605f64 * x291;
-        let x301 = 0.030389507210667306f64 * x291 - 0.000093569097314605f64 * x297
-            - 0.00010375891721868492f64 * x296;
-        let x302 = c6 * x296 + s6 * x291;
-        let x303 = c6 * x291 - s6 * x296;
-        let x304 = x1 * x303 - x7 * x297;
-        let x305 = x6 * x297 - x1 * x302;
-        let x306 = x7 * x302 - x6 * x303;
-        let x307 = x8 * x302 + (x10 * x303 + x11 * x297);
-        let x308 = x10 * x302 + (x5 * x303 + x12 * x297);
-        let x309 = x11 * x302 + (x12 * x303 + x9 * x297);
-        let x310 = 1.720683553603f64 * w3_y - 0.49008027465000004f64 * w3_x;
-        let x311 = 0.5408292849391829f64 * w3_y - 0.13876407268546084f64 * w3_x;
-        let x312 = 0.0039053550262761003f64 * w3_y + 0.0016444875773692705f64 * w3_x;
-        let x313 = 0.384f64 * w3_y - 0.0825f64 * w3_x;
-        let x314 = c4 * w3_y;
-        let x315 = s4 * w3_y;
-        let x316 = 0.067870631425f64 * x314 - 0.014653732538f64 * x315;
-        let x317 = 0.004600245517563105f64 * w3_x;
-        let x318 = 0.024230847133882086f64 * x314
-            + (0.0015152444733270301f64 * x315 + x317);
-        let x319 = -0.0021640520520981297f64 * w3_x;
-        let x320 = x319 - 0.0015152444733270301f64 * x314;
-        let x321 = -0.027133159263935513f64 * w3_x;
-        let x322 = x321 - 0.0021640520520981297f64 * x315
-            - 0.004600245517563105f64 * x314;
-        let x323 = s5 * w3_x;
-        let x324 = c5 * w3_x;
-        let x325 = c5 * x314 - x323;
-        let x326 = s5 * x314 + x324;
-        let x327 = 0.16496755269500002f64 * x326 - 0.068832705569f64 * x325;
-        let x328 = -0.005511034382675315f64 * x326 - 0.00010375891721868492f64 * x315
-            - 0.0008841235305078049f64 * x325;
-        let x329 = 0.005511034382675315f64 * x325 + 0.000093569097314605f64 * x315;
-        let x330 = 0.030389507210667306f64 * x315 - 0.000093569097314605f64 * x326
-            - 0.00010375891721868492f64 * x325;
-        let x331 = c6 * x325 + s6 * x315;
-        let x332 = c6 * x315 - s6 * x325;
-        let x333 = x1 * x332 - x7 * x326;
-        let x334 = x6 * x326 - x1 * x331;
-        let x335 = x7 * x331 - x6 * x332;
-        let x336 = x8 * x331 + (x10 * x332 + x11 * x326);
-        let x337 = x10 * x331 + (x5 * x332 + x12 * x326);
-        let x338 = x11 * x331 + (x12 * x332 + x9 * x326);
-        let x339 = -0.067870631425f64 * x80 - 0.014653732538f64 * w4_x;
-        let x340 = 0.0015152444733270301f64 * w4_x - 0.024230847133882086f64 * x80;
-        let x341 = 0.004600245517563105f64 * x80 - 0.0021640520520981297f64 * w4_x;
-        let x342 = c5 * x80;
-        let x343 = s5 * x80;
-        let x344 = 0.068832705569f64 * x342 - 0.16496755269500002f64 * x343;
-        let x345 = -0.00010375891721868492f64 * w4_x;
-        let x346 = 0.0008841235305078049f64 * x342
-            + (0.005511034382675315f64 * x343 + x345);
-        let x347 = 0.000093569097314605f64 * w4_x;
-        let x348 = x347 - 0.005511034382675315f64 * x342;
-        let x349 = 0.030389507210667306f64 * w4_x;
-        let x350 = 0.00010375891721868492f64 * x342
-            + (0.000093569097314605f64 * x343 + x349);
-        let x351 = s6 * w4_x;
-        let x352 = c6 * w4_x;
-        let x353 = x351 - c6 * x342;
-        let x354 = s6 * x342 + x352;
-        let x355 = x1 * x354 + x7 * x343;
-        let x356 = x6 * x343 + x1 * x353;
-        let x357 = x7 * x353 - x6 * x354;
-        let x358 = x8 * x353 + (x10 * x354 - x11 * x343);
-        let x359 = x10 * x353 + (x5 * x354 - x12 * x343);
-        let x360 = x11 * x353 + (x12 * x354 - x9 * x343);
-        let x361 = 0.16496755269500002f64 * w5_x - 0.068832705569f64 * w5_y;
-        let x362 = -0.0008841235305078049f64 * w5_y - 0.005511034382675315f64 * w5_x;
-        let x363 = -0.00010375891721868492f64 * w5_y - 0.000093569097314605f64 * w5_x;
-        let x364 = c6 * w5_y;
-        let x365 = s6 * w5_y;
-        let x366 = x7 * w5_x;
-        let x367 = x1 * x365 + x366;
-        let x368 = x6 * w5_x;
-        let x369 = x368 - x1 * x364;
-        let x370 = x7 * x364 + x6 * x365;
-        let x371 = x11 * w5_x;
-        let x372 = x8 * x364 + (x371 - x10 * x365);
-        let x373 = x12 * w5_x;
-        let x374 = x10 * x364 + (x373 - x5 * x365);
-        let x375 = x9 * w5_x;
-        let x376 = x11 * x364 + (x375 - x12 * x365);
-        let x377 = x7 * w6_y + x6 * w6_x;
-        let x378 = x8 * w6_y - x139;
-        let x379 = x136 - x5 * w6_x;
-        let x380 = x11 * w6_y;
-        let x381 = x12 * w6_x;
-        let x382 = x380 - x381;
-        let x383 = c1 * qd[1];
-        let x384 = s1 * qd[1];
-        let x385 = c2 * x383;
-        let x386 = s2 * x383;
-        let x387 = c5 * acc5_z;
-        let x388 = s5 * acc5_z;
-        let x389 = x15 - x17;
-        let x390 = acc1_y - 0.316f64 * (x14 * x14 - x28);
-        let x391 = 9.81f64 * s1 + 0.632f64 * x27;
-        let x392 = 0.316f64 * x389 - 0.316f64 * x17;
-        let x393 = c2 * x390 + s2 * x392;
-        let x394 = c2 * x392 - s2 * x390;
-        let x395 = qd[2] * x244 - c2 * x389;
-        let x396 = s2 * x389 + qd[2] * x243;
-        let x397 = -0.028227094878000014f64 * x243 - 0.684157959872f64 * x244;
-        let x398 = x13 * w2_z;
-        let x399 = x393 + (0.165f64 * x398 - 0.165f64 * (w2_y * x244));
-        let x400 = 0.0825f64 * (w2_x * x244 - w2_y * x243) + (x394 - 0.0825f64 * x18);
-        let x401 = -x391 - 0.0825f64 * x396 - 0.0825f64 * (w2_z * x243 + x13 * w2_x);
-        let x402 = c3 * x399 + s3 * x401;
-        let x403 = c3 * x401 - s3 * x399;
-        let x404 = c3 * x395 - s3 * x18 + qd[3] * x254;
-        let x405 = qd[3] * x253 - (s3 * x395 + c3 * x18);
-        let x406 = w3_z * x244;
-        let x407 = w3_z * x253 + w3_x * x244;
-        let x408 = w3_z * x254 - w3_y * x244;
-        let x409 = x73 * x254 + w3_y * x259 - 0.165f64 * x406 + (x402 + 0.384f64 * x396);
-        let x410 = 0.768f64 * x406 - (w3_x * x259 - x73 * x253)
-            + (x403 + 0.0825f64 * x396);
-        let x411 = 0.0825f64 * x407 + 0.384f64 * x408
-            + (0.384f64 * x404 + 0.0825f64 * x405 - x400);
-        let x412 = c4 * x409 - s4 * x411;
-        let x413 = s4 * x409 + c4 * x411;
-        let x414 = c4 * x404 + s4 * x396 + qd[4] * x261;
-        let x415 = s4 * x404 - c4 * x396 + qd[4] * x260;
-        let x416 = w4_z * x254;
-        let x417 = c5 * x412 + s5 * x410;
-        let x418 = c5 * x410 - s5 * x412;
-        let x419 = c5 * x414 + s5 * x405 + qd[5] * x267;
-        let x420 = c5 * x405 - s5 * x414 - qd[5] * x266;
-        let x421 = w5_z * x261;
-        let x422 = w5_z * x266 - w5_x * x261;
-        let x423 = x417 + (0.176f64 * x421 - 0.176f64 * (w5_y * x267));
-        let x424 = 0.088f64 * (w5_y * x266 + w5_x * x267) + (x418 + 0.088f64 * x415);
-        let x425 = 0.088f64 * x422 + (x413 - 0.088f64 * x420);
-        let x426 = c6 * x423 + s6 * x425;
-        let x427 = c6 * x425 - s6 * x423;
-        let x428 = c6 * x419 + s6 * x415 - qd[6] * x273;
-        let x429 = c6 * x415 - s6 * x419 - qd[6] * x272;
-        let x430 = w6_y * x276 - x131 * x273 + (x130 * x267 + w6_z * x275)
-            + (payload.mass * x426 + (x1 * x429 + x7 * x420));
-        let x431 = w6_z * x274 - x127 * x267 - (x131 * x272 + w6_x * x276)
-            + (payload.mass * x427 - (x6 * x420 + x1 * x428));
-        let x432 = x130 * x272 - w6_x * x275 - (w6_y * x274 - x127 * x273)
-            + (x7 * x428 - x6 * x429 - payload.mass * x424);
-        let x433 = x8 * x428 + (x10 * x429 - x11 * x420)
-            + (w6_y * x279 - x142 * x273 - (w6_z * x278 - x141 * x267))
-            - (x7 * x424 + x1 * x427);
-        let x434 = x1 * x426 + x6 * x424
-            + (x10 * x428 + (x5 * x429 - x12 * x420)
-                + (w6_z * x277 - x138 * x267 - (x142 * x272 + w6_x * x279)));
-        let x435 = x6 * x427 - x7 * x426
-            + (x11 * x428 + (x12 * x429 - x9 * x420)
-                + (x141 * x272 + w6_x * x278 - (w6_y * x277 - x138 * x273)));
-        let x436 = s6 * x430 + c6 * x431;
-        let x437 = 0.068832705569f64 * x415
-            + (x97 * x267 + w5_y * x268 + 0.32993510539000004f64 * x421)
-            + (c6 * x430 - s6 * x431);
-        let x438 = 0.16496755269500002f64 * x415
-            + (-0.137665411138f64 * x421 - (x97 * x266 + w5_x * x268)) - x432;
-        let x439 = 0.005511034382675315f64 * x420 - 0.00010375891721868492f64 * x415
-            - 0.0008841235305078049f64 * x419
-            + (x109 * x267 + w5_y * x271 - (w5_z * x270 - x108 * x261))
-            - 0.068832705569f64 * x413 + (c6 * x433 - s6 * x434);
-        let x440 = 0.005511034382675315f64 * x419 + 0.000093569097314605f64 * x415
-            + (w5_z * x269 - x106 * x261 - (x109 * x266 + w5_x * x271))
-            - 0.16496755269500002f64 * x413 - x435 - 0.088f64 * x436;
-        let x441 = 0.16496755269500002f64 * x418 + 0.068832705569f64 * x417
-            + (0.000093569097314605f64 * x420 + 0.030389507210667306f64 * x415
-                - 0.00010375891721868492f64 * x419
-                + (x108 * x266 + w5_x * x270 - (x106 * x267 + w5_y * x269)))
-            + (s6 * x433 + c6 * x434) - 0.088f64 * x432;
-        let x442 = 0.029307465076f64 * x416 - (x80 * x262 - x82 * x261)
-            - 0.067870631425f64 * x405 + (c5 * x437 - s5 * x438);
-        let x443 = -0.13574126285f64 * x416 - (x82 * x260 + w4_x * x262)
-            - 0.014653732538f64 * x405
-            - (-0.068832705569f64 * x419 - 0.16496755269500002f64 * x420
-                + (0.16496755269500002f64 * x422
-                    - 0.068832705569f64 * (w5_z * x267 - w5_y * x261)) + x436);
-        let x444 = 0.067870631425f64 * x414 - 0.014653732538f64 * x415
-            + (-0.014653732538f64 * (w4_z * x260 + w4_x * x254)
-                - 0.067870631425f64 * (x80 * x254 - w4_z * x261))
-            + (s5 * x437 + c5 * x438);
-        let x445 = 0.067870631425f64 * x410
-            + (0.024230847133882086f64 * x414
-                + (0.0015152444733270301f64 * x415 - 0.004600245517563105f64 * x405)
-                - (x80 * x265 - x94 * x261 + (x93 * x254 + w4_z * x264)))
-            + (c5 * x439 - s5 * x440);
-        let x446 = 0.014653732538f64 * x410
-            + (0.0021640520520981297f64 * x405 - 0.0015152444733270301f64 * x414
-                + (x91 * x254 + w4_z * x263 - (x94 * x260 + w4_x * x265))) - x441;
-        let x447 = 0.014653732538f64 * x413 - 0.067870631425f64 * x412
-            + (0.027133159263935513f64 * x405 - 0.0021640520520981297f64 * x415
-                - 0.004600245517563105f64 * x414
-                + (x93 * x260 + w4_x * x264 + (x80 * x263 - x91 * x261)))
-            + (s5 * x439 + c5 * x440);
-        let x448 = c4 * x442 - s4 * x443;
-        let x449 = s4 * x442 + c4 * x443;
-        let x450 = 1.720683553603f64 * x396
-            + (x58 * x254 + w3_y * x255 - 0.9801605493000001f64 * x406) + x448;
-        let x451 = 0.49008027465000004f64 * x396
-            + (3.441367107206f64 * x406 - (w3_x * x255 - x58 * x253)) + x444;
-        let x452 = 1.720683553603f64 * x404 + 0.49008027465000004f64 * x405
-            + (0.49008027465000004f64 * x407 + 1.720683553603f64 * x408) - x449;
-        let x453 = 0.5408292849391829f64 * x404
-            + (0.13876407268546084f64 * x405 - 0.0039053550262761003f64 * x396)
-            + (x70 * x254 + w3_y * x258 - (w3_z * x257 - x69 * x244))
-            - 1.720683553603f64 * x400 + (c4 * x445 - s4 * x446) - 0.384f64 * x449;
-        let x454 = 0.13876407268546084f64 * x404 + 0.0016444875773692705f64 * x396
-            + (w3_z * x256 - x67 * x244 - (w3_x * x258 - x70 * x253))
-            - 0.49008027465000004f64 * x400 + x447 - 0.0825f64 * x449;
-        let x455 = -0.0825f64 * x444 - 0.384f64 * x448
-            + (-0.49008027465000004f64 * x403 - 1.720683553603f64 * x402
-                + (0.0039053550262761003f64 * x404
-                    + (-0.0016444875773692705f64 * x405 - 0.632524057252814f64 * x396)
-                    + (w3_x * x257 - x69 * x253 - (x67 * x254 + w3_y * x256)))
-                - (s4 * x445 + c4 * x446));
-        let x456 = 0.028227094878000014f64 * x18
-            + (x38 * x244 + w2_y * x397 + 1.368315919744f64 * x398)
-            + (c3 * x450 - s3 * x451);
-        let x457 = 0.05645418975600003f64 * x398 - (w2_x * x397 - x38 * x243)
-            - 0.684157959872f64 * x18 - x452;
-        let x458 = 0.01159586409516608f64 * x395
-            + (0.005487648106562256f64 * x18 - 0.00012191242095074308f64 * x396)
-            + (x47 * x244 + w2_y * x250 - (w2_z * x248 - x13 * x46))
-            - 0.028227094878000014f64 * x391 + (c3 * x453 - s3 * x454);
-        let x459 = 0.684157959872f64 * x391
-            + (0.004377257121839584f64 * x18 - 0.00012191242095074308f64 * x395
-                + (w2_z * x246 - x13 * x44 - (w2_x * x250 - x47 * x243))) - x455
-            - 0.0825f64 * (s3 * x450 + c3 * x451);
-        let x460 = 0.684157959872f64 * x394 - 0.028227094878000014f64 * x393
-            + (-0.004377257121839584f64 * x396 - 0.12445520614822149f64 * x18
-                - 0.005487648106562256f64 * x395
-                + (w2_x * x248 - x46 * x243 - (x44 * x244 + w2_y * x246)))
-            + (s3 * x453 + c3 * x454) - 0.0825f64 * x452;
-        let x461 = x36 + qd[2] * x280;
-        let x462 = x34 - x35 - x37;
-        let x463 = 0.028227094878000014f64 * w2_y - 0.684157959872f64 * x280;
-        let x464 = acc2_y - 0.165f64 * (w2_y * x280);
-        let x465 = 0.0825f64 * (x49 + w2_x * x280) - acc2_x;
-        let x466 = 0.0825f64 * x41 - 0.0825f64 * x462;
-        let x467 = c3 * x464 + s3 * x466;
-        let x468 = c3 * x466 - s3 * x464;
-        let x469 = c3 * x461 - qd[3] * x239;
-        let x470 = s3 * x461 + qd[3] * x240;
-        let x471 = w3_z * x280;
-        let x472 = w3_z * x240 - w3_x * x280;
-        let x473 = w3_z * x239 + w3_y * x280;
-        let x474 = w3_y * x289 - x73 * x239 - 0.165f64 * x471 + (x467 + 0.384f64 * x462);
-        let x475 = 0.768f64 * x471 - (x73 * x240 + w3_x * x289)
-            + (x468 + 0.0825f64 * x462);
-        let x476 = -0.0825f64 * x472 - 0.384f64 * x473
-            + (0.384f64 * x469 - 0.0825f64 * x470 - x465);
-        let x477 = c4 * x474 - s4 * x476;
-        let x478 = s4 * x474 + c4 * x476;
-        let x479 = c4 * x469 + s4 * x462 - qd[4] * x291;
-        let x480 = s4 * x469 - c4 * x462 + qd[4] * x290;
-        let x481 = w4_z * x239;
-        let x482 = c5 * x477 + s5 * x475;
-        let x483 = c5 * x475 - s5 * x477;
-        let x484 = c5 * x479 - s5 * x470 - qd[5] * x297;
-        let x485 = s5 * x479 + c5 * x470 + qd[5] * x296;
-        let x486 = w5_z * x291;
-        let x487 = w5_z * x296 + w5_x * x291;
-        let x488 = x482 + (0.176f64 * (w5_y * x297) - 0.176f64 * x486);
-        let x489 = 0.088f64 * (w5_y * x296 - w5_x * x297) + (x483 + 0.088f64 * x480);
-        let x490 = 0.088f64 * x487 + (x478 + 0.088f64 * x485);
-        let x491 = c6 * x488 + s6 * x490;
-        let x492 = c6 * x490 - s6 * x488;
-        let x493 = c6 * x484 + s6 * x480 + qd[6] * x303;
-        let x494 = c6 * x480 - s6 * x484 - qd[6] * x302;
-        let x495 = x131 * x303 + w6_y * x306 - (x130 * x297 + w6_z * x305)
-            + (payload.mass * x491 + (x1 * x494 - x7 * x485));
-        let x496 = x127 * x297 + w6_z * x304 - (x131 * x302 + w6_x * x306)
-            + (payload.mass * x492 + (x6 * x485 - x1 * x493));
-        let x497 = x130 * x302 + w6_x * x305 - (x127 * x303 + w6_y * x304)
-            + (x7 * x493 - x6 * x494 - payload.mass * x489);
-        let x498 = x8 * x493 + (x10 * x494 + x11 * x485)
-            + (x142 * x303 + w6_y * x309 - (x141 * x297 + w6_z * x308))
-            - (x7 * x489 + x1 * x492);
-        let x499 = x1 * x491 + x6 * x489
-            + (x10 * x493 + (x5 * x494 + x12 * x485)
-                + (x138 * x297 + w6_z * x307 - (x142 * x302 + w6_x * x309)));
-        let x500 = x6 * x492 - x7 * x491
-            + (x11 * x493 + (x12 * x494 + x9 * x485)
-                + (x141 * x302 + w6_x * x308 - (x138 * x303 + w6_y * x307)));
-        let x501 = s6 * x495 + c6 * x496;
-        let x502 = 0.068832705569f64 * x480
-            + (w5_y * x298 - x97 * x297 - 0.32993510539000004f64 * x486)
-            + (c6 * x495 - s6 * x496);
-        let x503 = 0.16496755269500002f64 * x480
-            + (0.137665411138f64 * x486 - (x97 * x296 + w5_x * x298)) - x497;
-        let x504 = -0.005511034382675315f64 * x485 - 0.00010375891721868492f64 * x480
-            - 0.0008841235305078049f64 * x484
-            + (w5_y * x301 - x109 * x297 - (x108 * x291 + w5_z * x300))
-            - 0.068832705569f64 * x478 + (c6 * x498 - s6 * x499);
-        let x505 = 0.005511034382675315f64 * x484 + 0.000093569097314605f64 * x480
-            + (x106 * x291 + w5_z * x299 - (x109 * x296 + w5_x * x301))
-            - 0.16496755269500002f64 * x478 - x500 - 0.088f64 * x501;
-        let x506 = 0.16496755269500002f64 * x483 + 0.068832705569f64 * x482
-            + (0.030389507210667306f64 * x480 - 0.000093569097314605f64 * x485
-                - 0.00010375891721868492f64 * x484
-                + (x108 * x296 + w5_x * x300 - (w5_y * x299 - x106 * x297)))
-            + (s6 * x498 + c6 * x499) - 0.088f64 * x497;
-        let x507 = 0.067870631425f64 * x470
-            + (-(x82 * x291 + x80 * x292) - 0.029307465076f64 * x481)
-            + (c5 * x502 - s5 * x503);
-        let x508 = 0.014653732538f64 * x470
-            + (0.13574126285f64 * x481 - (x82 * x290 + w4_x * x292))
-            - (0.16496755269500002f64 * x485 - 0.068832705569f64 * x484
-                + (0.16496755269500002f64 * x487
-                    - 0.068832705569f64 * (w5_y * x291 - w5_z * x297)) + x501);
-        let x509 = 0.067870631425f64 * x479 - 0.014653732538f64 * x480
-            + (-0.014653732538f64 * (w4_z * x290 - w4_x * x239)
-                - 0.067870631425f64 * (w4_z * x291 - x80 * x239))
-            + (s5 * x502 + c5 * x503);
-        let x510 = 0.067870631425f64 * x475
-            + (0.024230847133882086f64 * x479
-                + (0.0015152444733270301f64 * x480 + 0.004600245517563105f64 * x470)
-                - (x94 * x291 + x80 * x295 + (w4_z * x294 - x93 * x239)))
-            + (c5 * x504 - s5 * x505);
-        let x511 = 0.014653732538f64 * x475
-            + (-0.0015152444733270301f64 * x479 - 0.0021640520520981297f64 * x470
-                + (w4_z * x293 - x91 * x239 - (x94 * x290 + w4_x * x295))) - x506;
-        let x512 = 0.014653732538f64 * x478 - 0.067870631425f64 * x477
-            + (-0.0021640520520981297f64 * x480 - 0.027133159263935513f64 * x470
-                - 0.004600245517563105f64 * x479
-                + (x93 * x290 + w4_x * x294 + (x91 * x291 + x80 * x293)))
-            + (s5 * x504 + c5 * x505);
-        let x513 = c4 * x507 - s4 * x508;
-        let x514 = s4 * x507 + c4 * x508;
-        let x515 = 1.720683553603f64 * x462
-            + (w3_y * x285 - x58 * x239 - 0.9801605493000001f64 * x471) + x513;
-        let x516 = 0.49008027465000004f64 * x462
-            + (3.441367107206f64 * x471 - (x58 * x240 + w3_x * x285)) + x509;
-        let x517 = 1.720683553603f64 * x469 - 0.49008027465000004f64 * x470
-            + (-0.49008027465000004f64 * x472 - 1.720683553603f64 * x473) - x514;
-        let x518 = 0.5408292849391829f64 * x469
-            + (-0.13876407268546084f64 * x470 - 0.0039053550262761003f64 * x462)
-            + (w3_y * x288 - x70 * x239 - (w3_z * x287 - x69 * x280))
-            - 1.720683553603f64 * x465 + (c4 * x510 - s4 * x511) - 0.384f64 * x514;
-        let x519 = 0.13876407268546084f64 * x469 + 0.0016444875773692705f64 * x462
-            + (w3_z * x286 - x67 * x280 - (x70 * x240 + w3_x * x288))
-            - 0.49008027465000004f64 * x465 + x512 - 0.0825f64 * x514;
-        let x520 = -0.0825f64 * x509 - 0.384f64 * x513
-            + (-0.49008027465000004f64 * x468 - 1.720683553603f64 * x467
-                + (0.0039053550262761003f64 * x469
-                    + (0.0016444875773692705f64 * x470 - 0.632524057252814f64 * x462)
-                    + (x69 * x240 + w3_x * x287 - (w3_y * x286 - x67 * x239)))
-                - (s4 * x510 + c4 * x511));
-        let x521 = x38 * x280 + w2_y * x463 + (c3 * x515 - s3 * x516);
-        let x522 = x39 + w2_x * x463 + x517;
-        let x523 = 0.01159586409516608f64 * x461 - 0.00012191242095074308f64 * x462
-            + (x47 * x280 + w2_y * x284 + 0.00012191242095074308f64 * x41)
-            + (c3 * x518 - s3 * x519);
-        let x524 = w2_z * x282 - (x48 + w2_x * x284) - 0.00012191242095074308f64 * x461
-            - x520 - 0.0825f64 * (s3 * x515 + c3 * x516);
-        let x525 = -0.684157959872f64 * acc2_x - 0.028227094878000014f64 * acc2_y
-            + (-0.005487648106562256f64 * x461 - 0.004377257121839584f64 * x462
-                + (w2_y * x46 - 0.00012191242095074308f64 * x50
-                    - (x44 * x280 + w2_y * x282))) + (s3 * x518 + c3 * x519)
-            - 0.0825f64 * x517;
-        let x526 = acc3_y + (w3_y * x313 - x75);
-        let x527 = acc3_x + (x74 + w3_x * x313);
-        let x528 = -0.0825f64 * x63 - 0.384f64 * x62
+        let col1_dw6_z = s5 * col1_dw4_x + c5 * x164;
+        let x171 = 0.00010375891721868492f64 * col1_dw4_y
+            - 0.005511034382675315f64 * col1_dw6_z
+            - 0.0008841235305078049f64 * col1_dw5_x;
+        let x172 = 0.005511034382675315f64 * col1_dw5_x
+            - 0.000093569097314605f64 * col1_dw4_y;
+        let x173 = -0.000093569097314605f64 * col1_dw6_z
+            - 0.030389507210667306f64 * col1_dw4_y
+            - 0.00010375891721868492f64 * col1_dw5_x;
+        let col1_dw6_x = c6 * col1_dw5_x - s6 * col1_dw4_y;
+        let x174 = s6 * col1_dw5_x + c6 * col1_dw4_y;
+        let x175 = x8 * col1_dw6_x + (x11 * col1_dw6_z - x10 * x174);
+        let x176 = x10 * col1_dw6_x + (x12 * col1_dw6_z - x5 * x174);
+        let x177 = x11 * col1_dw6_x + (x9 * col1_dw6_z - x12 * x174);
+        let x178 = s3 * w2_y;
+        let x179 = c3 * w2_y;
+        let x180 = -0.9896232897634767f64 * x14 - 0.00398335888393552f64 * x13;
+        let x181 = 0.0007689361029464f64 * x13 - 0.01026110182100817f64 * x14;
+        let x182 = c2 * x14;
+        let x183 = s2 * x14;
+        let x184 = 0.005487648106562256f64 * x13 - 0.00012191242095074308f64 * x183
+            - 0.01159586409516608f64 * x182;
+        let x185 = 0.00012191242095074308f64 * x182 + 0.004377257121839584f64 * x13;
+        let x186 = 0.005487648106562256f64 * x182
+            + (-0.004377257121839584f64 * x183 - 0.12445520614822149f64 * x13);
+        let x187 = c3 * x182 + s3 * x13;
+        let x188 = s3 * x182 - c3 * x13;
+        let x189 = 0.49008027465000004f64 * x188 - 1.720683553603f64 * x187;
+        let x190 = 0.13876407268546084f64 * x188 - 0.0039053550262761003f64 * x183
+            - 0.5408292849391829f64 * x187;
+        let x191 = 0.0016444875773692705f64 * x183 - 0.13876407268546084f64 * x187;
+        let x192 = -0.0016444875773692705f64 * x188 - 0.632524057252814f64 * x183
+            - 0.0039053550262761003f64 * x187;
+        let x193 = 0.0825f64 * x188 - 0.384f64 * x187;
+        let x194 = s4 * x183 - c4 * x187;
+        let x195 = s4 * x187 + c4 * x183;
+        let x196 = 0.067870631425f64 * x194 + 0.014653732538f64 * x195;
+        let x197 = 0.024230847133882086f64 * x194
+            + (-0.0015152444733270301f64 * x195 - 0.004600245517563105f64 * x188);
+        let x198 = 0.0021640520520981297f64 * x188 - 0.0015152444733270301f64 * x194;
+        let x199 = 0.0021640520520981297f64 * x195 + 0.027133159263935513f64 * x188
+            - 0.004600245517563105f64 * x194;
+        let x200 = c5 * x194 + s5 * x188;
+        let x201 = c5 * x188 - s5 * x194;
+        let x202 = -0.068832705569f64 * x200 - 0.16496755269500002f64 * x201;
+        let x203 = 0.005511034382675315f64 * x201 + 0.00010375891721868492f64 * x195
+            - 0.0008841235305078049f64 * x200;
+        let x204 = 0.005511034382675315f64 * x200 - 0.000093569097314605f64 * x195;
+        let x205 = 0.000093569097314605f64 * x201 - 0.030389507210667306f64 * x195
+            - 0.00010375891721868492f64 * x200;
+        let x206 = c6 * x200 - s6 * x195;
+        let x207 = s6 * x200 + c6 * x195;
+        let x208 = x7 * x201 - x1 * x207;
+        let x209 = x6 * x201 + x1 * x206;
+        let x210 = x7 * x206 + x6 * x207;
+        let x211 = x8 * x206 - (x10 * x207 + x11 * x201);
+        let x212 = x10 * x206 - (x5 * x207 + x12 * x201);
+        let x213 = x11 * x206 - (x12 * x207 + x9 * x201);
+        let x214 = x29 - x30;
+        let x215 = 0.01159586409516608f64 * w2_y - 0.00012191242095074308f64 * x214;
+        let x216 = -0.005487648106562256f64 * w2_y - 0.004377257121839584f64 * x214;
+        let x217 = 1.720683553603f64 * x179 - 0.49008027465000004f64 * x178;
+        let x218 = 0.5408292849391829f64 * x179
+            + (-0.13876407268546084f64 * x178 - 0.0039053550262761003f64 * x214);
+        let x219 = 0.13876407268546084f64 * x179 + 0.0016444875773692705f64 * x214;
+        let x220 = 0.0039053550262761003f64 * x179
+            + (0.0016444875773692705f64 * x178 - 0.632524057252814f64 * x214);
+        let x221 = 0.384f64 * x179 - 0.0825f64 * x178;
+        let x222 = c4 * x179 + s4 * x214;
+        let x223 = s4 * x179 - c4 * x214;
+        let x224 = 0.067870631425f64 * x222 - 0.014653732538f64 * x223;
+        let x225 = 0.024230847133882086f64 * x222
+            + (0.0015152444733270301f64 * x223 + 0.004600245517563105f64 * x178);
+        let x226 = -0.0015152444733270301f64 * x222 - 0.0021640520520981297f64 * x178;
+        let x227 = -0.0021640520520981297f64 * x223 - 0.027133159263935513f64 * x178
+            - 0.004600245517563105f64 * x222;
+        let x228 = c5 * x222 - s5 * x178;
+        let x229 = s5 * x222 + c5 * x178;
+        let x230 = 0.16496755269500002f64 * x229 - 0.068832705569f64 * x228;
+        let x231 = -0.005511034382675315f64 * x229 - 0.00010375891721868492f64 * x223
+            - 0.0008841235305078049f64 * x228;
+        let x232 = 0.005511034382675315f64 * x228 + 0.000093569097314605f64 * x223;
+        let x233 = 0.030389507210667306f64 * x223 - 0.000093569097314605f64 * x229
+            - 0.00010375891721868492f64 * x228;
+        let x234 = c6 * x228 + s6 * x223;
+        let x235 = c6 * x223 - s6 * x228;
+        let x236 = x1 * x235 - x7 * x229;
+        let x237 = x6 * x229 - x1 * x234;
+        let x238 = x7 * x234 - x6 * x235;
+        let x239 = x8 * x234 + (x10 * x235 + x11 * x229);
+        let x240 = x10 * x234 + (x5 * x235 + x12 * x229);
+        let x241 = x11 * x234 + (x12 * x235 + x9 * x229);
+        let x242 = 1.720683553603f64 * w3_y - 0.49008027465000004f64 * w3_x;
+        let x243 = 0.5408292849391829f64 * w3_y - 0.13876407268546084f64 * w3_x;
+        let x244 = 0.0039053550262761003f64 * w3_y + 0.0016444875773692705f64 * w3_x;
+        let x245 = 0.384f64 * w3_y - 0.0825f64 * w3_x;
+        let x246 = c4 * w3_y;
+        let x247 = s4 * w3_y;
+        let x248 = 0.067870631425f64 * x246 - 0.014653732538f64 * x247;
+        let x249 = 0.024230847133882086f64 * x246
+            + (0.0015152444733270301f64 * x247 + 0.004600245517563105f64 * w3_x);
+        let x250 = -0.0015152444733270301f64 * x246 - 0.0021640520520981297f64 * w3_x;
+        let x251 = -0.0021640520520981297f64 * x247 - 0.027133159263935513f64 * w3_x
+            - 0.004600245517563105f64 * x246;
+        let x252 = c5 * x246 - s5 * w3_x;
+        let x253 = s5 * x246 + c5 * w3_x;
+        let x254 = 0.16496755269500002f64 * x253 - 0.068832705569f64 * x252;
+        let x255 = -0.005511034382675315f64 * x253 - 0.00010375891721868492f64 * x247
+            - 0.0008841235305078049f64 * x252;
+        let x256 = 0.005511034382675315f64 * x252 + 0.000093569097314605f64 * x247;
+        let x257 = 0.030389507210667306f64 * x247 - 0.000093569097314605f64 * x253
+            - 0.00010375891721868492f64 * x252;
+        let x258 = c6 * x252 + s6 * x247;
+        let x259 = c6 * x247 - s6 * x252;
+        let x260 = x1 * x259 - x7 * x253;
+        let x261 = x6 * x253 - x1 * x258;
+        let x262 = x7 * x258 - x6 * x259;
+        let x263 = x8 * x258 + (x10 * x259 + x11 * x253);
+        let x264 = x10 * x258 + (x5 * x259 + x12 * x253);
+        let x265 = x11 * x258 + (x12 * x259 + x9 * x253);
+        let x266 = -0.067870631425f64 * x65 - 0.014653732538f64 * w4_x;
+        let x267 = 0.0015152444733270301f64 * w4_x - 0.024230847133882086f64 * x65;
+        let x268 = 0.004600245517563105f64 * x65 - 0.0021640520520981297f64 * w4_x;
+        let x269 = c5 * x65;
+        let x270 = s5 * x65;
+        let x271 = 0.068832705569f64 * x269 - 0.16496755269500002f64 * x270;
+        let x272 = 0.0008841235305078049f64 * x269
+            + (0.005511034382675315f64 * x270 - 0.00010375891721868492f64 * w4_x);
+        let x273 = 0.000093569097314605f64 * w4_x - 0.005511034382675315f64 * x269;
+        let x274 = 0.00010375891721868492f64 * x269
+            + (0.000093569097314605f64 * x270 + 0.030389507210667306f64 * w4_x);
+        let x275 = s6 * w4_x - c6 * x269;
+        let x276 = s6 * x269 + c6 * w4_x;
+        let x277 = x1 * x276 + x7 * x270;
+        let x278 = x6 * x270 + x1 * x275;
+        let x279 = x7 * x275 - x6 * x276;
+        let x280 = x8 * x275 + (x10 * x276 - x11 * x270);
+        let x281 = x10 * x275 + (x5 * x276 - x12 * x270);
+        let x282 = x11 * x275 + (x12 * x276 - x9 * x270);
+        let x283 = 0.16496755269500002f64 * w5_x - 0.068832705569f64 * w5_y;
+        let x284 = -0.0008841235305078049f64 * w5_y - 0.005511034382675315f64 * w5_x;
+        let x285 = -0.00010375891721868492f64 * w5_y - 0.000093569097314605f64 * w5_x;
+        let x286 = c6 * w5_y;
+        let x287 = s6 * w5_y;
+        let x288 = x1 * x287 + x7 * w5_x;
+        let x289 = x6 * w5_x - x1 * x286;
+        let x290 = x7 * x286 + x6 * x287;
+        let x291 = x8 * x286 + (x11 * w5_x - x10 * x287);
+        let x292 = x10 * x286 + (x12 * w5_x - x5 * x287);
+        let x293 = x11 * x286 + (x9 * w5_x - x12 * x287);
+        let x294 = x7 * w6_y + x6 * w6_x;
+        let x295 = x8 * w6_y - x111;
+        let x296 = x109 - x5 * w6_x;
+        let x297 = x11 * w6_y - x12 * w6_x;
+        let x298 = c1 * qd[1];
+        let x299 = s1 * qd[1];
+        let x300 = c5 * acc5_z;
+        let x301 = s5 * acc5_z;
+        let x302 = x15 - x17;
+        let x303 = acc1_y - 0.316f64 * (x14 * x14 - x25);
+        let x304 = 9.81f64 * s1 + 0.632f64 * x24;
+        let x305 = 0.316f64 * x302 - 0.316f64 * x17;
+        let x306 = c2 * x303 + s2 * x305;
+        let x307 = c2 * x305 - s2 * x303;
+        let x308 = qd[2] * x183 - c2 * x302;
+        let x309 = s2 * x302 + qd[2] * x182;
+        let x310 = -0.028227094878000014f64 * x182 - 0.684157959872f64 * x183;
+        let x311 = x13 * w2_z;
+        let x312 = x306 + (0.165f64 * x311 - 0.165f64 * (w2_y * x183));
+        let x313 = 0.0825f64 * (w2_x * x183 - w2_y * x182) + (x307 - 0.0825f64 * x18);
+        let x314 = -x304 - 0.0825f64 * x309 - 0.0825f64 * (w2_z * x182 + x13 * w2_x);
+        let x315 = c3 * x312 + s3 * x314;
+        let x316 = c3 * x314 - s3 * x312;
+        let x317 = c3 * x308 - s3 * x18 + qd[3] * x188;
+        let x318 = qd[3] * x187 - (s3 * x308 + c3 * x18);
+        let x319 = w3_z * x183;
+        let x320 = w3_z * x187 + w3_x * x183;
+        let x321 = w3_z * x188 - w3_y * x183;
+        let x322 = x60 * x188 + w3_y * x193 - 0.165f64 * x319 + (x315 + 0.384f64 * x309);
+        let x323 = 0.768f64 * x319 - (w3_x * x193 - x60 * x187)
+            + (x316 + 0.0825f64 * x309);
+        let x324 = 0.0825f64 * x320 + 0.384f64 * x321
+            + (0.384f64 * x317 + 0.0825f64 * x318 - x313);
+        let x325 = c4 * x322 - s4 * x324;
+        let x326 = s4 * x322 + c4 * x324;
+        let x327 = c4 * x317 + s4 * x309 + qd[4] * x195;
+        let x328 = s4 * x317 - c4 * x309 + qd[4] * x194;
+        let x329 = w4_z * x188;
+        let x330 = c5 * x325 + s5 * x323;
+        let x331 = c5 * x323 - s5 * x325;
+        let x332 = c5 * x327 + s5 * x318 + qd[5] * x201;
+        let x333 = c5 * x318 - s5 * x327 - qd[5] * x200;
+        let x334 = w5_z * x195;
+        let x335 = w5_z * x200 - w5_x * x195;
+        let x336 = x330 + (0.176f64 * x334 - 0.176f64 * (w5_y * x201));
+        let x337 = 0.088f64 * (w5_y * x200 + w5_x * x201) + (x331 + 0.088f64 * x328);
+        let x338 = 0.088f64 * x335 + (x326 - 0.088f64 * x333);
+        let x339 = c6 * x336 + s6 * x338;
+        let x340 = c6 * x338 - s6 * x336;
+        let x341 = c6 * x332 + s6 * x328 - qd[6] * x207;
+        let x342 = c6 * x328 - s6 * x332 - qd[6] * x206;
+        let x343 = w6_y * x210 - x104 * x207 + (x103 * x201 + w6_z * x209)
+            + (payload.mass * x339 + (x1 * x342 + x7 * x333));
+        let x344 = w6_z * x208 - x101 * x201 - (x104 * x206 + w6_x * x210)
+            + (payload.mass * x340 - (x6 * x333 + x1 * x341));
+        let x345 = x103 * x206 - w6_x * x209 - (w6_y * x208 - x101 * x207)
+            + (x7 * x341 - x6 * x342 - payload.mass * x337);
+        let x346 = x8 * x341 + (x10 * x342 - x11 * x333)
+            + (w6_y * x213 - x113 * x207 - (w6_z * x212 - x112 * x201))
+            - (x7 * x337 + x1 * x340);
+        let x347 = x1 * x339 + x6 * x337
+            + (x10 * x341 + (x5 * x342 - x12 * x333)
+                + (w6_z * x211 - x110 * x201 - (x113 * x206 + w6_x * x213)));
+        let x348 = x6 * x340 - x7 * x339
+            + (x11 * x341 + (x12 * x342 - x9 * x333)
+                + (x112 * x206 + w6_x * x212 - (w6_y * x211 - x110 * x207)));
+        let x349 = s6 * x343 + c6 * x344;
+        let x350 = 0.068832705569f64 * x328
+            + (x79 * x201 + w5_y * x202 + 0.32993510539000004f64 * x334)
+            + (c6 * x343 - s6 * x344);
+        let x351 = 0.16496755269500002f64 * x328
+            + (-0.137665411138f64 * x334 - (x79 * x200 + w5_x * x202)) - x345;
+        let x352 = 0.005511034382675315f64 * x333 - 0.00010375891721868492f64 * x328
+            - 0.0008841235305078049f64 * x332
+            + (x88 * x201 + w5_y * x205 - (w5_z * x204 - x87 * x195))
+            - 0.068832705569f64 * x326 + (c6 * x346 - s6 * x347);
+        let x353 = 0.005511034382675315f64 * x332 + 0.000093569097314605f64 * x328
+            + (w5_z * x203 - x86 * x195 - (x88 * x200 + w5_x * x205))
+            - 0.16496755269500002f64 * x326 - x348 - 0.088f64 * x349;
+        let x354 = 0.16496755269500002f64 * x331 + 0.068832705569f64 * x330
+            + (0.000093569097314605f64 * x333 + 0.030389507210667306f64 * x328
+                - 0.00010375891721868492f64 * x332
+                + (x87 * x200 + w5_x * x204 - (x86 * x201 + w5_y * x203)))
+            + (s6 * x346 + c6 * x347) - 0.088f64 * x345;
+        let x355 = 0.029307465076f64 * x329 - (x65 * x196 - x67 * x195)
+            - 0.067870631425f64 * x318 + (c5 * x350 - s5 * x351);
+        let x356 = -0.13574126285f64 * x329 - (x67 * x194 + w4_x * x196)
+            - 0.014653732538f64 * x318
+            - (-0.068832705569f64 * x332 - 0.16496755269500002f64 * x333
+                + (0.16496755269500002f64 * x335
+                    - 0.068832705569f64 * (w5_z * x201 - w5_y * x195)) + x349);
+        let x357 = 0.067870631425f64 * x327 - 0.014653732538f64 * x328
+            + (-0.014653732538f64 * (w4_z * x194 + w4_x * x188)
+                - 0.067870631425f64 * (x65 * x188 - w4_z * x195))
+            + (s5 * x350 + c5 * x351);
+        let x358 = 0.067870631425f64 * x323
+            + (0.024230847133882086f64 * x327
+                + (0.0015152444733270301f64 * x328 - 0.004600245517563105f64 * x318)
+                - (x65 * x199 - x76 * x195 + (x75 * x188 + w4_z * x198)))
+            + (c5 * x352 - s5 * x353);
+        let x359 = 0.014653732538f64 * x323
+            + (0.0021640520520981297f64 * x318 - 0.0015152444733270301f64 * x327
+                + (x74 * x188 + w4_z * x197 - (x76 * x194 + w4_x * x199))) - x354;
+        let x360 = 0.014653732538f64 * x326 - 0.067870631425f64 * x325
+            + (0.027133159263935513f64 * x318 - 0.0021640520520981297f64 * x328
+                - 0.004600245517563105f64 * x327
+                + (x75 * x194 + w4_x * x198 + (x65 * x197 - x74 * x195)))
+            + (s5 * x352 + c5 * x353);
+        let x361 = c4 * x355 - s4 * x356;
+        let x362 = s4 * x355 + c4 * x356;
+        let x363 = 1.720683553603f64 * x309
+            + (x48 * x188 + w3_y * x189 - 0.9801605493000001f64 * x319) + x361;
+        let x364 = 0.49008027465000004f64 * x309
+            + (3.441367107206f64 * x319 - (w3_x * x189 - x48 * x187)) + x357;
+        let x365 = 1.720683553603f64 * x317 + 0.49008027465000004f64 * x318
+            + (0.49008027465000004f64 * x320 + 1.720683553603f64 * x321) - x362;
+        let x366 = 0.5408292849391829f64 * x317
+            + (0.13876407268546084f64 * x318 - 0.0039053550262761003f64 * x309)
+            + (x57 * x188 + w3_y * x192 - (w3_z * x191 - x56 * x183))
+            - 1.720683553603f64 * x313 + (c4 * x358 - s4 * x359) - 0.384f64 * x362;
+        let x367 = 0.13876407268546084f64 * x317 + 0.0016444875773692705f64 * x309
+            + (w3_z * x190 - x55 * x183 - (w3_x * x192 - x57 * x187))
+            - 0.49008027465000004f64 * x313 + x360 - 0.0825f64 * x362;
+        let x368 = -0.0825f64 * x357 - 0.384f64 * x361
+            + (-0.49008027465000004f64 * x316 - 1.720683553603f64 * x315
+                + (0.0039053550262761003f64 * x317
+                    + (-0.0016444875773692705f64 * x318 - 0.632524057252814f64 * x309)
+                    + (w3_x * x191 - x56 * x187 - (x55 * x188 + w3_y * x190)))
+                - (s4 * x358 + c4 * x359));
+        let x369 = 0.028227094878000014f64 * x18
+            + (x35 * x183 + w2_y * x310 + 1.368315919744f64 * x311)
+            + (c3 * x363 - s3 * x364);
+        let x370 = 0.05645418975600003f64 * x311 - (w2_x * x310 - x35 * x182)
+            - 0.684157959872f64 * x18 - x365;
+        let x371 = 0.01159586409516608f64 * x308
+            + (0.005487648106562256f64 * x18 - 0.00012191242095074308f64 * x309)
+            + (x41 * x183 + w2_y * x186 - (w2_z * x185 - x13 * x40))
+            - 0.028227094878000014f64 * x304 + (c3 * x366 - s3 * x367);
+        let x372 = 0.684157959872f64 * x304
+            + (0.004377257121839584f64 * x18 - 0.00012191242095074308f64 * x308
+                + (w2_z * x184 - x13 * x39 - (w2_x * x186 - x41 * x182))) - x368
+            - 0.0825f64 * (s3 * x363 + c3 * x364);
+        let x373 = 0.684157959872f64 * x307 - 0.028227094878000014f64 * x306
+            + (-0.004377257121839584f64 * x309 - 0.12445520614822149f64 * x18
+                - 0.005487648106562256f64 * x308
+                + (w2_x * x185 - x40 * x182 - (x39 * x183 + w2_y * x184)))
+            + (s3 * x366 + c3 * x367) - 0.0825f64 * x365;
+        let x374 = x33 + qd[2] * x214;
+        let x375 = x31 - x32 - x34;
+        let x376 = 0.028227094878000014f64 * w2_y - 0.684157959872f64 * x214;
+        let x377 = acc2_y - 0.165f64 * (w2_y * x214);
+        let x378 = 0.0825f64 * (x43 + w2_x * x214) - acc2_x;
+        let x379 = 0.0825f64 * x38 - 0.0825f64 * x375;
+        let x380 = c3 * x377 + s3 * x379;
+        let x381 = c3 * x379 - s3 * x377;
+        let x382 = c3 * x374 - qd[3] * x178;
+        let x383 = s3 * x374 + qd[3] * x179;
+        let x384 = w3_z * x214;
+        let x385 = w3_z * x179 - w3_x * x214;
+        let x386 = w3_z * x178 + w3_y * x214;
+        let x387 = w3_y * x221 - x60 * x178 - 0.165f64 * x384 + (x380 + 0.384f64 * x375);
+        let x388 = 0.768f64 * x384 - (x60 * x179 + w3_x * x221)
+            + (x381 + 0.0825f64 * x375);
+        let x389 = -0.0825f64 * x385 - 0.384f64 * x386
+            + (0.384f64 * x382 - 0.0825f64 * x383 - x378);
+        let x390 = c4 * x387 - s4 * x389;
+        let x391 = s4 * x387 + c4 * x389;
+        let x392 = c4 * x382 + s4 * x375 - qd[4] * x223;
+        let x393 = s4 * x382 - c4 * x375 + qd[4] * x222;
+        let x394 = w4_z * x178;
+        let x395 = c5 * x390 + s5 * x388;
+        let x396 = c5 * x388 - s5 * x390;
+        let x397 = c5 * x392 - s5 * x383 - qd[5] * x229;
+        let x398 = s5 * x392 + c5 * x383 + qd[5] * x228;
+        let x399 = w5_z * x223;
+        let x400 = w5_z * x228 + w5_x * x223;
+        let x401 = x395 + (0.176f64 * (w5_y * x229) - 0.176f64 * x399);
+        let x402 = 0.088f64 * (w5_y * x228 - w5_x * x229) + (x396 + 0.088f64 * x393);
+        let x403 = 0.088f64 * x400 + (x391 + 0.088f64 * x398);
+        let x404 = c6 * x401 + s6 * x403;
+        let x405 = c6 * x403 - s6 * x401;
+        let x406 = c6 * x397 + s6 * x393 + qd[6] * x235;
+        let x407 = c6 * x393 - s6 * x397 - qd[6] * x234;
+        let x408 = x104 * x235 + w6_y * x238 - (x103 * x229 + w6_z * x237)
+            + (payload.mass * x404 + (x1 * x407 - x7 * x398));
+        let x409 = x101 * x229 + w6_z * x236 - (x104 * x234 + w6_x * x238)
+            + (payload.mass * x405 + (x6 * x398 - x1 * x406));
+        let x410 = x103 * x234 + w6_x * x237 - (x101 * x235 + w6_y * x236)
+            + (x7 * x406 - x6 * x407 - payload.mass * x402);
+        let x411 = x8 * x406 + (x10 * x407 + x11 * x398)
+            + (x113 * x235 + w6_y * x241 - (x112 * x229 + w6_z * x240))
+            - (x7 * x402 + x1 * x405);
+        let x412 = x1 * x404 + x6 * x402
+            + (x10 * x406 + (x5 * x407 + x12 * x398)
+                + (x110 * x229 + w6_z * x239 - (x113 * x234 + w6_x * x241)));
+        let x413 = x6 * x405 - x7 * x404
+            + (x11 * x406 + (x12 * x407 + x9 * x398)
+                + (x112 * x234 + w6_x * x240 - (x110 * x235 + w6_y * x239)));
+        let x414 = s6 * x408 + c6 * x409;
+        let x415 = 0.068832705569f64 * x393
+            + (w5_y * x230 - x79 * x229 - 0.32993510539000004f64 * x399)
+            + (c6 * x408 - s6 * x409);
+        let x416 = 0.16496755269500002f64 * x393
+            + (0.137665411138f64 * x399 - (x79 * x228 + w5_x * x230)) - x410;
+        let x417 = -0.005511034382675315f64 * x398 - 0.00010375891721868492f64 * x393
+            - 0.0008841235305078049f64 * x397
+            + (w5_y * x233 - x88 * x229 - (x87 * x223 + w5_z * x232))
+            - 0.068832705569f64 * x391 + (c6 * x411 - s6 * x412);
+        let x418 = 0.005511034382675315f64 * x397 + 0.000093569097314605f64 * x393
+            + (x86 * x223 + w5_z * x231 - (x88 * x228 + w5_x * x233))
+            - 0.16496755269500002f64 * x391 - x413 - 0.088f64 * x414;
+        let x419 = 0.16496755269500002f64 * x396 + 0.068832705569f64 * x395
+            + (0.030389507210667306f64 * x393 - 0.000093569097314605f64 * x398
+                - 0.00010375891721868492f64 * x397
+                + (x87 * x228 + w5_x * x232 - (w5_y * x231 - x86 * x229)))
+            + (s6 * x411 + c6 * x412) - 0.088f64 * x410;
+        let x420 = 0.067870631425f64 * x383
+            + (-(x67 * x223 + x65 * x224) - 0.029307465076f64 * x394)
+            + (c5 * x415 - s5 * x416);
+        let x421 = 0.014653732538f64 * x383
+            + (0.13574126285f64 * x394 - (x67 * x222 + w4_x * x224))
+            - (0.16496755269500002f64 * x398 - 0.068832705569f64 * x397
+                + (0.16496755269500002f64 * x400
+                    - 0.068832705569f64 * (w5_y * x223 - w5_z * x229)) + x414);
+        let x422 = 0.067870631425f64 * x392 - 0.014653732538f64 * x393
+            + (-0.014653732538f64 * (w4_z * x222 - w4_x * x178)
+                - 0.067870631425f64 * (w4_z * x223 - x65 * x178))
+            + (s5 * x415 + c5 * x416);
+        let x423 = 0.067870631425f64 * x388
+            + (0.024230847133882086f64 * x392
+                + (0.0015152444733270301f64 * x393 + 0.004600245517563105f64 * x383)
+                - (x76 * x223 + x65 * x227 + (w4_z * x226 - x75 * x178)))
+            + (c5 * x417 - s5 * x418);
+        let x424 = 0.014653732538f64 * x388
+            + (-0.0015152444733270301f64 * x392 - 0.0021640520520981297f64 * x383
+                + (w4_z * x225 - x74 * x178 - (x76 * x222 + w4_x * x227))) - x419;
+        let x425 = 0.014653732538f64 * x391 - 0.067870631425f64 * x390
+            + (-0.0021640520520981297f64 * x393 - 0.027133159263935513f64 * x383
+                - 0.004600245517563105f64 * x392
+                + (x75 * x222 + w4_x * x226 + (x74 * x223 + x65 * x225)))
+            + (s5 * x417 + c5 * x418);
+        let x426 = c4 * x420 - s4 * x421;
+        let x427 = s4 * x420 + c4 * x421;
+        let x428 = 1.720683553603f64 * x375
+            + (w3_y * x217 - x48 * x178 - 0.9801605493000001f64 * x384) + x426;
+        let x429 = 0.49008027465000004f64 * x375
+            + (3.441367107206f64 * x384 - (x48 * x179 + w3_x * x217)) + x422;
+        let x430 = 1.720683553603f64 * x382 - 0.49008027465000004f64 * x383
+            + (-0.49008027465000004f64 * x385 - 1.720683553603f64 * x386) - x427;
+        let x431 = 0.5408292849391829f64 * x382
+            + (-0.13876407268546084f64 * x383 - 0.0039053550262761003f64 * x375)
+            + (w3_y * x220 - x57 * x178 - (w3_z * x219 - x56 * x214))
+            - 1.720683553603f64 * x378 + (c4 * x423 - s4 * x424) - 0.384f64 * x427;
+        let x432 = 0.13876407268546084f64 * x382 + 0.0016444875773692705f64 * x375
+            + (w3_z * x218 - x55 * x214 - (x57 * x179 + w3_x * x220))
+            - 0.49008027465000004f64 * x378 + x425 - 0.0825f64 * x427;
+        let x433 = -0.0825f64 * x422 - 0.384f64 * x426
+            + (-0.49008027465000004f64 * x381 - 1.720683553603f64 * x380
+                + (0.0039053550262761003f64 * x382
+                    + (0.0016444875773692705f64 * x383 - 0.632524057252814f64 * x375)
+                    + (x56 * x179 + w3_x * x219 - (w3_y * x218 - x55 * x178)))
+                - (s4 * x423 + c4 * x424));
+        let x434 = x35 * x214 + w2_y * x376 + (c3 * x428 - s3 * x429);
+        let x435 = x36 + w2_x * x376 + x430;
+        let x436 = 0.01159586409516608f64 * x374 - 0.00012191242095074308f64 * x375
+            + (x41 * x214 + w2_y * x216 + 0.00012191242095074308f64 * x38)
+            + (c3 * x431 - s3 * x432);
+        let x437 = w2_z * x215 - (x42 + w2_x * x216) - 0.00012191242095074308f64 * x374
+            - x433 - 0.0825f64 * (s3 * x428 + c3 * x429);
+        let x438 = -0.684157959872f64 * acc2_x - 0.028227094878000014f64 * acc2_y
+            + (-0.005487648106562256f64 * x374 - 0.004377257121839584f64 * x375
+                + (w2_y * x40 - 0.00012191242095074308f64 * x44
+                    - (x39 * x214 + w2_y * x215))) + (s3 * x431 + c3 * x432)
+            - 0.0825f64 * x430;
+        let x439 = acc3_y + (w3_y * x245 - x62);
+        let x440 = acc3_x + (x61 + w3_x * x245);
+        let x441 = -0.0825f64 * x53 - 0.384f64 * x52
             + (0.384f64 * dw3_y - 0.0825f64 * dw3_x);
-        let x529 = c4 * x526 - s4 * x528;
-        let x530 = s4 * x526 + c4 * x528;
-        let x531 = c4 * dw3_y - qd[4] * x315;
-        let x532 = s4 * dw3_y + qd[4] * x314;
-        let x533 = w3_x * w4_z;
-        let x534 = c5 * x529 - s5 * x527;
-        let x535 = s5 * x529 + c5 * x527;
-        let x536 = c5 * x531 - s5 * dw3_x - qd[5] * x326;
-        let x537 = s5 * x531 + c5 * dw3_x + qd[5] * x325;
-        let x538 = w5_z * x315;
-        let x539 = w5_z * x325 + w5_x * x315;
-        let x540 = x534 + (0.176f64 * (w5_y * x326) - 0.176f64 * x538);
-        let x541 = 0.088f64 * (w5_y * x325 - w5_x * x326) + (0.088f64 * x532 - x535);
-        let x542 = 0.088f64 * x539 + (x530 + 0.088f64 * x537);
-        let x543 = c6 * x540 + s6 * x542;
-        let x544 = c6 * x542 - s6 * x540;
-        let x545 = c6 * x536 + s6 * x532 + qd[6] * x332;
-        let x546 = c6 * x532 - s6 * x536 - qd[6] * x331;
-        let x547 = x131 * x332 + w6_y * x335 - (x130 * x326 + w6_z * x334)
-            + (payload.mass * x543 + (x1 * x546 - x7 * x537));
-        let x548 = x127 * x326 + w6_z * x333 - (x131 * x331 + w6_x * x335)
-            + (payload.mass * x544 + (x6 * x537 - x1 * x545));
-        let x549 = x130 * x331 + w6_x * x334 - (x127 * x332 + w6_y * x333)
-            + (x7 * x545 - x6 * x546 - payload.mass * x541);
-        let x550 = x8 * x545 + (x10 * x546 + x11 * x537)
-            + (x142 * x332 + w6_y * x338 - (x141 * x326 + w6_z * x337))
-            - (x7 * x541 + x1 * x544);
-        let x551 = x1 * x543 + x6 * x541
-            + (x10 * x545 + (x5 * x546 + x12 * x537)
-                + (x138 * x326 + w6_z * x336 - (x142 * x331 + w6_x * x338)));
-        let x552 = x6 * x544 - x7 * x543
-            + (x11 * x545 + (x12 * x546 + x9 * x537)
-                + (x141 * x331 + w6_x * x337 - (x138 * x332 + w6_y * x336)));
-        let x553 = s6 * x547 + c6 * x548;
-        let x554 = 0.068832705569f64 * x532
-            + (w5_y * x327 - x97 * x326 - 0.32993510539000004f64 * x538)
-            + (c6 * x547 - s6 * x548);
-        let x555 = 0.16496755269500002f64 * x532
-            + (0.137665411138f64 * x538 - (x97 * x325 + w5_x * x327)) - x549;
-        let x556 = -0.005511034382675315f64 * x537 - 0.00010375891721868492f64 * x532
-            - 0.0008841235305078049f64 * x536
-            + (w5_y * x330 - x109 * x326 - (x108 * x315 + w5_z * x329))
-            - 0.068832705569f64 * x530 + (c6 * x550 - s6 * x551);
-        let x557 = 0.005511034382675315f64 * x536 + 0.000093569097314605f64 * x532
-            + (x106 * x315 + w5_z * x328 - (x109 * x325 + w5_x * x330))
-            - 0.16496755269500002f64 * x530 - x552 - 0.088f64 * x553;
-        let x558 = 0.068832705569f64 * x534 - 0.16496755269500002f64 * x535
-            + (0.030389507210667306f64 * x532 - 0.000093569097314605f64 * x537
-                - 0.00010375891721868492f64 * x536
-                + (x108 * x325 + w5_x * x329 - (w5_y * x328 - x106 * x326)))
-            + (s6 * x550 + c6 * x551) - 0.088f64 * x549;
-        let x559 = 0.067870631425f64 * dw3_x
-            + (-(x82 * x315 + x80 * x316) - 0.029307465076f64 * x533)
-            + (c5 * x554 - s5 * x555);
-        let x560 = 0.014653732538f64 * dw3_x
-            + (0.13574126285f64 * x533 - (x82 * x314 + w4_x * x316))
-            - (0.16496755269500002f64 * x537 - 0.068832705569f64 * x536
-                + (0.16496755269500002f64 * x539
-                    - 0.068832705569f64 * (w5_y * x315 - w5_z * x326)) + x553);
-        let x561 = 0.067870631425f64 * x531 - 0.014653732538f64 * x532
-            + (-0.014653732538f64 * (w4_z * x314 - w3_x * w4_x)
-                - 0.067870631425f64 * (w4_z * x315 - w3_x * x80))
-            + (s5 * x554 + c5 * x555);
-        let x562 = 0.024230847133882086f64 * x531
-            + (0.0015152444733270301f64 * x532 + 0.004600245517563105f64 * dw3_x)
-            - (x94 * x315 + x80 * x322 + (w4_z * x320 - w3_x * x93))
-            - 0.067870631425f64 * x527 + (c5 * x556 - s5 * x557);
-        let x563 = -0.0015152444733270301f64 * x531 - 0.0021640520520981297f64 * dw3_x
-            + (w4_z * x318 - w3_x * x91 - (x94 * x314 + w4_x * x322))
-            - 0.014653732538f64 * x527 - x558;
-        let x564 = 0.014653732538f64 * x530 - 0.067870631425f64 * x529
-            + (-0.0021640520520981297f64 * x532 - 0.027133159263935513f64 * dw3_x
-                - 0.004600245517563105f64 * x531
-                + (x93 * x314 + w4_x * x320 + (x91 * x315 + x80 * x318)))
-            + (s5 * x556 + c5 * x557);
-        let x565 = c4 * x559 - s4 * x560;
-        let x566 = s4 * x559 + c4 * x560;
-        let x567 = w3_y * x310 - x61 + x565;
-        let x568 = x561 - (x59 + w3_x * x310);
-        let x569 = 1.720683553603f64 * dw3_y - 0.49008027465000004f64 * dw3_x
-            + (-0.49008027465000004f64 * x63 - 1.720683553603f64 * x62) - x566;
-        let x570 = 0.5408292849391829f64 * dw3_y - 0.13876407268546084f64 * dw3_x
-            + (w3_y * x312 - x72 - 0.13876407268546084f64 * x63)
-            + (c4 * x562 - s4 * x563) - 0.384f64 * x566;
-        let x571 = x64 + (w3_z * x311 - (x71 + w3_x * x312)) + x564 - 0.0825f64 * x566;
-        let x572 = -0.0825f64 * x561 - 0.384f64 * x565
+        let x442 = c4 * x439 - s4 * x441;
+        let x443 = s4 * x439 + c4 * x441;
+        let x444 = c4 * dw3_y - qd[4] * x247;
+        let x445 = s4 * dw3_y + qd[4] * x246;
+        let x446 = w3_x * w4_z;
+        let x447 = c5 * x442 - s5 * x440;
+        let x448 = s5 * x442 + c5 * x440;
+        let x449 = c5 * x444 - s5 * dw3_x - qd[5] * x253;
+        let x450 = s5 * x444 + c5 * dw3_x + qd[5] * x252;
+        let x451 = w5_z * x247;
+        let x452 = w5_z * x252 + w5_x * x247;
+        let x453 = x447 + (0.176f64 * (w5_y * x253) - 0.176f64 * x451);
+        let x454 = 0.088f64 * (w5_y * x252 - w5_x * x253) + (0.088f64 * x445 - x448);
+        let x455 = 0.088f64 * x452 + (x443 + 0.088f64 * x450);
+        let x456 = c6 * x453 + s6 * x455;
+        let x457 = c6 * x455 - s6 * x453;
+        let x458 = c6 * x449 + s6 * x445 + qd[6] * x259;
+        let x459 = c6 * x445 - s6 * x449 - qd[6] * x258;
+        let x460 = x104 * x259 + w6_y * x262 - (x103 * x253 + w6_z * x261)
+            + (payload.mass * x456 + (x1 * x459 - x7 * x450));
+        let x461 = x101 * x253 + w6_z * x260 - (x104 * x258 + w6_x * x262)
+            + (payload.mass * x457 + (x6 * x450 - x1 * x458));
+        let x462 = x103 * x258 + w6_x * x261 - (x101 * x259 + w6_y * x260)
+            + (x7 * x458 - x6 * x459 - payload.mass * x454);
+        let x463 = x8 * x458 + (x10 * x459 + x11 * x450)
+            + (x113 * x259 + w6_y * x265 - (x112 * x253 + w6_z * x264))
+            - (x7 * x454 + x1 * x457);
+        let x464 = x1 * x456 + x6 * x454
+            + (x10 * x458 + (x5 * x459 + x12 * x450)
+                + (x110 * x253 + w6_z * x263 - (x113 * x258 + w6_x * x265)));
+        let x465 = x6 * x457 - x7 * x456
+            + (x11 * x458 + (x12 * x459 + x9 * x450)
+                + (x112 * x258 + w6_x * x264 - (x110 * x259 + w6_y * x263)));
+        let x466 = s6 * x460 + c6 * x461;
+        let x467 = 0.068832705569f64 * x445
+            + (w5_y * x254 - x79 * x253 - 0.32993510539000004f64 * x451)
+            + (c6 * x460 - s6 * x461);
+        let x468 = 0.16496755269500002f64 * x445
+            + (0.137665411138f64 * x451 - (x79 * x252 + w5_x * x254)) - x462;
+        let x469 = -0.005511034382675315f64 * x450 - 0.00010375891721868492f64 * x445
+            - 0.0008841235305078049f64 * x449
+            + (w5_y * x257 - x88 * x253 - (x87 * x247 + w5_z * x256))
+            - 0.068832705569f64 * x443 + (c6 * x463 - s6 * x464);
+        let x470 = 0.005511034382675315f64 * x449 + 0.000093569097314605f64 * x445
+            + (x86 * x247 + w5_z * x255 - (x88 * x252 + w5_x * x257))
+            - 0.16496755269500002f64 * x443 - x465 - 0.088f64 * x466;
+        let x471 = 0.068832705569f64 * x447 - 0.16496755269500002f64 * x448
+            + (0.030389507210667306f64 * x445 - 0.000093569097314605f64 * x450
+                - 0.00010375891721868492f64 * x449
+                + (x87 * x252 + w5_x * x256 - (w5_y * x255 - x86 * x253)))
+            + (s6 * x463 + c6 * x464) - 0.088f64 * x462;
+        let x472 = 0.067870631425f64 * dw3_x
+            + (-(x67 * x247 + x65 * x248) - 0.029307465076f64 * x446)
+            + (c5 * x467 - s5 * x468);
+        let x473 = 0.014653732538f64 * dw3_x
+            + (0.13574126285f64 * x446 - (x67 * x246 + w4_x * x248))
+            - (0.16496755269500002f64 * x450 - 0.068832705569f64 * x449
+                + (0.16496755269500002f64 * x452
+                    - 0.068832705569f64 * (w5_y * x247 - w5_z * x253)) + x466);
+        let x474 = 0.067870631425f64 * x444 - 0.014653732538f64 * x445
+            + (-0.014653732538f64 * (w4_z * x246 - w3_x * w4_x)
+                - 0.067870631425f64 * (w4_z * x247 - w3_x * x65))
+            + (s5 * x467 + c5 * x468);
+        let x475 = 0.024230847133882086f64 * x444
+            + (0.0015152444733270301f64 * x445 + 0.004600245517563105f64 * dw3_x)
+            - (x76 * x247 + x65 * x251 + (w4_z * x250 - w3_x * x75))
+            - 0.067870631425f64 * x440 + (c5 * x469 - s5 * x470);
+        let x476 = -0.0015152444733270301f64 * x444 - 0.0021640520520981297f64 * dw3_x
+            + (w4_z * x249 - w3_x * x74 - (x76 * x246 + w4_x * x251))
+            - 0.014653732538f64 * x440 - x471;
+        let x477 = 0.014653732538f64 * x443 - 0.067870631425f64 * x442
+            + (-0.0021640520520981297f64 * x445 - 0.027133159263935513f64 * dw3_x
+                - 0.004600245517563105f64 * x444
+                + (x75 * x246 + w4_x * x250 + (x74 * x247 + x65 * x249)))
+            + (s5 * x469 + c5 * x470);
+        let x478 = c4 * x472 - s4 * x473;
+        let x479 = s4 * x472 + c4 * x473;
+        let x480 = w3_y * x242 - x51 + x478;
+        let x481 = x474 - (x49 + w3_x * x242);
+        let x482 = 1.720683553603f64 * dw3_y - 0.49008027465000004f64 * dw3_x
+            + (-0.49008027465000004f64 * x53 - 1.720683553603f64 * x52) - x479;
+        let x483 = 0.5408292849391829f64 * dw3_y - 0.13876407268546084f64 * dw3_x
+            + (w3_y * x244 - x59 - 0.13876407268546084f64 * x53)
+            + (c4 * x475 - s4 * x476) - 0.384f64 * x479;
+        let x484 = x54 + (w3_z * x243 - (x58 + w3_x * x244)) + x477 - 0.0825f64 * x479;
+        let x485 = -0.0825f64 * x474 - 0.384f64 * x478
             + (0.49008027465000004f64 * acc3_x - 1.720683553603f64 * acc3_y
                 + (0.0039053550262761003f64 * dw3_y + 0.0016444875773692705f64 * dw3_x
-                    + (w3_y * x69 + 0.13876407268546084f64 * (w3_x * w3_y)
-                        - (w3_y * x311 - w3_x * x67))) - (s4 * x562 + c4 * x563));
-        let x573 = c3 * x567 - x176 - (x177 + s3 * x568);
-        let x574 = c3 * x570 - x180 - (x181 + s3 * x571);
-        let x575 = -x572 - 0.0825f64 * (x174 + s3 * x567 + (c3 * x568 - x175));
-        let x576 = x178 + s3 * x570 + (c3 * x571 - x179) - 0.0825f64 * x569;
-        let x577 = qd[5] * x343 - c5 * x81;
-        let x578 = s5 * x81 + qd[5] * x342;
-        let x579 = w4_x * w5_z;
-        let x580 = w4_x * w5_x - w5_z * x342;
-        let x581 = -0.176f64 * (w5_y * x343) - 0.176f64 * x579 - x387;
-        let x582 = 0.088f64 * (w5_x * x343 - w5_y * x342) + (x388 + 0.088f64 * dw4_x);
-        let x583 = 0.088f64 * x580 + (acc4_x - 0.088f64 * x578);
-        let x584 = c6 * x581 + s6 * x583;
-        let x585 = c6 * x583 - s6 * x581;
-        let x586 = c6 * x577 + s6 * dw4_x + qd[6] * x354;
-        let x587 = c6 * dw4_x - s6 * x577 - qd[6] * x353;
-        let x588 = x131 * x354 + w6_y * x357 + (x130 * x343 + w6_z * x356)
-            + (payload.mass * x584 + (x1 * x587 + x7 * x578));
-        let x589 = w6_z * x355 - x127 * x343 - (x131 * x353 + w6_x * x357)
-            + (payload.mass * x585 - (x6 * x578 + x1 * x586));
-        let x590 = x130 * x353 - w6_x * x356 - (x127 * x354 + w6_y * x355)
-            + (x7 * x586 - x6 * x587 - payload.mass * x582);
-        let x591 = x8 * x586 + (x10 * x587 - x11 * x578)
-            + (x142 * x354 + w6_y * x360 - (w6_z * x359 - x141 * x343))
-            - (x7 * x582 + x1 * x585);
-        let x592 = x1 * x584 + x6 * x582
-            + (x10 * x586 + (x5 * x587 - x12 * x578)
-                + (w6_z * x358 - x138 * x343 - (x142 * x353 + w6_x * x360)));
-        let x593 = x6 * x585 - x7 * x584
-            + (x11 * x586 + (x12 * x587 - x9 * x578)
-                + (x141 * x353 + w6_x * x359 - (x138 * x354 + w6_y * x358)));
-        let x594 = s6 * x588 + c6 * x589;
-        let x595 = 0.068832705569f64 * dw4_x
-            + (x97 * x343 + w5_y * x344 - 0.32993510539000004f64 * x579)
-            + (c6 * x588 - s6 * x589);
-        let x596 = 0.16496755269500002f64 * dw4_x
-            + (0.137665411138f64 * x579 - (w5_x * x344 - x97 * x342)) - x590;
-        let x597 = 0.005511034382675315f64 * x578 - 0.00010375891721868492f64 * dw4_x
-            - 0.0008841235305078049f64 * x577
-            + (x109 * x343 + w5_y * x350 - (w4_x * x108 + w5_z * x348))
-            - 0.068832705569f64 * acc4_x + (c6 * x591 - s6 * x592);
-        let x598 = 0.005511034382675315f64 * x577 + 0.000093569097314605f64 * dw4_x
-            + (w4_x * x106 + w5_z * x346 - (w5_x * x350 - x109 * x342))
-            - 0.16496755269500002f64 * acc4_x - x593 - 0.088f64 * x594;
-        let x599 = 0.16496755269500002f64 * x388 - 0.068832705569f64 * x387
-            + (0.000093569097314605f64 * x578 + 0.030389507210667306f64 * dw4_x
-                - 0.00010375891721868492f64 * x577
-                + (w5_x * x348 - x108 * x342 - (x106 * x343 + w5_y * x346)))
-            + (s6 * x591 + c6 * x592) - 0.088f64 * x590;
-        let x600 = c5 * x595 - s5 * x596 - (x85 + x80 * x339);
-        let x601 = w4_x * x339 - x83
-            + (-0.068832705569f64 * x577 - 0.16496755269500002f64 * x578
-                + (0.16496755269500002f64 * x580
-                    - 0.068832705569f64 * (w5_z * x343 + w4_x * w5_y)) + x594);
-        let x602 = -0.067870631425f64 * x81 - 0.014653732538f64 * dw4_x
-            + (0.014653732538f64 * x87 - 0.067870631425f64 * x86)
-            + (s5 * x595 + c5 * x596);
-        let x603 = 0.0015152444733270301f64 * dw4_x - 0.024230847133882086f64 * x81
-            - (x96 + x80 * x341 + 0.0015152444733270301f64 * x87)
-            + (c5 * x597 - s5 * x598);
-        let x604 = x88 + (w4_z * x340 - (w4_x * x341 - x95)) - x599;
-        let x605 = 0.014653732538f64 * acc4_x + 0.067870631425f64 * acc5_z
-            + (0.004600245517563105f64 * x81 - 0.0021640520520981297f64 * dw4_x
-                + (0.0015152444733270301f64 * (w4_x * x80) - x80 * x93
-                    + (w4_x * x91 + x80 * x340))) + (s5 * x597 + c5 * x598);
-        let x606 = c4 * x600 - x166 - (x167 - s4 * x601);
-        let x607 = x164 + s4 * x600 - (x165 + c4 * x601);
-        let x608 = c4 * x603 - x172 - (x173 + s4 * x604) - 0.384f64 * x607;
-        let x609 = x605 - 0.0825f64 * x607;
-        let x610 = -0.0825f64 * x602 - 0.384f64 * x606
-            - (x170 + s4 * x603 + (c4 * x604 - x171));
-        let x611 = c3 * x606 - s3 * x602;
-        let x612 = c3 * x608 - s3 * x609;
-        let x613 = -x610 - 0.0825f64 * (s3 * x606 + c3 * x602);
-        let x614 = s3 * x608 + c3 * x609 + 0.0825f64 * x607;
-        let x615 = acc5_y + 0.176f64 * x113;
-        let x616 = 0.088f64 * (x112 - w5_x * w5_x) - acc5_x;
-        let x617 = 0.088f64 * x102 + 0.088f64 * dw5_x;
-        let x618 = c6 * x615 + s6 * x617;
-        let x619 = c6 * x617 - s6 * x615;
-        let x620 = c6 * dw5_y - qd[6] * x365;
-        let x621 = s6 * dw5_y + qd[6] * x364;
-        let x622 = w6_y * x370 - x131 * x365 - (w5_x * x130 + w6_z * x369)
-            + (payload.mass * x618 - (x1 * x621 + x7 * dw5_x));
-        let x623 = w5_x * x127 - w6_z * x367 - (x131 * x364 + w6_x * x370)
-            + (payload.mass * x619 + (x6 * dw5_x - x1 * x620));
-        let x624 = x130 * x364 + w6_x * x369 + (x127 * x365 + w6_y * x367)
-            + (x7 * x620 + x6 * x621 - payload.mass * x616);
-        let x625 = x8 * x620 + (x11 * dw5_x - x10 * x621)
-            + (w6_y * x376 - x142 * x365 - (w5_x * x141 + w6_z * x374))
-            - (x7 * x616 + x1 * x619);
-        let x626 = x1 * x618 + x6 * x616
-            + (x10 * x620 + (x12 * dw5_x - x5 * x621)
-                + (w5_x * x138 + w6_z * x372 - (x142 * x364 + w6_x * x376)));
-        let x627 = x6 * x619 - x7 * x618
-            + (x11 * x620 + (x9 * dw5_x - x12 * x621)
-                + (x141 * x364 + w6_x * x374 - (w6_y * x372 - x138 * x365)));
-        let x628 = s6 * x622 + c6 * x623;
-        let x629 = w5_y * x361 - x100 + (c6 * x622 - s6 * x623);
-        let x630 = x98 + w5_x * x361 + x624;
-        let x631 = 0.16496755269500002f64 * dw5_x - 0.068832705569f64 * dw5_y
-            + (0.16496755269500002f64 * x102 + 0.068832705569f64 * x101) + x628;
-        let x632 = -0.0008841235305078049f64 * dw5_y - 0.005511034382675315f64 * dw5_x
-            + (w5_y * x363 - x111 - 0.005511034382675315f64 * x102)
-            + (c6 * x625 - s6 * x626);
-        let x633 = x103 + (w5_z * x362 - (x110 + w5_x * x363)) - x627 - 0.088f64 * x628;
-        let x634 = 0.068832705569f64 * acc5_y - 0.16496755269500002f64 * acc5_x
+                    + (w3_y * x56 + 0.13876407268546084f64 * (w3_x * w3_y)
+                        - (w3_y * x243 - w3_x * x55))) - (s4 * x475 + c4 * x476));
+        let x486 = c3 * x480 - x147 - (x148 + s3 * x481);
+        let x487 = c3 * x483 - x151 - (x152 + s3 * x484);
+        let x488 = -x485 - 0.0825f64 * (x145 + s3 * x480 + (c3 * x481 - x146));
+        let x489 = x149 + s3 * x483 + (c3 * x484 - x150) - 0.0825f64 * x482;
+        let x490 = qd[5] * x270 - c5 * x66;
+        let x491 = s5 * x66 + qd[5] * x269;
+        let x492 = w4_x * w5_z;
+        let x493 = w4_x * w5_x - w5_z * x269;
+        let x494 = -0.176f64 * (w5_y * x270) - 0.176f64 * x492 - x300;
+        let x495 = 0.088f64 * (w5_x * x270 - w5_y * x269) + (x301 + 0.088f64 * dw4_x);
+        let x496 = 0.088f64 * x493 + (acc4_x - 0.088f64 * x491);
+        let x497 = c6 * x494 + s6 * x496;
+        let x498 = c6 * x496 - s6 * x494;
+        let x499 = c6 * x490 + s6 * dw4_x + qd[6] * x276;
+        let x500 = c6 * dw4_x - s6 * x490 - qd[6] * x275;
+        let x501 = x104 * x276 + w6_y * x279 + (x103 * x270 + w6_z * x278)
+            + (payload.mass * x497 + (x1 * x500 + x7 * x491));
+        let x502 = w6_z * x277 - x101 * x270 - (x104 * x275 + w6_x * x279)
+            + (payload.mass * x498 - (x6 * x491 + x1 * x499));
+        let x503 = x103 * x275 - w6_x * x278 - (x101 * x276 + w6_y * x277)
+            + (x7 * x499 - x6 * x500 - payload.mass * x495);
+        let x504 = x8 * x499 + (x10 * x500 - x11 * x491)
+            + (x113 * x276 + w6_y * x282 - (w6_z * x281 - x112 * x270))
+            - (x7 * x495 + x1 * x498);
+        let x505 = x1 * x497 + x6 * x495
+            + (x10 * x499 + (x5 * x500 - x12 * x491)
+                + (w6_z * x280 - x110 * x270 - (x113 * x275 + w6_x * x282)));
+        let x506 = x6 * x498 - x7 * x497
+            + (x11 * x499 + (x12 * x500 - x9 * x491)
+                + (x112 * x275 + w6_x * x281 - (x110 * x276 + w6_y * x280)));
+        let x507 = s6 * x501 + c6 * x502;
+        let x508 = 0.068832705569f64 * dw4_x
+            + (x79 * x270 + w5_y * x271 - 0.32993510539000004f64 * x492)
+            + (c6 * x501 - s6 * x502);
+        let x509 = 0.16496755269500002f64 * dw4_x
+            + (0.137665411138f64 * x492 - (w5_x * x271 - x79 * x269)) - x503;
+        let x510 = 0.005511034382675315f64 * x491 - 0.00010375891721868492f64 * dw4_x
+            - 0.0008841235305078049f64 * x490
+            + (x88 * x270 + w5_y * x274 - (w4_x * x87 + w5_z * x273))
+            - 0.068832705569f64 * acc4_x + (c6 * x504 - s6 * x505);
+        let x511 = 0.005511034382675315f64 * x490 + 0.000093569097314605f64 * dw4_x
+            + (w4_x * x86 + w5_z * x272 - (w5_x * x274 - x88 * x269))
+            - 0.16496755269500002f64 * acc4_x - x506 - 0.088f64 * x507;
+        let x512 = 0.16496755269500002f64 * x301 - 0.068832705569f64 * x300
+            + (0.000093569097314605f64 * x491 + 0.030389507210667306f64 * dw4_x
+                - 0.00010375891721868492f64 * x490
+                + (w5_x * x273 - x87 * x269 - (x86 * x270 + w5_y * x272)))
+            + (s6 * x504 + c6 * x505) - 0.088f64 * x503;
+        let x513 = c5 * x508 - s5 * x509 - (x70 + x65 * x266);
+        let x514 = w4_x * x266 - x68
+            + (-0.068832705569f64 * x490 - 0.16496755269500002f64 * x491
+                + (0.16496755269500002f64 * x493
+                    - 0.068832705569f64 * (w5_z * x270 + w4_x * w5_y)) + x507);
+        let x515 = -0.067870631425f64 * x66 - 0.014653732538f64 * dw4_x
+            + (0.014653732538f64 * x72 - 0.067870631425f64 * x71)
+            + (s5 * x508 + c5 * x509);
+        let x516 = 0.0015152444733270301f64 * dw4_x - 0.024230847133882086f64 * x66
+            - (x78 + x65 * x268 + 0.0015152444733270301f64 * x72)
+            + (c5 * x510 - s5 * x511);
+        let x517 = x73 + (w4_z * x267 - (w4_x * x268 - x77)) - x512;
+        let x518 = 0.014653732538f64 * acc4_x + 0.067870631425f64 * acc5_z
+            + (0.004600245517563105f64 * x66 - 0.0021640520520981297f64 * dw4_x
+                + (0.0015152444733270301f64 * (w4_x * x65) - x65 * x75
+                    + (w4_x * x74 + x65 * x267))) + (s5 * x510 + c5 * x511);
+        let x519 = c4 * x513 - x137 - (x138 - s4 * x514);
+        let x520 = x135 + s4 * x513 - (x136 + c4 * x514);
+        let x521 = c4 * x516 - x143 - (x144 + s4 * x517) - 0.384f64 * x520;
+        let x522 = x518 - 0.0825f64 * x520;
+        let x523 = -0.0825f64 * x515 - 0.384f64 * x519
+            - (x141 + s4 * x516 + (c4 * x517 - x142));
+        let x524 = c3 * x519 - s3 * x515;
+        let x525 = c3 * x521 - s3 * x522;
+        let x526 = -x523 - 0.0825f64 * (s3 * x519 + c3 * x515);
+        let x527 = s3 * x521 + c3 * x522 + 0.0825f64 * x520;
+        let x528 = acc5_y + 0.176f64 * x92;
+        let x529 = 0.088f64 * (x91 - w5_x * w5_x) - acc5_x;
+        let x530 = 0.088f64 * x84 + 0.088f64 * dw5_x;
+        let x531 = c6 * x528 + s6 * x530;
+        let x532 = c6 * x530 - s6 * x528;
+        let x533 = c6 * dw5_y - qd[6] * x287;
+        let x534 = s6 * dw5_y + qd[6] * x286;
+        let x535 = w6_y * x290 - x104 * x287 - (w5_x * x103 + w6_z * x289)
+            + (payload.mass * x531 - (x1 * x534 + x7 * dw5_x));
+        let x536 = w5_x * x101 - w6_z * x288 - (x104 * x286 + w6_x * x290)
+            + (payload.mass * x532 + (x6 * dw5_x - x1 * x533));
+        let x537 = x103 * x286 + w6_x * x289 + (x101 * x287 + w6_y * x288)
+            + (x7 * x533 + x6 * x534 - payload.mass * x529);
+        let x538 = x8 * x533 + (x11 * dw5_x - x10 * x534)
+            + (w6_y * x293 - x113 * x287 - (w5_x * x112 + w6_z * x292))
+            - (x7 * x529 + x1 * x532);
+        let x539 = x1 * x531 + x6 * x529
+            + (x10 * x533 + (x12 * dw5_x - x5 * x534)
+                + (w5_x * x110 + w6_z * x291 - (x113 * x286 + w6_x * x293)));
+        let x540 = x6 * x532 - x7 * x531
+            + (x11 * x533 + (x9 * dw5_x - x12 * x534)
+                + (x112 * x286 + w6_x * x292 - (w6_y * x291 - x110 * x287)));
+        let x541 = s6 * x535 + c6 * x536;
+        let x542 = w5_y * x283 - x82 + (c6 * x535 - s6 * x536);
+        let x543 = x80 + w5_x * x283 + x537;
+        let x544 = 0.16496755269500002f64 * dw5_x - 0.068832705569f64 * dw5_y
+            + (0.16496755269500002f64 * x84 + 0.068832705569f64 * x83) + x541;
+        let x545 = -0.0008841235305078049f64 * dw5_y - 0.005511034382675315f64 * dw5_x
+            + (w5_y * x285 - x90 - 0.005511034382675315f64 * x84)
+            + (c6 * x538 - s6 * x539);
+        let x546 = x85 + (w5_z * x284 - (x89 + w5_x * x285)) - x540 - 0.088f64 * x541;
+        let x547 = 0.068832705569f64 * acc5_y - 0.16496755269500002f64 * acc5_x
             + (-0.00010375891721868492f64 * dw5_y - 0.000093569097314605f64 * dw5_x
-                + (w5_y * x108 + 0.005511034382675315f64 * x113
-                    - (w5_y * x362 - w5_x * x106))) + (s6 * x625 + c6 * x626)
-            - 0.088f64 * x624;
-        let x635 = c5 * x629 - x158 - (x159 - s5 * x630);
-        let x636 = x156 + s5 * x629 - (x157 + c5 * x630);
-        let x637 = c5 * x632 - x162 - (x163 + s5 * x633);
-        let x638 = x160 + s5 * x632 + (c5 * x633 - x161);
-        let x639 = c4 * x635 + s4 * x631;
-        let x640 = s4 * x635 - c4 * x631;
-        let x641 = c4 * x637 + s4 * x634 - 0.384f64 * x640;
-        let x642 = x638 - 0.0825f64 * x640;
-        let x643 = -0.0825f64 * x636 - 0.384f64 * x639 - (s4 * x637 - c4 * x634);
-        let x644 = c3 * x639 - s3 * x636;
-        let x645 = c3 * x641 - s3 * x642;
-        let x646 = -x643 - 0.0825f64 * (s3 * x639 + c3 * x636);
-        let x647 = s3 * x641 + c3 * x642 + 0.0825f64 * x640;
-        let x648 = w6_y * x377 - x133 + w6_z * x125 + (x122 - x124);
-        let x649 = w6_z * x129 + (x132 + w6_x * x377) + (x121 + x123);
-        let x650 = x7 * dw6_y + x6 * dw6_x
-            + (w6_y * x130 - w6_x * x125 + (w6_x * x127 + w6_y * x129));
-        let x651 = x146 + (x8 * dw6_y - x135 + (w6_y * x382 - x144 - w6_z * x379));
-        let x652 = x145 + (x134 - x5 * dw6_x + (w6_z * x378 - (x143 + w6_x * x382)));
-        let x653 = x11 * dw6_y - x12 * dw6_x
-            + (w6_y * x141 + w6_x * x379 - (w6_y * x378 - w6_x * x138))
+                + (w5_y * x87 + 0.005511034382675315f64 * x92
+                    - (w5_y * x284 - w5_x * x86))) + (s6 * x538 + c6 * x539)
+            - 0.088f64 * x537;
+        let x548 = c5 * x542 - x129 - (x130 - s5 * x543);
+        let x549 = x127 + s5 * x542 - (x128 + c5 * x543);
+        let x550 = c5 * x545 - x133 - (x134 + s5 * x546);
+        let x551 = x131 + s5 * x545 + (c5 * x546 - x132);
+        let x552 = c4 * x548 + s4 * x544;
+        let x553 = s4 * x548 - c4 * x544;
+        let x554 = c4 * x550 + s4 * x547 - 0.384f64 * x553;
+        let x555 = x551 - 0.0825f64 * x553;
+        let x556 = -0.0825f64 * x549 - 0.384f64 * x552 - (s4 * x550 - c4 * x547);
+        let x557 = c3 * x552 - s3 * x549;
+        let x558 = c3 * x554 - s3 * x555;
+        let x559 = -x556 - 0.0825f64 * (s3 * x552 + c3 * x549);
+        let x560 = s3 * x554 + c3 * x555 + 0.0825f64 * x553;
+        let x561 = w6_y * x294 - x106 + w6_z * x100 + (x97 - x99);
+        let x562 = w6_z * x102 + (x105 + w6_x * x294) + (x96 + x98);
+        let x563 = x7 * dw6_y + x6 * dw6_x
+            + (w6_y * x103 - w6_x * x100 + (w6_x * x101 + w6_y * x102));
+        let x564 = x117 + (x8 * dw6_y - x108 + (w6_y * x297 - x115 - w6_z * x296));
+        let x565 = x116 + (x107 - x5 * dw6_x + (w6_z * x295 - (x114 + w6_x * x297)));
+        let x566 = x11 * dw6_y - x12 * dw6_x
+            + (w6_y * x112 + w6_x * x296 - (w6_y * x295 - w6_x * x110))
             - (x6 * acc6_x + x7 * acc6_y);
-        let x654 = c6 * x648 - x149 - (x150 - s6 * x649);
-        let x655 = x147 + s6 * x648 - (x148 + c6 * x649);
-        let x656 = c6 * x651 - x154 - (x155 + s6 * x652);
-        let x657 = -x653 - 0.088f64 * x655;
-        let x658 = x152 + s6 * x651 + (c6 * x652 - x153) - 0.088f64 * x650;
-        let x659 = c5 * x654 + s5 * x650;
-        let x660 = s5 * x654 - c5 * x650;
-        let x661 = c5 * x656 - s5 * x657;
-        let x662 = s5 * x656 + c5 * x657;
-        let x663 = c4 * x659 + s4 * x655;
-        let x664 = s4 * x659 - c4 * x655;
-        let x665 = c4 * x661 + s4 * x658 - 0.384f64 * x664;
-        let x666 = x662 - 0.0825f64 * x664;
-        let x667 = -0.0825f64 * x660 - 0.384f64 * x663 - (s4 * x661 - c4 * x658);
-        let x668 = c3 * x663 - s3 * x660;
-        let x669 = c3 * x665 - s3 * x666;
-        let x670 = -x667 - 0.0825f64 * (s3 * x663 + c3 * x660);
-        let x671 = s3 * x665 + c3 * x666 + 0.0825f64 * x664;
-        let x672 = s1 * x13;
-        let x673 = s1 * x14 + c1 * x13;
-        let x674 = 0.632f64 * x386 - 0.316f64 * (c2 * x673);
-        let x675 = 0.632f64 * x385 + 0.316f64 * (s2 * x673);
-        let x676 = qd[2] * x191 - x385;
-        let x677 = x386 + qd[2] * x190;
-        let x678 = c1 * w2_z;
-        let x679 = x674 + (-0.165f64 * (w2_y * x191) - 0.165f64 * x678);
-        let x680 = 0.0825f64 * (w2_x * x191 - w2_y * x190) + (x675 - 0.0825f64 * x384);
-        let x681 = 0.0825f64 * (c1 * w2_x - w2_z * x190)
-            + (-0.632f64 * x672 - 0.0825f64 * x677);
-        let x682 = c3 * x679 + s3 * x681;
-        let x683 = c3 * x681 - s3 * x679;
-        let x684 = c3 * x676 - s3 * x384 + qd[3] * col0_dw3_y;
-        let x685 = c3 * x384 + s3 * x676 + qd[3] * col0_dw3_x;
-        let x686 = w3_z * x191;
-        let x687 = w3_z * col0_dw3_x - w3_x * x191;
-        let x688 = w3_z * col0_dw3_y - w3_y * x191;
-        let x689 = x73 * col0_dw3_y + w3_y * x196 - 0.165f64 * x686
-            + (x682 + 0.384f64 * x677);
-        let x690 = 0.768f64 * x686 - (x73 * col0_dw3_x + w3_x * x196)
-            + (x683 + 0.0825f64 * x677);
-        let x691 = 0.384f64 * x688 - 0.0825f64 * x687
-            + (0.384f64 * x684 - 0.0825f64 * x685 - x680);
-        let x692 = c4 * x689 - s4 * x691;
-        let x693 = s4 * x689 + c4 * x691;
-        let x694 = s4 * col0_dw3_x - c4 * x191;
-        let x695 = c4 * x684 + s4 * x677 - qd[4] * x694;
-        let x696 = s4 * x684 - c4 * x677 + qd[4] * col0_dw4_x;
-        let x697 = 0.067870631425f64 * col0_dw4_x - 0.014653732538f64 * x694;
-        let x698 = w4_z * col0_dw3_y;
-        let x699 = 0.024230847133882086f64 * col0_dw4_x
-            + (0.0015152444733270301f64 * x694 - 0.004600245517563105f64 * col0_dw3_y);
-        let x700 = 0.027133159263935513f64 * col0_dw3_y - 0.0021640520520981297f64 * x694
-            - 0.004600245517563105f64 * col0_dw4_x;
-        let x701 = c5 * x692 + s5 * x690;
-        let x702 = c5 * x690 - s5 * x692;
-        let x703 = c5 * x695 - s5 * x685 + qd[5] * col0_dw5_y;
-        let x704 = s5 * x695 + c5 * x685 + qd[5] * col0_dw5_x;
-        let x705 = w5_z * x694;
-        let x706 = w5_z * col0_dw5_x + w5_x * x694;
-        let x707 = 0.005511034382675315f64 * col0_dw5_y
-            - 0.00010375891721868492f64 * x694 - 0.0008841235305078049f64 * col0_dw5_x;
-        let x708 = 0.005511034382675315f64 * col0_dw5_x + 0.000093569097314605f64 * x694;
-        let x709 = 0.000093569097314605f64 * col0_dw5_y + 0.030389507210667306f64 * x694
-            - 0.00010375891721868492f64 * col0_dw5_x;
-        let x710 = x701 + (-0.176f64 * (w5_y * col0_dw5_y) - 0.176f64 * x705);
-        let x711 = 0.088f64 * (w5_y * col0_dw5_x + w5_x * col0_dw5_y)
-            + (x702 + 0.088f64 * x696);
-        let x712 = 0.088f64 * x706 + (x693 + 0.088f64 * x704);
-        let x713 = c6 * x710 + s6 * x712;
-        let x714 = c6 * x712 - s6 * x710;
-        let x715 = c6 * col0_dw5_x + s6 * x694;
-        let x716 = c6 * x694 - s6 * col0_dw5_x;
-        let x717 = c6 * x703 + s6 * x696 + qd[6] * x716;
-        let x718 = c6 * x696 - s6 * x703 - qd[6] * x715;
-        let x719 = x7 * col0_dw5_y + x1 * x716;
-        let x720 = x6 * col0_dw5_y + x1 * x715;
-        let x721 = x7 * x715 - x6 * x716;
-        let x722 = x131 * x716 + w6_y * x721 + (x130 * col0_dw5_y + w6_z * x720)
-            + (payload.mass * x713 + (x1 * x718 - x7 * x704));
-        let x723 = w6_z * x719 - x127 * col0_dw5_y - (x131 * x715 + w6_x * x721)
-            + (payload.mass * x714 + (x6 * x704 - x1 * x717));
-        let x724 = x130 * x715 - w6_x * x720 - (x127 * x716 + w6_y * x719)
-            + (x7 * x717 - x6 * x718 - payload.mass * x711);
-        let x725 = x8 * x715 + (x10 * x716 - x11 * col0_dw5_y);
-        let x726 = x10 * x715 + (x5 * x716 - x12 * col0_dw5_y);
-        let x727 = x11 * x715 + (x12 * x716 - x9 * col0_dw5_y);
-        let x728 = x8 * x717 + (x10 * x718 + x11 * x704)
-            + (x142 * x716 + w6_y * x727 - (w6_z * x726 - x141 * col0_dw5_y))
-            - (x7 * x711 + x1 * x714);
-        let x729 = x1 * x713 + x6 * x711
-            + (x10 * x717 + (x5 * x718 + x12 * x704)
-                + (w6_z * x725 - x138 * col0_dw5_y - (x142 * x715 + w6_x * x727)));
-        let x730 = x6 * x714 - x7 * x713
-            + (x11 * x717 + (x12 * x718 + x9 * x704)
-                + (x141 * x715 + w6_x * x726 - (x138 * x716 + w6_y * x725)));
-        let x731 = s6 * x722 + c6 * x723;
-        let x732 = 0.068832705569f64 * x696
-            + (x97 * col0_dw5_y + w5_y * col0_fi5_z - 0.32993510539000004f64 * x705)
-            + (c6 * x722 - s6 * x723);
-        let x733 = 0.16496755269500002f64 * x696
-            + (0.137665411138f64 * x705 - (x97 * col0_dw5_x + w5_x * col0_fi5_z)) - x724;
-        let x734 = -0.005511034382675315f64 * x704 - 0.00010375891721868492f64 * x696
-            - 0.0008841235305078049f64 * x703
-            + (x109 * col0_dw5_y + w5_y * x709 - (x108 * x694 + w5_z * x708))
-            - 0.068832705569f64 * x693 + (c6 * x728 - s6 * x729);
-        let x735 = 0.005511034382675315f64 * x703 + 0.000093569097314605f64 * x696
-            + (x106 * x694 + w5_z * x707 - (x109 * col0_dw5_x + w5_x * x709))
-            - 0.16496755269500002f64 * x693 - x730 - 0.088f64 * x731;
-        let x736 = 0.16496755269500002f64 * x702 + 0.068832705569f64 * x701
-            + (0.030389507210667306f64 * x696 - 0.000093569097314605f64 * x704
-                - 0.00010375891721868492f64 * x703
-                + (x108 * col0_dw5_x + w5_x * x708 - (x106 * col0_dw5_y + w5_y * x707)))
-            + (s6 * x728 + c6 * x729) - 0.088f64 * x724;
-        let x737 = 0.067870631425f64 * x685
-            + (0.029307465076f64 * x698 - (x82 * x694 + x80 * x697))
-            + (c5 * x732 - s5 * x733);
-        let x738 = 0.014653732538f64 * x685
-            + (-0.13574126285f64 * x698 - (x82 * col0_dw4_x + w4_x * x697))
-            - (0.16496755269500002f64 * x704 - 0.068832705569f64 * x703
-                + (0.16496755269500002f64 * x706
-                    - 0.068832705569f64 * (w5_z * col0_dw5_y + w5_y * x694)) + x731);
-        let x739 = 0.067870631425f64 * x695 - 0.014653732538f64 * x696
-            + (-0.014653732538f64 * (w4_z * col0_dw4_x + w4_x * col0_dw3_y)
-                - 0.067870631425f64 * (w4_z * x694 + x80 * col0_dw3_y))
-            + (s5 * x732 + c5 * x733);
-        let x740 = 0.067870631425f64 * x690
-            + (0.024230847133882086f64 * x695
-                + (0.0015152444733270301f64 * x696 + 0.004600245517563105f64 * x685)
-                - (x94 * x694 + x80 * x700 + (x93 * col0_dw3_y + w4_z * x197)))
-            + (c5 * x734 - s5 * x735);
-        let x741 = 0.014653732538f64 * x690
-            + (-0.0015152444733270301f64 * x695 - 0.0021640520520981297f64 * x685
-                + (x91 * col0_dw3_y + w4_z * x699 - (x94 * col0_dw4_x + w4_x * x700)))
-            - x736;
-        let x742 = 0.014653732538f64 * x693 - 0.067870631425f64 * x692
-            + (-0.0021640520520981297f64 * x696 - 0.027133159263935513f64 * x685
-                - 0.004600245517563105f64 * x695
-                + (x93 * col0_dw4_x + w4_x * x197 + (x91 * x694 + x80 * x699)))
-            + (s5 * x734 + c5 * x735);
-        let x743 = c4 * x737 - s4 * x738;
-        let x744 = s4 * x737 + c4 * x738;
-        let x745 = 1.720683553603f64 * x677
-            + (x58 * col0_dw3_y + w3_y * col0_fi3_z - 0.9801605493000001f64 * x686)
-            + x743;
-        let x746 = 0.49008027465000004f64 * x677
-            + (3.441367107206f64 * x686 - (x58 * col0_dw3_x + w3_x * col0_fi3_z)) + x739;
-        let x747 = 1.720683553603f64 * x684 - 0.49008027465000004f64 * x685
-            + (1.720683553603f64 * x688 - 0.49008027465000004f64 * x687) - x744;
-        let x748 = 0.5408292849391829f64 * x684
-            + (-0.13876407268546084f64 * x685 - 0.0039053550262761003f64 * x677)
-            + (x70 * col0_dw3_y + w3_y * x195 - (w3_z * x194 - x69 * x191))
-            - 1.720683553603f64 * x680 + (c4 * x740 - s4 * x741) - 0.384f64 * x744;
-        let x749 = 0.13876407268546084f64 * x684 + 0.0016444875773692705f64 * x677
-            + (w3_z * x193 - x67 * x191 - (x70 * col0_dw3_x + w3_x * x195))
-            - 0.49008027465000004f64 * x680 + x742 - 0.0825f64 * x744;
-        let x750 = -0.0825f64 * x739 - 0.384f64 * x743
-            + (-0.49008027465000004f64 * x683 - 1.720683553603f64 * x682
-                + (0.0039053550262761003f64 * x684
-                    + (0.0016444875773692705f64 * x685 - 0.632524057252814f64 * x677)
-                    + (x69 * col0_dw3_x + w3_x * x194
-                        - (x67 * col0_dw3_y + w3_y * x193))) - (s4 * x740 + c4 * x741));
-        let x751 = 0.028227094878000014f64 * x384
-            + (x38 * x191 + w2_y * col0_fi2_z - 1.368315919744f64 * x678)
-            + (c3 * x745 - s3 * x746);
-        let x752 = -0.05645418975600003f64 * x678 - (w2_x * col0_fi2_z - x38 * x190)
-            - 0.684157959872f64 * x384 - x747;
-        let x753 = 0.01159586409516608f64 * x676
-            + (0.005487648106562256f64 * x384 - 0.00012191242095074308f64 * x677)
-            + (x47 * x191 + w2_y * x192 - (c1 * x46 + w2_z * col0_ni2_y))
-            - 0.01783952396289601f64 * x672 + (c3 * x748 - s3 * x749);
-        let x754 = 0.432387830639104f64 * x672
-            + (0.004377257121839584f64 * x384 - 0.00012191242095074308f64 * x676
-                + (c1 * x44 + w2_z * col0_ni2_x - (w2_x * x192 - x47 * x190))) - x750
-            - 0.0825f64 * (s3 * x745 + c3 * x746);
-        let x755 = 0.684157959872f64 * x675 - 0.028227094878000014f64 * x674
-            + (-0.12445520614822149f64 * x384 - 0.004377257121839584f64 * x677
-                - 0.005487648106562256f64 * x676
-                + (w2_x * col0_ni2_y - x46 * x190 - (x44 * x191 + w2_y * col0_ni2_x)))
-            + (s3 * x748 + c3 * x749) - 0.0825f64 * x747;
-        let x756 = c2 * qd[2] - x243;
-        let x757 = x244 - s2 * qd[2];
-        let x758 = s2 * w2_z;
-        let x759 = 0.632f64 * x244 - 0.165f64 * (c2 * w2_y);
-        let x760 = 0.0825f64 * (s2 * w2_y + c2 * w2_x)
-            + (0.632f64 * x243 - 0.0825f64 * x13);
-        let x761 = 0.0825f64 * x758 + (-0.632f64 * qd[1] - 0.0825f64 * x757);
-        let x762 = c3 * x759 + s3 * x761;
-        let x763 = c3 * x761 - s3 * x759;
-        let x764 = c3 * x756 - x251 - qd[3] * x199;
-        let x765 = x252 + s3 * x756 + qd[3] * col1_dw3_x;
-        let x766 = c2 * w3_z;
-        let x767 = w3_z * col1_dw3_x - c2 * w3_x;
-        let x768 = w3_z * x199 + c2 * w3_y;
-        let x769 = w3_y * x203 - x73 * x199 - 0.165f64 * x766 + (x762 + 0.384f64 * x757);
-        let x770 = 0.768f64 * x766 - (x73 * col1_dw3_x + w3_x * x203)
-            + (x763 + 0.0825f64 * x757);
-        let x771 = -0.0825f64 * x767 - 0.384f64 * x768
-            + (0.384f64 * x764 - 0.0825f64 * x765 - x760);
-        let x772 = c4 * x769 - s4 * x771;
-        let x773 = s4 * x769 + c4 * x771;
-        let x774 = s4 * col1_dw3_x - c2 * c4;
-        let x775 = c4 * x764 + s4 * x757 - qd[4] * x774;
-        let x776 = s4 * x764 - c4 * x757 + qd[4] * col1_dw4_x;
-        let x777 = 0.067870631425f64 * col1_dw4_x - 0.014653732538f64 * x774;
-        let x778 = w4_z * x199;
-        let x779 = 0.024230847133882086f64 * col1_dw4_x
-            + (0.004600245517563105f64 * x199 + 0.0015152444733270301f64 * x774);
-        let x780 = -0.027133159263935513f64 * x199 - 0.0021640520520981297f64 * x774
-            - 0.004600245517563105f64 * col1_dw4_x;
-        let x781 = c5 * x772 + s5 * x770;
-        let x782 = c5 * x770 - s5 * x772;
-        let x783 = c5 * x775 - s5 * x765 - qd[5] * col1_dw6_z;
-        let x784 = s5 * x775 + c5 * x765 + qd[5] * col1_dw5_x;
-        let x785 = w5_z * x774;
-        let x786 = w5_z * col1_dw5_x + w5_x * x774;
-        let x787 = -0.005511034382675315f64 * col1_dw6_z
-            - 0.00010375891721868492f64 * x774 - 0.0008841235305078049f64 * col1_dw5_x;
-        let x788 = 0.005511034382675315f64 * col1_dw5_x + 0.000093569097314605f64 * x774;
-        let x789 = 0.030389507210667306f64 * x774 - 0.000093569097314605f64 * col1_dw6_z
-            - 0.00010375891721868492f64 * col1_dw5_x;
-        let x790 = x781 + (0.176f64 * (w5_y * col1_dw6_z) - 0.176f64 * x785);
-        let x791 = 0.088f64 * (w5_y * col1_dw5_x - w5_x * col1_dw6_z)
-            + (x782 + 0.088f64 * x776);
-        let x792 = 0.088f64 * x786 + (x773 + 0.088f64 * x784);
-        let x793 = c6 * x790 + s6 * x792;
-        let x794 = c6 * x792 - s6 * x790;
-        let x795 = c6 * col1_dw5_x + s6 * x774;
-        let x796 = c6 * x774 - s6 * col1_dw5_x;
-        let x797 = c6 * x783 + s6 * x776 + qd[6] * x796;
-        let x798 = c6 * x776 - s6 * x783 - qd[6] * x795;
-        let x799 = x1 * x796 - x7 * col1_dw6_z;
-        let x800 = x6 * col1_dw6_z - x1 * x795;
-        let x801 = x7 * x795 - x6 * x796;
-        let x802 = x131 * x796 + w6_y * x801 - (x130 * col1_dw6_z + w6_z * x800)
-            + (payload.mass * x793 + (x1 * x798 - x7 * x784));
-        let x803 = x127 * col1_dw6_z + w6_z * x799 - (x131 * x795 + w6_x * x801)
-            + (payload.mass * x794 + (x6 * x784 - x1 * x797));
-        let x804 = x130 * x795 + w6_x * x800 - (x127 * x796 + w6_y * x799)
-            + (x7 * x797 - x6 * x798 - payload.mass * x791);
-        let x805 = x8 * x795 + (x11 * col1_dw6_z + x10 * x796);
-        let x806 = x10 * x795 + (x12 * col1_dw6_z + x5 * x796);
-        let x807 = x11 * x795 + (x9 * col1_dw6_z + x12 * x796);
-        let x808 = x8 * x797 + (x10 * x798 + x11 * x784)
-            + (x142 * x796 + w6_y * x807 - (x141 * col1_dw6_z + w6_z * x806))
-            - (x7 * x791 + x1 * x794);
-        let x809 = x1 * x793 + x6 * x791
-            + (x10 * x797 + (x5 * x798 + x12 * x784)
-                + (x138 * col1_dw6_z + w6_z * x805 - (x142 * x795 + w6_x * x807)));
-        let x810 = x6 * x794 - x7 * x793
-            + (x11 * x797 + (x12 * x798 + x9 * x784)
-                + (x141 * x795 + w6_x * x806 - (x138 * x796 + w6_y * x805)));
-        let x811 = s6 * x802 + c6 * x803;
-        let x812 = 0.068832705569f64 * x776
-            + (w5_y * col1_fi5_z - x97 * col1_dw6_z - 0.32993510539000004f64 * x785)
-            + (c6 * x802 - s6 * x803);
-        let x813 = 0.16496755269500002f64 * x776
-            + (0.137665411138f64 * x785 - (x97 * col1_dw5_x + w5_x * col1_fi5_z)) - x804;
-        let x814 = -0.005511034382675315f64 * x784 - 0.00010375891721868492f64 * x776
-            - 0.0008841235305078049f64 * x783
-            + (w5_y * x789 - x109 * col1_dw6_z - (x108 * x774 + w5_z * x788))
-            - 0.068832705569f64 * x773 + (c6 * x808 - s6 * x809);
-        let x815 = 0.005511034382675315f64 * x783 + 0.000093569097314605f64 * x776
-            + (x106 * x774 + w5_z * x787 - (x109 * col1_dw5_x + w5_x * x789))
-            - 0.16496755269500002f64 * x773 - x810 - 0.088f64 * x811;
-        let x816 = 0.16496755269500002f64 * x782 + 0.068832705569f64 * x781
-            + (0.030389507210667306f64 * x776 - 0.000093569097314605f64 * x784
-                - 0.00010375891721868492f64 * x783
-                + (x108 * col1_dw5_x + w5_x * x788 - (w5_y * x787 - x106 * col1_dw6_z)))
-            + (s6 * x808 + c6 * x809) - 0.088f64 * x804;
-        let x817 = 0.067870631425f64 * x765
-            + (-(x82 * x774 + x80 * x777) - 0.029307465076f64 * x778)
-            + (c5 * x812 - s5 * x813);
-        let x818 = 0.014653732538f64 * x765
-            + (0.13574126285f64 * x778 - (x82 * col1_dw4_x + w4_x * x777))
-            - (0.16496755269500002f64 * x784 - 0.068832705569f64 * x783
-                + (0.16496755269500002f64 * x786
-                    - 0.068832705569f64 * (w5_y * x774 - w5_z * col1_dw6_z)) + x811);
-        let x819 = 0.067870631425f64 * x775 - 0.014653732538f64 * x776
-            + (-0.014653732538f64 * (w4_z * col1_dw4_x - w4_x * x199)
-                - 0.067870631425f64 * (w4_z * x774 - x80 * x199))
-            + (s5 * x812 + c5 * x813);
-        let x820 = 0.067870631425f64 * x770
-            + (0.024230847133882086f64 * x775
-                + (0.0015152444733270301f64 * x776 + 0.004600245517563105f64 * x765)
-                - (x94 * x774 + x80 * x780 + (w4_z * x204 - x93 * x199)))
-            + (c5 * x814 - s5 * x815);
-        let x821 = 0.014653732538f64 * x770
-            + (-0.0015152444733270301f64 * x775 - 0.0021640520520981297f64 * x765
-                + (w4_z * x779 - x91 * x199 - (x94 * col1_dw4_x + w4_x * x780))) - x816;
-        let x822 = 0.014653732538f64 * x773 - 0.067870631425f64 * x772
-            + (-0.0021640520520981297f64 * x776 - 0.027133159263935513f64 * x765
-                - 0.004600245517563105f64 * x775
-                + (x93 * col1_dw4_x + w4_x * x204 + (x91 * x774 + x80 * x779)))
-            + (s5 * x814 + c5 * x815);
-        let x823 = c4 * x817 - s4 * x818;
-        let x824 = s4 * x817 + c4 * x818;
-        let x825 = 1.720683553603f64 * x757
-            + (w3_y * col1_fi3_z - x58 * x199 - 0.9801605493000001f64 * x766) + x823;
-        let x826 = 0.49008027465000004f64 * x757
-            + (3.441367107206f64 * x766 - (x58 * col1_dw3_x + w3_x * col1_fi3_z)) + x819;
-        let x827 = 1.720683553603f64 * x764 - 0.49008027465000004f64 * x765
-            + (-0.49008027465000004f64 * x767 - 1.720683553603f64 * x768) - x824;
-        let x828 = 0.5408292849391829f64 * x764
-            + (-0.13876407268546084f64 * x765 - 0.0039053550262761003f64 * x757)
-            + (w3_y * x202 - x70 * x199 - (w3_z * x201 - c2 * x69))
-            - 1.720683553603f64 * x760 + (c4 * x820 - s4 * x821) - 0.384f64 * x824;
-        let x829 = 0.13876407268546084f64 * x764 + 0.0016444875773692705f64 * x757
-            + (w3_z * x200 - c2 * x67 - (x70 * col1_dw3_x + w3_x * x202))
-            - 0.49008027465000004f64 * x760 + x822 - 0.0825f64 * x824;
-        let x830 = -0.0825f64 * x819 - 0.384f64 * x823
-            + (-0.49008027465000004f64 * x763 - 1.720683553603f64 * x762
-                + (0.0039053550262761003f64 * x764
-                    + (0.0016444875773692705f64 * x765 - 0.632524057252814f64 * x757)
-                    + (x69 * col1_dw3_x + w3_x * x201 - (w3_y * x200 - x67 * x199)))
-                - (s4 * x820 + c4 * x821));
-        let x831 = 0.028227094878000014f64 * x13 + (c2 * x38 + w2_y * col1_fi2_z)
-            + (c3 * x825 - s3 * x826);
-        let x832 = -0.684157959872f64 * x13 - (s2 * x38 + w2_x * col1_fi2_z) - x827;
-        let x833 = 0.01159586409516608f64 * x756
-            + (x245 - 0.00012191242095074308f64 * x757)
-            + (c2 * x47 + w2_y * x198 + 0.00012191242095074308f64 * x758)
-            - 0.01783952396289601f64 * qd[1] + (c3 * x828 - s3 * x829);
-        let x834 = 0.432387830639104f64 * qd[1]
-            + (x247 - 0.00012191242095074308f64 * x756
-                + (w2_z * col1_ni2_x - (s2 * x47 + w2_x * x198))) - x830
-            - 0.0825f64 * (s3 * x825 + c3 * x826);
-        let x835 = 0.432387830639104f64 * x243 - 0.01783952396289601f64 * x244
-            + (x249 - 0.004377257121839584f64 * x757 - 0.005487648106562256f64 * x756
-                + (s2 * x46 - 0.00012191242095074308f64 * (s2 * w2_x)
-                    - (c2 * x44 + w2_y * col1_ni2_x))) + (s3 * x828 + c3 * x829)
-            - 0.0825f64 * x827;
-        let x836 = 0.165f64 * x56 - 0.165f64 * x57;
-        let x837 = 0.165f64 * x54 + 0.165f64 * x55;
-        let x838 = x240 + c3 * qd[3];
-        let x839 = x239 + s3 * qd[3];
-        let x840 = s3 * w3_z;
-        let x841 = c3 * w3_z;
-        let x842 = c3 * x73 + w3_y * x206 + (x836 - 0.384f64 * w2_x);
-        let x843 = x837 - 0.0825f64 * w2_x - (s3 * x73 + w3_x * x206);
-        let x844 = 0.384f64 * x841 - 0.0825f64 * x840
-            + (0.384f64 * x838 - 0.0825f64 * x839);
-        let x845 = c4 * x842 - s4 * x844;
-        let x846 = s4 * x842 + c4 * x844;
-        let x847 = c4 * x838 - s4 * w2_x - qd[4] * col2_dw5_z;
-        let x848 = s4 * x838 + c4 * w2_x + qd[4] * col2_dw4_x;
-        let x849 = c3 * w4_z;
-        let x850 = c5 * x845 + s5 * x843;
-        let x851 = c5 * x843 - s5 * x845;
-        let x852 = c5 * x847 - s5 * x839 + qd[5] * col2_dw5_y;
-        let x853 = s5 * x847 + c5 * x839 + qd[5] * col2_dw5_x;
-        let x854 = w5_z * col2_dw5_z;
-        let x855 = w5_z * col2_dw5_x + w5_x * col2_dw5_z;
-        let x856 = x850 + (-0.176f64 * (w5_y * col2_dw5_y) - 0.176f64 * x854);
-        let x857 = 0.088f64 * (w5_y * col2_dw5_x + w5_x * col2_dw5_y)
-            + (x851 + 0.088f64 * x848);
-        let x858 = 0.088f64 * x855 + (x846 + 0.088f64 * x853);
-        let x859 = c6 * x856 + s6 * x858;
-        let x860 = c6 * x858 - s6 * x856;
-        let x861 = c6 * x852 + s6 * x848 + qd[6] * col2_dw6_y;
-        let x862 = c6 * x848 - s6 * x852 - qd[6] * col2_dw6_x;
-        let x863 = x131 * col2_dw6_y + w6_y * x213 + (x130 * col2_dw5_y + w6_z * x212)
-            + (payload.mass * x859 + (x1 * x862 - x7 * x853));
-        let x864 = w6_z * x211 - x127 * col2_dw5_y - (x131 * col2_dw6_x + w6_x * x213)
-            + (payload.mass * x860 + (x6 * x853 - x1 * x861));
-        let x865 = x130 * col2_dw6_x - w6_x * x212 - (x127 * col2_dw6_y + w6_y * x211)
-            + (x7 * x861 - x6 * x862 - payload.mass * x857);
-        let x866 = x8 * x861 + (x10 * x862 + x11 * x853)
-            + (x142 * col2_dw6_y + w6_y * x216 - (w6_z * x215 - x141 * col2_dw5_y))
-            - (x7 * x857 + x1 * x860);
-        let x867 = x1 * x859 + x6 * x857
-            + (x10 * x861 + (x5 * x862 + x12 * x853)
-                + (w6_z * x214 - x138 * col2_dw5_y - (x142 * col2_dw6_x + w6_x * x216)));
-        let x868 = x6 * x860 - x7 * x859
-            + (x11 * x861 + (x12 * x862 + x9 * x853)
-                + (x141 * col2_dw6_x + w6_x * x215 - (x138 * col2_dw6_y + w6_y * x214)));
-        let x869 = s6 * x863 + c6 * x864;
-        let x870 = 0.068832705569f64 * x848
-            + (x97 * col2_dw5_y + w5_y * col2_fi5_z - 0.32993510539000004f64 * x854)
-            + (c6 * x863 - s6 * x864);
-        let x871 = 0.16496755269500002f64 * x848
-            + (0.137665411138f64 * x854 - (x97 * col2_dw5_x + w5_x * col2_fi5_z)) - x865;
-        let x872 = -0.005511034382675315f64 * x853 - 0.00010375891721868492f64 * x848
-            - 0.0008841235305078049f64 * x852
-            + (x109 * col2_dw5_y + w5_y * x210 - (x108 * col2_dw5_z + w5_z * x209))
-            - 0.068832705569f64 * x846 + (c6 * x866 - s6 * x867);
-        let x873 = 0.005511034382675315f64 * x852 + 0.000093569097314605f64 * x848
-            + (x106 * col2_dw5_z + w5_z * x208 - (x109 * col2_dw5_x + w5_x * x210))
-            - 0.16496755269500002f64 * x846 - x868 - 0.088f64 * x869;
-        let x874 = 0.16496755269500002f64 * x851 + 0.068832705569f64 * x850
-            + (0.030389507210667306f64 * x848 - 0.000093569097314605f64 * x853
-                - 0.00010375891721868492f64 * x852
-                + (x108 * col2_dw5_x + w5_x * x209 - (x106 * col2_dw5_y + w5_y * x208)))
-            + (s6 * x866 + c6 * x867) - 0.088f64 * x865;
-        let x875 = 0.067870631425f64 * x839
-            + (0.029307465076f64 * x849 - (x82 * col2_dw5_z + x80 * col2_fi4_z))
-            + (c5 * x870 - s5 * x871);
-        let x876 = 0.014653732538f64 * x839
-            + (-0.13574126285f64 * x849 - (x82 * col2_dw4_x + w4_x * col2_fi4_z))
-            - (0.16496755269500002f64 * x853 - 0.068832705569f64 * x852
-                + (0.16496755269500002f64 * x855
-                    - 0.068832705569f64 * (w5_z * col2_dw5_y + w5_y * col2_dw5_z))
-                + x869);
-        let x877 = 0.067870631425f64 * x847 - 0.014653732538f64 * x848
-            + (-0.014653732538f64 * (w4_z * col2_dw4_x + c3 * w4_x)
-                - 0.067870631425f64 * (w4_z * col2_dw5_z + c3 * x80))
-            + (s5 * x870 + c5 * x871);
-        let x878 = 0.067870631425f64 * x843
-            + (0.024230847133882086f64 * x847
-                + (0.0015152444733270301f64 * x848 + 0.004600245517563105f64 * x839)
-                - (x94 * col2_dw5_z + x80 * x207 + (c3 * x93 + w4_z * col2_ni4_y)))
-            + (c5 * x872 - s5 * x873);
-        let x879 = 0.014653732538f64 * x843
-            + (-0.0015152444733270301f64 * x847 - 0.0021640520520981297f64 * x839
-                + (c3 * x91 + w4_z * col2_ni4_x - (x94 * col2_dw4_x + w4_x * x207)))
-            - x874;
-        let x880 = 0.014653732538f64 * x846 - 0.067870631425f64 * x845
-            + (-0.0021640520520981297f64 * x848 - 0.027133159263935513f64 * x839
-                - 0.004600245517563105f64 * x847
-                + (x93 * col2_dw4_x + w4_x * col2_ni4_y
-                    + (x91 * col2_dw5_z + x80 * col2_ni4_x))) + (s5 * x872 + c5 * x873);
-        let x881 = c4 * x875 - s4 * x876;
-        let x882 = s4 * x875 + c4 * x876;
-        let x883 = c3 * x58 + w3_y * col2_fi3_z - 1.720683553603f64 * w2_x + x881;
-        let x884 = -0.49008027465000004f64 * w2_x - (s3 * x58 + w3_x * col2_fi3_z)
-            + x877;
-        let x885 = 1.720683553603f64 * x838 - 0.49008027465000004f64 * x839
-            + (1.720683553603f64 * x841 - 0.49008027465000004f64 * x840) - x882;
-        let x886 = 0.5408292849391829f64 * x838
-            + (0.0039053550262761003f64 * w2_x - 0.13876407268546084f64 * x839)
-            + (c3 * x70 + w3_y * col2_ni3_z - 0.13876407268546084f64 * x840)
-            + (c4 * x878 - s4 * x879) - 0.384f64 * x882;
-        let x887 = 0.13876407268546084f64 * x838 - 0.0016444875773692705f64 * w2_x
-            + (w3_z * x205 - (s3 * x70 + w3_x * col2_ni3_z)) + x880 - 0.0825f64 * x882;
-        let x888 = -0.0825f64 * x877 - 0.384f64 * x881
-            + (-0.49008027465000004f64 * x837 - 1.720683553603f64 * x836
-                + (0.0039053550262761003f64 * x838
-                    + (0.0016444875773692705f64 * x839 + 0.632524057252814f64 * w2_x)
-                    + (s3 * x69 + 0.13876407268546084f64 * (s3 * w3_x)
-                        - (c3 * x67 + w3_y * x205))) - (s4 * x878 + c4 * x879));
-        let x889 = c3 * x883 - s3 * x884 - 1.368315919744f64 * w2_z;
-        let x890 = -0.05645418975600003f64 * w2_z - x885;
-        let x891 = x281 + 0.00012191242095074308f64 * w2_x
-            + (0.12445520614822149f64 * w2_y - (x45 + x46)) + (c3 * x886 - s3 * x887);
-        let x892 = x42 + (x43 + x44 - 0.12445520614822149f64 * w2_x) - x888
-            - 0.0825f64 * (s3 * x883 + c3 * x884);
-        let x893 = x283 + 0.004377257121839584f64 * w2_x
-            + (0.005487648106562256f64 * w2_y - 0.004377257121839584f64 * w2_x)
-            + (s3 * x886 + c3 * x887) - 0.0825f64 * x885;
-        let x894 = 0.165f64 * x79 - 2f64 * (s4 * x313);
-        let x895 = 0.165f64 * x78 + 2f64 * (c4 * x313);
-        let x896 = x314 - c4 * qd[4];
-        let x897 = x315 - s4 * qd[4];
-        let x898 = s4 * w4_z;
-        let x899 = c5 * x894 - 0.768f64 * (s5 * w3_z);
-        let x900 = -0.768f64 * (c5 * w3_z) - s5 * x894;
-        let x901 = c5 * x896 - x323 + qd[5] * col3_dw5_y;
-        let x902 = qd[5] * x219 - (x324 + s5 * x896);
-        let x903 = c4 * w5_z;
-        let x904 = c4 * w5_x - w5_z * x219;
-        let x905 = x899 + (-0.176f64 * (w5_y * col3_dw5_y) - 0.176f64 * x903);
-        let x906 = 0.088f64 * (w5_x * col3_dw5_y - w5_y * x219)
-            + (x900 + 0.088f64 * x897);
-        let x907 = 0.088f64 * x904 + (x895 - 0.088f64 * x902);
-        let x908 = c6 * x905 + s6 * x907;
-        let x909 = c6 * x907 - s6 * x905;
-        let x910 = c6 * x901 + s6 * x897 + qd[6] * col3_dw6_y;
-        let x911 = c6 * x897 - s6 * x901 - qd[6] * col3_dw6_x;
-        let x912 = x131 * col3_dw6_y + w6_y * x225 + (x130 * col3_dw5_y + w6_z * x224)
-            + (payload.mass * x908 + (x1 * x911 + x7 * x902));
-        let x913 = w6_z * x223 - x127 * col3_dw5_y - (x131 * col3_dw6_x + w6_x * x225)
-            + (payload.mass * x909 - (x6 * x902 + x1 * x910));
-        let x914 = x130 * col3_dw6_x - w6_x * x224 - (x127 * col3_dw6_y + w6_y * x223)
-            + (x7 * x910 - x6 * x911 - payload.mass * x906);
-        let x915 = x8 * x910 + (x10 * x911 - x11 * x902)
-            + (x142 * col3_dw6_y + w6_y * x228 - (w6_z * x227 - x141 * col3_dw5_y))
-            - (x7 * x906 + x1 * x909);
-        let x916 = x1 * x908 + x6 * x906
-            + (x10 * x910 + (x5 * x911 - x12 * x902)
-                + (w6_z * x226 - x138 * col3_dw5_y - (x142 * col3_dw6_x + w6_x * x228)));
-        let x917 = x6 * x909 - x7 * x908
-            + (x11 * x910 + (x12 * x911 - x9 * x902)
-                + (x141 * col3_dw6_x + w6_x * x227 - (x138 * col3_dw6_y + w6_y * x226)));
-        let x918 = s6 * x912 + c6 * x913;
-        let x919 = 0.068832705569f64 * x897
-            + (x97 * col3_dw5_y + w5_y * col3_fi5_z - 0.32993510539000004f64 * x903)
-            + (c6 * x912 - s6 * x913);
-        let x920 = 0.16496755269500002f64 * x897
-            + (0.137665411138f64 * x903 - (w5_x * col3_fi5_z - x97 * x219)) - x914;
-        let x921 = 0.005511034382675315f64 * x902 - 0.00010375891721868492f64 * x897
-            - 0.0008841235305078049f64 * x901
-            + (x109 * col3_dw5_y + w5_y * x222 - (c4 * x108 + w5_z * x221))
-            - 0.068832705569f64 * x895 + (c6 * x915 - s6 * x916);
-        let x922 = 0.005511034382675315f64 * x901 + 0.000093569097314605f64 * x897
-            + (c4 * x106 + w5_z * x220 - (w5_x * x222 - x109 * x219))
-            - 0.16496755269500002f64 * x895 - x917 - 0.088f64 * x918;
-        let x923 = 0.16496755269500002f64 * x900 + 0.068832705569f64 * x899
-            + (0.000093569097314605f64 * x902 + 0.030389507210667306f64 * x897
-                - 0.00010375891721868492f64 * x901
-                + (w5_x * x221 - x108 * x219 - (x106 * col3_dw5_y + w5_y * x220)))
-            + (s6 * x915 + c6 * x916) - 0.088f64 * x914;
-        let x924 = 0.067870631425f64 * w3_x - (c4 * x82 + x80 * col3_fi4_z)
-            + (c5 * x919 - s5 * x920);
-        let x925 = 0.014653732538f64 * w3_x - (w4_x * col3_fi4_z - s4 * x82)
-            - (-0.068832705569f64 * x901 - 0.16496755269500002f64 * x902
-                + (0.16496755269500002f64 * x904
-                    - 0.068832705569f64 * (w5_z * col3_dw5_y + c4 * w5_y)) + x918);
-        let x926 = 0.067870631425f64 * x896 - 0.014653732538f64 * x897
-            + (0.014653732538f64 * x898 - 0.067870631425f64 * (c4 * w4_z))
-            + (s5 * x919 + c5 * x920);
-        let x927 = 0.024230847133882086f64 * x896
-            + (x317 + 0.0015152444733270301f64 * x897)
-            - (c4 * x94 + x80 * x218 + 0.0015152444733270301f64 * x898)
-            - 0.0521246449344f64 * w3_z + (c5 * x921 - s5 * x922);
-        let x928 = x319 - 0.0015152444733270301f64 * x896
-            + (w4_z * x217 - (w4_x * x218 - s4 * x94)) - 0.011254066589184f64 * w3_z
-            - x923;
-        let x929 = 0.014653732538f64 * x895 - 0.067870631425f64 * x894
-            + (x321 - 0.0021640520520981297f64 * x897 - 0.004600245517563105f64 * x896
-                + (0.0015152444733270301f64 * (s4 * w4_x) - s4 * x93
-                    + (c4 * x91 + x80 * x217))) + (s5 * x921 + c5 * x922);
-        let x930 = c4 * x924 - s4 * x925;
-        let x931 = s4 * x924 + c4 * x925;
-        let x932 = 0.9801605493000001f64 * w3_z + x930;
-        let x933 = x926 - 3.441367107206f64 * w3_z;
-        let x934 = 2f64 * x310 - x931;
-        let x935 = x311 + (0.632524057252814f64 * w3_y - (x68 + x69))
-            + (c4 * x927 - s4 * x928) - 0.384f64 * x931;
-        let x936 = x65 + (x66 + x67 - 0.632524057252814f64 * w3_x) + x929
-            - 0.0825f64 * x931;
-        let x937 = -0.0825f64 * x926 - 0.384f64 * x930
-            + (x312
-                + (-0.0016444875773692705f64 * w3_x - 0.0039053550262761003f64 * w3_y)
-                - (s4 * x927 + c4 * x928));
-        let x938 = c3 * x932 - s3 * x933;
-        let x939 = c3 * x935 - s3 * x936;
-        let x940 = -x937 - 0.0825f64 * (s3 * x932 + c3 * x933);
-        let x941 = s3 * x935 + c3 * x936 - 0.0825f64 * x934;
-        let x942 = c5 * qd[5] - x342;
-        let x943 = x343 - s5 * qd[5];
-        let x944 = s5 * w5_z;
-        let x945 = c5 * w5_y;
-        let x946 = 0.088f64 * w4_x + 0.088f64 * (s5 * w5_y + c5 * w5_x);
-        let x947 = 0.088f64 * x944 - 0.088f64 * x943;
-        let x948 = s6 * x947 - 0.176f64 * (c6 * x945);
-        let x949 = c6 * x947 + 0.176f64 * (s6 * x945);
-        let x950 = x351 + c6 * x942 - qd[6] * x229;
-        let x951 = x352 - s6 * x942 - qd[6] * col4_dw6_x;
-        let x952 = w6_y * col4_fi6_z - x131 * x229 + (c5 * x130 + w6_z * x231)
-            + (payload.mass * x948 + (x1 * x951 + x7 * x943));
-        let x953 = w6_z * x230 - c5 * x127 - (x131 * col4_dw6_x + w6_x * col4_fi6_z)
-            + (payload.mass * x949 - (x6 * x943 + x1 * x950));
-        let x954 = x130 * col4_dw6_x - w6_x * x231 - (w6_y * x230 - x127 * x229)
-            + (x7 * x950 - x6 * x951 - payload.mass * x946);
-        let x955 = x8 * x950 + (x10 * x951 - x11 * x943)
-            + (w6_y * x234 - x142 * x229 - (w6_z * x233 - c5 * x141))
-            - (x7 * x946 + x1 * x949);
-        let x956 = x1 * x948 + x6 * x946
-            + (x10 * x950 + (x5 * x951 - x12 * x943)
-                + (w6_z * x232 - c5 * x138 - (x142 * col4_dw6_x + w6_x * x234)));
-        let x957 = x6 * x949 - x7 * x948
-            + (x11 * x950 + (x12 * x951 - x9 * x943)
-                + (x141 * col4_dw6_x + w6_x * x233 - (w6_y * x232 - x138 * x229)));
-        let x958 = s6 * x952 + c6 * x953;
-        let x959 = 0.068832705569f64 * w4_x + (c5 * x97 + w5_y * col4_fi5_z)
-            + (c6 * x952 - s6 * x953);
-        let x960 = 0.16496755269500002f64 * w4_x - (s5 * x97 + w5_x * col4_fi5_z) - x954;
-        let x961 = x345 + 0.005511034382675315f64 * x943
-            - 0.0008841235305078049f64 * x942
-            + (c5 * x109 + w5_y * col4_ni5_z - 0.005511034382675315f64 * x944)
-            + (c6 * x955 - s6 * x956);
-        let x962 = x347 + 0.005511034382675315f64 * x942
-            + (w5_z * col4_ni5_x - (s5 * x109 + w5_x * col4_ni5_z)) - x957
-            - 0.088f64 * x958;
-        let x963 = x349 + 0.000093569097314605f64 * x943
-            - 0.00010375891721868492f64 * x942
-            + (s5 * x108 + 0.005511034382675315f64 * (s5 * w5_x)
-                - (c5 * x106 + w5_y * col4_ni5_x)) + (s6 * x955 + c6 * x956)
-            - 0.088f64 * x954;
-        let x964 = 0.029307465076f64 * w4_z + (c5 * x959 - s5 * x960);
-        let x965 = -0.13574126285f64 * w4_z
-            - (-0.068832705569f64 * x942 - 0.16496755269500002f64 * x943
-                + (0.16496755269500002f64 * x944 - 0.068832705569f64 * (c5 * w5_z))
-                + x958);
-        let x966 = 2f64 * x339 + (s5 * x959 + c5 * x960);
-        let x967 = x340 - (0.027133159263935513f64 * x80 + (x92 + x93))
-            + (c5 * x961 - s5 * x962);
-        let x968 = x89 + (x90 + x91 - 0.027133159263935513f64 * w4_x) - x963;
-        let x969 = x341
-            + (0.0021640520520981297f64 * w4_x - 0.004600245517563105f64 * x80)
-            + (s5 * x961 + c5 * x962);
-        let x970 = c4 * x964 - s4 * x965;
-        let x971 = s4 * x964 + c4 * x965;
-        let x972 = c4 * x967 - s4 * x968 - 0.384f64 * x971;
-        let x973 = x969 - 0.0825f64 * x971;
-        let x974 = -0.0825f64 * x966 - 0.384f64 * x970 - (s4 * x967 + c4 * x968);
-        let x975 = c3 * x970 - s3 * x966;
-        let x976 = c3 * x972 - s3 * x973;
-        let x977 = -x974 - 0.0825f64 * (s3 * x970 + c3 * x966);
-        let x978 = s3 * x972 + c3 * x973 + 0.0825f64 * x971;
-        let x979 = 0.176f64 * x119 - 0.176f64 * x120;
-        let x980 = 0.176f64 * x117 + 0.176f64 * x118;
-        let x981 = x364 + c6 * qd[6];
-        let x982 = x365 + s6 * qd[6];
-        let x983 = c6 * x131 + w6_y * x236 + w6_z * x235
-            + (payload.mass * x979 - (x366 + x1 * x982));
-        let x984 = w6_z * col5_fi6_x - (s6 * x131 + w6_x * x236)
-            + (payload.mass * x980 + (x368 - x1 * x981));
-        let x985 = x7 * x981 + x6 * x982
-            + (s6 * x130 - w6_x * x235 - (c6 * x127 + w6_y * col5_fi6_x));
-        let x986 = x8 * x981 + (x371 - x10 * x982)
-            + (c6 * x142 + w6_y * col5_ni6_z - w6_z * x238) - x1 * x980;
-        let x987 = x1 * x979
-            + (x10 * x981 + (x373 - x5 * x982)
-                + (w6_z * x237 - (s6 * x142 + w6_x * col5_ni6_z)));
-        let x988 = x6 * x980 - x7 * x979
-            + (x11 * x981 + (x375 - x12 * x982)
-                + (s6 * x141 + w6_x * x238 - (c6 * x138 + w6_y * x237)));
-        let x989 = s6 * x983 + c6 * x984;
-        let x990 = c6 * x983 - s6 * x984 - 0.32993510539000004f64 * w5_z;
-        let x991 = 0.137665411138f64 * w5_z - x985;
-        let x992 = 2f64 * x361 + x989;
-        let x993 = x362 + (0.030389507210667306f64 * w5_y - (x107 + x108))
-            + (c6 * x986 - s6 * x987);
-        let x994 = x104 + (x105 + x106 - 0.030389507210667306f64 * w5_x) - x988
-            - 0.088f64 * x989;
-        let x995 = x363
-            + (0.000093569097314605f64 * w5_x + 0.00010375891721868492f64 * w5_y)
-            + (s6 * x986 + c6 * x987) - 0.088f64 * x985;
-        let x996 = c5 * x990 - s5 * x991;
-        let x997 = s5 * x990 + c5 * x991;
-        let x998 = c5 * x993 - s5 * x994;
-        let x999 = s5 * x993 + c5 * x994;
-        let x1000 = c4 * x996 + s4 * x992;
-        let x1001 = s4 * x996 - c4 * x992;
-        let x1002 = c4 * x998 + s4 * x995 - 0.384f64 * x1001;
-        let x1003 = x999 - 0.0825f64 * x1001;
-        let x1004 = -0.0825f64 * x997 - 0.384f64 * x1000 - (s4 * x998 - c4 * x995);
-        let x1005 = c3 * x1000 - s3 * x997;
-        let x1006 = c3 * x1002 - s3 * x1003;
-        let x1007 = -x1004 - 0.0825f64 * (s3 * x1000 + c3 * x997);
-        let x1008 = s3 * x1002 + c3 * x1003 + 0.0825f64 * x1001;
-        let x1009 = x129 + (x128 + x130);
-        let x1010 = x127 - x126 - x125;
-        let x1011 = x378 + (x9 * w6_y - (x140 + x141));
-        let x1012 = x379 + (x137 + x138 - x9 * w6_x);
-        let x1013 = x382 + (x381 - x380);
-        let x1014 = c6 * x1009 + s6 * x1010;
-        let x1015 = c6 * x1010 - s6 * x1009;
-        let x1016 = c6 * x1011 - s6 * x1012;
-        let x1017 = -x1013 - 0.088f64 * x1015;
-        let x1018 = s6 * x1011 + c6 * x1012 - 0.176f64 * x377;
-        let x1019 = 2f64 * (s5 * x377) - c5 * x1014;
-        let x1020 = -(s5 * x1014) - 2f64 * (c5 * x377);
-        let x1021 = c5 * x1016 - s5 * x1017;
-        let x1022 = s5 * x1016 + c5 * x1017;
-        let x1023 = c4 * x1019 + s4 * x1015;
-        let x1024 = s4 * x1019 - c4 * x1015;
-        let x1025 = c4 * x1021 + s4 * x1018 - 0.384f64 * x1024;
-        let x1026 = x1022 - 0.0825f64 * x1024;
-        let x1027 = -0.0825f64 * x1020 - 0.384f64 * x1023 - (s4 * x1021 - c4 * x1018);
-        let x1028 = c3 * x1023 - s3 * x1020;
-        let x1029 = c3 * x1025 - s3 * x1026;
-        let x1030 = -x1027 - 0.0825f64 * (s3 * x1023 + c3 * x1020);
-        let x1031 = s3 * x1025 + c3 * x1026 + 0.0825f64 * x1024;
+        let x567 = c6 * x561 - x120 - (x121 - s6 * x562);
+        let x568 = x118 + s6 * x561 - (x119 + c6 * x562);
+        let x569 = c6 * x564 - x125 - (x126 + s6 * x565);
+        let x570 = -x566 - 0.088f64 * x568;
+        let x571 = x123 + s6 * x564 + (c6 * x565 - x124) - 0.088f64 * x563;
+        let x572 = c5 * x567 + s5 * x563;
+        let x573 = s5 * x567 - c5 * x563;
+        let x574 = c5 * x569 - s5 * x570;
+        let x575 = s5 * x569 + c5 * x570;
+        let x576 = c4 * x572 + s4 * x568;
+        let x577 = s4 * x572 - c4 * x568;
+        let x578 = c4 * x574 + s4 * x571 - 0.384f64 * x577;
+        let x579 = x575 - 0.0825f64 * x577;
+        let x580 = -0.0825f64 * x573 - 0.384f64 * x576 - (s4 * x574 - c4 * x571);
+        let x581 = c3 * x576 - s3 * x573;
+        let x582 = c3 * x578 - s3 * x579;
+        let x583 = -x580 - 0.0825f64 * (s3 * x576 + c3 * x573);
+        let x584 = s3 * x578 + c3 * x579 + 0.0825f64 * x577;
+        let x585 = 0.01026110182100817f64 * c1 - 0.0007689361029464f64 * s1;
+        let x586 = 0.00398335888393552f64 * (c1 * c1)
+            - s1 * (0.00398335888393552f64 * s1 + 0.9896232897634767f64 * c1);
+        let x587 = qd[1] * x585;
+        let x588 = qd[0] * x586;
+        let x589 = c1 * c2;
+        /// joint 3 (joint4), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs3_w_x = c1 * s2;
+        /// joint 2 (joint3), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cv2_w_x = s1 * qd[2];
+        let cv2_w_z = qd[0] + c1 * qd[2];
+        let csd2_w_y = s1 * cv2_w_z - c1 * cv2_w_x;
+        let x590 = 0.684157959872f64 * x589 - 0.028227094878000014f64 * cs3_w_x;
+        let x591 = 0.684157959872f64 * s2 + 0.028227094878000014f64 * c2;
+        let x592 = 0.028227094878000014f64 * x162 - 0.684157959872f64 * x161;
+        let x593 = 0.01159586409516608f64 * x589
+            + (0.00012191242095074308f64 * cs3_w_x - 0.005487648106562256f64 * s1);
+        let x594 = -0.00012191242095074308f64 * x589 - 0.004377257121839584f64 * s1;
+        let x595 = 0.004377257121839584f64 * cs3_w_x + 0.12445520614822149f64 * s1
+            - 0.005487648106562256f64 * x589;
+        let x596 = s1 * x590;
+        let x597 = c1 * x592;
+        let x598 = 2f64 * (0.316f64 * x596 + 0.316f64 * x597);
+        let x599 = -0.316f64 * x596;
+        let x600 = x598 + (x599 + (x589 * x593 + (s1 * x595 - cs3_w_x * x594) + x599));
+        let x601 = x598 + (s2 * col1_ni2_x - 0.00012191242095074308f64 * (s2 * c2));
+        let x602 = -0.316f64 * x597;
+        let x603 = x598
+            + (x602
+                + (x162
+                    * (0.00012191242095074308f64 * x161 - 0.004377257121839584f64 * c1)
+                    + c1
+                        * (0.005487648106562256f64 * x161
+                            + (0.12445520614822149f64 * c1
+                                - 0.004377257121839584f64 * x162))
+                    - x161
+                        * (-0.00012191242095074308f64 * x162
+                            - 0.005487648106562256f64 * c1
+                            - 0.01159586409516608f64 * x161) + x602));
+        let x604 = s2 * x593 + c2 * x594 - 0.316f64 * (s1 * x591);
+        let x605 = x162 * x594 + c1 * x595 - x161 * x593 - 0.316f64 * (s1 * x592)
+            - 0.316f64 * (c1 * x590);
+        let x606 = s2 * x162;
+        let x607 = c1 * (-0.005487648106562256f64 * s2 - 0.004377257121839584f64 * c2)
+            - 0.00012191242095074308f64 * x606 - x161 * col1_ni2_x
+            - 0.316f64 * (c1 * x591);
+        let x608 = qd[1] * x604;
+        let x609 = cv2_w_z * x605;
+        let x610 = cv2_w_x * x604;
+        let x611 = cv2_w_z * x607;
+        let x612 = cv2_w_x * x605;
+        let x613 = qd[1] * x607;
+        let x614 = qd[1] * x605;
+        let x615 = cv2_w_z * x604;
+        let x616 = cv2_w_x * x607;
+        let x617 = 0.316f64 * s1 + 0.0825f64 * x589;
+        let x618 = 0.316f64 * c1 - 0.0825f64 * x161;
+        let x619 = c3 * x589 + s1 * s3;
+        /// joint 4 (joint5), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs4_w_x = s1 * c3 - s3 * x589;
+        /// joint 3 (joint4), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs3_v_x = c2 * x618 - 0.0825f64 * x606;
+        let cs3_v_y = cs3_w_x * x618 + x162 * x617;
+        let cs3_v_z = -(c2 * x617) - 0.0825f64 * (s2 * cs3_w_x);
+        let cv3_v_x = qd[3] * cs3_v_x;
+        let cv3_v_y = qd[3] * cs3_v_y;
+        let cv3_v_z = qd[3] * cs3_v_z;
+        let cv3_w_x = cv2_w_x + qd[3] * cs3_w_x;
+        let cv3_w_y = qd[1] - c2 * qd[3];
+        let cv3_w_z = cv2_w_z - qd[3] * x162;
+        let csd3_w_x = c2 * cv3_w_z - x162 * cv3_w_y;
+        let csd3_w_y = cs3_w_x * cv3_w_z + x162 * cv3_w_x;
+        let x620 = c2 * cv3_w_x + cs3_w_x * cv3_w_y;
+        let csd3_v_x = cs3_v_z * cv3_w_y - cs3_v_y * cv3_w_z
+            + (c2 * cv3_v_z - x162 * cv3_v_y);
+        let csd3_v_y = cs3_v_x * cv3_w_z - cs3_v_z * cv3_w_x
+            + (cs3_w_x * cv3_v_z + x162 * cv3_v_x);
+        let csd3_v_z = cs3_v_y * cv3_w_x - cs3_v_x * cv3_w_y
+            - (c2 * cv3_v_x + cs3_w_x * cv3_v_y);
+        let x621 = 1.720683553603f64 * cs4_w_x - 0.49008027465000004f64 * x619;
+        let x622 = -0.49008027465000004f64 * col1_dw3_x - 1.720683553603f64 * x164;
+        let x623 = 1.720683553603f64 * col0_dw3_y - 0.49008027465000004f64 * col0_dw3_x;
+        let x624 = 0.5408292849391829f64 * x619
+            + (0.13876407268546084f64 * cs4_w_x + 0.0039053550262761003f64 * cs3_w_x);
+        let x625 = 0.13876407268546084f64 * x619 - 0.0016444875773692705f64 * cs3_w_x;
+        let x626 = 0.0039053550262761003f64 * x619
+            + (0.632524057252814f64 * cs3_w_x - 0.0016444875773692705f64 * cs4_w_x);
+        let x627 = x617 * x621;
+        let x628 = s2 * x622;
+        let x629 = x618 * x623;
+        let x630 = 2f64 * (x627 + (0.0825f64 * x628 + x629));
+        let x631 = x630
+            + (x619 * x624 + (cs4_w_x * x625 + cs3_w_x * x626) - x627 - x627);
+        let x632 = -0.0825f64 * x628;
+        let x633 = x630
+            + (x632 + (col1_dw3_x * x165 - (x164 * x166 + c2 * x167) + x632));
+        let x634 = x630
+            + (col0_dw3_x
+                * (0.5408292849391829f64 * col0_dw3_x
+                    + (0.13876407268546084f64 * col0_dw3_y
+                        - 0.0039053550262761003f64 * x162))
+                + (col0_dw3_y
+                    * (0.13876407268546084f64 * col0_dw3_x
+                        + 0.0016444875773692705f64 * x162)
+                    - x162
+                        * (0.0039053550262761003f64 * col0_dw3_x
+                            + (-0.0016444875773692705f64 * col0_dw3_y
+                                - 0.632524057252814f64 * x162))) - x629 - x629);
+        let x635 = col1_dw3_x * x624 - (x164 * x625 + c2 * x626) - x617 * x622
+            - 0.0825f64 * (s2 * x621);
+        let x636 = col0_dw3_x * x624 + (col0_dw3_y * x625 - x162 * x626) - x617 * x623
+            - x618 * x621;
+        let x637 = col0_dw3_x * x165 + (col0_dw3_y * x166 - x162 * x167)
+            - 0.0825f64 * (s2 * x623) - x618 * x622;
+        let x638 = cv3_w_y * x635;
+        let x639 = cv3_w_z * x636;
+        let x640 = cv3_w_x * x635;
+        let x641 = cv3_w_z * x637;
+        let x642 = cv3_w_x * x636;
+        let x643 = cv3_w_y * x637;
+        let x644 = cv3_v_z * x622;
+        let x645 = cv3_v_y * x623;
+        let x646 = cv3_v_x * x623;
+        let x647 = cv3_v_z * x621;
+        let x648 = cv3_v_y * x621;
+        let x649 = cv3_v_x * x622;
+        let x650 = cv3_w_z * x622;
+        let x651 = cv3_w_y * x623;
+        let x652 = cv3_w_x * x623;
+        let x653 = cv3_w_z * x621;
+        let x654 = cv3_w_y * x621;
+        let x655 = cv3_w_x * x622;
+        let x656 = cv3_v_x * x621;
+        let x657 = cv3_v_y * x622;
+        let x658 = cv3_v_z * x623;
+        let x659 = 2f64 * (x656 + (x657 + x658));
+        let x660 = cv3_w_y * x636;
+        let x661 = cv3_w_z * x635;
+        let x662 = cv3_w_x * x637;
+        let x663 = x617 + (0.384f64 * cs4_w_x - 0.0825f64 * x619);
+        let x664 = 0.0825f64 * s2 + (-0.0825f64 * col1_dw3_x - 0.384f64 * x164);
+        let x665 = 0.384f64 * col0_dw3_y - 0.0825f64 * col0_dw3_x + x618;
+        let x666 = c4 * x619 - s4 * cs3_w_x;
+        /// joint 5 (joint6), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs5_w_x = s4 * x619 + c4 * cs3_w_x;
+        /// joint 4 (joint5), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs4_v_x = col0_dw3_y * x664 + x164 * x665;
+        let cs4_v_y = cs4_w_x * x665 - col0_dw3_y * x663;
+        let x667 = x164 * x663 + cs4_w_x * x664;
+        let cv4_w_x = cv3_w_x + qd[4] * cs4_w_x;
+        let cv4_w_y = cv3_w_y - qd[4] * x164;
+        let cv4_w_z = cv3_w_z + qd[4] * col0_dw3_y;
+        let cv4_v_x = cv3_v_x + qd[4] * cs4_v_x;
+        let cv4_v_y = cv3_v_y + qd[4] * cs4_v_y;
+        let cv4_v_z = cv3_v_z - qd[4] * x667;
+        let csd4_w_x = col0_dw3_y * cv4_w_y + x164 * cv4_w_z;
+        let csd4_w_y = cs4_w_x * cv4_w_z - col0_dw3_y * cv4_w_x;
+        let x668 = x164 * cv4_w_x + cs4_w_x * cv4_w_y;
+        let csd4_v_x = col0_dw3_y * cv4_v_y + x164 * cv4_v_z
+            - (x667 * cv4_w_y + cs4_v_y * cv4_w_z);
+        let csd4_v_y = cs4_v_x * cv4_w_z + x667 * cv4_w_x
+            + (cs4_w_x * cv4_v_z - col0_dw3_y * cv4_v_x);
+        let csd4_v_z = cs4_v_y * cv4_w_x - cs4_v_x * cv4_w_y
+            - (x164 * cv4_v_x + cs4_w_x * cv4_v_y);
+        let x669 = -0.014653732538f64 * x666 - 0.067870631425f64 * cs5_w_x;
+        let x670 = 0.067870631425f64 * col1_dw4_y - 0.014653732538f64 * col1_dw4_x;
+        let x671 = 0.067870631425f64 * col0_dw4_y - 0.014653732538f64 * col0_dw4_x;
+        let x672 = 0.024230847133882086f64 * x666
+            + (0.0015152444733270301f64 * cs5_w_x - 0.004600245517563105f64 * cs4_w_x);
+        let x673 = 0.0021640520520981297f64 * cs4_w_x - 0.0015152444733270301f64 * x666;
+        let x674 = 0.027133159263935513f64 * cs4_w_x - 0.0021640520520981297f64 * cs5_w_x
+            - 0.004600245517563105f64 * x666;
+        let x675 = x663 * x669;
+        let x676 = x664 * x670;
+        let x677 = x665 * x671;
+        let x678 = 2f64 * (x675 + (x676 + x677));
+        let x679 = x678
+            + (x666 * x672 + (cs4_w_x * x674 - cs5_w_x * x673) - x675 - x675);
+        let x680 = x678
+            + (col1_dw4_x * x168 + (col1_dw4_y * x169 - x164 * x170) - x676 - x676);
+        let x681 = x678
+            + (col0_dw4_x
+                * (0.024230847133882086f64 * col0_dw4_x
+                    + (-0.0015152444733270301f64 * col0_dw4_y
+                        - 0.004600245517563105f64 * col0_dw3_y))
+                + (col0_dw4_y
+                    * (0.0021640520520981297f64 * col0_dw3_y
+                        - 0.0015152444733270301f64 * col0_dw4_x)
+                    + col0_dw3_y
+                        * (0.0021640520520981297f64 * col0_dw4_y
+                            + 0.027133159263935513f64 * col0_dw3_y
+                            - 0.004600245517563105f64 * col0_dw4_x)) - x677 - x677);
+        let x682 = col1_dw4_x * x672 + (col1_dw4_y * x673 - x164 * x674) - x663 * x670
+            - x664 * x669;
+        let x683 = col0_dw4_x * x672 + (col0_dw4_y * x673 + col0_dw3_y * x674)
+            - x663 * x671 - x665 * x669;
+        let x684 = col0_dw4_x * x168 + (col0_dw4_y * x169 + col0_dw3_y * x170)
+            - x664 * x671 - x665 * x670;
+        let x685 = cv4_w_y * x682;
+        let x686 = cv4_w_z * x683;
+        let x687 = cv4_w_x * x682;
+        let x688 = cv4_w_z * x684;
+        let x689 = cv4_w_x * x683;
+        let x690 = cv4_w_y * x684;
+        let x691 = cv4_v_z * x670;
+        let x692 = cv4_v_y * x671;
+        let x693 = cv4_v_x * x671;
+        let x694 = cv4_v_z * x669;
+        let x695 = cv4_v_y * x669;
+        let x696 = cv4_v_x * x670;
+        let x697 = cv4_w_z * x670;
+        let x698 = cv4_w_y * x671;
+        let x699 = cv4_w_x * x671;
+        let x700 = cv4_w_z * x669;
+        let x701 = cv4_w_y * x669;
+        let x702 = cv4_w_x * x670;
+        let x703 = cv4_v_x * x669;
+        let x704 = cv4_v_y * x670;
+        let x705 = cv4_v_z * x671;
+        let x706 = 2f64 * (x703 + (x704 + x705));
+        let x707 = cv4_w_y * x683;
+        let x708 = cv4_w_z * x682;
+        let x709 = cv4_w_x * x684;
+        let x710 = c5 * x666 + s5 * cs4_w_x;
+        let x711 = c5 * cs4_w_x - s5 * x666;
+        /// joint 5 (joint6), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs5_v_x = col1_dw4_y * x665 - col0_dw4_y * x664;
+        let cs5_v_y = x665 * cs5_w_x + col0_dw4_y * x663;
+        let x712 = col1_dw4_y * x663 + x664 * cs5_w_x;
+        let cv5_w_x = cv4_w_x + qd[5] * cs5_w_x;
+        let cv5_w_y = cv4_w_y - qd[5] * col1_dw4_y;
+        let cv5_w_z = cv4_w_z - qd[5] * col0_dw4_y;
+        let cv5_v_x = cv4_v_x + qd[5] * cs5_v_x;
+        let cv5_v_y = cv4_v_y + qd[5] * cs5_v_y;
+        let cv5_v_z = cv4_v_z - qd[5] * x712;
+        let csd5_w_x = col1_dw4_y * cv5_w_z - col0_dw4_y * cv5_w_y;
+        let csd5_w_y = cs5_w_x * cv5_w_z + col0_dw4_y * cv5_w_x;
+        let x713 = col1_dw4_y * cv5_w_x + cs5_w_x * cv5_w_y;
+        let csd5_v_x = col1_dw4_y * cv5_v_z - col0_dw4_y * cv5_v_y
+            - (x712 * cv5_w_y + cs5_v_y * cv5_w_z);
+        let csd5_v_y = cs5_v_x * cv5_w_z + x712 * cv5_w_x
+            + (cs5_w_x * cv5_v_z + col0_dw4_y * cv5_v_x);
+        let csd5_v_z = cs5_v_y * cv5_w_x - cs5_v_x * cv5_w_y
+            - (col1_dw4_y * cv5_v_x + cs5_w_x * cv5_v_y);
+        let x714 = 0.16496755269500002f64 * x710 - 0.068832705569f64 * x711;
+        let x715 = 0.16496755269500002f64 * col1_dw5_x + 0.068832705569f64 * col1_dw6_z;
+        let x716 = 0.16496755269500002f64 * col0_dw5_x - 0.068832705569f64 * col0_dw5_y;
+        let x717 = 0.005511034382675315f64 * x711 - 0.00010375891721868492f64 * cs5_w_x
+            - 0.0008841235305078049f64 * x710;
+        let x718 = 0.005511034382675315f64 * x710 + 0.000093569097314605f64 * cs5_w_x;
+        let x719 = 0.000093569097314605f64 * x711 + 0.030389507210667306f64 * cs5_w_x
+            - 0.00010375891721868492f64 * x710;
+        let x720 = x663 * x714;
+        let x721 = x664 * x715;
+        let x722 = x665 * x716;
+        let x723 = 2f64 * (x720 + (x721 + x722));
+        let x724 = x723 + (x710 * x717 + (x711 * x718 + cs5_w_x * x719) - x720 - x720);
+        let x725 = x723
+            + (col1_dw5_x * x171 - (col1_dw6_z * x172 + col1_dw4_y * x173) - x721
+                - x721);
+        let x726 = x723
+            + (col0_dw5_x
+                * (0.005511034382675315f64 * col0_dw5_y
+                    + 0.00010375891721868492f64 * col0_dw4_y
+                    - 0.0008841235305078049f64 * col0_dw5_x)
+                + (col0_dw5_y
+                    * (0.005511034382675315f64 * col0_dw5_x
+                        - 0.000093569097314605f64 * col0_dw4_y)
+                    - col0_dw4_y
+                        * (0.000093569097314605f64 * col0_dw5_y
+                            - 0.030389507210667306f64 * col0_dw4_y
+                            - 0.00010375891721868492f64 * col0_dw5_x)) - x722 - x722);
+        let x727 = col1_dw5_x * x717 - (col1_dw6_z * x718 + col1_dw4_y * x719)
+            - x663 * x715 - x664 * x714;
+        let x728 = col0_dw5_x * x717 + (col0_dw5_y * x718 - col0_dw4_y * x719)
+            - x663 * x716 - x665 * x714;
+        let x729 = col0_dw5_x * x171 + (col0_dw5_y * x172 - col0_dw4_y * x173)
+            - x664 * x716 - x665 * x715;
+        let x730 = cv5_w_y * x727;
+        let x731 = cv5_w_z * x728;
+        let x732 = cv5_w_x * x727;
+        let x733 = cv5_w_z * x729;
+        let x734 = cv5_w_x * x728;
+        let x735 = cv5_w_y * x729;
+        let x736 = cv5_v_z * x715;
+        let x737 = cv5_v_y * x716;
+        let x738 = cv5_v_x * x716;
+        let x739 = cv5_v_z * x714;
+        let x740 = cv5_v_y * x714;
+        let x741 = cv5_v_x * x715;
+        let x742 = cv5_w_z * x715;
+        let x743 = cv5_w_y * x716;
+        let x744 = cv5_w_x * x716;
+        let x745 = cv5_w_z * x714;
+        let x746 = cv5_w_y * x714;
+        let x747 = cv5_w_x * x715;
+        let x748 = cv5_v_x * x714;
+        let x749 = cv5_v_y * x715;
+        let x750 = cv5_v_z * x716;
+        let x751 = 2f64 * (x748 + (x749 + x750));
+        let x752 = cv5_w_y * x728;
+        let x753 = cv5_w_z * x727;
+        let x754 = cv5_w_x * x729;
+        let x755 = x663 + 0.088f64 * x710;
+        let x756 = x664 + 0.088f64 * col1_dw5_x;
+        let x757 = 0.088f64 * col0_dw5_x + x665;
+        let x758 = c6 * x710 + s6 * cs5_w_x;
+        let x759 = c6 * cs5_w_x - s6 * x710;
+        let x760 = col0_dw5_y * x756 + col1_dw6_z * x757;
+        /// joint 6 (joint7), coriolis (composite bodies, frame 0): joint axis s, link velocity v, sd = v x s
+        let cs6_v_y = col0_dw5_y * x755 - x711 * x757;
+        let cs6_v_z = col1_dw6_z * x755 + x711 * x756;
+        let cv6_w_x = cv5_w_x - qd[6] * x711;
+        let cv6_w_y = cv5_w_y + qd[6] * col1_dw6_z;
+        let cv6_w_z = cv5_w_z - qd[6] * col0_dw5_y;
+        let cv6_v_x = cv5_v_x - qd[6] * x760;
+        let cv6_v_y = cv5_v_y + qd[6] * cs6_v_y;
+        let cv6_v_z = cv5_v_z + qd[6] * cs6_v_z;
+        let x761 = col0_dw5_y * cv6_w_y + col1_dw6_z * cv6_w_z;
+        let csd6_w_y = col0_dw5_y * cv6_w_x - x711 * cv6_w_z;
+        let csd6_w_z = col1_dw6_z * cv6_w_x + x711 * cv6_w_y;
+        let csd6_v_x = cs6_v_z * cv6_w_y - cs6_v_y * cv6_w_z
+            - (col0_dw5_y * cv6_v_y + col1_dw6_z * cv6_v_z);
+        let csd6_v_y = col0_dw5_y * cv6_v_x - x711 * cv6_v_z
+            - (x760 * cv6_w_z + cs6_v_z * cv6_w_x);
+        let csd6_v_z = cs6_v_y * cv6_w_x + x760 * cv6_w_y
+            + (col1_dw6_z * cv6_v_x + x711 * cv6_v_y);
+        let x762 = x6 * x758 + (x7 * x759 - x1 * x711);
+        let x763 = x6 * col1_dw6_x + (x1 * col1_dw6_z - x7 * x174);
+        let x764 = x6 * col0_dw6_x - (x7 * x163 + x1 * col0_dw5_y);
+        let x765 = x762 + payload.mass * x755;
+        let x766 = x763 + payload.mass * x756;
+        let x767 = x764 + payload.mass * x757;
+        let x768 = x8 * x758 + (x10 * x759 - x11 * x711);
+        let x769 = x10 * x758 + (x5 * x759 - x12 * x711);
+        let x770 = x11 * x758 + (x12 * x759 - x9 * x711);
+        let x771 = x755 * x755;
+        let x772 = x756 * x756;
+        let x773 = x757 * x757;
+        let x774 = x755 * x762;
+        let x775 = x756 * x763;
+        let x776 = x757 * x764;
+        let x777 = payload.mass * (x771 + (x772 + x773)) + 2f64 * (x774 + (x775 + x776));
+        let x778 = x777
+            + (x758 * x768 + (x759 * x769 - x711 * x770) - payload.mass * x771 - x774
+                - x774);
+        let x779 = x777
+            + (col1_dw6_x * x175 + (col1_dw6_z * x177 - x174 * x176)
+                - payload.mass * x772 - x775 - x775);
+        let x780 = x777
+            + (col0_dw6_x * (x8 * col0_dw6_x - (x10 * x163 + x11 * col0_dw5_y))
+                - (x163 * (x10 * col0_dw6_x - (x5 * x163 + x12 * col0_dw5_y))
+                    + col0_dw5_y * (x11 * col0_dw6_x - (x12 * x163 + x9 * col0_dw5_y)))
+                - payload.mass * x773 - x776 - x776);
+        let x781 = col1_dw6_x * x768 + (col1_dw6_z * x770 - x174 * x769)
+            - payload.mass * (x755 * x756) - x755 * x763 - x756 * x762;
+        let x782 = col0_dw6_x * x768 - (x163 * x769 + col0_dw5_y * x770)
+            - payload.mass * (x755 * x757) - x755 * x764 - x757 * x762;
+        let x783 = col0_dw6_x * x175 - (x163 * x176 + col0_dw5_y * x177)
+            - payload.mass * (x756 * x757) - x756 * x764 - x757 * x763;
+        let x784 = cv6_w_y * x781;
+        let x785 = cv6_w_z * x782;
+        let x786 = cv6_w_x * x781;
+        let x787 = cv6_w_z * x783;
+        let x788 = cv6_w_x * x782;
+        let x789 = cv6_w_y * x783;
+        let x790 = cv6_v_z * x766;
+        let x791 = cv6_v_y * x767;
+        let x792 = cv6_v_x * x767;
+        let x793 = cv6_v_z * x765;
+        let x794 = cv6_v_y * x765;
+        let x795 = cv6_v_x * x766;
+        let x796 = payload.mass * cv6_v_x;
+        let x797 = payload.mass * cv6_v_y;
+        let x798 = payload.mass * cv6_v_z;
+        let x799 = cv6_w_z * x766;
+        let x800 = cv6_w_y * x767;
+        let x801 = cv6_w_x * x767;
+        let x802 = cv6_w_z * x765;
+        let x803 = cv6_w_y * x765;
+        let x804 = cv6_w_x * x766;
+        let x805 = cv6_w_x * x778 + (x784 + x785) + (x790 - x791);
+        let x806 = x786 + (cv6_w_y * x779 + x787) + (x792 - x793);
+        let x807 = x788 + (x789 + cv6_w_z * x780) + (x794 - x795);
+        let x808 = x796 - (x799 - x800);
+        let x809 = x797 - (x801 - x802);
+        let x810 = x798 - (x803 - x804);
+        let x811 = x796 + (x800 - x799);
+        let x812 = x797 + (x802 - x801);
+        let x813 = x798 + (x804 - x803);
+        let x814 = cv6_v_x * x765;
+        let x815 = cv6_v_y * x766;
+        let x816 = cv6_v_z * x767;
+        let x817 = 2f64 * (x814 + (x815 + x816));
+        let x818 = cv6_w_y * x782;
+        let x819 = cv6_w_z * x781;
+        let x820 = cv6_w_x * x783;
+        let x821 = x817 + (2f64 * (x818 - x819) - x814 - x814);
+        let x822 = x817 + (2f64 * (x819 - x820) - x815 - x815);
+        let x823 = x817 + (2f64 * (x820 - x818) - x816 - x816);
+        let x824 = cv6_w_z * x778 - x788 + (x789 - cv6_w_z * x779) - x795 - x794;
+        let x825 = x786 - cv6_w_y * x778 + (cv6_w_y * x780 - x787) - x792 - x793;
+        let x826 = cv6_w_x * x779 - x784 + (x785 - cv6_w_x * x780) - x791 - x790;
+        /// joint 6 (joint7), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 6..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cy6_n_x = col1_dw6_z * x781 - col0_dw5_y * x782 - x711 * x778
+            + (cs6_v_z * x766 - cs6_v_y * x767);
+        let cy6_n_y = col1_dw6_z * x779 - col0_dw5_y * x783 - x711 * x781
+            - (x760 * x767 + cs6_v_z * x765);
+        let cy6_n_z = col1_dw6_z * x783 - col0_dw5_y * x780 - x711 * x782
+            + (cs6_v_y * x765 + x760 * x766);
+        let cy6_f_x = col0_dw5_y * x766 + col1_dw6_z * x767 - payload.mass * x760;
+        let cy6_f_y = payload.mass * cs6_v_y - (col0_dw5_y * x765 - x711 * x767);
+        let cy6_f_z = payload.mass * cs6_v_z - (col1_dw6_z * x765 + x711 * x766);
+        let x827 = col0_dw5_y * x812 + col1_dw6_z * x813;
+        let x828 = col0_dw5_y * x811 - x711 * x813;
+        let x829 = col1_dw6_z * x811 + x711 * x812;
+        let x830 = col1_dw6_z * x824 - col0_dw5_y * x825 - x711 * x821
+            + (cs6_v_z * x812 - cs6_v_y * x813);
+        let x831 = col1_dw6_z * x822 - col0_dw5_y * x826 - x711 * x824
+            - (x760 * x813 + cs6_v_z * x811);
+        let x832 = col1_dw6_z * x826 - col0_dw5_y * x823 - x711 * x825
+            + (cs6_v_y * x811 + x760 * x812);
+        let x833 = col1_dw6_z * x810 + col0_dw5_y * x809;
+        let x834 = x711 * x810 - col0_dw5_y * x808;
+        let x835 = x711 * x809 + col1_dw6_z * x808;
+        let x836 = col1_dw6_z * x807 + col0_dw5_y * x806
+            + (cs6_v_y * x810 - cs6_v_z * x809);
+        let x837 = x711 * x807 - col0_dw5_y * x805 + (cs6_v_z * x808 + x760 * x810);
+        let x838 = x711 * x806 + col1_dw6_z * x805 + (x760 * x809 + cs6_v_y * x808);
+        let x839 = x830 - x836;
+        let x840 = x831 - x837;
+        let x841 = x832 + x838;
+        let x842 = x827 - x833;
+        let x843 = x828 + x834;
+        let x844 = x835 - x829;
+        let cf6_n_x = csd6_w_y * x781 + csd6_w_z * x782 - x761 * x778
+            + (csd6_v_z * x766 - csd6_v_y * x767) + 0.5f64 * (x830 + x836);
+        let cf6_n_y = csd6_w_y * x779 + csd6_w_z * x783 - x761 * x781
+            + (csd6_v_x * x767 - csd6_v_z * x765) + 0.5f64 * (x831 + x837);
+        let cf6_n_z = csd6_w_y * x783 + csd6_w_z * x780 - x761 * x782
+            + (csd6_v_y * x765 - csd6_v_x * x766) + 0.5f64 * (x832 - x838);
+        let cf6_f_x = payload.mass * csd6_v_x - (csd6_w_z * x766 - csd6_w_y * x767)
+            + 0.5f64 * (x827 + x833);
+        let cf6_f_y = payload.mass * csd6_v_y + (x761 * x767 + csd6_w_z * x765)
+            + 0.5f64 * (x834 - x828);
+        let cf6_f_z = payload.mass * csd6_v_z - (csd6_w_y * x765 + x761 * x766)
+            - 0.5f64 * (x829 + x835);
+        let x845 = x714 + x765;
+        let x846 = x715 + x766;
+        let x847 = x716 + x767;
+        let x848 = x724 + x778;
+        let x849 = x725 + x779;
+        let x850 = x726 + x780;
+        let x851 = x727 + x781;
+        let x852 = x728 + x782;
+        let x853 = x729 + x783;
+        let x854 = x743 - x742 + x811;
+        let x855 = x745 - x744 + x812;
+        let x856 = x747 - x746 + x813;
+        let x857 = x751 + (2f64 * (x752 - x753) - x748 - x748) + x821;
+        let x858 = x751 + (2f64 * (x753 - x754) - x749 - x749) + x822;
+        let x859 = x751 + (2f64 * (x754 - x752) - x750 - x750) + x823;
+        let x860 = cv5_w_z * x724 - x734 + (x735 - cv5_w_z * x725) - x741 - x740 + x824;
+        let x861 = x732 - cv5_w_y * x724 + (cv5_w_y * x726 - x733) - x738 - x739 + x825;
+        let x862 = cv5_w_x * x725 - x730 + (x731 - cv5_w_x * x726) - x737 - x736 + x826;
+        let x863 = cv5_w_x * x724 + (x730 + x731) + (x736 - x737) + x805;
+        let x864 = x732 + (cv5_w_y * x725 + x733) + (x738 - x739) + x806;
+        let x865 = x734 + (x735 + cv5_w_z * x726) + (x740 - x741) + x807;
+        let x866 = x808 - (x742 - x743);
+        let x867 = x809 - (x744 - x745);
+        let x868 = x810 - (x746 - x747);
+        /// joint 5 (joint6), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 5..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cy5_n_x = cs5_w_x * x848 - (col1_dw4_y * x851 + col0_dw4_y * x852)
+            - (x712 * x846 + cs5_v_y * x847);
+        let cy5_n_y = cs5_w_x * x851 - (col1_dw4_y * x849 + col0_dw4_y * x853)
+            + (cs5_v_x * x847 + x712 * x845);
+        let cy5_n_z = cs5_w_x * x852 - (col1_dw4_y * x853 + col0_dw4_y * x850)
+            + (cs5_v_y * x845 - cs5_v_x * x846);
+        let cy5_f_x = payload.mass * cs5_v_x - (col1_dw4_y * x847 - col0_dw4_y * x846);
+        let cy5_f_y = payload.mass * cs5_v_y - (cs5_w_x * x847 + col0_dw4_y * x845);
+        let cy5_f_z = col1_dw4_y * x845 + cs5_w_x * x846 - payload.mass * x712;
+        let x869 = col1_dw4_y * x856 - col0_dw4_y * x855;
+        let x870 = cs5_w_x * x856 + col0_dw4_y * x854;
+        let x871 = col1_dw4_y * x854 + cs5_w_x * x855;
+        let x872 = cs5_w_x * x857 - (col1_dw4_y * x860 + col0_dw4_y * x861)
+            - (x712 * x855 + cs5_v_y * x856);
+        let x873 = cs5_w_x * x860 - (col1_dw4_y * x858 + col0_dw4_y * x862)
+            + (cs5_v_x * x856 + x712 * x854);
+        let x874 = cs5_w_x * x861 - (col1_dw4_y * x862 + col0_dw4_y * x859)
+            + (cs5_v_y * x854 - cs5_v_x * x855);
+        let x875 = col0_dw4_y * x867 - col1_dw4_y * x868;
+        let x876 = col0_dw4_y * x866 + cs5_w_x * x868;
+        let x877 = cs5_w_x * x867 + col1_dw4_y * x866;
+        let x878 = col0_dw4_y * x864 - col1_dw4_y * x865
+            + (cs5_v_y * x868 + x712 * x867);
+        let x879 = col0_dw4_y * x863 + cs5_w_x * x865 + (x712 * x866 + cs5_v_x * x868);
+        let x880 = cs5_w_x * x864 + col1_dw4_y * x863
+            + (cs5_v_x * x867 - cs5_v_y * x866);
+        let x881 = x872 - x878;
+        let x882 = x873 + x879;
+        let x883 = x874 - x880;
+        let x884 = x869 + x875;
+        let x885 = x876 - x870;
+        let x886 = x871 - x877;
+        let cf5_n_x = csd5_w_x * x848 + (csd5_w_y * x851 - x713 * x852)
+            + (csd5_v_z * x846 - csd5_v_y * x847) + 0.5f64 * (x872 + x878);
+        let cf5_n_y = csd5_w_x * x851 + (csd5_w_y * x849 - x713 * x853)
+            + (csd5_v_x * x847 - csd5_v_z * x845) + 0.5f64 * (x873 - x879);
+        let cf5_n_z = csd5_w_x * x852 + (csd5_w_y * x853 - x713 * x850)
+            + (csd5_v_y * x845 - csd5_v_x * x846) + 0.5f64 * (x874 + x880);
+        let cf5_f_x = payload.mass * csd5_v_x + (x713 * x846 + csd5_w_y * x847)
+            + 0.5f64 * (x875 - x869);
+        let cf5_f_y = payload.mass * csd5_v_y - (csd5_w_x * x847 + x713 * x845)
+            - 0.5f64 * (x870 + x876);
+        let cf5_f_z = payload.mass * csd5_v_z - (csd5_w_y * x845 - csd5_w_x * x846)
+            + 0.5f64 * (x871 + x877);
+        let x887 = x669 + x845;
+        let x888 = x670 + x846;
+        let x889 = x671 + x847;
+        let x890 = x679 + x848;
+        let x891 = x680 + x849;
+        let x892 = x681 + x850;
+        let x893 = x682 + x851;
+        let x894 = x683 + x852;
+        let x895 = x684 + x853;
+        let x896 = x698 - x697 + x854;
+        let x897 = x700 - x699 + x855;
+        let x898 = x702 - x701 + x856;
+        let x899 = x706 + (2f64 * (x707 - x708) - x703 - x703) + x857;
+        let x900 = x706 + (2f64 * (x708 - x709) - x704 - x704) + x858;
+        let x901 = x706 + (2f64 * (x709 - x707) - x705 - x705) + x859;
+        let x902 = cv4_w_z * x679 - x689 + (x690 - cv4_w_z * x680) - x696 - x695 + x860;
+        let x903 = x687 - cv4_w_y * x679 + (cv4_w_y * x681 - x688) - x693 - x694 + x861;
+        let x904 = cv4_w_x * x680 - x685 + (x686 - cv4_w_x * x681) - x692 - x691 + x862;
+        let x905 = cv4_w_x * x679 + (x685 + x686) + (x691 - x692) + x863;
+        let x906 = x687 + (cv4_w_y * x680 + x688) + (x693 - x694) + x864;
+        let x907 = x689 + (x690 + cv4_w_z * x681) + (x695 - x696) + x865;
+        let x908 = x866 - (x697 - x698);
+        let x909 = x867 - (x699 - x700);
+        let x910 = x868 - (x701 - x702);
+        /// joint 4 (joint5), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 4..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cy4_n_x = cs4_w_x * x890 + (col0_dw3_y * x894 - x164 * x893)
+            - (x667 * x888 + cs4_v_y * x889);
+        let cy4_n_y = cs4_w_x * x893 + (col0_dw3_y * x895 - x164 * x891)
+            + (cs4_v_x * x889 + x667 * x887);
+        let cy4_n_z = cs4_w_x * x894 + (col0_dw3_y * x892 - x164 * x895)
+            + (cs4_v_y * x887 - cs4_v_x * x888);
+        let x911 = col0_dw3_y * x897 + x164 * x898;
+        let x912 = cs4_w_x * x898 - col0_dw3_y * x896;
+        let x913 = x164 * x896 + cs4_w_x * x897;
+        let x914 = cs4_w_x * x899 + (col0_dw3_y * x903 - x164 * x902)
+            - (x667 * x897 + cs4_v_y * x898);
+        let x915 = cs4_w_x * x902 + (col0_dw3_y * x904 - x164 * x900)
+            + (cs4_v_x * x898 + x667 * x896);
+        let x916 = cs4_w_x * x903 + (col0_dw3_y * x901 - x164 * x904)
+            + (cs4_v_y * x896 - cs4_v_x * x897);
+        let x917 = x164 * x910 + col0_dw3_y * x909;
+        let x918 = col0_dw3_y * x908 - cs4_w_x * x910;
+        let x919 = cs4_w_x * x909 + x164 * x908;
+        let x920 = cs4_v_y * x910 + x667 * x909 - (x164 * x907 + col0_dw3_y * x906);
+        let x921 = col0_dw3_y * x905 - cs4_w_x * x907 - (x667 * x908 + cs4_v_x * x910);
+        let x922 = cs4_w_x * x906 + x164 * x905 + (cs4_v_x * x909 - cs4_v_y * x908);
+        let x923 = x914 - x920;
+        let x924 = x915 - x921;
+        let x925 = x916 - x922;
+        let cf4_n_x = csd4_w_x * x890 + (csd4_w_y * x893 - x668 * x894)
+            + (csd4_v_z * x888 - csd4_v_y * x889) + 0.5f64 * (x914 + x920);
+        let cf4_n_y = csd4_w_x * x893 + (csd4_w_y * x891 - x668 * x895)
+            + (csd4_v_x * x889 - csd4_v_z * x887) + 0.5f64 * (x915 + x921);
+        let cf4_n_z = csd4_w_x * x894 + (csd4_w_y * x895 - x668 * x892)
+            + (csd4_v_y * x887 - csd4_v_x * x888) + 0.5f64 * (x916 + x922);
+        let cf4_f_x = payload.mass * csd4_v_x + (x668 * x888 + csd4_w_y * x889)
+            - 0.5f64 * (x911 + x917);
+        let cf4_f_y = payload.mass * csd4_v_y - (csd4_w_x * x889 + x668 * x887)
+            + 0.5f64 * (x918 - x912);
+        let cf4_f_z = payload.mass * csd4_v_z - (csd4_w_y * x887 - csd4_w_x * x888)
+            + 0.5f64 * (x913 + x919);
+        let x926 = x621 + x887;
+        let x927 = x622 + x888;
+        let x928 = x623 + x889;
+        let x929 = x631 + x890;
+        let x930 = x633 + x891;
+        let x931 = x634 + x892;
+        let x932 = x635 + x893;
+        let x933 = x636 + x894;
+        let x934 = x637 + x895;
+        let x935 = x651 - x650 + x896;
+        let x936 = x653 - x652 + x897;
+        let x937 = x655 - x654 + x898;
+        let x938 = x659 + (2f64 * (x660 - x661) - x656 - x656) + x899;
+        let x939 = x659 + (2f64 * (x661 - x662) - x657 - x657) + x900;
+        let x940 = x659 + (2f64 * (x662 - x660) - x658 - x658) + x901;
+        let x941 = cv3_w_z * x631 - x642 + (x643 - cv3_w_z * x633) - x649 - x648 + x902;
+        let x942 = x640 - cv3_w_y * x631 + (cv3_w_y * x634 - x641) - x646 - x647 + x903;
+        let x943 = cv3_w_x * x633 - x638 + (x639 - cv3_w_x * x634) - x645 - x644 + x904;
+        let x944 = cv3_w_x * x631 + (x638 + x639) + (x644 - x645) + x905;
+        let x945 = x640 + (cv3_w_y * x633 + x641) + (x646 - x647) + x906;
+        let x946 = x642 + (x643 + cv3_w_z * x634) + (x648 - x649) + x907;
+        let x947 = x908 - (x650 - x651);
+        let x948 = x909 - (x652 - x653);
+        let x949 = x910 - (x654 - x655);
+        /// joint 3 (joint4), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 3..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cy3_n_x = cs3_w_x * x929 - (c2 * x932 + x162 * x933)
+            + (cs3_v_z * x927 - cs3_v_y * x928);
+        let x950 = cs3_w_x * x938 - (c2 * x941 + x162 * x942)
+            + (cs3_v_z * x936 - cs3_v_y * x937);
+        let x951 = cs3_w_x * x941 - (c2 * x939 + x162 * x943)
+            + (cs3_v_x * x937 - cs3_v_z * x935);
+        let x952 = cs3_w_x * x942 - (c2 * x943 + x162 * x940)
+            + (cs3_v_y * x935 - cs3_v_x * x936);
+        let x953 = x162 * x945 - c2 * x946 + (cs3_v_y * x949 - cs3_v_z * x948);
+        let x954 = cs3_v_z * x947 - cs3_v_x * x949 - (x162 * x944 + cs3_w_x * x946);
+        let x955 = cs3_w_x * x945 + c2 * x944 + (cs3_v_x * x948 - cs3_v_y * x947);
+        let x956 = x952 - x955;
+        let cf3_n_x = csd3_w_x * x929 + (csd3_w_y * x932 - x620 * x933)
+            + (csd3_v_z * x927 - csd3_v_y * x928) + 0.5f64 * (x950 + x953);
+        let cf3_n_y = csd3_w_x * x932 + (csd3_w_y * x930 - x620 * x934)
+            + (csd3_v_x * x928 - csd3_v_z * x926) + 0.5f64 * (x951 + x954);
+        let cf3_n_z = csd3_w_x * x933 + (csd3_w_y * x934 - x620 * x931)
+            + (csd3_v_y * x926 - csd3_v_x * x927) + 0.5f64 * (x952 + x955);
+        let x957 = x600 + x929;
+        let x958 = x604 + x932;
+        let x959 = x605 + x933;
+        let x960 = x607 + x934;
+        let x961 = 2f64 * (x616 - x614) + x940;
+        let x962 = x610 - qd[1] * x600 + (qd[1] * x603 - x611) + x942;
+        let x963 = cv2_w_x * x601 - x608 + (x609 - cv2_w_x * x603) + x943;
+        let x964 = cv2_w_x * x600 + (x608 + x609) + x944;
+        let x965 = x610 + (qd[1] * x601 + x611) + x945;
+        let x966 = s1 * (cv2_w_z * x600 - x612 + (x613 - cv2_w_z * x601) + x941)
+            + c1 * x963;
+        let x967 = s1 * x962 + c1 * x961;
+        let x968 = c1 * x964 - s1 * (x612 + (x613 + cv2_w_z * x603) + x946);
+        let x969 = s1 * x965;
+        /// joint 2 (joint3), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 2..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cf2_n_z = x298 * x959 + (csd2_w_y * x960 - x299 * (x603 + x931))
+            + 0.5f64 * (x967 + x969);
+        let x970 = x588 - x587 + x963;
+        let x971 = x587 + x588 + x964;
         (
             [
                 0.03733744848940618f64 * qdd[0] - (s1 * n1_x + c1 * n1_y),
-                0.316f64 * (x182 - x183)
+                0.316f64 * (x153 - x154)
                     + (0.01993386669246f64 * c1 - 30.453575826852717f64 * s1
                         + (0.0007689361029464f64 * dw1_y + 1.0357790547533403f64 * qdd[1]
-                            - 0.01026110182100817f64 * x18 + (x14 * x21 - x13 * x23))
-                        + (x188 + x189)),
+                            - 0.01026110182100817f64 * x18 + (x14 * x19 - x13 * x20))
+                        + (x159 + x160)),
                 n2_z,
                 n3_z,
                 n4_z,
@@ -4884,99 +4739,230 @@ impl Panda {
                     0f64,
                     -(c1 * n1_x
                         + s1
-                            * (-0.9896232897634767f64 * x389
+                            * (-0.9896232897634767f64 * x302
                                 - 0.00398335888393552f64 * x18
-                                - (x14 * x242 - x26 + 0.00398335888393552f64 * x16)
-                                + (c2 * x458 - s2 * x459)
-                                - 0.316f64 * (s2 * x456 + c2 * x457))
+                                - (x14 * x181 - x23 + 0.00398335888393552f64 * x16)
+                                + (c2 * x371 - s2 * x372)
+                                - 0.316f64 * (s2 * x369 + c2 * x370))
                         + (c1
-                            * (0.00398335888393552f64 * x389
-                                + (qd[1] * x241 + (x25 + x13 * x242)) - x460) - s1 * n1_y)),
+                            * (0.00398335888393552f64 * x302
+                                + (qd[1] * x180 + (x22 + x13 * x181)) - x373) - s1 * n1_y)),
                     -(s1
-                        * (c2 * x523 - x188 - (x189 + s2 * x524)
-                            - 0.316f64 * (x182 + s2 * x521 - (x183 + c2 * x522)))
-                        - c1 * x525),
-                    -(s1 * (c2 * x574 - s2 * x575 - 0.316f64 * (s2 * x573 - c2 * x569))
-                        - c1 * x576),
-                    -(s1 * (c2 * x612 - s2 * x613 - 0.316f64 * (s2 * x611 + c2 * x607))
-                        - c1 * x614),
-                    -(s1 * (c2 * x645 - s2 * x646 - 0.316f64 * (s2 * x644 + c2 * x640))
-                        - c1 * x647),
-                    -(s1 * (c2 * x669 - s2 * x670 - 0.316f64 * (s2 * x668 + c2 * x664))
-                        - c1 * x671),
+                        * (c2 * x436 - x159 - (x160 + s2 * x437)
+                            - 0.316f64 * (x153 + s2 * x434 - (x154 + c2 * x435)))
+                        - c1 * x438),
+                    -(s1 * (c2 * x487 - s2 * x488 - 0.316f64 * (s2 * x486 - c2 * x482))
+                        - c1 * x489),
+                    -(s1 * (c2 * x525 - s2 * x526 - 0.316f64 * (s2 * x524 + c2 * x520))
+                        - c1 * x527),
+                    -(s1 * (c2 * x558 - s2 * x559 - 0.316f64 * (s2 * x557 + c2 * x553))
+                        - c1 * x560),
+                    -(s1 * (c2 * x582 - s2 * x583 - 0.316f64 * (s2 * x581 + c2 * x577))
+                        - c1 * x584),
                 ],
                 [
                     0f64,
-                    0.316f64 * (c2 * x456 - s2 * x457)
+                    0.316f64 * (c2 * x369 - s2 * x370)
                         + (-0.01993386669246f64 * s1 - 30.453575826852717f64 * c1
                             + (0.0007689361029464f64 * x18
-                                - 0.01026110182100817f64 * x389
-                                + (x14 * x241 - x13 * x21
-                                    - (x14 * x23 + 0.00398335888393552f64 * x27)))
-                            + (s2 * x458 + c2 * x459)),
-                    x186 + s2 * x523 + (c2 * x524 - x187)
-                        + 0.316f64 * (c2 * x521 - x184 - (x185 - s2 * x522)),
-                    s2 * x574 + c2 * x575 + 0.316f64 * (c2 * x573 + s2 * x569),
-                    s2 * x612 + c2 * x613 + 0.316f64 * (c2 * x611 - s2 * x607),
-                    s2 * x645 + c2 * x646 + 0.316f64 * (c2 * x644 - s2 * x640),
-                    s2 * x669 + c2 * x670 + 0.316f64 * (c2 * x668 - s2 * x664),
+                                - 0.01026110182100817f64 * x302
+                                + (x14 * x180 - x13 * x19
+                                    - (x14 * x20 + 0.00398335888393552f64 * x24)))
+                            + (s2 * x371 + c2 * x372)),
+                    x157 + s2 * x436 + (c2 * x437 - x158)
+                        + 0.316f64 * (c2 * x434 - x155 - (x156 - s2 * x435)),
+                    s2 * x487 + c2 * x488 + 0.316f64 * (c2 * x486 + s2 * x482),
+                    s2 * x525 + c2 * x526 + 0.316f64 * (c2 * x524 - s2 * x520),
+                    s2 * x558 + c2 * x559 + 0.316f64 * (c2 * x557 - s2 * x553),
+                    s2 * x582 + c2 * x583 + 0.316f64 * (c2 * x581 - s2 * x577),
                 ],
-                [0f64, x460, x525, x576, x614, x647, x671],
-                [0f64, x455, x520, x572, x610, x643, x667],
-                [0f64, x447, x512, x564, x605, x638, x662],
-                [0f64, x441, x506, x558, x599, x634, x658],
-                [0f64, x435, x500, x552, x593, x627, x653],
+                [0f64, x373, x438, x489, x527, x560, x584],
+                [0f64, x368, x433, x485, x523, x556, x580],
+                [0f64, x360, x425, x477, x518, x551, x575],
+                [0f64, x354, x419, x471, x512, x547, x571],
+                [0f64, x348, x413, x465, x506, x540, x566],
             ],
             [
                 [
-                    -(s1
-                        * (-0.9896232897634767f64 * x383 - 0.00398335888393552f64 * x384
-                            - (c1 * x24 + x14 * col0_ni1_z
-                                + 0.00398335888393552f64 * x384) + (c2 * x753 - s2 * x754)
-                            - 0.316f64 * (s2 * x751 + c2 * x752))
-                        + c1
-                            * (0.00398335888393552f64 * x383
-                                + (qd[1] * col0_ni1_x + (s1 * x24 + x13 * col0_ni1_z))
-                                - x755)),
-                    -(s1
-                        * (x241 - (1.0357790547533403f64 * x14 + (x22 + x23))
-                            + (c2 * x833 - s2 * x834)
-                            - 0.316f64 * (s2 * x831 + c2 * x832))
-                        + c1 * (x19 + (x20 + x21 + 1.0357790547533403f64 * x13) - x835)),
-                    -(s1 * (c2 * x891 - s2 * x892 - 0.316f64 * (s2 * x889 + c2 * x890))
-                        - c1 * x893),
-                    -(s1 * (c2 * x939 - s2 * x940 - 0.316f64 * (s2 * x938 - c2 * x934))
-                        - c1 * x941),
-                    -(s1 * (c2 * x976 - s2 * x977 - 0.316f64 * (s2 * x975 + c2 * x971))
-                        - c1 * x978),
-                    -(s1
-                        * (c2 * x1006 - s2 * x1007
-                            - 0.316f64 * (s2 * x1005 + c2 * x1001)) - c1 * x1008),
-                    -(s1
-                        * (c2 * x1029 - s2 * x1030
-                            - 0.316f64 * (s2 * x1028 + c2 * x1024)) - c1 * x1031),
+                    x961 - 2f64 * (qd[1] * x586),
+                    2f64 * (0.5f64 * (x970 - x971) - qd[0] * (x586 + x959)),
+                    2f64 * cf2_n_z,
+                    2f64 * cf3_n_z,
+                    2f64 * cf4_n_z,
+                    2f64 * cf5_n_z,
+                    2f64 * cf6_n_z,
                 ],
                 [
-                    0.316f64 * (c2 * x751 - s2 * x752)
-                        + (0.0007689361029464f64 * x384 - 0.01026110182100817f64 * x383
-                            + (c1 * x21 + x14 * col0_ni1_x
-                                - (s1 * x23 + 0.00398335888393552f64 * x672))
-                            + (s2 * x753 + c2 * x754)),
-                    0.316f64 * (c2 * x831 - s2 * x832)
-                        + (x242
-                            + (0.01026110182100817f64 * x14
-                                - 0.0007689361029464f64 * x13) + (s2 * x833 + c2 * x834)),
-                    s2 * x891 + c2 * x892 + 0.316f64 * (c2 * x889 - s2 * x890),
-                    s2 * x939 + c2 * x940 + 0.316f64 * (c2 * x938 + s2 * x934),
-                    s2 * x976 + c2 * x977 + 0.316f64 * (c2 * x975 - s2 * x971),
-                    s2 * x1006 + c2 * x1007 + 0.316f64 * (c2 * x1005 - s2 * x1001),
-                    s2 * x1029 + c2 * x1030 + 0.316f64 * (c2 * x1028 - s2 * x1024),
+                    x970 + x971,
+                    2f64
+                        * (0.5f64
+                            * (2f64 * (qd[0] * x585) + (2f64 * (x615 - x616) + x939))
+                            - qd[0] * (x585 + x958)),
+                    2f64
+                        * (x298 * x958 + (csd2_w_y * (x601 + x930) - x299 * x960)
+                            + 0.5f64 * (x966 + x968)),
+                    2f64 * cf3_n_y,
+                    2f64 * cf4_n_y,
+                    2f64 * cf5_n_y,
+                    2f64 * cf6_n_y,
                 ],
-                [x755, x835, x893, x941, x978, x1008, x1031],
-                [x750, x830, x888, x937, x974, x1004, x1027],
-                [x742, x822, x880, x929, x969, x999, x1022],
-                [x736, x816, x874, x923, x963, x995, x1018],
-                [x730, x810, x868, x917, x957, x988, x1013],
+                [
+                    x967 - x969,
+                    2f64 * (0.5f64 * (x966 - x968) - qd[0] * (s1 * x957 + c1 * x959)),
+                    2f64
+                        * (s1
+                            * (x298 * x957 + (csd2_w_y * x958 - x299 * x959)
+                                + 0.5f64
+                                    * (s1 * (2f64 * (x614 - x615) + x938) + c1 * x962
+                                        - c1 * x965)) + c1 * cf2_n_z),
+                    2f64 * (s1 * cf3_n_x + c1 * cf3_n_z),
+                    2f64 * (s1 * cf4_n_x + c1 * cf4_n_z),
+                    2f64 * (s1 * cf5_n_x + c1 * cf5_n_z),
+                    2f64 * (s1 * cf6_n_x + c1 * cf6_n_z),
+                ],
+                [
+                    x956,
+                    2f64 * (0.5f64 * (x951 - x954) - qd[0] * cy3_n_x),
+                    2f64
+                        * (x298 * cy3_n_x
+                            + (csd2_w_y
+                                * (cs3_w_x * x932 - (c2 * x930 + x162 * x934)
+                                    + (cs3_v_x * x928 - cs3_v_z * x926))
+                                - x299
+                                    * (cs3_w_x * x933 - (c2 * x934 + x162 * x931)
+                                        + (cs3_v_y * x926 - cs3_v_x * x927)))
+                            + (0.5f64 * (s1 * (x950 - x953)) + 0.5f64 * (c1 * x956))),
+                    2f64
+                        * (cs3_w_x * cf3_n_x - (c2 * cf3_n_y + x162 * cf3_n_z)
+                            + (cs3_v_x
+                                * (payload.mass * csd3_v_x + (x620 * x927 + csd3_w_y * x928)
+                                    + 0.5f64
+                                        * (x162 * x948 - c2 * x949 - (c2 * x937 - x162 * x936)))
+                                + (cs3_v_y
+                                    * (payload.mass * csd3_v_y - (csd3_w_x * x928 + x620 * x926)
+                                        - 0.5f64
+                                            * (cs3_w_x * x937 + x162 * x935
+                                                + (x162 * x947 + cs3_w_x * x949)))
+                                    + cs3_v_z
+                                        * (payload.mass * csd3_v_z
+                                            - (csd3_w_y * x926 - csd3_w_x * x927)
+                                            + 0.5f64
+                                                * (c2 * x935 + cs3_w_x * x936
+                                                    + (cs3_w_x * x948 + c2 * x947)))))),
+                    2f64
+                        * (cs3_w_x * cf4_n_x - (c2 * cf4_n_y + x162 * cf4_n_z)
+                            + (cs3_v_x * cf4_f_x
+                                + (cs3_v_y * cf4_f_y + cs3_v_z * cf4_f_z))),
+                    2f64
+                        * (cs3_w_x * cf5_n_x - (c2 * cf5_n_y + x162 * cf5_n_z)
+                            + (cs3_v_x * cf5_f_x
+                                + (cs3_v_y * cf5_f_y + cs3_v_z * cf5_f_z))),
+                    2f64
+                        * (cs3_w_x * cf6_n_x - (c2 * cf6_n_y + x162 * cf6_n_z)
+                            + (cs3_v_x * cf6_f_x
+                                + (cs3_v_y * cf6_f_y + cs3_v_z * cf6_f_z))),
+                ],
+                [
+                    x925,
+                    2f64 * (0.5f64 * x924 - qd[0] * cy4_n_x),
+                    2f64
+                        * (x298 * cy4_n_x + (csd2_w_y * cy4_n_y - x299 * cy4_n_z)
+                            + (0.5f64 * (s1 * x923) + 0.5f64 * (c1 * x925))),
+                    2f64
+                        * (csd3_w_x * cy4_n_x + (csd3_w_y * cy4_n_y - x620 * cy4_n_z)
+                            + (csd3_v_x
+                                * (payload.mass * cs4_v_x
+                                    - (col0_dw3_y * x888 + x164 * x889))
+                                + (csd3_v_y
+                                    * (payload.mass * cs4_v_y
+                                        - (cs4_w_x * x889 - col0_dw3_y * x887))
+                                    + csd3_v_z
+                                        * (x164 * x887 + cs4_w_x * x888 - payload.mass * x667)))
+                            + (0.5f64 * (cs3_w_x * x923)
+                                + (-0.5f64 * (c2 * x924) - 0.5f64 * (x162 * x925))
+                                + (0.5f64 * (cs3_v_x * (x917 - x911))
+                                    + (0.5f64 * (cs3_v_z * (x913 - x919))
+                                        - 0.5f64 * (cs3_v_y * (x912 + x918)))))),
+                    2f64
+                        * (cs4_w_x * cf4_n_x + (col0_dw3_y * cf4_n_z - x164 * cf4_n_y)
+                            + (cs4_v_x * cf4_f_x
+                                + (cs4_v_y * cf4_f_y - x667 * cf4_f_z))),
+                    2f64
+                        * (cs4_w_x * cf5_n_x + (col0_dw3_y * cf5_n_z - x164 * cf5_n_y)
+                            + (cs4_v_x * cf5_f_x
+                                + (cs4_v_y * cf5_f_y - x667 * cf5_f_z))),
+                    2f64
+                        * (cs4_w_x * cf6_n_x + (col0_dw3_y * cf6_n_z - x164 * cf6_n_y)
+                            + (cs4_v_x * cf6_f_x + (cs4_v_y * cf6_f_y - x667 * cf6_f_z))),
+                ],
+                [
+                    x883,
+                    2f64 * (0.5f64 * x882 - qd[0] * cy5_n_x),
+                    2f64
+                        * (x298 * cy5_n_x + (csd2_w_y * cy5_n_y - x299 * cy5_n_z)
+                            + (0.5f64 * (s1 * x881) + 0.5f64 * (c1 * x883))),
+                    2f64
+                        * (csd3_w_x * cy5_n_x + (csd3_w_y * cy5_n_y - x620 * cy5_n_z)
+                            + (csd3_v_x * cy5_f_x
+                                + (csd3_v_y * cy5_f_y + csd3_v_z * cy5_f_z))
+                            + (0.5f64 * (cs3_w_x * x881)
+                                + (-0.5f64 * (c2 * x882) - 0.5f64 * (x162 * x883))
+                                + (0.5f64 * (cs3_v_y * x885) + 0.5f64 * (cs3_v_z * x886)
+                                    - 0.5f64 * (cs3_v_x * x884)))),
+                    2f64
+                        * (csd4_w_x * cy5_n_x + (csd4_w_y * cy5_n_y - x668 * cy5_n_z)
+                            + (csd4_v_x * cy5_f_x
+                                + (csd4_v_y * cy5_f_y + csd4_v_z * cy5_f_z))
+                            + (0.5f64 * (cs4_w_x * x881)
+                                + (0.5f64 * (col0_dw3_y * x883) - 0.5f64 * (x164 * x882))
+                                + (0.5f64 * (cs4_v_y * x885) - 0.5f64 * (x667 * x886)
+                                    - 0.5f64 * (cs4_v_x * x884)))),
+                    2f64
+                        * (cs5_w_x * cf5_n_x
+                            - (col1_dw4_y * cf5_n_y + col0_dw4_y * cf5_n_z)
+                            + (cs5_v_x * cf5_f_x
+                                + (cs5_v_y * cf5_f_y - x712 * cf5_f_z))),
+                    2f64
+                        * (cs5_w_x * cf6_n_x
+                            - (col1_dw4_y * cf6_n_y + col0_dw4_y * cf6_n_z)
+                            + (cs5_v_x * cf6_f_x + (cs5_v_y * cf6_f_y - x712 * cf6_f_z))),
+                ],
+                [
+                    x841,
+                    2f64 * (0.5f64 * x840 - qd[0] * cy6_n_x),
+                    2f64
+                        * (x298 * cy6_n_x + (csd2_w_y * cy6_n_y - x299 * cy6_n_z)
+                            + (0.5f64 * (s1 * x839) + 0.5f64 * (c1 * x841))),
+                    2f64
+                        * (csd3_w_x * cy6_n_x + (csd3_w_y * cy6_n_y - x620 * cy6_n_z)
+                            + (csd3_v_x * cy6_f_x
+                                + (csd3_v_y * cy6_f_y + csd3_v_z * cy6_f_z))
+                            + (0.5f64 * (cs3_w_x * x839)
+                                + (-0.5f64 * (c2 * x840) - 0.5f64 * (x162 * x841))
+                                + (0.5f64 * (cs3_v_x * x842)
+                                    + (0.5f64 * (cs3_v_z * x844)
+                                        - 0.5f64 * (cs3_v_y * x843))))),
+                    2f64
+                        * (csd4_w_x * cy6_n_x + (csd4_w_y * cy6_n_y - x668 * cy6_n_z)
+                            + (csd4_v_x * cy6_f_x
+                                + (csd4_v_y * cy6_f_y + csd4_v_z * cy6_f_z))
+                            + (0.5f64 * (cs4_w_x * x839)
+                                + (0.5f64 * (col0_dw3_y * x841) - 0.5f64 * (x164 * x840))
+                                + (0.5f64 * (cs4_v_x * x842)
+                                    + (-0.5f64 * (cs4_v_y * x843) - 0.5f64 * (x667 * x844))))),
+                    2f64
+                        * (csd5_w_x * cy6_n_x + (csd5_w_y * cy6_n_y - x713 * cy6_n_z)
+                            + (csd5_v_x * cy6_f_x
+                                + (csd5_v_y * cy6_f_y + csd5_v_z * cy6_f_z))
+                            + (0.5f64 * (cs5_w_x * x839)
+                                + (-0.5f64 * (col1_dw4_y * x840)
+                                    - 0.5f64 * (col0_dw4_y * x841))
+                                + (0.5f64 * (cs5_v_x * x842)
+                                    + (-0.5f64 * (cs5_v_y * x843) - 0.5f64 * (x712 * x844))))),
+                    2f64
+                        * (col1_dw6_z * cf6_n_y - col0_dw5_y * cf6_n_z - x711 * cf6_n_x
+                            + (cs6_v_y * cf6_f_y + cs6_v_z * cf6_f_z - x760 * cf6_f_x)),
+                ],
             ],
         )
     }

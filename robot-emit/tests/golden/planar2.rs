@@ -394,22 +394,23 @@ impl Planar2 {
         let dw1_z = qdd[0] + qdd[1];
         let x6 = payload.mass * acc1_x;
         let x7 = payload.mass * acc1_y;
-        let x8 = x2 * w1_z;
-        let x9 = x3 * w1_z;
-        let fi1_x = x6 - x2 * dw1_z - w1_z * x9;
-        let fi1_y = x7 + x3 * dw1_z - w1_z * x8;
+        let fi1_x = x6 - x2 * dw1_z - w1_z * (x3 * w1_z);
+        let fi1_y = x7 + x3 * dw1_z - w1_z * (x2 * w1_z);
         let ni1_z = (0.21000000000000002f64
             + (payload.inertia.zz
                 + payload.mass * (x1 * x1 + payload.com[1] * payload.com[1]))) * dw1_z
             + (x3 * acc1_y - x2 * acc1_x);
-        let x10 = -9.81f64 * (s0 * c1) - 9.81f64 * (c0 * s1);
-        /// joint 1 (elbow), outward, momentum B qd (qdd = qd, no velocity, no gravity): angular velocity w1, acceleration dw1, origin acceleration acc1, inertial force fi1 and moment ni1 of link 1's regrouped parameters (frame 1 axes)
-        let mom_acc1_x = s1 * qd[0];
-        let mom_acc1_y = c1 * qd[0];
-        let x11 = 9.81f64 * (c0 * c1) - 9.81f64 * (s0 * s1);
-        let x12 = x3 * x10 - x2 * x11;
-        let x13 = x3 * acc1_x + x2 * acc1_y;
-        let x14 = 2f64 * (x3 * mom_acc1_x) + 2f64 * (x2 * mom_acc1_y);
+        let x8 = -9.81f64 * (s0 * c1) - 9.81f64 * (c0 * s1);
+        /// joint 1 (elbow), gravity: mass m1 and first moment h1 of links 1.. about origin 1 (hr1: turned by the joint)
+        let hr1_y = s1 * x3 + c1 * x2;
+        let x9 = 9.81f64 * (c0 * c1) - 9.81f64 * (s0 * s1);
+        let x10 = x3 * x8 - x2 * x9;
+        let x11 = x3 * acc1_x + x2 * acc1_y;
+        let x12 = w1_z * hr1_y;
+        let x13 = -2f64 * (qd[1] * hr1_y);
+        let x14 = x12 + x13;
+        /// joint 1 (elbow), coriolis: with IC, IdC, hC the inertia, its rate and the momentum of links 1..: y = IC s, f = IC sd + (IdC s + s x* hC) / 2, g = (IdC s - s x* hC) / 2
+        let cf1_n_z = 0.5f64 * (x14 - x12) - hr1_y * (w1_z - qd[1]);
         (
             [
                 s1 * fi1_x + c1 * fi1_y + (1.67f64 * qdd[0] + 19.62f64 * c0 + ni1_z),
@@ -417,21 +418,13 @@ impl Planar2 {
             ],
             [
                 [
-                    s1 * (payload.mass * x11) + c1 * (payload.mass * x10)
-                        + (x12 - 19.62f64 * s0),
-                    c1 * fi1_x + s1 * x7 - (s1 * fi1_y + c1 * x6) - x13,
+                    s1 * (payload.mass * x9) + c1 * (payload.mass * x8)
+                        + (x10 - 19.62f64 * s0),
+                    c1 * fi1_x + s1 * x7 - (s1 * fi1_y + c1 * x6) - x11,
                 ],
-                [x12, -x13],
+                [x10, -x11],
             ],
-            [
-                [
-                    x14
-                        + (s1 * (-2f64 * (payload.mass * mom_acc1_y) - 2f64 * x9)
-                            + c1 * (2f64 * (payload.mass * mom_acc1_x) - 2f64 * x8)),
-                    -2f64 * (s1 * x9) - 2f64 * (c1 * x8),
-                ],
-                [x14, 0f64],
-            ],
+            [[x13, 2f64 * cf1_n_z], [x12 + x14, 2f64 * (x12 + cf1_n_z)]],
         )
     }
     /// PMSM update of drive `joint` (paper Eqs. 10-12) with its constants folded:

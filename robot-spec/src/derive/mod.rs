@@ -162,7 +162,8 @@ pub struct Dynamics {
     /// `d tau / d q`, `n * n` row-major (`[i * n + j]` is `d tau_i / d q_j`): the exact
     /// derivative of [`Dynamics::inverse_dynamics`], forward mode over its expressions.
     pub inverse_dynamics_dq: Vec<Id>,
-    /// `d tau / d qd`, `n * n` row-major, likewise (`d tau / d qdd` is `B(q)`).
+    /// `d tau / d qd`, `n * n` row-major: forward mode likewise, or `2 C(q, qd)` (exact: `tau`
+    /// is quadratic in `qd`) when that has fewer operations; `d tau / d qdd` is `B(q)`.
     pub inverse_dynamics_dqd: Vec<Id>,
     /// PMSM update per joint (`None` for a joint without drive).
     pub pmsm: Vec<Option<PmsmExprs>>,
@@ -834,6 +835,20 @@ fn derive_from(robot: &Robot, regrouped: bool) -> Dynamics {
         } else {
             (coriolis_matrix, composite)
         };
+    // tau is quadratic in qd through C(q, qd) qd with C the Christoffel form, so
+    // d tau / d qd = 2 C: emitted when it is cheaper than the forward-mode derivative.
+    let mut inverse_dynamics_dqd = inverse_dynamics_dqd;
+    let twice_c: Vec<Id> = {
+        let two = a.constant(2.0);
+        coriolis_matrix.iter().map(|&c| a.mul(two, c)).collect()
+    };
+    let with = |a: &Arena, dqd: &[Id]| {
+        let all = [&inverse_dynamics[..], &inverse_dynamics_dq, dqd].concat();
+        a.op_count(&all).arithmetic()
+    };
+    if with(&a, &twice_c) < with(&a, &inverse_dynamics_dqd) {
+        inverse_dynamics_dqd = twice_c;
+    }
 
     Dynamics {
         arena: a,

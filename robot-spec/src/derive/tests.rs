@@ -573,3 +573,4 @@ fn both_forms_of_the_coriolis_matrix_agree() {
         );
     }
 }
+
