@@ -1,4 +1,4 @@
-//! The Christoffel `C(q, qd)` from composite-body quantities in the base frame, O(n^2)
+//! The Christoffel `C(q, qd)` from composite-body quantities in joint frame 0, O(n^2)
 //! pairings of 6-vectors instead of differentiating the momentum and `B`.
 //!
 //! Spatial vectors are in joint frame 0's axes about its origin (any frame gives the same
@@ -17,7 +17,7 @@
 //! ```
 
 use super::frames::{V3, add3, cross, scale3};
-use super::{Model, OriginInertia, name3};
+use super::{Model, OriginInertia, inertia_times, name3};
 use crate::sym::{Arena, Id};
 
 type M3 = [[Id; 3]; 3];
@@ -41,14 +41,6 @@ fn dot3(a: &mut Arena, u: V3, v: V3) -> Id {
 
 fn sub3(a: &mut Arena, u: V3, v: V3) -> V3 {
     [0, 1, 2].map(|k| a.sub(u[k], v[k]))
-}
-
-fn sym_times(a: &mut Arena, i: &[Id; 6], w: V3) -> V3 {
-    let rows = [[i[0], i[3], i[4]], [i[3], i[1], i[5]], [i[4], i[5], i[2]]];
-    rows.map(|row| {
-        let t: Vec<Id> = (0..3).map(|k| a.mul(row[k], w[k])).collect();
-        a.sum_all(&t)
-    })
 }
 
 /// `motion . force`.
@@ -76,7 +68,7 @@ fn cross_force(a: &mut Arena, m: S6, f: S6) -> S6 {
 
 /// The spatial inertia `p` times the motion `(w, v)`: `(I w + h x v, m v - h x w)`.
 fn inertia_motion(a: &mut Arena, p: &Params, m: S6) -> S6 {
-    let iw = sym_times(a, &p.i, m.0);
+    let iw = inertia_times(a, &p.i, m.0);
     let hxv = cross(a, p.h, m.1);
     let mv = scale3(a, p.m, m.1);
     let hxw = cross(a, p.h, m.0);
@@ -172,7 +164,8 @@ fn rate(a: &mut Arena, b: &Params, m: S6) -> Params {
     }
 }
 
-/// Names a spatial vector's components `{ident}_wx` .. `{ident}_vz` (or `_nx` .. `_fz`).
+/// Names a spatial vector's components `{ident}_w_x` .. `{ident}_v_z` (a force's `_n_x` ..
+/// `_f_z`).
 fn name6(a: &mut Arena, since: usize, x: S6, ident: &str, force: bool, note: &std::sync::Arc<str>) {
     let (p, q) = if force { ("n", "f") } else { ("w", "v") };
     name3(a, since, x.0, &format!("{ident}_{p}"), note);

@@ -573,4 +573,3 @@ fn both_forms_of_the_coriolis_matrix_agree() {
         );
     }
 }
-
