@@ -427,6 +427,19 @@ pub fn move_motion(from: &[f64], m: &super::Move) -> Motion {
     }
 }
 
+/// Entry `e` of robot `r` in `timing`: its end, and the wait after it until the next entry
+/// starts (the first entry of the next cycle, after the last).
+fn end_and_wait(timing: &Timing, r: usize, e: usize) -> (f64, f64) {
+    let (d, s) = (&timing.durations[r], &timing.starts[r]);
+    let end = s[e] + d[e];
+    let next = if e + 1 < d.len() {
+        s[e + 1]
+    } else {
+        timing.cycle_time + s[0]
+    };
+    (end, next - end)
+}
+
 fn energy_err(e: EnergyError) -> CellError {
     CellError::Energy(e.to_string())
 }
@@ -751,9 +764,7 @@ impl<'a> Cell<'a> {
             let n = rp.entries.len();
             let (d, s) = (&timing.durations[r], &timing.starts[r]);
             for e in 0..n {
-                let end = s[e] + d[e];
-                let next = if e + 1 < n { s[e + 1] } else { c + s[0] };
-                let wait = next - end;
+                let (_, wait) = end_and_wait(timing, r, e);
                 if wait < -tol || s[e] < -tol || !(d[e].is_finite() && s[e].is_finite()) {
                     return Err(CellError::BadTiming(format!(
                         "robot `{}`: entry {e} ({} s from {} s) overlaps what follows it or \
@@ -812,9 +823,7 @@ impl<'a> Cell<'a> {
             let n = rp.entries.len();
             let (d, s) = (&timing.durations[r], &timing.starts[r]);
             for e in 0..n {
-                let end = s[e] + d[e];
-                let next = if e + 1 < n { s[e + 1] } else { c + s[0] };
-                let wait = next - end;
+                let (end, wait) = end_and_wait(timing, r, e);
                 let (ej, min, fixed, af, dwell) = match &cell.moves[e] {
                     Some(f) => {
                         let (ej, af) = energies.next().expect("one energy per move")?;

@@ -16,11 +16,9 @@
 //! C_ji = Sd_i . IC_j S_j + 1/2 S_i . (IdC_j S_j - S_j x* hC_j)   i < j
 //! ```
 
-use super::frames::{V3, add3, cross, scale3};
+use super::frames::{M3, V3, add3, cross, mat_cmat, mat_rz, scale3};
 use super::{Model, OriginInertia, inertia_times, name3};
 use crate::sym::{Arena, Id};
-
-type M3 = [[Id; 3]; 3];
 
 /// A spatial vector: angular part, linear part.
 type S6 = (V3, V3);
@@ -205,18 +203,7 @@ pub(super) fn coriolis(a: &mut Arena, model: &Model, qd: &[Id]) -> Vec<Id> {
                 rot_vec(a, &rot, t)
             };
             pos = add3(a, pos, dp);
-            // R_{i-1} P_i.rot
-            let r: M3 = [0, 1, 2].map(|p| {
-                [0, 1, 2].map(|q| {
-                    let t: Vec<Id> = (0..3)
-                        .map(|k| {
-                            let c = a.constant(pre.rot[k][q]);
-                            a.mul(rot[p][k], c)
-                        })
-                        .collect();
-                    a.sum_all(&t)
-                })
-            });
+            let r = mat_cmat(a, &rot, &pre.rot);
             let z = [r[0][2], r[1][2], r[2][2]];
             let s = match model.travel[i] {
                 Some(q) => {
@@ -227,13 +214,7 @@ pub(super) fn coriolis(a: &mut Arena, model: &Model, qd: &[Id]) -> Vec<Id> {
                 }
                 None => {
                     let (sn, c) = model.trig[i];
-                    rot = [0, 1, 2].map(|k| {
-                        let x0 = a.mul(r[k][0], c);
-                        let x1 = a.mul(r[k][1], sn);
-                        let y0 = a.mul(r[k][0], sn);
-                        let y1 = a.mul(r[k][1], c);
-                        [a.sum(x0, x1), a.sub(y1, y0), r[k][2]]
-                    });
+                    rot = mat_rz(a, &r, sn, c);
                     (z, cross(a, pos, z))
                 }
             };

@@ -130,6 +130,35 @@ pub fn cmat_t_vec(a: &mut Arena, m: &[[f64; 3]; 3], v: V3) -> V3 {
     cmat_vec(a, &mt, v)
 }
 
+/// A symbolic 3x3 matrix, row-major.
+pub type M3 = [[Id; 3]; 3];
+
+/// `r * m` for a constant matrix `m`.
+pub fn mat_cmat(a: &mut Arena, r: &M3, m: &[[f64; 3]; 3]) -> M3 {
+    [0, 1, 2].map(|i| {
+        [0, 1, 2].map(|j| {
+            let t: Vec<Id> = (0..3)
+                .map(|k| {
+                    let c = a.constant(m[k][j]);
+                    a.mul(r[i][k], c)
+                })
+                .collect();
+            a.sum_all(&t)
+        })
+    })
+}
+
+/// `r * Rz(theta)`: columns 0 and 1 mix, column 2 stays.
+pub fn mat_rz(a: &mut Arena, r: &M3, s: Id, c: Id) -> M3 {
+    [0, 1, 2].map(|k| {
+        let x0 = a.mul(r[k][0], c);
+        let x1 = a.mul(r[k][1], s);
+        let y0 = a.mul(r[k][0], s);
+        let y1 = a.mul(r[k][1], c);
+        [a.sum(x0, x1), a.sub(y1, y0), r[k][2]]
+    })
+}
+
 /// `Rz(theta)^T v = [c v0 + s v1, -s v0 + c v1, v2]`.
 pub fn rz_t(a: &mut Arena, s: Id, c: Id, v: V3) -> V3 {
     let x0 = a.mul(c, v[0]);

@@ -39,7 +39,9 @@ use crate::model::Robot;
 use std::sync::Arc;
 
 use crate::sym::{Arena, Id, OpCount};
-use frames::{JointFrames, V3, add3, cmat_t_vec, cmat_vec, const3, cross, rz, rz_t, scale3};
+use frames::{
+    JointFrames, V3, add3, cmat_t_vec, cmat_vec, const3, cross, mat_cmat, mat_rz, rz, rz_t, scale3,
+};
 
 /// The meaning of an input variable `Node::Var(k)` of the derived expressions, for a robot
 /// with `n` joints (`k` is [`Input::var`]).
@@ -895,19 +897,6 @@ fn forward_kinematics(a: &mut Arena, model: &Model, robot: &Robot) -> (Vec<Id>, 
         row[k] = one;
     }
     let mut pos = [zero; 3];
-    let mat_cmat = |a: &mut Arena, r: &[[Id; 3]; 3], m: &[[f64; 3]; 3]| -> [[Id; 3]; 3] {
-        [0, 1, 2].map(|i| {
-            [0, 1, 2].map(|j| {
-                let t: Vec<Id> = (0..3)
-                    .map(|k| {
-                        let c = a.constant(m[k][j]);
-                        a.mul(r[i][k], c)
-                    })
-                    .collect();
-                a.sum_all(&t)
-            })
-        })
-    };
     let mat_vec = |a: &mut Arena, r: &[[Id; 3]; 3], v: [f64; 3]| -> V3 {
         [0, 1, 2].map(|i| {
             let t: Vec<Id> = (0..3)
@@ -929,15 +918,8 @@ fn forward_kinematics(a: &mut Arena, model: &Model, robot: &Robot) -> (Vec<Id>, 
             pos = [0, 1, 2].map(|k| a.sum(pos[k], slide[k]));
             rot = r;
         } else {
-            // r * Rz(theta): columns 0, 1 mix, column 2 stays.
             let (s, c) = model.trig[i];
-            rot = [0, 1, 2].map(|k| {
-                let x0 = a.mul(r[k][0], c);
-                let x1 = a.mul(r[k][1], s);
-                let y0 = a.mul(r[k][0], s);
-                let y1 = a.mul(r[k][1], c);
-                [a.sum(x0, x1), a.sub(y1, y0), r[k][2]]
-            });
+            rot = mat_rz(a, &r, s, c);
         }
         let note = model.note(
             i,
