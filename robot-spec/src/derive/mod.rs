@@ -21,14 +21,14 @@
 //!   dB/dq_k qd_k`, the definition `C_ij = 1/2 sum_k (dB_ij/dq_k + dB_ik/dq_j - dB_jk/dq_i)
 //!   qd_k` reads exactly `C = 1/2 (Bdot + J - J^T)`, because
 //!   `sum_k dB_ik/dq_j qd_k = d(B qd)_i/dq_j` (`qd` does not depend on `q`); and the same `C`
-//!   from composite-body quantities in the base frame ([`coriolis`]), whichever of the two
-//!   has fewer operations (the composite form on the shipped arms: KR 5 arc 1695 against
-//!   2399, Panda 2487 against 4279);
+//!   from composite-body quantities in joint frame 0 (module `derive::coriolis`), whichever
+//!   of the two has fewer operations (the composite form on the shipped arms: KR 5 arc 1695
+//!   against 2399, Panda 2487 against 4279);
 //! - the PMSM update of each drive (paper Eqs. 7-8, 10-12) with its motor constants folded.
 //!
-//! The dynamics use the links' regrouped (base) parameters ([`regroup`]): the same torques
-//! with fewer non-zero constants, so the per-link forces of the recursions are those of the
-//! regrouped links and only their joint-axis components are physical.
+//! The dynamics use the links' regrouped (base) parameters (module `derive::regroup`): the
+//! same torques with fewer non-zero constants, so the per-link forces of the recursions are
+//! those of the regrouped links and only their joint-axis components are physical.
 
 mod coriolis;
 pub mod frames;
@@ -710,7 +710,7 @@ fn derive_from(robot: &Robot, regrouped: bool) -> Dynamics {
     let zero = a.constant(0.0);
 
     // Each link's mass properties about its joint-frame origin, numerically, then regrouped
-    // into base parameters (see [`regroup`]).
+    // into base parameters (see `regroup`).
     let links: Vec<regroup::Params> = robot
         .joints
         .iter()
