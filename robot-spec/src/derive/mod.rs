@@ -633,8 +633,8 @@ impl Model {
                 i,
                 &format!(
                     "outward{}: angular velocity w{i}, acceleration dw{i}, origin acceleration \
-                     acc{i}, inertial force fi{i} and moment ni{i} of link {i}'s regrouped parameters \
-                     (frame {i} axes)",
+                     acc{i}, inertial force fi{i} and moment ni{i} of link {i}'s regrouped \
+                     parameters (frame {i} axes)",
                     pass.what
                 ),
             );
@@ -844,11 +844,11 @@ fn derive_from(robot: &Robot, regrouped: bool) -> Dynamics {
         let two = a.constant(2.0);
         coriolis_matrix.iter().map(|&c| a.mul(two, c)).collect()
     };
-    let with = |a: &Arena, dqd: &[Id]| {
+    let ops_with = |a: &Arena, dqd: &[Id]| {
         let all = [&inverse_dynamics[..], &inverse_dynamics_dq, dqd].concat();
         a.op_count(&all).arithmetic()
     };
-    if with(&a, &twice_c) < with(&a, &inverse_dynamics_dqd) {
+    if ops_with(&a, &twice_c) < ops_with(&a, &inverse_dynamics_dqd) {
         inverse_dynamics_dqd = twice_c;
     }
 
